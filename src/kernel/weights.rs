@@ -1,0 +1,1 @@
+//! Product-integration weights (placeholder: filled in by the kernel work).
