@@ -1,1 +1,5 @@
-fn main(){}
+//! The `rheodyn` command line; everything lives in [`rheodyn::cli`].
+
+fn main() {
+    std::process::exit(rheodyn::cli::main());
+}

@@ -17,8 +17,8 @@
 //! Submodules: [`weights`] (product-integration weights of the kernel against hat functions),
 //! [`soe`] (sum-of-exponentials approximation of the kernel tail for the fast history).
 
-pub mod special;
 pub mod soe;
+pub mod special;
 pub mod weights;
 
 use num_complex::Complex64;
@@ -149,7 +149,11 @@ mod tests {
 
     #[test]
     fn integral_is_the_zero_frequency_image() {
-        let k = RelaxationKernel::RzhanitsynKoltunov { a: 0.01, alpha: 0.1, beta: 0.05 };
+        let k = RelaxationKernel::RzhanitsynKoltunov {
+            a: 0.01,
+            alpha: 0.1,
+            beta: 0.05,
+        };
         let f0 = k.fourier(Complex64::new(0.0, 0.0));
         assert!((f0.re - k.integral()).abs() < 1e-15 && f0.im == 0.0);
         // paper's mount kernel: A Γ(0.1) 0.05^(-0.1) = 0.01 · 9.513507698668732 · 1.349282...
@@ -161,7 +165,11 @@ mod tests {
     fn exponential_kernel_image_is_rational() {
         // α = 1: F = A/(β − iω)
         let (a, beta) = (0.3, 2.0);
-        let k = RelaxationKernel::RzhanitsynKoltunov { a, alpha: 1.0, beta };
+        let k = RelaxationKernel::RzhanitsynKoltunov {
+            a,
+            alpha: 1.0,
+            beta,
+        };
         for &w in &[0.0, 0.5, 10.0, 300.0] {
             let f = k.fourier(Complex64::new(w, 0.0));
             let e = a / Complex64::new(beta, -w);
@@ -171,7 +179,11 @@ mod tests {
 
     #[test]
     fn derivative_matches_finite_difference() {
-        let k = RelaxationKernel::RzhanitsynKoltunov { a: 0.01, alpha: 0.1, beta: 0.05 };
+        let k = RelaxationKernel::RzhanitsynKoltunov {
+            a: 0.01,
+            alpha: 0.1,
+            beta: 0.05,
+        };
         let w = Complex64::new(120.0, -3.0);
         let h = 1e-4;
         let fd = (k.fourier(w + h) - k.fourier(w - h)) / (2.0 * h);

@@ -93,7 +93,11 @@ mod tests {
         ];
         for (x, g) in cases {
             let r = (gamma(x) - g).abs() / g;
-            assert!(r < 5e-15, "Γ({x}) = {} but expected {g} (rel. err {r:e})", gamma(x));
+            assert!(
+                r < 5e-15,
+                "Γ({x}) = {} but expected {g} (rel. err {r:e})",
+                gamma(x)
+            );
         }
     }
 
@@ -103,8 +107,15 @@ mod tests {
             let (x, w) = gauss_legendre(n);
             for deg in 0..(2 * n) {
                 let q: f64 = x.iter().zip(&w).map(|(x, w)| w * x.powi(deg as i32)).sum();
-                let exact = if deg % 2 == 1 { 0.0 } else { 2.0 / (deg as f64 + 1.0) };
-                assert!((q - exact).abs() < 1e-14 * (n as f64), "n={n} deg={deg}: {q} vs {exact}");
+                let exact = if deg % 2 == 1 {
+                    0.0
+                } else {
+                    2.0 / (deg as f64 + 1.0)
+                };
+                assert!(
+                    (q - exact).abs() < 1e-14 * (n as f64),
+                    "n={n} deg={deg}: {q} vs {exact}"
+                );
             }
         }
     }

@@ -1,0 +1,151 @@
+//! `rheodyn check CASE`: validate and print the model.
+
+use std::path::Path;
+
+use super::{load, Failure, EXIT_OK};
+use crate::kernel::RelaxationKernel;
+use crate::model::{Coordinate, ForceKind, Rotor, StageTuning};
+
+pub fn run(path: &Path) -> Result<i32, Failure> {
+    let (case, model) = load(path)?;
+    println!("case: {} ({})", case.title, path.display());
+    println!("coordinates ({}): {}", model.dim(), model.names.join(", "));
+    let abs_mass: f64 = case
+        .absorbers
+        .iter()
+        .flat_map(|a| a.stages.iter().map(|s| s.mass))
+        .sum();
+    println!(
+        "body: mass {} kg, inertia about the centre of mass [{:.6} {:.6} {:.6}; {:.6} {:.6} {:.6}; {:.6} {:.6} {:.6}] kg·m², centre of mass [{}, {}, {}] m",
+        case.body.mass,
+        case.body.inertia[(0, 0)], case.body.inertia[(0, 1)], case.body.inertia[(0, 2)],
+        case.body.inertia[(1, 0)], case.body.inertia[(1, 1)], case.body.inertia[(1, 2)],
+        case.body.inertia[(2, 0)], case.body.inertia[(2, 1)], case.body.inertia[(2, 2)],
+        case.body.centre_of_mass.x, case.body.centre_of_mass.y, case.body.centre_of_mass.z
+    );
+    println!(
+        "absorber masses: {abs_mass} kg in {} absorbers; total moving mass {} kg",
+        case.absorbers.len(),
+        case.body.mass + abs_mass
+    );
+    println!("materials:");
+    if case.materials.is_empty() {
+        println!("  (none: all elements elastic)");
+    }
+    for m in &case.materials {
+        match m.kernel {
+            RelaxationKernel::Elastic => println!("  {}: elastic", m.name),
+            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => println!(
+                "  {}: rzhanitsyn-koltunov A = {a}, alpha = {alpha}, beta = {beta}; ∫R = A·Γ(α)·β^(−α) = {:.6}",
+                m.name,
+                m.kernel.integral()
+            ),
+        }
+    }
+    println!(
+        "elements: {} ({} supports, {} torsion sets, {} absorber stages)",
+        model.elements.len(),
+        case.supports.len(),
+        case.torsions.len(),
+        case.absorbers.iter().map(|a| a.stages.len()).sum::<usize>()
+    );
+    for a in &case.absorbers {
+        let mat = a
+            .material
+            .map_or("elastic".to_string(), |m| case.materials[m].name.clone());
+        println!(
+            "absorber {} at [{}, {}, {}] axis [{:.4}, {:.4}, {:.4}], material {mat}:",
+            a.name, a.at.x, a.at.y, a.at.z, a.axis.x, a.axis.y, a.axis.z
+        );
+        for (k, s) in a.stages.iter().enumerate() {
+            let how = match s.tuning {
+                StageTuning::TunedHz(f) => format!("from tuned_hz = {f} Hz"),
+                StageTuning::Stiffness => {
+                    format!("given; tuned to {:.4} Hz", case.stage_tuned_hz(a, s))
+                }
+            };
+            println!(
+                "  stage {}: mass {} kg, stiffness {:.6e} N/m ({how}), damping {} N·s/m",
+                k + 1,
+                s.mass,
+                s.stiffness,
+                s.damping
+            );
+        }
+    }
+    println!("loads:");
+    for f in &case.forces {
+        let what = match &f.kind {
+            ForceKind::Harmonic {
+                direction,
+                amplitude,
+            } => format!(
+                "harmonic {amplitude} N along [{:.4}, {:.4}, {:.4}]",
+                direction.x, direction.y, direction.z
+            ),
+            ForceKind::Unbalance {
+                axis, mass_radius, ..
+            } => format!(
+                "unbalance {mass_radius} kg·m about [{:.4}, {:.4}, {:.4}]",
+                axis.x, axis.y, axis.z
+            ),
+        };
+        println!(
+            "  {}: {what} at [{}, {}, {}], order {}, phase {}°",
+            f.name,
+            f.at.x,
+            f.at.y,
+            f.at.z,
+            f.order,
+            f.phase_rad.to_degrees()
+        );
+    }
+    let orders = case.orders();
+    if orders.len() > 1 {
+        println!("  orders present: {orders:?}; `response --order K` shows one order and leaves the others out");
+    }
+    match case.rotor {
+        Rotor::Constant { speed_hz } => println!("rotor: constant {speed_hz} Hz"),
+        Rotor::RunUp {
+            from_hz,
+            to_hz,
+            duration_s,
+        } => println!("rotor: run-up {from_hz} → {to_hz} Hz in {duration_s} s, then held"),
+    }
+    println!("levels: {}", case.levels.describe());
+    println!(
+        "observed points: {}",
+        case.observers
+            .iter()
+            .map(|o| o.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let (inst, shapes) = model.elastic_modes();
+    let (relaxed, _) = model.elastic_modes_with(&model.relaxed_stiffness());
+    println!("elastic natural frequencies (kernels off, F = 0; and fully relaxed, K − Σ ∫R·K_m):");
+    println!(
+        "  {:>4} {:>12} {:>12}  dominant",
+        "mode", "f_hz", "relaxed_hz"
+    );
+    for (i, f) in inst.iter().enumerate() {
+        let col: Vec<f64> = shapes.column(i).iter().copied().collect();
+        let d = model.dominant_coordinate(&col);
+        let tag = match model.coordinates[d] {
+            Coordinate::Body(_) => "body",
+            Coordinate::AbsorberMass { .. } => "absorber",
+        };
+        println!(
+            "  {:>4} {:>12.4} {:>12.4}  {} ({tag})",
+            i + 1,
+            f,
+            relaxed[i],
+            model.names[d]
+        );
+    }
+    println!(
+        "time defaults: dt {} s, duration {} s, history {:?}, tolerance {:e}, every {}",
+        case.time.dt, case.time.duration, case.time.history, case.time.tolerance, case.time.every
+    );
+    Ok(EXIT_OK)
+}

@@ -1,0 +1,106 @@
+//! The command line (SPEC §6). Library errors are typed; they become messages and exit
+//! statuses here: 0 success, 1 `validate` found a disagreement, 2 bad input (nothing written),
+//! 3 a run that started and failed (I/O, numerical blow-up), 130 interrupted.
+
+mod check;
+mod response;
+
+use std::path::{Path, PathBuf};
+
+use clap::{Parser, Subcommand};
+
+use crate::model::{Case, CaseError, Model};
+
+/// Exit statuses.
+pub const EXIT_OK: i32 = 0;
+pub const EXIT_DISAGREE: i32 = 1;
+pub const EXIT_BAD_INPUT: i32 = 2;
+pub const EXIT_RUN_FAILED: i32 = 3;
+pub const EXIT_INTERRUPTED: i32 = 130;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "rheodyn",
+    version,
+    about = "Rigid body on hereditary viscoelastic mounts with dynamic vibration absorbers"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Validate a case and print the model: coordinates, masses, materials, absorbers, elastic modes.
+    Check { case: PathBuf },
+    /// Steady-state response over a frequency grid: amplitudes and levels in dB.
+    Response(response::Args),
+}
+
+/// An error at the command-line edge, with its exit status.
+#[derive(Debug)]
+pub struct Failure {
+    pub status: i32,
+    pub message: String,
+}
+
+impl Failure {
+    pub fn bad_input(message: impl Into<String>) -> Failure {
+        Failure {
+            status: EXIT_BAD_INPUT,
+            message: message.into(),
+        }
+    }
+    pub fn run(message: impl Into<String>) -> Failure {
+        Failure {
+            status: EXIT_RUN_FAILED,
+            message: message.into(),
+        }
+    }
+}
+
+impl From<CaseError> for Failure {
+    fn from(e: CaseError) -> Self {
+        Failure::bad_input(e.to_string())
+    }
+}
+
+/// Load and validate a case (exit 2 on any problem).
+pub(crate) fn load(path: &Path) -> Result<(Case, Model), Failure> {
+    let case = Case::load(path)?;
+    let model = Model::build(&case);
+    Ok((case, model))
+}
+
+/// `out/<case-stem>.<ext>` unless given.
+pub(crate) fn default_output(case: &Case, given: Option<&PathBuf>, ext: &str) -> PathBuf {
+    given
+        .cloned()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{}.{ext}", case.stem())))
+}
+
+/// Run the command line; returns the exit status.
+pub fn main() -> i32 {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() {
+                EXIT_BAD_INPUT
+            } else {
+                EXIT_OK
+            };
+        }
+    };
+    let result = match cli.command {
+        Command::Check { case } => check::run(&case),
+        Command::Response(a) => response::run(&a),
+    };
+    match result {
+        Ok(status) => status,
+        Err(f) => {
+            eprintln!("error: {}", f.message);
+            f.status
+        }
+    }
+}

@@ -1,0 +1,12 @@
+//! Frequency domain (SPEC §2): complex-stiffness model with time factor `e^{−iωt}`.
+//!
+//! `D(ω) = K − iωC − ω²M − Σ_m F_m(ω) K_m = Σ_m [1 − F_m(ω)] K_m + K_elastic − iωC − ω²M`,
+//! `F_m(ω) = A Γ(α) (β − iω)^{−α}`. The steady response to the loads of one order k at
+//! excitation ω = k·2π·f_rot solves `D(ω) Q = F̂`, with `F sin(Φ+ν) → F·i·e^{−iν}` and
+//! `cos(Φ+ν) → e^{−iν}`; `q(t) = Re(Q e^{−iωt})`.
+
+pub mod response;
+
+pub use response::{
+    dynamic_stiffness, load_amplitudes, solve_response, FrequencyWorkspace, ResponseTable,
+};

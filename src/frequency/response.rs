@@ -1,0 +1,255 @@
+//! Steady-state response `D(ω) Q = F̂` over a frequency grid, and its table of amplitudes,
+//! phases and levels (SPEC §2, §6).
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+use rayon::prelude::*;
+
+use crate::model::{Case, LevelReference, LoadShape, Model, BODY_DOFS};
+
+/// `D(ω)` for a complex circular frequency ω, written into `out` (n × n).
+pub fn dynamic_stiffness_into(model: &Model, omega: Complex64, out: &mut DMatrix<Complex64>) {
+    let iw = Complex64::i() * omega;
+    let w2 = omega * omega;
+    let n = model.dim();
+    for c in 0..n {
+        for r in 0..n {
+            out[(r, c)] = Complex64::new(model.stiffness[(r, c)], 0.0)
+                - iw * model.damping[(r, c)]
+                - w2 * model.mass[(r, c)];
+        }
+    }
+    for h in &model.hereditary {
+        let f = h.kernel.fourier(omega);
+        for c in 0..n {
+            for r in 0..n {
+                let k = h.stiffness[(r, c)];
+                if k != 0.0 {
+                    out[(r, c)] -= f * k;
+                }
+            }
+        }
+    }
+}
+
+/// `D(ω)` (allocating).
+pub fn dynamic_stiffness(model: &Model, omega: Complex64) -> DMatrix<Complex64> {
+    let mut d = DMatrix::zeros(model.dim(), model.dim());
+    dynamic_stiffness_into(model, omega, &mut d);
+    d
+}
+
+/// `dD/dω = −i C − 2ω M − Σ_m F_m'(ω) K_m`.
+pub fn dynamic_stiffness_derivative(model: &Model, omega: Complex64) -> DMatrix<Complex64> {
+    let n = model.dim();
+    let mut d = DMatrix::from_fn(n, n, |r, c| {
+        -Complex64::i() * model.damping[(r, c)] - 2.0 * omega * model.mass[(r, c)]
+    });
+    for h in &model.hereditary {
+        let fp = h.kernel.fourier_derivative(omega);
+        d -= h.stiffness.map(|k| fp * k);
+    }
+    d
+}
+
+/// Complex amplitudes `F̂` of the loads of one order at excitation ω (rad/s), into `out`.
+pub fn load_amplitudes_into(model: &Model, omega: f64, order: u32, out: &mut DVector<Complex64>) {
+    out.fill(Complex64::new(0.0, 0.0));
+    for l in model.loads.iter().filter(|l| l.order == order) {
+        let e = Complex64::from_polar(1.0, -l.phase_rad);
+        match &l.shape {
+            LoadShape::Harmonic { vector, amplitude } => {
+                let a = Complex64::i() * e * *amplitude;
+                for (o, v) in out.iter_mut().zip(vector.iter()) {
+                    *o += a * v;
+                }
+            }
+            LoadShape::Unbalance {
+                v1,
+                v2,
+                mass_radius,
+            } => {
+                let u = mass_radius * omega * omega;
+                let (a1, a2) = (e * u, Complex64::i() * e * u);
+                for ((o, p), q) in out.iter_mut().zip(v1.iter()).zip(v2.iter()) {
+                    *o += a1 * p + a2 * q;
+                }
+            }
+        }
+    }
+}
+
+/// `F̂` (allocating).
+pub fn load_amplitudes(model: &Model, omega: f64, order: u32) -> DVector<Complex64> {
+    let mut f = DVector::zeros(model.dim());
+    load_amplitudes_into(model, omega, order, &mut f);
+    f
+}
+
+/// Buffers for one frequency solve, sized once.
+pub struct FrequencyWorkspace {
+    d: DMatrix<Complex64>,
+    f: DVector<Complex64>,
+}
+
+impl FrequencyWorkspace {
+    pub fn new(model: &Model) -> Self {
+        FrequencyWorkspace {
+            d: DMatrix::zeros(model.dim(), model.dim()),
+            f: DVector::zeros(model.dim()),
+        }
+    }
+
+    /// Solve `D(ω) Q = F̂` for excitation frequency `f_hz`; `None` if `D` is singular.
+    pub fn solve(&mut self, model: &Model, f_hz: f64, order: u32) -> Option<DVector<Complex64>> {
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        dynamic_stiffness_into(model, Complex64::new(w, 0.0), &mut self.d);
+        load_amplitudes_into(model, w, order, &mut self.f);
+        let lu = self.d.clone().lu();
+        lu.solve(&self.f)
+    }
+}
+
+/// Responses at every grid frequency, in parallel (rows in grid order). A singular `D`
+/// (an undamped resonance hit exactly) gives non-finite amplitudes for that row.
+pub fn solve_response(model: &Model, freqs: &[f64], order: u32) -> Vec<DVector<Complex64>> {
+    freqs
+        .par_iter()
+        .map_init(
+            || FrequencyWorkspace::new(model),
+            |ws, &f| {
+                ws.solve(model, f, order).unwrap_or_else(|| {
+                    DVector::from_element(model.dim(), Complex64::new(f64::INFINITY, 0.0))
+                })
+            },
+        )
+        .collect()
+}
+
+/// One named column of a result table.
+#[derive(Debug, Clone)]
+pub struct Column {
+    pub name: String,
+    pub units: String,
+    pub long_name: String,
+    pub values: Vec<f64>,
+}
+
+/// The `response` result: columns in SPEC order, then phases.
+#[derive(Debug, Clone)]
+pub struct ResponseTable {
+    pub columns: Vec<Column>,
+    pub levels: LevelReference,
+    pub order: u32,
+}
+
+impl ResponseTable {
+    /// Build the table from solved responses (`q[i]` at `freqs[i]`).
+    pub fn new(
+        case: &Case,
+        model: &Model,
+        freqs: &[f64],
+        q: &[DVector<Complex64>],
+        order: u32,
+    ) -> ResponseTable {
+        let mut cols = vec![Column {
+            name: "f_hz".into(),
+            units: "Hz".into(),
+            long_name: "excitation frequency".into(),
+            values: freqs.to_vec(),
+        }];
+        let mut phases = Vec::new();
+        let phase = |z: Complex64| -z.arg().to_degrees();
+        for (d, dof) in BODY_DOFS.iter().enumerate() {
+            let unit = if d < 3 { "m" } else { "rad" };
+            let vals: Vec<Option<Complex64>> = q
+                .iter()
+                .map(|qi| model.body_index(d).map(|i| qi[i]))
+                .collect();
+            cols.push(Column {
+                name: format!("body.{dof}.amp_{unit}"),
+                units: unit.into(),
+                long_name: format!("body {dof} amplitude"),
+                values: vals.iter().map(|v| v.map_or(0.0, |z| z.norm())).collect(),
+            });
+            phases.push(Column {
+                name: format!("body.{dof}.phase_deg"),
+                units: "deg".into(),
+                long_name: format!("body {dof} phase"),
+                values: vals.iter().map(|v| v.map_or(0.0, phase)).collect(),
+            });
+        }
+        for (ai, a) in case.absorbers.iter().enumerate() {
+            for k in 0..a.stages.len() {
+                let i = model
+                    .absorber_index(ai, k)
+                    .expect("absorber coordinate exists");
+                cols.push(Column {
+                    name: format!("{}.{}.amp_m", a.name, k + 1),
+                    units: "m".into(),
+                    long_name: format!("absorber {} mass {} amplitude", a.name, k + 1),
+                    values: q.iter().map(|qi| qi[i].norm()).collect(),
+                });
+                phases.push(Column {
+                    name: format!("{}.{}.phase_deg", a.name, k + 1),
+                    units: "deg".into(),
+                    long_name: format!("absorber {} mass {} phase", a.name, k + 1),
+                    values: q.iter().map(|qi| phase(qi[i])).collect(),
+                });
+            }
+        }
+        for o in &model.observers {
+            let disp: Vec<DVector<Complex64>> = q
+                .iter()
+                .map(|qi| o.map.map(|x| Complex64::new(x, 0.0)) * qi)
+                .collect();
+            for (ax, axis) in ["x", "y", "z"].iter().enumerate() {
+                let amp: Vec<f64> = disp.iter().map(|d| d[ax].norm()).collect();
+                let lvl = amp.iter().zip(freqs).map(|(a, f)| {
+                    let w = 2.0 * std::f64::consts::PI * f;
+                    case.levels.level_db(a * w * w)
+                });
+                cols.push(Column {
+                    name: format!("{}.{axis}.amp_m", o.name),
+                    units: "m".into(),
+                    long_name: format!("point {} displacement amplitude along {axis}", o.name),
+                    values: amp.clone(),
+                });
+                cols.push(Column {
+                    name: format!("{}.{axis}.level_db", o.name),
+                    units: "dB".into(),
+                    long_name: format!(
+                        "point {} acceleration level along {axis}, {}",
+                        o.name,
+                        case.levels.describe()
+                    ),
+                    values: lvl.collect(),
+                });
+                phases.push(Column {
+                    name: format!("{}.{axis}.phase_deg", o.name),
+                    units: "deg".into(),
+                    long_name: format!("point {} displacement phase along {axis}", o.name),
+                    values: disp.iter().map(|d| phase(d[ax])).collect(),
+                });
+            }
+        }
+        cols.extend(phases);
+        ResponseTable {
+            columns: cols,
+            levels: case.levels,
+            order,
+        }
+    }
+
+    /// A column by name.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| c.values.as_slice())
+    }
+
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, |c| c.values.len())
+    }
+}

@@ -1,0 +1,153 @@
+//! Typed errors of the case loader: every one names the file, the line and column where there
+//! is one, the key, what is wrong and what would be valid.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Where in the case file a problem is.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    pub line: usize,
+    pub column: usize,
+}
+
+impl Location {
+    /// Line and column (both from 1) of a byte offset into `text`.
+    pub fn of_offset(text: &str, offset: usize) -> Location {
+        let offset = offset.min(text.len());
+        // step back to a char boundary so slicing cannot panic
+        let mut o = offset;
+        while o > 0 && !text.is_char_boundary(o) {
+            o -= 1;
+        }
+        let before = &text[..o];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        Location { line, column }
+    }
+}
+
+/// One problem with a case file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Diagnostic {
+    pub file: PathBuf,
+    pub location: Option<Location>,
+    /// Dotted key path, e.g. `support[2].stiffness` (arrays of tables counted from 1).
+    pub key: String,
+    pub message: String,
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file.display())?;
+        if let Some(l) = &self.location {
+            write!(f, ":{}:{}", l.line, l.column)?;
+        }
+        if self.key.is_empty() {
+            write!(f, ": {}", self.message)
+        } else {
+            write!(f, ": `{}`: {}", self.key, self.message)
+        }
+    }
+}
+
+/// Errors of loading a case.
+#[derive(Debug, thiserror::Error)]
+pub enum CaseError {
+    #[error("{}: cannot read the case file: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{0}")]
+    Invalid(Box<Diagnostic>),
+}
+
+impl CaseError {
+    pub fn invalid(
+        file: &Path,
+        text: &str,
+        span: Option<std::ops::Range<usize>>,
+        key: impl Into<String>,
+        message: impl Into<String>,
+    ) -> CaseError {
+        CaseError::Invalid(Box::new(Diagnostic {
+            file: file.to_path_buf(),
+            location: span.map(|s| Location::of_offset(text, s.start)),
+            key: key.into(),
+            message: message.into(),
+        }))
+    }
+
+    /// The diagnostic, when the error is about the file's content.
+    pub fn diagnostic(&self) -> Option<&Diagnostic> {
+        match self {
+            CaseError::Invalid(d) => Some(d),
+            CaseError::Read { .. } => None,
+        }
+    }
+}
+
+/// Levenshtein distance (for "did you mean" suggestions).
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut cur = vec![i + 1; b.len() + 1];
+        for (j, cb) in b.iter().enumerate() {
+            let sub = prev[j] + usize::from(ca != *cb);
+            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        }
+        prev = cur;
+    }
+    prev[b.len()]
+}
+
+/// The candidate nearest to `word`, if it is near enough to be a plausible typo.
+pub fn nearest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let lw = word.to_ascii_lowercase();
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(&lw, &c.to_ascii_lowercase()), c))
+        .filter(|(d, c)| *d <= (c.chars().count().max(3) / 2).max(2))
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, c)| c)
+}
+
+/// "one of `a`, `b`, `c`" with a suggestion when `word` is close to one of them.
+pub fn one_of(word: &str, valid: &[&str]) -> String {
+    let list = valid
+        .iter()
+        .map(|v| format!("\"{v}\""))
+        .collect::<Vec<_>>()
+        .join(", ");
+    match nearest(word, valid.iter().copied()) {
+        Some(s) => format!("did you mean \"{s}\"? valid values: {list}"),
+        None => format!("valid values: {list}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn offsets_map_to_lines_and_columns() {
+        let t = "a = 1\nbb = 2\n  c = 3";
+        assert_eq!(Location::of_offset(t, 0), Location { line: 1, column: 1 });
+        assert_eq!(Location::of_offset(t, 6), Location { line: 2, column: 1 });
+        assert_eq!(Location::of_offset(t, 15), Location { line: 3, column: 3 });
+        assert_eq!(Location::of_offset(t, 999).line, 3);
+    }
+
+    #[test]
+    fn suggestions_pick_the_nearest_key() {
+        assert_eq!(
+            nearest("stifness", ["name", "stiffness", "damping"]),
+            Some("stiffness")
+        );
+        assert_eq!(nearest("zzzzzz", ["name", "stiffness"]), None);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+}
