@@ -6,6 +6,7 @@
 //!   sums of exponentials;
 //! * [`frequency`]: complex-stiffness response, natural frequencies, absorber tuning.
 
+pub mod catalogue;
 pub mod cli;
 pub mod frequency;
 pub mod kernel;

@@ -286,28 +286,32 @@ class Model:
             rules.append(nodes)
         self._cutrules = rules
 
-    @staticmethod
-    def _gl(n, a, b):
+    _glcache = {}
+
+    @classmethod
+    def _gl(cls, n, a, b):
         """n-point Gauss-Legendre nodes/weights on [a, b] (Newton on P_n)."""
-        out = []
-        for i in range(1, n + 1):
-            x = mp.cos(mp.pi * (i - mp.mpf(1) / 4) / (n + mp.mpf(1) / 2))
-            for _ in range(100):
-                p0, p1 = mp.mpf(1), x
-                for k in range(2, n + 1):
-                    p0, p1 = p1, ((2 * k - 1) * x * p1 - (k - 1) * p0) / k
-                dp = n * (x * p1 - p0) / (x * x - 1)
-                dx = p1 / dp
-                x -= dx
-                if abs(dx) < mp.mpf(10) ** (-mp.mp.dps - 3):
-                    break
-            p0, p1 = mp.mpf(1), x
-            for k in range(2, n + 1):
-                p0, p1 = p1, ((2 * k - 1) * x * p1 - (k - 1) * p0) / k
-            dp = n * (x * p1 - p0) / (x * x - 1)
-            w = 2 / ((1 - x * x) * dp * dp)
-            out.append(((a + b) / 2 + (b - a) / 2 * x, (b - a) / 2 * w))
-        return out
+        if n not in cls._glcache:
+            std = []
+            with mp.workdps(mp.mp.dps + 15):
+                for i in range(1, n + 1):
+                    x = mp.cos(mp.pi * (i - mp.mpf(1) / 4) / (n + mp.mpf(1) / 2))
+                    for _ in range(60):
+                        p0, p1 = mp.mpf(1), x
+                        for k in range(2, n + 1):
+                            p0, p1 = p1, ((2 * k - 1) * x * p1 - (k - 1) * p0) / k
+                        dp = n * (x * p1 - p0) / (x * x - 1)
+                        dx = p1 / dp
+                        x -= dx
+                        if abs(dx) < mp.mpf(10) ** (-mp.mp.dps + 5):
+                            break
+                    p0, p1 = mp.mpf(1), x
+                    for k in range(2, n + 1):
+                        p0, p1 = p1, ((2 * k - 1) * x * p1 - (k - 1) * p0) / k
+                    dp = n * (x * p1 - p0) / (x * x - 1)
+                    std.append((x, 2 / ((1 - x * x) * dp * dp)))
+            cls._glcache[n] = std
+        return [((a + b) / 2 + (b - a) / 2 * x, (b - a) / 2 * w) for x, w in cls._glcache[n]]
 
     def x_cut(self, t):
         v = [-mp.fsum(h * mp.exp(s * t) for s, h in rule) / mp.pi for rule in self._cutrules]

@@ -1,0 +1,317 @@
+//! Complex natural frequencies of the hereditary model (SPEC §2): the roots of
+//! `det D(ω) = 0` with `D(ω) = K − iωC − ω²M − Σ_m F_m(ω) K_m`, time factor `e^{−iωt}`
+//! (decaying roots have `Im ω < 0`).
+//!
+//! Method: homotopy from the elastic problem. With `D_t(ω) = K − t·iωC − ω²M − t·Σ F_m K_m`,
+//! `t = 0` is the elastic eigenproblem `K v = ω² M v` (exact starting roots and shapes), `t = 1`
+//! the hereditary one. Each mode is followed in small steps of `t` by Newton's method on the
+//! bordered system `D_t(ω) v = 0`, `cᴴ v = 1` (c = the mode's previous shape):
+//! `[[D, D'v], [cᴴ, 0]] [δv; δω] = −[D v; cᴴv − 1]`. A step is accepted only if Newton
+//! converges and the new shape is the continuation of the old one (MAC ≥ 0.9), never by
+//! nearest frequency; otherwise the step is halved. Two modes are the same root when their
+//! frequencies agree and their shapes are parallel; that is reported as an error, never twice.
+//! Each root is checked: `σ_min(D(ω)) / σ_max(D(ω)) < 1e−10`.
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+use crate::model::Model;
+
+/// One complex natural frequency.
+#[derive(Debug, Clone)]
+pub struct ComplexMode {
+    /// `ω = ω_R + iω_I` (rad/s), `ω_R ≥ 0`.
+    pub omega: Complex64,
+    /// The elastic (kernels off) frequency it started from, Hz.
+    pub elastic_hz: f64,
+    /// Mode shape (normalised to unit Euclidean norm, largest component real).
+    pub shape: DVector<Complex64>,
+    /// Coordinate holding the largest share of the modal kinetic energy.
+    pub dominant: usize,
+    /// `σ_min / σ_max` of `D(ω)`.
+    pub residual: f64,
+}
+
+impl ComplexMode {
+    pub fn f_hz(&self) -> f64 {
+        self.omega.re / (2.0 * std::f64::consts::PI)
+    }
+    /// `−Im ω` (1/s).
+    pub fn decay(&self) -> f64 {
+        -self.omega.im
+    }
+    /// `−Im ω / |ω|`.
+    pub fn damping_ratio(&self) -> f64 {
+        if self.omega.norm() == 0.0 {
+            0.0
+        } else {
+            -self.omega.im / self.omega.norm()
+        }
+    }
+}
+
+/// Why mode tracking failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ModesError {
+    #[error("mode {mode} (elastic {elastic_hz:.4} Hz) could not be followed to the hereditary model: the continuation step fell below {min_step:e} at t = {t:.6}")]
+    Lost {
+        mode: usize,
+        elastic_hz: f64,
+        t: f64,
+        min_step: f64,
+    },
+    #[error("modes {a} and {b} converged to the same root {omega} rad/s with parallel shapes")]
+    Duplicate {
+        a: usize,
+        b: usize,
+        omega: Complex64,
+    },
+    #[error("root of mode {mode} at {omega} rad/s has residual σmin/σmax = {residual:e} ≥ 1e-10")]
+    Residual {
+        mode: usize,
+        omega: Complex64,
+        residual: f64,
+    },
+}
+
+/// Parameters of the mode tracking (documented defaults in [`ModeSettings::default`]).
+#[derive(Debug, Clone, Copy)]
+pub struct ModeSettings {
+    /// First continuation step in `t` (default 1/16).
+    pub initial_step: f64,
+    /// Smallest step before a mode is declared lost (default 1e−6).
+    pub min_step: f64,
+    /// Newton iterations per step (default 30).
+    pub max_newton: usize,
+    /// Shape continuity threshold (MAC) for accepting a step (default 0.9).
+    pub min_mac: f64,
+}
+
+impl Default for ModeSettings {
+    fn default() -> Self {
+        ModeSettings {
+            initial_step: 1.0 / 16.0,
+            min_step: 1e-6,
+            max_newton: 30,
+            min_mac: 0.9,
+        }
+    }
+}
+
+fn d_t(model: &Model, t: f64, w: Complex64) -> DMatrix<Complex64> {
+    let n = model.dim();
+    let iw = Complex64::i() * w;
+    let mut d = DMatrix::from_fn(n, n, |r, c| {
+        Complex64::new(model.stiffness[(r, c)], 0.0)
+            - iw * t * model.damping[(r, c)]
+            - w * w * model.mass[(r, c)]
+    });
+    for h in &model.hereditary {
+        let f = h.kernel.fourier(w) * t;
+        d -= h.stiffness.map(|k| f * k);
+    }
+    d
+}
+
+fn d_t_prime(model: &Model, t: f64, w: Complex64) -> DMatrix<Complex64> {
+    let n = model.dim();
+    let mut d = DMatrix::from_fn(n, n, |r, c| {
+        -Complex64::i() * t * model.damping[(r, c)] - 2.0 * w * model.mass[(r, c)]
+    });
+    for h in &model.hereditary {
+        let fp = h.kernel.fourier_derivative(w) * t;
+        d -= h.stiffness.map(|k| fp * k);
+    }
+    d
+}
+
+/// Modal assurance criterion `|aᴴb|² / (|a|²|b|²)`.
+pub fn mac(a: &DVector<Complex64>, b: &DVector<Complex64>) -> f64 {
+    let ab = a.dotc(b).norm_sqr();
+    let d = a.norm_squared() * b.norm_squared();
+    if d == 0.0 {
+        0.0
+    } else {
+        ab / d
+    }
+}
+
+/// Newton on the bordered system at homotopy parameter `t`.
+fn newton(
+    model: &Model,
+    t: f64,
+    w0: Complex64,
+    v0: &DVector<Complex64>,
+    max_iter: usize,
+) -> Option<(Complex64, DVector<Complex64>)> {
+    let n = model.dim();
+    let c = v0.clone() / v0.dotc(v0);
+    let mut w = w0;
+    let mut v = v0.clone();
+    let scale = w0.norm().max(1.0);
+    for _ in 0..max_iter {
+        let d = d_t(model, t, w);
+        let dp = d_t_prime(model, t, w);
+        let dpv = &dp * &v;
+        let mut j = DMatrix::<Complex64>::zeros(n + 1, n + 1);
+        j.view_mut((0, 0), (n, n)).copy_from(&d);
+        for r in 0..n {
+            j[(r, n)] = dpv[r];
+            j[(n, r)] = c[r].conj();
+        }
+        let mut rhs = DVector::<Complex64>::zeros(n + 1);
+        let dv = &d * &v;
+        for r in 0..n {
+            rhs[r] = -dv[r];
+        }
+        rhs[n] = -(c.dotc(&v) - 1.0);
+        let step = j.lu().solve(&rhs)?;
+        for r in 0..n {
+            v[r] += step[r];
+        }
+        w += step[n];
+        if !w.re.is_finite() || !w.im.is_finite() {
+            return None;
+        }
+        if step[n].norm() <= 4.0 * f64::EPSILON * scale
+            && step.rows(0, n).norm() <= 1e-13 * v.norm()
+        {
+            return Some((w, v));
+        }
+    }
+    // accept a converged-enough iterate only if the residual is tiny
+    let r = (d_t(model, t, w) * &v).norm() / (v.norm() * model.stiffness.norm().max(1.0));
+    (r < 1e-13).then_some((w, v))
+}
+
+/// `σ_min / σ_max` of `D(ω)` of the full hereditary model. For a single coordinate that ratio
+/// is always 1, so there it is `|D(ω)|` relative to the sum of the magnitudes of its terms,
+/// `|K| + |ω||C| + |ω|²|M| + Σ|F_m||K_m|`.
+pub fn residual(model: &Model, w: Complex64) -> f64 {
+    let d = d_t(model, 1.0, w);
+    if model.dim() == 1 {
+        let scale = model.stiffness[(0, 0)].abs()
+            + w.norm() * model.damping[(0, 0)].abs()
+            + w.norm_sqr() * model.mass[(0, 0)].abs()
+            + model
+                .hereditary
+                .iter()
+                .map(|h| h.kernel.fourier(w).norm() * h.stiffness[(0, 0)].abs())
+                .sum::<f64>();
+        return if scale == 0.0 {
+            0.0
+        } else {
+            d[(0, 0)].norm() / scale
+        };
+    }
+    let s = d.svd(false, false).singular_values;
+    let max = s.max();
+    if max == 0.0 {
+        0.0
+    } else {
+        s.min() / max
+    }
+}
+
+fn normalise(v: &DVector<Complex64>) -> DVector<Complex64> {
+    let (imax, _) = v.iter().enumerate().fold((0, 0.0), |(bi, bv), (i, z)| {
+        if z.norm() > bv {
+            (i, z.norm())
+        } else {
+            (bi, bv)
+        }
+    });
+    let phase = v[imax] / v[imax].norm();
+    let norm = v.norm();
+    v.map(|z| z / phase / norm)
+}
+
+/// Every complex natural frequency, one per elastic mode, ascending by elastic frequency.
+pub fn complex_modes(
+    model: &Model,
+    settings: &ModeSettings,
+) -> Result<Vec<ComplexMode>, ModesError> {
+    let (elastic_hz, shapes) = model.elastic_modes();
+    let n = model.dim();
+    let fmax = elastic_hz.iter().copied().fold(0.0, f64::max);
+    let mut out: Vec<ComplexMode> = Vec::with_capacity(n);
+    for (j, &f0) in elastic_hz.iter().enumerate() {
+        let v0 =
+            DVector::from_iterator(n, shapes.column(j).iter().map(|x| Complex64::new(*x, 0.0)));
+        let w0 = Complex64::new(2.0 * std::f64::consts::PI * f0, 0.0);
+        if f0 <= 1e-9 * fmax.max(1e-300) {
+            // rigid-body mode: D(0) = K is singular, the root stays at ω = 0
+            out.push(ComplexMode {
+                omega: Complex64::new(0.0, 0.0),
+                elastic_hz: f0,
+                shape: normalise(&v0),
+                dominant: model.dominant_coordinate(v0.map(|z| z.re).as_slice()),
+                residual: residual(model, Complex64::new(0.0, 0.0)),
+            });
+            continue;
+        }
+        let (mut t, mut h) = (0.0f64, settings.initial_step);
+        let (mut w, mut v) = (w0, v0);
+        while t < 1.0 {
+            let tn = (t + h).min(1.0);
+            match newton(model, tn, w, &v, settings.max_newton) {
+                Some((wn, vn)) if mac(&vn, &v) >= settings.min_mac && wn.re > 0.0 => {
+                    t = tn;
+                    w = wn;
+                    v = vn;
+                    h = (h * 1.5).min(0.25);
+                }
+                _ => {
+                    h *= 0.5;
+                    if h < settings.min_step {
+                        return Err(ModesError::Lost {
+                            mode: j + 1,
+                            elastic_hz: f0,
+                            t,
+                            min_step: settings.min_step,
+                        });
+                    }
+                }
+            }
+        }
+        let shape = normalise(&v);
+        let energy: Vec<f64> = {
+            let mv = model.mass.map(|x| Complex64::new(x, 0.0)) * &shape;
+            (0..n).map(|i| (shape[i].conj() * mv[i]).norm()).collect()
+        };
+        let dominant = (0..n)
+            .max_by(|&a, &b| energy[a].total_cmp(&energy[b]))
+            .unwrap_or(0);
+        let res = residual(model, w);
+        if res >= 1e-10 {
+            return Err(ModesError::Residual {
+                mode: j + 1,
+                omega: w,
+                residual: res,
+            });
+        }
+        out.push(ComplexMode {
+            omega: w,
+            elastic_hz: f0,
+            shape,
+            dominant,
+            residual: res,
+        });
+    }
+    for a in 0..out.len() {
+        for b in a + 1..out.len() {
+            let (wa, wb) = (out[a].omega, out[b].omega);
+            if wa.norm() > 0.0
+                && (wa - wb).norm() <= 1e-8 * wa.norm()
+                && mac(&out[a].shape, &out[b].shape) > 0.99
+            {
+                return Err(ModesError::Duplicate {
+                    a: a + 1,
+                    b: b + 1,
+                    omega: wa,
+                });
+            }
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,147 @@
+//! Frequency-domain response against closed forms derived by hand.
+
+use num_complex::Complex64;
+use rheodyn::catalogue::{RkParams, Sdof, TwoMass};
+use rheodyn::frequency::{solve_response, ResponseTable};
+use rheodyn::kernel::RelaxationKernel;
+use rheodyn::model::Model;
+
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+
+#[test]
+fn single_degree_of_freedom_matches_its_closed_form() {
+    for sdof in [
+        Sdof {
+            kernel: None,
+            ..Sdof::reference()
+        },
+        Sdof::reference(),
+        Sdof {
+            damping: 300.0,
+            kernel: Some(RkParams {
+                a: 0.1,
+                alpha: 0.7,
+                beta: 2.0,
+            }),
+            ..Sdof::reference()
+        },
+        Sdof {
+            kernel: Some(RkParams {
+                a: 1.0,
+                alpha: 1.0,
+                beta: 4.0,
+            }),
+            ..Sdof::reference()
+        },
+    ] {
+        let case = sdof.case();
+        let model = Model::build(&case);
+        let freqs: Vec<f64> = (0..200).map(|i| 0.1 + 0.05 * i as f64).collect();
+        let q = solve_response(&model, &freqs, 1);
+        for (f, qi) in freqs.iter().zip(&q) {
+            let x = sdof.amplitude(TWO_PI * f);
+            assert!(
+                (qi[0] - x).norm() <= 1e-12 * x.norm(),
+                "{f} Hz: rheodyn {} vs closed form {x} ({sdof:?})",
+                qi[0]
+            );
+        }
+        // the table's level column: 20 log10(ω² |X| / √2 / 1e-6) by default (ISO 1683, rms)
+        let table = ResponseTable::new(&case, &model, &freqs, &q, 1);
+        let lv = table.column("mass.x.level_db").expect("level column");
+        for (i, f) in freqs.iter().enumerate() {
+            let w = TWO_PI * f;
+            let expect =
+                20.0 * (w * w * sdof.amplitude(w).norm() / std::f64::consts::SQRT_2 / 1e-6).log10();
+            assert!(
+                (lv[i] - expect).abs() < 1e-10,
+                "level at {f} Hz: {} vs {expect}",
+                lv[i]
+            );
+        }
+    }
+}
+
+/// `[[k1' + k2' − ω²m1, −k2'], [−k2', k2' − ω²m2]] X = [F i, 0]` with `k' = k(1 − F(ω)) − iωd`.
+fn two_mass_closed_form(t: &TwoMass, w: f64) -> (Complex64, Complex64) {
+    let img = |p: Option<RkParams>| {
+        p.map_or(Complex64::new(0.0, 0.0), |k| {
+            RelaxationKernel::RzhanitsynKoltunov {
+                a: k.a,
+                alpha: k.alpha,
+                beta: k.beta,
+            }
+            .fourier(Complex64::new(w, 0.0))
+        })
+    };
+    let f2 = img(t.kernel2);
+    let wt = TWO_PI * t.tuned_hz;
+    let k2 = t.m2 * wt * wt / (1.0 - f2_at(t, wt)).re;
+    let k1p = t.k1 * (1.0 - img(t.kernel1));
+    let k2p = k2 * (1.0 - f2) - Complex64::i() * w * t.damping2;
+    let det = (k1p + k2p - w * w * t.m1) * (k2p - w * w * t.m2) - k2p * k2p;
+    let f = Complex64::i() * t.force;
+    (f * (k2p - w * w * t.m2) / det, f * k2p / det)
+}
+
+fn f2_at(t: &TwoMass, w: f64) -> Complex64 {
+    t.kernel2.map_or(Complex64::new(0.0, 0.0), |k| {
+        RelaxationKernel::RzhanitsynKoltunov {
+            a: k.a,
+            alpha: k.alpha,
+            beta: k.beta,
+        }
+        .fourier(Complex64::new(w, 0.0))
+    })
+}
+
+#[test]
+fn two_mass_absorber_matches_its_closed_form() {
+    let hereditary = TwoMass {
+        kernel1: Some(RkParams {
+            a: 0.01,
+            alpha: 0.1,
+            beta: 0.05,
+        }),
+        kernel2: Some(RkParams {
+            a: 0.001,
+            alpha: 0.05,
+            beta: 0.025,
+        }),
+        damping2: 2.0,
+        ..TwoMass::classic()
+    };
+    for t in [TwoMass::classic(), hereditary] {
+        let case = t.case();
+        let model = Model::build(&case);
+        let freqs: Vec<f64> = (0..300).map(|i| 2.0 + 0.1 * i as f64).collect();
+        let q = solve_response(&model, &freqs, 1);
+        for (f, qi) in freqs.iter().zip(&q) {
+            let (x1, x2) = two_mass_closed_form(&t, TWO_PI * f);
+            let scale = x1.norm().max(x2.norm());
+            assert!(
+                (qi[0] - x1).norm() <= 1e-11 * scale && (qi[1] - x2).norm() <= 1e-11 * scale,
+                "{f} Hz: ({}, {}) vs ({x1}, {x2})",
+                qi[0],
+                qi[1]
+            );
+        }
+    }
+}
+
+#[test]
+fn an_undamped_elastic_absorber_holds_its_attachment_point_still_at_the_tuned_frequency() {
+    let t = TwoMass::classic();
+    let model = Model::build(&t.case());
+    let q = solve_response(&model, &[t.tuned_hz, t.tuned_hz * 1.05], 1);
+    // at tuning the main mass stands still and the absorber force balances the load:
+    // k2 X2 = −F (so |X2| = F / k2)
+    let k2 = t.m2 * (TWO_PI * t.tuned_hz).powi(2);
+    assert!(
+        q[0][0].norm() < 1e-12 * q[1][0].norm(),
+        "main mass at tuning {} vs off-tuning {}",
+        q[0][0].norm(),
+        q[1][0].norm()
+    );
+    assert!((q[0][1].norm() - t.force / k2).abs() < 1e-12 * t.force / k2);
+}

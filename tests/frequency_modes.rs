@@ -1,0 +1,159 @@
+//! Complex natural frequencies against independent solves.
+
+use num_complex::Complex64;
+use rheodyn::catalogue::{paper_machine, RkParams, Sdof};
+use rheodyn::frequency::{complex_modes, solve_response, ModeSettings};
+use rheodyn::kernel::RelaxationKernel;
+use rheodyn::model::Model;
+
+const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
+
+/// Independent scalar solve of `m ω² = c0 (1 − F(ω)) − iωd` by fixed-point iteration
+/// `ω ← sqrt((c0 (1 − F(ω)) − iωd)/m)` (principal root, Re ω > 0).
+fn sdof_root(s: &Sdof) -> Complex64 {
+    let k = s.kernel.map_or(RelaxationKernel::Elastic, |p| {
+        RelaxationKernel::RzhanitsynKoltunov {
+            a: p.a,
+            alpha: p.alpha,
+            beta: p.beta,
+        }
+    });
+    let mut w = Complex64::new((s.stiffness / s.mass).sqrt(), 0.0);
+    for _ in 0..500 {
+        let wn =
+            ((s.stiffness * (1.0 - k.fourier(w)) - Complex64::i() * w * s.damping) / s.mass).sqrt();
+        if (wn - w).norm() < 1e-15 * w.norm() {
+            return wn;
+        }
+        w = wn;
+    }
+    w
+}
+
+#[test]
+fn single_degree_of_freedom_root_matches_an_independent_solve() {
+    for s in [
+        Sdof::reference(),
+        Sdof {
+            damping: 500.0,
+            kernel: Some(RkParams {
+                a: 0.1,
+                alpha: 0.7,
+                beta: 2.0,
+            }),
+            ..Sdof::reference()
+        },
+        Sdof {
+            kernel: Some(RkParams {
+                a: 2.0,
+                alpha: 1.0,
+                beta: 4.0,
+            }),
+            ..Sdof::reference()
+        },
+    ] {
+        let model = Model::build(&s.case());
+        let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
+        assert_eq!(modes.len(), 1);
+        let expect = sdof_root(&s);
+        assert!(
+            (modes[0].omega - expect).norm() < 1e-12 * expect.norm(),
+            "{} vs {expect}",
+            modes[0].omega
+        );
+        assert!(
+            modes[0].omega.im < 0.0,
+            "a hereditary mode must decay: {}",
+            modes[0].omega
+        );
+        assert!(modes[0].residual < 1e-10);
+    }
+}
+
+#[test]
+fn vanishing_memory_gives_the_elastic_eigenvalues() {
+    let mut case = paper_machine();
+    for m in &mut case.materials {
+        if let RelaxationKernel::RzhanitsynKoltunov { a, .. } = &mut m.kernel {
+            *a *= 1e-9;
+        }
+    }
+    let model = Model::build(&case);
+    let (elastic, _) = model.elastic_modes();
+    let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
+    for (m, f) in modes.iter().zip(&elastic) {
+        assert!(
+            (m.f_hz() - f).abs() < 1e-7 * f,
+            "A→0: {} Hz vs elastic {f} Hz",
+            m.f_hz()
+        );
+        assert!(m.decay().abs() < 1e-6 * m.omega.norm());
+    }
+}
+
+#[test]
+fn paper_machine_modes_are_distinct_roots_with_tiny_residuals() {
+    let model = Model::build(&paper_machine());
+    let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
+    assert_eq!(modes.len(), model.dim());
+    for (i, m) in modes.iter().enumerate() {
+        assert!(m.residual < 1e-10, "mode {i}: residual {}", m.residual);
+        assert!(
+            m.omega.im < 0.0 && m.omega.re > 0.0,
+            "mode {i}: {}",
+            m.omega
+        );
+        for (j, o) in modes.iter().enumerate().skip(i + 1) {
+            assert!(
+                (m.omega - o.omega).norm() > 1e-6 * m.omega.norm(),
+                "modes {i} and {j} coincide"
+            );
+        }
+    }
+}
+
+#[test]
+fn damping_ratio_of_an_isolated_mode_matches_the_half_power_bandwidth() {
+    let s = Sdof {
+        kernel: Some(RkParams {
+            a: 0.01,
+            alpha: 0.1,
+            beta: 0.05,
+        }),
+        ..Sdof::reference()
+    };
+    let model = Model::build(&s.case());
+    let mode = &complex_modes(&model, &ModeSettings::default()).expect("modes")[0];
+    let fr = mode.f_hz();
+    // fine response grid around the resonance; half-power points by linear interpolation
+    let freqs: Vec<f64> = (0..20001)
+        .map(|i| fr * (0.9 + 0.2 * i as f64 / 20000.0))
+        .collect();
+    let amp: Vec<f64> = solve_response(&model, &freqs, 1)
+        .iter()
+        .map(|q| q[0].norm())
+        .collect();
+    let (ip, peak) = amp
+        .iter()
+        .enumerate()
+        .fold((0, 0.0), |b, (i, a)| if *a > b.1 { (i, *a) } else { b });
+    let half = peak / 2f64.sqrt();
+    let cross = |range: Box<dyn Iterator<Item = usize>>| -> f64 {
+        for i in range {
+            let (a0, a1) = (amp[i], amp[i + 1]);
+            if (a0 - half) * (a1 - half) <= 0.0 {
+                return freqs[i] + (half - a0) / (a1 - a0) * (freqs[i + 1] - freqs[i]);
+            }
+        }
+        panic!("no half-power crossing");
+    };
+    let f1 = cross(Box::new((0..ip).rev()));
+    let f2 = cross(Box::new(ip..freqs.len() - 1));
+    let zeta_bw = (f2 - f1) / (2.0 * freqs[ip]);
+    let zeta = mode.damping_ratio();
+    assert!(
+        (zeta_bw - zeta).abs() < 0.02 * zeta,
+        "half-power ζ = {zeta_bw:.6e}, root ζ = {zeta:.6e}"
+    );
+    let _ = TWO_PI;
+}
