@@ -1,1 +1,1 @@
-//! Sum-of-exponentials approximation of the kernel tail (placeholder).
+//! placeholder

@@ -1,0 +1,1 @@
+//! Memory histories (placeholder).

@@ -1,0 +1,90 @@
+//! Product-trapezoidal weights against independent references: mpmath (tanh-sinh at 50 digits,
+//! cross-checked against incomplete-gamma closed forms at 80 digits, see
+//! `tests/reference/weights_mpmath.py`), the total-integral identity and the α = 1 closed form.
+
+use rheodyn::kernel::weights::{interval_weights, ProductWeights};
+use rheodyn::kernel::RelaxationKernel;
+
+fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
+    RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta }
+}
+
+#[test]
+fn weights_match_mpmath_reference() {
+    let text = include_str!("reference/weights_mpmath.csv");
+    let mut rows = 0;
+    let mut worst: f64 = 0.0;
+    for line in text.lines().skip(1) {
+        let f: Vec<f64> = line.split(',').map(|v| v.trim().parse().unwrap()).collect();
+        let (alpha, beta, a, h, j, ea, eb) = (f[0], f[1], f[2], f[3], f[4] as usize, f[5], f[6]);
+        let (wa, wb) = interval_weights(&rk(a, alpha, beta), h, j);
+        let ra = (wa - ea).abs() / ea;
+        let rb = (wb - eb).abs() / eb;
+        worst = worst.max(ra).max(rb);
+        assert!(
+            ra < 1e-14 && rb < 1e-14,
+            "α={alpha} βh={} j={j}: a={wa:e} (ref {ea:e}, rel {ra:e}), b={wb:e} (ref {eb:e}, rel {rb:e})",
+            beta * h
+        );
+        rows += 1;
+    }
+    assert!(rows > 200, "only {rows} reference rows");
+    println!("{rows} rows, worst relative error {worst:e}");
+}
+
+/// Lower incomplete gamma γ(c, x) by its positive series `x^c e^{−x} Σ xⁿ/(c)_{n+1}`.
+fn lower_gamma(c: f64, x: f64) -> f64 {
+    let mut term = 1.0 / c;
+    let mut sum = term;
+    let mut n = 1.0;
+    while term > 1e-18 * sum || n < x {
+        term *= x / (c + n);
+        sum += term;
+        n += 1.0;
+    }
+    x.powf(c) * (-x).exp() * sum
+}
+
+#[test]
+fn weights_sum_to_the_kernel_integral() {
+    // Σ_{j<n} (a_j + b_j) = ∫₀^{nh} R = A β^{−α} γ(α, βnh)
+    for &alpha in &[0.01, 0.05, 0.1, 0.5, 0.9, 0.999, 1.0] {
+        for &(beta, h, n) in &[(0.05, 1e-3, 1000usize), (2.0, 0.01, 500), (1e-6, 0.1, 100), (40.0, 0.01, 300)] {
+            let k = rk(0.01, alpha, beta);
+            let w = ProductWeights::new(&k, h, n);
+            let s: f64 = w.a.iter().zip(&w.b).map(|(a, b)| a + b).sum();
+            let exact = 0.01 * beta.powf(-alpha) * lower_gamma(alpha, beta * h * n as f64);
+            let r = (s - exact).abs() / exact;
+            assert!(r < 1e-13, "α={alpha} β={beta} h={h} n={n}: Σ={s:e} vs {exact:e} (rel {r:e})");
+        }
+    }
+}
+
+#[test]
+fn exponential_kernel_has_closed_form_weights() {
+    // α = 1: a_j = A h e^{−xj} (x − 1 + e^{−x})/x², b_j = A h e^{−xj} (1 − (1+x)e^{−x})/x², x = βh
+    let (a, h) = (0.3, 0.01);
+    for &beta in &[100.0, 250.0, 500.0] {
+        let x: f64 = beta * h;
+        let k = rk(a, 1.0, beta);
+        for &j in &[0usize, 1, 2, 7, 30] {
+            let (wa, wb) = interval_weights(&k, h, j);
+            let e = (-x * j as f64).exp();
+            let ea = a * h * e * (x - 1.0 + (-x).exp()) / (x * x);
+            let eb = a * h * e * (1.0 - (1.0 + x) * (-x).exp()) / (x * x);
+            assert!((wa - ea).abs() < 2e-15 * ea, "βh={x} j={j}: a {wa:e} vs {ea:e}");
+            assert!((wb - eb).abs() < 2e-15 * eb, "βh={x} j={j}: b {wb:e} vs {eb:e}");
+        }
+    }
+}
+
+#[test]
+fn node_weights_and_elastic_kernel() {
+    let k = rk(0.01, 0.1, 0.05);
+    let w = ProductWeights::new(&k, 1e-3, 10);
+    assert_eq!(w.node_weight(0, 5), w.a[0]);
+    assert_eq!(w.node_weight(3, 5), w.a[3] + w.b[2]);
+    assert_eq!(w.node_weight(5, 5), w.b[4]);
+    let e = ProductWeights::new(&RelaxationKernel::Elastic, 1e-3, 10);
+    assert!(e.a.iter().chain(&e.b).all(|&v| v == 0.0));
+}
