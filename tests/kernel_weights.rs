@@ -49,13 +49,21 @@ fn lower_gamma(c: f64, x: f64) -> f64 {
 fn weights_sum_to_the_kernel_integral() {
     // Σ_{j<n} (a_j + b_j) = ∫₀^{nh} R = A β^{−α} γ(α, βnh)
     for &alpha in &[0.01, 0.05, 0.1, 0.5, 0.9, 0.999, 1.0] {
-        for &(beta, h, n) in &[(0.05, 1e-3, 1000usize), (2.0, 0.01, 500), (1e-6, 0.1, 100), (40.0, 0.01, 300)] {
+        for &(beta, h, n) in &[
+            (0.05, 1e-3, 1000usize),
+            (2.0, 0.01, 500),
+            (1e-6, 0.1, 100),
+            (40.0, 0.01, 300),
+        ] {
             let k = rk(0.01, alpha, beta);
             let w = ProductWeights::new(&k, h, n);
             let s: f64 = w.a.iter().zip(&w.b).map(|(a, b)| a + b).sum();
             let exact = 0.01 * beta.powf(-alpha) * lower_gamma(alpha, beta * h * n as f64);
             let r = (s - exact).abs() / exact;
-            assert!(r < 1e-13, "α={alpha} β={beta} h={h} n={n}: Σ={s:e} vs {exact:e} (rel {r:e})");
+            assert!(
+                r < 1e-13,
+                "α={alpha} β={beta} h={h} n={n}: Σ={s:e} vs {exact:e} (rel {r:e})"
+            );
         }
     }
 }
@@ -72,8 +80,14 @@ fn exponential_kernel_has_closed_form_weights() {
             let e = (-x * j as f64).exp();
             let ea = a * h * e * (x - 1.0 + (-x).exp()) / (x * x);
             let eb = a * h * e * (1.0 - (1.0 + x) * (-x).exp()) / (x * x);
-            assert!((wa - ea).abs() < 2e-15 * ea, "βh={x} j={j}: a {wa:e} vs {ea:e}");
-            assert!((wb - eb).abs() < 2e-15 * eb, "βh={x} j={j}: b {wb:e} vs {eb:e}");
+            assert!(
+                (wa - ea).abs() < 2e-15 * ea,
+                "βh={x} j={j}: a {wa:e} vs {ea:e}"
+            );
+            assert!(
+                (wb - eb).abs() < 2e-15 * eb,
+                "βh={x} j={j}: b {wb:e} vs {eb:e}"
+            );
         }
     }
 }

@@ -67,7 +67,11 @@ impl ExponentialSum {
 
     /// `Σ_k w_k e^{−μ_k s}`.
     pub fn eval(&self, s: f64) -> f64 {
-        self.weights.iter().zip(&self.rates).map(|(w, m)| w * (-m * s).exp()).sum()
+        self.weights
+            .iter()
+            .zip(&self.rates)
+            .map(|(w, m)| w * (-m * s).exp())
+            .sum()
     }
 
     /// Fit the kernel on `[delta, t_max]` with relative error ≤ `tol`.
@@ -78,19 +82,31 @@ impl ExponentialSum {
         tol: f64,
     ) -> Result<ExponentialSum, String> {
         if !(delta > 0.0 && t_max > delta && delta.is_finite() && t_max.is_finite()) {
-            return Err(format!("sum of exponentials needs 0 < δ < T, got δ = {delta}, T = {t_max}"));
+            return Err(format!(
+                "sum of exponentials needs 0 < δ < T, got δ = {delta}, T = {t_max}"
+            ));
         }
         if !(tol > 1e-15 && tol < 0.1) {
-            return Err(format!("sum-of-exponentials tolerance must be in (1e-15, 0.1), got {tol}"));
+            return Err(format!(
+                "sum-of-exponentials tolerance must be in (1e-15, 0.1), got {tol}"
+            ));
         }
         let (amp, alpha, beta) = match *kernel {
             RelaxationKernel::Elastic => {
-                return Ok(ExponentialSum { weights: vec![], rates: vec![], achieved_error: 0.0 })
+                return Ok(ExponentialSum {
+                    weights: vec![],
+                    rates: vec![],
+                    achieved_error: 0.0,
+                })
             }
             RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => (a, alpha, beta),
         };
         if alpha == 1.0 {
-            return Ok(ExponentialSum { weights: vec![amp], rates: vec![beta], achieved_error: 0.0 });
+            return Ok(ExponentialSum {
+                weights: vec![amp],
+                rates: vec![beta],
+                achieved_error: 0.0,
+            });
         }
         if !(alpha > 0.0 && alpha < 1.0) {
             return Err(format!("kernel exponent α must be in (0, 1], got {alpha}"));
@@ -121,7 +137,11 @@ fn trapezoid_nodes(alpha: f64, delta: f64, t_max: f64, target: f64) -> (Vec<f64>
     let part = target / 4.0;
     // discretisation: 2·1.1·√(2π) y^{a−1/2} e^{−πy/2} / Γ(a) ≤ part, y = 2π/Δx
     let mut y: f64 = 1.0;
-    while 2.2 * (2.0 * std::f64::consts::PI).sqrt() * y.powf(a - 0.5) * (-std::f64::consts::PI * y / 2.0).exp() / ga
+    while 2.2
+        * (2.0 * std::f64::consts::PI).sqrt()
+        * y.powf(a - 0.5)
+        * (-std::f64::consts::PI * y / 2.0).exp()
+        / ga
         > part
     {
         y += 0.05;
@@ -161,7 +181,11 @@ fn measured_error(w: &[f64], lam: &[f64], alpha: f64, delta: f64, t_max: f64) ->
     let ratio = (t_max / delta).ln();
     let mut worst: f64 = 0.0;
     for i in 0..SAMPLES {
-        let s = if i == SAMPLES - 1 { t_max } else { delta * (ratio * i as f64 / (SAMPLES - 1) as f64).exp() };
+        let s = if i == SAMPLES - 1 {
+            t_max
+        } else {
+            delta * (ratio * i as f64 / (SAMPLES - 1) as f64).exp()
+        };
         let approx: f64 = w.iter().zip(lam).map(|(w, l)| w * (-l * s).exp()).sum();
         let exact = s.powf(alpha - 1.0);
         worst = worst.max((approx - exact).abs() / exact);
@@ -190,7 +214,10 @@ mod tests {
             }
             worst = worst.max((soe.eval(s) - exact).abs() / exact);
         }
-        assert!(worst <= tol, "{kernel:?} on [{delta}, {t_max}]: independent error {worst:e} > {tol:e}");
+        assert!(
+            worst <= tol,
+            "{kernel:?} on [{delta}, {t_max}]: independent error {worst:e} > {tol:e}"
+        );
         assert!(soe.len() <= 150, "{} terms", soe.len());
         (soe.len(), worst)
     }
@@ -218,7 +245,11 @@ mod tests {
 
     #[test]
     fn exponential_and_elastic_kernels_are_exact() {
-        let k = RelaxationKernel::RzhanitsynKoltunov { a: 0.3, alpha: 1.0, beta: 2.0 };
+        let k = RelaxationKernel::RzhanitsynKoltunov {
+            a: 0.3,
+            alpha: 1.0,
+            beta: 2.0,
+        };
         let s = ExponentialSum::fit(&k, 1e-3, 100.0, 1e-10).unwrap();
         assert_eq!((s.weights.clone(), s.rates.clone()), (vec![0.3], vec![2.0]));
         let e = ExponentialSum::fit(&RelaxationKernel::Elastic, 1e-3, 100.0, 1e-10).unwrap();
@@ -228,7 +259,11 @@ mod tests {
 
     #[test]
     fn construction_takes_milliseconds() {
-        let k = RelaxationKernel::RzhanitsynKoltunov { a: 0.01, alpha: 0.1, beta: 0.05 };
+        let k = RelaxationKernel::RzhanitsynKoltunov {
+            a: 0.01,
+            alpha: 0.1,
+            beta: 0.05,
+        };
         let t0 = std::time::Instant::now();
         let s = ExponentialSum::fit(&k, 1e-3, 3600.0, 1e-10).unwrap();
         let dt = t0.elapsed().as_secs_f64();

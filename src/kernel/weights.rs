@@ -101,7 +101,11 @@ fn first_interval_integrals(alpha: f64, x: f64) -> (f64, f64) {
 /// `(∫₀¹ e^{−xu}(j+u)^{α−1}(1−u) du, ∫₀¹ e^{−xu}(j+u)^{α−1} u du)` for `j ≥ 1` by composite
 /// Gauss–Legendre.
 fn later_interval_integrals(rule: &UnitRule, alpha: f64, x: f64, j: usize) -> (f64, f64) {
-    let panels = if x > 4.0 { (x / 4.0).ceil().min(1e5) as usize } else { 1 };
+    let panels = if x > 4.0 {
+        (x / 4.0).ceil().min(1e5) as usize
+    } else {
+        1
+    };
     let jf = j as f64;
     let width = 1.0 / panels as f64;
     let (mut sa, mut sb) = (0.0, 0.0);
@@ -117,7 +121,12 @@ fn later_interval_integrals(rule: &UnitRule, alpha: f64, x: f64, j: usize) -> (f
     (sa, sb)
 }
 
-fn interval_weights_with(rule: &UnitRule, kernel: &RelaxationKernel, h: f64, j: usize) -> (f64, f64) {
+fn interval_weights_with(
+    rule: &UnitRule,
+    kernel: &RelaxationKernel,
+    h: f64,
+    j: usize,
+) -> (f64, f64) {
     match *kernel {
         RelaxationKernel::Elastic => (0.0, 0.0),
         RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
@@ -152,7 +161,10 @@ pub struct ProductWeights {
 impl ProductWeights {
     /// Weights of the first `count` intervals.
     pub fn new(kernel: &RelaxationKernel, h: f64, count: usize) -> Self {
-        let mut w = ProductWeights { a: Vec::with_capacity(count), b: Vec::with_capacity(count) };
+        let mut w = ProductWeights {
+            a: Vec::with_capacity(count),
+            b: Vec::with_capacity(count),
+        };
         w.extend_to(kernel, h, count);
         w
     }

@@ -1,0 +1,217 @@
+//! Memory histories against closed forms (linear and harmonic y) and fast against direct.
+
+use num_complex::Complex64;
+use rheodyn::kernel::RelaxationKernel;
+use rheodyn::time::history::{HistoryMethod, MaterialHistory};
+
+fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
+    RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta }
+}
+
+/// Lower incomplete gamma γ(c, x) by its positive series `x^c e^{−x} Σ xⁿ/(c)_{n+1}`.
+fn lower_gamma(c: f64, x: f64) -> f64 {
+    let mut term = 1.0 / c;
+    let mut sum = term;
+    let mut n = 1.0;
+    while term > 1e-18 * sum || n < x {
+        term *= x / (c + n);
+        sum += term;
+        n += 1.0;
+    }
+    x.powf(c) * (-x).exp() * sum
+}
+
+/// `∫₀ᵗ e^{−zs} s^{α−1} ds = t^α e^{−zt} Σ (zt)ⁿ/(α)_{n+1}` for complex z (|zt| moderate).
+fn complex_moment(alpha: f64, z: Complex64, t: f64) -> Complex64 {
+    let w = z * t;
+    let mut term = Complex64::new(1.0 / alpha, 0.0);
+    let mut sum = term;
+    for n in 1..400 {
+        term = term * w / (alpha + n as f64);
+        sum += term;
+        if term.norm() < 1e-20 * sum.norm() && n as f64 > w.norm() {
+            break;
+        }
+    }
+    t.powf(alpha) * (-w).exp() * sum
+}
+
+/// Full memory integral of step n+1 from a history holding y_0 … y_n and the newest y_{n+1}.
+fn full(h: &mut MaterialHistory, newest: &[f64], out: &mut [f64]) {
+    h.integral_without_newest(out);
+    let w0 = h.newest_weight();
+    for (o, y) in out.iter_mut().zip(newest) {
+        *o += w0 * y;
+    }
+}
+
+#[test]
+fn direct_history_is_exact_for_linear_data() {
+    // ∫₀ᵗ R(t−τ)(c0 + c1 τ) dτ = (c0 + c1 t) A β^{−α} γ(α, βt) − c1 A β^{−α−1} γ(α+1, βt)
+    let (c0, c1) = ([1.5, -0.3], [-2.0, 0.7]);
+    for &(alpha, beta, step) in &[
+        (0.05, 0.05, 1e-2),
+        (0.1, 2.0, 5e-3),
+        (0.5, 1.0, 1e-2),
+        (0.999, 0.3, 2e-2),
+        (1.0, 3.0, 1e-2),
+    ] {
+        let a = 0.01;
+        let k = rk(a, alpha, beta);
+        for method in [
+            HistoryMethod::Direct,
+            HistoryMethod::Fast { tolerance: 1e-10 },
+        ] {
+            let n_steps = 800;
+            let mut hist = MaterialHistory::new(&k, step, 2, method, n_steps).unwrap();
+            let mut out = [0.0; 2];
+            let mut worst: f64 = 0.0;
+            for n in 0..n_steps {
+                let t = n as f64 * step;
+                hist.push(&[c0[0] + c1[0] * t, c0[1] + c1[1] * t]);
+                let t1 = t + step;
+                let newest = [c0[0] + c1[0] * t1, c0[1] + c1[1] * t1];
+                full(&mut hist, &newest, &mut out);
+                let g0 = a * beta.powf(-alpha) * lower_gamma(alpha, beta * t1);
+                let g1 = a * beta.powf(-alpha - 1.0) * lower_gamma(alpha + 1.0, beta * t1);
+                for d in 0..2 {
+                    let exact = (c0[d] + c1[d] * t1) * g0 - c1[d] * g1;
+                    let scale = (c0[d].abs() + c1[d].abs() * t1) * g0;
+                    let bound = match method {
+                        HistoryMethod::Direct => 1e-13 * scale,
+                        // the tail error is at most tol ∫R|y| ≤ tol · scale
+                        HistoryMethod::Fast { tolerance } => tolerance * scale + 1e-13 * scale,
+                    };
+                    let e = (out[d] - exact).abs();
+                    worst = worst.max(e / scale);
+                    assert!(
+                        e <= bound,
+                        "{method:?} α={alpha} t={t1}: {} vs exact {exact} (err {e:e})",
+                        out[d]
+                    );
+                }
+            }
+            println!("{method:?} α={alpha}: worst error / scale = {worst:e}");
+        }
+    }
+}
+
+#[test]
+fn direct_history_converges_at_second_order_for_harmonic_data() {
+    // ∫₀ᵗ R(s) sin(ω(t−s)) ds = Im[e^{iωt} A ∫₀ᵗ e^{−(β+iω)s} s^{α−1} ds]
+    let (a, beta, omega, t_end) = (0.2, 0.5, 2.0 * std::f64::consts::PI, 1.0);
+    for &alpha in &[0.05, 0.1, 0.5, 0.95, 1.0] {
+        let k = rk(a, alpha, beta);
+        let exact = (Complex64::new(0.0, omega * t_end).exp()
+            * a
+            * complex_moment(alpha, Complex64::new(beta, omega), t_end))
+        .im;
+        let mut errs = vec![];
+        for &n in &[20usize, 40, 80, 160, 320, 640] {
+            let h = t_end / n as f64;
+            let mut hist = MaterialHistory::new(&k, h, 1, HistoryMethod::Direct, n).unwrap();
+            for m in 0..n {
+                hist.push(&[(omega * m as f64 * h).sin()]);
+            }
+            let mut out = [0.0];
+            full(&mut hist, &[(omega * t_end).sin()], &mut out);
+            errs.push((out[0] - exact).abs());
+        }
+        let orders: Vec<f64> = errs.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+        println!("α={alpha}: exact {exact:.15e}, errors {errs:?}, orders {orders:.3?}");
+        for &p in &orders[2..] {
+            assert!(
+                (p - 2.0).abs() < 0.1,
+                "α={alpha}: observed orders {orders:?}"
+            );
+        }
+    }
+}
+
+/// Deterministic smooth multi-dimensional signal: offset plus three sinusoids per coordinate.
+struct Signal {
+    c: Vec<[f64; 7]>,
+}
+
+impl Signal {
+    fn new(dim: usize, seed: u64) -> Self {
+        let mut s = seed;
+        let mut rnd = move || {
+            // xorshift64*
+            s ^= s >> 12;
+            s ^= s << 25;
+            s ^= s >> 27;
+            (s.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let c = (0..dim)
+            .map(|_| {
+                let mut v = [0.0; 7];
+                v[0] = 2.0 * rnd() - 1.0;
+                for i in 0..3 {
+                    v[1 + 2 * i] = 2.0 * std::f64::consts::PI * 50.0 * rnd(); // up to 50 Hz
+                    v[2 + 2 * i] = 2.0 * std::f64::consts::PI * rnd();
+                }
+                v
+            })
+            .collect();
+        Signal { c }
+    }
+
+    fn at(&self, t: f64, out: &mut [f64]) {
+        for (o, v) in out.iter_mut().zip(&self.c) {
+            *o = v[0]
+                + (0..3)
+                    .map(|i| (v[1 + 2 * i] * t + v[2 + 2 * i]).sin() / (i + 1) as f64)
+                    .sum::<f64>();
+        }
+    }
+}
+
+fn fast_vs_direct(steps: usize) {
+    let (dim, h) = (3, 1e-3);
+    for &alpha in &[0.05, 0.1, 0.5, 0.95, 1.0] {
+        let k = rk(0.01, alpha, 0.05);
+        let sig = Signal::new(dim, 0x9E37_79B9_7F4A_7C15 ^ (alpha * 1e6) as u64);
+        let mut direct = MaterialHistory::new(&k, h, dim, HistoryMethod::Direct, steps).unwrap();
+        let mut fast =
+            MaterialHistory::new(&k, h, dim, HistoryMethod::Fast { tolerance: 1e-10 }, steps)
+                .unwrap();
+        assert_eq!(direct.newest_weight(), fast.newest_weight());
+        let (mut y, mut yn) = (vec![0.0; dim], vec![0.0; dim]);
+        let (mut od, mut of) = (vec![0.0; dim], vec![0.0; dim]);
+        let (mut max_val, mut max_diff): (f64, f64) = (0.0, 0.0);
+        for n in 0..steps {
+            sig.at(n as f64 * h, &mut y);
+            direct.push(&y);
+            fast.push(&y);
+            sig.at((n + 1) as f64 * h, &mut yn);
+            full(&mut direct, &yn, &mut od);
+            full(&mut fast, &yn, &mut of);
+            for d in 0..dim {
+                max_val = max_val.max(od[d].abs());
+                max_diff = max_diff.max((od[d] - of[d]).abs());
+            }
+        }
+        println!(
+            "α={alpha}: {} terms, kernel error {:.2e}, max |direct| {max_val:.4e}, max |fast − direct| {max_diff:.3e} (rel {:.2e})",
+            fast.terms(),
+            fast.kernel_error(),
+            max_diff / max_val
+        );
+        assert!(
+            max_diff <= 1e-9 * max_val,
+            "α={alpha}: {max_diff:e} vs {max_val:e}"
+        );
+    }
+}
+
+#[test]
+fn fast_history_matches_direct_over_2e4_steps() {
+    fast_vs_direct(20_000);
+}
+
+#[test]
+#[ignore = "O(N²) direct reference on 1e5 steps: run with --ignored"]
+fn fast_history_matches_direct_over_1e5_steps() {
+    fast_vs_direct(100_000);
+}
