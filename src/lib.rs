@@ -4,10 +4,14 @@
 //! * [`model`]: case file → validated [`model::Case`] → matrices ([`model::Model`]);
 //! * [`kernel`]: relaxation kernels, Fourier images, product-integration weights,
 //!   sums of exponentials;
-//! * [`frequency`]: complex-stiffness response, natural frequencies, absorber tuning.
+//! * [`frequency`]: complex-stiffness response, natural frequencies, absorber tuning;
+//! * [`time`]: the step-by-step integrator with direct and fast histories;
+//! * [`output`]: CSV, HDF5 and SVG exporters behind one streaming trait;
+//! * [`catalogue`]: the reference problems shared by tests and benchmarks.
 
 pub mod catalogue;
 pub mod cli;
 pub mod frequency;
 pub mod kernel;
 pub mod model;
+pub mod time;
