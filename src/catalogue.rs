@@ -11,6 +11,12 @@ use crate::model::{Case, CaseError};
 /// `cases/paper_machine.toml` (the seed paper's rotor-converter).
 pub const PAPER_MACHINE: &str = include_str!("../cases/paper_machine.toml");
 
+/// `cases/paper_machine_3dof.toml`: the seed's simplified vertical model (`dofs = [x, ry, rz]`).
+pub const PAPER_MACHINE_3DOF: &str = include_str!("../cases/paper_machine_3dof.toml");
+
+/// `cases/two_mass_absorber.toml`: each absorber split into a two-mass chain (6 + 3 kg).
+pub const TWO_MASS_ABSORBER: &str = include_str!("../cases/two_mass_absorber.toml");
+
 /// Parse catalogue text (a catalogue entry that does not parse is a bug: panic with context).
 pub fn case_from(name: &str, text: &str) -> Case {
     Case::parse(Path::new(name), text)
@@ -29,16 +35,12 @@ pub fn paper_machine() -> Case {
 
 /// The paper machine reduced to the seed's simplified vertical model `dofs = [x, ry, rz]`.
 pub fn paper_machine_3dof() -> Case {
-    case_from("cases/paper_machine_3dof.toml", &paper_machine_3dof_text())
+    case_from("cases/paper_machine_3dof.toml", PAPER_MACHINE_3DOF)
 }
 
-/// TOML text of the 3-DOF paper machine (the same file with `dofs` added).
-pub fn paper_machine_3dof_text() -> String {
-    PAPER_MACHINE.replacen(
-        "inertia = [26.0, 26.0, 14.6]",
-        "inertia = [26.0, 26.0, 14.6]\ndofs = [\"x\", \"ry\", \"rz\"]",
-        1,
-    )
+/// The paper machine with two-mass absorbers.
+pub fn two_mass_absorber() -> Case {
+    case_from("cases/two_mass_absorber.toml", TWO_MASS_ABSORBER)
 }
 
 /// A Rzhanitsyn–Koltunov kernel's parameters (`alpha = 1`: exponential kernel).

@@ -3,7 +3,11 @@
 //! 3 a run that started and failed (I/O, numerical blow-up), 130 interrupted.
 
 mod check;
+mod export;
+mod modes;
 mod response;
+mod simulate;
+mod tune;
 
 use std::path::{Path, PathBuf};
 
@@ -35,6 +39,12 @@ enum Command {
     Check { case: PathBuf },
     /// Steady-state response over a frequency grid: amplitudes and levels in dB.
     Response(response::Args),
+    /// Complex natural frequencies of the hereditary model.
+    Modes(modes::Args),
+    /// Time-domain run (run-up or constant speed), streamed to HDF5 or CSV.
+    Simulate(simulate::Args),
+    /// Minimax tuning of all absorbers over a speed band.
+    Tune(tune::Args),
 }
 
 /// An error at the command-line edge, with its exit status.
@@ -95,6 +105,9 @@ pub fn main() -> i32 {
     let result = match cli.command {
         Command::Check { case } => check::run(&case),
         Command::Response(a) => response::run(&a),
+        Command::Modes(a) => modes::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
+        Command::Tune(a) => tune::run(&a),
     };
     match result {
         Ok(status) => status,

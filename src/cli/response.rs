@@ -1,9 +1,118 @@
-//! `rheodyn response` (placeholder until the output sinks land).
-use super::Failure;
+//! `rheodyn response CASE [--from --to --points --order K] [-o FILE.csv|.h5] [--plot FILE.svg [--bare]]`
+
+use std::path::PathBuf;
+
+use super::export::{check_extension, write_table};
+use super::{default_output, load, Failure, EXIT_OK};
+use crate::frequency::{solve_response, ResponseTable};
+use crate::model::{Case, Model};
+use crate::output::{self, AttrValue, Channel, Panel, Plot, Series};
+
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    pub case: std::path::PathBuf,
+    /// The case file.
+    pub case: PathBuf,
+    /// Lowest excitation frequency, Hz (default: the case's [response] from_hz).
+    #[arg(long)]
+    pub from: Option<f64>,
+    /// Highest excitation frequency, Hz.
+    #[arg(long)]
+    pub to: Option<f64>,
+    /// Number of grid points (from..to inclusive).
+    #[arg(long)]
+    pub points: Option<usize>,
+    /// Load order to respond to (loads of other orders are left out).
+    #[arg(long, default_value_t = 1)]
+    pub order: u32,
+    /// Output file: .csv or .h5 (default out/<case-stem>.csv).
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+    /// Also plot the levels as SVG.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// With --plot: overlay the same body without absorbers.
+    #[arg(long, requires = "plot")]
+    pub bare: bool,
 }
-pub fn run(_a: &Args) -> Result<i32, Failure> {
-    Err(Failure::run("not yet"))
+
+fn grid(case: &Case, a: &Args) -> Result<Vec<f64>, Failure> {
+    let mut g = case.response;
+    if let Some(f) = a.from {
+        g.from_hz = f;
+    }
+    if let Some(t) = a.to {
+        g.to_hz = t;
+    }
+    if let Some(p) = a.points {
+        g.points = p;
+    }
+    if !(g.from_hz.is_finite() && g.from_hz > 0.0 && g.to_hz.is_finite() && g.to_hz >= g.from_hz) {
+        return Err(Failure::bad_input(format!("--from {} --to {}: need 0 < from <= to (Hz)", g.from_hz, g.to_hz)));
+    }
+    if g.points == 0 || g.points > 10_000_000 {
+        return Err(Failure::bad_input(format!("--points {}: need 1 to 10000000 points", g.points)));
+    }
+    Ok(g.frequencies())
+}
+
+pub fn run(a: &Args) -> Result<i32, Failure> {
+    let (case, model) = load(&a.case)?;
+    let freqs = grid(&case, a)?;
+    let orders = case.orders();
+    if !orders.contains(&a.order) {
+        return Err(Failure::bad_input(format!("--order {}: the case has no loads of that order; orders present: {orders:?}", a.order)));
+    }
+    let out = default_output(&case, a.output.as_ref(), "csv");
+    check_extension(&out, &["csv", "h5"], "-o")?;
+    if let Some(p) = &a.plot {
+        check_extension(p, &["svg"], "--plot")?;
+    }
+    let q = solve_response(&model, &freqs, a.order);
+    let table = ResponseTable::new(&case, &model, &freqs, &q, a.order);
+    let channels: Vec<Channel> = table.columns.iter().map(|c| Channel::new(&c.name, &c.name, &c.units, &c.long_name)).collect();
+    let columns: Vec<Vec<f64>> = table.columns.iter().map(|c| c.values.clone()).collect();
+    let mut attrs = output::standard_attrs();
+    attrs.push(("level_reference_accel".into(), AttrValue::F64(case.levels.reference_accel)));
+    attrs.push(("level_amplitude".into(), AttrValue::Str(if case.levels.peak { "peak" } else { "rms" }.into())));
+    attrs.push(("order".into(), AttrValue::U64(a.order as u64)));
+    write_table(&out, &channels, &columns, &attrs, &case.text)?;
+    println!("response: {} frequencies {}..{} Hz, order {} -> {}", freqs.len(), freqs[0], freqs[freqs.len() - 1], a.order, out.display());
+    println!("levels: {}", case.levels.describe());
+    for o in &case.observers {
+        for ax in ["x", "y", "z"] {
+            let col = table.column(&format!("{}.{ax}.level_db", o.name)).unwrap_or(&[]);
+            if let Some((i, l)) = col.iter().enumerate().filter(|(_, l)| l.is_finite()).max_by(|x, y| x.1.total_cmp(y.1)) {
+                println!("  {}.{ax}: max {l:.2} dB at {:.4} Hz", o.name, freqs[i]);
+            }
+        }
+    }
+    if let Some(p) = &a.plot {
+        let bare = a.bare.then(|| {
+            let c = case.without_absorbers();
+            let m = Model::build(&c);
+            let qb = solve_response(&m, &freqs, a.order);
+            ResponseTable::new(&c, &m, &freqs, &qb, a.order)
+        });
+        let mut panels = Vec::new();
+        for ax in ["x", "y", "z"] {
+            let mut series = Vec::new();
+            for o in &case.observers {
+                let name = format!("{}.{ax}.level_db", o.name);
+                if let Some(y) = table.column(&name) {
+                    series.push(Series { label: format!("{} ({})", o.name, if case.absorbers.is_empty() { "no absorbers" } else { "with absorbers" }), x: freqs.clone(), y: y.to_vec() });
+                }
+                if let Some(y) = bare.as_ref().and_then(|b| b.column(&name)) {
+                    series.push(Series { label: format!("{} (bare, no absorbers)", o.name), x: freqs.clone(), y: y.to_vec() });
+                }
+            }
+            // skip an axis that never moves (all levels −∞)
+            if series.iter().any(|s| s.y.iter().any(|v| v.is_finite())) {
+                panels.push(Panel { y_label: format!("level along {ax}, dB"), series });
+            }
+        }
+        let plot = Plot { title: format!("{} — {}", case.title, case.levels.describe()), x_label: "excitation frequency, Hz".into(), panels };
+        output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
+        println!("plot -> {}", p.display());
+    }
+    Ok(EXIT_OK)
 }

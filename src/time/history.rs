@@ -173,6 +173,8 @@ pub struct FastHistory {
     cb: Vec<f64>,
     /// Tail state, terms-contiguous per coordinate: `state[d·K + k]`.
     state: Vec<f64>,
+    /// `Σ_k state[d·K + k]`, kept up to date by `push`.
+    tail_sum: Vec<f64>,
     count: usize,
     kernel_error: f64,
 }
@@ -235,6 +237,7 @@ impl FastHistory {
             ca,
             cb,
             state: vec![0.0; terms * dim],
+            tail_sum: vec![0.0; dim],
             count: 0,
             kernel_error: soe.achieved_error,
         })
@@ -259,10 +262,25 @@ impl FastHistory {
             for d in 0..dim {
                 let (yn, yo) = (self.ring[newer + d], self.ring[older + d]);
                 let st = &mut self.state[d * kt..(d + 1) * kt];
-                for (((t, g), ca), cb) in st.iter_mut().zip(&self.decay).zip(&self.ca).zip(&self.cb)
-                {
-                    *t = g * *t + ca * yn + cb * yo;
+                // update and sum in one pass, four independent accumulators
+                let mut acc = [0.0f64; 4];
+                let mut st4 = st.chunks_exact_mut(4);
+                let mut g4 = self.decay.chunks_exact(4);
+                let mut a4 = self.ca.chunks_exact(4);
+                let mut b4 = self.cb.chunks_exact(4);
+                for (((t, g), ca), cb) in (&mut st4).zip(&mut g4).zip(&mut a4).zip(&mut b4) {
+                    for i in 0..4 {
+                        t[i] = g[i] * t[i] + ca[i] * yn + cb[i] * yo;
+                        acc[i] += t[i];
+                    }
                 }
+                let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+                let rest = st4.into_remainder().iter_mut().zip(g4.remainder()).zip(a4.remainder()).zip(b4.remainder());
+                for (((t, g), ca), cb) in rest {
+                    *t = g * *t + ca * yn + cb * yo;
+                    sum += *t;
+                }
+                self.tail_sum[d] = sum;
             }
         }
     }
@@ -289,15 +307,18 @@ impl FastHistory {
             }
             return;
         }
-        for j in 1..=self.n0 {
-            let w = self.local[j];
-            for (o, v) in out.iter_mut().zip(self.slot(n + 1 - j)) {
+        // walk the ring backwards from y_n without a modulo per entry
+        let (dim, cap) = (self.dim, self.n0 + 1);
+        let mut slot = n % cap;
+        for &w in &self.local[1..=self.n0] {
+            let v = &self.ring[slot * dim..(slot + 1) * dim];
+            for (o, v) in out.iter_mut().zip(v) {
                 *o += w * v;
             }
+            slot = if slot == 0 { cap - 1 } else { slot - 1 };
         }
-        let kt = self.terms;
-        for (d, o) in out.iter_mut().enumerate() {
-            *o += sum4(&self.state[d * kt..(d + 1) * kt]);
+        for (o, t) in out.iter_mut().zip(&self.tail_sum) {
+            *o += t;
         }
     }
 

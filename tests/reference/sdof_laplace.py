@@ -82,8 +82,8 @@ How to run:
     nice /work/venv/bin/python tests/reference/sdof_laplace.py [--jobs 2]
         [--case NAME ...]
     (--case restricts the run; the summary then only contains those cases.)
-Runtime: about 10-15 min wall with --jobs 2 on a shared 2-core machine
-    (method B dominates).  Working precision 30 digits (method A).
+Runtime: about 7 min wall with --jobs 2 on a shared 2-core machine
+    (method B dominates; ~12 min CPU in total).  Working precision 30 digits (method A).
 """
 import argparse
 import math
@@ -422,7 +422,8 @@ def run_case(c):
     with open(os.path.join(HERE, M.name + '.csv'), 'w') as fh:
         fh.write('t,x\n')
         for t, v in zip(M.times, xa):
-            fh.write('%s,%s\n' % (fmt(t), fmt(v)))
+            # x(0) = 0 exactly (the computed value, ~1e-33, is reported above)
+            fh.write('%s,%s\n' % (fmt(t), fmt(v) if t != 0 else '0.0'))
     # --- method B: de Hoog at every output time
     Om = max([abs(mp.im(z)) for z in M.poles] + ([M.w] if M.w else []))
     t1 = time.time()

@@ -1,0 +1,145 @@
+//! Time-domain throughput, memory and fast-vs-direct agreement on the paper case.
+//!
+//! Run: `cargo bench --bench time_domain` (about 10 minutes on 2 cores; `-- quick` skips the
+//! 1e7-step and the 1e5-step agreement runs). Every configuration runs in a child process
+//! (this same binary, re-executed) so that its peak resident memory (VmHWM) is its own;
+//! each is repeated and the median is reported.
+
+use std::process::Command;
+use std::time::Instant;
+
+use rheodyn::catalogue::paper_machine;
+use rheodyn::kernel::RelaxationKernel;
+use rheodyn::model::{Case, Model, Rotor};
+use rheodyn::time::{HistoryMethod, Integrator, IntegratorSettings, StepObserver};
+
+/// Keeps the largest |value| per channel: no memory growth.
+struct Peak(Vec<f64>);
+impl StepObserver for Peak {
+    fn record(&mut self, row: &[f64]) -> Result<(), String> {
+        if self.0.len() != row.len() {
+            self.0 = vec![0.0; row.len()];
+        }
+        for (p, x) in self.0.iter_mut().zip(row) {
+            *p = p.max(x.abs());
+        }
+        Ok(())
+    }
+}
+
+/// Records every `stride`-th row's body and absorber displacements (for agreement).
+struct Sampled(Vec<f64>);
+impl StepObserver for Sampled {
+    fn record(&mut self, row: &[f64]) -> Result<(), String> {
+        // body displacements (columns 3..9) and the four absorber masses (21..25)
+        self.0.extend_from_slice(&row[3..9]);
+        self.0.extend_from_slice(&row[21..25]);
+        Ok(())
+    }
+}
+
+fn case_with_alpha(alpha: Option<f64>, memoryless: bool) -> Case {
+    let mut c = paper_machine();
+    c.rotor = Rotor::Constant { speed_hz: 50.0 };
+    for m in &mut c.materials {
+        if memoryless {
+            m.kernel = RelaxationKernel::Elastic;
+        } else if let (Some(al), RelaxationKernel::RzhanitsynKoltunov { alpha, .. }) = (alpha, &mut m.kernel) {
+            *alpha = al;
+        }
+    }
+    c
+}
+
+fn vmhwm_kb() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| s.lines().find(|l| l.starts_with("VmHWM:")).and_then(|l| l.split_whitespace().nth(1)?.parse().ok()))
+        .unwrap_or(0)
+}
+
+fn child(spec: &str) {
+    let parts: Vec<&str> = spec.split(',').collect();
+    let (method, steps): (&str, usize) = (parts[0], parts[1].parse().expect("steps"));
+    let case = case_with_alpha(None, method == "memoryless");
+    let model = Model::build(&case);
+    let history = if method == "direct" { HistoryMethod::Direct } else { HistoryMethod::Fast { tolerance: 1e-10 } };
+    let dt = 1e-4;
+    let settings = IntegratorSettings { dt, duration: steps as f64 * dt, history, every: 10 };
+    let t0 = Instant::now();
+    let integ = Integrator::new(&model, case.rotor, settings).expect("integrator");
+    let setup = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let sol = integ.run(&mut Peak(Vec::new()));
+    let run = t1.elapsed().as_secs_f64();
+    println!("{} {} {} {}", sol.steps_taken as f64 / run, vmhwm_kb(), setup, sol.history_terms.iter().map(|t| t.to_string()).collect::<Vec<_>>().join("+"));
+}
+
+fn measure(spec: &str, repeats: usize) -> (f64, u64, f64, String) {
+    let exe = std::env::current_exe().expect("exe");
+    let mut rates = Vec::new();
+    let (mut mem, mut setup, mut terms) = (0, 0.0, String::new());
+    for _ in 0..repeats {
+        let out = Command::new(&exe).env("RHEODYN_BENCH_CHILD", spec).output().expect("child");
+        let text = String::from_utf8_lossy(&out.stdout);
+        let f: Vec<&str> = text.split_whitespace().collect();
+        rates.push(f[0].parse::<f64>().expect("rate"));
+        mem = f[1].parse().expect("mem");
+        setup = f[2].parse().expect("setup");
+        terms = f[3].to_string();
+    }
+    rates.sort_by(f64::total_cmp);
+    (rates[rates.len() / 2], mem, setup, terms)
+}
+
+fn agreement(alpha: f64, steps: usize) -> f64 {
+    let case = case_with_alpha(Some(alpha), false);
+    let model = Model::build(&case);
+    let run = |history| {
+        let settings = IntegratorSettings { dt: 1e-4, duration: steps as f64 * 1e-4, history, every: 10 };
+        let mut s = Sampled(Vec::new());
+        Integrator::new(&model, case.rotor, settings).expect("integrator").run(&mut s);
+        s.0
+    };
+    let d = run(HistoryMethod::Direct);
+    let f = run(HistoryMethod::Fast { tolerance: 1e-10 });
+    let peak = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    d.iter().zip(&f).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / peak
+}
+
+fn main() {
+    if let Ok(spec) = std::env::var("RHEODYN_BENCH_CHILD") {
+        child(&spec);
+        return;
+    }
+    let quick = std::env::args().any(|a| a == "quick");
+    if std::env::args().any(|a| a == "--list") {
+        return;
+    }
+    println!("paper case, constant 50 Hz, dt = 1e-4 s, every 10th step observed (not stored); median of repeats");
+    println!("{:<12} {:>10} {:>14} {:>12} {:>10} {:>8}", "history", "steps", "steps/s", "VmHWM kB", "setup s", "terms");
+    let mut table = Vec::new();
+    let mut configs = vec![("direct", 10_000usize, 3), ("direct", 40_000, 3), ("direct", 100_000, 1), ("fast", 100_000, 5), ("fast", 1_000_000, 3), ("memoryless", 1_000_000, 3)];
+    if !quick {
+        configs.push(("fast", 10_000_000, 1));
+        configs.push(("memoryless", 10_000_000, 1));
+    }
+    for (m, n, rep) in configs {
+        if quick && m == "direct" && n == 100_000 {
+            continue;
+        }
+        let (rate, mem, setup, terms) = measure(&format!("{m},{n}"), rep);
+        println!("{m:<12} {n:>10} {rate:>14.0} {mem:>12} {setup:>10.4} {terms:>8}");
+        table.push((m, n, rate));
+    }
+    let get = |m: &str, n: usize| table.iter().find(|r| r.0 == m && r.1 == n).map(|r| r.2);
+    if let (Some(d), Some(f)) = (get("direct", 100_000), get("fast", 100_000)) {
+        println!("fast / direct at 1e5 steps: {:.0}x", f / d);
+    }
+    if !quick {
+        println!("fast vs direct over 1e5 steps, max |difference| / peak of body and absorber displacements:");
+        for alpha in [0.05, 0.1, 0.5, 0.9, 1.0] {
+            println!("  alpha = {alpha:<5} {:.2e}", agreement(alpha, 100_000));
+        }
+    }
+}

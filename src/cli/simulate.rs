@@ -1,0 +1,264 @@
+//! `rheodyn simulate CASE [--dt --duration --history --every --speed HZ] [-o FILE.h5|.csv] [--plot FILE.svg]`
+//!
+//! The trace is streamed to the sink as the run goes (flushed at least every 2 s of wall time);
+//! Ctrl-C and SIGTERM stop the run cleanly, a non-finite state stops it with the time; every
+//! stop leaves a readable file with `complete = false` and `stop_reason`.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use super::export::check_extension;
+use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
+use crate::model::{HistoryChoice, Rotor};
+use crate::output::{self, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series};
+use crate::time::{HistoryMethod, Integrator, IntegratorSettings, Progress, StepObserver, StopReason};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    pub case: PathBuf,
+    /// Time step, s (default: the case's [time] dt).
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Simulated duration, s.
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// History evaluation: fast (sum of exponentials) or direct (full sum).
+    #[arg(long, value_parser = ["fast", "direct"])]
+    pub history: Option<String>,
+    /// Relative kernel tolerance of the fast history.
+    #[arg(long)]
+    pub tolerance: Option<f64>,
+    /// Write every N-th step.
+    #[arg(long)]
+    pub every: Option<usize>,
+    /// Run at this constant rotor speed (Hz) instead of the case's programme.
+    #[arg(long)]
+    pub speed: Option<f64>,
+    /// Output: .h5 (default out/<case-stem>.h5) or .csv (short runs).
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+    /// Plot the observed points' vertical (x) acceleration and the rotor speed.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+    /// No progress output.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// Min/max envelope of a few channels in a fixed number of time buckets (bounded memory).
+struct Envelope {
+    channels: Vec<usize>,
+    duration: f64,
+    buckets: usize,
+    min: Vec<f64>,
+    max: Vec<f64>,
+}
+
+impl Envelope {
+    fn new(channels: Vec<usize>, duration: f64, buckets: usize) -> Self {
+        let n = channels.len() * buckets;
+        Envelope { channels, duration, buckets, min: vec![f64::INFINITY; n], max: vec![f64::NEG_INFINITY; n] }
+    }
+    fn add(&mut self, t: f64, row: &[f64]) {
+        let b = ((t / self.duration.max(f64::MIN_POSITIVE)) * self.buckets as f64) as usize;
+        let b = b.min(self.buckets - 1);
+        for (k, &c) in self.channels.iter().enumerate() {
+            let i = k * self.buckets + b;
+            self.min[i] = self.min[i].min(row[c]);
+            self.max[i] = self.max[i].max(row[c]);
+        }
+    }
+    fn series(&self, k: usize, label: String) -> Series {
+        let (mut x, mut y) = (Vec::new(), Vec::new());
+        for b in 0..self.buckets {
+            let i = k * self.buckets + b;
+            if self.min[i].is_finite() {
+                let t = (b as f64 + 0.5) / self.buckets as f64 * self.duration;
+                x.extend([t, t]);
+                y.extend([self.min[i], self.max[i]]);
+            }
+        }
+        Series { label, x, y }
+    }
+}
+
+struct CliObserver<'a> {
+    sink: &'a mut dyn ChannelSink,
+    rows: u64,
+    last_flush: Instant,
+    last_line: Instant,
+    start: Instant,
+    bar: Option<indicatif::ProgressBar>,
+    quiet: bool,
+    envelope: Option<Envelope>,
+    error: Option<String>,
+}
+
+impl StepObserver for CliObserver<'_> {
+    fn record(&mut self, row: &[f64]) -> Result<(), String> {
+        if let Some(e) = &mut self.envelope {
+            e.add(row[0], row);
+        }
+        self.sink.append(row).map_err(|e| e.to_string())?;
+        self.rows += 1;
+        Ok(())
+    }
+
+    fn progress(&mut self, p: &Progress) -> Option<String> {
+        if self.last_flush.elapsed() >= Duration::from_secs(2) {
+            if let Err(e) = self.sink.set_attr("steps_written", AttrValue::U64(self.rows)).and_then(|_| self.sink.flush()) {
+                self.error = Some(e.to_string());
+                return Some(format!("output failed: {e}"));
+            }
+            self.last_flush = Instant::now();
+        }
+        let rate = p.step as f64 / self.start.elapsed().as_secs_f64().max(1e-9);
+        if let Some(bar) = &self.bar {
+            bar.set_position(p.step as u64);
+            bar.set_message(format!("t = {:.3} s, rotor {:.3} Hz, {:.0} steps/s", p.t, p.speed_hz, rate));
+        } else if !self.quiet && self.last_line.elapsed() >= Duration::from_secs(5) {
+            let eta = (p.steps - p.step) as f64 / rate.max(1e-9);
+            eprintln!("simulate: t = {:.3} / {} s, rotor {:.3} Hz, {:.0} steps/s, ETA {:.0} s", p.t, p.duration, p.speed_hz, rate, eta);
+            self.last_line = Instant::now();
+        }
+        if STOP.load(Ordering::SeqCst) {
+            return Some("signal (Ctrl-C or SIGTERM)".into());
+        }
+        None
+    }
+}
+
+pub fn run(a: &Args) -> Result<i32, Failure> {
+    let (case, model) = load(&a.case)?;
+    let mut ts = case.time;
+    if let Some(d) = a.dt {
+        ts.dt = d;
+    }
+    if let Some(d) = a.duration {
+        ts.duration = d;
+    }
+    if let Some(e) = a.every {
+        ts.every = e;
+    }
+    if let Some(t) = a.tolerance {
+        ts.tolerance = t;
+    }
+    if let Some(h) = &a.history {
+        ts.history = if h == "direct" { HistoryChoice::Direct } else { HistoryChoice::Fast };
+    }
+    if !(ts.dt.is_finite() && ts.dt > 0.0) {
+        return Err(Failure::bad_input(format!("--dt {}: the time step must be finite and > 0 s", ts.dt)));
+    }
+    if !(ts.duration.is_finite() && ts.duration > 0.0) {
+        return Err(Failure::bad_input(format!("--duration {}: must be finite and > 0 s", ts.duration)));
+    }
+    if ts.every == 0 {
+        return Err(Failure::bad_input("--every 0: write every N-th step with N >= 1"));
+    }
+    if !(ts.tolerance > 0.0 && ts.tolerance < 1.0) {
+        return Err(Failure::bad_input(format!("--tolerance {}: need 0 < tolerance < 1", ts.tolerance)));
+    }
+    let steps = (ts.duration / ts.dt).round();
+    if steps > 1e10 {
+        return Err(Failure::bad_input(format!("--duration / --dt = {steps:e} steps: at most 1e10")));
+    }
+    let rotor = match a.speed {
+        Some(s) if !(s.is_finite() && s > 0.0) => return Err(Failure::bad_input(format!("--speed {s}: must be finite and > 0 Hz"))),
+        Some(s) => Rotor::Constant { speed_hz: s },
+        None => case.rotor,
+    };
+    let out = default_output(&case, a.output.as_ref(), "h5");
+    let ext = check_extension(&out, &["h5", "csv"], "-o")?;
+    if let Some(p) = &a.plot {
+        check_extension(p, &["svg"], "--plot")?;
+    }
+    let history = match ts.history {
+        HistoryChoice::Direct => HistoryMethod::Direct,
+        HistoryChoice::Fast => HistoryMethod::Fast { tolerance: ts.tolerance },
+    };
+    let settings = IntegratorSettings { dt: ts.dt, duration: ts.duration, history, every: ts.every };
+    let integ = Integrator::new(&model, rotor, settings).map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
+    let channels: Vec<Channel> = integ.channels().into_iter().map(|c| Channel::new(&c.path, &c.csv_name, &c.units, &c.long_name)).collect();
+    let terms = integ.history_terms();
+
+    // the run can start: only now is the output created
+    let mut sink: Box<dyn ChannelSink> = if ext == "h5" {
+        Box::new(Hdf5Sink::create(&out, Some(&case.text)).map_err(|e| Failure::run(e.to_string()))?)
+    } else {
+        Box::new(CsvSink::create_streaming(&out).map_err(|e| Failure::run(e.to_string()))?)
+    };
+    let mut attrs = output::standard_attrs();
+    attrs.push(("dt_s".into(), AttrValue::F64(ts.dt)));
+    attrs.push(("every".into(), AttrValue::U64(ts.every as u64)));
+    attrs.push(("history".into(), AttrValue::Str(if history == HistoryMethod::Direct { "direct" } else { "fast" }.into())));
+    attrs.push(("tolerance".into(), AttrValue::F64(ts.tolerance)));
+    attrs.push(("steps_written".into(), AttrValue::U64(0)));
+    attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
+    attrs.push(("materials".into(), AttrValue::Str(model.hereditary.iter().map(|h| h.material.clone()).collect::<Vec<_>>().join(","))));
+    sink.start(&channels, &attrs).map_err(|e| Failure::run(e.to_string()))?;
+
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+    let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new(steps as u64);
+        b.set_style(indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} ETA {eta}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+        b
+    });
+    let envelope = a.plot.as_ref().map(|_| {
+        let mut idx: Vec<usize> = channels.iter().enumerate().filter(|(_, c)| c.path.starts_with("observe/") && c.path.ends_with("acceleration/x")).map(|(i, _)| i).collect();
+        idx.push(1); // rotor speed
+        Envelope::new(idx, ts.duration, 2000)
+    });
+    let started = Instant::now();
+    let mut obs = CliObserver { sink: sink.as_mut(), rows: 0, last_flush: Instant::now(), last_line: Instant::now(), start: started, bar, quiet: a.quiet, envelope, error: None };
+    let sol = integ.run(&mut obs);
+    if let Some(b) = &obs.bar {
+        b.finish_and_clear();
+    }
+    let rows = obs.rows;
+    let envelope = obs.envelope.take();
+    let status = match &sol.stop {
+        StopReason::Completed => RunStatus::complete(rows),
+        other => RunStatus::stopped(rows, other.describe()),
+    };
+    let finish = sink.finish(&status);
+    let elapsed = started.elapsed().as_secs_f64();
+    println!(
+        "simulate: {} steps (dt {} s, {} history{}), {} rows -> {} in {:.2} s ({:.0} steps/s): {}",
+        sol.steps_taken,
+        ts.dt,
+        if history == HistoryMethod::Direct { "direct" } else { "fast" },
+        if terms.iter().any(|&t| t > 0) { format!(", {terms:?} exponentials, kernel error {:?}", sol.kernel_error.iter().map(|e| format!("{e:.1e}")).collect::<Vec<_>>()) } else { String::new() },
+        rows,
+        out.display(),
+        elapsed,
+        sol.steps_taken as f64 / elapsed.max(1e-9),
+        sol.stop.describe()
+    );
+    if let Err(e) = finish {
+        return Err(Failure::run(e.to_string()));
+    }
+    if let (Some(p), Some(env)) = (&a.plot, envelope) {
+        let names: Vec<String> = channels.iter().filter(|c| c.path.starts_with("observe/") && c.path.ends_with("acceleration/x")).map(|c| c.path.split('/').nth(1).unwrap_or("").to_string()).collect();
+        let accel = Panel { y_label: "vertical (x) acceleration, m/s²".into(), series: names.iter().enumerate().map(|(k, n)| env.series(k, format!("{n} (min/max envelope)"))).collect() };
+        let speed = Panel { y_label: "rotor speed, Hz".into(), series: vec![env.series(names.len(), "rotor speed".into())] };
+        let plot = Plot { title: case.title.clone(), x_label: "time, s".into(), panels: vec![accel, speed] };
+        output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
+        println!("plot -> {}", p.display());
+    }
+    Ok(match sol.stop {
+        StopReason::Completed => EXIT_OK,
+        StopReason::Interrupted(_) => EXIT_INTERRUPTED,
+        StopReason::BlowUp { t } => {
+            eprintln!("error: numerical blow-up: the state became non-finite at t = {t} s; the file holds every step before it (complete = false)");
+            EXIT_RUN_FAILED
+        }
+        StopReason::RecordFailed(e) => {
+            eprintln!("error: {e}");
+            EXIT_RUN_FAILED
+        }
+    })
+}

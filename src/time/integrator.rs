@@ -1,0 +1,396 @@
+//! Step-by-step integrator of `M q̈ + C q̇ + K q − Σ_m K_m ∫₀ᵗ R_m(t−τ) q(τ) dτ = f(t)`
+//! (SPEC §3), body at rest at t = 0.
+//!
+//! * Newmark average acceleration (γ = 1/2, β = 1/4):
+//!   `q_{n+1} = q_n + h v_n + h²/4 (a_n + a_{n+1})`, `v_{n+1} = v_n + h/2 (a_n + a_{n+1})`.
+//! * Memory in reduced coordinates: `K_m = L_m L_mᵀ` (eigen-factorisation, rank r_m), so
+//!   `K_m ∫R q = L_m ∫R y_m` with `y_m = L_mᵀ q` — each material keeps the history of only
+//!   r_m numbers. The product-trapezoidal integral at `t_{n+1}` is `W_0 y_{n+1} + H_{n+1}`
+//!   ([`super::history`]); `W_0` goes into the effective stiffness
+//!   `K_eff = K − Σ_m W_0^m K_m + 4M/h² + 2C/h`, LU-factorised once;
+//!   `K_eff q_{n+1} = f_{n+1} + Σ_m L_m H^m_{n+1} + M(4q_n/h² + 4v_n/h + a_n) + C(2q_n/h + v_n)`.
+//! * Initial acceleration `a_0 = M⁻¹ f(0)`.
+//!
+//! The step works in place on buffers sized once ([`Integrator::new`]); outputs go to a
+//! [`StepObserver`] every `every` steps, so memory does not grow with the run.
+
+use nalgebra::{DMatrix, DVector};
+
+use super::history::{HistoryMethod, MaterialHistory};
+use super::rotor;
+use crate::model::{Coordinate, Model, Rotor, BODY_DOFS};
+
+/// Integration parameters (defaults: dt 1e−4 s, fast history at 1e−10, every 10th step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntegratorSettings {
+    pub dt: f64,
+    pub duration: f64,
+    pub history: HistoryMethod,
+    /// Write every `every`-th step (the first step, t = 0, is always written).
+    pub every: usize,
+}
+
+impl Default for IntegratorSettings {
+    fn default() -> Self {
+        IntegratorSettings { dt: 1e-4, duration: 1.0, history: HistoryMethod::Fast { tolerance: 1e-10 }, every: 10 }
+    }
+}
+
+impl IntegratorSettings {
+    /// Number of steps to reach `duration` (rounded to the nearest whole step).
+    pub fn steps(&self) -> usize {
+        (self.duration / self.dt).round() as usize
+    }
+}
+
+/// One output channel of the trace: HDF5 path, CSV name, units, description.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TraceChannel {
+    pub path: String,
+    pub csv_name: String,
+    pub units: String,
+    pub long_name: String,
+}
+
+/// Mutable state of the integration.
+#[derive(Debug, Clone)]
+pub struct State {
+    pub step: usize,
+    pub t: f64,
+    pub q: DVector<f64>,
+    pub v: DVector<f64>,
+    pub a: DVector<f64>,
+}
+
+/// Why a run stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StopReason {
+    /// Reached the requested duration.
+    Completed,
+    /// The observer asked to stop (Ctrl-C, SIGTERM).
+    Interrupted(String),
+    /// The state became non-finite at this time.
+    BlowUp { t: f64 },
+    /// The observer failed to record (I/O).
+    RecordFailed(String),
+}
+
+impl StopReason {
+    pub fn describe(&self) -> String {
+        match self {
+            StopReason::Completed => "completed".into(),
+            StopReason::Interrupted(why) => format!("interrupted: {why}"),
+            StopReason::BlowUp { t } => format!("numerical blow-up: the state became non-finite at t = {t} s"),
+            StopReason::RecordFailed(e) => format!("output failed: {e}"),
+        }
+    }
+}
+
+/// Progress report passed to the observer.
+#[derive(Debug, Clone, Copy)]
+pub struct Progress {
+    pub t: f64,
+    pub duration: f64,
+    pub step: usize,
+    pub steps: usize,
+    pub speed_hz: f64,
+}
+
+/// Receives written rows and progress; lets the caller stop the run.
+pub trait StepObserver {
+    /// A written row (values in the order of [`Integrator::channels`]).
+    fn record(&mut self, row: &[f64]) -> Result<(), String>;
+    /// Called about every 1000 steps; return `Some(reason)` to stop the run.
+    fn progress(&mut self, _p: &Progress) -> Option<String> {
+        None
+    }
+}
+
+/// A observer keeping every row in memory (short runs, tests, validation).
+#[derive(Debug, Default, Clone)]
+pub struct MemoryTrace {
+    pub width: usize,
+    pub data: Vec<f64>,
+}
+
+impl MemoryTrace {
+    pub fn rows(&self) -> usize {
+        if self.width == 0 {
+            0
+        } else {
+            self.data.len() / self.width
+        }
+    }
+    /// Column `c` as a vector.
+    pub fn column(&self, c: usize) -> Vec<f64> {
+        self.data.chunks_exact(self.width).map(|r| r[c]).collect()
+    }
+}
+
+impl StepObserver for MemoryTrace {
+    fn record(&mut self, row: &[f64]) -> Result<(), String> {
+        self.width = row.len();
+        self.data.extend_from_slice(row);
+        Ok(())
+    }
+}
+
+/// Result of a run.
+#[derive(Debug, Clone)]
+pub struct Solution {
+    pub stop: StopReason,
+    pub steps_taken: usize,
+    pub rows_written: usize,
+    pub final_state: State,
+    /// Sum-of-exponential terms per hereditary material (0 for direct).
+    pub history_terms: Vec<usize>,
+    /// Achieved relative kernel error per material (0 for direct).
+    pub kernel_error: Vec<f64>,
+}
+
+struct MaterialMemory {
+    /// n × r with `K_m = L Lᵀ`.
+    l: DMatrix<f64>,
+    history: MaterialHistory,
+    y: DVector<f64>,
+    h: DVector<f64>,
+}
+
+/// Problem-derived constants and scratch buffers for stepping.
+pub struct Integrator<'m> {
+    model: &'m Model,
+    rotor: Rotor,
+    settings: IntegratorSettings,
+    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    memories: Vec<MaterialMemory>,
+    f: DVector<f64>,
+    rhs: DVector<f64>,
+    tmp: DVector<f64>,
+    row: Vec<f64>,
+    body_index: [Option<usize>; 6],
+}
+
+/// Error building an integrator.
+#[derive(Debug, thiserror::Error)]
+pub enum IntegratorError {
+    #[error("invalid time settings: {0}")]
+    Settings(String),
+    #[error("history of material {material}: {message}")]
+    History { material: String, message: String },
+    #[error("the effective stiffness is singular")]
+    Singular,
+}
+
+/// `K = L Lᵀ` with L of the rank of K (eigenvalues below `n ε λ_max` dropped).
+fn low_rank_factor(k: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = k.nrows();
+    let eig = ((k + k.transpose()) * 0.5).symmetric_eigen();
+    let max = eig.eigenvalues.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let keep: Vec<usize> = (0..n).filter(|&i| eig.eigenvalues[i] > (n as f64) * f64::EPSILON * max).collect();
+    DMatrix::from_fn(n, keep.len(), |r, c| eig.eigenvectors[(r, keep[c])] * eig.eigenvalues[keep[c]].sqrt())
+}
+
+impl<'m> Integrator<'m> {
+    pub fn new(model: &'m Model, rotor: Rotor, settings: IntegratorSettings) -> Result<Self, IntegratorError> {
+        let h = settings.dt;
+        if !(h.is_finite() && h > 0.0) {
+            return Err(IntegratorError::Settings(format!("dt must be finite and > 0, got {h}")));
+        }
+        if !(settings.duration.is_finite() && settings.duration >= 0.0) {
+            return Err(IntegratorError::Settings(format!("duration must be finite and >= 0, got {}", settings.duration)));
+        }
+        if settings.every == 0 {
+            return Err(IntegratorError::Settings("every must be >= 1".into()));
+        }
+        let n = model.dim();
+        let steps = settings.steps();
+        let mut keff = &model.stiffness + &model.mass * (4.0 / (h * h)) + &model.damping * (2.0 / h);
+        let mut memories = Vec::new();
+        for hs in &model.hereditary {
+            let l = low_rank_factor(&hs.stiffness);
+            let r = l.ncols();
+            let history = MaterialHistory::new(&hs.kernel, h, r, settings.history, steps + 1)
+                .map_err(|message| IntegratorError::History { material: hs.material.clone(), message })?;
+            keff -= &hs.stiffness * history.newest_weight();
+            memories.push(MaterialMemory { l, history, y: DVector::zeros(r), h: DVector::zeros(r) });
+        }
+        let lu = keff.lu();
+        if !lu.is_invertible() {
+            return Err(IntegratorError::Singular);
+        }
+        let mut body_index = [None; 6];
+        for (d, slot) in body_index.iter_mut().enumerate() {
+            *slot = model.body_index(d);
+        }
+        let width = Self::channel_list(model).len();
+        Ok(Integrator { model, rotor, settings, lu, memories, f: DVector::zeros(n), rhs: DVector::zeros(n), tmp: DVector::zeros(n), row: vec![0.0; width], body_index })
+    }
+
+    /// The channels of a written row, in order (SPEC §6 layout).
+    pub fn channels(&self) -> Vec<TraceChannel> {
+        Self::channel_list(self.model)
+    }
+
+    fn channel_list(model: &Model) -> Vec<TraceChannel> {
+        let ch = |path: String, units: &str, long: String| TraceChannel { csv_name: path.replace('/', "."), path, units: units.into(), long_name: long };
+        let mut c = vec![
+            ch("time".into(), "s", "time".into()),
+            ch("rotor/speed_hz".into(), "Hz", "rotor speed".into()),
+            ch("rotor/phase_rad".into(), "rad", "rotor phase".into()),
+        ];
+        for (kind, lin, ang) in [("displacement", "m", "rad"), ("velocity", "m s-1", "rad s-1"), ("acceleration", "m s-2", "rad s-2")] {
+            for (d, name) in BODY_DOFS.iter().enumerate() {
+                c.push(ch(format!("body/{kind}/{name}"), if d < 3 { lin } else { ang }, format!("body {kind} {name}")));
+            }
+        }
+        for (i, coord) in model.coordinates.iter().enumerate() {
+            if let Coordinate::AbsorberMass { .. } = coord {
+                let (abs, k) = model.names[i].rsplit_once('.').expect("absorber coordinate names are <absorber>.<k>");
+                c.push(ch(format!("absorbers/{abs}/{k}/displacement"), "m", format!("absorber {abs} mass {k} displacement along its axis")));
+            }
+        }
+        for o in &model.observers {
+            for (kind, units) in [("displacement", "m"), ("acceleration", "m s-2")] {
+                for ax in ["x", "y", "z"] {
+                    c.push(ch(format!("observe/{}/{kind}/{ax}", o.name), units, format!("point {} {kind} along {ax}", o.name)));
+                }
+            }
+        }
+        c
+    }
+
+    /// Number of hereditary materials with memory.
+    pub fn history_terms(&self) -> Vec<usize> {
+        self.memories.iter().map(|m| m.history.terms()).collect()
+    }
+
+    /// The state at rest at t = 0 with `a_0 = M⁻¹ f(0)`; pushes `y_0 = 0` to the histories.
+    pub fn initial_state(&mut self) -> State {
+        let n = self.model.dim();
+        rotor::loads_into(self.model, &self.rotor, 0.0, self.f.as_mut_slice());
+        let a = self.model.mass.clone().cholesky().map(|c| c.solve(&self.f)).unwrap_or_else(|| DVector::zeros(n));
+        for m in &mut self.memories {
+            m.y.fill(0.0);
+            m.history.push(m.y.as_slice());
+        }
+        State { step: 0, t: 0.0, q: DVector::zeros(n), v: DVector::zeros(n), a }
+    }
+
+    /// Advance one step in place. Returns false if the new state is not finite.
+    pub fn step(&mut self, s: &mut State) -> bool {
+        let h = self.settings.dt;
+        let t1 = (s.step + 1) as f64 * h;
+        rotor::loads_into(self.model, &self.rotor, t1, self.f.as_mut_slice());
+        self.rhs.copy_from(&self.f);
+        for m in &mut self.memories {
+            m.history.integral_without_newest(m.h.as_mut_slice());
+            self.rhs.gemv(1.0, &m.l, &m.h, 1.0);
+        }
+        // M(4q/h² + 4v/h + a)
+        self.tmp.copy_from(&s.a);
+        self.tmp.axpy(4.0 / (h * h), &s.q, 1.0);
+        self.tmp.axpy(4.0 / h, &s.v, 1.0);
+        self.rhs.gemv(1.0, &self.model.mass, &self.tmp, 1.0);
+        // C(2q/h + v)
+        self.tmp.copy_from(&s.v);
+        self.tmp.axpy(2.0 / h, &s.q, 1.0);
+        self.rhs.gemv(1.0, &self.model.damping, &self.tmp, 1.0);
+        self.lu.solve_mut(&mut self.rhs);
+        // a_{n+1} = 4/h² (q_{n+1} − q_n) − 4/h v_n − a_n ; v_{n+1} = v_n + h/2 (a_n + a_{n+1})
+        let mut finite = true;
+        for i in 0..s.q.len() {
+            let qn = self.rhs[i];
+            let an = 4.0 / (h * h) * (qn - s.q[i]) - 4.0 / h * s.v[i] - s.a[i];
+            s.v[i] += 0.5 * h * (s.a[i] + an);
+            s.a[i] = an;
+            s.q[i] = qn;
+            finite &= qn.is_finite() && an.is_finite();
+        }
+        for m in &mut self.memories {
+            m.y.gemv_tr(1.0, &m.l, &s.q, 0.0);
+            m.history.push(m.y.as_slice());
+        }
+        s.step += 1;
+        s.t = t1;
+        finite
+    }
+
+    /// The output row of a state, into the internal buffer.
+    fn fill_row(&mut self, s: &State) -> &[f64] {
+        let model = self.model;
+        let mut k = 0;
+        let mut put = |x: f64, row: &mut Vec<f64>| {
+            row[k] = x;
+            k += 1;
+        };
+        let row = &mut self.row;
+        put(s.t, row);
+        put(rotor::speed_hz(&self.rotor, s.t), row);
+        put(rotor::phase(&self.rotor, s.t), row);
+        for vec in [&s.q, &s.v, &s.a] {
+            for d in 0..6 {
+                put(self.body_index[d].map_or(0.0, |i| vec[i]), row);
+            }
+        }
+        for (i, c) in model.coordinates.iter().enumerate() {
+            if let Coordinate::AbsorberMass { .. } = c {
+                put(s.q[i], row);
+            }
+        }
+        for o in &model.observers {
+            for vec in [&s.q, &s.a] {
+                for ax in 0..3 {
+                    let mut x = 0.0;
+                    for (c, v) in vec.iter().enumerate() {
+                        x += o.map[(ax, c)] * v;
+                    }
+                    put(x, row);
+                }
+            }
+        }
+        &self.row
+    }
+
+    /// Run to the requested duration, writing every `every`-th step to `observer`.
+    pub fn run(mut self, observer: &mut dyn StepObserver) -> Solution {
+        let steps = self.settings.steps();
+        let every = self.settings.every;
+        let mut s = self.initial_state();
+        let mut rows = 0;
+        let mut stop = StopReason::Completed;
+        let row = self.fill_row(&s).to_vec();
+        if let Err(e) = observer.record(&row) {
+            stop = StopReason::RecordFailed(e);
+        } else {
+            rows += 1;
+        }
+        while stop == StopReason::Completed && s.step < steps {
+            if !self.step(&mut s) {
+                stop = StopReason::BlowUp { t: s.t };
+                break;
+            }
+            if s.step % every == 0 || s.step == steps {
+                let row = self.fill_row(&s);
+                if let Err(e) = observer.record(row) {
+                    stop = StopReason::RecordFailed(e);
+                    break;
+                }
+                rows += 1;
+            }
+            if s.step % 1024 == 0 {
+                let p = Progress { t: s.t, duration: self.settings.duration, step: s.step, steps, speed_hz: rotor::speed_hz(&self.rotor, s.t) };
+                if let Some(why) = observer.progress(&p) {
+                    stop = StopReason::Interrupted(why);
+                }
+            }
+        }
+        Solution {
+            stop,
+            steps_taken: s.step,
+            rows_written: rows,
+            final_state: s,
+            history_terms: self.memories.iter().map(|m| m.history.terms()).collect(),
+            kernel_error: self.memories.iter().map(|m| m.history.kernel_error()).collect(),
+        }
+    }
+}
