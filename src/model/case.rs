@@ -4,7 +4,7 @@
 //! physical requirement of SPEC §1 is checked here, so the model builder never sees an invalid
 //! case. Every error is a [`CaseError::Invalid`] naming file, line, column and key.
 
-use std::collections::{BTreeMap, HashSet};
+use std::collections::{BTreeMap, HashMap};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
@@ -87,7 +87,7 @@ enum RawAxis {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawSupport {
-    name: Option<String>,
+    name: Option<Spanned<String>>,
     at: Spanned<[f64; 3]>,
     stiffness: Spanned<[f64; 3]>,
     damping: Option<Spanned<[f64; 3]>>,
@@ -412,7 +412,9 @@ impl Case {
                 improve_toml_message(e.message()),
             )
         })?;
-        Validator { path, text }.case(raw)
+        let case = Validator { path, text }.case(raw)?;
+        finite_model(&case)?;
+        Ok(case)
     }
 
     /// Whether the case has at least one hereditary material in use.
@@ -499,13 +501,56 @@ impl Case {
     }
 }
 
+/// Values that are each valid can still overflow when combined (a point at 1e300 m enters the
+/// mass matrix squared): the case is accepted only if its assembled model is finite.
+fn finite_model(case: &Case) -> Result<(), CaseError> {
+    let m = super::Model::build(case);
+    let finite = |x: &f64| x.is_finite();
+    let loads_finite = m.loads.iter().all(|l| {
+        l.phase_rad.is_finite()
+            && match &l.shape {
+                super::LoadShape::Harmonic { vector, amplitude } => {
+                    amplitude.is_finite() && vector.iter().all(finite)
+                }
+                super::LoadShape::Unbalance {
+                    v1,
+                    v2,
+                    mass_radius,
+                } => mass_radius.is_finite() && v1.iter().chain(v2.iter()).all(finite),
+            }
+    });
+    let what = if !m.mass.iter().all(finite) {
+        "mass matrix"
+    } else if !m.stiffness.iter().all(finite)
+        || !m.hereditary.iter().all(|h| h.stiffness.iter().all(finite))
+    {
+        "stiffness matrix"
+    } else if !m.damping.iter().all(finite) {
+        "damping matrix"
+    } else if !loads_finite {
+        "load vectors"
+    } else if !m.observers.iter().all(|o| o.map.iter().all(finite)) {
+        "observer maps"
+    } else {
+        return Ok(());
+    };
+    Err(CaseError::invalid(
+        &case.path,
+        &case.text,
+        None,
+        "",
+        format!("the assembled {what} overflows (an entry is infinite or NaN): every value is valid on its own, but together they exceed the range of f64; check the units (SI: kg, m, kg·m², N/m, Hz) and use realistic magnitudes"),
+    ))
+}
+
 /// `c0 = m ω_t² / Re[1 − F(ω_t)]` (SPEC §2).
 pub fn tuned_stiffness(kernel: &RelaxationKernel, mass: f64, tuned_hz: f64) -> f64 {
     let w = 2.0 * std::f64::consts::PI * tuned_hz;
     mass * w * w / kernel.complex_modulus(w).re
 }
 
-/// Find the dotted key an error span points into (best effort: the key on that line).
+/// Find the key an error span points into (best effort: the key of the value or the unknown key
+/// at the span, else the key on that line).
 fn key_of_toml_error(text: &str, span: Option<Range<usize>>) -> String {
     let Some(span) = span else {
         return String::new();
@@ -517,6 +562,20 @@ fn key_of_toml_error(text: &str, span: Option<Range<usize>>) -> String {
     }
     let line_start = text[..s].rfind('\n').map_or(0, |i| i + 1);
     let line_end = text[s..].find('\n').map_or(text.len(), |i| s + i);
+    let is_key = |c: &char| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.');
+    // a value (also inside an inline table, `run_up = { from_hz = "46" }`): the key before it
+    if let Some(b) = text[line_start..s].trim_end().strip_suffix('=') {
+        let b = b.trim_end();
+        let n = b.chars().rev().take_while(is_key).count();
+        if n > 0 {
+            return b[b.len() - n..].to_string();
+        }
+    }
+    // an unknown key: the span starts at the key itself
+    let here: String = text[s..line_end].chars().take_while(is_key).collect();
+    if !here.is_empty() && text[s + here.len()..line_end].trim_start().starts_with('=') {
+        return here;
+    }
     let line = &text[line_start..line_end];
     match line.split_once('=') {
         Some((k, _)) if !k.trim_start().starts_with('[') => k.trim().to_string(),
@@ -554,7 +613,20 @@ fn improve_toml_message(message: &str) -> String {
     if message.contains("RawInertia") {
         return "expected principal moments [Jx, Jy, Jz] or a full 3×3 matrix [[..], [..], [..]] (kg·m²)".into();
     }
-    message.trim_end().to_string()
+    // serde's type names mean nothing to a user: say what would be valid in TOML terms
+    let mut m = message.trim_end().to_string();
+    if m.is_empty() {
+        // the TOML parser gives no message when the input ends inside a statement
+        return "incomplete TOML here (the file may be cut short): expected `key = value`, with a value after `=`, or a [table] header".into();
+    }
+    for (rust, toml) in [
+        ("expected f64", "expected a number"),
+        ("expected i64", "expected a whole number (integer)"),
+        ("expected a sequence", "expected an array [..]"),
+    ] {
+        m = m.replace(rust, toml);
+    }
+    m
 }
 
 struct Validator<'a> {
@@ -618,14 +690,18 @@ impl Validator<'_> {
         Ok(n.to_string())
     }
 
-    fn unique(&self, names: &[(String, Range<usize>)], key: &str) -> Res<()> {
-        let mut seen = HashSet::new();
-        for (n, span) in names {
-            if !seen.insert(n.as_str()) {
+    /// Names of the tables `[[table]]` must be unique; a duplicate is reported at its own entry.
+    fn unique(&self, names: &[(String, Range<usize>)], table: &str) -> Res<()> {
+        let mut seen = HashMap::new();
+        for (i, (n, span)) in names.iter().enumerate() {
+            if let Some(first) = seen.insert(n.as_str(), i) {
                 return self.err(
                     Some(span.clone()),
-                    key,
-                    format!("name \"{n}\" is used twice: names must be unique"),
+                    &format!("{table}[{}].name", i + 1),
+                    format!(
+                        "name \"{n}\" is already used by {table}[{}]: names must be unique",
+                        first + 1
+                    ),
                 );
             }
         }
@@ -713,10 +789,14 @@ impl Validator<'_> {
             let key = format!("support[{}]", i + 1);
             let r = s.get_ref();
             let name = match &r.name {
-                Some(n) if !n.trim().is_empty() => n.trim().to_string(),
+                Some(n) if !n.get_ref().trim().is_empty() => n.get_ref().trim().to_string(),
                 _ => format!("support{}", i + 1),
             };
-            names.push((name.clone(), s.span()));
+            // a duplicate is reported at its `name` value (at the table when the name is a default)
+            names.push((
+                name.clone(),
+                r.name.as_ref().map_or(s.span(), Spanned::span),
+            ));
             supports.push(Support {
                 name,
                 at: self.finite3(&r.at, &format!("{key}.at"))?,
@@ -738,7 +818,7 @@ impl Validator<'_> {
                 )?,
             });
         }
-        self.unique(&names, "support.name")?;
+        self.unique(&names, "support")?;
 
         let mut torsions = Vec::new();
         for (i, t) in raw.torsion.iter().enumerate() {
@@ -774,19 +854,21 @@ impl Validator<'_> {
         let mut names = Vec::new();
         for (i, a) in raw.absorber.iter().enumerate() {
             let ab = self.absorber(i, a, &materials, &mat_names)?;
-            names.push((ab.name.clone(), a.span()));
+            let span = a.get_ref().name.as_ref().map_or(a.span(), Spanned::span);
+            names.push((ab.name.clone(), span));
             absorbers.push(ab);
         }
-        self.unique(&names, "absorber.name")?;
+        self.unique(&names, "absorber")?;
 
         let mut forces = Vec::new();
         let mut names = Vec::new();
         for (i, f) in raw.force.iter().enumerate() {
             let force = self.force(i, f)?;
-            names.push((force.name.clone(), f.span()));
+            let span = f.get_ref().name.as_ref().map_or(f.span(), Spanned::span);
+            names.push((force.name.clone(), span));
             forces.push(force);
         }
-        self.unique(&names, "force.name")?;
+        self.unique(&names, "force")?;
 
         let rotor = match raw.rotor {
             None if forces.is_empty() => Rotor::Constant { speed_hz: 50.0 },
@@ -804,13 +886,16 @@ impl Validator<'_> {
                 &format!("{key}.name"),
                 format!("point{}", i + 1),
             )?;
-            names.push((name.clone(), o.span()));
+            names.push((
+                name.clone(),
+                r.name.as_ref().map_or(o.span(), Spanned::span),
+            ));
             observers.push(ObservePoint {
                 name,
                 at: self.finite3(&r.at, &format!("{key}.at"))?,
             });
         }
-        self.unique(&names, "observe.name")?;
+        self.unique(&names, "observe")?;
 
         let response = self.response(raw.response.as_ref())?;
         let time = self.time(raw.time.as_ref(), &rotor)?;
@@ -905,7 +990,7 @@ impl Validator<'_> {
         }
         let eig = j.symmetric_eigen().eigenvalues;
         let min = eig.min();
-        if !(min > 8.0 * f64::EPSILON * scale) {
+        if min.is_nan() || min <= 8.0 * f64::EPSILON * scale {
             return self.err(
                 Some(inertia.span()),
                 key,
@@ -976,7 +1061,7 @@ impl Validator<'_> {
             }
             "rzhanitsyn-koltunov" => {
                 let get = |v: &Option<Spanned<f64>>, k: &str| -> Res<Spanned<f64>> {
-                    v.clone().ok_or_else(|| CaseError::invalid(self.path, self.text, Some(m.span()), format!("{key}.{k}"), format!("missing: the Rzhanitsyn–Koltunov kernel needs `A`, `alpha` and `beta` (R = A e^(−βt) t^(α−1))")))
+                    v.clone().ok_or_else(|| CaseError::invalid(self.path, self.text, Some(m.span()), format!("{key}.{k}"), "missing: the Rzhanitsyn–Koltunov kernel needs `A`, `alpha` and `beta` (R = A e^(−βt) t^(α−1))".to_string()))
                 };
                 let (a, alpha, beta) = (
                     get(&r.a, "A")?,
@@ -1009,7 +1094,9 @@ impl Validator<'_> {
                     beta: be,
                 };
                 let int = k.integral();
-                if !(int < 1.0) {
+                // a margin above the rounding of Γ (Γ(1) evaluates to 1 − 2.2e-16, which let
+                // A = β, α = 1, i.e. ∫R = 1 and a zero long-term stiffness, through)
+                if int.is_nan() || int >= 1.0 - 1e-12 {
                     return self.err(
                         Some(m.span()),
                         &key,
@@ -1358,8 +1445,14 @@ impl Validator<'_> {
             g.points = *p.get_ref() as usize;
         }
         if g.to_hz < g.from_hz {
+            // point at the value given in the file (to_hz, else from_hz)
+            let at = raw
+                .to_hz
+                .as_ref()
+                .or(raw.from_hz.as_ref())
+                .map(Spanned::span);
             return self.err(
-                Some(r.span()),
+                at,
                 "response.to_hz",
                 format!("to_hz = {} must be >= from_hz = {}", g.to_hz, g.from_hz),
             );
