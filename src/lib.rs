@@ -2,3 +2,4 @@
 //! dynamic vibration absorbers, in the time and the frequency domain. See `SPEC.md`.
 
 pub mod kernel;
+pub mod output;

@@ -1,0 +1,228 @@
+//! [`CsvSink`]: a plain CSV table, one header line of [`Channel::csv_name`]s then one line per
+//! row.
+//!
+//! Numbers use Rust's `{}` formatting of `f64`, the shortest decimal string that reads back
+//! to the same bits, never in exponent notation (`0.000001`, `1234.5`, `-0`); non-finite
+//! values are written `inf`, `-inf`, `nan`. Header fields containing a comma, quote or
+//! line break are quoted (RFC 4180). Attributes are not written: the file stays a pure table
+//! that `pandas.read_csv(path)` reads with no options.
+//!
+//! [`CsvSink::create`] writes to a temporary sibling and renames it over the target only in
+//! a [`finish`](ChannelSink::finish) with `complete = true`, so a failed run leaves an
+//! existing file untouched. [`CsvSink::create_streaming`] writes the target directly (the
+//! rows flushed so far survive an interruption).
+
+use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use super::{atomic_target, commit, ensure_parent_dir, validate_channels};
+use super::{AttrValue, Channel, ChannelSink, OutputError, RunStatus};
+
+/// CSV exporter, see the [module documentation](self).
+#[derive(Debug)]
+pub struct CsvSink {
+    /// The file the table ends up in.
+    path: PathBuf,
+    /// The file being written (`path` itself, or its temporary sibling).
+    writing: PathBuf,
+    atomic: bool,
+    out: Option<BufWriter<File>>,
+    columns: usize,
+    rows_written: u64,
+    line: String,
+}
+
+impl CsvSink {
+    /// Atomic CSV output to `path` (committed by a complete [`finish`](ChannelSink::finish)).
+    pub fn create(path: &Path) -> Result<Self, OutputError> {
+        Self::open(path, true)
+    }
+
+    /// CSV output written directly to `path` as the rows come.
+    pub fn create_streaming(path: &Path) -> Result<Self, OutputError> {
+        Self::open(path, false)
+    }
+
+    fn open(path: &Path, atomic: bool) -> Result<Self, OutputError> {
+        ensure_parent_dir(path)?;
+        let writing = if atomic {
+            atomic_target(path)
+        } else {
+            path.to_owned()
+        };
+        let file = File::create(&writing)
+            .map_err(|e| OutputError::io(path, format!("create {}", writing.display()), e))?;
+        Ok(CsvSink {
+            path: path.to_owned(),
+            writing,
+            atomic,
+            out: Some(BufWriter::with_capacity(1 << 16, file)),
+            columns: 0,
+            rows_written: 0,
+            line: String::new(),
+        })
+    }
+
+    /// Number of rows appended so far.
+    pub fn rows_written(&self) -> u64 {
+        self.rows_written
+    }
+
+    fn writer(&mut self) -> Result<&mut BufWriter<File>, OutputError> {
+        match self.out.as_mut() {
+            Some(w) => Ok(w),
+            None => Err(OutputError::invalid(
+                &self.path,
+                "CSV output already finished",
+            )),
+        }
+    }
+
+    fn write_line(&mut self) -> Result<(), OutputError> {
+        let line = std::mem::take(&mut self.line);
+        let result = self.writer()?.write_all(line.as_bytes());
+        self.line = line;
+        result.map_err(|e| OutputError::io(&self.path, "write", e))
+    }
+
+    fn close(&mut self) -> Result<(), OutputError> {
+        if let Some(w) = self.out.take() {
+            let file = w
+                .into_inner()
+                .map_err(|e| OutputError::io(&self.path, "write", e.into_error()))?;
+            file.sync_all()
+                .map_err(|e| OutputError::io(&self.path, "sync", e))?;
+        }
+        Ok(())
+    }
+}
+
+/// Append `v` formatted as a CSV number (see the module documentation).
+pub fn push_number(line: &mut String, v: f64) {
+    if v.is_nan() {
+        line.push_str("nan");
+    } else if v.is_infinite() {
+        line.push_str(if v > 0.0 { "inf" } else { "-inf" });
+    } else {
+        // Writing into a String cannot fail.
+        let _ = write!(line, "{v}");
+    }
+}
+
+/// Append `field` as a CSV header field, quoted when needed.
+fn push_field(line: &mut String, field: &str) {
+    if field.contains([',', '"', '\n', '\r']) {
+        line.push('"');
+        line.push_str(&field.replace('"', "\"\""));
+        line.push('"');
+    } else {
+        line.push_str(field);
+    }
+}
+
+impl ChannelSink for CsvSink {
+    fn start(
+        &mut self,
+        channels: &[Channel],
+        _attrs: &[(String, AttrValue)],
+    ) -> Result<(), OutputError> {
+        if self.columns != 0 {
+            return Err(OutputError::invalid(&self.path, "start called twice"));
+        }
+        validate_channels(&self.path, channels)?;
+        self.line.clear();
+        for (i, ch) in channels.iter().enumerate() {
+            if i > 0 {
+                self.line.push(',');
+            }
+            push_field(&mut self.line, &ch.csv_name);
+        }
+        self.line.push('\n');
+        self.write_line()?;
+        self.columns = channels.len();
+        Ok(())
+    }
+
+    fn append(&mut self, rows: &[f64]) -> Result<(), OutputError> {
+        let n = self.columns;
+        if n == 0 {
+            return Err(OutputError::invalid(&self.path, "append before start"));
+        }
+        if !rows.len().is_multiple_of(n) {
+            return Err(OutputError::invalid(
+                &self.path,
+                format!(
+                    "append of {} values is not a whole number of {n}-column rows",
+                    rows.len()
+                ),
+            ));
+        }
+        for row in rows.chunks_exact(n) {
+            self.line.clear();
+            for (i, &v) in row.iter().enumerate() {
+                if i > 0 {
+                    self.line.push(',');
+                }
+                push_number(&mut self.line, v);
+            }
+            self.line.push('\n');
+            self.write_line()?;
+            self.rows_written += 1;
+        }
+        Ok(())
+    }
+
+    /// Attributes are not part of a CSV table: accepted and ignored.
+    fn set_attr(&mut self, _name: &str, _value: AttrValue) -> Result<(), OutputError> {
+        Ok(())
+    }
+
+    fn flush(&mut self) -> Result<(), OutputError> {
+        let path = self.path.clone();
+        let w = self.writer()?;
+        w.flush().map_err(|e| OutputError::io(&path, "flush", e))?;
+        w.get_ref()
+            .sync_data()
+            .map_err(|e| OutputError::io(&path, "sync", e))
+    }
+
+    /// Close the file. An atomic sink is renamed into place when `status.complete`, and
+    /// discarded otherwise (the previous file, if any, is kept).
+    fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError> {
+        if self.out.is_none() {
+            return Err(OutputError::invalid(
+                &self.path,
+                "CSV output already finished",
+            ));
+        }
+        if let Err(e) = self.close() {
+            if self.atomic {
+                let _ = std::fs::remove_file(&self.writing);
+            }
+            return Err(e);
+        }
+        if self.atomic {
+            if status.complete {
+                commit(&self.writing, &self.path)?;
+            } else {
+                let _ = std::fs::remove_file(&self.writing);
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Drop for CsvSink {
+    /// Without [`finish`](ChannelSink::finish): a streaming sink flushes what it has, an
+    /// atomic one removes its temporary file.
+    fn drop(&mut self) {
+        if self.out.is_some() {
+            let _ = self.close();
+            if self.atomic {
+                let _ = std::fs::remove_file(&self.writing);
+            }
+        }
+    }
+}

@@ -1,0 +1,365 @@
+//! [`Hdf5Sink`]: the SPEC §6 `simulate` HDF5 layout, written as the run goes.
+//!
+//! * one 1-D `float64` dataset per [`Channel`] at [`Channel::path`] (intermediate groups are
+//!   created), chunked ([`DEFAULT_CHUNK_ROWS`] rows), shuffle + deflate (level 4),
+//!   unlimited maximum size and extended as rows arrive; unwritten space reads as NaN;
+//! * every dataset carries ASCII `units` and `long_name` attributes (non-ASCII text is
+//!   transliterated by [`to_ascii`]);
+//! * root attributes: those given to [`start`](ChannelSink::start) (software, version,
+//!   format_version, created_utc, command_line, dt_s, every, history, tolerance, …), plus
+//!   `complete` (`false` from creation, `true` only after a clean
+//!   [`finish`](ChannelSink::finish)), `steps_written` (rows in every dataset, updated by
+//!   every [`flush`](ChannelSink::flush)) and `stop_reason` when the run stopped early;
+//! * optionally `/input/case.toml`, a scalar variable-length UTF-8 string dataset.
+//!
+//! Rows are buffered in memory per channel and written one chunk at a time; `flush` writes
+//! the partial buffers too, calls `H5Fflush` and `fsync`s the file, so that after it another
+//! process (h5py) can read every row so far, even if this process is then killed. HDF5 file
+//! locking is disabled for the writer so readers may open the file while the run continues,
+//! and the default (earliest) file-format bounds are kept: no SWMR consistency flags that
+//! would make a killed writer's file unopenable without `h5clear`.
+//!
+//! Dropping the sink without `finish` writes what is buffered, records a `stop_reason`
+//! (unless one is set) and leaves `complete = false`.
+//!
+//! Attribute writes are idempotent: an existing attribute is overwritten in place when its
+//! type matches, deleted and recreated otherwise.
+
+use std::path::{Path, PathBuf};
+
+use ::hdf5::types::{VarLenAscii, VarLenUnicode};
+use ::hdf5::{Dataset, Datatype, File, H5Type, Location, SimpleExtents};
+
+use super::{ensure_parent_dir, to_ascii, validate_channels};
+use super::{AttrValue, Channel, ChannelSink, OutputError, RunStatus};
+
+/// Rows per chunk (32 KiB of `f64` per dataset chunk).
+pub const DEFAULT_CHUNK_ROWS: usize = 4096;
+/// Deflate (gzip) level of every dataset.
+pub const DEFLATE_LEVEL: u8 = 4;
+/// Path of the case-file dataset.
+pub const CASE_TOML_PATH: &str = "input/case.toml";
+
+/// HDF5 exporter, see the [module documentation](self).
+#[derive(Debug)]
+pub struct Hdf5Sink {
+    path: PathBuf,
+    chunk_rows: usize,
+    inner: Option<Inner>,
+}
+
+#[derive(Debug)]
+struct Inner {
+    file: File,
+    /// A plain descriptor of the same file, for `fsync`.
+    sync: Option<std::fs::File>,
+    datasets: Vec<Dataset>,
+    names: Vec<String>,
+    /// Per channel, rows not yet written to the file.
+    buffers: Vec<Vec<f64>>,
+    rows_written: u64,
+}
+
+/// Overwrite-or-create a scalar attribute `name` of `loc` holding `value`.
+fn put_scalar_attr<T: H5Type>(loc: &Location, name: &str, value: &T) -> ::hdf5::Result<()> {
+    let dtype = Datatype::from_type::<T>()?;
+    if loc.attr_names()?.iter().any(|n| n == name) {
+        let attr = loc.attr(name)?;
+        if attr.is_scalar() && attr.dtype()? == dtype {
+            return attr.as_writer().write_scalar(value);
+        }
+        loc.delete_attr(name)?;
+    }
+    loc.new_attr::<T>()
+        .shape(())
+        .create(name)?
+        .as_writer()
+        .write_scalar(value)
+}
+
+/// An ASCII variable-length string, `s` transliterated if needed.
+fn ascii(s: &str) -> VarLenAscii {
+    let t = to_ascii(s);
+    // `to_ascii` returns NUL-free ASCII, which `from_ascii` accepts.
+    VarLenAscii::from_ascii(&t).unwrap_or_default()
+}
+
+/// Write `value` as attribute `name` of `loc` (strings ASCII when they are, UTF-8 otherwise).
+fn put_attr(loc: &Location, name: &str, value: &AttrValue) -> ::hdf5::Result<()> {
+    match value {
+        AttrValue::Str(s) if s.is_ascii() && !s.contains('\0') => {
+            put_scalar_attr(loc, name, &ascii(s))
+        }
+        AttrValue::Str(s) => {
+            let u = s.replace('\0', " ");
+            let v: VarLenUnicode = u.parse().map_err(|e| ::hdf5::Error::from(format!("{e}")))?;
+            put_scalar_attr(loc, name, &v)
+        }
+        AttrValue::F64(v) => put_scalar_attr(loc, name, v),
+        AttrValue::U64(v) => put_scalar_attr(loc, name, v),
+        AttrValue::Bool(v) => put_scalar_attr(loc, name, v),
+    }
+}
+
+impl Inner {
+    fn root_attr(&self, path: &Path, name: &str, value: &AttrValue) -> Result<(), OutputError> {
+        put_attr(&self.file, name, value)
+            .map_err(|e| OutputError::hdf5(path, format!("write attribute /{name}"), e))
+    }
+
+    /// Write every buffered row. Idempotent on failure: the buffers are kept and the same
+    /// rows go to the same place on the next try.
+    fn write_buffers(&mut self, path: &Path) -> Result<(), OutputError> {
+        let n = self.buffers.first().map_or(0, Vec::len);
+        if n == 0 {
+            return Ok(());
+        }
+        let start = usize::try_from(self.rows_written)
+            .map_err(|_| OutputError::invalid(path, "dataset length overflows usize"))?;
+        let end = start + n;
+        for ((ds, buf), name) in self.datasets.iter().zip(&self.buffers).zip(&self.names) {
+            ds.resize(end)
+                .map_err(|e| OutputError::hdf5(path, format!("extend dataset /{name}"), e))?;
+            ds.write_slice(buf.as_slice(), start..end)
+                .map_err(|e| OutputError::hdf5(path, format!("write dataset /{name}"), e))?;
+        }
+        for buf in &mut self.buffers {
+            buf.clear();
+        }
+        self.rows_written = end as u64;
+        Ok(())
+    }
+
+    fn flush(&mut self, path: &Path) -> Result<(), OutputError> {
+        self.write_buffers(path)?;
+        self.root_attr(path, "steps_written", &AttrValue::U64(self.rows_written))?;
+        self.file
+            .flush()
+            .map_err(|e| OutputError::hdf5(path, "flush file", e))?;
+        if let Some(f) = &self.sync {
+            f.sync_data()
+                .map_err(|e| OutputError::io(path, "fsync", e))?;
+        }
+        Ok(())
+    }
+
+    fn has_root_attr(&self, name: &str) -> bool {
+        self.file
+            .attr_names()
+            .map(|names| names.iter().any(|n| n == name))
+            .unwrap_or(false)
+    }
+}
+
+impl Hdf5Sink {
+    /// Create (truncate) the HDF5 file at `path`, its parent directory if missing, with
+    /// `complete = false` and, when given, `/input/case.toml` holding `input_case_toml`.
+    pub fn create(path: &Path, input_case_toml: Option<&str>) -> Result<Self, OutputError> {
+        ensure_parent_dir(path)?;
+        let file = File::with_options()
+            .with_fapl(|fapl| fapl.file_locking(false))
+            .create(path)
+            .map_err(|e| OutputError::hdf5(path, "create file", e))?;
+        let sync = std::fs::File::open(path).ok();
+        let inner = Inner {
+            file,
+            sync,
+            datasets: Vec::new(),
+            names: Vec::new(),
+            buffers: Vec::new(),
+            rows_written: 0,
+        };
+        inner.root_attr(path, "complete", &AttrValue::Bool(false))?;
+        inner.root_attr(path, "steps_written", &AttrValue::U64(0))?;
+        if let Some(text) = input_case_toml {
+            let v: VarLenUnicode = text
+                .replace('\0', " ")
+                .parse()
+                .map_err(|e| OutputError::invalid(path, format!("case file text: {e}")))?;
+            let ds = inner
+                .file
+                .new_dataset::<VarLenUnicode>()
+                .shape(())
+                .create(CASE_TOML_PATH)
+                .map_err(|e| {
+                    OutputError::hdf5(path, format!("create dataset /{CASE_TOML_PATH}"), e)
+                })?;
+            ds.as_writer().write_scalar(&v).map_err(|e| {
+                OutputError::hdf5(path, format!("write dataset /{CASE_TOML_PATH}"), e)
+            })?;
+        }
+        Ok(Hdf5Sink {
+            path: path.to_owned(),
+            chunk_rows: DEFAULT_CHUNK_ROWS,
+            inner: Some(inner),
+        })
+    }
+
+    /// Use chunks of `rows` rows (at least 1) instead of [`DEFAULT_CHUNK_ROWS`]; before
+    /// [`start`](ChannelSink::start).
+    pub fn with_chunk_rows(mut self, rows: usize) -> Self {
+        self.chunk_rows = rows.max(1);
+        self
+    }
+
+    /// The file being written.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Rows appended so far (written or buffered).
+    pub fn rows_appended(&self) -> u64 {
+        self.inner.as_ref().map_or(0, |i| {
+            i.rows_written + i.buffers.first().map_or(0, Vec::len) as u64
+        })
+    }
+
+    fn inner(&mut self) -> Result<&mut Inner, OutputError> {
+        match self.inner.as_mut() {
+            Some(i) => Ok(i),
+            None => Err(OutputError::invalid(
+                &self.path,
+                "HDF5 output already finished",
+            )),
+        }
+    }
+}
+
+impl ChannelSink for Hdf5Sink {
+    fn start(
+        &mut self,
+        channels: &[Channel],
+        attrs: &[(String, AttrValue)],
+    ) -> Result<(), OutputError> {
+        let path = self.path.clone();
+        let chunk = self.chunk_rows;
+        let inner = self.inner()?;
+        if !inner.datasets.is_empty() {
+            return Err(OutputError::invalid(&path, "start called twice"));
+        }
+        validate_channels(&path, channels)?;
+        for ch in channels {
+            let name = ch.path.trim_matches('/').to_owned();
+            let ds = inner
+                .file
+                .new_dataset::<f64>()
+                .chunk(chunk)
+                .shuffle()
+                .deflate(DEFLATE_LEVEL)
+                .fill_value(f64::NAN)
+                .shape(SimpleExtents::resizable([0]))
+                .create(name.as_str())
+                .map_err(|e| OutputError::hdf5(&path, format!("create dataset /{name}"), e))?;
+            put_scalar_attr(&ds, "units", &ascii(&ch.units))
+                .and_then(|()| put_scalar_attr(&ds, "long_name", &ascii(&ch.long_name)))
+                .map_err(|e| OutputError::hdf5(&path, format!("write attributes of /{name}"), e))?;
+            inner.datasets.push(ds);
+            inner.names.push(name);
+            inner.buffers.push(Vec::with_capacity(chunk));
+        }
+        for (name, value) in attrs {
+            inner.root_attr(&path, name, value)?;
+        }
+        inner.root_attr(&path, "complete", &AttrValue::Bool(false))?;
+        inner.root_attr(&path, "steps_written", &AttrValue::U64(inner.rows_written))
+    }
+
+    fn append(&mut self, rows: &[f64]) -> Result<(), OutputError> {
+        let path = self.path.clone();
+        let chunk = self.chunk_rows;
+        let inner = self.inner()?;
+        let n = inner.datasets.len();
+        if n == 0 {
+            return Err(OutputError::invalid(&path, "append before start"));
+        }
+        if !rows.len().is_multiple_of(n) {
+            return Err(OutputError::invalid(
+                &path,
+                format!(
+                    "append of {} values is not a whole number of {n}-channel rows",
+                    rows.len()
+                ),
+            ));
+        }
+        let mut rest = rows;
+        while !rest.is_empty() {
+            let buffered = inner.buffers[0].len();
+            let take = chunk.saturating_sub(buffered).max(1).min(rest.len() / n);
+            let (now, later) = rest.split_at(take * n);
+            for row in now.chunks_exact(n) {
+                for (buf, &v) in inner.buffers.iter_mut().zip(row) {
+                    buf.push(v);
+                }
+            }
+            if inner.buffers[0].len() >= chunk {
+                inner.write_buffers(&path)?;
+            }
+            rest = later;
+        }
+        Ok(())
+    }
+
+    fn set_attr(&mut self, name: &str, value: AttrValue) -> Result<(), OutputError> {
+        let path = self.path.clone();
+        self.inner()?.root_attr(&path, name, &value)
+    }
+
+    fn flush(&mut self) -> Result<(), OutputError> {
+        let path = self.path.clone();
+        self.inner()?.flush(&path)
+    }
+
+    fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError> {
+        let path = self.path.clone();
+        self.inner()?.write_buffers(&path)?;
+        let Some(inner) = self.inner.take() else {
+            return Err(OutputError::invalid(&path, "HDF5 output already finished"));
+        };
+        if let Some(reason) = &status.stop_reason {
+            inner.root_attr(&path, "stop_reason", &AttrValue::Str(reason.clone()))?;
+        }
+        inner.root_attr(
+            &path,
+            "steps_written",
+            &AttrValue::U64(status.steps_written),
+        )?;
+        inner.root_attr(&path, "complete", &AttrValue::Bool(status.complete))?;
+        inner
+            .file
+            .flush()
+            .map_err(|e| OutputError::hdf5(&path, "flush file", e))?;
+        let Inner {
+            file,
+            sync,
+            datasets,
+            ..
+        } = inner;
+        drop(datasets);
+        file.close()
+            .map_err(|e| OutputError::hdf5(&path, "close file", e))?;
+        if let Some(f) = sync {
+            f.sync_all()
+                .map_err(|e| OutputError::io(&path, "fsync", e))?;
+        }
+        Ok(())
+    }
+}
+
+impl Drop for Hdf5Sink {
+    fn drop(&mut self) {
+        let Some(mut inner) = self.inner.take() else {
+            return;
+        };
+        let path = self.path.clone();
+        if !inner.has_root_attr("stop_reason") {
+            let _ = inner.root_attr(
+                &path,
+                "stop_reason",
+                &AttrValue::from("output closed before the run finished"),
+            );
+        }
+        if let Err(e) = inner.flush(&path) {
+            eprintln!("warning: {e}");
+        }
+    }
+}

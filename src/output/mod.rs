@@ -1,0 +1,462 @@
+//! Output layer: streaming table exporters (CSV, HDF5) and hand-written SVG plots.
+//!
+//! Every exporter of a table of named 1-D channels implements [`ChannelSink`]:
+//!
+//! 1. [`ChannelSink::start`] declares the channels (the columns) and the file-level
+//!    attributes;
+//! 2. [`ChannelSink::append`] adds whole rows (row-major, any number of rows per call);
+//! 3. [`ChannelSink::flush`] makes everything appended so far durable and readable by another
+//!    process (the simulator calls it every few seconds of wall time, SPEC §6);
+//! 4. [`ChannelSink::finish`] writes the final status attributes and closes the output.
+//!
+//! Exporters never panic on I/O failures: every failure is an [`OutputError`] naming the file
+//! and the operation that failed.
+//!
+//! Outputs written in one go (plots, small tables) go through [`atomic_target`] +
+//! [`commit`]: the data are written to a temporary sibling file and renamed over the target
+//! only once complete, so a failed run never clobbers an existing result.
+//! [`ensure_parent_dir`] creates the output directory (`out/` by default) when missing.
+//!
+//! Submodules: [`csv`] ([`CsvSink`]), [`hdf5`] ([`Hdf5Sink`], the SPEC §6 `simulate`
+//! layout), [`svg`] (line plots with stacked panels).
+
+pub mod csv;
+pub mod hdf5;
+pub mod svg;
+
+use std::path::{Path, PathBuf};
+use std::time::{SystemTime, UNIX_EPOCH};
+
+pub use self::csv::CsvSink;
+pub use self::hdf5::Hdf5Sink;
+pub use self::svg::{write_svg, Panel, Plot, Series};
+
+/// Version of the on-disk layout written by the exporters (root attribute `format_version`).
+pub const FORMAT_VERSION: &str = "1.0";
+
+/// A named 1-D channel (one column of the table, one dataset of the HDF5 file).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Channel {
+    /// HDF5 path without leading slash, e.g. `"body/displacement/x"` or `"f_hz"`.
+    pub path: String,
+    /// CSV column header, e.g. `"f_hz"` or `"body.x.amp_m"`.
+    pub csv_name: String,
+    /// Units (ASCII in the HDF5 file), e.g. `"m s-2"`.
+    pub units: String,
+    /// Human-readable description (ASCII in the HDF5 file).
+    pub long_name: String,
+}
+
+impl Channel {
+    /// Convenience constructor.
+    pub fn new(path: &str, csv_name: &str, units: &str, long_name: &str) -> Self {
+        Channel {
+            path: path.to_owned(),
+            csv_name: csv_name.to_owned(),
+            units: units.to_owned(),
+            long_name: long_name.to_owned(),
+        }
+    }
+}
+
+/// Value of a file-level attribute.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AttrValue {
+    /// A string (stored as ASCII when it is ASCII, UTF-8 otherwise).
+    Str(String),
+    /// A 64-bit float.
+    F64(f64),
+    /// A 64-bit unsigned integer.
+    U64(u64),
+    /// A boolean (HDF5 enum `FALSE`/`TRUE`, read by h5py as `numpy.bool_`).
+    Bool(bool),
+}
+
+impl From<&str> for AttrValue {
+    fn from(s: &str) -> Self {
+        AttrValue::Str(s.to_owned())
+    }
+}
+impl From<String> for AttrValue {
+    fn from(s: String) -> Self {
+        AttrValue::Str(s)
+    }
+}
+impl From<f64> for AttrValue {
+    fn from(v: f64) -> Self {
+        AttrValue::F64(v)
+    }
+}
+impl From<u64> for AttrValue {
+    fn from(v: u64) -> Self {
+        AttrValue::U64(v)
+    }
+}
+impl From<bool> for AttrValue {
+    fn from(v: bool) -> Self {
+        AttrValue::Bool(v)
+    }
+}
+
+/// How a run ended, written by [`ChannelSink::finish`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RunStatus {
+    /// `true` only when the run went to its end without error.
+    pub complete: bool,
+    /// Why the run stopped early (`"interrupted"`, `"numerical blow-up at t = …"`, …).
+    pub stop_reason: Option<String>,
+    /// Number of rows written (the length of every dataset).
+    pub steps_written: u64,
+}
+
+impl RunStatus {
+    /// A clean end after `steps_written` rows.
+    pub fn complete(steps_written: u64) -> Self {
+        RunStatus {
+            complete: true,
+            stop_reason: None,
+            steps_written,
+        }
+    }
+
+    /// An early stop after `steps_written` rows, for `reason`.
+    pub fn stopped(steps_written: u64, reason: impl Into<String>) -> Self {
+        RunStatus {
+            complete: false,
+            stop_reason: Some(reason.into()),
+            steps_written,
+        }
+    }
+}
+
+/// A streaming exporter of a table of named 1-D channels.
+pub trait ChannelSink {
+    /// Declare the channels (in column order) and the file-level attributes.
+    fn start(
+        &mut self,
+        channels: &[Channel],
+        attrs: &[(String, AttrValue)],
+    ) -> Result<(), OutputError>;
+    /// Append whole rows: `rows.len()` is a multiple of the channel count, row-major.
+    fn append(&mut self, rows: &[f64]) -> Result<(), OutputError>;
+    /// Set (or overwrite) a file-level attribute.
+    fn set_attr(&mut self, name: &str, value: AttrValue) -> Result<(), OutputError>;
+    /// Make everything appended so far durable and readable by another process.
+    fn flush(&mut self) -> Result<(), OutputError>;
+    /// Write final attributes (`complete`, `stop_reason` when given, `steps_written`) and close.
+    fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError>;
+}
+
+/// Failure of an exporter: the file concerned and what failed.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// An operating-system I/O error.
+    #[error("{}: {action}: {source}", path.display())]
+    Io {
+        /// The file concerned.
+        path: PathBuf,
+        /// What was being done.
+        action: String,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// An error reported by the HDF5 library.
+    #[error("{}: {action}: {source}", path.display())]
+    Hdf5 {
+        /// The file concerned.
+        path: PathBuf,
+        /// What was being done (e.g. `"write dataset /time"`).
+        action: String,
+        /// The underlying error.
+        #[source]
+        source: ::hdf5::Error,
+    },
+    /// The exporter was misused (bad channel list, ragged rows, use after finish, …).
+    #[error("{}: {message}", path.display())]
+    Invalid {
+        /// The file concerned.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl OutputError {
+    pub(crate) fn io(path: &Path, action: impl Into<String>, source: std::io::Error) -> Self {
+        OutputError::Io {
+            path: path.to_owned(),
+            action: action.into(),
+            source,
+        }
+    }
+    pub(crate) fn hdf5(path: &Path, action: impl Into<String>, source: ::hdf5::Error) -> Self {
+        OutputError::Hdf5 {
+            path: path.to_owned(),
+            action: action.into(),
+            source,
+        }
+    }
+    pub(crate) fn invalid(path: &Path, message: impl Into<String>) -> Self {
+        OutputError::Invalid {
+            path: path.to_owned(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Create the parent directory of `path` (and its ancestors) when missing.
+pub fn ensure_parent_dir(path: &Path) -> Result<(), OutputError> {
+    match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => std::fs::create_dir_all(dir)
+            .map_err(|e| OutputError::io(path, format!("create directory {}", dir.display()), e)),
+        _ => Ok(()),
+    }
+}
+
+/// The temporary sibling to write instead of `path`: `<dir>/.<name>.<pid>.tmp`.
+///
+/// Same directory, so that [`commit`] is an atomic rename on the same file system.
+pub fn atomic_target(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "output".to_owned());
+    let tmp_name = format!(".{name}.{}.tmp", std::process::id());
+    match path.parent() {
+        Some(dir) => dir.join(tmp_name),
+        None => PathBuf::from(tmp_name),
+    }
+}
+
+/// Move the finished temporary file `tmp` over `path` (atomic rename).
+///
+/// On failure the temporary file is removed and `path` is left as it was.
+pub fn commit(tmp: &Path, path: &Path) -> Result<(), OutputError> {
+    std::fs::rename(tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(tmp);
+        OutputError::io(path, format!("rename {} into place", tmp.display()), e)
+    })
+}
+
+/// Write a whole file atomically: parent directory created, data written to
+/// [`atomic_target`], synced, then [`commit`]ted.
+pub fn write_atomic(path: &Path, data: &[u8]) -> Result<(), OutputError> {
+    use std::io::Write;
+    ensure_parent_dir(path)?;
+    let tmp = atomic_target(path);
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(data)?;
+        f.sync_all()
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(OutputError::io(path, format!("write {}", tmp.display()), e));
+    }
+    commit(&tmp, path)
+}
+
+/// The attributes every output starts with: `software`, `version`, `format_version`,
+/// `created_utc`, `command_line` (the arguments of this process, space-separated).
+pub fn standard_attrs() -> Vec<(String, AttrValue)> {
+    let command_line: Vec<String> = std::env::args_os()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect();
+    vec![
+        (
+            "software".to_owned(),
+            AttrValue::from(env!("CARGO_PKG_NAME")),
+        ),
+        (
+            "version".to_owned(),
+            AttrValue::from(env!("CARGO_PKG_VERSION")),
+        ),
+        ("format_version".to_owned(), AttrValue::from(FORMAT_VERSION)),
+        ("created_utc".to_owned(), AttrValue::Str(utc_now_iso8601())),
+        (
+            "command_line".to_owned(),
+            AttrValue::Str(command_line.join(" ")),
+        ),
+    ]
+}
+
+/// The current time as ISO 8601 UTC with second resolution, e.g. `"2024-02-29T13:05:09Z"`.
+pub fn utc_now_iso8601() -> String {
+    let secs = match SystemTime::now().duration_since(UNIX_EPOCH) {
+        Ok(d) => i64::try_from(d.as_secs()).unwrap_or(i64::MAX),
+        Err(e) => -i64::try_from(e.duration().as_secs()).unwrap_or(i64::MAX) - 1,
+    };
+    iso8601_from_unix(secs)
+}
+
+/// Format seconds since 1970-01-01T00:00:00Z (may be negative) as ISO 8601 UTC.
+pub fn iso8601_from_unix(secs: i64) -> String {
+    let days = secs.div_euclid(86_400);
+    let sod = secs.rem_euclid(86_400);
+    let (y, m, d) = civil_from_days(days);
+    format!(
+        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+        sod / 3600,
+        (sod % 3600) / 60,
+        sod % 60
+    )
+}
+
+/// Proleptic Gregorian (year, month, day) of `z` days since 1970-01-01
+/// (H. Hinnant's `civil_from_days`).
+pub fn civil_from_days(z: i64) -> (i64, u32, u32) {
+    let z = z + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097); // [0, 146096]
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365; // [0, 399]
+    let y = yoe + era * 400;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100); // [0, 365]
+    let mp = (5 * doy + 2) / 153; // [0, 11]
+    let d = (doy - (153 * mp + 2) / 5 + 1) as u32; // [1, 31]
+    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32; // [1, 12]
+    (if m <= 2 { y + 1 } else { y }, m, d)
+}
+
+/// ASCII rendering of `s` for HDF5 `units`/`long_name` attributes: common symbols are
+/// transliterated (`µ`→`u`, `°`→`deg`, `²`→`2`, `·`→`.`, `−`→`-`, Greek letters by name),
+/// anything else non-ASCII becomes `<U+XXXX>`; NUL and other control characters become spaces.
+pub fn to_ascii(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if c.is_ascii() {
+            out.push(if c.is_ascii_control() { ' ' } else { c });
+            continue;
+        }
+        let rep: &str = match c {
+            'µ' | 'μ' => "u",
+            '°' => "deg",
+            '²' => "2",
+            '³' => "3",
+            '¹' => "1",
+            '⁻' | '−' | '–' | '—' => "-",
+            '·' | '⋅' => ".",
+            '×' => "x",
+            'Ω' => "Ohm",
+            'α' => "alpha",
+            'β' => "beta",
+            'γ' => "gamma",
+            'δ' | 'Δ' => "delta",
+            'λ' => "lambda",
+            'ω' => "omega",
+            'φ' => "phi",
+            'π' => "pi",
+            'τ' => "tau",
+            '∫' => "int",
+            _ => {
+                out.push_str(&format!("<U+{:04X}>", c as u32));
+                continue;
+            }
+        };
+        out.push_str(rep);
+    }
+    out
+}
+
+/// Check a channel list: non-empty, non-empty and unique paths (leading `/` not allowed)
+/// and CSV names.
+pub(crate) fn validate_channels(path: &Path, channels: &[Channel]) -> Result<(), OutputError> {
+    if channels.is_empty() {
+        return Err(OutputError::invalid(path, "no channels given"));
+    }
+    let mut paths = std::collections::HashSet::new();
+    let mut names = std::collections::HashSet::new();
+    for ch in channels {
+        let p = ch.path.trim_matches('/');
+        if p.is_empty()
+            || p.split('/')
+                .any(|seg| seg.is_empty() || seg == "." || seg == "..")
+        {
+            return Err(OutputError::invalid(
+                path,
+                format!("bad channel path {:?}", ch.path),
+            ));
+        }
+        if !paths.insert(p.to_owned()) {
+            return Err(OutputError::invalid(
+                path,
+                format!("duplicate channel path {:?}", ch.path),
+            ));
+        }
+        if ch.csv_name.is_empty() || !names.insert(ch.csv_name.clone()) {
+            return Err(OutputError::invalid(
+                path,
+                format!("empty or duplicate CSV name {:?}", ch.csv_name),
+            ));
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn iso8601_known_timestamps() {
+        assert_eq!(iso8601_from_unix(0), "1970-01-01T00:00:00Z");
+        // `date -u -d @1709211909` → Thu Feb 29 13:05:09 UTC 2024 (leap day)
+        assert_eq!(iso8601_from_unix(1_709_211_909), "2024-02-29T13:05:09Z");
+        assert_eq!(iso8601_from_unix(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(iso8601_from_unix(1_234_567_890), "2009-02-13T23:31:30Z");
+        assert_eq!(iso8601_from_unix(4_102_444_799), "2099-12-31T23:59:59Z");
+        assert_eq!(iso8601_from_unix(-1), "1969-12-31T23:59:59Z");
+        assert_eq!(iso8601_from_unix(-86_400 * 365), "1969-01-01T00:00:00Z");
+        let now = utc_now_iso8601();
+        assert_eq!(now.len(), 20);
+        assert!(now.ends_with('Z') && now.as_bytes()[10] == b'T');
+    }
+
+    #[test]
+    fn civil_from_days_round_trip() {
+        // days_from_civil inverse check over a wide range
+        fn days_from_civil(y: i64, m: u32, d: u32) -> i64 {
+            let y = if m <= 2 { y - 1 } else { y };
+            let era = y.div_euclid(400);
+            let yoe = y.rem_euclid(400);
+            let m = i64::from(m);
+            let doy = (153 * (if m > 2 { m - 3 } else { m + 9 }) + 2) / 5 + i64::from(d) - 1;
+            let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+            era * 146_097 + doe - 719_468
+        }
+        let mut prev = civil_from_days(-800_000);
+        for z in -799_999..800_000 {
+            let (y, m, d) = civil_from_days(z);
+            assert_eq!(days_from_civil(y, m, d), z);
+            assert!((1..=12).contains(&m) && (1..=31).contains(&d));
+            assert!((y, m, d) > prev);
+            prev = (y, m, d);
+        }
+    }
+
+    #[test]
+    fn ascii_transliteration() {
+        assert_eq!(to_ascii("m s⁻²"), "m s-2");
+        assert_eq!(to_ascii("µm"), "um");
+        assert_eq!(to_ascii("Ärger\0"), "<U+00C4>rger ");
+        assert_eq!(to_ascii("plain"), "plain");
+    }
+
+    #[test]
+    fn atomic_write_keeps_old_file_on_failure() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let p = dir.path().join("sub/dir/a.txt");
+        write_atomic(&p, b"one").expect("write");
+        assert_eq!(std::fs::read(&p).expect("read"), b"one");
+        write_atomic(&p, b"two").expect("write");
+        assert_eq!(std::fs::read(&p).expect("read"), b"two");
+        // no temporary left behind
+        let n = std::fs::read_dir(p.parent().expect("parent"))
+            .expect("readdir")
+            .count();
+        assert_eq!(n, 1);
+        // commit failure (missing tmp) leaves the target untouched
+        assert!(commit(&dir.path().join("missing"), &p).is_err());
+        assert_eq!(std::fs::read(&p).expect("read"), b"two");
+    }
+}
