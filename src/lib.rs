@@ -14,4 +14,5 @@ pub mod cli;
 pub mod frequency;
 pub mod kernel;
 pub mod model;
+pub mod output;
 pub mod time;
