@@ -9,14 +9,23 @@ use rheodyn::model::Model;
 fn bench(c: &mut Criterion) {
     let case = paper_machine();
     let model = Model::build(&case);
-    let freqs: Vec<f64> = (0..20_000).map(|i| 5.0 + 55.0 * i as f64 / 19_999.0).collect();
+    let freqs: Vec<f64> = (0..20_000)
+        .map(|i| 5.0 + 55.0 * i as f64 / 19_999.0)
+        .collect();
     let mut g = c.benchmark_group("response_paper_machine");
     g.throughput(Throughput::Elements(freqs.len() as u64));
     g.sample_size(20);
-    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
-    g.bench_function("1 thread", |b| b.iter(|| one.install(|| solve_response(&model, &freqs, 1))));
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("pool");
+    g.bench_function("1 thread", |b| {
+        b.iter(|| one.install(|| solve_response(&model, &freqs, 1)))
+    });
     let all = rayon::ThreadPoolBuilder::new().build().expect("pool");
-    g.bench_function(format!("{} threads", all.current_num_threads()), |b| b.iter(|| all.install(|| solve_response(&model, &freqs, 1))));
+    g.bench_function(format!("{} threads", all.current_num_threads()), |b| {
+        b.iter(|| all.install(|| solve_response(&model, &freqs, 1)))
+    });
     g.finish();
 }
 

@@ -44,7 +44,9 @@ fn case_with_alpha(alpha: Option<f64>, memoryless: bool) -> Case {
     for m in &mut c.materials {
         if memoryless {
             m.kernel = RelaxationKernel::Elastic;
-        } else if let (Some(al), RelaxationKernel::RzhanitsynKoltunov { alpha, .. }) = (alpha, &mut m.kernel) {
+        } else if let (Some(al), RelaxationKernel::RzhanitsynKoltunov { alpha, .. }) =
+            (alpha, &mut m.kernel)
+        {
             *alpha = al;
         }
     }
@@ -54,7 +56,11 @@ fn case_with_alpha(alpha: Option<f64>, memoryless: bool) -> Case {
 fn vmhwm_kb() -> u64 {
     std::fs::read_to_string("/proc/self/status")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("VmHWM:")).and_then(|l| l.split_whitespace().nth(1)?.parse().ok()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("VmHWM:"))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse().ok())
+        })
         .unwrap_or(0)
 }
 
@@ -63,16 +69,35 @@ fn child(spec: &str) {
     let (method, steps): (&str, usize) = (parts[0], parts[1].parse().expect("steps"));
     let case = case_with_alpha(None, method == "memoryless");
     let model = Model::build(&case);
-    let history = if method == "direct" { HistoryMethod::Direct } else { HistoryMethod::Fast { tolerance: 1e-10 } };
+    let history = if method == "direct" {
+        HistoryMethod::Direct
+    } else {
+        HistoryMethod::Fast { tolerance: 1e-10 }
+    };
     let dt = 1e-4;
-    let settings = IntegratorSettings { dt, duration: steps as f64 * dt, history, every: 10 };
+    let settings = IntegratorSettings {
+        dt,
+        duration: steps as f64 * dt,
+        history,
+        every: 10,
+    };
     let t0 = Instant::now();
     let integ = Integrator::new(&model, case.rotor, settings).expect("integrator");
     let setup = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let sol = integ.run(&mut Peak(Vec::new()));
     let run = t1.elapsed().as_secs_f64();
-    println!("{} {} {} {}", sol.steps_taken as f64 / run, vmhwm_kb(), setup, sol.history_terms.iter().map(|t| t.to_string()).collect::<Vec<_>>().join("+"));
+    println!(
+        "{} {} {} {}",
+        sol.steps_taken as f64 / run,
+        vmhwm_kb(),
+        setup,
+        sol.history_terms
+            .iter()
+            .map(|t| t.to_string())
+            .collect::<Vec<_>>()
+            .join("+")
+    );
 }
 
 fn measure(spec: &str, repeats: usize) -> (f64, u64, f64, String) {
@@ -80,7 +105,10 @@ fn measure(spec: &str, repeats: usize) -> (f64, u64, f64, String) {
     let mut rates = Vec::new();
     let (mut mem, mut setup, mut terms) = (0, 0.0, String::new());
     for _ in 0..repeats {
-        let out = Command::new(&exe).env("RHEODYN_BENCH_CHILD", spec).output().expect("child");
+        let out = Command::new(&exe)
+            .env("RHEODYN_BENCH_CHILD", spec)
+            .output()
+            .expect("child");
         let text = String::from_utf8_lossy(&out.stdout);
         let f: Vec<&str> = text.split_whitespace().collect();
         rates.push(f[0].parse::<f64>().expect("rate"));
@@ -96,15 +124,25 @@ fn agreement(alpha: f64, steps: usize) -> f64 {
     let case = case_with_alpha(Some(alpha), false);
     let model = Model::build(&case);
     let run = |history| {
-        let settings = IntegratorSettings { dt: 1e-4, duration: steps as f64 * 1e-4, history, every: 10 };
+        let settings = IntegratorSettings {
+            dt: 1e-4,
+            duration: steps as f64 * 1e-4,
+            history,
+            every: 10,
+        };
         let mut s = Sampled(Vec::new());
-        Integrator::new(&model, case.rotor, settings).expect("integrator").run(&mut s);
+        Integrator::new(&model, case.rotor, settings)
+            .expect("integrator")
+            .run(&mut s);
         s.0
     };
     let d = run(HistoryMethod::Direct);
     let f = run(HistoryMethod::Fast { tolerance: 1e-10 });
     let peak = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    d.iter().zip(&f).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())) / peak
+    d.iter()
+        .zip(&f)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+        / peak
 }
 
 fn main() {
@@ -117,9 +155,19 @@ fn main() {
         return;
     }
     println!("paper case, constant 50 Hz, dt = 1e-4 s, every 10th step observed (not stored); median of repeats");
-    println!("{:<12} {:>10} {:>14} {:>12} {:>10} {:>8}", "history", "steps", "steps/s", "VmHWM kB", "setup s", "terms");
+    println!(
+        "{:<12} {:>10} {:>14} {:>12} {:>10} {:>8}",
+        "history", "steps", "steps/s", "VmHWM kB", "setup s", "terms"
+    );
     let mut table = Vec::new();
-    let mut configs = vec![("direct", 10_000usize, 3), ("direct", 40_000, 3), ("direct", 100_000, 1), ("fast", 100_000, 5), ("fast", 1_000_000, 3), ("memoryless", 1_000_000, 3)];
+    let mut configs = vec![
+        ("direct", 10_000usize, 3),
+        ("direct", 40_000, 3),
+        ("direct", 100_000, 1),
+        ("fast", 100_000, 5),
+        ("fast", 1_000_000, 3),
+        ("memoryless", 1_000_000, 3),
+    ];
     if !quick {
         configs.push(("fast", 10_000_000, 1));
         configs.push(("memoryless", 10_000_000, 1));

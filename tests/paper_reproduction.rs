@@ -18,14 +18,23 @@ fn level(case: &rheodyn::model::Case, f: f64) -> f64 {
 
 #[test]
 fn shipped_case_is_the_shared_one() {
-    let shared = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/cases/paper_machine.toml");
+    let shared =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/cases/paper_machine.toml");
     if let Ok(text) = std::fs::read_to_string(&shared) {
-        assert_eq!(text, rheodyn::catalogue::PAPER_MACHINE, "cases/paper_machine.toml must be exactly {}", shared.display());
+        assert_eq!(
+            text,
+            rheodyn::catalogue::PAPER_MACHINE,
+            "cases/paper_machine.toml must be exactly {}",
+            shared.display()
+        );
     }
     // the 3-DOF case is the same machine with dofs = [x, ry, rz]
     let (a, b) = (paper_machine(), paper_machine_3dof());
     assert_eq!(b.body.dofs, vec![0, 4, 5]);
-    assert_eq!((&a.supports, &a.absorbers, &a.forces, &a.materials), (&b.supports, &b.absorbers, &b.forces, &b.materials));
+    assert_eq!(
+        (&a.supports, &a.absorbers, &a.forces, &a.materials),
+        (&b.supports, &b.absorbers, &b.forces, &b.materials)
+    );
 }
 
 #[test]
@@ -33,9 +42,20 @@ fn vertical_natural_frequency_on_the_mounts() {
     let bare = paper_machine().without_absorbers();
     let model = Model::build(&bare);
     let modes = complex_modes(&model, &ModeSettings::default()).unwrap();
-    let x = modes.iter().find(|m| model.names[m.dominant] == BODY_DOFS[0]).expect("a vertical mode");
-    eprintln!("paper: Ω1 = 18.79 Hz; rheodyn: {:.4} Hz (decay {:.4} 1/s)", x.f_hz(), x.decay());
-    assert!((x.f_hz() - 18.79).abs() < 0.01, "vertical mode at {} Hz", x.f_hz());
+    let x = modes
+        .iter()
+        .find(|m| model.names[m.dominant] == BODY_DOFS[0])
+        .expect("a vertical mode");
+    eprintln!(
+        "paper: Ω1 = 18.79 Hz; rheodyn: {:.4} Hz (decay {:.4} 1/s)",
+        x.f_hz(),
+        x.decay()
+    );
+    assert!(
+        (x.f_hz() - 18.79).abs() < 0.01,
+        "vertical mode at {} Hz",
+        x.f_hz()
+    );
 }
 
 #[test]
@@ -57,22 +77,38 @@ fn absorbers_tuned_to_51_5_hz_keep_the_band_below_40_db() {
     let case = paper_machine().retuned(51.5);
     let m = Model::build(&case);
     let b = band_maximum(&case, &m, 48.0, 51.25, 1, &TuneSettings::default());
-    eprintln!("paper: tuned 51.5 Hz, at most 40 dB over 48–51.25 Hz; rheodyn {:.2} dB at {:.3} Hz", b.level_db, b.f_hz);
+    eprintln!(
+        "paper: tuned 51.5 Hz, at most 40 dB over 48–51.25 Hz; rheodyn {:.2} dB at {:.3} Hz",
+        b.level_db, b.f_hz
+    );
     assert!(b.level_db <= 40.0, "{b:?}");
 }
 
 #[test]
 fn optimal_tuning_for_the_operating_band() {
     let case = paper_machine();
-    let r = tune(&case, (48.0, 51.25), (47.0, 54.0), 1, &TuneSettings::default());
-    eprintln!("paper: optimum 50.6–50.7 Hz; rheodyn {:.3} Hz, max level {:.2} dB", r.optimum_hz, r.optimum.level_db);
+    let r = tune(
+        &case,
+        (48.0, 51.25),
+        (47.0, 54.0),
+        1,
+        &TuneSettings::default(),
+    );
+    eprintln!(
+        "paper: optimum 50.6–50.7 Hz; rheodyn {:.3} Hz, max level {:.2} dB",
+        r.optimum_hz, r.optimum.level_db
+    );
     // minimax: at the optimum the two band edges are (nearly) equal and no tuning on the
     // curve is better
     let l_lo = level(&case.retuned(r.optimum_hz), 48.0);
     let l_hi = level(&case.retuned(r.optimum_hz), 51.25);
     assert!((l_lo - l_hi).abs() < 0.05, "edges {l_lo} vs {l_hi}");
     assert!(r.curve.iter().all(|c| c.1 >= r.optimum.level_db - 1e-9));
-    assert!((r.optimum_hz - 50.65).abs() < 0.5, "optimum {} Hz", r.optimum_hz);
+    assert!(
+        (r.optimum_hz - 50.65).abs() < 0.5,
+        "optimum {} Hz",
+        r.optimum_hz
+    );
     assert!(r.optimum.level_db < 40.0);
 }
 

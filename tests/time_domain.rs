@@ -17,10 +17,26 @@ fn read_reference(name: &str) -> Vec<(f64, f64)> {
 }
 
 /// Displacement of the SDOF body at every written step, with direct history.
-fn sdof_trace(s: &Sdof, dt: f64, duration: f64, every: usize, history: HistoryMethod) -> Vec<(f64, f64)> {
+fn sdof_trace(
+    s: &Sdof,
+    dt: f64,
+    duration: f64,
+    every: usize,
+    history: HistoryMethod,
+) -> Vec<(f64, f64)> {
     let case = s.case();
     let model = Model::build(&case);
-    let (ch, trace, sol) = simulate_in_memory(&model, case.rotor, IntegratorSettings { dt, duration, history, every }).expect("integrator");
+    let (ch, trace, sol) = simulate_in_memory(
+        &model,
+        case.rotor,
+        IntegratorSettings {
+            dt,
+            duration,
+            history,
+            every,
+        },
+    )
+    .expect("integrator");
     assert_eq!(sol.stop, rheodyn::time::StopReason::Completed);
     let it = channel_index(&ch, "time").unwrap();
     let ix = channel_index(&ch, "body/displacement/x").unwrap();
@@ -31,7 +47,9 @@ fn max_error(run: &[(f64, f64)], reference: &[(f64, f64)]) -> (f64, f64) {
     let peak = reference.iter().fold(0.0f64, |m, r| m.max(r.1.abs()));
     let mut err = 0.0f64;
     for (t, x) in reference {
-        let i = run.binary_search_by(|p| p.0.total_cmp(t)).unwrap_or_else(|i| i.min(run.len() - 1));
+        let i = run
+            .binary_search_by(|p| p.0.total_cmp(t))
+            .unwrap_or_else(|i| i.min(run.len() - 1));
         let (tr, xr) = run[i];
         assert!((tr - t).abs() < 1e-9, "output time {tr} vs reference {t}");
         err = err.max((xr - x).abs());
@@ -42,12 +60,24 @@ fn max_error(run: &[(f64, f64)], reference: &[(f64, f64)]) -> (f64, f64) {
 #[test]
 fn memoryless_limit_matches_the_exact_elastic_solution() {
     // m x'' + k x = F sin ωt from rest: x = F/(k − mω²) (sin ωt − (ω/ω0) sin ω0 t)
-    let s = Sdof { kernel: None, ..Sdof::reference() };
-    let (w, w0) = (2.0 * std::f64::consts::PI * s.speed_hz, (s.stiffness / s.mass).sqrt());
-    let exact: Vec<(f64, f64)> = (0..=200).map(|i| {
-        let t = 0.01 * i as f64;
-        (t, s.force / (s.stiffness - s.mass * w * w) * ((w * t).sin() - w / w0 * (w0 * t).sin()))
-    }).collect();
+    let s = Sdof {
+        kernel: None,
+        ..Sdof::reference()
+    };
+    let (w, w0) = (
+        2.0 * std::f64::consts::PI * s.speed_hz,
+        (s.stiffness / s.mass).sqrt(),
+    );
+    let exact: Vec<(f64, f64)> = (0..=200)
+        .map(|i| {
+            let t = 0.01 * i as f64;
+            (
+                t,
+                s.force / (s.stiffness - s.mass * w * w)
+                    * ((w * t).sin() - w / w0 * (w0 * t).sin()),
+            )
+        })
+        .collect();
     let mut errs = Vec::new();
     for dt in [1e-3, 5e-4, 2.5e-4] {
         let run = sdof_trace(&s, dt, 2.0, 1, HistoryMethod::Direct);
@@ -55,8 +85,15 @@ fn memoryless_limit_matches_the_exact_elastic_solution() {
         errs.push(e / peak);
     }
     let order = (errs[1] / errs[2]).log2();
-    assert!(errs[2] < 2e-4, "relative error at dt = 2.5e-4: {:e}", errs[2]);
-    assert!((order - 2.0).abs() < 0.1, "observed order {order} (errors {errs:?})");
+    assert!(
+        errs[2] < 2e-4,
+        "relative error at dt = 2.5e-4: {:e}",
+        errs[2]
+    );
+    assert!(
+        (order - 2.0).abs() < 0.1,
+        "observed order {order} (errors {errs:?})"
+    );
 }
 
 fn check_against_laplace(name: &str, s: Sdof, dts: [f64; 3], duration: f64, finest_tol: f64) {
@@ -68,20 +105,37 @@ fn check_against_laplace(name: &str, s: Sdof, dts: [f64; 3], duration: f64, fine
         errs.push(e / peak);
     }
     let order = (errs[1] / errs[2]).log2();
-    assert!(errs[2] < finest_tol, "{name}: relative error at dt = {}: {:e} (ladder {errs:?})", dts[2], errs[2]);
-    assert!((order - 2.0).abs() < 0.15, "{name}: observed order {order} (errors {errs:?})");
+    assert!(
+        errs[2] < finest_tol,
+        "{name}: relative error at dt = {}: {:e} (ladder {errs:?})",
+        dts[2],
+        errs[2]
+    );
+    assert!(
+        (order - 2.0).abs() < 0.15,
+        "{name}: observed order {order} (errors {errs:?})"
+    );
 }
 
 #[test]
 fn weakly_singular_sdof_matches_the_inverse_laplace_transform() {
-    check_against_laplace("sdof_rk_sine", Sdof::reference(), [1e-3, 5e-4, 2.5e-4], 4.0, 2e-4);
+    check_against_laplace(
+        "sdof_rk_sine",
+        Sdof::reference(),
+        [1e-3, 5e-4, 2.5e-4],
+        4.0,
+        2e-4,
+    );
 }
 
 #[test]
 fn weakly_singular_sdof_step_response_matches_the_inverse_laplace_transform() {
     // a step load: f = F for t > 0 is a harmonic load with phase 90° at zero speed... use a
     // constant speed so low that sin(Φ + 90°) stays 1 within 1e-12 over 4 s
-    let s = Sdof { speed_hz: 1e-9, ..Sdof::reference() };
+    let s = Sdof {
+        speed_hz: 1e-9,
+        ..Sdof::reference()
+    };
     let mut text = s.toml();
     text = text.replace("amplitude = 1e2", "amplitude = 1e2\nphase_deg = 90.0");
     let case = rheodyn::catalogue::case_from("step.toml", &text);
@@ -89,47 +143,100 @@ fn weakly_singular_sdof_step_response_matches_the_inverse_laplace_transform() {
     let reference = read_reference("sdof_rk_step");
     let mut errs = Vec::new();
     for dt in [1e-3, 5e-4, 2.5e-4] {
-        let (ch, trace, _) = simulate_in_memory(&model, case.rotor, IntegratorSettings { dt, duration: 4.0, history: HistoryMethod::Direct, every: 1 }).unwrap();
-        let run: Vec<(f64, f64)> = trace.column(channel_index(&ch, "time").unwrap()).into_iter().zip(trace.column(channel_index(&ch, "body/displacement/x").unwrap())).collect();
+        let (ch, trace, _) = simulate_in_memory(
+            &model,
+            case.rotor,
+            IntegratorSettings {
+                dt,
+                duration: 4.0,
+                history: HistoryMethod::Direct,
+                every: 1,
+            },
+        )
+        .unwrap();
+        let run: Vec<(f64, f64)> = trace
+            .column(channel_index(&ch, "time").unwrap())
+            .into_iter()
+            .zip(trace.column(channel_index(&ch, "body/displacement/x").unwrap()))
+            .collect();
         let (e, peak) = max_error(&run, &reference);
         errs.push(e / peak);
     }
     // the load jumps at t = 0 (a_0 = F/m): still second order
     let order = (errs[1] / errs[2]).log2();
-    assert!(errs[2] < 2e-4 && (order - 2.0).abs() < 0.2, "step: errors {errs:?}, order {order}");
+    assert!(
+        errs[2] < 2e-4 && (order - 2.0).abs() < 0.2,
+        "step: errors {errs:?}, order {order}"
+    );
 }
 
 #[test]
 fn damped_sdof_with_alpha_07_matches_the_inverse_laplace_transform() {
-    let s = Sdof { damping: 200.0, kernel: Some(RkParams { a: 0.1, alpha: 0.7, beta: 2.0 }), speed_hz: 4.0, ..Sdof::reference() };
+    let s = Sdof {
+        damping: 200.0,
+        kernel: Some(RkParams {
+            a: 0.1,
+            alpha: 0.7,
+            beta: 2.0,
+        }),
+        speed_hz: 4.0,
+        ..Sdof::reference()
+    };
     check_against_laplace("sdof_damped_sine", s, [1e-3, 5e-4, 2.5e-4], 4.0, 2e-4);
 }
 
 #[test]
 fn exponential_kernel_sdof_matches_the_equivalent_ode() {
-    let s = Sdof { kernel: Some(RkParams { a: 2.0, alpha: 1.0, beta: 4.0 }), ..Sdof::reference() };
+    let s = Sdof {
+        kernel: Some(RkParams {
+            a: 2.0,
+            alpha: 1.0,
+            beta: 4.0,
+        }),
+        ..Sdof::reference()
+    };
     check_against_laplace("sdof_exp_sine", s, [1e-3, 5e-4, 2.5e-4], 4.0, 2e-4);
 }
 
 #[test]
 fn paper_mount_sdof_at_50_hz_matches_the_inverse_laplace_transform() {
-    let s = Sdof { mass: 350.0, stiffness: 5.1804e6, damping: 0.0, kernel: Some(RkParams { a: 0.01, alpha: 0.1, beta: 0.05 }), force: 15.0, speed_hz: 50.0 };
+    let s = Sdof {
+        mass: 350.0,
+        stiffness: 5.1804e6,
+        damping: 0.0,
+        kernel: Some(RkParams {
+            a: 0.01,
+            alpha: 0.1,
+            beta: 0.05,
+        }),
+        force: 15.0,
+        speed_hz: 50.0,
+    };
     check_against_laplace("sdof_paper_sine", s, [1e-4, 5e-5, 2.5e-5], 0.5, 2e-4);
 }
 
 /// 4th-order Runge–Kutta on the equivalent ODE of exponential kernels (α = 1):
 /// `z_m' = q − β_m z_m`, `M q'' + C q' + K q − Σ_m A_m K_m z_m = f`.
-fn exponential_kernel_reference(model: &Model, rotor: &Rotor, dt: f64, steps: usize) -> Vec<Vec<f64>> {
+fn exponential_kernel_reference(
+    model: &Model,
+    rotor: &Rotor,
+    dt: f64,
+    steps: usize,
+) -> Vec<Vec<f64>> {
     use nalgebra::DVector;
     use rheodyn::kernel::RelaxationKernel;
     let n = model.dim();
-    let mats: Vec<(f64, f64)> = model.hereditary.iter().map(|h| match h.kernel {
-        RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
-            assert_eq!(alpha, 1.0);
-            (a, beta)
-        }
-        RelaxationKernel::Elastic => unreachable!(),
-    }).collect();
+    let mats: Vec<(f64, f64)> = model
+        .hereditary
+        .iter()
+        .map(|h| match h.kernel {
+            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
+                assert_eq!(alpha, 1.0);
+                (a, beta)
+            }
+            RelaxationKernel::Elastic => unreachable!(),
+        })
+        .collect();
     let minv = model.mass.clone().try_inverse().unwrap();
     let nz = mats.len();
     let deriv = |t: f64, y: &DVector<f64>| -> DVector<f64> {
@@ -172,18 +279,34 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
         .replace("alpha = 0.05\nbeta = 0.025", "alpha = 1.0\nbeta = 20.0")
         .replace("A = 0.01", "A = 2.0")
         .replace("A = 0.001", "A = 4.0")
-        .replace("run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }", "speed_hz = 48.0");
+        .replace(
+            "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }",
+            "speed_hz = 48.0",
+        );
     let case = rheodyn::catalogue::case_from("paper_exp.toml", &text);
     let model = Model::build(&case);
     let duration = 0.2;
     let reference = exponential_kernel_reference(&model, &case.rotor, 1e-5, 20_000);
-    let peak = reference.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    let peak = reference
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, x| m.max(x.abs()));
     // every coordinate at the common output times (multiples of 4e-4 s)
     let runs: Vec<Vec<f64>> = [4e-4f64, 2e-4, 1e-4]
         .iter()
         .map(|&dt| {
             let every = (4e-4 / dt).round() as usize;
-            let (ch, trace, _) = simulate_in_memory(&model, case.rotor, IntegratorSettings { dt, duration, history: HistoryMethod::Direct, every }).unwrap();
+            let (ch, trace, _) = simulate_in_memory(
+                &model,
+                case.rotor,
+                IntegratorSettings {
+                    dt,
+                    duration,
+                    history: HistoryMethod::Direct,
+                    every,
+                },
+            )
+            .unwrap();
             let mut v = Vec::new();
             for name in &model.names {
                 let path = if model.names.iter().position(|n| n == name).unwrap() < 6 {
@@ -198,21 +321,35 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
         })
         .collect();
     let rows = runs[0].len() / model.dim();
-    let mut exact = Vec::new();
-    for i in 0..model.dim() {
-        for r in 0..rows {
-            exact.push(reference[r * 40][i]);
-        }
-    }
-    let err = |v: &[f64]| v.iter().zip(&exact).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / peak;
+    // coordinate-major like the runs; the reference step is 1e-5 s, the outputs every 4e-4 s
+    let exact: Vec<f64> = (0..model.dim())
+        .flat_map(|i| (0..rows).map(move |r| (r, i)))
+        .map(|(r, i)| reference[r * 40][i])
+        .collect();
+    let err = |v: &[f64]| {
+        v.iter()
+            .zip(&exact)
+            .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+            / peak
+    };
     let errs: Vec<f64> = runs.iter().map(|r| err(r)).collect();
     let order = (errs[1] / errs[2]).log2();
     // Richardson extrapolation of the two finest runs removes the h² term: what remains must
     // be far below the raw error if both engines solve the same equations
-    let extrapolated: Vec<f64> = runs[2].iter().zip(&runs[1]).map(|(f, c)| (4.0 * f - c) / 3.0).collect();
+    let extrapolated: Vec<f64> = runs[2]
+        .iter()
+        .zip(&runs[1])
+        .map(|(f, c)| (4.0 * f - c) / 3.0)
+        .collect();
     let e_rich = err(&extrapolated);
-    assert!((order - 2.0).abs() < 0.15, "observed order {order} (errors {errs:?})");
-    assert!(errs[2] < 3e-3 && e_rich < 0.03 * errs[2], "errors {errs:?}, Richardson-extrapolated {e_rich:e}");
+    assert!(
+        (order - 2.0).abs() < 0.15,
+        "observed order {order} (errors {errs:?})"
+    );
+    assert!(
+        errs[2] < 3e-3 && e_rich < 0.03 * errs[2],
+        "errors {errs:?}, Richardson-extrapolated {e_rich:e}"
+    );
 }
 
 #[test]
@@ -220,23 +357,61 @@ fn paper_machine_and_two_stage_absorbers_converge_at_second_order() {
     // self-convergence on a step ladder: e(h) = |q_h − q_{h/2}| at common times
     for text in [
         rheodyn::catalogue::PAPER_MACHINE.to_string(),
-        rheodyn::catalogue::PAPER_MACHINE.replace("mass = [9.0]\ntuned_hz = [50.0]", "mass = [6.0, 3.0]\ntuned_hz = [50.0, 55.0]"),
+        rheodyn::catalogue::PAPER_MACHINE.replace(
+            "mass = [9.0]\ntuned_hz = [50.0]",
+            "mass = [6.0, 3.0]\ntuned_hz = [50.0, 55.0]",
+        ),
     ] {
-        let case = rheodyn::catalogue::case_from("ladder.toml", &text.replace("run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }", "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 0.1 }"));
+        let case = rheodyn::catalogue::case_from(
+            "ladder.toml",
+            &text.replace(
+                "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }",
+                "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 0.1 }",
+            ),
+        );
         let model = Model::build(&case);
-        let runs: Vec<Vec<f64>> = [4e-4f64, 2e-4, 1e-4, 5e-5].iter().map(|&dt| {
-            let every = (4e-4 / dt).round() as usize;
-            let (ch, trace, _) = simulate_in_memory(&model, case.rotor, IntegratorSettings { dt, duration: 0.1, history: HistoryMethod::Direct, every }).unwrap();
-            let mut v = Vec::new();
-            for c in ch.iter().enumerate().filter(|(_, c)| c.path.contains("displacement")).map(|(i, _)| i) {
-                v.extend(trace.column(c));
-            }
-            v
-        }).collect();
-        let diff = |a: &Vec<f64>, b: &Vec<f64>| a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
-        let (d1, d2, d3) = (diff(&runs[0], &runs[1]), diff(&runs[1], &runs[2]), diff(&runs[2], &runs[3]));
+        let runs: Vec<Vec<f64>> = [4e-4f64, 2e-4, 1e-4, 5e-5]
+            .iter()
+            .map(|&dt| {
+                let every = (4e-4 / dt).round() as usize;
+                let (ch, trace, _) = simulate_in_memory(
+                    &model,
+                    case.rotor,
+                    IntegratorSettings {
+                        dt,
+                        duration: 0.1,
+                        history: HistoryMethod::Direct,
+                        every,
+                    },
+                )
+                .unwrap();
+                let mut v = Vec::new();
+                for c in ch
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, c)| c.path.contains("displacement"))
+                    .map(|(i, _)| i)
+                {
+                    v.extend(trace.column(c));
+                }
+                v
+            })
+            .collect();
+        let diff = |a: &Vec<f64>, b: &Vec<f64>| {
+            a.iter()
+                .zip(b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        };
+        let (d1, d2, d3) = (
+            diff(&runs[0], &runs[1]),
+            diff(&runs[1], &runs[2]),
+            diff(&runs[2], &runs[3]),
+        );
         let (o1, o2) = ((d1 / d2).log2(), (d2 / d3).log2());
-        assert!((o2 - 2.0).abs() < 0.1 && (o1 - 2.0).abs() < 0.2, "observed orders {o1:.3}, {o2:.3} (differences {d1:e}, {d2:e}, {d3:e})");
+        assert!(
+            (o2 - 2.0).abs() < 0.1 && (o1 - 2.0).abs() < 0.2,
+            "observed orders {o1:.3}, {o2:.3} (differences {d1:e}, {d2:e}, {d3:e})"
+        );
     }
     let _ = paper_machine();
 }

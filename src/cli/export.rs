@@ -7,20 +7,34 @@ use crate::output::{AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, RunStatu
 
 /// The output kind of a path, or a bad-input failure naming what would be valid.
 pub fn check_extension(path: &Path, allowed: &[&str], flag: &str) -> Result<String, Failure> {
-    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
     if allowed.contains(&ext.as_str()) {
         Ok(ext)
     } else {
         Err(Failure::bad_input(format!(
             "{flag} {}: unsupported file type \"{ext}\"; valid: {}",
             path.display(),
-            allowed.iter().map(|e| format!(".{e}")).collect::<Vec<_>>().join(", ")
+            allowed
+                .iter()
+                .map(|e| format!(".{e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
         )))
     }
 }
 
 /// Write columns (all of equal length) to `path`: CSV, or HDF5 for `.h5` with the case text.
-pub fn write_table(path: &Path, channels: &[Channel], columns: &[Vec<f64>], attrs: &[(String, AttrValue)], case_text: &str) -> Result<(), Failure> {
+pub fn write_table(
+    path: &Path,
+    channels: &[Channel],
+    columns: &[Vec<f64>],
+    attrs: &[(String, AttrValue)],
+    case_text: &str,
+) -> Result<(), Failure> {
     let rows = columns.first().map_or(0, Vec::len);
     let mut data = Vec::with_capacity(rows * columns.len());
     for r in 0..rows {
@@ -29,7 +43,9 @@ pub fn write_table(path: &Path, channels: &[Channel], columns: &[Vec<f64>], attr
         }
     }
     let fail = |e: crate::output::OutputError| Failure::run(e.to_string());
-    let is_h5 = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("h5"));
+    let is_h5 = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("h5"));
     if is_h5 {
         let tmp = crate::output::atomic_target(path);
         crate::output::ensure_parent_dir(path).map_err(fail)?;

@@ -19,16 +19,39 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = load(&a.case)?;
     let out = default_output(&case, a.output.as_ref(), "modes.csv");
     check_extension(&out, &["csv"], "-o")?;
-    let modes = complex_modes(&model, &ModeSettings::default()).map_err(|e| Failure::run(e.to_string()))?;
-    println!("complex natural frequencies of {} (time factor e^(-iωt); decay = −Im ω):", case.title);
-    println!("{:>4} {:>12} {:>14} {:>14} {:>12} {:>10}  dominant", "mode", "f_hz", "decay_1_per_s", "damping_ratio", "elastic_hz", "residual");
+    let modes =
+        complex_modes(&model, &ModeSettings::default()).map_err(|e| Failure::run(e.to_string()))?;
+    println!(
+        "complex natural frequencies of {} (time factor e^(-iωt); decay = −Im ω):",
+        case.title
+    );
+    println!(
+        "{:>4} {:>12} {:>14} {:>14} {:>12} {:>10}  dominant",
+        "mode", "f_hz", "decay_1_per_s", "damping_ratio", "elastic_hz", "residual"
+    );
     for (i, m) in modes.iter().enumerate() {
-        println!("{:>4} {:>12.5} {:>14.6} {:>14.6e} {:>12.5} {:>10.1e}  {}", i + 1, m.f_hz(), m.decay(), m.damping_ratio(), m.elastic_hz, m.residual, model.names[m.dominant]);
+        println!(
+            "{:>4} {:>12.5} {:>14.6} {:>14.6e} {:>12.5} {:>10.1e}  {}",
+            i + 1,
+            m.f_hz(),
+            m.decay(),
+            m.damping_ratio(),
+            m.elastic_hz,
+            m.residual,
+            model.names[m.dominant]
+        );
     }
     // the SPEC's columns are numeric except `dominant`: the CSV is written by hand
     let mut text = String::from("mode,f_hz,decay_1_per_s,damping_ratio,dominant\n");
     for (i, m) in modes.iter().enumerate() {
-        text += &format!("{},{},{},{},{}\n", i + 1, m.f_hz(), m.decay(), m.damping_ratio(), model.names[m.dominant]);
+        text += &format!(
+            "{},{},{},{},{}\n",
+            i + 1,
+            m.f_hz(),
+            m.decay(),
+            m.damping_ratio(),
+            model.names[m.dominant]
+        );
     }
     output::write_atomic(&out, text.as_bytes()).map_err(|e| Failure::run(e.to_string()))?;
     println!("-> {}", out.display());

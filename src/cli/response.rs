@@ -47,10 +47,16 @@ fn grid(case: &Case, a: &Args) -> Result<Vec<f64>, Failure> {
         g.points = p;
     }
     if !(g.from_hz.is_finite() && g.from_hz > 0.0 && g.to_hz.is_finite() && g.to_hz >= g.from_hz) {
-        return Err(Failure::bad_input(format!("--from {} --to {}: need 0 < from <= to (Hz)", g.from_hz, g.to_hz)));
+        return Err(Failure::bad_input(format!(
+            "--from {} --to {}: need 0 < from <= to (Hz)",
+            g.from_hz, g.to_hz
+        )));
     }
     if g.points == 0 || g.points > 10_000_000 {
-        return Err(Failure::bad_input(format!("--points {}: need 1 to 10000000 points", g.points)));
+        return Err(Failure::bad_input(format!(
+            "--points {}: need 1 to 10000000 points",
+            g.points
+        )));
     }
     Ok(g.frequencies())
 }
@@ -60,7 +66,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let freqs = grid(&case, a)?;
     let orders = case.orders();
     if !orders.contains(&a.order) {
-        return Err(Failure::bad_input(format!("--order {}: the case has no loads of that order; orders present: {orders:?}", a.order)));
+        return Err(Failure::bad_input(format!(
+            "--order {}: the case has no loads of that order; orders present: {orders:?}",
+            a.order
+        )));
     }
     let out = default_output(&case, a.output.as_ref(), "csv");
     check_extension(&out, &["csv", "h5"], "-o")?;
@@ -69,19 +78,43 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let q = solve_response(&model, &freqs, a.order);
     let table = ResponseTable::new(&case, &model, &freqs, &q, a.order);
-    let channels: Vec<Channel> = table.columns.iter().map(|c| Channel::new(&c.name, &c.name, &c.units, &c.long_name)).collect();
+    let channels: Vec<Channel> = table
+        .columns
+        .iter()
+        .map(|c| Channel::new(&c.name, &c.name, &c.units, &c.long_name))
+        .collect();
     let columns: Vec<Vec<f64>> = table.columns.iter().map(|c| c.values.clone()).collect();
     let mut attrs = output::standard_attrs();
-    attrs.push(("level_reference_accel".into(), AttrValue::F64(case.levels.reference_accel)));
-    attrs.push(("level_amplitude".into(), AttrValue::Str(if case.levels.peak { "peak" } else { "rms" }.into())));
+    attrs.push((
+        "level_reference_accel".into(),
+        AttrValue::F64(case.levels.reference_accel),
+    ));
+    attrs.push((
+        "level_amplitude".into(),
+        AttrValue::Str(if case.levels.peak { "peak" } else { "rms" }.into()),
+    ));
     attrs.push(("order".into(), AttrValue::U64(a.order as u64)));
     write_table(&out, &channels, &columns, &attrs, &case.text)?;
-    println!("response: {} frequencies {}..{} Hz, order {} -> {}", freqs.len(), freqs[0], freqs[freqs.len() - 1], a.order, out.display());
+    println!(
+        "response: {} frequencies {}..{} Hz, order {} -> {}",
+        freqs.len(),
+        freqs[0],
+        freqs[freqs.len() - 1],
+        a.order,
+        out.display()
+    );
     println!("levels: {}", case.levels.describe());
     for o in &case.observers {
         for ax in ["x", "y", "z"] {
-            let col = table.column(&format!("{}.{ax}.level_db", o.name)).unwrap_or(&[]);
-            if let Some((i, l)) = col.iter().enumerate().filter(|(_, l)| l.is_finite()).max_by(|x, y| x.1.total_cmp(y.1)) {
+            let col = table
+                .column(&format!("{}.{ax}.level_db", o.name))
+                .unwrap_or(&[]);
+            if let Some((i, l)) = col
+                .iter()
+                .enumerate()
+                .filter(|(_, l)| l.is_finite())
+                .max_by(|x, y| x.1.total_cmp(y.1))
+            {
                 println!("  {}.{ax}: max {l:.2} dB at {:.4} Hz", o.name, freqs[i]);
             }
         }
@@ -99,18 +132,41 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             for o in &case.observers {
                 let name = format!("{}.{ax}.level_db", o.name);
                 if let Some(y) = table.column(&name) {
-                    series.push(Series { label: format!("{} ({})", o.name, if case.absorbers.is_empty() { "no absorbers" } else { "with absorbers" }), x: freqs.clone(), y: y.to_vec() });
+                    series.push(Series {
+                        label: format!(
+                            "{} ({})",
+                            o.name,
+                            if case.absorbers.is_empty() {
+                                "no absorbers"
+                            } else {
+                                "with absorbers"
+                            }
+                        ),
+                        x: freqs.clone(),
+                        y: y.to_vec(),
+                    });
                 }
                 if let Some(y) = bare.as_ref().and_then(|b| b.column(&name)) {
-                    series.push(Series { label: format!("{} (bare, no absorbers)", o.name), x: freqs.clone(), y: y.to_vec() });
+                    series.push(Series {
+                        label: format!("{} (bare, no absorbers)", o.name),
+                        x: freqs.clone(),
+                        y: y.to_vec(),
+                    });
                 }
             }
             // skip an axis that never moves (all levels −∞)
             if series.iter().any(|s| s.y.iter().any(|v| v.is_finite())) {
-                panels.push(Panel { y_label: format!("level along {ax}, dB"), series });
+                panels.push(Panel {
+                    y_label: format!("level along {ax}, dB"),
+                    series,
+                });
             }
         }
-        let plot = Plot { title: format!("{} — {}", case.title, case.levels.describe()), x_label: "excitation frequency, Hz".into(), panels };
+        let plot = Plot {
+            title: format!("{} — {}", case.title, case.levels.describe()),
+            x_label: "excitation frequency, Hz".into(),
+            panels,
+        };
         output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
         println!("plot -> {}", p.display());
     }

@@ -12,8 +12,12 @@ use std::time::{Duration, Instant};
 use super::export::check_extension;
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
 use crate::model::{HistoryChoice, Rotor};
-use crate::output::{self, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series};
-use crate::time::{HistoryMethod, Integrator, IntegratorSettings, Progress, StepObserver, StopReason};
+use crate::output::{
+    self, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series,
+};
+use crate::time::{
+    HistoryMethod, Integrator, IntegratorSettings, Progress, StepObserver, StopReason,
+};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -61,7 +65,13 @@ struct Envelope {
 impl Envelope {
     fn new(channels: Vec<usize>, duration: f64, buckets: usize) -> Self {
         let n = channels.len() * buckets;
-        Envelope { channels, duration, buckets, min: vec![f64::INFINITY; n], max: vec![f64::NEG_INFINITY; n] }
+        Envelope {
+            channels,
+            duration,
+            buckets,
+            min: vec![f64::INFINITY; n],
+            max: vec![f64::NEG_INFINITY; n],
+        }
     }
     fn add(&mut self, t: f64, row: &[f64]) {
         let b = ((t / self.duration.max(f64::MIN_POSITIVE)) * self.buckets as f64) as usize;
@@ -110,7 +120,11 @@ impl StepObserver for CliObserver<'_> {
 
     fn progress(&mut self, p: &Progress) -> Option<String> {
         if self.last_flush.elapsed() >= Duration::from_secs(2) {
-            if let Err(e) = self.sink.set_attr("steps_written", AttrValue::U64(self.rows)).and_then(|_| self.sink.flush()) {
+            if let Err(e) = self
+                .sink
+                .set_attr("steps_written", AttrValue::U64(self.rows))
+                .and_then(|_| self.sink.flush())
+            {
                 self.error = Some(e.to_string());
                 return Some(format!("output failed: {e}"));
             }
@@ -119,10 +133,16 @@ impl StepObserver for CliObserver<'_> {
         let rate = p.step as f64 / self.start.elapsed().as_secs_f64().max(1e-9);
         if let Some(bar) = &self.bar {
             bar.set_position(p.step as u64);
-            bar.set_message(format!("t = {:.3} s, rotor {:.3} Hz, {:.0} steps/s", p.t, p.speed_hz, rate));
+            bar.set_message(format!(
+                "t = {:.3} s, rotor {:.3} Hz, {:.0} steps/s",
+                p.t, p.speed_hz, rate
+            ));
         } else if !self.quiet && self.last_line.elapsed() >= Duration::from_secs(5) {
             let eta = (p.steps - p.step) as f64 / rate.max(1e-9);
-            eprintln!("simulate: t = {:.3} / {} s, rotor {:.3} Hz, {:.0} steps/s, ETA {:.0} s", p.t, p.duration, p.speed_hz, rate, eta);
+            eprintln!(
+                "simulate: t = {:.3} / {} s, rotor {:.3} Hz, {:.0} steps/s, ETA {:.0} s",
+                p.t, p.duration, p.speed_hz, rate, eta
+            );
             self.last_line = Instant::now();
         }
         if STOP.load(Ordering::SeqCst) {
@@ -148,26 +168,47 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         ts.tolerance = t;
     }
     if let Some(h) = &a.history {
-        ts.history = if h == "direct" { HistoryChoice::Direct } else { HistoryChoice::Fast };
+        ts.history = if h == "direct" {
+            HistoryChoice::Direct
+        } else {
+            HistoryChoice::Fast
+        };
     }
     if !(ts.dt.is_finite() && ts.dt > 0.0) {
-        return Err(Failure::bad_input(format!("--dt {}: the time step must be finite and > 0 s", ts.dt)));
+        return Err(Failure::bad_input(format!(
+            "--dt {}: the time step must be finite and > 0 s",
+            ts.dt
+        )));
     }
     if !(ts.duration.is_finite() && ts.duration > 0.0) {
-        return Err(Failure::bad_input(format!("--duration {}: must be finite and > 0 s", ts.duration)));
+        return Err(Failure::bad_input(format!(
+            "--duration {}: must be finite and > 0 s",
+            ts.duration
+        )));
     }
     if ts.every == 0 {
-        return Err(Failure::bad_input("--every 0: write every N-th step with N >= 1"));
+        return Err(Failure::bad_input(
+            "--every 0: write every N-th step with N >= 1",
+        ));
     }
     if !(ts.tolerance > 0.0 && ts.tolerance < 1.0) {
-        return Err(Failure::bad_input(format!("--tolerance {}: need 0 < tolerance < 1", ts.tolerance)));
+        return Err(Failure::bad_input(format!(
+            "--tolerance {}: need 0 < tolerance < 1",
+            ts.tolerance
+        )));
     }
     let steps = (ts.duration / ts.dt).round();
     if steps > 1e10 {
-        return Err(Failure::bad_input(format!("--duration / --dt = {steps:e} steps: at most 1e10")));
+        return Err(Failure::bad_input(format!(
+            "--duration / --dt = {steps:e} steps: at most 1e10"
+        )));
     }
     let rotor = match a.speed {
-        Some(s) if !(s.is_finite() && s > 0.0) => return Err(Failure::bad_input(format!("--speed {s}: must be finite and > 0 Hz"))),
+        Some(s) if !(s.is_finite() && s > 0.0) => {
+            return Err(Failure::bad_input(format!(
+                "--speed {s}: must be finite and > 0 Hz"
+            )))
+        }
         Some(s) => Rotor::Constant { speed_hz: s },
         None => case.rotor,
     };
@@ -178,11 +219,23 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let history = match ts.history {
         HistoryChoice::Direct => HistoryMethod::Direct,
-        HistoryChoice::Fast => HistoryMethod::Fast { tolerance: ts.tolerance },
+        HistoryChoice::Fast => HistoryMethod::Fast {
+            tolerance: ts.tolerance,
+        },
     };
-    let settings = IntegratorSettings { dt: ts.dt, duration: ts.duration, history, every: ts.every };
-    let integ = Integrator::new(&model, rotor, settings).map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
-    let channels: Vec<Channel> = integ.channels().into_iter().map(|c| Channel::new(&c.path, &c.csv_name, &c.units, &c.long_name)).collect();
+    let settings = IntegratorSettings {
+        dt: ts.dt,
+        duration: ts.duration,
+        history,
+        every: ts.every,
+    };
+    let integ = Integrator::new(&model, rotor, settings)
+        .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
+    let channels: Vec<Channel> = integ
+        .channels()
+        .into_iter()
+        .map(|c| Channel::new(&c.path, &c.csv_name, &c.units, &c.long_name))
+        .collect();
     let terms = integ.history_terms();
 
     // the run can start: only now is the output created
@@ -194,26 +247,65 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let mut attrs = output::standard_attrs();
     attrs.push(("dt_s".into(), AttrValue::F64(ts.dt)));
     attrs.push(("every".into(), AttrValue::U64(ts.every as u64)));
-    attrs.push(("history".into(), AttrValue::Str(if history == HistoryMethod::Direct { "direct" } else { "fast" }.into())));
+    attrs.push((
+        "history".into(),
+        AttrValue::Str(
+            if history == HistoryMethod::Direct {
+                "direct"
+            } else {
+                "fast"
+            }
+            .into(),
+        ),
+    ));
     attrs.push(("tolerance".into(), AttrValue::F64(ts.tolerance)));
     attrs.push(("steps_written".into(), AttrValue::U64(0)));
     attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
-    attrs.push(("materials".into(), AttrValue::Str(model.hereditary.iter().map(|h| h.material.clone()).collect::<Vec<_>>().join(","))));
-    sink.start(&channels, &attrs).map_err(|e| Failure::run(e.to_string()))?;
+    attrs.push((
+        "materials".into(),
+        AttrValue::Str(
+            model
+                .hereditary
+                .iter()
+                .map(|h| h.material.clone())
+                .collect::<Vec<_>>()
+                .join(","),
+        ),
+    ));
+    sink.start(&channels, &attrs)
+        .map_err(|e| Failure::run(e.to_string()))?;
 
     let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
     let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(steps as u64);
-        b.set_style(indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} ETA {eta}").unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()));
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} ETA {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
         b
     });
     let envelope = a.plot.as_ref().map(|_| {
-        let mut idx: Vec<usize> = channels.iter().enumerate().filter(|(_, c)| c.path.starts_with("observe/") && c.path.ends_with("acceleration/x")).map(|(i, _)| i).collect();
+        let mut idx: Vec<usize> = channels
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| c.path.starts_with("observe/") && c.path.ends_with("acceleration/x"))
+            .map(|(i, _)| i)
+            .collect();
         idx.push(1); // rotor speed
         Envelope::new(idx, ts.duration, 2000)
     });
     let started = Instant::now();
-    let mut obs = CliObserver { sink: sink.as_mut(), rows: 0, last_flush: Instant::now(), last_line: Instant::now(), start: started, bar, quiet: a.quiet, envelope, error: None };
+    let mut obs = CliObserver {
+        sink: sink.as_mut(),
+        rows: 0,
+        last_flush: Instant::now(),
+        last_line: Instant::now(),
+        start: started,
+        bar,
+        quiet: a.quiet,
+        envelope,
+        error: None,
+    };
     let sol = integ.run(&mut obs);
     if let Some(b) = &obs.bar {
         b.finish_and_clear();
@@ -230,8 +322,22 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         "simulate: {} steps (dt {} s, {} history{}), {} rows -> {} in {:.2} s ({:.0} steps/s): {}",
         sol.steps_taken,
         ts.dt,
-        if history == HistoryMethod::Direct { "direct" } else { "fast" },
-        if terms.iter().any(|&t| t > 0) { format!(", {terms:?} exponentials, kernel error {:?}", sol.kernel_error.iter().map(|e| format!("{e:.1e}")).collect::<Vec<_>>()) } else { String::new() },
+        if history == HistoryMethod::Direct {
+            "direct"
+        } else {
+            "fast"
+        },
+        if terms.iter().any(|&t| t > 0) {
+            format!(
+                ", {terms:?} exponentials, kernel error {:?}",
+                sol.kernel_error
+                    .iter()
+                    .map(|e| format!("{e:.1e}"))
+                    .collect::<Vec<_>>()
+            )
+        } else {
+            String::new()
+        },
         rows,
         out.display(),
         elapsed,
@@ -242,10 +348,28 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         return Err(Failure::run(e.to_string()));
     }
     if let (Some(p), Some(env)) = (&a.plot, envelope) {
-        let names: Vec<String> = channels.iter().filter(|c| c.path.starts_with("observe/") && c.path.ends_with("acceleration/x")).map(|c| c.path.split('/').nth(1).unwrap_or("").to_string()).collect();
-        let accel = Panel { y_label: "vertical (x) acceleration, m/s²".into(), series: names.iter().enumerate().map(|(k, n)| env.series(k, format!("{n} (min/max envelope)"))).collect() };
-        let speed = Panel { y_label: "rotor speed, Hz".into(), series: vec![env.series(names.len(), "rotor speed".into())] };
-        let plot = Plot { title: case.title.clone(), x_label: "time, s".into(), panels: vec![accel, speed] };
+        let names: Vec<String> = channels
+            .iter()
+            .filter(|c| c.path.starts_with("observe/") && c.path.ends_with("acceleration/x"))
+            .map(|c| c.path.split('/').nth(1).unwrap_or("").to_string())
+            .collect();
+        let accel = Panel {
+            y_label: "vertical (x) acceleration, m/s²".into(),
+            series: names
+                .iter()
+                .enumerate()
+                .map(|(k, n)| env.series(k, format!("{n} (min/max envelope)")))
+                .collect(),
+        };
+        let speed = Panel {
+            y_label: "rotor speed, Hz".into(),
+            series: vec![env.series(names.len(), "rotor speed".into())],
+        };
+        let plot = Plot {
+            title: case.title.clone(),
+            x_label: "time, s".into(),
+            panels: vec![accel, speed],
+        };
         output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
         println!("plot -> {}", p.display());
     }

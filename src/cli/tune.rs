@@ -29,9 +29,16 @@ pub struct Args {
 
 /// Parse `LO:HI` with `0 < LO < HI`.
 pub fn parse_range(s: &str, flag: &str) -> Result<(f64, f64), Failure> {
-    let bad = || Failure::bad_input(format!("{flag} {s}: expected LO:HI in Hz with 0 < LO < HI, e.g. 48:51.25"));
+    let bad = || {
+        Failure::bad_input(format!(
+            "{flag} {s}: expected LO:HI in Hz with 0 < LO < HI, e.g. 48:51.25"
+        ))
+    };
     let (lo, hi) = s.split_once(':').ok_or_else(bad)?;
-    let (lo, hi): (f64, f64) = (lo.trim().parse().map_err(|_| bad())?, hi.trim().parse().map_err(|_| bad())?);
+    let (lo, hi): (f64, f64) = (
+        lo.trim().parse().map_err(|_| bad())?,
+        hi.trim().parse().map_err(|_| bad())?,
+    );
     if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
         return Err(bad());
     }
@@ -53,10 +60,17 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         None => default_search(&case, band),
     };
     if case.absorbers.is_empty() {
-        return Err(Failure::bad_input(format!("{}: the case has no [[absorber]] to tune", a.case.display())));
+        return Err(Failure::bad_input(format!(
+            "{}: the case has no [[absorber]] to tune",
+            a.case.display()
+        )));
     }
     if !case.orders().contains(&a.order) {
-        return Err(Failure::bad_input(format!("--order {}: the case has no loads of that order; orders present: {:?}", a.order, case.orders())));
+        return Err(Failure::bad_input(format!(
+            "--order {}: the case has no loads of that order; orders present: {:?}",
+            a.order,
+            case.orders()
+        )));
     }
     let out = default_output(&case, a.output.as_ref(), "tune.csv");
     check_extension(&out, &["csv"], "-o")?;
@@ -64,21 +78,59 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         check_extension(p, &["svg"], "--plot")?;
     }
     let r = tune(&case, band, search, a.order, &TuneSettings::default());
-    let channels = [Channel::new("tuned_hz", "tuned_hz", "Hz", "reference tuning of all absorbers"), Channel::new("max_level_db", "max_level_db", "dB", &format!("largest level over the band, {}", case.levels.describe()))];
-    let cols = vec![r.curve.iter().map(|c| c.0).collect::<Vec<_>>(), r.curve.iter().map(|c| c.1).collect()];
+    let channels = [
+        Channel::new(
+            "tuned_hz",
+            "tuned_hz",
+            "Hz",
+            "reference tuning of all absorbers",
+        ),
+        Channel::new(
+            "max_level_db",
+            "max_level_db",
+            "dB",
+            &format!("largest level over the band, {}", case.levels.describe()),
+        ),
+    ];
+    let cols = vec![
+        r.curve.iter().map(|c| c.0).collect::<Vec<_>>(),
+        r.curve.iter().map(|c| c.1).collect(),
+    ];
     let mut attrs = output::standard_attrs();
     attrs.push(("band".into(), AttrValue::Str(a.band.clone())));
     write_table(&out, &channels, &cols, &attrs, &case.text)?;
     let axis = ["x", "y", "z"][r.optimum.axis];
-    let point = case.observers.get(r.optimum.point).map_or("-", |o| o.name.as_str());
+    let point = case
+        .observers
+        .get(r.optimum.point)
+        .map_or("-", |o| o.name.as_str());
     println!("levels: {}", case.levels.describe());
-    println!("curve: {} tunings {}..{} Hz -> {}", r.curve.len(), search.0, search.1, out.display());
-    println!("optimum: {:.4} Hz, max level {:.2} dB over {}:{} Hz (at {:.4} Hz, {point}.{axis})", r.optimum_hz, r.optimum.level_db, band.0, band.1, r.optimum.f_hz);
+    println!(
+        "curve: {} tunings {}..{} Hz -> {}",
+        r.curve.len(),
+        search.0,
+        search.1,
+        out.display()
+    );
+    println!(
+        "optimum: {:.4} Hz, max level {:.2} dB over {}:{} Hz (at {:.4} Hz, {point}.{axis})",
+        r.optimum_hz, r.optimum.level_db, band.0, band.1, r.optimum.f_hz
+    );
     if let Some(p) = &a.plot {
         let plot = Plot {
-            title: format!("{}: largest level over {}–{} Hz", case.title, band.0, band.1),
+            title: format!(
+                "{}: largest level over {}–{} Hz",
+                case.title, band.0, band.1
+            ),
             x_label: "absorber tuning, Hz".into(),
-            panels: vec![Panel { y_label: format!("max level, {}", case.levels.describe()), series: vec![Series { label: "max level over the band".into(), x: cols[0].clone(), y: cols[1].clone() }] }],
+            panels: vec![Panel {
+                y_label: format!("max level, {}", case.levels.describe()),
+                series: vec![Series {
+                    label: "max level over the band".into(),
+                    x: cols[0].clone(),
+                    y: cols[1].clone(),
+                }],
+            }],
         };
         output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
         println!("plot -> {}", p.display());

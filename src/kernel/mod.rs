@@ -157,7 +157,7 @@ mod tests {
         let f0 = k.fourier(Complex64::new(0.0, 0.0));
         assert!((f0.re - k.integral()).abs() < 1e-15 && f0.im == 0.0);
         // paper's mount kernel: A Γ(0.1) 0.05^(-0.1) = 0.01 · 9.513507698668732 · 1.349282...
-        let expect = 0.01 * 9.513_507_698_668_731 * 0.05f64.powf(-0.1);
+        let expect = 0.01 * 9.513_507_698_668_732 * 0.05f64.powf(-0.1);
         assert!((k.integral() - expect).abs() < 1e-15);
     }
 

@@ -275,7 +275,12 @@ impl FastHistory {
                     }
                 }
                 let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-                let rest = st4.into_remainder().iter_mut().zip(g4.remainder()).zip(a4.remainder()).zip(b4.remainder());
+                let rest = st4
+                    .into_remainder()
+                    .iter_mut()
+                    .zip(g4.remainder())
+                    .zip(a4.remainder())
+                    .zip(b4.remainder());
                 for (((t, g), ca), cb) in rest {
                     *t = g * *t + ca * yn + cb * yo;
                     sum += *t;
@@ -351,23 +356,6 @@ impl FastHistory {
     pub fn is_empty(&self) -> bool {
         self.count == 0
     }
-}
-
-/// Sum with four independent accumulators (lets the compiler vectorise the reduction).
-fn sum4(x: &[f64]) -> f64 {
-    let mut acc = [0.0; 4];
-    let chunks = x.chunks_exact(4);
-    let rest = chunks.remainder();
-    for c in chunks {
-        for i in 0..4 {
-            acc[i] += c[i];
-        }
-    }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for v in rest {
-        s += v;
-    }
-    s
 }
 
 /// The history of one hereditary material, by either method (static dispatch).

@@ -32,7 +32,12 @@ pub struct IntegratorSettings {
 
 impl Default for IntegratorSettings {
     fn default() -> Self {
-        IntegratorSettings { dt: 1e-4, duration: 1.0, history: HistoryMethod::Fast { tolerance: 1e-10 }, every: 10 }
+        IntegratorSettings {
+            dt: 1e-4,
+            duration: 1.0,
+            history: HistoryMethod::Fast { tolerance: 1e-10 },
+            every: 10,
+        }
     }
 }
 
@@ -80,7 +85,9 @@ impl StopReason {
         match self {
             StopReason::Completed => "completed".into(),
             StopReason::Interrupted(why) => format!("interrupted: {why}"),
-            StopReason::BlowUp { t } => format!("numerical blow-up: the state became non-finite at t = {t} s"),
+            StopReason::BlowUp { t } => {
+                format!("numerical blow-up: the state became non-finite at t = {t} s")
+            }
             StopReason::RecordFailed(e) => format!("output failed: {e}"),
         }
     }
@@ -115,11 +122,7 @@ pub struct MemoryTrace {
 
 impl MemoryTrace {
     pub fn rows(&self) -> usize {
-        if self.width == 0 {
-            0
-        } else {
-            self.data.len() / self.width
-        }
+        self.data.len().checked_div(self.width).unwrap_or(0)
     }
     /// Column `c` as a vector.
     pub fn column(&self, c: usize) -> Vec<f64> {
@@ -186,33 +189,55 @@ fn low_rank_factor(k: &DMatrix<f64>) -> DMatrix<f64> {
     let n = k.nrows();
     let eig = ((k + k.transpose()) * 0.5).symmetric_eigen();
     let max = eig.eigenvalues.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let keep: Vec<usize> = (0..n).filter(|&i| eig.eigenvalues[i] > (n as f64) * f64::EPSILON * max).collect();
-    DMatrix::from_fn(n, keep.len(), |r, c| eig.eigenvectors[(r, keep[c])] * eig.eigenvalues[keep[c]].sqrt())
+    let keep: Vec<usize> = (0..n)
+        .filter(|&i| eig.eigenvalues[i] > (n as f64) * f64::EPSILON * max)
+        .collect();
+    DMatrix::from_fn(n, keep.len(), |r, c| {
+        eig.eigenvectors[(r, keep[c])] * eig.eigenvalues[keep[c]].sqrt()
+    })
 }
 
 impl<'m> Integrator<'m> {
-    pub fn new(model: &'m Model, rotor: Rotor, settings: IntegratorSettings) -> Result<Self, IntegratorError> {
+    pub fn new(
+        model: &'m Model,
+        rotor: Rotor,
+        settings: IntegratorSettings,
+    ) -> Result<Self, IntegratorError> {
         let h = settings.dt;
         if !(h.is_finite() && h > 0.0) {
-            return Err(IntegratorError::Settings(format!("dt must be finite and > 0, got {h}")));
+            return Err(IntegratorError::Settings(format!(
+                "dt must be finite and > 0, got {h}"
+            )));
         }
         if !(settings.duration.is_finite() && settings.duration >= 0.0) {
-            return Err(IntegratorError::Settings(format!("duration must be finite and >= 0, got {}", settings.duration)));
+            return Err(IntegratorError::Settings(format!(
+                "duration must be finite and >= 0, got {}",
+                settings.duration
+            )));
         }
         if settings.every == 0 {
             return Err(IntegratorError::Settings("every must be >= 1".into()));
         }
         let n = model.dim();
         let steps = settings.steps();
-        let mut keff = &model.stiffness + &model.mass * (4.0 / (h * h)) + &model.damping * (2.0 / h);
+        let mut keff =
+            &model.stiffness + &model.mass * (4.0 / (h * h)) + &model.damping * (2.0 / h);
         let mut memories = Vec::new();
         for hs in &model.hereditary {
             let l = low_rank_factor(&hs.stiffness);
             let r = l.ncols();
             let history = MaterialHistory::new(&hs.kernel, h, r, settings.history, steps + 1)
-                .map_err(|message| IntegratorError::History { material: hs.material.clone(), message })?;
+                .map_err(|message| IntegratorError::History {
+                    material: hs.material.clone(),
+                    message,
+                })?;
             keff -= &hs.stiffness * history.newest_weight();
-            memories.push(MaterialMemory { l, history, y: DVector::zeros(r), h: DVector::zeros(r) });
+            memories.push(MaterialMemory {
+                l,
+                history,
+                y: DVector::zeros(r),
+                h: DVector::zeros(r),
+            });
         }
         let lu = keff.lu();
         if !lu.is_invertible() {
@@ -223,7 +248,18 @@ impl<'m> Integrator<'m> {
             *slot = model.body_index(d);
         }
         let width = Self::channel_list(model).len();
-        Ok(Integrator { model, rotor, settings, lu, memories, f: DVector::zeros(n), rhs: DVector::zeros(n), tmp: DVector::zeros(n), row: vec![0.0; width], body_index })
+        Ok(Integrator {
+            model,
+            rotor,
+            settings,
+            lu,
+            memories,
+            f: DVector::zeros(n),
+            rhs: DVector::zeros(n),
+            tmp: DVector::zeros(n),
+            row: vec![0.0; width],
+            body_index,
+        })
     }
 
     /// The channels of a written row, in order (SPEC §6 layout).
@@ -232,27 +268,50 @@ impl<'m> Integrator<'m> {
     }
 
     fn channel_list(model: &Model) -> Vec<TraceChannel> {
-        let ch = |path: String, units: &str, long: String| TraceChannel { csv_name: path.replace('/', "."), path, units: units.into(), long_name: long };
+        let ch = |path: String, units: &str, long: String| TraceChannel {
+            csv_name: path.replace('/', "."),
+            path,
+            units: units.into(),
+            long_name: long,
+        };
         let mut c = vec![
             ch("time".into(), "s", "time".into()),
             ch("rotor/speed_hz".into(), "Hz", "rotor speed".into()),
             ch("rotor/phase_rad".into(), "rad", "rotor phase".into()),
         ];
-        for (kind, lin, ang) in [("displacement", "m", "rad"), ("velocity", "m s-1", "rad s-1"), ("acceleration", "m s-2", "rad s-2")] {
+        for (kind, lin, ang) in [
+            ("displacement", "m", "rad"),
+            ("velocity", "m s-1", "rad s-1"),
+            ("acceleration", "m s-2", "rad s-2"),
+        ] {
             for (d, name) in BODY_DOFS.iter().enumerate() {
-                c.push(ch(format!("body/{kind}/{name}"), if d < 3 { lin } else { ang }, format!("body {kind} {name}")));
+                c.push(ch(
+                    format!("body/{kind}/{name}"),
+                    if d < 3 { lin } else { ang },
+                    format!("body {kind} {name}"),
+                ));
             }
         }
         for (i, coord) in model.coordinates.iter().enumerate() {
             if let Coordinate::AbsorberMass { .. } = coord {
-                let (abs, k) = model.names[i].rsplit_once('.').expect("absorber coordinate names are <absorber>.<k>");
-                c.push(ch(format!("absorbers/{abs}/{k}/displacement"), "m", format!("absorber {abs} mass {k} displacement along its axis")));
+                let (abs, k) = model.names[i]
+                    .rsplit_once('.')
+                    .expect("absorber coordinate names are <absorber>.<k>");
+                c.push(ch(
+                    format!("absorbers/{abs}/{k}/displacement"),
+                    "m",
+                    format!("absorber {abs} mass {k} displacement along its axis"),
+                ));
             }
         }
         for o in &model.observers {
             for (kind, units) in [("displacement", "m"), ("acceleration", "m s-2")] {
                 for ax in ["x", "y", "z"] {
-                    c.push(ch(format!("observe/{}/{kind}/{ax}", o.name), units, format!("point {} {kind} along {ax}", o.name)));
+                    c.push(ch(
+                        format!("observe/{}/{kind}/{ax}", o.name),
+                        units,
+                        format!("point {} {kind} along {ax}", o.name),
+                    ));
                 }
             }
         }
@@ -268,12 +327,24 @@ impl<'m> Integrator<'m> {
     pub fn initial_state(&mut self) -> State {
         let n = self.model.dim();
         rotor::loads_into(self.model, &self.rotor, 0.0, self.f.as_mut_slice());
-        let a = self.model.mass.clone().cholesky().map(|c| c.solve(&self.f)).unwrap_or_else(|| DVector::zeros(n));
+        let a = self
+            .model
+            .mass
+            .clone()
+            .cholesky()
+            .map(|c| c.solve(&self.f))
+            .unwrap_or_else(|| DVector::zeros(n));
         for m in &mut self.memories {
             m.y.fill(0.0);
             m.history.push(m.y.as_slice());
         }
-        State { step: 0, t: 0.0, q: DVector::zeros(n), v: DVector::zeros(n), a }
+        State {
+            step: 0,
+            t: 0.0,
+            q: DVector::zeros(n),
+            v: DVector::zeros(n),
+            a,
+        }
     }
 
     /// Advance one step in place. Returns false if the new state is not finite.
@@ -369,7 +440,7 @@ impl<'m> Integrator<'m> {
                 stop = StopReason::BlowUp { t: s.t };
                 break;
             }
-            if s.step % every == 0 || s.step == steps {
+            if s.step.is_multiple_of(every) || s.step == steps {
                 let row = self.fill_row(&s);
                 if let Err(e) = observer.record(row) {
                     stop = StopReason::RecordFailed(e);
@@ -377,8 +448,14 @@ impl<'m> Integrator<'m> {
                 }
                 rows += 1;
             }
-            if s.step % 1024 == 0 {
-                let p = Progress { t: s.t, duration: self.settings.duration, step: s.step, steps, speed_hz: rotor::speed_hz(&self.rotor, s.t) };
+            if s.step.is_multiple_of(1024) {
+                let p = Progress {
+                    t: s.t,
+                    duration: self.settings.duration,
+                    step: s.step,
+                    steps,
+                    speed_hz: rotor::speed_hz(&self.rotor, s.t),
+                };
                 if let Some(why) = observer.progress(&p) {
                     stop = StopReason::Interrupted(why);
                 }
@@ -390,7 +467,11 @@ impl<'m> Integrator<'m> {
             rows_written: rows,
             final_state: s,
             history_terms: self.memories.iter().map(|m| m.history.terms()).collect(),
-            kernel_error: self.memories.iter().map(|m| m.history.kernel_error()).collect(),
+            kernel_error: self
+                .memories
+                .iter()
+                .map(|m| m.history.kernel_error())
+                .collect(),
         }
     }
 }

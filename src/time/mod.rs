@@ -6,10 +6,17 @@ pub mod integrator;
 pub mod rotor;
 
 pub use history::HistoryMethod;
-pub use integrator::{Integrator, IntegratorError, IntegratorSettings, MemoryTrace, Progress, Solution, State, StepObserver, StopReason, TraceChannel};
+pub use integrator::{
+    Integrator, IntegratorError, IntegratorSettings, MemoryTrace, Progress, Solution, State,
+    StepObserver, StopReason, TraceChannel,
+};
 
 /// Run a model with the given settings, keeping every written row in memory.
-pub fn simulate_in_memory(model: &crate::model::Model, rotor: crate::model::Rotor, settings: IntegratorSettings) -> Result<(Vec<TraceChannel>, MemoryTrace, Solution), IntegratorError> {
+pub fn simulate_in_memory(
+    model: &crate::model::Model,
+    rotor: crate::model::Rotor,
+    settings: IntegratorSettings,
+) -> Result<(Vec<TraceChannel>, MemoryTrace, Solution), IntegratorError> {
     let integ = Integrator::new(model, rotor, settings)?;
     let channels = integ.channels();
     let mut trace = MemoryTrace::default();

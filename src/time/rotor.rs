@@ -14,7 +14,11 @@ use crate::model::{LoadShape, Model, Rotor};
 pub fn speed_hz(rotor: &Rotor, t: f64) -> f64 {
     match *rotor {
         Rotor::Constant { speed_hz } => speed_hz,
-        Rotor::RunUp { from_hz, to_hz, duration_s } => {
+        Rotor::RunUp {
+            from_hz,
+            to_hz,
+            duration_s,
+        } => {
             if t >= duration_s {
                 to_hz
             } else {
@@ -28,7 +32,11 @@ pub fn speed_hz(rotor: &Rotor, t: f64) -> f64 {
 pub fn phase(rotor: &Rotor, t: f64) -> f64 {
     match *rotor {
         Rotor::Constant { speed_hz } => 2.0 * PI * speed_hz * t,
-        Rotor::RunUp { from_hz, to_hz, duration_s } => {
+        Rotor::RunUp {
+            from_hz,
+            to_hz,
+            duration_s,
+        } => {
             let tr = t.min(duration_s);
             let ramp = 2.0 * PI * (from_hz * tr + 0.5 * (to_hz - from_hz) * tr * tr / duration_s);
             ramp + 2.0 * PI * to_hz * (t - tr)
@@ -50,7 +58,11 @@ pub fn loads_into(model: &Model, rotor: &Rotor, t: f64, out: &mut [f64]) {
                     *o += s * v;
                 }
             }
-            LoadShape::Unbalance { v1, v2, mass_radius } => {
+            LoadShape::Unbalance {
+                v1,
+                v2,
+                mass_radius,
+            } => {
                 let w = 2.0 * PI * l.order as f64 * f;
                 let u = mass_radius * w * w;
                 let (c, s) = (u * arg.cos(), u * arg.sin());
@@ -68,7 +80,11 @@ mod tests {
 
     #[test]
     fn run_up_phase_is_the_integral_of_the_speed() {
-        let r = Rotor::RunUp { from_hz: 46.0, to_hz: 53.0, duration_s: 30.0 };
+        let r = Rotor::RunUp {
+            from_hz: 46.0,
+            to_hz: 53.0,
+            duration_s: 30.0,
+        };
         // closed form at the end of the ramp: 2π (46·30 + 7·30/2) = 2π·1485
         assert!((phase(&r, 30.0) - 2.0 * PI * 1485.0).abs() < 1e-9);
         assert!((phase(&r, 40.0) - 2.0 * PI * (1485.0 + 530.0)).abs() < 1e-9);
@@ -76,14 +92,23 @@ mod tests {
         for &t in &[0.5, 7.3, 29.0, 35.0] {
             let h = 1e-5;
             let d = (phase(&r, t + h) - phase(&r, t - h)) / (2.0 * h);
-            assert!((d - 2.0 * PI * speed_hz(&r, t)).abs() < 1e-5, "t = {t}: Φ' = {d}");
+            assert!(
+                (d - 2.0 * PI * speed_hz(&r, t)).abs() < 1e-5,
+                "t = {t}: Φ' = {d}"
+            );
         }
         // composite Simpson of 2π f(t) on [0, 12] equals the closed form (f is linear: exact)
         let n = 1000;
         let h = 12.0 / n as f64;
         let mut s = 0.0;
         for i in 0..=n {
-            let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
             s += w * 2.0 * PI * speed_hz(&r, i as f64 * h);
         }
         assert!((s * h / 3.0 - phase(&r, 12.0)).abs() < 1e-9 * phase(&r, 12.0));
