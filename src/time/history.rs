@@ -27,7 +27,7 @@
 //!   is at most `tol ∫_δ^t R |y|`.
 //!   The window is [`DEFAULT_WINDOW`] = 32 steps: the local sum then costs about as much as the
 //!   ≈ 60–75 exponentials, and a longer window saves only ~2 terms per doubling. Memory is
-//!   `(n0 + 1) r` values for the ring buffer plus `3K + K r` for the K exponentials, all
+//!   `2 (n0 + 1) r` values for the (mirrored) ring buffer plus `3K + K r` for the K exponentials, all
 //!   allocated at construction; `push` and `integral_without_newest` never allocate.
 //!   The fit horizon is `T = (horizon_steps + 1) h`; beyond it the tail accuracy is not
 //!   guaranteed (the merged slowest exponential drifts as `(λ_c s)²`).
@@ -163,10 +163,14 @@ pub struct FastHistory {
     /// `a_j`, `b_j`, `j < n0`.
     a: Vec<f64>,
     b: Vec<f64>,
-    /// `L_j = a_j + b_{j−1}` (1 ≤ j < n0), `L_{n0} = b_{n0−1}` (index j; entry 0 unused).
-    local: Vec<f64>,
-    /// Ring buffer of the last `n0 + 1` values, `y_m` in slot `m mod (n0+1)`.
+    /// Mirrored ring of the last `n0 + 1` values, coordinate-major: `y_m[d]` is stored at
+    /// `d·2c + (m mod c)` and again at `d·2c + (m mod c) + c` (c = n0 + 1), so the window is
+    /// always one contiguous slice per coordinate.
     ring: Vec<f64>,
+    /// Window weights in slice order: `local_rev[i] = local[n0 − i]`.
+    local_rev: Vec<f64>,
+    /// Use the AVX2 + FMA kernels (detected once at construction).
+    simd: bool,
     terms: usize,
     decay: Vec<f64>,
     ca: Vec<f64>,
@@ -212,6 +216,7 @@ impl FastHistory {
             .chain((1..n0).map(|j| w.a[j] + w.b[j - 1]))
             .collect();
         local.push(w.b[n0 - 1]);
+        let local_rev: Vec<f64> = (0..n0).map(|i| local[n0 - i]).collect();
         let delta = n0 as f64 * h;
         let t_max = ((horizon_steps + 1) as f64 * h).max(2.0 * delta);
         let soe = ExponentialSum::fit(kernel, delta, t_max, tolerance)?;
@@ -230,8 +235,9 @@ impl FastHistory {
             n0,
             a: w.a,
             b: w.b,
-            local,
-            ring: vec![0.0; (n0 + 1) * dim],
+            ring: vec![0.0; 2 * (n0 + 1) * dim],
+            local_rev,
+            simd: simd_available(),
             terms,
             decay,
             ca,
@@ -243,49 +249,30 @@ impl FastHistory {
         })
     }
 
-    fn slot(&self, m: usize) -> &[f64] {
-        let s = m % (self.n0 + 1);
-        &self.ring[s * self.dim..(s + 1) * self.dim]
+    /// `y_m[d]` (m within the last n0 + 1 values).
+    fn value(&self, m: usize, d: usize) -> f64 {
+        let c = self.n0 + 1;
+        self.ring[d * 2 * c + m % c]
     }
 
     /// Append `y_n`, updating the exponential tail if an interval left the window.
     pub fn push(&mut self, y: &[f64]) {
         assert_eq!(y.len(), self.dim);
         let n = self.count;
-        let s = n % (self.n0 + 1);
-        self.ring[s * self.dim..(s + 1) * self.dim].copy_from_slice(y);
+        let c = self.n0 + 1;
+        let s = n % c;
+        for (d, v) in y.iter().enumerate() {
+            self.ring[d * 2 * c + s] = *v;
+            self.ring[d * 2 * c + s + c] = *v;
+        }
         self.count += 1;
         if n >= self.n0 {
-            let (dim, kt, cap) = (self.dim, self.terms, self.n0 + 1);
-            let newer = ((n + 1 - self.n0) % cap) * dim;
-            let older = ((n - self.n0) % cap) * dim;
-            for d in 0..dim {
-                let (yn, yo) = (self.ring[newer + d], self.ring[older + d]);
+            let kt = self.terms;
+            for d in 0..self.dim {
+                let (yn, yo) = (self.value(n + 1 - self.n0, d), self.value(n - self.n0, d));
                 let st = &mut self.state[d * kt..(d + 1) * kt];
-                // update and sum in one pass, four independent accumulators
-                let mut acc = [0.0f64; 4];
-                let mut st4 = st.chunks_exact_mut(4);
-                let mut g4 = self.decay.chunks_exact(4);
-                let mut a4 = self.ca.chunks_exact(4);
-                let mut b4 = self.cb.chunks_exact(4);
-                for (((t, g), ca), cb) in (&mut st4).zip(&mut g4).zip(&mut a4).zip(&mut b4) {
-                    for i in 0..4 {
-                        t[i] = g[i] * t[i] + ca[i] * yn + cb[i] * yo;
-                        acc[i] += t[i];
-                    }
-                }
-                let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-                let rest = st4
-                    .into_remainder()
-                    .iter_mut()
-                    .zip(g4.remainder())
-                    .zip(a4.remainder())
-                    .zip(b4.remainder());
-                for (((t, g), ca), cb) in rest {
-                    *t = g * *t + ca * yn + cb * yo;
-                    sum += *t;
-                }
-                self.tail_sum[d] = sum;
+                self.tail_sum[d] =
+                    tail_update(self.simd, st, &self.decay, &self.ca, &self.cb, yn, yo);
             }
         }
     }
@@ -300,30 +287,22 @@ impl FastHistory {
         let n = self.count - 1;
         if n < self.n0 {
             // start-up: all intervals local, y_0 carries the end weight b_n
-            for j in 1..=n {
-                let w = self.a[j] + self.b[j - 1];
-                for (o, v) in out.iter_mut().zip(self.slot(n + 1 - j)) {
-                    *o += w * v;
+            for (d, o) in out.iter_mut().enumerate() {
+                let mut acc = self.b[n] * self.value(0, d);
+                for j in 1..=n {
+                    acc += (self.a[j] + self.b[j - 1]) * self.value(n + 1 - j, d);
                 }
-            }
-            let w = self.b[n];
-            for (o, v) in out.iter_mut().zip(self.slot(0)) {
-                *o += w * v;
+                *o = acc;
             }
             return;
         }
-        // walk the ring backwards from y_n without a modulo per entry
-        let (dim, cap) = (self.dim, self.n0 + 1);
-        let mut slot = n % cap;
-        for &w in &self.local[1..=self.n0] {
-            let v = &self.ring[slot * dim..(slot + 1) * dim];
-            for (o, v) in out.iter_mut().zip(v) {
-                *o += w * v;
-            }
-            slot = if slot == 0 { cap - 1 } else { slot - 1 };
-        }
-        for (o, t) in out.iter_mut().zip(&self.tail_sum) {
-            *o += t;
+        // y_{n+1−n0} … y_n are contiguous in the upper copy, ending at (n mod c) + c
+        let c = self.n0 + 1;
+        let start = n % c + c + 1 - self.n0;
+        for (d, o) in out.iter_mut().enumerate() {
+            let base = d * 2 * c + start;
+            *o = dot(self.simd, &self.local_rev, &self.ring[base..base + self.n0])
+                + self.tail_sum[d];
         }
     }
 
@@ -462,4 +441,120 @@ mod tests {
         let (a, b) = linear_exponential_integrals(z);
         assert!((a - (0.5 - z / 6.0)).abs() < 1e-17 && (b - (0.5 - z / 3.0)).abs() < 1e-17);
     }
+}
+
+/// Whether the AVX2 + FMA kernels can run on this processor.
+fn simd_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// `t_k ← g_k t_k + ca_k yn + cb_k yo` for every term, returning `Σ_k t_k`: an elementwise
+/// pass (vectorises fully) and a sum with eight independent accumulators. `FMA` selects fused
+/// multiply-adds.
+#[inline(always)]
+fn tail_update_body<const FMA: bool>(
+    st: &mut [f64],
+    g: &[f64],
+    ca: &[f64],
+    cb: &[f64],
+    yn: f64,
+    yo: f64,
+) -> f64 {
+    let n = st.len();
+    let (g, ca, cb) = (&g[..n], &ca[..n], &cb[..n]);
+    for k in 0..n {
+        st[k] = if FMA {
+            g[k].mul_add(st[k], ca[k].mul_add(yn, cb[k] * yo))
+        } else {
+            g[k] * st[k] + ca[k] * yn + cb[k] * yo
+        };
+    }
+    sum8(st)
+}
+
+/// Sum with eight independent accumulators (two AVX registers, vertical adds only).
+#[inline(always)]
+fn sum8(x: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let c8 = x.chunks_exact(8);
+    let rest = c8.remainder();
+    for c in c8 {
+        for i in 0..8 {
+            acc[i] += c[i];
+        }
+    }
+    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    for v in rest {
+        s += v;
+    }
+    s
+}
+
+/// `Σ w_i x_i` with eight accumulators.
+#[inline(always)]
+fn dot_body<const FMA: bool>(w: &[f64], x: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let (w8, x8) = (w.chunks_exact(8), x.chunks_exact(8));
+    let (wr, xr) = (w8.remainder(), x8.remainder());
+    for (w, x) in w8.zip(x8) {
+        for i in 0..8 {
+            acc[i] = if FMA {
+                w[i].mul_add(x[i], acc[i])
+            } else {
+                acc[i] + w[i] * x[i]
+            };
+        }
+    }
+    let mut sum = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    for (w, x) in wr.iter().zip(xr) {
+        sum += w * x;
+    }
+    sum
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn tail_update_avx2(st: &mut [f64], g: &[f64], ca: &[f64], cb: &[f64], yn: f64, yo: f64) -> f64 {
+    tail_update_body::<true>(st, g, ca, cb, yn, yo)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn dot_avx2(w: &[f64], x: &[f64]) -> f64 {
+    dot_body::<true>(w, x)
+}
+
+fn tail_update(
+    simd: bool,
+    st: &mut [f64],
+    g: &[f64],
+    ca: &[f64],
+    cb: &[f64],
+    yn: f64,
+    yo: f64,
+) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if simd {
+        // SAFETY: `simd` is true only when AVX2 and FMA were detected at run time.
+        return unsafe { tail_update_avx2(st, g, ca, cb, yn, yo) };
+    }
+    let _ = simd;
+    tail_update_body::<false>(st, g, ca, cb, yn, yo)
+}
+
+fn dot(simd: bool, w: &[f64], x: &[f64]) -> f64 {
+    #[cfg(target_arch = "x86_64")]
+    if simd {
+        // SAFETY: as in `tail_update`.
+        return unsafe { dot_avx2(w, x) };
+    }
+    let _ = simd;
+    dot_body::<false>(w, x)
 }

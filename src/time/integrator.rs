@@ -9,6 +9,9 @@
 //!   ([`super::history`]); `W_0` goes into the effective stiffness
 //!   `K_eff = K − Σ_m W_0^m K_m + 4M/h² + 2C/h`, LU-factorised once;
 //!   `K_eff q_{n+1} = f_{n+1} + Σ_m L_m H^m_{n+1} + M(4q_n/h² + 4v_n/h + a_n) + C(2q_n/h + v_n)`.
+//!   With `f = Σ_i c_i(t) V_i` (load shapes times rotor-dependent coefficients) the whole
+//!   right-hand side and the solve are one precomputed product
+//!   `q_{n+1} = K_eff⁻¹ [4M/h² + 2C/h, 4M/h + C, M, L_1 … L_m, V_1 …] [q_n; v_n; a_n; H; c]`.
 //! * Initial acceleration `a_0 = M⁻¹ f(0)`.
 //!
 //! The step works in place on buffers sized once ([`Integrator::new`]); outputs go to a
@@ -19,6 +22,9 @@ use nalgebra::{DMatrix, DVector};
 use super::history::{HistoryMethod, MaterialHistory};
 use super::rotor;
 use crate::model::{Coordinate, Model, Rotor, BODY_DOFS};
+
+/// Column padding of the fused update for small models (fixed-length inner loops vectorise).
+const PAD: usize = 16;
 
 /// Integration parameters (defaults: dt 1e−4 s, fast history at 1e−10, every 10th step).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -154,9 +160,12 @@ pub struct Solution {
 struct MaterialMemory {
     /// n × r with `K_m = L Lᵀ`.
     l: DMatrix<f64>,
+    /// `Lᵀ`, r × n column-major.
+    lt: Vec<f64>,
     history: MaterialHistory,
-    y: DVector<f64>,
-    h: DVector<f64>,
+    y: Vec<f64>,
+    /// Offset of this material's `H` in the update input.
+    offset: usize,
 }
 
 /// Problem-derived constants and scratch buffers for stepping.
@@ -164,11 +173,20 @@ pub struct Integrator<'m> {
     model: &'m Model,
     rotor: Rotor,
     settings: IntegratorSettings,
-    lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    /// `U = K_eff⁻¹ [4M/h² + 2C/h, 4M/h + C, M, L_1, …, L_m, V_1, …]`, column-major n × cols:
+    /// `q_{n+1} = U [q_n; v_n; a_n; H_1; …; c_1(t); …]` with the load coefficients `c_i`.
+    update: Vec<f64>,
+    /// Use the AVX2 + FMA product (detected once).
+    simd: bool,
+    /// Rows per stored column of `update` (`PAD` for models of up to `PAD` coordinates).
+    stride: usize,
+    /// The input vector of `update`.
+    input: Vec<f64>,
+    /// Offset of the load coefficients in `input`.
+    load_offset: usize,
+    q_new: Vec<f64>,
     memories: Vec<MaterialMemory>,
     f: DVector<f64>,
-    rhs: DVector<f64>,
-    tmp: DVector<f64>,
     row: Vec<f64>,
     body_index: [Option<usize>; 6],
 }
@@ -232,17 +250,48 @@ impl<'m> Integrator<'m> {
                     message,
                 })?;
             keff -= &hs.stiffness * history.newest_weight();
+            let lt: Vec<f64> = l.transpose().iter().copied().collect();
             memories.push(MaterialMemory {
                 l,
+                lt,
                 history,
-                y: DVector::zeros(r),
-                h: DVector::zeros(r),
+                y: vec![0.0; r],
+                offset: 0,
             });
         }
-        let lu = keff.lu();
-        if !lu.is_invertible() {
+        // K_eff is dominated by 4M/h² (condition ≈ 1 + K h²/4M), so its explicit inverse is
+        // as accurate as a factorisation and lets one fused product do the whole step.
+        let g = keff.try_inverse().ok_or(IntegratorError::Singular)?;
+        if g.iter().any(|x| !x.is_finite()) {
             return Err(IntegratorError::Singular);
         }
+        let shapes = rotor::load_vectors(model);
+        let mut blocks: Vec<DMatrix<f64>> = vec![
+            &g * (&model.mass * (4.0 / (h * h)) + &model.damping * (2.0 / h)),
+            &g * (&model.mass * (4.0 / h) + &model.damping),
+            &g * &model.mass,
+        ];
+        let mut offset = 3 * n;
+        for m in &mut memories {
+            m.offset = offset;
+            offset += m.l.ncols();
+            blocks.push(&g * &m.l);
+        }
+        let load_offset = offset;
+        for v in &shapes {
+            let gv = &g * *v;
+            blocks.push(DMatrix::from_column_slice(n, 1, gv.as_slice()));
+        }
+        // columns padded with zeros to PAD rows when the model is small enough
+        let stride = if n <= PAD { PAD } else { n };
+        let mut update = Vec::new();
+        for b in &blocks {
+            for c in 0..b.ncols() {
+                update.extend(b.column(c).iter());
+                update.extend(std::iter::repeat_n(0.0, stride - n));
+            }
+        }
+        let cols = update.len() / stride;
         let mut body_index = [None; 6];
         for (d, slot) in body_index.iter_mut().enumerate() {
             *slot = model.body_index(d);
@@ -252,11 +301,14 @@ impl<'m> Integrator<'m> {
             model,
             rotor,
             settings,
-            lu,
+            update,
+            simd: simd_available(),
+            stride,
+            input: vec![0.0; cols],
+            load_offset,
+            q_new: vec![0.0; n],
             memories,
             f: DVector::zeros(n),
-            rhs: DVector::zeros(n),
-            tmp: DVector::zeros(n),
             row: vec![0.0; width],
             body_index,
         })
@@ -336,7 +388,7 @@ impl<'m> Integrator<'m> {
             .unwrap_or_else(|| DVector::zeros(n));
         for m in &mut self.memories {
             m.y.fill(0.0);
-            m.history.push(m.y.as_slice());
+            m.history.push(&m.y);
         }
         State {
             step: 0,
@@ -350,36 +402,57 @@ impl<'m> Integrator<'m> {
     /// Advance one step in place. Returns false if the new state is not finite.
     pub fn step(&mut self, s: &mut State) -> bool {
         let h = self.settings.dt;
+        let n = s.q.len();
         let t1 = (s.step + 1) as f64 * h;
-        rotor::loads_into(self.model, &self.rotor, t1, self.f.as_mut_slice());
-        self.rhs.copy_from(&self.f);
+        let x = &mut self.input;
+        x[..n].copy_from_slice(s.q.as_slice());
+        x[n..2 * n].copy_from_slice(s.v.as_slice());
+        x[2 * n..3 * n].copy_from_slice(s.a.as_slice());
         for m in &mut self.memories {
-            m.history.integral_without_newest(m.h.as_mut_slice());
-            self.rhs.gemv(1.0, &m.l, &m.h, 1.0);
+            let r = m.y.len();
+            m.history
+                .integral_without_newest(&mut x[m.offset..m.offset + r]);
         }
-        // M(4q/h² + 4v/h + a)
-        self.tmp.copy_from(&s.a);
-        self.tmp.axpy(4.0 / (h * h), &s.q, 1.0);
-        self.tmp.axpy(4.0 / h, &s.v, 1.0);
-        self.rhs.gemv(1.0, &self.model.mass, &self.tmp, 1.0);
-        // C(2q/h + v)
-        self.tmp.copy_from(&s.v);
-        self.tmp.axpy(2.0 / h, &s.q, 1.0);
-        self.rhs.gemv(1.0, &self.model.damping, &self.tmp, 1.0);
-        self.lu.solve_mut(&mut self.rhs);
+        rotor::load_coefficients(self.model, &self.rotor, t1, &mut x[self.load_offset..]);
+        // q_{n+1} = U x: column-major axpy sweep over columns padded to `stride` rows, four
+        // interleaved partial sums so consecutive columns do not wait on each other
+        let stride = self.stride;
+        let qn = &mut self.q_new;
+        if stride == PAD {
+            let out = padded_product(self.simd, &self.update, x);
+            qn.copy_from_slice(&out[..n]);
+        } else {
+            qn.fill(0.0);
+            for (col, xj) in self.update.chunks_exact(stride).zip(x.iter()) {
+                for (o, c) in qn.iter_mut().zip(col) {
+                    *o += c * xj;
+                }
+            }
+        }
         // a_{n+1} = 4/h² (q_{n+1} − q_n) − 4/h v_n − a_n ; v_{n+1} = v_n + h/2 (a_n + a_{n+1})
         let mut finite = true;
-        for i in 0..s.q.len() {
-            let qn = self.rhs[i];
-            let an = 4.0 / (h * h) * (qn - s.q[i]) - 4.0 / h * s.v[i] - s.a[i];
-            s.v[i] += 0.5 * h * (s.a[i] + an);
-            s.a[i] = an;
-            s.q[i] = qn;
-            finite &= qn.is_finite() && an.is_finite();
+        for (((q, v), a), &q1) in
+            s.q.iter_mut()
+                .zip(s.v.iter_mut())
+                .zip(s.a.iter_mut())
+                .zip(qn.iter())
+        {
+            let an = 4.0 / (h * h) * (q1 - *q) - 4.0 / h * *v - *a;
+            *v += 0.5 * h * (*a + an);
+            *a = an;
+            *q = q1;
+            finite &= q1.is_finite() && an.is_finite();
         }
         for m in &mut self.memories {
-            m.y.gemv_tr(1.0, &m.l, &s.q, 0.0);
-            m.history.push(m.y.as_slice());
+            // y = Lᵀ q as an axpy sweep over the columns of Lᵀ (r × n, column-major)
+            let r = m.y.len();
+            m.y.fill(0.0);
+            for (col, qi) in m.lt.chunks_exact(r).zip(s.q.iter()) {
+                for (y, c) in m.y.iter_mut().zip(col) {
+                    *y += c * qi;
+                }
+            }
+            m.history.push(&m.y);
         }
         s.step += 1;
         s.t = t1;
@@ -474,4 +547,53 @@ impl<'m> Integrator<'m> {
                 .collect(),
         }
     }
+}
+
+/// Whether the AVX2 + FMA kernels can run on this processor.
+fn simd_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
+/// `U x` for columns of `PAD` rows, with four interleaved partial sums.
+#[inline(always)]
+fn padded_product_body<const FMA: bool>(update: &[f64], x: &[f64]) -> [f64; PAD] {
+    let mut acc = [[0.0f64; PAD]; 4];
+    for (j, (col, xj)) in update.chunks_exact(PAD).zip(x.iter()).enumerate() {
+        let a = &mut acc[j & 3];
+        for i in 0..PAD {
+            a[i] = if FMA {
+                col[i].mul_add(*xj, a[i])
+            } else {
+                a[i] + col[i] * xj
+            };
+        }
+    }
+    let mut out = [0.0; PAD];
+    for i in 0..PAD {
+        out[i] = (acc[0][i] + acc[1][i]) + (acc[2][i] + acc[3][i]);
+    }
+    out
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn padded_product_avx2(update: &[f64], x: &[f64]) -> [f64; PAD] {
+    padded_product_body::<true>(update, x)
+}
+
+fn padded_product(simd: bool, update: &[f64], x: &[f64]) -> [f64; PAD] {
+    #[cfg(target_arch = "x86_64")]
+    if simd {
+        // SAFETY: `simd` is true only when AVX2 and FMA were detected at run time.
+        return unsafe { padded_product_avx2(update, x) };
+    }
+    let _ = simd;
+    padded_product_body::<false>(update, x)
 }

@@ -44,32 +44,55 @@ pub fn phase(rotor: &Rotor, t: f64) -> f64 {
     }
 }
 
-/// `f(t)` of all loads (every order), written into `out`.
-pub fn loads_into(model: &Model, rotor: &Rotor, t: f64, out: &mut [f64]) {
-    out.iter_mut().for_each(|x| *x = 0.0);
+/// The load shape vectors `V_i`, in the order of [`load_coefficients`]: one per harmonic
+/// load, two (`v1`, `v2`) per unbalance.
+pub fn load_vectors(model: &Model) -> Vec<&nalgebra::DVector<f64>> {
+    let mut v = Vec::new();
+    for l in &model.loads {
+        match &l.shape {
+            LoadShape::Harmonic { vector, .. } => v.push(vector),
+            LoadShape::Unbalance { v1, v2, .. } => {
+                v.push(v1);
+                v.push(v2);
+            }
+        }
+    }
+    v
+}
+
+/// The coefficients `c_i(t)` with `f(t) = Σ_i c_i V_i` ([`load_vectors`]), written into `out`.
+pub fn load_coefficients(model: &Model, rotor: &Rotor, t: f64, out: &mut [f64]) {
     let phi = phase(rotor, t);
     let f = speed_hz(rotor, t);
+    let mut i = 0;
     for l in &model.loads {
         let arg = l.order as f64 * phi + l.phase_rad;
         match &l.shape {
-            LoadShape::Harmonic { vector, amplitude } => {
-                let s = amplitude * arg.sin();
-                for (o, v) in out.iter_mut().zip(vector.iter()) {
-                    *o += s * v;
-                }
+            LoadShape::Harmonic { amplitude, .. } => {
+                out[i] = amplitude * arg.sin();
+                i += 1;
             }
-            LoadShape::Unbalance {
-                v1,
-                v2,
-                mass_radius,
-            } => {
+            LoadShape::Unbalance { mass_radius, .. } => {
                 let w = 2.0 * PI * l.order as f64 * f;
                 let u = mass_radius * w * w;
-                let (c, s) = (u * arg.cos(), u * arg.sin());
-                for ((o, a), b) in out.iter_mut().zip(v1.iter()).zip(v2.iter()) {
-                    *o += c * a + s * b;
-                }
+                let (sn, cs) = arg.sin_cos();
+                out[i] = u * cs;
+                out[i + 1] = u * sn;
+                i += 2;
             }
+        }
+    }
+}
+
+/// `f(t) = Σ_i c_i(t) V_i` of all loads (every order), written into `out`.
+pub fn loads_into(model: &Model, rotor: &Rotor, t: f64, out: &mut [f64]) {
+    let vectors = load_vectors(model);
+    let mut c = vec![0.0; vectors.len()];
+    load_coefficients(model, rotor, t, &mut c);
+    out.iter_mut().for_each(|x| *x = 0.0);
+    for (ci, v) in c.iter().zip(vectors) {
+        for (o, x) in out.iter_mut().zip(v.iter()) {
+            *o += ci * x;
         }
     }
 }
