@@ -13,10 +13,10 @@ pub struct Args {
     /// The case file.
     pub case: PathBuf,
     /// Lowest excitation frequency, Hz (default: the case's [response] from_hz).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub from: Option<f64>,
     /// Highest excitation frequency, Hz.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub to: Option<f64>,
     /// Number of grid points (from..to inclusive).
     #[arg(long)]

@@ -23,22 +23,22 @@ use crate::time::{
 pub struct Args {
     pub case: PathBuf,
     /// Time step, s (default: the case's [time] dt).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
     /// Simulated duration, s.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// History evaluation: fast (sum of exponentials) or direct (full sum).
     #[arg(long, value_parser = ["fast", "direct"])]
     pub history: Option<String>,
     /// Relative kernel tolerance of the fast history.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub tolerance: Option<f64>,
     /// Write every N-th step.
     #[arg(long)]
     pub every: Option<usize>,
     /// Run at this constant rotor speed (Hz) instead of the case's programme.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub speed: Option<f64>,
     /// Output: .h5 (default out/<case-stem>.h5) or .csv (short runs).
     #[arg(short = 'o', long = "output")]

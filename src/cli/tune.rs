@@ -112,9 +112,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         search.1,
         out.display()
     );
+    // exactly the SPEC §6 line (scripts parse it); the worst point goes on its own line
     println!(
-        "optimum: {:.4} Hz, max level {:.2} dB over {}:{} Hz (at {:.4} Hz, {point}.{axis})",
-        r.optimum_hz, r.optimum.level_db, band.0, band.1, r.optimum.f_hz
+        "optimum: {:.4} Hz, max level {:.2} dB over {}:{}",
+        r.optimum_hz, r.optimum.level_db, band.0, band.1
+    );
+    println!(
+        "  largest level at the optimum: {point}.{axis} at {:.4} Hz",
+        r.optimum.f_hz
     );
     if let Some(p) = &a.plot {
         let plot = Plot {
