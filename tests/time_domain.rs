@@ -423,22 +423,51 @@ fn fast_history_agrees_with_direct_on_the_paper_case_for_alpha_from_005_to_1() {
         let mut case = paper_machine();
         case.rotor = Rotor::Constant { speed_hz: 50.0 };
         for m in &mut case.materials {
-            if let rheodyn::kernel::RelaxationKernel::RzhanitsynKoltunov { alpha: a, .. } = &mut m.kernel {
+            if let rheodyn::kernel::RelaxationKernel::RzhanitsynKoltunov { alpha: a, .. } =
+                &mut m.kernel
+            {
                 *a = alpha;
             }
         }
         let model = Model::build(&case);
         let run = |history| {
-            let (ch, trace, sol) = simulate_in_memory(&model, case.rotor, IntegratorSettings { dt: 1e-4, duration: 1.5, history, every: 5 }).unwrap();
+            let (ch, trace, sol) = simulate_in_memory(
+                &model,
+                case.rotor,
+                IntegratorSettings {
+                    dt: 1e-4,
+                    duration: 1.5,
+                    history,
+                    every: 5,
+                },
+            )
+            .unwrap();
             assert_eq!(sol.stop, rheodyn::time::StopReason::Completed);
-            let cols: Vec<usize> = ch.iter().enumerate().filter(|(_, c)| c.path.contains("displacement")).map(|(i, _)| i).collect();
-            cols.iter().flat_map(|&c| trace.column(c)).collect::<Vec<f64>>()
+            let cols: Vec<usize> = ch
+                .iter()
+                .enumerate()
+                .filter(|(_, c)| c.path.contains("displacement"))
+                .map(|(i, _)| i)
+                .collect();
+            cols.iter()
+                .flat_map(|&c| trace.column(c))
+                .collect::<Vec<f64>>()
         };
         let d = run(HistoryMethod::Direct);
         let f = run(HistoryMethod::Fast { tolerance: 1e-10 });
         let peak = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let diff = d.iter().zip(&f).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        eprintln!("alpha = {alpha}: max |fast − direct| / peak = {:.2e}", diff / peak);
-        assert!(diff <= 1e-9 * peak, "alpha = {alpha}: fast and direct differ by {:e} of the peak", diff / peak);
+        let diff = d
+            .iter()
+            .zip(&f)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        eprintln!(
+            "alpha = {alpha}: max |fast − direct| / peak = {:.2e}",
+            diff / peak
+        );
+        assert!(
+            diff <= 1e-9 * peak,
+            "alpha = {alpha}: fast and direct differ by {:e} of the peak",
+            diff / peak
+        );
     }
 }

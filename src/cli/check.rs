@@ -4,7 +4,8 @@ use std::path::Path;
 
 use super::{load, Failure, EXIT_OK};
 use crate::kernel::RelaxationKernel;
-use crate::model::{Coordinate, ForceKind, Rotor, StageTuning};
+use crate::model::{Coordinate, ForceKind, HistoryChoice, Rotor, StageTuning};
+use crate::time::history::FastHistory;
 
 pub fn run(path: &Path) -> Result<i32, Failure> {
     let (case, model) = load(path)?;
@@ -143,9 +144,28 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
             model.names[d]
         );
     }
+    let history = match case.time.history {
+        HistoryChoice::Fast => "fast",
+        HistoryChoice::Direct => "direct",
+    };
     println!(
-        "time defaults: dt {} s, duration {} s, history {:?}, tolerance {:e}, every {}",
-        case.time.dt, case.time.duration, case.time.history, case.time.tolerance, case.time.every
+        "time defaults: dt {} s, duration {} s, history {history}, tolerance {:e}, every {}",
+        case.time.dt, case.time.duration, case.time.tolerance, case.time.every
     );
+    let steps = (case.time.duration / case.time.dt).round() as usize;
+    for h in &model.hereditary {
+        match FastHistory::new(&h.kernel, case.time.dt, 1, case.time.tolerance, steps + 1) {
+            Ok(f) => println!(
+                "fast history of {}: window {} steps, {} exponentials over {} s, achieved kernel error {:.2e} (tolerance {:e})",
+                h.material,
+                f.window(),
+                f.terms(),
+                case.time.duration,
+                f.kernel_error(),
+                case.time.tolerance
+            ),
+            Err(e) => println!("fast history of {}: cannot be built: {e}", h.material),
+        }
+    }
     Ok(EXIT_OK)
 }

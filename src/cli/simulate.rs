@@ -238,6 +238,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         .collect();
     let terms = integ.history_terms();
 
+    // stop cleanly on Ctrl-C / SIGTERM from here on (before the output exists)
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
     // the run can start: only now is the output created
     let mut sink: Box<dyn ChannelSink> = if ext == "h5" {
         Box::new(Hdf5Sink::create(&out, Some(&case.text)).map_err(|e| Failure::run(e.to_string()))?)
@@ -275,7 +277,6 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     sink.start(&channels, &attrs)
         .map_err(|e| Failure::run(e.to_string()))?;
 
-    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
     let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(steps as u64);
         b.set_style(
