@@ -126,6 +126,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             let qb = solve_response(&m, &freqs, a.order);
             ResponseTable::new(&c, &m, &freqs, &qb, a.order)
         });
+        let loudest = table
+            .columns
+            .iter()
+            .filter(|c| c.name.ends_with(".level_db"))
+            .flat_map(|c| c.values.iter())
+            .copied()
+            .filter(|v| v.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
         let mut panels = Vec::new();
         for ax in ["x", "y", "z"] {
             let mut series = Vec::new();
@@ -154,8 +162,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                     });
                 }
             }
-            // skip an axis that never moves (all levels −∞)
-            if series.iter().any(|s| s.y.iter().any(|v| v.is_finite())) {
+            // skip an axis that never moves: all levels −∞, or only round-off (more than
+            // 200 dB, a factor 1e10 in amplitude, below the loudest level of the table)
+            let top = series
+                .iter()
+                .flat_map(|s| s.y.iter())
+                .copied()
+                .filter(|v| v.is_finite())
+                .fold(f64::NEG_INFINITY, f64::max);
+            if top.is_finite() && top > loudest - 200.0 {
                 panels.push(Panel {
                     y_label: format!("level along {ax}, dB"),
                     series,
