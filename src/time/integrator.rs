@@ -19,7 +19,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::history::{HistoryMethod, MaterialHistory};
+use super::history::{simd_available, HistoryMethod, MaterialHistory};
 use super::rotor;
 use crate::model::{Coordinate, Model, Rotor, BODY_DOFS};
 
@@ -546,18 +546,6 @@ impl<'m> Integrator<'m> {
                 .map(|m| m.history.kernel_error())
                 .collect(),
         }
-    }
-}
-
-/// Whether the AVX2 + FMA kernels can run on this processor.
-fn simd_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
     }
 }
 
