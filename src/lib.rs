@@ -7,6 +7,8 @@
 //! * [`frequency`]: complex-stiffness response, natural frequencies, absorber tuning;
 //! * [`time`]: the step-by-step integrator with direct and fast histories;
 //! * [`output`]: CSV, HDF5 and SVG exporters behind one streaming trait;
+//! * [`steady`]: steady-state harmonic fit of a time history and cross-validation against the
+//!   frequency domain (`rheodyn validate`);
 //! * [`catalogue`]: the reference problems shared by tests and benchmarks.
 
 pub mod catalogue;
@@ -15,4 +17,5 @@ pub mod frequency;
 pub mod kernel;
 pub mod model;
 pub mod output;
+pub mod steady;
 pub mod time;

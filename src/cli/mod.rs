@@ -8,6 +8,7 @@ mod modes;
 mod response;
 mod simulate;
 mod tune;
+mod validate;
 
 use std::path::{Path, PathBuf};
 
@@ -45,6 +46,8 @@ enum Command {
     Simulate(simulate::Args),
     /// Minimax tuning of all absorbers over a speed band.
     Tune(tune::Args),
+    /// Time domain against frequency domain at constant speeds (steady-state fit).
+    Validate(validate::Args),
 }
 
 /// An error at the command-line edge, with its exit status.
@@ -108,6 +111,7 @@ pub fn main() -> i32 {
         Command::Modes(a) => modes::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Tune(a) => tune::run(&a),
+        Command::Validate(a) => validate::run(&a),
     };
     match result {
         Ok(status) => status,

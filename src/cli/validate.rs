@@ -1,0 +1,227 @@
+//! `rheodyn validate CASE [--at F1,F2,…] [--tolerance T] [--dt S]`: time domain against
+//! frequency domain at constant speeds (SPEC §4).
+//!
+//! For each speed: a table of every compared channel and order (fitted time-domain amplitude
+//! and phase, frequency-domain amplitude and phase, error relative to the largest amplitude at
+//! that speed), then a summary line; the last line is exactly `max error <value>`. Exit status
+//! 1 when the largest error is above the tolerance or a transient could not be confirmed to
+//! have died out, 0 otherwise, 2 for bad input.
+//!
+//! Default speeds: the case's constant `speed_hz`; for a run-up its start, middle and end
+//! speeds. The step is chosen per speed from the tolerance (see [`crate::steady`]) unless
+//! `--dt` is given.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use super::{load, Failure, EXIT_DISAGREE, EXIT_OK, EXIT_RUN_FAILED};
+use crate::model::Rotor;
+use crate::steady::{validate_cases, ValidateError, ValidateSettings};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    pub case: PathBuf,
+    /// Rotor speeds (Hz), comma-separated, e.g. 45,50,55 (default: the case's constant speed,
+    /// or the start, middle and end of its run-up).
+    #[arg(long)]
+    pub at: Option<String>,
+    /// Largest accepted error, relative to the largest amplitude at each speed.
+    #[arg(long, default_value_t = 0.01)]
+    pub tolerance: f64,
+    /// Time step (s); default: chosen from the speed and the tolerance.
+    #[arg(long)]
+    pub dt: Option<f64>,
+    /// Longest simulated time per speed (s).
+    #[arg(long, default_value_t = 300.0)]
+    pub max_duration: f64,
+    /// No progress bar.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+/// Parse `F1,F2,…` (finite, > 0).
+pub fn parse_speeds(s: &str) -> Result<Vec<f64>, Failure> {
+    let bad = |item: &str| {
+        Failure::bad_input(format!(
+            "--at {s}: `{item}` is not a speed; expected comma-separated speeds in Hz > 0, e.g. 45,50,55"
+        ))
+    };
+    let mut out = Vec::new();
+    for item in s.split(',') {
+        let item = item.trim();
+        let f: f64 = item.parse().map_err(|_| bad(item))?;
+        if !(f.is_finite() && f > 0.0) {
+            return Err(bad(item));
+        }
+        out.push(f);
+    }
+    if out.is_empty() {
+        return Err(bad(""));
+    }
+    Ok(out)
+}
+
+/// The default speeds of a case (module docs).
+pub fn default_speeds(rotor: &Rotor) -> Vec<f64> {
+    match *rotor {
+        Rotor::Constant { speed_hz } => vec![speed_hz],
+        Rotor::RunUp { from_hz, to_hz, .. } => vec![from_hz, 0.5 * (from_hz + to_hz), to_hz],
+    }
+}
+
+pub fn run(a: &Args) -> Result<i32, Failure> {
+    let (case, _model) = load(&a.case)?;
+    let speeds = match &a.at {
+        Some(s) => parse_speeds(s)?,
+        None => default_speeds(&case.rotor),
+    };
+    if !(a.tolerance.is_finite() && a.tolerance > 0.0 && a.tolerance < 1.0) {
+        return Err(Failure::bad_input(format!(
+            "--tolerance {}: need 0 < tolerance < 1",
+            a.tolerance
+        )));
+    }
+    if let Some(h) = a.dt {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(Failure::bad_input(format!(
+                "--dt {h}: the time step must be finite and > 0 s"
+            )));
+        }
+    }
+    if !(a.max_duration.is_finite() && a.max_duration > 0.0) {
+        return Err(Failure::bad_input(format!(
+            "--max-duration {}: must be finite and > 0 s",
+            a.max_duration
+        )));
+    }
+    if case.forces.is_empty() {
+        return Err(Failure::bad_input(format!(
+            "{}: the case has no [[force]]: nothing to validate",
+            a.case.display()
+        )));
+    }
+    let settings = ValidateSettings {
+        tolerance: a.tolerance,
+        dt: a.dt,
+        max_duration: a.max_duration,
+        ..ValidateSettings::default()
+    };
+    let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new(1000 * speeds.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} ETA {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    println!(
+        "validate {}: time domain (Newmark + product integration, fast history) against the frequency domain",
+        a.case.display()
+    );
+    println!(
+        "error = |Q_time - Q_freq| / largest amplitude at the speed (rotations x L); tolerance {}",
+        a.tolerance
+    );
+    let mut worst = 0.0f64;
+    let mut all_settled = true;
+    for (i, &f) in speeds.iter().enumerate() {
+        let mut on_progress = |t: f64, t_end: f64| {
+            if let Some(b) = &bar {
+                let frac = (t / t_end.max(1e-12)).clamp(0.0, 1.0);
+                b.set_position(1000 * i as u64 + (1000.0 * frac) as u64);
+                b.set_message(format!("{f} Hz: t = {t:.2} / {t_end:.2} s"));
+            }
+        };
+        let r = match validate_cases(&case, &case, f, &settings, &mut on_progress) {
+            Ok(r) => r,
+            Err(e) => {
+                if let Some(b) = &bar {
+                    b.finish_and_clear();
+                }
+                let status = match e {
+                    ValidateError::BlowUp { .. } => EXIT_RUN_FAILED,
+                    _ => super::EXIT_BAD_INPUT,
+                };
+                return Err(Failure {
+                    status,
+                    message: format!("{} at {f} Hz: {e}", a.case.display()),
+                });
+            }
+        };
+        if let Some(b) = &bar {
+            b.suspend(|| print_report(&r));
+        } else {
+            print_report(&r);
+        }
+        worst = worst.max(r.max_error);
+        all_settled &= r.settled;
+    }
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let ok = worst <= a.tolerance && all_settled;
+    println!(
+        "{}: largest error {:.3e} {} tolerance {}{}",
+        if ok { "agreement" } else { "DISAGREEMENT" },
+        worst,
+        if worst <= a.tolerance { "<=" } else { ">" },
+        a.tolerance,
+        if all_settled {
+            ""
+        } else {
+            "; a transient was not confirmed to have died out"
+        }
+    );
+    println!("max error {worst:.3e}");
+    Ok(if ok { EXIT_OK } else { EXIT_DISAGREE })
+}
+
+fn print_report(r: &crate::steady::SpeedReport) {
+    println!();
+    println!(
+        "speed {} Hz: dt {:.4e} s ({}, {:.0} steps/period, S = {:.3}), fit from {:.2} s over {} periods ({:.3} s), simulated {:.2} s ({} steps)",
+        r.speed_hz,
+        r.dt,
+        if r.dt_chosen { "chosen" } else { "given" },
+        1.0 / (r.dt * r.speed_hz),
+        r.sensitivity,
+        r.settle.t_settle,
+        r.window_periods,
+        r.window_s,
+        r.duration_s,
+        r.steps
+    );
+    if let (Some(d), Some(fm)) = (r.settle.slowest_decay, r.settle.slowest_hz) {
+        println!("  slowest excited mode: {fm:.4} Hz, decay {d:.4} 1/s");
+    }
+    println!(
+        "  residual transient {:.2e} ({}), fit residual {:.2e}, largest amplitude {:.4e} m (L = {} m)",
+        r.residual_transient,
+        if r.settled { "settled" } else { "NOT settled" },
+        r.fit_residual,
+        r.reference_amplitude,
+        r.length_scale
+    );
+    println!(
+        "  {:<16} {:>5} {:>13} {:>13} {:>10} {:>10} {:>10}",
+        "channel", "order", "amp_time", "amp_freq", "ph_time", "ph_freq", "error"
+    );
+    for c in &r.channels {
+        println!(
+            "  {:<16} {:>5} {:>13.6e} {:>13.6e} {:>10.3} {:>10.3} {:>10.2e}",
+            format!("{} [{}]", c.name, c.units),
+            c.order,
+            c.time_amplitude(),
+            c.frequency_amplitude(),
+            c.time_phase_deg(),
+            c.frequency_phase_deg(),
+            c.error
+        );
+    }
+    if let Some(w) = r.worst() {
+        println!(
+            "  speed {} Hz: max error {:.3e} ({} order {})",
+            r.speed_hz, r.max_error, w.name, w.order
+        );
+    }
+}
