@@ -1,0 +1,262 @@
+//! Cross-validation of the two engines (SPEC §4): the time-domain integrator, run from rest at
+//! constant speed until the transient has died out and fitted by least squares over whole
+//! periods, against the frequency-domain complex-stiffness response — on the paper machine
+//! (6-DOF and 3-DOF) at its resonance and in its operating band, on randomly generated
+//! machines, and a negative control (a kernel parameter perturbed in one engine only).
+//!
+//! The step is chosen from the tolerance so that the Newmark error is about `tol/4` (see
+//! `rheodyn::steady`): the measured errors sit just below that by design, and tightening the
+//! tolerance tightens them (`convergence_under_step_refinement`).
+//!
+//! Measured errors are printed; `cargo test --release --test cross_validation -- --nocapture`
+//! shows them. The heavier suite: `-- --ignored`.
+
+use std::time::Instant;
+
+use proptest::prelude::*;
+use rheodyn::catalogue::{paper_machine, paper_machine_3dof, random_machine, RandomMachineOptions};
+use rheodyn::frequency::{complex_modes, ModeSettings};
+use rheodyn::kernel::RelaxationKernel;
+use rheodyn::model::{Case, Model, BODY_DOFS};
+use rheodyn::steady::{validate_at, validate_cases, SpeedReport, ValidateSettings};
+
+/// The agreement the suite requires (relative to the largest amplitude at the speed).
+const TOL: f64 = 1e-3;
+
+fn settings(tol: f64) -> ValidateSettings {
+    ValidateSettings {
+        tolerance: tol,
+        ..ValidateSettings::default()
+    }
+}
+
+fn report(label: &str, r: &SpeedReport, started: Instant) {
+    let w = r.worst().expect("channels");
+    eprintln!(
+        "{label} at {:.4} Hz: max error {:.3e} ({} order {}), dt {:.3e} s, fit from {:.2} s, simulated {:.2} s, residual transient {:.1e}, {:.1} s wall",
+        r.speed_hz,
+        r.max_error,
+        w.name,
+        w.order,
+        r.dt,
+        r.settle.t_settle,
+        r.duration_s,
+        r.residual_transient,
+        started.elapsed().as_secs_f64()
+    );
+}
+
+fn check(label: &str, case: &Case, speed: f64, tol: f64) -> SpeedReport {
+    let t0 = Instant::now();
+    let r = validate_at(case, speed, &settings(tol))
+        .unwrap_or_else(|e| panic!("{label} at {speed} Hz: {e}"));
+    report(label, &r, t0);
+    assert!(
+        r.settled,
+        "{label} at {speed} Hz: transient not confirmed dead"
+    );
+    assert!(
+        r.max_error <= tol,
+        "{label} at {speed} Hz: max error {:e} > {tol:e} ({:?})",
+        r.max_error,
+        r.worst()
+    );
+    r
+}
+
+/// The vertical (x-dominant) complex mode of a case.
+fn vertical_mode_hz(case: &Case) -> f64 {
+    let model = Model::build(case);
+    let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
+    modes
+        .iter()
+        .find(|m| model.names[m.dominant] == BODY_DOFS[0])
+        .expect("a vertical mode")
+        .f_hz()
+}
+
+// ---------------------------------------------------------------------------------------------
+// The paper machine, as shipped.
+
+/// 18.79 Hz is the vertical natural frequency of the *bare* body on its mounts (the paper's
+/// Ω₁); with the four absorbers on, the case's own vertical mode is lower (≈ 17.77 Hz, the
+/// absorbers add mass below their tuning): both are tested, the latter is the sharpest
+/// resonance of the shipped case.
+#[test]
+fn paper_machine_6dof() {
+    let case = paper_machine();
+    let bare = vertical_mode_hz(&case.without_absorbers());
+    let own = vertical_mode_hz(&case);
+    eprintln!("paper 6-DOF: bare vertical mode {bare:.4} Hz, with absorbers {own:.4} Hz");
+    assert!((bare - 18.79).abs() < 0.01);
+    for f in [own, 18.79, 48.0, 50.0, 51.25] {
+        check("paper 6-DOF", &case, f, TOL);
+    }
+}
+
+#[test]
+fn paper_machine_3dof_form() {
+    let case = paper_machine_3dof();
+    let own = vertical_mode_hz(&case);
+    for f in [own, 18.79, 48.0, 50.0, 51.25] {
+        let r = check("paper 3-DOF", &case, f, TOL);
+        // the reduced model compares only its kept body coordinates
+        assert!(r.channels.iter().all(|c| !c.name.starts_with("body.y")));
+    }
+}
+
+/// At the paws' antiresonance (50 Hz, absorbers tuned there) the paw amplitude is tiny and the
+/// absorber masses carry the response: the error is relative to the largest amplitude, and the
+/// paws' own small amplitude and phase still agree.
+#[test]
+fn antiresonance_is_resolved() {
+    let case = paper_machine();
+    let r = validate_at(&case, 50.0, &settings(TOL)).expect("validate");
+    let paw = r
+        .channels
+        .iter()
+        .find(|c| c.name == "paw1.x")
+        .expect("paw1.x");
+    let abs = r.channels.iter().find(|c| c.name == "A1.1").expect("A1.1");
+    eprintln!(
+        "50 Hz: paw1.x {:.4e} m (freq {:.4e}), A1.1 {:.4e} m (freq {:.4e})",
+        paw.time_amplitude(),
+        paw.frequency_amplitude(),
+        abs.time_amplitude(),
+        abs.frequency_amplitude()
+    );
+    assert!(paw.frequency_amplitude() < 0.01 * abs.frequency_amplitude());
+    let rel = (paw.time - paw.frequency).norm() / paw.frequency_amplitude();
+    assert!(rel < 0.05, "paw1.x relative to itself: {rel:e}");
+}
+
+/// The remaining error is Newmark's O((ωh)²): a ten times tighter tolerance (step ≈ √10
+/// smaller) gives a ten times smaller error.
+#[test]
+fn convergence_under_step_refinement() {
+    let case = paper_machine();
+    let coarse = check("paper 6-DOF tol 1e-3", &case, 18.79, 1e-3);
+    let fine = check("paper 6-DOF tol 1e-4", &case, 18.79, 1e-4);
+    let ratio = coarse.max_error / fine.max_error;
+    eprintln!(
+        "dt {:.3e} -> {:.3e}: error {:.3e} -> {:.3e} (ratio {ratio:.2})",
+        coarse.dt, fine.dt, coarse.max_error, fine.max_error
+    );
+    assert!(ratio > 5.0, "error ratio {ratio}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Negative control.
+
+fn perturbed(case: &Case, material: &str, f: impl Fn(&mut f64, &mut f64, &mut f64)) -> Case {
+    let mut c = case.clone();
+    let m = c
+        .materials
+        .iter_mut()
+        .find(|m| m.name == material)
+        .expect("material");
+    match &mut m.kernel {
+        RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => f(a, alpha, beta),
+        RelaxationKernel::Elastic => panic!("{material} is elastic"),
+    }
+    c
+}
+
+/// A kernel parameter changed by a few percent in the time domain only must fail validation;
+/// the same runs with both engines on the original case pass.
+#[test]
+fn negative_control_kernel_perturbed_in_one_engine() {
+    let case = paper_machine();
+    let s = settings(TOL);
+    for (what, time_case) in [
+        (
+            "mount alpha +3%",
+            perturbed(&case, "mount", |_, alpha, _| *alpha *= 1.03),
+        ),
+        (
+            "mount A +3%",
+            perturbed(&case, "mount", |a, _, _| *a *= 1.03),
+        ),
+        (
+            "absorber A +3%",
+            perturbed(&case, "absorber", |a, _, _| *a *= 1.03),
+        ),
+    ] {
+        let speed = if what.starts_with("absorber") {
+            50.0
+        } else {
+            18.79
+        };
+        let t0 = Instant::now();
+        let r = validate_cases(&time_case, &case, speed, &s, &mut |_, _| {}).expect("validate");
+        report(&format!("negative control ({what})"), &r, t0);
+        assert!(
+            r.max_error > TOL,
+            "{what}: validation did not notice (max error {:e})",
+            r.max_error
+        );
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Random machines.
+
+fn random_check(seed: u64, opt: &RandomMachineOptions, tol: f64) -> Result<(), TestCaseError> {
+    let (case, speed) = random_machine(seed, opt);
+    let t0 = Instant::now();
+    let r = validate_at(&case, speed, &settings(tol))
+        .map_err(|e| TestCaseError::fail(format!("seed {seed}: {e}")))?;
+    report(
+        &format!(
+            "random seed {seed} ({} coordinates, orders {:?})",
+            Model::build(&case).dim(),
+            r.orders
+        ),
+        &r,
+        t0,
+    );
+    prop_assert!(r.settled, "seed {}: transient not confirmed dead", seed);
+    prop_assert!(
+        r.max_error <= tol,
+        "seed {}: max error {:e} > {:e}\n{}",
+        seed,
+        r.max_error,
+        tol,
+        case.text
+    );
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 16,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// Random inertia (full matrix) and centre of mass, 3–4 supports, torsion springs, one-
+    /// and two-stage absorbers on oblique axes, two hereditary materials and elastic elements,
+    /// harmonic and unbalance loads of orders 1 and 2, light viscous damping (ζ = 0.02), random
+    /// speeds 5–40 Hz.
+    #[test]
+    fn random_machines_agree(seed in any::<u64>()) {
+        random_check(seed, &RandomMachineOptions::default(), TOL)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
+
+    /// The heavier version: purely hereditary damping (no viscous damping: slow transients),
+    /// ten times tighter tolerance, four times as many machines.
+    #[test]
+    #[ignore]
+    fn random_machines_agree_heavy(seed in any::<u64>()) {
+        let opt = RandomMachineOptions { damping_ratio: 0.0, ..RandomMachineOptions::default() };
+        random_check(seed, &opt, 1e-4)?;
+    }
+}
