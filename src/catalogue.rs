@@ -243,8 +243,9 @@ fn vec3(v: [f64; 3]) -> String {
 /// Options of [`random_machine`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RandomMachineOptions {
-    /// Viscous damping ratio added to every element (0: purely hereditary damping). Light
-    /// damping makes the transients of a start from rest die out in seconds.
+    /// Viscous damping ratio added to every element (0: purely hereditary damping, and then
+    /// no element is elastic). Light damping makes the transients of a start from rest die
+    /// out in seconds.
     pub damping_ratio: f64,
     /// Allow loads of order 2 as well as 1.
     pub second_order: bool,
@@ -320,8 +321,11 @@ pub fn random_machine_toml(seed: u64, opt: &RandomMachineOptions) -> (String, f6
             integral / a_unit
         );
     }
+    // without viscous damping an elastic element could leave a mode undamped (no steady
+    // state): then every element is hereditary
+    let elastic_allowed = opt.damping_ratio > 0.0;
     let material = |g: &mut SplitMix| match g.below(5) {
-        0 => String::new(),
+        0 if elastic_allowed => String::new(),
         1 | 2 => "material = \"soft\"\n".to_string(),
         _ => "material = \"hard\"\n".to_string(),
     };

@@ -113,6 +113,8 @@ pub enum ValidateError {
     NoResponse { speed_hz: f64 },
     #[error("D(ω) is singular at {f_hz} Hz (an undamped resonance hit exactly)")]
     Singular { f_hz: f64 },
+    #[error("mode at {f_hz} Hz is excited by the loads but undamped (decay {decay} 1/s): the transient never dies out, there is no steady state to compare")]
+    Undamped { f_hz: f64, decay: f64 },
     #[error("time domain: {0}")]
     Integrator(#[from] IntegratorError),
     #[error("time domain: the state became non-finite at t = {t} s")]
@@ -376,7 +378,7 @@ fn settle_time(
     q: &[DVector<Complex64>],
     aref: f64,
     budget: f64,
-) -> SettleEstimate {
+) -> Result<SettleEstimate, ValidateError> {
     let n = model.dim();
     // steady state at t = 0: q = Σ Re Q_k, q̇ = Σ ω_k Im Q_k
     let mut q0 = DVector::<f64>::zeros(n);
@@ -417,21 +419,20 @@ fn settle_time(
             // without complex modes: a conservative guess, confirmed by the windows
             None => (0.1, elastic_hz[j]),
         };
-        let t = if decay > 0.0 {
-            (r / budget).ln() / decay
-        } else {
-            f64::INFINITY
-        };
+        if decay <= 1e-12 * (2.0 * PI * f).max(1.0) {
+            return Err(ValidateError::Undamped { f_hz: f, decay });
+        }
+        let t = (r / budget).ln() / decay;
         t_settle = t_settle.max(t);
         if slowest.is_none_or(|(d, _)| decay < d) {
             slowest = Some((decay, f));
         }
     }
-    SettleEstimate {
+    Ok(SettleEstimate {
         t_settle,
         slowest_decay: slowest.map(|s| s.0),
         slowest_hz: slowest.map(|s| s.1),
-    }
+    })
 }
 
 /// Least-squares fit of `Σ_k (a_k cos ω_k t + b_k sin ω_k t) + c + d·τ` to several channels,
@@ -638,7 +639,7 @@ pub fn validate_cases(
     let h = settings.dt.unwrap_or(h_rule);
     let qt = frequency_response(&tmodel, speed_hz, &orders)?;
     let aref_t = reference_amplitude(&ch, &qt).max(f64::MIN_POSITIVE);
-    let mut settle = settle_time(&tmodel, &ch, speed_hz, &orders, &qt, aref_t, budget);
+    let mut settle = settle_time(&tmodel, &ch, speed_hz, &orders, &qt, aref_t, budget)?;
     let period = 1.0 / speed_hz;
     let window_periods = ((settings.window_s / period).ceil() as usize).max(20);
     let window_s = window_periods as f64 * period;
