@@ -272,7 +272,7 @@ impl Default for RandomMachineOptions {
 /// Returns the case TOML and a rotor speed (Hz) at which to test it.
 pub fn random_machine_toml(seed: u64, opt: &RandomMachineOptions) -> (String, f64) {
     use std::fmt::Write;
-    let mut g = SplitMix(seed ^ 0x5EED_0F_DA7A);
+    let mut g = SplitMix(seed ^ 0x005E_ED0F_DA7A);
     let mut t = String::new();
     let mass = g.range(50.0, 500.0);
     let reduced = opt.reduced && g.below(4) == 0;
