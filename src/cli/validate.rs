@@ -192,7 +192,10 @@ fn print_report(r: &crate::steady::SpeedReport) {
         r.steps
     );
     if let (Some(d), Some(fm)) = (r.settle.slowest_decay, r.settle.slowest_hz) {
-        println!("  slowest excited mode: {fm:.4} Hz, decay {d:.4} 1/s");
+        println!(
+            "  slowest excited mode: {fm:.4} Hz, decay {d:.4} 1/s; settle rule: modes {:.2} s, kernel memory {:.2} s",
+            r.settle.modal_s, r.settle.memory_s
+        );
     }
     println!(
         "  residual transient {:.2e} ({}), fit residual {:.2e}, largest amplitude {:.4e} m (L = {} m)",

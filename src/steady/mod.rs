@@ -40,7 +40,12 @@
 //! `t_settle = max_j ln(3 r_j / ε_t) / σ_j`,  `ε_t = tol/4`
 //!
 //! (modes with `3 r_j ≤ ε_t`, e.g. absorber modes that the loads cannot excite by symmetry,
-//! are skipped), rounded up to whole periods. **Confirmation:** consecutive windows are fitted;
+//! are skipped), and at least the kernel-memory time `t_m`: a start from rest lacks the
+//! pre-history `∫_t^∞ R(s) q_ss(t−s) ds ≈ Q R(t)/(−iω)`, a slow (non-oscillatory) forcing of
+//! relative size `R(t)/ω`, so `t_m` is the first t with `R_m(t)/ω_min ≤ ε_t` for every
+//! material (it is small: 0.3 s for the paper mount; what is left of the creep is absorbed by
+//! `c + d·τ`). An excited mode with no decay has no steady state ([`ValidateError::Undamped`]).
+//! The start is rounded up to whole periods. **Confirmation:** consecutive windows are fitted;
 //! a residual transient of relative size `ε` decaying at `σ` changes the fit between two
 //! windows by about `ε (1 − e^{−σ T_w})`, so the residual is estimated as
 //! `change / (1 − e^{−σ_min T_w})` (σ_min over the participating modes) and the run goes on,
@@ -161,6 +166,10 @@ pub struct SettleEstimate {
     pub slowest_decay: Option<f64>,
     /// Frequency (Hz) of that mode.
     pub slowest_hz: Option<f64>,
+    /// The modal part of the rule, `max_j ln(3 r_j/ε_t)/σ_j` (s).
+    pub modal_s: f64,
+    /// The kernel-memory part: the first t with `R_m(t)/ω_min ≤ ε_t` for every material (s).
+    pub memory_s: f64,
 }
 
 /// The result at one speed.
@@ -428,10 +437,36 @@ fn settle_time(
             slowest = Some((decay, f));
         }
     }
+    // kernel memory: the missing pre-history `∫_t^∞ R(s) q_ss(t−s) ds ≈ Q R(t)/(−iω)` is a
+    // slow forcing of relative size R(t)/ω (absorbed by c + d·τ; required small anyway)
+    let w_min = 2.0 * PI * speed_hz * orders.first().copied().unwrap_or(1) as f64;
+    let mut memory_s = 0.0f64;
+    for h in &model.hereditary {
+        let small = |t: f64| h.kernel.value(t) / w_min <= budget;
+        if small(1e-3) {
+            continue;
+        }
+        let (mut lo, mut hi) = (1e-3, 1.0);
+        while !small(hi) && hi < 1e6 {
+            lo = hi;
+            hi *= 2.0;
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if small(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        memory_s = memory_s.max(hi);
+    }
     Ok(SettleEstimate {
-        t_settle,
+        t_settle: t_settle.max(memory_s),
         slowest_decay: slowest.map(|s| s.0),
         slowest_hz: slowest.map(|s| s.1),
+        modal_s: t_settle,
+        memory_s,
     })
 }
 
