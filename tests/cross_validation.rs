@@ -145,6 +145,25 @@ fn convergence_under_step_refinement() {
     assert!(ratio > 5.0, "error ratio {ratio}");
 }
 
+/// A fit started too early (at t = 0, in the middle of the transient) is caught by the
+/// consecutive-window confirmation: the run goes on, window after window, until the fits stop
+/// changing, and then agrees.
+#[test]
+fn premature_start_is_extended_by_the_window_check() {
+    let case = paper_machine();
+    let s = ValidateSettings {
+        settle_s: Some(0.0),
+        ..settings(TOL)
+    };
+    let t0 = Instant::now();
+    let r = validate_at(&case, 18.79, &s).expect("validate");
+    report("paper 6-DOF, fit from t = 0", &r, t0);
+    assert!(r.settled);
+    assert!(r.max_error <= TOL, "{:e}", r.max_error);
+    // the windows carried the run well past the two windows it would have needed
+    assert!(r.duration_s > 5.0, "stopped at {} s", r.duration_s);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Negative control.
 

@@ -93,6 +93,9 @@ pub struct ValidateSettings {
     pub window_s: f64,
     /// Longest simulated time (s) before giving up on the confirmation (default 300 s).
     pub max_duration: f64,
+    /// Start of the first fit window (s); `None` (default): the settle-time rule. A start that
+    /// is too early is caught by the consecutive-window confirmation, which runs on.
+    pub settle_s: Option<f64>,
 }
 
 impl Default for ValidateSettings {
@@ -103,6 +106,7 @@ impl Default for ValidateSettings {
             history: HistoryMethod::Fast { tolerance: 1e-10 },
             window_s: 1.0,
             max_duration: 300.0,
+            settle_s: None,
         }
     }
 }
@@ -678,6 +682,14 @@ pub fn validate_cases(
     let period = 1.0 / speed_hz;
     let window_periods = ((settings.window_s / period).ceil() as usize).max(20);
     let window_s = window_periods as f64 * period;
+    if let Some(t) = settings.settle_s {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(ValidateError::Settings(format!(
+                "settle time {t} s: must be finite and >= 0"
+            )));
+        }
+        settle.t_settle = t;
+    }
     let settle_periods = if settle.t_settle.is_finite() {
         (settle.t_settle / period).ceil()
     } else {
