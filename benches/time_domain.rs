@@ -92,11 +92,15 @@ fn child(spec: &str) {
         sol.steps_taken as f64 / run,
         vmhwm_kb(),
         setup,
-        sol.history_terms
-            .iter()
-            .map(|t| t.to_string())
-            .collect::<Vec<_>>()
-            .join("+")
+        if sol.history_terms.is_empty() {
+            "none".to_string()
+        } else {
+            sol.history_terms
+                .iter()
+                .map(|t| t.to_string())
+                .collect::<Vec<_>>()
+                .join("+")
+        }
     );
 }
 

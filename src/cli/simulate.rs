@@ -264,6 +264,17 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     attrs.push(("steps_written".into(), AttrValue::U64(0)));
     attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
     attrs.push((
+        "kernel_error".into(),
+        AttrValue::Str(format!(
+            "{:?}",
+            integ
+                .kernel_errors()
+                .iter()
+                .map(|e| format!("{e:.3e}"))
+                .collect::<Vec<_>>()
+        )),
+    ));
+    attrs.push((
         "materials".into(),
         AttrValue::Str(
             model

@@ -375,6 +375,14 @@ impl<'m> Integrator<'m> {
         self.memories.iter().map(|m| m.history.terms()).collect()
     }
 
+    /// Achieved relative kernel error of each material's sum of exponentials (0 for direct).
+    pub fn kernel_errors(&self) -> Vec<f64> {
+        self.memories
+            .iter()
+            .map(|m| m.history.kernel_error())
+            .collect()
+    }
+
     /// The state at rest at t = 0 with `a_0 = M⁻¹ f(0)`; pushes `y_0 = 0` to the histories.
     pub fn initial_state(&mut self) -> State {
         let n = self.model.dim();
