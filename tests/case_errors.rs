@@ -848,7 +848,7 @@ fn unknown_history_and_time_ranges() {
     rejects(
         &[("every = 10", "tolerance = ‸1.5")],
         "time.tolerance",
-        &["0 < tolerance < 1"],
+        &["1e-15 < tolerance < 0.1"],
     );
 }
 

@@ -157,3 +157,88 @@ fn damping_ratio_of_an_isolated_mode_matches_the_half_power_bandwidth() {
     );
     let _ = TWO_PI;
 }
+
+#[test]
+fn unsupported_directions_give_rigid_body_modes_at_zero() {
+    // paws with vertical springs only: y, z and rx are free (three rigid-body modes)
+    let text = rheodyn::catalogue::PAPER_MACHINE.replace(
+        "stiffness = [1.2951e6, 6.0e5, 6.0e5]",
+        "stiffness = [1.2951e6, 0.0, 0.0]",
+    );
+    let case = rheodyn::catalogue::case_from("vertical_only.toml", &text);
+    let model = Model::build(&case);
+    let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
+    assert_eq!(modes.len(), model.dim());
+    let rigid: Vec<_> = modes.iter().filter(|m| m.omega.norm() == 0.0).collect();
+    assert_eq!(
+        rigid.len(),
+        3,
+        "rigid modes: {:?}",
+        modes.iter().map(|m| m.f_hz()).collect::<Vec<_>>()
+    );
+    for m in &modes {
+        assert!(
+            m.residual < 1e-10,
+            "{} Hz: residual {}",
+            m.f_hz(),
+            m.residual
+        );
+    }
+    // the elastic ones are those of the vertically supported body: all decaying
+    assert!(modes
+        .iter()
+        .filter(|m| m.omega.norm() > 0.0)
+        .all(|m| m.omega.im < 0.0));
+}
+
+#[test]
+fn symmetric_machine_with_repeated_roots_is_followed_without_duplicates() {
+    // square paw layout and equal lateral stiffness: the y and z modes coincide
+    let text = rheodyn::catalogue::PAPER_MACHINE
+        .replace(
+            "inertia = [26.0, 26.0, 14.6]",
+            "inertia = [26.0, 20.0, 20.0]",
+        )
+        .replace("0.2, 0.35]", "0.3, 0.3]")
+        .replace("-0.2, 0.35]", "-0.3, 0.3]")
+        .replace("0.2, -0.35]", "0.3, -0.3]")
+        .replace("-0.2, -0.35]", "-0.3, -0.3]");
+    let case = rheodyn::catalogue::case_from("square.toml", &text);
+    let model = Model::build(&case);
+    let (elastic, _) = model.elastic_modes();
+    let repeated = elastic
+        .windows(2)
+        .any(|w| (w[1] - w[0]).abs() < 1e-9 * w[1]);
+    let modes =
+        complex_modes(&model, &ModeSettings::default()).expect("modes of a symmetric machine");
+    assert_eq!(modes.len(), model.dim());
+    for m in &modes {
+        assert!(
+            m.residual < 1e-10,
+            "{} Hz: residual {}",
+            m.f_hz(),
+            m.residual
+        );
+    }
+    eprintln!(
+        "repeated elastic frequencies present: {repeated}; roots {:?}",
+        modes.iter().map(|m| m.f_hz()).collect::<Vec<_>>()
+    );
+    assert!(
+        repeated,
+        "the square layout must produce repeated elastic frequencies"
+    );
+    // a repeated root is reported once per mode, with independent shapes
+    for (i, a) in modes.iter().enumerate() {
+        for b in modes.iter().skip(i + 1) {
+            if (a.omega - b.omega).norm() < 1e-9 * a.omega.norm() {
+                let m = rheodyn::frequency::modes::mac(&a.shape, &b.shape);
+                assert!(
+                    m < 0.5,
+                    "two roots at {} Hz with parallel shapes (MAC {m})",
+                    a.f_hz()
+                );
+            }
+        }
+    }
+}

@@ -20,13 +20,17 @@ fn level(case: &rheodyn::model::Case, f: f64) -> f64 {
 fn shipped_case_is_the_shared_one() {
     let shared =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/cases/paper_machine.toml");
-    if let Ok(text) = std::fs::read_to_string(&shared) {
-        assert_eq!(
+    match std::fs::read_to_string(&shared) {
+        Ok(text) => assert_eq!(
             text,
             rheodyn::catalogue::PAPER_MACHINE,
             "cases/paper_machine.toml must be exactly {}",
             shared.display()
-        );
+        ),
+        Err(e) => eprintln!(
+            "SKIPPED the comparison with the shared case: {} is not readable ({e})",
+            shared.display()
+        ),
     }
     // the 3-DOF case is the same machine with dofs = [x, ry, rz]
     let (a, b) = (paper_machine(), paper_machine_3dof());

@@ -152,9 +152,9 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
         "time defaults: dt {} s, duration {} s, history {history}, tolerance {:e}, every {}",
         case.time.dt, case.time.duration, case.time.tolerance, case.time.every
     );
-    let steps = (case.time.duration / case.time.dt).round() as usize;
+    let steps = ((case.time.duration / case.time.dt).round() as usize).min(10_000_000_000);
     for h in &model.hereditary {
-        match FastHistory::new(&h.kernel, case.time.dt, 1, case.time.tolerance, steps + 1) {
+        match FastHistory::new(&h.kernel, case.time.dt, 1, case.time.tolerance, steps.saturating_add(1)) {
             Ok(f) => println!(
                 "fast history of {}: window {} steps, {} exponentials over {} s, achieved kernel error {:.2e} (tolerance {:e})",
                 h.material,

@@ -105,7 +105,6 @@ struct CliObserver<'a> {
     bar: Option<indicatif::ProgressBar>,
     quiet: bool,
     envelope: Option<Envelope>,
-    error: Option<String>,
 }
 
 impl StepObserver for CliObserver<'_> {
@@ -118,15 +117,14 @@ impl StepObserver for CliObserver<'_> {
         Ok(())
     }
 
-    fn progress(&mut self, p: &Progress) -> Option<String> {
+    fn progress(&mut self, p: &Progress) -> Option<StopReason> {
         if self.last_flush.elapsed() >= Duration::from_secs(2) {
             if let Err(e) = self
                 .sink
                 .set_attr("steps_written", AttrValue::U64(self.rows))
                 .and_then(|_| self.sink.flush())
             {
-                self.error = Some(e.to_string());
-                return Some(format!("output failed: {e}"));
+                return Some(StopReason::RecordFailed(e.to_string()));
             }
             self.last_flush = Instant::now();
         }
@@ -146,7 +144,7 @@ impl StepObserver for CliObserver<'_> {
             self.last_line = Instant::now();
         }
         if STOP.load(Ordering::SeqCst) {
-            return Some("signal (Ctrl-C or SIGTERM)".into());
+            return Some(StopReason::Interrupted("signal (Ctrl-C or SIGTERM)".into()));
         }
         None
     }
@@ -191,9 +189,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             "--every 0: write every N-th step with N >= 1",
         ));
     }
-    if !(ts.tolerance > 0.0 && ts.tolerance < 1.0) {
+    if !(ts.tolerance > 1e-15 && ts.tolerance < 0.1) {
         return Err(Failure::bad_input(format!(
-            "--tolerance {}: need 0 < tolerance < 1",
+            "--tolerance {}: need 1e-15 < tolerance < 0.1",
             ts.tolerance
         )));
     }
@@ -201,6 +199,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if steps > 1e10 {
         return Err(Failure::bad_input(format!(
             "--duration / --dt = {steps:e} steps: at most 1e10"
+        )));
+    }
+    if ts.history == HistoryChoice::Direct && steps > 2e6 {
+        return Err(Failure::bad_input(format!(
+            "--history direct with {steps:e} steps: the direct history costs O(N²) work and O(N) memory; use --history fast (the default) for runs over 2e6 steps"
         )));
     }
     let rotor = match a.speed {
@@ -316,7 +319,6 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         bar,
         quiet: a.quiet,
         envelope,
-        error: None,
     };
     let sol = integ.run(&mut obs);
     if let Some(b) = &obs.bar {
@@ -329,6 +331,21 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         other => RunStatus::stopped(rows, other.describe()),
     };
     let finish = sink.finish(&status);
+    drop(sink);
+    // a CSV has no place for `complete = false`: an incomplete trace is renamed so that it
+    // cannot be mistaken for a finished one (the HDF5 file carries the flag itself)
+    let out = if ext == "csv" && !status.complete {
+        let stem = out
+            .file_stem()
+            .map_or_else(|| "trace".into(), |s| s.to_string_lossy().into_owned());
+        let renamed = out.with_file_name(format!("{stem}.incomplete.csv"));
+        match std::fs::rename(&out, &renamed) {
+            Ok(()) => renamed,
+            Err(_) => out,
+        }
+    } else {
+        out
+    };
     let elapsed = started.elapsed().as_secs_f64();
     println!(
         "simulate: {} steps (dt {} s, {} history{}), {} rows -> {} in {:.2} s ({:.0} steps/s): {}",

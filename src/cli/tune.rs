@@ -59,6 +59,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         Some(s) => parse_range(s, "--search")?,
         None => default_search(&case, band),
     };
+    if case.observers.is_empty() {
+        return Err(Failure::bad_input(format!("{}: the case has no [[observe]] point: the levels to minimise are those of the observed points", a.case.display())));
+    }
     if case.absorbers.is_empty() {
         return Err(Failure::bad_input(format!(
             "{}: the case has no [[absorber]] to tune",

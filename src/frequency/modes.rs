@@ -8,7 +8,9 @@
 //! bordered system `D_t(ω) v = 0`, `cᴴ v = 1` (c = the mode's previous shape):
 //! `[[D, D'v], [cᴴ, 0]] [δv; δω] = −[D v; cᴴv − 1]`. A step is accepted only if Newton
 //! converges and the new shape is the continuation of the old one (MAC ≥ 0.9), never by
-//! nearest frequency; otherwise the step is halved. Two modes are the same root when their
+//! nearest frequency; otherwise the step is halved. At a semisimple repeated root (symmetric
+//! machines) that system is singular; such a mode is followed again with its shape held
+//! M-orthogonal to the other elastic shapes of its frequency (slack unknowns keep it square). Two modes are the same root when their
 //! frequencies agree and their shapes are parallel; that is reported as an error, never twice.
 //! Each root is checked: `σ_min(D(ω)) / σ_max(D(ω)) < 1e−10`.
 
@@ -136,40 +138,59 @@ pub fn mac(a: &DVector<Complex64>, b: &DVector<Complex64>) -> f64 {
     }
 }
 
-/// Newton on the bordered system at homotopy parameter `t`.
+/// Newton on the bordered system at homotopy parameter `t`. `fixed` holds vectors `e_k` the
+/// shape must stay orthogonal to (`e_kᴴ v = 0`, with slack unknowns `s_k` in `D v + E s = 0`):
+/// this keeps the system regular at a semisimple repeated root, where the plain bordered
+/// matrix is singular because the shape may slide within the eigenspace.
 fn newton(
     model: &Model,
     t: f64,
     w0: Complex64,
     v0: &DVector<Complex64>,
+    fixed: &[DVector<Complex64>],
     max_iter: usize,
 ) -> Option<(Complex64, DVector<Complex64>)> {
     let n = model.dim();
+    let m = fixed.len();
     let c = v0.clone() / v0.dotc(v0);
     let mut w = w0;
     let mut v = v0.clone();
+    let mut slack = DVector::<Complex64>::zeros(m);
     let scale = w0.norm().max(1.0);
     for _ in 0..max_iter {
         let d = d_t(model, t, w);
         let dp = d_t_prime(model, t, w);
         let dpv = &dp * &v;
-        let mut j = DMatrix::<Complex64>::zeros(n + 1, n + 1);
+        let mut j = DMatrix::<Complex64>::zeros(n + 1 + m, n + 1 + m);
         j.view_mut((0, 0), (n, n)).copy_from(&d);
         for r in 0..n {
             j[(r, n)] = dpv[r];
             j[(n, r)] = c[r].conj();
+            for (k, e) in fixed.iter().enumerate() {
+                j[(r, n + 1 + k)] = e[r];
+                j[(n + 1 + k, r)] = e[r].conj();
+            }
         }
-        let mut rhs = DVector::<Complex64>::zeros(n + 1);
-        let dv = &d * &v;
+        let mut rhs = DVector::<Complex64>::zeros(n + 1 + m);
+        let mut dv = &d * &v;
+        for (k, e) in fixed.iter().enumerate() {
+            dv += e * slack[k];
+        }
         for r in 0..n {
             rhs[r] = -dv[r];
         }
         rhs[n] = -(c.dotc(&v) - 1.0);
+        for (k, e) in fixed.iter().enumerate() {
+            rhs[n + 1 + k] = -e.dotc(&v);
+        }
         let step = j.lu().solve(&rhs)?;
         for r in 0..n {
             v[r] += step[r];
         }
         w += step[n];
+        for k in 0..m {
+            slack[k] += step[n + 1 + k];
+        }
         if !w.re.is_finite() || !w.im.is_finite() {
             return None;
         }
@@ -182,6 +203,36 @@ fn newton(
     // accept a converged-enough iterate only if the residual is tiny
     let r = (d_t(model, t, w) * &v).norm() / (v.norm() * model.stiffness.norm().max(1.0));
     (r < 1e-13).then_some((w, v))
+}
+
+/// Follow one mode from `t = 0` to `t = 1`; `Err(t)` where the step became too small.
+fn follow(
+    model: &Model,
+    settings: &ModeSettings,
+    w0: Complex64,
+    v0: DVector<Complex64>,
+    fixed: &[DVector<Complex64>],
+) -> Result<(Complex64, DVector<Complex64>), f64> {
+    let (mut t, mut h) = (0.0f64, settings.initial_step);
+    let (mut w, mut v) = (w0, v0);
+    while t < 1.0 {
+        let tn = (t + h).min(1.0);
+        match newton(model, tn, w, &v, fixed, settings.max_newton) {
+            Some((wn, vn)) if mac(&vn, &v) >= settings.min_mac && wn.re > 0.0 => {
+                t = tn;
+                w = wn;
+                v = vn;
+                h = (h * 1.5).min(0.25);
+            }
+            _ => {
+                h *= 0.5;
+                if h < settings.min_step {
+                    return Err(t);
+                }
+            }
+        }
+    }
+    Ok((w, v))
 }
 
 /// `σ_min / σ_max` of `D(ω)` of the full hereditary model. For a single coordinate that ratio
@@ -239,41 +290,60 @@ pub fn complex_modes(
         let v0 =
             DVector::from_iterator(n, shapes.column(j).iter().map(|x| Complex64::new(*x, 0.0)));
         let w0 = Complex64::new(2.0 * std::f64::consts::PI * f0, 0.0);
-        if f0 <= 1e-9 * fmax.max(1e-300) {
-            // rigid-body mode: D(0) = K is singular, the root stays at ω = 0
+        // a rigid-body mode: its eigenvalue ω² is round-off, below n·ε·ω²_max
+        if (2.0 * std::f64::consts::PI * f0).powi(2)
+            <= (n as f64) * f64::EPSILON * (2.0 * std::f64::consts::PI * fmax).powi(2) * 16.0
+        {
+            // D(0) = K is singular, the root stays at ω = 0 (checked like every other root)
+            let res = residual(model, Complex64::new(0.0, 0.0));
+            if res >= 1e-10 {
+                return Err(ModesError::Residual {
+                    mode: j + 1,
+                    omega: Complex64::new(0.0, 0.0),
+                    residual: res,
+                });
+            }
             out.push(ComplexMode {
                 omega: Complex64::new(0.0, 0.0),
                 elastic_hz: f0,
                 shape: normalise(&v0),
                 dominant: model.dominant_coordinate(v0.map(|z| z.re).as_slice()),
-                residual: residual(model, Complex64::new(0.0, 0.0)),
+                residual: res,
             });
             continue;
         }
-        let (mut t, mut h) = (0.0f64, settings.initial_step);
-        let (mut w, mut v) = (w0, v0);
-        while t < 1.0 {
-            let tn = (t + h).min(1.0);
-            match newton(model, tn, w, &v, settings.max_newton) {
-                Some((wn, vn)) if mac(&vn, &v) >= settings.min_mac && wn.re > 0.0 => {
-                    t = tn;
-                    w = wn;
-                    v = vn;
-                    h = (h * 1.5).min(0.25);
+        // follow the mode alone; should that fail (a repeated root), follow it again kept
+        // M-orthogonal to the elastic shapes of the modes that share its frequency
+        let (w, v) = match follow(model, settings, w0, v0.clone(), &[]) {
+            Ok(r) => r,
+            Err(t) => {
+                let mass = model.mass.map(|x| Complex64::new(x, 0.0));
+                let fixed: Vec<DVector<Complex64>> = (0..n)
+                    .filter(|&i| i != j && (elastic_hz[i] - f0).abs() <= 1e-6 * f0)
+                    .map(|i| {
+                        &mass
+                            * DVector::from_iterator(
+                                n,
+                                shapes.column(i).iter().map(|x| Complex64::new(*x, 0.0)),
+                            )
+                    })
+                    .collect();
+                if fixed.is_empty() {
+                    return Err(ModesError::Lost {
+                        mode: j + 1,
+                        elastic_hz: f0,
+                        t,
+                        min_step: settings.min_step,
+                    });
                 }
-                _ => {
-                    h *= 0.5;
-                    if h < settings.min_step {
-                        return Err(ModesError::Lost {
-                            mode: j + 1,
-                            elastic_hz: f0,
-                            t,
-                            min_step: settings.min_step,
-                        });
-                    }
-                }
+                follow(model, settings, w0, v0, &fixed).map_err(|t| ModesError::Lost {
+                    mode: j + 1,
+                    elastic_hz: f0,
+                    t,
+                    min_step: settings.min_step,
+                })?
             }
-        }
+        };
         let shape = normalise(&v);
         let energy: Vec<f64> = {
             let mv = model.mass.map(|x| Complex64::new(x, 0.0)) * &shape;

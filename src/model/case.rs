@@ -531,6 +531,14 @@ fn finite_model(case: &Case) -> Result<(), CaseError> {
         "load vectors"
     } else if !m.observers.iter().all(|o| o.map.iter().all(finite)) {
         "observer maps"
+    } else if m.mass.clone().cholesky().is_none() {
+        return Err(CaseError::invalid(
+            &case.path,
+            &case.text,
+            None,
+            "body.inertia",
+            "the assembled mass matrix is not positive definite: the inertia about the centre of mass is too small against body.mass·|centre_of_mass|² to be represented in f64; give the inertia in kg·m² about the centre of mass",
+        ));
     } else {
         return Ok(());
     };
@@ -886,6 +894,13 @@ impl Validator<'_> {
                 &format!("{key}.name"),
                 format!("point{}", i + 1),
             )?;
+            if name == "body" {
+                return self.err(
+                    r.name.as_ref().map(Spanned::span),
+                    &format!("{key}.name"),
+                    "the name \"body\" is reserved (its columns would collide with the body coordinates body.x…body.rz): choose another name",
+                );
+            }
             names.push((
                 name.clone(),
                 r.name.as_ref().map_or(o.span(), Spanned::span),
@@ -1497,8 +1512,8 @@ impl Validator<'_> {
         }
         if let Some(v) = &raw.tolerance {
             let x = *v.get_ref();
-            if !(x.is_finite() && x > 0.0 && x < 1.0) {
-                return self.err(Some(v.span()), "time.tolerance", format!("tolerance must satisfy 0 < tolerance < 1 (relative kernel error, default 1e-10), got {x}"));
+            if !(x.is_finite() && x > 1e-15 && x < 0.1) {
+                return self.err(Some(v.span()), "time.tolerance", format!("tolerance must satisfy 1e-15 < tolerance < 0.1 (relative kernel error of the fast history, default 1e-10), got {x}"));
             }
             s.tolerance = x;
         }

@@ -258,3 +258,53 @@ fn tuned_stiffness_satisfies_the_tuning_condition() {
     assert!((r.reference_tuning_hz().unwrap() - 55.0).abs() < 1e-12);
     assert!((r.stage_tuned_hz(&r.absorbers[0], &r.absorbers[0].stages[1]) - 66.0).abs() < 1e-9);
 }
+
+#[test]
+fn load_vectors_do_the_virtual_work_of_the_force_at_its_point() {
+    // fᵀq = F·d(r) for any rigid motion, with d(r) = u + θ × r computed by the cross product
+    // (independent of point_map), and an unbalance rotates from e₁ towards axis × e₁
+    let text = format!(
+        "{BASE}[[force]]\nname = \"h\"\nkind = \"harmonic\"\nat = [0.1, -0.3, 0.2]\ndirection = [1.0, 2.0, -0.5]\namplitude = 3.0\n\
+         [[force]]\nname = \"u\"\nkind = \"unbalance\"\nat = [-0.2, 0.1, 0.4]\naxis = \"z\"\nmass_radius = 0.01\n[rotor]\nspeed_hz = 10.0\n"
+    );
+    let case = parse(&text);
+    let model = Model::build(&case);
+    let (u, th) = (
+        Vector3::new(0.3, -0.1, 0.2),
+        Vector3::new(0.05, 0.02, -0.04),
+    );
+    let mut q = DVector::zeros(model.dim());
+    for i in 0..3 {
+        q[i] = u[i];
+        q[3 + i] = th[i];
+    }
+    let (LoadShape::Harmonic { vector, amplitude }, ForceKind::Harmonic { direction, .. }) =
+        (&model.loads[0].shape, &case.forces[0].kind)
+    else {
+        panic!("harmonic")
+    };
+    let r = case.forces[0].at;
+    let work = amplitude * vector.dot(&q);
+    let expect = (direction * *amplitude).dot(&(u + th.cross(&r)));
+    assert!((work - expect).abs() < 1e-14, "{work} vs {expect}");
+    // unbalance about z with the default reference: e₁ = x, e₂ = z × x = y
+    let LoadShape::Unbalance { v1, v2, .. } = &model.loads[1].shape else {
+        panic!("unbalance")
+    };
+    let r = case.forces[1].at;
+    for (v, e) in [(v1, Vector3::x()), (v2, Vector3::y())] {
+        let expect = e.dot(&(u + th.cross(&r)));
+        assert!(
+            (v.dot(&q) - expect).abs() < 1e-15,
+            "{} vs {expect}",
+            v.dot(&q)
+        );
+    }
+    // at Φ = 0 the force is U Ω² e₁, a quarter turn later U Ω² e₂
+    let mut c = vec![0.0; 3];
+    crate::time::rotor::load_coefficients(&model, &case.rotor, 0.0, &mut c);
+    let uw2 = 0.01 * (2.0 * std::f64::consts::PI * 10.0f64).powi(2);
+    assert!((c[1] - uw2).abs() < 1e-12 && c[2].abs() < 1e-12, "{c:?}");
+    crate::time::rotor::load_coefficients(&model, &case.rotor, 0.025, &mut c);
+    assert!(c[1].abs() < 1e-9 && (c[2] - uw2).abs() < 1e-9, "{c:?}");
+}

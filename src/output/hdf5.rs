@@ -187,6 +187,13 @@ impl Hdf5Sink {
             ds.as_writer().write_scalar(&v).map_err(|e| {
                 OutputError::hdf5(path, format!("write dataset /{CASE_TOML_PATH}"), e)
             })?;
+            put_scalar_attr(&ds, "units", &ascii("1"))
+                .and_then(|()| {
+                    put_scalar_attr(&ds, "long_name", &ascii("the case file as run (TOML text)"))
+                })
+                .map_err(|e| {
+                    OutputError::hdf5(path, format!("write attributes of /{CASE_TOML_PATH}"), e)
+                })?;
         }
         Ok(Hdf5Sink {
             path: path.to_owned(),

@@ -113,8 +113,9 @@ pub struct Progress {
 pub trait StepObserver {
     /// A written row (values in the order of [`Integrator::channels`]).
     fn record(&mut self, row: &[f64]) -> Result<(), String>;
-    /// Called about every 1000 steps; return `Some(reason)` to stop the run.
-    fn progress(&mut self, _p: &Progress) -> Option<String> {
+    /// Called about every 1000 steps; return `Some(reason)` to stop the run
+    /// ([`StopReason::Interrupted`] or [`StopReason::RecordFailed`]).
+    fn progress(&mut self, _p: &Progress) -> Option<StopReason> {
         None
     }
 }
@@ -538,7 +539,7 @@ impl<'m> Integrator<'m> {
                     speed_hz: rotor::speed_hz(&self.rotor, s.t),
                 };
                 if let Some(why) = observer.progress(&p) {
-                    stop = StopReason::Interrupted(why);
+                    stop = why;
                 }
             }
         }
