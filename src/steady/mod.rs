@@ -728,6 +728,19 @@ pub fn validate_cases(
     let mut y = vec![0.0; m];
     let mut fit: Option<HarmonicFit> = None;
     let mut previous: Option<FitResult> = None;
+    // largest change of any weighted channel amplitude between two consecutive windows,
+    // relative to the reference amplitude
+    let window_change = |prev: &FitResult, cur: &FitResult| -> f64 {
+        let mut change = 0.0f64;
+        for j in 0..m {
+            for k in 0..orders.len() {
+                change = change.max(
+                    (prev.amplitudes[j][k] - cur.amplitudes[j][k]).norm() * ch.weight[j] / aref,
+                );
+            }
+        }
+        change
+    };
     let mut last: Option<(FitResult, f64)> = None;
     let mut residual_transient = f64::INFINITY;
     let mut settled = false;
@@ -743,17 +756,7 @@ pub fn validate_cases(
             if let Some(f) = fit.take() {
                 let r = f.solve();
                 if let (Some(prev), Some(cur)) = (&previous, &r) {
-                    let mut change = 0.0f64;
-                    for j in 0..m {
-                        for k in 0..orders.len() {
-                            change = change.max(
-                                (prev.amplitudes[j][k] - cur.amplitudes[j][k]).norm()
-                                    * ch.weight[j]
-                                    / aref,
-                            );
-                        }
-                    }
-                    residual_transient = change / decay_window;
+                    residual_transient = window_change(prev, cur) / decay_window;
                 }
                 if let Some(cur) = r {
                     last = Some((cur.clone(), s.t));
@@ -787,17 +790,7 @@ pub fn validate_cases(
         if let Some(f) = fit.take() {
             if let Some(cur) = f.solve() {
                 if let Some(prev) = &previous {
-                    let mut change = 0.0f64;
-                    for j in 0..m {
-                        for k in 0..orders.len() {
-                            change = change.max(
-                                (prev.amplitudes[j][k] - cur.amplitudes[j][k]).norm()
-                                    * ch.weight[j]
-                                    / aref,
-                            );
-                        }
-                    }
-                    residual_transient = change / decay_window;
+                    residual_transient = window_change(prev, &cur) / decay_window;
                     settled = residual_transient <= budget;
                 }
                 last = Some((cur, s.t));
