@@ -1,24 +1,14 @@
 //! Memory histories against closed forms (linear and harmonic y) and fast against direct.
 
+mod common;
+use common::lower_gamma;
+
 use num_complex::Complex64;
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::time::history::{HistoryMethod, MaterialHistory};
 
 fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
     RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta }
-}
-
-/// Lower incomplete gamma γ(c, x) by its positive series `x^c e^{−x} Σ xⁿ/(c)_{n+1}`.
-fn lower_gamma(c: f64, x: f64) -> f64 {
-    let mut term = 1.0 / c;
-    let mut sum = term;
-    let mut n = 1.0;
-    while term > 1e-18 * sum || n < x {
-        term *= x / (c + n);
-        sum += term;
-        n += 1.0;
-    }
-    x.powf(c) * (-x).exp() * sum
 }
 
 /// `∫₀ᵗ e^{−zs} s^{α−1} ds = t^α e^{−zt} Σ (zt)ⁿ/(α)_{n+1}` for complex z (|zt| moderate).

@@ -2,6 +2,9 @@
 //! cross-checked against incomplete-gamma closed forms at 80 digits, see
 //! `tests/reference/weights_mpmath.py`), the total-integral identity and the α = 1 closed form.
 
+mod common;
+use common::lower_gamma;
+
 use rheodyn::kernel::weights::{interval_weights, ProductWeights};
 use rheodyn::kernel::RelaxationKernel;
 
@@ -30,19 +33,6 @@ fn weights_match_mpmath_reference() {
     }
     assert!(rows > 200, "only {rows} reference rows");
     println!("{rows} rows, worst relative error {worst:e}");
-}
-
-/// Lower incomplete gamma γ(c, x) by its positive series `x^c e^{−x} Σ xⁿ/(c)_{n+1}`.
-fn lower_gamma(c: f64, x: f64) -> f64 {
-    let mut term = 1.0 / c;
-    let mut sum = term;
-    let mut n = 1.0;
-    while term > 1e-18 * sum || n < x {
-        term *= x / (c + n);
-        sum += term;
-        n += 1.0;
-    }
-    x.powf(c) * (-x).exp() * sum
 }
 
 #[test]
