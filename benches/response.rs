@@ -2,13 +2,18 @@
 //! Run: `cargo bench --bench response`.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use rheodyn::catalogue::paper_machine;
 use rheodyn::frequency::solve_response;
 use rheodyn::model::Model;
 
+/// The shipped paper machine (`cases/paper_machine.toml`).
+fn paper_machine() -> rheodyn::Case {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml");
+    rheodyn::Case::load(&path).expect("the shipped case loads")
+}
+
 fn bench(c: &mut Criterion) {
     let case = paper_machine();
-    let model = Model::build(&case);
+    let model = Model::build(&case).expect("the model assembles");
     let freqs: Vec<f64> = (0..20_000)
         .map(|i| 5.0 + 55.0 * i as f64 / 19_999.0)
         .collect();

@@ -8,10 +8,15 @@
 use std::process::Command;
 use std::time::Instant;
 
-use rheodyn::catalogue::paper_machine;
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Case, Model, Rotor};
-use rheodyn::time::{HistoryMethod, Integrator, IntegratorSettings, StepObserver};
+use rheodyn::time::{HistoryMethod, Integrator, StepObserver, TimeSettings, TimeStep};
+
+/// The shipped paper machine (`cases/paper_machine.toml`).
+fn paper_machine() -> rheodyn::Case {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml");
+    rheodyn::Case::load(&path).expect("the shipped case loads")
+}
 
 /// Keeps the largest |value| per channel: no memory growth.
 struct Peak(Vec<f64>);
@@ -68,19 +73,15 @@ fn child(spec: &str) {
     let parts: Vec<&str> = spec.split(',').collect();
     let (method, steps): (&str, usize) = (parts[0], parts[1].parse().expect("steps"));
     let case = case_with_alpha(None, method == "memoryless");
-    let model = Model::build(&case);
+    let model = Model::build(&case).expect("the model assembles");
     let history = if method == "direct" {
         HistoryMethod::Direct
     } else {
-        HistoryMethod::Fast { tolerance: 1e-10 }
+        HistoryMethod::fast(1e-10).unwrap()
     };
     let dt = 1e-4;
-    let settings = IntegratorSettings {
-        dt,
-        duration: steps as f64 * dt,
-        history,
-        every: 10,
-    };
+    let settings =
+        TimeSettings::new(TimeStep::new(dt).unwrap(), steps as f64 * dt, history, 10).unwrap();
     let t0 = Instant::now();
     let integ = Integrator::new(&model, case.rotor, settings).expect("integrator");
     let setup = t0.elapsed().as_secs_f64();
@@ -126,14 +127,15 @@ fn measure(spec: &str, repeats: usize) -> (f64, u64, f64, String) {
 
 fn agreement(alpha: f64, steps: usize) -> f64 {
     let case = case_with_alpha(Some(alpha), false);
-    let model = Model::build(&case);
+    let model = Model::build(&case).expect("the model assembles");
     let run = |history| {
-        let settings = IntegratorSettings {
-            dt: 1e-4,
-            duration: steps as f64 * 1e-4,
+        let settings = TimeSettings::new(
+            TimeStep::new(1e-4).unwrap(),
+            steps as f64 * 1e-4,
             history,
-            every: 10,
-        };
+            10,
+        )
+        .unwrap();
         let mut s = Sampled(Vec::new());
         Integrator::new(&model, case.rotor, settings)
             .expect("integrator")
@@ -141,7 +143,7 @@ fn agreement(alpha: f64, steps: usize) -> f64 {
         s.0
     };
     let d = run(HistoryMethod::Direct);
-    let f = run(HistoryMethod::Fast { tolerance: 1e-10 });
+    let f = run(HistoryMethod::fast(1e-10).unwrap());
     let peak = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     d.iter()
         .zip(&f)

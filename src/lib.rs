@@ -1,21 +1,74 @@
 //! rheodyn: a rigid body (six degrees of freedom) on hereditary viscoelastic mounts with
 //! dynamic vibration absorbers, in the time and the frequency domain (see `SPEC.md`).
 //!
-//! * [`model`]: case file → validated [`model::Case`] → matrices ([`model::Model`]);
-//! * [`kernel`]: relaxation kernels, Fourier images, product-integration weights,
-//!   sums of exponentials;
-//! * [`frequency`]: complex-stiffness response, natural frequencies, absorber tuning;
+//! # The face
+//!
+//! A [`Case`] is a validated case file ([`Case::load`], [`Case::parse`]); a [`Model`] is its
+//! assembled equations of motion ([`Model::build`], the one check of the assembled matrices),
+//! carrying everything the results are named and judged by (coordinate and absorber labels,
+//! the level reference, the load orders), so that every computation needs only the model:
+//!
+//! * frequency domain: [`solve_response`] and [`ResponseTable`] (amplitudes, levels),
+//!   [`complex_modes`] (complex natural frequencies), [`tune`] (minimax absorber tuning);
+//! * time domain: [`Integrator`] with [`TimeSettings`] ([`TimeStep`], [`HistoryMethod`]),
+//!   or [`simulate_in_memory`] for a run kept in memory;
+//! * cross-validation: [`validate_models`], [`validate_at`] (time domain against frequency domain, SPEC §4).
+//!
+//! Errors are typed: [`CaseError`] (with a [`Diagnostic`]: file, line, column, key),
+//! [`SettingsError`], [`IntegratorError`], [`ModesError`], [`ValidateError`].
+//!
+//! ```
+//! use rheodyn::{solve_response, Case, Model, ResponseTable};
+//! let case = Case::load(std::path::Path::new("cases/paper_machine.toml"))?;
+//! let model = Model::build(&case)?;
+//! let freqs = [49.0, 50.0, 51.0];
+//! let q = solve_response(&model, &freqs, 1);
+//! let table = ResponseTable::new(&model, &freqs, &q, 1);
+//! let level = table.column("paw1.x.level_db").expect("an observed point");
+//! assert!(level.iter().all(|l| l.is_finite()));
+//! # Ok::<(), rheodyn::CaseError>(())
+//! ```
+//!
+//! # Modules
+//!
+//! * [`model`]: case file → validated [`Case`] → matrices ([`Model`]);
+//! * [`settings`]: the time-domain vocabulary, validated at construction;
+//! * [`kernel`]: relaxation kernels, Fourier images, product-integration weights and every
+//!   other quadrature of the kernel, sums of exponentials;
+//! * [`frequency`]: the dynamic stiffness `D(ω)`, response, natural frequencies, tuning;
 //! * [`time`]: the step-by-step integrator with direct and fast histories;
-//! * [`output`]: CSV, HDF5 and SVG exporters behind one streaming trait;
-//! * [`steady`]: steady-state harmonic fit of a time history and cross-validation against the
-//!   frequency domain (`rheodyn validate`);
-//! * [`catalogue`]: the reference problems shared by tests and benchmarks.
+//! * [`steady`]: steady-state harmonic fit of a time history and cross-validation;
+//! * [`channel`]: the named, unit-carrying channel every result table and trace uses;
+//! * [`output`]: CSV, HDF5 (feature `hdf5`, default) and SVG exporters.
+//!
+//! # Features
+//!
+//! * `hdf5` (default): the HDF5 exporter, which links libhdf5;
+//! * `cli` (default): the `rheodyn` binary (implies `hdf5`).
+//!
+//! `cargo build --lib --no-default-features` needs no C library.
+//!
+//! # Environment
+//!
+//! `RHEODYN_SIMD=off` makes the fast history and the integrator use their portable (scalar)
+//! kernels even where AVX2 and FMA are available (read once per process).
 
-pub mod catalogue;
-pub mod cli;
+pub mod channel;
 pub mod frequency;
 pub mod kernel;
 pub mod model;
 pub mod output;
+pub mod settings;
+mod simd;
 pub mod steady;
 pub mod time;
+
+pub use channel::Channel;
+pub use frequency::{
+    complex_modes, solve_response, tune, ComplexMode, ModeSettings, ModesError, ResponseTable,
+    TuneSettings, TuningResult,
+};
+pub use model::{Case, CaseError, Diagnostic, LevelReference, Model, Rotor};
+pub use settings::{HistoryMethod, SettingsError, TimeSettings, TimeStep, Tolerance};
+pub use steady::{validate_at, validate_models, SpeedReport, ValidateError, ValidateSettings};
+pub use time::{simulate_in_memory, Integrator, IntegratorError, MemoryTrace, Solution};

@@ -1,5 +1,8 @@
-//! The `rheodyn` command line; everything lives in [`rheodyn::cli`].
+//! The `rheodyn` command line (SPEC §6): a thin shell over the library, with its own module
+//! tree ([`cli`]) — argument parsing, progress bars, signals, messages and exit statuses.
+
+mod cli;
 
 fn main() {
-    std::process::exit(rheodyn::cli::main());
+    std::process::exit(cli::main());
 }

@@ -5,18 +5,21 @@
 //! The default case count (256 per property) keeps this file well under 30 s in release. For a
 //! longer run: `PROPTEST_CASES=20000 cargo test --release --test case_fuzz`.
 
+mod common;
+
 use std::path::Path;
 
+use common::catalogue::PAPER_MACHINE;
 use proptest::prelude::*;
-use rheodyn::catalogue::PAPER_MACHINE;
 use rheodyn::model::{Case, LoadShape, Model};
 
 const FILE: &str = "cases/fuzzed.toml";
 
-/// Parse; on error the message must be non-empty and start with the file name, and a location
-/// must lie inside the text. On success the model must build with finite matrices.
+/// Load (parse, then assemble: the library's two checks); on error the message must be
+/// non-empty and start with the file name, and a location must lie inside the text. On success
+/// the model must have finite matrices.
 fn check(text: &str) -> Result<(), TestCaseError> {
-    match Case::parse(Path::new(FILE), text) {
+    match Case::parse(Path::new(FILE), text).and_then(|case| Model::build(&case)) {
         Err(e) => {
             let shown = e.to_string();
             prop_assert!(shown.starts_with(FILE), "{shown}");
@@ -27,8 +30,7 @@ fn check(text: &str) -> Result<(), TestCaseError> {
                 prop_assert!(l.line <= text.split('\n').count(), "{shown}");
             }
         }
-        Ok(case) => {
-            let m = Model::build(&case);
+        Ok(m) => {
             let finite = |x: &f64| x.is_finite();
             prop_assert!(m.mass.iter().all(finite), "mass matrix {}", m.mass);
             prop_assert!(m.stiffness.iter().all(finite), "stiffness {}", m.stiffness);

@@ -11,17 +11,24 @@
 //! Measured errors are printed; `cargo test --release --test cross_validation -- --nocapture`
 //! shows them. The heavier suite: `-- --ignored`.
 
+mod common;
+
 use std::time::Instant;
 
+use common::catalogue::{paper_machine, paper_machine_3dof, random_machine, RandomMachineOptions};
 use proptest::prelude::*;
-use rheodyn::catalogue::{paper_machine, paper_machine_3dof, random_machine, RandomMachineOptions};
 use rheodyn::frequency::{complex_modes, ModeSettings};
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Case, Model, BODY_DOFS};
-use rheodyn::steady::{validate_at, validate_cases, SpeedReport, ValidateError, ValidateSettings};
+use rheodyn::steady::{validate_at, validate_models, SpeedReport, ValidateError, ValidateSettings};
 
 /// The agreement the suite requires (relative to the largest amplitude at the speed).
 const TOL: f64 = 1e-3;
+
+/// The assembled model of a case (the validation runs on models).
+fn model(case: &Case) -> Model {
+    Model::build(case).expect("the model assembles")
+}
 
 fn settings(tol: f64) -> ValidateSettings {
     ValidateSettings {
@@ -36,7 +43,7 @@ fn report(label: &str, r: &SpeedReport, started: Instant) {
         "{label} at {:.4} Hz: max error {:.3e} ({} order {}), dt {:.3e} s, fit from {:.2} s, simulated {:.2} s, residual transient {:.1e}, {:.1} s wall",
         r.speed_hz,
         r.max_error,
-        w.name,
+        w.name(),
         w.order,
         r.dt,
         r.settle.t_settle,
@@ -48,7 +55,7 @@ fn report(label: &str, r: &SpeedReport, started: Instant) {
 
 fn check(label: &str, case: &Case, speed: f64, tol: f64) -> SpeedReport {
     let t0 = Instant::now();
-    let r = validate_at(case, speed, &settings(tol))
+    let r = validate_at(&model(case), speed, &settings(tol))
         .unwrap_or_else(|e| panic!("{label} at {speed} Hz: {e}"));
     report(label, &r, t0);
     assert!(
@@ -66,7 +73,7 @@ fn check(label: &str, case: &Case, speed: f64, tol: f64) -> SpeedReport {
 
 /// The vertical (x-dominant) complex mode of a case.
 fn vertical_mode_hz(case: &Case) -> f64 {
-    let model = Model::build(case);
+    let model = Model::build(case).expect("the model assembles");
     let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
     modes
         .iter()
@@ -101,7 +108,7 @@ fn paper_machine_3dof_form() {
     for f in [own, 18.79, 48.0, 50.0, 51.25] {
         let r = check("paper 3-DOF", &case, f, TOL);
         // the reduced model compares only its kept body coordinates
-        assert!(r.channels.iter().all(|c| !c.name.starts_with("body.y")));
+        assert!(r.channels.iter().all(|c| !c.name().starts_with("body.y")));
     }
 }
 
@@ -111,13 +118,17 @@ fn paper_machine_3dof_form() {
 #[test]
 fn antiresonance_is_resolved() {
     let case = paper_machine();
-    let r = validate_at(&case, 50.0, &settings(TOL)).expect("validate");
+    let r = validate_at(&model(&case), 50.0, &settings(TOL)).expect("validate");
     let paw = r
         .channels
         .iter()
-        .find(|c| c.name == "paw1.x")
+        .find(|c| c.name() == "paw1.x")
         .expect("paw1.x");
-    let abs = r.channels.iter().find(|c| c.name == "A1.1").expect("A1.1");
+    let abs = r
+        .channels
+        .iter()
+        .find(|c| c.name() == "A1.1")
+        .expect("A1.1");
     eprintln!(
         "50 Hz: paw1.x {:.4e} m (freq {:.4e}), A1.1 {:.4e} m (freq {:.4e})",
         paw.time_amplitude(),
@@ -156,7 +167,7 @@ fn premature_start_is_extended_by_the_window_check() {
         ..settings(TOL)
     };
     let t0 = Instant::now();
-    let r = validate_at(&case, 18.79, &s).expect("validate");
+    let r = validate_at(&model(&case), 18.79, &s).expect("validate");
     report("paper 6-DOF, fit from t = 0", &r, t0);
     assert!(r.settled);
     assert!(r.max_error <= TOL, "{:e}", r.max_error);
@@ -207,7 +218,8 @@ fn negative_control_kernel_perturbed_in_one_engine() {
             18.79
         };
         let t0 = Instant::now();
-        let r = validate_cases(&time_case, &case, speed, &s, &mut |_, _| {}).expect("validate");
+        let r = validate_models(&model(&time_case), &model(&case), speed, &s, &mut |_, _| {})
+            .expect("validate");
         report(&format!("negative control ({what})"), &r, t0);
         assert!(
             r.max_error > TOL,
@@ -232,12 +244,12 @@ fn random_check(
         max_duration,
         ..settings(tol)
     };
-    let r = validate_at(&case, speed, &s)
+    let r = validate_at(&model(&case), speed, &s)
         .map_err(|e| TestCaseError::fail(format!("seed {seed}: {e}")))?;
     report(
         &format!(
             "random seed {seed} ({} coordinates, orders {:?})",
-            Model::build(&case).dim(),
+            Model::build(&case).expect("the model assembles").dim(),
             r.orders
         ),
         &r,
@@ -304,8 +316,8 @@ proptest! {
 /// instead of simulating for ever.
 #[test]
 fn undamped_mode_is_reported() {
-    let case = rheodyn::catalogue::TwoMass::classic().case();
-    match validate_at(&case, 10.0, &settings(TOL)) {
+    let case = common::catalogue::TwoMass::classic().case();
+    match validate_at(&model(&case), 10.0, &settings(TOL)) {
         Err(ValidateError::Undamped { f_hz, .. }) => eprintln!("undamped mode at {f_hz} Hz"),
         other => panic!("expected ValidateError::Undamped, got {other:?}"),
     }

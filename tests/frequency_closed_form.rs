@@ -1,7 +1,9 @@
 //! Frequency-domain response against closed forms derived by hand.
 
+mod common;
+
+use common::catalogue::{RkParams, Sdof, TwoMass};
 use num_complex::Complex64;
-use rheodyn::catalogue::{RkParams, Sdof, TwoMass};
 use rheodyn::frequency::{solve_response, ResponseTable};
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::Model;
@@ -35,7 +37,7 @@ fn single_degree_of_freedom_matches_its_closed_form() {
         },
     ] {
         let case = sdof.case();
-        let model = Model::build(&case);
+        let model = Model::build(&case).expect("the model assembles");
         let freqs: Vec<f64> = (0..200).map(|i| 0.1 + 0.05 * i as f64).collect();
         let q = solve_response(&model, &freqs, 1);
         for (f, qi) in freqs.iter().zip(&q) {
@@ -47,7 +49,7 @@ fn single_degree_of_freedom_matches_its_closed_form() {
             );
         }
         // the table's level column: 20 log10(ω² |X| / √2 / 1e-6) by default (ISO 1683, rms)
-        let table = ResponseTable::new(&case, &model, &freqs, &q, 1);
+        let table = ResponseTable::new(&model, &freqs, &q, 1);
         let lv = table.column("mass.x.level_db").expect("level column");
         for (i, f) in freqs.iter().enumerate() {
             let w = TWO_PI * f;
@@ -113,7 +115,7 @@ fn two_mass_absorber_matches_its_closed_form() {
     };
     for t in [TwoMass::classic(), hereditary] {
         let case = t.case();
-        let model = Model::build(&case);
+        let model = Model::build(&case).expect("the model assembles");
         let freqs: Vec<f64> = (0..300).map(|i| 2.0 + 0.1 * i as f64).collect();
         let q = solve_response(&model, &freqs, 1);
         for (f, qi) in freqs.iter().zip(&q) {
@@ -132,7 +134,7 @@ fn two_mass_absorber_matches_its_closed_form() {
 #[test]
 fn an_undamped_elastic_absorber_holds_its_attachment_point_still_at_the_tuned_frequency() {
     let t = TwoMass::classic();
-    let model = Model::build(&t.case());
+    let model = Model::build(&t.case()).expect("the model assembles");
     let q = solve_response(&model, &[t.tuned_hz, t.tuned_hz * 1.05], 1);
     // at tuning the main mass stands still and the absorber force balances the load:
     // k2 X2 = −F (so |X2| = F / k2)

@@ -1,7 +1,9 @@
 //! Complex natural frequencies against independent solves.
 
+mod common;
+
+use common::catalogue::{paper_machine, RkParams, Sdof};
 use num_complex::Complex64;
-use rheodyn::catalogue::{paper_machine, RkParams, Sdof};
 use rheodyn::frequency::{complex_modes, solve_response, ModeSettings};
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::Model;
@@ -52,7 +54,7 @@ fn single_degree_of_freedom_root_matches_an_independent_solve() {
             ..Sdof::reference()
         },
     ] {
-        let model = Model::build(&s.case());
+        let model = Model::build(&s.case()).expect("the model assembles");
         let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
         assert_eq!(modes.len(), 1);
         let expect = sdof_root(&s);
@@ -78,7 +80,7 @@ fn vanishing_memory_gives_the_elastic_eigenvalues() {
             *a *= 1e-9;
         }
     }
-    let model = Model::build(&case);
+    let model = Model::build(&case).expect("the model assembles");
     let (elastic, _) = model.elastic_modes();
     let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
     for (m, f) in modes.iter().zip(&elastic) {
@@ -93,7 +95,7 @@ fn vanishing_memory_gives_the_elastic_eigenvalues() {
 
 #[test]
 fn paper_machine_modes_are_distinct_roots_with_tiny_residuals() {
-    let model = Model::build(&paper_machine());
+    let model = Model::build(&paper_machine()).expect("the model assembles");
     let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
     assert_eq!(modes.len(), model.dim());
     for (i, m) in modes.iter().enumerate() {
@@ -122,7 +124,7 @@ fn damping_ratio_of_an_isolated_mode_matches_the_half_power_bandwidth() {
         }),
         ..Sdof::reference()
     };
-    let model = Model::build(&s.case());
+    let model = Model::build(&s.case()).expect("the model assembles");
     let mode = &complex_modes(&model, &ModeSettings::default()).expect("modes")[0];
     let fr = mode.f_hz();
     // fine response grid around the resonance; half-power points by linear interpolation
@@ -161,12 +163,12 @@ fn damping_ratio_of_an_isolated_mode_matches_the_half_power_bandwidth() {
 #[test]
 fn unsupported_directions_give_rigid_body_modes_at_zero() {
     // paws with vertical springs only: y, z and rx are free (three rigid-body modes)
-    let text = rheodyn::catalogue::PAPER_MACHINE.replace(
+    let text = common::catalogue::PAPER_MACHINE.replace(
         "stiffness = [1.2951e6, 6.0e5, 6.0e5]",
         "stiffness = [1.2951e6, 0.0, 0.0]",
     );
-    let case = rheodyn::catalogue::case_from("vertical_only.toml", &text);
-    let model = Model::build(&case);
+    let case = common::catalogue::case_from("vertical_only.toml", &text);
+    let model = Model::build(&case).expect("the model assembles");
     let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
     assert_eq!(modes.len(), model.dim());
     let rigid: Vec<_> = modes.iter().filter(|m| m.omega.norm() == 0.0).collect();
@@ -194,7 +196,7 @@ fn unsupported_directions_give_rigid_body_modes_at_zero() {
 #[test]
 fn symmetric_machine_with_repeated_roots_is_followed_without_duplicates() {
     // square paw layout and equal lateral stiffness: the y and z modes coincide
-    let text = rheodyn::catalogue::PAPER_MACHINE
+    let text = common::catalogue::PAPER_MACHINE
         .replace(
             "inertia = [26.0, 26.0, 14.6]",
             "inertia = [26.0, 20.0, 20.0]",
@@ -203,8 +205,8 @@ fn symmetric_machine_with_repeated_roots_is_followed_without_duplicates() {
         .replace("-0.2, 0.35]", "-0.3, 0.3]")
         .replace("0.2, -0.35]", "0.3, -0.3]")
         .replace("-0.2, -0.35]", "-0.3, -0.3]");
-    let case = rheodyn::catalogue::case_from("square.toml", &text);
-    let model = Model::build(&case);
+    let case = common::catalogue::case_from("square.toml", &text);
+    let model = Model::build(&case).expect("the model assembles");
     let (elastic, _) = model.elastic_modes();
     let repeated = elastic
         .windows(2)

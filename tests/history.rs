@@ -6,6 +6,7 @@ use common::lower_gamma;
 use num_complex::Complex64;
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::time::history::{HistoryMethod, MaterialHistory};
+use rheodyn::TimeStep;
 
 fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
     RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta }
@@ -48,12 +49,10 @@ fn direct_history_is_exact_for_linear_data() {
     ] {
         let a = 0.01;
         let k = rk(a, alpha, beta);
-        for method in [
-            HistoryMethod::Direct,
-            HistoryMethod::Fast { tolerance: 1e-10 },
-        ] {
+        for method in [HistoryMethod::Direct, HistoryMethod::fast(1e-10).unwrap()] {
             let n_steps = 800;
-            let mut hist = MaterialHistory::new(&k, step, 2, method, n_steps).unwrap();
+            let mut hist =
+                MaterialHistory::new(&k, TimeStep::new(step).unwrap(), 2, method, n_steps).unwrap();
             let mut out = [0.0; 2];
             let mut worst: f64 = 0.0;
             for n in 0..n_steps {
@@ -70,7 +69,7 @@ fn direct_history_is_exact_for_linear_data() {
                     let bound = match method {
                         HistoryMethod::Direct => 1e-13 * scale,
                         // the tail error is at most tol ∫R|y| ≤ tol · scale
-                        HistoryMethod::Fast { tolerance } => tolerance * scale + 1e-13 * scale,
+                        HistoryMethod::Fast(tolerance) => tolerance.get() * scale + 1e-13 * scale,
                     };
                     let e = (out[d] - exact).abs();
                     worst = worst.max(e / scale);
@@ -99,7 +98,9 @@ fn direct_history_converges_at_second_order_for_harmonic_data() {
         let mut errs = vec![];
         for &n in &[20usize, 40, 80, 160, 320, 640] {
             let h = t_end / n as f64;
-            let mut hist = MaterialHistory::new(&k, h, 1, HistoryMethod::Direct, n).unwrap();
+            let mut hist =
+                MaterialHistory::new(&k, TimeStep::new(h).unwrap(), 1, HistoryMethod::Direct, n)
+                    .unwrap();
             for m in 0..n {
                 hist.push(&[(omega * m as f64 * h).sin()]);
             }
@@ -162,10 +163,22 @@ fn fast_vs_direct(steps: usize) {
     for &alpha in &[0.05, 0.1, 0.5, 0.95, 1.0] {
         let k = rk(0.01, alpha, 0.05);
         let sig = Signal::new(dim, 0x9E37_79B9_7F4A_7C15 ^ (alpha * 1e6) as u64);
-        let mut direct = MaterialHistory::new(&k, h, dim, HistoryMethod::Direct, steps).unwrap();
-        let mut fast =
-            MaterialHistory::new(&k, h, dim, HistoryMethod::Fast { tolerance: 1e-10 }, steps)
-                .unwrap();
+        let mut direct = MaterialHistory::new(
+            &k,
+            TimeStep::new(h).unwrap(),
+            dim,
+            HistoryMethod::Direct,
+            steps,
+        )
+        .unwrap();
+        let mut fast = MaterialHistory::new(
+            &k,
+            TimeStep::new(h).unwrap(),
+            dim,
+            HistoryMethod::fast(1e-10).unwrap(),
+            steps,
+        )
+        .unwrap();
         assert_eq!(direct.newest_weight(), fast.newest_weight());
         let (mut y, mut yn) = (vec![0.0; dim], vec![0.0; dim]);
         let (mut od, mut of) = (vec![0.0; dim], vec![0.0; dim]);

@@ -5,15 +5,17 @@
 //! Everything else is computed, never fitted: the bands below are how far the reconstruction
 //! may honestly differ from the printed figures (see the README table for the values).
 
-use rheodyn::catalogue::{paper_machine, paper_machine_3dof, two_mass_absorber};
+mod common;
+
+use common::catalogue::{paper_machine, paper_machine_3dof, two_mass_absorber};
 use rheodyn::frequency::tuning::{band_maximum, max_level_at, tune, TuneSettings};
 use rheodyn::frequency::{complex_modes, FrequencyWorkspace, ModeSettings};
 use rheodyn::model::{Model, BODY_DOFS};
 
 fn level(case: &rheodyn::model::Case, f: f64) -> f64 {
-    let m = Model::build(case);
+    let m = Model::build(case).expect("the model assembles");
     let mut ws = FrequencyWorkspace::new(&m);
-    max_level_at(case, &m, &mut ws, f, 1).0
+    max_level_at(&m, &mut ws, f, 1).0
 }
 
 #[test]
@@ -23,7 +25,7 @@ fn shipped_case_is_the_shared_one() {
     match std::fs::read_to_string(&shared) {
         Ok(text) => assert_eq!(
             text,
-            rheodyn::catalogue::PAPER_MACHINE,
+            common::catalogue::PAPER_MACHINE,
             "cases/paper_machine.toml must be exactly {}",
             shared.display()
         ),
@@ -44,7 +46,7 @@ fn shipped_case_is_the_shared_one() {
 #[test]
 fn vertical_natural_frequency_on_the_mounts() {
     let bare = paper_machine().without_absorbers();
-    let model = Model::build(&bare);
+    let model = Model::build(&bare).expect("the model assembles");
     let modes = complex_modes(&model, &ModeSettings::default()).unwrap();
     let x = modes
         .iter()
@@ -79,8 +81,8 @@ fn levels_without_and_with_absorbers_tuned_to_50_hz() {
 #[test]
 fn absorbers_tuned_to_51_5_hz_keep_the_band_below_40_db() {
     let case = paper_machine().retuned(51.5);
-    let m = Model::build(&case);
-    let b = band_maximum(&case, &m, 48.0, 51.25, 1, &TuneSettings::default());
+    let m = Model::build(&case).expect("the model assembles");
+    let b = band_maximum(&m, 48.0, 51.25, 1, &TuneSettings::default());
     eprintln!(
         "paper: tuned 51.5 Hz, at most 40 dB over 48–51.25 Hz; rheodyn {:.2} dB at {:.3} Hz",
         b.level_db, b.f_hz
@@ -97,7 +99,8 @@ fn optimal_tuning_for_the_operating_band() {
         (47.0, 54.0),
         1,
         &TuneSettings::default(),
-    );
+    )
+    .expect("tune");
     eprintln!(
         "paper: optimum 50.6–50.7 Hz; rheodyn {:.3} Hz, max level {:.2} dB",
         r.optimum_hz, r.optimum.level_db
@@ -119,12 +122,19 @@ fn optimal_tuning_for_the_operating_band() {
 #[test]
 fn two_mass_absorbers_compared_with_one_mass_absorbers() {
     let s = TuneSettings::default();
-    let one = tune(&paper_machine(), (48.0, 51.25), (47.0, 54.0), 1, &s);
+    let one = tune(&paper_machine(), (48.0, 51.25), (47.0, 54.0), 1, &s).expect("tune");
     let tm = two_mass_absorber();
     let rf = tm.reference_tuning_hz().unwrap();
-    let two = tune(&tm, (48.0, 51.25), (rf * 0.93, rf * 1.08), 1, &s);
+    let two = tune(&tm, (48.0, 51.25), (rf * 0.93, rf * 1.08), 1, &s).expect("tune");
     let bare = paper_machine().without_absorbers();
-    let bare_max = band_maximum(&bare, &Model::build(&bare), 48.0, 51.25, 1, &s).level_db;
+    let bare_max = band_maximum(
+        &Model::build(&bare).expect("the model assembles"),
+        48.0,
+        51.25,
+        1,
+        &s,
+    )
+    .level_db;
     eprintln!(
         "bare max {bare_max:.2} dB; one-mass optimum {:.3} Hz -> {:.2} dB (−{:.2} dB); two-mass optimum {:.3} Hz -> {:.2} dB (−{:.2} dB)",
         one.optimum_hz, one.optimum.level_db, bare_max - one.optimum.level_db, two.optimum_hz, two.optimum.level_db, bare_max - two.optimum.level_db

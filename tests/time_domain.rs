@@ -1,8 +1,10 @@
 //! Time-domain integrator against references that are not the code under test.
 
-use rheodyn::catalogue::{paper_machine, RkParams, Sdof};
+mod common;
+
+use common::catalogue::{paper_machine, RkParams, Sdof};
 use rheodyn::model::{Model, Rotor};
-use rheodyn::time::{channel_index, simulate_in_memory, HistoryMethod, IntegratorSettings};
+use rheodyn::time::{channel_index, simulate_in_memory, HistoryMethod, TimeSettings, TimeStep};
 
 fn read_reference(name: &str) -> Vec<(f64, f64)> {
     let path = format!("{}/tests/reference/{name}.csv", env!("CARGO_MANIFEST_DIR"));
@@ -25,16 +27,11 @@ fn sdof_trace(
     history: HistoryMethod,
 ) -> Vec<(f64, f64)> {
     let case = s.case();
-    let model = Model::build(&case);
+    let model = Model::build(&case).expect("the model assembles");
     let (ch, trace, sol) = simulate_in_memory(
         &model,
         case.rotor,
-        IntegratorSettings {
-            dt,
-            duration,
-            history,
-            every,
-        },
+        TimeSettings::new(TimeStep::new(dt).unwrap(), duration, history, every).unwrap(),
     )
     .expect("integrator");
     assert_eq!(sol.stop, rheodyn::time::StopReason::Completed);
@@ -138,20 +135,15 @@ fn weakly_singular_sdof_step_response_matches_the_inverse_laplace_transform() {
     };
     let mut text = s.toml();
     text = text.replace("amplitude = 1e2", "amplitude = 1e2\nphase_deg = 90.0");
-    let case = rheodyn::catalogue::case_from("step.toml", &text);
-    let model = Model::build(&case);
+    let case = common::catalogue::case_from("step.toml", &text);
+    let model = Model::build(&case).expect("the model assembles");
     let reference = read_reference("sdof_rk_step");
     let mut errs = Vec::new();
     for dt in [1e-3, 5e-4, 2.5e-4] {
         let (ch, trace, _) = simulate_in_memory(
             &model,
             case.rotor,
-            IntegratorSettings {
-                dt,
-                duration: 4.0,
-                history: HistoryMethod::Direct,
-                every: 1,
-            },
+            TimeSettings::new(TimeStep::new(dt).unwrap(), 4.0, HistoryMethod::Direct, 1).unwrap(),
         )
         .unwrap();
         let run: Vec<(f64, f64)> = trace
@@ -274,7 +266,7 @@ fn exponential_kernel_reference(
 #[test]
 fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_ode() {
     // the paper machine with both kernels replaced by exponential ones, at constant 50 Hz
-    let text = rheodyn::catalogue::PAPER_MACHINE
+    let text = common::catalogue::PAPER_MACHINE
         .replace("alpha = 0.1\nbeta = 0.05", "alpha = 1.0\nbeta = 5.0")
         .replace("alpha = 0.05\nbeta = 0.025", "alpha = 1.0\nbeta = 20.0")
         .replace("A = 0.01", "A = 2.0")
@@ -283,8 +275,8 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
             "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }",
             "speed_hz = 48.0",
         );
-    let case = rheodyn::catalogue::case_from("paper_exp.toml", &text);
-    let model = Model::build(&case);
+    let case = common::catalogue::case_from("paper_exp.toml", &text);
+    let model = Model::build(&case).expect("the model assembles");
     let duration = 0.2;
     let reference = exponential_kernel_reference(&model, &case.rotor, 1e-5, 20_000);
     let peak = reference
@@ -299,12 +291,13 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
             let (ch, trace, _) = simulate_in_memory(
                 &model,
                 case.rotor,
-                IntegratorSettings {
-                    dt,
+                TimeSettings::new(
+                    TimeStep::new(dt).unwrap(),
                     duration,
-                    history: HistoryMethod::Direct,
+                    HistoryMethod::Direct,
                     every,
-                },
+                )
+                .unwrap(),
             )
             .unwrap();
             let mut v = Vec::new();
@@ -356,20 +349,20 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
 fn paper_machine_and_two_stage_absorbers_converge_at_second_order() {
     // self-convergence on a step ladder: e(h) = |q_h − q_{h/2}| at common times
     for text in [
-        rheodyn::catalogue::PAPER_MACHINE.to_string(),
-        rheodyn::catalogue::PAPER_MACHINE.replace(
+        common::catalogue::PAPER_MACHINE.to_string(),
+        common::catalogue::PAPER_MACHINE.replace(
             "mass = [9.0]\ntuned_hz = [50.0]",
             "mass = [6.0, 3.0]\ntuned_hz = [50.0, 55.0]",
         ),
     ] {
-        let case = rheodyn::catalogue::case_from(
+        let case = common::catalogue::case_from(
             "ladder.toml",
             &text.replace(
                 "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }",
                 "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 0.1 }",
             ),
         );
-        let model = Model::build(&case);
+        let model = Model::build(&case).expect("the model assembles");
         let runs: Vec<Vec<f64>> = [4e-4f64, 2e-4, 1e-4, 5e-5]
             .iter()
             .map(|&dt| {
@@ -377,12 +370,13 @@ fn paper_machine_and_two_stage_absorbers_converge_at_second_order() {
                 let (ch, trace, _) = simulate_in_memory(
                     &model,
                     case.rotor,
-                    IntegratorSettings {
-                        dt,
-                        duration: 0.1,
-                        history: HistoryMethod::Direct,
+                    TimeSettings::new(
+                        TimeStep::new(dt).unwrap(),
+                        0.1,
+                        HistoryMethod::Direct,
                         every,
-                    },
+                    )
+                    .unwrap(),
                 )
                 .unwrap();
                 let mut v = Vec::new();
@@ -429,17 +423,12 @@ fn fast_history_agrees_with_direct_on_the_paper_case_for_alpha_from_005_to_1() {
                 *a = alpha;
             }
         }
-        let model = Model::build(&case);
+        let model = Model::build(&case).expect("the model assembles");
         let run = |history| {
             let (ch, trace, sol) = simulate_in_memory(
                 &model,
                 case.rotor,
-                IntegratorSettings {
-                    dt: 1e-4,
-                    duration: 1.5,
-                    history,
-                    every: 5,
-                },
+                TimeSettings::new(TimeStep::new(1e-4).unwrap(), 1.5, history, 5).unwrap(),
             )
             .unwrap();
             assert_eq!(sol.stop, rheodyn::time::StopReason::Completed);
@@ -454,7 +443,7 @@ fn fast_history_agrees_with_direct_on_the_paper_case_for_alpha_from_005_to_1() {
                 .collect::<Vec<f64>>()
         };
         let d = run(HistoryMethod::Direct);
-        let f = run(HistoryMethod::Fast { tolerance: 1e-10 });
+        let f = run(HistoryMethod::fast(1e-10).unwrap());
         let peak = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let diff = d
             .iter()

@@ -3,9 +3,10 @@
 use std::path::Path;
 
 use super::{load, Failure, EXIT_OK};
-use crate::kernel::RelaxationKernel;
-use crate::model::{Coordinate, ForceKind, HistoryChoice, Rotor, StageTuning};
-use crate::time::history::FastHistory;
+use rheodyn::kernel::RelaxationKernel;
+use rheodyn::model::{Coordinate, ForceKind, Rotor, StageTuning};
+use rheodyn::settings::Tolerance;
+use rheodyn::time::history::FastHistory;
 
 pub fn run(path: &Path) -> Result<i32, Failure> {
     let (case, model) = load(path)?;
@@ -144,25 +145,31 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
             model.names[d]
         );
     }
-    let history = match case.time.history {
-        HistoryChoice::Fast => "fast",
-        HistoryChoice::Direct => "direct",
+    let time = &case.time;
+    // a direct case still reports the tolerance a fast run of it would use
+    let tolerance = match time.history() {
+        rheodyn::HistoryMethod::Fast(t) => t,
+        rheodyn::HistoryMethod::Direct => Tolerance::DEFAULT,
     };
     println!(
-        "time defaults: dt {} s, duration {} s, history {history}, tolerance {:e}, every {}",
-        case.time.dt, case.time.duration, case.time.tolerance, case.time.every
+        "time defaults: dt {} s, duration {} s, history {}, tolerance {:e}, every {}",
+        time.dt(),
+        time.duration(),
+        time.history().name(),
+        tolerance.get(),
+        time.every()
     );
-    let steps = ((case.time.duration / case.time.dt).round() as usize).min(10_000_000_000);
+    let steps = time.steps().min(10_000_000_000);
     for h in &model.hereditary {
-        match FastHistory::new(&h.kernel, case.time.dt, 1, case.time.tolerance, steps.saturating_add(1)) {
+        match FastHistory::new(&h.kernel, time.dt(), 1, tolerance, steps.saturating_add(1)) {
             Ok(f) => println!(
                 "fast history of {}: window {} steps, {} exponentials over {} s, achieved kernel error {:.2e} (tolerance {:e})",
                 h.material,
                 f.window(),
                 f.terms(),
-                case.time.duration,
+                time.duration(),
                 f.kernel_error(),
-                case.time.tolerance
+                tolerance.get()
             ),
             Err(e) => println!("fast history of {}: cannot be built: {e}", h.material),
         }

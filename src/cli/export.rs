@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use super::Failure;
-use crate::output::{AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
+use rheodyn::output::{AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
 
 /// The output kind of a path, or a bad-input failure naming what would be valid.
 pub fn check_extension(path: &Path, allowed: &[&str], flag: &str) -> Result<String, Failure> {
@@ -42,13 +42,13 @@ pub fn write_table(
             data.push(c[r]);
         }
     }
-    let fail = |e: crate::output::OutputError| Failure::run(e.to_string());
+    let fail = |e: rheodyn::output::OutputError| Failure::run(e.to_string());
     let is_h5 = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("h5"));
     if is_h5 {
-        let tmp = crate::output::atomic_target(path);
-        crate::output::ensure_parent_dir(path).map_err(fail)?;
+        let tmp = rheodyn::output::atomic_target(path);
+        rheodyn::output::ensure_parent_dir(path).map_err(fail)?;
         let result = (|| {
             let mut sink = Hdf5Sink::create(&tmp, Some(case_text))?;
             sink.start(channels, attrs)?;
@@ -59,7 +59,7 @@ pub fn write_table(
             let _ = std::fs::remove_file(&tmp);
             return Err(fail(e));
         }
-        crate::output::commit(&tmp, path).map_err(fail)
+        rheodyn::output::commit(&tmp, path).map_err(fail)
     } else {
         let mut sink = CsvSink::create(path).map_err(fail)?;
         sink.start(channels, attrs).map_err(fail)?;

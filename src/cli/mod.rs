@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 
 use clap::{Parser, Subcommand};
 
-use crate::model::{Case, CaseError, Model};
+use rheodyn::model::{Case, CaseError, Model};
 
 /// Exit statuses.
 pub const EXIT_OK: i32 = 0;
@@ -81,7 +81,7 @@ impl From<CaseError> for Failure {
 /// Load and validate a case (exit 2 on any problem).
 pub(crate) fn load(path: &Path) -> Result<(Case, Model), Failure> {
     let case = Case::load(path)?;
-    let model = Model::build(&case);
+    let model = Model::build(&case)?;
     Ok((case, model))
 }
 

@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use super::export::check_extension;
 use super::{default_output, load, Failure, EXIT_OK};
-use crate::frequency::{complex_modes, ModeSettings};
-use crate::output;
+use rheodyn::frequency::{complex_modes, ModeSettings};
+use rheodyn::output;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -41,19 +41,25 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             model.names[m.dominant]
         );
     }
-    // the SPEC's columns are numeric except `dominant`: the CSV is written by hand
-    let mut text = String::from("mode,f_hz,decay_1_per_s,damping_ratio,dominant\n");
+    // numbers in Rust's shortest round-trip form; `dominant` quoted by the csv crate if needed
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let row_failed = |e: csv::Error| Failure::run(format!("{}: {e}", out.display()));
+    w.write_record(["mode", "f_hz", "decay_1_per_s", "damping_ratio", "dominant"])
+        .map_err(row_failed)?;
     for (i, m) in modes.iter().enumerate() {
-        text += &format!(
-            "{},{},{},{},{}\n",
-            i + 1,
-            m.f_hz(),
-            m.decay(),
-            m.damping_ratio(),
-            model.names[m.dominant]
-        );
+        w.write_record([
+            (i + 1).to_string(),
+            m.f_hz().to_string(),
+            m.decay().to_string(),
+            m.damping_ratio().to_string(),
+            model.names[m.dominant].clone(),
+        ])
+        .map_err(row_failed)?;
     }
-    output::write_atomic(&out, text.as_bytes()).map_err(|e| Failure::run(e.to_string()))?;
+    let text = w
+        .into_inner()
+        .map_err(|e| Failure::run(format!("{}: {e}", out.display())))?;
+    output::write_atomic(&out, &text).map_err(|e| Failure::run(e.to_string()))?;
     println!("-> {}", out.display());
     Ok(EXIT_OK)
 }

@@ -4,9 +4,9 @@ use std::path::PathBuf;
 
 use super::export::{check_extension, write_table};
 use super::{default_output, load, Failure, EXIT_OK};
-use crate::frequency::{solve_response, ResponseTable};
-use crate::model::{Case, Model};
-use crate::output::{self, AttrValue, Channel, Panel, Plot, Series};
+use rheodyn::frequency::{solve_response, ResponseTable};
+use rheodyn::model::{Case, Model};
+use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -77,12 +77,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         check_extension(p, &["svg"], "--plot")?;
     }
     let q = solve_response(&model, &freqs, a.order);
-    let table = ResponseTable::new(&case, &model, &freqs, &q, a.order);
-    let channels: Vec<Channel> = table
-        .columns
-        .iter()
-        .map(|c| Channel::new(&c.name, &c.name, &c.units, &c.long_name))
-        .collect();
+    let table = ResponseTable::new(&model, &freqs, &q, a.order);
+    let channels = table.channels();
     let columns: Vec<Vec<f64>> = table.columns.iter().map(|c| c.values.clone()).collect();
     let mut attrs = output::standard_attrs();
     attrs.push((
@@ -120,16 +116,19 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         }
     }
     if let Some(p) = &a.plot {
-        let bare = a.bare.then(|| {
-            let c = case.without_absorbers();
-            let m = Model::build(&c);
-            let qb = solve_response(&m, &freqs, a.order);
-            ResponseTable::new(&c, &m, &freqs, &qb, a.order)
-        });
+        let bare = a
+            .bare
+            .then(|| {
+                // the bare body of a valid case assembles (its matrices are part of the case's)
+                let m = Model::build(&case.without_absorbers()).map_err(Failure::from)?;
+                let qb = solve_response(&m, &freqs, a.order);
+                Ok::<_, Failure>(ResponseTable::new(&m, &freqs, &qb, a.order))
+            })
+            .transpose()?;
         let loudest = table
             .columns
             .iter()
-            .filter(|c| c.name.ends_with(".level_db"))
+            .filter(|c| c.name().ends_with(".level_db"))
             .flat_map(|c| c.values.iter())
             .copied()
             .filter(|v| v.is_finite())

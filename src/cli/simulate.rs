@@ -11,13 +11,12 @@ use std::time::{Duration, Instant};
 
 use super::export::check_extension;
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
-use crate::model::{HistoryChoice, Rotor};
-use crate::output::{
+use rheodyn::model::Rotor;
+use rheodyn::output::{
     self, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series,
 };
-use crate::time::{
-    HistoryMethod, Integrator, IntegratorSettings, Progress, StepObserver, StopReason,
-};
+use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
+use rheodyn::time::{Integrator, Progress, StepObserver, StopReason};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -152,56 +151,50 @@ impl StepObserver for CliObserver<'_> {
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = load(&a.case)?;
-    let mut ts = case.time;
-    if let Some(d) = a.dt {
-        ts.dt = d;
-    }
-    if let Some(d) = a.duration {
-        ts.duration = d;
-    }
-    if let Some(e) = a.every {
-        ts.every = e;
-    }
-    if let Some(t) = a.tolerance {
-        ts.tolerance = t;
-    }
-    if let Some(h) = &a.history {
-        ts.history = if h == "direct" {
-            HistoryChoice::Direct
-        } else {
-            HistoryChoice::Fast
-        };
-    }
-    if !(ts.dt.is_finite() && ts.dt > 0.0) {
+    let ts = case.time;
+    let dt = match a.dt {
+        None => ts.dt(),
+        Some(d) => TimeStep::new(d).map_err(|_| {
+            Failure::bad_input(format!("--dt {d}: the time step must be finite and > 0 s"))
+        })?,
+    };
+    let duration = a.duration.unwrap_or(ts.duration());
+    if !(duration.is_finite() && duration > 0.0) {
         return Err(Failure::bad_input(format!(
-            "--dt {}: the time step must be finite and > 0 s",
-            ts.dt
+            "--duration {duration}: must be finite and > 0 s"
         )));
     }
-    if !(ts.duration.is_finite() && ts.duration > 0.0) {
-        return Err(Failure::bad_input(format!(
-            "--duration {}: must be finite and > 0 s",
-            ts.duration
-        )));
-    }
-    if ts.every == 0 {
+    let every = a.every.unwrap_or(ts.every());
+    if every == 0 {
         return Err(Failure::bad_input(
             "--every 0: write every N-th step with N >= 1",
         ));
     }
-    if !(ts.tolerance > 1e-15 && ts.tolerance < 0.1) {
-        return Err(Failure::bad_input(format!(
-            "--tolerance {}: need 1e-15 < tolerance < 0.1",
-            ts.tolerance
-        )));
-    }
-    let steps = (ts.duration / ts.dt).round();
+    // the tolerance a fast run uses: --tolerance, else the case's, else the default
+    let tolerance = match a.tolerance {
+        Some(t) => Tolerance::new(t).map_err(|_| {
+            Failure::bad_input(format!("--tolerance {t}: need 1e-15 < tolerance < 0.1"))
+        })?,
+        None => match ts.history() {
+            HistoryMethod::Fast(t) => t,
+            HistoryMethod::Direct => Tolerance::DEFAULT,
+        },
+    };
+    let history = match a.history.as_deref() {
+        Some("direct") => HistoryMethod::Direct,
+        Some(_) => HistoryMethod::Fast(tolerance),
+        None => match ts.history() {
+            HistoryMethod::Direct => HistoryMethod::Direct,
+            HistoryMethod::Fast(_) => HistoryMethod::Fast(tolerance),
+        },
+    };
+    let steps = (duration / dt.get()).round();
     if steps > 1e10 {
         return Err(Failure::bad_input(format!(
             "--duration / --dt = {steps:e} steps: at most 1e10"
         )));
     }
-    if ts.history == HistoryChoice::Direct && steps > 2e6 {
+    if history == HistoryMethod::Direct && steps > 2e6 {
         return Err(Failure::bad_input(format!(
             "--history direct with {steps:e} steps: the direct history costs O(N²) work and O(N) memory; use --history fast (the default) for runs over 2e6 steps"
         )));
@@ -220,25 +213,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
-    let history = match ts.history {
-        HistoryChoice::Direct => HistoryMethod::Direct,
-        HistoryChoice::Fast => HistoryMethod::Fast {
-            tolerance: ts.tolerance,
-        },
-    };
-    let settings = IntegratorSettings {
-        dt: ts.dt,
-        duration: ts.duration,
-        history,
-        every: ts.every,
-    };
+    let settings = TimeSettings::new(dt, duration, history, every)
+        .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
     let integ = Integrator::new(&model, rotor, settings)
         .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
-    let channels: Vec<Channel> = integ
-        .channels()
-        .into_iter()
-        .map(|c| Channel::new(&c.path, &c.csv_name, &c.units, &c.long_name))
-        .collect();
+    let channels: Vec<Channel> = integ.channels();
     let terms = integ.history_terms();
 
     // stop cleanly on Ctrl-C / SIGTERM from here on (before the output exists)
@@ -250,20 +229,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         Box::new(CsvSink::create_streaming(&out).map_err(|e| Failure::run(e.to_string()))?)
     };
     let mut attrs = output::standard_attrs();
-    attrs.push(("dt_s".into(), AttrValue::F64(ts.dt)));
-    attrs.push(("every".into(), AttrValue::U64(ts.every as u64)));
-    attrs.push((
-        "history".into(),
-        AttrValue::Str(
-            if history == HistoryMethod::Direct {
-                "direct"
-            } else {
-                "fast"
-            }
-            .into(),
-        ),
-    ));
-    attrs.push(("tolerance".into(), AttrValue::F64(ts.tolerance)));
+    attrs.push(("dt_s".into(), AttrValue::F64(dt.get())));
+    attrs.push(("every".into(), AttrValue::U64(every as u64)));
+    attrs.push(("history".into(), AttrValue::Str(history.name().into())));
+    attrs.push(("tolerance".into(), AttrValue::F64(tolerance.get())));
     attrs.push(("steps_written".into(), AttrValue::U64(0)));
     attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
     attrs.push((
@@ -307,7 +276,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             .map(|(i, _)| i)
             .collect();
         idx.push(1); // rotor speed
-        Envelope::new(idx, ts.duration, 2000)
+        Envelope::new(idx, duration, 2000)
     });
     let started = Instant::now();
     let mut obs = CliObserver {
@@ -350,12 +319,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     println!(
         "simulate: {} steps (dt {} s, {} history{}), {} rows -> {} in {:.2} s ({:.0} steps/s): {}",
         sol.steps_taken,
-        ts.dt,
-        if history == HistoryMethod::Direct {
-            "direct"
-        } else {
-            "fast"
-        },
+        dt,
+        history.name(),
         if terms.iter().any(|&t| t > 0) {
             format!(
                 ", {terms:?} exponentials, kernel error {:?}",

@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use super::export::{check_extension, write_table};
 use super::{default_output, load, Failure, EXIT_OK};
-use crate::frequency::tuning::{tune, TuneSettings};
-use crate::output::{self, AttrValue, Channel, Panel, Plot, Series};
+use rheodyn::frequency::tuning::{tune, TuneSettings};
+use rheodyn::output::{self, AttrValue, Channel, Panel, Plot, Series};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -46,7 +46,7 @@ pub fn parse_range(s: &str, flag: &str) -> Result<(f64, f64), Failure> {
 }
 
 /// Default search range: the reference tuning scaled by `[0.9·LO, 1.1·HI] / ((LO+HI)/2)`.
-pub fn default_search(case: &crate::model::Case, band: (f64, f64)) -> (f64, f64) {
+pub fn default_search(case: &rheodyn::model::Case, band: (f64, f64)) -> (f64, f64) {
     let mid = 0.5 * (band.0 + band.1);
     let r = case.reference_tuning_hz().unwrap_or(mid);
     (r * 0.9 * band.0 / mid, r * 1.1 * band.1 / mid)
@@ -80,7 +80,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
-    let r = tune(&case, band, search, a.order, &TuneSettings::default());
+    let r = tune(&case, band, search, a.order, &TuneSettings::default())?;
     let channels = [
         Channel::new(
             "tuned_hz",

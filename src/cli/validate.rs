@@ -8,15 +8,16 @@
 //! have died out, 0 otherwise, 2 for bad input.
 //!
 //! Default speeds: the case's constant `speed_hz`; for a run-up its start, middle and end
-//! speeds. The step is chosen per speed from the tolerance (see [`crate::steady`]) unless
+//! speeds. The step is chosen per speed from the tolerance (see [`rheodyn::steady`]) unless
 //! `--dt` is given.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use super::{load, Failure, EXIT_DISAGREE, EXIT_OK, EXIT_RUN_FAILED};
-use crate::model::Rotor;
-use crate::steady::{validate_cases, ValidateError, ValidateSettings};
+use rheodyn::model::Rotor;
+use rheodyn::settings::TimeStep;
+use rheodyn::steady::{validate_models, ValidateError, ValidateSettings};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -70,7 +71,7 @@ pub fn default_speeds(rotor: &Rotor) -> Vec<f64> {
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
-    let (case, _model) = load(&a.case)?;
+    let (case, model) = load(&a.case)?;
     let speeds = match &a.at {
         Some(s) => parse_speeds(s)?,
         None => default_speeds(&case.rotor),
@@ -81,13 +82,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             a.tolerance
         )));
     }
-    if let Some(h) = a.dt {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(Failure::bad_input(format!(
-                "--dt {h}: the time step must be finite and > 0 s"
-            )));
-        }
-    }
+    let dt =
+        a.dt.map(|h| {
+            TimeStep::new(h).map_err(|_| {
+                Failure::bad_input(format!("--dt {h}: the time step must be finite and > 0 s"))
+            })
+        })
+        .transpose()?;
     if !(a.max_duration.is_finite() && a.max_duration > 0.0) {
         return Err(Failure::bad_input(format!(
             "--max-duration {}: must be finite and > 0 s",
@@ -102,7 +103,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let settings = ValidateSettings {
         tolerance: a.tolerance,
-        dt: a.dt,
+        dt,
         max_duration: a.max_duration,
         ..ValidateSettings::default()
     };
@@ -132,7 +133,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 b.set_message(format!("{f} Hz: t = {t:.2} / {t_end:.2} s"));
             }
         };
-        let r = match validate_cases(&case, &case, f, &settings, &mut on_progress) {
+        let r = match validate_models(&model, &model, f, &settings, &mut on_progress) {
             Ok(r) => r,
             Err(e) => {
                 if let Some(b) = &bar {
@@ -176,7 +177,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     Ok(if ok { EXIT_OK } else { EXIT_DISAGREE })
 }
 
-fn print_report(r: &crate::steady::SpeedReport) {
+fn print_report(r: &rheodyn::steady::SpeedReport) {
     println!();
     println!(
         "speed {} Hz: dt {:.4e} s ({}, {:.0} steps/period, S = {:.3}), fit from {:.2} s over {} periods ({:.3} s), simulated {:.2} s ({} steps)",
@@ -212,7 +213,7 @@ fn print_report(r: &crate::steady::SpeedReport) {
     for c in &r.channels {
         println!(
             "  {:<16} {:>5} {:>13.6e} {:>13.6e} {:>10.3} {:>10.3} {:>10.2e}",
-            format!("{} [{}]", c.name, c.units),
+            format!("{} [{}]", c.name(), c.channel.units),
             c.order,
             c.time_amplitude(),
             c.frequency_amplitude(),
@@ -224,7 +225,10 @@ fn print_report(r: &crate::steady::SpeedReport) {
     if let Some(w) = r.worst() {
         println!(
             "  speed {} Hz: max error {:.3e} ({} order {})",
-            r.speed_hz, r.max_error, w.name, w.order
+            r.speed_hz,
+            r.max_error,
+            w.name(),
+            w.order
         );
     }
 }

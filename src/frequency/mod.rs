@@ -5,12 +5,12 @@
 //! excitation ω = k·2π·f_rot solves `D(ω) Q = F̂`, with `F sin(Φ+ν) → F·i·e^{−iν}` and
 //! `cos(Φ+ν) → e^{−iν}`; `q(t) = Re(Q e^{−iωt})`.
 
+pub mod dynamic;
 pub mod modes;
 pub mod response;
 pub mod tuning;
 
+pub use dynamic::{dynamic_stiffness, dynamic_stiffness_derivative};
 pub use modes::{complex_modes, ComplexMode, ModeSettings, ModesError};
-pub use response::{
-    dynamic_stiffness, dynamic_stiffness_derivative, load_amplitudes, solve_response,
-    FrequencyWorkspace, ResponseTable,
-};
+pub use response::{load_amplitudes, solve_response, Column, FrequencyWorkspace, ResponseTable};
+pub use tuning::{band_maximum, tune, BandMaximum, TuneSettings, TuningResult};

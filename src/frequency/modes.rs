@@ -17,6 +17,7 @@
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
+use super::dynamic::{dynamic_stiffness_at, dynamic_stiffness_derivative_at};
 use crate::model::Model;
 
 /// One complex natural frequency.
@@ -101,29 +102,14 @@ impl Default for ModeSettings {
 }
 
 fn d_t(model: &Model, t: f64, w: Complex64) -> DMatrix<Complex64> {
-    let n = model.dim();
-    let iw = Complex64::i() * w;
-    let mut d = DMatrix::from_fn(n, n, |r, c| {
-        Complex64::new(model.stiffness[(r, c)], 0.0)
-            - iw * t * model.damping[(r, c)]
-            - w * w * model.mass[(r, c)]
-    });
-    for h in &model.hereditary {
-        let f = h.kernel.fourier(w) * t;
-        d -= h.stiffness.map(|k| f * k);
-    }
+    let mut d = DMatrix::zeros(model.dim(), model.dim());
+    dynamic_stiffness_at(model, t, w, &mut d);
     d
 }
 
 fn d_t_prime(model: &Model, t: f64, w: Complex64) -> DMatrix<Complex64> {
-    let n = model.dim();
-    let mut d = DMatrix::from_fn(n, n, |r, c| {
-        -Complex64::i() * t * model.damping[(r, c)] - 2.0 * w * model.mass[(r, c)]
-    });
-    for h in &model.hereditary {
-        let fp = h.kernel.fourier_derivative(w) * t;
-        d -= h.stiffness.map(|k| fp * k);
-    }
+    let mut d = DMatrix::zeros(model.dim(), model.dim());
+    dynamic_stiffness_derivative_at(model, t, w, &mut d);
     d
 }
 

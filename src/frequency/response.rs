@@ -5,52 +5,9 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use crate::model::{Case, LevelReference, LoadShape, Model, BODY_DOFS};
-
-/// `D(ω)` for a complex circular frequency ω, written into `out` (n × n).
-pub fn dynamic_stiffness_into(model: &Model, omega: Complex64, out: &mut DMatrix<Complex64>) {
-    let iw = Complex64::i() * omega;
-    let w2 = omega * omega;
-    let n = model.dim();
-    for c in 0..n {
-        for r in 0..n {
-            out[(r, c)] = Complex64::new(model.stiffness[(r, c)], 0.0)
-                - iw * model.damping[(r, c)]
-                - w2 * model.mass[(r, c)];
-        }
-    }
-    for h in &model.hereditary {
-        let f = h.kernel.fourier(omega);
-        for c in 0..n {
-            for r in 0..n {
-                let k = h.stiffness[(r, c)];
-                if k != 0.0 {
-                    out[(r, c)] -= f * k;
-                }
-            }
-        }
-    }
-}
-
-/// `D(ω)` (allocating).
-pub fn dynamic_stiffness(model: &Model, omega: Complex64) -> DMatrix<Complex64> {
-    let mut d = DMatrix::zeros(model.dim(), model.dim());
-    dynamic_stiffness_into(model, omega, &mut d);
-    d
-}
-
-/// `dD/dω = −i C − 2ω M − Σ_m F_m'(ω) K_m`.
-pub fn dynamic_stiffness_derivative(model: &Model, omega: Complex64) -> DMatrix<Complex64> {
-    let n = model.dim();
-    let mut d = DMatrix::from_fn(n, n, |r, c| {
-        -Complex64::i() * model.damping[(r, c)] - 2.0 * omega * model.mass[(r, c)]
-    });
-    for h in &model.hereditary {
-        let fp = h.kernel.fourier_derivative(omega);
-        d -= h.stiffness.map(|k| fp * k);
-    }
-    d
-}
+use super::dynamic::dynamic_stiffness_into;
+use crate::channel::Channel;
+use crate::model::{LevelReference, LoadShape, Model, BODY_DOFS};
 
 /// Complex amplitudes `F̂` of the loads of one order at excitation ω (rad/s), into `out`.
 pub fn load_amplitudes_into(model: &Model, omega: f64, order: u32, out: &mut DVector<Complex64>) {
@@ -87,6 +44,7 @@ pub fn load_amplitudes(model: &Model, omega: f64, order: u32) -> DVector<Complex
 }
 
 /// Buffers for one frequency solve, sized once.
+#[derive(Debug)]
 pub struct FrequencyWorkspace {
     d: DMatrix<Complex64>,
     f: DVector<Complex64>,
@@ -126,13 +84,25 @@ pub fn solve_response(model: &Model, freqs: &[f64], order: u32) -> Vec<DVector<C
         .collect()
 }
 
-/// One named column of a result table.
+/// One column of a result table: its channel (name, units, description) and its values.
 #[derive(Debug, Clone)]
 pub struct Column {
-    pub name: String,
-    pub units: String,
-    pub long_name: String,
+    pub channel: Channel,
     pub values: Vec<f64>,
+}
+
+impl Column {
+    fn new(name: String, units: &str, long_name: String, values: Vec<f64>) -> Column {
+        Column {
+            channel: Channel::flat(name, units, long_name),
+            values,
+        }
+    }
+
+    /// The column's name (its CSV header).
+    pub fn name(&self) -> &str {
+        self.channel.name()
+    }
 }
 
 /// The `response` result: columns in SPEC order, then phases.
@@ -146,18 +116,17 @@ pub struct ResponseTable {
 impl ResponseTable {
     /// Build the table from solved responses (`q[i]` at `freqs[i]`).
     pub fn new(
-        case: &Case,
         model: &Model,
         freqs: &[f64],
         q: &[DVector<Complex64>],
         order: u32,
     ) -> ResponseTable {
-        let mut cols = vec![Column {
-            name: "f_hz".into(),
-            units: "Hz".into(),
-            long_name: "excitation frequency".into(),
-            values: freqs.to_vec(),
-        }];
+        let mut cols = vec![Column::new(
+            "f_hz".into(),
+            "Hz",
+            "excitation frequency".into(),
+            freqs.to_vec(),
+        )];
         let mut phases = Vec::new();
         let phase = |z: Complex64| -z.arg().to_degrees();
         for (d, dof) in BODY_DOFS.iter().enumerate() {
@@ -166,36 +135,36 @@ impl ResponseTable {
                 .iter()
                 .map(|qi| model.body_index(d).map(|i| qi[i]))
                 .collect();
-            cols.push(Column {
-                name: format!("body.{dof}.amp_{unit}"),
-                units: unit.into(),
-                long_name: format!("body {dof} amplitude"),
-                values: vals.iter().map(|v| v.map_or(0.0, |z| z.norm())).collect(),
-            });
-            phases.push(Column {
-                name: format!("body.{dof}.phase_deg"),
-                units: "deg".into(),
-                long_name: format!("body {dof} phase"),
-                values: vals.iter().map(|v| v.map_or(0.0, phase)).collect(),
-            });
+            cols.push(Column::new(
+                format!("body.{dof}.amp_{unit}"),
+                unit,
+                format!("body {dof} amplitude"),
+                vals.iter().map(|v| v.map_or(0.0, |z| z.norm())).collect(),
+            ));
+            phases.push(Column::new(
+                format!("body.{dof}.phase_deg"),
+                "deg",
+                format!("body {dof} phase"),
+                vals.iter().map(|v| v.map_or(0.0, phase)).collect(),
+            ));
         }
-        for (ai, a) in case.absorbers.iter().enumerate() {
-            for k in 0..a.stages.len() {
+        for (ai, a) in model.absorbers.iter().enumerate() {
+            for k in 0..a.stages {
                 let i = model
                     .absorber_index(ai, k)
                     .expect("absorber coordinate exists");
-                cols.push(Column {
-                    name: format!("{}.{}.amp_m", a.name, k + 1),
-                    units: "m".into(),
-                    long_name: format!("absorber {} mass {} amplitude", a.name, k + 1),
-                    values: q.iter().map(|qi| qi[i].norm()).collect(),
-                });
-                phases.push(Column {
-                    name: format!("{}.{}.phase_deg", a.name, k + 1),
-                    units: "deg".into(),
-                    long_name: format!("absorber {} mass {} phase", a.name, k + 1),
-                    values: q.iter().map(|qi| phase(qi[i])).collect(),
-                });
+                cols.push(Column::new(
+                    format!("{}.{}.amp_m", a.name, k + 1),
+                    "m",
+                    format!("absorber {} mass {} amplitude", a.name, k + 1),
+                    q.iter().map(|qi| qi[i].norm()).collect(),
+                ));
+                phases.push(Column::new(
+                    format!("{}.{}.phase_deg", a.name, k + 1),
+                    "deg",
+                    format!("absorber {} mass {} phase", a.name, k + 1),
+                    q.iter().map(|qi| phase(qi[i])).collect(),
+                ));
             }
         }
         for o in &model.observers {
@@ -207,36 +176,36 @@ impl ResponseTable {
                 let amp: Vec<f64> = disp.iter().map(|d| d[ax].norm()).collect();
                 let lvl = amp.iter().zip(freqs).map(|(a, f)| {
                     let w = 2.0 * std::f64::consts::PI * f;
-                    case.levels.level_db(a * w * w)
+                    model.levels.level_db(a * w * w)
                 });
-                cols.push(Column {
-                    name: format!("{}.{axis}.amp_m", o.name),
-                    units: "m".into(),
-                    long_name: format!("point {} displacement amplitude along {axis}", o.name),
-                    values: amp.clone(),
-                });
-                cols.push(Column {
-                    name: format!("{}.{axis}.level_db", o.name),
-                    units: "dB".into(),
-                    long_name: format!(
+                cols.push(Column::new(
+                    format!("{}.{axis}.amp_m", o.name),
+                    "m",
+                    format!("point {} displacement amplitude along {axis}", o.name),
+                    amp.clone(),
+                ));
+                cols.push(Column::new(
+                    format!("{}.{axis}.level_db", o.name),
+                    "dB",
+                    format!(
                         "point {} acceleration level along {axis}, {}",
                         o.name,
-                        case.levels.describe()
+                        model.levels.describe()
                     ),
-                    values: lvl.collect(),
-                });
-                phases.push(Column {
-                    name: format!("{}.{axis}.phase_deg", o.name),
-                    units: "deg".into(),
-                    long_name: format!("point {} displacement phase along {axis}", o.name),
-                    values: disp.iter().map(|d| phase(d[ax])).collect(),
-                });
+                    lvl.collect(),
+                ));
+                phases.push(Column::new(
+                    format!("{}.{axis}.phase_deg", o.name),
+                    "deg",
+                    format!("point {} displacement phase along {axis}", o.name),
+                    disp.iter().map(|d| phase(d[ax])).collect(),
+                ));
             }
         }
         cols.extend(phases);
         ResponseTable {
             columns: cols,
-            levels: case.levels,
+            levels: model.levels,
             order,
         }
     }
@@ -245,11 +214,17 @@ impl ResponseTable {
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.columns
             .iter()
-            .find(|c| c.name == name)
+            .find(|c| c.name() == name)
             .map(|c| c.values.as_slice())
     }
 
+    /// Number of rows (frequencies).
     pub fn rows(&self) -> usize {
         self.columns.first().map_or(0, |c| c.values.len())
+    }
+
+    /// The channels of the columns, in order.
+    pub fn channels(&self) -> Vec<Channel> {
+        self.columns.iter().map(|c| c.channel.clone()).collect()
     }
 }

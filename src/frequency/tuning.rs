@@ -13,7 +13,7 @@ use num_complex::Complex64;
 
 use super::modes::{complex_modes, ModeSettings};
 use super::response::FrequencyWorkspace;
-use crate::model::{Case, Model};
+use crate::model::{Case, CaseError, Model};
 
 /// Parameters of the tuning search (defaults in [`TuneSettings::default`]).
 #[derive(Debug, Clone, Copy)]
@@ -49,7 +49,6 @@ pub struct BandMaximum {
 /// Largest level over all observed points and axes at one excitation frequency, for the loads
 /// of `order`.
 pub fn max_level_at(
-    case: &Case,
     model: &Model,
     ws: &mut FrequencyWorkspace,
     f_hz: f64,
@@ -66,7 +65,7 @@ pub fn max_level_at(
             for (c, qc) in q.iter().enumerate() {
                 d += qc * o.map[(ax, c)];
             }
-            let l = case.levels.level_db(d.norm() * w * w);
+            let l = model.levels.level_db(d.norm() * w * w);
             if l > best.0 {
                 best = (l, pi, ax);
             }
@@ -105,7 +104,6 @@ fn golden_max(mut a: f64, mut b: f64, rel_tol: f64, mut g: impl FnMut(f64) -> f6
 
 /// The largest level over `[lo, hi]` (Hz of excitation) of a model.
 pub fn band_maximum(
-    case: &Case,
     model: &Model,
     lo: f64,
     hi: f64,
@@ -130,7 +128,7 @@ pub fn band_maximum(
     grid.dedup();
     let vals: Vec<(f64, usize, usize)> = grid
         .iter()
-        .map(|&f| max_level_at(case, model, &mut ws, f, order))
+        .map(|&f| max_level_at(model, &mut ws, f, order))
         .collect();
     let mut best = BandMaximum {
         level_db: f64::NEG_INFINITY,
@@ -152,14 +150,14 @@ pub fn band_maximum(
         };
         let (f, l) = if v >= left && v >= right && i > 0 && i + 1 < grid.len() {
             golden_max(grid[i - 1], grid[i + 1], settings.rel_tol, |f| {
-                max_level_at(case, model, &mut ws, f, order).0
+                max_level_at(model, &mut ws, f, order).0
             })
         } else {
             (grid[i], v)
         };
         let (l, f) = if l >= v { (l, f) } else { (v, grid[i]) };
         if l > best.level_db {
-            let (_, p, a) = max_level_at(case, model, &mut ws, f, order);
+            let (_, p, a) = max_level_at(model, &mut ws, f, order);
             best = BandMaximum {
                 level_db: l,
                 f_hz: f,
@@ -181,20 +179,25 @@ pub struct TuningResult {
 }
 
 /// Minimax tuning of all absorbers together over a band of rotor speeds (Hz); the loads of
-/// `order` excite at `order ×` the speed.
+/// `order` excite at `order ×` the speed. Fails only if a retuned case does not assemble.
 pub fn tune(
     case: &Case,
     band: (f64, f64),
     search: (f64, f64),
     order: u32,
     settings: &TuneSettings,
-) -> TuningResult {
+) -> Result<TuningResult, CaseError> {
     let band = (band.0 * order as f64, band.1 * order as f64);
     use rayon::prelude::*;
+    // A retuned case differs from the valid one only in its stage stiffnesses
+    // c0 = m ω_t² / Re[1 − F(ω_t)], with 1 − ∫R ≤ Re[1 − F] ≤ 1 + ∫R: finite and positive,
+    // and largest at the top of the search range. The assembled model is checked at both ends
+    // of the range; every tuning searched lies between them.
+    Model::build(&case.retuned(search.0))?;
+    Model::build(&case.retuned(search.1))?;
     let eval = |ft: f64| {
-        let c = case.retuned(ft);
-        let m = Model::build(&c);
-        band_maximum(&c, &m, band.0, band.1, order, settings)
+        let m = Model::assemble(&case.retuned(ft));
+        band_maximum(&m, band.0, band.1, order, settings)
     };
     let n = settings.curve_points.max(3);
     let ts: Vec<f64> = (0..n)
@@ -215,9 +218,9 @@ pub fn tune(
     let optimum = eval(opt);
     curve.push((opt, optimum.level_db));
     curve.sort_by(|x, y| x.0.total_cmp(&y.0));
-    TuningResult {
+    Ok(TuningResult {
         curve,
         optimum_hz: opt,
         optimum,
-    }
+    })
 }

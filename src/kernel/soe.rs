@@ -39,6 +39,7 @@
 
 use super::special::gamma;
 use super::RelaxationKernel;
+use crate::settings::Tolerance;
 
 /// Number of log-spaced sample points on which the achieved error is measured.
 const SAMPLES: usize = 4096;
@@ -79,16 +80,12 @@ impl ExponentialSum {
         kernel: &RelaxationKernel,
         delta: f64,
         t_max: f64,
-        tol: f64,
+        tolerance: Tolerance,
     ) -> Result<ExponentialSum, String> {
+        let tol = tolerance.get();
         if !(delta > 0.0 && t_max > delta && delta.is_finite() && t_max.is_finite()) {
             return Err(format!(
                 "sum of exponentials needs 0 < δ < T, got δ = {delta}, T = {t_max}"
-            ));
-        }
-        if !(tol > 1e-15 && tol < 0.1) {
-            return Err(format!(
-                "sum-of-exponentials tolerance must be in (1e-15, 0.1), got {tol}"
             ));
         }
         let (amp, alpha, beta) = match *kernel {
@@ -127,6 +124,64 @@ impl ExponentialSum {
         Err(format!(
             "sum of exponentials did not reach relative error {tol} on [{delta}, {t_max}] (α = {alpha})"
         ))
+    }
+}
+
+/// The recursion coefficients of the exponential tail of a product-trapezoidal memory
+/// integral on a grid of step `h`, for intervals older than a window of `n0` steps (SPEC §3):
+/// with `z_k = μ_k h`, the tail `T_k(n+1) = e^{−z_k} T_k(n) + c^a_k y_{n+1−n0} + c^b_k y_{n−n0}`
+/// integrates the linear interpolant exactly against `w_k e^{−μ_k s}`, with
+/// `c^a_k = w_k h e^{−z_k n0} φ_a(z_k)`, `c^b_k = w_k h e^{−z_k n0} φ_b(z_k)`
+/// ([`linear_exponential_integrals`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TailCoefficients {
+    /// `e^{−z_k}`.
+    pub decay: Vec<f64>,
+    /// `c^a_k` (weight of the newer end of the interval leaving the window).
+    pub ca: Vec<f64>,
+    /// `c^b_k` (weight of its older end).
+    pub cb: Vec<f64>,
+}
+
+impl ExponentialSum {
+    /// The tail recursion coefficients on a grid of step `h` beyond a window of `n0` steps.
+    pub fn tail_coefficients(&self, h: f64, n0: usize) -> TailCoefficients {
+        let terms = self.len();
+        let mut c = TailCoefficients {
+            decay: vec![0.0; terms],
+            ca: vec![0.0; terms],
+            cb: vec![0.0; terms],
+        };
+        for k in 0..terms {
+            let z = self.rates[k] * h;
+            let (pa, pb) = linear_exponential_integrals(z);
+            let w = self.weights[k] * h * (-z * n0 as f64).exp();
+            c.decay[k] = (-z).exp();
+            c.ca[k] = w * pa;
+            c.cb[k] = w * pb;
+        }
+        c
+    }
+}
+
+/// `φ_a(z) = ∫₀¹ e^{−zu}(1−u) du = (z − 1 + e^{−z})/z²`,
+/// `φ_b(z) = ∫₀¹ e^{−zu} u du = (1 − (1+z) e^{−z})/z²`, stable for all `z ≥ 0`: the Taylor
+/// series `Σ (−z)ⁿ/(n!(n+1)(n+2))`, `Σ (−z)ⁿ/(n!(n+2))` for `z < 1`, `expm1` forms otherwise.
+pub fn linear_exponential_integrals(z: f64) -> (f64, f64) {
+    if z < 1.0 {
+        let (mut sa, mut sb) = (0.0, 0.0);
+        let mut p = 1.0; // (−z)ⁿ/n!
+        for n in 0..30 {
+            let nf = n as f64;
+            sa += p / ((nf + 1.0) * (nf + 2.0));
+            sb += p / (nf + 2.0);
+            p *= -z / (nf + 1.0);
+        }
+        (sa, sb)
+    } else {
+        let em = (-z).exp_m1(); // e^{−z} − 1
+        let z2 = z * z;
+        ((z + em) / z2, (-em - z * (-z).exp()) / z2)
     }
 }
 
@@ -199,7 +254,7 @@ mod tests {
 
     /// Independent dense check against `kernel.value` on points not on the fitting sample.
     fn check(kernel: RelaxationKernel, delta: f64, t_max: f64, tol: f64) -> (usize, f64) {
-        let soe = ExponentialSum::fit(&kernel, delta, t_max, tol).unwrap();
+        let soe = ExponentialSum::fit(&kernel, delta, t_max, Tolerance::new(tol).unwrap()).unwrap();
         assert!(soe.achieved_error <= tol);
         let n = 20011;
         let ratio = (t_max / delta).ln();
@@ -250,24 +305,31 @@ mod tests {
             alpha: 1.0,
             beta: 2.0,
         };
-        let s = ExponentialSum::fit(&k, 1e-3, 100.0, 1e-10).unwrap();
+        let s = ExponentialSum::fit(&k, 1e-3, 100.0, Tolerance::DEFAULT).unwrap();
         assert_eq!((s.weights.clone(), s.rates.clone()), (vec![0.3], vec![2.0]));
-        let e = ExponentialSum::fit(&RelaxationKernel::Elastic, 1e-3, 100.0, 1e-10).unwrap();
+        let e = ExponentialSum::fit(&RelaxationKernel::Elastic, 1e-3, 100.0, Tolerance::DEFAULT)
+            .unwrap();
         assert!(e.is_empty());
-        assert!(ExponentialSum::fit(&k, 1.0, 0.5, 1e-10).is_err());
+        assert!(ExponentialSum::fit(&k, 1.0, 0.5, Tolerance::DEFAULT).is_err());
     }
 
     #[test]
-    fn construction_takes_milliseconds() {
-        let k = RelaxationKernel::RzhanitsynKoltunov {
-            a: 0.01,
-            alpha: 0.1,
-            beta: 0.05,
-        };
-        let t0 = std::time::Instant::now();
-        let s = ExponentialSum::fit(&k, 1e-3, 3600.0, 1e-10).unwrap();
-        let dt = t0.elapsed().as_secs_f64();
-        println!("fit took {:.2} ms for {} terms", dt * 1e3, s.len());
-        assert!(dt < 0.1, "fit took {dt} s");
+    fn linear_exponential_integrals_match_closed_forms() {
+        // closed forms are accurate for z ≥ 1; the series branch is checked against the
+        // closed form at z where the latter still has ≥ 12 digits, and at z = 0 (1/2, 1/2)
+        assert_eq!(linear_exponential_integrals(0.0), (0.5, 0.5));
+        for &z in &[0.3f64, 0.7, 0.999, 1.0, 3.0, 40.0] {
+            let (a, b) = linear_exponential_integrals(z);
+            let ea = (z - 1.0 + (-z).exp()) / (z * z);
+            let eb = (1.0 - (1.0 + z) * (-z).exp()) / (z * z);
+            assert!(
+                (a - ea).abs() < 1e-14 * ea && (b - eb).abs() < 1e-14 * eb,
+                "z={z}"
+            );
+        }
+        // small z: leading Taylor terms 1/2 − z/6, 1/2 − z/3
+        let z = 1e-9;
+        let (a, b) = linear_exponential_integrals(z);
+        assert!((a - (0.5 - z / 6.0)).abs() < 1e-17 && (b - (0.5 - z / 3.0)).abs() < 1e-17);
     }
 }

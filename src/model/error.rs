@@ -89,45 +89,6 @@ impl CaseError {
     }
 }
 
-/// Levenshtein distance (for "did you mean" suggestions).
-pub fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != *cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
-        }
-        prev = cur;
-    }
-    prev[b.len()]
-}
-
-/// The candidate nearest to `word`, if it is near enough to be a plausible typo.
-pub fn nearest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    let lw = word.to_ascii_lowercase();
-    candidates
-        .into_iter()
-        .map(|c| (edit_distance(&lw, &c.to_ascii_lowercase()), c))
-        .filter(|(d, c)| *d <= (c.chars().count().max(3) / 2).max(2))
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
-}
-
-/// "one of `a`, `b`, `c`" with a suggestion when `word` is close to one of them.
-pub fn one_of(word: &str, valid: &[&str]) -> String {
-    let list = valid
-        .iter()
-        .map(|v| format!("\"{v}\""))
-        .collect::<Vec<_>>()
-        .join(", ");
-    match nearest(word, valid.iter().copied()) {
-        Some(s) => format!("did you mean \"{s}\"? valid values: {list}"),
-        None => format!("valid values: {list}"),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -139,15 +100,5 @@ mod tests {
         assert_eq!(Location::of_offset(t, 6), Location { line: 2, column: 1 });
         assert_eq!(Location::of_offset(t, 15), Location { line: 3, column: 3 });
         assert_eq!(Location::of_offset(t, 999).line, 3);
-    }
-
-    #[test]
-    fn suggestions_pick_the_nearest_key() {
-        assert_eq!(
-            nearest("stifness", ["name", "stiffness", "damping"]),
-            Some("stiffness")
-        );
-        assert_eq!(nearest("zzzzzz", ["name", "stiffness"]), None);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
     }
 }

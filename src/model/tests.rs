@@ -1,6 +1,7 @@
 //! Physical invariants of the assembled model.
 
 use super::*;
+use nalgebra::DMatrix;
 use nalgebra::DVector;
 use std::path::Path;
 
@@ -46,7 +47,7 @@ fn is_spd(m: &DMatrix<f64>) -> bool {
 
 #[test]
 fn mass_matrix_is_symmetric_positive_definite() {
-    let m = Model::build(&parse(BASE));
+    let m = Model::build(&parse(BASE)).expect("the model assembles");
     assert_eq!(m.dim(), 8, "6 body coordinates + 2 absorber masses");
     assert!(is_spd(&m.mass), "M must be SPD:\n{}", m.mass);
     assert!(
@@ -64,7 +65,7 @@ fn kinetic_energy_of_a_rigid_motion_matches_the_point_masses() {
     // With absorbers removed: a body moving with translation velocity v and angular velocity w
     // has T = ½ M0 |v + w×c|² + ½ wᵀ J_c w.
     let case = parse(BASE).without_absorbers();
-    let m = Model::build(&case);
+    let m = Model::build(&case).expect("the model assembles");
     let q = DVector::from_vec(vec![0.3, -0.2, 0.1, 0.05, -0.07, 0.02]);
     let t = 0.5 * (q.transpose() * &m.mass * &q)[(0, 0)];
     let v = Vector3::new(q[0], q[1], q[2]);
@@ -85,7 +86,7 @@ fn rigid_translation_of_an_unsupported_body_stores_no_energy() {
     let mut case = parse(BASE);
     case.supports.clear();
     case.torsions.clear();
-    let m = Model::build(&case);
+    let m = Model::build(&case).expect("the model assembles");
     let n = case.absorbers[0].axis;
     let mut q = DVector::zeros(m.dim());
     for i in 0..3 {
@@ -117,8 +118,8 @@ fn rigid_translation_of_an_unsupported_body_stores_no_energy() {
 #[test]
 fn removing_the_absorbers_gives_the_bare_model() {
     let case = parse(BASE);
-    let full = Model::build(&case);
-    let bare = Model::build(&case.without_absorbers());
+    let full = Model::build(&case).expect("the model assembles");
+    let bare = Model::build(&case.without_absorbers()).expect("the model assembles");
     // bare stiffness = full stiffness on the body block minus absorber stage-1 springs
     let a = &case.absorbers[0];
     let nb = a.axis.transpose() * point_map(&a.at);
@@ -159,12 +160,12 @@ axis = "x"
 mass = [9.0]
 tuned_hz = [50.0]
 "#;
-    let full = Model::build(&parse(text));
+    let full = Model::build(&parse(text)).expect("the model assembles");
     let red_text = text.replace(
         "inertia = [26.0, 26.0, 14.6]",
         "inertia = [26.0, 26.0, 14.6]\ndofs = [\"x\", \"ry\", \"rz\"]",
     );
-    let red = Model::build(&parse(&red_text));
+    let red = Model::build(&parse(&red_text)).expect("the model assembles");
     assert_eq!(red.dim(), 4);
     let keep = [0usize, 4, 5, 6];
     for (r, &fr) in keep.iter().enumerate() {
@@ -225,8 +226,12 @@ tuned_hz = [15.0]
         "name = \"big\"\nat = [0.0, 0.0, 0.0]\naxis = \"x\"\nmass = [10.0]",
         "name = \"a\"\nat = [0.0, 0.0, 0.0]\naxis = \"x\"\nmass = [5.0]",
     ) + "[[absorber]]\nname = \"b\"\nat = [0.0, 0.0, 0.0]\naxis = \"x\"\nmass = [5.0]\ntuned_hz = [15.0]\n";
-    let (f1, _) = Model::build(&parse(one)).elastic_modes();
-    let (f2, _) = Model::build(&parse(&two)).elastic_modes();
+    let (f1, _) = Model::build(&parse(one))
+        .expect("the model assembles")
+        .elastic_modes();
+    let (f2, _) = Model::build(&parse(&two))
+        .expect("the model assembles")
+        .elastic_modes();
     assert_eq!(f2.len(), 3);
     let mut expect = f1.clone();
     expect.push(15.0);
@@ -268,7 +273,7 @@ fn load_vectors_do_the_virtual_work_of_the_force_at_its_point() {
          [[force]]\nname = \"u\"\nkind = \"unbalance\"\nat = [-0.2, 0.1, 0.4]\naxis = \"z\"\nmass_radius = 0.01\n[rotor]\nspeed_hz = 10.0\n"
     );
     let case = parse(&text);
-    let model = Model::build(&case);
+    let model = Model::build(&case).expect("the model assembles");
     let (u, th) = (
         Vector3::new(0.3, -0.1, 0.2),
         Vector3::new(0.05, 0.02, -0.04),

@@ -21,43 +21,20 @@
 //! layout), [`svg`] (line plots with stacked panels).
 
 pub mod csv;
+#[cfg(feature = "hdf5")]
 pub mod hdf5;
 pub mod svg;
 
 use std::path::{Path, PathBuf};
-use std::time::{SystemTime, UNIX_EPOCH};
 
 pub use self::csv::CsvSink;
+#[cfg(feature = "hdf5")]
 pub use self::hdf5::Hdf5Sink;
 pub use self::svg::{write_svg, Panel, Plot, Series};
+pub use crate::channel::Channel;
 
 /// Version of the on-disk layout written by the exporters (root attribute `format_version`).
 pub const FORMAT_VERSION: &str = "1.0";
-
-/// A named 1-D channel (one column of the table, one dataset of the HDF5 file).
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Channel {
-    /// HDF5 path without leading slash, e.g. `"body/displacement/x"` or `"f_hz"`.
-    pub path: String,
-    /// CSV column header, e.g. `"f_hz"` or `"body.x.amp_m"`.
-    pub csv_name: String,
-    /// Units (ASCII in the HDF5 file), e.g. `"m s-2"`.
-    pub units: String,
-    /// Human-readable description (ASCII in the HDF5 file).
-    pub long_name: String,
-}
-
-impl Channel {
-    /// Convenience constructor.
-    pub fn new(path: &str, csv_name: &str, units: &str, long_name: &str) -> Self {
-        Channel {
-            path: path.to_owned(),
-            csv_name: csv_name.to_owned(),
-            units: units.to_owned(),
-            long_name: long_name.to_owned(),
-        }
-    }
-}
 
 /// Value of a file-level attribute.
 #[derive(Debug, Clone, PartialEq)]
@@ -162,6 +139,7 @@ pub enum OutputError {
         source: std::io::Error,
     },
     /// An error reported by the HDF5 library.
+    #[cfg(feature = "hdf5")]
     #[error("{}: {action}: {source}", path.display())]
     Hdf5 {
         /// The file concerned.
@@ -190,6 +168,7 @@ impl OutputError {
             source,
         }
     }
+    #[cfg(feature = "hdf5")]
     pub(crate) fn hdf5(path: &Path, action: impl Into<String>, source: ::hdf5::Error) -> Self {
         OutputError::Hdf5 {
             path: path.to_owned(),
@@ -283,44 +262,23 @@ pub fn standard_attrs() -> Vec<(String, AttrValue)> {
 
 /// The current time as ISO 8601 UTC with second resolution, e.g. `"2024-02-29T13:05:09Z"`.
 pub fn utc_now_iso8601() -> String {
-    let secs = match SystemTime::now().duration_since(UNIX_EPOCH) {
-        Ok(d) => i64::try_from(d.as_secs()).unwrap_or(i64::MAX),
-        Err(e) => -i64::try_from(e.duration().as_secs()).unwrap_or(i64::MAX) - 1,
-    };
-    iso8601_from_unix(secs)
+    iso8601_from_unix(jiff::Timestamp::now().as_second())
 }
 
-/// Format seconds since 1970-01-01T00:00:00Z (may be negative) as ISO 8601 UTC.
+/// Format seconds since 1970-01-01T00:00:00Z (may be negative) as ISO 8601 UTC (RFC 3339,
+/// by `jiff`); seconds outside jiff's range (years −9999…9999) are clamped to it.
 pub fn iso8601_from_unix(secs: i64) -> String {
-    let days = secs.div_euclid(86_400);
-    let sod = secs.rem_euclid(86_400);
-    let (y, m, d) = civil_from_days(days);
-    format!(
-        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-        sod / 3600,
-        (sod % 3600) / 60,
-        sod % 60
-    )
+    let secs = secs.clamp(
+        jiff::Timestamp::MIN.as_second(),
+        jiff::Timestamp::MAX.as_second(),
+    );
+    jiff::Timestamp::from_second(secs)
+        .map_or_else(|_| String::from("1970-01-01T00:00:00Z"), |t| t.to_string())
 }
 
-/// Proleptic Gregorian (year, month, day) of `z` days since 1970-01-01
-/// (H. Hinnant's `civil_from_days`).
-pub fn civil_from_days(z: i64) -> (i64, u32, u32) {
-    let z = z + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z.rem_euclid(146_097); // [0, 146096]
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365; // [0, 399]
-    let y = yoe + era * 400;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100); // [0, 365]
-    let mp = (5 * doy + 2) / 153; // [0, 11]
-    let d = (doy - (153 * mp + 2) / 5 + 1) as u32; // [1, 31]
-    let m = if mp < 10 { mp + 3 } else { mp - 9 } as u32; // [1, 12]
-    (if m <= 2 { y + 1 } else { y }, m, d)
-}
-
-/// ASCII rendering of `s` for HDF5 `units`/`long_name` attributes: common symbols are
-/// transliterated (`µ`→`u`, `°`→`deg`, `²`→`2`, `·`→`.`, `−`→`-`, Greek letters by name),
-/// anything else non-ASCII becomes `<U+XXXX>`; NUL and other control characters become spaces.
+/// ASCII rendering of `s` for HDF5 `units`/`long_name` attributes: non-ASCII characters are
+/// transliterated by `deunicode` (`µ`→`u`, `²`→`2`, `Ä`→`A`, …); a character it has no
+/// rendering for becomes `<U+XXXX>`; NUL and other control characters become spaces.
 pub fn to_ascii(s: &str) -> String {
     let mut out = String::with_capacity(s.len());
     for c in s.chars() {
@@ -328,32 +286,15 @@ pub fn to_ascii(s: &str) -> String {
             out.push(if c.is_ascii_control() { ' ' } else { c });
             continue;
         }
-        let rep: &str = match c {
-            'µ' | 'μ' => "u",
-            '°' => "deg",
-            '²' => "2",
-            '³' => "3",
-            '¹' => "1",
-            '⁻' | '−' | '–' | '—' => "-",
-            '·' | '⋅' => ".",
-            '×' => "x",
-            'Ω' => "Ohm",
-            'α' => "alpha",
-            'β' => "beta",
-            'γ' => "gamma",
-            'δ' | 'Δ' => "delta",
-            'λ' => "lambda",
-            'ω' => "omega",
-            'φ' => "phi",
-            'π' => "pi",
-            'τ' => "tau",
-            '∫' => "int",
-            _ => {
-                out.push_str(&format!("<U+{:04X}>", c as u32));
-                continue;
+        match deunicode::deunicode_char(c) {
+            Some(rep) if !rep.is_empty() && rep.is_ascii() => {
+                out.extend(
+                    rep.chars()
+                        .map(|r| if r.is_ascii_control() { ' ' } else { r }),
+                );
             }
-        };
-        out.push_str(rep);
+            _ => out.push_str(&format!("<U+{:04X}>", c as u32)),
+        }
     }
     out
 }
@@ -413,32 +354,11 @@ mod tests {
     }
 
     #[test]
-    fn civil_from_days_round_trip() {
-        // days_from_civil inverse check over a wide range
-        fn days_from_civil(y: i64, m: u32, d: u32) -> i64 {
-            let y = if m <= 2 { y - 1 } else { y };
-            let era = y.div_euclid(400);
-            let yoe = y.rem_euclid(400);
-            let m = i64::from(m);
-            let doy = (153 * (if m > 2 { m - 3 } else { m + 9 }) + 2) / 5 + i64::from(d) - 1;
-            let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-            era * 146_097 + doe - 719_468
-        }
-        let mut prev = civil_from_days(-800_000);
-        for z in -799_999..800_000 {
-            let (y, m, d) = civil_from_days(z);
-            assert_eq!(days_from_civil(y, m, d), z);
-            assert!((1..=12).contains(&m) && (1..=31).contains(&d));
-            assert!((y, m, d) > prev);
-            prev = (y, m, d);
-        }
-    }
-
-    #[test]
     fn ascii_transliteration() {
         assert_eq!(to_ascii("m s⁻²"), "m s-2");
         assert_eq!(to_ascii("µm"), "um");
-        assert_eq!(to_ascii("Ärger\0"), "<U+00C4>rger ");
+        assert_eq!(to_ascii("Ärger\0"), "Arger ");
+        assert_eq!(to_ascii("\u{10FFFF}"), "<U+10FFFF>");
         assert_eq!(to_ascii("plain"), "plain");
     }
 

@@ -20,10 +20,8 @@
 //!   `T_k(n+1) = e^{−z_k} T_k(n) + c^a_k y_{n+1−n0} + c^b_k y_{n−n0}`,
 //!   `c^a_k = w_k h e^{−z_k n0} φ_a(z_k)`, `c^b_k = w_k h e^{−z_k n0} φ_b(z_k)`,
 //!
-//!   `φ_a(z) = ∫₀¹ e^{−zu}(1−u) du = (z − 1 + e^{−z})/z²`,
-//!   `φ_b(z) = ∫₀¹ e^{−zu} u du = (1 − (1+z) e^{−z})/z²`
-//!   (Taylor series `Σ (−z)ⁿ/(n!(n+1)(n+2))`, `Σ (−z)ⁿ/(n!(n+2))` for `z < 1`, `expm1` forms
-//!   otherwise). Since `R > 0` and the sum has relative error ≤ tol on `[δ, T]`, the tail error
+//!   `φ_a(z) = ∫₀¹ e^{−zu}(1−u) du`, `φ_b(z) = ∫₀¹ e^{−zu} u du` (the quadrature lives with
+//!   the kernel: [`crate::kernel::soe::ExponentialSum::tail_coefficients`]). Since `R > 0` and the sum has relative error ≤ tol on `[δ, T]`, the tail error
 //!   is at most `tol ∫_δ^t R |y|`.
 //!   The window is [`DEFAULT_WINDOW`] = 32 steps: the local sum then costs about as much as the
 //!   ≈ 60–75 exponentials, and a longer window saves only ~2 terms per doubling. Memory is
@@ -35,40 +33,12 @@
 use crate::kernel::soe::ExponentialSum;
 use crate::kernel::weights::ProductWeights;
 use crate::kernel::RelaxationKernel;
+pub use crate::settings::HistoryMethod;
+use crate::settings::{TimeStep, Tolerance};
+use crate::simd::Kernels;
 
 /// Default local window of [`FastHistory`], in steps.
 pub const DEFAULT_WINDOW: usize = 32;
-
-/// Which history evaluation to use.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum HistoryMethod {
-    /// Full sum over all past steps.
-    Direct,
-    /// Local exact window plus sum-of-exponentials tail with the given relative tolerance.
-    Fast {
-        /// Relative error of the kernel approximation on the tail (default 1e−10).
-        tolerance: f64,
-    },
-}
-
-/// `φ_a(z) = ∫₀¹ e^{−zu}(1−u) du`, `φ_b(z) = ∫₀¹ e^{−zu} u du`, stable for all `z ≥ 0`.
-pub fn linear_exponential_integrals(z: f64) -> (f64, f64) {
-    if z < 1.0 {
-        let (mut sa, mut sb) = (0.0, 0.0);
-        let mut p = 1.0; // (−z)ⁿ/n!
-        for n in 0..30 {
-            let nf = n as f64;
-            sa += p / ((nf + 1.0) * (nf + 2.0));
-            sb += p / (nf + 2.0);
-            p *= -z / (nf + 1.0);
-        }
-        (sa, sb)
-    } else {
-        let em = (-z).exp_m1(); // e^{−z} − 1
-        let z2 = z * z;
-        ((z + em) / z2, (-em - z * (-z).exp()) / z2)
-    }
-}
 
 /// Full-sum history (the reference).
 #[derive(Debug, Clone)]
@@ -85,7 +55,8 @@ pub struct DirectHistory {
 
 impl DirectHistory {
     /// History of a `dim`-vector with step `h`; weights are precomputed for `horizon_steps`.
-    pub fn new(kernel: &RelaxationKernel, h: f64, dim: usize, horizon_steps: usize) -> Self {
+    pub fn new(kernel: &RelaxationKernel, h: TimeStep, dim: usize, horizon_steps: usize) -> Self {
+        let h = h.get();
         let mut d = DirectHistory {
             kernel: *kernel,
             h,
@@ -169,8 +140,8 @@ pub struct FastHistory {
     ring: Vec<f64>,
     /// Window weights in slice order: `local_rev[i] = local[n0 − i]`.
     local_rev: Vec<f64>,
-    /// Use the AVX2 + FMA kernels (detected once at construction).
-    simd: bool,
+    /// The inner-loop kernels (vector or portable, [`crate::simd`]).
+    kernels: Kernels,
     terms: usize,
     decay: Vec<f64>,
     ca: Vec<f64>,
@@ -187,9 +158,9 @@ impl FastHistory {
     /// Fast history with the default window.
     pub fn new(
         kernel: &RelaxationKernel,
-        h: f64,
+        h: TimeStep,
         dim: usize,
-        tolerance: f64,
+        tolerance: Tolerance,
         horizon_steps: usize,
     ) -> Result<Self, String> {
         Self::with_window(kernel, h, dim, tolerance, horizon_steps, DEFAULT_WINDOW)
@@ -198,18 +169,16 @@ impl FastHistory {
     /// Fast history with a local window of `n0 ≥ 1` steps.
     pub fn with_window(
         kernel: &RelaxationKernel,
-        h: f64,
+        h: TimeStep,
         dim: usize,
-        tolerance: f64,
+        tolerance: Tolerance,
         horizon_steps: usize,
         n0: usize,
     ) -> Result<Self, String> {
         if n0 == 0 {
             return Err("fast history window must be at least one step".into());
         }
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(format!("time step must be positive, got {h}"));
-        }
+        let h = h.get();
         let w = ProductWeights::new(kernel, h, n0);
         // L_0 unused, L_j = a_j + b_{j−1} (1 ≤ j < n0), L_{n0} = b_{n0−1}
         let mut local: Vec<f64> = std::iter::once(0.0)
@@ -221,15 +190,7 @@ impl FastHistory {
         let t_max = ((horizon_steps + 1) as f64 * h).max(2.0 * delta);
         let soe = ExponentialSum::fit(kernel, delta, t_max, tolerance)?;
         let terms = soe.len();
-        let (mut decay, mut ca, mut cb) = (vec![0.0; terms], vec![0.0; terms], vec![0.0; terms]);
-        for k in 0..terms {
-            let z = soe.rates[k] * h;
-            let (pa, pb) = linear_exponential_integrals(z);
-            let c = soe.weights[k] * h * (-z * n0 as f64).exp();
-            decay[k] = (-z).exp();
-            ca[k] = c * pa;
-            cb[k] = c * pb;
-        }
+        let tail = soe.tail_coefficients(h, n0);
         Ok(FastHistory {
             dim,
             n0,
@@ -237,11 +198,11 @@ impl FastHistory {
             b: w.b,
             ring: vec![0.0; 2 * (n0 + 1) * dim],
             local_rev,
-            simd: simd_available(),
+            kernels: Kernels::detect(),
             terms,
-            decay,
-            ca,
-            cb,
+            decay: tail.decay,
+            ca: tail.ca,
+            cb: tail.cb,
             state: vec![0.0; terms * dim],
             tail_sum: vec![0.0; dim],
             count: 0,
@@ -272,7 +233,8 @@ impl FastHistory {
                 let (yn, yo) = (self.value(n + 1 - self.n0, d), self.value(n - self.n0, d));
                 let st = &mut self.state[d * kt..(d + 1) * kt];
                 self.tail_sum[d] =
-                    tail_update(self.simd, st, &self.decay, &self.ca, &self.cb, yn, yo);
+                    self.kernels
+                        .tail_update(st, &self.decay, &self.ca, &self.cb, yn, yo);
             }
         }
     }
@@ -301,7 +263,9 @@ impl FastHistory {
         let start = n % c + c + 1 - self.n0;
         for (d, o) in out.iter_mut().enumerate() {
             let base = d * 2 * c + start;
-            *o = dot(self.simd, &self.local_rev, &self.ring[base..base + self.n0])
+            *o = self
+                .kernels
+                .dot(&self.local_rev, &self.ring[base..base + self.n0])
                 + self.tail_sum[d];
         }
     }
@@ -309,6 +273,13 @@ impl FastHistory {
     /// `W_0 = a_0`.
     pub fn newest_weight(&self) -> f64 {
         self.a[0]
+    }
+
+    /// The same history running the given inner-loop kernels (tests compare the paths).
+    #[cfg(test)]
+    pub(crate) fn with_kernels(mut self, kernels: Kernels) -> Self {
+        self.kernels = kernels;
+        self
     }
 
     /// Number of exponentials in the tail.
@@ -350,24 +321,19 @@ impl MaterialHistory {
     /// A history of a `dim`-vector with step `h`, sized for `horizon_steps` steps.
     pub fn new(
         kernel: &RelaxationKernel,
-        h: f64,
+        h: TimeStep,
         dim: usize,
         method: HistoryMethod,
         horizon_steps: usize,
     ) -> Result<Self, String> {
         match method {
-            HistoryMethod::Direct => {
-                if !(h > 0.0 && h.is_finite()) {
-                    return Err(format!("time step must be positive, got {h}"));
-                }
-                Ok(MaterialHistory::Direct(DirectHistory::new(
-                    kernel,
-                    h,
-                    dim,
-                    horizon_steps,
-                )))
-            }
-            HistoryMethod::Fast { tolerance } => Ok(MaterialHistory::Fast(FastHistory::new(
+            HistoryMethod::Direct => Ok(MaterialHistory::Direct(DirectHistory::new(
+                kernel,
+                h,
+                dim,
+                horizon_steps,
+            ))),
+            HistoryMethod::Fast(tolerance) => Ok(MaterialHistory::Fast(FastHistory::new(
                 kernel,
                 h,
                 dim,
@@ -422,139 +388,50 @@ impl MaterialHistory {
 mod tests {
     use super::*;
 
+    /// The fast history run with the vector kernels and with the portable ones gives the same
+    /// memory integrals to round-off, step after step (whatever path detection would pick).
     #[test]
-    fn linear_exponential_integrals_match_closed_forms() {
-        // closed forms are accurate for z ≥ 1; the series branch is checked against the
-        // closed form at z where the latter still has ≥ 12 digits, and at z = 0 (1/2, 1/2)
-        assert_eq!(linear_exponential_integrals(0.0), (0.5, 0.5));
-        for &z in &[0.3f64, 0.7, 0.999, 1.0, 3.0, 40.0] {
-            let (a, b) = linear_exponential_integrals(z);
-            let ea = (z - 1.0 + (-z).exp()) / (z * z);
-            let eb = (1.0 - (1.0 + z) * (-z).exp()) / (z * z);
-            assert!(
-                (a - ea).abs() < 1e-14 * ea && (b - eb).abs() < 1e-14 * eb,
-                "z={z}"
-            );
-        }
-        // small z: leading Taylor terms 1/2 − z/6, 1/2 − z/3
-        let z = 1e-9;
-        let (a, b) = linear_exponential_integrals(z);
-        assert!((a - (0.5 - z / 6.0)).abs() < 1e-17 && (b - (0.5 - z / 3.0)).abs() < 1e-17);
-    }
-}
-
-/// Whether the AVX2 + FMA kernels can run on this processor.
-pub(crate) fn simd_available() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
-}
-
-/// `t_k ← g_k t_k + ca_k yn + cb_k yo` for every term, returning `Σ_k t_k`: an elementwise
-/// pass (vectorises fully) and a sum with eight independent accumulators. `FMA` selects fused
-/// multiply-adds.
-#[inline(always)]
-fn tail_update_body<const FMA: bool>(
-    st: &mut [f64],
-    g: &[f64],
-    ca: &[f64],
-    cb: &[f64],
-    yn: f64,
-    yo: f64,
-) -> f64 {
-    let n = st.len();
-    let (g, ca, cb) = (&g[..n], &ca[..n], &cb[..n]);
-    for k in 0..n {
-        st[k] = if FMA {
-            g[k].mul_add(st[k], ca[k].mul_add(yn, cb[k] * yo))
-        } else {
-            g[k] * st[k] + ca[k] * yn + cb[k] * yo
+    fn vector_and_portable_fast_histories_agree() {
+        let Some(vector) = Kernels::vector() else {
+            eprintln!("SKIPPED: this processor has no AVX2+FMA, only the portable path exists");
+            return;
         };
-    }
-    sum8(st)
-}
-
-/// Sum with eight independent accumulators (two AVX registers, vertical adds only).
-#[inline(always)]
-fn sum8(x: &[f64]) -> f64 {
-    let mut acc = [0.0f64; 8];
-    let c8 = x.chunks_exact(8);
-    let rest = c8.remainder();
-    for c in c8 {
-        for i in 0..8 {
-            acc[i] += c[i];
+        let kernel = RelaxationKernel::RzhanitsynKoltunov {
+            a: 0.01,
+            alpha: 0.1,
+            beta: 0.05,
+        };
+        let h = TimeStep::new(1e-4).unwrap();
+        let (dim, steps) = (3, 3000);
+        let make = |k| {
+            FastHistory::new(&kernel, h, dim, Tolerance::DEFAULT, steps)
+                .unwrap()
+                .with_kernels(k)
+        };
+        let (mut v, mut p) = (make(vector), make(Kernels::PORTABLE));
+        let (mut iv, mut ip) = (vec![0.0; dim], vec![0.0; dim]);
+        let mut worst: f64 = 0.0;
+        for n in 0..steps {
+            let t = n as f64 * 1e-4;
+            let y: Vec<f64> = (0..dim)
+                .map(|d| {
+                    (2.0 * std::f64::consts::PI * (50.0 + d as f64) * t).sin() + 0.1 * d as f64
+                })
+                .collect();
+            v.push(&y);
+            p.push(&y);
+            v.integral_without_newest(&mut iv);
+            p.integral_without_newest(&mut ip);
+            // Σ_j |W_j| |y| ≤ ∫R · max|y| ≤ 1.3 (∫R < 1, |y| ≤ 1.2): the scale of the sums
+            for (a, b) in iv.iter().zip(&ip) {
+                worst = worst.max((a - b).abs());
+            }
         }
+        // each step rounds every tail state once more (fused or not) and the slowest states
+        // barely decay, so the difference may grow by ε of the scale per step at worst
+        assert!(vector.is_vector());
+        let bound = (steps + 100) as f64 * f64::EPSILON * 1.3;
+        assert!(worst <= bound, "paths differ by {worst:e} > {bound:e}");
+        println!("vector vs portable fast history over {steps} steps: {worst:e}");
     }
-    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
-    for v in rest {
-        s += v;
-    }
-    s
-}
-
-/// `Σ w_i x_i` with eight accumulators.
-#[inline(always)]
-fn dot_body<const FMA: bool>(w: &[f64], x: &[f64]) -> f64 {
-    let mut acc = [0.0f64; 8];
-    let (w8, x8) = (w.chunks_exact(8), x.chunks_exact(8));
-    let (wr, xr) = (w8.remainder(), x8.remainder());
-    for (w, x) in w8.zip(x8) {
-        for i in 0..8 {
-            acc[i] = if FMA {
-                w[i].mul_add(x[i], acc[i])
-            } else {
-                acc[i] + w[i] * x[i]
-            };
-        }
-    }
-    let mut sum = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
-    for (w, x) in wr.iter().zip(xr) {
-        sum += w * x;
-    }
-    sum
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn tail_update_avx2(st: &mut [f64], g: &[f64], ca: &[f64], cb: &[f64], yn: f64, yo: f64) -> f64 {
-    tail_update_body::<true>(st, g, ca, cb, yn, yo)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn dot_avx2(w: &[f64], x: &[f64]) -> f64 {
-    dot_body::<true>(w, x)
-}
-
-fn tail_update(
-    simd: bool,
-    st: &mut [f64],
-    g: &[f64],
-    ca: &[f64],
-    cb: &[f64],
-    yn: f64,
-    yo: f64,
-) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    if simd {
-        // SAFETY: `simd` is true only when AVX2 and FMA were detected at run time.
-        return unsafe { tail_update_avx2(st, g, ca, cb, yn, yo) };
-    }
-    let _ = simd;
-    tail_update_body::<false>(st, g, ca, cb, yn, yo)
-}
-
-fn dot(simd: bool, w: &[f64], x: &[f64]) -> f64 {
-    #[cfg(target_arch = "x86_64")]
-    if simd {
-        // SAFETY: as in `tail_update`.
-        return unsafe { dot_avx2(w, x) };
-    }
-    let _ = simd;
-    dot_body::<false>(w, x)
 }

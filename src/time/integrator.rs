@@ -7,7 +7,9 @@
 //!   `K_m ∫R q = L_m ∫R y_m` with `y_m = L_mᵀ q` — each material keeps the history of only
 //!   r_m numbers. The product-trapezoidal integral at `t_{n+1}` is `W_0 y_{n+1} + H_{n+1}`
 //!   ([`super::history`]); `W_0` goes into the effective stiffness
-//!   `K_eff = K − Σ_m W_0^m K_m + 4M/h² + 2C/h`, LU-factorised once;
+//!   `K_eff = K − Σ_m W_0^m K_m + 4M/h² + 2C/h`, inverted once (explicitly: `K_eff` is
+//!   dominated by `4M/h²`, condition ≈ 1 + K h²/4M, so `K_eff⁻¹` is as accurate as a
+//!   factorisation and folds the solve into the update below);
 //!   `K_eff q_{n+1} = f_{n+1} + Σ_m L_m H^m_{n+1} + M(4q_n/h² + 4v_n/h + a_n) + C(2q_n/h + v_n)`.
 //!   With `f = Σ_i c_i(t) V_i` (load shapes times rotor-dependent coefficients) the whole
 //!   right-hand side and the solve are one precomputed product
@@ -19,49 +21,12 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::history::{simd_available, HistoryMethod, MaterialHistory};
+use super::history::MaterialHistory;
 use super::rotor;
+use crate::channel::Channel;
 use crate::model::{Coordinate, Model, Rotor, BODY_DOFS};
-
-/// Column padding of the fused update for small models (fixed-length inner loops vectorise).
-const PAD: usize = 16;
-
-/// Integration parameters (defaults: dt 1e−4 s, fast history at 1e−10, every 10th step).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct IntegratorSettings {
-    pub dt: f64,
-    pub duration: f64,
-    pub history: HistoryMethod,
-    /// Write every `every`-th step (the first step, t = 0, is always written).
-    pub every: usize,
-}
-
-impl Default for IntegratorSettings {
-    fn default() -> Self {
-        IntegratorSettings {
-            dt: 1e-4,
-            duration: 1.0,
-            history: HistoryMethod::Fast { tolerance: 1e-10 },
-            every: 10,
-        }
-    }
-}
-
-impl IntegratorSettings {
-    /// Number of steps to reach `duration` (rounded to the nearest whole step).
-    pub fn steps(&self) -> usize {
-        (self.duration / self.dt).round() as usize
-    }
-}
-
-/// One output channel of the trace: HDF5 path, CSV name, units, description.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TraceChannel {
-    pub path: String,
-    pub csv_name: String,
-    pub units: String,
-    pub long_name: String,
-}
+use crate::settings::TimeSettings;
+use crate::simd::{Kernels, PAD};
 
 /// Mutable state of the integration.
 #[derive(Debug, Clone)]
@@ -158,6 +123,7 @@ pub struct Solution {
     pub kernel_error: Vec<f64>,
 }
 
+#[derive(Debug)]
 struct MaterialMemory {
     /// n × r with `K_m = L Lᵀ`.
     l: DMatrix<f64>,
@@ -170,15 +136,16 @@ struct MaterialMemory {
 }
 
 /// Problem-derived constants and scratch buffers for stepping.
+#[derive(Debug)]
 pub struct Integrator<'m> {
     model: &'m Model,
     rotor: Rotor,
-    settings: IntegratorSettings,
+    settings: TimeSettings,
     /// `U = K_eff⁻¹ [4M/h² + 2C/h, 4M/h + C, M, L_1, …, L_m, V_1, …]`, column-major n × cols:
     /// `q_{n+1} = U [q_n; v_n; a_n; H_1; …; c_1(t); …]` with the load coefficients `c_i`.
     update: Vec<f64>,
-    /// Use the AVX2 + FMA product (detected once).
-    simd: bool,
+    /// The inner-loop kernels (vector or portable, [`crate::simd`]).
+    kernels: Kernels,
     /// Rows per stored column of `update` (`PAD` for models of up to `PAD` coordinates).
     stride: usize,
     /// The input vector of `update`.
@@ -195,8 +162,6 @@ pub struct Integrator<'m> {
 /// Error building an integrator.
 #[derive(Debug, thiserror::Error)]
 pub enum IntegratorError {
-    #[error("invalid time settings: {0}")]
-    Settings(String),
     #[error("history of material {material}: {message}")]
     History { material: String, message: String },
     #[error("the effective stiffness is singular")]
@@ -220,23 +185,10 @@ impl<'m> Integrator<'m> {
     pub fn new(
         model: &'m Model,
         rotor: Rotor,
-        settings: IntegratorSettings,
+        settings: TimeSettings,
     ) -> Result<Self, IntegratorError> {
-        let h = settings.dt;
-        if !(h.is_finite() && h > 0.0) {
-            return Err(IntegratorError::Settings(format!(
-                "dt must be finite and > 0, got {h}"
-            )));
-        }
-        if !(settings.duration.is_finite() && settings.duration >= 0.0) {
-            return Err(IntegratorError::Settings(format!(
-                "duration must be finite and >= 0, got {}",
-                settings.duration
-            )));
-        }
-        if settings.every == 0 {
-            return Err(IntegratorError::Settings("every must be >= 1".into()));
-        }
+        let dt = settings.dt();
+        let h = dt.get();
         let n = model.dim();
         let steps = settings.steps();
         let mut keff =
@@ -245,7 +197,7 @@ impl<'m> Integrator<'m> {
         for hs in &model.hereditary {
             let l = low_rank_factor(&hs.stiffness);
             let r = l.ncols();
-            let history = MaterialHistory::new(&hs.kernel, h, r, settings.history, steps + 1)
+            let history = MaterialHistory::new(&hs.kernel, dt, r, settings.history(), steps + 1)
                 .map_err(|message| IntegratorError::History {
                     material: hs.material.clone(),
                     message,
@@ -303,7 +255,7 @@ impl<'m> Integrator<'m> {
             rotor,
             settings,
             update,
-            simd: simd_available(),
+            kernels: Kernels::detect(),
             stride,
             input: vec![0.0; cols],
             load_offset,
@@ -316,17 +268,12 @@ impl<'m> Integrator<'m> {
     }
 
     /// The channels of a written row, in order (SPEC §6 layout).
-    pub fn channels(&self) -> Vec<TraceChannel> {
+    pub fn channels(&self) -> Vec<Channel> {
         Self::channel_list(self.model)
     }
 
-    fn channel_list(model: &Model) -> Vec<TraceChannel> {
-        let ch = |path: String, units: &str, long: String| TraceChannel {
-            csv_name: path.replace('/', "."),
-            path,
-            units: units.into(),
-            long_name: long,
-        };
+    fn channel_list(model: &Model) -> Vec<Channel> {
+        let ch = |path: String, units: &str, long: String| Channel::nested(path, units, long);
         let mut c = vec![
             ch("time".into(), "s", "time".into()),
             ch("rotor/speed_hz".into(), "Hz", "rotor speed".into()),
@@ -371,7 +318,7 @@ impl<'m> Integrator<'m> {
         c
     }
 
-    /// Number of hereditary materials with memory.
+    /// Number of exponentials in each hereditary material's history (0 for direct).
     pub fn history_terms(&self) -> Vec<usize> {
         self.memories.iter().map(|m| m.history.terms()).collect()
     }
@@ -410,7 +357,7 @@ impl<'m> Integrator<'m> {
 
     /// Advance one step in place. Returns false if the new state is not finite.
     pub fn step(&mut self, s: &mut State) -> bool {
-        let h = self.settings.dt;
+        let h = self.settings.dt().get();
         let n = s.q.len();
         let t1 = (s.step + 1) as f64 * h;
         let x = &mut self.input;
@@ -428,7 +375,7 @@ impl<'m> Integrator<'m> {
         let stride = self.stride;
         let qn = &mut self.q_new;
         if stride == PAD {
-            let out = padded_product(self.simd, &self.update, x);
+            let out = self.kernels.padded_product(&self.update, x);
             qn.copy_from_slice(&out[..n]);
         } else {
             qn.fill(0.0);
@@ -507,7 +454,7 @@ impl<'m> Integrator<'m> {
     /// Run to the requested duration, writing every `every`-th step to `observer`.
     pub fn run(mut self, observer: &mut dyn StepObserver) -> Solution {
         let steps = self.settings.steps();
-        let every = self.settings.every;
+        let every = self.settings.every();
         let mut s = self.initial_state();
         let mut rows = 0;
         let mut stop = StopReason::Completed;
@@ -533,7 +480,7 @@ impl<'m> Integrator<'m> {
             if s.step.is_multiple_of(1024) {
                 let p = Progress {
                     t: s.t,
-                    duration: self.settings.duration,
+                    duration: self.settings.duration(),
                     step: s.step,
                     steps,
                     speed_hz: rotor::speed_hz(&self.rotor, s.t),
@@ -556,41 +503,4 @@ impl<'m> Integrator<'m> {
                 .collect(),
         }
     }
-}
-
-/// `U x` for columns of `PAD` rows, with four interleaved partial sums.
-#[inline(always)]
-fn padded_product_body<const FMA: bool>(update: &[f64], x: &[f64]) -> [f64; PAD] {
-    let mut acc = [[0.0f64; PAD]; 4];
-    for (j, (col, xj)) in update.chunks_exact(PAD).zip(x.iter()).enumerate() {
-        let a = &mut acc[j & 3];
-        for i in 0..PAD {
-            a[i] = if FMA {
-                col[i].mul_add(*xj, a[i])
-            } else {
-                a[i] + col[i] * xj
-            };
-        }
-    }
-    let mut out = [0.0; PAD];
-    for i in 0..PAD {
-        out[i] = (acc[0][i] + acc[1][i]) + (acc[2][i] + acc[3][i]);
-    }
-    out
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-fn padded_product_avx2(update: &[f64], x: &[f64]) -> [f64; PAD] {
-    padded_product_body::<true>(update, x)
-}
-
-fn padded_product(simd: bool, update: &[f64], x: &[f64]) -> [f64; PAD] {
-    #[cfg(target_arch = "x86_64")]
-    if simd {
-        // SAFETY: `simd` is true only when AVX2 and FMA were detected at run time.
-        return unsafe { padded_product_avx2(update, x) };
-    }
-    let _ = simd;
-    padded_product_body::<false>(update, x)
 }

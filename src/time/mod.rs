@@ -5,18 +5,33 @@ pub mod history;
 pub mod integrator;
 pub mod rotor;
 
-pub use history::HistoryMethod;
+pub use crate::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
 pub use integrator::{
-    Integrator, IntegratorError, IntegratorSettings, MemoryTrace, Progress, Solution, State,
-    StepObserver, StopReason, TraceChannel,
+    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StepObserver, StopReason,
 };
 
+use crate::channel::Channel;
+
 /// Run a model with the given settings, keeping every written row in memory.
+///
+/// ```
+/// use rheodyn::time::{channel_index, simulate_in_memory};
+/// use rheodyn::{Case, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
+/// let case = Case::load(std::path::Path::new("cases/sdof.toml"))?;
+/// let model = Model::build(&case)?;
+/// let settings = TimeSettings::new(TimeStep::new(1e-3)?, 0.1, HistoryMethod::Direct, 1)?;
+/// let (channels, trace, solution) =
+///     simulate_in_memory(&model, Rotor::Constant { speed_hz: 10.0 }, settings)?;
+/// assert_eq!(solution.stop, rheodyn::time::StopReason::Completed);
+/// let t = channel_index(&channels, "time").unwrap();
+/// assert_eq!(trace.column(t).len(), 101);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn simulate_in_memory(
     model: &crate::model::Model,
     rotor: crate::model::Rotor,
-    settings: IntegratorSettings,
-) -> Result<(Vec<TraceChannel>, MemoryTrace, Solution), IntegratorError> {
+    settings: TimeSettings,
+) -> Result<(Vec<Channel>, MemoryTrace, Solution), IntegratorError> {
     let integ = Integrator::new(model, rotor, settings)?;
     let channels = integ.channels();
     let mut trace = MemoryTrace::default();
@@ -25,6 +40,6 @@ pub fn simulate_in_memory(
 }
 
 /// Index of a channel by its HDF5 path.
-pub fn channel_index(channels: &[TraceChannel], path: &str) -> Option<usize> {
+pub fn channel_index(channels: &[Channel], path: &str) -> Option<usize> {
     channels.iter().position(|c| c.path == path)
 }

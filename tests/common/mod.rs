@@ -1,4 +1,9 @@
-//! Independent references shared by the integration tests (not the library's code).
+//! Independent references shared by the integration tests (not the library's code), and the
+//! catalogue of reference problems ([`catalogue`]). Each test crate uses only part of this.
+#![allow(dead_code)]
+
+pub mod case_edits;
+pub mod catalogue;
 
 /// Lower incomplete gamma γ(c, x) by its positive series `x^c e^{−x} Σ xⁿ/(c)_{n+1}`.
 pub fn lower_gamma(c: f64, x: f64) -> f64 {

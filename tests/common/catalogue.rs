@@ -6,16 +6,16 @@
 
 use std::path::Path;
 
-use crate::model::{Case, CaseError};
+use rheodyn::model::{Case, CaseError};
 
 /// `cases/paper_machine.toml` (the seed paper's rotor-converter).
-pub const PAPER_MACHINE: &str = include_str!("../cases/paper_machine.toml");
+pub const PAPER_MACHINE: &str = include_str!("../../cases/paper_machine.toml");
 
 /// `cases/paper_machine_3dof.toml`: the seed's simplified vertical model (`dofs = [x, ry, rz]`).
-pub const PAPER_MACHINE_3DOF: &str = include_str!("../cases/paper_machine_3dof.toml");
+pub const PAPER_MACHINE_3DOF: &str = include_str!("../../cases/paper_machine_3dof.toml");
 
 /// `cases/two_mass_absorber.toml`: each absorber split into a two-mass chain (6 + 3 kg).
-pub const TWO_MASS_ABSORBER: &str = include_str!("../cases/two_mass_absorber.toml");
+pub const TWO_MASS_ABSORBER: &str = include_str!("../../cases/two_mass_absorber.toml");
 
 /// Parse catalogue text (a catalogue entry that does not parse is a bug: panic with context).
 pub fn case_from(name: &str, text: &str) -> Case {
@@ -118,7 +118,7 @@ impl Sdof {
     pub fn amplitude(&self, omega: f64) -> num_complex::Complex64 {
         use num_complex::Complex64;
         let fr = self.kernel.map_or(Complex64::new(0.0, 0.0), |k| {
-            crate::kernel::RelaxationKernel::RzhanitsynKoltunov {
+            rheodyn::kernel::RelaxationKernel::RzhanitsynKoltunov {
                 a: k.a,
                 alpha: k.alpha,
                 beta: k.beta,
@@ -309,7 +309,7 @@ pub fn random_machine_toml(seed: u64, opt: &RandomMachineOptions) -> (String, f6
         let alpha = g.range(0.1, 1.0);
         let beta = g.range(0.05, 2.0);
         let integral = g.range(0.05, 0.3);
-        let a_unit = crate::kernel::RelaxationKernel::RzhanitsynKoltunov {
+        let a_unit = rheodyn::kernel::RelaxationKernel::RzhanitsynKoltunov {
             a: 1.0,
             alpha,
             beta,

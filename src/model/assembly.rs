@@ -1,0 +1,489 @@
+//! Assembly of the equations of motion from a validated [`Case`] (the module docs of
+//! [`super`] state them): mass, stiffness, damping and hereditary stiffness matrices over the
+//! kept coordinates, load shapes, observer maps, and the labels the results are named by.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+use super::{point_map, skew, Axis, Case, CaseError, ForceKind, LevelReference, BODY_DOFS};
+use crate::kernel::RelaxationKernel;
+
+/// What a generalised coordinate is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Coordinate {
+    /// Body coordinate, index into [`BODY_DOFS`].
+    Body(usize),
+    /// Absorber mass: absorber index, stage index (from 0).
+    AbsorberMass { absorber: usize, stage: usize },
+}
+
+/// One massless spring element.
+#[derive(Debug, Clone)]
+pub struct Element {
+    /// E.g. `paw1.x`, `torsion1.rz`, `A1.1`.
+    pub name: String,
+    /// `Δ = bᵀ q` over the kept coordinates.
+    pub b: DVector<f64>,
+    pub stiffness: f64,
+    pub damping: f64,
+    pub material: Option<usize>,
+}
+
+/// The stiffness of one hereditary material: `K_m` and its kernel.
+#[derive(Debug, Clone)]
+pub struct HereditaryStiffness {
+    pub material: String,
+    pub kernel: RelaxationKernel,
+    pub stiffness: DMatrix<f64>,
+}
+
+/// A load vector shape: how a unit force enters `f`.
+#[derive(Debug, Clone)]
+pub enum LoadShape {
+    /// `f = F sin(order·Φ + ν) · vector`.
+    Harmonic {
+        vector: DVector<f64>,
+        amplitude: f64,
+    },
+    /// `f = U Ω² [cos(order·Φ+ν) v1 + sin(order·Φ+ν) v2]`.
+    Unbalance {
+        v1: DVector<f64>,
+        v2: DVector<f64>,
+        mass_radius: f64,
+    },
+}
+
+/// A load of the model.
+#[derive(Debug, Clone)]
+pub struct Load {
+    pub name: String,
+    pub order: u32,
+    pub phase_rad: f64,
+    pub shape: LoadShape,
+}
+
+/// An observed point: `d = map · q`.
+#[derive(Debug, Clone)]
+pub struct Observer {
+    pub name: String,
+    pub at: Vector3<f64>,
+    /// 3 × n.
+    pub map: DMatrix<f64>,
+}
+
+/// The assembled model over the kept coordinates.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub coordinates: Vec<Coordinate>,
+    /// Names of the coordinates: `x … rz`, `<absorber>.<k>`.
+    pub names: Vec<String>,
+    pub mass: DMatrix<f64>,
+    /// `K` over all elements (instantaneous stiffness).
+    pub stiffness: DMatrix<f64>,
+    pub damping: DMatrix<f64>,
+    pub hereditary: Vec<HereditaryStiffness>,
+    pub elements: Vec<Element>,
+    pub loads: Vec<Load>,
+    pub observers: Vec<Observer>,
+    /// Absorbers in case order: name, number of stages, end-stop clearance.
+    pub absorbers: Vec<AbsorberLabel>,
+    /// How levels in dB are referred.
+    pub levels: LevelReference,
+    /// The distinct load orders, ascending.
+    pub orders: Vec<u32>,
+    /// The vertical body axis.
+    pub vertical: Axis,
+    /// The largest distance from G of a support, absorber, force or observed point, at least
+    /// 0.01 m: the length that makes rotations commensurate with displacements.
+    pub length_scale: f64,
+}
+
+/// The labels of one absorber in the model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AbsorberLabel {
+    pub name: String,
+    pub stages: usize,
+    pub clearance_m: Option<f64>,
+}
+
+impl Model {
+    /// Assemble the matrices of a validated case, and check them: this is the one check of the
+    /// assembled model. Values that are each valid can still overflow when combined (a point at
+    /// 1e300 m enters the mass matrix squared), and a mass matrix can be positive definite on
+    /// paper but not in f64; either is a [`CaseError::Invalid`] naming the case file.
+    ///
+    /// ```
+    /// use rheodyn::{Case, Model};
+    /// let case = Case::load(std::path::Path::new("cases/two_mass_absorber.toml"))?;
+    /// let model = Model::build(&case)?;
+    /// assert_eq!(model.dim(), model.names.len());
+    /// assert!(model.mass.clone().cholesky().is_some());
+    /// # Ok::<(), rheodyn::CaseError>(())
+    /// ```
+    pub fn build(case: &Case) -> Result<Model, CaseError> {
+        let model = Model::assemble(case);
+        model.check(case)?;
+        Ok(model)
+    }
+
+    /// The assembly without [`Model::build`]'s check, for callers that have checked a model
+    /// of the same case that bounds this one (the tuning search).
+    pub(crate) fn assemble(case: &Case) -> Model {
+        let n_abs: usize = case.absorbers.iter().map(|a| a.stages.len()).sum();
+        let nfull = 6 + n_abs;
+        let mut keep: Vec<usize> = case.body.dofs.clone();
+        keep.extend(6..nfull);
+        let mut coordinates: Vec<Coordinate> = case
+            .body
+            .dofs
+            .iter()
+            .map(|&i| Coordinate::Body(i))
+            .collect();
+        let mut names: Vec<String> = case
+            .body
+            .dofs
+            .iter()
+            .map(|&i| BODY_DOFS[i].to_string())
+            .collect();
+        for (ai, a) in case.absorbers.iter().enumerate() {
+            for k in 0..a.stages.len() {
+                coordinates.push(Coordinate::AbsorberMass {
+                    absorber: ai,
+                    stage: k,
+                });
+                names.push(format!("{}.{}", a.name, k + 1));
+            }
+        }
+        let reduce_v =
+            |v: &DVector<f64>| DVector::from_iterator(keep.len(), keep.iter().map(|&i| v[i]));
+
+        // mass
+        let mut m = DMatrix::<f64>::zeros(nfull, nfull);
+        let b = &case.body;
+        let c = skew(&b.centre_of_mass);
+        let mut mb = DMatrix::<f64>::zeros(6, 6);
+        mb.view_mut((0, 0), (3, 3))
+            .copy_from(&(Matrix3::identity() * b.mass));
+        mb.view_mut((0, 3), (3, 3)).copy_from(&(-c * b.mass));
+        mb.view_mut((3, 0), (3, 3)).copy_from(&(c * b.mass));
+        mb.view_mut((3, 3), (3, 3))
+            .copy_from(&(b.inertia + c.transpose() * c * b.mass));
+        m.view_mut((0, 0), (6, 6)).copy_from(&mb);
+        let mut idx = 6;
+        for a in &case.absorbers {
+            let bp = point_map(&a.at);
+            let carried = bp.transpose() * (Matrix3::identity() - a.axis * a.axis.transpose()) * bp;
+            for s in &a.stages {
+                m[(idx, idx)] = s.mass;
+                let mut blk = m.view_mut((0, 0), (6, 6));
+                blk += carried * s.mass;
+                idx += 1;
+            }
+        }
+
+        // elements over the full coordinates
+        let mut elements = Vec::new();
+        let mut push = |name: String, bfull: DVector<f64>, k: f64, d: f64, mat: Option<usize>| {
+            if k > 0.0 || d > 0.0 {
+                elements.push(Element {
+                    name,
+                    b: reduce_v(&bfull),
+                    stiffness: k,
+                    damping: d,
+                    material: mat,
+                });
+            }
+        };
+        for s in &case.supports {
+            let bp = point_map(&s.at);
+            for i in 0..3 {
+                let mut bf = DVector::zeros(nfull);
+                for j in 0..6 {
+                    bf[j] = bp[(i, j)];
+                }
+                push(
+                    format!("{}.{}", s.name, BODY_DOFS[i]),
+                    bf,
+                    s.stiffness[i],
+                    s.damping[i],
+                    s.material,
+                );
+            }
+        }
+        for t in &case.torsions {
+            for i in 0..3 {
+                let mut bf = DVector::zeros(nfull);
+                bf[3 + i] = 1.0;
+                push(
+                    format!("{}.{}", t.name, BODY_DOFS[3 + i]),
+                    bf,
+                    t.stiffness[i],
+                    t.damping[i],
+                    t.material,
+                );
+            }
+        }
+        let mut idx = 6;
+        for a in &case.absorbers {
+            let nb = a.axis.transpose() * point_map(&a.at);
+            for (k, s) in a.stages.iter().enumerate() {
+                let mut bf = DVector::zeros(nfull);
+                if k == 0 {
+                    for j in 0..6 {
+                        bf[j] = nb[j];
+                    }
+                } else {
+                    bf[idx - 1] = 1.0;
+                }
+                bf[idx] = -1.0;
+                push(
+                    format!("{}.{}", a.name, k + 1),
+                    bf,
+                    s.stiffness,
+                    s.damping,
+                    a.material,
+                );
+                idx += 1;
+            }
+        }
+
+        let n = keep.len();
+        let mass = DMatrix::from_fn(n, n, |r, c| m[(keep[r], keep[c])]);
+        let mut stiffness = DMatrix::zeros(n, n);
+        let mut damping = DMatrix::zeros(n, n);
+        let mut hereditary: Vec<HereditaryStiffness> = Vec::new();
+        for e in &elements {
+            let bbt = &e.b * e.b.transpose();
+            stiffness += &bbt * e.stiffness;
+            damping += &bbt * e.damping;
+            if let Some(mi) = e.material {
+                let mat = &case.materials[mi];
+                if !mat.kernel.is_hereditary() || e.stiffness == 0.0 {
+                    continue;
+                }
+                match hereditary.iter_mut().find(|h| h.material == mat.name) {
+                    Some(h) => h.stiffness += &bbt * e.stiffness,
+                    None => hereditary.push(HereditaryStiffness {
+                        material: mat.name.clone(),
+                        kernel: mat.kernel,
+                        stiffness: bbt * e.stiffness,
+                    }),
+                }
+            }
+        }
+
+        let loads = case
+            .forces
+            .iter()
+            .map(|f| {
+                let bt = point_map(&f.at).transpose();
+                let lift = |v: &Vector3<f64>| {
+                    let g = bt * v;
+                    let mut full = DVector::zeros(nfull);
+                    for j in 0..6 {
+                        full[j] = g[j];
+                    }
+                    reduce_v(&full)
+                };
+                let shape = match &f.kind {
+                    ForceKind::Harmonic {
+                        direction,
+                        amplitude,
+                    } => LoadShape::Harmonic {
+                        vector: lift(direction),
+                        amplitude: *amplitude,
+                    },
+                    ForceKind::Unbalance {
+                        axis,
+                        e1,
+                        mass_radius,
+                    } => {
+                        let e2 = axis.cross(e1);
+                        LoadShape::Unbalance {
+                            v1: lift(e1),
+                            v2: lift(&e2),
+                            mass_radius: *mass_radius,
+                        }
+                    }
+                };
+                Load {
+                    name: f.name.clone(),
+                    order: f.order,
+                    phase_rad: f.phase_rad,
+                    shape,
+                }
+            })
+            .collect();
+
+        let observers = case
+            .observers
+            .iter()
+            .map(|o| {
+                let bp = point_map(&o.at);
+                let map = DMatrix::from_fn(
+                    3,
+                    n,
+                    |r, c| if keep[c] < 6 { bp[(r, keep[c])] } else { 0.0 },
+                );
+                Observer {
+                    name: o.name.clone(),
+                    at: o.at,
+                    map,
+                }
+            })
+            .collect();
+
+        let length_scale = case
+            .supports
+            .iter()
+            .map(|s| s.at.norm())
+            .chain(case.absorbers.iter().map(|a| a.at.norm()))
+            .chain(case.forces.iter().map(|f| f.at.norm()))
+            .chain(case.observers.iter().map(|o| o.at.norm()))
+            .fold(0.01, f64::max);
+        Model {
+            coordinates,
+            names,
+            mass,
+            stiffness,
+            damping,
+            hereditary,
+            elements,
+            loads,
+            observers,
+            absorbers: case
+                .absorbers
+                .iter()
+                .map(|a| AbsorberLabel {
+                    name: a.name.clone(),
+                    stages: a.stages.len(),
+                    clearance_m: a.clearance_m,
+                })
+                .collect(),
+            levels: case.levels,
+            orders: case.orders(),
+            vertical: case.body.vertical,
+            length_scale,
+        }
+    }
+
+    /// The model is accepted only if every assembled matrix and vector is finite and `M` is
+    /// positive definite as represented.
+    fn check(&self, case: &Case) -> Result<(), CaseError> {
+        let m = self;
+        let finite = |x: &f64| x.is_finite();
+        let loads_finite = m.loads.iter().all(|l| {
+            l.phase_rad.is_finite()
+                && match &l.shape {
+                    LoadShape::Harmonic { vector, amplitude } => {
+                        amplitude.is_finite() && vector.iter().all(finite)
+                    }
+                    LoadShape::Unbalance {
+                        v1,
+                        v2,
+                        mass_radius,
+                    } => mass_radius.is_finite() && v1.iter().chain(v2.iter()).all(finite),
+                }
+        });
+        let what = if !m.mass.iter().all(finite) {
+            "mass matrix"
+        } else if !m.stiffness.iter().all(finite)
+            || !m.hereditary.iter().all(|h| h.stiffness.iter().all(finite))
+        {
+            "stiffness matrix"
+        } else if !m.damping.iter().all(finite) {
+            "damping matrix"
+        } else if !loads_finite {
+            "load vectors"
+        } else if !m.observers.iter().all(|o| o.map.iter().all(finite)) {
+            "observer maps"
+        } else if m.mass.clone().cholesky().is_none() {
+            return Err(CaseError::invalid(
+                &case.path,
+                &case.text,
+                None,
+                "body.inertia",
+                "the assembled mass matrix is not positive definite: the inertia about the centre of mass is too small against body.mass·|centre_of_mass|² to be represented in f64; give the inertia in kg·m² about the centre of mass",
+            ));
+        } else {
+            return Ok(());
+        };
+        Err(CaseError::invalid(
+            &case.path,
+            &case.text,
+            None,
+            "",
+            format!("the assembled {what} overflows (an entry is infinite or NaN): every value is valid on its own, but together they exceed the range of f64; check the units (SI: kg, m, kg·m², N/m, Hz) and use realistic magnitudes"),
+        ))
+    }
+
+    /// Number of kept coordinates.
+    pub fn dim(&self) -> usize {
+        self.coordinates.len()
+    }
+
+    /// Index of a body coordinate (0..6) among the kept ones.
+    pub fn body_index(&self, dof: usize) -> Option<usize> {
+        self.coordinates
+            .iter()
+            .position(|c| *c == Coordinate::Body(dof))
+    }
+
+    /// Index of an absorber mass among the kept coordinates.
+    pub fn absorber_index(&self, absorber: usize, stage: usize) -> Option<usize> {
+        self.coordinates
+            .iter()
+            .position(|c| *c == Coordinate::AbsorberMass { absorber, stage })
+    }
+
+    /// `K_∞ = K − Σ_m (∫R_m) K_m`: the long-term (fully relaxed) stiffness.
+    pub fn relaxed_stiffness(&self) -> DMatrix<f64> {
+        let mut k = self.stiffness.clone();
+        for h in &self.hereditary {
+            k -= &h.stiffness * h.kernel.integral();
+        }
+        k
+    }
+
+    /// Elastic natural frequencies (Hz, ascending) and M-orthonormal mode shapes of
+    /// `K v = ω² M v` with a given stiffness (e.g. [`Model::stiffness`]); negative round-off
+    /// eigenvalues of rigid-body modes are clamped to 0.
+    pub fn elastic_modes_with(&self, k: &DMatrix<f64>) -> (Vec<f64>, DMatrix<f64>) {
+        let n = self.dim();
+        let l = self
+            .mass
+            .clone()
+            .cholesky()
+            .expect("M is symmetric positive definite by validation")
+            .unpack();
+        let linv = l
+            .clone()
+            .try_inverse()
+            .expect("Cholesky factor is invertible");
+        let a = &linv * k * linv.transpose();
+        let a = (&a + a.transpose()) * 0.5;
+        let eig = a.symmetric_eigen();
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&i, &j| eig.eigenvalues[i].total_cmp(&eig.eigenvalues[j]));
+        let freqs = order
+            .iter()
+            .map(|&i| eig.eigenvalues[i].max(0.0).sqrt() / (2.0 * std::f64::consts::PI))
+            .collect();
+        let shapes_y = DMatrix::from_fn(n, n, |r, c| eig.eigenvectors[(r, order[c])]);
+        let shapes = linv.transpose() * shapes_y;
+        (freqs, shapes)
+    }
+
+    /// Elastic modes with the instantaneous stiffness `K` (kernels switched off, `F_m = 0`).
+    pub fn elastic_modes(&self) -> (Vec<f64>, DMatrix<f64>) {
+        self.elastic_modes_with(&self.stiffness)
+    }
+
+    /// The coordinate holding the largest share of a mode's kinetic energy `v_i (M v)_i`.
+    pub fn dominant_coordinate(&self, shape: &[f64]) -> usize {
+        let v = DVector::from_column_slice(shape);
+        let mv = &self.mass * &v;
+        (0..self.dim())
+            .max_by(|&i, &j| (v[i] * mv[i]).abs().total_cmp(&(v[j] * mv[j]).abs()))
+            .unwrap_or(0)
+    }
+}

@@ -1,0 +1,169 @@
+//! The case file's serde schema (SPEC §5): the raw tables exactly as written, with the span of
+//! every value so that the validator ([`super::validate`]) can point at it. Nothing here is
+//! checked beyond TOML types; unknown keys are rejected by `deny_unknown_fields`.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+use toml::Spanned;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawCase {
+    pub(crate) title: Option<String>,
+    pub(crate) levels: Option<RawLevels>,
+    pub(crate) body: Option<Spanned<RawBody>>,
+    #[serde(default)]
+    pub(crate) materials: BTreeMap<String, Spanned<RawMaterial>>,
+    #[serde(default)]
+    pub(crate) support: Vec<Spanned<RawSupport>>,
+    #[serde(default)]
+    pub(crate) torsion: Vec<Spanned<RawTorsion>>,
+    #[serde(default)]
+    pub(crate) absorber: Vec<Spanned<RawAbsorber>>,
+    #[serde(default)]
+    pub(crate) force: Vec<Spanned<RawForce>>,
+    pub(crate) rotor: Option<Spanned<RawRotor>>,
+    #[serde(default)]
+    pub(crate) observe: Vec<Spanned<RawObserve>>,
+    pub(crate) response: Option<Spanned<RawResponse>>,
+    pub(crate) time: Option<Spanned<RawTime>>,
+    pub(crate) evaluation: Option<Spanned<RawEvaluation>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawLevels {
+    pub(crate) reference_accel: Option<Spanned<f64>>,
+    pub(crate) amplitude: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(crate) enum RawInertia {
+    Principal([f64; 3]),
+    Full([[f64; 3]; 3]),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawBody {
+    pub(crate) mass: Option<Spanned<f64>>,
+    pub(crate) inertia: Option<Spanned<RawInertia>>,
+    pub(crate) centre_of_mass: Option<Spanned<[f64; 3]>>,
+    pub(crate) dofs: Option<Spanned<Vec<Spanned<String>>>>,
+    pub(crate) vertical: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "lowercase")]
+pub(crate) struct RawMaterial {
+    pub(crate) kernel: Spanned<String>,
+    #[serde(rename = "A")]
+    pub(crate) a: Option<Spanned<f64>>,
+    pub(crate) alpha: Option<Spanned<f64>>,
+    pub(crate) beta: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(crate) enum RawAxis {
+    Name(String),
+    Vector([f64; 3]),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawSupport {
+    pub(crate) name: Option<Spanned<String>>,
+    pub(crate) at: Spanned<[f64; 3]>,
+    pub(crate) stiffness: Spanned<[f64; 3]>,
+    pub(crate) damping: Option<Spanned<[f64; 3]>>,
+    pub(crate) material: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawTorsion {
+    pub(crate) name: Option<String>,
+    pub(crate) stiffness: Spanned<[f64; 3]>,
+    pub(crate) damping: Option<Spanned<[f64; 3]>>,
+    pub(crate) material: Option<Spanned<String>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawAbsorber {
+    pub(crate) name: Option<Spanned<String>>,
+    pub(crate) at: Spanned<[f64; 3]>,
+    pub(crate) axis: Spanned<RawAxis>,
+    pub(crate) mass: Spanned<Vec<f64>>,
+    pub(crate) tuned_hz: Option<Spanned<Vec<f64>>>,
+    pub(crate) stiffness: Option<Spanned<Vec<f64>>>,
+    pub(crate) damping: Option<Spanned<Vec<f64>>>,
+    pub(crate) material: Option<Spanned<String>>,
+    pub(crate) clearance_m: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawForce {
+    pub(crate) name: Option<Spanned<String>>,
+    pub(crate) kind: Spanned<String>,
+    pub(crate) at: Spanned<[f64; 3]>,
+    pub(crate) direction: Option<Spanned<RawAxis>>,
+    pub(crate) amplitude: Option<Spanned<f64>>,
+    pub(crate) axis: Option<Spanned<RawAxis>>,
+    pub(crate) mass_radius: Option<Spanned<f64>>,
+    pub(crate) reference: Option<Spanned<RawAxis>>,
+    pub(crate) phase_deg: Option<Spanned<f64>>,
+    pub(crate) order: Option<Spanned<i64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawRunUp {
+    pub(crate) from_hz: Spanned<f64>,
+    pub(crate) to_hz: Spanned<f64>,
+    pub(crate) duration_s: Spanned<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawRotor {
+    pub(crate) speed_hz: Option<Spanned<f64>>,
+    pub(crate) run_up: Option<Spanned<RawRunUp>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawObserve {
+    pub(crate) name: Option<Spanned<String>>,
+    pub(crate) at: Spanned<[f64; 3]>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawResponse {
+    pub(crate) from_hz: Option<Spanned<f64>>,
+    pub(crate) to_hz: Option<Spanned<f64>>,
+    pub(crate) points: Option<Spanned<i64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawTime {
+    pub(crate) dt: Option<Spanned<f64>>,
+    pub(crate) duration: Option<Spanned<f64>>,
+    pub(crate) history: Option<Spanned<String>>,
+    pub(crate) tolerance: Option<Spanned<f64>>,
+    pub(crate) every: Option<Spanned<i64>>,
+}
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawEvaluation {
+    pub(crate) band_hz: Option<Spanned<Vec<f64>>>,
+    pub(crate) limit_db: Option<Spanned<f64>>,
+    pub(crate) zones_mm_s: Option<Spanned<Vec<f64>>>,
+    pub(crate) window_rev: Option<Spanned<i64>>,
+}

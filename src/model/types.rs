@@ -1,0 +1,319 @@
+//! The validated case in engineering terms (SPEC §1, §5): what [`Case::load`] returns and
+//! [`super::Model::build`] assembles. Every value here has passed the loader's checks.
+
+use std::path::PathBuf;
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::kernel::RelaxationKernel;
+pub use crate::settings::{HistoryMethod, TimeSettings};
+
+/// The six body coordinates, in the order of `q`.
+pub const BODY_DOFS: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+
+// ---------------------------------------------------------------------------------------------
+// The validated case.
+
+/// How levels in dB are referred (SPEC §2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LevelReference {
+    /// Reference acceleration `a0` in m/s².
+    pub reference_accel: f64,
+    /// `true`: the level uses the peak amplitude; `false` (ISO 1683 default): RMS = peak/√2.
+    pub peak: bool,
+}
+
+impl Default for LevelReference {
+    fn default() -> Self {
+        LevelReference {
+            reference_accel: 1e-6,
+            peak: false,
+        }
+    }
+}
+
+impl LevelReference {
+    /// `20 log10(a / a0)` of an acceleration *amplitude* `a` (peak), per this reference.
+    pub fn level_db(&self, accel_amplitude: f64) -> f64 {
+        let a = if self.peak {
+            accel_amplitude
+        } else {
+            accel_amplitude / std::f64::consts::SQRT_2
+        };
+        20.0 * (a / self.reference_accel).log10()
+    }
+
+    /// A human statement of the reference, for every level output.
+    pub fn describe(&self) -> String {
+        format!(
+            "dB re {:e} m/s^2, {} acceleration",
+            self.reference_accel,
+            if self.peak { "peak" } else { "rms" }
+        )
+    }
+}
+
+/// The rigid body.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Body {
+    pub mass: f64,
+    /// Inertia about the centre of mass, body axes (kg·m²).
+    pub inertia: Matrix3<f64>,
+    /// Centre of mass from the reference point G (m).
+    pub centre_of_mass: Vector3<f64>,
+    /// Kept body coordinates (indices into [`BODY_DOFS`], ascending).
+    pub dofs: Vec<usize>,
+    /// The vertical body axis (`[body] vertical`, default z): summaries and default plots use it.
+    pub vertical: Axis,
+}
+
+/// A body axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Axis {
+    /// x.
+    X,
+    /// y.
+    Y,
+    /// z (the default vertical).
+    #[default]
+    Z,
+}
+
+impl Axis {
+    /// The three axes in order.
+    pub const ALL: [Axis; 3] = [Axis::X, Axis::Y, Axis::Z];
+
+    /// 0, 1, 2 for x, y, z.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// `"x"`, `"y"` or `"z"`.
+    pub fn name(self) -> &'static str {
+        ["x", "y", "z"][self.index()]
+    }
+
+    /// The axis of a name `"x"`, `"y"` or `"z"`.
+    pub fn from_name(name: &str) -> Option<Axis> {
+        Axis::ALL.into_iter().find(|a| a.name() == name)
+    }
+}
+
+/// A hereditary (or elastic) material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Material {
+    pub name: String,
+    pub kernel: RelaxationKernel,
+}
+
+/// A support (mount, paw) at a body point: three axial springs along x, y, z.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Support {
+    pub name: String,
+    pub at: Vector3<f64>,
+    pub stiffness: [f64; 3],
+    pub damping: [f64; 3],
+    /// Index into [`Case::materials`]; `None` = elastic.
+    pub material: Option<usize>,
+}
+
+/// Torsion springs about the body axes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Torsion {
+    pub name: String,
+    pub stiffness: [f64; 3],
+    pub damping: [f64; 3],
+    pub material: Option<usize>,
+}
+
+/// How a stage's stiffness was given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StageTuning {
+    /// From `tuned_hz`: `m ω_t² = c0 Re[1 − F(ω_t)]`.
+    TunedHz(f64),
+    /// Given directly as `stiffness`.
+    Stiffness,
+}
+
+/// One stage of an absorber chain: a mass on a spring to the previous mass (or the body).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AbsorberStage {
+    pub mass: f64,
+    /// Instantaneous stiffness `c0` (N/m), derived from `tuned_hz` when that was given.
+    pub stiffness: f64,
+    pub damping: f64,
+    pub tuning: StageTuning,
+}
+
+/// A dynamic vibration absorber: a chain of masses along `axis` attached at `at`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Absorber {
+    pub name: String,
+    pub at: Vector3<f64>,
+    /// Unit vector.
+    pub axis: Vector3<f64>,
+    pub stages: Vec<AbsorberStage>,
+    pub material: Option<usize>,
+    /// End-stop clearance of every stage (m): the stroke limit, if given.
+    pub clearance_m: Option<f64>,
+}
+
+/// What a force is.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ForceKind {
+    /// `F sin(order·Φ + ν)` along the unit `direction`.
+    Harmonic {
+        direction: Vector3<f64>,
+        amplitude: f64,
+    },
+    /// `U Ω² [cos(order·Φ+ν) e₁ + sin(order·Φ+ν) e₂]`, `e₂ = axis × e₁`.
+    Unbalance {
+        axis: Vector3<f64>,
+        e1: Vector3<f64>,
+        mass_radius: f64,
+    },
+}
+
+/// A rotor load applied at a body point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Force {
+    pub name: String,
+    pub at: Vector3<f64>,
+    pub kind: ForceKind,
+    pub phase_rad: f64,
+    pub order: u32,
+}
+
+/// Rotor speed programme.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Rotor {
+    Constant {
+        speed_hz: f64,
+    },
+    RunUp {
+        from_hz: f64,
+        to_hz: f64,
+        duration_s: f64,
+    },
+}
+
+/// A body point whose motion is reported.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObservePoint {
+    pub name: String,
+    pub at: Vector3<f64>,
+}
+
+/// The frequency grid of `rheodyn response`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ResponseGrid {
+    pub from_hz: f64,
+    pub to_hz: f64,
+    pub points: usize,
+}
+
+impl ResponseGrid {
+    /// The grid frequencies: linear from `from_hz` to `to_hz` inclusive; one point is `from_hz`.
+    pub fn frequencies(&self) -> Vec<f64> {
+        if self.points == 1 {
+            return vec![self.from_hz];
+        }
+        let n = self.points - 1;
+        (0..self.points)
+            .map(|i| {
+                if i == n {
+                    self.to_hz
+                } else {
+                    self.from_hz + (self.to_hz - self.from_hz) * i as f64 / n as f64
+                }
+            })
+            .collect()
+    }
+}
+
+/// Criteria of a run-up (`[evaluation]`, SPEC §5, §7): how the tracked levels are judged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evaluation {
+    /// The operating speed band `[lo, hi]` (Hz of rotor speed), `0 ≤ lo < hi`.
+    pub band_hz: Option<(f64, f64)>,
+    /// The allowed level (dB, the case's [`LevelReference`]).
+    pub limit_db: Option<f64>,
+    /// Velocity zone boundaries A/B, B/C, C/D (mm/s RMS), positive and strictly increasing;
+    /// default `[1.4, 2.8, 4.5]` (ISO 10816-1, class I machines).
+    pub zones_mm_s: [f64; 3],
+    /// Order-tracking window in revolutions (≥ 1, default 8).
+    pub window_rev: u32,
+}
+
+impl Default for Evaluation {
+    fn default() -> Self {
+        Evaluation {
+            band_hz: None,
+            limit_db: None,
+            zones_mm_s: [1.4, 2.8, 4.5],
+            window_rev: 8,
+        }
+    }
+}
+
+/// A validated case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Case {
+    pub path: PathBuf,
+    pub text: String,
+    pub title: String,
+    pub levels: LevelReference,
+    pub body: Body,
+    pub materials: Vec<Material>,
+    pub supports: Vec<Support>,
+    pub torsions: Vec<Torsion>,
+    pub absorbers: Vec<Absorber>,
+    pub forces: Vec<Force>,
+    pub rotor: Rotor,
+    pub observers: Vec<ObservePoint>,
+    pub response: ResponseGrid,
+    pub time: TimeSettings,
+    pub evaluation: Evaluation,
+}
+impl Case {
+    /// The kernel of a material index (`None` = elastic).
+    pub fn material_kernel(&self, material: Option<usize>) -> RelaxationKernel {
+        material.map_or(RelaxationKernel::Elastic, |m| self.materials[m].kernel)
+    }
+
+    /// The rotor speed to use at constant speed (`speed_hz`, or the run-up's final speed).
+    pub fn speed_hz(&self) -> f64 {
+        match self.rotor {
+            Rotor::Constant { speed_hz } => speed_hz,
+            Rotor::RunUp { to_hz, .. } => to_hz,
+        }
+    }
+
+    /// The distinct load orders present, ascending.
+    pub fn orders(&self) -> Vec<u32> {
+        let mut o: Vec<u32> = self.forces.iter().map(|f| f.order).collect();
+        o.sort_unstable();
+        o.dedup();
+        o
+    }
+
+    /// The file stem, for default output names.
+    pub fn stem(&self) -> String {
+        self.path
+            .file_stem()
+            .map_or_else(|| "case".into(), |s| s.to_string_lossy().into_owned())
+    }
+}
+
+/// Default `e₁` of an unbalance: the coordinate axis with the smallest component along the
+/// rotor axis (the first on a tie), projected onto the plane normal to it.
+pub fn default_reference(axis: &Vector3<f64>) -> Vector3<f64> {
+    let mut best = 0;
+    for i in 1..3 {
+        if axis[i].abs() < axis[best].abs() {
+            best = i;
+        }
+    }
+    let e = Vector3::ith(best, 1.0);
+    (e - axis * axis.dot(&e)).normalize()
+}

@@ -1,0 +1,372 @@
+//! Loading and validation of a case file (SPEC §1, §5): TOML → [`super::schema`] raw tables
+//! → a [`Case`] in engineering terms.
+//!
+//! Parsing is strict: unknown keys are errors that suggest the nearest valid key, and every
+//! physical requirement of SPEC §1 on a single value or table is checked here. Every error is a
+//! [`CaseError::Invalid`] naming file, line, column and key. What can only be judged on the
+//! assembled matrices (a combination of valid values that overflows f64) is checked once, by
+//! [`super::Model::build`].
+//!
+//! The rules are split by table: [`body`] (levels, body, materials), [`absorber`],
+//! [`force`] (forces and rotor), [`settings`] (response grid, time settings, evaluation).
+
+mod absorber;
+mod body;
+mod force;
+mod settings;
+
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::Path;
+
+use nalgebra::Vector3;
+use toml::Spanned;
+
+use super::diagnostics::{key_of_toml_error, one_of, toml_error_message};
+use super::schema::{RawAxis, RawCase};
+use super::{Case, CaseError, Material, ObservePoint, Rotor, Support, Torsion};
+
+impl Case {
+    /// Read and validate a case file.
+    ///
+    /// ```
+    /// let case = rheodyn::Case::load(std::path::Path::new("cases/sdof.toml"))?;
+    /// assert_eq!(case.body.mass, case.body.mass.max(0.0));
+    /// # Ok::<(), rheodyn::CaseError>(())
+    /// ```
+    pub fn load(path: &Path) -> Result<Case, CaseError> {
+        let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Case::parse(path, &text)
+    }
+
+    /// Validate case text; `path` is used in messages (and for default output names) only.
+    pub fn parse(path: &Path, text: &str) -> Result<Case, CaseError> {
+        let raw: RawCase = toml::from_str(text).map_err(|e| {
+            CaseError::invalid(
+                path,
+                text,
+                e.span(),
+                key_of_toml_error(text, e.span()),
+                toml_error_message(text, e.span(), e.message()),
+            )
+        })?;
+        Validator { path, text }.case(raw)
+    }
+}
+
+pub(super) struct Validator<'a> {
+    pub(super) path: &'a Path,
+    pub(super) text: &'a str,
+}
+
+pub(super) type Res<T> = Result<T, CaseError>;
+
+impl Validator<'_> {
+    pub(super) fn err<T>(
+        &self,
+        span: Option<Range<usize>>,
+        key: &str,
+        msg: impl Into<String>,
+    ) -> Res<T> {
+        Err(CaseError::invalid(self.path, self.text, span, key, msg))
+    }
+
+    pub(super) fn positive(&self, v: &Spanned<f64>, key: &str, what: &str) -> Res<f64> {
+        let x = *v.get_ref();
+        if !(x.is_finite() && x > 0.0) {
+            return self.err(
+                Some(v.span()),
+                key,
+                format!("{what} must be a finite number > 0, got {x}"),
+            );
+        }
+        Ok(x)
+    }
+
+    pub(super) fn finite3(&self, v: &Spanned<[f64; 3]>, key: &str) -> Res<Vector3<f64>> {
+        let a = *v.get_ref();
+        if a.iter().any(|x| !x.is_finite()) {
+            return self.err(
+                Some(v.span()),
+                key,
+                format!("all three components must be finite, got {a:?}"),
+            );
+        }
+        Ok(Vector3::from(a))
+    }
+
+    pub(super) fn non_negative3(
+        &self,
+        v: &Spanned<[f64; 3]>,
+        key: &str,
+        what: &str,
+    ) -> Res<[f64; 3]> {
+        let a = *v.get_ref();
+        if a.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
+            return self.err(
+                Some(v.span()),
+                key,
+                format!("{what} must be finite and >= 0 (0 = none), got {a:?}"),
+            );
+        }
+        Ok(a)
+    }
+
+    pub(super) fn name(
+        &self,
+        given: Option<&Spanned<String>>,
+        key: &str,
+        default: String,
+    ) -> Res<String> {
+        let Some(s) = given else { return Ok(default) };
+        let n = s.get_ref().trim();
+        if n.is_empty() || n.contains(['/', '.']) || n.chars().any(char::is_whitespace) {
+            return self.err(
+                Some(s.span()),
+                key,
+                format!("name \"{n}\" is not valid: use a non-empty name without spaces, '.' or '/' (it becomes a column and an HDF5 group)"),
+            );
+        }
+        Ok(n.to_string())
+    }
+
+    /// Names of the tables `[[table]]` must be unique; a duplicate is reported at its own entry.
+    pub(super) fn unique(&self, names: &[(String, Range<usize>)], table: &str) -> Res<()> {
+        let mut seen = HashMap::new();
+        for (i, (n, span)) in names.iter().enumerate() {
+            if let Some(first) = seen.insert(n.as_str(), i) {
+                return self.err(
+                    Some(span.clone()),
+                    &format!("{table}[{}].name", i + 1),
+                    format!(
+                        "name \"{n}\" is already used by {table}[{}]: names must be unique",
+                        first + 1
+                    ),
+                );
+            }
+        }
+        Ok(())
+    }
+
+    pub(super) fn axis(&self, v: &Spanned<RawAxis>, key: &str) -> Res<Vector3<f64>> {
+        match v.get_ref() {
+            RawAxis::Name(n) => match n.as_str() {
+                "x" => Ok(Vector3::x()),
+                "y" => Ok(Vector3::y()),
+                "z" => Ok(Vector3::z()),
+                other => self.err(
+                    Some(v.span()),
+                    key,
+                    format!(
+                        "unknown axis \"{other}\": {}, or a vector [x, y, z]",
+                        one_of(other, &["x", "y", "z"])
+                    ),
+                ),
+            },
+            RawAxis::Vector(a) => {
+                let n = Vector3::from(*a);
+                let norm = n.norm();
+                if !(norm.is_finite() && norm > 0.0) {
+                    return self.err(
+                        Some(v.span()),
+                        key,
+                        format!("axis vector {a:?} must be finite and non-zero"),
+                    );
+                }
+                Ok(n / norm)
+            }
+        }
+    }
+
+    pub(super) fn material(
+        &self,
+        m: Option<&Spanned<String>>,
+        names: &[String],
+        key: &str,
+    ) -> Res<Option<usize>> {
+        let Some(m) = m else { return Ok(None) };
+        match names.iter().position(|n| n == m.get_ref()) {
+            Some(i) => Ok(Some(i)),
+            None => {
+                let valid: Vec<&str> = names.iter().map(String::as_str).collect();
+                let hint = if valid.is_empty() {
+                    "no [materials.*] tables are defined".to_string()
+                } else {
+                    one_of(m.get_ref(), &valid)
+                };
+                self.err(
+                    Some(m.span()),
+                    key,
+                    format!("material \"{}\" is not defined: {hint}", m.get_ref()),
+                )
+            }
+        }
+    }
+
+    pub(super) fn case(&self, raw: RawCase) -> Res<Case> {
+        let levels = self.levels(raw.levels)?;
+        let Some(body) = raw.body else {
+            return self.err(
+                None,
+                "body",
+                "the case has no [body] table: give at least `mass` and `inertia`",
+            );
+        };
+        let body = self.body(body)?;
+
+        let mut materials = Vec::new();
+        for (name, m) in &raw.materials {
+            materials.push(self.material_def(name, m)?);
+        }
+        let mat_names: Vec<String> = materials
+            .iter()
+            .map(|m: &Material| m.name.clone())
+            .collect();
+
+        let mut supports = Vec::new();
+        let mut names = Vec::new();
+        for (i, s) in raw.support.iter().enumerate() {
+            let key = format!("support[{}]", i + 1);
+            let r = s.get_ref();
+            let name = match &r.name {
+                Some(n) if !n.get_ref().trim().is_empty() => n.get_ref().trim().to_string(),
+                _ => format!("support{}", i + 1),
+            };
+            // a duplicate is reported at its `name` value (at the table when the name is a default)
+            names.push((
+                name.clone(),
+                r.name.as_ref().map_or(s.span(), Spanned::span),
+            ));
+            supports.push(Support {
+                name,
+                at: self.finite3(&r.at, &format!("{key}.at"))?,
+                stiffness: self.non_negative3(
+                    &r.stiffness,
+                    &format!("{key}.stiffness"),
+                    "stiffness (N/m)",
+                )?,
+                damping: match &r.damping {
+                    Some(d) => {
+                        self.non_negative3(d, &format!("{key}.damping"), "damping (N·s/m)")?
+                    }
+                    None => [0.0; 3],
+                },
+                material: self.material(
+                    r.material.as_ref(),
+                    &mat_names,
+                    &format!("{key}.material"),
+                )?,
+            });
+        }
+        self.unique(&names, "support")?;
+
+        let mut torsions = Vec::new();
+        for (i, t) in raw.torsion.iter().enumerate() {
+            let key = format!("torsion[{}]", i + 1);
+            let r = t.get_ref();
+            torsions.push(Torsion {
+                name: r
+                    .name
+                    .clone()
+                    .unwrap_or_else(|| format!("torsion{}", i + 1)),
+                stiffness: self.non_negative3(
+                    &r.stiffness,
+                    &format!("{key}.stiffness"),
+                    "torsion stiffness (N·m/rad)",
+                )?,
+                damping: match &r.damping {
+                    Some(d) => self.non_negative3(
+                        d,
+                        &format!("{key}.damping"),
+                        "torsion damping (N·m·s/rad)",
+                    )?,
+                    None => [0.0; 3],
+                },
+                material: self.material(
+                    r.material.as_ref(),
+                    &mat_names,
+                    &format!("{key}.material"),
+                )?,
+            });
+        }
+
+        let mut absorbers = Vec::new();
+        let mut names = Vec::new();
+        for (i, a) in raw.absorber.iter().enumerate() {
+            let ab = self.absorber(i, a, &materials, &mat_names)?;
+            let span = a.get_ref().name.as_ref().map_or(a.span(), Spanned::span);
+            names.push((ab.name.clone(), span));
+            absorbers.push(ab);
+        }
+        self.unique(&names, "absorber")?;
+
+        let mut forces = Vec::new();
+        let mut names = Vec::new();
+        for (i, f) in raw.force.iter().enumerate() {
+            let force = self.force(i, f)?;
+            let span = f.get_ref().name.as_ref().map_or(f.span(), Spanned::span);
+            names.push((force.name.clone(), span));
+            forces.push(force);
+        }
+        self.unique(&names, "force")?;
+
+        let rotor = match raw.rotor {
+            None if forces.is_empty() => Rotor::Constant { speed_hz: 50.0 },
+            None => return self.err(None, "rotor", "the case has forces but no [rotor] table: give `speed_hz` or `run_up = { from_hz, to_hz, duration_s }`"),
+            Some(r) => self.rotor(&r)?,
+        };
+
+        let mut observers = Vec::new();
+        let mut names = Vec::new();
+        for (i, o) in raw.observe.iter().enumerate() {
+            let key = format!("observe[{}]", i + 1);
+            let r = o.get_ref();
+            let name = self.name(
+                r.name.as_ref(),
+                &format!("{key}.name"),
+                format!("point{}", i + 1),
+            )?;
+            if name == "body" {
+                return self.err(
+                    r.name.as_ref().map(Spanned::span),
+                    &format!("{key}.name"),
+                    "the name \"body\" is reserved (its columns would collide with the body coordinates body.x…body.rz): choose another name",
+                );
+            }
+            names.push((
+                name.clone(),
+                r.name.as_ref().map_or(o.span(), Spanned::span),
+            ));
+            observers.push(ObservePoint {
+                name,
+                at: self.finite3(&r.at, &format!("{key}.at"))?,
+            });
+        }
+        self.unique(&names, "observe")?;
+
+        let response = self.response(raw.response.as_ref())?;
+        let time = self.time(raw.time.as_ref(), &rotor)?;
+        let evaluation = self.evaluation(raw.evaluation.as_ref())?;
+
+        Ok(Case {
+            path: self.path.to_path_buf(),
+            text: self.text.to_string(),
+            title: raw.title.unwrap_or_else(|| self.path.display().to_string()),
+            levels,
+            body,
+            materials,
+            supports,
+            torsions,
+            absorbers,
+            forces,
+            rotor,
+            observers,
+            response,
+            time,
+            evaluation,
+        })
+    }
+}

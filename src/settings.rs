@@ -1,0 +1,228 @@
+//! The time-domain vocabulary shared by the case file, the integrator, the histories and the
+//! cross-validation, each value validated once, when it is constructed (SPEC §3, §5):
+//!
+//! * [`TimeStep`]: the uniform step `h` (finite, > 0 s);
+//! * [`HistoryMethod`]: `direct`, or `fast` with a [`Tolerance`] (the relative error of the
+//!   sum-of-exponentials kernel on the tail, `1e−15 < tol < 0.1`);
+//! * [`TimeSettings`]: step, duration, history and output decimation of one run.
+//!
+//! Whoever holds one of these values holds a valid one: the integrator and the histories do not
+//! check them again. Every check returns a [`SettingsError`] that the case loader and the
+//! command line turn into their located messages.
+
+use std::fmt;
+
+/// A value of the time-domain settings that is out of range.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum SettingsError {
+    /// The time step is not finite and > 0.
+    #[error("the time step must be finite and > 0 s, got {0}")]
+    TimeStep(f64),
+    /// The fast-history tolerance is outside `(1e−15, 0.1)`.
+    #[error("the fast-history tolerance must satisfy 1e-15 < tolerance < 0.1, got {0}")]
+    Tolerance(f64),
+    /// The duration is not finite and ≥ 0.
+    #[error("the duration must be finite and >= 0 s, got {0}")]
+    Duration(f64),
+    /// The output decimation is 0.
+    #[error("every must be a whole number >= 1")]
+    Every,
+}
+
+/// The uniform time step `h` of a run (s): finite and > 0.
+///
+/// ```
+/// use rheodyn::TimeStep;
+/// assert_eq!(TimeStep::new(1e-4).unwrap().get(), 1e-4);
+/// assert!(TimeStep::new(0.0).is_err());
+/// assert!(TimeStep::new(f64::NAN).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+pub struct TimeStep(f64);
+
+impl TimeStep {
+    /// A step of `h` seconds, if `h` is finite and > 0.
+    pub fn new(h: f64) -> Result<TimeStep, SettingsError> {
+        if h.is_finite() && h > 0.0 {
+            Ok(TimeStep(h))
+        } else {
+            Err(SettingsError::TimeStep(h))
+        }
+    }
+
+    /// The step in seconds.
+    pub fn get(self) -> f64 {
+        self.0
+    }
+}
+
+impl fmt::Display for TimeStep {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+/// Relative error of the fast history's sum of exponentials on the tail: `1e−15 < tol < 0.1`.
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+pub struct Tolerance(f64);
+
+impl Tolerance {
+    /// The default, 1e−10.
+    pub const DEFAULT: Tolerance = Tolerance(1e-10);
+
+    /// A tolerance, if `1e−15 < tol < 0.1`.
+    pub fn new(tol: f64) -> Result<Tolerance, SettingsError> {
+        if tol.is_finite() && tol > 1e-15 && tol < 0.1 {
+            Ok(Tolerance(tol))
+        } else {
+            Err(SettingsError::Tolerance(tol))
+        }
+    }
+
+    /// The tolerance.
+    pub fn get(self) -> f64 {
+        self.0
+    }
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Tolerance::DEFAULT
+    }
+}
+
+/// Which history evaluation the integrator uses (SPEC §3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum HistoryMethod {
+    /// The full sum over all past steps: O(N) work per step, the reference.
+    Direct,
+    /// The exact local window plus a sum-of-exponentials tail with this relative tolerance.
+    Fast(Tolerance),
+}
+
+impl HistoryMethod {
+    /// `fast` with a tolerance, if it is valid.
+    ///
+    /// ```
+    /// use rheodyn::HistoryMethod;
+    /// assert!(HistoryMethod::fast(1e-10).is_ok());
+    /// assert!(HistoryMethod::fast(0.5).is_err());
+    /// ```
+    pub fn fast(tolerance: f64) -> Result<HistoryMethod, SettingsError> {
+        Tolerance::new(tolerance).map(HistoryMethod::Fast)
+    }
+
+    /// The case-file name, `"direct"` or `"fast"`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            HistoryMethod::Direct => "direct",
+            HistoryMethod::Fast(_) => "fast",
+        }
+    }
+
+    /// The fast history's tolerance, `None` for direct.
+    pub fn tolerance(&self) -> Option<f64> {
+        match self {
+            HistoryMethod::Direct => None,
+            HistoryMethod::Fast(t) => Some(t.get()),
+        }
+    }
+}
+
+impl Default for HistoryMethod {
+    fn default() -> Self {
+        HistoryMethod::Fast(Tolerance::DEFAULT)
+    }
+}
+
+/// The settings of one time-domain run (the case's `[time]` table, SPEC §5), valid by
+/// construction.
+///
+/// ```
+/// use rheodyn::{HistoryMethod, TimeSettings, TimeStep};
+/// let s = TimeSettings::new(TimeStep::new(1e-4)?, 0.5, HistoryMethod::Direct, 10)?;
+/// assert_eq!(s.steps(), 5000);
+/// # Ok::<(), rheodyn::SettingsError>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeSettings {
+    dt: TimeStep,
+    duration: f64,
+    history: HistoryMethod,
+    every: usize,
+}
+
+impl TimeSettings {
+    /// Settings from a step, a duration (finite, ≥ 0 s), a history method and the output
+    /// decimation `every` (≥ 1: every `every`-th step is written; the first, t = 0, always).
+    pub fn new(
+        dt: TimeStep,
+        duration: f64,
+        history: HistoryMethod,
+        every: usize,
+    ) -> Result<TimeSettings, SettingsError> {
+        if !(duration.is_finite() && duration >= 0.0) {
+            return Err(SettingsError::Duration(duration));
+        }
+        if every == 0 {
+            return Err(SettingsError::Every);
+        }
+        Ok(TimeSettings {
+            dt,
+            duration,
+            history,
+            every,
+        })
+    }
+
+    /// The time step.
+    pub fn dt(&self) -> TimeStep {
+        self.dt
+    }
+    /// The simulated duration (s).
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+    /// The history evaluation.
+    pub fn history(&self) -> HistoryMethod {
+        self.history
+    }
+    /// The output decimation.
+    pub fn every(&self) -> usize {
+        self.every
+    }
+
+    /// Number of steps to reach the duration (rounded to the nearest whole step).
+    pub fn steps(&self) -> usize {
+        (self.duration / self.dt.get()).round() as usize
+    }
+
+    /// The same settings with another step.
+    pub fn with_dt(self, dt: TimeStep) -> TimeSettings {
+        TimeSettings { dt, ..self }
+    }
+    /// The same settings with another duration (finite, ≥ 0 s).
+    pub fn with_duration(self, duration: f64) -> Result<TimeSettings, SettingsError> {
+        TimeSettings::new(self.dt, duration, self.history, self.every)
+    }
+    /// The same settings with another history method.
+    pub fn with_history(self, history: HistoryMethod) -> TimeSettings {
+        TimeSettings { history, ..self }
+    }
+    /// The same settings with another output decimation (≥ 1).
+    pub fn with_every(self, every: usize) -> Result<TimeSettings, SettingsError> {
+        TimeSettings::new(self.dt, self.duration, self.history, every)
+    }
+}
+
+impl Default for TimeSettings {
+    /// dt 1e−4 s, 1 s, fast history at 1e−10, every 10th step.
+    fn default() -> Self {
+        TimeSettings {
+            dt: TimeStep(1e-4),
+            duration: 1.0,
+            history: HistoryMethod::default(),
+            every: 10,
+        }
+    }
+}

@@ -1,0 +1,103 @@
+//! The settle-time estimate (module docs of [`super`], "Settle time"): when the free modes
+//! excited by a start from rest and the missing kernel pre-history have died out.
+
+use std::f64::consts::PI;
+
+use nalgebra::DVector;
+use num_complex::Complex64;
+
+use super::{Channels, SettleEstimate, ValidateError};
+use crate::frequency::{complex_modes, ModeSettings};
+use crate::model::Model;
+
+/// Settle-time estimate from the modes (module docs). `q` are the steady amplitudes per order.
+pub(super) fn settle_time(
+    model: &Model,
+    ch: &Channels,
+    speed_hz: f64,
+    orders: &[u32],
+    q: &[DVector<Complex64>],
+    aref: f64,
+    budget: f64,
+) -> Result<SettleEstimate, ValidateError> {
+    let n = model.dim();
+    // steady state at t = 0: q = Σ Re Q_k, q̇ = Σ ω_k Im Q_k
+    let mut q0 = DVector::<f64>::zeros(n);
+    let mut v0 = DVector::<f64>::zeros(n);
+    for (k, qk) in orders.iter().zip(q) {
+        let w = 2.0 * PI * *k as f64 * speed_hz;
+        for i in 0..n {
+            q0[i] += qk[i].re;
+            v0[i] += w * qk[i].im;
+        }
+    }
+    let (elastic_hz, shapes) = model.elastic_modes();
+    let modes = complex_modes(model, &ModeSettings::default()).ok();
+    let mq0 = &model.mass * &q0;
+    let mv0 = &model.mass * &v0;
+    let mut t_settle = 0.0f64;
+    let mut slowest: Option<(f64, f64)> = None;
+    for j in 0..n {
+        let phi = shapes.column(j);
+        let wj = 2.0 * PI * elastic_hz[j];
+        let eta = phi.dot(&mq0);
+        let deta = phi.dot(&mv0);
+        let c = if wj > 0.0 {
+            (eta * eta + (deta / wj).powi(2)).sqrt()
+        } else {
+            eta.abs() + deta.abs()
+        };
+        let y = &ch.map * phi;
+        let peak = (0..ch.len())
+            .map(|i| y[i].abs() * ch.weight[i])
+            .fold(0.0, f64::max);
+        let r = 3.0 * c * peak / aref;
+        if r <= budget {
+            continue;
+        }
+        let (decay, f) = match &modes {
+            Some(m) => (m[j].decay(), m[j].f_hz()),
+            // without complex modes: a conservative guess, confirmed by the windows
+            None => (0.1, elastic_hz[j]),
+        };
+        if decay <= 1e-12 * (2.0 * PI * f).max(1.0) {
+            return Err(ValidateError::Undamped { f_hz: f, decay });
+        }
+        let t = (r / budget).ln() / decay;
+        t_settle = t_settle.max(t);
+        if slowest.is_none_or(|(d, _)| decay < d) {
+            slowest = Some((decay, f));
+        }
+    }
+    // kernel memory: the missing pre-history `∫_t^∞ R(s) q_ss(t−s) ds ≈ Q R(t)/(−iω)` is a
+    // slow forcing of relative size R(t)/ω (absorbed by c + d·τ; required small anyway)
+    let w_min = 2.0 * PI * speed_hz * orders.first().copied().unwrap_or(1) as f64;
+    let mut memory_s = 0.0f64;
+    for h in &model.hereditary {
+        let small = |t: f64| h.kernel.value(t) / w_min <= budget;
+        if small(1e-3) {
+            continue;
+        }
+        let (mut lo, mut hi) = (1e-3, 1.0);
+        while !small(hi) && hi < 1e6 {
+            lo = hi;
+            hi *= 2.0;
+        }
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if small(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        memory_s = memory_s.max(hi);
+    }
+    Ok(SettleEstimate {
+        t_settle: t_settle.max(memory_s),
+        slowest_decay: slowest.map(|s| s.0),
+        slowest_hz: slowest.map(|s| s.1),
+        modal_s: t_settle,
+        memory_s,
+    })
+}

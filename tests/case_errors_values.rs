@@ -1,0 +1,706 @@
+//! The case-file loader's validation rules (SPEC §1, §5), part 2: forces, rotor, response,
+//! time, levels, evaluation, wrong types, the valid variants (part 1: `case_errors.rs`). One
+//! test per rule, each checking that
+//! the diagnostic names the file, the line and column of the offending text, the key, and says
+//! what would be valid; then the valid variants that must load.
+//!
+//! Every invalid case is `cases/paper_machine.toml` with a small edit. In the replacement text a
+//! `‸` marks where the error must be located; it is removed before parsing.
+
+mod common;
+
+use std::path::Path;
+
+use common::case_edits::*;
+use common::catalogue::PAPER_MACHINE;
+use nalgebra::{Matrix3, Vector3};
+use rheodyn::model::{Axis, Case, Evaluation, ForceKind, Model, Rotor, StageTuning};
+
+// ---- forces -------------------------------------------------------------------------------
+
+#[test]
+fn unknown_force_kind() {
+    rejects(
+        &[(REAR, "name = \"bearing-rear\"\nkind = ‸\"harmonik\"\nat = [0.0, 0.0, -0.3]\ndirection = \"x\"\namplitude = 7.524")],
+        "force[2].kind",
+        &["unknown force kind \"harmonik\"", "did you mean \"harmonic\"?", "\"unbalance\""],
+    );
+}
+
+#[test]
+fn harmonic_with_axis() {
+    rejects(
+        &[(REAR, &format!("{REAR}\naxis = ‸\"z\""))],
+        "force[2].axis",
+        &[
+            "`axis` is not used by kind = \"harmonic\"",
+            "`direction` and `amplitude`",
+        ],
+    );
+}
+
+#[test]
+fn harmonic_without_direction_or_amplitude() {
+    rejects(
+        &[
+            (
+                "[[force]]\nname = \"bearing-rear\"",
+                "‸[[force]]\nname = \"bearing-rear\"",
+            ),
+            ("direction = \"x\"\namplitude = 7.524", "amplitude = 7.524"),
+        ],
+        "force[2].direction",
+        &["missing", "\"x\", \"y\", \"z\" or a vector"],
+    );
+    rejects(
+        &[(REAR, "name = \"bearing-rear\"\nkind = \"harmonic\"\nat = [0.0, 0.0, -0.3]\ndirection = \"x\"\namplitude = ‸-1.0")],
+        "force[2].amplitude",
+        &["finite and >= 0 N"],
+    );
+}
+
+const UNBALANCE: &str =
+    "name = \"bearing-rear\"\nkind = \"unbalance\"\nat = [0.0, 0.0, -0.3]\naxis = \"z\"";
+
+#[test]
+fn unbalance_without_mass_radius() {
+    rejects(
+        &[
+            (
+                "[[force]]\nname = \"bearing-rear\"",
+                "‸[[force]]\nname = \"bearing-rear\"",
+            ),
+            (REAR, UNBALANCE),
+        ],
+        "force[2].mass_radius",
+        &["missing", "mass × radius in kg·m"],
+    );
+    rejects(
+        &[(
+            REAR,
+            &format!("{UNBALANCE}\nmass_radius = 1e-4\namplitude = ‸7.5"),
+        )],
+        "force[2].amplitude",
+        &[
+            "not used by kind = \"unbalance\"",
+            "`axis`, `mass_radius` and optionally `reference`",
+        ],
+    );
+}
+
+#[test]
+fn reference_parallel_to_the_unbalance_axis() {
+    rejects(
+        &[(
+            REAR,
+            &format!("{UNBALANCE}\nmass_radius = 1e-4\nreference = ‸[0.0, 0.0, -2.0]"),
+        )],
+        "force[2].reference",
+        &["parallel to the rotor axis", "component normal to the axis"],
+    );
+    rejects(
+        &[(
+            REAR,
+            &format!("{UNBALANCE}\nmass_radius = 1e-4\nreference = ‸\"z\""),
+        )],
+        "force[2].reference",
+        &["parallel"],
+    );
+}
+
+#[test]
+fn order_and_phase_ranges() {
+    rejects(
+        &[(REAR, &format!("{REAR}\norder = ‸0"))],
+        "force[2].order",
+        &["whole number from 1 to 1000"],
+    );
+    rejects(
+        &[(REAR, &format!("{REAR}\nphase_deg = ‸inf"))],
+        "force[2].phase_deg",
+        &["finite"],
+    );
+}
+
+// ---- rotor, response, time, levels --------------------------------------------------------
+
+#[test]
+fn rotor_with_both_speed_and_run_up() {
+    rejects(
+        &[(
+            RUN_UP,
+            "speed_hz = 50.0\nrun_up = ‸{ from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }",
+        )],
+        "rotor.run_up",
+        &["either `speed_hz` or `run_up`, not both"],
+    );
+}
+
+#[test]
+fn rotor_with_neither_speed_nor_run_up() {
+    rejects(
+        &[
+            (
+                "[rotor]\n# run-up through the converter's operating band 48-51.25 Hz\n",
+                "‸[rotor]\n",
+            ),
+            (RUN_UP, ""),
+        ],
+        "rotor",
+        &["give `speed_hz = ..` or `run_up = { from_hz = .., to_hz = .., duration_s = .. }`"],
+    );
+    // forces but no [rotor] at all
+    rejects(
+        &[
+            (
+                "[rotor]\n# run-up through the converter's operating band 48-51.25 Hz\n",
+                "",
+            ),
+            (RUN_UP, ""),
+        ],
+        "rotor",
+        &["no [rotor] table", "`speed_hz`"],
+    );
+}
+
+#[test]
+fn rotor_speeds_must_be_positive() {
+    rejects(
+        &[(RUN_UP, "speed_hz = ‸0.0")],
+        "rotor.speed_hz",
+        &["finite number > 0"],
+    );
+    rejects(
+        &[(
+            RUN_UP,
+            "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = ‸-30.0 }",
+        )],
+        "rotor.run_up.duration_s",
+        &["finite number > 0"],
+    );
+}
+
+#[test]
+fn response_to_below_from() {
+    rejects(
+        &[(RESPONSE, "from_hz = 5.0\nto_hz = ‸4.0\npoints = 2201")],
+        "response.to_hz",
+        &["to_hz = 4 must be >= from_hz = 5"],
+    );
+    // only from_hz given, above the default to_hz = 100: located at from_hz
+    rejects(
+        &[(RESPONSE, "from_hz = ‸500.0")],
+        "response.to_hz",
+        &["to_hz = 100 must be >= from_hz = 500"],
+    );
+}
+
+#[test]
+fn response_points_zero() {
+    rejects(
+        &[(RESPONSE, "from_hz = 5.0\nto_hz = 60.0\npoints = ‸0")],
+        "response.points",
+        &["whole number from 1 to 10000000, got 0"],
+    );
+}
+
+#[test]
+fn unknown_history_and_time_ranges() {
+    rejects(
+        &[("history = \"fast\"", "history = ‸\"fats\"")],
+        "time.history",
+        &[
+            "unknown history \"fats\"",
+            "did you mean \"fast\"?",
+            "\"direct\"",
+        ],
+    );
+    rejects(
+        &[("dt = 1e-4", "dt = ‸0.0")],
+        "time.dt",
+        &["finite number > 0"],
+    );
+    rejects(
+        &[("every = 10", "every = ‸0")],
+        "time.every",
+        &["whole number >= 1"],
+    );
+    rejects(
+        &[("every = 10", "tolerance = ‸1.5")],
+        "time.tolerance",
+        &["1e-15 < tolerance < 0.1"],
+    );
+}
+
+#[test]
+fn unknown_amplitude_in_levels() {
+    rejects(
+        &[("amplitude = \"peak\"", "amplitude = ‸\"Peak\"")],
+        "levels.amplitude",
+        &[
+            "unknown amplitude \"Peak\"",
+            "did you mean \"peak\"?",
+            "\"rms\"",
+        ],
+    );
+    rejects(
+        &[("reference_accel = 2.8e-4", "reference_accel = ‸-2.8e-4")],
+        "levels.reference_accel",
+        &["finite number > 0"],
+    );
+}
+
+// ---- wrong types --------------------------------------------------------------------------
+
+#[test]
+fn string_where_a_number_is_expected() {
+    rejects(
+        &[("mass = 350.0", "mass = ‸\"350\"")],
+        "mass",
+        &["invalid type: string \"350\"", "expected a number"],
+    );
+    rejects(
+        &[(
+            RUN_UP,
+            "run_up = { from_hz = ‸\"46\", to_hz = 53.0, duration_s = 30.0 }",
+        )],
+        "from_hz",
+        &["expected a number"],
+    );
+    rejects(&[("A = 0.01", "A = ‸true")], "A", &["expected a number"]);
+    rejects(
+        &[(
+            "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"\nmass = [9.0]",
+            "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"\nmass = [‸\"9\"]",
+        )],
+        "mass",
+        &["expected a number"],
+    );
+}
+
+#[test]
+fn float_where_a_whole_number_is_expected() {
+    rejects(
+        &[("points = 2201", "points = ‸2201.5")],
+        "points",
+        &["expected a whole number (integer)"],
+    );
+}
+
+#[test]
+fn number_where_a_string_or_array_is_expected() {
+    rejects(
+        &[("history = \"fast\"", "history = ‸1")],
+        "history",
+        &["expected a string"],
+    );
+    rejects(
+        &[(
+            "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"\nmass = [9.0]",
+            "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"\nmass = ‸9.0",
+        )],
+        "mass",
+        &["expected an array"],
+    );
+}
+
+#[test]
+fn toml_syntax_errors_are_located() {
+    rejects(
+        &[("mass = 350.0", "mass = 350.0\n‸mass = 3.0")],
+        "mass",
+        &["duplicate key `mass`"],
+    );
+    let (text, _) = edited(&[("points = 2201", "points = 2201 2202")]);
+    let e = parse(&text).unwrap_err();
+    let d = e.diagnostic().unwrap();
+    assert_eq!(d.location.as_ref().unwrap().line, 112, "{e}");
+    assert!(e.to_string().starts_with(&format!("{FILE}:112:")), "{e}");
+}
+
+// ---- valid variants -----------------------------------------------------------------------
+
+#[test]
+fn full_inertia_matrix_loads() {
+    let c = accepts(&[(
+        INERTIA,
+        "inertia = [[26.0, 0.5, -0.2], [0.5, 26.0, 0.1], [-0.2, 0.1, 14.6]]",
+    )]);
+    let j = Matrix3::new(26.0, 0.5, -0.2, 0.5, 26.0, 0.1, -0.2, 0.1, 14.6);
+    assert_eq!(c.body.inertia, j);
+    let p = accepts(&[]);
+    assert_eq!(
+        p.body.inertia,
+        Matrix3::from_diagonal(&Vector3::new(26.0, 26.0, 14.6))
+    );
+}
+
+#[test]
+fn centre_of_mass_and_reduced_dofs_load() {
+    let c = accepts(&[(INERTIA, "inertia = [26.0, 26.0, 14.6]\ncentre_of_mass = [0.1, 0.0, -0.02]\ndofs = [\"rz\", \"x\", \"ry\"]")]);
+    assert_eq!(c.body.centre_of_mass, Vector3::new(0.1, 0.0, -0.02));
+    assert_eq!(c.body.dofs, vec![0, 4, 5]);
+}
+
+#[test]
+fn axis_vectors_are_normalised() {
+    let c = accepts(&[(
+        "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"",
+        "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = [3.0, 0.0, -4.0]",
+    )]);
+    assert!(close(&c.absorbers[1].axis, &Vector3::new(0.6, 0.0, -0.8)));
+    assert!(close(&c.absorbers[0].axis, &Vector3::x()));
+    let c = accepts(&[(REAR, "name = \"bearing-rear\"\nkind = \"harmonic\"\nat = [0.0, 0.0, -0.3]\ndirection = [0.0, 2.0, 0.0]\namplitude = 7.524")]);
+    match &c.forces[1].kind {
+        ForceKind::Harmonic {
+            direction,
+            amplitude,
+        } => {
+            assert!(close(direction, &Vector3::y()));
+            assert_eq!(*amplitude, 7.524);
+        }
+        k => panic!("{k:?}"),
+    }
+}
+
+#[test]
+fn two_stage_absorbers_load() {
+    let c = accepts(&[(A2, "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"\nmass = [4.5, 3.0]\ntuned_hz = [48.0, 52.0]\ndamping = [1.0, 2.0]")]);
+    let s = &c.absorbers[1].stages;
+    assert_eq!(s.len(), 2);
+    assert_eq!((s[0].mass, s[1].mass), (4.5, 3.0));
+    assert_eq!((s[0].damping, s[1].damping), (1.0, 2.0));
+    assert_eq!(s[0].tuning, StageTuning::TunedHz(48.0));
+    assert_eq!(s[1].tuning, StageTuning::TunedHz(52.0));
+    assert!(s[0].stiffness > 0.0 && s[1].stiffness > 0.0);
+    assert!((c.stage_tuned_hz(&c.absorbers[1], &s[1]) - 52.0).abs() < 1e-9);
+    // 6 body coordinates + 1 + 2 + 1 + 1 absorber masses
+    assert_eq!(Model::build(&c).expect("the model assembles").dim(), 11);
+
+    let c = accepts(&[(A2, "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"\nmass = [4.5, 3.0]\nstiffness = [4e5, 3e5]")]);
+    let s = &c.absorbers[1].stages;
+    assert_eq!((s[0].stiffness, s[1].stiffness), (4e5, 3e5));
+    assert_eq!(s[1].tuning, StageTuning::Stiffness);
+    assert_eq!((s[0].damping, s[1].damping), (0.0, 0.0));
+}
+
+fn unbalance_e1(axis: &str, reference: Option<&str>) -> (Vector3<f64>, Vector3<f64>) {
+    let mut text = format!("name = \"bearing-rear\"\nkind = \"unbalance\"\nat = [0.0, 0.0, -0.3]\naxis = {axis}\nmass_radius = 2e-4");
+    if let Some(r) = reference {
+        text.push_str(&format!("\nreference = {r}"));
+    }
+    let c = accepts(&[(REAR, &text)]);
+    match &c.forces[1].kind {
+        ForceKind::Unbalance {
+            axis,
+            e1,
+            mass_radius,
+        } => {
+            assert_eq!(*mass_radius, 2e-4);
+            assert!((axis.norm() - 1.0).abs() < 1e-12);
+            assert!((e1.norm() - 1.0).abs() < 1e-12);
+            assert!(axis.dot(e1).abs() < 1e-12);
+            (*axis, *e1)
+        }
+        k => panic!("{k:?}"),
+    }
+}
+
+#[test]
+fn unbalance_default_reference() {
+    // the coordinate axis with the smallest component along the rotor axis, first on a tie
+    assert!(close(&unbalance_e1("\"z\"", None).1, &Vector3::x()));
+    assert!(close(&unbalance_e1("\"x\"", None).1, &Vector3::y()));
+    assert!(close(&unbalance_e1("\"y\"", None).1, &Vector3::x()));
+    assert!(close(
+        &unbalance_e1("[1.0, 1.0, 0.0]", None).1,
+        &Vector3::z()
+    ));
+    assert!(close(
+        &unbalance_e1("[0.0, -1.0, 1.0]", None).1,
+        &Vector3::x()
+    ));
+    // all equal: x, projected onto the plane normal to the axis
+    let (a, e1) = unbalance_e1("[1.0, 1.0, 1.0]", None);
+    assert!(close(&a, &(Vector3::new(1.0, 1.0, 1.0) / 3f64.sqrt())));
+    assert!(close(&e1, &(Vector3::new(2.0, -1.0, -1.0) / 6f64.sqrt())));
+    // tie between y and z (|0.6| each): y, projected
+    let (a, e1) = unbalance_e1("[0.8, 0.6, -0.6]", None);
+    let y = Vector3::y();
+    assert!(close(&e1, &(y - a * a.dot(&y)).normalize()));
+}
+
+#[test]
+fn unbalance_explicit_reference() {
+    let (_, e1) = unbalance_e1("\"z\"", Some("\"y\""));
+    assert!(close(&e1, &Vector3::y()));
+    // projected onto the plane normal to the axis and normalised
+    let (_, e1) = unbalance_e1("\"z\"", Some("[0.0, 3.0, 4.0]"));
+    assert!(close(&e1, &Vector3::y()));
+    let (_, e1) = unbalance_e1("[1.0, 0.0, 1.0]", Some("\"x\""));
+    assert!(close(&e1, &(Vector3::new(1.0, 0.0, -1.0) / 2f64.sqrt())));
+}
+
+#[test]
+fn order_and_phase_load() {
+    let c = accepts(&[(REAR, &format!("{REAR}\norder = 2\nphase_deg = 90.0"))]);
+    let f = &c.forces[1];
+    assert_eq!(f.order, 2);
+    assert!((f.phase_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+    assert_eq!(c.forces[0].order, 1);
+    assert_eq!(c.forces[0].phase_rad, 0.0);
+    assert_eq!(c.orders(), vec![1, 2]);
+}
+
+#[test]
+fn run_up_and_constant_speed_load() {
+    let c = accepts(&[]);
+    assert_eq!(
+        c.rotor,
+        Rotor::RunUp {
+            from_hz: 46.0,
+            to_hz: 53.0,
+            duration_s: 30.0
+        }
+    );
+    assert_eq!(c.speed_hz(), 53.0);
+    let c = accepts(&[(RUN_UP, "speed_hz = 49.5")]);
+    assert_eq!(c.rotor, Rotor::Constant { speed_hz: 49.5 });
+    // a run-up down is allowed (from > to)
+    let c = accepts(&[(
+        RUN_UP,
+        "run_up = { from_hz = 53.0, to_hz = 46.0, duration_s = 10.0 }",
+    )]);
+    assert!(matches!(c.rotor, Rotor::RunUp { from_hz, .. } if from_hz == 53.0));
+}
+
+#[test]
+fn levels_rms_and_peak_load() {
+    let c = accepts(&[]);
+    assert!(c.levels.peak);
+    assert_eq!(c.levels.reference_accel, 2.8e-4);
+    let c = accepts(&[("amplitude = \"peak\"", "amplitude = \"rms\"")]);
+    assert!(!c.levels.peak);
+    let c = accepts(&[(
+        "[levels]\nreference_accel = 2.8e-4\namplitude = \"peak\"\n",
+        "",
+    )]);
+    assert!(!c.levels.peak);
+    assert_eq!(c.levels.reference_accel, 1e-6);
+}
+
+#[test]
+fn response_and_time_settings_load() {
+    let c = accepts(&[]);
+    assert_eq!(
+        (c.response.from_hz, c.response.to_hz, c.response.points),
+        (5.0, 60.0, 2201)
+    );
+    assert_eq!(
+        (c.time.dt().get(), c.time.duration(), c.time.every()),
+        (1e-4, 40.0, 10)
+    );
+    let c = accepts(&[(RESPONSE, "from_hz = 50.0\nto_hz = 50.0\npoints = 1")]);
+    assert_eq!(c.response.frequencies(), vec![50.0]);
+}
+
+// ---- found by tests/case_fuzz.rs ---------------------------------------------------------
+
+#[test]
+fn values_that_overflow_together_are_rejected() {
+    // each value is finite, but the point enters the mass matrix squared
+    rejects(
+        &[(
+            "name = \"A2\"\nat = [-0.25, -0.2, 0.35]",
+            "name = \"A2\"\nat = [-1e308, -0.2, 0.35]",
+        )],
+        "",
+        &["the assembled mass matrix overflows", "check the units"],
+    );
+    rejects(
+        &[(A2, "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"\nmass = [9.0]\ntuned_hz = [1e200]")],
+        "",
+        &["the assembled stiffness matrix overflows"],
+    );
+}
+
+#[test]
+fn a_file_cut_short_says_what_is_expected() {
+    let text = &PAPER_MACHINE[..PAPER_MACHINE.find("at = [0.0, 0.0, -0.3]").unwrap() + 4];
+    let e = parse(text).unwrap_err();
+    let shown = e.to_string();
+    assert!(
+        shown.starts_with(&format!("{FILE}:94:5: `at`: ")),
+        "{shown}"
+    );
+    assert!(
+        shown.contains("incomplete TOML") && shown.contains("a value after `=`"),
+        "{shown}"
+    );
+}
+
+// ---- vertical axis, evaluation, absorber clearance (SPEC §5) ------------------------------
+
+#[test]
+fn vertical_axis_is_one_of_x_y_z() {
+    rejects(
+        &[("vertical = \"x\"", "vertical = ‸\"X\"")],
+        "body.vertical",
+        &[
+            "unknown vertical axis \"X\"",
+            "did you mean \"x\"?",
+            "\"z\"",
+        ],
+    );
+    rejects(
+        &[("vertical = \"x\"", "vertical = ‸\"up\"")],
+        "body.vertical",
+        &["unknown vertical axis \"up\"", "\"x\", \"y\", \"z\""],
+    );
+    rejects(
+        &[("vertical = \"x\"", "vertical = ‸3")],
+        "vertical",
+        &["string"],
+    );
+    assert_eq!(accepts(&[]).body.vertical, Axis::X);
+    let default = accepts(&[("vertical = \"x\"\n", "")]);
+    assert_eq!(
+        default.body.vertical,
+        Axis::Z,
+        "the default vertical axis is z"
+    );
+    let y = accepts(&[("vertical = \"x\"", "vertical = \"y\"")]);
+    assert_eq!(y.body.vertical, Axis::Y);
+}
+
+#[test]
+fn evaluation_band_is_an_increasing_pair_from_zero() {
+    for bad in [
+        "[51.25, 48.0]",
+        "[48.0, 48.0]",
+        "[-1.0, 5.0]",
+        "[48.0]",
+        "[1.0, 2.0, 3.0]",
+        "[48.0, inf]",
+        "[nan, 50.0]",
+    ] {
+        rejects(
+            &[("band_hz = [48.0, 51.25]", &format!("band_hz = ‸{bad}"))],
+            "evaluation.band_hz",
+            &["[lo, hi]", "0 <= lo < hi"],
+        );
+    }
+    let c = accepts(&[("band_hz = [48.0, 51.25]", "band_hz = [0.0, 51.25]")]);
+    assert_eq!(c.evaluation.band_hz, Some((0.0, 51.25)));
+    assert_eq!(accepts(&[]).evaluation.band_hz, Some((48.0, 51.25)));
+}
+
+#[test]
+fn evaluation_limit_must_be_finite() {
+    for bad in ["inf", "-inf", "nan"] {
+        rejects(
+            &[("limit_db = 46.0", &format!("limit_db = ‸{bad}"))],
+            "evaluation.limit_db",
+            &["finite number of dB"],
+        );
+    }
+    rejects(
+        &[("limit_db = 46.0", "limit_db = ‸\"46\"")],
+        "limit_db",
+        &["expected a number"],
+    );
+    assert_eq!(accepts(&[]).evaluation.limit_db, Some(46.0));
+    let c = accepts(&[("limit_db = 46.0", "limit_db = -3.5")]);
+    assert_eq!(c.evaluation.limit_db, Some(-3.5));
+}
+
+#[test]
+fn evaluation_zones_are_three_increasing_positive_numbers() {
+    for bad in [
+        "[2.8, 1.4, 4.5]",
+        "[1.4, 1.4, 4.5]",
+        "[0.0, 2.8, 4.5]",
+        "[-1.4, 2.8, 4.5]",
+        "[1.4, 2.8]",
+        "[1.4, 2.8, 4.5, 7.1]",
+        "[1.4, 2.8, inf]",
+    ] {
+        rejects(
+            &[(
+                "limit_db = 46.0",
+                &format!("limit_db = 46.0\nzones_mm_s = ‸{bad}"),
+            )],
+            "evaluation.zones_mm_s",
+            &["three positive, strictly increasing numbers", "mm/s"],
+        );
+    }
+    assert_eq!(
+        accepts(&[]).evaluation.zones_mm_s,
+        [1.4, 2.8, 4.5],
+        "ISO 10816-1 default"
+    );
+    let c = accepts(&[(
+        "limit_db = 46.0",
+        "limit_db = 46.0\nzones_mm_s = [0.71, 1.8, 4.5]",
+    )]);
+    assert_eq!(c.evaluation.zones_mm_s, [0.71, 1.8, 4.5]);
+}
+
+#[test]
+fn evaluation_window_is_a_positive_whole_number_of_revolutions() {
+    for bad in ["0", "-8"] {
+        rejects(
+            &[(
+                "limit_db = 46.0",
+                &format!("limit_db = 46.0\nwindow_rev = ‸{bad}"),
+            )],
+            "evaluation.window_rev",
+            &["whole number of revolutions", "(default 8)"],
+        );
+    }
+    rejects(
+        &[("limit_db = 46.0", "limit_db = 46.0\nwindow_rev = ‸8.5")],
+        "window_rev",
+        &["expected a whole number"],
+    );
+    assert_eq!(accepts(&[]).evaluation.window_rev, 8);
+    let c = accepts(&[("limit_db = 46.0", "limit_db = 46.0\nwindow_rev = 16")]);
+    assert_eq!(c.evaluation.window_rev, 16);
+}
+
+#[test]
+fn evaluation_table_is_optional_and_strict() {
+    rejects(
+        &[("limit_db = 46.0", "‸limit = 46.0")],
+        "limit",
+        &["unknown key `limit`", "did you mean `limit_db`?"],
+    );
+    let text = PAPER_MACHINE;
+    let cut = &text[..text
+        .find("[evaluation]")
+        .expect("the paper machine has [evaluation]")];
+    let c = Case::parse(Path::new(FILE), cut).expect("a case without [evaluation] loads");
+    assert_eq!(c.evaluation, Evaluation::default());
+    assert_eq!(c.evaluation.band_hz, None);
+    assert_eq!(c.evaluation.limit_db, None);
+}
+
+#[test]
+fn absorber_clearance_must_be_positive() {
+    for bad in ["0.0", "-0.002", "inf", "nan"] {
+        rejects(
+            &[(A2, &format!("{A2}\nclearance_m = ‸{bad}"))],
+            "absorber[2].clearance_m",
+            &["clearance must be a finite number > 0 m"],
+        );
+    }
+    let c = accepts(&[(A2, &format!("{A2}\nclearance_m = 0.002"))]);
+    assert_eq!(c.absorbers[1].clearance_m, Some(0.002));
+    assert_eq!(c.absorbers[0].clearance_m, None, "optional");
+    let m = Model::build(&c).expect("the model assembles");
+    assert_eq!(
+        m.absorbers[1].clearance_m,
+        Some(0.002),
+        "the model carries it"
+    );
+}
