@@ -36,6 +36,7 @@ pub struct ComplexMode {
 }
 
 impl ComplexMode {
+    /// Natural frequency `ω_R/2π` (Hz).
     pub fn f_hz(&self) -> f64 {
         self.omega.re / (2.0 * std::f64::consts::PI)
     }
@@ -57,22 +58,35 @@ impl ComplexMode {
 #[derive(Debug, thiserror::Error)]
 pub enum ModesError {
     #[error("mode {mode} (elastic {elastic_hz:.4} Hz) could not be followed to the hereditary model: the continuation step fell below {min_step:e} at t = {t:.6}")]
+    /// A mode could not be followed from the elastic to the hereditary model.
     Lost {
+        /// Index of the mode (elastic order, from 0).
         mode: usize,
+        /// Its elastic frequency (Hz).
         elastic_hz: f64,
+        /// Homotopy parameter where the continuation stopped.
         t: f64,
+        /// The smallest step allowed.
         min_step: f64,
     },
     #[error("modes {a} and {b} converged to the same root {omega} rad/s with parallel shapes")]
+    /// Two modes converged to the same root.
     Duplicate {
+        /// Index of the first mode.
         a: usize,
+        /// Index of the second mode.
         b: usize,
+        /// The common root (rad/s).
         omega: Complex64,
     },
     #[error("root of mode {mode} at {omega} rad/s has residual σmin/σmax = {residual:e} ≥ 1e-10")]
+    /// A converged root fails the residual check.
     Residual {
+        /// Index of the mode.
         mode: usize,
+        /// The root (rad/s).
         omega: Complex64,
+        /// `σ_min/σ_max` of `D(ω)` there.
         residual: f64,
     },
 }

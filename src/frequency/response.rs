@@ -51,6 +51,7 @@ pub struct FrequencyWorkspace {
 }
 
 impl FrequencyWorkspace {
+    /// Buffers for solves of `model`.
     pub fn new(model: &Model) -> Self {
         FrequencyWorkspace {
             d: DMatrix::zeros(model.dim(), model.dim()),
@@ -87,7 +88,9 @@ pub fn solve_response(model: &Model, freqs: &[f64], order: u32) -> Vec<DVector<C
 /// One column of a result table: its channel (name, units, description) and its values.
 #[derive(Debug, Clone)]
 pub struct Column {
+    /// Name, units and description.
     pub channel: Channel,
+    /// One value per frequency.
     pub values: Vec<f64>,
 }
 
@@ -108,8 +111,11 @@ impl Column {
 /// The `response` result: columns in SPEC order, then phases.
 #[derive(Debug, Clone)]
 pub struct ResponseTable {
+    /// Columns in order: `f_hz`, amplitudes and levels, then phases.
     pub columns: Vec<Column>,
+    /// The level reference of the `level_db` columns.
     pub levels: LevelReference,
+    /// The load order the table is the response to.
     pub order: u32,
 }
 

@@ -39,10 +39,13 @@ impl Default for TuneSettings {
 /// The largest level over a band and where it is.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BandMaximum {
+    /// The largest level (dB).
     pub level_db: f64,
+    /// Excitation frequency where it occurs (Hz).
     pub f_hz: f64,
     /// Observed point and axis (0 = x, 1 = y, 2 = z).
     pub point: usize,
+    /// Axis of that point (0 = x, 1 = y, 2 = z).
     pub axis: usize,
 }
 
@@ -174,7 +177,9 @@ pub fn band_maximum(
 pub struct TuningResult {
     /// `(tuned_hz, max_level_db)` over the search range.
     pub curve: Vec<(f64, f64)>,
+    /// The optimal reference tuning (Hz).
     pub optimum_hz: f64,
+    /// The band maximum at the optimum.
     pub optimum: BandMaximum,
 }
 

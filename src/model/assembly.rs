@@ -13,7 +13,12 @@ pub enum Coordinate {
     /// Body coordinate, index into [`BODY_DOFS`].
     Body(usize),
     /// Absorber mass: absorber index, stage index (from 0).
-    AbsorberMass { absorber: usize, stage: usize },
+    AbsorberMass {
+        /// Absorber index, in case order.
+        absorber: usize,
+        /// Stage index, from 0.
+        stage: usize,
+    },
 }
 
 /// One massless spring element.
@@ -23,16 +28,22 @@ pub struct Element {
     pub name: String,
     /// `Δ = bᵀ q` over the kept coordinates.
     pub b: DVector<f64>,
+    /// Instantaneous stiffness `c0` (N/m or N·m/rad).
     pub stiffness: f64,
+    /// Viscous damping `d` (N·s/m or N·m·s/rad).
     pub damping: f64,
+    /// Material index into [`Case::materials`]; `None` = elastic.
     pub material: Option<usize>,
 }
 
 /// The stiffness of one hereditary material: `K_m` and its kernel.
 #[derive(Debug, Clone)]
 pub struct HereditaryStiffness {
+    /// Name of the material.
     pub material: String,
+    /// Its relaxation kernel.
     pub kernel: RelaxationKernel,
+    /// `K_m = Σ_{e∈m} c0_e b_e b_eᵀ`.
     pub stiffness: DMatrix<f64>,
 }
 
@@ -41,13 +52,18 @@ pub struct HereditaryStiffness {
 pub enum LoadShape {
     /// `f = F sin(order·Φ + ν) · vector`.
     Harmonic {
+        /// `[B(r)ᵀ d; 0]` for the unit direction `d`.
         vector: DVector<f64>,
+        /// Amplitude `F` (N).
         amplitude: f64,
     },
     /// `f = U Ω² [cos(order·Φ+ν) v1 + sin(order·Φ+ν) v2]`.
     Unbalance {
+        /// `[B(r)ᵀ e₁; 0]`.
         v1: DVector<f64>,
+        /// `[B(r)ᵀ e₂; 0]`.
         v2: DVector<f64>,
+        /// `U` = mass × radius (kg·m).
         mass_radius: f64,
     },
 }
@@ -55,16 +71,22 @@ pub enum LoadShape {
 /// A load of the model.
 #[derive(Debug, Clone)]
 pub struct Load {
+    /// Name of the force.
     pub name: String,
+    /// Order `k`: the load follows `k·Φ`.
     pub order: u32,
+    /// Phase `ν` (rad).
     pub phase_rad: f64,
+    /// How it enters `f`.
     pub shape: LoadShape,
 }
 
 /// An observed point: `d = map · q`.
 #[derive(Debug, Clone)]
 pub struct Observer {
+    /// Name of the point.
     pub name: String,
+    /// Position from G (m).
     pub at: Vector3<f64>,
     /// 3 × n.
     pub map: DMatrix<f64>,
@@ -73,16 +95,23 @@ pub struct Observer {
 /// The assembled model over the kept coordinates.
 #[derive(Debug, Clone)]
 pub struct Model {
+    /// What each kept coordinate is.
     pub coordinates: Vec<Coordinate>,
     /// Names of the coordinates: `x … rz`, `<absorber>.<k>`.
     pub names: Vec<String>,
+    /// `M` over the kept coordinates.
     pub mass: DMatrix<f64>,
     /// `K` over all elements (instantaneous stiffness).
     pub stiffness: DMatrix<f64>,
+    /// `C` over all elements.
     pub damping: DMatrix<f64>,
+    /// `K_m` of every hereditary material in use.
     pub hereditary: Vec<HereditaryStiffness>,
+    /// Every spring element with a nonzero stiffness or damping.
     pub elements: Vec<Element>,
+    /// The loads in case order.
     pub loads: Vec<Load>,
+    /// The observed points in case order.
     pub observers: Vec<Observer>,
     /// Absorbers in case order: name, number of stages, end-stop clearance.
     pub absorbers: Vec<AbsorberLabel>,
@@ -100,8 +129,11 @@ pub struct Model {
 /// The labels of one absorber in the model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AbsorberLabel {
+    /// Name of the absorber.
     pub name: String,
+    /// Number of stages (masses).
     pub stages: usize,
+    /// End-stop clearance of every stage (m), if given.
     pub clearance_m: Option<f64>,
 }
 

@@ -7,7 +7,9 @@ use std::path::{Path, PathBuf};
 /// Where in the case file a problem is.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Location {
+    /// Line, from 1.
     pub line: usize,
+    /// Column in characters, from 1.
     pub column: usize,
 }
 
@@ -30,10 +32,13 @@ impl Location {
 /// One problem with a case file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostic {
+    /// The case file.
     pub file: PathBuf,
+    /// Where in it, when the problem is at a place in the text.
     pub location: Option<Location>,
     /// Dotted key path, e.g. `support[2].stiffness` (arrays of tables counted from 1).
     pub key: String,
+    /// What is wrong and what would be valid.
     pub message: String,
 }
 
@@ -55,16 +60,21 @@ impl fmt::Display for Diagnostic {
 #[derive(Debug, thiserror::Error)]
 pub enum CaseError {
     #[error("{}: cannot read the case file: {source}", path.display())]
+    /// The file could not be read.
     Read {
+        /// The file.
         path: PathBuf,
         #[source]
+        /// The I/O error.
         source: std::io::Error,
     },
     #[error("{0}")]
+    /// The content is invalid.
     Invalid(Box<Diagnostic>),
 }
 
 impl CaseError {
+    /// An [`CaseError::Invalid`] at byte range `span` of `text` (line and column computed).
     pub fn invalid(
         file: &Path,
         text: &str,

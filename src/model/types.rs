@@ -56,6 +56,7 @@ impl LevelReference {
 /// The rigid body.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Body {
+    /// Mass `M0` (kg).
     pub mass: f64,
     /// Inertia about the centre of mass, body axes (kg·m²).
     pub inertia: Matrix3<f64>,
@@ -102,16 +103,22 @@ impl Axis {
 /// A hereditary (or elastic) material.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Material {
+    /// Name (the key of `[materials.<name>]`).
     pub name: String,
+    /// The relaxation kernel.
     pub kernel: RelaxationKernel,
 }
 
 /// A support (mount, paw) at a body point: three axial springs along x, y, z.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Support {
+    /// Name (`support<i>` by default).
     pub name: String,
+    /// Position from G (m).
     pub at: Vector3<f64>,
+    /// Instantaneous stiffness `c0` along x, y, z (N/m; 0 = none).
     pub stiffness: [f64; 3],
+    /// Viscous damping along x, y, z (N·s/m).
     pub damping: [f64; 3],
     /// Index into [`Case::materials`]; `None` = elastic.
     pub material: Option<usize>,
@@ -120,9 +127,13 @@ pub struct Support {
 /// Torsion springs about the body axes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Torsion {
+    /// Name (`torsion<i>` by default).
     pub name: String,
+    /// Stiffness about x, y, z (N·m/rad).
     pub stiffness: [f64; 3],
+    /// Damping about x, y, z (N·m·s/rad).
     pub damping: [f64; 3],
+    /// Index into [`Case::materials`]; `None` = elastic.
     pub material: Option<usize>,
 }
 
@@ -138,21 +149,28 @@ pub enum StageTuning {
 /// One stage of an absorber chain: a mass on a spring to the previous mass (or the body).
 #[derive(Debug, Clone, PartialEq)]
 pub struct AbsorberStage {
+    /// Mass (kg).
     pub mass: f64,
     /// Instantaneous stiffness `c0` (N/m), derived from `tuned_hz` when that was given.
     pub stiffness: f64,
+    /// Viscous damping (N·s/m).
     pub damping: f64,
+    /// How the stiffness was given.
     pub tuning: StageTuning,
 }
 
 /// A dynamic vibration absorber: a chain of masses along `axis` attached at `at`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Absorber {
+    /// Name (`absorber<i>` by default).
     pub name: String,
+    /// Attachment point from G (m).
     pub at: Vector3<f64>,
     /// Unit vector.
     pub axis: Vector3<f64>,
+    /// The chain of stages, from the body outwards.
     pub stages: Vec<AbsorberStage>,
+    /// Index into [`Case::materials`] of every stage's spring; `None` = elastic.
     pub material: Option<usize>,
     /// End-stop clearance of every stage (m): the stroke limit, if given.
     pub clearance_m: Option<f64>,
@@ -163,13 +181,18 @@ pub struct Absorber {
 pub enum ForceKind {
     /// `F sin(order·Φ + ν)` along the unit `direction`.
     Harmonic {
+        /// Unit direction.
         direction: Vector3<f64>,
+        /// Amplitude `F` (N).
         amplitude: f64,
     },
     /// `U Ω² [cos(order·Φ+ν) e₁ + sin(order·Φ+ν) e₂]`, `e₂ = axis × e₁`.
     Unbalance {
+        /// Unit rotor axis.
         axis: Vector3<f64>,
+        /// Unit reference direction `e₁`, normal to the axis.
         e1: Vector3<f64>,
+        /// `U` = mass × radius (kg·m).
         mass_radius: f64,
     },
 }
@@ -177,22 +200,33 @@ pub enum ForceKind {
 /// A rotor load applied at a body point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Force {
+    /// Name (`force<i>` by default).
     pub name: String,
+    /// Point of application from G (m).
     pub at: Vector3<f64>,
+    /// Harmonic or unbalance.
     pub kind: ForceKind,
+    /// Phase `ν` (rad).
     pub phase_rad: f64,
+    /// Order `k` (1…1000).
     pub order: u32,
 }
 
 /// Rotor speed programme.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Rotor {
+    /// A constant speed.
     Constant {
+        /// Rotor speed (Hz).
         speed_hz: f64,
     },
+    /// A linear ramp from `from_hz` to `to_hz` over `duration_s`, then held.
     RunUp {
+        /// Start speed (Hz).
         from_hz: f64,
+        /// Final speed (Hz).
         to_hz: f64,
+        /// Ramp duration (s).
         duration_s: f64,
     },
 }
@@ -200,15 +234,20 @@ pub enum Rotor {
 /// A body point whose motion is reported.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObservePoint {
+    /// Name (`point<i>` by default).
     pub name: String,
+    /// Position from G (m).
     pub at: Vector3<f64>,
 }
 
 /// The frequency grid of `rheodyn response`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ResponseGrid {
+    /// Lowest frequency (Hz).
     pub from_hz: f64,
+    /// Highest frequency (Hz).
     pub to_hz: f64,
+    /// Number of frequencies (≥ 1).
     pub points: usize,
 }
 
@@ -259,20 +298,35 @@ impl Default for Evaluation {
 /// A validated case.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
+    /// The case file (for messages and default output names).
     pub path: PathBuf,
+    /// The case text as read (stored with every HDF5 result).
     pub text: String,
+    /// `title`, or the path.
     pub title: String,
+    /// How levels are referred (`[levels]`).
     pub levels: LevelReference,
+    /// The rigid body (`[body]`).
     pub body: Body,
+    /// Materials in name order (`[materials.*]`).
     pub materials: Vec<Material>,
+    /// Supports (`[[support]]`).
     pub supports: Vec<Support>,
+    /// Torsion springs (`[[torsion]]`).
     pub torsions: Vec<Torsion>,
+    /// Absorbers (`[[absorber]]`).
     pub absorbers: Vec<Absorber>,
+    /// Loads (`[[force]]`).
     pub forces: Vec<Force>,
+    /// Speed programme (`[rotor]`; 50 Hz constant when the case has no forces and no table).
     pub rotor: Rotor,
+    /// Observed points (`[[observe]]`).
     pub observers: Vec<ObservePoint>,
+    /// Frequency grid of `rheodyn response` (`[response]`).
     pub response: ResponseGrid,
+    /// Settings of `rheodyn simulate` (`[time]`).
     pub time: TimeSettings,
+    /// Run-up criteria (`[evaluation]`).
     pub evaluation: Evaluation,
 }
 impl Case {

@@ -6,7 +6,7 @@
 //! for every run of consecutive points falling in one column its first, minimum, maximum
 //! and last point (in their original order), so the drawn envelope is exact and a
 //! 10⁶-point trace costs a few thousand path vertices. All text is XML-escaped. The file is
-//! written atomically (see [`write_atomic`](super::write_atomic)).
+//! written atomically (see [`write_atomic`]).
 
 use std::fmt::Write as _;
 use std::path::Path;

@@ -25,6 +25,7 @@ pub struct FitResult {
     pub amplitudes: Vec<Vec<Complex64>>,
     /// Constant and drift (per window length) of each channel.
     pub constant: Vec<f64>,
+    /// Drift of each channel per window length.
     pub drift: Vec<f64>,
     /// RMS residual of each channel.
     pub rms_residual: Vec<f64>,
@@ -72,6 +73,7 @@ impl HarmonicFit {
         self.samples += 1;
     }
 
+    /// Number of samples added.
     pub fn samples(&self) -> usize {
         self.samples
     }

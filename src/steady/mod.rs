@@ -123,19 +123,40 @@ impl Default for ValidateSettings {
 #[derive(Debug, thiserror::Error)]
 pub enum ValidateError {
     #[error("invalid validation settings: {0}")]
+    /// The settings are out of range.
     Settings(String),
     #[error("the case has no loads: nothing to compare")]
+    /// The case has no loads (or the two models' orders differ).
     NoLoads,
     #[error("the steady response is zero at {speed_hz} Hz: nothing to compare")]
-    NoResponse { speed_hz: f64 },
+    /// The steady response is zero.
+    NoResponse {
+        /// Rotor speed (Hz).
+        speed_hz: f64,
+    },
     #[error("D(ω) is singular at {f_hz} Hz (an undamped resonance hit exactly)")]
-    Singular { f_hz: f64 },
+    /// `D(ω)` is singular.
+    Singular {
+        /// Excitation frequency (Hz).
+        f_hz: f64,
+    },
     #[error("mode at {f_hz} Hz is excited by the loads but undamped (decay {decay} 1/s): the transient never dies out, there is no steady state to compare")]
-    Undamped { f_hz: f64, decay: f64 },
+    /// An excited mode does not decay.
+    Undamped {
+        /// Its frequency (Hz).
+        f_hz: f64,
+        /// Its decay rate (1/s).
+        decay: f64,
+    },
     #[error("time domain: {0}")]
+    /// The integrator could not be built.
     Integrator(#[from] IntegratorError),
     #[error("time domain: the state became non-finite at t = {t} s")]
-    BlowUp { t: f64 },
+    /// The time-domain state became non-finite.
+    BlowUp {
+        /// Time (s).
+        t: f64,
+    },
 }
 
 /// One channel at one order: time-domain fit against the frequency domain.
@@ -144,9 +165,11 @@ pub struct ChannelComparison {
     /// `body.x`, `body.ry`, `A1.1` (absorber A1, mass 1), `paw1.x` (observed point, axis);
     /// units `m` or `rad`.
     pub channel: Channel,
+    /// Load order.
     pub order: u32,
     /// Complex amplitudes, `q(t) = Re(Q e^{−iωt})`.
     pub time: Complex64,
+    /// Frequency-domain complex amplitude.
     pub frequency: Complex64,
     /// `|Q̃ − Q| · w / A_ref` (w = 1, or L for rotations).
     pub error: f64,
@@ -157,9 +180,11 @@ impl ChannelComparison {
     pub fn name(&self) -> &str {
         self.channel.name()
     }
+    /// `|Q̃|` of the time-domain fit.
     pub fn time_amplitude(&self) -> f64 {
         self.time.norm()
     }
+    /// `|Q|` of the frequency domain.
     pub fn frequency_amplitude(&self) -> f64 {
         self.frequency.norm()
     }
@@ -167,6 +192,7 @@ impl ChannelComparison {
     pub fn time_phase_deg(&self) -> f64 {
         -self.time.arg().to_degrees()
     }
+    /// Phase of the frequency domain in degrees.
     pub fn frequency_phase_deg(&self) -> f64 {
         -self.frequency.arg().to_degrees()
     }
@@ -190,16 +216,21 @@ pub struct SettleEstimate {
 /// The result at one speed.
 #[derive(Debug, Clone)]
 pub struct SpeedReport {
+    /// Rotor speed (Hz).
     pub speed_hz: f64,
+    /// Load orders compared.
     pub orders: Vec<u32>,
     /// Time step used (s) and whether it was chosen by the rule.
     pub dt: f64,
+    /// Whether the step was chosen by the rule (not given).
     pub dt_chosen: bool,
     /// Sensitivity `S` of the step rule (largest over orders).
     pub sensitivity: f64,
+    /// The settle-time estimate and the fit start.
     pub settle: SettleEstimate,
     /// Fit window: whole rotor periods and its length (s).
     pub window_periods: usize,
+    /// Length of the fit window (s).
     pub window_s: f64,
     /// Total simulated time (s); the compared fit is the last window.
     pub duration_s: f64,
@@ -211,7 +242,9 @@ pub struct SpeedReport {
     pub fit_residual: f64,
     /// Largest amplitude at this speed (m; rotations × L), and L (m).
     pub reference_amplitude: f64,
+    /// The length scale `L` of rotations (m).
     pub length_scale: f64,
+    /// Every channel at every order.
     pub channels: Vec<ChannelComparison>,
     /// Largest channel error.
     pub max_error: f64,

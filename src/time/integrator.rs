@@ -31,10 +31,15 @@ use crate::simd::{Kernels, PAD};
 /// Mutable state of the integration.
 #[derive(Debug, Clone)]
 pub struct State {
+    /// Step index n.
     pub step: usize,
+    /// Time `t_n = n h` (s).
     pub t: f64,
+    /// Displacements `q_n`.
     pub q: DVector<f64>,
+    /// Velocities `v_n`.
     pub v: DVector<f64>,
+    /// Accelerations `a_n`.
     pub a: DVector<f64>,
 }
 
@@ -46,12 +51,16 @@ pub enum StopReason {
     /// The observer asked to stop (Ctrl-C, SIGTERM).
     Interrupted(String),
     /// The state became non-finite at this time.
-    BlowUp { t: f64 },
+    BlowUp {
+        /// Time (s).
+        t: f64,
+    },
     /// The observer failed to record (I/O).
     RecordFailed(String),
 }
 
 impl StopReason {
+    /// A human statement of the reason (`completed`, `interrupted: …`, …).
     pub fn describe(&self) -> String {
         match self {
             StopReason::Completed => "completed".into(),
@@ -67,10 +76,15 @@ impl StopReason {
 /// Progress report passed to the observer.
 #[derive(Debug, Clone, Copy)]
 pub struct Progress {
+    /// Simulated time (s).
     pub t: f64,
+    /// Duration of the run (s).
     pub duration: f64,
+    /// Steps taken.
     pub step: usize,
+    /// Steps of the whole run.
     pub steps: usize,
+    /// Rotor speed now (Hz).
     pub speed_hz: f64,
 }
 
@@ -88,11 +102,14 @@ pub trait StepObserver {
 /// A observer keeping every row in memory (short runs, tests, validation).
 #[derive(Debug, Default, Clone)]
 pub struct MemoryTrace {
+    /// Values per row.
     pub width: usize,
+    /// The rows, row-major.
     pub data: Vec<f64>,
 }
 
 impl MemoryTrace {
+    /// Number of rows recorded.
     pub fn rows(&self) -> usize {
         self.data.len().checked_div(self.width).unwrap_or(0)
     }
@@ -113,9 +130,13 @@ impl StepObserver for MemoryTrace {
 /// Result of a run.
 #[derive(Debug, Clone)]
 pub struct Solution {
+    /// Why the run stopped.
     pub stop: StopReason,
+    /// Steps taken.
     pub steps_taken: usize,
+    /// Rows handed to the observer.
     pub rows_written: usize,
+    /// The state at the stop.
     pub final_state: State,
     /// Sum-of-exponential terms per hereditary material (0 for direct).
     pub history_terms: Vec<usize>,
@@ -163,8 +184,15 @@ pub struct Integrator<'m> {
 #[derive(Debug, thiserror::Error)]
 pub enum IntegratorError {
     #[error("history of material {material}: {message}")]
-    History { material: String, message: String },
+    /// A material's history could not be built.
+    History {
+        /// Material name.
+        material: String,
+        /// What failed.
+        message: String,
+    },
     #[error("the effective stiffness is singular")]
+    /// `K_eff` is singular or its inverse is not finite.
     Singular,
 }
 
@@ -182,6 +210,7 @@ fn low_rank_factor(k: &DMatrix<f64>) -> DMatrix<f64> {
 }
 
 impl<'m> Integrator<'m> {
+    /// An integrator of `model` under `rotor`: weights, sums of exponentials, `K_eff⁻¹` and the fused update, all sized once.
     pub fn new(
         model: &'m Model,
         rotor: Rotor,
