@@ -1,0 +1,291 @@
+//! End-to-end tests of the `rheodyn` result tables (SPEC §6): the `response` CSV column layout,
+//! HDF5 and SVG, the `modes` CSV, the `tune` CSV, plot and optimum line. Every command runs as a
+//! child process in a temporary working directory holding a copy of `cases/`
+//! (`tests/cli_common`).
+
+mod cli_common;
+
+use cli_common::*;
+
+// ------------------------------------------------------------------------------ response
+
+/// The SPEC §6 `response` columns (without phases) for a case.
+fn response_columns(absorbers: &[(&str, usize)], points: &[&str]) -> Vec<String> {
+    let mut v: Vec<String> = ["f_hz"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain(["x", "y", "z"].iter().map(|a| format!("body.{a}.amp_m")))
+        .chain(
+            ["rx", "ry", "rz"]
+                .iter()
+                .map(|a| format!("body.{a}.amp_rad")),
+        )
+        .collect();
+    for (a, stages) in absorbers {
+        for k in 1..=*stages {
+            v.push(format!("{a}.{k}.amp_m"));
+        }
+    }
+    for p in points {
+        for ax in ["x", "y", "z"] {
+            v.push(format!("{p}.{ax}.amp_m"));
+            v.push(format!("{p}.{ax}.level_db"));
+        }
+    }
+    v
+}
+
+fn check_response_header(header: &[String], expected: &[String]) {
+    assert!(
+        header.len() >= expected.len(),
+        "header too short: {header:?}"
+    );
+    assert_eq!(
+        &header[..expected.len()],
+        expected,
+        "SPEC §6 columns in order"
+    );
+    for h in &header[expected.len()..] {
+        assert!(h.ends_with(".phase_deg"), "extra column {h} is not a phase");
+    }
+    let mut seen = std::collections::HashSet::new();
+    assert!(header.iter().all(|h| seen.insert(h)), "duplicate columns");
+}
+
+#[test]
+fn response_csv_layout() {
+    let w = Work::new();
+    let abs1 = [("A1", 1), ("A2", 1), ("A3", 1), ("A4", 1)];
+    let abs2 = [("A1", 2), ("A2", 2), ("A3", 2), ("A4", 2)];
+    for (case, absorbers, points) in [
+        ("paper_machine", &abs1[..], &["paw1", "paw3"][..]),
+        ("paper_machine_3dof", &abs1[..], &["paw1", "paw3"][..]),
+        ("two_mass_absorber", &abs2[..], &["paw1", "paw3"][..]),
+        ("sdof", &[][..], &["mass"][..]),
+    ] {
+        let out = w.ok(&[
+            "response",
+            &format!("cases/{case}.toml"),
+            "--from",
+            "10",
+            "--to",
+            "60",
+            "--points",
+            "51",
+            "-o",
+            &format!("{case}.csv"),
+        ]);
+        assert!(out.contains("levels: "), "{out}");
+        let (header, rows) = csv_table(&w.read(&format!("{case}.csv")));
+        check_response_header(&header, &response_columns(absorbers, points));
+        assert_eq!(rows.len(), 51, "{case}: rows = --points");
+        for r in &rows {
+            assert_eq!(r.len(), header.len(), "{case}: ragged row");
+            for (v, h) in r.iter().zip(&header) {
+                let x = num(v);
+                if h.ends_with("level_db") {
+                    assert!(!x.is_nan(), "{case} {h}: {v}");
+                } else {
+                    assert!(x.is_finite(), "{case} {h}: {v}");
+                }
+            }
+        }
+        assert_eq!(num(&rows[0][0]), 10.0);
+        assert_eq!(num(&rows[50][0]), 60.0);
+        assert!((num(&rows[1][0]) - 11.0).abs() < 1e-12);
+        let f: Vec<f64> = rows.iter().map(|r| num(&r[0])).collect();
+        assert!(f.windows(2).all(|p| p[1] > p[0]), "increasing grid");
+    }
+
+    // the paper machine: the absorbers tuned to 50 Hz make an antiresonance there
+    let (header, rows) = csv_table(&w.read("paper_machine.csv"));
+    let col = header
+        .iter()
+        .position(|h| h == "paw1.x.level_db")
+        .expect("col");
+    let at = |f: f64| {
+        rows.iter()
+            .find(|r| num(&r[0]) == f)
+            .map(|r| num(&r[col]))
+            .expect("row")
+    };
+    assert!(
+        at(50.0) < at(40.0) && at(50.0) < at(60.0),
+        "antiresonance at 50 Hz"
+    );
+
+    // defaults: the case's [response] grid, out/<stem>.csv
+    let out = w.ok(&["response", "cases/sdof.toml"]);
+    assert!(out.contains("out/sdof.csv"), "{out}");
+    let (_, rows) = csv_table(&w.read("out/sdof.csv"));
+    assert_eq!(rows.len(), 951);
+    assert_eq!(num(&rows[0][0]), 0.5);
+    assert_eq!(num(&rows[950][0]), 10.0);
+
+    // --points 1: from_hz alone
+    w.ok(&[
+        "response",
+        "cases/paper_machine.toml",
+        "--from",
+        "47.5",
+        "--to",
+        "52",
+        "--points",
+        "1",
+        "-o",
+        "one.csv",
+    ]);
+    let (_, rows) = csv_table(&w.read("one.csv"));
+    assert_eq!(rows.len(), 1);
+    assert_eq!(num(&rows[0][0]), 47.5);
+
+    // an existing output is replaced by a successful run, with no temporary left behind
+    w.write("out/paper_machine.csv", SENTINEL);
+    w.ok(&["response", "cases/paper_machine.toml", "--points", "3"]);
+    let (_, rows) = csv_table(&w.read("out/paper_machine.csv"));
+    assert_eq!(rows.len(), 3);
+    assert_eq!(w.listing("out"), ["paper_machine.csv", "sdof.csv"]);
+}
+
+#[test]
+fn response_hdf5_and_plot() {
+    let w = Work::new();
+    let case = "cases/paper_machine.toml";
+    let grid = ["--from", "45", "--to", "55", "--points", "21"];
+    let mut a = vec!["response", case, "-o", "r.csv"];
+    a.extend(grid);
+    w.ok(&a);
+    let mut a = vec!["response", case, "-o", "r.h5", "--plot", "r.svg", "--bare"];
+    a.extend(grid);
+    let out = w.ok(&a);
+    assert!(out.contains("r.h5") && out.contains("r.svg"), "{out}");
+
+    let (header, rows) = csv_table(&w.read("r.csv"));
+    let f = open_h5(&w.path("r.h5"));
+    for (c, name) in header.iter().enumerate() {
+        let d = dataset(&f, name);
+        assert_eq!(d.len(), 21, "{name}");
+        for (r, row) in rows.iter().enumerate() {
+            let x = num(&row[c]);
+            assert!(
+                d[r] == x || (d[r].is_nan() && x.is_nan()),
+                "{name}[{r}]: h5 {} vs csv {x}",
+                d[r]
+            );
+        }
+        let ds = f.dataset(name).expect("dataset");
+        assert!(!str_attr(&ds, "units").is_empty(), "{name} units");
+        assert!(!str_attr(&ds, "long_name").is_empty(), "{name} long_name");
+    }
+    assert!(bool_attr(&f, "complete"));
+    assert_eq!(str_attr(&f, "software"), "rheodyn");
+    assert_eq!(u64_attr(&f, "order"), 1);
+    assert_eq!(f64_attr(&f, "level_reference_accel"), 2.8e-4);
+    assert_eq!(str_attr(&f, "level_amplitude"), "peak");
+    drop(f);
+
+    let svg = w.read("r.svg");
+    assert!(svg.starts_with("<?xml") || svg.starts_with("<svg"), "SVG");
+    assert!(svg.trim_end().ends_with("</svg>"));
+    assert!(svg.contains("bare"), "the --bare overlay is labelled");
+    assert!(svg.contains("paw1"));
+
+    // without --bare there is no overlay
+    let mut a = vec!["response", case, "-o", "r2.csv", "--plot", "r2.svg"];
+    a.extend(grid);
+    w.ok(&a);
+    assert!(!w.read("r2.svg").contains("bare"));
+    assert!(
+        !w.path("out").exists(),
+        "-o and --plot given: nothing in out/"
+    );
+}
+
+// --------------------------------------------------------------------------------- modes
+
+#[test]
+fn modes_csv() {
+    let w = Work::new();
+    let out = w.ok(&["modes", "cases/paper_machine.toml", "-o", "m.csv"]);
+    assert!(out.contains("m.csv"), "{out}");
+    let (header, rows) = csv_table(&w.read("m.csv"));
+    assert_eq!(
+        header,
+        ["mode", "f_hz", "decay_1_per_s", "damping_ratio", "dominant"]
+    );
+    let coords = [
+        "x", "y", "z", "rx", "ry", "rz", "A1.1", "A2.1", "A3.1", "A4.1",
+    ];
+    assert_eq!(rows.len(), coords.len(), "one mode per coordinate");
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r.len(), 5);
+        assert_eq!(r[0], (i + 1).to_string());
+        let (f, decay, zeta) = (num(&r[1]), num(&r[2]), num(&r[3]));
+        assert!(f > 0.0 && f.is_finite(), "{r:?}");
+        assert!(decay > 0.0 && decay.is_finite(), "decay > 0: {r:?}");
+        assert!(zeta > 0.0 && zeta < 1.0, "{r:?}");
+        assert!(coords.contains(&r[4].as_str()), "{r:?}");
+    }
+    // default output name; the 1-DOF case
+    w.ok(&["modes", "cases/sdof.toml"]);
+    let (header, rows) = csv_table(&w.read("out/sdof.modes.csv"));
+    assert_eq!(header.len(), 5);
+    assert_eq!(rows.len(), 1);
+    assert_eq!(rows[0][4], "x");
+    let f = num(&rows[0][1]);
+    assert!(f > 4.0 && f < 5.1, "near the elastic 5.03 Hz: {f}");
+}
+
+// ---------------------------------------------------------------------------------- tune
+
+/// Parse `optimum: <tuned_hz> Hz, max level <dB> dB over <band>` (SPEC §6).
+fn parse_optimum(line: &str) -> Option<(f64, f64, String)> {
+    let rest = line.strip_prefix("optimum: ")?;
+    let (hz, rest) = rest.split_once(" Hz, max level ")?;
+    let (db, band) = rest.split_once(" dB over ")?;
+    Some((hz.parse().ok()?, db.parse().ok()?, band.to_string()))
+}
+
+#[test]
+fn tune_csv_plot_and_optimum_line() {
+    let w = Work::new();
+    let out = w.ok(&[
+        "tune",
+        "cases/paper_machine.toml",
+        "--band",
+        "48:51.25",
+        "--search",
+        "49:53",
+        "-o",
+        "t.csv",
+        "--plot",
+        "t.svg",
+    ]);
+    let lines: Vec<&str> = out.lines().filter(|l| l.starts_with("optimum:")).collect();
+    assert_eq!(lines.len(), 1, "{out}");
+    let (hz, db, band) = parse_optimum(lines[0])
+        .unwrap_or_else(|| panic!("optimum line not in the SPEC §6 format: {:?}", lines[0]));
+    assert_eq!(band, "48:51.25", "exactly `over <band>`: {:?}", lines[0]);
+    assert!((49.0..=53.0).contains(&hz), "{hz}");
+    assert!(db.is_finite());
+
+    let (header, rows) = csv_table(&w.read("t.csv"));
+    assert_eq!(header, ["tuned_hz", "max_level_db"]);
+    assert!(rows.len() >= 2);
+    let curve: Vec<(f64, f64)> = rows.iter().map(|r| (num(&r[0]), num(&r[1]))).collect();
+    assert!(
+        curve.windows(2).all(|p| p[1].0 > p[0].0),
+        "increasing tunings"
+    );
+    assert!(curve.first().expect("first").0 >= 49.0 - 1e-9);
+    assert!(curve.last().expect("last").0 <= 53.0 + 1e-9);
+    // the optimum is no worse than every tuning on the curve (to the printed precision)
+    let min = curve.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
+    assert!(
+        db <= min + 0.01,
+        "optimum {db} dB vs curve minimum {min} dB"
+    );
+    let svg = w.read("t.svg");
+    assert!(svg.trim_end().ends_with("</svg>"));
+    assert!(!w.path("out").exists());
+}
