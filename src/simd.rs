@@ -67,77 +67,53 @@ impl Kernels {
     pub(crate) fn is_vector(self) -> bool {
         self.avx2_fma
     }
-
-    /// `t_k ← g_k t_k + ca_k yn + cb_k yo` for every term, returning `Σ_k t_k` (the fast
-    /// history's exponential tail update, [`crate::time::history`]).
-    #[inline]
-    pub(crate) fn tail_update(
-        self,
-        st: &mut [f64],
-        g: &[f64],
-        ca: &[f64],
-        cb: &[f64],
-        yn: f64,
-        yo: f64,
-    ) -> f64 {
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2_fma {
-            // SAFETY: a `Kernels` with `avx2_fma` set is only made by `Kernels::vector`, after
-            // AVX2 and FMA were detected on this processor.
-            return unsafe { avx2::tail_update(st, g, ca, cb, yn, yo) };
-        }
-        tail_update_body::<false>(st, g, ca, cb, yn, yo)
-    }
-
-    /// `Σ w_i x_i` (the fast history's local window).
-    #[inline]
-    pub(crate) fn dot(self, w: &[f64], x: &[f64]) -> f64 {
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2_fma {
-            // SAFETY: as in `tail_update`.
-            return unsafe { avx2::dot(w, x) };
-        }
-        dot_body::<false>(w, x)
-    }
-
-    /// `U x` for `U` stored as columns of [`PAD`] rows (the integrator's fused step).
-    #[inline]
-    pub(crate) fn padded_product(self, update: &[f64], x: &[f64]) -> [f64; PAD] {
-        #[cfg(target_arch = "x86_64")]
-        if self.avx2_fma {
-            // SAFETY: as in `tail_update`.
-            return unsafe { avx2::padded_product(update, x) };
-        }
-        padded_product_body::<false>(update, x)
-    }
 }
 
-/// The AVX2 + FMA instances: the generic bodies compiled with those features enabled.
-#[cfg(target_arch = "x86_64")]
-mod avx2 {
-    use super::{dot_body, padded_product_body, tail_update_body, PAD};
+/// Defines, for each kernel body `fn body<const FMA: bool>(…)`, its AVX2 + FMA instance (in
+/// `mod avx2`, compiled with those target features) and the [`Kernels`] method that runs one
+/// or the other: the only dispatch and the only `unsafe` of the crate.
+macro_rules! kernels {
+    ($($(#[$doc:meta])* fn $name:ident = $body:ident($($arg:ident: $ty:ty),*) -> $ret:ty;)*) => {
+        impl Kernels {
+            $(
+                $(#[$doc])*
+                #[inline]
+                pub(crate) fn $name(self, $($arg: $ty),*) -> $ret {
+                    #[cfg(target_arch = "x86_64")]
+                    if self.avx2_fma {
+                        // SAFETY: a `Kernels` with `avx2_fma` set is only made by
+                        // `Kernels::vector`, after AVX2 and FMA were detected on this processor.
+                        return unsafe { avx2::$name($($arg),*) };
+                    }
+                    $body::<false>($($arg),*)
+                }
+            )*
+        }
 
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) fn tail_update(
-        st: &mut [f64],
-        g: &[f64],
-        ca: &[f64],
-        cb: &[f64],
-        yn: f64,
-        yo: f64,
-    ) -> f64 {
-        tail_update_body::<true>(st, g, ca, cb, yn, yo)
-    }
+        /// The AVX2 + FMA instances: the generic bodies compiled with those features enabled.
+        #[cfg(target_arch = "x86_64")]
+        mod avx2 {
+            use super::*;
+            $(
+                #[target_feature(enable = "avx2,fma")]
+                pub(super) fn $name($($arg: $ty),*) -> $ret {
+                    $body::<true>($($arg),*)
+                }
+            )*
+        }
+    };
+}
 
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) fn dot(w: &[f64], x: &[f64]) -> f64 {
-        dot_body::<true>(w, x)
-    }
-
-    #[target_feature(enable = "avx2,fma")]
-    pub(super) fn padded_product(update: &[f64], x: &[f64]) -> [f64; PAD] {
-        padded_product_body::<true>(update, x)
-    }
+kernels! {
+    /// `t_k ← g_k t_k + ca_k yn + cb_k yo` for every term, returning `Σ_k t_k` (the fast
+    /// history's exponential tail update, [`crate::time::history`]).
+    fn tail_update = tail_update_body(
+        st: &mut [f64], g: &[f64], ca: &[f64], cb: &[f64], yn: f64, yo: f64
+    ) -> f64;
+    /// `Σ w_i x_i` (the fast history's local window).
+    fn dot = dot_body(w: &[f64], x: &[f64]) -> f64;
+    /// `U x` for `U` stored as columns of [`PAD`] rows (the integrator's fused step).
+    fn padded_product = padded_product_body(update: &[f64], x: &[f64]) -> [f64; PAD];
 }
 
 /// The tail update: an elementwise pass (vectorises fully) and a sum with eight independent

@@ -11,6 +11,7 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64;
 
+use crate::kernel::RelaxationKernel;
 use crate::model::Model;
 
 /// `D_t(ω)` written into `out` (n × n); `t = 1` is the hereditary model.
@@ -25,8 +26,18 @@ pub fn dynamic_stiffness_at(model: &Model, t: f64, omega: Complex64, out: &mut D
                 - w2 * model.mass[(r, c)];
         }
     }
+    subtract_memory(model, out, |kernel| kernel.fourier(omega) * t);
+}
+
+/// `out −= Σ_m g(R_m) K_m`, skipping the zero entries of each `K_m`.
+fn subtract_memory(
+    model: &Model,
+    out: &mut DMatrix<Complex64>,
+    g: impl Fn(&RelaxationKernel) -> Complex64,
+) {
+    let n = model.dim();
     for h in &model.hereditary {
-        let f = h.kernel.fourier(omega) * t;
+        let f = g(&h.kernel);
         for c in 0..n {
             for r in 0..n {
                 let k = h.stiffness[(r, c)];
@@ -52,17 +63,7 @@ pub fn dynamic_stiffness_derivative_at(
                 -Complex64::i() * t * model.damping[(r, c)] - 2.0 * omega * model.mass[(r, c)];
         }
     }
-    for h in &model.hereditary {
-        let fp = h.kernel.fourier_derivative(omega) * t;
-        for c in 0..n {
-            for r in 0..n {
-                let k = h.stiffness[(r, c)];
-                if k != 0.0 {
-                    out[(r, c)] -= fp * k;
-                }
-            }
-        }
-    }
+    subtract_memory(model, out, |kernel| kernel.fourier_derivative(omega) * t);
 }
 
 /// `D(ω)` of the hereditary model into `out`.
@@ -89,7 +90,23 @@ pub fn dynamic_stiffness(model: &Model, omega: Complex64) -> DMatrix<Complex64> 
     d
 }
 
-/// `dD/dω = −iC − 2ωM − Σ_m F_m'(ω) K_m` (allocating).
+/// `dD/dω = −iC − 2ωM − Σ_m F_m'(ω) K_m` (allocating): the sensitivity of the dynamic
+/// stiffness to frequency (Newton's method on `det D = 0`, [`super::modes`], uses it at every
+/// homotopy step).
+///
+/// ```
+/// use num_complex::Complex64;
+/// use rheodyn::frequency::{dynamic_stiffness, dynamic_stiffness_derivative};
+/// use rheodyn::{Case, Model};
+/// let model = Model::build(&Case::load(std::path::Path::new("cases/paper_machine.toml"))?)?;
+/// // against a central difference of D at a complex frequency
+/// let (w, h) = (Complex64::new(2.0 * std::f64::consts::PI * 50.0, -3.0), 1e-3);
+/// let fd = (dynamic_stiffness(&model, w + h) - dynamic_stiffness(&model, w - h))
+///     / Complex64::new(2.0 * h, 0.0);
+/// let d = dynamic_stiffness_derivative(&model, w);
+/// assert!((d - &fd).norm() <= 1e-6 * fd.norm());
+/// # Ok::<(), rheodyn::CaseError>(())
+/// ```
 pub fn dynamic_stiffness_derivative(model: &Model, omega: Complex64) -> DMatrix<Complex64> {
     let mut d = DMatrix::zeros(model.dim(), model.dim());
     dynamic_stiffness_derivative_at(model, 1.0, omega, &mut d);
@@ -98,11 +115,7 @@ pub fn dynamic_stiffness_derivative(model: &Model, omega: Complex64) -> DMatrix<
 
 /// The memory part `Σ_m F_m(ω) K_m` of `D(ω)` (allocating).
 pub fn memory_stiffness(model: &Model, omega: Complex64) -> DMatrix<Complex64> {
-    let n = model.dim();
-    let mut m = DMatrix::zeros(n, n);
-    for h in &model.hereditary {
-        let f = h.kernel.fourier(omega);
-        m += h.stiffness.map(|k| f * k);
-    }
+    let mut m = DMatrix::zeros(model.dim(), model.dim());
+    subtract_memory(model, &mut m, |kernel| -kernel.fourier(omega));
     m
 }
