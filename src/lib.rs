@@ -18,4 +18,5 @@ pub mod kernel;
 pub mod model;
 pub mod output;
 pub mod steady;
+pub mod study;
 pub mod time;

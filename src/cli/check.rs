@@ -1,14 +1,23 @@
 //! `rheodyn check CASE`: validate and print the model.
 
-use std::path::Path;
+use std::path::PathBuf;
 
-use super::{load, Failure, EXIT_OK};
+use super::{load, Failure, SetArgs, EXIT_OK};
 use crate::kernel::RelaxationKernel;
 use crate::model::{Coordinate, ForceKind, HistoryChoice, Rotor, StageTuning};
 use crate::time::history::FastHistory;
 
-pub fn run(path: &Path) -> Result<i32, Failure> {
-    let (case, model) = load(path)?;
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The case file.
+    pub case: PathBuf,
+    #[command(flatten)]
+    pub set: SetArgs,
+}
+
+pub fn run(a: &Args) -> Result<i32, Failure> {
+    let path = &a.case;
+    let (case, model) = load(path, &a.set)?;
     println!("case: {} ({})", case.title, path.display());
     println!("coordinates ({}): {}", model.dim(), model.names.join(", "));
     let abs_mass: f64 = case

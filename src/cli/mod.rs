@@ -4,9 +4,11 @@
 
 mod check;
 mod export;
+mod merge;
 mod modes;
 mod response;
 mod simulate;
+mod sweep;
 mod tune;
 mod validate;
 
@@ -15,6 +17,7 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand};
 
 use crate::model::{Case, CaseError, Model};
+use crate::study::{LoadError, Override};
 
 /// Exit statuses.
 pub const EXIT_OK: i32 = 0;
@@ -37,7 +40,7 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Validate a case and print the model: coordinates, masses, materials, absorbers, elastic modes.
-    Check { case: PathBuf },
+    Check(check::Args),
     /// Steady-state response over a frequency grid: amplitudes and levels in dB.
     Response(response::Args),
     /// Complex natural frequencies of the hereditary model.
@@ -48,6 +51,29 @@ enum Command {
     Tune(tune::Args),
     /// Time domain against frequency domain at constant speeds (steady-state fit).
     Validate(validate::Args),
+    /// Run one command over the variants of a case described by a study file (SPEC §8).
+    Sweep(sweep::Args),
+    /// Join the result tables of a study's shards in point order.
+    Merge(merge::Args),
+}
+
+/// `--set KEY=VALUE` (repeatable), shared by every command that reads a case.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct SetArgs {
+    /// Override a case value before validation: a dotted key with 1-based indices or `*` and
+    /// a TOML value, e.g. --set absorber[2].tuned_hz=[50.5] --set materials.mount.A=0.012.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
+impl SetArgs {
+    /// The parsed overrides (exit 2 naming the bad one).
+    pub fn overrides(&self) -> Result<Vec<Override>, Failure> {
+        self.set
+            .iter()
+            .map(|s| Override::parse(s).map_err(|e| Failure::bad_input(e.to_string())))
+            .collect()
+    }
 }
 
 /// An error at the command-line edge, with its exit status.
@@ -78,9 +104,15 @@ impl From<CaseError> for Failure {
     }
 }
 
-/// Load and validate a case (exit 2 on any problem).
-pub(crate) fn load(path: &Path) -> Result<(Case, Model), Failure> {
-    let case = Case::load(path)?;
+impl From<LoadError> for Failure {
+    fn from(e: LoadError) -> Self {
+        Failure::bad_input(e.to_string())
+    }
+}
+
+/// Load and validate a case with its `--set` overrides (exit 2 on any problem).
+pub(crate) fn load(path: &Path, set: &SetArgs) -> Result<(Case, Model), Failure> {
+    let case = crate::study::load_with(path, &set.overrides()?)?;
     let model = Model::build(&case);
     Ok((case, model))
 }
@@ -106,12 +138,14 @@ pub fn main() -> i32 {
         }
     };
     let result = match cli.command {
-        Command::Check { case } => check::run(&case),
+        Command::Check(a) => check::run(&a),
         Command::Response(a) => response::run(&a),
         Command::Modes(a) => modes::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::Tune(a) => tune::run(&a),
         Command::Validate(a) => validate::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
+        Command::Merge(a) => merge::run(&a),
     };
     match result {
         Ok(status) => status,

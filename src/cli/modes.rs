@@ -10,13 +10,15 @@ use crate::output;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     pub case: PathBuf,
+    #[command(flatten)]
+    pub set: super::SetArgs,
     /// Output CSV (default out/<case-stem>.modes.csv).
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
-    let (case, model) = load(&a.case)?;
+    let (case, model) = load(&a.case, &a.set)?;
     let out = default_output(&case, a.output.as_ref(), "modes.csv");
     check_extension(&out, &["csv"], "-o")?;
     let modes =

@@ -7,11 +7,14 @@ use super::{default_output, load, Failure, EXIT_OK};
 use crate::frequency::{solve_response, ResponseTable};
 use crate::model::{Case, Model};
 use crate::output::{self, AttrValue, Channel, Panel, Plot, Series};
+use crate::study::headline::level_maxima;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The case file.
     pub case: PathBuf,
+    #[command(flatten)]
+    pub set: super::SetArgs,
     /// Lowest excitation frequency, Hz (default: the case's [response] from_hz).
     #[arg(long, allow_negative_numbers = true)]
     pub from: Option<f64>,
@@ -61,9 +64,9 @@ fn grid(case: &Case, a: &Args) -> Result<Vec<f64>, Failure> {
     Ok(g.frequencies())
 }
 
-pub fn run(a: &Args) -> Result<i32, Failure> {
-    let (case, model) = load(&a.case)?;
-    let freqs = grid(&case, a)?;
+/// The excitation frequencies of a run, with its order checked against the case.
+pub fn plan(case: &Case, a: &Args) -> Result<Vec<f64>, Failure> {
+    let freqs = grid(case, a)?;
     let orders = case.orders();
     if !orders.contains(&a.order) {
         return Err(Failure::bad_input(format!(
@@ -71,13 +74,24 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             a.order
         )));
     }
+    Ok(freqs)
+}
+
+/// The response table of a case over `freqs`.
+pub fn table(case: &Case, model: &Model, freqs: &[f64], order: u32) -> ResponseTable {
+    let q = solve_response(model, freqs, order);
+    ResponseTable::new(case, model, freqs, &q, order)
+}
+
+pub fn run(a: &Args) -> Result<i32, Failure> {
+    let (case, model) = load(&a.case, &a.set)?;
+    let freqs = plan(&case, a)?;
     let out = default_output(&case, a.output.as_ref(), "csv");
     check_extension(&out, &["csv", "h5"], "-o")?;
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
-    let q = solve_response(&model, &freqs, a.order);
-    let table = ResponseTable::new(&case, &model, &freqs, &q, a.order);
+    let table = table(&case, &model, &freqs, a.order);
     let channels: Vec<Channel> = table
         .columns
         .iter()
@@ -104,19 +118,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         out.display()
     );
     println!("levels: {}", case.levels.describe());
-    for o in &case.observers {
-        for ax in ["x", "y", "z"] {
-            let col = table
-                .column(&format!("{}.{ax}.level_db", o.name))
-                .unwrap_or(&[]);
-            if let Some((i, l)) = col
-                .iter()
-                .enumerate()
-                .filter(|(_, l)| l.is_finite())
-                .max_by(|x, y| x.1.total_cmp(y.1))
-            {
-                println!("  {}.{ax}: max {l:.2} dB at {:.4} Hz", o.name, freqs[i]);
-            }
+    for m in level_maxima(&case, &table) {
+        if m.level_db.is_finite() {
+            println!(
+                "  {}: max {:.2} dB at {:.4} Hz",
+                m.channel, m.level_db, m.f_hz
+            );
         }
     }
     if let Some(p) = &a.plot {

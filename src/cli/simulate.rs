@@ -15,6 +15,7 @@ use crate::model::{HistoryChoice, Rotor};
 use crate::output::{
     self, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series,
 };
+use crate::study::headline::PeakLevels;
 use crate::time::{
     HistoryMethod, Integrator, IntegratorSettings, Progress, StepObserver, StopReason,
 };
@@ -22,6 +23,8 @@ use crate::time::{
 #[derive(clap::Args, Debug)]
 pub struct Args {
     pub case: PathBuf,
+    #[command(flatten)]
+    pub set: super::SetArgs,
     /// Time step, s (default: the case's [time] dt).
     #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
@@ -105,6 +108,7 @@ struct CliObserver<'a> {
     bar: Option<indicatif::ProgressBar>,
     quiet: bool,
     envelope: Option<Envelope>,
+    peaks: PeakLevels,
 }
 
 impl StepObserver for CliObserver<'_> {
@@ -113,6 +117,7 @@ impl StepObserver for CliObserver<'_> {
             e.add(row[0], row);
         }
         self.sink.append(row).map_err(|e| e.to_string())?;
+        self.peaks.add(row);
         self.rows += 1;
         Ok(())
     }
@@ -150,8 +155,11 @@ impl StepObserver for CliObserver<'_> {
     }
 }
 
-pub fn run(a: &Args) -> Result<i32, Failure> {
-    let (case, model) = load(&a.case)?;
+/// The time settings, integrator settings and rotor programme of a run, checked.
+pub fn plan(
+    case: &crate::model::Case,
+    a: &Args,
+) -> Result<(crate::model::TimeSettings, IntegratorSettings, Rotor), Failure> {
     let mut ts = case.time;
     if let Some(d) = a.dt {
         ts.dt = d;
@@ -215,11 +223,6 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         Some(s) => Rotor::Constant { speed_hz: s },
         None => case.rotor,
     };
-    let out = default_output(&case, a.output.as_ref(), "h5");
-    let ext = check_extension(&out, &["h5", "csv"], "-o")?;
-    if let Some(p) = &a.plot {
-        check_extension(p, &["svg"], "--plot")?;
-    }
     let history = match ts.history {
         HistoryChoice::Direct => HistoryMethod::Direct,
         HistoryChoice::Fast => HistoryMethod::Fast {
@@ -232,6 +235,19 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         history,
         every: ts.every,
     };
+    Ok((ts, settings, rotor))
+}
+
+pub fn run(a: &Args) -> Result<i32, Failure> {
+    let (case, model) = load(&a.case, &a.set)?;
+    let (ts, settings, rotor) = plan(&case, a)?;
+    let history = settings.history;
+    let steps = (ts.duration / ts.dt).round();
+    let out = default_output(&case, a.output.as_ref(), "h5");
+    let ext = check_extension(&out, &["h5", "csv"], "-o")?;
+    if let Some(p) = &a.plot {
+        check_extension(p, &["svg"], "--plot")?;
+    }
     let integ = Integrator::new(&model, rotor, settings)
         .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
     let channels: Vec<Channel> = integ
@@ -319,6 +335,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         bar,
         quiet: a.quiet,
         envelope,
+        peaks: PeakLevels::new(&integ.channels()),
     };
     let sol = integ.run(&mut obs);
     if let Some(b) = &obs.bar {
@@ -326,6 +343,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let rows = obs.rows;
     let envelope = obs.envelope.take();
+    let peaks = obs.peaks.levels(&case.levels);
     let status = match &sol.stop {
         StopReason::Completed => RunStatus::complete(rows),
         other => RunStatus::stopped(rows, other.describe()),
@@ -375,6 +393,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     );
     if let Err(e) = finish {
         return Err(Failure::run(e.to_string()));
+    }
+    // the headline of a study point (SPEC §7's run-up summary is not built yet)
+    println!(
+        "peak acceleration levels over the written rows ({}):",
+        case.levels.describe()
+    );
+    for (name, acc, level) in &peaks {
+        println!("  {name}: peak {acc:.6e} m/s², {level:.2} dB");
     }
     if let (Some(p), Some(env)) = (&a.plot, envelope) {
         let names: Vec<String> = channels

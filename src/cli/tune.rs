@@ -10,6 +10,8 @@ use crate::output::{self, AttrValue, Channel, Panel, Plot, Series};
 #[derive(clap::Args, Debug)]
 pub struct Args {
     pub case: PathBuf,
+    #[command(flatten)]
+    pub set: super::SetArgs,
     /// Rotor speed band LO:HI (Hz) over which the largest level is minimised.
     #[arg(long)]
     pub band: String,
@@ -52,12 +54,12 @@ pub fn default_search(case: &crate::model::Case, band: (f64, f64)) -> (f64, f64)
     (r * 0.9 * band.0 / mid, r * 1.1 * band.1 / mid)
 }
 
-pub fn run(a: &Args) -> Result<i32, Failure> {
-    let (case, _model) = load(&a.case)?;
+/// The band and search range of a run, with the case checked for what tuning needs.
+pub fn plan(case: &crate::model::Case, a: &Args) -> Result<((f64, f64), (f64, f64)), Failure> {
     let band = parse_range(&a.band, "--band")?;
     let search = match &a.search {
         Some(s) => parse_range(s, "--search")?,
-        None => default_search(&case, band),
+        None => default_search(case, band),
     };
     if case.observers.is_empty() {
         return Err(Failure::bad_input(format!("{}: the case has no [[observe]] point: the levels to minimise are those of the observed points", a.case.display())));
@@ -75,6 +77,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             case.orders()
         )));
     }
+    Ok((band, search))
+}
+
+pub fn run(a: &Args) -> Result<i32, Failure> {
+    let (case, _model) = load(&a.case, &a.set)?;
+    let (band, search) = plan(&case, a)?;
     let out = default_output(&case, a.output.as_ref(), "tune.csv");
     check_extension(&out, &["csv"], "-o")?;
     if let Some(p) = &a.plot {

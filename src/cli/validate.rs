@@ -16,11 +16,14 @@ use std::path::PathBuf;
 
 use super::{load, Failure, EXIT_DISAGREE, EXIT_OK, EXIT_RUN_FAILED};
 use crate::model::Rotor;
-use crate::steady::{validate_cases, ValidateError, ValidateSettings};
+use crate::steady::{ValidateError, ValidateSettings};
+use crate::study::headline::validate_speeds;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
     pub case: PathBuf,
+    #[command(flatten)]
+    pub set: super::SetArgs,
     /// Rotor speeds (Hz), comma-separated, e.g. 45,50,55 (default: the case's constant speed,
     /// or the start, middle and end of its run-up).
     #[arg(long)]
@@ -69,8 +72,8 @@ pub fn default_speeds(rotor: &Rotor) -> Vec<f64> {
     }
 }
 
-pub fn run(a: &Args) -> Result<i32, Failure> {
-    let (case, _model) = load(&a.case)?;
+/// The speeds and settings of a run, checked against the case.
+pub fn plan(case: &crate::model::Case, a: &Args) -> Result<(Vec<f64>, ValidateSettings), Failure> {
     let speeds = match &a.at {
         Some(s) => parse_speeds(s)?,
         None => default_speeds(&case.rotor),
@@ -97,7 +100,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if case.forces.is_empty() {
         return Err(Failure::bad_input(format!(
             "{}: the case has no [[force]]: nothing to validate",
-            a.case.display()
+            case.path.display()
         )));
     }
     let settings = ValidateSettings {
@@ -106,6 +109,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         max_duration: a.max_duration,
         ..ValidateSettings::default()
     };
+    Ok((speeds, settings))
+}
+
+pub fn run(a: &Args) -> Result<i32, Failure> {
+    let (case, _model) = load(&a.case, &a.set)?;
+    let (speeds, settings) = plan(&case, a)?;
     let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(1000 * speeds.len() as u64);
         b.set_style(
@@ -122,44 +131,42 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         "error = |Q_time - Q_freq| / largest amplitude at the speed (rotations x L); tolerance {}",
         a.tolerance
     );
-    let mut worst = 0.0f64;
-    let mut all_settled = true;
-    for (i, &f) in speeds.iter().enumerate() {
-        let mut on_progress = |t: f64, t_end: f64| {
-            if let Some(b) = &bar {
-                let frac = (t / t_end.max(1e-12)).clamp(0.0, 1.0);
-                b.set_position(1000 * i as u64 + (1000.0 * frac) as u64);
-                b.set_message(format!("{f} Hz: t = {t:.2} / {t_end:.2} s"));
-            }
-        };
-        let r = match validate_cases(&case, &case, f, &settings, &mut on_progress) {
-            Ok(r) => r,
-            Err(e) => {
-                if let Some(b) = &bar {
-                    b.finish_and_clear();
-                }
-                let status = match e {
-                    ValidateError::BlowUp { .. } => EXIT_RUN_FAILED,
-                    _ => super::EXIT_BAD_INPUT,
-                };
-                return Err(Failure {
-                    status,
-                    message: format!("{} at {f} Hz: {e}", a.case.display()),
-                });
-            }
-        };
+    let mut on_progress = |i: usize, t: f64, t_end: f64| {
         if let Some(b) = &bar {
-            b.suspend(|| print_report(&r));
-        } else {
-            print_report(&r);
+            let frac = (t / t_end.max(1e-12)).clamp(0.0, 1.0);
+            b.set_position(1000 * i as u64 + (1000.0 * frac) as u64);
+            b.set_message(format!("{} Hz: t = {t:.2} / {t_end:.2} s", speeds[i]));
         }
-        worst = worst.max(r.max_error);
-        all_settled &= r.settled;
-    }
+    };
+    let mut on_report = |r: &crate::steady::SpeedReport| {
+        if let Some(b) = &bar {
+            b.suspend(|| print_report(r));
+        } else {
+            print_report(r);
+        }
+    };
+    let summary = match validate_speeds(&case, &speeds, &settings, &mut on_progress, &mut on_report)
+    {
+        Ok(s) => s,
+        Err((f, e)) => {
+            if let Some(b) = &bar {
+                b.finish_and_clear();
+            }
+            let status = match e {
+                ValidateError::BlowUp { .. } => EXIT_RUN_FAILED,
+                _ => super::EXIT_BAD_INPUT,
+            };
+            return Err(Failure {
+                status,
+                message: format!("{} at {f} Hz: {e}", a.case.display()),
+            });
+        }
+    };
+    let (worst, all_settled) = (summary.max_error, summary.settled);
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let ok = worst <= a.tolerance && all_settled;
+    let ok = summary.agrees(a.tolerance);
     println!(
         "{}: largest error {:.3e} {} tolerance {}{}",
         if ok { "agreement" } else { "DISAGREEMENT" },

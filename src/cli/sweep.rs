@@ -1,0 +1,307 @@
+//! `rheodyn sweep STUDY [-o FILE.csv] [--jobs N] [--shard I/N | --shard slurm] [--resume]`
+//!
+//! The study's `args` are parsed by the command's own options (so a study accepts exactly
+//! what the command does, and computes its figures with the same functions); the sweep itself
+//! is [`crate::study::sweep`]. Exit 0 when every point ran, 3 when any point failed (its error
+//! is in its row) or a row could not be written, 2 for bad input, 130 when interrupted (every
+//! finished row is kept in `<stem>.incomplete.csv`; `--resume` carries on).
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use clap::Parser;
+
+use super::{response, simulate, tune, validate};
+use super::{Cli, Command, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
+use crate::frequency::tuning::{tune as tune_band, TuneSettings};
+use crate::frequency::{complex_modes, ModeSettings};
+use crate::model::{Case, Model};
+use crate::study::headline::{level_maxima, validate_speeds, PeakLevels, AXES};
+use crate::study::run::check_output;
+use crate::study::{sweep, Headline, Plan, Progress, Shard, Study, SweepError, SweepOptions};
+use crate::time::{Integrator, Progress as StepProgress, StepObserver, StopReason};
+
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The study file (SPEC §8).
+    pub study: PathBuf,
+    /// Result table (default out/<study-stem>.csv).
+    #[arg(short = 'o', long = "output")]
+    pub output: Option<PathBuf>,
+    /// Points run at once (default: every core).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Run the points with index mod N = I (`I/N`), or take I and N from a Slurm job array
+    /// (`slurm`: SLURM_ARRAY_TASK_ID, SLURM_ARRAY_TASK_MIN, SLURM_ARRAY_TASK_COUNT).
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// Skip the points already in the output (or its .incomplete.csv) with the same hash.
+    #[arg(long)]
+    pub resume: bool,
+    /// No progress bar.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
+}
+
+static STOP: AtomicBool = AtomicBool::new(false);
+
+/// A stop request reaches a running `simulate` point too.
+struct PeakObserver(PeakLevels);
+
+impl StepObserver for PeakObserver {
+    fn record(&mut self, row: &[f64]) -> Result<(), String> {
+        self.0.add(row);
+        Ok(())
+    }
+    fn progress(&mut self, _p: &StepProgress) -> Option<StopReason> {
+        STOP.load(Ordering::SeqCst)
+            .then(|| StopReason::Interrupted("signal (Ctrl-C or SIGTERM)".into()))
+    }
+}
+
+fn channel_columns(case: &Case, suffix: &str) -> Vec<String> {
+    case.observers
+        .iter()
+        .flat_map(|o| AXES.map(|ax| format!("{}.{ax}.{suffix}", o.name)))
+        .collect()
+}
+
+/// A command with its options, and the base case the columns are made from.
+struct CommandHeadline {
+    command: Command,
+    base: Case,
+}
+
+fn msg(f: Failure) -> String {
+    f.message
+}
+
+impl Headline for CommandHeadline {
+    fn columns(&self) -> Vec<String> {
+        let c = &self.base;
+        match &self.command {
+            Command::Check(_) => vec!["coordinates".into()],
+            Command::Response(_) => {
+                let mut v = channel_columns(c, "max_level_db");
+                v.push("max_level_db".into());
+                v
+            }
+            Command::Modes(_) => (1..=Model::build(c).dim())
+                .map(|k| format!("mode{k}.f_hz"))
+                .collect(),
+            Command::Tune(_) => vec!["optimum_hz".into(), "max_level_db".into()],
+            Command::Validate(_) => vec!["max_error".into(), "settled".into()],
+            Command::Simulate(_) => channel_columns(c, "peak_level_db"),
+            Command::Sweep(_) | Command::Merge(_) => Vec::new(),
+        }
+    }
+
+    fn evaluate(&self, case: &Case) -> Result<Vec<f64>, String> {
+        match &self.command {
+            Command::Check(_) => Ok(vec![Model::build(case).dim() as f64]),
+            Command::Response(a) => {
+                let freqs = response::plan(case, a).map_err(msg)?;
+                let table = response::table(case, &Model::build(case), &freqs, a.order);
+                let m = level_maxima(case, &table);
+                let top = m
+                    .iter()
+                    .map(|m| m.level_db)
+                    .fold(f64::NEG_INFINITY, f64::max);
+                Ok(m.iter().map(|m| m.level_db).chain([top]).collect())
+            }
+            Command::Modes(_) => {
+                let model = Model::build(case);
+                let modes =
+                    complex_modes(&model, &ModeSettings::default()).map_err(|e| e.to_string())?;
+                let mut f: Vec<f64> = modes.iter().map(|m| m.f_hz()).collect();
+                f.resize(Model::build(&self.base).dim().max(f.len()), f64::NAN);
+                Ok(f)
+            }
+            Command::Tune(a) => {
+                let (band, search) = tune::plan(case, a).map_err(msg)?;
+                let r = tune_band(case, band, search, a.order, &TuneSettings::default());
+                Ok(vec![r.optimum_hz, r.optimum.level_db])
+            }
+            Command::Validate(a) => {
+                let (speeds, settings) = validate::plan(case, a).map_err(msg)?;
+                let s = validate_speeds(case, &speeds, &settings, &mut |_, _, _| {}, &mut |_| {})
+                    .map_err(|(f, e)| format!("at {f} Hz: {e}"))?;
+                Ok(vec![s.max_error, if s.settled { 1.0 } else { 0.0 }])
+            }
+            Command::Simulate(a) => {
+                let (_, settings, rotor) = simulate::plan(case, a).map_err(msg)?;
+                let model = Model::build(case);
+                let integ = Integrator::new(&model, rotor, settings).map_err(|e| e.to_string())?;
+                let mut obs = PeakObserver(PeakLevels::new(&integ.channels()));
+                let sol = integ.run(&mut obs);
+                if !matches!(sol.stop, StopReason::Completed) {
+                    return Err(format!("simulate stopped: {}", sol.stop.describe()));
+                }
+                Ok(obs
+                    .0
+                    .levels(&case.levels)
+                    .into_iter()
+                    .map(|(_, _, l)| l)
+                    .collect())
+            }
+            Command::Sweep(_) | Command::Merge(_) => {
+                Err("a study cannot run sweep or merge".into())
+            }
+        }
+    }
+}
+
+/// The command's options as the study gives them (`args`), parsed by the command itself.
+fn parse_command(study: &Study) -> Result<Command, Failure> {
+    let mut argv = vec![
+        "rheodyn".to_string(),
+        study.command.clone(),
+        study.case_path.display().to_string(),
+    ];
+    argv.extend(study.args.iter().cloned());
+    let cli = Cli::try_parse_from(&argv).map_err(|e| {
+        Failure::bad_input(format!(
+            "{}: `args`: {}",
+            study.path.display(),
+            e.render().to_string().trim()
+        ))
+    })?;
+    let refuse = |what: &str| {
+        Err(Failure::bad_input(format!(
+            "{}: `args`: {what} has no place in a study: a sweep writes one row per point (and --set overrides belong in [[vary]])",
+            study.path.display()
+        )))
+    };
+    let (set, files) = match &cli.command {
+        Command::Check(a) => (&a.set, false),
+        Command::Response(a) => (&a.set, a.output.is_some() || a.plot.is_some()),
+        Command::Modes(a) => (&a.set, a.output.is_some()),
+        Command::Tune(a) => (&a.set, a.output.is_some() || a.plot.is_some()),
+        Command::Validate(a) => (&a.set, false),
+        Command::Simulate(a) => (&a.set, a.output.is_some() || a.plot.is_some()),
+        Command::Sweep(_) | Command::Merge(_) => return refuse("sweep or merge"),
+    };
+    if !set.set.is_empty() {
+        return refuse("--set");
+    }
+    if files {
+        return refuse("-o/--plot");
+    }
+    Ok(cli.command)
+}
+
+/// A progress bar with points done, failed and ETA.
+struct Bar(Option<indicatif::ProgressBar>, std::sync::atomic::AtomicU64);
+
+impl Progress for Bar {
+    fn start(&self, to_run: u64, skipped: u64) {
+        if let Some(b) = &self.0 {
+            b.set_length(to_run);
+            b.set_message(format!("{skipped} kept, 0 failed"));
+        }
+    }
+    fn point_done(&self, failed: bool) {
+        let f = self.1.fetch_add(u64::from(failed), Ordering::SeqCst) + u64::from(failed);
+        if let Some(b) = &self.0 {
+            b.inc(1);
+            b.set_message(format!("{f} failed"));
+        }
+    }
+}
+
+pub fn run(a: &Args) -> Result<i32, Failure> {
+    let study = Study::load(&a.study).map_err(|e| Failure::bad_input(e.to_string()))?;
+    let command = parse_command(&study)?;
+    let base = Case::parse(&study.case_path, &study.case_text)?;
+    let plan = Plan::new(&study)
+        .map_err(|e| Failure::bad_input(format!("{}: {e}", study.path.display())))?;
+    let shard = match a.shard.as_deref() {
+        None => Shard::ALL,
+        Some("slurm") => {
+            Shard::from_slurm(|k| std::env::var(k).ok()).map_err(Failure::bad_input)?
+        }
+        Some(s) => Shard::parse(s).map_err(Failure::bad_input)?,
+    };
+    let jobs = match a.jobs {
+        Some(0) => {
+            return Err(Failure::bad_input(
+                "--jobs 0: run at least 1 point at a time",
+            ))
+        }
+        Some(j) => j,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let stem = a
+        .study
+        .file_stem()
+        .map_or_else(|| "study".into(), |s| s.to_string_lossy().into_owned());
+    let output = a
+        .output
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(format!("{stem}.csv")));
+    check_output(&output).map_err(|e| Failure::bad_input(e.to_string()))?;
+    // every grid point must be a valid case before any work (a drawn point that is not
+    // valid is a failed point, recorded in its row)
+    for g in 0..study.grid_points() {
+        let samples = study.random.as_ref().map_or(1, |r| r.samples);
+        let p = plan.point(&study, g * samples).map_err(|e| {
+            Failure::bad_input(format!(
+                "{}: point {}: {e}",
+                study.path.display(),
+                g * samples
+            ))
+        })?;
+        let grid_only = &p.overrides[..p.grid_overrides];
+        crate::study::parse_with(&study.case_path, &study.case_text, grid_only).map_err(|e| {
+            Failure::bad_input(format!("{}: grid point {g}: {e}", study.path.display()))
+        })?;
+    }
+    let headline = CommandHeadline { command, base };
+    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+    let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
+        let b = indicatif::ProgressBar::new(0);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} points, {msg}, ETA {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let progress = Bar(bar, Default::default());
+    let opts = SweepOptions {
+        output,
+        shard,
+        jobs,
+        resume: a.resume,
+    };
+    let outcome = sweep(&study, &plan, &headline, &opts, &progress, &STOP).map_err(|e| match e {
+        SweepError::BadInput(m) => Failure::bad_input(m),
+        SweepError::Write(m) => Failure::run(m),
+    });
+    if let Some(b) = &progress.0 {
+        b.finish_and_clear();
+    }
+    let o = outcome?;
+    println!(
+        "sweep {}: {} `{}` points{}, {} selected: {} kept from an earlier run, {} computed, {} failed -> {}{}",
+        a.study.display(),
+        plan.total,
+        study.command,
+        if shard == Shard::ALL { String::new() } else { format!(" (shard {shard})") },
+        o.selected,
+        o.skipped,
+        o.computed,
+        o.failed,
+        o.written.display(),
+        if o.interrupted { " (interrupted: run again with --resume)" } else { "" }
+    );
+    Ok(if o.interrupted {
+        EXIT_INTERRUPTED
+    } else if o.failed > 0 {
+        EXIT_RUN_FAILED
+    } else {
+        EXIT_OK
+    })
+}

@@ -1,0 +1,27 @@
+//! Design studies (SPEC §6 `--set`, `sweep`, `merge`; §8): many variants of one case.
+//!
+//! * [`overrides`]: `--set KEY=VALUE` applied to the case TOML before validation;
+//! * [`file`]: the study file (`case`, `command`, `args`, `[[vary]]`, `[random]`);
+//! * [`points`]: grid expansion, seeded draws, the stable point index, hashes;
+//! * [`shard`]: `--shard I/N` and Slurm job arrays;
+//! * [`table`]: result rows (CSV), the incomplete file, `merge`;
+//! * [`run`]: the parallel, resumable sweep over a shard's points;
+//! * [`headline`]: each command's headline figures, shared with the commands themselves.
+//!
+//! This layer knows nothing of the command line: a command's options are parsed by the
+//! binary, which hands the sweep a [`run::Headline`] evaluator.
+
+pub mod file;
+pub mod headline;
+pub mod overrides;
+pub mod points;
+pub mod run;
+pub mod shard;
+pub mod table;
+
+pub use file::{Study, StudyError};
+pub use overrides::{load_with, parse_with, LoadError, Override, OverrideError};
+pub use points::{Plan, Point};
+pub use run::{sweep, Headline, Progress, SweepError, SweepOptions, SweepOutcome};
+pub use shard::Shard;
+pub use table::{merge, Table, TableError};

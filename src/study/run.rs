@@ -1,0 +1,297 @@
+//! Running a study's points: selection (shard, resume), parallel execution, rows.
+//!
+//! Points run in parallel on a rayon pool of `jobs` threads; each point runs inside a
+//! one-thread pool of its own worker, so the rayon work inside a command (response grids,
+//! tuning curves) stays on that worker: `jobs` points use `jobs` cores. The parallel and the
+//! sequential paths of a command compute every number independently of the thread count, so
+//! a row equals the command run by hand.
+//!
+//! A stop request (`stop`, set by SIGINT/SIGTERM) lets the running points finish and write
+//! their rows and starts no new one. `resume` keeps every row of the incomplete file (or of a
+//! finished output) whose point is selected, whose status is `ok` and whose point hash is the
+//! expected one; failed points are run again. A row of another study (hash) is refused rather
+//! than silently dropped.
+
+use std::collections::HashSet;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+
+use super::file::Study;
+use super::overrides::parse_with;
+use super::points::Plan;
+use super::shard::Shard;
+use super::table::{header, incomplete_path, number_cell, RowWriter, Table, TableError};
+use crate::model::Case;
+
+/// The figures a command reports for one case.
+pub trait Headline: Sync {
+    /// Column names (fixed for the study).
+    fn columns(&self) -> Vec<String>;
+    /// One number per column (NaN: no figure), or the error message of the command.
+    fn evaluate(&self, case: &Case) -> Result<Vec<f64>, String>;
+}
+
+/// Told as the sweep goes (a progress bar).
+pub trait Progress: Sync {
+    fn start(&self, _to_run: u64, _skipped: u64) {}
+    fn point_done(&self, _failed: bool) {}
+}
+
+/// No progress output.
+pub struct Silent;
+impl Progress for Silent {}
+
+/// How to run.
+#[derive(Debug, Clone)]
+pub struct SweepOptions {
+    pub output: PathBuf,
+    pub shard: Shard,
+    pub jobs: usize,
+    pub resume: bool,
+}
+
+/// What happened.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SweepOutcome {
+    /// Points of this shard.
+    pub selected: u64,
+    /// Points kept from an earlier run (`--resume`).
+    pub skipped: u64,
+    /// Points run now (finished, ok or failed).
+    pub computed: u64,
+    pub failed: u64,
+    /// Stopped before every selected point ran: the rows are in `incomplete`.
+    pub interrupted: bool,
+    /// The complete output (when not interrupted) or the incomplete file.
+    pub written: PathBuf,
+    /// Indices of the points run now, in the order they finished.
+    pub computed_points: Vec<u64>,
+}
+
+/// Errors of a sweep: bad input (exit 2) or a failed write (exit 3).
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    #[error("{0}")]
+    BadInput(String),
+    #[error("{0}")]
+    Write(String),
+}
+
+impl From<TableError> for SweepError {
+    fn from(e: TableError) -> Self {
+        match e {
+            TableError::Refused(m) => SweepError::BadInput(m),
+            TableError::Io { .. } => SweepError::Write(e.to_string()),
+        }
+    }
+}
+
+/// The finished rows an earlier run left for the selected points.
+fn resumable(
+    paths: &[PathBuf],
+    head: &[String],
+    plan: &Plan,
+    study: &Study,
+    shard: Shard,
+) -> Result<Vec<Vec<String>>, SweepError> {
+    let mut kept = Vec::new();
+    let mut have = HashSet::new();
+    for p in paths.iter().filter(|p| p.exists()) {
+        let t = Table::read(p)?;
+        if t.header != head {
+            return Err(SweepError::BadInput(format!(
+                "--resume: {} has other columns than this study writes: it is the result of another study or command; remove it or run without --resume",
+                p.display()
+            )));
+        }
+        for r in &t.rows {
+            if t.study(r) != plan.study_hash {
+                return Err(SweepError::BadInput(format!(
+                    "--resume: {} holds point {} of another study (hash {}, this study {}): the study or its case changed; remove the file or run without --resume",
+                    p.display(),
+                    r[0],
+                    t.study(r),
+                    plan.study_hash
+                )));
+            }
+            let Some(i) = Table::point(r) else { continue };
+            if i >= plan.total || !shard.contains(i) || t.status(r) != "ok" || have.contains(&i) {
+                continue;
+            }
+            let expected = plan.point(study, i).map(|pt| pt.hash).unwrap_or_default();
+            if t.hash(r) == expected {
+                have.insert(i);
+                kept.push(r.clone());
+            }
+        }
+    }
+    Ok(kept)
+}
+
+thread_local! {
+    static INNER: Option<rayon::ThreadPool> =
+        rayon::ThreadPoolBuilder::new().num_threads(1).build().ok();
+}
+
+/// One point's row.
+fn row_of(
+    study: &Study,
+    plan: &Plan,
+    headline: &dyn Headline,
+    width: usize,
+    index: u64,
+) -> (Vec<String>, bool) {
+    let mut row = vec![index.to_string()];
+    let (cells, hash, result) = match plan.point(study, index) {
+        Ok(p) => {
+            let result = parse_with(&study.case_path, &study.case_text, &p.overrides)
+                .map_err(|e| e.to_string())
+                .and_then(|case| {
+                    INNER.with(|pool| match pool {
+                        Some(pool) => pool.install(|| headline.evaluate(&case)),
+                        None => headline.evaluate(&case),
+                    })
+                });
+            (p.cells, p.hash, result)
+        }
+        Err(e) => (
+            vec![String::new(); plan.columns.len()],
+            plan.bare_hash(index),
+            Err(e),
+        ),
+    };
+    row.extend(cells);
+    let ok = match result {
+        Ok(v) if v.len() == width => {
+            row.extend(v.into_iter().map(number_cell));
+            row.extend(["ok".to_string(), String::new()]);
+            true
+        }
+        Ok(v) => {
+            row.extend(std::iter::repeat_n(String::new(), width));
+            row.extend([
+                "error".to_string(),
+                format!("{} figures where the study has {width} columns", v.len()),
+            ]);
+            false
+        }
+        Err(e) => {
+            row.extend(std::iter::repeat_n(String::new(), width));
+            row.extend(["error".to_string(), e.replace(['\n', '\r'], " ")]);
+            false
+        }
+    };
+    row.extend([plan.study_hash.clone(), hash, plan.total.to_string()]);
+    (row, ok)
+}
+
+/// Run a study's selected points (module docs).
+pub fn sweep(
+    study: &Study,
+    plan: &Plan,
+    headline: &dyn Headline,
+    opts: &SweepOptions,
+    progress: &dyn Progress,
+    stop: &AtomicBool,
+) -> Result<SweepOutcome, SweepError> {
+    let columns = headline.columns();
+    let head = header(&plan.columns, &columns);
+    let incomplete = incomplete_path(&opts.output);
+    let kept = if opts.resume {
+        resumable(
+            &[incomplete.clone(), opts.output.clone()],
+            &head,
+            plan,
+            study,
+            opts.shard,
+        )?
+    } else {
+        Vec::new()
+    };
+    let done: HashSet<u64> = kept.iter().filter_map(|r| Table::point(r)).collect();
+    let todo: Vec<u64> = (0..plan.total)
+        .filter(|&i| opts.shard.contains(i) && !done.contains(&i))
+        .collect();
+    let selected = (done.len() + todo.len()) as u64;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs.max(1))
+        .build()
+        .map_err(|e| {
+            SweepError::Write(format!("cannot start {} worker threads: {e}", opts.jobs))
+        })?;
+    // the kept rows first, then every finished point, each flushed
+    let writer = RowWriter::open(&incomplete, &head, false)?;
+    for r in &kept {
+        writer.write(r)?;
+    }
+    progress.start(todo.len() as u64, kept.len() as u64);
+    let finished: Mutex<Vec<(Vec<String>, bool)>> = Mutex::new(Vec::new());
+    let write_error: Mutex<Option<TableError>> = Mutex::new(None);
+    pool.install(|| {
+        todo.par_iter().with_max_len(1).for_each(|&i| {
+            if stop.load(Ordering::SeqCst) {
+                return;
+            }
+            let (row, ok) = row_of(study, plan, headline, columns.len(), i);
+            if let Err(e) = writer.write(&row) {
+                stop.store(true, Ordering::SeqCst);
+                *write_error.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
+                return;
+            }
+            progress.point_done(!ok);
+            finished
+                .lock()
+                .unwrap_or_else(|p| p.into_inner())
+                .push((row, ok));
+        })
+    });
+    drop(writer);
+    if let Some(e) = write_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        return Err(e.into());
+    }
+    let finished = finished.into_inner().unwrap_or_else(|p| p.into_inner());
+    let computed_points: Vec<u64> = finished
+        .iter()
+        .filter_map(|(r, _)| Table::point(r))
+        .collect();
+    let failed = finished.iter().filter(|(_, ok)| !ok).count() as u64;
+    let interrupted = finished.len() < todo.len();
+    let written = if interrupted {
+        incomplete.clone()
+    } else {
+        let mut t = Table {
+            header: head,
+            rows: kept
+                .into_iter()
+                .chain(finished.into_iter().map(|(r, _)| r))
+                .collect(),
+        };
+        t.sort();
+        t.write(&opts.output)?;
+        let _ = std::fs::remove_file(&incomplete);
+        opts.output.clone()
+    };
+    Ok(SweepOutcome {
+        selected,
+        skipped: done.len() as u64,
+        computed: computed_points.len() as u64,
+        failed,
+        interrupted,
+        written,
+        computed_points,
+    })
+}
+
+/// Whether `path` is a usable sweep output (CSV).
+pub fn check_output(path: &Path) -> Result<(), SweepError> {
+    match path.extension().and_then(|e| e.to_str()) {
+        Some(e) if e.eq_ignore_ascii_case("csv") => Ok(()),
+        _ => Err(SweepError::BadInput(format!(
+            "-o {}: a study table is written as .csv",
+            path.display()
+        ))),
+    }
+}

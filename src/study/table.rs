@@ -1,0 +1,331 @@
+//! Result rows of a study, as CSV (the `csv` crate).
+//!
+//! Columns, in order: `point`; the value columns of the [`super::Plan`] (TOML text of each
+//! value set, drawn values included); the command's headline figures (numbers in the
+//! shortest form that reads back to the same f64; an empty cell where there is no figure);
+//! then `status` (`ok` or `error`), `error` (the message of a failed point), `study` (study
+//! hash), `hash` (point hash) and `study_points` (how many points the whole study has, so that
+//! `merge` can tell a missing shard). Every column is a function of the study and the point
+//! alone, so shards merged are byte-identical to the unsharded file.
+//!
+//! While a sweep runs, rows are appended to `<stem>.incomplete.csv` in the order points
+//! finish, each flushed; at the end the rows are written sorted by point to the output path
+//! (beside it, then renamed into place) and the incomplete file is removed.
+
+use std::collections::BTreeMap;
+use std::fs::{File, OpenOptions};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// The columns after the headline figures.
+pub const TAIL: [&str; 5] = ["status", "error", "study", "hash", "study_points"];
+
+/// Errors of reading, writing or merging result tables.
+#[derive(Debug, thiserror::Error)]
+pub enum TableError {
+    #[error("{}: {message}", path.display())]
+    Io { path: PathBuf, message: String },
+    /// Rows that do not belong together (exit 2).
+    #[error("{0}")]
+    Refused(String),
+}
+
+fn io(path: &Path, e: impl std::fmt::Display) -> TableError {
+    TableError::Io {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    }
+}
+
+/// The full header.
+pub fn header(values: &[String], headline: &[String]) -> Vec<String> {
+    let mut h = vec!["point".to_string()];
+    h.extend(values.iter().cloned());
+    h.extend(headline.iter().cloned());
+    h.extend(TAIL.iter().map(|s| s.to_string()));
+    h
+}
+
+/// A number as a cell: shortest round-trip form; NaN (no figure) is an empty cell.
+pub fn number_cell(x: f64) -> String {
+    if x.is_nan() {
+        String::new()
+    } else if x.is_infinite() {
+        if x > 0.0 { "inf" } else { "-inf" }.into()
+    } else {
+        ryu::Buffer::new().format_finite(x).to_string()
+    }
+}
+
+/// Rows of one table, keyed by point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    fn tail(&self, row: &[String], k: usize) -> String {
+        row.get(self.header.len() - TAIL.len() + k)
+            .cloned()
+            .unwrap_or_default()
+    }
+    pub fn point(row: &[String]) -> Option<u64> {
+        row.first()?.parse().ok()
+    }
+    pub fn status(&self, row: &[String]) -> String {
+        self.tail(row, 0)
+    }
+    pub fn study(&self, row: &[String]) -> String {
+        self.tail(row, 2)
+    }
+    pub fn hash(&self, row: &[String]) -> String {
+        self.tail(row, 3)
+    }
+    pub fn study_points(&self, row: &[String]) -> Option<u64> {
+        self.tail(row, 4).parse().ok()
+    }
+
+    /// Read a CSV result table; every row must have the header's width and a point index.
+    pub fn read(path: &Path) -> Result<Table, TableError> {
+        let mut r = csv::ReaderBuilder::new()
+            .has_headers(true)
+            .flexible(true)
+            .from_path(path)
+            .map_err(|e| io(path, e))?;
+        let header: Vec<String> = r
+            .headers()
+            .map_err(|e| io(path, e))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        if header.first().map(String::as_str) != Some("point")
+            || header.len() < 1 + TAIL.len()
+            || header[header.len() - TAIL.len()..] != TAIL
+        {
+            return Err(TableError::Refused(format!(
+                "{}: not a rheodyn study table (its header must start with `point` and end with {})",
+                path.display(),
+                TAIL.join(",")
+            )));
+        }
+        let mut rows = Vec::new();
+        for (i, rec) in r.records().enumerate() {
+            let rec = match rec {
+                Ok(rec) => rec,
+                // a row cut short by a kill is the last one: it is not a finished row
+                Err(_) => break,
+            };
+            let row: Vec<String> = rec.iter().map(str::to_string).collect();
+            if row.len() != header.len() || Table::point(&row).is_none() {
+                if r.is_done() {
+                    break;
+                }
+                return Err(TableError::Refused(format!(
+                    "{}: row {} has {} fields, the header {}",
+                    path.display(),
+                    i + 2,
+                    row.len(),
+                    header.len()
+                )));
+            }
+            rows.push(row);
+        }
+        Ok(Table { header, rows })
+    }
+
+    /// CSV text of the table.
+    pub fn to_csv(&self) -> Result<Vec<u8>, csv::Error> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(&self.header)?;
+        for r in &self.rows {
+            w.write_record(r)?;
+        }
+        w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
+    }
+
+    /// Write the table to `path` atomically (beside it, then renamed).
+    pub fn write(&self, path: &Path) -> Result<(), TableError> {
+        let bytes = self.to_csv().map_err(|e| io(path, e))?;
+        crate::output::write_atomic(path, &bytes).map_err(|e| io(path, e))
+    }
+
+    /// Sort rows by point.
+    pub fn sort(&mut self) {
+        self.rows
+            .sort_by_key(|r| Table::point(r).unwrap_or(u64::MAX));
+    }
+}
+
+/// `<stem>.incomplete.csv` beside `path`.
+pub fn incomplete_path(path: &Path) -> PathBuf {
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "study".into(), |s| s.to_string_lossy().into_owned());
+    path.with_file_name(format!("{stem}.incomplete.csv"))
+}
+
+/// Appends rows to the incomplete file, each flushed as it is written (shared by the workers).
+pub struct RowWriter {
+    path: PathBuf,
+    inner: Mutex<csv::Writer<File>>,
+}
+
+impl RowWriter {
+    /// Create (truncate) the file with its header, or append to `existing` rows already in it.
+    pub fn open(path: &Path, header: &[String], append: bool) -> Result<RowWriter, TableError> {
+        crate::output::ensure_parent_dir(path).map_err(|e| io(path, e))?;
+        let file = if append {
+            OpenOptions::new().append(true).open(path)
+        } else {
+            File::create(path)
+        }
+        .map_err(|e| io(path, e))?;
+        let mut w = csv::WriterBuilder::new()
+            .has_headers(false)
+            .from_writer(file);
+        if !append {
+            w.write_record(header).map_err(|e| io(path, e))?;
+            w.flush().map_err(|e| io(path, e))?;
+        }
+        Ok(RowWriter {
+            path: path.to_path_buf(),
+            inner: Mutex::new(w),
+        })
+    }
+
+    pub fn write(&self, row: &[String]) -> Result<(), TableError> {
+        let mut w = self.inner.lock().unwrap_or_else(|p| p.into_inner());
+        w.write_record(row).map_err(|e| io(&self.path, e))?;
+        w.flush().map_err(|e| io(&self.path, e))
+    }
+}
+
+/// Point indices as compact ranges, `0-3, 7, 9-11` (at most `limit` ranges, then `…`).
+pub fn ranges(points: &[u64], limit: usize) -> String {
+    let mut out: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < points.len() {
+        let mut j = i;
+        while j + 1 < points.len() && points[j + 1] == points[j] + 1 {
+            j += 1;
+        }
+        if out.len() == limit {
+            out.push("…".into());
+            break;
+        }
+        out.push(if i == j {
+            points[i].to_string()
+        } else {
+            format!("{}-{}", points[i], points[j])
+        });
+        i = j + 1;
+    }
+    out.join(", ")
+}
+
+/// Join the result tables of shards in point order, refusing missing, repeated or foreign
+/// points (rows of another study hash, or tables with other columns).
+pub fn merge(parts: &[PathBuf]) -> Result<Table, TableError> {
+    let first = parts
+        .first()
+        .ok_or_else(|| TableError::Refused("merge: give at least one part".into()))?;
+    let tables: Vec<Table> = parts
+        .iter()
+        .map(|p| Table::read(p))
+        .collect::<Result<_, _>>()?;
+    let t0 = &tables[0];
+    let study = t0
+        .rows
+        .first()
+        .map(|r| t0.study(r))
+        .or_else(|| {
+            tables
+                .iter()
+                .find_map(|t| t.rows.first().map(|r| t.study(r)))
+        })
+        .unwrap_or_default();
+    let mut problems = Vec::new();
+    let mut seen: BTreeMap<u64, usize> = BTreeMap::new();
+    let mut repeated: BTreeMap<u64, Vec<usize>> = BTreeMap::new();
+    let mut total: Option<u64> = None;
+    let mut rows = Vec::new();
+    for (k, t) in tables.iter().enumerate() {
+        if t.header != t0.header {
+            problems.push(format!(
+                "{} is foreign: its columns differ from those of {}",
+                parts[k].display(),
+                first.display()
+            ));
+            continue;
+        }
+        let mut foreign = Vec::new();
+        for r in &t.rows {
+            let p = Table::point(r).unwrap_or(u64::MAX);
+            if t.study(r) != study {
+                foreign.push(p);
+                continue;
+            }
+            match (total, t.study_points(r)) {
+                (None, n) => total = n,
+                (Some(a), Some(b)) if a != b => foreign.push(p),
+                _ => {}
+            }
+            if let Some(&other) = seen.get(&p) {
+                repeated.entry(p).or_insert_with(|| vec![other]).push(k);
+            } else {
+                seen.insert(p, k);
+                rows.push(r.clone());
+            }
+        }
+        if !foreign.is_empty() {
+            foreign.sort_unstable();
+            problems.push(format!(
+                "{}: foreign points {} (of another study than {}, hash {study})",
+                parts[k].display(),
+                ranges(&foreign, 20),
+                first.display()
+            ));
+        }
+    }
+    for (p, ks) in &repeated {
+        problems.push(format!(
+            "point {p} is repeated in {}",
+            ks.iter()
+                .map(|&k| parts[k].display().to_string())
+                .collect::<Vec<_>>()
+                .join(" and ")
+        ));
+    }
+    let total = total.unwrap_or(0);
+    let missing: Vec<u64> = (0..total).filter(|p| !seen.contains_key(p)).collect();
+    if !missing.is_empty() {
+        problems.push(format!(
+            "missing points {} of 0-{} ({} of {total}): a shard is missing or incomplete",
+            ranges(&missing, 20),
+            total.saturating_sub(1),
+            missing.len()
+        ));
+    }
+    if let Some(p) = seen.keys().find(|&&p| p >= total) {
+        problems.push(format!(
+            "point {p} is outside the study's 0-{}",
+            total.saturating_sub(1)
+        ));
+    }
+    if total == 0 {
+        problems.push("the parts hold no rows".into());
+    }
+    if !problems.is_empty() {
+        return Err(TableError::Refused(format!(
+            "merge refused: {}",
+            problems.join("; ")
+        )));
+    }
+    let mut t = Table {
+        header: t0.header.clone(),
+        rows,
+    };
+    t.sort();
+    Ok(t)
+}
