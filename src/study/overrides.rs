@@ -514,12 +514,17 @@ pub fn parse_with(path: &Path, text: &str, overrides: &[Override]) -> Result<Cas
                 .iter()
                 .zip(&set)
                 .rev()
-                .find(|(_, paths)| paths.iter().any(|p| rule(p)))
+                .find_map(|(o, paths)| paths.iter().find(|p| rule(p)).map(|p| (o, p)))
         });
-    if let Some((o, _)) = blamed {
+    if let Some((o, p)) = blamed {
         {
             let mut d = d.clone();
             d.location = None;
+            // the parser names the bare key (`mass`): name the entry the override set
+            let full = p.to_string();
+            if d.key.is_empty() || (full != d.key && full.ends_with(&format!(".{}", d.key))) {
+                d.key = full;
+            }
             return Err(LoadError::Invalid {
                 given: o.given(),
                 diagnostic: Box::new(d),
