@@ -37,19 +37,28 @@ fn stderr(o: &Output) -> String {
 fn study(dir: &TempDir, name: &str, body: &str) -> PathBuf {
     let p = dir.path().join(name);
     let case = cases().join("paper_machine.toml");
-    fs::write(&p, format!("case = {:?}\n{body}", case.display().to_string())).unwrap();
+    fs::write(
+        &p,
+        format!("case = {:?}\n{body}", case.display().to_string()),
+    )
+    .unwrap();
     p
 }
 
 fn read_csv(p: &Path) -> (Vec<String>, Vec<Vec<String>>) {
     let mut r = csv::Reader::from_path(p).unwrap();
     let h = r.headers().unwrap().iter().map(str::to_string).collect();
-    let rows = r.records().map(|x| x.unwrap().iter().map(str::to_string).collect()).collect();
+    let rows = r
+        .records()
+        .map(|x| x.unwrap().iter().map(str::to_string).collect())
+        .collect();
     (h, rows)
 }
 
 fn col(h: &[String], name: &str) -> usize {
-    h.iter().position(|c| c == name).unwrap_or_else(|| panic!("no column {name} in {h:?}"))
+    h.iter()
+        .position(|c| c == name)
+        .unwrap_or_else(|| panic!("no column {name} in {h:?}"))
 }
 
 fn sweep(dir: &TempDir, study: &Path, out: &str, extra: &[&str]) -> Output {
@@ -97,10 +106,17 @@ fn tune_grid_rows_equal_hand_runs() {
         let opt: f64 = r[col(&h, "optimum_hz")].parse().unwrap();
         let lvl: f64 = r[col(&h, "max_level_db")].parse().unwrap();
         let line = format!("optimum: {opt:.4} Hz, max level {lvl:.2} dB over 48:51.25");
-        assert!(stdout(&hand).contains(&line), "row {i}: `{line}` not in\n{}", stdout(&hand));
+        assert!(
+            stdout(&hand).contains(&line),
+            "row {i}: `{line}` not in\n{}",
+            stdout(&hand)
+        );
     }
     // different masses give different optima: the overrides reached the computation
-    assert_ne!(rows[0][col(&h, "optimum_hz")], rows[2][col(&h, "optimum_hz")]);
+    assert_ne!(
+        rows[0][col(&h, "optimum_hz")],
+        rows[2][col(&h, "optimum_hz")]
+    );
 }
 
 #[test]
@@ -118,7 +134,20 @@ fn response_and_modes_rows_equal_hand_runs() {
     for r in &rows {
         let v = &r[col(&h, "absorber[2].tuned_hz")];
         let hand = rheodyn(
-            &["response", case.to_str().unwrap(), "--from", "45", "--to", "55", "--points", "41", "-o", "h.csv", "--set", &format!("absorber[2].tuned_hz={v}")],
+            &[
+                "response",
+                case.to_str().unwrap(),
+                "--from",
+                "45",
+                "--to",
+                "55",
+                "--points",
+                "41",
+                "-o",
+                "h.csv",
+                "--set",
+                &format!("absorber[2].tuned_hz={v}"),
+            ],
             dir.path(),
         );
         assert!(hand.status.success(), "{}", stderr(&hand));
@@ -126,7 +155,9 @@ fn response_and_modes_rows_equal_hand_runs() {
         let mut top = f64::NEG_INFINITY;
         for p in ["paw1", "paw3"] {
             for ax in ["x", "y", "z"] {
-                let l: f64 = r[col(&h, &format!("{p}.{ax}.max_level_db"))].parse().unwrap();
+                let l: f64 = r[col(&h, &format!("{p}.{ax}.max_level_db"))]
+                    .parse()
+                    .unwrap();
                 top = top.max(l);
                 let line = format!("  {p}.{ax}: max {l:.2} dB at ");
                 assert!(text.contains(&line), "`{line}` not in\n{text}");
@@ -135,13 +166,27 @@ fn response_and_modes_rows_equal_hand_runs() {
         assert_eq!(r[col(&h, "max_level_db")].parse::<f64>().unwrap(), top);
     }
 
-    let s = study(&dir, "modes.toml", "command = \"modes\"\n[[vary]]\nkey = \"body.mass\"\nvalues = [300.0, 400.0]\n");
+    let s = study(
+        &dir,
+        "modes.toml",
+        "command = \"modes\"\n[[vary]]\nkey = \"body.mass\"\nvalues = [300.0, 400.0]\n",
+    );
     let o = sweep(&dir, &s, "modes.csv", &[]);
     assert!(o.status.success(), "{}", stderr(&o));
     let (h, rows) = read_csv(&dir.path().join("modes.csv"));
     assert_eq!(rows.len(), 2);
     for r in &rows {
-        let hand = rheodyn(&["modes", case.to_str().unwrap(), "-o", "m.csv", "--set", &format!("body.mass={}", r[1])], dir.path());
+        let hand = rheodyn(
+            &[
+                "modes",
+                case.to_str().unwrap(),
+                "-o",
+                "m.csv",
+                "--set",
+                &format!("body.mass={}", r[1]),
+            ],
+            dir.path(),
+        );
         assert!(hand.status.success(), "{}", stderr(&hand));
         // the hand run's CSV has the same frequencies, to the last bit
         let (_, mrows) = read_csv(&dir.path().join("m.csv"));
@@ -152,7 +197,10 @@ fn response_and_modes_rows_equal_hand_runs() {
             assert_eq!(a, b, "mode {}", k + 1);
         }
     }
-    assert_ne!(rows[0][col(&h, "mode1.f_hz")], rows[1][col(&h, "mode1.f_hz")]);
+    assert_ne!(
+        rows[0][col(&h, "mode1.f_hz")],
+        rows[1][col(&h, "mode1.f_hz")]
+    );
 }
 
 const RANDOM: &str = "command = \"response\"\nargs = [\"--from\", \"48\", \"--to\", \"51.25\", \"--points\", \"14\"]\n[[vary]]\nkey = \"absorber[*].mass\"\nvalues = [[8.0], [9.0]]\n[random]\nsamples = 7\nseed = 11\n[[random.perturb]]\nkey = \"absorber[*].tuned_hz\"\nrelative_sd = 0.01\n[[random.perturb]]\nkey = \"materials.mount.A\"\nuniform = [-0.1, 0.1]\n";
@@ -168,7 +216,12 @@ fn shards_merge_byte_equal_and_draws_do_not_depend_on_the_split() {
         let mut parts = Vec::new();
         for i in 0..n {
             let part = format!("s{i}of{n}.csv");
-            let o = sweep(&dir, &s, &part, &["--shard", &format!("{i}/{n}"), "--jobs", "1"]);
+            let o = sweep(
+                &dir,
+                &s,
+                &part,
+                &["--shard", &format!("{i}/{n}"), "--jobs", "1"],
+            );
             assert!(o.status.success(), "{}", stderr(&o));
             let (_, rows) = read_csv(&dir.path().join(&part));
             assert!(rows.iter().all(|r| r[0].parse::<u64>().unwrap() % n == i));
@@ -178,7 +231,11 @@ fn shards_merge_byte_equal_and_draws_do_not_depend_on_the_split() {
         args.extend(parts.iter().map(String::as_str));
         let m = rheodyn(&args, dir.path());
         assert!(m.status.success(), "{}", stderr(&m));
-        assert_eq!(fs::read(dir.path().join("merged.csv")).unwrap(), all, "{n} shards");
+        assert_eq!(
+            fs::read(dir.path().join("merged.csv")).unwrap(),
+            all,
+            "{n} shards"
+        );
     }
     // the draws: 14 points × (4 tunings + A); a relative sd of 1 % and a uniform ±10 %
     let (h, rows) = read_csv(&dir.path().join("all.csv"));
@@ -197,23 +254,48 @@ fn shards_merge_byte_equal_and_draws_do_not_depend_on_the_split() {
     let sd = (rel.iter().map(|x| x * x).sum::<f64>() / rel.len() as f64).sqrt();
     // 56 normal draws of sd 0.01: the sample sd lies within ±35 % with overwhelming odds
     assert!((0.0065..0.0135).contains(&sd), "sample relative sd {sd}");
-    let distinct: std::collections::HashSet<&String> = rows.iter().map(|r| &r[col(&h, "absorber[1].tuned_hz")]).collect();
+    let distinct: std::collections::HashSet<&String> = rows
+        .iter()
+        .map(|r| &r[col(&h, "absorber[1].tuned_hz")])
+        .collect();
     assert_eq!(distinct.len(), 14, "every point draws its own values");
 
     // merge refuses a missing shard, a repeated one and a foreign one (exit 2, naming them)
     let m = rheodyn(&["merge", "bad.csv", "s0of2.csv"], dir.path());
     assert_eq!(m.status.code(), Some(EXIT_BAD_INPUT));
-    assert!(stderr(&m).contains("missing points 1, 3, 5, 7, 9, 11, 13 of 0-13"), "{}", stderr(&m));
-    let m = rheodyn(&["merge", "bad.csv", "s0of2.csv", "s1of2.csv", "s1of3.csv"], dir.path());
+    assert!(
+        stderr(&m).contains("missing points 1, 3, 5, 7, 9, 11, 13 of 0-13"),
+        "{}",
+        stderr(&m)
+    );
+    let m = rheodyn(
+        &["merge", "bad.csv", "s0of2.csv", "s1of2.csv", "s1of3.csv"],
+        dir.path(),
+    );
     assert_eq!(m.status.code(), Some(EXIT_BAD_INPUT));
-    assert!(stderr(&m).contains("point 1 is repeated in s1of2.csv and s1of3.csv"), "{}", stderr(&m));
-    let other = study(&dir, "other.toml", &RANDOM.replace("seed = 11", "seed = 12"));
+    assert!(
+        stderr(&m).contains("point 1 is repeated in s1of2.csv and s1of3.csv"),
+        "{}",
+        stderr(&m)
+    );
+    let other = study(
+        &dir,
+        "other.toml",
+        &RANDOM.replace("seed = 11", "seed = 12"),
+    );
     let o = sweep(&dir, &other, "other.csv", &["--shard", "1/2"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let m = rheodyn(&["merge", "bad.csv", "s0of2.csv", "other.csv"], dir.path());
     assert_eq!(m.status.code(), Some(EXIT_BAD_INPUT));
-    assert!(stderr(&m).contains("other.csv: foreign points 1, 3, 5, 7, 9, 11, 13"), "{}", stderr(&m));
-    assert!(!dir.path().join("bad.csv").exists(), "a refused merge writes nothing");
+    assert!(
+        stderr(&m).contains("other.csv: foreign points 1, 3, 5, 7, 9, 11, 13"),
+        "{}",
+        stderr(&m)
+    );
+    assert!(
+        !dir.path().join("bad.csv").exists(),
+        "a refused merge writes nothing"
+    );
 }
 
 #[test]
@@ -227,7 +309,10 @@ fn failed_points_are_recorded_and_the_sweep_goes_on() {
     assert_eq!(rows.len(), 12);
     let mut failed = 0;
     for r in &rows {
-        let x: f64 = r[col(&h, "absorber[1].tuned_hz")].trim_matches(['[', ']']).parse().unwrap();
+        let x: f64 = r[col(&h, "absorber[1].tuned_hz")]
+            .trim_matches(['[', ']'])
+            .parse()
+            .unwrap();
         if x > 0.0 {
             assert_eq!(r[col(&h, "status")], "ok");
             assert_eq!(r[col(&h, "coordinates")], "10.0");
@@ -235,11 +320,19 @@ fn failed_points_are_recorded_and_the_sweep_goes_on() {
             failed += 1;
             assert_eq!(r[col(&h, "status")], "error");
             let e = &r[col(&h, "error")];
-            assert!(e.contains("--set absorber[1].tuned_hz=[-") && e.contains("must be finite and > 0 Hz"), "{e}");
+            assert!(
+                e.contains("--set absorber[1].tuned_hz=[-")
+                    && e.contains("must be finite and > 0 Hz"),
+                "{e}"
+            );
         }
     }
     assert!(failed > 0 && failed < 12, "{failed} failed");
-    assert!(stdout(&o).contains(&format!("{failed} failed")), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains(&format!("{failed} failed")),
+        "{}",
+        stdout(&o)
+    );
 }
 
 fn set_error(args: &[&str]) -> String {
@@ -250,7 +343,12 @@ fn set_error(args: &[&str]) -> String {
         a.extend(["--set", s]);
     }
     let o = rheodyn(&a, dir.path());
-    assert_eq!(o.status.code(), Some(EXIT_BAD_INPUT), "{args:?}: {}", stdout(&o));
+    assert_eq!(
+        o.status.code(),
+        Some(EXIT_BAD_INPUT),
+        "{args:?}: {}",
+        stdout(&o)
+    );
     stderr(&o)
 }
 
@@ -258,23 +356,43 @@ fn set_error(args: &[&str]) -> String {
 fn set_overrides_reach_the_case_and_errors_name_them() {
     let dir = tempfile::tempdir().unwrap();
     let case = cases().join("paper_machine.toml");
-    let o = rheodyn(&["check", case.to_str().unwrap(), "--set", "body.mass=400", "--set", "absorber[*].mass=[8.0]"], dir.path());
+    let o = rheodyn(
+        &[
+            "check",
+            case.to_str().unwrap(),
+            "--set",
+            "body.mass=400",
+            "--set",
+            "absorber[*].mass=[8.0]",
+        ],
+        dir.path(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains("body: mass 400 kg"), "{}", stdout(&o));
-    assert!(stdout(&o).contains("absorber masses: 32 kg in 4 absorbers"), "{}", stdout(&o));
+    assert!(
+        stdout(&o).contains("absorber masses: 32 kg in 4 absorbers"),
+        "{}",
+        stdout(&o)
+    );
 
     // a rule on a value
     let e = set_error(&["absorber[2].tuned_hz=[-1]"]);
     assert!(e.contains("--set absorber[2].tuned_hz=[-1]: `absorber[2].tuned_hz`: tuning frequencies must be finite and > 0 Hz, got -1"), "{e}");
     // a rule on a table an override broke
     let e = set_error(&["materials.mount.A=2"]);
-    assert!(e.contains("--set materials.mount.A=2: `materials.mount`: ∫R = A·Γ(alpha)·beta^(−alpha)"), "{e}");
+    assert!(
+        e.contains("--set materials.mount.A=2: `materials.mount`: ∫R = A·Γ(alpha)·beta^(−alpha)"),
+        "{e}"
+    );
     // a choice
     let e = set_error(&["absorber[1].axis=\"w\""]);
     assert!(e.contains("--set absorber[1].axis=\"w\": `absorber[1].axis`: unknown axis \"w\": did you mean \"x\"?"), "{e}");
     // a wrong type
     let e = set_error(&["body.mass=\"heavy\""]);
-    assert!(e.contains("--set body.mass=\"heavy\": `body.mass`") && e.contains("expected a number"), "{e}");
+    assert!(
+        e.contains("--set body.mass=\"heavy\": `body.mass`") && e.contains("expected a number"),
+        "{e}"
+    );
     // an unknown key, with the nearest valid one
     let e = set_error(&["absorber[1].tunedhz=[50.0]"]);
     assert!(e.contains("--set absorber[1].tunedhz=[50.0]: `absorber[1].tunedhz`: unknown key `tunedhz`: did you mean `tuned_hz`?"), "{e}");
@@ -282,24 +400,54 @@ fn set_overrides_reach_the_case_and_errors_name_them() {
     let e = set_error(&["absorber[5].mass=[1.0]"]);
     assert!(e.contains("--set absorber[5].mass=[1.0]: index 5 is out of range: `absorber` has 4 elements ([1] to [4])"), "{e}");
     let e = set_error(&["materials.mont.A=0.01"]);
-    assert!(e.contains("`materials` has no `mont`: keys there: `mount`, `absorber`"), "{e}");
+    assert!(
+        e.contains("`materials` has no `mont`: keys there: `mount`, `absorber`"),
+        "{e}"
+    );
     let e = set_error(&["absorber[1].mass[2]=1.0"]);
-    assert!(e.contains("index 2 is out of range: `absorber[1].mass` has 1 element ([1] to [1])"), "{e}");
+    assert!(
+        e.contains("index 2 is out of range: `absorber[1].mass` has 1 element ([1] to [1])"),
+        "{e}"
+    );
     // not TOML, no `=`, a bad index, a table set as a value
     let e = set_error(&["absorber[1].mass=abc"]);
     assert!(e.contains("`abc` is not a TOML value"), "{e}");
     let e = set_error(&["body.mass"]);
     assert!(e.contains("--set body.mass: no `=`"), "{e}");
     let e = set_error(&["absorber[0].mass=[1.0]"]);
-    assert!(e.contains("`[0]` is not an index: indices count from 1"), "{e}");
+    assert!(
+        e.contains("`[0]` is not an index: indices count from 1"),
+        "{e}"
+    );
     let e = set_error(&["materials.mount=1"]);
-    assert!(e.contains("`materials.mount` is a table: set one of its keys"), "{e}");
+    assert!(
+        e.contains("`materials.mount` is a table: set one of its keys"),
+        "{e}"
+    );
     // an error the override did not cause keeps the file's own line
     let bad = dir.path().join("bad.toml");
-    fs::write(&bad, fs::read_to_string(&case).unwrap().replace("mass = 350.0", "mass = -350.0")).unwrap();
-    let o = rheodyn(&["check", bad.to_str().unwrap(), "--set", "absorber[1].mass=[8.0]"], dir.path());
+    fs::write(
+        &bad,
+        fs::read_to_string(&case)
+            .unwrap()
+            .replace("mass = 350.0", "mass = -350.0"),
+    )
+    .unwrap();
+    let o = rheodyn(
+        &[
+            "check",
+            bad.to_str().unwrap(),
+            "--set",
+            "absorber[1].mass=[8.0]",
+        ],
+        dir.path(),
+    );
     assert_eq!(o.status.code(), Some(EXIT_BAD_INPUT));
-    assert!(stderr(&o).contains("bad.toml:19:8: `body.mass`"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("bad.toml:19:8: `body.mass`"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -313,28 +461,71 @@ fn study_file_errors_name_file_line_and_key() {
         stderr(&o)
     };
     let e = run("a.toml", "command = \"tunes\"\n");
-    assert!(e.contains("a.toml:2:11: `command`: `tunes` is not a command a study runs: did you mean \"tune\"?"), "{e}");
-    let e = run("b.toml", "command = \"check\"\n[[vary]]\nkey = \"absorber[*].mas\"\nvalues = [[1.0]]\n");
+    assert!(
+        e.contains(
+            "a.toml:2:11: `command`: `tunes` is not a command a study runs: did you mean \"tune\"?"
+        ),
+        "{e}"
+    );
+    let e = run(
+        "b.toml",
+        "command = \"check\"\n[[vary]]\nkey = \"absorber[*].mas\"\nvalues = [[1.0]]\n",
+    );
     assert!(e.contains("b.toml: grid point 0: ") && e.contains("--set absorber[*].mas=[1.0]: `absorber[1].mas`: unknown key `mas`: did you mean `mass`?"), "{e}");
-    let e = run("b2.toml", "command = \"check\"\n[[vary]]\nkey = \"absorbers[*].mass\"\nvalues = [[1.0]]\n");
+    let e = run(
+        "b2.toml",
+        "command = \"check\"\n[[vary]]\nkey = \"absorbers[*].mass\"\nvalues = [[1.0]]\n",
+    );
     assert!(e.contains("b2.toml:4:7: `vary[1].key`: `absorbers[*].mass`: the case has no `absorbers`: keys there: `title`, `levels`"), "{e}");
-    let e = run("c.toml", "command = \"check\"\n[[vary]]\nkey = \"body.mass\"\nvalues = [1.0]\nstep = 2\n");
-    assert!(e.contains("c.toml:") && e.contains("unknown key `step`"), "{e}");
-    let e = run("d.toml", "command = \"check\"\n[[vary]]\nkey = \"body.mass\"\nvalues = [300.0, -1.0]\n");
-    assert!(e.contains("grid point 1") && e.contains("--set body.mass=-1.0: `body.mass`"), "{e}");
-    let e = run("e.toml", "command = \"tune\"\nargs = [\"--bnd\", \"48:51\"]\n");
+    let e = run(
+        "c.toml",
+        "command = \"check\"\n[[vary]]\nkey = \"body.mass\"\nvalues = [1.0]\nstep = 2\n",
+    );
+    assert!(
+        e.contains("c.toml:") && e.contains("unknown key `step`"),
+        "{e}"
+    );
+    let e = run(
+        "d.toml",
+        "command = \"check\"\n[[vary]]\nkey = \"body.mass\"\nvalues = [300.0, -1.0]\n",
+    );
+    assert!(
+        e.contains("grid point 1") && e.contains("--set body.mass=-1.0: `body.mass`"),
+        "{e}"
+    );
+    let e = run(
+        "e.toml",
+        "command = \"tune\"\nargs = [\"--bnd\", \"48:51\"]\n",
+    );
     assert!(e.contains("e.toml: `args`:") && e.contains("--bnd"), "{e}");
-    let e = run("f.toml", "command = \"check\"\n[random]\nsamples = 0\nseed = 1\n");
-    assert!(e.contains("f.toml:4:11: `random.samples`: need 1 <= samples"), "{e}");
+    let e = run(
+        "f.toml",
+        "command = \"check\"\n[random]\nsamples = 0\nseed = 1\n",
+    );
+    assert!(
+        e.contains("f.toml:4:11: `random.samples`: need 1 <= samples"),
+        "{e}"
+    );
     // --shard slurm outside a job array
     let s = study(&dir, "g.toml", "command = \"check\"\n");
     let o = Command::cargo_bin("rheodyn")
         .unwrap()
-        .args(["sweep", s.to_str().unwrap(), "-o", "x.csv", "--shard", "slurm"])
+        .args([
+            "sweep",
+            s.to_str().unwrap(),
+            "-o",
+            "x.csv",
+            "--shard",
+            "slurm",
+        ])
         .env_remove("SLURM_ARRAY_TASK_ID")
         .current_dir(dir.path())
         .output()
         .unwrap();
     assert_eq!(o.status.code(), Some(EXIT_BAD_INPUT));
-    assert!(stderr(&o).contains("SLURM_ARRAY_TASK_ID is not set"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("SLURM_ARRAY_TASK_ID is not set"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -1,8 +1,11 @@
 //! Running a study's points: selection (shard, resume), parallel execution, rows.
 //!
-//! Points run in parallel on a rayon pool of `jobs` threads; each point runs inside a
-//! one-thread pool of its own worker, so the rayon work inside a command (response grids,
-//! tuning curves) stays on that worker: `jobs` points use `jobs` cores. The parallel and the
+//! Points run in parallel on `jobs` worker threads, which take the next point as they become
+//! free; each worker runs its points inside a one-thread rayon pool of its own, so the rayon
+//! work inside a command (response grids, tuning curves) stays on that worker: `jobs` points
+//! use `jobs` cores. (The workers are plain threads, not a rayon pool: a rayon worker blocked
+//! in another pool's `install` steals further points of its own pool meanwhile, so points
+//! would pile up on one stack and their rows appear only at the end.) The parallel and the
 //! sequential paths of a command compute every number independently of the thread count, so
 //! a row equals the command run by hand.
 //!
@@ -14,10 +17,8 @@
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
-
-use rayon::prelude::*;
 
 use super::file::Study;
 use super::overrides::parse_with;
@@ -131,11 +132,6 @@ fn resumable(
     Ok(kept)
 }
 
-thread_local! {
-    static INNER: Option<rayon::ThreadPool> =
-        rayon::ThreadPoolBuilder::new().num_threads(1).build().ok();
-}
-
 /// One point's row.
 fn row_of(
     study: &Study,
@@ -143,17 +139,16 @@ fn row_of(
     headline: &dyn Headline,
     width: usize,
     index: u64,
+    inner: Option<&rayon::ThreadPool>,
 ) -> (Vec<String>, bool) {
     let mut row = vec![index.to_string()];
     let (cells, hash, result) = match plan.point(study, index) {
         Ok(p) => {
             let result = parse_with(&study.case_path, &study.case_text, &p.overrides)
                 .map_err(|e| e.to_string())
-                .and_then(|case| {
-                    INNER.with(|pool| match pool {
-                        Some(pool) => pool.install(|| headline.evaluate(&case)),
-                        None => headline.evaluate(&case),
-                    })
+                .and_then(|case| match inner {
+                    Some(pool) => pool.install(|| headline.evaluate(&case)),
+                    None => headline.evaluate(&case),
                 });
             (p.cells, p.hash, result)
         }
@@ -216,12 +211,6 @@ pub fn sweep(
         .filter(|&i| opts.shard.contains(i) && !done.contains(&i))
         .collect();
     let selected = (done.len() + todo.len()) as u64;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.jobs.max(1))
-        .build()
-        .map_err(|e| {
-            SweepError::Write(format!("cannot start {} worker threads: {e}", opts.jobs))
-        })?;
     // the kept rows first, then every finished point, each flushed
     let writer = RowWriter::open(&incomplete, &head, false)?;
     for r in &kept {
@@ -230,12 +219,23 @@ pub fn sweep(
     progress.start(todo.len() as u64, kept.len() as u64);
     let finished: Mutex<Vec<(Vec<String>, bool)>> = Mutex::new(Vec::new());
     let write_error: Mutex<Option<TableError>> = Mutex::new(None);
-    pool.install(|| {
-        todo.par_iter().with_max_len(1).for_each(|&i| {
-            if stop.load(Ordering::SeqCst) {
+    let next = AtomicU64::new(0);
+    let worker = || {
+        // this worker's own one-thread pool for the rayon work inside a command
+        let inner = rayon::ThreadPoolBuilder::new().num_threads(1).build().ok();
+        loop {
+            let k = next.fetch_add(1, Ordering::SeqCst) as usize;
+            if k >= todo.len() || stop.load(Ordering::SeqCst) {
                 return;
             }
-            let (row, ok) = row_of(study, plan, headline, columns.len(), i);
+            let (row, ok) = row_of(
+                study,
+                plan,
+                headline,
+                columns.len(),
+                todo[k],
+                inner.as_ref(),
+            );
             if let Err(e) = writer.write(&row) {
                 stop.store(true, Ordering::SeqCst);
                 *write_error.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
@@ -246,7 +246,12 @@ pub fn sweep(
                 .lock()
                 .unwrap_or_else(|p| p.into_inner())
                 .push((row, ok));
-        })
+        }
+    };
+    std::thread::scope(|s| {
+        for _ in 0..opts.jobs.clamp(1, todo.len().max(1)) {
+            s.spawn(worker);
+        }
     });
     drop(writer);
     if let Some(e) = write_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
