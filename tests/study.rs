@@ -529,3 +529,76 @@ fn study_file_errors_name_file_line_and_key() {
         stderr(&o)
     );
 }
+
+#[test]
+fn simulate_and_validate_rows_equal_hand_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    let case = cases().join("paper_machine.toml");
+    let s = study(&dir, "sim.toml", "command = \"simulate\"\nargs = [\"--duration\", \"0.2\", \"--speed\", \"50\"]\n[[vary]]\nkey = \"absorber[*].mass\"\nvalues = [[6.0], [9.0]]\n");
+    let o = sweep(&dir, &s, "sim.csv", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (h, rows) = read_csv(&dir.path().join("sim.csv"));
+    for r in &rows {
+        let hand = rheodyn(
+            &[
+                "simulate",
+                case.to_str().unwrap(),
+                "--duration",
+                "0.2",
+                "--speed",
+                "50",
+                "-o",
+                "s.h5",
+                "--quiet",
+                "--set",
+                &format!("absorber[*].mass={}", r[1]),
+            ],
+            dir.path(),
+        );
+        assert!(hand.status.success(), "{}", stderr(&hand));
+        for p in ["paw1", "paw3"] {
+            for ax in ["x", "y", "z"] {
+                let l: f64 = r[col(&h, &format!("{p}.{ax}.peak_level_db"))]
+                    .parse()
+                    .unwrap();
+                let tail = format!(" m/s², {l:.2} dB");
+                let line = stdout(&hand)
+                    .lines()
+                    .find(|x| x.starts_with(&format!("  {p}.{ax}: peak ")))
+                    .map(str::to_string)
+                    .unwrap_or_default();
+                assert!(line.ends_with(&tail), "`{tail}` does not end `{line}`");
+            }
+        }
+    }
+    assert_ne!(rows[0][2], rows[1][2]);
+
+    let sdof = cases().join("sdof.toml");
+    let s = dir.path().join("val.toml");
+    fs::write(&s, format!("case = {:?}\ncommand = \"validate\"\nargs = [\"--at\", \"5\"]\n[[vary]]\nkey = \"body.mass\"\nvalues = [100.0, 130.0]\n", sdof.display().to_string())).unwrap();
+    let o = sweep(&dir, &s, "val.csv", &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (h, rows) = read_csv(&dir.path().join("val.csv"));
+    for r in &rows {
+        let hand = rheodyn(
+            &[
+                "validate",
+                sdof.to_str().unwrap(),
+                "--at",
+                "5",
+                "--quiet",
+                "--set",
+                &format!("body.mass={}", r[1]),
+            ],
+            dir.path(),
+        );
+        assert!(hand.status.success(), "{}", stderr(&hand));
+        let e: f64 = r[col(&h, "max_error")].parse().unwrap();
+        assert!(
+            stdout(&hand).contains(&format!("max error {e:.3e}")),
+            "{e}: {}",
+            stdout(&hand)
+        );
+        assert_eq!(r[col(&h, "settled")], "1.0");
+    }
+}
