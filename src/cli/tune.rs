@@ -54,8 +54,11 @@ pub fn default_search(case: &crate::model::Case, band: (f64, f64)) -> (f64, f64)
     (r * 0.9 * band.0 / mid, r * 1.1 * band.1 / mid)
 }
 
+/// `(LO, HI)` in Hz.
+pub type Band = (f64, f64);
+
 /// The band and search range of a run, with the case checked for what tuning needs.
-pub fn plan(case: &crate::model::Case, a: &Args) -> Result<((f64, f64), (f64, f64)), Failure> {
+pub fn plan(case: &crate::model::Case, a: &Args) -> Result<(Band, Band), Failure> {
     let band = parse_range(&a.band, "--band")?;
     let search = match &a.search {
         Some(s) => parse_range(s, "--search")?,

@@ -290,7 +290,7 @@ impl Study {
                                 path,
                                 text,
                                 Some(vals.span()),
-                                &format!("{name}.values"),
+                                format!("{name}.values"),
                                 format!("`{t}` is not a plain TOML value"),
                             ))
                         })?;
