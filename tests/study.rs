@@ -375,55 +375,33 @@ fn set_overrides_reach_the_case_and_errors_name_them() {
         stdout(&o)
     );
 
-    // a rule on a value
-    let e = set_error(&["absorber[2].tuned_hz=[-1]"]);
-    assert!(e.contains("--set absorber[2].tuned_hz=[-1]: `absorber[2].tuned_hz`: tuning frequencies must be finite and > 0 Hz, got -1"), "{e}");
-    // a rule on a table an override broke
-    let e = set_error(&["materials.mount.A=2"]);
-    assert!(
-        e.contains("--set materials.mount.A=2: `materials.mount`: ∫R = A·Γ(alpha)·beta^(−alpha)"),
-        "{e}"
-    );
-    // a choice
-    let e = set_error(&["absorber[1].axis=\"w\""]);
-    assert!(e.contains("--set absorber[1].axis=\"w\": `absorber[1].axis`: unknown axis \"w\": did you mean \"x\"?"), "{e}");
-    // a wrong type
-    let e = set_error(&["body.mass=\"heavy\""]);
-    assert!(
-        e.contains("--set body.mass=\"heavy\": `body.mass`") && e.contains("expected a number"),
-        "{e}"
-    );
-    // an unknown key, with the nearest valid one
-    let e = set_error(&["absorber[1].tunedhz=[50.0]"]);
-    assert!(e.contains("--set absorber[1].tunedhz=[50.0]: `absorber[1].tunedhz`: unknown key `tunedhz`: did you mean `tuned_hz`?"), "{e}");
-    // an index out of range, a path that does not exist: what exists
-    let e = set_error(&["absorber[5].mass=[1.0]"]);
-    assert!(e.contains("--set absorber[5].mass=[1.0]: index 5 is out of range: `absorber` has 4 elements ([1] to [4])"), "{e}");
-    let e = set_error(&["materials.mont.A=0.01"]);
-    assert!(
-        e.contains("`materials` has no `mont`: keys there: `mount`, `absorber`"),
-        "{e}"
-    );
-    let e = set_error(&["absorber[1].mass[2]=1.0"]);
-    assert!(
-        e.contains("index 2 is out of range: `absorber[1].mass` has 1 element ([1] to [1])"),
-        "{e}"
-    );
-    // not TOML, no `=`, a bad index, a table set as a value
-    let e = set_error(&["absorber[1].mass=abc"]);
-    assert!(e.contains("`abc` is not a TOML value"), "{e}");
-    let e = set_error(&["body.mass"]);
-    assert!(e.contains("--set body.mass: no `=`"), "{e}");
-    let e = set_error(&["absorber[0].mass=[1.0]"]);
-    assert!(
-        e.contains("`[0]` is not an index: indices count from 1"),
-        "{e}"
-    );
-    let e = set_error(&["materials.mount=1"]);
-    assert!(
-        e.contains("`materials.mount` is a table: set one of its keys"),
-        "{e}"
-    );
+    // one error per rule kind: (override, what the message must say)
+    let expected: [(&str, &str); 13] = [
+        // a rule on a value
+        ("absorber[2].tuned_hz=[-1]", "--set absorber[2].tuned_hz=[-1]: `absorber[2].tuned_hz`: tuning frequencies must be finite and > 0 Hz, got -1"),
+        // a rule on a table an override broke
+        ("materials.mount.A=2", "--set materials.mount.A=2: `materials.mount`: ∫R = A·Γ(alpha)·beta^(−alpha)"),
+        // a choice
+        ("absorber[1].axis=\"w\"", "--set absorber[1].axis=\"w\": `absorber[1].axis`: unknown axis \"w\": did you mean \"x\"?"),
+        // a wrong type
+        ("body.mass=\"heavy\"", "--set body.mass=\"heavy\": `body.mass`: invalid type: string \"heavy\", expected a number"),
+        // an unknown key, with the nearest valid one
+        ("absorber[1].tunedhz=[50.0]", "--set absorber[1].tunedhz=[50.0]: `absorber[1].tunedhz`: unknown key `tunedhz`: did you mean `tuned_hz`?"),
+        // an index out of range, a path that does not exist: what exists
+        ("absorber[5].mass=[1.0]", "--set absorber[5].mass=[1.0]: index 5 is out of range: `absorber` has 4 elements ([1] to [4])"),
+        ("materials.mont.A=0.01", "`materials` has no `mont`: keys there: `mount`, `absorber`"),
+        ("absorber[1].mass[2]=1.0", "index 2 is out of range: `absorber[1].mass` has 1 element ([1] to [1])"),
+        // not TOML, no `=`, a bad index, a table set as a value, a value indexed
+        ("absorber[1].mass=abc", "`abc` is not a TOML value"),
+        ("body.mass", "--set body.mass: no `=`"),
+        ("absorber[0].mass=[1.0]", "`[0]` is not an index: indices count from 1"),
+        ("materials.mount=1", "`materials.mount` is a table: set one of its keys"),
+        ("body.mass[1]=1.0", "`body.mass` is not an array: it cannot be indexed"),
+    ];
+    for (set, want) in expected {
+        let e = set_error(&[set]);
+        assert!(e.contains(want), "--set {set}: `{want}` not in {e}");
+    }
     // an error the override did not cause keeps the file's own line
     let bad = dir.path().join("bad.toml");
     fs::write(
