@@ -580,3 +580,55 @@ fn simulate_and_validate_rows_equal_hand_runs() {
         assert_eq!(r[col(&h, "settled")], "1.0");
     }
 }
+
+#[test]
+fn hdf5_tables_shard_merge_and_resume_like_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = study(&dir, "mc.toml", RANDOM);
+    assert!(sweep(&dir, &s, "all.csv", &[]).status.success());
+    assert!(sweep(&dir, &s, "all.h5", &[]).status.success());
+    for i in 0..2 {
+        let o = sweep(
+            &dir,
+            &s,
+            &format!("p{i}.h5"),
+            &["--shard", &format!("{i}/2")],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    // HDF5 parts merged to CSV: byte-identical to the unsharded CSV
+    let m = rheodyn(&["merge", "m.csv", "p0.h5", "p1.h5"], dir.path());
+    assert!(m.status.success(), "{}", stderr(&m));
+    assert_eq!(
+        fs::read(dir.path().join("m.csv")).unwrap(),
+        fs::read(dir.path().join("all.csv")).unwrap()
+    );
+    // the HDF5 table: one dataset per column, typed, complete
+    let f = hdf5::File::open(dir.path().join("all.h5")).unwrap();
+    assert!(f.attr("complete").unwrap().read_scalar::<bool>().unwrap());
+    let (h, rows) = read_csv(&dir.path().join("all.csv"));
+    let point = f.dataset("point").unwrap().read_raw::<u64>().unwrap();
+    assert_eq!(point, (0..14).collect::<Vec<u64>>());
+    let top = f
+        .dataset("max_level_db")
+        .unwrap()
+        .read_raw::<f64>()
+        .unwrap();
+    for (r, t) in rows.iter().zip(&top) {
+        assert_eq!(r[col(&h, "max_level_db")].parse::<f64>().unwrap(), *t);
+    }
+    // --resume reads an HDF5 table: every point is there, nothing is recomputed
+    let o = sweep(&dir, &s, "all.h5", &["--resume"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("14 kept from an earlier run, 0 computed"),
+        "{}",
+        stdout(&o)
+    );
+    let m = rheodyn(&["merge", "again.csv", "all.h5"], dir.path());
+    assert!(m.status.success(), "{}", stderr(&m));
+    assert_eq!(
+        fs::read(dir.path().join("again.csv")).unwrap(),
+        fs::read(dir.path().join("all.csv")).unwrap()
+    );
+}

@@ -8,7 +8,7 @@ use crate::study::{merge, TableError};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// The merged table (.csv), written only when every point is there exactly once.
+    /// The merged table (.csv or .h5), written only when every point is there exactly once.
     pub output: PathBuf,
     /// The shards' tables.
     #[arg(required = true)]
@@ -16,16 +16,7 @@ pub struct Args {
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
-    if !a
-        .output
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
-    {
-        return Err(Failure::bad_input(format!(
-            "{}: the merged table is written as .csv",
-            a.output.display()
-        )));
-    }
+    crate::study::run::check_output(&a.output).map_err(|e| Failure::bad_input(e.to_string()))?;
     if a.parts.contains(&a.output) {
         return Err(Failure::bad_input(format!(
             "{}: the output is also one of the parts",

@@ -4,7 +4,7 @@
 //! * [`file`]: the study file (`case`, `command`, `args`, `[[vary]]`, `[random]`);
 //! * [`points`]: grid expansion, seeded draws, the stable point index, hashes;
 //! * [`shard`]: `--shard I/N` and Slurm job arrays;
-//! * [`table`]: result rows (CSV), the incomplete file, `merge`;
+//! * [`table`]: result rows (CSV), the incomplete file, `merge`; [`h5`]: the same as HDF5;
 //! * [`run`]: the parallel, resumable sweep over a shard's points;
 //! * [`headline`]: each command's headline figures, shared with the commands themselves.
 //!
@@ -12,6 +12,7 @@
 //! binary, which hands the sweep a [`run::Headline`] evaluator.
 
 pub mod file;
+pub mod h5;
 pub mod headline;
 pub mod overrides;
 pub mod points;

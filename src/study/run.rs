@@ -21,6 +21,7 @@ use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use super::file::Study;
+use super::h5::Kind;
 use super::overrides::parse_with;
 use super::points::Plan;
 use super::shard::Shard;
@@ -212,7 +213,21 @@ pub fn sweep(
         .collect();
     let selected = (done.len() + todo.len()) as u64;
     // the kept rows first, then every finished point, each flushed
-    let writer = RowWriter::open(&incomplete, &head, false)?;
+    let kinds: Vec<Kind> = head
+        .iter()
+        .enumerate()
+        .map(|(k, _)| {
+            let values = 1 + plan.columns.len();
+            match k {
+                0 => Kind::U64,
+                k if k < values => Kind::Text,
+                k if k < values + columns.len() => Kind::F64,
+                k if k + 1 == head.len() => Kind::U64,
+                _ => Kind::Text,
+            }
+        })
+        .collect();
+    let writer = RowWriter::create(&incomplete, &head, &kinds)?;
     for r in &kept {
         writer.write(r)?;
     }
@@ -290,12 +305,12 @@ pub fn sweep(
     })
 }
 
-/// Whether `path` is a usable sweep output (CSV).
+/// Whether `path` is a usable table path (`.csv` or `.h5`).
 pub fn check_output(path: &Path) -> Result<(), SweepError> {
     match path.extension().and_then(|e| e.to_str()) {
-        Some(e) if e.eq_ignore_ascii_case("csv") => Ok(()),
+        Some(e) if e.eq_ignore_ascii_case("csv") || e.eq_ignore_ascii_case("h5") => Ok(()),
         _ => Err(SweepError::BadInput(format!(
-            "-o {}: a study table is written as .csv",
+            "{}: a study table is written as .csv or .h5",
             path.display()
         ))),
     }

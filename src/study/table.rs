@@ -1,4 +1,4 @@
-//! Result rows of a study, as CSV (the `csv` crate).
+//! Result rows of a study, as CSV (the `csv` crate) or HDF5.
 //!
 //! Columns, in order: `point`; the value columns of the [`super::Plan`] (TOML text of each
 //! value set, drawn values included); the command's headline figures (numbers in the
@@ -8,12 +8,12 @@
 //! `merge` can tell a missing shard). Every column is a function of the study and the point
 //! alone, so shards merged are byte-identical to the unsharded file.
 //!
-//! While a sweep runs, rows are appended to `<stem>.incomplete.csv` in the order points
-//! finish, each flushed; at the end the rows are written sorted by point to the output path
+//! `.h5` tables hold the same columns as HDF5 datasets ([`super::h5`]). While a sweep runs,
+//! rows are appended to `<stem>.incomplete.<ext>` in the order points finish, each flushed; at the end the rows are written sorted by point to the output path
 //! (beside it, then renamed into place) and the incomplete file is removed.
 
 use std::collections::BTreeMap;
-use std::fs::{File, OpenOptions};
+use std::fs::File;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
@@ -86,8 +86,29 @@ impl Table {
         self.tail(row, 4).parse().ok()
     }
 
-    /// Read a CSV result table; every row must have the header's width and a point index.
+    /// Read a result table (`.h5`: HDF5, else CSV); every row must have the header's width
+    /// and a point index (a last row cut short by a kill is left out).
     pub fn read(path: &Path) -> Result<Table, TableError> {
+        let t = if is_h5(path) {
+            super::h5::read(path)?
+        } else {
+            Table::read_csv(path)?
+        };
+        let n = t.header.len();
+        if t.header.first().map(String::as_str) != Some("point")
+            || n < 1 + TAIL.len()
+            || t.header[n - TAIL.len()..] != TAIL
+        {
+            return Err(TableError::Refused(format!(
+                "{}: not a rheodyn study table (its header must start with `point` and end with {})",
+                path.display(),
+                TAIL.join(",")
+            )));
+        }
+        Ok(t)
+    }
+
+    fn read_csv(path: &Path) -> Result<Table, TableError> {
         let mut r = csv::ReaderBuilder::new()
             .has_headers(true)
             .flexible(true)
@@ -144,8 +165,11 @@ impl Table {
         w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
     }
 
-    /// Write the table to `path` atomically (beside it, then renamed).
+    /// Write the table to `path` atomically (beside it, then renamed): HDF5 for `.h5`, else CSV.
     pub fn write(&self, path: &Path) -> Result<(), TableError> {
+        if is_h5(path) {
+            return super::h5::write(self, path);
+        }
         let bytes = self.to_csv().map_err(|e| io(path, e))?;
         crate::output::write_atomic(path, &bytes).map_err(|e| io(path, e))
     }
@@ -157,47 +181,66 @@ impl Table {
     }
 }
 
-/// `<stem>.incomplete.csv` beside `path`.
+/// Whether a table path is HDF5 (`.h5`).
+pub fn is_h5(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("h5"))
+}
+
+/// `<stem>.incomplete.<ext>` beside `path`.
 pub fn incomplete_path(path: &Path) -> PathBuf {
     let stem = path
         .file_stem()
         .map_or_else(|| "study".into(), |s| s.to_string_lossy().into_owned());
-    path.with_file_name(format!("{stem}.incomplete.csv"))
+    let ext = if is_h5(path) { "h5" } else { "csv" };
+    path.with_file_name(format!("{stem}.incomplete.{ext}"))
+}
+
+enum Sink {
+    Csv(csv::Writer<File>),
+    H5(super::h5::H5RowWriter),
 }
 
 /// Appends rows to the incomplete file, each flushed as it is written (shared by the workers).
 pub struct RowWriter {
     path: PathBuf,
-    inner: Mutex<csv::Writer<File>>,
+    inner: Mutex<Sink>,
 }
 
 impl RowWriter {
-    /// Create (truncate) the file with its header, or append to `existing` rows already in it.
-    pub fn open(path: &Path, header: &[String], append: bool) -> Result<RowWriter, TableError> {
-        crate::output::ensure_parent_dir(path).map_err(|e| io(path, e))?;
-        let file = if append {
-            OpenOptions::new().append(true).open(path)
+    /// Create (truncate) the file with its header; `kinds` are the HDF5 column types.
+    pub fn create(
+        path: &Path,
+        header: &[String],
+        kinds: &[super::h5::Kind],
+    ) -> Result<RowWriter, TableError> {
+        let sink = if is_h5(path) {
+            Sink::H5(super::h5::H5RowWriter::create(path, header, kinds)?)
         } else {
-            File::create(path)
-        }
-        .map_err(|e| io(path, e))?;
-        let mut w = csv::WriterBuilder::new()
-            .has_headers(false)
-            .from_writer(file);
-        if !append {
+            crate::output::ensure_parent_dir(path).map_err(|e| io(path, e))?;
+            let file = File::create(path).map_err(|e| io(path, e))?;
+            let mut w = csv::WriterBuilder::new()
+                .has_headers(false)
+                .from_writer(file);
             w.write_record(header).map_err(|e| io(path, e))?;
             w.flush().map_err(|e| io(path, e))?;
-        }
+            Sink::Csv(w)
+        };
         Ok(RowWriter {
             path: path.to_path_buf(),
-            inner: Mutex::new(w),
+            inner: Mutex::new(sink),
         })
     }
 
     pub fn write(&self, row: &[String]) -> Result<(), TableError> {
         let mut w = self.inner.lock().unwrap_or_else(|p| p.into_inner());
-        w.write_record(row).map_err(|e| io(&self.path, e))?;
-        w.flush().map_err(|e| io(&self.path, e))
+        match &mut *w {
+            Sink::Csv(w) => {
+                w.write_record(row).map_err(|e| io(&self.path, e))?;
+                w.flush().map_err(|e| io(&self.path, e))
+            }
+            Sink::H5(h) => h.write(row),
+        }
     }
 }
 

@@ -1,0 +1,290 @@
+//! Result tables as HDF5 (`-o FILE.h5`): one 1-D dataset per column at the root, named as
+//! the CSV column (`/point`, `/absorber[*].mass`, `/optimum_hz`, …), so h5py, pandas and
+//! MATLAB users get plain vectors; root attributes `columns` (the column names in order, one
+//! per line), `complete` (true only for a finished table), `software`, `version`, `rows`.
+//!
+//! A column is `uint64` when every cell is a whole number written plainly (`point`,
+//! `study_points`), `float64` when every cell is a number in its shortest round-trip form or
+//! empty (NaN; the headline figures), else (and for a column of empty cells) variable-length UTF-8 text (values set as TOML,
+//! `status`, `error`, hashes). Each typing reads back to exactly the cell text, so a table
+//! round-trips CSV → HDF5 → CSV unchanged, and `--resume` and `merge` accept either format.
+//! While a sweep runs, [`H5RowWriter`] extends every dataset by one row per finished point
+//! and flushes the file.
+
+use std::path::Path;
+
+use ::hdf5::types::{TypeDescriptor, VarLenUnicode};
+use ::hdf5::{Dataset, File, SimpleExtents};
+
+use super::table::{number_cell, Table, TableError};
+
+/// The storage of one column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    U64,
+    F64,
+    Text,
+}
+
+fn err(path: &Path, what: &str, e: impl std::fmt::Display) -> TableError {
+    TableError::Io {
+        path: path.to_path_buf(),
+        message: format!("{what}: {e}"),
+    }
+}
+
+/// The narrowest kind that reads back to exactly these cells (text when all are empty).
+pub fn kind_of<'a>(cells: impl Iterator<Item = &'a str> + Clone) -> Kind {
+    if cells.clone().all(str::is_empty) {
+        Kind::Text
+    } else if cells
+        .clone()
+        .all(|c| c.parse::<u64>().is_ok_and(|v| v.to_string() == c))
+    {
+        Kind::U64
+    } else if cells.clone().all(|c| {
+        c.is_empty()
+            || c.parse::<f64>()
+                .is_ok_and(|v| !v.is_nan() && number_cell(v) == c)
+    }) {
+        Kind::F64
+    } else {
+        Kind::Text
+    }
+}
+
+fn text(path: &Path, s: &str) -> Result<VarLenUnicode, TableError> {
+    s.replace('\0', " ")
+        .parse()
+        .map_err(|e| err(path, "text cell", e))
+}
+
+fn root_attrs(
+    file: &File,
+    path: &Path,
+    header: &[String],
+    complete: bool,
+    rows: u64,
+) -> Result<(), TableError> {
+    let put = |name: &str, v: &str| -> Result<(), TableError> {
+        if file
+            .attr_names()
+            .map_err(|e| err(path, "attributes", e))?
+            .iter()
+            .any(|n| n == name)
+        {
+            file.delete_attr(name).map_err(|e| err(path, name, e))?;
+        }
+        file.new_attr::<VarLenUnicode>()
+            .shape(())
+            .create(name)
+            .and_then(|a| {
+                a.as_writer()
+                    .write_scalar(&text(path, v).unwrap_or_default())
+            })
+            .map_err(|e| err(path, name, e))
+    };
+    put("columns", &header.join("\n"))?;
+    put("software", "rheodyn sweep")?;
+    put("version", env!("CARGO_PKG_VERSION"))?;
+    for (name, v) in [("complete", u8::from(complete) as u64), ("rows", rows)] {
+        if file
+            .attr_names()
+            .map_err(|e| err(path, "attributes", e))?
+            .iter()
+            .any(|n| n == name)
+        {
+            file.delete_attr(name).map_err(|e| err(path, name, e))?;
+        }
+        if name == "complete" {
+            file.new_attr::<bool>()
+                .shape(())
+                .create(name)
+                .and_then(|a| a.as_writer().write_scalar(&complete))
+        } else {
+            file.new_attr::<u64>()
+                .shape(())
+                .create(name)
+                .and_then(|a| a.as_writer().write_scalar(&v))
+        }
+        .map_err(|e| err(path, name, e))?;
+    }
+    Ok(())
+}
+
+fn create_file(path: &Path) -> Result<File, TableError> {
+    crate::output::ensure_parent_dir(path).map_err(|e| err(path, "directory", e))?;
+    File::with_options()
+        .with_fapl(|fapl| fapl.file_locking(false))
+        .create(path)
+        .map_err(|e| err(path, "create", e))
+}
+
+fn dataset(
+    file: &File,
+    path: &Path,
+    name: &str,
+    kind: Kind,
+    rows: usize,
+) -> Result<Dataset, TableError> {
+    let b = file.new_dataset_builder();
+    let shape = SimpleExtents::resizable([rows]);
+    match kind {
+        Kind::U64 => b.empty::<u64>().chunk(64).shape(shape).create(name),
+        Kind::F64 => b
+            .empty::<f64>()
+            .chunk(64)
+            .fill_value(f64::NAN)
+            .shape(shape)
+            .create(name),
+        Kind::Text => b
+            .empty::<VarLenUnicode>()
+            .chunk(64)
+            .shape(shape)
+            .create(name),
+    }
+    .map_err(|e| err(path, &format!("create dataset /{name}"), e))
+}
+
+fn write_cells(
+    ds: &Dataset,
+    path: &Path,
+    kind: Kind,
+    cells: &[&str],
+    at: usize,
+) -> Result<(), TableError> {
+    let range = at..at + cells.len();
+    let name = ds.name();
+    match kind {
+        Kind::U64 => {
+            let v: Vec<u64> = cells.iter().map(|c| c.parse().unwrap_or(0)).collect();
+            ds.write_slice(&v, range)
+        }
+        Kind::F64 => {
+            let v: Vec<f64> = cells
+                .iter()
+                .map(|c| c.parse().unwrap_or(f64::NAN))
+                .collect();
+            ds.write_slice(&v, range)
+        }
+        Kind::Text => {
+            let v: Vec<VarLenUnicode> = cells
+                .iter()
+                .map(|c| text(path, c))
+                .collect::<Result<_, _>>()?;
+            ds.write_slice(&v, range)
+        }
+    }
+    .map_err(|e| err(path, &format!("write {name}"), e))
+}
+
+/// Write a finished table (`complete = true`) beside `path`, then rename it into place.
+pub fn write(table: &Table, path: &Path) -> Result<(), TableError> {
+    let tmp = crate::output::atomic_target(path);
+    let result = (|| {
+        let file = create_file(&tmp)?;
+        for (k, name) in table.header.iter().enumerate() {
+            let cells: Vec<&str> = table.rows.iter().map(|r| r[k].as_str()).collect();
+            let kind = kind_of(cells.iter().copied());
+            let ds = dataset(&file, &tmp, name, kind, cells.len())?;
+            write_cells(&ds, &tmp, kind, &cells, 0)?;
+        }
+        root_attrs(&file, &tmp, &table.header, true, table.rows.len() as u64)?;
+        file.flush().map_err(|e| err(&tmp, "flush", e))
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    crate::output::commit(&tmp, path).map_err(|e| err(path, "rename into place", e))
+}
+
+/// Read a table written by [`write`] or [`H5RowWriter`].
+pub fn read(path: &Path) -> Result<Table, TableError> {
+    let file = File::open(path).map_err(|e| err(path, "open", e))?;
+    let columns: VarLenUnicode =
+        file.attr("columns")
+            .and_then(|a| a.read_scalar())
+            .map_err(|_| {
+                TableError::Refused(format!(
+                    "{}: not a rheodyn study table (no `columns` attribute)",
+                    path.display()
+                ))
+            })?;
+    let header: Vec<String> = columns.as_str().split('\n').map(str::to_string).collect();
+    let mut cols: Vec<Vec<String>> = Vec::new();
+    for name in &header {
+        let ds = file
+            .dataset(name)
+            .map_err(|e| err(path, &format!("dataset /{name}"), e))?;
+        let dt = ds
+            .dtype()
+            .and_then(|t| t.to_descriptor())
+            .map_err(|e| err(path, name, e))?;
+        let cells: Vec<String> = match dt {
+            TypeDescriptor::Unsigned(_) => ds
+                .read_raw::<u64>()
+                .map(|v| v.iter().map(u64::to_string).collect()),
+            TypeDescriptor::Float(_) => ds
+                .read_raw::<f64>()
+                .map(|v| v.into_iter().map(number_cell).collect()),
+            _ => ds
+                .read_raw::<VarLenUnicode>()
+                .map(|v| v.iter().map(|s| s.as_str().to_string()).collect()),
+        }
+        .map_err(|e| err(path, &format!("read /{name}"), e))?;
+        cols.push(cells);
+    }
+    let n = cols.iter().map(Vec::len).min().unwrap_or(0);
+    let rows = (0..n)
+        .map(|i| cols.iter().map(|c| c[i].clone()).collect())
+        .collect();
+    Ok(Table { header, rows })
+}
+
+/// Streams rows into an HDF5 table (`complete = false`), one row per call, flushed.
+pub struct H5RowWriter {
+    path: std::path::PathBuf,
+    file: File,
+    datasets: Vec<(Dataset, Kind)>,
+    rows: usize,
+}
+
+impl H5RowWriter {
+    /// Create the file with one empty dataset per column of the given kinds.
+    pub fn create(
+        path: &Path,
+        header: &[String],
+        kinds: &[Kind],
+    ) -> Result<H5RowWriter, TableError> {
+        let file = create_file(path)?;
+        let mut datasets = Vec::new();
+        for (name, &kind) in header.iter().zip(kinds) {
+            datasets.push((dataset(&file, path, name, kind, 0)?, kind));
+        }
+        root_attrs(&file, path, header, false, 0)?;
+        file.flush().map_err(|e| err(path, "flush", e))?;
+        Ok(H5RowWriter {
+            path: path.to_path_buf(),
+            file,
+            datasets,
+            rows: 0,
+        })
+    }
+
+    pub fn write(&mut self, row: &[String]) -> Result<(), TableError> {
+        for ((ds, kind), cell) in self.datasets.iter().zip(row) {
+            ds.resize(self.rows + 1)
+                .map_err(|e| err(&self.path, "extend", e))?;
+            write_cells(ds, &self.path, *kind, &[cell.as_str()], self.rows)?;
+        }
+        self.rows += 1;
+        let rows = self.rows as u64;
+        if let Ok(a) = self.file.attr("rows") {
+            a.as_writer()
+                .write_scalar(&rows)
+                .map_err(|e| err(&self.path, "rows", e))?;
+        }
+        self.file.flush().map_err(|e| err(&self.path, "flush", e))
+    }
+}
