@@ -197,7 +197,7 @@ pub fn incomplete_path(path: &Path) -> PathBuf {
 }
 
 enum Sink {
-    Csv(csv::Writer<File>),
+    Csv(Box<csv::Writer<File>>),
     H5(super::h5::H5RowWriter),
 }
 
@@ -224,7 +224,7 @@ impl RowWriter {
                 .from_writer(file);
             w.write_record(header).map_err(|e| io(path, e))?;
             w.flush().map_err(|e| io(path, e))?;
-            Sink::Csv(w)
+            Sink::Csv(Box::new(w))
         };
         Ok(RowWriter {
             path: path.to_path_buf(),
