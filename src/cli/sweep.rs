@@ -8,7 +8,7 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use clap::Parser;
 
@@ -191,22 +191,40 @@ fn parse_command(study: &Study) -> Result<Command, Failure> {
     Ok(cli.command)
 }
 
-/// A progress bar with points done, failed and ETA.
-struct Bar(Option<indicatif::ProgressBar>, std::sync::atomic::AtomicU64);
+/// A progress bar with points done, kept, failed and ETA.
+#[derive(Default)]
+struct Bar {
+    bar: Option<indicatif::ProgressBar>,
+    kept: AtomicU64,
+    failed: AtomicU64,
+}
+
+impl Bar {
+    fn show(&self) {
+        if let Some(b) = &self.bar {
+            b.set_message(format!(
+                "{} kept, {} failed",
+                self.kept.load(Ordering::SeqCst),
+                self.failed.load(Ordering::SeqCst)
+            ));
+        }
+    }
+}
 
 impl Progress for Bar {
     fn start(&self, to_run: u64, skipped: u64) {
-        if let Some(b) = &self.0 {
+        self.kept.store(skipped, Ordering::SeqCst);
+        if let Some(b) = &self.bar {
             b.set_length(to_run);
-            b.set_message(format!("{skipped} kept, 0 failed"));
         }
+        self.show();
     }
     fn point_done(&self, failed: bool) {
-        let f = self.1.fetch_add(u64::from(failed), Ordering::SeqCst) + u64::from(failed);
-        if let Some(b) = &self.0 {
+        self.failed.fetch_add(u64::from(failed), Ordering::SeqCst);
+        if let Some(b) = &self.bar {
             b.inc(1);
-            b.set_message(format!("{f} failed"));
         }
+        self.show();
     }
 }
 
@@ -269,7 +287,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         );
         b
     });
-    let progress = Bar(bar, Default::default());
+    let progress = Bar {
+        bar,
+        ..Bar::default()
+    };
+    progress.show();
     let opts = SweepOptions {
         output,
         shard,
@@ -280,7 +302,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         SweepError::BadInput(m) => Failure::bad_input(m),
         SweepError::Write(m) => Failure::run(m),
     });
-    if let Some(b) = &progress.0 {
+    if let Some(b) = &progress.bar {
         b.finish_and_clear();
     }
     let o = outcome?;
