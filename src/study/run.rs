@@ -9,8 +9,10 @@
 //! sequential paths of a command compute every number independently of the thread count, so
 //! a row equals the command run by hand.
 //!
-//! A stop request (`stop`, set by SIGINT/SIGTERM) lets the running points finish and write
-//! their rows and starts no new one. `resume` keeps every row of the incomplete file (or of a
+//! A stop request (`stop`, set by SIGINT/SIGTERM) starts no new point; the running points
+//! finish and write their rows, except those the command itself stops early (`simulate`
+//! checks the request every ~1000 steps), which are left for `--resume` rather than recorded
+//! as failed. `resume` keeps every row of the incomplete file (or of a
 //! finished output) whose point is selected, whose status is `ok` and whose point hash is the
 //! expected one; failed points are run again. A row of another study (hash) is refused rather
 //! than silently dropped.
@@ -251,6 +253,10 @@ pub fn sweep(
                 todo[k],
                 inner.as_ref(),
             );
+            if !ok && stop.load(Ordering::SeqCst) {
+                // a point cut short by the stop request is not finished: it runs on --resume
+                return;
+            }
             if let Err(e) = writer.write(&row) {
                 stop.store(true, Ordering::SeqCst);
                 *write_error.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
