@@ -14,7 +14,7 @@
 use std::path::Path;
 
 use ::hdf5::types::{TypeDescriptor, VarLenUnicode};
-use ::hdf5::{Dataset, File, SimpleExtents};
+use ::hdf5::{Dataset, File, H5Type, SimpleExtents};
 
 use super::table::{number_cell, Table, TableError};
 
@@ -59,6 +59,7 @@ fn text(path: &Path, s: &str) -> Result<VarLenUnicode, TableError> {
         .map_err(|e| err(path, "text cell", e))
 }
 
+/// The root attributes of a new file.
 fn root_attrs(
     file: &File,
     path: &Path,
@@ -66,50 +67,23 @@ fn root_attrs(
     complete: bool,
     rows: u64,
 ) -> Result<(), TableError> {
-    let put = |name: &str, v: &str| -> Result<(), TableError> {
-        if file
-            .attr_names()
-            .map_err(|e| err(path, "attributes", e))?
-            .iter()
-            .any(|n| n == name)
-        {
-            file.delete_attr(name).map_err(|e| err(path, name, e))?;
-        }
-        file.new_attr::<VarLenUnicode>()
+    fn put<T: H5Type>(file: &File, path: &Path, name: &str, v: &T) -> Result<(), TableError> {
+        file.new_attr::<T>()
             .shape(())
             .create(name)
-            .and_then(|a| {
-                a.as_writer()
-                    .write_scalar(&text(path, v).unwrap_or_default())
-            })
+            .and_then(|a| a.as_writer().write_scalar(v))
             .map_err(|e| err(path, name, e))
-    };
-    put("columns", &header.join("\n"))?;
-    put("software", "rheodyn sweep")?;
-    put("version", env!("CARGO_PKG_VERSION"))?;
-    for (name, v) in [("complete", u8::from(complete) as u64), ("rows", rows)] {
-        if file
-            .attr_names()
-            .map_err(|e| err(path, "attributes", e))?
-            .iter()
-            .any(|n| n == name)
-        {
-            file.delete_attr(name).map_err(|e| err(path, name, e))?;
-        }
-        if name == "complete" {
-            file.new_attr::<bool>()
-                .shape(())
-                .create(name)
-                .and_then(|a| a.as_writer().write_scalar(&complete))
-        } else {
-            file.new_attr::<u64>()
-                .shape(())
-                .create(name)
-                .and_then(|a| a.as_writer().write_scalar(&v))
-        }
-        .map_err(|e| err(path, name, e))?;
     }
-    Ok(())
+    put(file, path, "columns", &text(path, &header.join("\n"))?)?;
+    put(file, path, "software", &text(path, "rheodyn sweep")?)?;
+    put(
+        file,
+        path,
+        "version",
+        &text(path, env!("CARGO_PKG_VERSION"))?,
+    )?;
+    put(file, path, "complete", &complete)?;
+    put(file, path, "rows", &rows)
 }
 
 fn create_file(path: &Path) -> Result<File, TableError> {
