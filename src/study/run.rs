@@ -214,7 +214,6 @@ pub fn sweep(
         .filter(|&i| opts.shard.contains(i) && !done.contains(&i))
         .collect();
     let selected = (done.len() + todo.len()) as u64;
-    // the kept rows first, then every finished point, each flushed
     let kinds: Vec<Kind> = head
         .iter()
         .enumerate()
@@ -229,10 +228,17 @@ pub fn sweep(
             }
         })
         .collect();
-    let writer = RowWriter::create(&incomplete, &head, &kinds)?;
+    // the kept rows go to a new file beside the incomplete one, which replaces it only once
+    // they are all written (a kill meanwhile loses nothing); the finished points follow
+    let staging = crate::output::atomic_target(&incomplete);
+    let writer = RowWriter::create(&staging, &head, &kinds)?;
     for r in &kept {
         writer.write(r)?;
     }
+    std::fs::rename(&staging, &incomplete).map_err(|e| {
+        let _ = std::fs::remove_file(&staging);
+        SweepError::Write(format!("{}: {e}", incomplete.display()))
+    })?;
     progress.start(todo.len() as u64, kept.len() as u64);
     let finished: Mutex<Vec<(Vec<String>, bool)>> = Mutex::new(Vec::new());
     let write_error: Mutex<Option<TableError>> = Mutex::new(None);
