@@ -372,6 +372,15 @@ pub fn apply(
             given: o.given(),
             message: m,
         })?;
+        if paths.is_empty() {
+            return Err(OverrideError {
+                given: o.given(),
+                message: format!(
+                    "`{}` selects nothing: the array it runs over is empty",
+                    o.key
+                ),
+            });
+        }
         for p in &paths {
             set_at(&mut doc, p, o.value.clone()).map_err(|m| OverrideError {
                 given: o.given(),

@@ -242,3 +242,37 @@ impl Plan {
         point_hash(&self.study_hash, index, &[])
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::Path;
+
+    fn study(seed: u64) -> Study {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/studies/x.toml");
+        let text = format!(
+            "case = \"../paper_machine.toml\"\ncommand = \"check\"\n[[vary]]\nkey = \"body.mass\"\nvalues = [300.0, 400.0]\n[random]\nsamples = 5\nseed = {seed}\n[[random.perturb]]\nkey = \"absorber[*].tuned_hz\"\nrelative_sd = 0.01\n"
+        );
+        Study::parse(&dir, &text).expect("study")
+    }
+
+    #[test]
+    fn a_point_depends_on_seed_and_index_only() {
+        let s = study(7);
+        let plan = Plan::new(&s).unwrap();
+        assert_eq!(plan.total, 10);
+        let alone = plan.point(&s, 7).unwrap();
+        let all: Vec<Point> = (0..10).rev().map(|i| plan.point(&s, i).unwrap()).collect();
+        assert_eq!(all[2].cells, alone.cells);
+        assert_eq!(all[2].hash, alone.hash);
+        // grid point 1 (body.mass = 400) holds samples 5..9; every draw differs
+        assert_eq!(alone.cells[0], "400.0");
+        assert_eq!(alone.overrides.len(), 1 + 4);
+        let other = study(8);
+        let p = Plan::new(&other).unwrap().point(&other, 7).unwrap();
+        assert_ne!(p.cells[1..], alone.cells[1..]);
+        assert_ne!(p.hash, alone.hash, "the study text differs");
+        let tunings: std::collections::HashSet<&String> = all.iter().map(|p| &p.cells[1]).collect();
+        assert_eq!(tunings.len(), 10);
+    }
+}
