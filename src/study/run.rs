@@ -231,7 +231,17 @@ pub fn sweep(
     // the kept rows go to a new file beside the incomplete one, which replaces it only once
     // they are all written (a kill meanwhile loses nothing); the finished points follow
     let staging = crate::output::atomic_target(&incomplete);
-    let writer = RowWriter::create(&staging, &head, &kinds)?;
+    // an unusable output path is bad input, found before any point runs
+    let writer = RowWriter::create(&staging, &head, &kinds).map_err(|e| {
+        let why = match e {
+            TableError::Io { message, .. } => message,
+            other => other.to_string(),
+        };
+        SweepError::BadInput(format!(
+            "-o {}: cannot write there: {why}",
+            opts.output.display()
+        ))
+    })?;
     for r in &kept {
         writer.write(r)?;
     }
