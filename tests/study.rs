@@ -484,6 +484,16 @@ fn study_file_errors_name_file_line_and_key() {
         e.contains("f.toml:4:11: `random.samples`: need 1 <= samples"),
         "{e}"
     );
+    // an unusable output path: exit 2 before any point runs
+    let s = study(&dir, "h.toml", "command = \"check\"\n");
+    fs::write(dir.path().join("plain"), "a file, not a directory").unwrap();
+    let o = sweep(&dir, &s, "plain/x.csv", &[]);
+    assert_eq!(o.status.code(), Some(EXIT_BAD_INPUT));
+    assert!(
+        stderr(&o).contains("-o plain/x.csv: cannot write there"),
+        "{}",
+        stderr(&o)
+    );
     // --shard slurm outside a job array
     let s = study(&dir, "g.toml", "command = \"check\"\n");
     let o = Command::cargo_bin("rheodyn")
