@@ -158,11 +158,14 @@ impl Plan {
                     cells.push(text(&vals[d]));
                 }
                 VaryValues::Range(xs) => {
+                    // the cell is the value as set (of the first element `*` selects)
+                    let mut cell = None;
                     for p in v.key.expand(&self.base)? {
                         let value = shaped(xs[d], get(&self.base, &p));
+                        cell.get_or_insert_with(|| text(&value));
                         overrides.push(Override::new(concrete_key(&p), value));
                     }
-                    cells.push(text(&Value::from(xs[d])));
+                    cells.push(cell.unwrap_or_else(|| text(&Value::from(xs[d]))));
                 }
             }
         }
