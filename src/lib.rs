@@ -38,6 +38,9 @@
 //! * [`frequency`]: the dynamic stiffness `D(ω)`, response, natural frequencies, tuning;
 //! * [`time`]: the step-by-step integrator with direct and fast histories;
 //! * [`steady`]: steady-state harmonic fit of a time history and cross-validation;
+//! * [`study`]: design studies: `--set` overrides, grids and seeded Monte Carlo draws of a
+//!   case, the parallel, resumable, sharded sweep and its result tables (`.h5` tables with
+//!   feature `hdf5`);
 //! * [`channel`]: the named, unit-carrying channel every result table and trace uses;
 //! * [`output`]: CSV, HDF5 (feature `hdf5`, default) and SVG exporters.
 //!
@@ -61,6 +64,7 @@ pub mod output;
 pub mod settings;
 mod simd;
 pub mod steady;
+pub mod study;
 pub mod time;
 
 pub use channel::Channel;

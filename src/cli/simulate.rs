@@ -11,16 +11,20 @@ use std::time::{Duration, Instant};
 
 use super::export::check_extension;
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
+use rheodyn::model::Case;
 use rheodyn::model::Rotor;
 use rheodyn::output::{
     self, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series,
 };
 use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
+use rheodyn::study::headline::PeakLevels;
 use rheodyn::time::{Integrator, Progress, StepObserver, StopReason};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
     pub case: PathBuf,
+    #[command(flatten)]
+    pub set: super::SetArgs,
     /// Time step, s (default: the case's [time] dt).
     #[arg(long, allow_negative_numbers = true)]
     pub dt: Option<f64>,
@@ -104,6 +108,7 @@ struct CliObserver<'a> {
     bar: Option<indicatif::ProgressBar>,
     quiet: bool,
     envelope: Option<Envelope>,
+    peaks: PeakLevels,
 }
 
 impl StepObserver for CliObserver<'_> {
@@ -112,6 +117,7 @@ impl StepObserver for CliObserver<'_> {
             e.add(row[0], row);
         }
         self.sink.append(row).map_err(|e| e.to_string())?;
+        self.peaks.add(row);
         self.rows += 1;
         Ok(())
     }
@@ -149,8 +155,9 @@ impl StepObserver for CliObserver<'_> {
     }
 }
 
-pub fn run(a: &Args) -> Result<i32, Failure> {
-    let (case, model) = load(&a.case)?;
+/// The time settings, the tolerance a fast history would use and the rotor programme of a
+/// run: the case's, with the command's options over them, checked.
+pub fn plan(case: &Case, a: &Args) -> Result<(TimeSettings, Tolerance, Rotor), Failure> {
     let ts = case.time;
     let dt = match a.dt {
         None => ts.dt(),
@@ -208,13 +215,25 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         Some(s) => Rotor::Constant { speed_hz: s },
         None => case.rotor,
     };
+    let settings = TimeSettings::new(dt, duration, history, every)
+        .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
+    Ok((settings, tolerance, rotor))
+}
+
+pub fn run(a: &Args) -> Result<i32, Failure> {
+    let (case, model) = load(&a.case, &a.set)?;
+    let (settings, tolerance, rotor) = plan(&case, a)?;
+    let (dt, duration, every, history) = (
+        settings.dt(),
+        settings.duration(),
+        settings.every(),
+        settings.history(),
+    );
     let out = default_output(&case, a.output.as_ref(), "h5");
     let ext = check_extension(&out, &["h5", "csv"], "-o")?;
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
-    let settings = TimeSettings::new(dt, duration, history, every)
-        .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
     let integ = Integrator::new(&model, rotor, settings)
         .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
     let channels: Vec<Channel> = integ.channels();
@@ -261,7 +280,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         .map_err(|e| Failure::run(e.to_string()))?;
 
     let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
-        let b = indicatif::ProgressBar::new(steps as u64);
+        let b = indicatif::ProgressBar::new(settings.steps() as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% {msg} ETA {eta}")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
@@ -288,6 +307,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         bar,
         quiet: a.quiet,
         envelope,
+        peaks: PeakLevels::new(&integ.channels()),
     };
     let sol = integ.run(&mut obs);
     if let Some(b) = &obs.bar {
@@ -295,6 +315,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let rows = obs.rows;
     let envelope = obs.envelope.take();
+    let peaks = obs.peaks.levels(&case.levels);
     let status = match &sol.stop {
         StopReason::Completed => RunStatus::complete(rows),
         other => RunStatus::stopped(rows, other.describe()),
@@ -340,6 +361,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     );
     if let Err(e) = finish {
         return Err(Failure::run(e.to_string()));
+    }
+    // the headline of a study point (SPEC §7's run-up summary is not built yet)
+    println!(
+        "peak acceleration levels over the written rows ({}):",
+        case.levels.describe()
+    );
+    for (name, acc, level) in &peaks {
+        println!("  {name}: peak {acc:.6e} m/s², {level:.2} dB");
     }
     if let (Some(p), Some(env)) = (&a.plot, envelope) {
         let names: Vec<String> = channels
