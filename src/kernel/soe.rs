@@ -81,12 +81,10 @@ impl ExponentialSum {
         delta: f64,
         t_max: f64,
         tolerance: Tolerance,
-    ) -> Result<ExponentialSum, String> {
+    ) -> Result<ExponentialSum, FitError> {
         let tol = tolerance.get();
         if !(delta > 0.0 && t_max > delta && delta.is_finite() && t_max.is_finite()) {
-            return Err(format!(
-                "sum of exponentials needs 0 < δ < T, got δ = {delta}, T = {t_max}"
-            ));
+            return Err(FitError::Interval { delta, t_max });
         }
         let (amp, alpha, beta) = match *kernel {
             RelaxationKernel::Elastic => {
@@ -106,7 +104,7 @@ impl ExponentialSum {
             });
         }
         if !(alpha > 0.0 && alpha < 1.0) {
-            return Err(format!("kernel exponent α must be in (0, 1], got {alpha}"));
+            return Err(FitError::Exponent { alpha });
         }
         let mut target = tol;
         for _ in 0..4 {
@@ -121,10 +119,44 @@ impl ExponentialSum {
             }
             target /= 10.0;
         }
-        Err(format!(
-            "sum of exponentials did not reach relative error {tol} on [{delta}, {t_max}] (α = {alpha})"
-        ))
+        Err(FitError::NotReached {
+            tol,
+            delta,
+            t_max,
+            alpha,
+        })
     }
+}
+
+/// Why a sum of exponentials could not be fitted.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// The interval is not `0 < δ < T` (finite).
+    #[error("sum of exponentials needs 0 < δ < T, got δ = {delta}, T = {t_max}")]
+    Interval {
+        /// Start of the interval (s).
+        delta: f64,
+        /// End of the interval (s).
+        t_max: f64,
+    },
+    /// The kernel exponent is outside `(0, 1]`.
+    #[error("kernel exponent α must be in (0, 1], got {alpha}")]
+    Exponent {
+        /// The exponent α.
+        alpha: f64,
+    },
+    /// The measured error stayed above the tolerance after four tightenings.
+    #[error("sum of exponentials did not reach relative error {tol} on [{delta}, {t_max}] (α = {alpha})")]
+    NotReached {
+        /// The tolerance.
+        tol: f64,
+        /// Start of the interval (s).
+        delta: f64,
+        /// End of the interval (s).
+        t_max: f64,
+        /// The exponent α.
+        alpha: f64,
+    },
 }
 
 /// The recursion coefficients of the exponential tail of a product-trapezoidal memory

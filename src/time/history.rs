@@ -30,7 +30,7 @@
 //!   The fit horizon is `T = (horizon_steps + 1) h`; beyond it the tail accuracy is not
 //!   guaranteed (the merged slowest exponential drifts as `(λ_c s)²`).
 
-use crate::kernel::soe::ExponentialSum;
+use crate::kernel::soe::{ExponentialSum, FitError};
 use crate::kernel::weights::ProductWeights;
 use crate::kernel::RelaxationKernel;
 pub use crate::settings::HistoryMethod;
@@ -39,6 +39,17 @@ use crate::simd::Kernels;
 
 /// Default local window of [`FastHistory`], in steps.
 pub const DEFAULT_WINDOW: usize = 32;
+
+/// Why a history could not be built.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum HistoryError {
+    /// The fast history's local window is empty.
+    #[error("fast history window must be at least one step")]
+    Window,
+    /// The sum of exponentials of the tail could not be fitted.
+    #[error(transparent)]
+    Fit(#[from] FitError),
+}
 
 /// Full-sum history (the reference).
 #[derive(Debug, Clone)]
@@ -162,7 +173,7 @@ impl FastHistory {
         dim: usize,
         tolerance: Tolerance,
         horizon_steps: usize,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, HistoryError> {
         Self::with_window(kernel, h, dim, tolerance, horizon_steps, DEFAULT_WINDOW)
     }
 
@@ -174,9 +185,9 @@ impl FastHistory {
         tolerance: Tolerance,
         horizon_steps: usize,
         n0: usize,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, HistoryError> {
         if n0 == 0 {
-            return Err("fast history window must be at least one step".into());
+            return Err(HistoryError::Window);
         }
         let h = h.get();
         let w = ProductWeights::new(kernel, h, n0);
@@ -325,7 +336,7 @@ impl MaterialHistory {
         dim: usize,
         method: HistoryMethod,
         horizon_steps: usize,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, HistoryError> {
         match method {
             HistoryMethod::Direct => Ok(MaterialHistory::Direct(DirectHistory::new(
                 kernel,

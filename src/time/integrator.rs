@@ -21,7 +21,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::history::MaterialHistory;
+use super::history::{HistoryError, MaterialHistory};
 use super::rotor;
 use crate::channel::Channel;
 use crate::model::{Coordinate, Model, Rotor, BODY_DOFS};
@@ -183,13 +183,13 @@ pub struct Integrator<'m> {
 /// Error building an integrator.
 #[derive(Debug, thiserror::Error)]
 pub enum IntegratorError {
-    #[error("history of material {material}: {message}")]
+    #[error("history of material {material}: {source}")]
     /// A material's history could not be built.
     History {
         /// Material name.
         material: String,
         /// What failed.
-        message: String,
+        source: HistoryError,
     },
     #[error("the effective stiffness is singular")]
     /// `K_eff` is singular or its inverse is not finite.
@@ -227,9 +227,9 @@ impl<'m> Integrator<'m> {
             let l = low_rank_factor(&hs.stiffness);
             let r = l.ncols();
             let history = MaterialHistory::new(&hs.kernel, dt, r, settings.history(), steps + 1)
-                .map_err(|message| IntegratorError::History {
+                .map_err(|source| IntegratorError::History {
                     material: hs.material.clone(),
-                    message,
+                    source,
                 })?;
             keff -= &hs.stiffness * history.newest_weight();
             let lt: Vec<f64> = l.transpose().iter().copied().collect();

@@ -6,6 +6,7 @@ pub mod integrator;
 pub mod rotor;
 
 pub use crate::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
+pub use history::HistoryError;
 pub use integrator::{
     Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StepObserver, StopReason,
 };
