@@ -16,13 +16,14 @@ use crate::model::Model;
 
 /// `D_t(ω)` written into `out` (n × n); `t = 1` is the hereditary model.
 pub fn dynamic_stiffness_at(model: &Model, t: f64, omega: Complex64, out: &mut DMatrix<Complex64>) {
-    let iw = Complex64::i() * omega;
+    // (iω)·t once: for t = 1 exactly iω, so D(ω) is computed as it always was
+    let iwt = Complex64::i() * omega * t;
     let w2 = omega * omega;
     let n = model.dim();
     for c in 0..n {
         for r in 0..n {
             out[(r, c)] = Complex64::new(model.stiffness[(r, c)], 0.0)
-                - iw * t * model.damping[(r, c)]
+                - iwt * model.damping[(r, c)]
                 - w2 * model.mass[(r, c)];
         }
     }
