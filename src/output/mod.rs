@@ -17,8 +17,8 @@
 //! only once complete, so a failed run never clobbers an existing result.
 //! [`ensure_parent_dir`] creates the output directory (`out/` by default) when missing.
 //!
-//! Submodules: [`csv`] ([`CsvSink`]), [`hdf5`] ([`Hdf5Sink`], the SPEC §6 `simulate`
-//! layout), [`svg`] (line plots with stacked panels).
+//! Submodules: [`csv`] ([`CsvSink`]), `hdf5` (`Hdf5Sink`, the SPEC §6 `simulate` layout;
+//! feature `hdf5`, default), [`svg`] (line plots with stacked panels).
 
 pub mod csv;
 #[cfg(feature = "hdf5")]
