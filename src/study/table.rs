@@ -8,9 +8,10 @@
 //! `merge` can tell a missing shard). Every column is a function of the study and the point
 //! alone, so shards merged are byte-identical to the unsharded file.
 //!
-//! `.h5` tables hold the same columns as HDF5 datasets ([`super::h5`]). While a sweep runs,
-//! rows are appended to `<stem>.incomplete.<ext>` in the order points finish, each flushed; at the end the rows are written sorted by point to the output path
-//! (beside it, then renamed into place) and the incomplete file is removed.
+//! `.h5` tables hold the same columns as HDF5 datasets (`study::h5`, feature `hdf5`). While
+//! a sweep runs, rows are appended to `<stem>.incomplete.<ext>` in the order points finish,
+//! each flushed; at the end the rows are written sorted by point to the output path (beside
+//! it, then renamed into place) and the incomplete file is removed.
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -194,7 +195,7 @@ impl Table {
     }
 }
 
-/// The storage of one column in an HDF5 table ([`super::h5`]).
+/// The storage of one column in an HDF5 table (`study::h5`, feature `hdf5`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
     /// Whole numbers written plainly (`point`, `study_points`).
