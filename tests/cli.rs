@@ -1033,7 +1033,8 @@ fn simulate_hdf5_layout_csv_and_plot() {
 
 fn interrupt_with(signal: &str) {
     let w = Work::new();
-    let out = w.path("long.h5");
+    // the trace is written as <stem>.incomplete.h5 until complete (SPEC §6)
+    let out = w.path("long.incomplete.h5");
     let mut child = Command::new(assert_cmd::cargo::cargo_bin("rheodyn"))
         .current_dir(w.dir.path())
         .args([
@@ -1166,7 +1167,10 @@ fn simulate_numerical_blow_up() {
     w.write("cases/overflow.toml", &blow_up_case("1e305"));
     w.ok(&["check", "cases/overflow.toml"]);
     for (args, file) in [
-        (vec!["simulate", "cases/overflow.toml"], "out/overflow.h5"),
+        (
+            vec!["simulate", "cases/overflow.toml"],
+            "out/overflow.incomplete.h5",
+        ),
         // a sane unbalance at an absurd speed overflows the same way
         (
             vec![
@@ -1177,7 +1181,7 @@ fn simulate_numerical_blow_up() {
                 "-o",
                 "fast.h5",
             ],
-            "fast.h5",
+            "fast.incomplete.h5",
         ),
     ] {
         if args[1] == "cases/sdof_unbalance.toml" {

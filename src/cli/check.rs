@@ -9,14 +9,14 @@ use crate::time::history::FastHistory;
 
 pub fn run(path: &Path) -> Result<i32, Failure> {
     let (case, model) = load(path)?;
-    println!("case: {} ({})", case.title, path.display());
-    println!("coordinates ({}): {}", model.dim(), model.names.join(", "));
+    outln!("case: {} ({})", case.title, path.display());
+    outln!("coordinates ({}): {}", model.dim(), model.names.join(", "));
     let abs_mass: f64 = case
         .absorbers
         .iter()
         .flat_map(|a| a.stages.iter().map(|s| s.mass))
         .sum();
-    println!(
+    outln!(
         "body: mass {} kg, inertia about the centre of mass [{:.6} {:.6} {:.6}; {:.6} {:.6} {:.6}; {:.6} {:.6} {:.6}] kg·m², centre of mass [{}, {}, {}] m",
         case.body.mass,
         case.body.inertia[(0, 0)], case.body.inertia[(0, 1)], case.body.inertia[(0, 2)],
@@ -24,26 +24,26 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
         case.body.inertia[(2, 0)], case.body.inertia[(2, 1)], case.body.inertia[(2, 2)],
         case.body.centre_of_mass.x, case.body.centre_of_mass.y, case.body.centre_of_mass.z
     );
-    println!(
+    outln!(
         "absorber masses: {abs_mass} kg in {} absorbers; total moving mass {} kg",
         case.absorbers.len(),
         case.body.mass + abs_mass
     );
-    println!("materials:");
+    outln!("materials:");
     if case.materials.is_empty() {
-        println!("  (none: all elements elastic)");
+        outln!("  (none: all elements elastic)");
     }
     for m in &case.materials {
         match m.kernel {
-            RelaxationKernel::Elastic => println!("  {}: elastic", m.name),
-            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => println!(
+            RelaxationKernel::Elastic => outln!("  {}: elastic", m.name),
+            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => outln!(
                 "  {}: rzhanitsyn-koltunov A = {a}, alpha = {alpha}, beta = {beta}; ∫R = A·Γ(α)·β^(−α) = {:.6}",
                 m.name,
                 m.kernel.integral()
             ),
         }
     }
-    println!(
+    outln!(
         "elements: {} ({} supports, {} torsion sets, {} absorber stages)",
         model.elements.len(),
         case.supports.len(),
@@ -54,9 +54,15 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
         let mat = a
             .material
             .map_or("elastic".to_string(), |m| case.materials[m].name.clone());
-        println!(
+        outln!(
             "absorber {} at [{}, {}, {}] axis [{:.4}, {:.4}, {:.4}], material {mat}:",
-            a.name, a.at.x, a.at.y, a.at.z, a.axis.x, a.axis.y, a.axis.z
+            a.name,
+            a.at.x,
+            a.at.y,
+            a.at.z,
+            a.axis.x,
+            a.axis.y,
+            a.axis.z
         );
         for (k, s) in a.stages.iter().enumerate() {
             let how = match s.tuning {
@@ -65,7 +71,7 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
                     format!("given; tuned to {:.4} Hz", case.stage_tuned_hz(a, s))
                 }
             };
-            println!(
+            outln!(
                 "  stage {}: mass {} kg, stiffness {:.6e} N/m ({how}), damping {} N·s/m",
                 k + 1,
                 s.mass,
@@ -74,7 +80,7 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
             );
         }
     }
-    println!("loads:");
+    outln!("loads:");
     for f in &case.forces {
         let what = match &f.kind {
             ForceKind::Harmonic {
@@ -91,7 +97,7 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
                 axis.x, axis.y, axis.z
             ),
         };
-        println!(
+        outln!(
             "  {}: {what} at [{}, {}, {}], order {}, phase {}°",
             f.name,
             f.at.x,
@@ -103,18 +109,18 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
     }
     let orders = case.orders();
     if orders.len() > 1 {
-        println!("  orders present: {orders:?}; `response --order K` shows one order and leaves the others out");
+        outln!("  orders present: {orders:?}; `response --order K` shows one order and leaves the others out");
     }
     match case.rotor {
-        Rotor::Constant { speed_hz } => println!("rotor: constant {speed_hz} Hz"),
+        Rotor::Constant { speed_hz } => outln!("rotor: constant {speed_hz} Hz"),
         Rotor::RunUp {
             from_hz,
             to_hz,
             duration_s,
-        } => println!("rotor: run-up {from_hz} → {to_hz} Hz in {duration_s} s, then held"),
+        } => outln!("rotor: run-up {from_hz} → {to_hz} Hz in {duration_s} s, then held"),
     }
-    println!("levels: {}", case.levels.describe());
-    println!(
+    outln!("levels: {}", case.levels.describe());
+    outln!(
         "observed points: {}",
         case.observers
             .iter()
@@ -124,10 +130,12 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
     );
     let (inst, shapes) = model.elastic_modes();
     let (relaxed, _) = model.elastic_modes_with(&model.relaxed_stiffness());
-    println!("elastic natural frequencies (kernels off, F = 0; and fully relaxed, K − Σ ∫R·K_m):");
-    println!(
+    outln!("elastic natural frequencies (kernels off, F = 0; and fully relaxed, K − Σ ∫R·K_m):");
+    outln!(
         "  {:>4} {:>12} {:>12}  dominant",
-        "mode", "f_hz", "relaxed_hz"
+        "mode",
+        "f_hz",
+        "relaxed_hz"
     );
     for (i, f) in inst.iter().enumerate() {
         let col: Vec<f64> = shapes.column(i).iter().copied().collect();
@@ -136,7 +144,7 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
             Coordinate::Body(_) => "body",
             Coordinate::AbsorberMass { .. } => "absorber",
         };
-        println!(
+        outln!(
             "  {:>4} {:>12.4} {:>12.4}  {} ({tag})",
             i + 1,
             f,
@@ -148,14 +156,17 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
         HistoryChoice::Fast => "fast",
         HistoryChoice::Direct => "direct",
     };
-    println!(
+    outln!(
         "time defaults: dt {} s, duration {} s, history {history}, tolerance {:e}, every {}",
-        case.time.dt, case.time.duration, case.time.tolerance, case.time.every
+        case.time.dt,
+        case.time.duration,
+        case.time.tolerance,
+        case.time.every
     );
     let steps = ((case.time.duration / case.time.dt).round() as usize).min(10_000_000_000);
     for h in &model.hereditary {
         match FastHistory::new(&h.kernel, case.time.dt, 1, case.time.tolerance, steps.saturating_add(1)) {
-            Ok(f) => println!(
+            Ok(f) => outln!(
                 "fast history of {}: window {} steps, {} exponentials over {} s, achieved kernel error {:.2e} (tolerance {:e})",
                 h.material,
                 f.window(),
@@ -164,7 +175,7 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
                 f.kernel_error(),
                 case.time.tolerance
             ),
-            Err(e) => println!("fast history of {}: cannot be built: {e}", h.material),
+            Err(e) => outln!("fast history of {}: cannot be built: {e}", h.material),
         }
     }
     Ok(EXIT_OK)

@@ -2,10 +2,14 @@
 //! statuses here: 0 success, 1 `validate` found a disagreement, 2 bad input (nothing written),
 //! 3 a run that started and failed (I/O, numerical blow-up), 130 interrupted.
 
+#[macro_use]
+pub(crate) mod stdout;
 mod check;
+mod claim;
 mod export;
 mod modes;
 mod response;
+mod signals;
 mod simulate;
 mod tune;
 mod validate;
@@ -94,6 +98,11 @@ pub(crate) fn default_output(case: &Case, given: Option<&PathBuf>, ext: &str) ->
 
 /// Run the command line; returns the exit status.
 pub fn main() -> i32 {
+    signals::install();
+    stdout::finish(run_command())
+}
+
+fn run_command() -> i32 {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -116,7 +125,7 @@ pub fn main() -> i32 {
     match result {
         Ok(status) => status,
         Err(f) => {
-            eprintln!("error: {}", f.message);
+            errln!("error: {}", f.message);
             f.status
         }
     }

@@ -19,18 +19,24 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = load(&a.case)?;
     let out = default_output(&case, a.output.as_ref(), "modes.csv");
     check_extension(&out, &["csv"], "-o")?;
+    let _claim = super::claim::claim(&out)?;
     let modes =
         complex_modes(&model, &ModeSettings::default()).map_err(|e| Failure::run(e.to_string()))?;
-    println!(
+    outln!(
         "complex natural frequencies of {} (time factor e^(-iωt); decay = −Im ω):",
         case.title
     );
-    println!(
+    outln!(
         "{:>4} {:>12} {:>14} {:>14} {:>12} {:>10}  dominant",
-        "mode", "f_hz", "decay_1_per_s", "damping_ratio", "elastic_hz", "residual"
+        "mode",
+        "f_hz",
+        "decay_1_per_s",
+        "damping_ratio",
+        "elastic_hz",
+        "residual"
     );
     for (i, m) in modes.iter().enumerate() {
-        println!(
+        outln!(
             "{:>4} {:>12.5} {:>14.6} {:>14.6e} {:>12.5} {:>10.1e}  {}",
             i + 1,
             m.f_hz(),
@@ -53,7 +59,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             model.names[m.dominant]
         );
     }
+    let _tmp = super::claim::temporary(&out);
     output::write_atomic(&out, text.as_bytes()).map_err(|e| Failure::run(e.to_string()))?;
-    println!("-> {}", out.display());
+    outln!("-> {}", out.display());
     Ok(EXIT_OK)
 }

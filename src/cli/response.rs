@@ -76,6 +76,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
+    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
     let q = solve_response(&model, &freqs, a.order);
     let table = ResponseTable::new(&case, &model, &freqs, &q, a.order);
     let channels: Vec<Channel> = table
@@ -94,8 +95,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         AttrValue::Str(if case.levels.peak { "peak" } else { "rms" }.into()),
     ));
     attrs.push(("order".into(), AttrValue::U64(a.order as u64)));
+    let tmp = super::claim::temporary(&out);
     write_table(&out, &channels, &columns, &attrs, &case.text)?;
-    println!(
+    drop(tmp);
+    outln!(
         "response: {} frequencies {}..{} Hz, order {} -> {}",
         freqs.len(),
         freqs[0],
@@ -103,7 +106,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         a.order,
         out.display()
     );
-    println!("levels: {}", case.levels.describe());
+    outln!("levels: {}", case.levels.describe());
     for o in &case.observers {
         for ax in ["x", "y", "z"] {
             let col = table
@@ -115,7 +118,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 .filter(|(_, l)| l.is_finite())
                 .max_by(|x, y| x.1.total_cmp(y.1))
             {
-                println!("  {}.{ax}: max {l:.2} dB at {:.4} Hz", o.name, freqs[i]);
+                outln!("  {}.{ax}: max {l:.2} dB at {:.4} Hz", o.name, freqs[i]);
             }
         }
     }
@@ -182,8 +185,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             x_label: "excitation frequency, Hz".into(),
             panels,
         };
+        let _tmp = super::claim::temporary(p);
         output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
-        println!("plot -> {}", p.display());
+        outln!("plot -> {}", p.display());
     }
     Ok(EXIT_OK)
 }

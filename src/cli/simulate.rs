@@ -6,7 +6,6 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use super::export::check_extension;
@@ -50,8 +49,6 @@ pub struct Args {
     #[arg(long, short = 'q')]
     pub quiet: bool,
 }
-
-static STOP: AtomicBool = AtomicBool::new(false);
 
 /// Min/max envelope of a few channels in a fixed number of time buckets (bounded memory).
 struct Envelope {
@@ -137,13 +134,17 @@ impl StepObserver for CliObserver<'_> {
             ));
         } else if !self.quiet && self.last_line.elapsed() >= Duration::from_secs(5) {
             let eta = (p.steps - p.step) as f64 / rate.max(1e-9);
-            eprintln!(
+            errln!(
                 "simulate: t = {:.3} / {} s, rotor {:.3} Hz, {:.0} steps/s, ETA {:.0} s",
-                p.t, p.duration, p.speed_hz, rate, eta
+                p.t,
+                p.duration,
+                p.speed_hz,
+                rate,
+                eta
             );
             self.last_line = Instant::now();
         }
-        if STOP.load(Ordering::SeqCst) {
+        if super::signals::stop_requested() {
             return Some(StopReason::Interrupted("signal (Ctrl-C or SIGTERM)".into()));
         }
         None
@@ -241,13 +242,20 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         .collect();
     let terms = integ.history_terms();
 
+    // the output paths are claimed (usable, not written by another run) before any work
+    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
     // stop cleanly on Ctrl-C / SIGTERM from here on (before the output exists)
-    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
-    // the run can start: only now is the output created
+    let _cooperation = super::signals::cooperate();
+    // the run can start: only now is the output created, as <stem>.incomplete.<ext> until
+    // it is complete (an earlier file at the path is untouched until then)
+    let writing = crate::output::lock::incomplete_path(&out);
     let mut sink: Box<dyn ChannelSink> = if ext == "h5" {
-        Box::new(Hdf5Sink::create(&out, Some(&case.text)).map_err(|e| Failure::run(e.to_string()))?)
+        Box::new(
+            Hdf5Sink::create(&writing, Some(&case.text))
+                .map_err(|e| Failure::run(e.to_string()))?,
+        )
     } else {
-        Box::new(CsvSink::create_streaming(&out).map_err(|e| Failure::run(e.to_string()))?)
+        Box::new(CsvSink::create_streaming(&writing).map_err(|e| Failure::run(e.to_string()))?)
     };
     let mut attrs = output::standard_attrs();
     attrs.push(("dt_s".into(), AttrValue::F64(ts.dt)));
@@ -330,24 +338,21 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         StopReason::Completed => RunStatus::complete(rows),
         other => RunStatus::stopped(rows, other.describe()),
     };
-    let finish = sink.finish(&status);
+    let mut finish = sink.finish(&status);
+    let rows = sink.rows_stored();
     drop(sink);
-    // a CSV has no place for `complete = false`: an incomplete trace is renamed so that it
-    // cannot be mistaken for a finished one (the HDF5 file carries the flag itself)
-    let out = if ext == "csv" && !status.complete {
-        let stem = out
-            .file_stem()
-            .map_or_else(|| "trace".into(), |s| s.to_string_lossy().into_owned());
-        let renamed = out.with_file_name(format!("{stem}.incomplete.csv"));
-        match std::fs::rename(&out, &renamed) {
-            Ok(()) => renamed,
-            Err(_) => out,
-        }
-    } else {
+    // only a complete trace takes the output path; anything else stays <stem>.incomplete.<ext>
+    let complete = status.complete && finish.is_ok();
+    if complete {
+        finish = crate::output::commit(&writing, &out);
+    }
+    let out = if complete && finish.is_ok() {
         out
+    } else {
+        writing
     };
     let elapsed = started.elapsed().as_secs_f64();
-    println!(
+    outln!(
         "simulate: {} steps (dt {} s, {} history{}), {} rows -> {} in {:.2} s ({:.0} steps/s): {}",
         sol.steps_taken,
         ts.dt,
@@ -371,7 +376,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         out.display(),
         elapsed,
         sol.steps_taken as f64 / elapsed.max(1e-9),
-        sol.stop.describe()
+        match &finish {
+            Ok(()) => sol.stop.describe(),
+            Err(_) => "failed: the trace could not be completed (complete = false)".into(),
+        }
     );
     if let Err(e) = finish {
         return Err(Failure::run(e.to_string()));
@@ -399,18 +407,19 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             x_label: "time, s".into(),
             panels: vec![accel, speed],
         };
+        let _tmp = super::claim::temporary(p);
         output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
-        println!("plot -> {}", p.display());
+        outln!("plot -> {}", p.display());
     }
     Ok(match sol.stop {
         StopReason::Completed => EXIT_OK,
         StopReason::Interrupted(_) => EXIT_INTERRUPTED,
         StopReason::BlowUp { t } => {
-            eprintln!("error: numerical blow-up: the state became non-finite at t = {t} s; the file holds every step before it (complete = false)");
+            errln!("error: numerical blow-up: the state became non-finite at t = {t} s; the file holds every step before it (complete = false)");
             EXIT_RUN_FAILED
         }
         StopReason::RecordFailed(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             EXIT_RUN_FAILED
         }
     })

@@ -80,6 +80,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
+    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
     let r = tune(&case, band, search, a.order, &TuneSettings::default());
     let channels = [
         Channel::new(
@@ -101,14 +102,16 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     ];
     let mut attrs = output::standard_attrs();
     attrs.push(("band".into(), AttrValue::Str(a.band.clone())));
+    let tmp = super::claim::temporary(&out);
     write_table(&out, &channels, &cols, &attrs, &case.text)?;
+    drop(tmp);
     let axis = ["x", "y", "z"][r.optimum.axis];
     let point = case
         .observers
         .get(r.optimum.point)
         .map_or("-", |o| o.name.as_str());
-    println!("levels: {}", case.levels.describe());
-    println!(
+    outln!("levels: {}", case.levels.describe());
+    outln!(
         "curve: {} tunings {}..{} Hz -> {}",
         r.curve.len(),
         search.0,
@@ -116,11 +119,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         out.display()
     );
     // exactly the SPEC §6 line (scripts parse it); the worst point goes on its own line
-    println!(
+    outln!(
         "optimum: {:.4} Hz, max level {:.2} dB over {}:{}",
-        r.optimum_hz, r.optimum.level_db, band.0, band.1
+        r.optimum_hz,
+        r.optimum.level_db,
+        band.0,
+        band.1
     );
-    println!(
+    outln!(
         "  largest level at the optimum: {point}.{axis} at {:.4} Hz",
         r.optimum.f_hz
     );
@@ -140,8 +146,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 }],
             }],
         };
+        let _tmp = super::claim::temporary(p);
         output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
-        println!("plot -> {}", p.display());
+        outln!("plot -> {}", p.display());
     }
     Ok(EXIT_OK)
 }

@@ -114,11 +114,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         );
         b
     });
-    println!(
+    outln!(
         "validate {}: time domain (Newmark + product integration, fast history) against the frequency domain",
         a.case.display()
     );
-    println!(
+    outln!(
         "error = |Q_time - Q_freq| / largest amplitude at the speed (rotations x L); tolerance {}",
         a.tolerance
     );
@@ -160,7 +160,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         b.finish_and_clear();
     }
     let ok = worst <= a.tolerance && all_settled;
-    println!(
+    outln!(
         "{}: largest error {:.3e} {} tolerance {}{}",
         if ok { "agreement" } else { "DISAGREEMENT" },
         worst,
@@ -172,13 +172,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             "; a transient was not confirmed to have died out"
         }
     );
-    println!("max error {worst:.3e}");
+    outln!("max error {worst:.3e}");
     Ok(if ok { EXIT_OK } else { EXIT_DISAGREE })
 }
 
 fn print_report(r: &crate::steady::SpeedReport) {
-    println!();
-    println!(
+    outln!();
+    outln!(
         "speed {} Hz: dt {:.4e} s ({}, {:.0} steps/period, S = {:.3}), fit from {:.2} s over {} periods ({:.3} s), simulated {:.2} s ({} steps)",
         r.speed_hz,
         r.dt,
@@ -192,12 +192,12 @@ fn print_report(r: &crate::steady::SpeedReport) {
         r.steps
     );
     if let (Some(d), Some(fm)) = (r.settle.slowest_decay, r.settle.slowest_hz) {
-        println!(
+        outln!(
             "  slowest excited mode: {fm:.4} Hz, decay {d:.4} 1/s; settle rule: modes {:.2} s, kernel memory {:.2} s",
             r.settle.modal_s, r.settle.memory_s
         );
     }
-    println!(
+    outln!(
         "  residual transient {:.2e} ({}), fit residual {:.2e}, largest amplitude {:.4e} m (L = {} m)",
         r.residual_transient,
         if r.settled { "settled" } else { "NOT settled" },
@@ -205,12 +205,18 @@ fn print_report(r: &crate::steady::SpeedReport) {
         r.reference_amplitude,
         r.length_scale
     );
-    println!(
+    outln!(
         "  {:<16} {:>5} {:>13} {:>13} {:>10} {:>10} {:>10}",
-        "channel", "order", "amp_time", "amp_freq", "ph_time", "ph_freq", "error"
+        "channel",
+        "order",
+        "amp_time",
+        "amp_freq",
+        "ph_time",
+        "ph_freq",
+        "error"
     );
     for c in &r.channels {
-        println!(
+        outln!(
             "  {:<16} {:>5} {:>13.6e} {:>13.6e} {:>10.3} {:>10.3} {:>10.2e}",
             format!("{} [{}]", c.name, c.units),
             c.order,
@@ -222,9 +228,12 @@ fn print_report(r: &crate::steady::SpeedReport) {
         );
     }
     if let Some(w) = r.worst() {
-        println!(
+        outln!(
             "  speed {} Hz: max error {:.3e} ({} order {})",
-            r.speed_hz, r.max_error, w.name, w.order
+            r.speed_hz,
+            r.max_error,
+            w.name,
+            w.order
         );
     }
 }

@@ -32,6 +32,13 @@ pub struct CsvSink {
     columns: usize,
     rows_written: u64,
     line: String,
+    /// Bytes handed to the writer; line ends (offset, rows) still in its buffer; the last line
+    /// end (offset, rows) known to have reached the file. After a failed write a streaming file
+    /// is cut back to that: whole rows only.
+    bytes_written: u64,
+    pending: std::collections::VecDeque<(u64, u64)>,
+    good: (u64, u64),
+    failed: bool,
 }
 
 impl CsvSink {
@@ -62,6 +69,10 @@ impl CsvSink {
             columns: 0,
             rows_written: 0,
             line: String::new(),
+            bytes_written: 0,
+            pending: std::collections::VecDeque::new(),
+            good: (0, 0),
+            failed: false,
         })
     }
 
@@ -83,8 +94,38 @@ impl CsvSink {
     fn write_line(&mut self) -> Result<(), OutputError> {
         let line = std::mem::take(&mut self.line);
         let result = self.writer()?.write_all(line.as_bytes());
+        self.bytes_written += line.len() as u64;
         self.line = line;
-        result.map_err(|e| OutputError::io(&self.path, "write", e))
+        self.failed |= result.is_err();
+        result.map_err(|e| OutputError::io(&self.path, "write", e))?;
+        let rows = self.rows_written + u64::from(self.columns != 0);
+        self.pending.push_back((self.bytes_written, rows));
+        self.advance();
+        Ok(())
+    }
+
+    /// Move the line ends that left the writer's buffer to `good`.
+    fn advance(&mut self) {
+        let buffered = self.out.as_ref().map_or(0, |w| w.buffer().len()) as u64;
+        let passed = self.bytes_written - buffered;
+        while let Some(&(end, rows)) = self.pending.front() {
+            if end > passed {
+                break;
+            }
+            self.good = (end, rows);
+            self.pending.pop_front();
+        }
+    }
+
+    /// After a failed write: drop what is buffered and cut the file back to the last whole row
+    /// that reached it (a full disk leaves no half-written line).
+    fn cut_to_synced(&mut self) {
+        if let Some(w) = self.out.take() {
+            let (file, _unwritten) = w.into_parts();
+            let _ = file.set_len(self.good.0);
+            let _ = file.sync_all();
+            self.rows_written = self.good.1;
+        }
     }
 
     fn close(&mut self) -> Result<(), OutputError> {
@@ -142,6 +183,10 @@ impl ChannelSink for CsvSink {
         self.line.push('\n');
         self.write_line()?;
         self.columns = channels.len();
+        if !self.atomic {
+            // the header is durable before the first row: a cut-back file is still a table
+            self.flush()?;
+        }
         Ok(())
     }
 
@@ -181,11 +226,27 @@ impl ChannelSink for CsvSink {
 
     fn flush(&mut self) -> Result<(), OutputError> {
         let path = self.path.clone();
+        if self.failed {
+            return Err(OutputError::invalid(&path, "an earlier write failed"));
+        }
         let w = self.writer()?;
-        w.flush().map_err(|e| OutputError::io(&path, "flush", e))?;
-        w.get_ref()
-            .sync_data()
-            .map_err(|e| OutputError::io(&path, "sync", e))
+        let result = w
+            .flush()
+            .map_err(|e| OutputError::io(&path, "flush", e))
+            .and_then(|()| {
+                w.get_ref()
+                    .sync_data()
+                    .map_err(|e| OutputError::io(&path, "sync", e))
+            });
+        match result {
+            Ok(()) => self.advance(),
+            Err(_) => self.failed = true,
+        }
+        result
+    }
+
+    fn rows_stored(&self) -> u64 {
+        self.rows_written
     }
 
     /// Close the file. An atomic sink is renamed into place when `status.complete`, and
@@ -196,6 +257,10 @@ impl ChannelSink for CsvSink {
                 &self.path,
                 "CSV output already finished",
             ));
+        }
+        if self.failed && !self.atomic {
+            self.cut_to_synced();
+            return Ok(());
         }
         if let Err(e) = self.close() {
             if self.atomic {
@@ -218,6 +283,9 @@ impl Drop for CsvSink {
     /// Without [`finish`](ChannelSink::finish): a streaming sink flushes what it has, an
     /// atomic one removes its temporary file.
     fn drop(&mut self) {
+        if self.failed && !self.atomic {
+            self.cut_to_synced();
+        }
         if self.out.is_some() {
             let _ = self.close();
             if self.atomic {

@@ -46,13 +46,17 @@ pub struct Hdf5Sink {
     path: PathBuf,
     chunk_rows: usize,
     inner: Option<Inner>,
+    /// Rows in the file once finished.
+    stored: u64,
 }
 
 #[derive(Debug)]
 struct Inner {
     file: File,
-    /// A plain descriptor of the same file, for `fsync`.
+    /// A plain descriptor of the same file, for `fsync` and space reservations.
     sync: Option<std::fs::File>,
+    /// Set when a reservation found the disk full: nothing more is written (module docs).
+    disk_full: Option<String>,
     datasets: Vec<Dataset>,
     names: Vec<String>,
     /// Per channel, rows not yet written to the file.
@@ -111,12 +115,18 @@ impl Inner {
     /// rows go to the same place on the next try.
     fn write_buffers(&mut self, path: &Path) -> Result<(), OutputError> {
         let n = self.buffers.first().map_or(0, Vec::len);
-        if n == 0 {
+        if self.disk_full.is_some() {
+            for buf in &mut self.buffers {
+                buf.clear();
+            }
+        }
+        if n == 0 || self.disk_full.is_some() {
             return Ok(());
         }
         let start = usize::try_from(self.rows_written)
             .map_err(|_| OutputError::invalid(path, "dataset length overflows usize"))?;
         let end = start + n;
+        self.reserve_rows(path, start, end)?;
         for ((ds, buf), name) in self.datasets.iter().zip(&self.buffers).zip(&self.names) {
             ds.resize(end)
                 .map_err(|e| OutputError::hdf5(path, format!("extend dataset /{name}"), e))?;
@@ -132,6 +142,7 @@ impl Inner {
 
     fn flush(&mut self, path: &Path) -> Result<(), OutputError> {
         self.write_buffers(path)?;
+        self.reserve_bytes(path, 0)?;
         self.root_attr(path, "steps_written", &AttrValue::U64(self.rows_written))?;
         self.file
             .flush()
@@ -141,6 +152,65 @@ impl Inner {
                 .map_err(|e| OutputError::io(path, "fsync", e))?;
         }
         Ok(())
+    }
+
+    /// Reserve the space rows `start..end` can take in every dataset (the whole chunks they
+    /// touch, uncompressed, plus 1/64 and the chunk index), see [`super::reserve`].
+    fn reserve_rows(&mut self, path: &Path, start: usize, end: usize) -> Result<(), OutputError> {
+        let chunk = self
+            .datasets
+            .first()
+            .and_then(|d| d.chunk())
+            .and_then(|c| c.first().copied())
+            .unwrap_or(1)
+            .max(1);
+        let rows = (end - start / chunk * chunk) as u64;
+        let bytes = rows * 8 * self.datasets.len() as u64;
+        self.reserve_bytes(path, bytes + bytes / 64 + 512 * self.datasets.len() as u64)
+    }
+
+    /// Reserve `bytes` plus the closing margin past the end of the file. The first full-disk
+    /// failure is returned and stops all further writing: buffered rows are dropped and later
+    /// calls succeed without writing, so that the file can still be closed (module docs).
+    fn reserve_bytes(&mut self, path: &Path, bytes: u64) -> Result<(), OutputError> {
+        use super::reserve::{is_disk_full, reserve, CLOSING_MARGIN};
+        let (Some(f), None) = (&self.sync, &self.disk_full) else {
+            return Ok(());
+        };
+        let len = bytes + CLOSING_MARGIN;
+        match reserve(f, len) {
+            Ok(_) => Ok(()),
+            Err(e) => {
+                let full = is_disk_full(&e);
+                let err = OutputError::io(
+                    path,
+                    format!("reserve {len} bytes of disk space for the next rows"),
+                    e,
+                );
+                if full {
+                    self.disk_full = Some(format!(
+                        "disk full: {err}; the file holds the {} rows written before",
+                        self.rows_written
+                    ));
+                    for buf in &mut self.buffers {
+                        buf.clear();
+                    }
+                }
+                Err(err)
+            }
+        }
+    }
+
+    /// The status to record: incomplete with the disk-full reason once the disk was full;
+    /// `steps_written` is always the rows actually in the datasets.
+    fn final_status(&self, status: &RunStatus) -> RunStatus {
+        match &self.disk_full {
+            Some(why) => RunStatus::stopped(self.rows_written, why.clone()),
+            None => RunStatus {
+                steps_written: self.rows_written,
+                ..status.clone()
+            },
+        }
     }
 
     fn has_root_attr(&self, name: &str) -> bool {
@@ -157,13 +227,14 @@ impl Hdf5Sink {
     pub fn create(path: &Path, input_case_toml: Option<&str>) -> Result<Self, OutputError> {
         ensure_parent_dir(path)?;
         let file = File::with_options()
-            .with_fapl(|fapl| fapl.file_locking(false))
+            .with_fapl(|fapl| fapl.file_locking(false).chunk_cache(0, 0, 1.0))
             .create(path)
             .map_err(|e| OutputError::hdf5(path, "create file", e))?;
-        let sync = std::fs::File::open(path).ok();
+        let sync = std::fs::OpenOptions::new().write(true).open(path).ok();
         let inner = Inner {
             file,
             sync,
+            disk_full: None,
             datasets: Vec::new(),
             names: Vec::new(),
             buffers: Vec::new(),
@@ -199,6 +270,7 @@ impl Hdf5Sink {
             path: path.to_owned(),
             chunk_rows: DEFAULT_CHUNK_ROWS,
             inner: Some(inner),
+            stored: 0,
         })
     }
 
@@ -245,6 +317,7 @@ impl ChannelSink for Hdf5Sink {
             return Err(OutputError::invalid(&path, "start called twice"));
         }
         validate_channels(&path, channels)?;
+        inner.reserve_bytes(&path, 4096 * channels.len() as u64)?;
         for ch in channels {
             let name = ch.path.trim_matches('/').to_owned();
             let ds = inner
@@ -316,12 +389,18 @@ impl ChannelSink for Hdf5Sink {
         self.inner()?.flush(&path)
     }
 
+    fn rows_stored(&self) -> u64 {
+        self.inner.as_ref().map_or(self.stored, |i| i.rows_written)
+    }
+
     fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError> {
         let path = self.path.clone();
         self.inner()?.write_buffers(&path)?;
         let Some(inner) = self.inner.take() else {
             return Err(OutputError::invalid(&path, "HDF5 output already finished"));
         };
+        let status = inner.final_status(status);
+        self.stored = status.steps_written;
         if let Some(reason) = &status.stop_reason {
             inner.root_attr(&path, "stop_reason", &AttrValue::Str(reason.clone()))?;
         }
@@ -366,7 +445,9 @@ impl Drop for Hdf5Sink {
             );
         }
         if let Err(e) = inner.flush(&path) {
-            eprintln!("warning: {e}");
+            use std::io::Write;
+            // never panics (a closed or full stderr is not a reason to abort in a drop)
+            let _ = writeln!(std::io::stderr(), "warning: {e}");
         }
     }
 }

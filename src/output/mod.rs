@@ -22,6 +22,8 @@
 
 pub mod csv;
 pub mod hdf5;
+pub mod lock;
+pub mod reserve;
 pub mod svg;
 
 use std::path::{Path, PathBuf};
@@ -29,6 +31,7 @@ use std::time::{SystemTime, UNIX_EPOCH};
 
 pub use self::csv::CsvSink;
 pub use self::hdf5::Hdf5Sink;
+pub use self::lock::{OutputLock, OutputLockError};
 pub use self::svg::{write_svg, Panel, Plot, Series};
 
 /// Version of the on-disk layout written by the exporters (root attribute `format_version`).
@@ -145,6 +148,8 @@ pub trait ChannelSink {
     fn flush(&mut self) -> Result<(), OutputError>;
     /// Write final attributes (`complete`, `stop_reason` when given, `steps_written`) and close.
     fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError>;
+    /// Rows that are in the file (after a failure: the rows kept, not those appended).
+    fn rows_stored(&self) -> u64;
 }
 
 /// Failure of an exporter: the file concerned and what failed.

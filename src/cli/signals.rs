@@ -1,0 +1,90 @@
+//! SIGINT and SIGTERM for every command (SPEC §6: exit 130 when interrupted, cleaning up).
+//!
+//! [`install`] is called once at start-up. A signal then does one of two things:
+//!
+//! * while a command [`cooperate`]s (`simulate` during its run), it only raises the flag read
+//!   by [`stop_requested`]: the command stops at its next step, closes its partial result with
+//!   `complete = false` and `stop_reason`, and exits 130 itself; a second signal ends the
+//!   process at once;
+//! * otherwise (the frequency-domain commands, `validate`, `check`, `simulate` before and after
+//!   its run) the process ends at once with status 130 after removing every file registered
+//!   with [`remove_on_interrupt`] (temporary files of write-and-rename outputs, output locks):
+//!   an interrupted command leaves no temporary file behind and never touches the file at its
+//!   output path.
+//!
+//! The process ends with `_exit` from the signal thread (ctrlc runs the handler in a thread of
+//! its own, not in signal context), so no library clean-up code (HDF5's `atexit`) races the
+//! main thread.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Mutex;
+
+static STOP: AtomicBool = AtomicBool::new(false);
+static COOPERATING: AtomicBool = AtomicBool::new(false);
+static CLEANUP: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+/// Route SIGINT and SIGTERM to this module (once, at start-up).
+pub fn install() {
+    let _ = ctrlc::set_handler(on_signal);
+}
+
+fn on_signal() {
+    let again = STOP.swap(true, Ordering::SeqCst);
+    if COOPERATING.load(Ordering::SeqCst) && !again {
+        return;
+    }
+    // hold the registry until the end: nothing can be registered (created) after the sweep
+    let files = CLEANUP.lock().unwrap_or_else(|p| p.into_inner());
+    for f in files.iter() {
+        let _ = std::fs::remove_file(f);
+    }
+    super::stdout::flush();
+    errln!("interrupted (SIGINT or SIGTERM): stopped, nothing at the output path was changed");
+    // SAFETY: `_exit` ends the process immediately; it takes no pointers.
+    unsafe { libc::_exit(super::EXIT_INTERRUPTED) }
+}
+
+/// Has SIGINT or SIGTERM arrived?
+pub fn stop_requested() -> bool {
+    STOP.load(Ordering::SeqCst)
+}
+
+/// While the returned guard lives, a first signal only raises [`stop_requested`].
+pub fn cooperate() -> Cooperation {
+    COOPERATING.store(true, Ordering::SeqCst);
+    Cooperation(())
+}
+
+/// See [`cooperate`].
+#[must_use]
+pub struct Cooperation(());
+
+impl Drop for Cooperation {
+    fn drop(&mut self) {
+        // a signal that came in the meantime is not lost: `stop_requested` stays true
+        COOPERATING.store(false, Ordering::SeqCst);
+    }
+}
+
+/// Remove `path` if the process is ended by a signal while the guard lives.
+pub fn remove_on_interrupt(path: &Path) -> Registered {
+    CLEANUP
+        .lock()
+        .unwrap_or_else(|p| p.into_inner())
+        .push(path.to_owned());
+    Registered(path.to_owned())
+}
+
+/// See [`remove_on_interrupt`]; dropping it unregisters the path (the file stays).
+#[must_use]
+pub struct Registered(PathBuf);
+
+impl Drop for Registered {
+    fn drop(&mut self) {
+        let mut v = CLEANUP.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some(i) = v.iter().rposition(|p| *p == self.0) {
+            v.remove(i);
+        }
+    }
+}

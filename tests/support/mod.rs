@@ -1,0 +1,210 @@
+//! Shared by the output-safety tests (`tests/output_safety.rs`, `tests/disk_full.rs`): a
+//! working directory with the shipped cases, running `rheodyn` as a real child process, and
+//! small HDF5 readers. Each test binary uses a part of it.
+#![allow(dead_code)]
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+pub const EXIT_BAD_INPUT: i32 = 2;
+pub const EXIT_RUN_FAILED: i32 = 3;
+pub const EXIT_INTERRUPTED: i32 = 130;
+
+/// The `rheodyn` binary under test.
+pub fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_rheodyn"))
+}
+
+/// A working directory (`dir`) with `cases/*.toml` copied in.
+pub struct Work {
+    pub dir: PathBuf,
+    _tmp: Option<tempfile::TempDir>,
+}
+
+impl Work {
+    /// In a fresh temporary directory.
+    pub fn new() -> Work {
+        let tmp = tempfile::tempdir().expect("tempdir");
+        let dir = tmp.path().to_owned();
+        let w = Work {
+            dir,
+            _tmp: Some(tmp),
+        };
+        w.copy_cases();
+        w
+    }
+
+    /// In `dir` (which must exist; left in place).
+    pub fn at(dir: &Path) -> Work {
+        let w = Work {
+            dir: dir.to_owned(),
+            _tmp: None,
+        };
+        w.copy_cases();
+        w
+    }
+
+    fn copy_cases(&self) {
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
+        fs::create_dir_all(self.dir.join("cases")).expect("mkdir cases");
+        for e in fs::read_dir(&src).expect("cases") {
+            let p = e.expect("entry").path();
+            if p.extension().is_some_and(|x| x == "toml") {
+                fs::copy(
+                    &p,
+                    self.dir.join("cases").join(p.file_name().expect("name")),
+                )
+                .expect("copy case");
+            }
+        }
+    }
+
+    pub fn path(&self, rel: &str) -> PathBuf {
+        self.dir.join(rel)
+    }
+
+    pub fn write(&self, rel: &str, text: &str) {
+        let p = self.path(rel);
+        if let Some(d) = p.parent() {
+            fs::create_dir_all(d).expect("mkdir");
+        }
+        fs::write(p, text).expect("write");
+    }
+
+    pub fn command(&self, args: &[&str]) -> Command {
+        let mut c = Command::new(bin());
+        c.current_dir(&self.dir).args(args).stdin(Stdio::null());
+        c
+    }
+
+    /// Run to the end; the output whatever the status.
+    pub fn run(&self, args: &[&str]) -> Output {
+        self.command(args).output().expect("run rheodyn")
+    }
+
+    /// Run, expecting `status`; (stdout, stderr). Never a panic.
+    pub fn expect(&self, args: &[&str], status: i32) -> (String, String) {
+        let out = self.run(args);
+        let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert_eq!(
+            out.status.code(),
+            Some(status),
+            "rheodyn {args:?}\nstdout:\n{stdout}\nstderr:\n{stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
+        (stdout, stderr)
+    }
+
+    /// Start in the background with stdout and stderr piped.
+    pub fn spawn(&self, args: &[&str]) -> Child {
+        self.command(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn rheodyn")
+    }
+
+    /// Every file name in directory `rel`, hidden ones included, sorted.
+    pub fn listing(&self, rel: &str) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(self.path(rel))
+            .map(|rd| {
+                rd.map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        v.sort();
+        v
+    }
+}
+
+/// Wait until `cond()` holds (polling), failing if `child` ends first or after `limit`.
+pub fn wait_for(child: &mut Child, what: &str, limit: Duration, mut cond: impl FnMut() -> bool) {
+    let t0 = Instant::now();
+    while !cond() {
+        if let Some(st) = child.try_wait().expect("try_wait") {
+            let out = child.stdout.take().map(std::io::read_to_string);
+            let err = child.stderr.take().map(std::io::read_to_string);
+            panic!("rheodyn ended ({st:?}) before {what}\nstdout: {out:?}\nstderr: {err:?}");
+        }
+        assert!(t0.elapsed() < limit, "timed out waiting for {what}");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Send `signal` ("INT", "TERM") to the child.
+pub fn signal(child: &Child, signal: &str) {
+    let st = Command::new("kill")
+        .arg(format!("-{signal}"))
+        .arg(child.id().to_string())
+        .status()
+        .expect("kill");
+    assert!(st.success(), "kill -{signal}");
+}
+
+/// Wait for the child to end (at most `limit`); its output.
+pub fn finish(mut child: Child, limit: Duration) -> Output {
+    let t0 = Instant::now();
+    while child.try_wait().expect("try_wait").is_none() {
+        if t0.elapsed() > limit {
+            let _ = child.kill();
+            panic!("rheodyn did not end within {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    child.wait_with_output().expect("output")
+}
+
+/// A case of the paper machine with `n` extra small absorbers: heavy work for every command
+/// (about 6 + 4 + n coordinates).
+pub fn heavy_case(n: usize) -> String {
+    let mut text =
+        fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml"))
+            .expect("paper case");
+    for i in 0..n {
+        text += &format!(
+            "\n[[absorber]]\nname = \"X{i}\"\nat = [{:.3}, {:.3}, 0.35]\naxis = \"x\"\nmass = [0.1]\ntuned_hz = [{:.3}]\nmaterial = \"absorber\"\n",
+            -0.25 + 0.5 * (i % 7) as f64 / 6.0,
+            0.2 - 0.4 * (i % 5) as f64 / 4.0,
+            40.0 + i as f64 * 0.05
+        );
+    }
+    text
+}
+
+pub fn open_h5(p: &Path) -> hdf5::File {
+    hdf5::File::open(p).unwrap_or_else(|e| panic!("open {}: {e}", p.display()))
+}
+
+pub fn bool_attr(loc: &hdf5::Location, name: &str) -> bool {
+    loc.attr(name)
+        .and_then(|a| a.read_scalar::<bool>())
+        .unwrap_or_else(|e| panic!("attribute {name}: {e}"))
+}
+
+pub fn u64_attr(loc: &hdf5::Location, name: &str) -> u64 {
+    loc.attr(name)
+        .and_then(|a| a.read_scalar::<u64>())
+        .unwrap_or_else(|e| panic!("attribute {name}: {e}"))
+}
+
+pub fn str_attr(loc: &hdf5::Location, name: &str) -> String {
+    let a = loc
+        .attr(name)
+        .unwrap_or_else(|e| panic!("attribute {name}: {e}"));
+    if let Ok(s) = a.read_scalar::<hdf5::types::VarLenAscii>() {
+        return s.as_str().to_owned();
+    }
+    a.read_scalar::<hdf5::types::VarLenUnicode>()
+        .unwrap_or_else(|e| panic!("attribute {name}: {e}"))
+        .as_str()
+        .to_owned()
+}
+
+pub fn dataset(f: &hdf5::File, name: &str) -> Vec<f64> {
+    f.dataset(name)
+        .and_then(|d| d.read_raw::<f64>())
+        .unwrap_or_else(|e| panic!("dataset {name}: {e}"))
+}
