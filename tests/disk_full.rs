@@ -1,0 +1,236 @@
+//! A full disk, on a real small file system (issue 10, items 2 and 3; SPEC §6 "that includes
+//! a full disk"). Each test mounts its own tmpfs and therefore needs root; they are ignored by
+//! a plain `cargo test` and run by `.ci/run` (as root) with
+//!
+//!     RHEODYN_PYTHON=<python with h5py> cargo test --release --test disk_full -- --ignored
+//!
+//! They fail loudly — never skip — when the tmpfs cannot be mounted or no h5py is given.
+//!
+//! Before: on a 2 MB tmpfs `simulate` printed `completed`, exited 3 and left an HDF5 file that
+//! would not open ("addr overflow"), losing every row; the trace had truncated the earlier
+//! file at the path. Now: exit 3, a message naming the path and the OS error, nothing printed
+//! as completed, `<stem>.incomplete.h5` that HDF5 and h5py open with every row written before
+//! the failure, `complete = false` and `stop_reason`; the earlier file is untouched.
+
+mod support;
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use support::*;
+
+/// A tmpfs of `size` mounted on a fresh directory, unmounted on drop.
+struct SmallDisk {
+    dir: PathBuf,
+    _parent: tempfile::TempDir,
+}
+
+impl SmallDisk {
+    fn mount(size: &str) -> SmallDisk {
+        let parent = tempfile::tempdir().expect("tempdir");
+        let dir = parent.path().join("disk");
+        fs::create_dir(&dir).expect("mkdir");
+        let out = Command::new("mount")
+            .args(["-t", "tmpfs", "-o", &format!("size={size}"), "tmpfs"])
+            .arg(&dir)
+            .output()
+            .expect("run mount");
+        assert!(
+            out.status.success(),
+            "cannot mount a {size} tmpfs on {} (these tests need root; .ci/run runs them as root): {}",
+            dir.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        SmallDisk {
+            dir,
+            _parent: parent,
+        }
+    }
+}
+
+impl Drop for SmallDisk {
+    fn drop(&mut self) {
+        let _ = Command::new("umount").arg(&self.dir).status();
+    }
+}
+
+/// Python with h5py, from `RHEODYN_PYTHON` (required: the check must not be skipped).
+fn python() -> String {
+    std::env::var("RHEODYN_PYTHON").unwrap_or_else(|_| {
+        panic!("set RHEODYN_PYTHON to a python with h5py and numpy (.ci/run makes one)")
+    })
+}
+
+/// `tests/h5py_check.py` on `file` (incomplete allowed) and h5py's own view of the status.
+fn h5py_check(file: &Path) {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/h5py_check.py");
+    let out = Command::new(python())
+        .arg(&script)
+        .arg(file)
+        .output()
+        .expect("run python");
+    assert!(
+        out.status.success(),
+        "h5py check of {}:\n{}{}",
+        file.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let probe = "import sys, h5py\nf = h5py.File(sys.argv[1], 'r')\nassert not f.attrs['complete']\nassert 'disk full' in str(f.attrs['stop_reason'])\nn = int(f.attrs['steps_written'])\nassert n > 0 and f['time'].shape == (n,)\nprint(n)\n";
+    let out = Command::new(python())
+        .args(["-c", probe])
+        .arg(file)
+        .output()
+        .expect("run python");
+    assert!(
+        out.status.success(),
+        "h5py probe: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// The checks common to every full-disk trace: exit 3 with the path and the OS error, nothing
+/// printed as completed, the earlier file untouched, the partial file readable with every row
+/// real (time = i·dt·every, no unwritten NaN rows). Returns the rows kept.
+fn check_full_disk_trace(w: &Work, disk: &str, args: &[&str], dt_every: f64) -> u64 {
+    let earlier = "an earlier trace that must survive\n";
+    w.write(&format!("{disk}/t.h5"), earlier);
+    let (stdout, e) = w.expect(args, EXIT_RUN_FAILED);
+    assert!(
+        e.contains(&format!("{disk}/t.incomplete.h5")) && e.contains("No space left on device"),
+        "names the path and the OS error:\n{e}"
+    );
+    assert!(!stdout.contains("completed"), "nothing says completed:\n{stdout}");
+    assert_eq!(
+        fs::read_to_string(w.path(&format!("{disk}/t.h5"))).expect("earlier"),
+        earlier
+    );
+    let file = w.path(&format!("{disk}/t.incomplete.h5"));
+    let f = open_h5(&file);
+    assert!(!bool_attr(&f, "complete"));
+    let why = str_attr(&f, "stop_reason");
+    assert!(why.contains("disk full") && why.contains("No space left"), "{why}");
+    let n = u64_attr(&f, "steps_written");
+    assert!(n > 0, "rows written before the disk filled are kept");
+    let t = dataset(&f, "time");
+    assert_eq!(t.len() as u64, n);
+    for (i, ti) in t.iter().enumerate() {
+        assert!(
+            (ti - i as f64 * dt_every).abs() <= 1e-9 * (1.0 + ti.abs()),
+            "row {i}: t = {ti}"
+        );
+    }
+    for p in [
+        "body/displacement/x",
+        "body/acceleration/x",
+        "observe/paw1/acceleration/x",
+    ] {
+        let d = dataset(&f, p);
+        assert_eq!(d.len() as u64, n, "{p}");
+        assert!(d.iter().all(|v| v.is_finite()), "{p}: no unwritten rows");
+    }
+    drop(f);
+    h5py_check(&file);
+    assert!(
+        stdout.contains(&format!("{n} rows")),
+        "the summary states the rows in the file:\n{stdout}"
+    );
+    n
+}
+
+#[test]
+#[ignore = "needs root: mounts a 2 MB tmpfs (run by .ci/run)"]
+fn simulate_on_a_full_2mb_disk_keeps_a_readable_incomplete_trace() {
+    let disk = SmallDisk::mount("2m");
+    let w = Work::new();
+    std::os::unix::fs::symlink(&disk.dir, w.path("disk")).expect("symlink");
+    let n = check_full_disk_trace(
+        &w,
+        "disk",
+        &[
+            "simulate",
+            "cases/paper_machine.toml",
+            "--duration",
+            "30",
+            "-o",
+            "disk/t.h5",
+            "--quiet",
+        ],
+        1e-3,
+    );
+    assert!(n >= 4096, "at least one block of rows: {n}");
+    assert_eq!(w.listing("disk"), ["t.h5", "t.incomplete.h5"], "no lock or temporary");
+}
+
+#[test]
+#[ignore = "needs root: mounts a 40 MB tmpfs (run by .ci/run)"]
+fn a_long_simulate_on_a_full_40mb_disk_keeps_every_row_flushed() {
+    let disk = SmallDisk::mount("40m");
+    let w = Work::new();
+    std::os::unix::fs::symlink(&disk.dir, w.path("disk")).expect("symlink");
+    // a long run (3000 s) that fills 40 MB after several periodic flushes
+    let n = check_full_disk_trace(
+        &w,
+        "disk",
+        &[
+            "simulate",
+            "cases/paper_machine.toml",
+            "--duration",
+            "3000",
+            "-o",
+            "disk/t.h5",
+            "--quiet",
+        ],
+        1e-3,
+    );
+    assert!(n >= 40 * 4096, "tens of blocks kept: {n}");
+}
+
+#[test]
+#[ignore = "needs root: mounts a 2 MB tmpfs (run by .ci/run)"]
+fn a_csv_trace_on_a_full_disk_keeps_whole_rows() {
+    let disk = SmallDisk::mount("2m");
+    let w = Work::new();
+    std::os::unix::fs::symlink(&disk.dir, w.path("disk")).expect("symlink");
+    w.write("disk/t.csv", "earlier\n");
+    let (stdout, e) = w.expect(
+        &[
+            "simulate",
+            "cases/paper_machine.toml",
+            "--duration",
+            "30",
+            "--every",
+            "1",
+            "-o",
+            "disk/t.csv",
+            "--quiet",
+        ],
+        EXIT_RUN_FAILED,
+    );
+    assert!(
+        e.contains("disk/t.incomplete.csv") && e.contains("No space left on device"),
+        "{e}"
+    );
+    assert!(!stdout.contains("completed"), "{stdout}");
+    assert_eq!(
+        fs::read_to_string(w.path("disk/t.csv")).expect("earlier"),
+        "earlier\n"
+    );
+    let text = fs::read_to_string(w.path("disk/t.incomplete.csv")).expect("partial csv");
+    assert!(text.ends_with('\n'), "no half-written last line");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("header").split(',').collect();
+    assert_eq!(header[0], "time");
+    let mut rows = 0usize;
+    for (i, l) in lines.enumerate() {
+        let fields: Vec<&str> = l.split(',').collect();
+        assert_eq!(fields.len(), header.len(), "row {i}: {l}");
+        let t: f64 = fields[0].parse().expect("time");
+        assert!((t - i as f64 * 1e-4).abs() < 1e-9, "row {i}: t = {t}");
+        assert!(fields.iter().all(|x| x.parse::<f64>().is_ok_and(f64::is_finite)));
+        rows += 1;
+    }
+    assert!(rows > 1000, "rows written before the disk filled are kept: {rows}");
+    assert!(stdout.contains(&format!("{rows} rows")), "{stdout}");
+}
