@@ -25,7 +25,6 @@ const CASES: [&str; 4] = [
 ];
 
 const EXIT_BAD_INPUT: i32 = 2;
-const EXIT_RUN_FAILED: i32 = 3;
 const EXIT_INTERRUPTED: i32 = 130;
 
 /// A temporary working directory with `cases/*.toml` copied in.
@@ -1162,45 +1161,29 @@ every = 1
 
 #[test]
 fn simulate_numerical_blow_up() {
+    // Issue 10 (items 7, 8): the two inputs that used to blow up at the first step (exit 3)
+    // are now refused before the run (exit 2), naming the key or the step limit; a blow-up
+    // of a model built past the loader is tested in tests/guards.rs.
     let w = Work::new();
-    // finite on its own (the loader accepts it), U·Ω² = 1e305·(2π·50)² overflows to inf
+    // finite on its own, U·Ω² = 1e305·(2π·50)² overflows: outside the range of unbalances
     w.write("cases/overflow.toml", &blow_up_case("1e305"));
-    w.ok(&["check", "cases/overflow.toml"]);
-    for (args, file) in [
-        (
-            vec!["simulate", "cases/overflow.toml"],
-            "out/overflow.incomplete.h5",
-        ),
-        // a sane unbalance at an absurd speed overflows the same way
-        (
-            vec![
-                "simulate",
-                "cases/sdof_unbalance.toml",
-                "--speed",
-                "1e200",
-                "-o",
-                "fast.h5",
-            ],
-            "fast.incomplete.h5",
-        ),
-    ] {
-        if args[1] == "cases/sdof_unbalance.toml" {
-            w.write("cases/sdof_unbalance.toml", &blow_up_case("0.01"));
-        }
-        let e = w.fails(&args, EXIT_RUN_FAILED);
-        assert!(e.contains("blow-up"), "{e}");
-        assert!(
-            e.contains("t = 0.0005 s"),
-            "the message names the time:\n{e}"
-        );
-        let f = open_h5(&w.path(file));
-        assert!(!bool_attr(&f, "complete"));
-        let why = str_attr(&f, "stop_reason");
-        assert!(why.contains("blow-up") && why.contains("0.0005"), "{why}");
-        let n = u64_attr(&f, "steps_written");
-        assert!(n >= 1);
-        assert_eq!(dataset(&f, "time").len() as u64, n);
-    }
+    let e = w.fails(&["simulate", "cases/overflow.toml"], EXIT_BAD_INPUT);
+    assert!(e.contains("`force[1].mass_radius`"), "{e}");
+    // a sane unbalance at an absurd speed: far above the Nyquist frequency of the step
+    w.write("cases/sdof_unbalance.toml", &blow_up_case("0.01"));
+    let e = w.fails(
+        &[
+            "simulate",
+            "cases/sdof_unbalance.toml",
+            "--speed",
+            "1e200",
+            "-o",
+            "fast.h5",
+        ],
+        EXIT_BAD_INPUT,
+    );
+    assert!(e.contains("Nyquist"), "{e}");
+    assert!(!w.path("fast.h5").exists() && !w.path("fast.incomplete.h5").exists());
     // the same case runs fine at a sane speed
     w.ok(&[
         "simulate",

@@ -101,7 +101,10 @@ fn check_full_disk_trace(w: &Work, disk: &str, args: &[&str], dt_every: f64) -> 
         e.contains(&format!("{disk}/t.incomplete.h5")) && e.contains("No space left on device"),
         "names the path and the OS error:\n{e}"
     );
-    assert!(!stdout.contains("completed"), "nothing says completed:\n{stdout}");
+    assert!(
+        !stdout.contains("completed"),
+        "nothing says completed:\n{stdout}"
+    );
     assert_eq!(
         fs::read_to_string(w.path(&format!("{disk}/t.h5"))).expect("earlier"),
         earlier
@@ -110,7 +113,10 @@ fn check_full_disk_trace(w: &Work, disk: &str, args: &[&str], dt_every: f64) -> 
     let f = open_h5(&file);
     assert!(!bool_attr(&f, "complete"));
     let why = str_attr(&f, "stop_reason");
-    assert!(why.contains("disk full") && why.contains("No space left"), "{why}");
+    assert!(
+        why.contains("disk full") && why.contains("No space left"),
+        "{why}"
+    );
     let n = u64_attr(&f, "steps_written");
     assert!(n > 0, "rows written before the disk filled are kept");
     let t = dataset(&f, "time");
@@ -160,7 +166,11 @@ fn simulate_on_a_full_2mb_disk_keeps_a_readable_incomplete_trace() {
         1e-3,
     );
     assert!(n >= 4096, "at least one block of rows: {n}");
-    assert_eq!(w.listing("disk"), ["t.h5", "t.incomplete.h5"], "no lock or temporary");
+    assert_eq!(
+        w.listing("disk"),
+        ["t.h5", "t.incomplete.h5"],
+        "no lock or temporary"
+    );
 }
 
 #[test]
@@ -228,9 +238,14 @@ fn a_csv_trace_on_a_full_disk_keeps_whole_rows() {
         assert_eq!(fields.len(), header.len(), "row {i}: {l}");
         let t: f64 = fields[0].parse().expect("time");
         assert!((t - i as f64 * 1e-4).abs() < 1e-9, "row {i}: t = {t}");
-        assert!(fields.iter().all(|x| x.parse::<f64>().is_ok_and(f64::is_finite)));
+        assert!(fields
+            .iter()
+            .all(|x| x.parse::<f64>().is_ok_and(f64::is_finite)));
         rows += 1;
     }
-    assert!(rows > 1000, "rows written before the disk filled are kept: {rows}");
+    assert!(
+        rows > 1000,
+        "rows written before the disk filled are kept: {rows}"
+    );
     assert!(stdout.contains(&format!("{rows} rows")), "{stdout}");
 }

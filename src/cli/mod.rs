@@ -7,6 +7,7 @@ pub(crate) mod stdout;
 mod check;
 mod claim;
 mod export;
+mod guards;
 mod modes;
 mod response;
 mod signals;

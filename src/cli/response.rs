@@ -13,16 +13,16 @@ pub struct Args {
     /// The case file.
     pub case: PathBuf,
     /// Lowest excitation frequency, Hz (default: the case's [response] from_hz).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub from: Option<f64>,
     /// Highest excitation frequency, Hz.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub to: Option<f64>,
     /// Number of grid points (from..to inclusive).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub points: Option<usize>,
     /// Load order to respond to (loads of other orders are left out).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub order: u32,
     /// Output file: .csv or .h5 (default out/<case-stem>.csv).
     #[arg(short = 'o', long = "output")]

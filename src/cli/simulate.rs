@@ -22,22 +22,22 @@ use crate::time::{
 pub struct Args {
     pub case: PathBuf,
     /// Time step, s (default: the case's [time] dt).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Simulated duration, s.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub duration: Option<f64>,
     /// History evaluation: fast (sum of exponentials) or direct (full sum).
     #[arg(long, value_parser = ["fast", "direct"])]
     pub history: Option<String>,
     /// Relative kernel tolerance of the fast history.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub tolerance: Option<f64>,
     /// Write every N-th step.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub every: Option<usize>,
     /// Run at this constant rotor speed (Hz) instead of the case's programme.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub speed: Option<f64>,
     /// Output: .h5 (default out/<case-stem>.h5) or .csv (short runs).
     #[arg(short = 'o', long = "output")]
@@ -196,6 +196,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             ts.tolerance
         )));
     }
+    super::guards::whole_steps(ts.duration, ts.dt)?;
     let steps = (ts.duration / ts.dt).round();
     if steps > 1e10 {
         return Err(Failure::bad_input(format!(
@@ -216,6 +217,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         Some(s) => Rotor::Constant { speed_hz: s },
         None => case.rotor,
     };
+    let step = super::guards::step(&a.case, &model, &rotor, &case.orders(), ts.dt)?;
     let out = default_output(&case, a.output.as_ref(), "h5");
     let ext = check_extension(&out, &["h5", "csv"], "-o")?;
     if let Some(p) = &a.plot {
@@ -273,6 +275,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     ));
     attrs.push(("tolerance".into(), AttrValue::F64(ts.tolerance)));
     attrs.push(("steps_written".into(), AttrValue::U64(0)));
+    attrs.extend(super::guards::step_attrs(&step));
     attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
     attrs.push((
         "kernel_error".into(),

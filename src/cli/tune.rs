@@ -11,14 +11,14 @@ use crate::output::{self, AttrValue, Channel, Panel, Plot, Series};
 pub struct Args {
     pub case: PathBuf,
     /// Rotor speed band LO:HI (Hz) over which the largest level is minimised.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub band: String,
     /// Range LO:HI (Hz) of the reference tuning (first absorber, first stage) to search
     /// (default: the current reference tuning × [0.9·LO, 1.1·HI] / band centre).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub search: Option<String>,
     /// Load order (default 1).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub order: u32,
     /// Output CSV of the curve (default out/<case-stem>.tune.csv).
     #[arg(short = 'o', long = "output")]

@@ -23,16 +23,16 @@ pub struct Args {
     pub case: PathBuf,
     /// Rotor speeds (Hz), comma-separated, e.g. 45,50,55 (default: the case's constant speed,
     /// or the start, middle and end of its run-up).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub at: Option<String>,
     /// Largest accepted error, relative to the largest amplitude at each speed.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub tolerance: f64,
     /// Time step (s); default: chosen from the speed and the tolerance.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Longest simulated time per speed (s).
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = 300.0, allow_hyphen_values = true)]
     pub max_duration: f64,
     /// No progress bar.
     #[arg(long, short = 'q')]
@@ -106,6 +106,18 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         max_duration: a.max_duration,
         ..ValidateSettings::default()
     };
+    if let Some(h) = a.dt {
+        let model = crate::model::Model::build(&case);
+        for &f in &speeds {
+            super::guards::step(
+                &a.case,
+                &model,
+                &Rotor::Constant { speed_hz: f },
+                &case.orders(),
+                h,
+            )?;
+        }
+    }
     let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(1000 * speeds.len() as u64);
         b.set_style(

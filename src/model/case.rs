@@ -540,7 +540,7 @@ fn finite_model(case: &Case) -> Result<(), CaseError> {
             "the assembled mass matrix is not positive definite: the inertia about the centre of mass is too small against body.mass·|centre_of_mass|² to be represented in f64; give the inertia in kg·m² about the centre of mass",
         ));
     } else {
-        return Ok(());
+        return super::conditioning::check(case, &m);
     };
     Err(CaseError::invalid(
         &case.path,
@@ -1011,6 +1011,9 @@ impl Validator<'_> {
                 key,
                 format!("the inertia must be positive definite (all principal moments > 0); its eigenvalues are {:.6e}, {:.6e}, {:.6e}", eig[0], eig[1], eig[2]),
             );
+        }
+        if let Some(msg) = super::conditioning::inertia_violation([eig[0], eig[1], eig[2]]) {
+            return self.err(Some(inertia.span()), key, msg);
         }
         let centre_of_mass = match &b.centre_of_mass {
             Some(c) => self.finite3(c, "body.centre_of_mass")?,

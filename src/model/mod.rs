@@ -17,6 +17,7 @@
 //!   coordinate); the others are held at zero, i.e. rows and columns are deleted.
 
 pub mod case;
+pub mod conditioning;
 pub mod error;
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};

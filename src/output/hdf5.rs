@@ -19,6 +19,15 @@
 //! and the default (earliest) file-format bounds are kept: no SWMR consistency flags that
 //! would make a killed writer's file unopenable without `h5clear`.
 //!
+//! HDF5's chunk cache is off: every block of rows goes to the file when written (the memory of
+//! a trace is this sink's own buffers, one chunk per channel), and before each block the space
+//! it can take is reserved past the end of the file ([`super::reserve`]); on a full disk
+//! nothing more is written and the file is closed with `complete = false` and a `stop_reason`
+//! naming the path and the OS error. File space is allocated by aggregation without reuse of
+//! freed space (`H5F_FSPACE_STRATEGY_AGGR`): a chunk rewritten after a flush goes to a new
+//! place, so the chunks that the last flushed index points to are never overwritten and a
+//! killed writer's file still reads back every flushed row.
+//!
 //! Dropping the sink without `finish` writes what is buffered, records a `stop_reason`
 //! (unless one is set) and leaves `complete = false`.
 //!
@@ -27,6 +36,7 @@
 
 use std::path::{Path, PathBuf};
 
+use ::hdf5::plist::file_create::FileSpaceStrategy;
 use ::hdf5::types::{VarLenAscii, VarLenUnicode};
 use ::hdf5::{Dataset, Datatype, File, H5Type, Location, SimpleExtents};
 
@@ -228,6 +238,7 @@ impl Hdf5Sink {
         ensure_parent_dir(path)?;
         let file = File::with_options()
             .with_fapl(|fapl| fapl.file_locking(false).chunk_cache(0, 0, 1.0))
+            .with_fcpl(|fcpl| fcpl.file_space_strategy(FileSpaceStrategy::PageAggregation))
             .create(path)
             .map_err(|e| OutputError::hdf5(path, "create file", e))?;
         let sync = std::fs::OpenOptions::new().write(true).open(path).ok();

@@ -4,6 +4,7 @@
 pub mod history;
 pub mod integrator;
 pub mod rotor;
+pub mod step_check;
 
 pub use history::HistoryMethod;
 pub use integrator::{

@@ -1,0 +1,257 @@
+//! Guards against silently wrong numbers at the command line (issue 10, items 7, 8 and 10):
+//! the time step against the forcing and the modes, extreme magnitudes, the duration, and
+//! negative numbers reaching the validators. Each test starts from the reproduction of the
+//! issue (which used to "complete" with exit 0).
+
+mod support;
+
+use std::path::Path;
+
+use rheodyn::model::{Case, ForceKind, Model};
+use rheodyn::time::{simulate_in_memory, HistoryMethod, IntegratorSettings, StopReason};
+use support::*;
+
+/// Item 7. Before: `--dt 0.05` completed with amplitudes 16× wrong, `--speed 20000` at dt 1e−4
+/// forced above Nyquist, `speed_hz = 1e300` completed. Now all three are refused (exit 2)
+/// before anything is written.
+#[test]
+fn a_step_at_or_above_nyquist_is_refused() {
+    let w = Work::new();
+    for (args, says) in [
+        (
+            vec![
+                "simulate",
+                "cases/paper_machine.toml",
+                "--dt",
+                "0.05",
+                "--duration",
+                "20",
+            ],
+            "at rotor speed 53 Hz is at 53 Hz, at or above the Nyquist frequency 1/(2·dt) = 10 Hz",
+        ),
+        (
+            vec![
+                "simulate",
+                "cases/paper_machine.toml",
+                "--speed",
+                "20000",
+                "--duration",
+                "0.1",
+            ],
+            "at or above the Nyquist frequency 1/(2·dt) = 5000 Hz",
+        ),
+        (
+            vec![
+                "validate",
+                "cases/paper_machine.toml",
+                "--at",
+                "50",
+                "--dt",
+                "0.01",
+            ],
+            "Nyquist",
+        ),
+    ] {
+        let (stdout, e) = w.expect(&args, EXIT_BAD_INPUT);
+        assert!(e.contains(says), "{args:?}:\n{e}");
+        assert!(!stdout.contains("completed"), "{stdout}");
+    }
+    let text = std::fs::read_to_string(w.path("cases/paper_machine.toml"))
+        .expect("case")
+        .replace(
+            "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }",
+            "speed_hz = 1e300",
+        );
+    w.write("fast.toml", &text);
+    let (stdout, e) = w.expect(
+        &["simulate", "fast.toml", "--duration", "0.01"],
+        EXIT_BAD_INPUT,
+    );
+    assert!(e.contains("`rotor.speed_hz`"), "{e}");
+    assert!(!stdout.contains("completed"));
+    assert_eq!(w.listing(""), ["cases", "fast.toml"], "nothing written");
+}
+
+/// Item 7, warnings: fewer than 20 steps per period of the forcing or of the highest mode is
+/// said on stderr (mode, frequency, steps per period) and stored in the trace's attributes.
+#[test]
+fn a_coarse_step_warns_naming_the_mode_and_the_trace_records_it() {
+    let w = Work::new();
+    // the highest elastic frequency as `check` lists it
+    let (check, _) = w.expect(&["check", "cases/paper_machine.toml"], 0);
+    let listed: Vec<f64> = check
+        .lines()
+        .skip_while(|l| !l.starts_with("elastic natural frequencies"))
+        .skip(2)
+        .map_while(|l| l.split_whitespace().nth(1).and_then(|x| x.parse().ok()))
+        .collect();
+    let fmax = listed.iter().copied().fold(0.0, f64::max);
+    assert!(listed.len() == 10 && fmax > 50.0, "{listed:?}");
+    let dt = 2e-3;
+    let (_, e) = w.expect(
+        &[
+            "simulate",
+            "cases/paper_machine.toml",
+            "--dt",
+            "2e-3",
+            "--duration",
+            "1",
+            "-o",
+            "coarse.h5",
+            "--quiet",
+        ],
+        0,
+    );
+    let mode = format!("{:.1} steps per period", 1.0 / (fmax * dt));
+    assert!(e.contains("warning: the highest mode (mode 10"), "{e}");
+    assert!(
+        e.contains(&format!("{fmax:.4} Hz")) && e.contains(&mode),
+        "{e}"
+    );
+    let forcing = format!("{:.1} steps per period", 1.0 / (53.0 * dt));
+    assert!(
+        e.contains("the forcing of order 1 at 53 Hz") && e.contains(&forcing),
+        "{e}"
+    );
+    let f = open_h5(&w.path("coarse.h5"));
+    let stored = str_attr(&f, "step_warnings");
+    assert!(
+        stored.contains(&mode) && stored.contains(&forcing),
+        "{stored}"
+    );
+    let spp = f
+        .attr("steps_per_period_forcing")
+        .and_then(|a| a.read_scalar::<f64>())
+        .expect("attr");
+    assert!((spp - 1.0 / (53.0 * dt)).abs() < 1e-9);
+    // the default step has no warning, and says so
+    w.expect(
+        &[
+            "simulate",
+            "cases/paper_machine.toml",
+            "--duration",
+            "0.1",
+            "-o",
+            "fine.h5",
+            "-q",
+        ],
+        0,
+    );
+    assert_eq!(
+        str_attr(&open_h5(&w.path("fine.h5")), "step_warnings"),
+        "none"
+    );
+}
+
+/// Item 10. Before: `--dt 1 --duration 0.5` simulated to 1.0 s; `--dt -1e-4` was "unexpected
+/// argument '-1'". Now the duration is honoured or refused, and negative numbers get the
+/// validators' messages.
+#[test]
+fn the_duration_is_honoured_or_refused_and_negative_numbers_reach_the_validators() {
+    let w = Work::new();
+    for (args, says) in [
+        (
+            vec!["simulate", "cases/paper_machine.toml", "--dt", "1", "--duration", "0.5"],
+            "--duration 0.5 s is shorter than one time step (--dt 1 s)",
+        ),
+        (
+            vec!["simulate", "cases/paper_machine.toml", "--dt", "3e-4", "--duration", "1"],
+            "is not a whole number of time steps of --dt 0.0003 s (3333.3333 steps); use --duration 0.9999 or 1.0002",
+        ),
+        (
+            vec!["simulate", "cases/paper_machine.toml", "--dt", "-1e-4"],
+            "--dt -0.0001: the time step must be finite and > 0 s",
+        ),
+        (
+            vec!["simulate", "cases/paper_machine.toml", "--speed", "-50"],
+            "--speed -50: must be finite and > 0 Hz",
+        ),
+        (
+            vec!["validate", "cases/paper_machine.toml", "--dt", "-1e-4"],
+            "--dt -0.0001: the time step must be finite and > 0 s",
+        ),
+        (
+            vec!["response", "cases/paper_machine.toml", "--from", "-5"],
+            "--from -5 --to 60: need 0 < from <= to (Hz)",
+        ),
+        (
+            vec!["tune", "cases/paper_machine.toml", "--band", "-48:51"],
+            "--band -48:51: expected LO:HI in Hz with 0 < LO < HI",
+        ),
+    ] {
+        let (_, e) = w.expect(&args, EXIT_BAD_INPUT);
+        assert!(e.contains(says.split("; use").next().unwrap_or(says)), "{args:?}:\n{e}");
+        assert!(!e.contains("unexpected argument"), "{e}");
+    }
+    // a duration that is a whole number of steps ends exactly there
+    w.expect(
+        &[
+            "simulate",
+            "cases/paper_machine.toml",
+            "--dt",
+            "1e-3",
+            "--duration",
+            "0.5",
+            "--every",
+            "1",
+            "-o",
+            "half.h5",
+            "-q",
+        ],
+        0,
+    );
+    let t = dataset(&open_h5(&w.path("half.h5")), "time");
+    assert_eq!(t.len(), 501);
+    assert!((t[500] - 0.5).abs() < 1e-12, "{}", t[500]);
+}
+
+/// Item 8 at the command line (before: a body mass of 1e300 kg blew up at the first step,
+/// exit 3): refused by the loader for every command, naming the key, nothing written.
+#[test]
+fn extreme_magnitudes_are_refused_by_every_command() {
+    let w = Work::new();
+    let text = std::fs::read_to_string(w.path("cases/paper_machine.toml"))
+        .expect("case")
+        .replace("mass = 350.0", "mass = 1e300");
+    w.write("heavy_body.toml", &text);
+    for cmd in ["check", "simulate", "response", "modes"] {
+        let (_, e) = w.expect(&[cmd, "heavy_body.toml"], EXIT_BAD_INPUT);
+        assert!(e.contains("`body.mass`: 1e300 kg"), "{cmd}: {e}");
+    }
+    assert_eq!(w.listing(""), ["cases", "heavy_body.toml"]);
+}
+
+/// The integrator still detects a blow-up when a model bypasses the loader's guards (an
+/// unbalance of 1e305 kg·m set after loading): it stops at the first step, with the time.
+#[test]
+fn the_integrator_stops_at_a_blow_up_of_a_model_built_past_the_guards() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml");
+    let mut case = Case::load(&path).expect("paper case");
+    for f in &mut case.forces {
+        f.kind = match f.kind.clone() {
+            ForceKind::Harmonic { direction, .. } => ForceKind::Unbalance {
+                axis: direction.cross(&nalgebra::Vector3::z()).normalize(),
+                e1: nalgebra::Vector3::z(),
+                mass_radius: 1e305,
+            },
+            other => other,
+        };
+    }
+    let model = Model::build(&case);
+    let (_, trace, sol) = simulate_in_memory(
+        &model,
+        rheodyn::model::Rotor::Constant { speed_hz: 50.0 },
+        IntegratorSettings {
+            dt: 1e-4,
+            duration: 0.01,
+            history: HistoryMethod::Fast { tolerance: 1e-10 },
+            every: 1,
+        },
+    )
+    .expect("integrator");
+    match sol.stop {
+        StopReason::BlowUp { t } => assert!((t - 1e-4).abs() < 1e-12, "at the first step: {t}"),
+        other => panic!("expected a blow-up, got {other:?}"),
+    }
+    assert!(trace.rows() >= 1 && sol.steps_taken <= 1, "stopped at once");
+}
