@@ -255,3 +255,52 @@ fn the_integrator_stops_at_a_blow_up_of_a_model_built_past_the_guards() {
     }
     assert!(trace.rows() >= 1 && sol.steps_taken <= 1, "stopped at once");
 }
+
+/// Item 12. Before: `validate` of a valid case (mount α = 1) exited 1 "NOT settled" with an
+/// error of 1.8e−3, because the settle time it wanted (985 s) was above its 300 s cap. Now it
+/// says plainly that the case cannot be validated at that speed within the limit, why (the
+/// slowest excited mode and its decay) and what would do (exit 4); given that time it settles
+/// and agrees.
+#[test]
+fn validate_says_plainly_when_the_transient_outlives_the_limit() {
+    let w = Work::new();
+    let text = std::fs::read_to_string(w.path("cases/paper_machine.toml"))
+        .expect("case")
+        .replacen("alpha = 0.1", "alpha = 1.0", 1);
+    w.write("exp_mount.toml", &text);
+    let (stdout, e) = w.expect(
+        &["validate", "exp_mount.toml", "--at", "50", "--quiet"],
+        EXIT_CANNOT_VALIDATE,
+    );
+    assert!(!stdout.contains("DISAGREEMENT"), "{stdout}");
+    assert!(
+        e.contains("cannot be validated at 50 Hz within 300 s of simulated time"),
+        "{e}"
+    );
+    assert!(
+        e.contains("slowest excited mode (11.1778 Hz) decays at only 0.0050 1/s"),
+        "{e}"
+    );
+    let needed: f64 = e
+        .split("--max-duration ")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|s| s.parse().ok())
+        .expect("the duration that would do");
+    let (stdout, _) = w.expect(
+        &[
+            "validate",
+            "exp_mount.toml",
+            "--at",
+            "50",
+            "--quiet",
+            "--max-duration",
+            &needed.to_string(),
+        ],
+        0,
+    );
+    assert!(
+        stdout.contains("(settled)") && stdout.contains("agreement"),
+        "{stdout}"
+    );
+}

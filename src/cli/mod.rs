@@ -1,6 +1,7 @@
 //! The command line (SPEC §6). Library errors are typed; they become messages and exit
 //! statuses here: 0 success, 1 `validate` found a disagreement, 2 bad input (nothing written),
-//! 3 a run that started and failed (I/O, numerical blow-up), 130 interrupted.
+//! 3 a run that started and failed (I/O, numerical blow-up), 4 `validate` cannot validate the
+//! case at a speed (its transient outlives `--max-duration`), 130 interrupted.
 
 #[macro_use]
 pub(crate) mod stdout;
@@ -26,6 +27,8 @@ pub const EXIT_OK: i32 = 0;
 pub const EXIT_DISAGREE: i32 = 1;
 pub const EXIT_BAD_INPUT: i32 = 2;
 pub const EXIT_RUN_FAILED: i32 = 3;
+/// `validate`: the case cannot be validated at a speed (its transient outlives the limit).
+pub const EXIT_CANNOT_VALIDATE: i32 = 4;
 pub const EXIT_INTERRUPTED: i32 = 130;
 
 #[derive(Parser, Debug)]

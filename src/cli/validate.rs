@@ -152,6 +152,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 }
                 let status = match e {
                     ValidateError::BlowUp { .. } => EXIT_RUN_FAILED,
+                    ValidateError::CannotSettle(_) => super::EXIT_CANNOT_VALIDATE,
                     _ => super::EXIT_BAD_INPUT,
                 };
                 return Err(Failure {

@@ -70,6 +70,8 @@
 //! periodically) with `S_k (ω_k h)²/12 ≤ tol/4` for every order k, and at least 16 steps per
 //! period of the highest harmonic.
 
+pub mod settle_limit;
+
 use std::f64::consts::PI;
 
 use nalgebra::{DMatrix, DVector};
@@ -128,6 +130,8 @@ pub enum ValidateError {
     Integrator(#[from] IntegratorError),
     #[error("time domain: the state became non-finite at t = {t} s")]
     BlowUp { t: f64 },
+    #[error("{0}")]
+    CannotSettle(#[from] Box<settle_limit::CannotSettle>),
 }
 
 /// One channel at one order: time-domain fit against the frequency domain.
@@ -689,6 +693,8 @@ pub fn validate_cases(
             )));
         }
         settle.t_settle = t;
+    } else {
+        settle_limit::check(&settle, speed_hz, window_s, settings.max_duration)?;
     }
     let settle_periods = if settle.t_settle.is_finite() {
         (settle.t_settle / period).ceil()

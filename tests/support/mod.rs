@@ -10,6 +10,7 @@ use std::time::{Duration, Instant};
 
 pub const EXIT_BAD_INPUT: i32 = 2;
 pub const EXIT_RUN_FAILED: i32 = 3;
+pub const EXIT_CANNOT_VALIDATE: i32 = 4;
 pub const EXIT_INTERRUPTED: i32 = 130;
 
 /// The `rheodyn` binary under test.
