@@ -107,10 +107,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         out.display()
     );
     outln!("levels: {}", case.levels.describe());
+    // columns by name, built once: a lookup per observed point and axis stays O(1)
+    let columns_of_table = by_name(&table);
     for o in &case.observers {
         for ax in ["x", "y", "z"] {
-            let col = table
-                .column(&format!("{}.{ax}.level_db", o.name))
+            let col = columns_of_table
+                .get(format!("{}.{ax}.level_db", o.name).as_str())
+                .copied()
                 .unwrap_or(&[]);
             if let Some((i, l)) = col
                 .iter()
@@ -129,6 +132,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             let qb = solve_response(&m, &freqs, a.order);
             ResponseTable::new(&c, &m, &freqs, &qb, a.order)
         });
+        let bare_columns = bare.as_ref().map(by_name);
         let loudest = table
             .columns
             .iter()
@@ -142,7 +146,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             let mut series = Vec::new();
             for o in &case.observers {
                 let name = format!("{}.{ax}.level_db", o.name);
-                if let Some(y) = table.column(&name) {
+                if let Some(y) = columns_of_table.get(name.as_str()) {
                     series.push(Series {
                         label: format!(
                             "{} ({})",
@@ -157,7 +161,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                         y: y.to_vec(),
                     });
                 }
-                if let Some(y) = bare.as_ref().and_then(|b| b.column(&name)) {
+                if let Some(y) = bare_columns.as_ref().and_then(|b| b.get(name.as_str())) {
                     series.push(Series {
                         label: format!("{} (bare, no absorbers)", o.name),
                         x: freqs.clone(),
@@ -190,4 +194,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         outln!("plot -> {}", p.display());
     }
     Ok(EXIT_OK)
+}
+
+/// The columns of a table by name.
+fn by_name(t: &ResponseTable) -> std::collections::HashMap<&str, &[f64]> {
+    t.columns
+        .iter()
+        .map(|c| (c.name.as_str(), c.values.as_slice()))
+        .collect()
 }

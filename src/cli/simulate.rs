@@ -254,7 +254,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let mut sink: Box<dyn ChannelSink> = if ext == "h5" {
         Box::new(
             Hdf5Sink::create(&writing, Some(&case.text))
-                .map_err(|e| Failure::run(e.to_string()))?,
+                .map_err(|e| Failure::run(e.to_string()))?
+                .with_chunk_rows(crate::output::hdf5::chunk_rows_for(channels.len())),
         )
     } else {
         Box::new(CsvSink::create_streaming(&writing).map_err(|e| Failure::run(e.to_string()))?)

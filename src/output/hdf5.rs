@@ -45,6 +45,24 @@ use super::{AttrValue, Channel, ChannelSink, OutputError, RunStatus};
 
 /// Rows per chunk (32 KiB of `f64` per dataset chunk).
 pub const DEFAULT_CHUNK_ROWS: usize = 4096;
+/// Fewest rows per chunk [`chunk_rows_for`] chooses (2 KiB of `f64`: compression and the chunk
+/// index stay efficient).
+pub const MIN_CHUNK_ROWS: usize = 256;
+/// Row-buffer memory [`chunk_rows_for`] aims at over all channels of a trace.
+pub const BUFFER_BUDGET_BYTES: usize = 8 << 20;
+
+/// Rows per chunk for a trace of `channels` channels: [`DEFAULT_CHUNK_ROWS`], or fewer (not
+/// below [`MIN_CHUNK_ROWS`]) when one chunk per channel would exceed [`BUFFER_BUDGET_BYTES`]
+/// — the sink buffers one chunk per channel, so this bounds the memory per observed point.
+pub fn chunk_rows_for(channels: usize) -> usize {
+    (BUFFER_BUDGET_BYTES / (8 * channels.max(1))).clamp(MIN_CHUNK_ROWS, DEFAULT_CHUNK_ROWS)
+}
+
+/// Half the fan-out of the chunk index (v1 B-tree) of every dataset (HDF5's default is 32):
+/// a smaller node keeps the library's per-dataset memory small when a trace has thousands
+/// of channels; a 1-D dataset of 1e6 rows in 4096-row chunks still has a tree of depth 3.
+pub const CHUNK_BTREE_K: u32 = 4;
+
 /// Deflate (gzip) level of every dataset.
 pub const DEFLATE_LEVEL: u8 = 4;
 /// Path of the case-file dataset.
@@ -68,6 +86,8 @@ struct Inner {
     /// Set when a reservation found the disk full: nothing more is written (module docs).
     disk_full: Option<String>,
     datasets: Vec<Dataset>,
+    /// Rows per chunk of every dataset (set by `start`).
+    chunk: usize,
     names: Vec<String>,
     /// Per channel, rows not yet written to the file.
     buffers: Vec<Vec<f64>>,
@@ -167,16 +187,10 @@ impl Inner {
     /// Reserve the space rows `start..end` can take in every dataset (the whole chunks they
     /// touch, uncompressed, plus 1/64 and the chunk index), see [`super::reserve`].
     fn reserve_rows(&mut self, path: &Path, start: usize, end: usize) -> Result<(), OutputError> {
-        let chunk = self
-            .datasets
-            .first()
-            .and_then(|d| d.chunk())
-            .and_then(|c| c.first().copied())
-            .unwrap_or(1)
-            .max(1);
+        let chunk = self.chunk.max(1);
         let rows = (end - start / chunk * chunk) as u64;
-        let bytes = rows * 8 * self.datasets.len() as u64;
-        self.reserve_bytes(path, bytes + bytes / 64 + 512 * self.datasets.len() as u64)
+        let bytes = rows * 8 * self.names.len() as u64;
+        self.reserve_bytes(path, bytes + bytes / 64 + 512 * self.names.len() as u64)
     }
 
     /// Reserve `bytes` plus the closing margin past the end of the file. The first full-disk
@@ -238,7 +252,10 @@ impl Hdf5Sink {
         ensure_parent_dir(path)?;
         let file = File::with_options()
             .with_fapl(|fapl| fapl.file_locking(false).chunk_cache(0, 0, 1.0))
-            .with_fcpl(|fcpl| fcpl.file_space_strategy(FileSpaceStrategy::PageAggregation))
+            .with_fcpl(|fcpl| {
+                fcpl.file_space_strategy(FileSpaceStrategy::PageAggregation)
+                    .istore_k(CHUNK_BTREE_K)
+            })
             .create(path)
             .map_err(|e| OutputError::hdf5(path, "create file", e))?;
         let sync = std::fs::OpenOptions::new().write(true).open(path).ok();
@@ -247,6 +264,7 @@ impl Hdf5Sink {
             sync,
             disk_full: None,
             datasets: Vec::new(),
+            chunk: DEFAULT_CHUNK_ROWS,
             names: Vec::new(),
             buffers: Vec::new(),
             rows_written: 0,
@@ -324,10 +342,11 @@ impl ChannelSink for Hdf5Sink {
         let path = self.path.clone();
         let chunk = self.chunk_rows;
         let inner = self.inner()?;
-        if !inner.datasets.is_empty() {
+        if !inner.names.is_empty() {
             return Err(OutputError::invalid(&path, "start called twice"));
         }
         validate_channels(&path, channels)?;
+        inner.chunk = chunk;
         inner.reserve_bytes(&path, 4096 * channels.len() as u64)?;
         for ch in channels {
             let name = ch.path.trim_matches('/').to_owned();
@@ -359,7 +378,7 @@ impl ChannelSink for Hdf5Sink {
         let path = self.path.clone();
         let chunk = self.chunk_rows;
         let inner = self.inner()?;
-        let n = inner.datasets.len();
+        let n = inner.names.len();
         if n == 0 {
             return Err(OutputError::invalid(&path, "append before start"));
         }

@@ -1,0 +1,127 @@
+//! Cost of many observed points (issue 10, item 11), measured on the real binary: the
+//! paper machine with N extra `[[observe]]` points, generated here.
+//!
+//! * `response_summary/N`: `rheodyn response CASE --points 3` — the stdout summary (the largest
+//!   level per point and axis) and the CSV, for N = 1000, 4000, 16000 points. Linear in N.
+//! * `simulate_observed/N`: `rheodyn simulate CASE --duration 0.1 --every 1` to HDF5 for
+//!   N = 100, 400, 1600 points; besides the time, the child's peak resident memory (from
+//!   `wait4`) is printed, and the memory per observed point as the slope between N values.
+//!
+//! Run: `cargo bench --bench outputs`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+
+fn case_with_points(dir: &Path, n: usize) -> PathBuf {
+    let mut text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml"),
+    )
+    .expect("paper case");
+    for i in 0..n {
+        text += &format!(
+            "\n[[observe]]\nname = \"p{i}\"\nat = [{:.3}, {:.3}, {:.3}]\n",
+            -0.3 + 0.6 * (i % 13) as f64 / 12.0,
+            -0.2 + 0.4 * (i % 7) as f64 / 6.0,
+            0.35 * (i % 3) as f64 / 2.0
+        );
+    }
+    let p = dir.join(format!("points{n}.toml"));
+    std::fs::write(&p, text).expect("write case");
+    p
+}
+
+/// Run the binary to the end; (wall time, peak resident memory in kB). The child is reaped
+/// by `wait4` (which gives its own rusage), not by `Child::wait`.
+#[allow(clippy::zombie_processes)]
+fn run(args: &[&str], dir: &Path) -> (Duration, i64) {
+    let t0 = Instant::now();
+    let child = Command::new(env!("CARGO_BIN_EXE_rheodyn"))
+        .current_dir(dir)
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn");
+    let mut status = 0;
+    // SAFETY: an all-zero rusage is valid; wait4 fills it for our own child.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let pid = child.id() as libc::pid_t;
+    let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    assert_eq!(r, pid, "wait4");
+    assert!(
+        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
+        "{args:?} failed"
+    );
+    (t0.elapsed(), usage.ru_maxrss)
+}
+
+fn bench(c: &mut Criterion) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut g = c.benchmark_group("response_summary");
+    g.sample_size(10);
+    for n in [1000, 4000, 16000] {
+        let case = case_with_points(dir.path(), n);
+        let case = case.to_str().expect("utf-8");
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter_custom(|iters| {
+                (0..iters)
+                    .map(|_| {
+                        run(
+                            &["response", case, "--points", "3", "-o", "r.csv"],
+                            dir.path(),
+                        )
+                        .0
+                    })
+                    .sum()
+            })
+        });
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("simulate_observed");
+    g.sample_size(10);
+    let mut peaks = Vec::new();
+    for n in [100, 400, 1600] {
+        let case = case_with_points(dir.path(), n);
+        let case = case.to_str().expect("utf-8");
+        let args = [
+            "simulate",
+            case,
+            "--duration",
+            "0.1",
+            "--every",
+            "1",
+            "-o",
+            "s.h5",
+            "--quiet",
+        ];
+        let mut peak = 0;
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |b, _| {
+            b.iter_custom(|iters| {
+                (0..iters)
+                    .map(|_| {
+                        let (t, kb) = run(&args, dir.path());
+                        peak = peak.max(kb);
+                        t
+                    })
+                    .sum()
+            })
+        });
+        eprintln!("simulate_observed/{n}: peak resident memory {peak} kB");
+        peaks.push((n, peak));
+    }
+    g.finish();
+    for w in peaks.windows(2) {
+        let ((n0, m0), (n1, m1)) = (w[0], w[1]);
+        eprintln!(
+            "simulate memory per observed point, {n0} -> {n1} points: {:.1} kB",
+            (m1 - m0) as f64 / (n1 - n0) as f64
+        );
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
