@@ -145,64 +145,54 @@ fn check_full_disk_trace(w: &Work, disk: &str, args: &[&str], dt_every: f64) -> 
     n
 }
 
-#[test]
-#[ignore = "needs root: mounts a 2 MB tmpfs (run by .ci/run)"]
-fn simulate_on_a_full_2mb_disk_keeps_a_readable_incomplete_trace() {
-    let disk = SmallDisk::mount("2m");
+/// A working directory whose `disk/` is a fresh tmpfs of `size`.
+fn on_small_disk(size: &str) -> (SmallDisk, Work) {
+    let disk = SmallDisk::mount(size);
     let w = Work::new();
     std::os::unix::fs::symlink(&disk.dir, w.path("disk")).expect("symlink");
-    let n = check_full_disk_trace(
-        &w,
-        "disk",
-        &[
-            "simulate",
-            "cases/paper_machine.toml",
-            "--duration",
-            "30",
-            "-o",
-            "disk/t.h5",
-            "--quiet",
-        ],
-        1e-3,
-    );
-    assert!(n >= 4096, "at least one block of rows: {n}");
+    (disk, w)
+}
+
+/// The paper machine for `duration` s to `disk/t.h5` on a tmpfs of `size`; the rows kept.
+fn simulate_to_a_full_disk(size: &str, duration: &str) -> u64 {
+    let (_disk, w) = on_small_disk(size);
+    let args = [
+        "simulate",
+        "cases/paper_machine.toml",
+        "--duration",
+        duration,
+        "-o",
+        "disk/t.h5",
+        "--quiet",
+    ];
+    let n = check_full_disk_trace(&w, "disk", &args, 1e-3);
     assert_eq!(
         w.listing("disk"),
         ["t.h5", "t.incomplete.h5"],
         "no lock or temporary"
     );
+    n
+}
+
+#[test]
+#[ignore = "needs root: mounts a 2 MB tmpfs (run by .ci/run)"]
+fn simulate_on_a_full_2mb_disk_keeps_a_readable_incomplete_trace() {
+    let n = simulate_to_a_full_disk("2m", "30");
+    assert!(n >= 4096, "at least one block of rows: {n}");
 }
 
 #[test]
 #[ignore = "needs root: mounts a 40 MB tmpfs (run by .ci/run)"]
 fn a_long_simulate_on_a_full_40mb_disk_keeps_every_row_flushed() {
-    let disk = SmallDisk::mount("40m");
-    let w = Work::new();
-    std::os::unix::fs::symlink(&disk.dir, w.path("disk")).expect("symlink");
     // a long run (3000 s) that fills 40 MB after several periodic flushes
-    let n = check_full_disk_trace(
-        &w,
-        "disk",
-        &[
-            "simulate",
-            "cases/paper_machine.toml",
-            "--duration",
-            "3000",
-            "-o",
-            "disk/t.h5",
-            "--quiet",
-        ],
-        1e-3,
-    );
+    let n = simulate_to_a_full_disk("40m", "3000");
     assert!(n >= 40 * 4096, "tens of blocks kept: {n}");
 }
 
 #[test]
 #[ignore = "needs root: mounts a 2 MB tmpfs (run by .ci/run)"]
 fn a_csv_trace_on_a_full_disk_keeps_whole_rows() {
-    let disk = SmallDisk::mount("2m");
-    let w = Work::new();
-    std::os::unix::fs::symlink(&disk.dir, w.path("disk")).expect("symlink");
+    let (_disk, w) = on_small_disk("2m");
     w.write("disk/t.csv", "earlier\n");
     let (stdout, e) = w.expect(
         &[

@@ -71,32 +71,35 @@ fn magnitudes(case: &Case) -> Vec<Magnitude> {
         1e12,
         "kg·m² (a principal moment)",
     );
-    for (i, s) in case.supports.iter().enumerate() {
-        for &k in &s.stiffness {
-            push(format!("support[{}].stiffness", i + 1), k, 0.0, 1e14, "N/m");
-        }
-        for &d in &s.damping {
-            push(format!("support[{}].damping", i + 1), d, 0.0, 1e12, "N·s/m");
-        }
-    }
-    for (i, t) in case.torsions.iter().enumerate() {
-        for &k in &t.stiffness {
-            push(
-                format!("torsion[{}].stiffness", i + 1),
-                k,
-                0.0,
-                1e14,
+    // (key prefix, stiffness, damping, units) of every support and torsion set
+    let springs = case
+        .supports
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            (
+                format!("support[{}]", i + 1),
+                s.stiffness,
+                s.damping,
+                "N/m",
+                "N·s/m",
+            )
+        })
+        .chain(case.torsions.iter().enumerate().map(|(i, t)| {
+            (
+                format!("torsion[{}]", i + 1),
+                t.stiffness,
+                t.damping,
                 "N·m/rad",
-            );
-        }
-        for &d in &t.damping {
-            push(
-                format!("torsion[{}].damping", i + 1),
-                d,
-                0.0,
-                1e12,
                 "N·m·s/rad",
-            );
+            )
+        }));
+    for (key, stiffness, damping, k_units, d_units) in springs {
+        for k in stiffness {
+            push(format!("{key}.stiffness"), k, 0.0, 1e14, k_units);
+        }
+        for d in damping {
+            push(format!("{key}.damping"), d, 0.0, 1e12, d_units);
         }
     }
     for (i, a) in case.absorbers.iter().enumerate() {
