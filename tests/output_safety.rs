@@ -376,6 +376,7 @@ fn unusable_output_paths_are_refused_before_any_work() {
     let w = Work::new();
     fs::create_dir(w.path("existing_dir.h5")).expect("mkdir");
     fs::create_dir(w.path("d.csv")).expect("mkdir");
+    fs::create_dir(w.path("busy.incomplete.h5")).expect("mkdir");
     w.write("afile", "x");
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (
@@ -386,6 +387,11 @@ fn unusable_output_paths_are_refused_before_any_work() {
                 "existing_dir.h5",
             ],
             "cannot write existing_dir.h5: it is a directory.",
+        ),
+        // the name simulate writes under until complete
+        (
+            vec!["simulate", "cases/paper_machine.toml", "-o", "busy.h5"],
+            "cannot write busy.incomplete.h5: it is a directory.",
         ),
         (
             vec!["response", "cases/paper_machine.toml", "-o", "d.csv"],
@@ -444,7 +450,13 @@ fn unusable_output_paths_are_refused_before_any_work() {
     left.sort();
     assert_eq!(
         left,
-        ["afile", "cases", "d.csv", "existing_dir.h5"],
+        [
+            "afile",
+            "busy.incomplete.h5",
+            "cases",
+            "d.csv",
+            "existing_dir.h5"
+        ],
         "nothing written"
     );
     assert!(w.listing("d.csv").is_empty() && w.listing("existing_dir.h5").is_empty());

@@ -246,6 +246,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
 
     // the output paths are claimed (usable, not written by another run) before any work
     let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
+    crate::output::lock::check_usable(&crate::output::lock::incomplete_path(&out))
+        .map_err(|e| Failure::bad_input(format!("{e}.")))?;
     // stop cleanly on Ctrl-C / SIGTERM from here on (before the output exists)
     let _cooperation = super::signals::cooperate();
     // the run can start: only now is the output created, as <stem>.incomplete.<ext> until

@@ -18,7 +18,9 @@
 //! [`ensure_parent_dir`] creates the output directory (`out/` by default) when missing.
 //!
 //! Submodules: [`csv`] ([`CsvSink`]), [`hdf5`] ([`Hdf5Sink`], the SPEC §6 `simulate`
-//! layout), [`svg`] (line plots with stacked panels).
+//! layout), [`svg`] (line plots with stacked panels), [`lock`] (claiming an output path before
+//! any work: usable, and written by one run at a time; `<stem>.incomplete.<ext>`), [`reserve`]
+//! (disk space reserved before each block of rows, so that a full disk stops a trace cleanly).
 
 pub mod csv;
 pub mod hdf5;
