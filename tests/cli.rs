@@ -5,7 +5,8 @@
 //! This file: `check` on every shipped case; bad input (exit 2, message naming file:line:column
 //! and key, nothing written and an existing output kept); the `response`, `modes` and `tune`
 //! tables (CSV column layout, HDF5, SVG); the `simulate` HDF5 layout and CSV; interruption
-//! by SIGTERM / SIGINT (exit 130, readable partial file); numerical blow-up (exit 3).
+//! by SIGTERM / SIGINT (exit 130, readable partial file); inputs that used to blow up are
+//! refused before the run (exit 2).
 
 mod cli_common;
 
@@ -549,9 +550,10 @@ fn simulate_hdf5_layout_csv_and_plot() {
 
 fn interrupt_with(signal: &str) {
     let w = Work::new();
-    let out = w.path("long.h5");
+    // the trace is written as <stem>.incomplete.h5 until complete (SPEC §6)
+    let out = w.path("long.incomplete.h5");
     let mut child = Command::new(assert_cmd::cargo::cargo_bin("rheodyn"))
-        .current_dir(w.dir.path())
+        .current_dir(&w.dir)
         .args([
             "simulate",
             "cases/paper_machine.toml",
@@ -677,42 +679,29 @@ every = 1
 
 #[test]
 fn simulate_numerical_blow_up() {
+    // Issue 10 (items 7, 8): the two inputs that used to blow up at the first step (exit 3)
+    // are now refused before the run (exit 2), naming the key or the step limit; a blow-up
+    // of a model built past the loader is tested in tests/guards.rs.
     let w = Work::new();
-    // finite on its own (the loader accepts it), U·Ω² = 1e305·(2π·50)² overflows to inf
+    // finite on its own, U·Ω² = 1e305·(2π·50)² overflows: outside the range of unbalances
     w.write("cases/overflow.toml", &blow_up_case("1e305"));
-    w.ok(&["check", "cases/overflow.toml"]);
-    for (args, file) in [
-        (vec!["simulate", "cases/overflow.toml"], "out/overflow.h5"),
-        // a sane unbalance at an absurd speed overflows the same way
-        (
-            vec![
-                "simulate",
-                "cases/sdof_unbalance.toml",
-                "--speed",
-                "1e200",
-                "-o",
-                "fast.h5",
-            ],
+    let e = w.fails(&["simulate", "cases/overflow.toml"], EXIT_BAD_INPUT);
+    assert!(e.contains("`force[1].mass_radius`"), "{e}");
+    // a sane unbalance at an absurd speed: far above the Nyquist frequency of the step
+    w.write("cases/sdof_unbalance.toml", &blow_up_case("0.01"));
+    let e = w.fails(
+        &[
+            "simulate",
+            "cases/sdof_unbalance.toml",
+            "--speed",
+            "1e200",
+            "-o",
             "fast.h5",
-        ),
-    ] {
-        if args[1] == "cases/sdof_unbalance.toml" {
-            w.write("cases/sdof_unbalance.toml", &blow_up_case("0.01"));
-        }
-        let e = w.fails(&args, EXIT_RUN_FAILED);
-        assert!(e.contains("blow-up"), "{e}");
-        assert!(
-            e.contains("t = 0.0005 s"),
-            "the message names the time:\n{e}"
-        );
-        let f = open_h5(&w.path(file));
-        assert!(!bool_attr(&f, "complete"));
-        let why = str_attr(&f, "stop_reason");
-        assert!(why.contains("blow-up") && why.contains("0.0005"), "{why}");
-        let n = u64_attr(&f, "steps_written");
-        assert!(n >= 1);
-        assert_eq!(dataset(&f, "time").len() as u64, n);
-    }
+        ],
+        EXIT_BAD_INPUT,
+    );
+    assert!(e.contains("Nyquist"), "{e}");
+    assert!(!w.path("fast.h5").exists() && !w.path("fast.incomplete.h5").exists());
     // the same case runs fine at a sane speed
     w.ok(&[
         "simulate",

@@ -13,16 +13,16 @@ pub struct Args {
     /// The case file.
     pub case: PathBuf,
     /// Lowest excitation frequency, Hz (default: the case's [response] from_hz).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub from: Option<f64>,
     /// Highest excitation frequency, Hz.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub to: Option<f64>,
     /// Number of grid points (from..to inclusive).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub points: Option<usize>,
     /// Load order to respond to (loads of other orders are left out).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub order: u32,
     /// Output file: .csv or .h5 (default out/<case-stem>.csv).
     #[arg(short = 'o', long = "output")]
@@ -76,6 +76,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
+    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
     let q = solve_response(&model, &freqs, a.order);
     let table = ResponseTable::new(&model, &freqs, &q, a.order);
     let channels = table.channels();
@@ -90,8 +91,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         AttrValue::Str(if case.levels.peak { "peak" } else { "rms" }.into()),
     ));
     attrs.push(("order".into(), AttrValue::U64(a.order as u64)));
+    let tmp = super::claim::temporary(&out);
     write_table(&out, &channels, &columns, &attrs, &case.text)?;
-    println!(
+    drop(tmp);
+    outln!(
         "response: {} frequencies {}..{} Hz, order {} -> {}",
         freqs.len(),
         freqs[0],
@@ -99,11 +102,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         a.order,
         out.display()
     );
-    println!("levels: {}", case.levels.describe());
+    outln!("levels: {}", case.levels.describe());
+    // columns by name, built once: a lookup per observed point and axis stays O(1)
+    let columns_of_table = table.columns_by_name();
     for o in &case.observers {
         for ax in ["x", "y", "z"] {
-            let col = table
-                .column(&format!("{}.{ax}.level_db", o.name))
+            let col = columns_of_table
+                .get(format!("{}.{ax}.level_db", o.name).as_str())
+                .copied()
                 .unwrap_or(&[]);
             if let Some((i, l)) = col
                 .iter()
@@ -111,7 +117,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 .filter(|(_, l)| l.is_finite())
                 .max_by(|x, y| x.1.total_cmp(y.1))
             {
-                println!("  {}.{ax}: max {l:.2} dB at {:.4} Hz", o.name, freqs[i]);
+                outln!("  {}.{ax}: max {l:.2} dB at {:.4} Hz", o.name, freqs[i]);
             }
         }
     }
@@ -125,6 +131,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 Ok::<_, Failure>(ResponseTable::new(&m, &freqs, &qb, a.order))
             })
             .transpose()?;
+        let bare_columns = bare.as_ref().map(ResponseTable::columns_by_name);
         let loudest = table
             .columns
             .iter()
@@ -138,7 +145,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             let mut series = Vec::new();
             for o in &case.observers {
                 let name = format!("{}.{ax}.level_db", o.name);
-                if let Some(y) = table.column(&name) {
+                if let Some(y) = columns_of_table.get(name.as_str()) {
                     series.push(Series {
                         label: format!(
                             "{} ({})",
@@ -153,7 +160,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                         y: y.to_vec(),
                     });
                 }
-                if let Some(y) = bare.as_ref().and_then(|b| b.column(&name)) {
+                if let Some(y) = bare_columns.as_ref().and_then(|b| b.get(name.as_str())) {
                     series.push(Series {
                         label: format!("{} (bare, no absorbers)", o.name),
                         x: freqs.clone(),
@@ -181,8 +188,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             x_label: "excitation frequency, Hz".into(),
             panels,
         };
+        let _tmp = super::claim::temporary(p);
         output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
-        println!("plot -> {}", p.display());
+        outln!("plot -> {}", p.display());
     }
     Ok(EXIT_OK)
 }

@@ -216,12 +216,21 @@ impl ResponseTable {
         }
     }
 
-    /// A column by name.
+    /// A column by name (a linear search: for many look-ups, [`ResponseTable::columns_by_name`]).
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.columns
             .iter()
             .find(|c| c.name() == name)
             .map(|c| c.values.as_slice())
+    }
+
+    /// Every column by name, built once: a look-up per observed point and axis is then O(1),
+    /// and a summary of N points costs O(N), not O(N²).
+    pub fn columns_by_name(&self) -> std::collections::HashMap<&str, &[f64]> {
+        self.columns
+            .iter()
+            .map(|c| (c.name(), c.values.as_slice()))
+            .collect()
     }
 
     /// Number of rows (frequencies).

@@ -18,6 +18,7 @@
 
 mod absorber;
 mod assembly;
+mod conditioning;
 mod diagnostics;
 pub mod error;
 mod schema;

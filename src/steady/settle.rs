@@ -1,5 +1,12 @@
 //! The settle-time estimate (module docs of [`super`], "Settle time"): when the free modes
 //! excited by a start from rest and the missing kernel pre-history have died out.
+//!
+//! When the transient outlives the simulated-time limit, a case cannot be validated at that
+//! speed: said plainly before any step is taken (issue 10, item 12), instead of a run that
+//! ends "NOT settled" and reads as a disagreement. The fit needs the settle time `t_settle`
+//! (the slowest excited mode j takes `ln(3 r_j / ε_t) / σ_j`) plus two fit windows to confirm;
+//! if that is beyond `max_duration`, the answer ([`CannotSettle`]) is "cannot be validated
+//! here, because mode j decays at σ_j", with the duration that would do.
 
 use std::f64::consts::PI;
 
@@ -100,4 +107,47 @@ pub(super) fn settle_time(
         modal_s: t_settle,
         memory_s,
     })
+}
+
+/// The refusal to validate at a speed whose transient outlives the limit, with the figures that
+/// explain it.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("cannot be validated at {speed_hz} Hz within {max_s} s of simulated time: the slowest excited mode ({f_hz:.4} Hz) decays at only {decay:.4} 1/s, so its transient needs {settle_s:.0} s to fall below the tolerance, plus {windows_s:.2} s of fit windows to confirm it; give --max-duration {needed_s:.0} or more, or validate at another speed")]
+pub struct CannotSettle {
+    /// Rotor speed (Hz).
+    pub speed_hz: f64,
+    /// Frequency of the slowest excited mode (Hz).
+    pub f_hz: f64,
+    /// Its decay rate σ (1/s).
+    pub decay: f64,
+    /// Settle time the transient needs (s).
+    pub settle_s: f64,
+    /// Two fit windows (s).
+    pub windows_s: f64,
+    /// The simulated-time limit (s).
+    pub max_s: f64,
+    /// The limit that would do (s), rounded up.
+    pub needed_s: f64,
+}
+
+/// `Err` when the settle time and two windows of `window_s` do not fit in `max_s` (s).
+pub(super) fn check_fits(
+    settle: &SettleEstimate,
+    speed_hz: f64,
+    window_s: f64,
+    max_s: f64,
+) -> Result<(), Box<CannotSettle>> {
+    let needed = settle.t_settle + 2.0 * window_s;
+    if needed <= max_s {
+        return Ok(());
+    }
+    Err(Box::new(CannotSettle {
+        speed_hz,
+        f_hz: settle.slowest_hz.unwrap_or(f64::NAN),
+        decay: settle.slowest_decay.unwrap_or(f64::NAN),
+        settle_s: settle.t_settle,
+        windows_s: 2.0 * window_s,
+        max_s,
+        needed_s: needed.ceil(),
+    }))
 }

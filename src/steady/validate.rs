@@ -4,7 +4,7 @@
 use std::f64::consts::PI;
 
 use super::fit::{FitResult, HarmonicFit};
-use super::settle::settle_time;
+use super::settle::{check_fits, settle_time};
 use super::step::{choose_step, frequency_response, reference_amplitude};
 use super::{ChannelComparison, Channels, SpeedReport, ValidateError, ValidateSettings};
 use crate::model::{Model, Rotor};
@@ -98,6 +98,8 @@ pub fn validate_models(
             )));
         }
         settle.t_settle = t;
+    } else {
+        check_fits(&settle, speed_hz, window_s, settings.max_duration)?;
     }
     let settle_periods = if settle.t_settle.is_finite() {
         (settle.t_settle / period).ceil()

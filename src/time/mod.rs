@@ -4,6 +4,7 @@
 pub mod history;
 pub mod integrator;
 pub mod rotor;
+pub mod step_check;
 
 pub use crate::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
 pub use history::HistoryError;

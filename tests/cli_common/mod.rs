@@ -1,14 +1,14 @@
-//! The working directory, runner and readers shared by the command-line tests
-//! (`tests/cli.rs`, `tests/cli_tables.rs`).
+//! The working directory, runner and readers shared by the tests that run `rheodyn` as a real
+//! child process (`tests/cli.rs`, `tests/cli_tables.rs`, `tests/output_safety.rs`,
+//! `tests/disk_full.rs`, `tests/guards.rs`). Each test binary uses a part of it.
 #![allow(dead_code)]
 
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::{Output, Stdio};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
 
-use assert_cmd::prelude::*;
 use hdf5::types::{VarLenAscii, VarLenUnicode};
-use std::process::Command;
 use tempfile::TempDir;
 
 pub const CASES: [&str; 4] = [
@@ -20,27 +20,53 @@ pub const CASES: [&str; 4] = [
 
 pub const EXIT_BAD_INPUT: i32 = 2;
 pub const EXIT_RUN_FAILED: i32 = 3;
+pub const EXIT_CANNOT_VALIDATE: i32 = 4;
 pub const EXIT_INTERRUPTED: i32 = 130;
 
-/// A temporary working directory with `cases/*.toml` copied in.
+/// The `rheodyn` binary under test.
+pub fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_rheodyn"))
+}
+
+/// A working directory (`dir`) with the shipped `cases/*.toml` ([`CASES`]) copied in.
 pub struct Work {
-    pub dir: TempDir,
+    pub dir: PathBuf,
+    _tmp: Option<TempDir>,
 }
 
 impl Work {
+    /// In a fresh temporary directory.
     pub fn new() -> Work {
-        let dir = tempfile::tempdir().expect("tempdir");
+        let tmp = tempfile::tempdir().expect("tempdir");
+        let w = Work {
+            dir: tmp.path().to_owned(),
+            _tmp: Some(tmp),
+        };
+        w.copy_cases();
+        w
+    }
+
+    /// In `dir` (which must exist; left in place).
+    pub fn at(dir: &Path) -> Work {
+        let w = Work {
+            dir: dir.to_owned(),
+            _tmp: None,
+        };
+        w.copy_cases();
+        w
+    }
+
+    fn copy_cases(&self) {
         let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases");
-        fs::create_dir(dir.path().join("cases")).expect("mkdir cases");
+        fs::create_dir_all(self.dir.join("cases")).expect("mkdir cases");
         for c in CASES {
             let name = format!("{c}.toml");
-            fs::copy(src.join(&name), dir.path().join("cases").join(&name)).expect("copy case");
+            fs::copy(src.join(&name), self.dir.join("cases").join(&name)).expect("copy case");
         }
-        Work { dir }
     }
 
     pub fn path(&self, rel: &str) -> PathBuf {
-        self.dir.path().join(rel)
+        self.dir.join(rel)
     }
 
     pub fn read(&self, rel: &str) -> String {
@@ -55,15 +81,39 @@ impl Work {
         fs::write(p, text).expect("write");
     }
 
+    /// `rheodyn ARGS` in the working directory, stdin closed, not yet started.
+    pub fn command(&self, args: &[&str]) -> Command {
+        let mut c = Command::new(bin());
+        c.current_dir(&self.dir).args(args).stdin(Stdio::null());
+        c
+    }
+
     /// `rheodyn ARGS` in the working directory; the output, whatever the status.
     pub fn run(&self, args: &[&str]) -> Output {
-        Command::cargo_bin("rheodyn")
-            .expect("binary")
-            .current_dir(self.dir.path())
-            .args(args)
-            .stdin(Stdio::null())
-            .output()
-            .expect("run rheodyn")
+        self.command(args).output().expect("run rheodyn")
+    }
+
+    /// `rheodyn ARGS`, which must exit with `status`; (stdout, stderr). Never a panic.
+    pub fn expect(&self, args: &[&str], status: i32) -> (String, String) {
+        let out = self.run(args);
+        let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        assert_eq!(
+            out.status.code(),
+            Some(status),
+            "rheodyn {args:?}\nstdout:\n{stdout}\nstderr:\n{stderr}"
+        );
+        assert!(!stderr.contains("panicked"), "{args:?} panicked:\n{stderr}");
+        (stdout, stderr)
+    }
+
+    /// `rheodyn ARGS` started in the background with stdout and stderr piped.
+    pub fn spawn(&self, args: &[&str]) -> Child {
+        self.command(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn rheodyn")
     }
 
     /// `rheodyn ARGS`, which must succeed; its stdout.
@@ -81,19 +131,7 @@ impl Work {
 
     /// `rheodyn ARGS`, which must exit with `status`; its stderr.
     pub fn fails(&self, args: &[&str], status: i32) -> String {
-        let out = self.run(args);
-        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
-        assert_eq!(
-            out.status.code(),
-            Some(status),
-            "rheodyn {args:?}: exit status\nstdout:\n{}\nstderr:\n{stderr}",
-            String::from_utf8_lossy(&out.stdout)
-        );
-        assert!(
-            !stderr.contains("panicked"),
-            "rheodyn {args:?} panicked:\n{stderr}"
-        );
-        stderr
+        self.expect(args, status).1
     }
 
     /// Names of the files in directory `rel` (hidden temporaries included), sorted.
@@ -107,6 +145,62 @@ impl Work {
         v.sort();
         v
     }
+}
+
+// ------------------------------------------------------------------------ child processes
+
+/// Wait until `cond()` holds (polling), failing if `child` ends first or after `limit`.
+pub fn wait_for(child: &mut Child, what: &str, limit: Duration, mut cond: impl FnMut() -> bool) {
+    let t0 = Instant::now();
+    while !cond() {
+        if let Some(st) = child.try_wait().expect("try_wait") {
+            let out = child.stdout.take().map(std::io::read_to_string);
+            let err = child.stderr.take().map(std::io::read_to_string);
+            panic!("rheodyn ended ({st:?}) before {what}\nstdout: {out:?}\nstderr: {err:?}");
+        }
+        assert!(t0.elapsed() < limit, "timed out waiting for {what}");
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Send `signal` ("INT", "TERM") to the child.
+pub fn signal(child: &Child, signal: &str) {
+    let st = Command::new("kill")
+        .arg(format!("-{signal}"))
+        .arg(child.id().to_string())
+        .status()
+        .expect("kill");
+    assert!(st.success(), "kill -{signal}");
+}
+
+/// Wait for the child to end (at most `limit`); its output.
+pub fn finish(mut child: Child, limit: Duration) -> Output {
+    let t0 = Instant::now();
+    while child.try_wait().expect("try_wait").is_none() {
+        if t0.elapsed() > limit {
+            let _ = child.kill();
+            panic!("rheodyn did not end within {limit:?}");
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    child.wait_with_output().expect("output")
+}
+
+/// A case of the paper machine with `n` extra small absorbers: heavy work for every command
+/// (about 6 + 4 + n coordinates).
+pub fn heavy_case(n: usize) -> String {
+    let mut text =
+        fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml"))
+            .expect("paper case");
+    for i in 0..n {
+        text += &format!(
+            "\n[[absorber]]\nname = \"X{i}\"\nat = [{:.3}, {:.3}, 0.35]\naxis = \"x\"\nmass = [0.1]\ntuned_hz = [{:.3}]\nmaterial = \"absorber\"\n",
+            -0.25 + 0.5 * (i % 7) as f64 / 6.0,
+            0.2 - 0.4 * (i % 5) as f64 / 4.0,
+            40.0 + i as f64 * 0.05
+        );
+    }
+    text
 }
 
 // ------------------------------------------------------------------------------- helpers

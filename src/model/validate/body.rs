@@ -89,6 +89,9 @@ impl Validator<'_> {
                 format!("the inertia must be positive definite (all principal moments > 0); its eigenvalues are {:.6e}, {:.6e}, {:.6e}", eig[0], eig[1], eig[2]),
             );
         }
+        if let Some(msg) = inertia_violation([eig[0], eig[1], eig[2]]) {
+            return self.err(Some(inertia.span()), key, msg);
+        }
         let centre_of_mass = match &b.centre_of_mass {
             Some(c) => self.finite3(c, "body.centre_of_mass")?,
             None => Vector3::zeros(),
@@ -231,4 +234,19 @@ impl Validator<'_> {
             kernel,
         })
     }
+}
+
+/// The triangle inequality of principal moments `eig` (any order), or `None` when it holds:
+/// the principal moments `J1 ≤ J2 ≤ J3` of the inertia about the centre of mass of any rigid
+/// body satisfy `J3 ≤ J1 + J2` (`J1 + J2 − J3 = 2 ∫ ρ r3² dV ≥ 0`); equality is a flat body.
+fn inertia_violation(eig: [f64; 3]) -> Option<String> {
+    let mut j = eig;
+    j.sort_by(f64::total_cmp);
+    let slack = 1e-9 * j[2];
+    (j[2] > j[0] + j[1] + slack).then(|| {
+        format!(
+            "the principal moments of inertia {:.6e}, {:.6e}, {:.6e} kg·m² are impossible for a rigid body: the largest must not exceed the sum of the other two ({:.6e} > {:.6e} + {:.6e} = {:.6e}); a flat body has equality",
+            j[0], j[1], j[2], j[2], j[0], j[1], j[0] + j[1]
+        )
+    })
 }
