@@ -28,7 +28,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     table
         .write(&a.output)
         .map_err(|e: TableError| Failure::run(e.to_string()))?;
-    println!(
+    outln!(
         "merge: {} points from {} parts -> {}",
         table.rows.len(),
         a.parts.len(),

@@ -1,12 +1,18 @@
 //! The command line (SPEC §6). Library errors are typed; they become messages and exit
 //! statuses here: 0 success, 1 `validate` found a disagreement, 2 bad input (nothing written),
-//! 3 a run that started and failed (I/O, numerical blow-up), 130 interrupted.
+//! 3 a run that started and failed (I/O, numerical blow-up), 4 `validate` cannot validate the
+//! case at a speed (its transient outlives `--max-duration`), 130 interrupted.
 
+#[macro_use]
+pub(crate) mod stdout;
 mod check;
+mod claim;
 mod export;
+mod guards;
 mod merge;
 mod modes;
 mod response;
+mod signals;
 mod simulate;
 mod sweep;
 mod tune;
@@ -24,6 +30,8 @@ pub const EXIT_OK: i32 = 0;
 pub const EXIT_DISAGREE: i32 = 1;
 pub const EXIT_BAD_INPUT: i32 = 2;
 pub const EXIT_RUN_FAILED: i32 = 3;
+/// `validate`: the case cannot be validated at a speed (its transient outlives the limit).
+pub const EXIT_CANNOT_VALIDATE: i32 = 4;
 pub const EXIT_INTERRUPTED: i32 = 130;
 
 #[derive(Parser, Debug)]
@@ -124,6 +132,11 @@ pub(crate) fn default_output(case: &Case, given: Option<&PathBuf>, ext: &str) ->
 
 /// Run the command line; returns the exit status.
 pub fn main() -> i32 {
+    signals::install();
+    stdout::finish(run_command())
+}
+
+fn run_command() -> i32 {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -148,7 +161,7 @@ pub fn main() -> i32 {
     match result {
         Ok(status) => status,
         Err(f) => {
-            eprintln!("error: {}", f.message);
+            errln!("error: {}", f.message);
             f.status
         }
     }

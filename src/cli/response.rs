@@ -16,16 +16,16 @@ pub struct Args {
     #[command(flatten)]
     pub set: super::SetArgs,
     /// Lowest excitation frequency, Hz (default: the case's [response] from_hz).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub from: Option<f64>,
     /// Highest excitation frequency, Hz.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub to: Option<f64>,
     /// Number of grid points (from..to inclusive).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub points: Option<usize>,
     /// Load order to respond to (loads of other orders are left out).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub order: u32,
     /// Output file: .csv or .h5 (default out/<case-stem>.csv).
     #[arg(short = 'o', long = "output")]
@@ -91,6 +91,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
+    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
     let table = table(&model, &freqs, a.order);
     let channels = table.channels();
     let columns: Vec<Vec<f64>> = table.columns.iter().map(|c| c.values.clone()).collect();
@@ -104,8 +105,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         AttrValue::Str(if case.levels.peak { "peak" } else { "rms" }.into()),
     ));
     attrs.push(("order".into(), AttrValue::U64(a.order as u64)));
+    let tmp = super::claim::temporary(&out);
     write_table(&out, &channels, &columns, &attrs, &case.text)?;
-    println!(
+    drop(tmp);
+    outln!(
         "response: {} frequencies {}..{} Hz, order {} -> {}",
         freqs.len(),
         freqs[0],
@@ -113,12 +116,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         a.order,
         out.display()
     );
-    println!("levels: {}", case.levels.describe());
+    outln!("levels: {}", case.levels.describe());
     for m in level_maxima(&model, &table) {
         if m.level_db.is_finite() {
-            println!(
+            outln!(
                 "  {}: max {:.2} dB at {:.4} Hz",
-                m.channel, m.level_db, m.f_hz
+                m.channel,
+                m.level_db,
+                m.f_hz
             );
         }
     }
@@ -132,6 +137,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 Ok::<_, Failure>(ResponseTable::new(&m, &freqs, &qb, a.order))
             })
             .transpose()?;
+        let bare_columns = bare.as_ref().map(ResponseTable::columns_by_name);
         let loudest = table
             .columns
             .iter()
@@ -140,12 +146,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             .copied()
             .filter(|v| v.is_finite())
             .fold(f64::NEG_INFINITY, f64::max);
+        let columns_of_table = table.columns_by_name();
         let mut panels = Vec::new();
         for ax in ["x", "y", "z"] {
             let mut series = Vec::new();
             for o in &case.observers {
                 let name = format!("{}.{ax}.level_db", o.name);
-                if let Some(y) = table.column(&name) {
+                if let Some(y) = columns_of_table.get(name.as_str()) {
                     series.push(Series {
                         label: format!(
                             "{} ({})",
@@ -160,7 +167,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                         y: y.to_vec(),
                     });
                 }
-                if let Some(y) = bare.as_ref().and_then(|b| b.column(&name)) {
+                if let Some(y) = bare_columns.as_ref().and_then(|b| b.get(name.as_str())) {
                     series.push(Series {
                         label: format!("{} (bare, no absorbers)", o.name),
                         x: freqs.clone(),
@@ -188,8 +195,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             x_label: "excitation frequency, Hz".into(),
             panels,
         };
+        let _tmp = super::claim::temporary(p);
         output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
-        println!("plot -> {}", p.display());
+        outln!("plot -> {}", p.display());
     }
     Ok(EXIT_OK)
 }

@@ -6,7 +6,6 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use super::export::check_extension;
@@ -14,7 +13,7 @@ use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_F
 use rheodyn::model::Case;
 use rheodyn::model::Rotor;
 use rheodyn::output::{
-    self, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series,
+    self, lock, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series,
 };
 use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
 use rheodyn::study::headline::PeakLevels;
@@ -26,22 +25,22 @@ pub struct Args {
     #[command(flatten)]
     pub set: super::SetArgs,
     /// Time step, s (default: the case's [time] dt).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Simulated duration, s.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub duration: Option<f64>,
     /// History evaluation: fast (sum of exponentials) or direct (full sum).
     #[arg(long, value_parser = ["fast", "direct"])]
     pub history: Option<String>,
     /// Relative kernel tolerance of the fast history.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub tolerance: Option<f64>,
     /// Write every N-th step.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub every: Option<usize>,
     /// Run at this constant rotor speed (Hz) instead of the case's programme.
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub speed: Option<f64>,
     /// Output: .h5 (default out/<case-stem>.h5) or .csv (short runs).
     #[arg(short = 'o', long = "output")]
@@ -53,8 +52,6 @@ pub struct Args {
     #[arg(long, short = 'q')]
     pub quiet: bool,
 }
-
-static STOP: AtomicBool = AtomicBool::new(false);
 
 /// Min/max envelope of a few channels in a fixed number of time buckets (bounded memory).
 struct Envelope {
@@ -142,13 +139,17 @@ impl StepObserver for CliObserver<'_> {
             ));
         } else if !self.quiet && self.last_line.elapsed() >= Duration::from_secs(5) {
             let eta = (p.steps - p.step) as f64 / rate.max(1e-9);
-            eprintln!(
+            errln!(
                 "simulate: t = {:.3} / {} s, rotor {:.3} Hz, {:.0} steps/s, ETA {:.0} s",
-                p.t, p.duration, p.speed_hz, rate, eta
+                p.t,
+                p.duration,
+                p.speed_hz,
+                rate,
+                eta
             );
             self.last_line = Instant::now();
         }
-        if STOP.load(Ordering::SeqCst) {
+        if super::signals::stop_requested() {
             return Some(StopReason::Interrupted("signal (Ctrl-C or SIGTERM)".into()));
         }
         None
@@ -195,6 +196,7 @@ pub fn plan(case: &Case, a: &Args) -> Result<(TimeSettings, Tolerance, Rotor), F
             HistoryMethod::Fast(_) => HistoryMethod::Fast(tolerance),
         },
     };
+    super::guards::whole_steps(duration, dt.get())?;
     let steps = (duration / dt.get()).round();
     if steps > 1e10 {
         return Err(Failure::bad_input(format!(
@@ -229,6 +231,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         settings.every(),
         settings.history(),
     );
+    let step = super::guards::step(&a.case, &model, &rotor, dt)?;
     let out = default_output(&case, a.output.as_ref(), "h5");
     let ext = check_extension(&out, &["h5", "csv"], "-o")?;
     if let Some(p) = &a.plot {
@@ -239,13 +242,22 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let channels: Vec<Channel> = integ.channels();
     let terms = integ.history_terms();
 
+    // the output paths are claimed (usable, not written by another run) before any work
+    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
+    let writing = lock::incomplete_path(&out);
+    lock::check_usable(&writing).map_err(|e| Failure::bad_input(format!("{e}.")))?;
     // stop cleanly on Ctrl-C / SIGTERM from here on (before the output exists)
-    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
-    // the run can start: only now is the output created
+    let _cooperation = super::signals::cooperate();
+    // the run can start: only now is the output created, as <stem>.incomplete.<ext> until
+    // it is complete (an earlier file at the path is untouched until then)
     let mut sink: Box<dyn ChannelSink> = if ext == "h5" {
-        Box::new(Hdf5Sink::create(&out, Some(&case.text)).map_err(|e| Failure::run(e.to_string()))?)
+        Box::new(
+            Hdf5Sink::create(&writing, Some(&case.text))
+                .map_err(|e| Failure::run(e.to_string()))?
+                .with_chunk_rows(output::hdf5::chunk_rows_for(channels.len())),
+        )
     } else {
-        Box::new(CsvSink::create_streaming(&out).map_err(|e| Failure::run(e.to_string()))?)
+        Box::new(CsvSink::create_streaming(&writing).map_err(|e| Failure::run(e.to_string()))?)
     };
     let mut attrs = output::standard_attrs();
     attrs.push(("dt_s".into(), AttrValue::F64(dt.get())));
@@ -253,6 +265,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     attrs.push(("history".into(), AttrValue::Str(history.name().into())));
     attrs.push(("tolerance".into(), AttrValue::F64(tolerance.get())));
     attrs.push(("steps_written".into(), AttrValue::U64(0)));
+    attrs.extend(super::guards::step_attrs(&step));
     attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
     attrs.push((
         "kernel_error".into(),
@@ -320,24 +333,21 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         StopReason::Completed => RunStatus::complete(rows),
         other => RunStatus::stopped(rows, other.describe()),
     };
-    let finish = sink.finish(&status);
+    let mut finish = sink.finish(&status);
+    let rows = sink.rows_stored();
     drop(sink);
-    // a CSV has no place for `complete = false`: an incomplete trace is renamed so that it
-    // cannot be mistaken for a finished one (the HDF5 file carries the flag itself)
-    let out = if ext == "csv" && !status.complete {
-        let stem = out
-            .file_stem()
-            .map_or_else(|| "trace".into(), |s| s.to_string_lossy().into_owned());
-        let renamed = out.with_file_name(format!("{stem}.incomplete.csv"));
-        match std::fs::rename(&out, &renamed) {
-            Ok(()) => renamed,
-            Err(_) => out,
-        }
-    } else {
+    // only a complete trace takes the output path; anything else stays <stem>.incomplete.<ext>
+    let complete = status.complete && finish.is_ok();
+    if complete {
+        finish = output::commit(&writing, &out);
+    }
+    let out = if complete && finish.is_ok() {
         out
+    } else {
+        writing
     };
     let elapsed = started.elapsed().as_secs_f64();
-    println!(
+    outln!(
         "simulate: {} steps (dt {} s, {} history{}), {} rows -> {} in {:.2} s ({:.0} steps/s): {}",
         sol.steps_taken,
         dt,
@@ -357,18 +367,21 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         out.display(),
         elapsed,
         sol.steps_taken as f64 / elapsed.max(1e-9),
-        sol.stop.describe()
+        match &finish {
+            Ok(()) => sol.stop.describe(),
+            Err(_) => "failed: the trace could not be completed (complete = false)".into(),
+        }
     );
     if let Err(e) = finish {
         return Err(Failure::run(e.to_string()));
     }
     // the headline of a study point (SPEC §7's run-up summary is not built yet)
-    println!(
+    outln!(
         "peak acceleration levels over the written rows ({}):",
         case.levels.describe()
     );
     for (name, acc, level) in &peaks {
-        println!("  {name}: peak {acc:.6e} m/s², {level:.2} dB");
+        outln!("  {name}: peak {acc:.6e} m/s², {level:.2} dB");
     }
     if let (Some(p), Some(env)) = (&a.plot, envelope) {
         let names: Vec<String> = channels
@@ -393,18 +406,19 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             x_label: "time, s".into(),
             panels: vec![accel, speed],
         };
+        let _tmp = super::claim::temporary(p);
         output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
-        println!("plot -> {}", p.display());
+        outln!("plot -> {}", p.display());
     }
     Ok(match sol.stop {
         StopReason::Completed => EXIT_OK,
         StopReason::Interrupted(_) => EXIT_INTERRUPTED,
         StopReason::BlowUp { t } => {
-            eprintln!("error: numerical blow-up: the state became non-finite at t = {t} s; the file holds every step before it (complete = false)");
+            errln!("error: numerical blow-up: the state became non-finite at t = {t} s; the file holds every step before it (complete = false)");
             EXIT_RUN_FAILED
         }
         StopReason::RecordFailed(e) => {
-            eprintln!("error: {e}");
+            errln!("error: {e}");
             EXIT_RUN_FAILED
         }
     })

@@ -131,6 +131,10 @@ impl Headline for CommandHeadline {
             }
             Command::Simulate(a) => {
                 let (settings, _, rotor) = simulate::plan(case, a).map_err(msg)?;
+                // the same step guard as `simulate` (a step at or above the Nyquist limit of
+                // the forcing is refused; warnings are the command's, not a study row's)
+                rheodyn::time::step_check::check_step(model, &rotor, settings.dt())
+                    .map_err(|e| e.to_string())?;
                 let integ = Integrator::new(model, rotor, settings).map_err(|e| e.to_string())?;
                 let mut obs = PeakObserver(PeakLevels::new(&integ.channels()));
                 let sol = integ.run(&mut obs);
@@ -305,7 +309,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         b.finish_and_clear();
     }
     let o = outcome?;
-    println!(
+    outln!(
         "sweep {}: {} `{}` points{}, {} selected: {} kept from an earlier run, {} computed, {} failed -> {}{}",
         a.study.display(),
         plan.total,

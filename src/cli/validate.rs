@@ -5,7 +5,8 @@
 //! and phase, frequency-domain amplitude and phase, error relative to the largest amplitude at
 //! that speed), then a summary line; the last line is exactly `max error <value>`. Exit status
 //! 1 when the largest error is above the tolerance or a transient could not be confirmed to
-//! have died out, 0 otherwise, 2 for bad input.
+//! have died out, 0 otherwise, 2 for bad input, 4 when the case cannot be validated at a
+//! speed (its transient outlives `--max-duration`; said before any step is taken).
 //!
 //! Default speeds: the case's constant `speed_hz`; for a run-up its start, middle and end
 //! speeds. The step is chosen per speed from the tolerance (see [`rheodyn::steady`]) unless
@@ -27,16 +28,16 @@ pub struct Args {
     pub set: super::SetArgs,
     /// Rotor speeds (Hz), comma-separated, e.g. 45,50,55 (default: the case's constant speed,
     /// or the start, middle and end of its run-up).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub at: Option<String>,
     /// Largest accepted error, relative to the largest amplitude at each speed.
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, allow_hyphen_values = true)]
     pub tolerance: f64,
     /// Time step (s); default: chosen from the speed and the tolerance.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub dt: Option<f64>,
     /// Longest simulated time per speed (s).
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = 300.0, allow_hyphen_values = true)]
     pub max_duration: f64,
     /// No progress bar.
     #[arg(long, short = 'q')]
@@ -116,6 +117,11 @@ pub fn plan(case: &Case, a: &Args) -> Result<(Vec<f64>, ValidateSettings), Failu
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = load(&a.case, &a.set)?;
     let (speeds, settings) = plan(&case, a)?;
+    if let Some(h) = settings.dt {
+        for &f in &speeds {
+            super::guards::step(&a.case, &model, &Rotor::Constant { speed_hz: f }, h)?;
+        }
+    }
     let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(1000 * speeds.len() as u64);
         b.set_style(
@@ -124,11 +130,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         );
         b
     });
-    println!(
+    outln!(
         "validate {}: time domain (Newmark + product integration, fast history) against the frequency domain",
         a.case.display()
     );
-    println!(
+    outln!(
         "error = |Q_time - Q_freq| / largest amplitude at the speed (rotations x L); tolerance {}",
         a.tolerance
     );
@@ -155,6 +161,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 }
                 let status = match e {
                     ValidateError::BlowUp { .. } => EXIT_RUN_FAILED,
+                    ValidateError::CannotSettle(_) => super::EXIT_CANNOT_VALIDATE,
                     _ => super::EXIT_BAD_INPUT,
                 };
                 return Err(Failure {
@@ -168,7 +175,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         b.finish_and_clear();
     }
     let ok = summary.agrees(a.tolerance);
-    println!(
+    outln!(
         "{}: largest error {:.3e} {} tolerance {}{}",
         if ok { "agreement" } else { "DISAGREEMENT" },
         worst,
@@ -180,13 +187,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             "; a transient was not confirmed to have died out"
         }
     );
-    println!("max error {worst:.3e}");
+    outln!("max error {worst:.3e}");
     Ok(if ok { EXIT_OK } else { EXIT_DISAGREE })
 }
 
 fn print_report(r: &rheodyn::steady::SpeedReport) {
-    println!();
-    println!(
+    outln!();
+    outln!(
         "speed {} Hz: dt {:.4e} s ({}, {:.0} steps/period, S = {:.3}), fit from {:.2} s over {} periods ({:.3} s), simulated {:.2} s ({} steps)",
         r.speed_hz,
         r.dt,
@@ -200,12 +207,12 @@ fn print_report(r: &rheodyn::steady::SpeedReport) {
         r.steps
     );
     if let (Some(d), Some(fm)) = (r.settle.slowest_decay, r.settle.slowest_hz) {
-        println!(
+        outln!(
             "  slowest excited mode: {fm:.4} Hz, decay {d:.4} 1/s; settle rule: modes {:.2} s, kernel memory {:.2} s",
             r.settle.modal_s, r.settle.memory_s
         );
     }
-    println!(
+    outln!(
         "  residual transient {:.2e} ({}), fit residual {:.2e}, largest amplitude {:.4e} m (L = {} m)",
         r.residual_transient,
         if r.settled { "settled" } else { "NOT settled" },
@@ -213,12 +220,18 @@ fn print_report(r: &rheodyn::steady::SpeedReport) {
         r.reference_amplitude,
         r.length_scale
     );
-    println!(
+    outln!(
         "  {:<16} {:>5} {:>13} {:>13} {:>10} {:>10} {:>10}",
-        "channel", "order", "amp_time", "amp_freq", "ph_time", "ph_freq", "error"
+        "channel",
+        "order",
+        "amp_time",
+        "amp_freq",
+        "ph_time",
+        "ph_freq",
+        "error"
     );
     for c in &r.channels {
-        println!(
+        outln!(
             "  {:<16} {:>5} {:>13.6e} {:>13.6e} {:>10.3} {:>10.3} {:>10.2e}",
             format!("{} [{}]", c.name(), c.channel.units),
             c.order,
@@ -230,7 +243,7 @@ fn print_report(r: &rheodyn::steady::SpeedReport) {
         );
     }
     if let Some(w) = r.worst() {
-        println!(
+        outln!(
             "  speed {} Hz: max error {:.3e} ({} order {})",
             r.speed_hz,
             r.max_error,

@@ -141,7 +141,9 @@ impl Model {
     /// Assemble the matrices of a validated case, and check them: this is the one check of the
     /// assembled model. Values that are each valid can still overflow when combined (a point at
     /// 1e300 m enters the mass matrix squared), and a mass matrix can be positive definite on
-    /// paper but not in f64; either is a [`CaseError::Invalid`] naming the case file.
+    /// paper but not in f64; and magnitudes outside the range of machines the model is for, or
+    /// natural frequencies of its coordinates spread beyond what f64 resolves (`conditioning`),
+    /// are rejected too. Each is a [`CaseError::Invalid`] naming the case file and the key.
     ///
     /// ```
     /// use rheodyn::{Case, Model};
@@ -398,8 +400,8 @@ impl Model {
         }
     }
 
-    /// The model is accepted only if every assembled matrix and vector is finite and `M` is
-    /// positive definite as represented.
+    /// The model is accepted only if every assembled matrix and vector is finite, `M` is
+    /// positive definite as represented and the model is well conditioned.
     fn check(&self, case: &Case) -> Result<(), CaseError> {
         let m = self;
         let finite = |x: &f64| x.is_finite();
@@ -437,7 +439,7 @@ impl Model {
                 "the assembled mass matrix is not positive definite: the inertia about the centre of mass is too small against body.mass·|centre_of_mass|² to be represented in f64; give the inertia in kg·m² about the centre of mass",
             ));
         } else {
-            return Ok(());
+            return super::conditioning::check(case, self);
         };
         Err(CaseError::invalid(
             &case.path,

@@ -19,6 +19,15 @@
 //! and the default (earliest) file-format bounds are kept: no SWMR consistency flags that
 //! would make a killed writer's file unopenable without `h5clear`.
 //!
+//! HDF5's chunk cache is off: every block of rows goes to the file when written (the memory of
+//! a trace is this sink's own buffers, one chunk per channel), and before each block the space
+//! it can take is reserved past the end of the file ([`super::reserve`]); on a full disk
+//! nothing more is written and the file is closed with `complete = false` and a `stop_reason`
+//! naming the path and the OS error. File space is allocated by aggregation without reuse of
+//! freed space (`H5F_FSPACE_STRATEGY_AGGR`): a chunk rewritten after a flush goes to a new
+//! place, so the chunks that the last flushed index points to are never overwritten and a
+//! killed writer's file still reads back every flushed row.
+//!
 //! Dropping the sink without `finish` writes what is buffered, records a `stop_reason`
 //! (unless one is set) and leaves `complete = false`.
 //!
@@ -27,6 +36,7 @@
 
 use std::path::{Path, PathBuf};
 
+use ::hdf5::plist::file_create::FileSpaceStrategy;
 use ::hdf5::types::{VarLenAscii, VarLenUnicode};
 use ::hdf5::{Dataset, Datatype, File, H5Type, Location, SimpleExtents};
 
@@ -35,6 +45,24 @@ use super::{AttrValue, Channel, ChannelSink, OutputError, RunStatus};
 
 /// Rows per chunk (32 KiB of `f64` per dataset chunk).
 pub const DEFAULT_CHUNK_ROWS: usize = 4096;
+/// Fewest rows per chunk [`chunk_rows_for`] chooses (2 KiB of `f64`: compression and the chunk
+/// index stay efficient).
+pub const MIN_CHUNK_ROWS: usize = 256;
+/// Row-buffer memory [`chunk_rows_for`] aims at over all channels of a trace.
+pub const BUFFER_BUDGET_BYTES: usize = 8 << 20;
+
+/// Rows per chunk for a trace of `channels` channels: [`DEFAULT_CHUNK_ROWS`], or fewer (not
+/// below [`MIN_CHUNK_ROWS`]) when one chunk per channel would exceed [`BUFFER_BUDGET_BYTES`]
+/// — the sink buffers one chunk per channel, so this bounds the memory per observed point.
+pub fn chunk_rows_for(channels: usize) -> usize {
+    (BUFFER_BUDGET_BYTES / (8 * channels.max(1))).clamp(MIN_CHUNK_ROWS, DEFAULT_CHUNK_ROWS)
+}
+
+/// Half the fan-out of the chunk index (v1 B-tree) of every dataset (HDF5's default is 32):
+/// a smaller node keeps the library's per-dataset memory small when a trace has thousands
+/// of channels; a 1-D dataset of 1e6 rows in 4096-row chunks still has a tree of depth 3.
+pub const CHUNK_BTREE_K: u32 = 4;
+
 /// Deflate (gzip) level of every dataset.
 pub const DEFLATE_LEVEL: u8 = 4;
 /// Path of the case-file dataset.
@@ -46,14 +74,20 @@ pub struct Hdf5Sink {
     path: PathBuf,
     chunk_rows: usize,
     inner: Option<Inner>,
+    /// Rows in the file once finished.
+    stored: u64,
 }
 
 #[derive(Debug)]
 struct Inner {
     file: File,
-    /// A plain descriptor of the same file, for `fsync`.
+    /// A plain descriptor of the same file, for `fsync` and space reservations.
     sync: Option<std::fs::File>,
+    /// Set when a reservation found the disk full: nothing more is written (module docs).
+    disk_full: Option<String>,
     datasets: Vec<Dataset>,
+    /// Rows per chunk of every dataset (set by `start`).
+    chunk: usize,
     names: Vec<String>,
     /// Per channel, rows not yet written to the file.
     buffers: Vec<Vec<f64>>,
@@ -111,12 +145,18 @@ impl Inner {
     /// rows go to the same place on the next try.
     fn write_buffers(&mut self, path: &Path) -> Result<(), OutputError> {
         let n = self.buffers.first().map_or(0, Vec::len);
-        if n == 0 {
+        if self.disk_full.is_some() {
+            for buf in &mut self.buffers {
+                buf.clear();
+            }
+        }
+        if n == 0 || self.disk_full.is_some() {
             return Ok(());
         }
         let start = usize::try_from(self.rows_written)
             .map_err(|_| OutputError::invalid(path, "dataset length overflows usize"))?;
         let end = start + n;
+        self.reserve_rows(path, start, end)?;
         for ((ds, buf), name) in self.datasets.iter().zip(&self.buffers).zip(&self.names) {
             ds.resize(end)
                 .map_err(|e| OutputError::hdf5(path, format!("extend dataset /{name}"), e))?;
@@ -132,6 +172,7 @@ impl Inner {
 
     fn flush(&mut self, path: &Path) -> Result<(), OutputError> {
         self.write_buffers(path)?;
+        self.reserve_bytes(path, 0)?;
         self.root_attr(path, "steps_written", &AttrValue::U64(self.rows_written))?;
         self.file
             .flush()
@@ -141,6 +182,59 @@ impl Inner {
                 .map_err(|e| OutputError::io(path, "fsync", e))?;
         }
         Ok(())
+    }
+
+    /// Reserve the space rows `start..end` can take in every dataset (the whole chunks they
+    /// touch, uncompressed, plus 1/64 and the chunk index), see [`super::reserve`].
+    fn reserve_rows(&mut self, path: &Path, start: usize, end: usize) -> Result<(), OutputError> {
+        let chunk = self.chunk.max(1);
+        let rows = (end - start / chunk * chunk) as u64;
+        let bytes = rows * 8 * self.names.len() as u64;
+        self.reserve_bytes(path, bytes + bytes / 64 + 512 * self.names.len() as u64)
+    }
+
+    /// Reserve `bytes` plus the closing margin past the end of the file. The first full-disk
+    /// failure is returned and stops all further writing: buffered rows are dropped and later
+    /// calls succeed without writing, so that the file can still be closed (module docs).
+    fn reserve_bytes(&mut self, path: &Path, bytes: u64) -> Result<(), OutputError> {
+        use super::reserve::{is_disk_full, reserve, CLOSING_MARGIN};
+        let (Some(f), None) = (&self.sync, &self.disk_full) else {
+            return Ok(());
+        };
+        let len = bytes + CLOSING_MARGIN;
+        match reserve(f, len) {
+            Ok(_) => Ok(()),
+            Err(e) => {
+                let full = is_disk_full(&e);
+                let err = OutputError::io(
+                    path,
+                    format!("reserve {len} bytes of disk space for the next rows"),
+                    e,
+                );
+                if full {
+                    self.disk_full = Some(format!(
+                        "disk full: {err}; the file holds the {} rows written before",
+                        self.rows_written
+                    ));
+                    for buf in &mut self.buffers {
+                        buf.clear();
+                    }
+                }
+                Err(err)
+            }
+        }
+    }
+
+    /// The status to record: incomplete with the disk-full reason once the disk was full;
+    /// `steps_written` is always the rows actually in the datasets.
+    fn final_status(&self, status: &RunStatus) -> RunStatus {
+        match &self.disk_full {
+            Some(why) => RunStatus::stopped(self.rows_written, why.clone()),
+            None => RunStatus {
+                steps_written: self.rows_written,
+                ..status.clone()
+            },
+        }
     }
 
     fn has_root_attr(&self, name: &str) -> bool {
@@ -157,14 +251,20 @@ impl Hdf5Sink {
     pub fn create(path: &Path, input_case_toml: Option<&str>) -> Result<Self, OutputError> {
         ensure_parent_dir(path)?;
         let file = File::with_options()
-            .with_fapl(|fapl| fapl.file_locking(false))
+            .with_fapl(|fapl| fapl.file_locking(false).chunk_cache(0, 0, 1.0))
+            .with_fcpl(|fcpl| {
+                fcpl.file_space_strategy(FileSpaceStrategy::PageAggregation)
+                    .istore_k(CHUNK_BTREE_K)
+            })
             .create(path)
             .map_err(|e| OutputError::hdf5(path, "create file", e))?;
-        let sync = std::fs::File::open(path).ok();
+        let sync = std::fs::OpenOptions::new().write(true).open(path).ok();
         let inner = Inner {
             file,
             sync,
+            disk_full: None,
             datasets: Vec::new(),
+            chunk: DEFAULT_CHUNK_ROWS,
             names: Vec::new(),
             buffers: Vec::new(),
             rows_written: 0,
@@ -199,6 +299,7 @@ impl Hdf5Sink {
             path: path.to_owned(),
             chunk_rows: DEFAULT_CHUNK_ROWS,
             inner: Some(inner),
+            stored: 0,
         })
     }
 
@@ -241,10 +342,12 @@ impl ChannelSink for Hdf5Sink {
         let path = self.path.clone();
         let chunk = self.chunk_rows;
         let inner = self.inner()?;
-        if !inner.datasets.is_empty() {
+        if !inner.names.is_empty() {
             return Err(OutputError::invalid(&path, "start called twice"));
         }
         validate_channels(&path, channels)?;
+        inner.chunk = chunk;
+        inner.reserve_bytes(&path, 4096 * channels.len() as u64)?;
         for ch in channels {
             let name = ch.path.trim_matches('/').to_owned();
             let ds = inner
@@ -275,7 +378,7 @@ impl ChannelSink for Hdf5Sink {
         let path = self.path.clone();
         let chunk = self.chunk_rows;
         let inner = self.inner()?;
-        let n = inner.datasets.len();
+        let n = inner.names.len();
         if n == 0 {
             return Err(OutputError::invalid(&path, "append before start"));
         }
@@ -316,12 +419,18 @@ impl ChannelSink for Hdf5Sink {
         self.inner()?.flush(&path)
     }
 
+    fn rows_stored(&self) -> u64 {
+        self.inner.as_ref().map_or(self.stored, |i| i.rows_written)
+    }
+
     fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError> {
         let path = self.path.clone();
         self.inner()?.write_buffers(&path)?;
         let Some(inner) = self.inner.take() else {
             return Err(OutputError::invalid(&path, "HDF5 output already finished"));
         };
+        let status = inner.final_status(status);
+        self.stored = status.steps_written;
         if let Some(reason) = &status.stop_reason {
             inner.root_attr(&path, "stop_reason", &AttrValue::Str(reason.clone()))?;
         }
@@ -366,7 +475,9 @@ impl Drop for Hdf5Sink {
             );
         }
         if let Err(e) = inner.flush(&path) {
-            eprintln!("warning: {e}");
+            use std::io::Write;
+            // never panics (a closed or full stderr is not a reason to abort in a drop)
+            let _ = writeln!(std::io::stderr(), "warning: {e}");
         }
     }
 }

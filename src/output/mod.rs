@@ -18,11 +18,17 @@
 //! [`ensure_parent_dir`] creates the output directory (`out/` by default) when missing.
 //!
 //! Submodules: [`csv`] ([`CsvSink`]), `hdf5` (`Hdf5Sink`, the SPEC §6 `simulate` layout;
-//! feature `hdf5`, default), [`svg`] (line plots with stacked panels).
+//! feature `hdf5`, default), [`svg`] (line plots with stacked panels), [`lock`] (claiming an
+//! output path before any work: usable, and written by one run at a time;
+//! `<stem>.incomplete.<ext>`), `reserve` (feature `hdf5`: disk space reserved before each
+//! block of HDF5 rows, so that a full disk stops a trace cleanly).
 
 pub mod csv;
 #[cfg(feature = "hdf5")]
 pub mod hdf5;
+pub mod lock;
+#[cfg(feature = "hdf5")]
+pub mod reserve;
 pub mod svg;
 
 use std::path::{Path, PathBuf};
@@ -30,6 +36,7 @@ use std::path::{Path, PathBuf};
 pub use self::csv::CsvSink;
 #[cfg(feature = "hdf5")]
 pub use self::hdf5::Hdf5Sink;
+pub use self::lock::{OutputLock, OutputLockError};
 pub use self::svg::{write_svg, Panel, Plot, Series};
 pub use crate::channel::Channel;
 
@@ -122,6 +129,8 @@ pub trait ChannelSink {
     fn flush(&mut self) -> Result<(), OutputError>;
     /// Write final attributes (`complete`, `stop_reason` when given, `steps_written`) and close.
     fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError>;
+    /// Rows that are in the file (after a failure: the rows kept, not those appended).
+    fn rows_stored(&self) -> u64;
 }
 
 /// Failure of an exporter: the file concerned and what failed.

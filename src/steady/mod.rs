@@ -79,6 +79,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
 pub use fit::{fit_harmonics, FitResult, HarmonicFit};
+pub use settle::CannotSettle;
 pub use step::choose_step;
 pub use validate::{validate_at, validate_models};
 
@@ -157,6 +158,10 @@ pub enum ValidateError {
         /// Time (s).
         t: f64,
     },
+    #[error("{0}")]
+    /// The transient outlives the simulated-time limit: the case cannot be validated at
+    /// that speed (decided before any step is taken).
+    CannotSettle(#[from] Box<CannotSettle>),
 }
 
 /// One channel at one order: time-domain fit against the frequency domain.

@@ -34,12 +34,16 @@ pub struct LevelMaximum {
 /// For every observed point and axis (case order, x y z), the largest finite level of the
 /// response table and its frequency.
 pub fn level_maxima(model: &Model, table: &ResponseTable) -> Vec<LevelMaximum> {
-    let freqs = table.column("f_hz").unwrap_or(&[]);
+    // columns by name, built once: a look-up per observed point and axis stays O(1), so the
+    // maxima of N points cost O(N) (issue 10, item 11)
+    let columns = table.columns_by_name();
+    let freqs = columns.get("f_hz").copied().unwrap_or(&[]);
     let mut out = Vec::new();
     for o in &model.observers {
         for ax in AXES {
-            let col = table
-                .column(&format!("{}.{ax}.level_db", o.name))
+            let col = columns
+                .get(format!("{}.{ax}.level_db", o.name).as_str())
+                .copied()
                 .unwrap_or(&[]);
             let best = col
                 .iter()
