@@ -1,9 +1,11 @@
 //! `rheodyn validate CASE [--at F1,F2,…] [--tolerance T] [--dt S]`: time domain against
 //! frequency domain at constant speeds (SPEC §4).
 //!
-//! For each speed: a table of every compared channel and order (fitted time-domain amplitude
-//! and phase, frequency-domain amplitude and phase, error relative to the largest amplitude at
-//! that speed), then a summary line; the last line is exactly `max error <value>`. Exit status
+//! For each speed: the chosen step and its estimated error, then a table of every compared
+//! channel and order grouped by kind (fitted time-domain amplitude and phase,
+//! frequency-domain amplitude and phase, level difference in dB for observed points, the
+//! per-channel error of SPEC §4), then the worst channel; the last line is exactly
+//! `max error <value>`. Exit status
 //! 1 when the largest error is above the tolerance or a transient could not be confirmed to
 //! have died out, 0 otherwise, 2 for bad input.
 //!
@@ -25,8 +27,9 @@ pub struct Args {
     /// or the start, middle and end of its run-up).
     #[arg(long)]
     pub at: Option<String>,
-    /// Largest accepted error, relative to the largest amplitude at each speed.
-    #[arg(long, default_value_t = 0.01)]
+    /// Largest accepted error of every channel, relative to its own amplitude (floored at
+    /// 1e-3 of the largest channel of its kind).
+    #[arg(long, default_value_t = 1e-3)]
     pub tolerance: f64,
     /// Time step (s); default: chosen from the speed and the tolerance.
     #[arg(long)]
@@ -119,7 +122,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         a.case.display()
     );
     println!(
-        "error = |Q_time - Q_freq| / largest amplitude at the speed (rotations x L); tolerance {}",
+        "error = |Q_time - Q_freq| / max(|Q_freq|, 1e-3 x largest channel of the same kind); tolerance {}",
         a.tolerance
     );
     let mut worst = 0.0f64;
@@ -177,19 +180,27 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
 }
 
 fn print_report(r: &crate::steady::SpeedReport) {
+    use crate::steady::ChannelKind;
+    let st = &r.step;
     println!();
     println!(
-        "speed {} Hz: dt {:.4e} s ({}, {:.0} steps/period, S = {:.3}), fit from {:.2} s over {} periods ({:.3} s), simulated {:.2} s ({} steps)",
+        "speed {} Hz: dt {:.4e} s ({}, {:.0} steps/period; rule predicted {} steps/period, S = {:.3e} at {}; halved {} times), estimated step error {:.3e} at {} (budget {:.1e}), {} steps in all",
         r.speed_hz,
         r.dt,
         if r.dt_chosen { "chosen" } else { "given" },
         1.0 / (r.dt * r.speed_hz),
-        r.sensitivity,
-        r.settle.t_settle,
-        r.window_periods,
-        r.window_s,
-        r.duration_s,
-        r.steps
+        st.predicted_steps_per_period,
+        st.sensitivity,
+        st.sensitivity_channel,
+        st.refinements,
+        st.estimated_error,
+        st.estimated_channel,
+        st.budget,
+        st.total_steps
+    );
+    println!(
+        "  fit from {:.2} s over {} periods ({:.3} s), simulated {:.2} s ({} steps)",
+        r.settle.t_settle, r.window_periods, r.window_s, r.duration_s, r.steps
     );
     if let (Some(d), Some(fm)) = (r.settle.slowest_decay, r.settle.slowest_hz) {
         println!(
@@ -198,33 +209,51 @@ fn print_report(r: &crate::steady::SpeedReport) {
         );
     }
     println!(
-        "  residual transient {:.2e} ({}), fit residual {:.2e}, largest amplitude {:.4e} m (L = {} m)",
+        "  residual transient {:.2e} ({}), fit residual {:.2e} (relative to each channel)",
         r.residual_transient,
         if r.settled { "settled" } else { "NOT settled" },
         r.fit_residual,
-        r.reference_amplitude,
-        r.length_scale
     );
     println!(
-        "  {:<16} {:>5} {:>13} {:>13} {:>10} {:>10} {:>10}",
-        "channel", "order", "amp_time", "amp_freq", "ph_time", "ph_freq", "error"
+        "  {:<24} {:>5} {:>13} {:>13} {:>10} {:>10} {:>9} {:>10}",
+        "channel", "order", "amp_time", "amp_freq", "ph_time", "ph_freq", "diff_dB", "error"
     );
-    for c in &r.channels {
-        println!(
-            "  {:<16} {:>5} {:>13.6e} {:>13.6e} {:>10.3} {:>10.3} {:>10.2e}",
-            format!("{} [{}]", c.name, c.units),
-            c.order,
-            c.time_amplitude(),
-            c.frequency_amplitude(),
-            c.time_phase_deg(),
-            c.frequency_phase_deg(),
-            c.error
-        );
+    for kind in ChannelKind::ALL {
+        let mut rows = r.channels.iter().filter(|c| c.kind == kind).peekable();
+        if rows.peek().is_none() {
+            continue;
+        }
+        println!("  -- {} [{}]", kind.describe(), kind.units());
+        for c in rows {
+            let db = if kind == ChannelKind::ObservedPoint {
+                format!("{:.5}", c.level_difference_db())
+            } else {
+                String::new()
+            };
+            println!(
+                "  {:<24} {:>5} {:>13.6e} {:>13.6e} {:>10.3} {:>10.3} {:>9} {:>10.2e}{}",
+                c.name,
+                c.order,
+                c.time_amplitude(),
+                c.frequency_amplitude(),
+                c.time_phase_deg(),
+                c.frequency_phase_deg(),
+                db,
+                c.error,
+                if c.within_60_db() { "" } else { "  (floor)" }
+            );
+        }
     }
     if let Some(w) = r.worst() {
         println!(
-            "  speed {} Hz: max error {:.3e} ({} order {})",
-            r.speed_hz, r.max_error, w.name, w.order
+            "  speed {} Hz: max error {:.3e} ({} order {}, {:.6e} against {:.6e} {})",
+            r.speed_hz,
+            r.max_error,
+            w.name,
+            w.order,
+            w.time_amplitude(),
+            w.frequency_amplitude(),
+            w.units
         );
     }
 }

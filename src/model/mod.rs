@@ -52,11 +52,26 @@ pub enum Coordinate {
     AbsorberMass { absorber: usize, stage: usize },
 }
 
+/// What a spring element connects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ElementKind {
+    /// Support `support` (index into the case's supports) along body axis `axis` (0..3).
+    Support { support: usize, axis: usize },
+    /// Torsion spring about body axis `axis` (0..3).
+    Torsion { axis: usize },
+    /// Stage `stage` (from 0) of absorber `absorber`.
+    AbsorberStage { absorber: usize, stage: usize },
+}
+
 /// One massless spring element.
 #[derive(Debug, Clone)]
 pub struct Element {
     /// E.g. `paw1.x`, `torsion1.rz`, `A1.1`.
     pub name: String,
+    pub kind: ElementKind,
+    /// Index into [`Model::hereditary`] of the material whose memory this element carries
+    /// (`None`: elastic, or no stiffness).
+    pub hereditary: Option<usize>,
     /// `Δ = bᵀ q` over the kept coordinates.
     pub b: DVector<f64>,
     pub stiffness: f64,
@@ -179,10 +194,17 @@ impl Model {
 
         // elements over the full coordinates
         let mut elements = Vec::new();
-        let mut push = |name: String, bfull: DVector<f64>, k: f64, d: f64, mat: Option<usize>| {
+        let mut push = |name: String,
+                        kind: ElementKind,
+                        bfull: DVector<f64>,
+                        k: f64,
+                        d: f64,
+                        mat: Option<usize>| {
             if k > 0.0 || d > 0.0 {
                 elements.push(Element {
                     name,
+                    kind,
+                    hereditary: None,
                     b: reduce_v(&bfull),
                     stiffness: k,
                     damping: d,
@@ -190,7 +212,7 @@ impl Model {
                 });
             }
         };
-        for s in &case.supports {
+        for (si, s) in case.supports.iter().enumerate() {
             let bp = point_map(&s.at);
             for i in 0..3 {
                 let mut bf = DVector::zeros(nfull);
@@ -199,6 +221,10 @@ impl Model {
                 }
                 push(
                     format!("{}.{}", s.name, BODY_DOFS[i]),
+                    ElementKind::Support {
+                        support: si,
+                        axis: i,
+                    },
                     bf,
                     s.stiffness[i],
                     s.damping[i],
@@ -212,6 +238,7 @@ impl Model {
                 bf[3 + i] = 1.0;
                 push(
                     format!("{}.{}", t.name, BODY_DOFS[3 + i]),
+                    ElementKind::Torsion { axis: i },
                     bf,
                     t.stiffness[i],
                     t.damping[i],
@@ -220,7 +247,7 @@ impl Model {
             }
         }
         let mut idx = 6;
-        for a in &case.absorbers {
+        for (ai, a) in case.absorbers.iter().enumerate() {
             let nb = a.axis.transpose() * point_map(&a.at);
             for (k, s) in a.stages.iter().enumerate() {
                 let mut bf = DVector::zeros(nfull);
@@ -234,6 +261,10 @@ impl Model {
                 bf[idx] = -1.0;
                 push(
                     format!("{}.{}", a.name, k + 1),
+                    ElementKind::AbsorberStage {
+                        absorber: ai,
+                        stage: k,
+                    },
                     bf,
                     s.stiffness,
                     s.damping,
@@ -248,7 +279,7 @@ impl Model {
         let mut stiffness = DMatrix::zeros(n, n);
         let mut damping = DMatrix::zeros(n, n);
         let mut hereditary: Vec<HereditaryStiffness> = Vec::new();
-        for e in &elements {
+        for e in &mut elements {
             let bbt = &e.b * e.b.transpose();
             stiffness += &bbt * e.stiffness;
             damping += &bbt * e.damping;
@@ -257,13 +288,19 @@ impl Model {
                 if !mat.kernel.is_hereditary() || e.stiffness == 0.0 {
                     continue;
                 }
-                match hereditary.iter_mut().find(|h| h.material == mat.name) {
-                    Some(h) => h.stiffness += &bbt * e.stiffness,
-                    None => hereditary.push(HereditaryStiffness {
-                        material: mat.name.clone(),
-                        kernel: mat.kernel,
-                        stiffness: bbt * e.stiffness,
-                    }),
+                match hereditary.iter().position(|h| h.material == mat.name) {
+                    Some(hi) => {
+                        hereditary[hi].stiffness += &bbt * e.stiffness;
+                        e.hereditary = Some(hi);
+                    }
+                    None => {
+                        e.hereditary = Some(hereditary.len());
+                        hereditary.push(HereditaryStiffness {
+                            material: mat.name.clone(),
+                            kernel: mat.kernel,
+                            stiffness: bbt * e.stiffness,
+                        });
+                    }
                 }
             }
         }

@@ -12,13 +12,17 @@
 //! fitted complex amplitude is `Q̃_k = a_k + i b_k`. The constant `c` and the linear drift `d·τ`
 //! (τ is the time from the middle of the fit window in window lengths) absorb the slow,
 //! non-oscillatory creep of the kernel's branch cut (the `t^{−α−1}`-type and `e^{−βt}` tails of
-//! a start from rest); they are fitted but not compared. The channels are every kept body
-//! coordinate, every absorber mass and every observed point along x, y, z. Each channel's
-//! error at order k is the complex difference `|Q̃_k − Q_k|` (amplitude *and* phase) divided
-//! by the **largest amplitude at that speed**, over all channels and orders, so that
-//! antiresonances do not blow it up. Rotations enter scaled by a length `L` (the largest
-//! distance from G of a support, absorber, force or observed point, at least 1 cm) so that
-//! radians and metres are commensurate.
+//! a start from rest); they are fitted but not compared. The channels — body coordinates,
+//! absorber masses, observed points, support and foundation forces, absorber strokes — their
+//! kinds and the per-channel error `|Q̃_k − Q_k| / max(|Q_k|, 1e−3 · largest of the kind)`
+//! (amplitude *and* phase) are defined in [`channels`].
+//!
+//! # Error budget
+//!
+//! The tolerance `tol` is split: the estimated step error `ε_h = tol/2` ([`step_rule`]), the
+//! residual transient `ε_t = tol/4` (below), and `tol/4` left for everything else (the fast
+//! history's kernel error, 1e−10; round-off of the fit; the inaccuracy of the two estimates).
+//! Every budget is relative to each channel's own error denominator.
 //!
 //! # Fit
 //!
@@ -34,58 +38,58 @@
 //! `σ_j = −Im ω_j` ([`crate::frequency::complex_modes`]), plus the slow creep (absorbed by
 //! `c + d·τ`). The initial amplitude of mode j is estimated from the elastic M-orthonormal
 //! mode shapes `φ_j`: the transient must cancel the steady state at t = 0, so
-//! `c_j = sqrt((φ_jᵀM q_ss(0))² + (φ_jᵀM q̇_ss(0)/ω_j)²)` and its largest channel amplitude is
-//! `r_j = c_j · max_i |w_i φ_ij| / A_ref`. The fit starts at
+//! `c_j = sqrt((φ_jᵀM q_ss(0))² + (φ_jᵀM q̇_ss(0)/ω_j)²)` and its relative size in channel i
+//! (row `r_i`, denominator `den_i`, the smallest over orders) is `r_ij = c_j |r_i φ_j| / den_i`.
+//! The fit starts at
 //!
-//! `t_settle = max_j ln(3 r_j / ε_t) / σ_j`,  `ε_t = tol/4`
+//! `t_settle = max_ij ln(3 r_ij / ε_t) / σ_j`
 //!
-//! (modes with `3 r_j ≤ ε_t`, e.g. absorber modes that the loads cannot excite by symmetry,
-//! are skipped), and at least the kernel-memory time `t_m`: a start from rest lacks the
-//! pre-history `∫_t^∞ R(s) q_ss(t−s) ds ≈ Q R(t)/(−iω)`, a slow (non-oscillatory) forcing of
-//! relative size `R(t)/ω`, so `t_m` is the first t with `R_m(t)/ω_min ≤ ε_t` for every
-//! material (it is small: 0.3 s for the paper mount; what is left of the creep is absorbed by
-//! `c + d·τ`). An excited mode with no decay has no steady state ([`ValidateError::Undamped`]).
-//! The start is rounded up to whole periods. **Confirmation:** consecutive windows are fitted;
-//! a residual transient of relative size `ε` decaying at `σ` changes the fit between two
-//! windows by about `ε (1 − e^{−σ T_w})`, so the residual is estimated as
-//! `change / (1 − e^{−σ_min T_w})` (σ_min over the participating modes) and the run goes on,
-//! window after window, until that is below `ε_t` or the duration limit is reached (then the
-//! report says `settled = false`).
+//! (modes with `3 r_ij ≤ ε_t` in every channel, e.g. absorber modes that the loads cannot
+//! excite by symmetry, are skipped), and at least the kernel-memory time `t_m`: a start from
+//! rest lacks the pre-history `∫_t^∞ R(s) q_ss(t−s) ds ≈ Q R(t)/(−iω)`, a slow
+//! (non-oscillatory) forcing of relative size `R(t)/ω`, so `t_m` is the first t with
+//! `R_m(t)/ω_min ≤ ε_t` for every material (it is small: 0.3 s for the paper mount; what is
+//! left of the creep is absorbed by `c + d·τ`). An excited mode with no decay has no steady
+//! state ([`ValidateError::Undamped`]). The start is rounded up to whole periods.
+//! **Confirmation:** consecutive windows are fitted; a residual transient of relative size `ε`
+//! decaying at `σ` changes the fit between two windows by about `ε (1 − e^{−σ T_w})`, so the
+//! residual is estimated as `change / (1 − e^{−σ_min T_w})` (σ_min over the participating
+//! modes; the change per channel relative to its denominator) and the run goes on, window after
+//! window, until that is below `ε_t` or the duration limit is reached (then the report says
+//! `settled = false`). The confirmation watches the channels within 60 dB of the largest of
+//! their kind: a channel far below that floor (a rotation that a symmetric load cannot excite)
+//! carries only round-off, which wanders from window to window without decaying; it is still
+//! compared, against the floor.
 //!
 //! # Step
 //!
-//! Newmark's average acceleration rule is the trapezoidal rule: a sampled harmonic
-//! `q_n = Q e^{−iωnh}` has exactly `q̇ = −iω̂ q`, `q̈ = −ω̂² q` with
-//! `ω̂ = (2/h) tan(ωh/2) = ω (1 + δ)`, `δ ≈ (ωh)²/12` — the discrete steady state is the
-//! frequency-domain one with inertia and damping evaluated at ω̂ (no amplitude decay, no
-//! accumulating phase error: the phase error per radian of the free motion is the same δ). The
-//! product-trapezoidal memory integral of the piecewise-linear interpolant scales `F(ω)` by
-//! `sinc²(ωh/2) ≈ 1 − δ`. To first order the amplitude error is therefore `S δ` with the
-//! sensitivity
-//!
-//! `S = max_i w_i (|[D⁻¹ (iC + 2ωM) ω Q]_i| + |[D⁻¹ Σ_m F_m K_m Q]_i|) / A_ref`,
-//!
-//! computed from the model at each order (large near a resonance: `S ≈ 1/ζ`). The step is the
-//! largest `h = 1/(f m)` (m whole steps per rotor period, so every window is sampled exactly
-//! periodically) with `S_k (ω_k h)²/12 ≤ tol/4` for every order k, and at least 16 steps per
-//! period of the highest harmonic.
+//! Predicted per channel from Newmark's period error and verified from the runs at `h` and
+//! `2h` ([`step_rule`]); the compared time-domain amplitudes are those of the run at `h`.
+
+pub mod channels;
+mod run;
+pub mod step_rule;
 
 use std::f64::consts::PI;
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
-use crate::frequency::{complex_modes, dynamic_stiffness, ModeSettings};
-use crate::model::{Case, Coordinate, Model, Rotor, BODY_DOFS};
-use crate::time::{HistoryMethod, Integrator, IntegratorError, IntegratorSettings};
+pub use channels::{ChannelKind, Channels, KIND_FLOOR};
+
+use crate::frequency::{complex_modes, ModeSettings};
+use crate::model::{Case, Model};
+use crate::time::{HistoryMethod, IntegratorError};
 
 /// Parameters of a validation run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ValidateSettings {
-    /// Required agreement, relative to the largest amplitude at the speed (SPEC default 0.01).
-    /// The step and the settle time are chosen from it (each error budget `tol/4`).
+    /// Required agreement of every channel, relative to its own amplitude (floored at 1e−3 of
+    /// the largest of its kind; SPEC default 1e−3). The step and the settle time are chosen
+    /// from it (budgets in the module docs).
     pub tolerance: f64,
-    /// Time step (s); `None` chooses it from the speed and the tolerance (module docs).
+    /// Time step (s); `None` chooses it from the speed and the tolerance ([`step_rule`]).
+    /// A given step is not refined, but its error is still estimated from `2·dt`.
     pub dt: Option<f64>,
     /// History evaluation of the time domain (default fast, 1e−10).
     pub history: HistoryMethod,
@@ -101,7 +105,7 @@ pub struct ValidateSettings {
 impl Default for ValidateSettings {
     fn default() -> Self {
         ValidateSettings {
-            tolerance: 0.01,
+            tolerance: 1e-3,
             dt: None,
             history: HistoryMethod::Fast { tolerance: 1e-10 },
             window_s: 1.0,
@@ -133,15 +137,19 @@ pub enum ValidateError {
 /// One channel at one order: time-domain fit against the frequency domain.
 #[derive(Debug, Clone)]
 pub struct ChannelComparison {
-    /// `body.x`, `body.ry`, `A1.1` (absorber A1, mass 1), `paw1.x` (observed point, axis).
+    /// `body.x`, `body.ry`, `A1.1` (absorber A1, mass 1), `paw1.x` (observed point, axis),
+    /// `paw1.x.force` (support, axis), `foundation.x.force`, `A1.1.stroke`.
     pub name: String,
-    /// `m` or `rad`.
+    pub kind: ChannelKind,
+    /// `m`, `rad` or `N`.
     pub units: &'static str,
     pub order: u32,
     /// Complex amplitudes, `q(t) = Re(Q e^{−iωt})`.
     pub time: Complex64,
     pub frequency: Complex64,
-    /// `|Q̃ − Q| · w / A_ref` (w = 1, or L for rotations).
+    /// `max(|Q_freq|, 1e−3 · largest of the kind)`.
+    pub denominator: f64,
+    /// `|Q_time − Q_freq| / denominator`.
     pub error: f64,
 }
 
@@ -159,6 +167,15 @@ impl ChannelComparison {
     pub fn frequency_phase_deg(&self) -> f64 {
         -self.frequency.arg().to_degrees()
     }
+    /// `20 log10(|Q_time| / |Q_freq|)`: the difference of the two levels (dB).
+    pub fn level_difference_db(&self) -> f64 {
+        20.0 * (self.time_amplitude() / self.frequency_amplitude()).log10()
+    }
+    /// Whether the channel is within 60 dB of the largest of its kind (compared relative to
+    /// itself).
+    pub fn within_60_db(&self) -> bool {
+        self.frequency_amplitude() >= self.denominator
+    }
 }
 
 /// How the transient was judged to have died out.
@@ -170,10 +187,32 @@ pub struct SettleEstimate {
     pub slowest_decay: Option<f64>,
     /// Frequency (Hz) of that mode.
     pub slowest_hz: Option<f64>,
-    /// The modal part of the rule, `max_j ln(3 r_j/ε_t)/σ_j` (s).
+    /// The modal part of the rule, `max_ij ln(3 r_ij/ε_t)/σ_j` (s).
     pub modal_s: f64,
     /// The kernel-memory part: the first t with `R_m(t)/ω_min ≤ ε_t` for every material (s).
     pub memory_s: f64,
+}
+
+/// The step of a speed: predicted, verified, refined.
+#[derive(Debug, Clone)]
+pub struct StepReport {
+    /// Time step used (s) and whether it was chosen by the rule.
+    pub dt: f64,
+    pub dt_chosen: bool,
+    /// Largest per-channel sensitivity `S` of the prediction and its channel.
+    pub sensitivity: f64,
+    pub sensitivity_channel: String,
+    /// Steps per period first predicted.
+    pub predicted_steps_per_period: usize,
+    /// How many times the verification halved the step.
+    pub refinements: usize,
+    /// Estimated step error `max |Y_h − Y_2h| / (3 den)` and its channel.
+    pub estimated_error: f64,
+    pub estimated_channel: String,
+    /// Its budget (`tol/2`).
+    pub budget: f64,
+    /// Steps of every run (the 2h runs included).
+    pub total_steps: usize,
 }
 
 /// The result at one speed.
@@ -184,27 +223,24 @@ pub struct SpeedReport {
     /// Time step used (s) and whether it was chosen by the rule.
     pub dt: f64,
     pub dt_chosen: bool,
-    /// Sensitivity `S` of the step rule (largest over orders).
-    pub sensitivity: f64,
+    pub step: StepReport,
     pub settle: SettleEstimate,
     /// Fit window: whole rotor periods and its length (s).
     pub window_periods: usize,
     pub window_s: f64,
-    /// Total simulated time (s); the compared fit is the last window.
+    /// Total simulated time (s) of the run at `dt`; the compared fit is its last window.
     pub duration_s: f64,
-    /// Estimated residual transient in the last fit (relative), from consecutive windows.
+    /// Estimated residual transient in the last fit (relative to each channel's
+    /// denominator), from consecutive windows.
     pub residual_transient: f64,
-    /// Whether that estimate came below `tolerance/4` within the duration limit.
+    /// Whether that estimate came below `tolerance/4` within the duration limit (both runs).
     pub settled: bool,
-    /// RMS of the fit residual relative to `A_ref` (largest over channels).
+    /// RMS of the fit residual relative to the denominator (largest over channels).
     pub fit_residual: f64,
-    /// Largest amplitude at this speed (m; rotations × L), and L (m).
-    pub reference_amplitude: f64,
-    pub length_scale: f64,
     pub channels: Vec<ChannelComparison>,
     /// Largest channel error.
     pub max_error: f64,
-    /// Number of integration steps.
+    /// Number of integration steps of the run at `dt`.
     pub steps: usize,
 }
 
@@ -215,78 +251,6 @@ impl SpeedReport {
             .iter()
             .max_by(|a, b| a.error.total_cmp(&b.error))
     }
-}
-
-/// The compared channels of a model: names, units, and the linear map from `q`.
-struct Channels {
-    names: Vec<String>,
-    units: Vec<&'static str>,
-    /// Weight in the error (1, or L for rotations).
-    weight: Vec<f64>,
-    /// m × n.
-    map: DMatrix<f64>,
-}
-
-impl Channels {
-    fn new(model: &Model, length: f64) -> Channels {
-        let n = model.dim();
-        let mut names = Vec::new();
-        let mut units = Vec::new();
-        let mut weight = Vec::new();
-        let mut rows: Vec<Vec<f64>> = Vec::new();
-        for (i, c) in model.coordinates.iter().enumerate() {
-            let mut r = vec![0.0; n];
-            r[i] = 1.0;
-            rows.push(r);
-            match c {
-                Coordinate::Body(d) => {
-                    names.push(format!("body.{}", BODY_DOFS[*d]));
-                    let rot = *d >= 3;
-                    units.push(if rot { "rad" } else { "m" });
-                    weight.push(if rot { length } else { 1.0 });
-                }
-                Coordinate::AbsorberMass { .. } => {
-                    names.push(model.names[i].clone());
-                    units.push("m");
-                    weight.push(1.0);
-                }
-            }
-        }
-        for o in &model.observers {
-            for (ax, axis) in ["x", "y", "z"].iter().enumerate() {
-                names.push(format!("{}.{axis}", o.name));
-                units.push("m");
-                weight.push(1.0);
-                rows.push((0..n).map(|c| o.map[(ax, c)]).collect());
-            }
-        }
-        let m = rows.len();
-        let map = DMatrix::from_fn(m, n, |r, c| rows[r][c]);
-        Channels {
-            names,
-            units,
-            weight,
-            map,
-        }
-    }
-    fn len(&self) -> usize {
-        self.names.len()
-    }
-    fn complex(&self, q: &DVector<Complex64>) -> DVector<Complex64> {
-        self.map.map(|x| Complex64::new(x, 0.0)) * q
-    }
-}
-
-/// The length scale `L` (m): the largest distance from G of any support, absorber, force or
-/// observed point, at least 0.01 m.
-pub fn length_scale(case: &Case) -> f64 {
-    case.supports
-        .iter()
-        .map(|s| s.at.norm())
-        .chain(case.absorbers.iter().map(|a| a.at.norm()))
-        .chain(case.forces.iter().map(|f| f.at.norm()))
-        .chain(case.observers.iter().map(|o| o.at.norm()))
-        .fold(0.01, f64::max)
 }
 
 /// The distinct load orders of a model, ascending.
@@ -315,71 +279,19 @@ fn frequency_response(
         .collect()
 }
 
-/// Largest weighted channel amplitude over all orders.
-fn reference_amplitude(ch: &Channels, q: &[DVector<Complex64>]) -> f64 {
-    q.iter()
-        .flat_map(|qk| {
-            let y = ch.complex(qk);
-            (0..ch.len())
-                .map(|i| y[i].norm() * ch.weight[i])
-                .collect::<Vec<_>>()
-        })
-        .fold(0.0, f64::max)
-}
-
-/// Sensitivity `S` of the step rule at one order (module docs).
-fn sensitivity(model: &Model, ch: &Channels, omega: f64, q: &DVector<Complex64>, aref: f64) -> f64 {
-    let w = Complex64::new(omega, 0.0);
-    let d = dynamic_stiffness(model, w);
-    let lu = d.lu();
-    let n = model.dim();
-    let inertia = DMatrix::from_fn(n, n, |r, c| {
-        (Complex64::i() * model.damping[(r, c)] + 2.0 * omega * model.mass[(r, c)]) * omega
-    });
-    let mut memory = DMatrix::<Complex64>::zeros(n, n);
-    for h in &model.hereditary {
-        let f = h.kernel.fourier(w);
-        memory += h.stiffness.map(|k| f * k);
-    }
-    let (Some(d1), Some(d2)) = (lu.solve(&(inertia * q)), lu.solve(&(memory * q))) else {
-        return f64::INFINITY;
-    };
-    let (y1, y2) = (ch.complex(&d1), ch.complex(&d2));
-    (0..ch.len())
-        .map(|i| (y1[i].norm() + y2[i].norm()) * ch.weight[i] / aref)
-        .fold(0.0, f64::max)
-}
-
-/// The step rule (module docs): `h = 1/(f m)` with whole `m`, and the largest sensitivity.
-pub fn choose_step(
+/// Channel amplitudes `y[k]` of coordinate amplitudes `q[k]` at every order.
+fn channel_response(
     model: &Model,
-    length: f64,
+    ch: &Channels,
     speed_hz: f64,
-    tolerance: f64,
-) -> Result<(f64, f64), ValidateError> {
-    let orders = model_orders(model);
-    if orders.is_empty() {
-        return Err(ValidateError::NoLoads);
-    }
-    let ch = Channels::new(model, length);
-    let q = frequency_response(model, speed_hz, &orders)?;
-    let aref = reference_amplitude(&ch, &q);
-    if aref <= 0.0 || !aref.is_finite() {
-        return Err(ValidateError::NoResponse { speed_hz });
-    }
-    let kmax = *orders.last().expect("orders is not empty") as f64;
-    let mut h = 1.0 / (16.0 * kmax * speed_hz);
-    let mut smax = 0.0f64;
-    for (k, qk) in orders.iter().zip(&q) {
-        let omega = 2.0 * PI * *k as f64 * speed_hz;
-        let s = sensitivity(model, &ch, omega, qk, aref);
-        smax = smax.max(s);
-        if s > 0.0 {
-            h = h.min((3.0 * tolerance / s).sqrt() / omega);
-        }
-    }
-    let m = (1.0 / (speed_hz * h)).ceil().min(1e6);
-    Ok((1.0 / (speed_hz * m), smax))
+    orders: &[u32],
+    q: &[DVector<Complex64>],
+) -> Vec<DVector<Complex64>> {
+    orders
+        .iter()
+        .zip(q)
+        .map(|(&k, qk)| ch.complex(model, 2.0 * PI * k as f64 * speed_hz, qk))
+        .collect()
 }
 
 /// Settle-time estimate from the modes (module docs). `q` are the steady amplitudes per order.
@@ -389,7 +301,7 @@ fn settle_time(
     speed_hz: f64,
     orders: &[u32],
     q: &[DVector<Complex64>],
-    aref: f64,
+    den_min: &[f64],
     budget: f64,
 ) -> Result<SettleEstimate, ValidateError> {
     let n = model.dim();
@@ -419,11 +331,12 @@ fn settle_time(
         } else {
             eta.abs() + deta.abs()
         };
-        let y = &ch.map * phi;
+        let phi_c = DVector::from_iterator(n, phi.iter().map(|&x| Complex64::new(x, 0.0)));
+        let y = ch.complex(model, wj, &phi_c);
         let peak = (0..ch.len())
-            .map(|i| y[i].abs() * ch.weight[i])
+            .map(|i| y[i].norm() / den_min[i])
             .fold(0.0, f64::max);
-        let r = 3.0 * c * peak / aref;
+        let r = 3.0 * c * peak;
         if r <= budget {
             continue;
         }
@@ -647,39 +560,51 @@ pub fn validate_cases(
     }
     let tmodel = Model::build(time_case);
     let fmodel = Model::build(freq_case);
-    if tmodel.names != fmodel.names
-        || tmodel
-            .observers
-            .iter()
-            .map(|o| &o.name)
-            .ne(fmodel.observers.iter().map(|o| &o.name))
-    {
+    let ch = Channels::new(&fmodel);
+    let tch = Channels::new(&tmodel);
+    if tmodel.names != fmodel.names || tch.names != ch.names {
         return Err(ValidateError::Settings(
-            "the two cases have different coordinates or observed points".into(),
+            "the two cases have different coordinates, observed points, supports or absorbers"
+                .into(),
         ));
     }
     let orders = model_orders(&fmodel);
     if orders.is_empty() || model_orders(&tmodel) != orders {
         return Err(ValidateError::NoLoads);
     }
-    let length = length_scale(freq_case);
-    let ch = Channels::new(&fmodel, length);
-    let budget = tol / 4.0;
+    let step_budget = tol / 2.0;
+    let settle_budget = tol / 4.0;
 
-    // reference: the frequency domain
+    // reference: the frequency domain, and the error denominators from it
     let qf = frequency_response(&fmodel, speed_hz, &orders)?;
-    let aref = reference_amplitude(&ch, &qf);
-    if aref <= 0.0 || !aref.is_finite() {
+    let yf = channel_response(&fmodel, &ch, speed_hz, &orders, &qf);
+    if yf.iter().all(|y| y.iter().all(|z| z.norm() == 0.0)) {
         return Err(ValidateError::NoResponse { speed_hz });
     }
+    let den = ch.denominators(&yf);
 
     // step, settle time and windows: from the model that is simulated
-    let (h_rule, sens) = choose_step(&tmodel, length, speed_hz, tol)?;
-    let h = settings.dt.unwrap_or(h_rule);
     let qt = frequency_response(&tmodel, speed_hz, &orders)?;
-    let aref_t = reference_amplitude(&ch, &qt).max(f64::MIN_POSITIVE);
-    let mut settle = settle_time(&tmodel, &ch, speed_hz, &orders, &qt, aref_t, budget)?;
+    let yt = channel_response(&tmodel, &tch, speed_hz, &orders, &qt);
+    let den_t = tch.denominators(&yt);
+    let sens = step_rule::sensitivities(&tmodel, &tch, speed_hz, &orders, &qt, &den_t);
+    let predicted = step_rule::predict_step(speed_hz, &orders, &sens, step_budget);
     let period = 1.0 / speed_hz;
+    let mut h = settings
+        .dt
+        .unwrap_or(period / predicted.steps_per_period as f64);
+    let den_min: Vec<f64> = (0..tch.len())
+        .map(|j| den_t.iter().map(|d| d[j]).fold(f64::INFINITY, f64::min))
+        .collect();
+    let mut settle = settle_time(
+        &tmodel,
+        &tch,
+        speed_hz,
+        &orders,
+        &qt,
+        &den_min,
+        settle_budget,
+    )?;
     let window_periods = ((settings.window_s / period).ceil() as usize).max(20);
     let window_s = window_periods as f64 * period;
     if let Some(t) = settings.settle_s {
@@ -700,150 +625,106 @@ pub fn validate_cases(
         .min(max_t - 2.0 * window_s)
         .max(0.0);
     settle.t_settle = t_start;
-    let window_steps = ((window_s / h).round() as usize).max(1);
-    let first_boundary = (t_start / h).round() as usize;
-    let max_steps = (max_t / h).ceil() as usize;
-    if max_steps as f64 > 2e9 {
-        return Err(ValidateError::Settings(format!(
-            "{max_t} s at dt {h} s is more than 2e9 steps"
-        )));
-    }
-
-    let mut integ = Integrator::new(
-        &tmodel,
-        Rotor::Constant { speed_hz },
-        IntegratorSettings {
-            dt: h,
-            duration: max_steps as f64 * h,
-            history: settings.history,
-            every: 1,
-        },
-    )?;
-    let omegas: Vec<f64> = orders
-        .iter()
-        .map(|&k| 2.0 * PI * k as f64 * speed_hz)
-        .collect();
-    let m = ch.len();
-    let mut s = integ.initial_state();
-    let mut y = vec![0.0; m];
-    let mut fit: Option<HarmonicFit> = None;
-    let mut previous: Option<FitResult> = None;
-    // largest change of any weighted channel amplitude between two consecutive windows,
-    // relative to the reference amplitude
-    let window_change = |prev: &FitResult, cur: &FitResult| -> f64 {
-        let mut change = 0.0f64;
-        for j in 0..m {
-            for k in 0..orders.len() {
-                change = change.max(
-                    (prev.amplitudes[j][k] - cur.amplitudes[j][k]).norm() * ch.weight[j] / aref,
-                );
-            }
-        }
-        change
-    };
-    let mut last: Option<(FitResult, f64)> = None;
-    let mut residual_transient = f64::INFINITY;
-    let mut settled = false;
     let decay_window = settle
         .slowest_decay
         .filter(|d| *d > 0.0)
         .map_or(1.0 - (-1.0f64).exp(), |d| -(-d * window_s).exp_m1());
-    let mut planned_end = (first_boundary + 2 * window_steps) as f64 * h;
-    while s.step < max_steps {
-        if s.step == first_boundary
-            || (s.step > first_boundary && (s.step - first_boundary).is_multiple_of(window_steps))
-        {
-            if let Some(f) = fit.take() {
-                let r = f.solve();
-                if let (Some(prev), Some(cur)) = (&previous, &r) {
-                    residual_transient = window_change(prev, cur) / decay_window;
-                }
-                if let Some(cur) = r {
-                    last = Some((cur.clone(), s.t));
-                    previous = Some(cur);
-                }
-                if residual_transient <= budget {
-                    settled = true;
-                    break;
-                }
-                planned_end = (s.t + window_s).min(max_steps as f64 * h);
-            }
-            if s.step + window_steps <= max_steps {
-                fit = Some(HarmonicFit::new(&omegas, m, s.t, window_s));
-            }
-        }
-        if !integ.step(&mut s) {
-            return Err(ValidateError::BlowUp { t: s.t });
-        }
-        if let Some(f) = &mut fit {
-            for (j, yj) in y.iter_mut().enumerate() {
-                *yj = ch.map.row(j).dot(&s.q.transpose());
-            }
-            f.add(s.t, &y);
-        }
-        if s.step.is_multiple_of(4096) {
-            progress(s.t, planned_end);
-        }
-    }
-    if !settled {
-        // the last window may have ended exactly at the limit
-        if let Some(f) = fit.take() {
-            if let Some(cur) = f.solve() {
-                if let Some(prev) = &previous {
-                    residual_transient = window_change(prev, &cur) / decay_window;
-                    settled = residual_transient <= budget;
-                }
-                last = Some((cur, s.t));
-            }
-        }
-    }
-    progress(s.t, s.t);
-    let (fitres, t_end) = last.ok_or_else(|| {
-        ValidateError::Settings(format!(
-            "no fit window fits in {max_t} s (window {window_s} s)"
-        ))
-    })?;
+    // the confirmation watches the channels within 60 dB of the largest of their kind
+    let den_confirm: Vec<Vec<f64>> = den_t
+        .iter()
+        .zip(&yt)
+        .map(|(dk, yk)| {
+            dk.iter()
+                .zip(yk.iter())
+                .map(|(&d, y)| if y.norm() >= d { d } else { f64::INFINITY })
+                .collect()
+        })
+        .collect();
+    let run_at = |dt: f64, progress: &mut dyn FnMut(f64, f64)| {
+        let plan = run::RunPlan {
+            speed_hz,
+            orders: &orders,
+            dt,
+            t_start,
+            window_s,
+            max_t,
+            decay_window,
+            den: &den_confirm,
+            budget: settle_budget,
+            history: settings.history,
+        };
+        run::steady_run(&tmodel, &tch, &plan, progress)
+    };
 
-    let mut channels = Vec::with_capacity(m * orders.len());
+    // the step: the run at h and the run at 2h, halving h while the estimate is too large
+    let mut coarse = run_at(2.0 * h, progress)?;
+    let mut fine = run_at(h, progress)?;
+    let mut total_steps = coarse.steps + fine.steps;
+    let mut refinements = 0;
+    let (mut estimate, mut est_j, _) =
+        step_rule::step_error_estimate(&fine.fit.amplitudes, &coarse.fit.amplitudes, &den_t);
+    while settings.dt.is_none()
+        && estimate > step_budget
+        && refinements < step_rule::MAX_REFINEMENTS
+    {
+        h *= 0.5;
+        refinements += 1;
+        coarse = fine;
+        fine = run_at(h, progress)?;
+        total_steps += fine.steps;
+        (estimate, est_j, _) =
+            step_rule::step_error_estimate(&fine.fit.amplitudes, &coarse.fit.amplitudes, &den_t);
+    }
+
+    let mut channels = Vec::with_capacity(ch.len() * orders.len());
     let mut max_error = 0.0f64;
-    let mut fit_residual = 0.0f64;
-    for (k, (&order, qk)) in orders.iter().zip(&qf).enumerate() {
-        let yf = ch.complex(qk);
-        for j in 0..m {
-            let zt = fitres.amplitudes[j][k];
-            let err = (zt - yf[j]).norm() * ch.weight[j] / aref;
+    for (k, (&order, yk)) in orders.iter().zip(&yf).enumerate() {
+        for j in 0..ch.len() {
+            let zt = fine.fit.amplitudes[j][k];
+            let err = (zt - yk[j]).norm() / den[k][j];
             max_error = max_error.max(err);
             channels.push(ChannelComparison {
                 name: ch.names[j].clone(),
-                units: ch.units[j],
+                kind: ch.kinds[j],
+                units: ch.units(j),
                 order,
                 time: zt,
-                frequency: yf[j],
+                frequency: yk[j],
+                denominator: den[k][j],
                 error: err,
             });
         }
     }
-    for j in 0..m {
-        fit_residual = fit_residual.max(fitres.rms_residual[j] * ch.weight[j] / aref);
-    }
+    let fit_residual = (0..ch.len())
+        .map(|j| fine.fit.rms_residual[j] / den_min[j])
+        .fold(0.0, f64::max);
     Ok(SpeedReport {
         speed_hz,
         orders,
         dt: h,
         dt_chosen: settings.dt.is_none(),
-        sensitivity: sens,
+        step: StepReport {
+            dt: h,
+            dt_chosen: settings.dt.is_none(),
+            sensitivity: predicted.sensitivity,
+            sensitivity_channel: tch.names[predicted.channel].clone(),
+            predicted_steps_per_period: predicted.steps_per_period,
+            refinements,
+            estimated_error: estimate,
+            estimated_channel: tch.names[est_j].clone(),
+            budget: step_budget,
+            total_steps,
+        },
         settle,
         window_periods,
         window_s,
-        duration_s: t_end,
-        residual_transient,
-        settled,
+        duration_s: fine.t_end,
+        residual_transient: fine.residual_transient.max(coarse.residual_transient),
+        settled: fine.settled && coarse.settled,
         fit_residual,
-        reference_amplitude: aref,
-        length_scale: length,
         channels,
         max_error,
-        steps: s.step,
+        steps: fine.steps,
     })
 }
 

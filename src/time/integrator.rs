@@ -384,6 +384,23 @@ impl<'m> Integrator<'m> {
             .collect()
     }
 
+    /// `L_m` (n × r_m, `K_m = L_m L_mᵀ`) of hereditary material `m` (the order of
+    /// [`Model::hereditary`]): its memory is kept in `y_m = L_mᵀ q`.
+    pub fn memory_factor(&self, m: usize) -> &DMatrix<f64> {
+        &self.memories[m].l
+    }
+
+    /// The memory integral `∫₀ᵗ R_m(t−τ) y_m(τ) dτ = W_0 y_{n+1} + H_{n+1}` of material `m` in
+    /// its reduced coordinates, exactly as the last step used it (zero before the first).
+    pub fn memory_integral(&self, m: usize, out: &mut [f64]) {
+        let mem = &self.memories[m];
+        let w0 = mem.history.newest_weight();
+        let h = &self.input[mem.offset..mem.offset + mem.y.len()];
+        for ((o, y), hj) in out.iter_mut().zip(&mem.y).zip(h) {
+            *o = w0 * y + hj;
+        }
+    }
+
     /// The state at rest at t = 0 with `a_0 = M⁻¹ f(0)`; pushes `y_0 = 0` to the histories.
     pub fn initial_state(&mut self) -> State {
         let n = self.model.dim();

@@ -1,10 +1,12 @@
 //! Time domain (SPEC §3): Newmark average acceleration with product-integration of every
 //! memory term, the rotor programme and loads, and the memory histories.
 
+pub mod derived;
 pub mod history;
 pub mod integrator;
 pub mod rotor;
 
+pub use derived::DerivedQuantities;
 pub use history::HistoryMethod;
 pub use integrator::{
     Integrator, IntegratorError, IntegratorSettings, MemoryTrace, Progress, Solution, State,
