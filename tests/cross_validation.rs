@@ -4,9 +4,12 @@
 //! (6-DOF and 3-DOF) at its resonance and in its operating band, on randomly generated
 //! machines, and a negative control (a kernel parameter perturbed in one engine only).
 //!
-//! The step is chosen from the tolerance so that the Newmark error is about `tol/4` (see
-//! `rheodyn::steady`): the measured errors sit just below that by design, and tightening the
-//! tolerance tightens them (`convergence_under_step_refinement`).
+//! Every channel (body coordinates, absorber masses, observed points, support and foundation
+//! forces, strokes) is judged relative to itself, floored at 1e−3 of the largest channel of its
+//! kind (SPEC §4). The step is predicted per channel so that the Newmark error is about `tol/2`
+//! and verified from a second run at twice the step (see `rheodyn::steady::step_rule`): the
+//! measured errors sit just below `tol/2` by design, and tightening the tolerance tightens them
+//! (`convergence_under_step_refinement`).
 //!
 //! Measured errors are printed; `cargo test --release --test cross_validation -- --nocapture`
 //! shows them. The heavier suite: `-- --ignored`.
@@ -20,7 +23,7 @@ use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Case, Model, BODY_DOFS};
 use rheodyn::steady::{validate_at, validate_cases, SpeedReport, ValidateError, ValidateSettings};
 
-/// The agreement the suite requires (relative to the largest amplitude at the speed).
+/// The agreement the suite requires of every channel (SPEC §4 per-channel error).
 const TOL: f64 = 1e-3;
 
 fn settings(tol: f64) -> ValidateSettings {
@@ -33,12 +36,14 @@ fn settings(tol: f64) -> ValidateSettings {
 fn report(label: &str, r: &SpeedReport, started: Instant) {
     let w = r.worst().expect("channels");
     eprintln!(
-        "{label} at {:.4} Hz: max error {:.3e} ({} order {}), dt {:.3e} s, fit from {:.2} s, simulated {:.2} s, residual transient {:.1e}, {:.1} s wall",
+        "{label} at {:.4} Hz: max error {:.3e} ({} order {}), dt {:.3e} s (estimated step error {:.2e} at {}), fit from {:.2} s, simulated {:.2} s, residual transient {:.1e}, {:.1} s wall",
         r.speed_hz,
         r.max_error,
         w.name,
         w.order,
         r.dt,
+        r.step.estimated_error,
+        r.step.estimated_channel,
         r.settle.t_settle,
         r.duration_s,
         r.residual_transient,
@@ -61,6 +66,16 @@ fn check(label: &str, case: &Case, speed: f64, tol: f64) -> SpeedReport {
         r.max_error,
         r.worst()
     );
+    assert!(
+        r.step.estimated_error <= r.step.budget,
+        "{label} at {speed} Hz: step error estimate {:e} above its budget",
+        r.step.estimated_error
+    );
+    // every channel within 60 dB of the largest of its kind agrees relative to itself
+    for c in r.channels.iter().filter(|c| c.within_60_db()) {
+        let rel = (c.time - c.frequency).norm() / c.frequency_amplitude();
+        assert!(rel <= tol, "{label} at {speed} Hz: {} off by {rel:e}", c.name);
+    }
     r
 }
 
@@ -89,7 +104,7 @@ fn paper_machine_6dof() {
     let own = vertical_mode_hz(&case);
     eprintln!("paper 6-DOF: bare vertical mode {bare:.4} Hz, with absorbers {own:.4} Hz");
     assert!((bare - 18.79).abs() < 0.01);
-    for f in [own, 18.79, 48.0, 50.0, 51.25] {
+    for f in [own, 18.79, 48.0, 49.5, 50.0, 51.25] {
         check("paper 6-DOF", &case, f, TOL);
     }
 }
@@ -106,8 +121,9 @@ fn paper_machine_3dof_form() {
 }
 
 /// At the paws' antiresonance (50 Hz, absorbers tuned there) the paw amplitude is tiny and the
-/// absorber masses carry the response: the error is relative to the largest amplitude, and the
-/// paws' own small amplitude and phase still agree.
+/// absorber masses carry the response; the paws' own small amplitude and phase still agree to
+/// the tolerance relative to themselves (the metric of SPEC §4), and so does the force on the
+/// foundation.
 #[test]
 fn antiresonance_is_resolved() {
     let case = paper_machine();
@@ -127,7 +143,15 @@ fn antiresonance_is_resolved() {
     );
     assert!(paw.frequency_amplitude() < 0.01 * abs.frequency_amplitude());
     let rel = (paw.time - paw.frequency).norm() / paw.frequency_amplitude();
-    assert!(rel < 0.05, "paw1.x relative to itself: {rel:e}");
+    assert!(rel <= TOL, "paw1.x relative to itself: {rel:e}");
+    assert!(paw.level_difference_db().abs() < 0.01);
+    let found = r
+        .channels
+        .iter()
+        .find(|c| c.name == "foundation.x.force")
+        .expect("foundation.x.force");
+    let rel = (found.time - found.frequency).norm() / found.frequency_amplitude();
+    assert!(rel <= TOL, "foundation.x relative to itself: {rel:e}");
 }
 
 /// The remaining error is Newmark's O((ωh)²): a ten times tighter tolerance (step ≈ √10
@@ -342,7 +366,9 @@ fn cli_agreement_exits_0() {
     let (status, out, err) = rheodyn_validate(&["--at", "18.79"]);
     assert_eq!(status, 0, "stdout:\n{out}\nstderr:\n{err}");
     let e = last_max_error(&out);
-    assert!(e <= 0.01, "{e}");
+    assert!(e <= 1e-3, "{e}");
+    assert!(out.contains("estimated step error"), "{out}");
+    assert!(out.contains("paw1.x.force") && out.contains("A1.1.stroke"), "{out}");
     assert!(out.contains("paw1.x"), "{out}");
     // not a terminal: no progress bar on stdout or stderr
     assert!(!err.contains('%'), "{err}");

@@ -19,12 +19,23 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::arrow::{sparse, sparse_memory_factor, ArrowUpdate, Sparse};
 use super::history::{simd_available, HistoryMethod, MaterialHistory};
 use super::rotor;
 use crate::model::{Coordinate, Model, Rotor, BODY_DOFS};
 
 /// Column padding of the fused update for small models (fixed-length inner loops vectorise).
 const PAD: usize = 16;
+
+/// How the step solves for `q_{n+1}`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepSolve {
+    /// The dense fused product up to `PAD` coordinates, the arrow-structured solve above
+    /// ([`super::arrow`]) when the model has that structure.
+    Auto,
+    /// Always the dense fused product (the reference for the arrow solve).
+    Dense,
+}
 
 /// Integration parameters (defaults: dt 1e−4 s, fast history at 1e−10, every 10th step).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -164,6 +175,8 @@ struct MaterialMemory {
     /// `Lᵀ`, r × n column-major.
     lt: Vec<f64>,
     history: MaterialHistory,
+    /// Non-zeros of each column of `L` (the arrow solve).
+    cols: Vec<Sparse>,
     y: Vec<f64>,
     /// Offset of this material's `H` in the update input.
     offset: usize,
@@ -187,6 +200,8 @@ pub struct Integrator<'m> {
     load_offset: usize,
     q_new: Vec<f64>,
     memories: Vec<MaterialMemory>,
+    /// The arrow-structured solve, used instead of `update` when present.
+    arrow: Option<ArrowUpdate>,
     f: DVector<f64>,
     row: Vec<f64>,
     body_index: [Option<usize>; 6],
@@ -204,7 +219,7 @@ pub enum IntegratorError {
 }
 
 /// `K = L Lᵀ` with L of the rank of K (eigenvalues below `n ε λ_max` dropped).
-fn low_rank_factor(k: &DMatrix<f64>) -> DMatrix<f64> {
+pub(crate) fn low_rank_factor(k: &DMatrix<f64>) -> DMatrix<f64> {
     let n = k.nrows();
     let eig = ((k + k.transpose()) * 0.5).symmetric_eigen();
     let max = eig.eigenvalues.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -221,6 +236,16 @@ impl<'m> Integrator<'m> {
         model: &'m Model,
         rotor: Rotor,
         settings: IntegratorSettings,
+    ) -> Result<Self, IntegratorError> {
+        Self::new_with(model, rotor, settings, StepSolve::Auto)
+    }
+
+    /// [`Integrator::new`] with a choice of the step's solve.
+    pub fn new_with(
+        model: &'m Model,
+        rotor: Rotor,
+        settings: IntegratorSettings,
+        solve: StepSolve,
     ) -> Result<Self, IntegratorError> {
         let h = settings.dt;
         if !(h.is_finite() && h > 0.0) {
@@ -242,8 +267,13 @@ impl<'m> Integrator<'m> {
         let mut keff =
             &model.stiffness + &model.mass * (4.0 / (h * h)) + &model.damping * (2.0 / h);
         let mut memories = Vec::new();
-        for hs in &model.hereditary {
-            let l = low_rank_factor(&hs.stiffness);
+        let try_arrow = solve == StepSolve::Auto && n > PAD;
+        for (mi, hs) in model.hereditary.iter().enumerate() {
+            let l = if try_arrow {
+                sparse_memory_factor(model, mi)
+            } else {
+                low_rank_factor(&hs.stiffness)
+            };
             let r = l.ncols();
             let history = MaterialHistory::new(&hs.kernel, h, r, settings.history, steps + 1)
                 .map_err(|message| IntegratorError::History {
@@ -252,21 +282,28 @@ impl<'m> Integrator<'m> {
                 })?;
             keff -= &hs.stiffness * history.newest_weight();
             let lt: Vec<f64> = l.transpose().iter().copied().collect();
+            let cols = (0..r).map(|c| sparse(l.column(c).iter().copied())).collect();
             memories.push(MaterialMemory {
                 l,
                 lt,
                 history,
+                cols,
                 y: vec![0.0; r],
                 offset: 0,
             });
         }
+        let shapes = rotor::load_vectors(model);
+        let arrow = if try_arrow {
+            ArrowUpdate::new(model, &keff, h, &shapes)
+        } else {
+            None
+        };
         // K_eff is dominated by 4M/h² (condition ≈ 1 + K h²/4M), so its explicit inverse is
         // as accurate as a factorisation and lets one fused product do the whole step.
         let g = keff.try_inverse().ok_or(IntegratorError::Singular)?;
         if g.iter().any(|x| !x.is_finite()) {
             return Err(IntegratorError::Singular);
         }
-        let shapes = rotor::load_vectors(model);
         let mut blocks: Vec<DMatrix<f64>> = vec![
             &g * (&model.mass * (4.0 / (h * h)) + &model.damping * (2.0 / h)),
             &g * (&model.mass * (4.0 / h) + &model.damping),
@@ -309,6 +346,7 @@ impl<'m> Integrator<'m> {
             load_offset,
             q_new: vec![0.0; n],
             memories,
+            arrow,
             f: DVector::zeros(n),
             row: vec![0.0; width],
             body_index,
@@ -444,7 +482,21 @@ impl<'m> Integrator<'m> {
         // interleaved partial sums so consecutive columns do not wait on each other
         let stride = self.stride;
         let qn = &mut self.q_new;
-        if stride == PAD {
+        if let Some(ar) = &mut self.arrow {
+            let x = &*x;
+            let memory = self
+                .memories
+                .iter()
+                .map(|m| (&m.cols[..], &x[m.offset..m.offset + m.y.len()]));
+            ar.solve(
+                s.q.as_slice(),
+                s.v.as_slice(),
+                s.a.as_slice(),
+                memory,
+                &x[self.load_offset..],
+                qn,
+            );
+        } else if stride == PAD {
             let out = padded_product(self.simd, &self.update, x);
             qn.copy_from_slice(&out[..n]);
         } else {
@@ -469,13 +521,20 @@ impl<'m> Integrator<'m> {
             *q = q1;
             finite &= q1.is_finite() && an.is_finite();
         }
+        let sparse_factors = self.arrow.is_some();
         for m in &mut self.memories {
-            // y = Lᵀ q as an axpy sweep over the columns of Lᵀ (r × n, column-major)
             let r = m.y.len();
-            m.y.fill(0.0);
-            for (col, qi) in m.lt.chunks_exact(r).zip(s.q.iter()) {
-                for (y, c) in m.y.iter_mut().zip(col) {
-                    *y += c * qi;
+            if sparse_factors {
+                for (y, col) in m.y.iter_mut().zip(&m.cols) {
+                    *y = col.iter().map(|&(i, l)| l * s.q[i]).sum();
+                }
+            } else {
+                // y = Lᵀ q as an axpy sweep over the columns of Lᵀ (r × n, column-major)
+                m.y.fill(0.0);
+                for (col, qi) in m.lt.chunks_exact(r).zip(s.q.iter()) {
+                    for (y, c) in m.y.iter_mut().zip(col) {
+                        *y += c * qi;
+                    }
                 }
             }
             m.history.push(&m.y);

@@ -1,6 +1,7 @@
 //! Time domain (SPEC §3): Newmark average acceleration with product-integration of every
 //! memory term, the rotor programme and loads, and the memory histories.
 
+mod arrow;
 pub mod derived;
 pub mod history;
 pub mod integrator;
@@ -10,7 +11,7 @@ pub use derived::DerivedQuantities;
 pub use history::HistoryMethod;
 pub use integrator::{
     Integrator, IntegratorError, IntegratorSettings, MemoryTrace, Progress, Solution, State,
-    StepObserver, StopReason, TraceChannel,
+    StepObserver, StepSolve, StopReason, TraceChannel,
 };
 
 /// Run a model with the given settings, keeping every written row in memory.

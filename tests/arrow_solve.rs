@@ -1,0 +1,82 @@
+//! The arrow-structured step solve (`rheodyn::time::arrow`, used above 16 coordinates) against
+//! the dense fused product on the same models: machines with many one- and two-stage absorbers
+//! on oblique axes. Both integrate the same equations with different (but equivalent) memory
+//! factors and solves, so the trajectories agree to round-off — which Newmark's
+//! non-dissipative recursion lets wander: the difference is 1e−15 of the peak after 10 steps,
+//! 1.6e−10 after 3000 and 7e−10 after 30 000 (growing like a random walk), hence the bound
+//! 1e−8 of the peak over 3000 steps.
+
+use rheodyn::catalogue::{case_from, PAPER_MACHINE};
+use rheodyn::model::{Model, Rotor};
+use rheodyn::time::{HistoryMethod, Integrator, IntegratorSettings, StepSolve};
+
+/// The paper machine with `extra` more absorbers: two-stage chains on oblique axes, spread
+/// over the body, some viscous, all on the absorber material.
+fn many_absorbers(extra: usize) -> String {
+    let mut t = PAPER_MACHINE.to_string();
+    for i in 0..extra {
+        let a = i as f64;
+        t += &format!(
+            "[[absorber]]\nname = \"X{i}\"\nat = [{:.3}, {:.3}, {:.3}]\naxis = [1.0, {:.3}, {:.3}]\nmass = [{:.3}, {:.3}]\ntuned_hz = [{:.3}, {:.3}]\ndamping = [{:.3}, 0.0]\nmaterial = \"absorber\"\n",
+            -0.25 + 0.05 * (a * 0.7).sin(),
+            0.2 * (a * 1.3).cos(),
+            0.35 * (a * 0.9).sin(),
+            0.3 * (a * 0.5).sin(),
+            0.2 * (a * 0.8).cos(),
+            0.5 + 0.1 * a,
+            0.3 + 0.05 * a,
+            45.0 + a,
+            60.0 + 2.0 * a,
+            if i % 3 == 0 { 0.5 } else { 0.0 },
+        );
+    }
+    t
+}
+
+fn run(model: &Model, solve: StepSolve, history: HistoryMethod, steps: usize) -> Vec<f64> {
+    let mut integ = Integrator::new_with(
+        model,
+        Rotor::Constant { speed_hz: 49.5 },
+        IntegratorSettings {
+            dt: 2e-5,
+            duration: steps as f64 * 2e-5,
+            history,
+            every: 1,
+        },
+        solve,
+    )
+    .expect("integrator");
+    let mut s = integ.initial_state();
+    let mut out = Vec::new();
+    for _ in 0..steps {
+        assert!(integ.step(&mut s));
+        out.extend(s.q.iter());
+    }
+    out
+}
+
+#[test]
+fn arrow_solve_matches_the_dense_product() {
+    for (extra, history) in [
+        (12, HistoryMethod::Fast { tolerance: 1e-10 }),
+        (5, HistoryMethod::Direct),
+    ] {
+        let case = case_from("many_absorbers.toml", &many_absorbers(extra));
+        let model = Model::build(&case);
+        assert!(model.dim() > 16, "{} coordinates", model.dim());
+        let steps = 3000;
+        let dense = run(&model, StepSolve::Dense, history, steps);
+        let arrow = run(&model, StepSolve::Auto, history, steps);
+        let peak = dense.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let diff = dense
+            .iter()
+            .zip(&arrow)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        eprintln!(
+            "{} coordinates, {history:?}: max |arrow − dense| = {diff:.3e} of peak {peak:.3e}",
+            model.dim()
+        );
+        assert!(peak > 0.0);
+        assert!(diff <= 1e-8 * peak, "{diff:e} of {peak:e}");
+    }
+}
