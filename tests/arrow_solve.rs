@@ -1,10 +1,8 @@
 //! The arrow-structured step solve (`rheodyn::time::arrow`, used above 16 coordinates) against
 //! the dense fused product on the same models: machines with many one- and two-stage absorbers
 //! on oblique axes. Both integrate the same equations with different (but equivalent) memory
-//! factors and solves, so the trajectories agree to round-off — which Newmark's
-//! non-dissipative recursion lets wander: the difference is 1e−15 of the peak after 10 steps,
-//! 1.6e−10 after 3000 and 7e−10 after 30 000 (growing like a random walk), hence the bound
-//! 1e−8 of the peak over 3000 steps.
+//! factors and solves, so the trajectories agree to round-off (measured: 5e−13 of the peak
+//! over 3000 steps).
 
 use rheodyn::catalogue::{case_from, PAPER_MACHINE};
 use rheodyn::model::{Model, Rotor};
@@ -77,6 +75,6 @@ fn arrow_solve_matches_the_dense_product() {
             model.dim()
         );
         assert!(peak > 0.0);
-        assert!(diff <= 1e-8 * peak, "{diff:e} of {peak:e}");
+        assert!(diff <= 1e-10 * peak, "{diff:e} of {peak:e}");
     }
 }

@@ -5,12 +5,14 @@
 //!
 //! `K_eff = [[A_bb, A_b1, …, A_bC], [A_1b, A_11, 0, …], …, [A_Cb, 0, …, A_CC]]`
 //!
-//! (b: the kept body coordinates, c: one chain). With the right-hand side
-//! `r = (4M/h² + 2C/h) q_n + (4M/h + C) v_n + M a_n + Σ_m L_m H_m + Σ_i c_i(t) V_i` assembled
-//! from sparse matrices, the solve is by the Schur complement of the chains:
+//! (b: the kept body coordinates, c: one chain). The step solves for the increment
+//! `Δ = q_{n+1} − q_n` ([`super::integrator`]): with the right-hand side
+//! `r = −K' q_n + (4M/h + C) v_n + M a_n + Σ_m L_m H_m + Σ_i c_i(t) V_i`
+//! (`K' = K − Σ_m W_0^m K_m`) assembled from sparse matrices, the solve of `K_eff Δ = r` is by
+//! the Schur complement of the chains:
 //!
 //! `t_c = A_cc⁻¹ r_c`, `S = A_bb − Σ_c A_bc A_cc⁻¹ A_cb`,
-//! `q_b = S⁻¹ (r_b − Σ_c A_bc t_c)`, `q_c = t_c − (A_cc⁻¹ A_cb) q_b`,
+//! `Δ_b = S⁻¹ (r_b − Σ_c A_bc t_c)`, `Δ_c = t_c − (A_cc⁻¹ A_cb) Δ_b`,
 //!
 //! all precomputed except the vectors, so a step costs O(n) instead of the O(n²) of the dense
 //! fused product (`n` = 6 + absorber masses). The memory factors `L_m` must be sparse for this
@@ -141,6 +143,7 @@ impl ArrowUpdate {
     pub(crate) fn new(
         model: &Model,
         keff: &DMatrix<f64>,
+        kprime: &DMatrix<f64>,
         h: f64,
         shapes: &[&DVector<f64>],
     ) -> Option<ArrowUpdate> {
@@ -176,7 +179,7 @@ impl ArrowUpdate {
         let n = model.dim();
         Some(ArrowUpdate {
             nb,
-            p_q: Rows::from_dense(&(m * (4.0 / (h * h)) + c * (2.0 / h))),
+            p_q: Rows::from_dense(&(-kprime)),
             p_v: Rows::from_dense(&(m * (4.0 / h) + c)),
             p_a: Rows::from_dense(m),
             chains,
@@ -187,7 +190,7 @@ impl ArrowUpdate {
         })
     }
 
-    /// `q_{n+1} = K_eff⁻¹ r` into `out`; `memory` yields each material's sparse factor columns
+    /// The increment `Δ = K_eff⁻¹ r` into `out`; `memory` yields each material's sparse factor columns
     /// and its history sums `H`, `coefs` the load coefficients.
     pub(crate) fn solve<'a>(
         &mut self,

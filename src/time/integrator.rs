@@ -12,6 +12,12 @@
 //!   With `f = Σ_i c_i(t) V_i` (load shapes times rotor-dependent coefficients) the whole
 //!   right-hand side and the solve are one precomputed product
 //!   `q_{n+1} = K_eff⁻¹ [4M/h² + 2C/h, 4M/h + C, M, L_1 … L_m, V_1 …] [q_n; v_n; a_n; H; c]`.
+//!   It is evaluated as the increment `Δ = q_{n+1} − q_n`, whose q-block is
+//!   `K_eff⁻¹(4M/h² + 2C/h) − I = −K_eff⁻¹ K'` (`K' = K − Σ_m W_0^m K_m`) computed as that
+//!   product: `q_{n+1} = q_n + Δ`, `a_{n+1} = 4Δ/h² − 4v_n/h − a_n`. Forming `q_{n+1}` whole
+//!   and differencing would leave round-off couplings of relative size ε between coordinates
+//!   in the near-identity block, amplified by `4/h²` into spurious forces — visible at small
+//!   steps in coordinates that symmetry keeps at rest.
 //! * Initial acceleration `a_0 = M⁻¹ f(0)`.
 //!
 //! The step works in place on buffers sized once ([`Integrator::new`]); outputs go to a
@@ -264,6 +270,7 @@ impl<'m> Integrator<'m> {
         }
         let n = model.dim();
         let steps = settings.steps();
+        let mut kprime = model.stiffness.clone();
         let mut keff =
             &model.stiffness + &model.mass * (4.0 / (h * h)) + &model.damping * (2.0 / h);
         let mut memories = Vec::new();
@@ -281,6 +288,7 @@ impl<'m> Integrator<'m> {
                     message,
                 })?;
             keff -= &hs.stiffness * history.newest_weight();
+            kprime -= &hs.stiffness * history.newest_weight();
             let lt: Vec<f64> = l.transpose().iter().copied().collect();
             let cols = (0..r).map(|c| sparse(l.column(c).iter().copied())).collect();
             memories.push(MaterialMemory {
@@ -294,7 +302,7 @@ impl<'m> Integrator<'m> {
         }
         let shapes = rotor::load_vectors(model);
         let arrow = if try_arrow {
-            ArrowUpdate::new(model, &keff, h, &shapes)
+            ArrowUpdate::new(model, &keff, &kprime, h, &shapes)
         } else {
             None
         };
@@ -305,7 +313,7 @@ impl<'m> Integrator<'m> {
             return Err(IntegratorError::Singular);
         }
         let mut blocks: Vec<DMatrix<f64>> = vec![
-            &g * (&model.mass * (4.0 / (h * h)) + &model.damping * (2.0 / h)),
+            -(&g * &kprime),
             &g * (&model.mass * (4.0 / h) + &model.damping),
             &g * &model.mass,
         ];
@@ -478,7 +486,7 @@ impl<'m> Integrator<'m> {
                 .integral_without_newest(&mut x[m.offset..m.offset + r]);
         }
         rotor::load_coefficients(self.model, &self.rotor, t1, &mut x[self.load_offset..]);
-        // q_{n+1} = U x: column-major axpy sweep over columns padded to `stride` rows, four
+        // Δ = U x: column-major axpy sweep over columns padded to `stride` rows, four
         // interleaved partial sums so consecutive columns do not wait on each other
         let stride = self.stride;
         let qn = &mut self.q_new;
@@ -507,7 +515,8 @@ impl<'m> Integrator<'m> {
                 }
             }
         }
-        // a_{n+1} = 4/h² (q_{n+1} − q_n) − 4/h v_n − a_n ; v_{n+1} = v_n + h/2 (a_n + a_{n+1})
+        // q_new holds Δ = q_{n+1} − q_n:
+        // a_{n+1} = 4/h² Δ − 4/h v_n − a_n ; v_{n+1} = v_n + h/2 (a_n + a_{n+1})
         let mut finite = true;
         for (((q, v), a), &q1) in
             s.q.iter_mut()
@@ -515,11 +524,11 @@ impl<'m> Integrator<'m> {
                 .zip(s.a.iter_mut())
                 .zip(qn.iter())
         {
-            let an = 4.0 / (h * h) * (q1 - *q) - 4.0 / h * *v - *a;
+            let an = 4.0 / (h * h) * q1 - 4.0 / h * *v - *a;
             *v += 0.5 * h * (*a + an);
             *a = an;
-            *q = q1;
-            finite &= q1.is_finite() && an.is_finite();
+            *q += q1;
+            finite &= q.is_finite() && an.is_finite();
         }
         let sparse_factors = self.arrow.is_some();
         for m in &mut self.memories {
