@@ -74,7 +74,11 @@ fn check(label: &str, case: &Case, speed: f64, tol: f64) -> SpeedReport {
     // every channel within 60 dB of the largest of its kind agrees relative to itself
     for c in r.channels.iter().filter(|c| c.within_60_db()) {
         let rel = (c.time - c.frequency).norm() / c.frequency_amplitude();
-        assert!(rel <= tol, "{label} at {speed} Hz: {} off by {rel:e}", c.name);
+        assert!(
+            rel <= tol,
+            "{label} at {speed} Hz: {} off by {rel:e}",
+            c.name
+        );
     }
     r
 }
@@ -368,7 +372,10 @@ fn cli_agreement_exits_0() {
     let e = last_max_error(&out);
     assert!(e <= 1e-3, "{e}");
     assert!(out.contains("estimated step error"), "{out}");
-    assert!(out.contains("paw1.x.force") && out.contains("A1.1.stroke"), "{out}");
+    assert!(
+        out.contains("paw1.x.force") && out.contains("A1.1.stroke"),
+        "{out}"
+    );
     assert!(out.contains("paw1.x"), "{out}");
     // not a terminal: no progress bar on stdout or stderr
     assert!(!err.contains('%'), "{err}");

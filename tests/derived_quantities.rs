@@ -27,6 +27,10 @@ fn rk(p: &RkParams) -> RelaxationKernel {
     }
 }
 
+fn params(a: f64, alpha: f64, beta: f64) -> RkParams {
+    RkParams { a, alpha, beta }
+}
+
 fn channel(ch: &Channels, y: &nalgebra::DVector<Complex64>, name: &str) -> Complex64 {
     let j = ch
         .names
@@ -38,16 +42,8 @@ fn channel(ch: &Channels, y: &nalgebra::DVector<Complex64>, name: &str) -> Compl
 
 #[test]
 fn two_mass_forces_and_stroke_against_closed_form() {
-    let k1p = RkParams {
-        a: 0.02,
-        alpha: 0.2,
-        beta: 0.1,
-    };
-    let k2p = RkParams {
-        a: 0.005,
-        alpha: 0.1,
-        beta: 0.05,
-    };
+    let k1p = params(0.02, 0.2, 0.1);
+    let k2p = params(0.005, 0.1, 0.05);
     let sys = TwoMass {
         kernel1: Some(k1p),
         kernel2: Some(k2p),
@@ -86,8 +82,18 @@ fn two_mass_forces_and_stroke_against_closed_form() {
         close(channel(&ch, &y, "T.1"), x2, scale_x, "T.1");
         close(channel(&ch, &y, "T.1.stroke"), x2 - x1, scale_x, "stroke");
         let force = z1 * x1;
-        close(channel(&ch, &y, "support1.x.force"), force, force.norm(), "force");
-        close(channel(&ch, &y, "foundation.x.force"), force, force.norm(), "found.");
+        close(
+            channel(&ch, &y, "support1.x.force"),
+            force,
+            force.norm(),
+            "force",
+        );
+        close(
+            channel(&ch, &y, "foundation.x.force"),
+            force,
+            force.norm(),
+            "found.",
+        );
         // the foundation takes the load minus the inertia of both masses
         let balance = load + w * w * (sys.m1 * x1 + sys.m2 * x2);
         close(force, balance, force.norm(), "balance");
@@ -113,11 +119,7 @@ fn singular_integral(alpha: f64, beta: f64, a: f64, b: f64, g: impl Fn(f64) -> f
 
 #[test]
 fn time_domain_support_force_is_the_hand_convolution() {
-    let kp = RkParams {
-        a: 0.05,
-        alpha: 0.3,
-        beta: 0.5,
-    };
+    let kp = params(0.05, 0.3, 0.5);
     let sys = Sdof {
         damping: 40.0,
         kernel: Some(kp),
@@ -127,7 +129,10 @@ fn time_domain_support_force_is_the_hand_convolution() {
     let model = Model::build(&sys.case());
     let h = 2e-3;
     let steps = 150;
-    for history in [HistoryMethod::Direct, HistoryMethod::Fast { tolerance: 1e-12 }] {
+    for history in [
+        HistoryMethod::Direct,
+        HistoryMethod::Fast { tolerance: 1e-12 },
+    ] {
         let mut integ = Integrator::new(
             &model,
             Rotor::Constant {

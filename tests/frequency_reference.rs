@@ -61,7 +61,12 @@ fn compare(case: &Case, file: &str) {
             }
         }
         eprintln!("{file} at {f} Hz: worst {:.2e} ({})", worst.0, worst.1);
-        assert!(worst.0 < 1e-10, "{file} at {f} Hz: {} off by {:e}", worst.1, worst.0);
+        assert!(
+            worst.0 < 1e-10,
+            "{file} at {f} Hz: {} off by {:e}",
+            worst.1,
+            worst.0
+        );
     }
 }
 

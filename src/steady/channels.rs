@@ -83,11 +83,14 @@ impl ChannelKind {
     }
 }
 
+/// `(b_e, c0_e, d_e, hereditary material)` of a support element.
+type ForceTerm = (DVector<f64>, f64, f64, Option<usize>);
+
 /// A force channel in the frequency domain: `Σ_e (c0_e [1 − F_m(ω)] − iω d_e) b_eᵀ Q`.
 #[derive(Debug, Clone)]
 struct ForceRow {
-    /// `(b_e, c0_e, d_e, hereditary material)` of each summed support element.
-    terms: Vec<(DVector<f64>, f64, f64, Option<usize>)>,
+    /// Every summed support element.
+    terms: Vec<ForceTerm>,
 }
 
 /// The compared channels of a model (module docs).
@@ -137,7 +140,7 @@ impl Channels {
         }
         let linear = DMatrix::from_fn(rows.len(), n, |r, c| rows[r][c]);
         let mut forces = Vec::new();
-        let mut foundation: [Vec<(DVector<f64>, f64, f64, Option<usize>)>; 3] = Default::default();
+        let mut foundation: [Vec<ForceTerm>; 3] = Default::default();
         let mut strokes = Vec::new();
         let mut stroke_names = Vec::new();
         for e in &model.elements {

@@ -225,25 +225,29 @@ impl ArrowUpdate {
                 self.t[ch.first + i] = (0..ch.len).map(|j| ch.inv[(i, j)] * rc[j]).sum();
             }
         }
+        let (rb, _) = r.split_at_mut(nb);
         for ch in &self.chains {
-            for b in 0..nb {
-                let mut s = 0.0;
-                for j in 0..ch.len {
-                    s += ch.a_bc[(b, j)] * self.t[ch.first + j];
-                }
-                r[b] -= s;
+            let tc = &self.t[ch.first..ch.first + ch.len];
+            for (b, rbb) in rb.iter_mut().enumerate() {
+                *rbb -= tc
+                    .iter()
+                    .enumerate()
+                    .map(|(j, t)| ch.a_bc[(b, j)] * t)
+                    .sum::<f64>();
             }
         }
-        for b in 0..nb {
-            out[b] = (0..nb).map(|j| self.schur_inv[(b, j)] * r[j]).sum();
+        let (ob, os) = out.split_at_mut(nb);
+        for (b, o) in ob.iter_mut().enumerate() {
+            *o = rb
+                .iter()
+                .enumerate()
+                .map(|(j, x)| self.schur_inv[(b, j)] * x)
+                .sum();
         }
         for ch in &self.chains {
             for i in 0..ch.len {
-                let mut s = self.t[ch.first + i];
-                for b in 0..nb {
-                    s -= ch.g[(i, b)] * out[b];
-                }
-                out[ch.first + i] = s;
+                let g: f64 = ob.iter().enumerate().map(|(b, x)| ch.g[(i, b)] * x).sum();
+                os[ch.first - nb + i] = self.t[ch.first + i] - g;
             }
         }
     }

@@ -290,7 +290,9 @@ impl<'m> Integrator<'m> {
             keff -= &hs.stiffness * history.newest_weight();
             kprime -= &hs.stiffness * history.newest_weight();
             let lt: Vec<f64> = l.transpose().iter().copied().collect();
-            let cols = (0..r).map(|c| sparse(l.column(c).iter().copied())).collect();
+            let cols = (0..r)
+                .map(|c| sparse(l.column(c).iter().copied()))
+                .collect();
             memories.push(MaterialMemory {
                 l,
                 lt,
