@@ -32,6 +32,16 @@ fn many_absorbers(extra: usize) -> String {
 }
 
 fn run(model: &Model, solve: StepSolve, history: HistoryMethod, steps: usize) -> Vec<f64> {
+    run_timed(model, solve, history, steps).0
+}
+
+/// The trajectory and the wall time of the stepping alone (s).
+fn run_timed(
+    model: &Model,
+    solve: StepSolve,
+    history: HistoryMethod,
+    steps: usize,
+) -> (Vec<f64>, f64) {
     let mut integ = Integrator::new_with(
         model,
         Rotor::Constant { speed_hz: 49.5 },
@@ -45,12 +55,13 @@ fn run(model: &Model, solve: StepSolve, history: HistoryMethod, steps: usize) ->
     )
     .expect("integrator");
     let mut s = integ.initial_state();
-    let mut out = Vec::new();
+    let mut out = Vec::with_capacity(steps * model.dim());
+    let t0 = std::time::Instant::now();
     for _ in 0..steps {
         assert!(integ.step(&mut s));
         out.extend(s.q.iter());
     }
-    out
+    (out, t0.elapsed().as_secs_f64())
 }
 
 #[test]
@@ -75,6 +86,36 @@ fn arrow_solve_matches_the_dense_product() {
             model.dim()
         );
         assert!(peak > 0.0);
+        assert!(diff <= 1e-10 * peak, "{diff:e} of {peak:e}");
+    }
+}
+
+/// The benchmark cases with 50 and 200 small absorbers, both solves over the same steps: they
+/// agree, and the wall time of the stepping of each is printed (measured here, never asserted):
+/// `cargo test --release --test arrow_solve -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn many_absorber_benchmark_cases() {
+    for file in ["abs50.toml", "abs200.toml"] {
+        let path = format!("{}/benches/cases/{file}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).expect("benchmark case");
+        let model = Model::build(&case_from(file, &text));
+        let steps = 100_000;
+        let history = HistoryMethod::Fast { tolerance: 1e-10 };
+        let (dense, t_dense) = run_timed(&model, StepSolve::Dense, history, steps);
+        let (arrow, t_arrow) = run_timed(&model, StepSolve::Auto, history, steps);
+        let peak = dense.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let diff = dense
+            .iter()
+            .zip(&arrow)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        eprintln!(
+            "{file}: {} coordinates, {steps} steps: dense {:.2} µs/step, arrow {:.2} µs/step; max difference {:.1e} of peak",
+            model.dim(),
+            1e6 * t_dense / steps as f64,
+            1e6 * t_arrow / steps as f64,
+            diff / peak
+        );
         assert!(diff <= 1e-10 * peak, "{diff:e} of {peak:e}");
     }
 }
