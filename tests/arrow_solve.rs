@@ -64,6 +64,16 @@ fn run_timed(
     (out, t0.elapsed().as_secs_f64())
 }
 
+/// The largest difference of two trajectories and the peak of the first.
+fn difference(dense: &[f64], arrow: &[f64]) -> (f64, f64) {
+    let peak = dense.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let diff = dense
+        .iter()
+        .zip(arrow)
+        .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+    (diff, peak)
+}
+
 #[test]
 fn arrow_solve_matches_the_dense_product() {
     for (extra, history) in [
@@ -76,11 +86,7 @@ fn arrow_solve_matches_the_dense_product() {
         let steps = 3000;
         let dense = run(&model, StepSolve::Dense, history, steps);
         let arrow = run(&model, StepSolve::Auto, history, steps);
-        let peak = dense.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let diff = dense
-            .iter()
-            .zip(&arrow)
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        let (diff, peak) = difference(&dense, &arrow);
         eprintln!(
             "{} coordinates, {history:?}: max |arrow − dense| = {diff:.3e} of peak {peak:.3e}",
             model.dim()
@@ -104,11 +110,7 @@ fn many_absorber_benchmark_cases() {
         let history = HistoryMethod::Fast { tolerance: 1e-10 };
         let (dense, t_dense) = run_timed(&model, StepSolve::Dense, history, steps);
         let (arrow, t_arrow) = run_timed(&model, StepSolve::Auto, history, steps);
-        let peak = dense.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let diff = dense
-            .iter()
-            .zip(&arrow)
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        let (diff, peak) = difference(&dense, &arrow);
         eprintln!(
             "{file}: {} coordinates, {steps} steps: dense {:.2} µs/step, arrow {:.2} µs/step; max difference {:.1e} of peak",
             model.dim(),
