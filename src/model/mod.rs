@@ -28,7 +28,8 @@ use nalgebra::{Matrix3, Vector3};
 
 pub use absorber::tuned_stiffness;
 pub use assembly::{
-    AbsorberLabel, Coordinate, Element, HereditaryStiffness, Load, LoadShape, Model, Observer,
+    AbsorberLabel, Coordinate, Element, ElementKind, HereditaryStiffness, Load, LoadShape, Model,
+    Observer,
 };
 pub use diagnostics::{nearest, one_of};
 pub use error::{CaseError, Diagnostic, Location};

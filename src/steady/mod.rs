@@ -12,13 +12,17 @@
 //! fitted complex amplitude is `Q̃_k = a_k + i b_k`. The constant `c` and the linear drift `d·τ`
 //! (τ is the time from the middle of the fit window in window lengths) absorb the slow,
 //! non-oscillatory creep of the kernel's branch cut (the `t^{−α−1}`-type and `e^{−βt}` tails of
-//! a start from rest); they are fitted but not compared. The channels are every kept body
-//! coordinate, every absorber mass and every observed point along x, y, z. Each channel's
-//! error at order k is the complex difference `|Q̃_k − Q_k|` (amplitude *and* phase) divided
-//! by the **largest amplitude at that speed**, over all channels and orders, so that
-//! antiresonances do not blow it up. Rotations enter scaled by a length `L` (the largest
-//! distance from G of a support, absorber, force or observed point, at least 1 cm) so that
-//! radians and metres are commensurate.
+//! a start from rest); they are fitted but not compared. The channels — body coordinates,
+//! absorber masses, observed points, support and foundation forces, absorber strokes — their
+//! kinds and the per-channel error `|Q̃_k − Q_k| / max(|Q_k|, 1e−3 · largest of the kind)`
+//! (amplitude *and* phase) are defined in [`channels`] (one [`Channel`] each).
+//!
+//! # Error budget
+//!
+//! The tolerance `tol` is split: the estimated step error `ε_h = tol/2` ([`step`]), the
+//! residual transient `ε_t = tol/4` (below), and `tol/4` left for everything else (the fast
+//! history's kernel error, 1e−10; round-off of the fit; the inaccuracy of the two estimates).
+//! Every budget is relative to each channel's own error denominator.
 //!
 //! # Fit
 //!
@@ -34,66 +38,61 @@
 //! `σ_j = −Im ω_j` ([`crate::frequency::complex_modes`]), plus the slow creep (absorbed by
 //! `c + d·τ`). The initial amplitude of mode j is estimated from the elastic M-orthonormal
 //! mode shapes `φ_j`: the transient must cancel the steady state at t = 0, so
-//! `c_j = sqrt((φ_jᵀM q_ss(0))² + (φ_jᵀM q̇_ss(0)/ω_j)²)` and its largest channel amplitude is
-//! `r_j = c_j · max_i |w_i φ_ij| / A_ref`. The fit starts at
+//! `c_j = sqrt((φ_jᵀM q_ss(0))² + (φ_jᵀM q̇_ss(0)/ω_j)²)` and its relative size in channel i
+//! (row `r_i`, denominator `den_i`, the smallest over orders) is `r_ij = c_j |r_i φ_j| / den_i`.
+//! The fit starts at
 //!
-//! `t_settle = max_j ln(3 r_j / ε_t) / σ_j`,  `ε_t = tol/4`
+//! `t_settle = max_ij ln(3 r_ij / ε_t) / σ_j`
 //!
-//! (modes with `3 r_j ≤ ε_t`, e.g. absorber modes that the loads cannot excite by symmetry,
-//! are skipped), and at least the kernel-memory time `t_m`: a start from rest lacks the
-//! pre-history `∫_t^∞ R(s) q_ss(t−s) ds ≈ Q R(t)/(−iω)`, a slow (non-oscillatory) forcing of
-//! relative size `R(t)/ω`, so `t_m` is the first t with `R_m(t)/ω_min ≤ ε_t` for every
-//! material (it is small: 0.3 s for the paper mount; what is left of the creep is absorbed by
-//! `c + d·τ`). An excited mode with no decay has no steady state ([`ValidateError::Undamped`]).
-//! The start is rounded up to whole periods. **Confirmation:** consecutive windows are fitted;
-//! a residual transient of relative size `ε` decaying at `σ` changes the fit between two
-//! windows by about `ε (1 − e^{−σ T_w})`, so the residual is estimated as
-//! `change / (1 − e^{−σ_min T_w})` (σ_min over the participating modes) and the run goes on,
-//! window after window, until that is below `ε_t` or the duration limit is reached (then the
-//! report says `settled = false`).
+//! (modes with `3 r_ij ≤ ε_t` in every channel, e.g. absorber modes that the loads cannot
+//! excite by symmetry, are skipped), and at least the kernel-memory time `t_m`: a start from
+//! rest lacks the pre-history `∫_t^∞ R(s) q_ss(t−s) ds ≈ Q R(t)/(−iω)`, a slow
+//! (non-oscillatory) forcing of relative size `R(t)/ω`, so `t_m` is the first t with
+//! `R_m(t)/ω_min ≤ ε_t` for every material (it is small: 0.3 s for the paper mount; what is
+//! left of the creep is absorbed by `c + d·τ`). An excited mode with no decay has no steady
+//! state ([`ValidateError::Undamped`]). The start is rounded up to whole periods.
+//! **Confirmation:** consecutive windows are fitted; a residual transient of relative size `ε`
+//! decaying at `σ` changes the fit between two windows by about `ε (1 − e^{−σ T_w})`, so the
+//! residual is estimated as `change / (1 − e^{−σ_min T_w})` (σ_min over the participating
+//! modes; the change per channel relative to its denominator) and the run goes on, window after
+//! window, until that is below `ε_t` or the duration limit is reached (then the report says
+//! `settled = false`). The confirmation watches the channels within 60 dB of the largest of
+//! their kind: a channel far below that floor (a rotation that a symmetric load cannot excite)
+//! carries only round-off, which wanders from window to window without decaying; it is still
+//! compared, against the floor.
 //!
 //! # Step
 //!
-//! Newmark's average acceleration rule is the trapezoidal rule: a sampled harmonic
-//! `q_n = Q e^{−iωnh}` has exactly `q̇ = −iω̂ q`, `q̈ = −ω̂² q` with
-//! `ω̂ = (2/h) tan(ωh/2) = ω (1 + δ)`, `δ ≈ (ωh)²/12` — the discrete steady state is the
-//! frequency-domain one with inertia and damping evaluated at ω̂ (no amplitude decay, no
-//! accumulating phase error: the phase error per radian of the free motion is the same δ). The
-//! product-trapezoidal memory integral of the piecewise-linear interpolant scales `F(ω)` by
-//! `sinc²(ωh/2) ≈ 1 − δ`. To first order the amplitude error is therefore `S δ` with the
-//! sensitivity
-//!
-//! `S = max_i w_i (|[D⁻¹ (iC + 2ωM) ω Q]_i| + |[D⁻¹ Σ_m F_m K_m Q]_i|) / A_ref`,
-//!
-//! computed from the model at each order (large near a resonance: `S ≈ 1/ζ`). The step is the
-//! largest `h = 1/(f m)` (m whole steps per rotor period, so every window is sampled exactly
-//! periodically) with `S_k (ω_k h)²/12 ≤ tol/4` for every order k, and at least 16 steps per
-//! period of the highest harmonic.
+//! Predicted per channel from Newmark's period error and verified from the runs at `h` and
+//! `2h` ([`step`]); the compared time-domain amplitudes are those of the run at `h`.
 
+pub mod channels;
 mod fit;
+mod run;
 mod settle;
-mod step;
+pub mod step;
 mod validate;
 
-use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
+pub use channels::{ChannelKind, Channels, Sampler, KIND_FLOOR};
 pub use fit::{fit_harmonics, FitResult, HarmonicFit};
-pub use step::choose_step;
+pub use step::{predict_step, sensitivities, step_error_estimate, StepPrediction, MAX_REFINEMENTS};
 pub use validate::{validate_at, validate_models};
 
 use crate::channel::Channel;
-use crate::model::{Coordinate, Model, BODY_DOFS};
 use crate::settings::{HistoryMethod, TimeStep};
 use crate::time::IntegratorError;
 
 /// Parameters of a validation run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ValidateSettings {
-    /// Required agreement, relative to the largest amplitude at the speed (SPEC default 0.01).
-    /// The step and the settle time are chosen from it (each error budget `tol/4`).
+    /// Required agreement of every channel, relative to its own amplitude (floored at 1e−3 of
+    /// the largest of its kind; SPEC default 1e−3). The step and the settle time are chosen
+    /// from it (budgets in the module docs).
     pub tolerance: f64,
-    /// Time step; `None` chooses it from the speed and the tolerance (module docs).
+    /// Time step; `None` chooses it from the speed and the tolerance ([`step`]). A given step
+    /// is not refined, but its error is still estimated from `2·dt`.
     pub dt: Option<TimeStep>,
     /// History evaluation of the time domain (default fast, 1e−10).
     pub history: HistoryMethod,
@@ -109,7 +108,7 @@ pub struct ValidateSettings {
 impl Default for ValidateSettings {
     fn default() -> Self {
         ValidateSettings {
-            tolerance: 0.01,
+            tolerance: 1e-3,
             dt: None,
             history: HistoryMethod::default(),
             window_s: 1.0,
@@ -162,16 +161,21 @@ pub enum ValidateError {
 /// One channel at one order: time-domain fit against the frequency domain.
 #[derive(Debug, Clone)]
 pub struct ChannelComparison {
-    /// `body.x`, `body.ry`, `A1.1` (absorber A1, mass 1), `paw1.x` (observed point, axis);
-    /// units `m` or `rad`.
+    /// `body.x`, `body.ry`, `A1.1` (absorber A1, mass 1), `paw1.x` (observed point, axis),
+    /// `paw1.x.force` (support, axis), `foundation.x.force`, `A1.1.stroke`; units `m`, `rad`
+    /// or `N`.
     pub channel: Channel,
+    /// The kind it is judged within ([`channels`]).
+    pub kind: ChannelKind,
     /// Load order.
     pub order: u32,
     /// Complex amplitudes, `q(t) = Re(Q e^{−iωt})`.
     pub time: Complex64,
     /// Frequency-domain complex amplitude.
     pub frequency: Complex64,
-    /// `|Q̃ − Q| · w / A_ref` (w = 1, or L for rotations).
+    /// `max(|Q_freq|, 1e−3 · largest of the kind)`.
+    pub denominator: f64,
+    /// `|Q_time − Q_freq| / denominator`.
     pub error: f64,
 }
 
@@ -179,6 +183,10 @@ impl ChannelComparison {
     /// The channel's name, e.g. `paw1.x`.
     pub fn name(&self) -> &str {
         self.channel.name()
+    }
+    /// The channel's units.
+    pub fn units(&self) -> &str {
+        &self.channel.units
     }
     /// `|Q̃|` of the time-domain fit.
     pub fn time_amplitude(&self) -> f64 {
@@ -196,6 +204,15 @@ impl ChannelComparison {
     pub fn frequency_phase_deg(&self) -> f64 {
         -self.frequency.arg().to_degrees()
     }
+    /// `20 log10(|Q_time| / |Q_freq|)`: the difference of the two levels (dB).
+    pub fn level_difference_db(&self) -> f64 {
+        20.0 * (self.time_amplitude() / self.frequency_amplitude()).log10()
+    }
+    /// Whether the channel is within 60 dB of the largest of its kind (compared relative to
+    /// itself).
+    pub fn within_60_db(&self) -> bool {
+        self.frequency_amplitude() >= self.denominator
+    }
 }
 
 /// How the transient was judged to have died out.
@@ -207,10 +224,35 @@ pub struct SettleEstimate {
     pub slowest_decay: Option<f64>,
     /// Frequency (Hz) of that mode.
     pub slowest_hz: Option<f64>,
-    /// The modal part of the rule, `max_j ln(3 r_j/ε_t)/σ_j` (s).
+    /// The modal part of the rule, `max_ij ln(3 r_ij/ε_t)/σ_j` (s).
     pub modal_s: f64,
     /// The kernel-memory part: the first t with `R_m(t)/ω_min ≤ ε_t` for every material (s).
     pub memory_s: f64,
+}
+
+/// The step of a speed: predicted, verified, refined.
+#[derive(Debug, Clone)]
+pub struct StepReport {
+    /// Time step used (s).
+    pub dt: f64,
+    /// Whether it was chosen by the rule (not given).
+    pub dt_chosen: bool,
+    /// Largest per-channel sensitivity `S` of the prediction.
+    pub sensitivity: f64,
+    /// The channel of that sensitivity.
+    pub sensitivity_channel: String,
+    /// Steps per period first predicted.
+    pub predicted_steps_per_period: usize,
+    /// How many times the verification halved the step.
+    pub refinements: usize,
+    /// Estimated step error `max |Y_h − Y_2h| / (3 den)`.
+    pub estimated_error: f64,
+    /// The channel of that estimate.
+    pub estimated_channel: String,
+    /// Its budget (`tol/2`).
+    pub budget: f64,
+    /// Steps of every run (the 2h runs included).
+    pub total_steps: usize,
 }
 
 /// The result at one speed.
@@ -220,35 +262,32 @@ pub struct SpeedReport {
     pub speed_hz: f64,
     /// Load orders compared.
     pub orders: Vec<u32>,
-    /// Time step used (s) and whether it was chosen by the rule.
+    /// Time step used (s).
     pub dt: f64,
     /// Whether the step was chosen by the rule (not given).
     pub dt_chosen: bool,
-    /// Sensitivity `S` of the step rule (largest over orders).
-    pub sensitivity: f64,
+    /// How the step was predicted, verified and refined.
+    pub step: StepReport,
     /// The settle-time estimate and the fit start.
     pub settle: SettleEstimate,
-    /// Fit window: whole rotor periods and its length (s).
+    /// Fit window: whole rotor periods.
     pub window_periods: usize,
     /// Length of the fit window (s).
     pub window_s: f64,
-    /// Total simulated time (s); the compared fit is the last window.
+    /// Total simulated time (s) of the run at `dt`; the compared fit is its last window.
     pub duration_s: f64,
-    /// Estimated residual transient in the last fit (relative), from consecutive windows.
+    /// Estimated residual transient in the last fit (relative to each channel's
+    /// denominator), from consecutive windows.
     pub residual_transient: f64,
-    /// Whether that estimate came below `tolerance/4` within the duration limit.
+    /// Whether that estimate came below `tolerance/4` within the duration limit (both runs).
     pub settled: bool,
-    /// RMS of the fit residual relative to `A_ref` (largest over channels).
+    /// RMS of the fit residual relative to the denominator (largest over channels).
     pub fit_residual: f64,
-    /// Largest amplitude at this speed (m; rotations × L), and L (m).
-    pub reference_amplitude: f64,
-    /// The length scale `L` of rotations (m).
-    pub length_scale: f64,
     /// Every channel at every order.
     pub channels: Vec<ChannelComparison>,
     /// Largest channel error.
     pub max_error: f64,
-    /// Number of integration steps.
+    /// Number of integration steps of the run at `dt`.
     pub steps: usize,
 }
 
@@ -258,73 +297,5 @@ impl SpeedReport {
         self.channels
             .iter()
             .max_by(|a, b| a.error.total_cmp(&b.error))
-    }
-}
-
-/// The compared channels of a model, their weights in the error, and the linear map from `q`.
-pub(crate) struct Channels {
-    pub(crate) channels: Vec<Channel>,
-    /// Weight in the error (1, or L for rotations).
-    pub(crate) weight: Vec<f64>,
-    /// m × n.
-    pub(crate) map: DMatrix<f64>,
-}
-
-impl Channels {
-    pub(crate) fn new(model: &Model) -> Channels {
-        let n = model.dim();
-        let length = model.length_scale;
-        let mut channels = Vec::new();
-        let mut weight = Vec::new();
-        let mut rows: Vec<Vec<f64>> = Vec::new();
-        for (i, c) in model.coordinates.iter().enumerate() {
-            let mut r = vec![0.0; n];
-            r[i] = 1.0;
-            rows.push(r);
-            match c {
-                Coordinate::Body(d) => {
-                    let dof = BODY_DOFS[*d];
-                    let rot = *d >= 3;
-                    channels.push(Channel::flat(
-                        format!("body.{dof}"),
-                        if rot { "rad" } else { "m" },
-                        format!("body {dof}"),
-                    ));
-                    weight.push(if rot { length } else { 1.0 });
-                }
-                Coordinate::AbsorberMass { .. } => {
-                    channels.push(Channel::flat(
-                        model.names[i].clone(),
-                        "m",
-                        format!("absorber mass {}", model.names[i]),
-                    ));
-                    weight.push(1.0);
-                }
-            }
-        }
-        for o in &model.observers {
-            for (ax, axis) in ["x", "y", "z"].iter().enumerate() {
-                channels.push(Channel::flat(
-                    format!("{}.{axis}", o.name),
-                    "m",
-                    format!("point {} along {axis}", o.name),
-                ));
-                weight.push(1.0);
-                rows.push((0..n).map(|c| o.map[(ax, c)]).collect());
-            }
-        }
-        let m = rows.len();
-        let map = DMatrix::from_fn(m, n, |r, c| rows[r][c]);
-        Channels {
-            channels,
-            weight,
-            map,
-        }
-    }
-    pub(crate) fn len(&self) -> usize {
-        self.channels.len()
-    }
-    pub(crate) fn complex(&self, q: &DVector<Complex64>) -> DVector<Complex64> {
-        self.map.map(|x| Complex64::new(x, 0.0)) * q
     }
 }

@@ -1,5 +1,6 @@
 //! The settle-time estimate (module docs of [`super`], "Settle time"): when the free modes
-//! excited by a start from rest and the missing kernel pre-history have died out.
+//! excited by a start from rest and the missing kernel pre-history have died out, in every
+//! channel relative to its own error denominator.
 
 use std::f64::consts::PI;
 
@@ -10,14 +11,15 @@ use super::{Channels, SettleEstimate, ValidateError};
 use crate::frequency::{complex_modes, ModeSettings};
 use crate::model::Model;
 
-/// Settle-time estimate from the modes (module docs). `q` are the steady amplitudes per order.
+/// Settle-time estimate from the modes (module docs). `q` are the steady amplitudes per order,
+/// `den_min` each channel's smallest error denominator over the orders.
 pub(super) fn settle_time(
     model: &Model,
     ch: &Channels,
     speed_hz: f64,
     orders: &[u32],
     q: &[DVector<Complex64>],
-    aref: f64,
+    den_min: &[f64],
     budget: f64,
 ) -> Result<SettleEstimate, ValidateError> {
     let n = model.dim();
@@ -47,11 +49,12 @@ pub(super) fn settle_time(
         } else {
             eta.abs() + deta.abs()
         };
-        let y = &ch.map * phi;
+        let phi_c = DVector::from_iterator(n, phi.iter().map(|&x| Complex64::new(x, 0.0)));
+        let y = ch.complex(model, wj, &phi_c);
         let peak = (0..ch.len())
-            .map(|i| y[i].abs() * ch.weight[i])
+            .map(|i| y[i].norm() / den_min[i])
             .fold(0.0, f64::max);
-        let r = 3.0 * c * peak / aref;
+        let r = 3.0 * c * peak;
         if r <= budget {
             continue;
         }

@@ -3,13 +3,19 @@
 
 use std::f64::consts::PI;
 
-use super::fit::{FitResult, HarmonicFit};
+use nalgebra::DVector;
+use num_complex::Complex64;
+
+use super::run::{steady_run, RunPlan};
 use super::settle::settle_time;
-use super::step::{choose_step, frequency_response, reference_amplitude};
-use super::{ChannelComparison, Channels, SpeedReport, ValidateError, ValidateSettings};
-use crate::model::{Model, Rotor};
-use crate::settings::{TimeSettings, TimeStep};
-use crate::time::Integrator;
+use super::step::{
+    frequency_response, predict_step, sensitivities, step_error_estimate, MAX_REFINEMENTS,
+};
+use super::{
+    ChannelComparison, Channels, SpeedReport, StepReport, ValidateError, ValidateSettings,
+};
+use crate::model::Model;
+use crate::settings::TimeStep;
 
 /// Validate a model at one constant speed: the same model in both engines.
 ///
@@ -18,7 +24,7 @@ use crate::time::Integrator;
 /// use rheodyn::{Case, Model};
 /// let model = Model::build(&Case::load(std::path::Path::new("cases/sdof.toml"))?)?;
 /// let report = validate_at(&model, 3.0, &ValidateSettings::default())?;
-/// assert!(report.max_error <= 0.01, "{}", report.max_error);
+/// assert!(report.max_error <= 1e-3, "{}", report.max_error);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn validate_at(
@@ -56,39 +62,51 @@ pub fn validate_models(
             settings.window_s
         )));
     }
-    if tmodel.names != fmodel.names
-        || tmodel
-            .observers
-            .iter()
-            .map(|o| &o.name)
-            .ne(fmodel.observers.iter().map(|o| &o.name))
-    {
+    let ch = Channels::new(fmodel);
+    let tch = Channels::new(tmodel);
+    if tmodel.names != fmodel.names || tch.channels != ch.channels {
         return Err(ValidateError::Settings(
-            "the two cases have different coordinates or observed points".into(),
+            "the two cases have different coordinates, observed points, supports or absorbers"
+                .into(),
         ));
     }
     let orders = fmodel.orders.clone();
     if orders.is_empty() || tmodel.orders != orders {
         return Err(ValidateError::NoLoads);
     }
-    let length = fmodel.length_scale;
-    let ch = Channels::new(fmodel);
-    let budget = tol / 4.0;
+    let step_budget = tol / 2.0;
+    let settle_budget = tol / 4.0;
 
-    // reference: the frequency domain
+    // reference: the frequency domain, and the error denominators from it
     let qf = frequency_response(fmodel, speed_hz, &orders)?;
-    let aref = reference_amplitude(&ch, &qf);
-    if aref <= 0.0 || !aref.is_finite() {
+    let yf = channel_response(fmodel, &ch, speed_hz, &orders, &qf);
+    if yf.iter().all(|y| y.iter().all(|z| z.norm() == 0.0)) {
         return Err(ValidateError::NoResponse { speed_hz });
     }
+    let den = ch.denominators(&yf);
 
     // step, settle time and windows: from the model that is simulated
-    let (h_rule, sens) = choose_step(tmodel, speed_hz, tol)?;
-    let h = settings.dt.map_or(h_rule, TimeStep::get);
     let qt = frequency_response(tmodel, speed_hz, &orders)?;
-    let aref_t = reference_amplitude(&ch, &qt).max(f64::MIN_POSITIVE);
-    let mut settle = settle_time(tmodel, &ch, speed_hz, &orders, &qt, aref_t, budget)?;
+    let yt = channel_response(tmodel, &tch, speed_hz, &orders, &qt);
+    let den_t = tch.denominators(&yt);
+    let sens = sensitivities(tmodel, &tch, speed_hz, &orders, &qt, &den_t);
+    let predicted = predict_step(speed_hz, &orders, &sens, step_budget);
     let period = 1.0 / speed_hz;
+    let mut h = settings
+        .dt
+        .map_or(period / predicted.steps_per_period as f64, TimeStep::get);
+    let den_min: Vec<f64> = (0..tch.len())
+        .map(|j| den_t.iter().map(|d| d[j]).fold(f64::INFINITY, f64::min))
+        .collect();
+    let mut settle = settle_time(
+        tmodel,
+        &tch,
+        speed_hz,
+        &orders,
+        &qt,
+        &den_min,
+        settle_budget,
+    )?;
     let window_periods = ((settings.window_s / period).ceil() as usize).max(20);
     let window_s = window_periods as f64 * period;
     if let Some(t) = settings.settle_s {
@@ -109,142 +127,116 @@ pub fn validate_models(
         .min(max_t - 2.0 * window_s)
         .max(0.0);
     settle.t_settle = t_start;
-    let window_steps = ((window_s / h).round() as usize).max(1);
-    let first_boundary = (t_start / h).round() as usize;
-    let max_steps = (max_t / h).ceil() as usize;
-    if max_steps as f64 > 2e9 {
-        return Err(ValidateError::Settings(format!(
-            "{max_t} s at dt {h} s is more than 2e9 steps"
-        )));
-    }
-
-    let dt = TimeStep::new(h).map_err(|e| ValidateError::Settings(e.to_string()))?;
-    let time = TimeSettings::new(dt, max_steps as f64 * h, settings.history, 1)
-        .map_err(|e| ValidateError::Settings(e.to_string()))?;
-    let mut integ = Integrator::new(tmodel, Rotor::Constant { speed_hz }, time)?;
-    let omegas: Vec<f64> = orders
-        .iter()
-        .map(|&k| 2.0 * PI * k as f64 * speed_hz)
-        .collect();
-    let m = ch.len();
-    let mut s = integ.initial_state();
-    let mut y = vec![0.0; m];
-    let mut fit: Option<HarmonicFit> = None;
-    let mut previous: Option<FitResult> = None;
-    // largest change of any weighted channel amplitude between two consecutive windows,
-    // relative to the reference amplitude
-    let window_change = |prev: &FitResult, cur: &FitResult| -> f64 {
-        let mut change = 0.0f64;
-        for j in 0..m {
-            for k in 0..orders.len() {
-                change = change.max(
-                    (prev.amplitudes[j][k] - cur.amplitudes[j][k]).norm() * ch.weight[j] / aref,
-                );
-            }
-        }
-        change
-    };
-    let mut last: Option<(FitResult, f64)> = None;
-    let mut residual_transient = f64::INFINITY;
-    let mut settled = false;
     let decay_window = settle
         .slowest_decay
         .filter(|d| *d > 0.0)
         .map_or(1.0 - (-1.0f64).exp(), |d| -(-d * window_s).exp_m1());
-    let mut planned_end = (first_boundary + 2 * window_steps) as f64 * h;
-    while s.step < max_steps {
-        if s.step == first_boundary
-            || (s.step > first_boundary && (s.step - first_boundary).is_multiple_of(window_steps))
-        {
-            if let Some(f) = fit.take() {
-                let r = f.solve();
-                if let (Some(prev), Some(cur)) = (&previous, &r) {
-                    residual_transient = window_change(prev, cur) / decay_window;
-                }
-                if let Some(cur) = r {
-                    last = Some((cur.clone(), s.t));
-                    previous = Some(cur);
-                }
-                if residual_transient <= budget {
-                    settled = true;
-                    break;
-                }
-                planned_end = (s.t + window_s).min(max_steps as f64 * h);
-            }
-            if s.step + window_steps <= max_steps {
-                fit = Some(HarmonicFit::new(&omegas, m, s.t, window_s));
-            }
-        }
-        if !integ.step(&mut s) {
-            return Err(ValidateError::BlowUp { t: s.t });
-        }
-        if let Some(f) = &mut fit {
-            for (j, yj) in y.iter_mut().enumerate() {
-                *yj = ch.map.row(j).dot(&s.q.transpose());
-            }
-            f.add(s.t, &y);
-        }
-        if s.step.is_multiple_of(4096) {
-            progress(s.t, planned_end);
-        }
-    }
-    if !settled {
-        // the last window may have ended exactly at the limit
-        if let Some(f) = fit.take() {
-            if let Some(cur) = f.solve() {
-                if let Some(prev) = &previous {
-                    residual_transient = window_change(prev, &cur) / decay_window;
-                    settled = residual_transient <= budget;
-                }
-                last = Some((cur, s.t));
-            }
-        }
-    }
-    progress(s.t, s.t);
-    let (fitres, t_end) = last.ok_or_else(|| {
-        ValidateError::Settings(format!(
-            "no fit window fits in {max_t} s (window {window_s} s)"
-        ))
-    })?;
+    // the confirmation watches the channels within 60 dB of the largest of their kind
+    let den_confirm: Vec<Vec<f64>> = den_t
+        .iter()
+        .zip(&yt)
+        .map(|(dk, yk)| {
+            dk.iter()
+                .zip(yk.iter())
+                .map(|(&d, y)| if y.norm() >= d { d } else { f64::INFINITY })
+                .collect()
+        })
+        .collect();
+    let run_at = |dt: f64, progress: &mut dyn FnMut(f64, f64)| {
+        let plan = RunPlan {
+            speed_hz,
+            orders: &orders,
+            dt,
+            t_start,
+            window_s,
+            max_t,
+            decay_window,
+            den: &den_confirm,
+            budget: settle_budget,
+            history: settings.history,
+        };
+        steady_run(tmodel, &tch, &plan, progress)
+    };
 
-    let mut channels = Vec::with_capacity(m * orders.len());
+    // the step: the run at h and the run at 2h, halving h while the estimate is too large
+    let mut coarse = run_at(2.0 * h, progress)?;
+    let mut fine = run_at(h, progress)?;
+    let mut total_steps = coarse.steps + fine.steps;
+    let mut refinements = 0;
+    let (mut estimate, mut est_j, _) =
+        step_error_estimate(&fine.fit.amplitudes, &coarse.fit.amplitudes, &den_t);
+    while settings.dt.is_none() && estimate > step_budget && refinements < MAX_REFINEMENTS {
+        h *= 0.5;
+        refinements += 1;
+        coarse = fine;
+        fine = run_at(h, progress)?;
+        total_steps += fine.steps;
+        (estimate, est_j, _) =
+            step_error_estimate(&fine.fit.amplitudes, &coarse.fit.amplitudes, &den_t);
+    }
+
+    let mut channels = Vec::with_capacity(ch.len() * orders.len());
     let mut max_error = 0.0f64;
-    let mut fit_residual = 0.0f64;
-    for (k, (&order, qk)) in orders.iter().zip(&qf).enumerate() {
-        let yf = ch.complex(qk);
-        for j in 0..m {
-            let zt = fitres.amplitudes[j][k];
-            let err = (zt - yf[j]).norm() * ch.weight[j] / aref;
+    for (k, (&order, yk)) in orders.iter().zip(&yf).enumerate() {
+        for j in 0..ch.len() {
+            let zt = fine.fit.amplitudes[j][k];
+            let err = (zt - yk[j]).norm() / den[k][j];
             max_error = max_error.max(err);
             channels.push(ChannelComparison {
                 channel: ch.channels[j].clone(),
+                kind: ch.kinds[j],
                 order,
                 time: zt,
-                frequency: yf[j],
+                frequency: yk[j],
+                denominator: den[k][j],
                 error: err,
             });
         }
     }
-    for j in 0..m {
-        fit_residual = fit_residual.max(fitres.rms_residual[j] * ch.weight[j] / aref);
-    }
+    let fit_residual = (0..ch.len())
+        .map(|j| fine.fit.rms_residual[j] / den_min[j])
+        .fold(0.0, f64::max);
     Ok(SpeedReport {
         speed_hz,
         orders,
         dt: h,
         dt_chosen: settings.dt.is_none(),
-        sensitivity: sens,
+        step: StepReport {
+            dt: h,
+            dt_chosen: settings.dt.is_none(),
+            sensitivity: predicted.sensitivity,
+            sensitivity_channel: tch.name(predicted.channel).to_owned(),
+            predicted_steps_per_period: predicted.steps_per_period,
+            refinements,
+            estimated_error: estimate,
+            estimated_channel: tch.name(est_j).to_owned(),
+            budget: step_budget,
+            total_steps,
+        },
         settle,
         window_periods,
         window_s,
-        duration_s: t_end,
-        residual_transient,
-        settled,
+        duration_s: fine.t_end,
+        residual_transient: fine.residual_transient.max(coarse.residual_transient),
+        settled: fine.settled && coarse.settled,
         fit_residual,
-        reference_amplitude: aref,
-        length_scale: length,
         channels,
         max_error,
-        steps: s.step,
+        steps: fine.steps,
     })
+}
+
+/// Channel amplitudes `y[k]` of coordinate amplitudes `q[k]` at every order.
+fn channel_response(
+    model: &Model,
+    ch: &Channels,
+    speed_hz: f64,
+    orders: &[u32],
+    q: &[DVector<Complex64>],
+) -> Vec<DVector<Complex64>> {
+    orders
+        .iter()
+        .zip(q)
+        .map(|(&k, qk)| ch.complex(model, 2.0 * PI * k as f64 * speed_hz, qk))
+        .collect()
 }

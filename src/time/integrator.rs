@@ -14,6 +14,15 @@
 //!   With `f = Σ_i c_i(t) V_i` (load shapes times rotor-dependent coefficients) the whole
 //!   right-hand side and the solve are one precomputed product
 //!   `q_{n+1} = K_eff⁻¹ [4M/h² + 2C/h, 4M/h + C, M, L_1 … L_m, V_1 …] [q_n; v_n; a_n; H; c]`.
+//!   It is evaluated as the increment `Δ = q_{n+1} − q_n`, whose q-block is
+//!   `K_eff⁻¹(4M/h² + 2C/h) − I = −K_eff⁻¹ K'` (`K' = K − Σ_m W_0^m K_m`) computed as that
+//!   product: `q_{n+1} = q_n + Δ`, `a_{n+1} = 4Δ/h² − 4v_n/h − a_n`. Forming `q_{n+1}` whole
+//!   and differencing would leave round-off couplings of relative size ε between coordinates
+//!   in the near-identity block, amplified by `4/h²` into spurious forces — visible at small
+//!   steps in coordinates that symmetry keeps at rest.
+//! * Models with more than 16 coordinates (the column padding) and the arrow structure of
+//!   absorber chains on a body are stepped by the arrow-structured solve (the crate-private
+//!   `time::arrow`: Schur complement of the chains) instead of the dense product.
 //! * Initial acceleration `a_0 = M⁻¹ f(0)`.
 //!
 //! The step works in place on buffers sized once ([`Integrator::new`]); outputs go to a
@@ -21,12 +30,23 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use super::arrow::{sparse, sparse_memory_factor, ArrowUpdate, Sparse};
 use super::history::{HistoryError, MaterialHistory};
 use super::rotor;
 use crate::channel::Channel;
 use crate::model::{Coordinate, Model, Rotor, BODY_DOFS};
 use crate::settings::TimeSettings;
 use crate::simd::{Kernels, PAD};
+
+/// How the step solves for `q_{n+1}`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepSolve {
+    /// The dense fused product up to `PAD` coordinates, the arrow-structured solve above
+    /// (the crate-private `time::arrow`) when the model has that structure.
+    Auto,
+    /// Always the dense fused product (the reference for the arrow solve).
+    Dense,
+}
 
 /// Mutable state of the integration.
 #[derive(Debug, Clone)]
@@ -151,6 +171,8 @@ struct MaterialMemory {
     /// `Lᵀ`, r × n column-major.
     lt: Vec<f64>,
     history: MaterialHistory,
+    /// Non-zeros of each column of `L` (the arrow solve).
+    cols: Vec<Sparse>,
     y: Vec<f64>,
     /// Offset of this material's `H` in the update input.
     offset: usize,
@@ -162,8 +184,8 @@ pub struct Integrator<'m> {
     model: &'m Model,
     rotor: Rotor,
     settings: TimeSettings,
-    /// `U = K_eff⁻¹ [4M/h² + 2C/h, 4M/h + C, M, L_1, …, L_m, V_1, …]`, column-major n × cols:
-    /// `q_{n+1} = U [q_n; v_n; a_n; H_1; …; c_1(t); …]` with the load coefficients `c_i`.
+    /// `U = K_eff⁻¹ [−K', 4M/h + C, M, L_1, …, L_m, V_1, …]`, column-major n × cols:
+    /// `q_{n+1} − q_n = U [q_n; v_n; a_n; H_1; …; c_1(t); …]` with the load coefficients `c_i`.
     update: Vec<f64>,
     /// The inner-loop kernels (vector or portable, [`crate::simd`]).
     kernels: Kernels,
@@ -175,6 +197,8 @@ pub struct Integrator<'m> {
     load_offset: usize,
     q_new: Vec<f64>,
     memories: Vec<MaterialMemory>,
+    /// The arrow-structured solve, used instead of `update` when present.
+    arrow: Option<ArrowUpdate>,
     f: DVector<f64>,
     row: Vec<f64>,
     body_index: [Option<usize>; 6],
@@ -197,7 +221,7 @@ pub enum IntegratorError {
 }
 
 /// `K = L Lᵀ` with L of the rank of K (eigenvalues below `n ε λ_max` dropped).
-fn low_rank_factor(k: &DMatrix<f64>) -> DMatrix<f64> {
+pub(crate) fn low_rank_factor(k: &DMatrix<f64>) -> DMatrix<f64> {
     let n = k.nrows();
     let eig = ((k + k.transpose()) * 0.5).symmetric_eigen();
     let max = eig.eigenvalues.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -216,15 +240,31 @@ impl<'m> Integrator<'m> {
         rotor: Rotor,
         settings: TimeSettings,
     ) -> Result<Self, IntegratorError> {
+        Self::new_with(model, rotor, settings, StepSolve::Auto)
+    }
+
+    /// [`Integrator::new`] with a choice of the step's solve.
+    pub fn new_with(
+        model: &'m Model,
+        rotor: Rotor,
+        settings: TimeSettings,
+        solve: StepSolve,
+    ) -> Result<Self, IntegratorError> {
         let dt = settings.dt();
         let h = dt.get();
         let n = model.dim();
         let steps = settings.steps();
+        let mut kprime = model.stiffness.clone();
         let mut keff =
             &model.stiffness + &model.mass * (4.0 / (h * h)) + &model.damping * (2.0 / h);
         let mut memories = Vec::new();
-        for hs in &model.hereditary {
-            let l = low_rank_factor(&hs.stiffness);
+        let try_arrow = solve == StepSolve::Auto && n > PAD;
+        for (mi, hs) in model.hereditary.iter().enumerate() {
+            let l = if try_arrow {
+                sparse_memory_factor(model, mi)
+            } else {
+                low_rank_factor(&hs.stiffness)
+            };
             let r = l.ncols();
             let history = MaterialHistory::new(&hs.kernel, dt, r, settings.history(), steps + 1)
                 .map_err(|source| IntegratorError::History {
@@ -232,24 +272,34 @@ impl<'m> Integrator<'m> {
                     source,
                 })?;
             keff -= &hs.stiffness * history.newest_weight();
+            kprime -= &hs.stiffness * history.newest_weight();
             let lt: Vec<f64> = l.transpose().iter().copied().collect();
+            let cols = (0..r)
+                .map(|c| sparse(l.column(c).iter().copied()))
+                .collect();
             memories.push(MaterialMemory {
                 l,
                 lt,
                 history,
+                cols,
                 y: vec![0.0; r],
                 offset: 0,
             });
         }
+        let shapes = rotor::load_vectors(model);
+        let arrow = if try_arrow {
+            ArrowUpdate::new(model, &keff, &kprime, h, &shapes)
+        } else {
+            None
+        };
         // K_eff is dominated by 4M/h² (condition ≈ 1 + K h²/4M), so its explicit inverse is
         // as accurate as a factorisation and lets one fused product do the whole step.
         let g = keff.try_inverse().ok_or(IntegratorError::Singular)?;
         if g.iter().any(|x| !x.is_finite()) {
             return Err(IntegratorError::Singular);
         }
-        let shapes = rotor::load_vectors(model);
         let mut blocks: Vec<DMatrix<f64>> = vec![
-            &g * (&model.mass * (4.0 / (h * h)) + &model.damping * (2.0 / h)),
+            -(&g * &kprime),
             &g * (&model.mass * (4.0 / h) + &model.damping),
             &g * &model.mass,
         ];
@@ -290,6 +340,7 @@ impl<'m> Integrator<'m> {
             load_offset,
             q_new: vec![0.0; n],
             memories,
+            arrow,
             f: DVector::zeros(n),
             row: vec![0.0; width],
             body_index,
@@ -360,6 +411,23 @@ impl<'m> Integrator<'m> {
             .collect()
     }
 
+    /// `L_m` (n × r_m, `K_m = L_m L_mᵀ`) of hereditary material `m` (the order of
+    /// [`Model::hereditary`]): its memory is kept in `y_m = L_mᵀ q`.
+    pub fn memory_factor(&self, m: usize) -> &DMatrix<f64> {
+        &self.memories[m].l
+    }
+
+    /// The memory integral `∫₀ᵗ R_m(t−τ) y_m(τ) dτ = W_0 y_{n+1} + H_{n+1}` of material `m` in
+    /// its reduced coordinates, exactly as the last step used it (zero before the first).
+    pub fn memory_integral(&self, m: usize, out: &mut [f64]) {
+        let mem = &self.memories[m];
+        let w0 = mem.history.newest_weight();
+        let h = &self.input[mem.offset..mem.offset + mem.y.len()];
+        for ((o, y), hj) in out.iter_mut().zip(&mem.y).zip(h) {
+            *o = w0 * y + hj;
+        }
+    }
+
     /// The state at rest at t = 0 with `a_0 = M⁻¹ f(0)`; pushes `y_0 = 0` to the histories.
     pub fn initial_state(&mut self) -> State {
         let n = self.model.dim();
@@ -399,11 +467,25 @@ impl<'m> Integrator<'m> {
                 .integral_without_newest(&mut x[m.offset..m.offset + r]);
         }
         rotor::load_coefficients(self.model, &self.rotor, t1, &mut x[self.load_offset..]);
-        // q_{n+1} = U x: column-major axpy sweep over columns padded to `stride` rows, four
+        // Δ = U x: column-major axpy sweep over columns padded to `stride` rows, four
         // interleaved partial sums so consecutive columns do not wait on each other
         let stride = self.stride;
         let qn = &mut self.q_new;
-        if stride == PAD {
+        if let Some(ar) = &mut self.arrow {
+            let x = &*x;
+            let memory = self
+                .memories
+                .iter()
+                .map(|m| (&m.cols[..], &x[m.offset..m.offset + m.y.len()]));
+            ar.solve(
+                s.q.as_slice(),
+                s.v.as_slice(),
+                s.a.as_slice(),
+                memory,
+                &x[self.load_offset..],
+                qn,
+            );
+        } else if stride == PAD {
             let out = self.kernels.padded_product(&self.update, x);
             qn.copy_from_slice(&out[..n]);
         } else {
@@ -414,7 +496,8 @@ impl<'m> Integrator<'m> {
                 }
             }
         }
-        // a_{n+1} = 4/h² (q_{n+1} − q_n) − 4/h v_n − a_n ; v_{n+1} = v_n + h/2 (a_n + a_{n+1})
+        // q_new holds Δ = q_{n+1} − q_n:
+        // a_{n+1} = 4/h² Δ − 4/h v_n − a_n ; v_{n+1} = v_n + h/2 (a_n + a_{n+1})
         let mut finite = true;
         for (((q, v), a), &q1) in
             s.q.iter_mut()
@@ -422,19 +505,26 @@ impl<'m> Integrator<'m> {
                 .zip(s.a.iter_mut())
                 .zip(qn.iter())
         {
-            let an = 4.0 / (h * h) * (q1 - *q) - 4.0 / h * *v - *a;
+            let an = 4.0 / (h * h) * q1 - 4.0 / h * *v - *a;
             *v += 0.5 * h * (*a + an);
             *a = an;
-            *q = q1;
-            finite &= q1.is_finite() && an.is_finite();
+            *q += q1;
+            finite &= q.is_finite() && an.is_finite();
         }
+        let sparse_factors = self.arrow.is_some();
         for m in &mut self.memories {
-            // y = Lᵀ q as an axpy sweep over the columns of Lᵀ (r × n, column-major)
             let r = m.y.len();
-            m.y.fill(0.0);
-            for (col, qi) in m.lt.chunks_exact(r).zip(s.q.iter()) {
-                for (y, c) in m.y.iter_mut().zip(col) {
-                    *y += c * qi;
+            if sparse_factors {
+                for (y, col) in m.y.iter_mut().zip(&m.cols) {
+                    *y = col.iter().map(|&(i, l)| l * s.q[i]).sum();
+                }
+            } else {
+                // y = Lᵀ q as an axpy sweep over the columns of Lᵀ (r × n, column-major)
+                m.y.fill(0.0);
+                for (col, qi) in m.lt.chunks_exact(r).zip(s.q.iter()) {
+                    for (y, c) in m.y.iter_mut().zip(col) {
+                        *y += c * qi;
+                    }
                 }
             }
             m.history.push(&m.y);

@@ -1,14 +1,18 @@
 //! Time domain (SPEC §3): Newmark average acceleration with product-integration of every
 //! memory term, the rotor programme and loads, and the memory histories.
 
+mod arrow;
+pub mod derived;
 pub mod history;
 pub mod integrator;
 pub mod rotor;
 
 pub use crate::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
+pub use derived::DerivedQuantities;
 pub use history::HistoryError;
 pub use integrator::{
-    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StepObserver, StopReason,
+    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StepObserver, StepSolve,
+    StopReason,
 };
 
 use crate::channel::Channel;
