@@ -21,11 +21,40 @@ pub enum Coordinate {
     },
 }
 
+/// What a spring element connects.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ElementKind {
+    /// A support along one body axis.
+    Support {
+        /// Index into the case's supports.
+        support: usize,
+        /// Body axis (0..3).
+        axis: usize,
+    },
+    /// A torsion spring about one body axis.
+    Torsion {
+        /// Body axis (0..3).
+        axis: usize,
+    },
+    /// One stage of an absorber.
+    AbsorberStage {
+        /// Index into the case's absorbers.
+        absorber: usize,
+        /// Stage, from 0.
+        stage: usize,
+    },
+}
+
 /// One massless spring element.
 #[derive(Debug, Clone)]
 pub struct Element {
     /// E.g. `paw1.x`, `torsion1.rz`, `A1.1`.
     pub name: String,
+    /// What it connects.
+    pub kind: ElementKind,
+    /// Index into [`Model::hereditary`] of the material whose memory this element carries
+    /// (`None`: elastic, or no stiffness).
+    pub hereditary: Option<usize>,
     /// `Δ = bᵀ q` over the kept coordinates.
     pub b: DVector<f64>,
     /// Instantaneous stiffness `c0` (N/m or N·m/rad).
@@ -121,9 +150,6 @@ pub struct Model {
     pub orders: Vec<u32>,
     /// The vertical body axis.
     pub vertical: Axis,
-    /// The largest distance from G of a support, absorber, force or observed point, at least
-    /// 0.01 m: the length that makes rotations commensurate with displacements.
-    pub length_scale: f64,
 }
 
 /// The labels of one absorber in the model.
@@ -216,10 +242,17 @@ impl Model {
 
         // elements over the full coordinates
         let mut elements = Vec::new();
-        let mut push = |name: String, bfull: DVector<f64>, k: f64, d: f64, mat: Option<usize>| {
+        let mut push = |name: String,
+                        kind: ElementKind,
+                        bfull: DVector<f64>,
+                        k: f64,
+                        d: f64,
+                        mat: Option<usize>| {
             if k > 0.0 || d > 0.0 {
                 elements.push(Element {
                     name,
+                    kind,
+                    hereditary: None,
                     b: reduce_v(&bfull),
                     stiffness: k,
                     damping: d,
@@ -227,7 +260,7 @@ impl Model {
                 });
             }
         };
-        for s in &case.supports {
+        for (si, s) in case.supports.iter().enumerate() {
             let bp = point_map(&s.at);
             for i in 0..3 {
                 let mut bf = DVector::zeros(nfull);
@@ -236,6 +269,10 @@ impl Model {
                 }
                 push(
                     format!("{}.{}", s.name, BODY_DOFS[i]),
+                    ElementKind::Support {
+                        support: si,
+                        axis: i,
+                    },
                     bf,
                     s.stiffness[i],
                     s.damping[i],
@@ -249,6 +286,7 @@ impl Model {
                 bf[3 + i] = 1.0;
                 push(
                     format!("{}.{}", t.name, BODY_DOFS[3 + i]),
+                    ElementKind::Torsion { axis: i },
                     bf,
                     t.stiffness[i],
                     t.damping[i],
@@ -257,7 +295,7 @@ impl Model {
             }
         }
         let mut idx = 6;
-        for a in &case.absorbers {
+        for (ai, a) in case.absorbers.iter().enumerate() {
             let nb = a.axis.transpose() * point_map(&a.at);
             for (k, s) in a.stages.iter().enumerate() {
                 let mut bf = DVector::zeros(nfull);
@@ -271,6 +309,10 @@ impl Model {
                 bf[idx] = -1.0;
                 push(
                     format!("{}.{}", a.name, k + 1),
+                    ElementKind::AbsorberStage {
+                        absorber: ai,
+                        stage: k,
+                    },
                     bf,
                     s.stiffness,
                     s.damping,
@@ -285,7 +327,7 @@ impl Model {
         let mut stiffness = DMatrix::zeros(n, n);
         let mut damping = DMatrix::zeros(n, n);
         let mut hereditary: Vec<HereditaryStiffness> = Vec::new();
-        for e in &elements {
+        for e in &mut elements {
             let bbt = &e.b * e.b.transpose();
             stiffness += &bbt * e.stiffness;
             damping += &bbt * e.damping;
@@ -294,13 +336,19 @@ impl Model {
                 if !mat.kernel.is_hereditary() || e.stiffness == 0.0 {
                     continue;
                 }
-                match hereditary.iter_mut().find(|h| h.material == mat.name) {
-                    Some(h) => h.stiffness += &bbt * e.stiffness,
-                    None => hereditary.push(HereditaryStiffness {
-                        material: mat.name.clone(),
-                        kernel: mat.kernel,
-                        stiffness: bbt * e.stiffness,
-                    }),
+                match hereditary.iter().position(|h| h.material == mat.name) {
+                    Some(hi) => {
+                        hereditary[hi].stiffness += &bbt * e.stiffness;
+                        e.hereditary = Some(hi);
+                    }
+                    None => {
+                        e.hereditary = Some(hereditary.len());
+                        hereditary.push(HereditaryStiffness {
+                            material: mat.name.clone(),
+                            kernel: mat.kernel,
+                            stiffness: bbt * e.stiffness,
+                        });
+                    }
                 }
             }
         }
@@ -366,14 +414,6 @@ impl Model {
             })
             .collect();
 
-        let length_scale = case
-            .supports
-            .iter()
-            .map(|s| s.at.norm())
-            .chain(case.absorbers.iter().map(|a| a.at.norm()))
-            .chain(case.forces.iter().map(|f| f.at.norm()))
-            .chain(case.observers.iter().map(|o| o.at.norm()))
-            .fold(0.01, f64::max);
         Model {
             coordinates,
             names,
@@ -396,7 +436,6 @@ impl Model {
             levels: case.levels,
             orders: case.orders(),
             vertical: case.body.vertical,
-            length_scale,
         }
     }
 
