@@ -186,7 +186,12 @@ fn simulate_on_a_full_2mb_disk_keeps_a_readable_incomplete_trace() {
 fn a_long_simulate_on_a_full_40mb_disk_keeps_every_row_flushed() {
     // a long run (3000 s) that fills 40 MB after several periodic flushes
     let n = simulate_to_a_full_disk("40m", "3000");
-    assert!(n >= 40 * 4096, "tens of blocks kept: {n}");
+    // every row the file claims is checked above (`steps_written` rows in every dataset, all
+    // finite, times exact); this bound only says the run filled the disk after many blocks,
+    // not in its first one. How many rows fit in 40 MB depends on how often the wall-clock
+    // flush rewrote a partial chunk (2 s; slower under load), seen from 143 000 to 225 000
+    // rows, so the bound is ten blocks of 4096 rows rather than a count near those.
+    assert!(n >= 10 * 4096, "tens of blocks kept: {n}");
 }
 
 #[test]

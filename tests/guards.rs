@@ -268,6 +268,13 @@ fn the_integrator_stops_at_a_blow_up_of_a_model_built_past_the_guards() {
 #[test]
 fn validate_says_plainly_when_the_transient_outlives_the_limit() {
     let w = Work::new();
+    let needed = needed_duration_of_the_exponential_mount(&w);
+    assert!(needed > 300.0, "{needed}");
+}
+
+/// The paper machine with an exponential mount kernel (α = 1, a mode decaying at 0.005 1/s)
+/// at 50 Hz: refused with exit 4 and the reason; returns the `--max-duration` it says would do.
+fn needed_duration_of_the_exponential_mount(w: &Work) -> f64 {
     let text = std::fs::read_to_string(w.path("cases/paper_machine.toml"))
         .expect("case")
         .replacen("alpha = 0.1", "alpha = 1.0", 1);
@@ -285,12 +292,21 @@ fn validate_says_plainly_when_the_transient_outlives_the_limit() {
         e.contains("slowest excited mode (11.1778 Hz) decays at only 0.0050 1/s"),
         "{e}"
     );
-    let needed: f64 = e
-        .split("--max-duration ")
+    e.split("--max-duration ")
         .nth(1)
         .and_then(|s| s.split_whitespace().next())
         .and_then(|s| s.parse().ok())
-        .expect("the duration that would do");
+        .expect("the duration that would do")
+}
+
+/// The duration the refusal names does settle and agree. Heavy (about 3200 s of simulated
+/// time at 3378 steps per period, twice: about 10 minutes on one core):
+/// `cargo test --release --test guards -- --ignored`.
+#[test]
+#[ignore = "heavy: ~10 min; cargo test --release --test guards -- --ignored"]
+fn the_duration_the_refusal_names_settles_and_agrees() {
+    let w = Work::new();
+    let needed = needed_duration_of_the_exponential_mount(&w);
     let (stdout, _) = w.expect(
         &[
             "validate",
