@@ -6,8 +6,12 @@
 //! `cos(Φ+ν) → e^{−iν}`; `q(t) = Re(Q e^{−iωt})`.
 
 pub mod dynamic;
+pub mod interference;
 pub mod modes;
+pub mod objective;
+pub mod participation;
 pub mod response;
+pub mod robust;
 pub mod tuning;
 
 pub use dynamic::{dynamic_stiffness, dynamic_stiffness_derivative};

@@ -9,15 +9,18 @@
 //! neighbours. The outer minimisation samples the search range (the reported curve) and refines
 //! the best sample by golden-section search on its bracket.
 
-use num_complex::Complex64;
 
 use super::modes::{complex_modes, ModeSettings};
+pub use super::objective::{Objective, Quantity};
 use super::response::FrequencyWorkspace;
 use crate::model::{Case, CaseError, Model};
 
 /// Parameters of the tuning search (defaults in [`TuneSettings::default`]).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct TuneSettings {
+    /// What is minimised: which observed channels, which quantity (default: every point and
+    /// axis, acceleration level).
+    pub objective: Objective,
     /// Grid points over the band (default 401) before refinement.
     pub band_points: usize,
     /// Samples of the search range for the reported curve (default 81).
@@ -29,6 +32,7 @@ pub struct TuneSettings {
 impl Default for TuneSettings {
     fn default() -> Self {
         TuneSettings {
+            objective: Objective::default(),
             band_points: 401,
             curve_points: 81,
             rel_tol: 1e-9,
@@ -49,36 +53,19 @@ pub struct BandMaximum {
     pub axis: usize,
 }
 
-/// Largest level over all observed points and axes at one excitation frequency, for the loads
-/// of `order`.
+/// Largest acceleration level over all observed points and axes at one excitation
+/// frequency, for the loads of `order`.
 pub fn max_level_at(
     model: &Model,
     ws: &mut FrequencyWorkspace,
     f_hz: f64,
     order: u32,
 ) -> (f64, usize, usize) {
-    let Some(q) = ws.solve(model, f_hz, order) else {
-        return (f64::INFINITY, 0, 0);
-    };
-    let w = 2.0 * std::f64::consts::PI * f_hz;
-    let mut best = (f64::NEG_INFINITY, 0, 0);
-    for (pi, o) in model.observers.iter().enumerate() {
-        for ax in 0..3 {
-            let mut d = Complex64::new(0.0, 0.0);
-            for (c, qc) in q.iter().enumerate() {
-                d += qc * o.map[(ax, c)];
-            }
-            let l = model.levels.level_db(d.norm() * w * w);
-            if l > best.0 {
-                best = (l, pi, ax);
-            }
-        }
-    }
-    best
+    Objective::default().max_level_at(model, ws, f_hz, order)
 }
 
 /// Golden-section search for the maximum of `g` on `[a, b]`.
-fn golden_max(mut a: f64, mut b: f64, rel_tol: f64, mut g: impl FnMut(f64) -> f64) -> (f64, f64) {
+pub(crate) fn golden_max(mut a: f64, mut b: f64, rel_tol: f64, mut g: impl FnMut(f64) -> f64) -> (f64, f64) {
     let r = (5f64.sqrt() - 1.0) / 2.0;
     let mut x1 = b - r * (b - a);
     let mut x2 = a + r * (b - a);
@@ -131,7 +118,7 @@ pub fn band_maximum(
     grid.dedup();
     let vals: Vec<(f64, usize, usize)> = grid
         .iter()
-        .map(|&f| max_level_at(model, &mut ws, f, order))
+        .map(|&f| settings.objective.max_level_at(model, &mut ws, f, order))
         .collect();
     let mut best = BandMaximum {
         level_db: f64::NEG_INFINITY,
@@ -153,14 +140,14 @@ pub fn band_maximum(
         };
         let (f, l) = if v >= left && v >= right && i > 0 && i + 1 < grid.len() {
             golden_max(grid[i - 1], grid[i + 1], settings.rel_tol, |f| {
-                max_level_at(model, &mut ws, f, order).0
+                settings.objective.max_level_at(model, &mut ws, f, order).0
             })
         } else {
             (grid[i], v)
         };
         let (l, f) = if l >= v { (l, f) } else { (v, grid[i]) };
         if l > best.level_db {
-            let (_, p, a) = max_level_at(model, &mut ws, f, order);
+            let (_, p, a) = settings.objective.max_level_at(model, &mut ws, f, order);
             best = BandMaximum {
                 level_db: l,
                 f_hz: f,
@@ -181,6 +168,17 @@ pub struct TuningResult {
     pub optimum_hz: f64,
     /// The band maximum at the optimum.
     pub optimum: BandMaximum,
+    /// Largest minus smallest band maximum over the curve (dB): below
+    /// [`super::robust::FLAT_DB`] the objective is insensitive to tuning and the optimum is
+    /// arbitrary.
+    pub spread_db: f64,
+}
+
+impl TuningResult {
+    /// Whether the band maximum is flat over the search (insensitive to tuning).
+    pub fn is_flat(&self) -> bool {
+        self.spread_db < super::robust::FLAT_DB
+    }
 }
 
 /// Minimax tuning of all absorbers together over a band of rotor speeds (Hz); the loads of
@@ -223,9 +221,12 @@ pub fn tune(
     let optimum = eval(opt);
     curve.push((opt, optimum.level_db));
     curve.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let hi = curve.iter().map(|c| c.1).fold(f64::NEG_INFINITY, f64::max);
+    let lo = curve.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
     Ok(TuningResult {
         curve,
         optimum_hz: opt,
         optimum,
+        spread_db: hi - lo,
     })
 }

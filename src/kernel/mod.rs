@@ -17,6 +17,7 @@
 //! Submodules: [`weights`] (product-integration weights of the kernel against hat functions),
 //! [`soe`] (sum-of-exponentials approximation of the kernel tail for the fast history).
 
+pub mod fit;
 pub mod soe;
 pub mod special;
 pub mod weights;

@@ -21,6 +21,7 @@ mod assembly;
 mod diagnostics;
 pub mod error;
 mod schema;
+mod stiffness;
 mod types;
 mod validate;
 
@@ -35,7 +36,7 @@ pub use error::{CaseError, Diagnostic, Location};
 pub use types::{
     default_reference, Absorber, AbsorberStage, Axis, Body, Case, Evaluation, Force, ForceKind,
     HistoryMethod, LevelReference, Material, ObservePoint, ResponseGrid, Rotor, StageTuning,
-    Support, TimeSettings, Torsion, BODY_DOFS,
+    StiffnessForm, Support, TimeSettings, Torsion, BODY_DOFS,
 };
 
 /// `[r]×`, the cross-product matrix: `[r]× v = r × v`.

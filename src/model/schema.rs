@@ -63,6 +63,24 @@ pub(crate) struct RawMaterial {
     pub(crate) a: Option<Spanned<f64>>,
     pub(crate) alpha: Option<Spanned<f64>>,
     pub(crate) beta: Option<Spanned<f64>>,
+    pub(crate) fit: Option<Spanned<RawFit>>,
+}
+
+/// `fit = { hz, loss_factor, dynamic_to_static }`: a datasheet to fit the kernel to.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawFit {
+    pub(crate) hz: Option<Spanned<Vec<f64>>>,
+    pub(crate) loss_factor: Option<Spanned<Vec<f64>>>,
+    pub(crate) dynamic_to_static: Option<Spanned<Vec<f64>>>,
+}
+
+/// `dynamic_stiffness = { hz, value }`: `|c0 [1 − F(2π hz)]|`, one value per axis or stage.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawDynamicStiffness<T> {
+    pub(crate) hz: Spanned<f64>,
+    pub(crate) value: Spanned<T>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -77,7 +95,9 @@ pub(crate) enum RawAxis {
 pub(crate) struct RawSupport {
     pub(crate) name: Option<Spanned<String>>,
     pub(crate) at: Spanned<[f64; 3]>,
-    pub(crate) stiffness: Spanned<[f64; 3]>,
+    pub(crate) stiffness: Option<Spanned<[f64; 3]>>,
+    pub(crate) static_stiffness: Option<Spanned<[f64; 3]>>,
+    pub(crate) dynamic_stiffness: Option<Spanned<RawDynamicStiffness<[f64; 3]>>>,
     pub(crate) damping: Option<Spanned<[f64; 3]>>,
     pub(crate) material: Option<Spanned<String>>,
 }
@@ -100,6 +120,8 @@ pub(crate) struct RawAbsorber {
     pub(crate) mass: Spanned<Vec<f64>>,
     pub(crate) tuned_hz: Option<Spanned<Vec<f64>>>,
     pub(crate) stiffness: Option<Spanned<Vec<f64>>>,
+    pub(crate) static_stiffness: Option<Spanned<Vec<f64>>>,
+    pub(crate) dynamic_stiffness: Option<Spanned<RawDynamicStiffness<Vec<f64>>>>,
     pub(crate) damping: Option<Spanned<Vec<f64>>>,
     pub(crate) material: Option<Spanned<String>>,
     pub(crate) clearance_m: Option<Spanned<f64>>,

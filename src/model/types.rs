@@ -5,7 +5,9 @@ use std::path::PathBuf;
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::kernel::fit::Fit;
 use crate::kernel::RelaxationKernel;
+pub use super::stiffness::StiffnessForm;
 pub use crate::settings::{HistoryMethod, TimeSettings};
 
 /// The six body coordinates, in the order of `q`.
@@ -107,6 +109,8 @@ pub struct Material {
     pub name: String,
     /// The relaxation kernel.
     pub kernel: RelaxationKernel,
+    /// The datasheet fit the kernel came from (`fit = { … }`), if it was given that way.
+    pub fit: Option<Fit>,
 }
 
 /// A support (mount, paw) at a body point: three axial springs along x, y, z.
@@ -118,6 +122,8 @@ pub struct Support {
     pub at: Vector3<f64>,
     /// Instantaneous stiffness `c0` along x, y, z (N/m; 0 = none).
     pub stiffness: [f64; 3],
+    /// How the stiffness was written (`stiffness`, `static_stiffness`, `dynamic_stiffness`).
+    pub stiffness_form: StiffnessForm,
     /// Viscous damping along x, y, z (N·s/m).
     pub damping: [f64; 3],
     /// Index into [`Case::materials`]; `None` = elastic.
@@ -157,6 +163,9 @@ pub struct AbsorberStage {
     pub damping: f64,
     /// How the stiffness was given.
     pub tuning: StageTuning,
+    /// How a given stiffness was written (instantaneous unless `static_stiffness` or
+    /// `dynamic_stiffness`; instantaneous for a stage given by `tuned_hz`).
+    pub stiffness_form: StiffnessForm,
 }
 
 /// A dynamic vibration absorber: a chain of masses along `axis` attached at `at`.

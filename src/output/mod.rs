@@ -21,6 +21,7 @@
 //! layout), [`svg`] (line plots with stacked panels).
 
 pub mod csv;
+pub mod number;
 #[cfg(feature = "hdf5")]
 pub mod hdf5;
 pub mod svg;

@@ -2,11 +2,12 @@
 
 use toml::Spanned;
 
+use super::datasheet::{instantaneous, StiffnessKeys};
 use super::{Res, Validator};
 use crate::kernel::RelaxationKernel;
 use crate::model::absorber::tuned_stiffness;
 use crate::model::schema::RawAbsorber;
-use crate::model::{Absorber, AbsorberStage, Material, StageTuning};
+use crate::model::{Absorber, AbsorberStage, Material, StageTuning, StiffnessForm};
 
 impl Validator<'_> {
     pub(super) fn absorber(
@@ -56,9 +57,15 @@ impl Validator<'_> {
             }
             Ok(())
         };
-        let tunings: Vec<(f64, StageTuning)> = match (&r.tuned_hz, &r.stiffness) {
-            (Some(_), Some(s)) => return self.err(Some(s.span()), &format!("{key}.stiffness"), "give either `tuned_hz` or `stiffness`, not both"),
-            (None, None) => return self.err(Some(a.span()), &format!("{key}.tuned_hz"), "missing: give `tuned_hz = [..]` (Hz) or `stiffness = [..]` (N/m), one value per stage"),
+        let any_stiffness = r
+            .stiffness
+            .as_ref()
+            .map(Spanned::span)
+            .or(r.static_stiffness.as_ref().map(Spanned::span))
+            .or(r.dynamic_stiffness.as_ref().map(Spanned::span));
+        let tunings: Vec<(f64, StageTuning, StiffnessForm)> = match (&r.tuned_hz, any_stiffness) {
+            (Some(_), Some(s)) => return self.err(Some(s), &format!("{key}.{}", if r.stiffness.is_some() { "stiffness" } else if r.static_stiffness.is_some() { "static_stiffness" } else { "dynamic_stiffness" }), "give either `tuned_hz` or `stiffness` (or `static_stiffness`, `dynamic_stiffness`), not both"),
+            (None, None) => return self.err(Some(a.span()), &format!("{key}.tuned_hz"), "missing: give `tuned_hz = [..]` (Hz) or `stiffness = [..]` (N/m; or `static_stiffness = [..]`, `dynamic_stiffness = { hz, value = [..] }`), one value per stage"),
             (Some(t), None) => {
                 check_len(t, "tuned_hz")?;
                 let mut v = Vec::new();
@@ -66,16 +73,33 @@ impl Validator<'_> {
                     if !(f.is_finite() && *f > 0.0) {
                         return self.err(Some(t.span()), &format!("{key}.tuned_hz"), format!("tuning frequencies must be finite and > 0 Hz, got {f}"));
                     }
-                    v.push((tuned_stiffness(&kernel, *m, *f), StageTuning::TunedHz(*f)));
+                    v.push((tuned_stiffness(&kernel, *m, *f), StageTuning::TunedHz(*f), StiffnessForm::Instantaneous));
                 }
                 v
             }
-            (None, Some(s)) => {
-                check_len(s, "stiffness")?;
-                if let Some(k) = s.get_ref().iter().find(|k| !(k.is_finite() && **k > 0.0)) {
-                    return self.err(Some(s.span()), &format!("{key}.stiffness"), format!("stage stiffness must be finite and > 0 N/m, got {k}"));
+            (None, Some(_)) => {
+                let (s, form) = self.stiffness_form(
+                    &key,
+                    a.span(),
+                    StiffnessKeys {
+                        stiffness: r.stiffness.as_ref(),
+                        static_stiffness: r.static_stiffness.as_ref(),
+                        dynamic_stiffness: r.dynamic_stiffness.as_ref(),
+                    },
+                    "`stiffness = [..]` (N/m)",
+                )?;
+                let k = match form {
+                    StiffnessForm::Dynamic { .. } => "dynamic_stiffness.value".to_string(),
+                    f => f.key().to_string(),
+                };
+                check_len(s, &k)?;
+                if let Some(x) = s.get_ref().iter().find(|k| !(k.is_finite() && **k > 0.0)) {
+                    return self.err(Some(s.span()), &format!("{key}.{k}"), format!("stage stiffness must be finite and > 0 N/m, got {x}"));
                 }
-                s.get_ref().iter().map(|k| (*k, StageTuning::Stiffness)).collect()
+                instantaneous(form, &kernel, s.get_ref().iter().copied())
+                    .into_iter()
+                    .map(|c0| (c0, StageTuning::Stiffness, form))
+                    .collect()
             }
         };
         let damping = match &r.damping {
@@ -96,11 +120,12 @@ impl Validator<'_> {
             .iter()
             .zip(tunings)
             .zip(damping)
-            .map(|((m, (k, t)), d)| AbsorberStage {
+            .map(|((m, (k, t, form)), d)| AbsorberStage {
                 mass: *m,
                 stiffness: k,
                 damping: d,
                 tuning: t,
+                stiffness_form: form,
             })
             .collect();
         let clearance_m = match &r.clearance_m {

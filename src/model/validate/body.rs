@@ -167,11 +167,27 @@ impl Validator<'_> {
                         return self.err(Some(v.span()), &format!("{key}.{k}"), "an elastic material has no kernel parameters: remove the key or use kernel = \"rzhanitsyn-koltunov\"");
                     }
                 }
+                if let Some(f) = &r.fit {
+                    return self.err(Some(f.span()), &format!("{key}.fit"), "an elastic material has nothing to fit: remove `fit` or use kernel = \"rzhanitsyn-koltunov\"");
+                }
                 RelaxationKernel::Elastic
             }
             "rzhanitsyn-koltunov" => {
+                if let Some(f) = &r.fit {
+                    for (v, k) in [(&r.a, "A"), (&r.alpha, "alpha"), (&r.beta, "beta")] {
+                        if let Some(v) = v {
+                            return self.err(Some(v.span()), &format!("{key}.{k}"), "give either `A`, `alpha`, `beta` or `fit = { hz, loss_factor, dynamic_to_static }`, not both: the fit sets the kernel parameters");
+                        }
+                    }
+                    let fit = self.datasheet_fit(&key, f)?;
+                    return Ok(Material {
+                        name: name.to_string(),
+                        kernel: fit.kernel,
+                        fit: Some(fit),
+                    });
+                }
                 let get = |v: &Option<Spanned<f64>>, k: &str| -> Res<Spanned<f64>> {
-                    v.clone().ok_or_else(|| CaseError::invalid(self.path, self.text, Some(m.span()), format!("{key}.{k}"), "missing: the Rzhanitsyn–Koltunov kernel needs `A`, `alpha` and `beta` (R = A e^(−βt) t^(α−1))".to_string()))
+                    v.clone().ok_or_else(|| CaseError::invalid(self.path, self.text, Some(m.span()), format!("{key}.{k}"), "missing: the Rzhanitsyn–Koltunov kernel needs `A`, `alpha` and `beta` (R = A e^(−βt) t^(α−1)), or a datasheet `fit = { hz = [..], loss_factor = [..], dynamic_to_static = [..] }`".to_string()))
                 };
                 let (a, alpha, beta) = (
                     get(&r.a, "A")?,
@@ -229,6 +245,7 @@ impl Validator<'_> {
         Ok(Material {
             name: name.to_string(),
             kernel,
+            fit: None,
         })
     }
 }

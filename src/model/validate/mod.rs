@@ -12,6 +12,7 @@
 
 mod absorber;
 mod body;
+mod datasheet;
 mod force;
 mod settings;
 
@@ -24,7 +25,9 @@ use toml::Spanned;
 
 use super::diagnostics::{key_of_toml_error, one_of, toml_error_message};
 use super::schema::{RawAxis, RawCase};
-use super::{Case, CaseError, Material, ObservePoint, Rotor, Support, Torsion};
+use super::{Case, CaseError, Material, ObservePoint, Rotor, StiffnessForm, Support, Torsion};
+use crate::kernel::RelaxationKernel;
+use datasheet::{instantaneous, StiffnessKeys};
 
 impl Case {
     /// Read and validate a case file.
@@ -240,25 +243,37 @@ impl Validator<'_> {
                 name.clone(),
                 r.name.as_ref().map_or(s.span(), Spanned::span),
             ));
+            let material =
+                self.material(r.material.as_ref(), &mat_names, &format!("{key}.material"))?;
+            let (written, stiffness_form) = self.stiffness_form(
+                &key,
+                s.span(),
+                StiffnessKeys {
+                    stiffness: r.stiffness.as_ref(),
+                    static_stiffness: r.static_stiffness.as_ref(),
+                    dynamic_stiffness: r.dynamic_stiffness.as_ref(),
+                },
+                "`stiffness = [kx, ky, kz]` (N/m, instantaneous c0), `static_stiffness = [..]` (relaxed) or `dynamic_stiffness = { hz, value = [..] }`",
+            )?;
+            let value_key = match stiffness_form {
+                StiffnessForm::Dynamic { .. } => format!("{key}.dynamic_stiffness.value"),
+                f => format!("{key}.{}", f.key()),
+            };
+            let written = self.non_negative3(written, &value_key, "stiffness (N/m)")?;
+            let kernel = material.map_or(RelaxationKernel::Elastic, |m| materials[m].kernel);
+            let c0 = instantaneous(stiffness_form, &kernel, written);
             supports.push(Support {
                 name,
                 at: self.finite3(&r.at, &format!("{key}.at"))?,
-                stiffness: self.non_negative3(
-                    &r.stiffness,
-                    &format!("{key}.stiffness"),
-                    "stiffness (N/m)",
-                )?,
+                stiffness: [c0[0], c0[1], c0[2]],
+                stiffness_form,
                 damping: match &r.damping {
                     Some(d) => {
                         self.non_negative3(d, &format!("{key}.damping"), "damping (N·s/m)")?
                     }
                     None => [0.0; 3],
                 },
-                material: self.material(
-                    r.material.as_ref(),
-                    &mat_names,
-                    &format!("{key}.material"),
-                )?,
+                material,
             });
         }
         self.unique(&names, "support")?;
