@@ -224,14 +224,38 @@ fn modes_csv() {
         assert!(f > 0.0 && f.is_finite(), "{r:?}");
         assert!(decay > 0.0 && decay.is_finite(), "decay > 0: {r:?}");
         assert!(zeta > 0.0 && zeta < 1.0, "{r:?}");
-        assert!(coords.contains(&r[4].as_str()), "{r:?}");
+        // named by the largest kinetic-energy shares, largest first: "x 88 %", "A1.1 25 % − …"
+        let lead = r[4].split_whitespace().next().expect("a name");
+        assert!(coords.contains(&lead), "{r:?}");
+        assert!(r[4].contains(" %"), "{r:?}");
+    }
+    // three absorber modes of four identical absorbers are told apart by their pattern
+    let names: Vec<&str> = rows[6..9].iter().map(|r| r[4].as_str()).collect();
+    assert!(
+        names[0] != names[1] && names[1] != names[2] && names[0] != names[2],
+        "{names:?}"
+    );
+    // the shapes beside it: one row per mode, the largest coordinate normalised to 1 (real)
+    let (header, shapes) = csv_table(&w.read("m.shapes.csv"));
+    assert_eq!(&header[..4], ["mode", "f_hz", "x.re", "x.im"]);
+    assert!(header.contains(&"A4.1.im".to_string()) && header.contains(&"paw3.z.re".to_string()));
+    assert_eq!(header.len(), 2 + 2 * (coords.len() + 2 * 3));
+    assert_eq!(shapes.len(), rows.len());
+    for (s, r) in shapes.iter().zip(&rows) {
+        assert_eq!(s[0], r[0]);
+        assert_eq!(num(&s[1]), num(&r[1]));
+        let amp: Vec<f64> = (0..coords.len())
+            .map(|c| num(&s[2 + 2 * c]).hypot(num(&s[3 + 2 * c])))
+            .collect();
+        let big = amp.iter().copied().fold(0.0, f64::max);
+        assert!((big - 1.0).abs() < 1e-12, "{s:?}");
     }
     // default output name; the 1-DOF case
     w.ok(&["modes", "cases/sdof.toml"]);
     let (header, rows) = csv_table(&w.read("out/sdof.modes.csv"));
     assert_eq!(header.len(), 5);
     assert_eq!(rows.len(), 1);
-    assert_eq!(rows[0][4], "x");
+    assert_eq!(rows[0][4], "x 100 %");
     let f = num(&rows[0][1]);
     assert!(f > 4.0 && f < 5.1, "near the elastic 5.03 Hz: {f}");
 }

@@ -3,13 +3,19 @@
 use std::path::Path;
 
 use super::{load, Failure, EXIT_OK};
+use rheodyn::frequency::interference::{interferences, MARGIN};
+use rheodyn::frequency::participation::{mode_label, shape_label};
+use rheodyn::frequency::{complex_modes, ModeSettings};
+use rheodyn::kernel::fit::MAX_MISFIT;
 use rheodyn::kernel::RelaxationKernel;
-use rheodyn::model::{Coordinate, ForceKind, Rotor, StageTuning};
+use rheodyn::model::{Case, ForceKind, Model, Rotor, StageTuning, StiffnessForm};
+use rheodyn::output::number::{sig, sig3};
 use rheodyn::settings::Tolerance;
 use rheodyn::time::history::FastHistory;
 
 pub fn run(path: &Path) -> Result<i32, Failure> {
     let (case, model) = load(path)?;
+    let spanning = spanning_frequencies(&case);
     println!("case: {} ({})", case.title, path.display());
     println!("coordinates ({}): {}", model.dim(), model.names.join(", "));
     let abs_mass: f64 = case
@@ -18,17 +24,18 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
         .flat_map(|a| a.stages.iter().map(|s| s.mass))
         .sum();
     println!(
-        "body: mass {} kg, inertia about the centre of mass [{:.6} {:.6} {:.6}; {:.6} {:.6} {:.6}; {:.6} {:.6} {:.6}] kg·m², centre of mass [{}, {}, {}] m",
-        case.body.mass,
-        case.body.inertia[(0, 0)], case.body.inertia[(0, 1)], case.body.inertia[(0, 2)],
-        case.body.inertia[(1, 0)], case.body.inertia[(1, 1)], case.body.inertia[(1, 2)],
-        case.body.inertia[(2, 0)], case.body.inertia[(2, 1)], case.body.inertia[(2, 2)],
-        case.body.centre_of_mass.x, case.body.centre_of_mass.y, case.body.centre_of_mass.z
+        "body: mass {} kg, inertia about the centre of mass [{}; {}; {}] kg·m², centre of mass {} m",
+        sig(case.body.mass, 6),
+        row3(case.body.inertia.row(0).iter()),
+        row3(case.body.inertia.row(1).iter()),
+        row3(case.body.inertia.row(2).iter()),
+        sig3(case.body.centre_of_mass.into(), 6)
     );
     println!(
-        "absorber masses: {abs_mass} kg in {} absorbers; total moving mass {} kg",
+        "absorber masses: {} kg in {} absorbers; total moving mass {} kg",
+        sig(abs_mass, 6),
         case.absorbers.len(),
-        case.body.mass + abs_mass
+        sig(case.body.mass + abs_mass, 6)
     );
     println!("materials:");
     if case.materials.is_empty() {
@@ -37,11 +44,57 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
     for m in &case.materials {
         match m.kernel {
             RelaxationKernel::Elastic => println!("  {}: elastic", m.name),
-            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => println!(
-                "  {}: rzhanitsyn-koltunov A = {a}, alpha = {alpha}, beta = {beta}; ∫R = A·Γ(α)·β^(−α) = {:.6}",
-                m.name,
-                m.kernel.integral()
-            ),
+            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
+                // a fitted kernel prints to 6 significant digits (the fit is not more exact)
+                let (a, alpha, beta) = match m.fit {
+                    Some(_) => (sig(a, 6), sig(alpha, 6), sig(beta, 6)),
+                    None => (a.to_string(), alpha.to_string(), beta.to_string()),
+                };
+                println!(
+                    "  {}: rzhanitsyn-koltunov A = {a}, alpha = {alpha}, beta = {beta}; ∫R = A·Γ(α)·β^(−α) = {:.6}",
+                    m.name,
+                    m.kernel.integral()
+                );
+            }
+        }
+        if let Some(fit) = &m.fit {
+            println!(
+                "    fitted to the datasheet ({} values): worst relative misfit {} % (limit {} %)",
+                fit.points.len(),
+                sig(100.0 * fit.worst_misfit, 3),
+                sig(100.0 * MAX_MISFIT, 3)
+            );
+            for p in &fit.points {
+                println!(
+                    "      {} at {} Hz: datasheet {}, kernel {} ({} %)",
+                    p.quantity.key(),
+                    sig(p.hz, 6),
+                    sig(p.data, 6),
+                    sig(p.fitted, 6),
+                    sig(100.0 * (p.fitted / p.data - 1.0), 2)
+                );
+            }
+        }
+        if m.kernel.is_hereditary() {
+            for hz in &spanning {
+                let w = 2.0 * std::f64::consts::PI * hz;
+                println!(
+                    "    at {} Hz: loss factor {}, dynamic-to-static ratio {}",
+                    sig(*hz, 4),
+                    sig(m.kernel.loss_factor(w), 4),
+                    sig(m.kernel.dynamic_to_static(w), 6)
+                );
+            }
+        }
+    }
+    for s in &case.supports {
+        if s.stiffness_form != StiffnessForm::Instantaneous {
+            println!(
+                "support {}: {} given; instantaneous stiffness c0 = {} N/m",
+                s.name,
+                describe_form(s.stiffness_form),
+                sig3(s.stiffness, 7)
+            );
         }
     }
     println!(
@@ -56,22 +109,26 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
             .material
             .map_or("elastic".to_string(), |m| case.materials[m].name.clone());
         println!(
-            "absorber {} at [{}, {}, {}] axis [{:.4}, {:.4}, {:.4}], material {mat}:",
-            a.name, a.at.x, a.at.y, a.at.z, a.axis.x, a.axis.y, a.axis.z
+            "absorber {} at {} axis {}, material {mat}:",
+            a.name,
+            sig3(a.at.into(), 6),
+            sig3(a.axis.into(), 4)
         );
         for (k, s) in a.stages.iter().enumerate() {
             let how = match s.tuning {
                 StageTuning::TunedHz(f) => format!("from tuned_hz = {f} Hz"),
-                StageTuning::Stiffness => {
-                    format!("given; tuned to {:.4} Hz", case.stage_tuned_hz(a, s))
-                }
+                StageTuning::Stiffness => format!(
+                    "{} given; tuned to {:.4} Hz",
+                    describe_form(s.stiffness_form),
+                    case.stage_tuned_hz(a, s)
+                ),
             };
             println!(
                 "  stage {}: mass {} kg, stiffness {:.6e} N/m ({how}), damping {} N·s/m",
                 k + 1,
-                s.mass,
+                sig(s.mass, 6),
                 s.stiffness,
-                s.damping
+                sig(s.damping, 6)
             );
         }
     }
@@ -82,24 +139,24 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
                 direction,
                 amplitude,
             } => format!(
-                "harmonic {amplitude} N along [{:.4}, {:.4}, {:.4}]",
-                direction.x, direction.y, direction.z
+                "harmonic {} N along {}",
+                sig(*amplitude, 6),
+                sig3((*direction).into(), 4)
             ),
             ForceKind::Unbalance {
                 axis, mass_radius, ..
             } => format!(
-                "unbalance {mass_radius} kg·m about [{:.4}, {:.4}, {:.4}]",
-                axis.x, axis.y, axis.z
+                "unbalance {} kg·m about {}",
+                sig(*mass_radius, 6),
+                sig3((*axis).into(), 4)
             ),
         };
         println!(
-            "  {}: {what} at [{}, {}, {}], order {}, phase {}°",
+            "  {}: {what} at {}, order {}, phase {}°",
             f.name,
-            f.at.x,
-            f.at.y,
-            f.at.z,
+            sig3(f.at.into(), 6),
             f.order,
-            f.phase_rad.to_degrees()
+            sig(f.phase_rad.to_degrees(), 6)
         );
     }
     let orders = case.orders();
@@ -107,12 +164,17 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
         println!("  orders present: {orders:?}; `response --order K` shows one order and leaves the others out");
     }
     match case.rotor {
-        Rotor::Constant { speed_hz } => println!("rotor: constant {speed_hz} Hz"),
+        Rotor::Constant { speed_hz } => println!("rotor: constant {} Hz", sig(speed_hz, 6)),
         Rotor::RunUp {
             from_hz,
             to_hz,
             duration_s,
-        } => println!("rotor: run-up {from_hz} → {to_hz} Hz in {duration_s} s, then held"),
+        } => println!(
+            "rotor: run-up {} → {} Hz in {} s, then held",
+            sig(from_hz, 6),
+            sig(to_hz, 6),
+            sig(duration_s, 6)
+        ),
     }
     println!("levels: {}", case.levels.describe());
     println!(
@@ -127,24 +189,23 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
     let (relaxed, _) = model.elastic_modes_with(&model.relaxed_stiffness());
     println!("elastic natural frequencies (kernels off, F = 0; and fully relaxed, K − Σ ∫R·K_m):");
     println!(
-        "  {:>4} {:>12} {:>12}  dominant",
+        "  {:>4} {:>12} {:>12}  participation (kinetic energy)",
         "mode", "f_hz", "relaxed_hz"
     );
     for (i, f) in inst.iter().enumerate() {
-        let col: Vec<f64> = shapes.column(i).iter().copied().collect();
-        let d = model.dominant_coordinate(&col);
-        let tag = match model.coordinates[d] {
-            Coordinate::Body(_) => "body",
-            Coordinate::AbsorberMass { .. } => "absorber",
-        };
+        let col = nalgebra::DVector::from_iterator(
+            model.dim(),
+            shapes.column(i).iter().map(|x| num_complex::Complex64::new(*x, 0.0)),
+        );
         println!(
-            "  {:>4} {:>12.4} {:>12.4}  {} ({tag})",
+            "  {:>4} {:>12.4} {:>12.4}  {}",
             i + 1,
             f,
             relaxed[i],
-            model.names[d]
+            shape_label(&model, &col)
         );
     }
+    dynamics(&case, &model)?;
     let time = &case.time;
     // a direct case still reports the tolerance a fast run of it would use
     let tolerance = match time.history() {
@@ -175,4 +236,140 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
         }
     }
     Ok(EXIT_OK)
+}
+
+fn row3<'a>(v: impl Iterator<Item = &'a f64>) -> String {
+    v.map(|x| sig(*x, 6)).collect::<Vec<_>>().join(" ")
+}
+
+fn describe_form(f: StiffnessForm) -> String {
+    match f {
+        StiffnessForm::Instantaneous => "stiffness (instantaneous c0)".into(),
+        StiffnessForm::Static => "static_stiffness (relaxed, c0 (1 − ∫R))".into(),
+        StiffnessForm::Dynamic { hz } => {
+            format!("dynamic_stiffness at {} Hz (|c0 [1 − F]|)", sig(hz, 6))
+        }
+    }
+}
+
+/// The rotor's speed range and the operating band, named, as rotor speeds (Hz).
+fn speed_ranges(case: &Case) -> Vec<(String, (f64, f64))> {
+    let mut r = Vec::new();
+    if !case.forces.is_empty() {
+        r.push(match case.rotor {
+            Rotor::Constant { speed_hz } => ("the rotor speed".to_string(), (speed_hz, speed_hz)),
+            Rotor::RunUp { from_hz, to_hz, .. } => (
+                "the run-up's speeds".to_string(),
+                (from_hz.min(to_hz), from_hz.max(to_hz)),
+            ),
+        });
+    }
+    if let Some(b) = case.evaluation.band_hz {
+        r.push(("[evaluation] band_hz".to_string(), b));
+    }
+    r
+}
+
+/// A few excitation frequencies (order × speed) spanning the loads' speeds: lowest, geometric
+/// middle, highest (the response grid when there are no loads).
+fn spanning_frequencies(case: &Case) -> Vec<f64> {
+    let orders = case.orders();
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for (_, (a, b)) in speed_ranges(case) {
+        for &k in &orders {
+            lo = lo.min(a * f64::from(k));
+            hi = hi.max(b * f64::from(k));
+        }
+    }
+    if !(hi > 0.0) {
+        (lo, hi) = (case.response.from_hz, case.response.to_hz);
+    }
+    // a start from rest: the speeds that matter begin where the loads do
+    let lo = lo.max(hi / 10.0).max(f64::MIN_POSITIVE);
+    if hi <= lo * (1.0 + 1e-9) {
+        return vec![hi];
+    }
+    vec![lo, (lo * hi).sqrt(), hi]
+}
+
+/// The hereditary natural frequencies with damping ratios and names, and the warnings: no
+/// loads, no observed points, coordinates not restrained, interference with order × speed.
+fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
+    let modes =
+        complex_modes(model, &ModeSettings::default()).map_err(|e| Failure::run(e.to_string()))?;
+    println!("hereditary natural frequencies (the roots of det D(ω) = 0 that `modes` finds):");
+    println!(
+        "  {:>4} {:>12} {:>14} {:>14}  participation (kinetic energy)",
+        "mode", "f_hz", "decay_1_per_s", "damping_ratio"
+    );
+    for (i, m) in modes.iter().enumerate() {
+        println!(
+            "  {:>4} {:>12.4} {:>14.4} {:>14.3e}  {}",
+            i + 1,
+            m.f_hz(),
+            m.decay(),
+            m.damping_ratio(),
+            mode_label(model, m)
+        );
+    }
+    let mut warnings = Vec::new();
+    if case.forces.is_empty() {
+        warnings.push("no loads ([[force]]): nothing excites the machine; `response` and `tune` have nothing to show".to_string());
+    }
+    if case.observers.is_empty() {
+        warnings.push("no observed points ([[observe]]): `response` shows body coordinates only and `tune` has no levels to minimise".to_string());
+    }
+    for (i, m) in modes.iter().enumerate() {
+        if m.omega.norm() == 0.0 {
+            warnings.push(format!(
+                "mode {} has zero frequency: the body is not restrained in {} (a rigid-body motion no support or torsion spring resists)",
+                i + 1,
+                mode_label(model, m)
+            ));
+        }
+    }
+    // one warning per mode and order, naming every range it lies in
+    let found = interferences(&modes, &case.orders(), &speed_ranges(case));
+    let mut seen: Vec<(usize, u32)> = Vec::new();
+    for x in &found {
+        if seen.contains(&(x.mode, x.order)) {
+            continue;
+        }
+        seen.push((x.mode, x.order));
+        let ranges: Vec<String> = found
+            .iter()
+            .filter(|y| (y.mode, y.order) == (x.mode, x.order))
+            .map(|y| {
+                let (lo, hi) = y.speeds;
+                let at = if y.detuning == 0.0 {
+                    format!("coincides at {} Hz", sig(y.speed_hz, 5))
+                } else {
+                    format!(
+                        "{} % from order × {} Hz",
+                        sig(100.0 * y.detuning, 2),
+                        sig(y.speed_hz, 5)
+                    )
+                };
+                format!("{} {}–{} Hz ({at})", y.range, sig(lo, 6), sig(hi, 6))
+            })
+            .collect();
+        warnings.push(format!(
+            "interference: mode {} at {} Hz ({}) is within ±{} % of order {} × speed in {}",
+            x.mode + 1,
+            sig(x.f_hz, 5),
+            mode_label(model, &modes[x.mode]),
+            sig(100.0 * MARGIN, 2),
+            x.order,
+            ranges.join("; ")
+        ));
+    }
+    if warnings.is_empty() {
+        println!("warnings: none");
+    } else {
+        println!("warnings ({}):", warnings.len());
+        for w in warnings {
+            println!("  warning: {w}");
+        }
+    }
+    Ok(())
 }

@@ -4,13 +4,16 @@ use std::path::PathBuf;
 
 use super::export::check_extension;
 use super::{default_output, load, Failure, EXIT_OK};
-use rheodyn::frequency::{complex_modes, ModeSettings};
+use rheodyn::frequency::participation::{mode_label, normalised_shape};
+use rheodyn::frequency::{complex_modes, ComplexMode, ModeSettings};
+use rheodyn::model::Model;
 use rheodyn::output;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
     pub case: PathBuf,
-    /// Output CSV (default out/<case-stem>.modes.csv).
+    /// Output CSV (default out/<case-stem>.modes.csv); the normalised complex shapes go to
+    /// `<stem>.shapes.csv` beside it.
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
 }
@@ -26,19 +29,24 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         case.title
     );
     println!(
-        "{:>4} {:>12} {:>14} {:>14} {:>12} {:>10}  dominant",
+        "{:>4} {:>12} {:>14} {:>14} {:>12} {:>10}  participation (kinetic energy)",
         "mode", "f_hz", "decay_1_per_s", "damping_ratio", "elastic_hz", "residual"
     );
     for (i, m) in modes.iter().enumerate() {
         println!(
-            "{:>4} {:>12.5} {:>14.6} {:>14.6e} {:>12.5} {:>10.1e}  {}",
+            "{:>4} {:>12.5} {:>14.6} {:>14.6e} {:>12.5} {:>10}  {}",
             i + 1,
             m.f_hz(),
             m.decay(),
             m.damping_ratio(),
             m.elastic_hz,
-            m.residual,
-            model.names[m.dominant]
+            // an exact zero is "0", not "0.0e0"
+            if m.residual == 0.0 {
+                "0".to_string()
+            } else {
+                format!("{:.1e}", m.residual)
+            },
+            mode_label(&model, m)
         );
     }
     // numbers in Rust's shortest round-trip form; `dominant` quoted by the csv crate if needed
@@ -52,14 +60,56 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             m.f_hz().to_string(),
             m.decay().to_string(),
             m.damping_ratio().to_string(),
-            model.names[m.dominant].clone(),
+            mode_label(&model, m),
         ])
         .map_err(row_failed)?;
     }
     let text = w
         .into_inner()
         .map_err(|e| Failure::run(format!("{}: {e}", out.display())))?;
+    let shapes_out = shapes_path(&out);
+    let shapes = shapes_csv(&model, &modes).map_err(|e| Failure::run(format!("{}: {e}", shapes_out.display())))?;
     output::write_atomic(&out, &text).map_err(|e| Failure::run(e.to_string()))?;
+    output::write_atomic(&shapes_out, &shapes).map_err(|e| Failure::run(e.to_string()))?;
     println!("-> {}", out.display());
+    println!(
+        "shapes (normalised: largest coordinate = 1, real; body m and rad, absorber masses and observed points m) -> {}",
+        shapes_out.display()
+    );
     Ok(EXIT_OK)
+}
+
+/// `<dir>/<stem>.shapes.csv` for `<dir>/<stem>.modes.csv` (or `<stem>.csv`).
+fn shapes_path(out: &std::path::Path) -> PathBuf {
+    let name = out
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let stem = name
+        .strip_suffix(".modes.csv")
+        .or_else(|| name.strip_suffix(".csv"))
+        .unwrap_or(&name);
+    out.with_file_name(format!("{stem}.shapes.csv"))
+}
+
+/// One row per mode: `mode,f_hz`, then `<component>.re,<component>.im` for every coordinate
+/// and every observed point along x, y, z.
+fn shapes_csv(model: &Model, modes: &[ComplexMode]) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["mode".to_string(), "f_hz".to_string()];
+    if let Some(m) = modes.first() {
+        for c in normalised_shape(model, m) {
+            header.push(format!("{}.re", c.name));
+            header.push(format!("{}.im", c.name));
+        }
+    }
+    w.write_record(&header)?;
+    for (i, m) in modes.iter().enumerate() {
+        let mut row = vec![(i + 1).to_string(), m.f_hz().to_string()];
+        for c in normalised_shape(model, m) {
+            row.push(format!("{:e}", c.value.re));
+            row.push(format!("{:e}", c.value.im));
+        }
+        w.write_record(&row)?;
+    }
+    w.into_inner().map_err(|e| csv::Error::from(e.into_error()))
 }

@@ -4,7 +4,9 @@ use std::path::PathBuf;
 
 use super::export::{check_extension, write_table};
 use super::{default_output, load, Failure, EXIT_OK};
-use rheodyn::frequency::tuning::{tune, TuneSettings};
+use rheodyn::frequency::robust::{robust_tune, unreachable_channels, without, FLAT_DB};
+use rheodyn::frequency::tuning::{tune, Objective, Quantity, TuneSettings};
+use rheodyn::output::number::sig;
 use rheodyn::output::{self, AttrValue, Channel, Panel, Plot, Series};
 
 #[derive(clap::Args, Debug)]
@@ -23,6 +25,19 @@ pub struct Args {
     /// Output CSV of the curve (default out/<case-stem>.tune.csv).
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
+    /// Observed channels to judge, comma-separated: `point.axis` (`paw1.x`), `point` (its
+    /// vertical axis, `[body] vertical`) or `*.axis` (every point along that axis). Default:
+    /// the vertical axis of every observed point.
+    #[arg(long)]
+    pub channel: Option<String>,
+    /// The quantity judged: displacement (dB re 1e-12 m), velocity (dB re 1e-9 m/s) or
+    /// acceleration (dB re the case's reference).
+    #[arg(long, default_value = "acceleration")]
+    pub quantity: String,
+    /// Also find the tuning minimising the worst band maximum over ± this relative common
+    /// detuning of all absorbers (e.g. 0.02 for ±2 %).
+    #[arg(long)]
+    pub mistune: Option<f64>,
     #[arg(long)]
     pub plot: Option<PathBuf>,
 }
@@ -53,7 +68,7 @@ pub fn default_search(case: &rheodyn::model::Case, band: (f64, f64)) -> (f64, f6
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
-    let (case, _model) = load(&a.case)?;
+    let (case, model) = load(&a.case)?;
     let band = parse_range(&a.band, "--band")?;
     let search = match &a.search {
         Some(s) => parse_range(s, "--search")?,
@@ -75,13 +90,54 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             case.orders()
         )));
     }
+    let quantity = Quantity::from_name(&a.quantity).ok_or_else(|| {
+        Failure::bad_input(format!(
+            "--quantity {}: expected displacement, velocity or acceleration",
+            a.quantity
+        ))
+    })?;
+    let channels = parse_channels(&case, a.channel.as_deref())?;
+    if let Some(m) = a.mistune {
+        if !(m.is_finite() && m > 0.0 && m < 0.5) {
+            return Err(Failure::bad_input(format!(
+                "--mistune {m}: expected a relative detuning 0 < M < 0.5, e.g. 0.02 for ±2 %"
+            )));
+        }
+    }
     let out = default_output(&case, a.output.as_ref(), "tune.csv");
     check_extension(&out, &["csv"], "-o")?;
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
-    let r = tune(&case, band, search, a.order, &TuneSettings::default())?;
-    let channels = [
+    let name = |&(p, ax): &(usize, usize)| format!("{}.{}", case.observers[p].name, ["x", "y", "z"][ax]);
+    let mut settings = TuneSettings {
+        objective: Objective {
+            channels: Some(channels.clone()),
+            quantity,
+        },
+        ..TuneSettings::default()
+    };
+    // channels the tuning cannot move are left out (they would make the optimum arbitrary)
+    let k = f64::from(a.order);
+    let unreachable = unreachable_channels(&case, (band.0 * k, band.1 * k), search, a.order, &settings, 9);
+    let reachable: Vec<(usize, usize)> = channels.iter().copied().filter(|c| !unreachable.contains(c)).collect();
+    println!("levels: {}", quantity.describe(&case.levels));
+    println!(
+        "channels: {}",
+        channels.iter().map(name).collect::<Vec<_>>().join(", ")
+    );
+    if !unreachable.is_empty() {
+        println!(
+            "left out, the tuning cannot reach them (band maximum varies by < {} dB over the search): {}",
+            FLAT_DB,
+            unreachable.iter().map(name).collect::<Vec<_>>().join(", ")
+        );
+    }
+    if !reachable.is_empty() {
+        settings.objective = without(&settings.objective, &model, &unreachable);
+    }
+    let r = tune(&case, band, search, a.order, &settings)?;
+    let channels_out = [
         Channel::new(
             "tuned_hz",
             "tuned_hz",
@@ -92,7 +148,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             "max_level_db",
             "max_level_db",
             "dB",
-            &format!("largest level over the band, {}", case.levels.describe()),
+            &format!("largest level over the band, {}", quantity.describe(&case.levels)),
         ),
     ];
     let cols = vec![
@@ -101,29 +157,56 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     ];
     let mut attrs = output::standard_attrs();
     attrs.push(("band".into(), AttrValue::Str(a.band.clone())));
-    write_table(&out, &channels, &cols, &attrs, &case.text)?;
-    let axis = ["x", "y", "z"][r.optimum.axis];
+    write_table(&out, &channels_out, &cols, &attrs, &case.text)?;
+    println!(
+        "curve: {} tunings {}..{} Hz -> {}",
+        r.curve.len(),
+        sig(search.0, 6),
+        sig(search.1, 6),
+        out.display()
+    );
+    let band_text = format!("{}:{}", sig(band.0, 8), sig(band.1, 8));
+    if reachable.is_empty() || r.is_flat() {
+        println!(
+            "no optimum: the largest level over {band_text} varies by {} dB (< {FLAT_DB} dB) over tunings {}..{} Hz: {} is insensitive to the tuning (choose other --channel or --quantity, or another --search)",
+            sig(r.spread_db, 2),
+            sig(search.0, 6),
+            sig(search.1, 6),
+            if reachable.is_empty() { "every chosen channel" } else { "the objective" }
+        );
+        return Ok(EXIT_OK);
+    }
     let point = case
         .observers
         .get(r.optimum.point)
         .map_or("-", |o| o.name.as_str());
-    println!("levels: {}", case.levels.describe());
-    println!(
-        "curve: {} tunings {}..{} Hz -> {}",
-        r.curve.len(),
-        search.0,
-        search.1,
-        out.display()
-    );
+    let axis = ["x", "y", "z"][r.optimum.axis];
     // exactly the SPEC §6 line (scripts parse it); the worst point goes on its own line
     println!(
-        "optimum: {:.4} Hz, max level {:.2} dB over {}:{}",
-        r.optimum_hz, r.optimum.level_db, band.0, band.1
+        "optimum: {:.4} Hz, max level {:.2} dB over {band_text}",
+        r.optimum_hz, r.optimum.level_db
     );
     println!(
         "  largest level at the optimum: {point}.{axis} at {:.4} Hz",
         r.optimum.f_hz
     );
+    if let Some(m) = a.mistune {
+        let rb = robust_tune(&case, band, search, a.order, &settings, r.optimum_hz, m)?;
+        println!(
+            "robust optimum: {:.4} Hz, max level {:.2} dB over {band_text}",
+            rb.robust_hz, rb.robust_level_db
+        );
+        println!(
+            "  worst case over ±{} % common detuning: robust {:.4} Hz {:.2} dB nominal, {:.2} dB worst; nominal {:.4} Hz {:.2} dB nominal, {:.2} dB worst",
+            sig(100.0 * m, 3),
+            rb.robust_hz,
+            rb.robust_level_db,
+            rb.robust_worst_db,
+            rb.nominal_hz,
+            r.optimum.level_db,
+            rb.nominal_worst_db
+        );
+    }
     if let Some(p) = &a.plot {
         let plot = Plot {
             title: format!(
@@ -144,4 +227,53 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         println!("plot -> {}", p.display());
     }
     Ok(EXIT_OK)
+}
+
+/// `--channel`: `point.axis`, `point` (its vertical axis) or `*.axis`, comma-separated;
+/// default the vertical axis of every observed point.
+fn parse_channels(
+    case: &rheodyn::model::Case,
+    given: Option<&str>,
+) -> Result<Vec<(usize, usize)>, Failure> {
+    let vertical = case.body.vertical.index();
+    let Some(given) = given else {
+        return Ok((0..case.observers.len()).map(|p| (p, vertical)).collect());
+    };
+    let names: Vec<&str> = case.observers.iter().map(|o| o.name.as_str()).collect();
+    let mut out = Vec::new();
+    for item in given.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let (point, axis) = match item.rsplit_once('.') {
+            Some((p, a)) => (p, Some(a)),
+            None => (item, None),
+        };
+        let axis = match axis {
+            None => vertical,
+            Some(a) => rheodyn::model::Axis::from_name(a).map(|a| a.index()).ok_or_else(|| {
+                Failure::bad_input(format!("--channel {item}: unknown axis \"{a}\": x, y or z"))
+            })?,
+        };
+        let points: Vec<usize> = if point == "*" {
+            (0..names.len()).collect()
+        } else {
+            vec![names.iter().position(|n| *n == point).ok_or_else(|| {
+                Failure::bad_input(format!(
+                    "--channel {item}: no observed point \"{point}\": {}",
+                    rheodyn::model::one_of(point, &names)
+                ))
+            })?]
+        };
+        for p in points {
+            if !out.contains(&(p, axis)) {
+                out.push((p, axis));
+            }
+        }
+    }
+    if out.is_empty() {
+        return Err(Failure::bad_input(format!(
+            "--channel {given}: no channel given; e.g. --channel {}.{}",
+            names.first().unwrap_or(&"point"),
+            case.body.vertical.name()
+        )));
+    }
+    Ok(out)
 }

@@ -4,14 +4,18 @@
 //! For a complex shape `v` the kinetic-energy fraction of coordinate i is
 //! `p_i = Re(v̄_i (M v)_i) / Re(vᴴ M v)`; the fractions sum to 1 (a coordinate coupled through
 //! an off-diagonal mass term may have a small negative share). A mode is named by its largest
-//! shares, e.g. `x 62 % + A1.1 20 %`: the largest, then the next ones of at least 5 %, three at
-//! most.
+//! shares, e.g. `x 62 % + A1.1 20 %`: the largest, then the next ones of at least 5 %, four at
+//! most; a coordinate moving in antiphase to the largest is marked `−` (`A1.1 25 % − A2.1 25 %`),
+//! so that modes of equal shares (identical absorbers) are told apart by their pattern; and
+//! when no body coordinate is named, the largest body share follows in brackets
+//! (`[body: ry 0.4 %]`, or `[body at rest]` below a share of 1e−9), which says how the
+//! absorbers' motion reaches the body.
 
 use nalgebra::DVector;
 use num_complex::Complex64;
 
 use super::modes::ComplexMode;
-use crate::model::Model;
+use crate::model::{Coordinate, Model};
 
 /// The smallest share named after the largest one.
 pub const NAMED_SHARE: f64 = 0.05;
@@ -29,7 +33,7 @@ pub fn energy_fractions(model: &Model, shape: &DVector<Complex64>) -> Vec<f64> {
 }
 
 /// `(coordinate, share)` of a shape's largest kinetic-energy shares, largest first: the
-/// largest, then those ≥ [`NAMED_SHARE`], three at most.
+/// largest, then those ≥ [`NAMED_SHARE`], four at most.
 pub fn largest_shares(model: &Model, shape: &DVector<Complex64>) -> Vec<(usize, f64)> {
     let p = energy_fractions(model, shape);
     let mut order: Vec<usize> = (0..p.len()).collect();
@@ -38,18 +42,65 @@ pub fn largest_shares(model: &Model, shape: &DVector<Complex64>) -> Vec<(usize, 
         .into_iter()
         .enumerate()
         .take_while(|&(k, i)| k == 0 || p[i] >= NAMED_SHARE)
-        .take(3)
+        .take(4)
         .map(|(_, i)| (i, p[i]))
         .collect()
 }
 
 /// The mode's name by its largest shares: `x 62 % + A1.1 20 %`.
 pub fn mode_label(model: &Model, mode: &ComplexMode) -> String {
-    largest_shares(model, &mode.shape)
-        .into_iter()
-        .map(|(i, s)| format!("{} {:.0} %", model.names[i], 100.0 * s))
-        .collect::<Vec<_>>()
-        .join(" + ")
+    shape_label(model, &mode.shape)
+}
+
+/// The name of a shape by its largest shares (see the module documentation).
+pub fn shape_label(model: &Model, shape: &DVector<Complex64>) -> String {
+    let shares = largest_shares(model, shape);
+    let Some(&(lead, _)) = shares.first() else {
+        return String::new();
+    };
+    let mut s = String::new();
+    for (k, &(i, share)) in shares.iter().enumerate() {
+        // antiphase to the leading coordinate: Re(v_i v̄_lead) < 0
+        let anti = (shape[i] * shape[lead].conj()).re < 0.0;
+        if k > 0 {
+            s.push_str(if anti { " − " } else { " + " });
+        }
+        s.push_str(&format!("{} {}", model.names[i], percent(share)));
+    }
+    let body = |i: usize| matches!(model.coordinates[i], Coordinate::Body(_));
+    if !shares.iter().any(|&(i, _)| body(i)) {
+        let p = energy_fractions(model, shape);
+        if let Some(b) = (0..p.len())
+            .filter(|&i| body(i))
+            .max_by(|&a, &b| p[a].total_cmp(&p[b]))
+        {
+            // below 1e−9 the body's share is round-off: the body does not move
+            if p[b] < 1e-9 {
+                s.push_str(" [body at rest]");
+            } else {
+                s.push_str(&format!(" [body: {} {}]", model.names[b], percent(p[b])));
+            }
+        }
+    }
+    s
+}
+
+/// A share as a percentage with sensible precision (`62 %`, `0.4 %`, `3e-5 %`).
+fn percent(share: f64) -> String {
+    let pct = 100.0 * share;
+    if pct.abs() >= 1.0 {
+        format!("{pct:.0} %")
+    } else {
+        format!("{} %", crate::output::number::sig(pct, 1))
+    }
+}
+
+/// Parts of a normalised shape below this are round-off (see [`normalised_shape`]).
+pub const SHAPE_ROUNDOFF: f64 = 1e-12;
+
+fn clean(z: Complex64) -> Complex64 {
+    let c = |x: f64| if x.abs() < SHAPE_ROUNDOFF { 0.0 } else { x };
+    Complex64::new(c(z.re), c(z.im))
 }
 
 /// A named component of a mode shape.
@@ -63,7 +114,8 @@ pub struct ShapeComponent {
 
 /// The shape of a mode normalised so that its largest coordinate is `1` (real): every
 /// coordinate (body: m and rad; absorber masses: m), then every observed point along x, y, z
-/// (m), in that order.
+/// (m), in that order. Real and imaginary parts below [`SHAPE_ROUNDOFF`] are round-off of the
+/// eigensolution (a coordinate the mode does not move, e.g. by symmetry) and are written as 0.
 pub fn normalised_shape(model: &Model, mode: &ComplexMode) -> Vec<ShapeComponent> {
     let v = &mode.shape;
     let big = v
@@ -79,7 +131,7 @@ pub fn normalised_shape(model: &Model, mode: &ComplexMode) -> Vec<ShapeComponent
     let mut out: Vec<ShapeComponent> = (0..model.dim())
         .map(|i| ShapeComponent {
             name: model.names[i].clone(),
-            value: v[i] / scale,
+            value: clean(v[i] / scale),
         })
         .collect();
     for o in &model.observers {
@@ -90,7 +142,7 @@ pub fn normalised_shape(model: &Model, mode: &ComplexMode) -> Vec<ShapeComponent
             }
             out.push(ShapeComponent {
                 name: format!("{}.{axis}", o.name),
-                value: d / scale,
+                value: clean(d / scale),
             });
         }
     }

@@ -149,3 +149,31 @@ pub fn without(objective: &Objective, model: &Model, drop: &[(usize, usize)]) ->
         quantity: objective.quantity,
     }
 }
+
+/// [`robust_tuning`] of a case: the band maximum over `band` (rotor speeds, Hz; the loads of
+/// `order` excite at `order ×` the speed) as a function of the reference tuning, candidates
+/// every sample of the search, `nominal_hz` the nominal optimum. Fails only if a detuned case
+/// does not assemble (checked at both ends of the detuned search range).
+pub fn robust_tune(
+    case: &Case,
+    band: (f64, f64),
+    search: (f64, f64),
+    order: u32,
+    settings: &TuneSettings,
+    nominal_hz: f64,
+    mistune: f64,
+) -> Result<RobustTuning, crate::model::CaseError> {
+    let k = f64::from(order);
+    let band = (band.0 * k, band.1 * k);
+    Model::build(&case.retuned(search.0 * (1.0 - mistune)))?;
+    Model::build(&case.retuned(search.1 * (1.0 + mistune)))?;
+    let eval = |t: f64| {
+        let m = Model::assemble(&case.retuned(t));
+        super::tuning::band_maximum(&m, band.0, band.1, order, settings).level_db
+    };
+    let n = settings.curve_points.max(3);
+    let candidates: Vec<f64> = (0..n)
+        .map(|i| search.0 + (search.1 - search.0) * i as f64 / (n - 1) as f64)
+        .collect();
+    Ok(robust_tuning(&eval, &candidates, nominal_hz, mistune))
+}
