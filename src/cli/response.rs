@@ -4,7 +4,9 @@ use std::path::PathBuf;
 
 use super::export::{check_extension, write_table};
 use super::{default_output, load, Failure, EXIT_OK};
+use rheodyn::frequency::negligible::structurally_zero;
 use rheodyn::frequency::{solve_response, ResponseTable};
+use rheodyn::output::number::sig;
 use rheodyn::model::{Case, Model};
 use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
 
@@ -94,17 +96,37 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     println!(
         "response: {} frequencies {}..{} Hz, order {} -> {}",
         freqs.len(),
-        freqs[0],
-        freqs[freqs.len() - 1],
+        sig(freqs[0], 8),
+        sig(freqs[freqs.len() - 1], 8),
         a.order,
         out.display()
     );
     println!("levels: {}", case.levels.describe());
+    // levels are 20 log10 of amplitudes: compare amplitudes through the levels
+    let level_max = |name: &str| {
+        table
+            .column(name)
+            .unwrap_or(&[])
+            .iter()
+            .copied()
+            .filter(|l| l.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    let mut loudest = f64::NEG_INFINITY;
     for o in &case.observers {
         for ax in ["x", "y", "z"] {
-            let col = table
-                .column(&format!("{}.{ax}.level_db", o.name))
-                .unwrap_or(&[]);
+            loudest = loudest.max(level_max(&format!("{}.{ax}.level_db", o.name)));
+        }
+    }
+    let amplitude = |db: f64| if db.is_finite() { 10f64.powf(db / 20.0) } else { 0.0 };
+    for o in &case.observers {
+        for ax in ["x", "y", "z"] {
+            let name = format!("{}.{ax}.level_db", o.name);
+            let col = table.column(&name).unwrap_or(&[]);
+            if structurally_zero(amplitude(level_max(&name)), amplitude(loudest)) {
+                println!("  {}.{ax}: zero (not excited / not a degree of freedom)", o.name);
+                continue;
+            }
             if let Some((i, l)) = col
                 .iter()
                 .enumerate()
@@ -125,14 +147,6 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 Ok::<_, Failure>(ResponseTable::new(&m, &freqs, &qb, a.order))
             })
             .transpose()?;
-        let loudest = table
-            .columns
-            .iter()
-            .filter(|c| c.name().ends_with(".level_db"))
-            .flat_map(|c| c.values.iter())
-            .copied()
-            .filter(|v| v.is_finite())
-            .fold(f64::NEG_INFINITY, f64::max);
         let mut panels = Vec::new();
         for ax in ["x", "y", "z"] {
             let mut series = Vec::new();
@@ -161,15 +175,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                     });
                 }
             }
-            // skip an axis that never moves: all levels −∞, or only round-off (more than
-            // 200 dB, a factor 1e10 in amplitude, below the loudest level of the table)
+            // skip an axis that never moves: all levels −∞, or only round-off
             let top = series
                 .iter()
                 .flat_map(|s| s.y.iter())
                 .copied()
                 .filter(|v| v.is_finite())
                 .fold(f64::NEG_INFINITY, f64::max);
-            if top.is_finite() && top > loudest - 200.0 {
+            if !structurally_zero(amplitude(top), amplitude(loudest)) {
                 panels.push(Panel {
                     y_label: format!("level along {ax}, dB"),
                     series,

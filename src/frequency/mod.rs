@@ -8,6 +8,7 @@
 pub mod dynamic;
 pub mod interference;
 pub mod modes;
+pub mod negligible;
 pub mod objective;
 pub mod participation;
 pub mod response;

@@ -64,8 +64,8 @@ impl Validator<'_> {
             .or(r.static_stiffness.as_ref().map(Spanned::span))
             .or(r.dynamic_stiffness.as_ref().map(Spanned::span));
         let tunings: Vec<(f64, StageTuning, StiffnessForm)> = match (&r.tuned_hz, any_stiffness) {
-            (Some(_), Some(s)) => return self.err(Some(s), &format!("{key}.{}", if r.stiffness.is_some() { "stiffness" } else if r.static_stiffness.is_some() { "static_stiffness" } else { "dynamic_stiffness" }), "give either `tuned_hz` or `stiffness` (or `static_stiffness`, `dynamic_stiffness`), not both"),
-            (None, None) => return self.err(Some(a.span()), &format!("{key}.tuned_hz"), "missing: give `tuned_hz = [..]` (Hz) or `stiffness = [..]` (N/m; or `static_stiffness = [..]`, `dynamic_stiffness = { hz, value = [..] }`), one value per stage"),
+            (Some(_), Some(s)) => return self.err(Some(s), &format!("{key}.{}", if r.stiffness.is_some() { "stiffness" } else if r.static_stiffness.is_some() { "static_stiffness" } else { "dynamic_stiffness" }), "give either `tuned_hz` or `stiffness`, not both (nor `static_stiffness` or `dynamic_stiffness` with `tuned_hz`)"),
+            (None, None) => return self.err(Some(a.span()), &format!("{key}.tuned_hz"), "missing: give `tuned_hz = [..]` (Hz) or `stiffness = [..]` (N/m), or `static_stiffness = [..]` or `dynamic_stiffness = { hz, value = [..] }`, one value per stage"),
             (Some(t), None) => {
                 check_len(t, "tuned_hz")?;
                 let mut v = Vec::new();
