@@ -14,14 +14,14 @@ use common::case_edits::*;
 use common::catalogue::PAPER_MACHINE;
 use num_complex::Complex64;
 use rheodyn::frequency::solve_response;
-use rheodyn::model::{Case, Model};
 use rheodyn::kernel::RelaxationKernel;
+use rheodyn::model::{Case, Model};
 use std::path::Path;
 
 /// Γ(0.1), Γ(0.05), Γ(0.25) (tabulated).
 const GAMMA_0_1: f64 = 9.513_507_698_668_732;
 const GAMMA_0_05: f64 = 19.470_085_311_255_51;
-const GAMMA_0_25: f64 = 3.625_609_908_221_908_3;
+const GAMMA_0_25: f64 = 3.625_609_908_221_908;
 
 /// `1 − F(ω)` of `R = A e^{−βt} t^{α−1}` with `Γ(α)` given.
 fn one_minus_f(a: f64, alpha: f64, beta: f64, gamma: f64, hz: f64) -> Complex64 {
@@ -30,7 +30,8 @@ fn one_minus_f(a: f64, alpha: f64, beta: f64, gamma: f64, hz: f64) -> Complex64 
     1.0 - i * (Complex64::new(1.0, -w / beta)).powf(-alpha)
 }
 
-const PAW1: &str = "[[support]]\nname = \"paw1\"\nat = [-0.25, 0.2, 0.35]\nstiffness = [1.2951e6, 6.0e5, 6.0e5]";
+const PAW1: &str =
+    "[[support]]\nname = \"paw1\"\nat = [-0.25, 0.2, 0.35]\nstiffness = [1.2951e6, 6.0e5, 6.0e5]";
 const PAW1_HEAD: &str = "[[support]]\nname = \"paw1\"\nat = [-0.25, 0.2, 0.35]";
 const FIT: &str = "fit = { hz = [10.0, 50.0, 100.0], loss_factor = [0.02, 0.017, 0.015] }";
 
@@ -39,7 +40,10 @@ const FIT: &str = "fit = { hz = [10.0, 50.0, 100.0], loss_factor = [0.02, 0.017,
 #[test]
 fn fit_and_parameters_both() {
     rejects(
-        &[(MOUNT, &format!("[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nA = ‸0.01\n{FIT}"))],
+        &[(
+            MOUNT,
+            &format!("[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nA = ‸0.01\n{FIT}"),
+        )],
         "materials.mount.A",
         &["either `A`, `alpha`, `beta` or `fit", "not both"],
     );
@@ -90,7 +94,13 @@ fn fit_needs_three_numbers() {
 #[test]
 fn fit_of_an_elastic_material() {
     rejects(
-        &[(MOUNT, &format!("[materials.mount]\nkernel = \"elastic\"\nfit = ‸{}", &FIT[6..]))],
+        &[(
+            MOUNT,
+            &format!(
+                "[materials.mount]\nkernel = \"elastic\"\nfit = ‸{}",
+                &FIT[6..]
+            ),
+        )],
         "materials.mount.fit",
         &["elastic material has nothing to fit"],
     );
@@ -121,12 +131,18 @@ fn fit_refused_when_no_kernel_reproduces_the_data() {
 #[test]
 fn support_stiffness_exactly_one_form() {
     rejects(
-        &[(PAW1, &format!("{PAW1}\nstatic_stiffness = ‸[1.0e6, 5.0e5, 5.0e5]"))],
+        &[(
+            PAW1,
+            &format!("{PAW1}\nstatic_stiffness = ‸[1.0e6, 5.0e5, 5.0e5]"),
+        )],
         "support[1].static_stiffness",
         &["exactly one of `stiffness`", "`stiffness` is given too"],
     );
     rejects(
-        &[(PAW1, &format!("{PAW1}\ndynamic_stiffness = ‸{{ hz = 50.0, value = [1.0e6, 5.0e5, 5.0e5] }}"))],
+        &[(
+            PAW1,
+            &format!("{PAW1}\ndynamic_stiffness = ‸{{ hz = 50.0, value = [1.0e6, 5.0e5, 5.0e5] }}"),
+        )],
         "support[1].dynamic_stiffness",
         &["exactly one of"],
     );
@@ -143,17 +159,30 @@ fn support_stiffness_exactly_one_form() {
 #[test]
 fn support_stiffness_forms_values() {
     rejects(
-        &[(PAW1, &format!("{PAW1_HEAD}\nstatic_stiffness = ‸[1.0e6, -5.0e5, 5.0e5]"))],
+        &[(
+            PAW1,
+            &format!("{PAW1_HEAD}\nstatic_stiffness = ‸[1.0e6, -5.0e5, 5.0e5]"),
+        )],
         "support[1].static_stiffness",
         &["finite and >= 0"],
     );
     rejects(
-        &[(PAW1, &format!("{PAW1_HEAD}\ndynamic_stiffness = {{ hz = ‸0.0, value = [1.0e6, 5.0e5, 5.0e5] }}"))],
+        &[(
+            PAW1,
+            &format!(
+                "{PAW1_HEAD}\ndynamic_stiffness = {{ hz = ‸0.0, value = [1.0e6, 5.0e5, 5.0e5] }}"
+            ),
+        )],
         "support[1].dynamic_stiffness.hz",
         &["finite and > 0 Hz"],
     );
     rejects(
-        &[(PAW1, &format!("{PAW1_HEAD}\ndynamic_stiffness = {{ hz = 50.0, value = ‸[1.0e6, 5.0e5, -1.0] }}"))],
+        &[(
+            PAW1,
+            &format!(
+                "{PAW1_HEAD}\ndynamic_stiffness = {{ hz = 50.0, value = ‸[1.0e6, 5.0e5, -1.0] }}"
+            ),
+        )],
         "support[1].dynamic_stiffness.value",
         &["finite and >= 0"],
     );
@@ -178,7 +207,10 @@ fn absorber_stiffness_forms() {
         &["has 2 values but `mass` has 1 stages"],
     );
     rejects(
-        &[(A2, &format!("{head}\ndynamic_stiffness = {{ hz = 50.0, value = ‸[0.0] }}"))],
+        &[(
+            A2,
+            &format!("{head}\ndynamic_stiffness = {{ hz = 50.0, value = ‸[0.0] }}"),
+        )],
         "absorber[2].dynamic_stiffness.value",
         &["finite and > 0 N/m"],
     );
@@ -240,7 +272,10 @@ fn static_and_dynamic_stiffness_reproduce_the_c0_case() {
     let kd: Vec<String> = c0.iter().map(|c| format!("{:e}", c * dynamic)).collect();
     let text = PAPER_MACHINE.replace(
         "stiffness = [1.2951e6, 6.0e5, 6.0e5]",
-        &format!("dynamic_stiffness = {{ hz = 50.0, value = [{}] }}", kd.join(", ")),
+        &format!(
+            "dynamic_stiffness = {{ hz = 50.0, value = [{}] }}",
+            kd.join(", ")
+        ),
     );
     same_model(&reference, &load(&text), 1e-9);
     // absorber stages: c0 = 9.0e5 N/m against its static and dynamic forms (A = 0.001,
@@ -273,7 +308,10 @@ fn datasheet() -> (Vec<f64>, Vec<f64>, Vec<f64>) {
 }
 
 fn list(v: &[f64]) -> String {
-    v.iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(", ")
+    v.iter()
+        .map(|x| format!("{x:e}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 #[test]
@@ -299,16 +337,22 @@ fn a_fitted_case_recovers_the_kernel_reproduces_its_datasheet_and_the_parameter_
     assert!((beta / 0.5 - 1.0).abs() < 1e-2, "beta {beta}");
     assert!((a / 0.05 - 1.0).abs() < 1e-2, "A {a}");
     assert!(fit.worst_misfit < 1e-4, "{}", fit.worst_misfit);
-    // reproduces its datasheet within the reported misfit (closed form, tabulated Γ(α) → the
-    // kernel's own Γ here: α is the fitted value, so use the kernel's integral for I)
+    // reproduces its datasheet within the reported misfit: the closed form F = I (1 − iω/β)^−α
+    // at the fitted α, β and I = ∫R (Γ of the fitted α is not tabulated, so I is the kernel's)
     let i = mount.kernel.integral();
     for (k, &h) in hz.iter().enumerate() {
         let w = 2.0 * std::f64::consts::PI * h;
         let f = i * Complex64::new(1.0, -w / beta).powf(-alpha);
         let m = 1.0 - f;
         let (e, r) = (-m.im / m.re, m.norm() / (1.0 - i));
-        assert!((e / eta[k] - 1.0).abs() <= fit.worst_misfit + 1e-12, "eta at {h}");
-        assert!((r / ratio[k] - 1.0).abs() <= fit.worst_misfit + 1e-12, "ratio at {h}");
+        assert!(
+            (e / eta[k] - 1.0).abs() <= fit.worst_misfit + 1e-12,
+            "eta at {h}"
+        );
+        assert!(
+            (r / ratio[k] - 1.0).abs() <= fit.worst_misfit + 1e-12,
+            "ratio at {h}"
+        );
     }
     // and is the case written with those parameters
     let written = PAPER_MACHINE.replace(
@@ -326,6 +370,13 @@ fn a_fitted_case_recovers_the_kernel_reproduces_its_datasheet_and_the_parameter_
         ),
     );
     let m = load(&text);
-    let fit = m.materials.iter().find(|m| m.name == "mount").unwrap().fit.clone().unwrap();
+    let fit = m
+        .materials
+        .iter()
+        .find(|m| m.name == "mount")
+        .unwrap()
+        .fit
+        .clone()
+        .unwrap();
     assert!(fit.worst_misfit <= 0.05 && fit.points.len() == 3);
 }

@@ -48,7 +48,10 @@ fn check_lists_the_hereditary_vertical_mode_of_the_bare_machine() {
         .unwrap_or_else(|| panic!("no x mode\n{out}"));
     assert!((x.0 - 18.79).abs() < 0.005, "{x:?}");
     assert!(x.1 > 1e-3 && x.1 < 1e-2, "{x:?}");
-    assert!(out.contains("warnings: none") || !out.contains("interference"), "{out}");
+    assert!(
+        out.contains("warnings: none") || !out.contains("interference"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -59,10 +62,16 @@ fn check_warns_of_the_mode_inside_the_run_up() {
         .lines()
         .find(|l| l.contains("interference: mode") && l.contains("at 52.865 Hz"))
         .unwrap_or_else(|| panic!("no warning of the 52.86 Hz mode\n{out}"));
-    assert!(line.contains("the run-up's speeds 46–53 Hz (coincides at 52.865 Hz)"), "{line}");
+    assert!(
+        line.contains("the run-up's speeds 46–53 Hz (coincides at 52.865 Hz)"),
+        "{line}"
+    );
     assert!(line.contains("[evaluation] band_hz 48–51.25 Hz"), "{line}");
     // the loss factor and ratio of each material across the loads' speeds (46 → 53 Hz)
-    assert!(out.contains("    at 46 Hz: loss factor 0.008919, dynamic-to-static ratio 1.08614"), "{out}");
+    assert!(
+        out.contains("    at 46 Hz: loss factor 0.008919, dynamic-to-static ratio 1.08614"),
+        "{out}"
+    );
     assert!(out.contains("    at 53 Hz: loss factor"), "{out}");
 }
 
@@ -70,11 +79,15 @@ fn check_warns_of_the_mode_inside_the_run_up() {
 fn check_warns_of_what_is_missing_or_free() {
     let w = Work::new();
     // no lateral (y) stiffness anywhere: the body is free to translate along y
-    let free = PAPER.replace("stiffness = [1.2951e6, 6.0e5, 6.0e5]", "stiffness = [1.2951e6, 0.0, 6.0e5]");
+    let free = PAPER.replace(
+        "stiffness = [1.2951e6, 6.0e5, 6.0e5]",
+        "stiffness = [1.2951e6, 0.0, 6.0e5]",
+    );
     w.write("free.toml", &free);
     let out = w.ok(&["check", "free.toml"]);
     assert!(
-        out.lines().any(|l| l.contains("has zero frequency: the body is not restrained in y")),
+        out.lines()
+            .any(|l| l.contains("has zero frequency: the body is not restrained in y")),
         "{out}"
     );
     // no loads, no observed points
@@ -86,7 +99,10 @@ fn check_warns_of_what_is_missing_or_free() {
     w.write("quiet.toml", &text);
     let out = w.ok(&["check", "quiet.toml"]);
     assert!(out.contains("warning: no loads ([[force]])"), "{out}");
-    assert!(out.contains("warning: no observed points ([[observe]])"), "{out}");
+    assert!(
+        out.contains("warning: no observed points ([[observe]])"),
+        "{out}"
+    );
 }
 
 #[test]
@@ -94,21 +110,45 @@ fn check_shows_a_datasheet_fit_and_refuses_an_impossible_one() {
     let w = Work::new();
     // a datasheet from A = 0.05, α = 0.25, β = 0.5 (see case_errors_datasheet.rs)
     let fit = "fit = { hz = [10.0, 50.0, 100.0], loss_factor = [0.026074, 0.0171443, 0.014329], dynamic_to_static = [1.19934, 1.22428, 1.2323] }";
-    w.write("fit.toml", &PAPER.replace("A = 0.01\nalpha = 0.1\nbeta = 0.05", fit));
+    w.write(
+        "fit.toml",
+        &PAPER.replace("A = 0.01\nalpha = 0.1\nbeta = 0.05", fit),
+    );
     let out = w.ok(&["check", "fit.toml"]);
     let line = out
         .lines()
         .find(|l| l.contains("fitted to the datasheet (6 values): worst relative misfit"))
         .unwrap_or_else(|| panic!("{out}"));
-    let pct = num(line.split("misfit ").nth(1).unwrap().split(' ').next().unwrap());
+    let pct = num(line
+        .split("misfit ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap());
     assert!(pct < 0.01, "the data were rounded to 6 digits only: {line}");
-    let mount = out.lines().find(|l| l.contains("mount: rzhanitsyn-koltunov A = ")).unwrap();
-    let a = num(mount.split("A = ").nth(1).unwrap().split(',').next().unwrap());
+    let mount = out
+        .lines()
+        .find(|l| l.contains("mount: rzhanitsyn-koltunov A = "))
+        .unwrap();
+    let a = num(mount
+        .split("A = ")
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap());
     assert!((a / 0.05 - 1.0).abs() < 1e-3, "recovers A = 0.05: {mount}");
     let bad = "fit = { hz = [10.0, 50.0, 100.0], loss_factor = [0.5, 0.01, 0.5] }";
-    w.write("bad.toml", &PAPER.replace("A = 0.01\nalpha = 0.1\nbeta = 0.05", bad));
+    w.write(
+        "bad.toml",
+        &PAPER.replace("A = 0.01\nalpha = 0.1\nbeta = 0.05", bad),
+    );
     let err = w.fails(&["check", "bad.toml"], 2);
-    assert!(err.contains("`materials.mount.fit`") && err.contains("reproduces the data to 5 %"), "{err}");
+    assert!(
+        err.contains("`materials.mount.fit`") && err.contains("reproduces the data to 5 %"),
+        "{err}"
+    );
     assert!(err.contains("misses loss_factor at"), "{err}");
 }
 
@@ -137,12 +177,30 @@ fn modes_names_absorber_modes_apart() {
 fn tune_leaves_out_a_channel_the_absorbers_cannot_reach() {
     let w = Work::new();
     w.write("side.toml", UNREACHABLE);
-    let both = w.ok(&["tune", "side.toml", "--band", "48:51.25", "--channel", "top.x,flank.y", "-o", "a.csv"]);
+    let both = w.ok(&[
+        "tune",
+        "side.toml",
+        "--band",
+        "48:51.25",
+        "--channel",
+        "top.x,flank.y",
+        "-o",
+        "a.csv",
+    ]);
     assert!(
         both.contains("left out, the tuning cannot reach them (band maximum varies by < 0.1 dB over the search): flank.y"),
         "{both}"
     );
-    let alone = w.ok(&["tune", "side.toml", "--band", "48:51.25", "--channel", "top.x", "-o", "b.csv"]);
+    let alone = w.ok(&[
+        "tune",
+        "side.toml",
+        "--band",
+        "48:51.25",
+        "--channel",
+        "top.x",
+        "-o",
+        "b.csv",
+    ]);
     let optimum = |s: &str| {
         s.lines()
             .find(|l| l.starts_with("optimum: "))
@@ -151,14 +209,37 @@ fn tune_leaves_out_a_channel_the_absorbers_cannot_reach() {
     };
     assert_eq!(optimum(&both), optimum(&alone));
     // flank.y would hold the band maximum: a level far above top.x's
-    let side = w.ok(&["response", "side.toml", "--from", "48", "--to", "51.25", "--points", "5", "-o", "r.csv"]);
+    let side = w.ok(&[
+        "response",
+        "side.toml",
+        "--from",
+        "48",
+        "--to",
+        "51.25",
+        "--points",
+        "5",
+        "-o",
+        "r.csv",
+    ]);
     let max_of = |ch: &str| {
-        let l = side.lines().find(|l| l.trim_start().starts_with(ch)).unwrap();
+        let l = side
+            .lines()
+            .find(|l| l.trim_start().starts_with(ch))
+            .unwrap();
         num(l.split("max ").nth(1).unwrap().split(' ').next().unwrap())
     };
     assert!(max_of("flank.y") > max_of("top.x") + 10.0, "{side}");
     // only the unreachable channel: no optimum is claimed
-    let flat = w.ok(&["tune", "side.toml", "--band", "48:51.25", "--channel", "flank.y", "-o", "c.csv"]);
+    let flat = w.ok(&[
+        "tune",
+        "side.toml",
+        "--band",
+        "48:51.25",
+        "--channel",
+        "flank.y",
+        "-o",
+        "c.csv",
+    ]);
     assert!(flat.contains("no optimum: "), "{flat}");
     assert!(!flat.lines().any(|l| l.starts_with("optimum: ")), "{flat}");
 }
@@ -177,7 +258,10 @@ fn tune_mistune_is_no_worse_than_the_nominal_optimum() {
         "t.csv",
     ]);
     // the SPEC §6 optimum line, then the robust one in the same form
-    assert!(out.contains("optimum: 50.3452 Hz, max level 37.81 dB over 48:51.25"), "{out}");
+    assert!(
+        out.contains("optimum: 50.3452 Hz, max level 37.81 dB over 48:51.25"),
+        "{out}"
+    );
     let line = out
         .lines()
         .find(|l| l.contains("worst case over ±2 % common detuning"))
@@ -197,20 +281,68 @@ fn tune_mistune_is_no_worse_than_the_nominal_optimum() {
 #[test]
 fn tune_quantity_and_channel_inputs() {
     let w = Work::new();
-    let out = w.ok(&["tune", "cases/paper_machine.toml", "--band", "48:51.25", "--quantity", "velocity", "-o", "v.csv"]);
-    assert!(out.contains("levels: dB re 1e-9 m/s, peak velocity"), "{out}");
-    assert!(out.contains("channels: paw1.x, paw3.x"), "the vertical axis by default\n{out}");
-    let err = w.fails(&["tune", "cases/paper_machine.toml", "--band", "48:51.25", "--channel", "paw9.x"], 2);
+    let out = w.ok(&[
+        "tune",
+        "cases/paper_machine.toml",
+        "--band",
+        "48:51.25",
+        "--quantity",
+        "velocity",
+        "-o",
+        "v.csv",
+    ]);
+    assert!(
+        out.contains("levels: dB re 1e-9 m/s, peak velocity"),
+        "{out}"
+    );
+    assert!(
+        out.contains("channels: paw1.x, paw3.x"),
+        "the vertical axis by default\n{out}"
+    );
+    let err = w.fails(
+        &[
+            "tune",
+            "cases/paper_machine.toml",
+            "--band",
+            "48:51.25",
+            "--channel",
+            "paw9.x",
+        ],
+        2,
+    );
     assert!(err.contains("no observed point \"paw9\""), "{err}");
-    let err = w.fails(&["tune", "cases/paper_machine.toml", "--band", "48:51.25", "--quantity", "jerk"], 2);
-    assert!(err.contains("displacement, velocity or acceleration"), "{err}");
+    let err = w.fails(
+        &[
+            "tune",
+            "cases/paper_machine.toml",
+            "--band",
+            "48:51.25",
+            "--quantity",
+            "jerk",
+        ],
+        2,
+    );
+    assert!(
+        err.contains("displacement, velocity or acceleration"),
+        "{err}"
+    );
 }
 
 #[test]
 fn response_says_zero_for_channels_zero_by_symmetry() {
     let w = Work::new();
-    let out = w.ok(&["response", "cases/paper_machine.toml", "--points", "201", "-o", "r.csv"]);
-    assert!(out.contains("  paw1.y: zero (not excited / not a degree of freedom)"), "{out}");
+    let out = w.ok(&[
+        "response",
+        "cases/paper_machine.toml",
+        "--points",
+        "201",
+        "-o",
+        "r.csv",
+    ]);
+    assert!(
+        out.contains("  paw1.y: zero (not excited / not a degree of freedom)"),
+        "{out}"
+    );
     assert!(!out.contains("-221"), "{out}");
     assert!(out.contains("  paw1.x: max 82."), "{out}");
 }

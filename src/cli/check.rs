@@ -195,7 +195,10 @@ pub fn run(path: &Path) -> Result<i32, Failure> {
     for (i, f) in inst.iter().enumerate() {
         let col = nalgebra::DVector::from_iterator(
             model.dim(),
-            shapes.column(i).iter().map(|x| num_complex::Complex64::new(*x, 0.0)),
+            shapes
+                .column(i)
+                .iter()
+                .map(|x| num_complex::Complex64::new(*x, 0.0)),
         );
         println!(
             "  {:>4} {:>12.4} {:>12.4}  {}",
@@ -281,7 +284,7 @@ fn spanning_frequencies(case: &Case) -> Vec<f64> {
             hi = hi.max(b * f64::from(k));
         }
     }
-    if !(hi > 0.0) {
+    if hi <= 0.0 {
         (lo, hi) = (case.response.from_hz, case.response.to_hz);
     }
     // a start from rest: the speeds that matter begin where the loads do

@@ -68,7 +68,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         .into_inner()
         .map_err(|e| Failure::run(format!("{}: {e}", out.display())))?;
     let shapes_out = shapes_path(&out);
-    let shapes = shapes_csv(&model, &modes).map_err(|e| Failure::run(format!("{}: {e}", shapes_out.display())))?;
+    let shapes = shapes_csv(&model, &modes)
+        .map_err(|e| Failure::run(format!("{}: {e}", shapes_out.display())))?;
     output::write_atomic(&out, &text).map_err(|e| Failure::run(e.to_string()))?;
     output::write_atomic(&shapes_out, &shapes).map_err(|e| Failure::run(e.to_string()))?;
     println!("-> {}", out.display());

@@ -6,8 +6,8 @@ use super::export::{check_extension, write_table};
 use super::{default_output, load, Failure, EXIT_OK};
 use rheodyn::frequency::negligible::structurally_zero;
 use rheodyn::frequency::{solve_response, ResponseTable};
-use rheodyn::output::number::sig;
 use rheodyn::model::{Case, Model};
+use rheodyn::output::number::sig;
 use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
 
 #[derive(clap::Args, Debug)]
@@ -118,13 +118,22 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             loudest = loudest.max(level_max(&format!("{}.{ax}.level_db", o.name)));
         }
     }
-    let amplitude = |db: f64| if db.is_finite() { 10f64.powf(db / 20.0) } else { 0.0 };
+    let amplitude = |db: f64| {
+        if db.is_finite() {
+            10f64.powf(db / 20.0)
+        } else {
+            0.0
+        }
+    };
     for o in &case.observers {
         for ax in ["x", "y", "z"] {
             let name = format!("{}.{ax}.level_db", o.name);
             let col = table.column(&name).unwrap_or(&[]);
             if structurally_zero(amplitude(level_max(&name)), amplitude(loudest)) {
-                println!("  {}.{ax}: zero (not excited / not a degree of freedom)", o.name);
+                println!(
+                    "  {}.{ax}: zero (not excited / not a degree of freedom)",
+                    o.name
+                );
                 continue;
             }
             if let Some((i, l)) = col

@@ -109,7 +109,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
-    let name = |&(p, ax): &(usize, usize)| format!("{}.{}", case.observers[p].name, ["x", "y", "z"][ax]);
+    let name =
+        |&(p, ax): &(usize, usize)| format!("{}.{}", case.observers[p].name, ["x", "y", "z"][ax]);
     let mut settings = TuneSettings {
         objective: Objective {
             channels: Some(channels.clone()),
@@ -119,8 +120,19 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     };
     // channels the tuning cannot move are left out (they would make the optimum arbitrary)
     let k = f64::from(a.order);
-    let unreachable = unreachable_channels(&case, (band.0 * k, band.1 * k), search, a.order, &settings, 9);
-    let reachable: Vec<(usize, usize)> = channels.iter().copied().filter(|c| !unreachable.contains(c)).collect();
+    let unreachable = unreachable_channels(
+        &case,
+        (band.0 * k, band.1 * k),
+        search,
+        a.order,
+        &settings,
+        9,
+    );
+    let reachable: Vec<(usize, usize)> = channels
+        .iter()
+        .copied()
+        .filter(|c| !unreachable.contains(c))
+        .collect();
     println!("levels: {}", quantity.describe(&case.levels));
     println!(
         "channels: {}",
@@ -148,7 +160,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             "max_level_db",
             "max_level_db",
             "dB",
-            &format!("largest level over the band, {}", quantity.describe(&case.levels)),
+            &format!(
+                "largest level over the band, {}",
+                quantity.describe(&case.levels)
+            ),
         ),
     ];
     let cols = vec![
@@ -248,9 +263,11 @@ fn parse_channels(
         };
         let axis = match axis {
             None => vertical,
-            Some(a) => rheodyn::model::Axis::from_name(a).map(|a| a.index()).ok_or_else(|| {
-                Failure::bad_input(format!("--channel {item}: unknown axis \"{a}\": x, y or z"))
-            })?,
+            Some(a) => rheodyn::model::Axis::from_name(a)
+                .map(|a| a.index())
+                .ok_or_else(|| {
+                    Failure::bad_input(format!("--channel {item}: unknown axis \"{a}\": x, y or z"))
+                })?,
         };
         let points: Vec<usize> = if point == "*" {
             (0..names.len()).collect()

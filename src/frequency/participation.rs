@@ -23,7 +23,9 @@ pub const NAMED_SHARE: f64 = 0.05;
 /// Kinetic-energy fraction of every coordinate of a shape.
 pub fn energy_fractions(model: &Model, shape: &DVector<Complex64>) -> Vec<f64> {
     let mv = model.mass.map(|x| Complex64::new(x, 0.0)) * shape;
-    let parts: Vec<f64> = (0..model.dim()).map(|i| (shape[i].conj() * mv[i]).re).collect();
+    let parts: Vec<f64> = (0..model.dim())
+        .map(|i| (shape[i].conj() * mv[i]).re)
+        .collect();
     let total: f64 = parts.iter().sum();
     if total > 0.0 {
         parts.iter().map(|p| p / total).collect()

@@ -127,7 +127,10 @@ pub fn unreachable_channels(
         .into_iter()
         .enumerate()
         .filter(|&(c, _)| {
-            let v: Vec<f64> = per_tuning.iter().filter_map(|m| m.get(c).copied()).collect();
+            let v: Vec<f64> = per_tuning
+                .iter()
+                .filter_map(|m| m.get(c).copied())
+                .collect();
             let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
             hi - lo < FLAT_DB

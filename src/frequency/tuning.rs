@@ -9,7 +9,6 @@
 //! neighbours. The outer minimisation samples the search range (the reported curve) and refines
 //! the best sample by golden-section search on its bracket.
 
-
 use super::modes::{complex_modes, ModeSettings};
 pub use super::objective::{Objective, Quantity};
 use super::response::FrequencyWorkspace;
@@ -65,7 +64,12 @@ pub fn max_level_at(
 }
 
 /// Golden-section search for the maximum of `g` on `[a, b]`.
-pub(crate) fn golden_max(mut a: f64, mut b: f64, rel_tol: f64, mut g: impl FnMut(f64) -> f64) -> (f64, f64) {
+pub(crate) fn golden_max(
+    mut a: f64,
+    mut b: f64,
+    rel_tol: f64,
+    mut g: impl FnMut(f64) -> f64,
+) -> (f64, f64) {
     let r = (5f64.sqrt() - 1.0) / 2.0;
     let mut x1 = b - r * (b - a);
     let mut x2 = a + r * (b - a);

@@ -225,7 +225,14 @@ pub fn fit_datasheet(sheet: &Datasheet) -> Result<Fit, FitError> {
                     w_mid + lb,
                     (int / (1.0 - int)).ln(),
                 ];
-                if let Some(r) = minimise(Problem { data: &data, minimax: false }, start, 0.5) {
+                if let Some(r) = minimise(
+                    Problem {
+                        data: &data,
+                        minimax: false,
+                    },
+                    start,
+                    0.5,
+                ) {
                     if best.as_ref().is_none_or(|b| r.1 < b.1) {
                         best = Some(r);
                     }
@@ -285,7 +292,7 @@ pub fn fit_datasheet(sheet: &Datasheet) -> Result<Fit, FitError> {
         .copied()
         .max_by(|a, b| a.misfit().total_cmp(&b.misfit()));
     let worst_misfit = worst.map_or(0.0, |w| w.misfit());
-    if !(worst_misfit <= MAX_MISFIT) {
+    if worst_misfit.is_nan() || worst_misfit > MAX_MISFIT {
         let w = worst.expect("a datasheet has data");
         let RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } = kernel else {
             unreachable!("the fit builds a Rzhanitsyn–Koltunov kernel")

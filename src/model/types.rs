@@ -5,9 +5,9 @@ use std::path::PathBuf;
 
 use nalgebra::{Matrix3, Vector3};
 
+pub use super::stiffness::StiffnessForm;
 use crate::kernel::fit::Fit;
 use crate::kernel::RelaxationKernel;
-pub use super::stiffness::StiffnessForm;
 pub use crate::settings::{HistoryMethod, TimeSettings};
 
 /// The six body coordinates, in the order of `q`.

@@ -21,9 +21,9 @@
 //! layout), [`svg`] (line plots with stacked panels).
 
 pub mod csv;
-pub mod number;
 #[cfg(feature = "hdf5")]
 pub mod hdf5;
+pub mod number;
 pub mod svg;
 
 use std::path::{Path, PathBuf};

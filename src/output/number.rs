@@ -30,7 +30,10 @@ pub fn sig(x: f64, digits: usize) -> String {
         let decimals = (digits as i32 - 1 - e).max(0) as usize;
         trim(&format!("{x:.decimals$}")).to_string()
     };
-    if s.trim_start_matches('-').chars().all(|c| c == '0' || c == '.') {
+    if s.trim_start_matches('-')
+        .chars()
+        .all(|c| c == '0' || c == '.')
+    {
         "0".into()
     } else {
         s

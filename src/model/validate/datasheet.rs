@@ -96,7 +96,9 @@ impl Validator<'_> {
                 return self.err(
                     Some(r.hz.span()),
                     &format!("{key}.dynamic_stiffness.hz"),
-                    format!("the frequency of a dynamic stiffness must be finite and > 0 Hz, got {hz}"),
+                    format!(
+                        "the frequency of a dynamic stiffness must be finite and > 0 Hz, got {hz}"
+                    ),
                 );
             }
             forms.push((d.span(), &r.value, StiffnessForm::Dynamic { hz }));
