@@ -11,6 +11,13 @@ use cli_common::*;
 const PAPER: &str = include_str!("../cases/paper_machine.toml");
 const UNREACHABLE: &str = include_str!("cases/unreachable_side_load.toml");
 
+/// `rheodyn tune CASE --band 48:51.25 EXTRA…`, which must succeed; its stdout.
+fn tune(w: &Work, case: &str, extra: &[&str]) -> String {
+    let mut args = vec!["tune", case, "--band", "48:51.25"];
+    args.extend_from_slice(extra);
+    w.ok(&args)
+}
+
 /// The paper machine without its absorbers.
 fn bare_paper() -> String {
     let i = PAPER.find("[[absorber]]").unwrap();
@@ -177,30 +184,16 @@ fn modes_names_absorber_modes_apart() {
 fn tune_leaves_out_a_channel_the_absorbers_cannot_reach() {
     let w = Work::new();
     w.write("side.toml", UNREACHABLE);
-    let both = w.ok(&[
-        "tune",
+    let both = tune(
+        &w,
         "side.toml",
-        "--band",
-        "48:51.25",
-        "--channel",
-        "top.x,flank.y",
-        "-o",
-        "a.csv",
-    ]);
+        &["--channel", "top.x,flank.y", "-o", "a.csv"],
+    );
     assert!(
         both.contains("left out, the tuning cannot reach them (band maximum varies by < 0.1 dB over the search): flank.y"),
         "{both}"
     );
-    let alone = w.ok(&[
-        "tune",
-        "side.toml",
-        "--band",
-        "48:51.25",
-        "--channel",
-        "top.x",
-        "-o",
-        "b.csv",
-    ]);
+    let alone = tune(&w, "side.toml", &["--channel", "top.x", "-o", "b.csv"]);
     let optimum = |s: &str| {
         s.lines()
             .find(|l| l.starts_with("optimum: "))
@@ -230,16 +223,7 @@ fn tune_leaves_out_a_channel_the_absorbers_cannot_reach() {
     };
     assert!(max_of("flank.y") > max_of("top.x") + 10.0, "{side}");
     // only the unreachable channel: no optimum is claimed
-    let flat = w.ok(&[
-        "tune",
-        "side.toml",
-        "--band",
-        "48:51.25",
-        "--channel",
-        "flank.y",
-        "-o",
-        "c.csv",
-    ]);
+    let flat = tune(&w, "side.toml", &["--channel", "flank.y", "-o", "c.csv"]);
     assert!(flat.contains("no optimum: "), "{flat}");
     assert!(!flat.lines().any(|l| l.starts_with("optimum: ")), "{flat}");
 }
@@ -247,16 +231,11 @@ fn tune_leaves_out_a_channel_the_absorbers_cannot_reach() {
 #[test]
 fn tune_mistune_is_no_worse_than_the_nominal_optimum() {
     let w = Work::new();
-    let out = w.ok(&[
-        "tune",
+    let out = tune(
+        &w,
         "cases/paper_machine.toml",
-        "--band",
-        "48:51.25",
-        "--mistune",
-        "0.02",
-        "-o",
-        "t.csv",
-    ]);
+        &["--mistune", "0.02", "-o", "t.csv"],
+    );
     // the SPEC §6 optimum line, then the robust one in the same form
     assert!(
         out.contains("optimum: 50.3452 Hz, max level 37.81 dB over 48:51.25"),
@@ -281,16 +260,11 @@ fn tune_mistune_is_no_worse_than_the_nominal_optimum() {
 #[test]
 fn tune_quantity_and_channel_inputs() {
     let w = Work::new();
-    let out = w.ok(&[
-        "tune",
+    let out = tune(
+        &w,
         "cases/paper_machine.toml",
-        "--band",
-        "48:51.25",
-        "--quantity",
-        "velocity",
-        "-o",
-        "v.csv",
-    ]);
+        &["--quantity", "velocity", "-o", "v.csv"],
+    );
     assert!(
         out.contains("levels: dB re 1e-9 m/s, peak velocity"),
         "{out}"

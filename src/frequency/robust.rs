@@ -17,7 +17,7 @@ use rayon::prelude::*;
 
 use super::objective::Objective;
 use super::response::FrequencyWorkspace;
-use super::tuning::TuneSettings;
+use super::tuning::{linspace, TuneSettings};
 use crate::model::{Case, Model};
 
 /// A band maximum that varies less than this over the search is flat (dB).
@@ -29,10 +29,9 @@ pub const SCREEN_POINTS: usize = 9;
 
 /// The worst band maximum of tuning `t` over common detuning `|δ| ≤ mistune`.
 pub fn worst_case(eval: &(dyn Fn(f64) -> f64 + Sync), t: f64, mistune: f64, points: usize) -> f64 {
-    let n = points.max(2);
-    (0..n)
+    linspace(-mistune, mistune, points)
         .into_par_iter()
-        .map(|i| eval(t * (1.0 + mistune * (2.0 * i as f64 / (n - 1) as f64 - 1.0))))
+        .map(|d| eval(t * (1.0 + d)))
         .reduce(|| f64::NEG_INFINITY, f64::max)
 }
 
@@ -97,15 +96,14 @@ pub fn unreachable_channels(
 ) -> Vec<(usize, usize)> {
     let n = samples.max(2);
     let nb = settings.band_points.max(3);
-    let per_tuning: Vec<Vec<f64>> = (0..n)
+    let band_grid = linspace(band.0, band.1, nb);
+    let per_tuning: Vec<Vec<f64>> = linspace(search.0, search.1, n)
         .into_par_iter()
-        .map(|i| {
-            let t = search.0 + (search.1 - search.0) * i as f64 / (n - 1) as f64;
+        .map(|t| {
             let model = Model::assemble(&case.retuned(t));
             let mut ws = FrequencyWorkspace::new(&model);
             let mut maxima: Vec<f64> = Vec::new();
-            for j in 0..nb {
-                let f = band.0 + (band.1 - band.0) * j as f64 / (nb - 1) as f64;
+            for &f in &band_grid {
                 let levels = settings
                     .objective
                     .levels_at(&model, &mut ws, f, order)
@@ -174,9 +172,6 @@ pub fn robust_tune(
         let m = Model::assemble(&case.retuned(t));
         super::tuning::band_maximum(&m, band.0, band.1, order, settings).level_db
     };
-    let n = settings.curve_points.max(3);
-    let candidates: Vec<f64> = (0..n)
-        .map(|i| search.0 + (search.1 - search.0) * i as f64 / (n - 1) as f64)
-        .collect();
+    let candidates = linspace(search.0, search.1, settings.curve_points.max(3));
     Ok(robust_tuning(&eval, &candidates, nominal_hz, mistune))
 }

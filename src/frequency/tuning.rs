@@ -63,6 +63,14 @@ pub fn max_level_at(
     Objective::default().max_level_at(model, ws, f_hz, order)
 }
 
+/// `n ≥ 2` evenly spaced values from `lo` to `hi` inclusive.
+pub(crate) fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let n = n.max(2);
+    (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
 /// Golden-section search for the maximum of `g` on `[a, b]`.
 pub(crate) fn golden_max(
     mut a: f64,
@@ -106,9 +114,7 @@ pub fn band_maximum(
 ) -> BandMaximum {
     let mut ws = FrequencyWorkspace::new(model);
     let n = settings.band_points.max(3);
-    let mut grid: Vec<f64> = (0..n)
-        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
-        .collect();
+    let mut grid = linspace(lo, hi, n);
     if let Ok(modes) = complex_modes(model, &ModeSettings::default()) {
         for m in modes {
             // resonance peaks lie near the real parts of the roots (excitation frequency axis)
@@ -207,9 +213,7 @@ pub fn tune(
         band_maximum(&m, band.0, band.1, order, settings)
     };
     let n = settings.curve_points.max(3);
-    let ts: Vec<f64> = (0..n)
-        .map(|i| search.0 + (search.1 - search.0) * i as f64 / (n - 1) as f64)
-        .collect();
+    let ts = linspace(search.0, search.1, n);
     let levels: Vec<f64> = ts.par_iter().map(|&t| eval(t).level_db).collect();
     let ib = (0..n)
         .min_by(|&a, &b| levels[a].total_cmp(&levels[b]))
