@@ -38,8 +38,10 @@ pub fn energy_fractions(model: &Model, shape: &DVector<Complex64>) -> Vec<f64> {
 /// largest, then those ≥ [`NAMED_SHARE`], four at most.
 pub fn largest_shares(model: &Model, shape: &DVector<Complex64>) -> Vec<(usize, f64)> {
     let p = energy_fractions(model, shape);
+    // largest first; shares equal to 1e−9 (identical absorbers) in coordinate order, so that
+    // the name of a mode does not depend on round-off
     let mut order: Vec<usize> = (0..p.len()).collect();
-    order.sort_by(|&a, &b| p[b].total_cmp(&p[a]));
+    order.sort_by_key(|&i| (-(p[i] * 1e9).round() as i64, i));
     order
         .into_iter()
         .enumerate()
