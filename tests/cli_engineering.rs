@@ -320,3 +320,45 @@ fn response_says_zero_for_channels_zero_by_symmetry() {
     assert!(!out.contains("-221"), "{out}");
     assert!(out.contains("  paw1.x: max 82."), "{out}");
 }
+
+#[test]
+fn tune_vary_damping_is_no_worse_than_tuning_alone() {
+    let w = Work::new();
+    let out = tune(
+        &w,
+        "cases/paper_machine.toml",
+        &["--vary", "damping", "-o", "d.csv"],
+    );
+    let nominal = out.lines().find(|l| l.starts_with("optimum: ")).unwrap();
+    let nominal = num(nominal
+        .split("max level ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap());
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("optimum with damping: "))
+        .unwrap_or_else(|| panic!("{out}"));
+    if let Some(level) = line.split("max level ").nth(1) {
+        assert!(num(level.split(' ').next().unwrap()) <= nominal, "{out}");
+    } else {
+        assert!(
+            line.contains("none better than the case's own damping"),
+            "{line}"
+        );
+    }
+    let err = w.fails(
+        &[
+            "tune",
+            "cases/paper_machine.toml",
+            "--band",
+            "48:51.25",
+            "--vary",
+            "mass",
+        ],
+        2,
+    );
+    assert!(err.contains("damping"), "{err}");
+}

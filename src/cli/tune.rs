@@ -6,6 +6,7 @@ use super::export::{check_extension, write_table};
 use super::{default_output, load, Failure, EXIT_OK};
 use rheodyn::frequency::robust::{robust_tune, unreachable_channels, without, FLAT_DB};
 use rheodyn::frequency::tuning::{tune, Objective, Quantity, TuneSettings};
+use rheodyn::frequency::vary::{tune_with_damping, ZETA_MAX, ZETA_MIN};
 use rheodyn::output::number::sig;
 use rheodyn::output::{self, AttrValue, Channel, Panel, Plot, Series};
 
@@ -38,6 +39,10 @@ pub struct Args {
     /// detuning of all absorbers (e.g. 0.02 for ±2 %).
     #[arg(long)]
     pub mistune: Option<f64>,
+    /// Also optimise a second variable with the tuning: `damping` (a common damping ratio of
+    /// every absorber stage, 1e-4 to 0.3).
+    #[arg(long, value_parser = ["damping"])]
+    pub vary: Option<String>,
     #[arg(long)]
     pub plot: Option<PathBuf>,
 }
@@ -221,6 +226,29 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             r.optimum.level_db,
             rb.nominal_worst_db
         );
+    }
+    if a.vary.is_some() {
+        let d = tune_with_damping(
+            &case,
+            band,
+            search,
+            a.order,
+            &settings,
+            (r.optimum_hz, r.optimum.level_db),
+        )?;
+        match d.damping_ratio {
+            Some(z) => println!(
+                "optimum with damping: {:.4} Hz, damping ratio {} (every absorber stage), max level {:.2} dB over {band_text}",
+                d.tuned_hz,
+                sig(z, 3),
+                d.level_db
+            ),
+            None => println!(
+                "optimum with damping: none better than the case's own damping (ratios {}–{} searched)",
+                sig(ZETA_MIN, 2),
+                sig(ZETA_MAX, 2)
+            ),
+        }
     }
     if let Some(p) = &a.plot {
         let plot = Plot {

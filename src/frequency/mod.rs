@@ -14,6 +14,7 @@ pub mod participation;
 pub mod response;
 pub mod robust;
 pub mod tuning;
+pub mod vary;
 
 pub use dynamic::{dynamic_stiffness, dynamic_stiffness_derivative};
 pub use modes::{complex_modes, ComplexMode, ModeSettings, ModesError};
