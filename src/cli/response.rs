@@ -4,8 +4,10 @@ use std::path::PathBuf;
 
 use super::export::{check_extension, write_table};
 use super::{default_output, load, Failure, EXIT_OK};
+use rheodyn::frequency::negligible::structurally_zero;
 use rheodyn::frequency::{solve_response, ResponseTable};
 use rheodyn::model::{Case, Model};
+use rheodyn::output::number::sig;
 use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
 use rheodyn::study::headline::level_maxima;
 
@@ -111,14 +113,33 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     outln!(
         "response: {} frequencies {}..{} Hz, order {} -> {}",
         freqs.len(),
-        freqs[0],
-        freqs[freqs.len() - 1],
+        sig(freqs[0], 8),
+        sig(freqs[freqs.len() - 1], 8),
         a.order,
         out.display()
     );
     outln!("levels: {}", case.levels.describe());
-    for m in level_maxima(&model, &table) {
-        if m.level_db.is_finite() {
+    // levels are 20 log10 of amplitudes: compare amplitudes through the levels
+    let maxima = level_maxima(&model, &table);
+    let loudest = maxima
+        .iter()
+        .map(|m| m.level_db)
+        .filter(|l| l.is_finite())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let amplitude = |db: f64| {
+        if db.is_finite() {
+            10f64.powf(db / 20.0)
+        } else {
+            0.0
+        }
+    };
+    for m in &maxima {
+        if structurally_zero(amplitude(m.level_db), amplitude(loudest)) {
+            outln!(
+                "  {}: zero (not excited / not a degree of freedom)",
+                m.channel
+            );
+        } else if m.level_db.is_finite() {
             outln!(
                 "  {}: max {:.2} dB at {:.4} Hz",
                 m.channel,
@@ -138,14 +159,6 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             })
             .transpose()?;
         let bare_columns = bare.as_ref().map(ResponseTable::columns_by_name);
-        let loudest = table
-            .columns
-            .iter()
-            .filter(|c| c.name().ends_with(".level_db"))
-            .flat_map(|c| c.values.iter())
-            .copied()
-            .filter(|v| v.is_finite())
-            .fold(f64::NEG_INFINITY, f64::max);
         let columns_of_table = table.columns_by_name();
         let mut panels = Vec::new();
         for ax in ["x", "y", "z"] {
@@ -175,15 +188,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                     });
                 }
             }
-            // skip an axis that never moves: all levels −∞, or only round-off (more than
-            // 200 dB, a factor 1e10 in amplitude, below the loudest level of the table)
+            // skip an axis that never moves: all levels −∞, or only round-off
             let top = series
                 .iter()
                 .flat_map(|s| s.y.iter())
                 .copied()
                 .filter(|v| v.is_finite())
                 .fold(f64::NEG_INFINITY, f64::max);
-            if top.is_finite() && top > loudest - 200.0 {
+            if !structurally_zero(amplitude(top), amplitude(loudest)) {
                 panels.push(Panel {
                     y_label: format!("level along {ax}, dB"),
                     series,

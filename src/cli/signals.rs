@@ -45,6 +45,11 @@ fn on_signal() {
     unsafe { libc::_exit(super::EXIT_INTERRUPTED) }
 }
 
+/// The flag [`stop_requested`] reads, for library loops that poll one (`study::sweep`).
+pub fn flag() -> &'static AtomicBool {
+    &STOP
+}
+
 /// Has SIGINT or SIGTERM arrived?
 pub fn stop_requested() -> bool {
     STOP.load(Ordering::SeqCst)

@@ -8,13 +8,13 @@
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use clap::Parser;
 
 use super::{response, simulate, tune, validate};
 use super::{Cli, Command, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
-use rheodyn::frequency::{complex_modes, tune as tune_band, ModeSettings, TuneSettings};
+use rheodyn::frequency::{complex_modes, ModeSettings};
 use rheodyn::model::{Case, Model};
 use rheodyn::study::headline::{level_maxima, validate_speeds, PeakLevels, AXES};
 use rheodyn::study::run::check_output;
@@ -45,8 +45,6 @@ pub struct Args {
     pub quiet: bool,
 }
 
-static STOP: AtomicBool = AtomicBool::new(false);
-
 /// A stop request reaches a running `simulate` point too.
 struct PeakObserver(PeakLevels);
 
@@ -56,7 +54,7 @@ impl StepObserver for PeakObserver {
         Ok(())
     }
     fn progress(&mut self, _p: &StepProgress) -> Option<StopReason> {
-        STOP.load(Ordering::SeqCst)
+        super::signals::stop_requested()
             .then(|| StopReason::Interrupted("signal (Ctrl-C or SIGTERM)".into()))
     }
 }
@@ -118,10 +116,15 @@ impl Headline for CommandHeadline {
                 Ok(f)
             }
             Command::Tune(a) => {
-                let (band, search) = tune::plan(case, a).map_err(msg)?;
-                let r = tune_band(case, band, search, a.order, &TuneSettings::default())
-                    .map_err(|e| e.to_string())?;
-                Ok(vec![r.optimum_hz, r.optimum.level_db])
+                // what `tune` prints: the optimum of the reachable chosen channels, or none
+                // (NaN) when the objective is insensitive to the tuning
+                let p = tune::plan(case, a).map_err(msg)?;
+                let (_, r, has_optimum) = tune::solve(case, model, &p, a.order).map_err(msg)?;
+                Ok(if has_optimum {
+                    vec![r.optimum_hz, r.optimum.level_db]
+                } else {
+                    vec![f64::NAN, f64::NAN]
+                })
             }
             Command::Validate(a) => {
                 let (speeds, settings) = validate::plan(case, a).map_err(msg)?;
@@ -279,7 +282,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         })?;
     }
     let headline = CommandHeadline { command, base };
-    let _ = ctrlc::set_handler(|| STOP.store(true, Ordering::SeqCst));
+    // a first signal only asks the sweep to stop (finished rows are kept, exit 130); a
+    // second ends the process at once ([`super::signals`])
+    let _cooperation = super::signals::cooperate();
     let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(0);
         b.set_style(
@@ -301,7 +306,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         jobs,
         resume: a.resume,
     };
-    let outcome = sweep(&study, &plan, &headline, &opts, &progress, &STOP).map_err(|e| match e {
+    let outcome = sweep(
+        &study,
+        &plan,
+        &headline,
+        &opts,
+        &progress,
+        super::signals::flag(),
+    )
+    .map_err(|e| match e {
         SweepError::BadInput(m) => Failure::bad_input(m),
         SweepError::Write(m) => Failure::run(m),
     });

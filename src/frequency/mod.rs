@@ -6,9 +6,15 @@
 //! `cos(Φ+ν) → e^{−iν}`; `q(t) = Re(Q e^{−iωt})`.
 
 pub mod dynamic;
+pub mod interference;
 pub mod modes;
+pub mod negligible;
+pub mod objective;
+pub mod participation;
 pub mod response;
+pub mod robust;
 pub mod tuning;
+pub mod vary;
 
 pub use dynamic::{dynamic_stiffness, dynamic_stiffness_derivative};
 pub use modes::{complex_modes, ComplexMode, ModeSettings, ModesError};

@@ -27,6 +27,7 @@ pub mod csv;
 #[cfg(feature = "hdf5")]
 pub mod hdf5;
 pub mod lock;
+pub mod number;
 #[cfg(feature = "hdf5")]
 pub mod reserve;
 pub mod svg;
