@@ -549,8 +549,23 @@ fn simulate_and_validate_rows_equal_hand_runs() {
                 let l: f64 = r[col(&h, &format!("{p}.{ax}.peak_level_db"))]
                     .parse()
                     .unwrap();
+                let out = stdout(&hand);
+                if out.contains(&format!("  {p}.{ax}: zero (not excited")) {
+                    // the hand run calls a channel of round-off zero (≤ 1e−10 of the loudest,
+                    // i.e. 200 dB below it); the row keeps the number, which must say so too
+                    let loudest = ["paw1", "paw3"]
+                        .iter()
+                        .flat_map(|q| ["x", "y", "z"].map(|a| format!("{q}.{a}.peak_level_db")))
+                        .map(|c| r[col(&h, &c)].parse::<f64>().unwrap())
+                        .fold(f64::NEG_INFINITY, f64::max);
+                    assert!(
+                        l <= loudest - 200.0,
+                        "{p}.{ax}: {l} dB against {loudest} dB"
+                    );
+                    continue;
+                }
                 let tail = format!(" m/s², {l:.2} dB");
-                let line = stdout(&hand)
+                let line = out
                     .lines()
                     .find(|x| x.starts_with(&format!("  {p}.{ax}: peak ")))
                     .map(str::to_string)

@@ -380,8 +380,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         "peak acceleration levels over the written rows ({}):",
         case.levels.describe()
     );
+    let loudest = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
     for (name, acc, level) in &peaks {
-        outln!("  {name}: peak {acc:.6e} m/s², {level:.2} dB");
+        if rheodyn::frequency::negligible::structurally_zero(*acc, loudest) {
+            // round-off of a channel that symmetry keeps still: no level to report
+            outln!("  {name}: zero (not excited / not a degree of freedom)");
+        } else {
+            outln!("  {name}: peak {acc:.6e} m/s², {level:.2} dB");
+        }
     }
     if let (Some(p), Some(env)) = (&a.plot, envelope) {
         let names: Vec<String> = channels
