@@ -38,6 +38,7 @@
 //! * [`frequency`]: the dynamic stiffness `D(ω)`, response, natural frequencies, tuning;
 //! * [`time`]: the step-by-step integrator with direct and fast histories;
 //! * [`steady`]: steady-state harmonic fit of a time history and cross-validation;
+//! * [`evaluation`]: run-up evaluation: order tracking from every step and the summary (SPEC §7);
 //! * [`study`]: design studies: `--set` overrides, grids and seeded Monte Carlo draws of a
 //!   case, the parallel, resumable, sharded sweep and its result tables (`.h5` tables with
 //!   feature `hdf5`);
@@ -57,6 +58,7 @@
 //! kernels even where AVX2 and FMA are available (read once per process).
 
 pub mod channel;
+pub mod evaluation;
 pub mod frequency;
 pub mod kernel;
 pub mod model;

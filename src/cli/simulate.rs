@@ -10,13 +10,13 @@ use std::time::{Duration, Instant};
 
 use super::export::check_extension;
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
+use rheodyn::evaluation::RunUp;
 use rheodyn::model::Case;
 use rheodyn::model::Rotor;
 use rheodyn::output::{
     self, lock, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series,
 };
 use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
-use rheodyn::study::headline::PeakLevels;
 use rheodyn::time::{Integrator, Progress, StepObserver, StopReason};
 
 #[derive(clap::Args, Debug)]
@@ -96,8 +96,51 @@ impl Envelope {
     }
 }
 
+/// Where the tracking rows go (SPEC §6, §7): a table of the HDF5 trace, or a CSV file beside
+/// a CSV trace (`<stem>.tracking.csv`, written as `<stem>.tracking.incomplete.csv` until
+/// complete, claimed like the trace).
+enum TrackingOut {
+    Table(usize),
+    Csv {
+        sink: CsvSink,
+        /// The columns of the tracking row written to the CSV (time and speed once).
+        columns: Vec<usize>,
+        row: Vec<f64>,
+    },
+}
+
+/// The tracking CSV beside a CSV trace `out`: `<stem>.tracking.csv`.
+pub fn tracking_csv_path(out: &std::path::Path) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map_or_else(|| "simulate".into(), |s| s.to_string_lossy().into_owned());
+    out.with_file_name(format!("{stem}.tracking.csv"))
+}
+
+/// The CSV form of the tracking channels: `time`, `speed_hz` once (the windows of every order
+/// are the same revolutions), then `order<k>.<channel>.amplitude` / `.phase_deg`; and the
+/// columns of the tracking row they come from.
+fn tracking_csv_channels(channels: &[Channel]) -> (Vec<Channel>, Vec<usize>) {
+    let mut out = Vec::new();
+    let mut cols = Vec::new();
+    for (i, c) in channels.iter().enumerate() {
+        let rest = c.path.strip_prefix("tracking/").unwrap_or(&c.path);
+        let (order, what) = rest.split_once('/').unwrap_or(("", rest));
+        let name = match what {
+            "time" | "speed_hz" if !out.is_empty() => continue,
+            "time" | "speed_hz" => what.to_string(),
+            _ => format!("{order}.{}", what.replace('/', ".")),
+        };
+        out.push(Channel::new(&c.path, &name, &c.units, &c.long_name));
+        cols.push(i);
+    }
+    (out, cols)
+}
+
 struct CliObserver<'a> {
     sink: &'a mut dyn ChannelSink,
+    tracking: Option<TrackingOut>,
+    run_up: RunUp,
     rows: u64,
     last_flush: Instant,
     last_line: Instant,
@@ -105,7 +148,6 @@ struct CliObserver<'a> {
     bar: Option<indicatif::ProgressBar>,
     quiet: bool,
     envelope: Option<Envelope>,
-    peaks: PeakLevels,
 }
 
 impl StepObserver for CliObserver<'_> {
@@ -114,9 +156,29 @@ impl StepObserver for CliObserver<'_> {
             e.add(row[0], row);
         }
         self.sink.append(row).map_err(|e| e.to_string())?;
-        self.peaks.add(row);
         self.rows += 1;
         Ok(())
+    }
+
+    fn every_step(&self) -> bool {
+        true
+    }
+
+    fn step(&mut self, row: &[f64]) -> Result<(), String> {
+        let Some(tracked) = self.run_up.step(row) else {
+            return Ok(());
+        };
+        match &mut self.tracking {
+            Some(TrackingOut::Table(id)) => self.sink.append_table(*id, tracked),
+            Some(TrackingOut::Csv { sink, columns, row }) => {
+                for (o, &c) in row.iter_mut().zip(columns.iter()) {
+                    *o = tracked[c];
+                }
+                sink.append(row)
+            }
+            None => Ok(()),
+        }
+        .map_err(|e| e.to_string())
     }
 
     fn progress(&mut self, p: &Progress) -> Option<StopReason> {
@@ -125,6 +187,10 @@ impl StepObserver for CliObserver<'_> {
                 .sink
                 .set_attr("steps_written", AttrValue::U64(self.rows))
                 .and_then(|_| self.sink.flush())
+                .and_then(|_| match &mut self.tracking {
+                    Some(TrackingOut::Csv { sink, .. }) => sink.flush(),
+                    _ => Ok(()),
+                })
             {
                 return Some(StopReason::RecordFailed(e.to_string()));
             }
@@ -242,10 +308,22 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let channels: Vec<Channel> = integ.channels();
     let terms = integ.history_terms();
 
+    let run_up = RunUp::new(&model, &case.evaluation, &channels);
+    // a CSV trace gets its tracking table beside it
+    let tracking_csv = (ext == "csv").then(|| tracking_csv_path(&out));
+
     // the output paths are claimed (usable, not written by another run) before any work
-    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
+    let _claims = super::claim::claim_all(
+        std::iter::once(out.as_path())
+            .chain(tracking_csv.as_deref())
+            .chain(a.plot.as_deref()),
+    )?;
     let writing = lock::incomplete_path(&out);
     lock::check_usable(&writing).map_err(|e| Failure::bad_input(format!("{e}.")))?;
+    let tracking_writing = tracking_csv.as_deref().map(lock::incomplete_path);
+    if let Some(w) = &tracking_writing {
+        lock::check_usable(w).map_err(|e| Failure::bad_input(format!("{e}.")))?;
+    }
     // stop cleanly on Ctrl-C / SIGTERM from here on (before the output exists)
     let _cooperation = super::signals::cooperate();
     // the run can start: only now is the output created, as <stem>.incomplete.<ext> until
@@ -291,6 +369,24 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     ));
     sink.start(&channels, &attrs)
         .map_err(|e| Failure::run(e.to_string()))?;
+    let tracking_channels = run_up.tracker().channels();
+    let tracking = if tracking_channels.is_empty() {
+        None
+    } else if let Some(w) = &tracking_writing {
+        let (csv_channels, columns) = tracking_csv_channels(&tracking_channels);
+        let mut t = CsvSink::create_streaming(w).map_err(|e| Failure::run(e.to_string()))?;
+        t.start(&csv_channels, &[])
+            .map_err(|e| Failure::run(e.to_string()))?;
+        Some(TrackingOut::Csv {
+            sink: t,
+            row: vec![0.0; columns.len()],
+            columns,
+        })
+    } else {
+        sink.add_table(&tracking_channels)
+            .map_err(|e| Failure::run(e.to_string()))?
+            .map(TrackingOut::Table)
+    };
 
     let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(settings.steps() as u64);
@@ -313,6 +409,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let started = Instant::now();
     let mut obs = CliObserver {
         sink: sink.as_mut(),
+        tracking,
+        run_up,
         rows: 0,
         last_flush: Instant::now(),
         last_line: Instant::now(),
@@ -320,7 +418,6 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         bar,
         quiet: a.quiet,
         envelope,
-        peaks: PeakLevels::new(&integ.channels()),
     };
     let sol = integ.run(&mut obs);
     if let Some(b) = &obs.bar {
@@ -328,23 +425,39 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let rows = obs.rows;
     let envelope = obs.envelope.take();
-    let peaks = obs.peaks.levels(&case.levels);
+    let summary = obs.run_up.summary();
+    let tracking = obs.tracking.take();
     let status = match &sol.stop {
         StopReason::Completed => RunStatus::complete(rows),
         other => RunStatus::stopped(rows, other.describe()),
     };
-    let mut finish = sink.finish(&status);
+    // the summary of what ran (all of it, or up to the stop) goes to /summary
+    let summary_written = sink.set_group_attrs("summary", &summary.attrs());
+    let mut finish = summary_written.and_then(|()| sink.finish(&status));
     let rows = sink.rows_stored();
     drop(sink);
+    let tracking_finish = match tracking {
+        Some(TrackingOut::Csv { mut sink, .. }) => sink.finish(&status),
+        _ => Ok(()),
+    };
+    if finish.is_ok() {
+        finish = tracking_finish;
+    }
     // only a complete trace takes the output path; anything else stays <stem>.incomplete.<ext>
+    // (and so does its tracking CSV)
     let complete = status.complete && finish.is_ok();
     if complete {
+        if let (Some(w), Some(t)) = (&tracking_writing, &tracking_csv) {
+            finish = output::commit(w, t);
+        }
+    }
+    if complete && finish.is_ok() {
         finish = output::commit(&writing, &out);
     }
-    let out = if complete && finish.is_ok() {
-        out
+    let (out, tracking_file) = if complete && finish.is_ok() {
+        (out, tracking_csv)
     } else {
-        writing
+        (writing, tracking_writing)
     };
     let elapsed = started.elapsed().as_secs_f64();
     outln!(
@@ -372,23 +485,19 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             Err(_) => "failed: the trace could not be completed (complete = false)".into(),
         }
     );
+    if let Some(t) = &tracking_file {
+        outln!("tracking -> {}", t.display());
+    }
     if let Err(e) = finish {
         return Err(Failure::run(e.to_string()));
     }
-    // the headline of a study point (SPEC §7's run-up summary is not built yet)
-    outln!(
-        "peak acceleration levels over the written rows ({}):",
-        case.levels.describe()
-    );
-    let loudest = peaks.iter().map(|p| p.1).fold(0.0, f64::max);
-    for (name, acc, level) in &peaks {
-        if rheodyn::frequency::negligible::structurally_zero(*acc, loudest) {
-            // round-off of a channel that symmetry keeps still: no level to report
-            outln!("  {name}: zero (not excited / not a degree of freedom)");
-        } else {
-            outln!("  {name}: peak {acc:.6e} m/s², {level:.2} dB");
-        }
+    if sol.stop != StopReason::Completed {
+        outln!(
+            "summary of the run up to the stop at t = {:.3} s:",
+            sol.final_state.t
+        );
     }
+    outln!("{}", summary.to_string().trim_end());
     if let (Some(p), Some(env)) = (&a.plot, envelope) {
         let names: Vec<String> = channels
             .iter()

@@ -92,6 +92,43 @@ struct Inner {
     /// Per channel, rows not yet written to the file.
     buffers: Vec<Vec<f64>>,
     rows_written: u64,
+    /// Further tables of their own length ([`ChannelSink::add_table`]).
+    extra: Vec<ExtraTable>,
+}
+
+/// Rows per chunk of the datasets of a further table.
+pub const EXTRA_CHUNK_ROWS: usize = 256;
+
+/// A further table of the file: datasets of one length, extended as its rows arrive.
+#[derive(Debug)]
+struct ExtraTable {
+    datasets: Vec<Dataset>,
+    names: Vec<String>,
+    buffers: Vec<Vec<f64>>,
+    rows_written: u64,
+}
+
+/// Create the chunked, compressed, extendable 1-D dataset of `ch` with its attributes.
+fn create_channel(
+    file: &File,
+    path: &Path,
+    ch: &Channel,
+    chunk: usize,
+) -> Result<(Dataset, String), OutputError> {
+    let name = ch.path.trim_matches('/').to_owned();
+    let ds = file
+        .new_dataset::<f64>()
+        .chunk(chunk)
+        .shuffle()
+        .deflate(DEFLATE_LEVEL)
+        .fill_value(f64::NAN)
+        .shape(SimpleExtents::resizable([0]))
+        .create(name.as_str())
+        .map_err(|e| OutputError::hdf5(path, format!("create dataset /{name}"), e))?;
+    put_scalar_attr(&ds, "units", &ascii(&ch.units))
+        .and_then(|()| put_scalar_attr(&ds, "long_name", &ascii(&ch.long_name)))
+        .map_err(|e| OutputError::hdf5(path, format!("write attributes of /{name}"), e))?;
+    Ok((ds, name))
 }
 
 /// Overwrite-or-create a scalar attribute `name` of `loc` holding `value`.
@@ -170,8 +207,39 @@ impl Inner {
         Ok(())
     }
 
+    /// Write the buffered rows of every further table (dropped once the disk was full).
+    fn write_extra(&mut self, path: &Path) -> Result<(), OutputError> {
+        for t in 0..self.extra.len() {
+            let n = self.extra[t].buffers.first().map_or(0, Vec::len);
+            if self.disk_full.is_some() {
+                self.extra[t].buffers.iter_mut().for_each(Vec::clear);
+                continue;
+            }
+            if n == 0 {
+                continue;
+            }
+            let width = self.extra[t].names.len() as u64;
+            let bytes = (n + EXTRA_CHUNK_ROWS) as u64 * 8 * width;
+            self.reserve_bytes(path, bytes + bytes / 64 + 512 * width)?;
+            let table = &mut self.extra[t];
+            let start = usize::try_from(table.rows_written)
+                .map_err(|_| OutputError::invalid(path, "dataset length overflows usize"))?;
+            let end = start + n;
+            for ((ds, buf), name) in table.datasets.iter().zip(&table.buffers).zip(&table.names) {
+                ds.resize(end)
+                    .map_err(|e| OutputError::hdf5(path, format!("extend dataset /{name}"), e))?;
+                ds.write_slice(buf.as_slice(), start..end)
+                    .map_err(|e| OutputError::hdf5(path, format!("write dataset /{name}"), e))?;
+            }
+            table.buffers.iter_mut().for_each(Vec::clear);
+            table.rows_written = end as u64;
+        }
+        Ok(())
+    }
+
     fn flush(&mut self, path: &Path) -> Result<(), OutputError> {
         self.write_buffers(path)?;
+        self.write_extra(path)?;
         self.reserve_bytes(path, 0)?;
         self.root_attr(path, "steps_written", &AttrValue::U64(self.rows_written))?;
         self.file
@@ -268,6 +336,7 @@ impl Hdf5Sink {
             names: Vec::new(),
             buffers: Vec::new(),
             rows_written: 0,
+            extra: Vec::new(),
         };
         inner.root_attr(path, "complete", &AttrValue::Bool(false))?;
         inner.root_attr(path, "steps_written", &AttrValue::U64(0))?;
@@ -349,20 +418,7 @@ impl ChannelSink for Hdf5Sink {
         inner.chunk = chunk;
         inner.reserve_bytes(&path, 4096 * channels.len() as u64)?;
         for ch in channels {
-            let name = ch.path.trim_matches('/').to_owned();
-            let ds = inner
-                .file
-                .new_dataset::<f64>()
-                .chunk(chunk)
-                .shuffle()
-                .deflate(DEFLATE_LEVEL)
-                .fill_value(f64::NAN)
-                .shape(SimpleExtents::resizable([0]))
-                .create(name.as_str())
-                .map_err(|e| OutputError::hdf5(&path, format!("create dataset /{name}"), e))?;
-            put_scalar_attr(&ds, "units", &ascii(&ch.units))
-                .and_then(|()| put_scalar_attr(&ds, "long_name", &ascii(&ch.long_name)))
-                .map_err(|e| OutputError::hdf5(&path, format!("write attributes of /{name}"), e))?;
+            let (ds, name) = create_channel(&inner.file, &path, ch, chunk)?;
             inner.datasets.push(ds);
             inner.names.push(name);
             inner.buffers.push(Vec::with_capacity(chunk));
@@ -423,9 +479,91 @@ impl ChannelSink for Hdf5Sink {
         self.inner.as_ref().map_or(self.stored, |i| i.rows_written)
     }
 
+    fn add_table(&mut self, channels: &[Channel]) -> Result<Option<usize>, OutputError> {
+        let path = self.path.clone();
+        let inner = self.inner()?;
+        validate_channels(&path, channels)?;
+        let clash = channels.iter().find(|c| {
+            let p = c.path.trim_matches('/');
+            inner.names.iter().any(|n| n == p)
+                || inner.extra.iter().any(|t| t.names.iter().any(|n| n == p))
+        });
+        if let Some(c) = clash {
+            return Err(OutputError::invalid(
+                &path,
+                format!("channel path {:?} is already in the file", c.path),
+            ));
+        }
+        inner.reserve_bytes(&path, 4096 * channels.len() as u64)?;
+        let mut table = ExtraTable {
+            datasets: Vec::new(),
+            names: Vec::new(),
+            buffers: Vec::new(),
+            rows_written: 0,
+        };
+        for ch in channels {
+            let (ds, name) = create_channel(&inner.file, &path, ch, EXTRA_CHUNK_ROWS)?;
+            table.datasets.push(ds);
+            table.names.push(name);
+            table.buffers.push(Vec::with_capacity(EXTRA_CHUNK_ROWS));
+        }
+        inner.extra.push(table);
+        Ok(Some(inner.extra.len() - 1))
+    }
+
+    fn append_table(&mut self, table: usize, rows: &[f64]) -> Result<(), OutputError> {
+        let path = self.path.clone();
+        let inner = self.inner()?;
+        let Some(t) = inner.extra.get_mut(table) else {
+            return Err(OutputError::invalid(&path, format!("no table {table}")));
+        };
+        let n = t.names.len();
+        if !rows.len().is_multiple_of(n) {
+            return Err(OutputError::invalid(
+                &path,
+                format!(
+                    "append of {} values is not a whole number of {n}-channel rows",
+                    rows.len()
+                ),
+            ));
+        }
+        for row in rows.chunks_exact(n) {
+            for (buf, &v) in t.buffers.iter_mut().zip(row) {
+                buf.push(v);
+            }
+        }
+        if t.buffers[0].len() >= EXTRA_CHUNK_ROWS {
+            inner.write_extra(&path)?;
+        }
+        Ok(())
+    }
+
+    fn set_group_attrs(
+        &mut self,
+        group: &str,
+        attrs: &[(String, AttrValue)],
+    ) -> Result<(), OutputError> {
+        let path = self.path.clone();
+        let inner = self.inner()?;
+        let g = group.trim_matches('/');
+        let loc = match inner.file.group(g) {
+            Ok(loc) => loc,
+            Err(_) => inner
+                .file
+                .create_group(g)
+                .map_err(|e| OutputError::hdf5(&path, format!("create group /{g}"), e))?,
+        };
+        for (name, value) in attrs {
+            put_attr(&loc, name, value)
+                .map_err(|e| OutputError::hdf5(&path, format!("write attribute /{g}/{name}"), e))?;
+        }
+        Ok(())
+    }
+
     fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError> {
         let path = self.path.clone();
         self.inner()?.write_buffers(&path)?;
+        self.inner()?.write_extra(&path)?;
         let Some(inner) = self.inner.take() else {
             return Err(OutputError::invalid(&path, "HDF5 output already finished"));
         };
@@ -448,9 +586,11 @@ impl ChannelSink for Hdf5Sink {
             file,
             sync,
             datasets,
+            extra,
             ..
         } = inner;
         drop(datasets);
+        drop(extra);
         file.close()
             .map_err(|e| OutputError::hdf5(&path, "close file", e))?;
         if let Some(f) = sync {

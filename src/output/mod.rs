@@ -132,6 +132,26 @@ pub trait ChannelSink {
     fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError>;
     /// Rows that are in the file (after a failure: the rows kept, not those appended).
     fn rows_stored(&self) -> u64;
+    /// Declare a further table of its own length in the same file (HDF5: datasets at the
+    /// channels' paths, SPEC §6 `/tracking`), after [`ChannelSink::start`]. `None`: the format
+    /// holds one table per file (CSV), so the caller writes the table elsewhere.
+    fn add_table(&mut self, _channels: &[Channel]) -> Result<Option<usize>, OutputError> {
+        Ok(None)
+    }
+    /// Append whole rows to a table from [`ChannelSink::add_table`]; written with the main
+    /// table's [`flush`](ChannelSink::flush) and [`finish`](ChannelSink::finish).
+    fn append_table(&mut self, _table: usize, _rows: &[f64]) -> Result<(), OutputError> {
+        Ok(())
+    }
+    /// Set attributes of a group (created when missing; HDF5 `/summary`). Formats without
+    /// attributes (CSV) keep none.
+    fn set_group_attrs(
+        &mut self,
+        _group: &str,
+        _attrs: &[(String, AttrValue)],
+    ) -> Result<(), OutputError> {
+        Ok(())
+    }
 }
 
 /// Failure of an exporter: the file concerned and what failed.

@@ -75,6 +75,15 @@ fn reduced_coordinates(l: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
 impl DerivedQuantities {
     /// The derived quantities of `model` as stepped by `integ` (its memory factors).
     pub fn new(model: &Model, integ: &Integrator) -> DerivedQuantities {
+        let factors: Vec<&DMatrix<f64>> = (0..model.hereditary.len())
+            .map(|m| integ.memory_factor(m))
+            .collect();
+        Self::from_factors(model, &factors)
+    }
+
+    /// The derived quantities of `model` for memory factors `L_m` (`K_m = L_m L_mᵀ`, the
+    /// order of [`Model::hereditary`]).
+    pub fn from_factors(model: &Model, factors: &[&DMatrix<f64>]) -> DerivedQuantities {
         let mut out = DerivedQuantities {
             force_names: Vec::new(),
             foundation_axes: Vec::new(),
@@ -82,9 +91,7 @@ impl DerivedQuantities {
             forces: Vec::new(),
             foundation: Vec::new(),
             strokes: Vec::new(),
-            memory: (0..model.hereditary.len())
-                .map(|m| vec![0.0; integ.memory_factor(m).ncols()])
-                .collect(),
+            memory: factors.iter().map(|l| vec![0.0; l.ncols()]).collect(),
         };
         let mut by_axis: [Vec<usize>; 3] = Default::default();
         for e in &model.elements {
@@ -98,7 +105,7 @@ impl DerivedQuantities {
                         damping: e.damping,
                         memory: e
                             .hereditary
-                            .map(|m| (m, reduced_coordinates(integ.memory_factor(m), &e.b))),
+                            .map(|m| (m, reduced_coordinates(factors[m], &e.b))),
                     });
                 }
                 ElementKind::AbsorberStage { .. } => {
@@ -138,8 +145,19 @@ impl DerivedQuantities {
     /// After a step of `integ` to state `s`: the support forces, then the foundation forces,
     /// then the strokes into `out` (length [`Self::len`]).
     pub fn evaluate(&mut self, integ: &Integrator, s: &State, out: &mut [f64]) {
+        self.evaluate_from(|m, buf| integ.memory_integral(m, buf), s, out);
+    }
+
+    /// [`Self::evaluate`] with the memory integrals `∫R_m y_m` of the step given by
+    /// `integral(m, out)` (the integrator calls this on itself while stepping).
+    pub fn evaluate_from(
+        &mut self,
+        integral: impl Fn(usize, &mut [f64]),
+        s: &State,
+        out: &mut [f64],
+    ) {
         for (m, buf) in self.memory.iter_mut().enumerate() {
-            integ.memory_integral(m, buf);
+            integral(m, buf);
         }
         let nf = self.forces.len();
         for (o, e) in out.iter_mut().zip(&self.forces) {

@@ -31,6 +31,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::arrow::{sparse, sparse_memory_factor, ArrowUpdate, Sparse};
+use super::derived::DerivedQuantities;
 use super::history::{HistoryError, MaterialHistory};
 use super::rotor;
 use crate::channel::Channel;
@@ -112,6 +113,17 @@ pub struct Progress {
 pub trait StepObserver {
     /// A written row (values in the order of [`Integrator::channels`]).
     fn record(&mut self, row: &[f64]) -> Result<(), String>;
+    /// Whether the observer wants the row of every step ([`StepObserver::step`]), not only
+    /// the written ones (order tracking, SPEC §7). Asked once, at the start of the run.
+    fn every_step(&self) -> bool {
+        false
+    }
+    /// The row of every step, from `t = 0` (called only when [`StepObserver::every_step`];
+    /// on a written step before [`StepObserver::record`] of the same row). An error stops the
+    /// run ([`StopReason::RecordFailed`]).
+    fn step(&mut self, _row: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
     /// Called about every 1000 steps; return `Some(reason)` to stop the run
     /// ([`StopReason::Interrupted`] or [`StopReason::RecordFailed`]).
     fn progress(&mut self, _p: &Progress) -> Option<StopReason> {
@@ -202,6 +214,11 @@ pub struct Integrator<'m> {
     f: DVector<f64>,
     row: Vec<f64>,
     body_index: [Option<usize>; 6],
+    /// Non-zeros of `B(r)` per observed point and axis (coordinates, factor).
+    observed: Vec<[Sparse; 3]>,
+    /// Support forces, foundation forces and strokes (SPEC §1), unless switched off.
+    derived: Option<DerivedQuantities>,
+    derived_buf: Vec<f64>,
 }
 
 /// Error building an integrator.
@@ -231,6 +248,15 @@ pub(crate) fn low_rank_factor(k: &DMatrix<f64>) -> DMatrix<f64> {
     DMatrix::from_fn(n, keep.len(), |r, c| {
         eig.eigenvectors[(r, keep[c])] * eig.eigenvalues[keep[c]].sqrt()
     })
+}
+
+/// `W_0 y_{n+1} + H_{n+1}` of one material, `H` as it stands in the step's input.
+fn memory_integral(mem: &MaterialMemory, input: &[f64], out: &mut [f64]) {
+    let w0 = mem.history.newest_weight();
+    let h = &input[mem.offset..mem.offset + mem.y.len()];
+    for ((o, y), hj) in out.iter_mut().zip(&mem.y).zip(h) {
+        *o = w0 * y + hj;
+    }
 }
 
 impl<'m> Integrator<'m> {
@@ -328,7 +354,14 @@ impl<'m> Integrator<'m> {
         for (d, slot) in body_index.iter_mut().enumerate() {
             *slot = model.body_index(d);
         }
-        let width = Self::channel_list(model).len();
+        let factors: Vec<&DMatrix<f64>> = memories.iter().map(|m| &m.l).collect();
+        let derived = DerivedQuantities::from_factors(model, &factors);
+        let observed = model
+            .observers
+            .iter()
+            .map(|o| std::array::from_fn(|ax| sparse(o.map.row(ax).iter().copied())))
+            .collect();
+        let width = Self::channel_list(model, Some(&derived)).len();
         Ok(Integrator {
             model,
             rotor,
@@ -344,15 +377,26 @@ impl<'m> Integrator<'m> {
             f: DVector::zeros(n),
             row: vec![0.0; width],
             body_index,
+            observed,
+            derived_buf: vec![0.0; derived.len()],
+            derived: Some(derived),
         })
+    }
+
+    /// The trace without the support forces, foundation forces and strokes: the state and the
+    /// observed points only (the plain trace the benchmarks compare against).
+    pub fn without_derived(mut self) -> Self {
+        self.derived = None;
+        self.row = vec![0.0; Self::channel_list(self.model, None).len()];
+        self
     }
 
     /// The channels of a written row, in order (SPEC §6 layout).
     pub fn channels(&self) -> Vec<Channel> {
-        Self::channel_list(self.model)
+        Self::channel_list(self.model, self.derived.as_ref())
     }
 
-    fn channel_list(model: &Model) -> Vec<Channel> {
+    fn channel_list(model: &Model, derived: Option<&DerivedQuantities>) -> Vec<Channel> {
         let ch = |path: String, units: &str, long: String| Channel::nested(path, units, long);
         let mut c = vec![
             ch("time".into(), "s", "time".into()),
@@ -385,7 +429,11 @@ impl<'m> Integrator<'m> {
             }
         }
         for o in &model.observers {
-            for (kind, units) in [("displacement", "m"), ("acceleration", "m s-2")] {
+            for (kind, units) in [
+                ("displacement", "m"),
+                ("velocity", "m s-1"),
+                ("acceleration", "m s-2"),
+            ] {
                 for ax in ["x", "y", "z"] {
                     c.push(ch(
                         format!("observe/{}/{kind}/{ax}", o.name),
@@ -394,6 +442,39 @@ impl<'m> Integrator<'m> {
                     ));
                 }
             }
+        }
+        let Some(d) = derived else {
+            return c;
+        };
+        let split = |name: &str| -> (String, String) {
+            let (a, b) = name
+                .rsplit_once('.')
+                .expect("element names are <support>.<axis> and <absorber>.<k>");
+            (a.to_owned(), b.to_owned())
+        };
+        for name in &d.force_names {
+            let (sup, ax) = split(name);
+            c.push(ch(
+                format!("supports/{sup}/force/{ax}"),
+                "N",
+                format!("force of support {sup} on the foundation along {ax}"),
+            ));
+        }
+        for &a in &d.foundation_axes {
+            let ax = BODY_DOFS[a];
+            c.push(ch(
+                format!("foundation/force/{ax}"),
+                "N",
+                format!("total force on the foundation along {ax}"),
+            ));
+        }
+        for name in &d.stroke_names {
+            let (abs, k) = split(name);
+            c.push(ch(
+                format!("absorbers/{abs}/{k}/stroke"),
+                "m",
+                format!("stroke of absorber {abs} stage {k} (s_k - s_k-1)"),
+            ));
         }
         c
     }
@@ -420,12 +501,7 @@ impl<'m> Integrator<'m> {
     /// The memory integral `∫₀ᵗ R_m(t−τ) y_m(τ) dτ = W_0 y_{n+1} + H_{n+1}` of material `m` in
     /// its reduced coordinates, exactly as the last step used it (zero before the first).
     pub fn memory_integral(&self, m: usize, out: &mut [f64]) {
-        let mem = &self.memories[m];
-        let w0 = mem.history.newest_weight();
-        let h = &self.input[mem.offset..mem.offset + mem.y.len()];
-        for ((o, y), hj) in out.iter_mut().zip(&mem.y).zip(h) {
-            *o = w0 * y + hj;
-        }
+        memory_integral(&self.memories[m], &self.input, out);
     }
 
     /// The state at rest at t = 0 with `a_0 = M⁻¹ f(0)`; pushes `y_0 = 0` to the histories.
@@ -556,16 +632,21 @@ impl<'m> Integrator<'m> {
                 put(s.q[i], row);
             }
         }
-        for o in &model.observers {
-            for vec in [&s.q, &s.a] {
-                for ax in 0..3 {
-                    let mut x = 0.0;
-                    for (c, v) in vec.iter().enumerate() {
-                        x += o.map[(ax, c)] * v;
-                    }
-                    put(x, row);
+        for o in &self.observed {
+            for vec in [&s.q, &s.v, &s.a] {
+                for b in o {
+                    put(b.iter().map(|&(c, x)| x * vec[c]).sum(), row);
                 }
             }
+        }
+        if let Some(d) = &mut self.derived {
+            let (memories, input) = (&self.memories, &self.input);
+            d.evaluate_from(
+                |m, out| memory_integral(&memories[m], input, out),
+                s,
+                &mut self.derived_buf,
+            );
+            row[k..].copy_from_slice(&self.derived_buf);
         }
         &self.row
     }
@@ -574,11 +655,12 @@ impl<'m> Integrator<'m> {
     pub fn run(mut self, observer: &mut dyn StepObserver) -> Solution {
         let steps = self.settings.steps();
         let every = self.settings.every();
+        let each = observer.every_step();
         let mut s = self.initial_state();
         let mut rows = 0;
         let mut stop = StopReason::Completed;
         let row = self.fill_row(&s).to_vec();
-        if let Err(e) = observer.record(&row) {
+        if let Err(e) = observer.step(&row).and_then(|()| observer.record(&row)) {
             stop = StopReason::RecordFailed(e);
         } else {
             rows += 1;
@@ -588,13 +670,22 @@ impl<'m> Integrator<'m> {
                 stop = StopReason::BlowUp { t: s.t };
                 break;
             }
-            if s.step.is_multiple_of(every) || s.step == steps {
+            let written = s.step.is_multiple_of(every) || s.step == steps;
+            if each || written {
                 let row = self.fill_row(&s);
-                if let Err(e) = observer.record(row) {
-                    stop = StopReason::RecordFailed(e);
-                    break;
+                if each {
+                    if let Err(e) = observer.step(row) {
+                        stop = StopReason::RecordFailed(e);
+                        break;
+                    }
                 }
-                rows += 1;
+                if written {
+                    if let Err(e) = observer.record(row) {
+                        stop = StopReason::RecordFailed(e);
+                        break;
+                    }
+                    rows += 1;
+                }
             }
             if s.step.is_multiple_of(1024) {
                 let p = Progress {

@@ -1,0 +1,106 @@
+//! Run-up evaluation (SPEC §7): order tracking of every channel from every step, and the
+//! summary that answers the engineer's question — what level the observed points reach, at
+//! which speed, and whether that is within the case's limit.
+//!
+//! * [`tracking`]: per load order k, least-squares fits
+//!   `y ≈ a cos(kΦ) + b sin(kΦ) + c + d (t − t_c)` over windows of `window_rev` revolutions
+//!   centred on every revolution; amplitude `√(a² + b²)`, phase `−atan2(b, a)` (the frequency
+//!   domain's `e^{−iωt}` convention);
+//! * [`summary`]: the peaks of the tracked levels (`20 log10(a/a0)`, the case's reference),
+//!   velocities (mm/s RMS), strokes and foundation forces, the band maxima, margins and
+//!   velocity zones;
+//! * [`report`]: the verdict, the printed table and the `/summary` attributes.
+//!
+//! [`RunUp`] ties them to a trace: feed it the row of every step.
+//!
+//! ```
+//! use rheodyn::evaluation::RunUp;
+//! use rheodyn::time::{Integrator, StepObserver};
+//! use rheodyn::{Case, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
+//! let case = Case::load(std::path::Path::new("cases/sdof.toml"))?;
+//! let model = Model::build(&case)?;
+//! let settings = TimeSettings::new(TimeStep::new(1e-3)?, 2.0, HistoryMethod::Direct, 10)?;
+//! let integ = Integrator::new(&model, Rotor::Constant { speed_hz: 10.0 }, settings)?;
+//! struct Obs(RunUp);
+//! impl StepObserver for Obs {
+//!     fn record(&mut self, _row: &[f64]) -> Result<(), String> { Ok(()) }
+//!     fn every_step(&self) -> bool { true }
+//!     fn step(&mut self, row: &[f64]) -> Result<(), String> { self.0.step(row); Ok(()) }
+//! }
+//! let mut obs = Obs(RunUp::new(&model, &case.evaluation, &integ.channels()));
+//! integ.run(&mut obs);
+//! let summary = obs.0.summary();
+//! assert_eq!(summary.windows, 20 - 8); // 20 revolutions, 8-revolution windows
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod report;
+pub mod summary;
+pub mod tracking;
+
+pub use summary::{AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary, SummaryBuilder};
+pub use tracking::{OrderTracker, RowLayout};
+
+use crate::channel::Channel;
+use crate::model::{Evaluation, Model};
+
+/// The trace columns order tracking fits (SPEC §7): body and absorber-mass displacements,
+/// observed points' displacement, velocity and acceleration, support and foundation forces,
+/// absorber strokes.
+pub fn tracked_columns(trace: &[Channel]) -> Vec<usize> {
+    trace
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| {
+            let p = c.path.as_str();
+            p.starts_with("body/displacement/")
+                || p.starts_with("absorbers/")
+                || p.starts_with("observe/")
+                || p.starts_with("supports/")
+                || p.starts_with("foundation/")
+        })
+        .map(|(i, _)| i)
+        .collect()
+}
+
+/// Order tracking and the summary of one run, fed with the row of every step.
+#[derive(Debug, Clone)]
+pub struct RunUp {
+    tracker: OrderTracker,
+    summary: SummaryBuilder,
+}
+
+impl RunUp {
+    /// Track every load order of `model` in a trace of `trace` channels (the integrator's
+    /// layout), judged by `evaluation`.
+    pub fn new(model: &Model, evaluation: &Evaluation, trace: &[Channel]) -> RunUp {
+        let tracker = OrderTracker::new(
+            trace,
+            &tracked_columns(trace),
+            &model.orders,
+            evaluation.window_rev,
+            RowLayout::TRACE,
+        );
+        let summary = SummaryBuilder::new(model, evaluation, trace, &tracker);
+        RunUp { tracker, summary }
+    }
+
+    /// The tracker (its channels and the indices of a tracking row).
+    pub fn tracker(&self) -> &OrderTracker {
+        &self.tracker
+    }
+
+    /// The trace row of a step (every step, in order); the tracking row when it completes a
+    /// window.
+    pub fn step(&mut self, row: &[f64]) -> Option<&[f64]> {
+        self.summary.step(row);
+        let out = self.tracker.step(row)?;
+        self.summary.tracked(out);
+        Some(out)
+    }
+
+    /// The summary so far.
+    pub fn summary(&self) -> RunUpSummary {
+        self.summary.summary()
+    }
+}

@@ -1,0 +1,377 @@
+//! The run-up summary (SPEC §7): what the tracked levels, velocities, strokes and foundation
+//! forces reach, where, and how that compares with the case's `[evaluation]` criteria.
+//!
+//! * **Level** of an observed point along an axis: `L = 20 log10(a / a0)` of the tracked
+//!   order-k acceleration amplitude `a`, RMS (`a/√2`) or peak as the case's `[levels]` says
+//!   ([`LevelReference::level_db`]).
+//! * **Velocity**: the tracked order-k velocity amplitude as RMS in mm/s, `1000 · v / √2`.
+//! * **Band maxima**: the largest of each over the windows whose mean rotor speed lies in
+//!   `band_hz` (inclusive).
+//! * **Margin** to `limit_db`: `limit − L_max` over the band (the whole run without a band);
+//!   positive is under the limit.
+//! * **Velocity zone** of the band's (the run's) largest velocity by `zones_mm_s`
+//!   `[z1, z2, z3]`: A for `v ≤ z1`, B for `v ≤ z2`, C for `v ≤ z3`, D above.
+//! * **Stroke** of every absorber stage and **foundation force** per axis: the largest
+//!   `|value|` over every step of the run (what the end stops and the foundation see: every
+//!   order and the transient together), and the largest tracked order-k amplitude.
+//!   Stroke margin: `clearance_m − max |stroke|` (negative: the stops are hit).
+
+use crate::channel::Channel;
+use crate::model::{Evaluation, LevelReference, Model, BODY_DOFS};
+
+use super::tracking::OrderTracker;
+
+/// The largest value of a quantity and where it occurs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peak {
+    /// The value (units of the quantity).
+    pub value: f64,
+    /// Rotor speed there (Hz).
+    pub speed_hz: f64,
+    /// Time there (s).
+    pub t: f64,
+}
+
+/// A running maximum.
+#[derive(Debug, Clone, Copy, Default)]
+struct Running(Option<Peak>);
+
+impl Running {
+    fn offer(&mut self, value: f64, speed_hz: f64, t: f64) {
+        if value.is_finite() && self.0.is_none_or(|p| value > p.value) {
+            self.0 = Some(Peak { value, speed_hz, t });
+        }
+    }
+}
+
+/// One observed point along one axis at one order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisSummary {
+    /// Observed point.
+    pub point: String,
+    /// Axis name (`x`, `y`, `z`).
+    pub axis: String,
+    /// Whether this is the case's vertical axis.
+    pub vertical: bool,
+    /// Largest tracked level over the run (dB, the case's reference).
+    pub level_db: Option<Peak>,
+    /// Largest tracked velocity over the run (mm/s RMS).
+    pub velocity_mm_s: Option<Peak>,
+    /// Largest tracked level inside `band_hz` (dB).
+    pub band_level_db: Option<Peak>,
+    /// Largest tracked velocity inside `band_hz` (mm/s RMS).
+    pub band_velocity_mm_s: Option<Peak>,
+    /// Largest tracked acceleration amplitude over the run (m/s²): tells round-off from a
+    /// level.
+    pub acceleration: Option<Peak>,
+    /// `limit_db − level` over the band (over the run without a band).
+    pub margin_db: Option<f64>,
+    /// Velocity zone A–D of the band's (the run's) largest velocity.
+    pub zone: Option<char>,
+}
+
+impl AxisSummary {
+    /// `<point>.<axis>`.
+    pub fn name(&self) -> String {
+        format!("{}.{}", self.point, self.axis)
+    }
+
+    /// The judged level: the band's maximum with a band, the run's without.
+    pub fn judged_level(&self, banded: bool) -> Option<Peak> {
+        if banded {
+            self.band_level_db
+        } else {
+            self.level_db
+        }
+    }
+
+    /// The judged velocity: the band's maximum with a band, the run's without.
+    pub fn judged_velocity(&self, banded: bool) -> Option<Peak> {
+        if banded {
+            self.band_velocity_mm_s
+        } else {
+            self.velocity_mm_s
+        }
+    }
+}
+
+/// The points and axes of one load order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderSummary {
+    /// Load order k.
+    pub order: u32,
+    /// Per observed point (case order), the vertical axis first, then the others in x, y, z order.
+    pub axes: Vec<AxisSummary>,
+}
+
+/// One absorber stage or one foundation axis: a largest value over every step and the
+/// largest tracked amplitude per order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Extreme {
+    /// `<absorber>.<k>` or the axis (`x`, `y`, `z`).
+    pub name: String,
+    /// Largest `|value|` over every step.
+    pub max: Option<Peak>,
+    /// Largest tracked amplitude per order (the order of [`RunUpSummary::orders`]).
+    pub tracked: Vec<Option<Peak>>,
+    /// The stage's end-stop clearance (m); `None` for forces.
+    pub clearance_m: Option<f64>,
+}
+
+impl Extreme {
+    /// `clearance − max |stroke|` (m), when a clearance is given.
+    pub fn margin_m(&self) -> Option<f64> {
+        Some(self.clearance_m? - self.max?.value)
+    }
+}
+
+/// The run-up summary (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunUpSummary {
+    /// How levels are referred.
+    pub levels: LevelReference,
+    /// The criteria judged against.
+    pub evaluation: Evaluation,
+    /// Tracking windows fitted.
+    pub windows: u64,
+    /// Per load order.
+    pub orders: Vec<OrderSummary>,
+    /// Per absorber stage with a spring.
+    pub strokes: Vec<Extreme>,
+    /// Per body axis along which a support acts.
+    pub foundation: Vec<Extreme>,
+    /// Steps seen.
+    pub steps: u64,
+}
+
+/// Velocity zone by the boundaries `[A/B, B/C, C/D]`.
+pub fn zone(v_mm_s: f64, bounds: &[f64; 3]) -> char {
+    match bounds.iter().position(|&b| v_mm_s <= b) {
+        Some(0) => 'A',
+        Some(1) => 'B',
+        Some(2) => 'C',
+        _ => 'D',
+    }
+}
+
+#[derive(Debug, Clone)]
+struct AxisTrack {
+    point: String,
+    axis: usize,
+    acc: Option<usize>,
+    vel: Option<usize>,
+    level: Running,
+    velocity: Running,
+    band_level: Running,
+    band_velocity: Running,
+    accel: Running,
+}
+
+#[derive(Debug, Clone)]
+struct ExtremeTrack {
+    name: String,
+    column: usize,
+    tracked: Vec<(Option<usize>, Running)>,
+    max: Running,
+    clearance_m: Option<f64>,
+}
+
+/// Builds a [`RunUpSummary`] from the steps and the tracking rows of a run.
+#[derive(Debug, Clone)]
+pub struct SummaryBuilder {
+    levels: LevelReference,
+    evaluation: Evaluation,
+    vertical: usize,
+    orders: Vec<u32>,
+    /// Per order: time column of the tracking row, and the axes.
+    axes: Vec<(Option<usize>, Vec<AxisTrack>)>,
+    strokes: Vec<ExtremeTrack>,
+    foundation: Vec<ExtremeTrack>,
+    windows: u64,
+    steps: u64,
+}
+
+impl SummaryBuilder {
+    /// A summary of `model` judged by `evaluation`, for a trace of `trace` channels tracked
+    /// by `tracker`.
+    pub fn new(
+        model: &Model,
+        evaluation: &Evaluation,
+        trace: &[Channel],
+        tracker: &OrderTracker,
+    ) -> SummaryBuilder {
+        let vertical = model.vertical.index();
+        let mut axis_order = vec![vertical];
+        axis_order.extend((0..3).filter(|&a| a != vertical));
+        let axes = tracker
+            .orders()
+            .iter()
+            .map(|&k| {
+                let list = model
+                    .observers
+                    .iter()
+                    .flat_map(|o| {
+                        axis_order.iter().map(move |&a| {
+                            let ax = BODY_DOFS[a];
+                            AxisTrack {
+                                point: o.name.clone(),
+                                axis: a,
+                                acc: tracker.amplitude_index(
+                                    k,
+                                    &format!("observe/{}/acceleration/{ax}", o.name),
+                                ),
+                                vel: tracker.amplitude_index(
+                                    k,
+                                    &format!("observe/{}/velocity/{ax}", o.name),
+                                ),
+                                level: Running::default(),
+                                velocity: Running::default(),
+                                band_level: Running::default(),
+                                band_velocity: Running::default(),
+                                accel: Running::default(),
+                            }
+                        })
+                    })
+                    .collect();
+                (tracker.time_index(k), list)
+            })
+            .collect();
+        let extreme = |path: String, name: String, clearance_m: Option<f64>| {
+            let column = trace.iter().position(|c| c.path == path)?;
+            Some(ExtremeTrack {
+                tracked: tracker
+                    .orders()
+                    .iter()
+                    .map(|&k| (tracker.amplitude_index(k, &path), Running::default()))
+                    .collect(),
+                name,
+                column,
+                max: Running::default(),
+                clearance_m,
+            })
+        };
+        let mut strokes = Vec::new();
+        for a in &model.absorbers {
+            for k in 1..=a.stages {
+                strokes.extend(extreme(
+                    format!("absorbers/{}/{k}/stroke", a.name),
+                    format!("{}.{k}", a.name),
+                    a.clearance_m,
+                ));
+            }
+        }
+        let foundation = BODY_DOFS[..3]
+            .iter()
+            .filter_map(|ax| extreme(format!("foundation/force/{ax}"), ax.to_string(), None))
+            .collect();
+        SummaryBuilder {
+            levels: model.levels,
+            evaluation: *evaluation,
+            vertical,
+            orders: tracker.orders().to_vec(),
+            axes,
+            strokes,
+            foundation,
+            windows: 0,
+            steps: 0,
+        }
+    }
+
+    /// A trace row of a step (every step).
+    pub fn step(&mut self, row: &[f64]) {
+        self.steps += 1;
+        let (t, speed) = (row[0], row[1]);
+        for e in self.strokes.iter_mut().chain(self.foundation.iter_mut()) {
+            e.max.offer(row[e.column].abs(), speed, t);
+        }
+    }
+
+    /// A tracking row ([`OrderTracker::channels`]).
+    pub fn tracked(&mut self, row: &[f64]) {
+        self.windows += 1;
+        let band = self.evaluation.band_hz;
+        for (o, (time, axes)) in self.axes.iter_mut().enumerate() {
+            let Some(ti) = *time else { continue };
+            let (t, speed) = (row[ti], row[ti + 1]);
+            let inside = band.is_some_and(|(lo, hi)| speed >= lo && speed <= hi);
+            for a in axes.iter_mut() {
+                if let Some(i) = a.acc {
+                    let l = self.levels.level_db(row[i]);
+                    a.level.offer(l, speed, t);
+                    a.accel.offer(row[i], speed, t);
+                    if inside {
+                        a.band_level.offer(l, speed, t);
+                    }
+                }
+                if let Some(i) = a.vel {
+                    let v = 1e3 * row[i] / std::f64::consts::SQRT_2;
+                    a.velocity.offer(v, speed, t);
+                    if inside {
+                        a.band_velocity.offer(v, speed, t);
+                    }
+                }
+            }
+            for e in self.strokes.iter_mut().chain(self.foundation.iter_mut()) {
+                if let (Some(i), r) = &mut e.tracked[o] {
+                    r.offer(row[*i], speed, t);
+                }
+            }
+        }
+    }
+
+    /// The summary so far.
+    pub fn summary(&self) -> RunUpSummary {
+        let ev = self.evaluation;
+        let banded = ev.band_hz.is_some();
+        let orders = self
+            .orders
+            .iter()
+            .zip(&self.axes)
+            .map(|(&order, (_, axes))| OrderSummary {
+                order,
+                axes: axes
+                    .iter()
+                    .map(|a| {
+                        let judged = if banded { a.band_level.0 } else { a.level.0 };
+                        let judged_v = if banded {
+                            a.band_velocity.0
+                        } else {
+                            a.velocity.0
+                        };
+                        AxisSummary {
+                            point: a.point.clone(),
+                            axis: BODY_DOFS[a.axis].to_string(),
+                            vertical: a.axis == self.vertical,
+                            level_db: a.level.0,
+                            velocity_mm_s: a.velocity.0,
+                            band_level_db: a.band_level.0,
+                            band_velocity_mm_s: a.band_velocity.0,
+                            acceleration: a.accel.0,
+                            margin_db: ev.limit_db.zip(judged).map(|(l, p)| l - p.value),
+                            zone: judged_v.map(|p| zone(p.value, &ev.zones_mm_s)),
+                        }
+                    })
+                    .collect(),
+            })
+            .collect();
+        let extremes = |list: &[ExtremeTrack]| -> Vec<Extreme> {
+            list.iter()
+                .map(|e| Extreme {
+                    name: e.name.clone(),
+                    max: e.max.0,
+                    tracked: e.tracked.iter().map(|(_, r)| r.0).collect(),
+                    clearance_m: e.clearance_m,
+                })
+                .collect()
+        };
+        RunUpSummary {
+            levels: self.levels,
+            evaluation: ev,
+            windows: self.windows,
+            orders,
+            strokes: extremes(&self.strokes),
+            foundation: extremes(&self.foundation),
+            steps: self.steps,
+        }
+    }
+}
