@@ -398,7 +398,8 @@ fn missing_case_and_unknown_flags() {
 
 // ------------------------------------------------------------------------------ simulate
 
-fn channel_paths(observers: &[&str], absorbers: &[&str]) -> Vec<String> {
+/// The trace datasets of SPEC §6 for a case whose supports act along x, y and z.
+fn channel_paths(observers: &[&str], absorbers: &[&str], supports: &[&str]) -> Vec<String> {
     let mut v = vec![
         "/time".to_string(),
         "/rotor/speed_hz".into(),
@@ -413,14 +414,29 @@ fn channel_paths(observers: &[&str], absorbers: &[&str]) -> Vec<String> {
         v.push(format!("/absorbers/{a}/displacement"));
     }
     for o in observers {
-        for kind in ["displacement", "acceleration"] {
+        for kind in ["displacement", "velocity", "acceleration"] {
             for ax in ["x", "y", "z"] {
                 v.push(format!("/observe/{o}/{kind}/{ax}"));
             }
         }
     }
+    for s in supports {
+        for ax in ["x", "y", "z"] {
+            v.push(format!("/supports/{s}/force/{ax}"));
+        }
+    }
+    if !supports.is_empty() {
+        for ax in ["x", "y", "z"] {
+            v.push(format!("/foundation/force/{ax}"));
+        }
+    }
+    for a in absorbers {
+        v.push(format!("/absorbers/{a}/stroke"));
+    }
     v
 }
+
+const PAWS: [&str; 4] = ["paw1", "paw2", "paw3", "paw4"];
 
 #[test]
 fn simulate_hdf5_layout_csv_and_plot() {
@@ -476,11 +492,33 @@ fn simulate_hdf5_layout_csv_and_plot() {
     assert_eq!(time[0], 0.0);
     assert!((time[time.len() - 1] - 0.2).abs() < 1e-12);
     assert!((time[1] - 1e-3).abs() < 1e-15);
-    let expected = channel_paths(&["paw1", "paw3"], &["A1/1", "A2/1", "A3/1", "A4/1"]);
+    let expected = channel_paths(&["paw1", "paw3"], &["A1/1", "A2/1", "A3/1", "A4/1"], &PAWS);
     let mut sorted = expected.clone();
     sorted.push("/input/case.toml".into());
     sorted.sort();
-    assert_eq!(all_datasets(&f), sorted, "SPEC §6 layout");
+    let (tracking, trace): (Vec<String>, Vec<String>) = all_datasets(&f)
+        .into_iter()
+        .partition(|p| p.starts_with("/tracking/"));
+    assert_eq!(trace, sorted, "SPEC §6 layout");
+    // order tracking of every tracked channel (SPEC §6, §7): window time and speed, then an
+    // amplitude and a phase per channel
+    let mut want = vec![
+        "/tracking/order1/speed_hz".to_string(),
+        "/tracking/order1/time".into(),
+    ];
+    for p in &expected {
+        let q = p.trim_start_matches('/');
+        if ["body/velocity", "body/acceleration", "time", "rotor/"]
+            .iter()
+            .any(|x| q.starts_with(x))
+        {
+            continue;
+        }
+        want.push(format!("/tracking/order1/{q}/amplitude"));
+        want.push(format!("/tracking/order1/{q}/phase_deg"));
+    }
+    want.sort();
+    assert_eq!(tracking, want, "SPEC §6 /tracking layout");
     for p in &expected {
         let d = dataset(&f, p);
         assert_eq!(d.len(), time.len(), "{p}");
@@ -527,6 +565,14 @@ fn simulate_hdf5_layout_csv_and_plot() {
     assert_eq!(rows.len(), 500 / 5 + 1);
     assert_eq!(num(&rows[0][0]), 0.0);
     assert!((num(&rows[rows.len() - 1][0]) - 0.05).abs() < 1e-12);
+    // its tracking table beside it (2.3 revolutions: no 8-revolution window yet, a header)
+    let (th, trows) = csv_table(&w.read("s.tracking.csv"));
+    assert_eq!(
+        th[..3],
+        ["time", "speed_hz", "order1.body.displacement.x.amplitude"]
+    );
+    assert!(trows.is_empty());
+    assert!(!w.path("s.tracking.incomplete.csv").exists());
 
     // defaults: out/<stem>.h5, the case's [time] settings; --speed holds the rotor
     let out = w.ok(&[
@@ -616,7 +662,7 @@ fn interrupt_with(signal: &str) {
     let time = dataset(&f, "time");
     assert!(n > 0, "some rows written");
     assert_eq!(time.len() as u64, n, "steps_written = dataset length");
-    for p in channel_paths(&["paw1", "paw3"], &["A1/1"]) {
+    for p in channel_paths(&["paw1", "paw3"], &["A1/1"], &PAWS) {
         let d = dataset(&f, &p);
         assert_eq!(d.len() as u64, n, "{p}");
         assert!(
@@ -626,6 +672,16 @@ fn interrupt_with(signal: &str) {
     }
     assert!(time.windows(2).all(|p| p[1] > p[0]));
     assert!(time[time.len() - 1] < 400.0);
+    // the tracking rows up to the stop are there too, readable and complete rows
+    let tt = dataset(&f, "tracking/order1/time");
+    let ta = dataset(&f, "tracking/order1/observe/paw1/acceleration/x/amplitude");
+    assert!(!tt.is_empty(), "tracking rows written before the stop");
+    assert_eq!(tt.len(), ta.len());
+    assert!(tt.iter().chain(&ta).all(|x| x.is_finite()));
+    assert!(tt[tt.len() - 1] < time[time.len() - 1]);
+    // and the summary of the part run
+    let s = f.group("summary").expect("/summary");
+    assert!(str_attr(&s, "verdict").contains("dB"));
 }
 
 #[test]

@@ -544,35 +544,26 @@ fn simulate_and_validate_rows_equal_hand_runs() {
             dir.path(),
         );
         assert!(hand.status.success(), "{}", stderr(&hand));
+        // the row holds the §7 summary figures the hand run prints: per point the vertical
+        // (x) level in the band (50 Hz lies in 48-51.25 Hz), and the margin of the verdict
+        let out = stdout(&hand);
         for p in ["paw1", "paw3"] {
-            for ax in ["x", "y", "z"] {
-                let l: f64 = r[col(&h, &format!("{p}.{ax}.peak_level_db"))]
-                    .parse()
-                    .unwrap();
-                let out = stdout(&hand);
-                if out.contains(&format!("  {p}.{ax}: zero (not excited")) {
-                    // the hand run calls a channel of round-off zero (≤ 1e−10 of the loudest,
-                    // i.e. 200 dB below it); the row keeps the number, which must say so too
-                    let loudest = ["paw1", "paw3"]
-                        .iter()
-                        .flat_map(|q| ["x", "y", "z"].map(|a| format!("{q}.{a}.peak_level_db")))
-                        .map(|c| r[col(&h, &c)].parse::<f64>().unwrap())
-                        .fold(f64::NEG_INFINITY, f64::max);
-                    assert!(
-                        l <= loudest - 200.0,
-                        "{p}.{ax}: {l} dB against {loudest} dB"
-                    );
-                    continue;
-                }
-                let tail = format!(" m/s², {l:.2} dB");
-                let line = out
-                    .lines()
-                    .find(|x| x.starts_with(&format!("  {p}.{ax}: peak ")))
-                    .map(str::to_string)
-                    .unwrap_or_default();
-                assert!(line.ends_with(&tail), "`{tail}` does not end `{line}`");
-            }
+            let l: f64 = r[col(&h, &format!("{p}.x.peak_level_db"))].parse().unwrap();
+            let line = out
+                .lines()
+                .find(|x| x.starts_with(&format!("  {p}.x (v) ")))
+                .map(str::to_string)
+                .unwrap_or_default();
+            assert!(
+                line.contains(&format!(" {l:.2} @ 50.00")),
+                "{p}: {l:.2} dB is not in `{line}`"
+            );
         }
+        let margin: f64 = r[col(&h, "margin_db")].parse().unwrap();
+        assert!(
+            out.contains(&format!(", {:.2} dB under the 46 dB limit", margin)),
+            "margin {margin}: {out}"
+        );
     }
     assert_ne!(rows[0][2], rows[1][2]);
 

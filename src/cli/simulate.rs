@@ -127,7 +127,7 @@ fn tracking_csv_channels(channels: &[Channel]) -> (Vec<Channel>, Vec<usize>) {
         let rest = c.path.strip_prefix("tracking/").unwrap_or(&c.path);
         let (order, what) = rest.split_once('/').unwrap_or(("", rest));
         let name = match what {
-            "time" | "speed_hz" if !out.is_empty() => continue,
+            "time" | "speed_hz" if out.iter().any(|c: &Channel| c.csv_name == what) => continue,
             "time" | "speed_hz" => what.to_string(),
             _ => format!("{order}.{}", what.replace('/', ".")),
         };

@@ -14,9 +14,12 @@ use clap::Parser;
 
 use super::{response, simulate, tune, validate};
 use super::{Cli, Command, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
+use rheodyn::evaluation::RunUp;
 use rheodyn::frequency::{complex_modes, ModeSettings};
 use rheodyn::model::{Case, Model};
-use rheodyn::study::headline::{level_maxima, validate_speeds, PeakLevels, AXES};
+use rheodyn::study::headline::{
+    level_maxima, run_up_columns, run_up_figures, validate_speeds, AXES,
+};
 use rheodyn::study::run::check_output;
 use rheodyn::study::{
     parse_with, sweep, Headline, Plan, Progress, Shard, Study, SweepError, SweepOptions,
@@ -45,12 +48,18 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// A stop request reaches a running `simulate` point too.
-struct PeakObserver(PeakLevels);
+/// A `simulate` point: the run-up evaluation of every step; a stop request reaches it too.
+struct RunUpObserver(RunUp);
 
-impl StepObserver for PeakObserver {
-    fn record(&mut self, row: &[f64]) -> Result<(), String> {
-        self.0.add(row);
+impl StepObserver for RunUpObserver {
+    fn record(&mut self, _row: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+    fn every_step(&self) -> bool {
+        true
+    }
+    fn step(&mut self, row: &[f64]) -> Result<(), String> {
+        self.0.step(row);
         Ok(())
     }
     fn progress(&mut self, _p: &StepProgress) -> Option<StopReason> {
@@ -90,7 +99,7 @@ impl Headline for CommandHeadline {
             Command::Modes(_) => (1..=c.dim()).map(|k| format!("mode{k}.f_hz")).collect(),
             Command::Tune(_) => vec!["optimum_hz".into(), "max_level_db".into()],
             Command::Validate(_) => vec!["max_error".into(), "settled".into()],
-            Command::Simulate(_) => channel_columns(c, "peak_level_db"),
+            Command::Simulate(_) => run_up_columns(c),
             Command::Sweep(_) | Command::Merge(_) => Vec::new(),
         }
     }
@@ -139,17 +148,12 @@ impl Headline for CommandHeadline {
                 rheodyn::time::step_check::check_step(model, &rotor, settings.dt())
                     .map_err(|e| e.to_string())?;
                 let integ = Integrator::new(model, rotor, settings).map_err(|e| e.to_string())?;
-                let mut obs = PeakObserver(PeakLevels::new(&integ.channels()));
+                let mut obs = RunUpObserver(RunUp::new(model, &case.evaluation, &integ.channels()));
                 let sol = integ.run(&mut obs);
                 if !matches!(sol.stop, StopReason::Completed) {
                     return Err(format!("simulate stopped: {}", sol.stop.describe()));
                 }
-                Ok(obs
-                    .0
-                    .levels(&model.levels)
-                    .into_iter()
-                    .map(|(_, _, l)| l)
-                    .collect())
+                Ok(run_up_figures(model, &obs.0.summary()))
             }
             Command::Sweep(_) | Command::Merge(_) => {
                 Err("a study cannot run sweep or merge".into())

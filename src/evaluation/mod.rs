@@ -19,7 +19,7 @@
 //! use rheodyn::{Case, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
 //! let case = Case::load(std::path::Path::new("cases/sdof.toml"))?;
 //! let model = Model::build(&case)?;
-//! let settings = TimeSettings::new(TimeStep::new(1e-3)?, 2.0, HistoryMethod::Direct, 10)?;
+//! let settings = TimeSettings::new(TimeStep::new(1e-3)?, 2.05, HistoryMethod::Direct, 10)?;
 //! let integ = Integrator::new(&model, Rotor::Constant { speed_hz: 10.0 }, settings)?;
 //! struct Obs(RunUp);
 //! impl StepObserver for Obs {
@@ -30,7 +30,8 @@
 //! let mut obs = Obs(RunUp::new(&model, &case.evaluation, &integ.channels()));
 //! integ.run(&mut obs);
 //! let summary = obs.0.summary();
-//! assert_eq!(summary.windows, 20 - 8); // 20 revolutions, 8-revolution windows
+//! // 20 complete revolutions, 8-revolution windows: one per revolution from the 8th
+//! assert_eq!(summary.windows, 20 - 8 + 1);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 

@@ -277,9 +277,13 @@ fn extreme_line(
     f: &mut fmt::Formatter<'_>,
     s: &RunUpSummary,
     e: &Extreme,
+    loudest: f64,
     scale: f64,
     unit: &str,
 ) -> fmt::Result {
+    if e.max.is_none_or(|p| structurally_zero(p.value, loudest)) {
+        return writeln!(f, "  {:<8} zero (not excited)", e.name);
+    }
     write!(
         f,
         "  {:<8} max {}",
@@ -316,6 +320,13 @@ fn extreme_line(
     writeln!(f)
 }
 
+/// The largest `max` of a list.
+fn largest(list: &[Extreme]) -> f64 {
+    list.iter()
+        .filter_map(|e| e.max.map(|p| p.value))
+        .fold(0.0, f64::max)
+}
+
 impl fmt::Display for RunUpSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "verdict: {}", self.verdict())?;
@@ -332,8 +343,9 @@ impl fmt::Display for RunUpSummary {
                 f,
                 "absorber strokes (largest |stroke| over every step; largest tracked amplitude):"
             )?;
+            let loudest = largest(&self.strokes);
             for e in &self.strokes {
-                extreme_line(f, self, e, 1e3, "mm")?;
+                extreme_line(f, self, e, loudest, 1e3, "mm")?;
             }
         }
         if !self.foundation.is_empty() {
@@ -341,8 +353,9 @@ impl fmt::Display for RunUpSummary {
                 f,
                 "foundation force (largest |sum of support forces| over every step; largest tracked amplitude):"
             )?;
+            let loudest = largest(&self.foundation);
             for e in &self.foundation {
-                extreme_line(f, self, e, 1.0, "N")?;
+                extreme_line(f, self, e, loudest, 1.0, "N")?;
             }
         }
         for w in self.warnings() {

@@ -2,17 +2,21 @@
 //!
 //! # The fit
 //!
-//! For load order k and a window of `W` whole revolutions of the rotor, every channel `y` is
-//! fitted by least squares over every step `t_n` in the window:
+//! For a window of `W` whole revolutions of the rotor, every channel `y` is fitted by least
+//! squares over every step `t_n` in the window, jointly for the load orders `k` present:
 //!
-//! `y(t_n) ≈ a cos(kΦ_n) + b sin(kΦ_n) + c + d (t_n − t_c)`,
+//! `y(t_n) ≈ Σ_k [a_k cos(kΦ_n) + b_k sin(kΦ_n)] + c + d (t_n − t_c)`,
 //!
-//! `Φ` the rotor phase, `t_c` the mean time of the window's steps. The order-k amplitude is
-//! `√(a² + b²)`; with the frequency domain's time factor `e^{−iωt}` (SPEC §2) the complex
-//! amplitude is `Y = a + i b` (`Re(Y e^{−ikΦ}) = a cos kΦ + b sin kΦ`), so the phase is
-//! `−arg Y = −atan2(b, a)` in degrees, as `response` writes it: `y ≈ |Y| cos(kΦ + phase)`.
-//! At a constant speed `kΦ = ωt` (ω the order-k excitation frequency), and a settled response
-//! is exactly `Re(Y e^{−iωt})`: the fit returns the frequency-domain amplitude and phase.
+//! `Φ` the rotor phase, `t_c` the mean time of the window's steps. With one order this is
+//! SPEC §7's `a cos(kΦ) + b sin(kΦ) + c + d (t − t_c)`; with several, fitting them together
+//! keeps one order from leaking into another while the speed changes (over whole revolutions
+//! at a constant speed the orders are orthogonal, and the joint fit is the separate one). The
+//! order-k amplitude is `√(a_k² + b_k²)`; with the frequency domain's time factor `e^{−iωt}`
+//! (SPEC §2) the complex amplitude is `Y = a + i b` (`Re(Y e^{−ikΦ}) = a cos kΦ + b sin kΦ`),
+//! so the phase is `−arg Y = −atan2(b, a)` in degrees, as `response` writes it:
+//! `y ≈ |Y| cos(kΦ + phase)`. At a constant speed `kΦ = ωt` (ω the order-k excitation
+//! frequency), and a settled response is exactly `Re(Y e^{−iωt})`: the fit returns the
+//! frequency-domain amplitude and phase.
 //!
 //! # Revolutions and windows
 //!
@@ -26,35 +30,23 @@
 //!
 //! # Cost
 //!
-//! Per step and channel four multiply-adds: each block keeps, with `τ = t − t_b` measured from
-//! its first step `t_b`,
-//! `Σ y cos kΦ`, `Σ y sin kΦ` (per order), `Σ y`, `Σ y τ`, and per order one shared Gram
-//! (`Σ cos²`, `Σ cos·sin`, `Σ sin²`, `Σ cos`, `Σ sin`, `Σ cos·τ`, `Σ sin·τ`) and `N`, `Σ τ`,
-//! `Σ τ²`. A window's normal equations are the sums over its blocks with the time shift applied
-//! exactly: with `δ_b = t_b − t_c`, `t − t_c = τ + δ_b`, so `Σ y (t − t_c) = Σ y τ + δ_b Σ y`,
-//! `Σ cos·(t − t_c) = Σ cos·τ + δ_b Σ cos`, `Σ (t − t_c)² = Σ τ² + 2δ_b Σ τ + δ_b² N`. Times are
-//! always relative to the block (accumulation) or the window centre (solve), so the sums keep
-//! their precision in long runs. The 4 × 4 Gram is factorised (Cholesky) once per window and
-//! order and solved for every channel: O(channels · W) per revolution.
+//! With the basis `φ = [cos k₁Φ, sin k₁Φ, …, 1]` (q functions) and `τ = t − t_b` measured
+//! from the block's first step `t_b`, each block keeps per channel `Σ y φ_i` and `Σ y τ` —
+//! q + 1 multiply-adds per step and channel — and, shared by every channel, the Gram sums
+//! `Σ φ_i φ_j`, `Σ φ_i τ`, `Σ τ²`. A window's normal equations are the sums over its blocks
+//! with the time shift applied exactly: with `δ_b = t_b − t_c`, `t − t_c = τ + δ_b`, so
+//! `Σ y (t − t_c) = Σ y τ + δ_b Σ y`, `Σ φ_i (t − t_c) = Σ φ_i τ + δ_b Σ φ_i`,
+//! `Σ (t − t_c)² = Σ τ² + 2δ_b Σ τ + δ_b² N`. Times are always relative to the block
+//! (accumulation) or the window centre (solve), so the sums keep their precision in long runs.
+//! The Gram is factorised (Cholesky) once per window and solved for every channel at once:
+//! O(channels · W) per revolution.
 
 use std::collections::VecDeque;
 use std::f64::consts::PI;
 
-use nalgebra::{Matrix4, Vector4};
+use nalgebra::DMatrix;
 
 use crate::channel::Channel;
-
-/// The Gram sums of one order over one block.
-#[derive(Debug, Clone, Copy, Default)]
-struct OrderGram {
-    cc: f64,
-    cs: f64,
-    ss: f64,
-    c: f64,
-    s: f64,
-    ct: f64,
-    st: f64,
-}
 
 /// The sums of one revolution.
 #[derive(Debug, Clone)]
@@ -63,51 +55,52 @@ struct Block {
     rev: u64,
     /// Time of the first step (s).
     t0: f64,
-    n: f64,
-    /// `Σ τ`, `Σ τ²`, `Σ speed`.
-    tau: f64,
-    tau2: f64,
+    /// `Σ speed`.
     speed: f64,
-    gram: Vec<OrderGram>,
-    /// `Σ y`, `Σ y τ` per channel.
-    y1: Vec<f64>,
+    /// `Σ φ_i φ_j`, q × q row-major (the last basis function is 1: `Σ φ_i`, N).
+    ff: Vec<f64>,
+    /// `Σ φ_i τ` (the last: `Σ τ`).
+    ft: Vec<f64>,
+    /// `Σ τ²`.
+    tt: f64,
+    /// `Σ y φ_i`, basis-major: `yf[i * m + j]` for channel j.
+    yf: Vec<f64>,
+    /// `Σ y τ` per channel.
     yt: Vec<f64>,
-    /// `Σ y cos kΦ`, `Σ y sin kΦ` per order, per channel.
-    yc: Vec<Vec<f64>>,
-    ys: Vec<Vec<f64>>,
 }
 
 impl Block {
-    fn new(orders: usize, channels: usize) -> Block {
+    fn new(q: usize, channels: usize) -> Block {
         Block {
             rev: 0,
             t0: 0.0,
-            n: 0.0,
-            tau: 0.0,
-            tau2: 0.0,
             speed: 0.0,
-            gram: vec![OrderGram::default(); orders],
-            y1: vec![0.0; channels],
+            ff: vec![0.0; q * q],
+            ft: vec![0.0; q],
+            tt: 0.0,
+            yf: vec![0.0; q * channels],
             yt: vec![0.0; channels],
-            yc: vec![vec![0.0; channels]; orders],
-            ys: vec![vec![0.0; channels]; orders],
         }
     }
 
     fn reset(&mut self, rev: u64, t0: f64) {
         self.rev = rev;
         self.t0 = t0;
-        self.n = 0.0;
-        self.tau = 0.0;
-        self.tau2 = 0.0;
         self.speed = 0.0;
-        self.gram.iter_mut().for_each(|g| *g = OrderGram::default());
-        for v in [&mut self.y1, &mut self.yt] {
+        self.tt = 0.0;
+        for v in [&mut self.ff, &mut self.ft, &mut self.yf, &mut self.yt] {
             v.fill(0.0);
         }
-        for v in self.yc.iter_mut().chain(self.ys.iter_mut()) {
-            v.fill(0.0);
-        }
+    }
+
+    /// Number of steps (`Σ 1·1`).
+    fn n(&self) -> f64 {
+        self.ff[self.ff.len() - 1]
+    }
+
+    /// `Σ τ`.
+    fn tau(&self) -> f64 {
+        self.ft[self.ft.len() - 1]
     }
 }
 
@@ -137,7 +130,7 @@ impl RowLayout {
 /// use rheodyn::evaluation::{OrderTracker, RowLayout};
 /// use rheodyn::Channel;
 /// // a synthetic trace: [time, speed, phase, y] at 10 Hz, y = 2 cos(Φ + 0.3)
-/// let ch = [Channel::nested("y", "m", "y")];
+/// let ch = ["time", "rotor/speed_hz", "rotor/phase_rad", "y"].map(|p| Channel::nested(p, "1", p));
 /// let mut tr = OrderTracker::new(&ch, &[3], &[1], 4, RowLayout::TRACE);
 /// let (h, f) = (1e-3, 10.0);
 /// let mut last = None;
@@ -163,7 +156,8 @@ pub struct OrderTracker {
     done: VecDeque<Block>,
     spare: Vec<Block>,
     values: Vec<f64>,
-    trig: Vec<(f64, f64)>,
+    /// The basis at the current step.
+    phi: Vec<f64>,
     out: Vec<f64>,
     windows: u64,
 }
@@ -188,7 +182,7 @@ impl OrderTracker {
             done: VecDeque::new(),
             spare: Vec::new(),
             values: vec![0.0; columns.len()],
-            trig: vec![(0.0, 0.0); orders.len()],
+            phi: vec![0.0; 2 * orders.len() + 1],
             out: vec![0.0; orders.len() * (2 + 2 * columns.len())],
             windows: 0,
         }
@@ -271,7 +265,7 @@ impl OrderTracker {
                 let mut fresh = self
                     .spare
                     .pop()
-                    .unwrap_or_else(|| Block::new(self.orders.len(), self.columns.len()));
+                    .unwrap_or_else(|| Block::new(self.phi.len(), self.columns.len()));
                 fresh.reset(rev, t);
                 let full = self.current.replace(fresh).expect("a current block");
                 self.done.push_back(full);
@@ -284,7 +278,7 @@ impl OrderTracker {
                 }
             }
             None => {
-                let mut b = Block::new(self.orders.len(), self.columns.len());
+                let mut b = Block::new(self.phi.len(), self.columns.len());
                 b.reset(rev, t);
                 self.current = Some(b);
             }
@@ -297,98 +291,90 @@ impl OrderTracker {
         for (v, &c) in self.values.iter_mut().zip(&self.columns) {
             *v = row[c];
         }
-        for (tr, &k) in self.trig.iter_mut().zip(&self.orders) {
+        for (o, &k) in self.orders.iter().enumerate() {
             let (s, c) = (k as f64 * phi).sin_cos();
-            *tr = (c, s);
+            self.phi[2 * o] = c;
+            self.phi[2 * o + 1] = s;
         }
+        let q = self.phi.len();
+        self.phi[q - 1] = 1.0;
         let speed = row[self.layout.speed_hz];
         let b = self.current.as_mut().expect("a current block");
         let tau = t - b.t0;
-        b.n += 1.0;
-        b.tau += tau;
-        b.tau2 += tau * tau;
         b.speed += speed;
-        for ((y1, yt), &y) in b.y1.iter_mut().zip(b.yt.iter_mut()).zip(&self.values) {
-            *y1 += y;
+        b.tt += tau * tau;
+        for (i, &pi) in self.phi.iter().enumerate() {
+            b.ft[i] += pi * tau;
+            for (f, &pj) in b.ff[i * q..(i + 1) * q].iter_mut().zip(&self.phi) {
+                *f += pi * pj;
+            }
+        }
+        let m = self.values.len();
+        for (yt, &y) in b.yt.iter_mut().zip(&self.values) {
             *yt += y * tau;
         }
-        for (o, &(c, s)) in self.trig.iter().enumerate() {
-            let g = &mut b.gram[o];
-            g.cc += c * c;
-            g.cs += c * s;
-            g.ss += s * s;
-            g.c += c;
-            g.s += s;
-            g.ct += c * tau;
-            g.st += s * tau;
-            for ((yc, ys), &y) in b.yc[o].iter_mut().zip(b.ys[o].iter_mut()).zip(&self.values) {
-                *yc += y * c;
-                *ys += y * s;
+        for (i, &pi) in self.phi.iter().enumerate() {
+            for (yf, &y) in b.yf[i * m..(i + 1) * m].iter_mut().zip(&self.values) {
+                *yf += y * pi;
             }
         }
     }
 
     /// Fit the window of the complete blocks into `out`; false if it is degenerate.
     fn fit(&mut self) -> bool {
-        let n: f64 = self.done.iter().map(|b| b.n).sum();
-        if n < 4.0 {
+        let q = self.phi.len();
+        let p = q + 1;
+        let m = self.columns.len();
+        let n: f64 = self.done.iter().map(Block::n).sum();
+        if n < p as f64 {
             return false;
         }
         // window centre: the mean time of its steps, Σ (t_b N_b + Σ τ) / N
-        let tc = self.done.iter().map(|b| b.t0 * b.n + b.tau).sum::<f64>() / n;
+        let tc = self
+            .done
+            .iter()
+            .map(|b| b.t0 * b.n() + b.tau())
+            .sum::<f64>()
+            / n;
         let speed = self.done.iter().map(|b| b.speed).sum::<f64>() / n;
-        let m = self.columns.len();
-        let width = 2 + 2 * m;
-        let mut any = false;
-        for o in 0..self.orders.len() {
-            let mut g = Matrix4::<f64>::zeros();
-            for b in &self.done {
-                let d = b.t0 - tc;
-                let q = &b.gram[o];
-                g[(0, 0)] += q.cc;
-                g[(0, 1)] += q.cs;
-                g[(1, 1)] += q.ss;
-                g[(0, 2)] += q.c;
-                g[(1, 2)] += q.s;
-                g[(2, 2)] += b.n;
-                g[(0, 3)] += q.ct + d * q.c;
-                g[(1, 3)] += q.st + d * q.s;
-                g[(2, 3)] += b.tau + d * b.n;
-                g[(3, 3)] += b.tau2 + 2.0 * d * b.tau + d * d * b.n;
-            }
-            for r in 0..4 {
-                for c in 0..r {
-                    g[(r, c)] = g[(c, r)];
+        let mut g = DMatrix::<f64>::zeros(p, p);
+        let mut r = DMatrix::<f64>::zeros(p, m);
+        for b in &self.done {
+            let d = b.t0 - tc;
+            for i in 0..q {
+                for j in 0..q {
+                    g[(i, j)] += b.ff[i * q + j];
+                }
+                // Σ φ_i (τ + δ) = Σ φ_i τ + δ Σ φ_i (the last basis function is 1)
+                g[(i, q)] += b.ft[i] + d * b.ff[i * q + q - 1];
+                for j in 0..m {
+                    r[(i, j)] += b.yf[i * m + j];
                 }
             }
+            g[(q, q)] += b.tt + 2.0 * d * b.tau() + d * d * b.n();
+            for j in 0..m {
+                r[(q, j)] += b.yt[j] + d * b.yf[(q - 1) * m + j];
+            }
+        }
+        for i in 0..q {
+            g[(q, i)] = g[(i, q)];
+        }
+        let Some(chol) = g.cholesky() else {
+            return false;
+        };
+        let x = chol.solve(&r);
+        let width = 2 + 2 * m;
+        for o in 0..self.orders.len() {
             let base = o * width;
             self.out[base] = tc;
             self.out[base + 1] = speed;
-            let chol = g.cholesky();
             for j in 0..m {
-                let (amp, phase) = match &chol {
-                    Some(ch) => {
-                        let mut r = Vector4::zeros();
-                        for b in &self.done {
-                            let d = b.t0 - tc;
-                            r[0] += b.yc[o][j];
-                            r[1] += b.ys[o][j];
-                            r[2] += b.y1[j];
-                            r[3] += b.yt[j] + d * b.y1[j];
-                        }
-                        let x = ch.solve(&r);
-                        (x[0].hypot(x[1]), -x[1].atan2(x[0]).to_degrees())
-                    }
-                    None => (f64::NAN, f64::NAN),
-                };
-                self.out[base + 2 + 2 * j] = amp;
-                self.out[base + 3 + 2 * j] = phase;
+                let (a, b) = (x[(2 * o, j)], x[(2 * o + 1, j)]);
+                self.out[base + 2 + 2 * j] = a.hypot(b);
+                self.out[base + 3 + 2 * j] = -b.atan2(a).to_degrees();
             }
-            any |= chol.is_some();
         }
-        if any {
-            self.windows += 1;
-        }
-        any
+        self.windows += 1;
+        true
     }
 }

@@ -5,16 +5,15 @@
 //!   ([`level_maxima`]; the command prints `<point>.<axis>: max L dB at f Hz`);
 //! * `validate`: the largest error over the speeds and whether every transient settled
 //!   ([`validate_speeds`]);
-//! * `simulate`: the peak acceleration level of every observed point and axis over the written
-//!   rows ([`PeakLevels`]: `L = level_db(max |a|)` with the case's reference, the largest
-//!   absolute acceleration taken as the amplitude). This stands in for the run-up summary of
-//!   SPEC §7, which is not built yet;
+//! * `simulate`: the run-up summary's figures (SPEC §7, [`run_up_columns`],
+//!   [`run_up_figures`]);
 //! * `tune` ([`crate::frequency::tune`]) and `modes` ([`crate::frequency::complex_modes`])
 //!   report what their library functions return.
 
-use crate::channel::Channel;
+use crate::evaluation::summary::zone;
+use crate::evaluation::{Peak, RunUpSummary};
 use crate::frequency::ResponseTable;
-use crate::model::{LevelReference, Model};
+use crate::model::{ElementKind, Model, BODY_DOFS};
 use crate::steady::{validate_models, SpeedReport, ValidateError, ValidateSettings};
 
 /// The three body axes, in column order.
@@ -99,45 +98,94 @@ pub fn validate_speeds(
     Ok(s)
 }
 
-/// Largest absolute acceleration of every observed point and axis over written rows.
-#[derive(Debug, Clone)]
-pub struct PeakLevels {
-    /// `(column in the row, "<point>.<axis>")`.
-    channels: Vec<(usize, String)>,
-    peak: Vec<f64>,
+/// The columns of a `simulate` point (SPEC §7 summary figures): per observed point, along the
+/// vertical axis, the largest tracked level (dB, the case's reference; inside `band_hz` when
+/// the case has one), the largest tracked velocity (mm/s RMS, likewise) and its zone
+/// (1 = A … 4 = D); then the margin to `limit_db` over every point and axis (NaN without a
+/// limit), the largest stroke of any absorber stage (m, over every step) and the largest
+/// foundation force per axis with a support (N, over every step). With several load orders a
+/// point's figure is its largest over the orders.
+pub fn run_up_columns(model: &Model) -> Vec<String> {
+    let v = BODY_DOFS[model.vertical.index()];
+    let mut c: Vec<String> = model
+        .observers
+        .iter()
+        .flat_map(|o| {
+            ["peak_level_db", "peak_vel_mm_s", "zone"].map(|f| format!("{}.{v}.{f}", o.name))
+        })
+        .collect();
+    c.push("margin_db".into());
+    c.push("max_stroke_m".into());
+    c.extend(
+        foundation_axes(model)
+            .into_iter()
+            .map(|a| format!("foundation.{}.max_force_n", BODY_DOFS[a])),
+    );
+    c
 }
 
-impl PeakLevels {
-    /// Track the `observe/<point>/acceleration/<axis>` channels of a trace.
-    pub fn new(channels: &[Channel]) -> PeakLevels {
-        let channels: Vec<(usize, String)> = channels
-            .iter()
-            .enumerate()
-            .filter_map(|(i, c)| {
-                let p: Vec<&str> = c.path.split('/').collect();
-                (p.len() == 4 && p[0] == "observe" && p[2] == "acceleration")
-                    .then(|| (i, format!("{}.{}", p[1], p[3])))
-            })
-            .collect();
-        let peak = vec![0.0; channels.len()];
-        PeakLevels { channels, peak }
-    }
+/// Body axes along which some support acts, ascending.
+fn foundation_axes(model: &Model) -> Vec<usize> {
+    let mut axes: Vec<usize> = model
+        .elements
+        .iter()
+        .filter_map(|e| match e.kind {
+            ElementKind::Support { axis, .. } => Some(axis),
+            _ => None,
+        })
+        .collect();
+    axes.sort_unstable();
+    axes.dedup();
+    axes
+}
 
-    /// A written row.
-    pub fn add(&mut self, row: &[f64]) {
-        for (k, (i, _)) in self.channels.iter().enumerate() {
-            if let Some(v) = row.get(*i) {
-                self.peak[k] = self.peak[k].max(v.abs());
-            }
+/// The figures of [`run_up_columns`] from a run's summary.
+pub fn run_up_figures(model: &Model, summary: &RunUpSummary) -> Vec<f64> {
+    let banded = summary.evaluation.band_hz.is_some();
+    let v = BODY_DOFS[model.vertical.index()];
+    let value = |p: Option<Peak>| p.map_or(f64::NAN, |p| p.value);
+    let mut out = Vec::new();
+    for o in &model.observers {
+        let axes = summary
+            .orders
+            .iter()
+            .flat_map(|os| os.axes.iter())
+            .filter(|a| a.point == o.name && a.axis == v);
+        let (mut level, mut vel) = (f64::NAN, f64::NAN);
+        for a in axes {
+            level = level.max(value(a.judged_level(banded)));
+            vel = vel.max(value(a.judged_velocity(banded)));
         }
+        let zone = if vel.is_nan() {
+            f64::NAN
+        } else {
+            f64::from(zone(vel, &summary.evaluation.zones_mm_s) as u8 - b'A' + 1)
+        };
+        out.extend([level, vel, zone]);
     }
-
-    /// `(channel, peak |a| m/s², level dB)` per observed point and axis.
-    pub fn levels(&self, reference: &LevelReference) -> Vec<(String, f64, f64)> {
-        self.channels
+    let loudest = summary.loudest().map(|(_, _, p)| p.value);
+    out.push(
+        summary
+            .evaluation
+            .limit_db
+            .zip(loudest)
+            .map_or(f64::NAN, |(l, p)| l - p),
+    );
+    out.push(
+        summary
+            .strokes
             .iter()
-            .zip(&self.peak)
-            .map(|((_, n), &a)| (n.clone(), a, reference.level_db(a)))
-            .collect()
+            .map(|e| value(e.max))
+            .fold(f64::NAN, f64::max),
+    );
+    for a in foundation_axes(model) {
+        out.push(
+            summary
+                .foundation
+                .iter()
+                .find(|e| e.name == BODY_DOFS[a])
+                .map_or(f64::NAN, |e| value(e.max)),
+        );
     }
+    out
 }
