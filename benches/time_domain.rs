@@ -45,7 +45,7 @@ impl StepObserver for Sampled {
 
 fn case_with_alpha(alpha: Option<f64>, memoryless: bool) -> Case {
     let mut c = paper_machine();
-    c.rotor = Rotor::Constant { speed_hz: 50.0 };
+    c.rotor = Some(Rotor::Constant { speed_hz: 50.0 });
     for m in &mut c.materials {
         if memoryless {
             m.kernel = RelaxationKernel::Elastic;
@@ -83,7 +83,8 @@ fn child(spec: &str) {
     let settings =
         TimeSettings::new(TimeStep::new(dt).unwrap(), steps as f64 * dt, history, 10).unwrap();
     let t0 = Instant::now();
-    let integ = Integrator::new(&model, case.rotor, settings).expect("integrator");
+    let integ = Integrator::new(&model, case.rotor.clone().expect("[rotor]"), settings)
+        .expect("integrator");
     let setup = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let sol = integ.run(&mut Peak(Vec::new()));
@@ -137,7 +138,7 @@ fn agreement(alpha: f64, steps: usize) -> f64 {
         )
         .unwrap();
         let mut s = Sampled(Vec::new());
-        Integrator::new(&model, case.rotor, settings)
+        Integrator::new(&model, case.rotor.clone().expect("[rotor]"), settings)
             .expect("integrator")
             .run(&mut s);
         s.0

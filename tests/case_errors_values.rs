@@ -132,7 +132,7 @@ fn rotor_with_both_speed_and_run_up() {
             "speed_hz = 50.0\nrun_up = ‸{ from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }",
         )],
         "rotor.run_up",
-        &["either `speed_hz` or `run_up`, not both"],
+        &["exactly one speed programme, not both `speed_hz` and `run_up`"],
     );
 }
 
@@ -147,20 +147,23 @@ fn rotor_with_neither_speed_nor_run_up() {
             (RUN_UP, ""),
         ],
         "rotor",
-        &["give `speed_hz = ..` or `run_up = { from_hz = .., to_hz = .., duration_s = .. }`"],
-    );
-    // forces but no [rotor] at all
-    rejects(
         &[
-            (
-                "[rotor]\n# run-up through the converter's operating band 48-51.25 Hz\n",
-                "",
-            ),
-            (RUN_UP, ""),
+            "no speed programme",
+            "`speed_hz = 50.0`",
+            "`run_up = {",
+            "`profile = [[",
         ],
-        "rotor",
-        &["no [rotor] table", "`speed_hz`"],
     );
+    // forces but no [rotor] at all: valid (only `simulate` needs a programme)
+    let c = accepts(&[
+        (
+            "[rotor]\n# run-up through the converter's operating band 48-51.25 Hz\n",
+            "",
+        ),
+        (RUN_UP, ""),
+    ]);
+    assert_eq!(c.rotor, None);
+    assert_eq!(c.speed_hz(), None);
 }
 
 #[test]
@@ -457,21 +460,21 @@ fn run_up_and_constant_speed_load() {
     let c = accepts(&[]);
     assert_eq!(
         c.rotor,
-        Rotor::RunUp {
+        Some(Rotor::RunUp {
             from_hz: 46.0,
             to_hz: 53.0,
             duration_s: 30.0
-        }
+        })
     );
-    assert_eq!(c.speed_hz(), 53.0);
+    assert_eq!(c.speed_hz(), Some(53.0));
     let c = accepts(&[(RUN_UP, "speed_hz = 49.5")]);
-    assert_eq!(c.rotor, Rotor::Constant { speed_hz: 49.5 });
+    assert_eq!(c.rotor, Some(Rotor::Constant { speed_hz: 49.5 }));
     // a run-up down is allowed (from > to)
     let c = accepts(&[(
         RUN_UP,
         "run_up = { from_hz = 53.0, to_hz = 46.0, duration_s = 10.0 }",
     )]);
-    assert!(matches!(c.rotor, Rotor::RunUp { from_hz, .. } if from_hz == 53.0));
+    assert!(matches!(c.rotor, Some(Rotor::RunUp { from_hz, .. }) if from_hz == 53.0));
 }
 
 #[test]

@@ -30,7 +30,7 @@ fn sdof_trace(
     let model = Model::build(&case).expect("the model assembles");
     let (ch, trace, sol) = simulate_in_memory(
         &model,
-        case.rotor,
+        case.rotor.clone().expect("the case has a [rotor]"),
         TimeSettings::new(TimeStep::new(dt).unwrap(), duration, history, every).unwrap(),
     )
     .expect("integrator");
@@ -142,7 +142,7 @@ fn weakly_singular_sdof_step_response_matches_the_inverse_laplace_transform() {
     for dt in [1e-3, 5e-4, 2.5e-4] {
         let (ch, trace, _) = simulate_in_memory(
             &model,
-            case.rotor,
+            case.rotor.clone().expect("the case has a [rotor]"),
             TimeSettings::new(TimeStep::new(dt).unwrap(), 4.0, HistoryMethod::Direct, 1).unwrap(),
         )
         .unwrap();
@@ -278,7 +278,12 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
     let case = common::catalogue::case_from("paper_exp.toml", &text);
     let model = Model::build(&case).expect("the model assembles");
     let duration = 0.2;
-    let reference = exponential_kernel_reference(&model, &case.rotor, 1e-5, 20_000);
+    let reference = exponential_kernel_reference(
+        &model,
+        case.rotor.as_ref().expect("the case has a [rotor]"),
+        1e-5,
+        20_000,
+    );
     let peak = reference
         .iter()
         .flatten()
@@ -290,7 +295,7 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
             let every = (4e-4 / dt).round() as usize;
             let (ch, trace, _) = simulate_in_memory(
                 &model,
-                case.rotor,
+                case.rotor.clone().expect("the case has a [rotor]"),
                 TimeSettings::new(
                     TimeStep::new(dt).unwrap(),
                     duration,
@@ -369,7 +374,7 @@ fn paper_machine_and_two_stage_absorbers_converge_at_second_order() {
                 let every = (4e-4 / dt).round() as usize;
                 let (ch, trace, _) = simulate_in_memory(
                     &model,
-                    case.rotor,
+                    case.rotor.clone().expect("the case has a [rotor]"),
                     TimeSettings::new(
                         TimeStep::new(dt).unwrap(),
                         0.1,
@@ -415,7 +420,7 @@ fn fast_history_agrees_with_direct_on_the_paper_case_for_alpha_from_005_to_1() {
     // 1.5e4 steps here; the 1e5-step comparison is in `cargo bench --bench time_domain`
     for alpha in [0.05, 0.1, 0.5, 0.9, 1.0] {
         let mut case = paper_machine();
-        case.rotor = Rotor::Constant { speed_hz: 50.0 };
+        case.rotor = Some(Rotor::Constant { speed_hz: 50.0 });
         for m in &mut case.materials {
             if let rheodyn::kernel::RelaxationKernel::RzhanitsynKoltunov { alpha: a, .. } =
                 &mut m.kernel
@@ -427,7 +432,7 @@ fn fast_history_agrees_with_direct_on_the_paper_case_for_alpha_from_005_to_1() {
         let run = |history| {
             let (ch, trace, sol) = simulate_in_memory(
                 &model,
-                case.rotor,
+                case.rotor.clone().expect("the case has a [rotor]"),
                 TimeSettings::new(TimeStep::new(1e-4).unwrap(), 1.5, history, 5).unwrap(),
             )
             .unwrap();

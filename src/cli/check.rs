@@ -172,19 +172,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if orders.len() > 1 {
         outln!("  orders present: {orders:?}; `response --order K` shows one order and leaves the others out");
     }
-    match case.rotor {
-        Rotor::Constant { speed_hz } => outln!("rotor: constant {} Hz", sig(speed_hz, 6)),
-        Rotor::RunUp {
-            from_hz,
-            to_hz,
-            duration_s,
-        } => outln!(
-            "rotor: run-up {} → {} Hz in {} s, then held",
-            sig(from_hz, 6),
-            sig(to_hz, 6),
-            sig(duration_s, 6)
-        ),
-    }
+    outln!("rotor: {}", describe_rotor(case.rotor.as_ref()));
     outln!("levels: {}", case.levels.describe());
     outln!(
         "observed points: {}",
@@ -266,17 +254,73 @@ fn describe_form(f: StiffnessForm) -> String {
     }
 }
 
+/// The speed programme in words: `constant 50 Hz`, `run-up 0 → 51.25 Hz in 30 s, then held`,
+/// `profile 0 s 0 Hz → 20 s 50 Hz → … then held at 0 Hz`, or what to give without one.
+fn describe_rotor(rotor: Option<&Rotor>) -> String {
+    match rotor {
+        None => {
+            "no [rotor] (simulate needs a speed programme or --speed HZ; the other commands do not)"
+                .into()
+        }
+        Some(Rotor::Constant { speed_hz }) => format!("constant {} Hz", sig(*speed_hz, 6)),
+        Some(Rotor::RunUp {
+            from_hz,
+            to_hz,
+            duration_s,
+        }) => format!(
+            "{} {} → {} Hz in {} s, then held",
+            if to_hz < from_hz {
+                "run-down"
+            } else {
+                "run-up"
+            },
+            sig(*from_hz, 6),
+            sig(*to_hz, 6),
+            sig(*duration_s, 6)
+        ),
+        Some(r @ Rotor::Profile(p)) => {
+            // every point of a short profile; the first and last four of a long one
+            let pts: Vec<String> = p
+                .points()
+                .map(|(t, f)| format!("{} s {} Hz", sig(t, 6), sig(f, 6)))
+                .collect();
+            let shown = if pts.len() <= 8 {
+                pts.join(" → ")
+            } else {
+                format!(
+                    "{} → … ({} points) … → {}",
+                    pts[..4].join(" → "),
+                    pts.len() - 8,
+                    pts[pts.len() - 4..].join(" → ")
+                )
+            };
+            let (lo, hi) = r.speed_range();
+            format!(
+                "profile of {} points, {shown}, then held; speeds {}..{} Hz",
+                p.len(),
+                sig(lo, 6),
+                sig(hi, 6)
+            )
+        }
+    }
+}
+
 /// The rotor's speed range and the operating band, named, as rotor speeds (Hz).
 fn speed_ranges(case: &Case) -> Vec<(String, (f64, f64))> {
     let mut r = Vec::new();
     if !case.forces.is_empty() {
-        r.push(match case.rotor {
-            Rotor::Constant { speed_hz } => ("the rotor speed".to_string(), (speed_hz, speed_hz)),
-            Rotor::RunUp { from_hz, to_hz, .. } => (
-                "the run-up's speeds".to_string(),
-                (from_hz.min(to_hz), from_hz.max(to_hz)),
-            ),
-        });
+        match &case.rotor {
+            None => {}
+            Some(r0 @ Rotor::Constant { .. }) => {
+                r.push(("the rotor speed".to_string(), r0.speed_range()));
+            }
+            Some(r0 @ Rotor::RunUp { .. }) => {
+                r.push(("the run-up's speeds".to_string(), r0.speed_range()));
+            }
+            Some(r0 @ Rotor::Profile(_)) => {
+                r.push(("the profile's speeds".to_string(), r0.speed_range()));
+            }
+        }
     }
     if let Some(b) = case.evaluation.band_hz {
         r.push(("[evaluation] band_hz".to_string(), b));

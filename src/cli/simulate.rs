@@ -156,6 +156,23 @@ impl StepObserver for CliObserver<'_> {
     }
 }
 
+/// The speed programme of a run: `--speed HZ` (constant), else the case's `[rotor]`; a case
+/// without one needs `--speed`.
+pub fn programme(case: &Case, speed: Option<f64>) -> Result<Rotor, Failure> {
+    match speed {
+        Some(s) if !(s.is_finite() && s > 0.0) => Err(Failure::bad_input(format!(
+            "--speed {s}: must be finite and > 0 Hz"
+        ))),
+        Some(s) => Ok(Rotor::Constant { speed_hz: s }),
+        None => case.rotor.clone().ok_or_else(|| {
+            Failure::bad_input(format!(
+                "{}: the case has no [rotor] speed programme: add a [rotor] table (speed_hz, run_up or profile) or run at a constant speed with --speed HZ",
+                case.path.display()
+            ))
+        }),
+    }
+}
+
 /// The time settings, the tolerance a fast history would use and the rotor programme of a
 /// run: the case's, with the command's options over them, checked.
 pub fn plan(case: &Case, a: &Args) -> Result<(TimeSettings, Tolerance, Rotor), Failure> {
@@ -208,15 +225,7 @@ pub fn plan(case: &Case, a: &Args) -> Result<(TimeSettings, Tolerance, Rotor), F
             "--history direct with {steps:e} steps: the direct history costs O(N²) work and O(N) memory; use --history fast (the default) for runs over 2e6 steps"
         )));
     }
-    let rotor = match a.speed {
-        Some(s) if !(s.is_finite() && s > 0.0) => {
-            return Err(Failure::bad_input(format!(
-                "--speed {s}: must be finite and > 0 Hz"
-            )))
-        }
-        Some(s) => Rotor::Constant { speed_hz: s },
-        None => case.rotor,
-    };
+    let rotor = programme(case, a.speed)?;
     let settings = TimeSettings::new(dt, duration, history, every)
         .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
     Ok((settings, tolerance, rotor))

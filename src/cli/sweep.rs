@@ -277,9 +277,20 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             ))
         })?;
         let grid_only = &p.overrides[..p.grid_overrides];
-        parse_with(&study.case_path, &study.case_text, grid_only).map_err(|e| {
+        let (case, _) = parse_with(&study.case_path, &study.case_text, grid_only).map_err(|e| {
             Failure::bad_input(format!("{}: grid point {g}: {e}", study.path.display()))
         })?;
+        // a simulate point without a speed programme (no [rotor], no --speed) cannot run:
+        // refused before any work
+        if let Command::Simulate(sa) = &command {
+            simulate::programme(&case, sa.speed).map_err(|e| {
+                Failure::bad_input(format!(
+                    "{}: grid point {g}: {}",
+                    study.path.display(),
+                    e.message
+                ))
+            })?;
+        }
     }
     let headline = CommandHeadline { command, base };
     // a first signal only asks the sweep to stop (finished rows are kept, exit 130); a

@@ -10,8 +10,10 @@
 //! have died out, 0 otherwise, 2 for bad input, 4 when the case cannot be validated at a
 //! speed (its transient outlives `--max-duration`; said before any step is taken).
 //!
-//! Default speeds: the case's constant `speed_hz`; for a run-up its start, middle and end
-//! speeds. The step is chosen per speed from the tolerance (see [`rheodyn::steady`]) unless
+//! Default speeds: the case's constant `speed_hz`; for a run-up or a profile the lowest,
+//! middle and highest speed of the programme (a speed of 0 Hz — a start from rest or a stop —
+//! is left out: there is nothing to compare at rest); without `[rotor]` the ends and middle of
+//! `[evaluation] band_hz`; with neither, `--at` is required (exit 2). The step is chosen per speed from the tolerance (see [`rheodyn::steady`]) unless
 //! `--dt` is given.
 
 use std::io::IsTerminal;
@@ -29,7 +31,8 @@ pub struct Args {
     #[command(flatten)]
     pub set: super::SetArgs,
     /// Rotor speeds (Hz), comma-separated, e.g. 45,50,55 (default: the case's constant speed,
-    /// or the start, middle and end of its run-up).
+    /// or the lowest, middle and highest of its run-up or profile above 0 Hz; without [rotor],
+    /// the ends and middle of [evaluation] band_hz).
     #[arg(long, allow_hyphen_values = true)]
     pub at: Option<String>,
     /// Largest accepted error of every channel, relative to its own amplitude (floored at
@@ -69,19 +72,33 @@ pub fn parse_speeds(s: &str) -> Result<Vec<f64>, Failure> {
     Ok(out)
 }
 
-/// The default speeds of a case (module docs).
-pub fn default_speeds(rotor: &Rotor) -> Vec<f64> {
-    match *rotor {
-        Rotor::Constant { speed_hz } => vec![speed_hz],
-        Rotor::RunUp { from_hz, to_hz, .. } => vec![from_hz, 0.5 * (from_hz + to_hz), to_hz],
-    }
+/// The default speeds of a case (module docs); `None` when it has neither `[rotor]` nor
+/// `[evaluation] band_hz`.
+pub fn default_speeds(case: &Case) -> Option<Vec<f64>> {
+    let (lo, hi) = match (&case.rotor, case.evaluation.band_hz) {
+        (Some(Rotor::Constant { speed_hz }), _) => return Some(vec![*speed_hz]),
+        (Some(r), _) => r.speed_range(),
+        (None, Some(band)) => band,
+        (None, None) => return None,
+    };
+    let mut v: Vec<f64> = [lo, 0.5 * (lo + hi), hi]
+        .into_iter()
+        .filter(|&f| f > 0.0)
+        .collect();
+    v.dedup();
+    Some(v)
 }
 
 /// The speeds and settings of a run, checked against the case.
 pub fn plan(case: &Case, a: &Args) -> Result<(Vec<f64>, ValidateSettings), Failure> {
     let speeds = match &a.at {
         Some(s) => parse_speeds(s)?,
-        None => default_speeds(&case.rotor),
+        None => default_speeds(case).ok_or_else(|| {
+            Failure::bad_input(format!(
+                "{}: the case has no [rotor] and no [evaluation] band_hz to take speeds from: give the speeds with --at, e.g. --at 45,50,55",
+                case.path.display()
+            ))
+        })?,
     };
     if !(a.tolerance.is_finite() && a.tolerance > 0.0 && a.tolerance < 1.0) {
         return Err(Failure::bad_input(format!(

@@ -125,13 +125,19 @@ fn magnitudes(case: &Case) -> Vec<Magnitude> {
             ),
         }
     }
-    match case.rotor {
-        Rotor::Constant { speed_hz } => {
-            push("rotor.speed_hz".into(), speed_hz, 0.0, 1e5, "Hz");
+    match &case.rotor {
+        None => {}
+        Some(Rotor::Constant { speed_hz }) => {
+            push("rotor.speed_hz".into(), *speed_hz, 0.0, 1e5, "Hz");
         }
-        Rotor::RunUp { from_hz, to_hz, .. } => {
-            push("rotor.run_up.from_hz".into(), from_hz, 0.0, 1e5, "Hz");
-            push("rotor.run_up.to_hz".into(), to_hz, 0.0, 1e5, "Hz");
+        Some(Rotor::RunUp { from_hz, to_hz, .. }) => {
+            push("rotor.run_up.from_hz".into(), *from_hz, 0.0, 1e5, "Hz");
+            push("rotor.run_up.to_hz".into(), *to_hz, 0.0, 1e5, "Hz");
+        }
+        Some(Rotor::Profile(p)) => {
+            for (i, (_, hz)) in p.points().enumerate() {
+                push(format!("rotor.profile[{}]", i + 1), hz, 0.0, 1e5, "Hz");
+            }
         }
     }
     v

@@ -21,6 +21,7 @@ mod assembly;
 mod conditioning;
 mod diagnostics;
 pub mod error;
+mod programme;
 mod schema;
 mod stiffness;
 mod types;
@@ -35,9 +36,10 @@ pub use assembly::{
 };
 pub use diagnostics::{nearest, one_of};
 pub use error::{CaseError, Diagnostic, Location};
+pub use programme::{ProfileError, Rotor, SpeedProfile};
 pub use types::{
     default_reference, Absorber, AbsorberStage, Axis, Body, Case, Evaluation, Force, ForceKind,
-    HistoryMethod, LevelReference, Material, ObservePoint, ResponseGrid, Rotor, StageTuning,
+    HistoryMethod, LevelReference, Material, ObservePoint, ResponseGrid, StageTuning,
     StiffnessForm, Support, TimeSettings, Torsion, BODY_DOFS,
 };
 

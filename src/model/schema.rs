@@ -155,7 +155,12 @@ pub(crate) struct RawRunUp {
 pub(crate) struct RawRotor {
     pub(crate) speed_hz: Option<Spanned<f64>>,
     pub(crate) run_up: Option<Spanned<RawRunUp>>,
+    /// `[[t_s, hz], …]`; each point checked for its length by the validator (with its span).
+    pub(crate) profile: Option<Spanned<Vec<RawProfilePoint>>>,
 }
+
+/// One `[t_s, hz]` of a profile, as written (any length: the validator says what is wrong).
+pub(crate) type RawProfilePoint = Spanned<Vec<Spanned<f64>>>;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -307,9 +307,9 @@ fn load_vectors_do_the_virtual_work_of_the_force_at_its_point() {
     }
     // at Φ = 0 the force is U Ω² e₁, a quarter turn later U Ω² e₂
     let mut c = vec![0.0; 3];
-    crate::time::rotor::load_coefficients(&model, &case.rotor, 0.0, &mut c);
+    crate::time::rotor::load_coefficients(&model, case.rotor.as_ref().unwrap(), 0.0, &mut c);
     let uw2 = 0.01 * (2.0 * std::f64::consts::PI * 10.0f64).powi(2);
     assert!((c[1] - uw2).abs() < 1e-12 && c[2].abs() < 1e-12, "{c:?}");
-    crate::time::rotor::load_coefficients(&model, &case.rotor, 0.025, &mut c);
+    crate::time::rotor::load_coefficients(&model, case.rotor.as_ref().unwrap(), 0.025, &mut c);
     assert!(c[1].abs() < 1e-9 && (c[2] - uw2).abs() < 1e-9, "{c:?}");
 }

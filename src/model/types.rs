@@ -8,6 +8,7 @@ use nalgebra::{Matrix3, Vector3};
 pub use super::stiffness::StiffnessForm;
 use crate::kernel::fit::Fit;
 use crate::kernel::RelaxationKernel;
+use crate::model::Rotor;
 pub use crate::settings::{HistoryMethod, TimeSettings};
 
 /// The six body coordinates, in the order of `q`.
@@ -221,25 +222,6 @@ pub struct Force {
     pub order: u32,
 }
 
-/// Rotor speed programme.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Rotor {
-    /// A constant speed.
-    Constant {
-        /// Rotor speed (Hz).
-        speed_hz: f64,
-    },
-    /// A linear ramp from `from_hz` to `to_hz` over `duration_s`, then held.
-    RunUp {
-        /// Start speed (Hz).
-        from_hz: f64,
-        /// Final speed (Hz).
-        to_hz: f64,
-        /// Ramp duration (s).
-        duration_s: f64,
-    },
-}
-
 /// A body point whose motion is reported.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ObservePoint {
@@ -327,8 +309,9 @@ pub struct Case {
     pub absorbers: Vec<Absorber>,
     /// Loads (`[[force]]`).
     pub forces: Vec<Force>,
-    /// Speed programme (`[rotor]`; 50 Hz constant when the case has no forces and no table).
-    pub rotor: Rotor,
+    /// Speed programme (`[rotor]`, optional: only `simulate` needs one, and its `--speed`
+    /// replaces a missing one).
+    pub rotor: Option<Rotor>,
     /// Observed points (`[[observe]]`).
     pub observers: Vec<ObservePoint>,
     /// Frequency grid of `rheodyn response` (`[response]`).
@@ -344,12 +327,9 @@ impl Case {
         material.map_or(RelaxationKernel::Elastic, |m| self.materials[m].kernel)
     }
 
-    /// The rotor speed to use at constant speed (`speed_hz`, or the run-up's final speed).
-    pub fn speed_hz(&self) -> f64 {
-        match self.rotor {
-            Rotor::Constant { speed_hz } => speed_hz,
-            Rotor::RunUp { to_hz, .. } => to_hz,
-        }
+    /// The speed the case's programme ends at and holds (Hz); `None` without `[rotor]`.
+    pub fn speed_hz(&self) -> Option<f64> {
+        self.rotor.as_ref().map(Rotor::final_speed_hz)
     }
 
     /// The distinct load orders present, ascending.

@@ -13,12 +13,16 @@
 //! that lists what exists); the last key may be new (an optional key the file leaves out,
 //! e.g. `absorber[1].damping`); an unknown key is then rejected by the validator, with its
 //! nearest valid key.
+//!
+//! The speed programme is one choice of three: setting `rotor.speed_hz`, `rotor.run_up` or
+//! `rotor.profile` replaces the programme (the other two keys are removed), and creates the
+//! `[rotor]` table of a case that has none (`--set rotor.profile=[[0,0],[10,50]]`).
 
 use std::fmt;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 
-use toml_edit::{Document, DocumentMut, Item, Value};
+use toml_edit::{Document, DocumentMut, Item, Table, Value};
 
 use crate::model::error::Location;
 use crate::model::{Case, CaseError, Diagnostic, Model};
@@ -381,6 +385,7 @@ pub fn apply(
         })?;
     let mut set = Vec::new();
     for o in overrides {
+        replace_programme(&mut doc, &o.key);
         let paths = o.key.expand(&doc).map_err(|m| OverrideError {
             given: o.given(),
             message: m,
@@ -403,6 +408,33 @@ pub fn apply(
         set.push(paths);
     }
     Ok((doc, set))
+}
+
+/// The keys of `[rotor]` that each give a whole speed programme (module docs).
+const SPEED_PROGRAMMES: [&str; 3] = ["speed_hz", "run_up", "profile"];
+
+/// Before `key` = `rotor.<programme>` is set: the `[rotor]` table exists, and holds no other
+/// programme (module docs).
+fn replace_programme(doc: &mut DocumentMut, key: &KeyPath) {
+    let [rotor, programme] = key.segments.as_slice() else {
+        return;
+    };
+    if rotor.key != "rotor"
+        || !rotor.indices.is_empty()
+        || !programme.indices.is_empty()
+        || !SPEED_PROGRAMMES.contains(&programme.key.as_str())
+    {
+        return;
+    }
+    let root = doc.as_table_mut();
+    if !root.contains_key("rotor") {
+        root.insert("rotor", Item::Table(Table::new()));
+    }
+    if let Some(t) = root.get_mut("rotor").and_then(Item::as_table_like_mut) {
+        for k in SPEED_PROGRAMMES.iter().filter(|k| **k != programme.key) {
+            t.remove(k);
+        }
+    }
 }
 
 /// The value at a concrete path, if there is one.
@@ -601,6 +633,29 @@ mod tests {
         assert!(KeyPath::parse("absorber[0].mass").is_err());
         assert!(KeyPath::parse("a..b").is_err());
         assert!(KeyPath::parse("absorber[1").is_err());
+    }
+
+    #[test]
+    fn a_speed_programme_override_replaces_the_programme() {
+        let text = "title = \"t\"\n[rotor]\nspeed_hz = 50.0 # was\n";
+        let o = Override::parse("rotor.profile=[[0,0],[10,50]]").unwrap();
+        let (doc, _) = apply(text, &[o]).unwrap();
+        assert_eq!(
+            doc.to_string(),
+            "title = \"t\"\n[rotor]\nprofile = [[0,0],[10,50]]\n"
+        );
+        // a case without [rotor] gains one
+        let o = Override::parse("rotor.speed_hz=49.5").unwrap();
+        let (doc, _) = apply("title = \"t\"\n", &[o]).unwrap();
+        assert_eq!(
+            doc.to_string(),
+            "title = \"t\"\n\n[rotor]\nspeed_hz = 49.5\n"
+        );
+        // a key inside the programme edits it and keeps the rest
+        let o = Override::parse("rotor.run_up.from_hz=0.0").unwrap();
+        let text = "[rotor]\nrun_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }\n";
+        let (doc, _) = apply(text, &[o]).unwrap();
+        assert!(doc.to_string().contains("from_hz = 0.0, to_hz = 53.0"));
     }
 
     #[test]

@@ -1,8 +1,8 @@
-//! Rotor speed programme and the loads that follow its phase (SPEC §1).
+//! The loads that follow the rotor phase (SPEC §1).
 //!
-//! `Φ(t) = 2π ∫₀ᵗ f_rot dt`. Constant speed: `Φ = 2π f t`. Linear run-up from `f0` to `f1`
-//! over `T`, then held: `Φ = 2π (f0 t + (f1 − f0) t² / (2T))` for `t ≤ T`, and
-//! `Φ(T) + 2π f1 (t − T)` after — integrated exactly, no quadrature.
+//! `Φ(t) = 2π ∫₀ᵗ f_rot dt` of the speed programme, integrated exactly per segment (constant,
+//! run-up, piecewise-linear profile: [`crate::model::Rotor`]); one look-up per step gives
+//! both speed and phase.
 //! Loads: harmonic `F sin(kΦ + ν)·v`; unbalance `U Ω² [cos(kΦ+ν) v1 + sin(kΦ+ν) v2]` with
 //! `Ω = 2π k f_rot(t)`.
 
@@ -10,38 +10,14 @@ use std::f64::consts::PI;
 
 use crate::model::{LoadShape, Model, Rotor};
 
-/// Rotor speed (Hz) at time t.
+/// Rotor speed (Hz) at time t ([`Rotor::at`]).
 pub fn speed_hz(rotor: &Rotor, t: f64) -> f64 {
-    match *rotor {
-        Rotor::Constant { speed_hz } => speed_hz,
-        Rotor::RunUp {
-            from_hz,
-            to_hz,
-            duration_s,
-        } => {
-            if t >= duration_s {
-                to_hz
-            } else {
-                from_hz + (to_hz - from_hz) * t / duration_s
-            }
-        }
-    }
+    rotor.speed_hz(t)
 }
 
-/// Rotor phase Φ(t) (rad), exact.
+/// Rotor phase Φ(t) (rad), exact ([`Rotor::at`]).
 pub fn phase(rotor: &Rotor, t: f64) -> f64 {
-    match *rotor {
-        Rotor::Constant { speed_hz } => 2.0 * PI * speed_hz * t,
-        Rotor::RunUp {
-            from_hz,
-            to_hz,
-            duration_s,
-        } => {
-            let tr = t.min(duration_s);
-            let ramp = 2.0 * PI * (from_hz * tr + 0.5 * (to_hz - from_hz) * tr * tr / duration_s);
-            ramp + 2.0 * PI * to_hz * (t - tr)
-        }
-    }
+    rotor.phase(t)
 }
 
 /// The load shape vectors `V_i`, in the order of [`load_coefficients`]: one per harmonic
@@ -62,8 +38,7 @@ pub fn load_vectors(model: &Model) -> Vec<&nalgebra::DVector<f64>> {
 
 /// The coefficients `c_i(t)` with `f(t) = Σ_i c_i V_i` ([`load_vectors`]), written into `out`.
 pub fn load_coefficients(model: &Model, rotor: &Rotor, t: f64, out: &mut [f64]) {
-    let phi = phase(rotor, t);
-    let f = speed_hz(rotor, t);
+    let (f, phi) = rotor.at(t);
     let mut i = 0;
     for l in &model.loads {
         let arg = l.order as f64 * phi + l.phase_rad;

@@ -54,10 +54,7 @@ pub struct StepCheck {
 
 /// The largest rotor speed of a programme.
 pub fn max_speed_hz(rotor: &Rotor) -> f64 {
-    match *rotor {
-        Rotor::Constant { speed_hz } => speed_hz,
-        Rotor::RunUp { from_hz, to_hz, .. } => from_hz.max(to_hz),
-    }
+    rotor.max_speed_hz()
 }
 
 /// Check step `dt` against the forcing of the model's load orders under `rotor` and the modes
@@ -148,6 +145,11 @@ mod tests {
             check_step(&m, &r, step(0.01)),
             Err(StepError::AboveNyquist { .. })
         ));
+        // a profile whose fastest speed (53 Hz) is a middle point, not an end
+        let p = crate::model::SpeedProfile::new(&[(0.0, 0.0), (10.0, 53.0), (20.0, 40.0)]);
+        let p = Rotor::Profile(p.unwrap());
+        assert!(check_step(&m, &p, step(0.01)).is_err());
+        assert!(check_step(&m, &p, step(0.009)).is_ok());
         // order 2 doubles the forcing frequency
         let c = Rotor::Constant { speed_hz: 30.0 };
         assert!(check_step(&m, &c, step(0.01)).is_ok());

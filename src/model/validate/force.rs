@@ -1,4 +1,4 @@
-//! Rules of `[[force]]` (harmonic and unbalance loads) and `[rotor]` (the speed programme).
+//! Rules of `[[force]]` (harmonic and unbalance loads; the speed programme is [`super::rotor`]).
 
 use std::ops::Range;
 
@@ -6,8 +6,8 @@ use toml::Spanned;
 
 use super::{Res, Validator};
 use crate::model::diagnostics::one_of;
-use crate::model::schema::{RawForce, RawRotor};
-use crate::model::{default_reference, Force, ForceKind, Rotor};
+use crate::model::schema::RawForce;
+use crate::model::{default_reference, Force, ForceKind};
 
 impl Validator<'_> {
     pub(super) fn force(&self, i: usize, f: &Spanned<RawForce>) -> Res<Force> {
@@ -165,40 +165,5 @@ impl Validator<'_> {
             phase_rad: phase_deg.to_radians(),
             order,
         })
-    }
-
-    pub(super) fn rotor(&self, r: &Spanned<RawRotor>) -> Res<Rotor> {
-        let raw = r.get_ref();
-        match (&raw.speed_hz, &raw.run_up) {
-            (Some(_), Some(u)) => self.err(
-                Some(u.span()),
-                "rotor.run_up",
-                "give either `speed_hz` or `run_up`, not both",
-            ),
-            (None, None) => self.err(
-                Some(r.span()),
-                "rotor",
-                "give `speed_hz = ..` or `run_up = { from_hz = .., to_hz = .., duration_s = .. }`",
-            ),
-            (Some(s), None) => Ok(Rotor::Constant {
-                speed_hz: self.positive(s, "rotor.speed_hz", "the rotor speed (Hz)")?,
-            }),
-            (None, Some(u)) => {
-                let u = u.get_ref();
-                Ok(Rotor::RunUp {
-                    from_hz: self.positive(
-                        &u.from_hz,
-                        "rotor.run_up.from_hz",
-                        "the start speed (Hz)",
-                    )?,
-                    to_hz: self.positive(&u.to_hz, "rotor.run_up.to_hz", "the final speed (Hz)")?,
-                    duration_s: self.positive(
-                        &u.duration_s,
-                        "rotor.run_up.duration_s",
-                        "the run-up duration (s)",
-                    )?,
-                })
-            }
-        }
     }
 }

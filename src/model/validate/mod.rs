@@ -8,12 +8,13 @@
 //! [`super::Model::build`].
 //!
 //! The rules are split by table: [`body`] (levels, body, materials), [`absorber`],
-//! [`force`] (forces and rotor), [`settings`] (response grid, time settings, evaluation).
+//! [`force`], [`rotor`] (the speed programme), [`settings`] (response grid, time settings, evaluation).
 
 mod absorber;
 mod body;
 mod datasheet;
 mod force;
+mod rotor;
 mod settings;
 
 use std::collections::HashMap;
@@ -25,7 +26,7 @@ use toml::Spanned;
 
 use super::diagnostics::{key_of_toml_error, one_of, toml_error_message};
 use super::schema::{RawAxis, RawCase};
-use super::{Case, CaseError, Material, ObservePoint, Rotor, StiffnessForm, Support, Torsion};
+use super::{Case, CaseError, Material, ObservePoint, StiffnessForm, Support, Torsion};
 use crate::kernel::RelaxationKernel;
 use datasheet::{instantaneous, StiffnessKeys};
 
@@ -328,11 +329,8 @@ impl Validator<'_> {
         }
         self.unique(&names, "force")?;
 
-        let rotor = match raw.rotor {
-            None if forces.is_empty() => Rotor::Constant { speed_hz: 50.0 },
-            None => return self.err(None, "rotor", "the case has forces but no [rotor] table: give `speed_hz` or `run_up = { from_hz, to_hz, duration_s }`"),
-            Some(r) => self.rotor(&r)?,
-        };
+        // optional: only `simulate` needs a programme (and its --speed replaces a missing one)
+        let rotor = raw.rotor.as_ref().map(|r| self.rotor(r)).transpose()?;
 
         let mut observers = Vec::new();
         let mut names = Vec::new();
@@ -363,7 +361,7 @@ impl Validator<'_> {
         self.unique(&names, "observe")?;
 
         let response = self.response(raw.response.as_ref())?;
-        let time = self.time(raw.time.as_ref(), &rotor)?;
+        let time = self.time(raw.time.as_ref(), rotor.as_ref())?;
         let evaluation = self.evaluation(raw.evaluation.as_ref())?;
 
         Ok(Case {

@@ -52,12 +52,16 @@ impl Validator<'_> {
         Ok(g)
     }
 
-    pub(super) fn time(&self, t: Option<&Spanned<RawTime>>, rotor: &Rotor) -> Res<TimeSettings> {
+    /// `[time]`; the default duration is the programme's last change of speed (the end of a
+    /// run-up, the last point of a profile) plus a 10 s hold; 10 s at a constant speed or
+    /// without a programme.
+    pub(super) fn time(
+        &self,
+        t: Option<&Spanned<RawTime>>,
+        rotor: Option<&Rotor>,
+    ) -> Res<TimeSettings> {
         let mut dt = TimeSettings::default().dt();
-        let mut duration = match rotor {
-            Rotor::RunUp { duration_s, .. } => duration_s + 10.0,
-            Rotor::Constant { .. } => 10.0,
-        };
+        let mut duration = rotor.map_or(0.0, Rotor::settled_from_s) + 10.0;
         let mut fast = true;
         let mut tolerance = Tolerance::DEFAULT;
         let mut every = 10;
