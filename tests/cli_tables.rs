@@ -35,9 +35,35 @@ fn response_columns(absorbers: &[(&str, usize)], points: &[&str]) -> Vec<String>
     v
 }
 
-fn check_response_header(header: &[String], expected: &[String]) {
+/// The derived `response` columns (SPEC §6, after the others): support forces along every
+/// axis with a spring (`supports`: name, axes), the foundation along those axes, every
+/// absorber stage's stroke, every observed point's RMS velocity.
+fn derived_columns(
+    supports: &[(&str, &[&str])],
+    absorbers: &[(&str, usize)],
+    points: &[&str],
+) -> Vec<String> {
+    let mut v = Vec::new();
+    let mut axes = std::collections::BTreeSet::new();
+    for (s, ax) in supports {
+        for a in *ax {
+            v.push(format!("{s}.{a}.force_n"));
+            axes.insert(*a);
+        }
+    }
+    v.extend(axes.iter().map(|a| format!("foundation.{a}.force_n")));
+    for (a, stages) in absorbers {
+        v.extend((1..=*stages).map(|k| format!("{a}.{k}.stroke_m")));
+    }
+    for p in points {
+        v.extend(["x", "y", "z"].map(|a| format!("{p}.{a}.vel_mm_s_rms")));
+    }
+    v
+}
+
+fn check_response_header(header: &[String], expected: &[String], derived: &[String]) {
     assert!(
-        header.len() >= expected.len(),
+        header.len() >= expected.len() + derived.len(),
         "header too short: {header:?}"
     );
     assert_eq!(
@@ -45,9 +71,15 @@ fn check_response_header(header: &[String], expected: &[String]) {
         expected,
         "SPEC §6 columns in order"
     );
-    for h in &header[expected.len()..] {
+    let phases_end = header.len() - derived.len();
+    for h in &header[expected.len()..phases_end] {
         assert!(h.ends_with(".phase_deg"), "extra column {h} is not a phase");
     }
+    assert_eq!(
+        &header[phases_end..],
+        derived,
+        "derived columns last, in order"
+    );
     let mut seen = std::collections::HashSet::new();
     assert!(header.iter().all(|h| seen.insert(h)), "duplicate columns");
 }
@@ -57,11 +89,24 @@ fn response_csv_layout() {
     let w = Work::new();
     let abs1 = [("A1", 1), ("A2", 1), ("A3", 1), ("A4", 1)];
     let abs2 = [("A1", 2), ("A2", 2), ("A3", 2), ("A4", 2)];
-    for (case, absorbers, points) in [
-        ("paper_machine", &abs1[..], &["paw1", "paw3"][..]),
-        ("paper_machine_3dof", &abs1[..], &["paw1", "paw3"][..]),
-        ("two_mass_absorber", &abs2[..], &["paw1", "paw3"][..]),
-        ("sdof", &[][..], &["mass"][..]),
+    let xyz: &[&str] = &["x", "y", "z"];
+    let paws = [("paw1", xyz), ("paw2", xyz), ("paw3", xyz), ("paw4", xyz)];
+    let spring: [(&str, &[&str]); 1] = [("spring", &["x"])];
+    for (case, supports, absorbers, points) in [
+        ("paper_machine", &paws[..], &abs1[..], &["paw1", "paw3"][..]),
+        (
+            "paper_machine_3dof",
+            &paws[..],
+            &abs1[..],
+            &["paw1", "paw3"][..],
+        ),
+        (
+            "two_mass_absorber",
+            &paws[..],
+            &abs2[..],
+            &["paw1", "paw3"][..],
+        ),
+        ("sdof", &spring[..], &[][..], &["mass"][..]),
     ] {
         let out = w.ok(&[
             "response",
@@ -77,7 +122,11 @@ fn response_csv_layout() {
         ]);
         assert!(out.contains("levels: "), "{out}");
         let (header, rows) = csv_table(&w.read(&format!("{case}.csv")));
-        check_response_header(&header, &response_columns(absorbers, points));
+        check_response_header(
+            &header,
+            &response_columns(absorbers, points),
+            &derived_columns(supports, absorbers, points),
+        );
         assert_eq!(rows.len(), 51, "{case}: rows = --points");
         for r in &rows {
             assert_eq!(r.len(), header.len(), "{case}: ragged row");
@@ -176,6 +225,23 @@ fn response_hdf5_and_plot() {
         let ds = f.dataset(name).expect("dataset");
         assert!(!str_attr(&ds, "units").is_empty(), "{name} units");
         assert!(!str_attr(&ds, "long_name").is_empty(), "{name} long_name");
+    }
+    // the derived columns carry their units; the RMS velocity is 1000·ω·amplitude/√2
+    for (name, units) in [
+        ("paw1.x.force_n", "N"),
+        ("foundation.x.force_n", "N"),
+        ("A1.1.stroke_m", "m"),
+        ("paw3.x.vel_mm_s_rms", "mm/s"),
+    ] {
+        assert_eq!(str_attr(&f.dataset(name).expect(name), "units"), units);
+    }
+    let (v, a) = (
+        dataset(&f, "paw3.x.vel_mm_s_rms"),
+        dataset(&f, "paw3.x.amp_m"),
+    );
+    for ((v, a), f_hz) in v.iter().zip(&a).zip(dataset(&f, "f_hz")) {
+        let want = 1000.0 * 2.0 * std::f64::consts::PI * f_hz * a / 2f64.sqrt();
+        assert!((v - want).abs() <= 1e-12 * want, "{f_hz} Hz: {v} vs {want}");
     }
     assert!(bool_attr(&f, "complete"));
     assert_eq!(str_attr(&f, "software"), "rheodyn");

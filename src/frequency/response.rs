@@ -1,5 +1,18 @@
 //! Steady-state response `D(ω) Q = F̂` over a frequency grid, and its table of amplitudes,
 //! phases and levels (SPEC §2, §6).
+//!
+//! After the amplitude, level and phase columns come the derived quantities of SPEC §1, as
+//! amplitudes at each excitation frequency (`e^{−iωt}`, `Δ_e = b_eᵀ Q`):
+//! * `<support>.<axis>.force_n`: `|(c0_e [1 − F(ω)] − iω d_e) Δ_e|`, for every support
+//!   element (a support with a spring or damper along that body axis);
+//! * `foundation.<axis>.force_n`: `|Σ_e (…) Δ_e|` over the supports along that axis, for every
+//!   axis along which a support acts;
+//! * `<absorber>.<k>.stroke_m`: `|s_k − s_{k−1}|`, `s_0 = nᵀB(p) Q_body`;
+//! * `<point>.<axis>.vel_mm_s_rms`: `1000 · ω |B(r) Q|_axis / √2`, the RMS velocity (mm/s) of
+//!   the one order's harmonic.
+//!
+//! The forces and strokes are the compared channels of `validate`
+//! ([`crate::steady::Channels`]): one implementation serves both.
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
@@ -8,6 +21,7 @@ use rayon::prelude::*;
 use super::dynamic::dynamic_stiffness_into;
 use crate::channel::Channel;
 use crate::model::{LevelReference, LoadShape, Model, BODY_DOFS};
+use crate::steady::{ChannelKind, Channels};
 
 /// Complex amplitudes `F̂` of the loads of one order at excitation ω (rad/s), into `out`.
 pub fn load_amplitudes_into(model: &Model, omega: f64, order: u32, out: &mut DVector<Complex64>) {
@@ -85,6 +99,39 @@ pub fn solve_response(model: &Model, freqs: &[f64], order: u32) -> Vec<DVector<C
         .collect()
 }
 
+/// The support-force, foundation-force and stroke amplitudes at every frequency (module
+/// docs), in the order of [`Channels`]: support elements, foundation axes, stages.
+fn force_and_stroke_columns(model: &Model, freqs: &[f64], q: &[DVector<Complex64>]) -> Vec<Column> {
+    let ch = Channels::new(model);
+    let picked: Vec<(usize, &str)> = (0..ch.len())
+        .filter_map(|j| match ch.kinds[j] {
+            ChannelKind::SupportForce | ChannelKind::FoundationForce => Some((j, "_n")),
+            ChannelKind::Stroke => Some((j, "_m")),
+            _ => None,
+        })
+        .collect();
+    let mut values = vec![Vec::with_capacity(freqs.len()); picked.len()];
+    for (f, qi) in freqs.iter().zip(q) {
+        let y = ch.complex(model, 2.0 * std::f64::consts::PI * f, qi);
+        for (v, (j, _)) in values.iter_mut().zip(&picked) {
+            v.push(y[*j].norm());
+        }
+    }
+    picked
+        .iter()
+        .zip(values)
+        .map(|((j, suffix), v)| {
+            let c = &ch.channels[*j];
+            Column::new(
+                format!("{}{suffix}", c.name()),
+                &c.units,
+                format!("{}, amplitude", c.long_name),
+                v,
+            )
+        })
+        .collect()
+}
+
 /// One column of a result table: its channel (name, units, description) and its values.
 #[derive(Debug, Clone)]
 pub struct Column {
@@ -111,7 +158,8 @@ impl Column {
 /// The `response` result: columns in SPEC order, then phases.
 #[derive(Debug, Clone)]
 pub struct ResponseTable {
-    /// Columns in order: `f_hz`, amplitudes and levels, then phases.
+    /// Columns in order: `f_hz`, amplitudes and levels, phases, then the derived support and
+    /// foundation forces, strokes and RMS velocities (module docs).
     pub columns: Vec<Column>,
     /// The level reference of the `level_db` columns.
     pub levels: LevelReference,
@@ -173,6 +221,7 @@ impl ResponseTable {
                 ));
             }
         }
+        let mut velocities = Vec::new();
         for o in &model.observers {
             let disp: Vec<DVector<Complex64>> = q
                 .iter()
@@ -180,6 +229,18 @@ impl ResponseTable {
                 .collect();
             for (ax, axis) in ["x", "y", "z"].iter().enumerate() {
                 let amp: Vec<f64> = disp.iter().map(|d| d[ax].norm()).collect();
+                velocities.push(Column::new(
+                    format!("{}.{axis}.vel_mm_s_rms", o.name),
+                    "mm/s",
+                    format!(
+                        "point {} velocity along {axis}, RMS of the harmonic (1000·ω·amplitude/√2)",
+                        o.name
+                    ),
+                    amp.iter()
+                        .zip(freqs)
+                        .map(|(a, f)| 1000.0 * 2.0 * std::f64::consts::PI * f * a / 2f64.sqrt())
+                        .collect(),
+                ));
                 let lvl = amp.iter().zip(freqs).map(|(a, f)| {
                     let w = 2.0 * std::f64::consts::PI * f;
                     model.levels.level_db(a * w * w)
@@ -209,6 +270,8 @@ impl ResponseTable {
             }
         }
         cols.extend(phases);
+        cols.extend(force_and_stroke_columns(model, freqs, q));
+        cols.extend(velocities);
         ResponseTable {
             columns: cols,
             levels: model.levels,

@@ -5,7 +5,7 @@ Re-derives, from SPEC §1-§2 alone (no rheodyn code), the steady response of a 
 D(w) = sum_e c0_e [1 - F_e(w)] b_e b_e^T - i w sum_e d_e b_e b_e^T - w^2 M,  D Q = F_hat,
 F(w) = A Gamma(alpha) (beta - i w)^(-alpha) (principal branch), time factor e^{-i w t},
 F sin(Phi + nu) -> complex amplitude F i e^{-i nu}; and the derived channels:
-observed point B(r) Q, support force (c0 [1 - F] - i w d) b^T Q per support and axis, the
+observed point B(r) Q and its velocity -i w B(r) Q, support force (c0 [1 - F] - i w d) b^T Q per support and axis, the
 foundation total per axis, the stroke s_k - s_{k-1} (s_0 = n^T B(p) Q_body).
 
 Handles what the shipped machine cases use: principal or full inertia, centre of mass,
@@ -122,6 +122,8 @@ def main():
         for o in case.get("observe", []):
             d3 = bmap(o["at"]) @ Q[:6]
             rows += [(f"{o['name']}.{DOFS[a]}", d3[a]) for a in range(3)]
+            # velocity amplitude: d/dt of d e^{-iwt} is -iw d e^{-iwt}
+            rows += [(f"{o['name']}.{DOFS[a]}.velocity", -1j * w * d3[a]) for a in range(3)]
         found = [0j, 0j, 0j]
         has = [False, False, False]
         for kind, nm, a, b, c0, d, mat in elems:
