@@ -1,13 +1,17 @@
 //! Time-domain throughput, memory and fast-vs-direct agreement on the paper case.
 //!
 //! Run: `cargo bench --bench time_domain` (about 10 minutes on 2 cores; `-- quick` skips the
-//! 1e7-step and the 1e5-step agreement runs). Every configuration runs in a child process
+//! 1e7-step and the 1e5-step agreement runs). `-- tracking` runs only the criterion group
+//! `simulate_tracking_paper_machine`: the same run-up with the derived channels and order
+//! tracking of every step (SPEC §7) against a plain trace, and prints the medians and ratio. Every configuration runs in a child process
 //! (this same binary, re-executed) so that its peak resident memory (VmHWM) is its own;
 //! each is repeated and the median is reported.
 
 use std::process::Command;
 use std::time::Instant;
 
+use criterion::Criterion;
+use rheodyn::evaluation::RunUp;
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Case, Model, Rotor};
 use rheodyn::time::{HistoryMethod, Integrator, StepObserver, TimeSettings, TimeStep};
@@ -152,9 +156,97 @@ fn agreement(alpha: f64, steps: usize) -> f64 {
         / peak
 }
 
+/// Peak of every written row and the run-up evaluation of every step (what `simulate` does
+/// besides writing the file).
+struct Tracked(Peak, RunUp);
+impl StepObserver for Tracked {
+    fn record(&mut self, row: &[f64]) -> Result<(), String> {
+        self.0.record(row)
+    }
+    fn every_step(&self) -> bool {
+        true
+    }
+    fn step(&mut self, row: &[f64]) -> Result<(), String> {
+        self.1.step(row);
+        Ok(())
+    }
+}
+
+const TRACKING_GROUP: &str = "simulate_tracking_paper_machine";
+
+/// The paper machine's run-up (46 → 53 Hz in 30 s) for 2e5 steps of 1e-4 s, fast history,
+/// every 10th row observed: a plain trace (state and observed points, no derived channels)
+/// against the full trace with support/foundation forces and strokes plus order tracking of
+/// every step.
+fn tracking_bench(c: &mut Criterion) {
+    let case = paper_machine();
+    let model = Model::build(&case).expect("the model assembles");
+    let rotor = case.rotor.clone().expect("the paper machine has a run-up");
+    let steps = 200_000usize;
+    let settings = TimeSettings::new(
+        TimeStep::new(1e-4).unwrap(),
+        steps as f64 * 1e-4,
+        HistoryMethod::fast(1e-10).unwrap(),
+        10,
+    )
+    .unwrap();
+    let mut g = c.benchmark_group(TRACKING_GROUP);
+    g.sample_size(10);
+    g.throughput(criterion::Throughput::Elements(steps as u64));
+    g.bench_function("plain trace", |b| {
+        b.iter(|| {
+            Integrator::new(&model, rotor.clone(), settings)
+                .expect("integrator")
+                .without_derived()
+                .run(&mut Peak(Vec::new()))
+        })
+    });
+    g.bench_function("derived + tracking", |b| {
+        b.iter(|| {
+            let integ = Integrator::new(&model, rotor.clone(), settings).expect("integrator");
+            let run_up = RunUp::new(&model, &case.evaluation, &integ.channels());
+            integ.run(&mut Tracked(Peak(Vec::new()), run_up))
+        })
+    });
+    g.finish();
+}
+
+/// The median criterion measured for `name` in the group (seconds per iteration).
+fn criterion_median(name: &str) -> Option<f64> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("target/criterion")
+        .join(TRACKING_GROUP)
+        .join(name)
+        .join("new/estimates.json");
+    let text = std::fs::read_to_string(dir).ok()?;
+    let at = text.find("\"median\"")?;
+    let rest = &text[at..];
+    let p = rest.find("\"point_estimate\":")? + "\"point_estimate\":".len();
+    let end = rest[p..].find([',', '}'])?;
+    rest[p..p + end].trim().parse::<f64>().ok().map(|ns| ns * 1e-9)
+}
+
 fn main() {
     if let Ok(spec) = std::env::var("RHEODYN_BENCH_CHILD") {
         child(&spec);
+        return;
+    }
+    if std::env::args().skip(1).any(|a| a.contains("tracking")) {
+        let mut c = Criterion::default().configure_from_args();
+        tracking_bench(&mut c);
+        c.final_summary();
+        let (p, t) = (
+            criterion_median("plain trace"),
+            criterion_median("derived + tracking"),
+        );
+        if let (Some(p), Some(t)) = (p, t) {
+            println!(
+                "medians: plain trace {:.1} ms, derived + tracking {:.1} ms per 2e5 steps: ratio {:.2}",
+                1e3 * p,
+                1e3 * t,
+                t / p
+            );
+        }
         return;
     }
     let quick = std::env::args().any(|a| a == "quick");

@@ -114,6 +114,20 @@ kernels! {
     fn dot = dot_body(w: &[f64], x: &[f64]) -> f64;
     /// `U x` for `U` stored as columns of [`PAD`] rows (the integrator's fused step).
     fn padded_product = padded_product_body(update: &[f64], x: &[f64]) -> [f64; PAD];
+    /// `acc[i·m + j] += φ_i y_j` for every basis value `φ_i` and channel `j` (`m = y.len()`;
+    /// the order tracker's per-step sums, [`crate::evaluation::tracking`]).
+    fn outer_accumulate = outer_accumulate_body(acc: &mut [f64], y: &[f64], phi: &[f64]) -> ();
+}
+
+/// The outer-product accumulation: one elementwise multiply-add pass per basis value.
+#[inline(always)]
+fn outer_accumulate_body<const FMA: bool>(acc: &mut [f64], y: &[f64], phi: &[f64]) {
+    let m = y.len();
+    for (row, &p) in acc.chunks_exact_mut(m).zip(phi) {
+        for (a, &v) in row.iter_mut().zip(y) {
+            *a = if FMA { p.mul_add(v, *a) } else { *a + p * v };
+        }
+    }
 }
 
 /// The tail update: an elementwise pass (vectorises fully) and a sum with eight independent
@@ -306,6 +320,25 @@ mod tests {
             for i in 0..PAD {
                 agree(got[i], expect[i], cols, magnitude[i], name);
                 agree(got[i], fma[i], cols, magnitude[i], name);
+            }
+        }
+    }
+
+    #[test]
+    fn outer_accumulate_paths_agree_to_round_off() {
+        let (m, q) = (37, 5);
+        let y = numbers(9, m);
+        let phi = numbers(10, q);
+        let start = numbers(11, m * q);
+        for (name, k) in pairs() {
+            let mut acc = start.clone();
+            k.outer_accumulate(&mut acc, &y, &phi);
+            for i in 0..q {
+                for j in 0..m {
+                    let want = start[i * m + j] + phi[i] * y[j];
+                    let scale = start[i * m + j].abs() + (phi[i] * y[j]).abs();
+                    agree(acc[i * m + j], want, 2, scale, name);
+                }
             }
         }
     }

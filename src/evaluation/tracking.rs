@@ -47,6 +47,7 @@ use std::f64::consts::PI;
 use nalgebra::DMatrix;
 
 use crate::channel::Channel;
+use crate::simd::Kernels;
 
 /// The sums of one revolution.
 #[derive(Debug, Clone)]
@@ -63,10 +64,8 @@ struct Block {
     ft: Vec<f64>,
     /// `Σ τ²`.
     tt: f64,
-    /// `Σ y φ_i`, basis-major: `yf[i * m + j]` for channel j.
+    /// `Σ y φ_i`, basis-major: `yf[i * m + j]` for channel j; then `Σ y τ` (`i = q`).
     yf: Vec<f64>,
-    /// `Σ y τ` per channel.
-    yt: Vec<f64>,
 }
 
 impl Block {
@@ -78,8 +77,7 @@ impl Block {
             ff: vec![0.0; q * q],
             ft: vec![0.0; q],
             tt: 0.0,
-            yf: vec![0.0; q * channels],
-            yt: vec![0.0; channels],
+            yf: vec![0.0; (q + 1) * channels],
         }
     }
 
@@ -88,7 +86,7 @@ impl Block {
         self.t0 = t0;
         self.speed = 0.0;
         self.tt = 0.0;
-        for v in [&mut self.ff, &mut self.ft, &mut self.yf, &mut self.yt] {
+        for v in [&mut self.ff, &mut self.ft, &mut self.yf] {
             v.fill(0.0);
         }
     }
@@ -156,8 +154,9 @@ pub struct OrderTracker {
     done: VecDeque<Block>,
     spare: Vec<Block>,
     values: Vec<f64>,
-    /// The basis at the current step.
+    /// The basis at the current step, then τ.
     phi: Vec<f64>,
+    kernels: Kernels,
     out: Vec<f64>,
     windows: u64,
 }
@@ -182,7 +181,8 @@ impl OrderTracker {
             done: VecDeque::new(),
             spare: Vec::new(),
             values: vec![0.0; columns.len()],
-            phi: vec![0.0; 2 * orders.len() + 1],
+            phi: vec![0.0; 2 * orders.len() + 2],
+            kernels: Kernels::detect(),
             out: vec![0.0; orders.len() * (2 + 2 * columns.len())],
             windows: 0,
         }
@@ -265,7 +265,7 @@ impl OrderTracker {
                 let mut fresh = self
                     .spare
                     .pop()
-                    .unwrap_or_else(|| Block::new(self.phi.len(), self.columns.len()));
+                    .unwrap_or_else(|| Block::new(self.phi.len() - 1, self.columns.len()));
                 fresh.reset(rev, t);
                 let full = self.current.replace(fresh).expect("a current block");
                 self.done.push_back(full);
@@ -278,7 +278,7 @@ impl OrderTracker {
                 }
             }
             None => {
-                let mut b = Block::new(self.phi.len(), self.columns.len());
+                let mut b = Block::new(self.phi.len() - 1, self.columns.len());
                 b.reset(rev, t);
                 self.current = Some(b);
             }
@@ -296,33 +296,29 @@ impl OrderTracker {
             self.phi[2 * o] = c;
             self.phi[2 * o + 1] = s;
         }
-        let q = self.phi.len();
-        self.phi[q - 1] = 1.0;
+        let q = self.phi.len() - 1;
         let speed = row[self.layout.speed_hz];
         let b = self.current.as_mut().expect("a current block");
         let tau = t - b.t0;
+        self.phi[q - 1] = 1.0;
+        self.phi[q] = tau;
         b.speed += speed;
         b.tt += tau * tau;
-        for (i, &pi) in self.phi.iter().enumerate() {
+        for i in 0..q {
+            let pi = self.phi[i];
             b.ft[i] += pi * tau;
             for (f, &pj) in b.ff[i * q..(i + 1) * q].iter_mut().zip(&self.phi) {
                 *f += pi * pj;
             }
         }
-        let m = self.values.len();
-        for (yt, &y) in b.yt.iter_mut().zip(&self.values) {
-            *yt += y * tau;
-        }
-        for (i, &pi) in self.phi.iter().enumerate() {
-            for (yf, &y) in b.yf[i * m..(i + 1) * m].iter_mut().zip(&self.values) {
-                *yf += y * pi;
-            }
-        }
+        // Σ y φ_i and Σ y τ of every channel: one vectorised outer-product pass
+        self.kernels
+            .outer_accumulate(&mut b.yf, &self.values, &self.phi);
     }
 
     /// Fit the window of the complete blocks into `out`; false if it is degenerate.
     fn fit(&mut self) -> bool {
-        let q = self.phi.len();
+        let q = self.phi.len() - 1;
         let p = q + 1;
         let m = self.columns.len();
         let n: f64 = self.done.iter().map(Block::n).sum();
@@ -353,7 +349,7 @@ impl OrderTracker {
             }
             g[(q, q)] += b.tt + 2.0 * d * b.tau() + d * d * b.n();
             for j in 0..m {
-                r[(q, j)] += b.yt[j] + d * b.yf[(q - 1) * m + j];
+                r[(q, j)] += b.yf[q * m + j] + d * b.yf[(q - 1) * m + j];
             }
         }
         for i in 0..q {

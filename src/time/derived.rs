@@ -11,10 +11,14 @@
 //! * **Foundation force** along body axis a: the sum of the support forces along a.
 //! * **Stroke** of absorber stage k: `s_k − s_{k−1}`, `s_0 = nᵀB(p) q_body` (the attachment
 //!   point along the absorber axis) — minus the stage's elongation, `−b_eᵀ q`.
+//!
+//! All of them are linear in `x = [q; v; ∫R_1 y_1; …]`, so a step evaluates them as one
+//! product `P x` (column by column over the non-zero columns of `P`), built once.
 
 use nalgebra::{DMatrix, DVector};
 
 use super::integrator::{Integrator, State};
+use crate::simd::{Kernels, PAD};
 use crate::model::{ElementKind, Model, BODY_DOFS};
 
 /// One support element's force law in the integrator's memory coordinates.
@@ -25,7 +29,7 @@ struct ElementForce {
     stiffness: f64,
     damping: f64,
     /// Material index and `z_e` (`b_e = L_m z_e`).
-    memory: Option<(usize, DVector<f64>)>,
+    memory: Option<(usize, Vec<f64>)>,
 }
 
 /// Support forces, foundation forces and absorber strokes of a running integration.
@@ -43,6 +47,15 @@ pub struct DerivedQuantities {
     /// Non-zeros of `−b_e` of every stage.
     strokes: Vec<Vec<(usize, f64)>>,
     memory: Vec<Vec<f64>>,
+    /// The whole map as one product `out = P x`, `x = [q; v; ∫R_1 y_1; …]`: the indices of
+    /// the non-zero columns of `P` in `x`, and `P` over them in blocks of [`PAD`] rows, each
+    /// column-major with columns padded to `PAD` (the integrator's fused product kernel).
+    columns: Vec<usize>,
+    blocks: Vec<Vec<f64>>,
+    /// `x` over the non-zero columns; the memory integrals of every material, concatenated.
+    gathered: Vec<f64>,
+    integrals: Vec<f64>,
+    kernels: Kernels,
 }
 
 /// The non-zeros of `scale · b`.
@@ -54,10 +67,6 @@ fn sparse(b: &DVector<f64>, scale: f64) -> Vec<(usize, f64)> {
         .collect()
 }
 
-/// `Σ x_i v_i` over the non-zeros `x`.
-fn sparse_dot(x: &[(usize, f64)], v: &DVector<f64>) -> f64 {
-    x.iter().map(|&(i, a)| a * v[i]).sum()
-}
 
 /// `z = (LᵀL)⁻¹ Lᵀ b` (least squares; exact when b is in the span of L).
 fn reduced_coordinates(l: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
@@ -92,6 +101,11 @@ impl DerivedQuantities {
             foundation: Vec::new(),
             strokes: Vec::new(),
             memory: factors.iter().map(|l| vec![0.0; l.ncols()]).collect(),
+            columns: Vec::new(),
+            blocks: Vec::new(),
+            gathered: Vec::new(),
+            integrals: Vec::new(),
+            kernels: Kernels::detect(),
         };
         let mut by_axis: [Vec<usize>; 3] = Default::default();
         for e in &model.elements {
@@ -105,7 +119,7 @@ impl DerivedQuantities {
                         damping: e.damping,
                         memory: e
                             .hereditary
-                            .map(|m| (m, reduced_coordinates(factors[m], &e.b))),
+                            .map(|m| (m, reduced_coordinates(factors[m], &e.b).as_slice().to_vec())),
                     });
                 }
                 ElementKind::AbsorberStage { .. } => {
@@ -121,7 +135,64 @@ impl DerivedQuantities {
                 out.foundation.push(list);
             }
         }
+        out.build_product(model.dim());
         out
+    }
+
+    /// The dense form of the map (field `product`): rows in the order of [`Self::evaluate`].
+    fn build_product(&mut self, n: usize) {
+        let rows = self.len();
+        let offsets: Vec<usize> = self
+            .memory
+            .iter()
+            .scan(2 * n, |o, m| {
+                let at = *o;
+                *o += m.len();
+                Some(at)
+            })
+            .collect();
+        let width = 2 * n + self.memory.iter().map(Vec::len).sum::<usize>();
+        let mut p = vec![vec![0.0; rows]; width];
+        let nf = self.forces.len();
+        for (r, e) in self.forces.iter().enumerate() {
+            let mut put = |col: usize, x: f64| {
+                p[col][r] += x;
+                for (k, list) in self.foundation.iter().enumerate() {
+                    if list.contains(&r) {
+                        p[col][nf + k] += x;
+                    }
+                }
+            };
+            for &(i, b) in &e.b {
+                put(i, e.stiffness * b);
+                put(n + i, e.damping * b);
+            }
+            if let Some((m, z)) = &e.memory {
+                for (j, zj) in z.iter().enumerate() {
+                    put(offsets[*m] + j, -e.stiffness * zj);
+                }
+            }
+        }
+        let off = nf + self.foundation.len();
+        for (r, b) in self.strokes.iter().enumerate() {
+            for &(i, x) in b {
+                p[i][off + r] += x;
+            }
+        }
+        self.columns = (0..width)
+            .filter(|&j| p[j].iter().any(|x| *x != 0.0))
+            .collect();
+        self.blocks = (0..rows.div_ceil(PAD))
+            .map(|b| {
+                self.columns
+                    .iter()
+                    .flat_map(|&j| (b * PAD..(b + 1) * PAD).map(move |r| (j, r)))
+                    .map(|(j, r)| p[j].get(r).copied().unwrap_or(0.0))
+                    .collect()
+            })
+            .collect();
+        self.gathered = vec![0.0; self.columns.len()];
+        self.integrals = vec![0.0; width - 2 * n];
     }
 
     /// `foundation.<axis>` names, in the order of [`Self::foundation_axes`].
@@ -156,24 +227,26 @@ impl DerivedQuantities {
         s: &State,
         out: &mut [f64],
     ) {
-        for (m, buf) in self.memory.iter_mut().enumerate() {
-            integral(m, buf);
+        let n = s.q.len();
+        let mut at = 0;
+        for m in 0..self.memory.len() {
+            let r = self.memory[m].len();
+            integral(m, &mut self.integrals[at..at + r]);
+            at += r;
         }
-        let nf = self.forces.len();
-        for (o, e) in out.iter_mut().zip(&self.forces) {
-            let delta = sparse_dot(&e.b, &s.q);
-            let rate = sparse_dot(&e.b, &s.v);
-            let memory = e.memory.as_ref().map_or(0.0, |(m, z)| {
-                z.iter().zip(&self.memory[*m]).map(|(a, b)| a * b).sum()
-            });
-            *o = e.stiffness * (delta - memory) + e.damping * rate;
+        let (q, v) = (s.q.as_slice(), s.v.as_slice());
+        for (x, &j) in self.gathered.iter_mut().zip(&self.columns) {
+            *x = if j < n {
+                q[j]
+            } else if j < 2 * n {
+                v[j - n]
+            } else {
+                self.integrals[j - 2 * n]
+            };
         }
-        for (k, list) in self.foundation.iter().enumerate() {
-            out[nf + k] = list.iter().map(|&i| out[i]).sum();
-        }
-        let off = nf + self.foundation.len();
-        for (o, b) in out[off..].iter_mut().zip(&self.strokes) {
-            *o = sparse_dot(b, &s.q);
+        for (chunk, block) in out.chunks_mut(PAD).zip(&self.blocks) {
+            let y = self.kernels.padded_product(block, &self.gathered);
+            chunk.copy_from_slice(&y[..chunk.len()]);
         }
     }
 }

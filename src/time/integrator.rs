@@ -218,7 +218,6 @@ pub struct Integrator<'m> {
     observed: Vec<[Sparse; 3]>,
     /// Support forces, foundation forces and strokes (SPEC §1), unless switched off.
     derived: Option<DerivedQuantities>,
-    derived_buf: Vec<f64>,
 }
 
 /// Error building an integrator.
@@ -378,7 +377,6 @@ impl<'m> Integrator<'m> {
             row: vec![0.0; width],
             body_index,
             observed,
-            derived_buf: vec![0.0; derived.len()],
             derived: Some(derived),
         })
     }
@@ -619,9 +617,10 @@ impl<'m> Integrator<'m> {
             k += 1;
         };
         let row = &mut self.row;
+        let (speed, phase) = self.rotor.at(s.t);
         put(s.t, row);
-        put(rotor::speed_hz(&self.rotor, s.t), row);
-        put(rotor::phase(&self.rotor, s.t), row);
+        put(speed, row);
+        put(phase, row);
         for vec in [&s.q, &s.v, &s.a] {
             for d in 0..6 {
                 put(self.body_index[d].map_or(0.0, |i| vec[i]), row);
@@ -633,7 +632,7 @@ impl<'m> Integrator<'m> {
             }
         }
         for o in &self.observed {
-            for vec in [&s.q, &s.v, &s.a] {
+            for vec in [s.q.as_slice(), s.v.as_slice(), s.a.as_slice()] {
                 for b in o {
                     put(b.iter().map(|&(c, x)| x * vec[c]).sum(), row);
                 }
@@ -644,9 +643,8 @@ impl<'m> Integrator<'m> {
             d.evaluate_from(
                 |m, out| memory_integral(&memories[m], input, out),
                 s,
-                &mut self.derived_buf,
+                &mut row[k..],
             );
-            row[k..].copy_from_slice(&self.derived_buf);
         }
         &self.row
     }
