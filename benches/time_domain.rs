@@ -14,7 +14,7 @@ use criterion::Criterion;
 use rheodyn::evaluation::RunUp;
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Case, Model, Rotor};
-use rheodyn::time::{HistoryMethod, Integrator, StepObserver, TimeSettings, TimeStep};
+use rheodyn::time::{HistoryMethod, Integrator, StepObserver, StepSignals, TimeSettings, TimeStep};
 
 /// The shipped paper machine (`cases/paper_machine.toml`).
 fn paper_machine() -> rheodyn::Case {
@@ -166,8 +166,8 @@ impl StepObserver for Tracked {
     fn every_step(&self) -> bool {
         true
     }
-    fn step(&mut self, row: &[f64]) -> Result<(), String> {
-        self.1.step(row);
+    fn step(&mut self, s: &StepSignals<'_>) -> Result<(), String> {
+        self.1.step(s);
         Ok(())
     }
 }
@@ -204,7 +204,7 @@ fn tracking_bench(c: &mut Criterion) {
     g.bench_function("derived + tracking", |b| {
         b.iter(|| {
             let integ = Integrator::new(&model, rotor.clone(), settings).expect("integrator");
-            let run_up = RunUp::new(&model, &case.evaluation, &integ.channels());
+            let run_up = RunUp::new(&model, &case.evaluation, &integ);
             integ.run(&mut Tracked(Peak(Vec::new()), run_up))
         })
     });
@@ -223,7 +223,11 @@ fn criterion_median(name: &str) -> Option<f64> {
     let rest = &text[at..];
     let p = rest.find("\"point_estimate\":")? + "\"point_estimate\":".len();
     let end = rest[p..].find([',', '}'])?;
-    rest[p..p + end].trim().parse::<f64>().ok().map(|ns| ns * 1e-9)
+    rest[p..p + end]
+        .trim()
+        .parse::<f64>()
+        .ok()
+        .map(|ns| ns * 1e-9)
 }
 
 fn main() {

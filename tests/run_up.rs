@@ -10,16 +10,17 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 use num_complex::Complex64;
-use rheodyn::evaluation::{OrderTracker, RowLayout, RunUp};
+use rheodyn::evaluation::{OrderTracker, RunUp};
 use rheodyn::steady::Channels;
-use rheodyn::time::{Integrator, StepObserver};
+use rheodyn::time::{Integrator, StepObserver, StepSignals};
 use rheodyn::{solve_response, Case, Channel, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
 
-/// Keeps every tracking row and, optionally, every step's value of one trace column.
+/// Keeps every tracking row and, optionally, every step's value of one trace channel (its
+/// combination of the step's signals).
 struct Keep {
     run_up: RunUp,
     rows: Vec<Vec<f64>>,
-    column: Option<usize>,
+    channel: Option<Vec<(usize, f64)>>,
     raw: Vec<(f64, f64, f64)>,
 }
 
@@ -30,11 +31,12 @@ impl StepObserver for Keep {
     fn every_step(&self) -> bool {
         true
     }
-    fn step(&mut self, row: &[f64]) -> Result<(), String> {
-        if let Some(c) = self.column {
-            self.raw.push((row[0], row[1], row[c]));
+    fn step(&mut self, s: &StepSignals<'_>) -> Result<(), String> {
+        if let Some(c) = &self.channel {
+            let v = c.iter().map(|&(j, x)| x * s.basis[j]).sum();
+            self.raw.push((s.t, s.speed_hz, v));
         }
-        if let Some(r) = self.run_up.step(row) {
+        if let Some(r) = self.run_up.step(s) {
             self.rows.push(r.to_vec());
         }
         Ok(())
@@ -58,10 +60,11 @@ fn run(
     .unwrap();
     let integ = Integrator::new(model, rotor, settings).unwrap();
     let channels = integ.channels();
+    let map = integ.trace_map();
     let mut keep = Keep {
-        run_up: RunUp::new(model, &case.evaluation, &channels),
+        run_up: RunUp::new(model, &case.evaluation, &integ),
         rows: Vec::new(),
-        column: raw.map(|p| channels.iter().position(|c| c.path == p).expect(p)),
+        channel: raw.map(|p| map[channels.iter().position(|c| c.path == p).expect(p)].clone()),
         raw: Vec::new(),
     };
     let sol = integ.run(&mut keep);
@@ -75,14 +78,15 @@ fn run(
 /// speed programme (here a hold at rest, a quadratic ramp of the phase, two orders at once).
 #[test]
 fn tracker_recovers_known_order_content_exactly() {
-    let ch = [
-        Channel::nested("time", "s", "time"),
-        Channel::nested("rotor/speed_hz", "Hz", "speed"),
-        Channel::nested("rotor/phase_rad", "rad", "phase"),
+    // two signals, and three channels: each signal, and a combination of both (the fit of a
+    // combination is the same combination of the fits)
+    let ch = vec![
         Channel::nested("y1", "m", "y1"),
         Channel::nested("y2", "N", "y2"),
+        Channel::nested("y3", "N", "0.5 y1 - 2 y2"),
     ];
-    let mut tr = OrderTracker::new(&ch, &[3, 4], &[1, 2], 8, RowLayout::TRACE);
+    let combos = vec![vec![(0, 1.0)], vec![(1, 1.0)], vec![(0, 0.5), (1, -2.0)]];
+    let mut tr = OrderTracker::new(ch, combos, &[1, 2], 8);
     let h = 1e-4;
     // at rest for 0.5 s, then 0 → 60 Hz at 20 Hz/s
     let phase = |t: f64| {
@@ -104,7 +108,7 @@ fn tracker_recovers_known_order_content_exactly() {
         let t = n as f64 * h;
         let p = phase(t);
         let y = signal(t, p);
-        if let Some(r) = tr.step(&[t, speed(t), p, y[0], y[1]]) {
+        if let Some(r) = tr.step(t, speed(t), p, &y) {
             first_window.get_or_insert(p);
             rows.push(r.to_vec());
         }
@@ -120,9 +124,22 @@ fn tracker_recovers_known_order_content_exactly() {
     // row layout: per order [time, speed, (amp, phase) per channel]; y = A cos(kΦ + phase)
     // expected (A, phase°): order 1: y1 (2.5, −0.7 rad), y2 −1.5 sin Φ = 1.5 cos(Φ + π/2);
     // order 2: y1 (0.3, 1.1 rad), y2 7 sin(2Φ + 0.2) = 7 cos(2Φ + 0.2 − π/2)
+    let c = |a: f64, ph: f64| Complex64::from_polar(a, -ph);
+    let mix = |x: Complex64, y: Complex64| {
+        let z = 0.5 * x - 2.0 * y;
+        (z.norm(), -z.arg())
+    };
     let want = [
-        [(2.5, -0.7), (1.5, PI / 2.0)],
-        [(0.3, 1.1), (7.0, 0.2 - PI / 2.0)],
+        [
+            (2.5, -0.7),
+            (1.5, PI / 2.0),
+            mix(c(2.5, -0.7), c(1.5, PI / 2.0)),
+        ],
+        [
+            (0.3, 1.1),
+            (7.0, 0.2 - PI / 2.0),
+            mix(c(0.3, 1.1), c(7.0, 0.2 - PI / 2.0)),
+        ],
     ];
     // tolerance: the sums hold up to 2.5e4 terms of size ≤ 10 and the window's Gram has a
     // condition number below 1e3 (cos, sin, 1 and t are near-orthogonal over whole
@@ -130,7 +147,7 @@ fn tracker_recovers_known_order_content_exactly() {
     let mut worst = 0.0f64;
     for r in &rows {
         for (o, w) in want.iter().enumerate() {
-            let b = o * 6;
+            let b = o * 8;
             for (j, &(a, ph)) in w.iter().enumerate() {
                 let amp = r[b + 2 + 2 * j];
                 let deg = r[b + 3 + 2 * j];
@@ -140,7 +157,7 @@ fn tracker_recovers_known_order_content_exactly() {
             }
         }
         // the window's time is the mean time of its steps, its speed their mean speed
-        assert!(r[0] > 0.5 && r[1] > 0.0 && r[6] == r[0] && r[7] == r[1]);
+        assert!(r[0] > 0.5 && r[1] > 0.0 && r[8] == r[0] && r[9] == r[1]);
     }
     eprintln!(
         "synthetic: largest relative error {worst:e} over {} windows",

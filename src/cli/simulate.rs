@@ -17,7 +17,7 @@ use rheodyn::output::{
     self, lock, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series,
 };
 use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
-use rheodyn::time::{Integrator, Progress, StepObserver, StopReason};
+use rheodyn::time::{Integrator, Progress, StepObserver, StepSignals, StopReason};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -164,8 +164,8 @@ impl StepObserver for CliObserver<'_> {
         true
     }
 
-    fn step(&mut self, row: &[f64]) -> Result<(), String> {
-        let Some(tracked) = self.run_up.step(row) else {
+    fn step(&mut self, s: &StepSignals<'_>) -> Result<(), String> {
+        let Some(tracked) = self.run_up.step(s) else {
             return Ok(());
         };
         match &mut self.tracking {
@@ -317,7 +317,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let channels: Vec<Channel> = integ.channels();
     let terms = integ.history_terms();
 
-    let run_up = RunUp::new(&model, &case.evaluation, &channels);
+    let run_up = RunUp::new(&model, &case.evaluation, &integ);
     // a CSV trace gets its tracking table beside it
     let tracking_csv = (ext == "csv").then(|| tracking_csv_path(&out));
 

@@ -24,7 +24,7 @@ use rheodyn::study::run::check_output;
 use rheodyn::study::{
     parse_with, sweep, Headline, Plan, Progress, Shard, Study, SweepError, SweepOptions,
 };
-use rheodyn::time::{Integrator, Progress as StepProgress, StepObserver, StopReason};
+use rheodyn::time::{Integrator, Progress as StepProgress, StepObserver, StepSignals, StopReason};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -58,8 +58,8 @@ impl StepObserver for RunUpObserver {
     fn every_step(&self) -> bool {
         true
     }
-    fn step(&mut self, row: &[f64]) -> Result<(), String> {
-        self.0.step(row);
+    fn step(&mut self, s: &StepSignals<'_>) -> Result<(), String> {
+        self.0.step(s);
         Ok(())
     }
     fn progress(&mut self, _p: &StepProgress) -> Option<StopReason> {
@@ -148,7 +148,7 @@ impl Headline for CommandHeadline {
                 rheodyn::time::step_check::check_step(model, &rotor, settings.dt())
                     .map_err(|e| e.to_string())?;
                 let integ = Integrator::new(model, rotor, settings).map_err(|e| e.to_string())?;
-                let mut obs = RunUpObserver(RunUp::new(model, &case.evaluation, &integ.channels()));
+                let mut obs = RunUpObserver(RunUp::new(model, &case.evaluation, &integ));
                 let sol = integ.run(&mut obs);
                 if !matches!(sol.stop, StopReason::Completed) {
                     return Err(format!("simulate stopped: {}", sol.stop.describe()));

@@ -15,7 +15,7 @@
 //!
 //! ```
 //! use rheodyn::evaluation::RunUp;
-//! use rheodyn::time::{Integrator, StepObserver};
+//! use rheodyn::time::{Integrator, StepObserver, StepSignals};
 //! use rheodyn::{Case, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
 //! let case = Case::load(std::path::Path::new("cases/sdof.toml"))?;
 //! let model = Model::build(&case)?;
@@ -25,9 +25,9 @@
 //! impl StepObserver for Obs {
 //!     fn record(&mut self, _row: &[f64]) -> Result<(), String> { Ok(()) }
 //!     fn every_step(&self) -> bool { true }
-//!     fn step(&mut self, row: &[f64]) -> Result<(), String> { self.0.step(row); Ok(()) }
+//!     fn step(&mut self, s: &StepSignals) -> Result<(), String> { self.0.step(s); Ok(()) }
 //! }
-//! let mut obs = Obs(RunUp::new(&model, &case.evaluation, &integ.channels()));
+//! let mut obs = Obs(RunUp::new(&model, &case.evaluation, &integ));
 //! integ.run(&mut obs);
 //! let summary = obs.0.summary();
 //! // 20 complete revolutions, 8-revolution windows: one per revolution from the 8th
@@ -40,10 +40,11 @@ pub mod summary;
 pub mod tracking;
 
 pub use summary::{AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary, SummaryBuilder};
-pub use tracking::{OrderTracker, RowLayout};
+pub use tracking::OrderTracker;
 
 use crate::channel::Channel;
 use crate::model::{Evaluation, Model};
+use crate::time::{Integrator, StepSignals};
 
 /// The trace columns order tracking fits (SPEC §7): body and absorber-mass displacements,
 /// observed points' displacement, velocity and acceleration, support and foundation forces,
@@ -64,7 +65,7 @@ pub fn tracked_columns(trace: &[Channel]) -> Vec<usize> {
         .collect()
 }
 
-/// Order tracking and the summary of one run, fed with the row of every step.
+/// Order tracking and the summary of one run, fed with every step.
 #[derive(Debug, Clone)]
 pub struct RunUp {
     tracker: OrderTracker,
@@ -72,17 +73,19 @@ pub struct RunUp {
 }
 
 impl RunUp {
-    /// Track every load order of `model` in a trace of `trace` channels (the integrator's
-    /// layout), judged by `evaluation`.
-    pub fn new(model: &Model, evaluation: &Evaluation, trace: &[Channel]) -> RunUp {
+    /// Track every load order of `model` in the trace of `integ` ([`tracked_columns`] of its
+    /// channels), judged by `evaluation`.
+    pub fn new(model: &Model, evaluation: &Evaluation, integ: &Integrator) -> RunUp {
+        let trace = integ.channels();
+        let map = integ.trace_map();
+        let columns = tracked_columns(&trace);
         let tracker = OrderTracker::new(
-            trace,
-            &tracked_columns(trace),
+            columns.iter().map(|&c| trace[c].clone()).collect(),
+            columns.iter().map(|&c| map[c].clone()).collect(),
             &model.orders,
             evaluation.window_rev,
-            RowLayout::TRACE,
         );
-        let summary = SummaryBuilder::new(model, evaluation, trace, &tracker);
+        let summary = SummaryBuilder::new(model, evaluation, &trace, &map, &tracker);
         RunUp { tracker, summary }
     }
 
@@ -91,11 +94,10 @@ impl RunUp {
         &self.tracker
     }
 
-    /// The trace row of a step (every step, in order); the tracking row when it completes a
-    /// window.
-    pub fn step(&mut self, row: &[f64]) -> Option<&[f64]> {
-        self.summary.step(row);
-        let out = self.tracker.step(row)?;
+    /// A step (every step, in order); the tracking row when it completes a window.
+    pub fn step(&mut self, s: &StepSignals<'_>) -> Option<&[f64]> {
+        self.summary.step(s);
+        let out = self.tracker.step(s.t, s.speed_hz, s.phase_rad, s.basis)?;
         self.summary.tracked(out);
         Some(out)
     }

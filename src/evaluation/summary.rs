@@ -18,6 +18,7 @@
 
 use crate::channel::Channel;
 use crate::model::{Evaluation, LevelReference, Model, BODY_DOFS};
+use crate::time::StepSignals;
 
 use super::tracking::OrderTracker;
 
@@ -170,7 +171,8 @@ struct AxisTrack {
 #[derive(Debug, Clone)]
 struct ExtremeTrack {
     name: String,
-    column: usize,
+    /// The channel as a combination of the step's signals.
+    combo: Vec<(usize, f64)>,
     tracked: Vec<(Option<usize>, Running)>,
     max: Running,
     clearance_m: Option<f64>,
@@ -192,12 +194,14 @@ pub struct SummaryBuilder {
 }
 
 impl SummaryBuilder {
-    /// A summary of `model` judged by `evaluation`, for a trace of `trace` channels tracked
-    /// by `tracker`.
+    /// A summary of `model` judged by `evaluation`, for a trace of `trace` channels with
+    /// their combinations `map` of the step's signals ([`crate::time::Integrator::trace_map`]),
+    /// tracked by `tracker`.
     pub fn new(
         model: &Model,
         evaluation: &Evaluation,
         trace: &[Channel],
+        map: &[Vec<(usize, f64)>],
         tracker: &OrderTracker,
     ) -> SummaryBuilder {
         let vertical = model.vertical.index();
@@ -245,7 +249,7 @@ impl SummaryBuilder {
                     .map(|&k| (tracker.amplitude_index(k, &path), Running::default()))
                     .collect(),
                 name,
-                column,
+                combo: map[column].clone(),
                 max: Running::default(),
                 clearance_m,
             })
@@ -277,12 +281,12 @@ impl SummaryBuilder {
         }
     }
 
-    /// A trace row of a step (every step).
-    pub fn step(&mut self, row: &[f64]) {
+    /// A step (every step).
+    pub fn step(&mut self, s: &StepSignals<'_>) {
         self.steps += 1;
-        let (t, speed) = (row[0], row[1]);
         for e in self.strokes.iter_mut().chain(self.foundation.iter_mut()) {
-            e.max.offer(row[e.column].abs(), speed, t);
+            let v: f64 = e.combo.iter().map(|&(j, c)| c * s.basis[j]).sum();
+            e.max.offer(v.abs(), s.speed_hz, s.t);
         }
     }
 

@@ -102,40 +102,23 @@ impl Block {
     }
 }
 
-/// Where the tracker finds time, speed and phase in a trace row.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct RowLayout {
-    /// Column of the time (s).
-    pub time: usize,
-    /// Column of the rotor speed (Hz).
-    pub speed_hz: usize,
-    /// Column of the rotor phase Φ (rad).
-    pub phase_rad: usize,
-}
-
-impl RowLayout {
-    /// The integrator's layout: time, speed, phase first (SPEC §6).
-    pub const TRACE: RowLayout = RowLayout {
-        time: 0,
-        speed_hz: 1,
-        phase_rad: 2,
-    };
-}
-
-/// The order tracker of a trace (module docs).
+/// The order tracker (module docs). Channels are linear combinations of the signals given
+/// at every step (the integrator's state and memory integrals, [`crate::time::StepSignals`]);
+/// the signals they use are fitted and the channels' fits are the same combinations of theirs
+/// (least squares is linear in the data).
 ///
 /// ```
-/// use rheodyn::evaluation::{OrderTracker, RowLayout};
+/// use rheodyn::evaluation::OrderTracker;
 /// use rheodyn::Channel;
-/// // a synthetic trace: [time, speed, phase, y] at 10 Hz, y = 2 cos(Φ + 0.3)
-/// let ch = ["time", "rotor/speed_hz", "rotor/phase_rad", "y"].map(|p| Channel::nested(p, "1", p));
-/// let mut tr = OrderTracker::new(&ch, &[3], &[1], 4, RowLayout::TRACE);
+/// // one signal at 10 Hz, y = 2 cos(Φ + 0.3); the channel is the signal itself
+/// let ch = vec![Channel::nested("y", "m", "y")];
+/// let mut tr = OrderTracker::new(ch, vec![vec![(0, 1.0)]], &[1], 4);
 /// let (h, f) = (1e-3, 10.0);
 /// let mut last = None;
 /// for n in 0..1000 {
 ///     let t = n as f64 * h;
 ///     let phi = 2.0 * std::f64::consts::PI * f * t;
-///     if let Some(row) = tr.step(&[t, f, phi, 2.0 * (phi + 0.3).cos()]) {
+///     if let Some(row) = tr.step(t, f, phi, &[2.0 * (phi + 0.3).cos()]) {
 ///         last = Some(row.to_vec());
 ///     }
 /// }
@@ -146,10 +129,12 @@ impl RowLayout {
 pub struct OrderTracker {
     orders: Vec<u32>,
     window_rev: usize,
-    layout: RowLayout,
-    /// Trace columns tracked, and their channels.
+    /// The signals fitted (indices into the step's signals).
     columns: Vec<usize>,
+    /// The tracked channels and their combinations of the fitted signals
+    /// (position in `columns`, coefficient).
     channels: Vec<Channel>,
+    combos: Vec<Vec<(usize, f64)>>,
     current: Option<Block>,
     done: VecDeque<Block>,
     spare: Vec<Block>,
@@ -162,29 +147,40 @@ pub struct OrderTracker {
 }
 
 impl OrderTracker {
-    /// Track the trace columns `columns` (channels `trace[columns[i]]`) at the given load
-    /// orders over windows of `window_rev` revolutions (at least 1).
+    /// Track `channels`, channel i being `Σ c·signal_j` over `combos[i]` = `(j, c)`, at the
+    /// given load orders over windows of `window_rev` revolutions (at least 1).
     pub fn new(
-        trace: &[Channel],
-        columns: &[usize],
+        channels: Vec<Channel>,
+        combos: Vec<Vec<(usize, f64)>>,
         orders: &[u32],
         window_rev: u32,
-        layout: RowLayout,
     ) -> OrderTracker {
+        let mut columns: Vec<usize> = combos.iter().flatten().map(|&(j, _)| j).collect();
+        columns.sort_unstable();
+        columns.dedup();
+        let channels_len = channels.len();
+        let combos: Vec<Vec<(usize, f64)>> = combos
+            .iter()
+            .map(|c| {
+                c.iter()
+                    .map(|&(j, x)| (columns.binary_search(&j).expect("a used signal"), x))
+                    .collect()
+            })
+            .collect();
         OrderTracker {
             orders: orders.to_vec(),
             window_rev: window_rev.max(1) as usize,
-            layout,
-            columns: columns.to_vec(),
-            channels: columns.iter().map(|&c| trace[c].clone()).collect(),
+            combos,
+            channels,
             current: None,
             done: VecDeque::new(),
             spare: Vec::new(),
             values: vec![0.0; columns.len()],
             phi: vec![0.0; 2 * orders.len() + 2],
             kernels: Kernels::detect(),
-            out: vec![0.0; orders.len() * (2 + 2 * columns.len())],
+            out: vec![0.0; orders.len() * (2 + 2 * channels_len)],
             windows: 0,
+            columns,
         }
     }
 
@@ -193,7 +189,7 @@ impl OrderTracker {
         &self.orders
     }
 
-    /// The tracked trace channels.
+    /// The tracked channels.
     pub fn tracked(&self) -> &[Channel] {
         &self.channels
     }
@@ -252,11 +248,10 @@ impl OrderTracker {
         Some(o * (2 + 2 * self.channels.len()))
     }
 
-    /// Add the trace row of a step (every step, in order). Returns the tracking row
-    /// ([`Self::channels`]) when the step completes a revolution that completes a window.
-    pub fn step(&mut self, row: &[f64]) -> Option<&[f64]> {
-        let t = row[self.layout.time];
-        let phi = row[self.layout.phase_rad];
+    /// Add a step (every step, in order): time (s), rotor speed (Hz), rotor phase Φ (rad)
+    /// and the signals. Returns the tracking row ([`Self::channels`]) when the step completes
+    /// a revolution that completes a window.
+    pub fn step(&mut self, t: f64, speed: f64, phi: f64, signals: &[f64]) -> Option<&[f64]> {
         let rev = (phi / (2.0 * PI)).floor().max(0.0) as u64;
         let mut emitted = false;
         match &self.current {
@@ -283,13 +278,13 @@ impl OrderTracker {
                 self.current = Some(b);
             }
         }
-        self.accumulate(row, t, phi);
+        self.accumulate(signals, t, speed, phi);
         emitted.then_some(self.out.as_slice())
     }
 
-    fn accumulate(&mut self, row: &[f64], t: f64, phi: f64) {
+    fn accumulate(&mut self, signals: &[f64], t: f64, speed: f64, phi: f64) {
         for (v, &c) in self.values.iter_mut().zip(&self.columns) {
-            *v = row[c];
+            *v = signals[c];
         }
         for (o, &k) in self.orders.iter().enumerate() {
             let (s, c) = (k as f64 * phi).sin_cos();
@@ -297,7 +292,6 @@ impl OrderTracker {
             self.phi[2 * o + 1] = s;
         }
         let q = self.phi.len() - 1;
-        let speed = row[self.layout.speed_hz];
         let b = self.current.as_mut().expect("a current block");
         let tau = t - b.t0;
         self.phi[q - 1] = 1.0;
@@ -359,13 +353,17 @@ impl OrderTracker {
             return false;
         };
         let x = chol.solve(&r);
-        let width = 2 + 2 * m;
+        let width = 2 + 2 * self.channels.len();
         for o in 0..self.orders.len() {
             let base = o * width;
             self.out[base] = tc;
             self.out[base + 1] = speed;
-            for j in 0..m {
-                let (a, b) = (x[(2 * o, j)], x[(2 * o + 1, j)]);
+            for (j, combo) in self.combos.iter().enumerate() {
+                let (mut a, mut b) = (0.0, 0.0);
+                for &(u, c) in combo {
+                    a += c * x[(2 * o, u)];
+                    b += c * x[(2 * o + 1, u)];
+                }
                 self.out[base + 2 + 2 * j] = a.hypot(b);
                 self.out[base + 3 + 2 * j] = -b.atan2(a).to_degrees();
             }

@@ -18,8 +18,8 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::integrator::{Integrator, State};
-use crate::simd::{Kernels, PAD};
 use crate::model::{ElementKind, Model, BODY_DOFS};
+use crate::simd::{Kernels, PAD};
 
 /// One support element's force law in the integrator's memory coordinates.
 #[derive(Debug, Clone)]
@@ -66,7 +66,6 @@ fn sparse(b: &DVector<f64>, scale: f64) -> Vec<(usize, f64)> {
         .map(|(i, x)| (i, scale * x))
         .collect()
 }
-
 
 /// `z = (LᵀL)⁻¹ Lᵀ b` (least squares; exact when b is in the span of L).
 fn reduced_coordinates(l: &DMatrix<f64>, b: &DVector<f64>) -> DVector<f64> {
@@ -117,9 +116,9 @@ impl DerivedQuantities {
                         b: sparse(&e.b, 1.0),
                         stiffness: e.stiffness,
                         damping: e.damping,
-                        memory: e
-                            .hereditary
-                            .map(|m| (m, reduced_coordinates(factors[m], &e.b).as_slice().to_vec())),
+                        memory: e.hereditary.map(|m| {
+                            (m, reduced_coordinates(factors[m], &e.b).as_slice().to_vec())
+                        }),
                     });
                 }
                 ElementKind::AbsorberStage { .. } => {
@@ -139,7 +138,23 @@ impl DerivedQuantities {
         out
     }
 
-    /// The dense form of the map (field `product`): rows in the order of [`Self::evaluate`].
+    /// Every output as a combination of `x = [q; v; ∫R_1 y_1; …]` (the order of
+    /// [`Self::evaluate`]): `(index in x, coefficient)` over the non-zeros.
+    pub fn linear_rows(&self) -> Vec<Vec<(usize, f64)>> {
+        let rows = self.len();
+        let mut out = vec![Vec::new(); rows];
+        for (c, &j) in self.columns.iter().enumerate() {
+            for (r, o) in out.iter_mut().enumerate() {
+                let x = self.blocks[r / PAD][c * PAD + r % PAD];
+                if x != 0.0 {
+                    o.push((j, x));
+                }
+            }
+        }
+        out
+    }
+
+    /// The dense form of the map (fields `columns`, `blocks`): rows in the order of [`Self::evaluate`].
     fn build_product(&mut self, n: usize) {
         let rows = self.len();
         let offsets: Vec<usize> = self

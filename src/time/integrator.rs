@@ -113,15 +113,16 @@ pub struct Progress {
 pub trait StepObserver {
     /// A written row (values in the order of [`Integrator::channels`]).
     fn record(&mut self, row: &[f64]) -> Result<(), String>;
-    /// Whether the observer wants the row of every step ([`StepObserver::step`]), not only
-    /// the written ones (order tracking, SPEC §7). Asked once, at the start of the run.
+    /// Whether the observer wants every step ([`StepObserver::step`]), not only the written
+    /// rows (order tracking, SPEC §7). Asked once, at the start of the run.
     fn every_step(&self) -> bool {
         false
     }
-    /// The row of every step, from `t = 0` (called only when [`StepObserver::every_step`];
-    /// on a written step before [`StepObserver::record`] of the same row). An error stops the
-    /// run ([`StopReason::RecordFailed`]).
-    fn step(&mut self, _row: &[f64]) -> Result<(), String> {
+    /// Every step from `t = 0`, as the signals every trace channel is a linear combination of
+    /// ([`Integrator::trace_map`]); called only when [`StepObserver::every_step`], on a written
+    /// step before [`StepObserver::record`]. An error stops the run
+    /// ([`StopReason::RecordFailed`]).
+    fn step(&mut self, _signals: &StepSignals<'_>) -> Result<(), String> {
         Ok(())
     }
     /// Called about every 1000 steps; return `Some(reason)` to stop the run
@@ -129,6 +130,21 @@ pub trait StepObserver {
     fn progress(&mut self, _p: &Progress) -> Option<StopReason> {
         None
     }
+}
+
+/// One step as the signals of [`Integrator::trace_map`]: every channel of a written row
+/// after time, speed and phase is `Σ c_i basis_i` over its combination.
+#[derive(Debug, Clone, Copy)]
+pub struct StepSignals<'a> {
+    /// Time (s).
+    pub t: f64,
+    /// Rotor speed (Hz).
+    pub speed_hz: f64,
+    /// Rotor phase Φ (rad).
+    pub phase_rad: f64,
+    /// `[q; v; a; ∫R_1 y_1; …]` (the memory integrals of every hereditary material, in the
+    /// integrator's reduced coordinates, as the step used them).
+    pub basis: &'a [f64],
 }
 
 /// A observer keeping every row in memory (short runs, tests, validation).
@@ -218,6 +234,8 @@ pub struct Integrator<'m> {
     observed: Vec<[Sparse; 3]>,
     /// Support forces, foundation forces and strokes (SPEC §1), unless switched off.
     derived: Option<DerivedQuantities>,
+    /// `[q; v; a; ∫R_1 y_1; …]` of the last step ([`StepSignals`]).
+    basis: Vec<f64>,
 }
 
 /// Error building an integrator.
@@ -354,6 +372,7 @@ impl<'m> Integrator<'m> {
             *slot = model.body_index(d);
         }
         let factors: Vec<&DMatrix<f64>> = memories.iter().map(|m| &m.l).collect();
+        let memories_width: usize = memories.iter().map(|m| m.y.len()).sum();
         let derived = DerivedQuantities::from_factors(model, &factors);
         let observed = model
             .observers
@@ -378,6 +397,7 @@ impl<'m> Integrator<'m> {
             body_index,
             observed,
             derived: Some(derived),
+            basis: vec![0.0; 3 * n + memories_width],
         })
     }
 
@@ -392,6 +412,63 @@ impl<'m> Integrator<'m> {
     /// The channels of a written row, in order (SPEC §6 layout).
     pub fn channels(&self) -> Vec<Channel> {
         Self::channel_list(self.model, self.derived.as_ref())
+    }
+
+    /// Per channel of a written row ([`Self::channels`]), its combination of the step's
+    /// signals ([`StepSignals::basis`]): `(basis index, coefficient)`; empty for time, speed
+    /// and phase (given in [`StepSignals`] themselves).
+    pub fn trace_map(&self) -> Vec<Vec<(usize, f64)>> {
+        let n = self.model.dim();
+        let mut map: Vec<Vec<(usize, f64)>> = vec![Vec::new(); 3];
+        for k in 0..3 {
+            for d in 0..6 {
+                map.push(self.body_index[d].map_or_else(Vec::new, |i| vec![(k * n + i, 1.0)]));
+            }
+        }
+        for (i, c) in self.model.coordinates.iter().enumerate() {
+            if let Coordinate::AbsorberMass { .. } = c {
+                map.push(vec![(i, 1.0)]);
+            }
+        }
+        for o in &self.observed {
+            for k in 0..3 {
+                for b in o {
+                    map.push(b.iter().map(|&(c, x)| (k * n + c, x)).collect());
+                }
+            }
+        }
+        if let Some(d) = &self.derived {
+            // the derived map acts on [q; v; integrals]: integrals sit after a in the basis
+            for row in d.linear_rows() {
+                map.push(
+                    row.into_iter()
+                        .map(|(j, x)| (if j < 2 * n { j } else { j + n }, x))
+                        .collect(),
+                );
+            }
+        }
+        map
+    }
+
+    /// The step's signals into the internal buffer.
+    fn fill_basis(&mut self, s: &State) -> StepSignals<'_> {
+        let n = s.q.len();
+        let (speed_hz, phase_rad) = self.rotor.at(s.t);
+        self.basis[..n].copy_from_slice(s.q.as_slice());
+        self.basis[n..2 * n].copy_from_slice(s.v.as_slice());
+        self.basis[2 * n..3 * n].copy_from_slice(s.a.as_slice());
+        let mut at = 3 * n;
+        for m in &self.memories {
+            let r = m.y.len();
+            memory_integral(m, &self.input, &mut self.basis[at..at + r]);
+            at += r;
+        }
+        StepSignals {
+            t: s.t,
+            speed_hz,
+            phase_rad,
+            basis: &self.basis,
+        }
     }
 
     fn channel_list(model: &Model, derived: Option<&DerivedQuantities>) -> Vec<Channel> {
@@ -657,8 +734,13 @@ impl<'m> Integrator<'m> {
         let mut s = self.initial_state();
         let mut rows = 0;
         let mut stop = StopReason::Completed;
+        let first = if each {
+            observer.step(&self.fill_basis(&s))
+        } else {
+            Ok(())
+        };
         let row = self.fill_row(&s).to_vec();
-        if let Err(e) = observer.step(&row).and_then(|()| observer.record(&row)) {
+        if let Err(e) = first.and_then(|()| observer.record(&row)) {
             stop = StopReason::RecordFailed(e);
         } else {
             rows += 1;
@@ -669,21 +751,19 @@ impl<'m> Integrator<'m> {
                 break;
             }
             let written = s.step.is_multiple_of(every) || s.step == steps;
-            if each || written {
+            if each {
+                if let Err(e) = observer.step(&self.fill_basis(&s)) {
+                    stop = StopReason::RecordFailed(e);
+                    break;
+                }
+            }
+            if written {
                 let row = self.fill_row(&s);
-                if each {
-                    if let Err(e) = observer.step(row) {
-                        stop = StopReason::RecordFailed(e);
-                        break;
-                    }
+                if let Err(e) = observer.record(row) {
+                    stop = StopReason::RecordFailed(e);
+                    break;
                 }
-                if written {
-                    if let Err(e) = observer.record(row) {
-                        stop = StopReason::RecordFailed(e);
-                        break;
-                    }
-                    rows += 1;
-                }
+                rows += 1;
             }
             if s.step.is_multiple_of(1024) {
                 let p = Progress {

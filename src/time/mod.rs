@@ -12,8 +12,8 @@ pub use crate::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
 pub use derived::DerivedQuantities;
 pub use history::HistoryError;
 pub use integrator::{
-    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StepObserver, StepSolve,
-    StopReason,
+    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StepObserver, StepSignals,
+    StepSolve, StopReason,
 };
 
 use crate::channel::Channel;
