@@ -255,7 +255,8 @@ fn describe_form(f: StiffnessForm) -> String {
 }
 
 /// The speed programme in words: `constant 50 Hz`, `run-up 0 → 51.25 Hz in 30 s, then held`,
-/// `profile 0 s 0 Hz → 20 s 50 Hz → … then held at 0 Hz`, or what to give without one.
+/// `profile of 3 points, 0 s 0 Hz → 20 s 50 Hz → 40 s 0 Hz, then held; speeds 0..50 Hz`, or
+/// what to give without one.
 fn describe_rotor(rotor: Option<&Rotor>) -> String {
     match rotor {
         None => {
@@ -309,17 +310,13 @@ fn describe_rotor(rotor: Option<&Rotor>) -> String {
 fn speed_ranges(case: &Case) -> Vec<(String, (f64, f64))> {
     let mut r = Vec::new();
     if !case.forces.is_empty() {
-        match &case.rotor {
-            None => {}
-            Some(r0 @ Rotor::Constant { .. }) => {
-                r.push(("the rotor speed".to_string(), r0.speed_range()));
-            }
-            Some(r0 @ Rotor::RunUp { .. }) => {
-                r.push(("the run-up's speeds".to_string(), r0.speed_range()));
-            }
-            Some(r0 @ Rotor::Profile(_)) => {
-                r.push(("the profile's speeds".to_string(), r0.speed_range()));
-            }
+        if let Some(rotor) = &case.rotor {
+            let name = match rotor {
+                Rotor::Constant { .. } => "the rotor speed",
+                Rotor::RunUp { .. } => "the run-up's speeds",
+                Rotor::Profile(_) => "the profile's speeds",
+            };
+            r.push((name.to_string(), rotor.speed_range()));
         }
     }
     if let Some(b) = case.evaluation.band_hz {

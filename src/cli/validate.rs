@@ -13,8 +13,8 @@
 //! Default speeds: the case's constant `speed_hz`; for a run-up or a profile the lowest,
 //! middle and highest speed of the programme (a speed of 0 Hz — a start from rest or a stop —
 //! is left out: there is nothing to compare at rest); without `[rotor]` the ends and middle of
-//! `[evaluation] band_hz`; with neither, `--at` is required (exit 2). The step is chosen per speed from the tolerance (see [`rheodyn::steady`]) unless
-//! `--dt` is given.
+//! `[evaluation] band_hz`; with neither, `--at` is required (exit 2). The step is chosen per
+//! speed from the tolerance (see [`rheodyn::steady`]) unless `--dt` is given.
 
 use std::io::IsTerminal;
 use std::path::PathBuf;

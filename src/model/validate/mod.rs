@@ -8,7 +8,8 @@
 //! [`super::Model::build`].
 //!
 //! The rules are split by table: [`body`] (levels, body, materials), [`absorber`],
-//! [`force`], [`rotor`] (the speed programme), [`settings`] (response grid, time settings, evaluation).
+//! [`force`], [`rotor`] (the speed programme), [`settings`] (response grid, time settings,
+//! evaluation).
 
 mod absorber;
 mod body;
