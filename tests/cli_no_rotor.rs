@@ -88,6 +88,17 @@ fn validate_without_a_rotor_takes_at_or_the_band_and_else_asks_for_at() {
     for f in ["speed 2.5 Hz", "speed 3 Hz", "speed 3.5 Hz"] {
         assert!(out.contains(f), "{f} in\n{out}");
     }
+    // a programme from rest: its middle and top speed (nothing to compare at 0 Hz)
+    let out = w.ok(&[
+        "validate",
+        "sdof.toml",
+        "-q",
+        "--set",
+        "rotor.profile=[[0,0],[1,3],[2,2]]",
+    ]);
+    let speeds: Vec<&str> = out.lines().filter(|l| l.starts_with("speed ")).collect();
+    assert_eq!(speeds.len(), 2, "{out}");
+    assert!(speeds[0].starts_with("speed 1.5 Hz:") && speeds[1].starts_with("speed 3 Hz:"));
 }
 
 #[test]
