@@ -182,6 +182,22 @@ fn check_prints_every_kind_of_programme() {
         let out = w.ok(&["check", &name]);
         assert!(out.contains(says), "{says} in\n{out}");
     }
+    // a bad point: exit 2 with file, line:column, key and what is valid
+    let (text, line, column) = edited_paper(
+        "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }",
+        "profile = [[0.0, 0.0], [20.0, 50.0], [15.0, 50.0]]",
+    );
+    w.write("bad.toml", &text);
+    let e = w.fails(&["check", "bad.toml"], EXIT_BAD_INPUT);
+    // the third point starts 37 characters into `profile = [[0.0, 0.0], [20.0, 50.0], [15…`
+    let at = format!(
+        "bad.toml:{line}:{}: `rotor.profile[3]`: point 3:",
+        column + 37
+    );
+    assert!(
+        e.contains(&at) && e.contains("times strictly increasing"),
+        "{at} in\n{e}"
+    );
     // --set gives a case without [rotor] a programme
     w.write("none.toml", &edit(PAPER, RUN_UP, ""));
     let out = w.ok(&[
