@@ -355,6 +355,28 @@ fn elastic_material_takes_no_parameters() {
 }
 
 #[test]
+fn support_names_that_would_collide_in_the_force_columns() {
+    // `foundation.<axis>.force_n` holds the totals; a support of that name would duplicate them
+    rejects(
+        &[(
+            "name = \"paw2\"\nat = [-0.25, -0.2, 0.35]",
+            "name = ‸\"foundation\"\nat = [-0.25, -0.2, 0.35]",
+        )],
+        "support[2].name",
+        &["\"foundation\" is reserved"],
+    );
+    // a '.' would split the column name `<support>.<axis>.force_n`
+    rejects(
+        &[(
+            "name = \"paw2\"\nat = [-0.25, -0.2, 0.35]",
+            "name = ‸\"paw.2\"\nat = [-0.25, -0.2, 0.35]",
+        )],
+        "support[2].name",
+        &["without spaces, '.' or '/'"],
+    );
+}
+
+#[test]
 fn undefined_material_suggests_the_nearest() {
     rejects(
         &[("name = \"paw2\"\nat = [-0.25, -0.2, 0.35]\nstiffness = [1.2951e6, 6.0e5, 6.0e5]\nmaterial = \"mount\"",

@@ -236,10 +236,18 @@ impl Validator<'_> {
         for (i, s) in raw.support.iter().enumerate() {
             let key = format!("support[{}]", i + 1);
             let r = s.get_ref();
-            let name = match &r.name {
-                Some(n) if !n.get_ref().trim().is_empty() => n.get_ref().trim().to_string(),
-                _ => format!("support{}", i + 1),
-            };
+            let name = self.name(
+                r.name.as_ref(),
+                &format!("{key}.name"),
+                format!("support{}", i + 1),
+            )?;
+            if name == "foundation" {
+                return self.err(
+                    r.name.as_ref().map(Spanned::span),
+                    &format!("{key}.name"),
+                    "the name \"foundation\" is reserved (its force columns would collide with the foundation totals foundation.x…): choose another name",
+                );
+            }
             // a duplicate is reported at its `name` value (at the table when the name is a default)
             names.push((
                 name.clone(),
