@@ -18,10 +18,11 @@
 //! [`ensure_parent_dir`] creates the output directory (`out/` by default) when missing.
 //!
 //! Submodules: [`csv`] ([`CsvSink`]), `hdf5` (`Hdf5Sink`, the SPEC §6 `simulate` layout;
-//! feature `hdf5`, default), [`svg`] (line plots with stacked panels), [`lock`] (claiming an
-//! output path before any work: usable, and written by one run at a time;
-//! `<stem>.incomplete.<ext>`), `reserve` (feature `hdf5`: disk space reserved before each
-//! block of HDF5 rows, so that a full disk stops a trace cleanly).
+//! feature `hdf5`, default), [`svg`] (line plots with stacked panels), [`runup_plot`] (the
+//! run-up plot of `simulate --plot`: tracked and steady-state levels, band, limit, peaks,
+//! strokes), [`lock`] (claiming an output path before any work: usable, and written by one
+//! run at a time; `<stem>.incomplete.<ext>`), `reserve` (feature `hdf5`: disk space reserved
+//! before each block of HDF5 rows, so that a full disk stops a trace cleanly).
 
 pub mod csv;
 #[cfg(feature = "hdf5")]
@@ -30,6 +31,7 @@ pub mod lock;
 pub mod number;
 #[cfg(feature = "hdf5")]
 pub mod reserve;
+pub mod runup_plot;
 pub mod svg;
 
 use std::path::{Path, PathBuf};

@@ -51,7 +51,8 @@ const MARGIN_LEFT: f64 = 85.0;
 const MARGIN_RIGHT: f64 = 25.0;
 const MARGIN_TOP: f64 = 45.0;
 const MARGIN_BOTTOM: f64 = 55.0;
-const PALETTE: [&str; 10] = [
+/// The line colours, in order (series beyond ten repeat them dashed).
+pub(crate) const PALETTE: [&str; 10] = [
     "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
     "#bcbd22", "#17becf",
 ];
@@ -146,24 +147,26 @@ pub fn tick_label(v: f64, step: f64) -> String {
     }
 }
 
-/// Linear map of `[d0, d1]` onto `[p0, p1]`.
-#[derive(Clone, Copy)]
-struct Scale {
-    d0: f64,
-    d1: f64,
-    p0: f64,
-    p1: f64,
+/// Linear map of `[d0, d1]` (data) onto `[p0, p1]` (pixels).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Scale {
+    pub(crate) d0: f64,
+    pub(crate) d1: f64,
+    pub(crate) p0: f64,
+    pub(crate) p1: f64,
 }
 
 impl Scale {
-    fn map(&self, v: f64) -> f64 {
+    /// The pixel coordinate of `v`.
+    pub(crate) fn map(&self, v: f64) -> f64 {
         let t = (v - self.d0) / (self.d1 - self.d0);
         // Clamp far-off values so coordinates stay printable.
         (self.p0 + t * (self.p1 - self.p0)).clamp(-1e6, 1e6)
     }
 }
 
-fn finite_range<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
+/// `(min, max)` of the finite values (`(inf, -inf)` when there are none).
+pub(crate) fn finite_range<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
     values
         .filter(|v| v.is_finite())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
@@ -175,7 +178,7 @@ fn finite_range<'a>(values: impl Iterator<Item = &'a f64>) -> (f64, f64) {
 type Bucket = (i64, [(usize, f64, f64); 4]);
 
 /// Decimate one series into polylines (pixel coordinates), broken at non-finite points.
-fn polylines(s: &Series, sx: Scale, sy: Scale) -> Vec<Vec<(f64, f64)>> {
+pub(crate) fn polylines(s: &Series, sx: Scale, sy: Scale) -> Vec<Vec<(f64, f64)>> {
     let mut lines = Vec::new();
     let mut line: Vec<(f64, f64)> = Vec::new();
     // Current bucket: pixel column and indices (into the pixel points) of first/min/max/last.
@@ -221,6 +224,73 @@ fn polylines(s: &Series, sx: Scale, sy: Scale) -> Vec<Vec<(f64, f64)>> {
         lines.push(line);
     }
     lines
+}
+
+/// SVG path data (`M x y L x y …`) of pixel polylines; a lone point becomes a dot-sized
+/// segment so that it shows.
+pub(crate) fn path_data(lines: &[Vec<(f64, f64)>]) -> String {
+    let mut d = String::new();
+    for line in lines {
+        for (i, (px, py)) in line.iter().enumerate() {
+            let _ = write!(d, "{}{px:.1} {py:.1}", if i == 0 { "M" } else { "L" });
+        }
+        if line.len() == 1 {
+            let _ = write!(d, "h0.1");
+        }
+    }
+    d
+}
+
+/// Light grid lines at the ticks, across the frame `[sx.p0, sx.p1] × [sy.p1, sy.p0]`.
+pub(crate) fn grid(o: &mut String, sx: Scale, sy: Scale, xticks: &[f64], yticks: &[f64]) {
+    let (x0, x1, bottom, top) = (sx.p0, sx.p1, sy.p0, sy.p1);
+    let _ = writeln!(o, r##"<g stroke="#e0e0e0" stroke-width="1">"##);
+    for &t in xticks {
+        let px = sx.map(t);
+        let _ = writeln!(
+            o,
+            r#"<line x1="{px:.1}" y1="{top}" x2="{px:.1}" y2="{bottom}"/>"#
+        );
+    }
+    for &t in yticks {
+        let py = sy.map(t);
+        let _ = writeln!(
+            o,
+            r#"<line x1="{x0}" y1="{py:.1}" x2="{x1}" y2="{py:.1}"/>"#
+        );
+    }
+    let _ = writeln!(o, "</g>");
+}
+
+/// Tick labels of a y axis, right-aligned left of the frame edge `x0`.
+pub(crate) fn y_tick_labels(o: &mut String, x0: f64, sy: Scale, yticks: &[f64], ystep: f64) {
+    let _ = writeln!(o, r#"<g text-anchor="end">"#);
+    for &t in yticks {
+        let py = sy.map(t);
+        let _ = writeln!(
+            o,
+            r#"<text x="{}" y="{:.1}">{}</text>"#,
+            x0 - 6.0,
+            py + 4.0,
+            xml_escape(&tick_label(t, ystep))
+        );
+    }
+    let _ = writeln!(o, "</g>");
+}
+
+/// Tick labels of an x axis, centred below the frame edge `bottom`.
+pub(crate) fn x_tick_labels(o: &mut String, bottom: f64, sx: Scale, xticks: &[f64], xstep: f64) {
+    let _ = writeln!(o, r#"<g text-anchor="middle">"#);
+    for &t in xticks {
+        let px = sx.map(t);
+        let _ = writeln!(
+            o,
+            r#"<text x="{px:.1}" y="{}">{}</text>"#,
+            bottom + 16.0,
+            xml_escape(&tick_label(t, xstep))
+        );
+    }
+    let _ = writeln!(o, "</g>");
 }
 
 /// Render `plot` as an SVG document.
@@ -294,47 +364,10 @@ pub fn render_svg(plot: &Plot) -> String {
             r#"<clipPath id="clip{k}"><rect x="{x0}" y="{top}" width="{}" height="{PANEL_HEIGHT}"/></clipPath>"#,
             x1 - x0
         );
-        // Grid and ticks.
-        let _ = writeln!(o, r##"<g stroke="#e0e0e0" stroke-width="1">"##);
-        for &t in &xticks {
-            let px = sx.map(t);
-            let _ = writeln!(
-                o,
-                r#"<line x1="{px:.1}" y1="{top}" x2="{px:.1}" y2="{bottom}"/>"#
-            );
-        }
-        for &t in &yticks {
-            let py = sy.map(t);
-            let _ = writeln!(
-                o,
-                r#"<line x1="{x0}" y1="{py:.1}" x2="{x1}" y2="{py:.1}"/>"#
-            );
-        }
-        let _ = writeln!(o, "</g>");
-        let _ = writeln!(o, r#"<g text-anchor="end">"#);
-        for &t in &yticks {
-            let py = sy.map(t);
-            let _ = writeln!(
-                o,
-                r#"<text x="{}" y="{:.1}">{}</text>"#,
-                x0 - 6.0,
-                py + 4.0,
-                xml_escape(&tick_label(t, ystep))
-            );
-        }
-        let _ = writeln!(o, "</g>");
+        grid(&mut o, sx, sy, &xticks, &yticks);
+        y_tick_labels(&mut o, sx.p0, sy, &yticks, ystep);
         if k + 1 == panels.len() {
-            let _ = writeln!(o, r#"<g text-anchor="middle">"#);
-            for &t in &xticks {
-                let px = sx.map(t);
-                let _ = writeln!(
-                    o,
-                    r#"<text x="{px:.1}" y="{}">{}</text>"#,
-                    bottom + 16.0,
-                    xml_escape(&tick_label(t, xstep))
-                );
-            }
-            let _ = writeln!(o, "</g>");
+            x_tick_labels(&mut o, sy.p0, sx, &xticks, xstep);
             let _ = writeln!(
                 o,
                 r#"<text x="{}" y="{}" text-anchor="middle" font-size="13">{}</text>"#,
@@ -362,16 +395,7 @@ pub fn render_svg(plot: &Plot) -> String {
             } else {
                 ""
             };
-            let mut d = String::new();
-            for line in polylines(s, sx, sy) {
-                for (i, (px, py)) in line.iter().enumerate() {
-                    let _ = write!(d, "{}{px:.1} {py:.1}", if i == 0 { "M" } else { "L" });
-                }
-                if line.len() == 1 {
-                    // A lone point: draw a dot-sized segment so it shows.
-                    let _ = write!(d, "h0.1");
-                }
-            }
+            let d = path_data(&polylines(s, sx, sy));
             if !d.is_empty() {
                 let _ = writeln!(o, r#"<path stroke="{colour}"{dash} d="{d}"/>"#);
             }
