@@ -9,7 +9,8 @@
 //! rotor speed, with the end-stop clearance as a dashed line.
 //!
 //! Ranges: the speed axis spans the tracked speeds (the programme's), its lower end rounded
-//! down to a tick; the steady-state curve is clipped to it. The level axis spans the levels
+//! down to a tick, a small margin beyond the top speed; the steady-state curve is drawn over
+//! the programme's speeds only. The level axis spans the levels
 //! shown, with a floor of [`LEVEL_SPAN_DB`] below the loudest so that a curve starting near
 //! rest (−∞ dB at zero speed) does not flatten the rest. The stroke axis starts at zero and
 //! includes the clearance unless it exceeds [`CLEARANCE_ON_SCALE`] × the largest stroke, in
@@ -122,7 +123,7 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
     };
     let height = last_bottom + BOTTOM;
 
-    let (xlo, xhi, xticks) = speed_axis(plot);
+    let (xlo, xhi, xticks, top_hz) = speed_axis(plot);
     let xstep = nice_step(xhi - xlo, 8);
     let sx = Scale {
         d0: xlo,
@@ -154,7 +155,7 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
     );
 
     // Top panel: levels.
-    let (ylo, yhi, yticks) = level_axis(plot, xlo, xhi);
+    let (ylo, yhi, yticks) = level_axis(plot, xlo, top_hz);
     let sy = Scale {
         d0: ylo,
         d1: yhi,
@@ -176,29 +177,41 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
     }
     let _ = writeln!(
         o,
-        r#"<g clip-path="url(#clip-levels)" fill="none" stroke-width="1.6" stroke-linejoin="round">"#
+        r#"<g clip-path="url(#clip-levels)" fill="none" stroke-linejoin="round">"#
     );
     // Every drawn vertex (pixels), for placing the peak labels clear of the curves.
     let mut drawn: Vec<(f64, f64)> = Vec::new();
-    for (j, p) in plot.points.iter().enumerate() {
-        let colour = PALETTE[j % PALETTE.len()];
-        let lines = polylines(&series(&p.steady), sx, sy);
-        drawn.extend(lines.iter().flatten());
-        let steady = path_data(&lines);
-        if !steady.is_empty() {
-            let _ = writeln!(
-                o,
-                r#"<path class="steady" stroke="{colour}" stroke-dasharray="{DASH}" d="{steady}"/>"#
-            );
-        }
-        let lines = polylines(&series(&p.tracked), sx, sy);
-        drawn.extend(lines.iter().flatten());
-        let tracked = path_data(&lines);
-        if !tracked.is_empty() {
-            let _ = writeln!(
-                o,
-                r#"<path class="tracked" stroke="{colour}" d="{tracked}"/>"#
-            );
+    // Dashed steady states under the solid tracked lines; points that coincide (symmetric
+    // paws) stay visible because earlier lines are drawn wider.
+    let n = plot.points.len();
+    for (class, dash) in [("steady", true), ("tracked", false)] {
+        for (j, p) in plot.points.iter().enumerate() {
+            let colour = PALETTE[j % PALETTE.len()];
+            let width = 1.4
+                + if n > 1 {
+                    (n - 1 - j) as f64 / (n - 1) as f64
+                } else {
+                    0.2
+                };
+            let data: Vec<(f64, f64)> = if dash {
+                p.steady.iter().copied().filter(|q| q.0 <= top_hz).collect()
+            } else {
+                p.tracked.clone()
+            };
+            let lines = polylines(&series(&data), sx, sy);
+            drawn.extend(lines.iter().flatten());
+            let d = path_data(&lines);
+            if !d.is_empty() {
+                let dash = if dash {
+                    format!(r#" stroke-dasharray="{DASH}""#)
+                } else {
+                    String::new()
+                };
+                let _ = writeln!(
+                    o,
+                    r#"<path class="{class}" stroke="{colour}" stroke-width="{width:.2}"{dash} d="{d}"/>"#
+                );
+            }
         }
     }
     let _ = writeln!(o, "</g>");
@@ -315,8 +328,10 @@ fn fmt_num(v: f64) -> String {
 
 /// The speed axis: `(lo, hi, ticks)` over the tracked speeds (strokes included), else the
 /// steady-state speeds; `lo` rounded down to a tick, `hi` up to one when it is within 2 % of
-/// the span of it; the ticks inside.
-fn speed_axis(plot: &RunUpPlot) -> (f64, f64, Vec<f64>) {
+/// the span of it, else 1.5 % of the span beyond the top speed (so that a hold there is not
+/// drawn on the frame); the ticks inside; and the top speed, beyond which no steady state is
+/// drawn.
+fn speed_axis(plot: &RunUpPlot) -> (f64, f64, Vec<f64>, f64) {
     let tracked = plot
         .points
         .iter()
@@ -341,16 +356,21 @@ fn speed_axis(plot: &RunUpPlot) -> (f64, f64, Vec<f64>) {
         let pad = (0.05 * hi.abs()).max(0.5);
         (lo, hi) = (lo - pad, hi + pad);
     }
+    let top = hi;
     let step = nice_step(hi - lo, 8);
     let lo = (lo / step).floor() * step;
     let up = (hi / step).ceil() * step;
-    let hi = if up - hi <= 0.02 * (hi - lo) { up } else { hi };
+    let hi = if up - hi <= 0.02 * (hi - lo) {
+        up
+    } else {
+        hi + 0.015 * (hi - lo)
+    };
     let n = ((hi - lo) / step + 1e-9).floor() as usize;
     let ticks = (0..=n).map(|i| lo + i as f64 * step).collect();
-    (lo, hi, ticks)
+    (lo, hi, ticks, top)
 }
 
-/// The level axis: the levels shown (tracked; steady state inside the speed axis; the limit),
+/// The level axis: the levels shown (tracked; steady state over the programme's speeds; the limit),
 /// floored at [`LEVEL_SPAN_DB`] below the loudest, with headroom for the peak labels.
 fn level_axis(plot: &RunUpPlot, xlo: f64, xhi: f64) -> (f64, f64, Vec<f64>) {
     let shown: Vec<f64> = plot

@@ -211,14 +211,18 @@ fn band_spans_its_speeds_and_axis_covers_the_programme() {
         x + w,
         sx(51.25)
     );
-    // the frame runs from rest to the top speed: no empty margin beyond 51.25 Hz
+    // the frame runs from rest to just beyond the top speed (a hold there is not drawn on it)
     let frame = levels
         .children()
         .rfind(|n| n.has_tag_name("rect") && n.attribute("fill") == Some("none"))
         .expect("frame");
     let (fx, fw) = (attr(frame, "x"), attr(frame, "width"));
     assert!((fx - sx(0.0)).abs() < 0.11);
-    assert!((fx + fw - sx(51.25)).abs() < 0.11);
+    let right = fx + fw;
+    assert!(
+        right > sx(51.25) + 5.0 && right < sx(51.25 * 1.02),
+        "{right}"
+    );
 }
 
 #[test]
