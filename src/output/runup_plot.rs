@@ -187,12 +187,7 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
     for (class, dash) in [("steady", true), ("tracked", false)] {
         for (j, p) in plot.points.iter().enumerate() {
             let colour = PALETTE[j % PALETTE.len()];
-            let width = 1.4
-                + if n > 1 {
-                    (n - 1 - j) as f64 / (n - 1) as f64
-                } else {
-                    0.2
-                };
+            let width = line_width(j, n);
             let data: Vec<(f64, f64)> = if dash {
                 p.steady.iter().copied().filter(|q| q.0 <= top_hz).collect()
             } else {
@@ -253,14 +248,18 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
         frame_start(&mut o, "strokes", sx, sy, &xticks, &axis.ticks, xstep);
         let _ = writeln!(
             o,
-            r#"<g clip-path="url(#clip-strokes)" fill="none" stroke-width="1.4" stroke-linejoin="round">"#
+            r#"<g clip-path="url(#clip-strokes)" fill="none" stroke-linejoin="round">"#
         );
         for (j, s) in plot.strokes.iter().enumerate() {
             let colour = PALETTE[j % PALETTE.len()];
+            let width = line_width(j, plot.strokes.len());
             let mm: Vec<(f64, f64)> = s.tracked.iter().map(|&(f, a)| (f, a * 1e3)).collect();
             let d = path_data(&polylines(&series(&mm), sx, sy));
             if !d.is_empty() {
-                let _ = writeln!(o, r#"<path class="stroke" stroke="{colour}" d="{d}"/>"#);
+                let _ = writeln!(
+                    o,
+                    r#"<path class="stroke" stroke="{colour}" stroke-width="{width:.2}" d="{d}"/>"#
+                );
             }
         }
         let _ = writeln!(o, "</g>");
@@ -306,6 +305,16 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
 
 /// White outline behind text drawn over curves.
 const HALO: &str = r#"stroke="white" stroke-width="3" paint-order="stroke""#;
+
+/// Line width of curve `j` of `n`: earlier curves wider (2.4 px down to 1.4 px), so that
+/// coinciding curves (symmetric paws or absorbers) all stay visible.
+fn line_width(j: usize, n: usize) -> f64 {
+    if n > 1 {
+        1.4 + (n - 1 - j.min(n - 1)) as f64 / (n - 1) as f64
+    } else {
+        1.6
+    }
+}
 
 fn series(points: &[(f64, f64)]) -> Series {
     Series {
