@@ -389,3 +389,32 @@ fn written_atomically() {
         let _ = std::fs::write(format!("{dir}/runup_synthetic.svg"), &text);
     }
 }
+
+#[test]
+fn degenerate_inputs_still_give_a_finite_document() {
+    let one_speed = RunUpPlot {
+        points: vec![TrackedCurve {
+            name: "p".to_owned(),
+            tracked: vec![(50.0, 40.0), (50.0, 41.0)],
+            steady: Vec::new(),
+            peak: Some((50.0, 41.0)),
+        }],
+        band_hz: Some((60.0, 70.0)), // outside the speeds: not drawn
+        limit_db: Some(f64::NAN),
+        ..RunUpPlot::default()
+    };
+    for plot in [RunUpPlot::default(), one_speed] {
+        let svg = render_run_up_svg(&plot);
+        let doc = parse(&svg);
+        assert!(!svg.contains("NaN") && !svg.contains("inf"), "{svg}");
+        let levels = panel(&doc, "levels");
+        assert_eq!(with_class(levels, "band").count(), 0);
+        assert_eq!(with_class(levels, "limit").count(), 0);
+        let sx = tick_scale(levels, "xticks", "x", 0.0);
+        let marker = with_class(levels, "peak").next();
+        assert_eq!(marker.is_some(), !plot.points.is_empty());
+        if let Some(m) = marker {
+            assert!((attr(m, "cx") - sx(50.0)).abs() < 0.11);
+        }
+    }
+}
