@@ -264,30 +264,29 @@ pub(crate) fn grid(o: &mut String, sx: Scale, sy: Scale, xticks: &[f64], yticks:
 
 /// Tick labels of a y axis, right-aligned left of the frame edge `x0`.
 pub(crate) fn y_tick_labels(o: &mut String, x0: f64, sy: Scale, yticks: &[f64], ystep: f64) {
-    let _ = writeln!(o, r#"<g text-anchor="end">"#);
-    for &t in yticks {
-        let py = sy.map(t);
-        let _ = writeln!(
-            o,
-            r#"<text x="{}" y="{:.1}">{}</text>"#,
-            x0 - 6.0,
-            py + 4.0,
-            xml_escape(&tick_label(t, ystep))
-        );
-    }
-    let _ = writeln!(o, "</g>");
+    tick_labels(o, "end", yticks, ystep, |t| (x0 - 6.0, sy.map(t) + 4.0));
 }
 
 /// Tick labels of an x axis, centred below the frame edge `bottom`.
 pub(crate) fn x_tick_labels(o: &mut String, bottom: f64, sx: Scale, xticks: &[f64], xstep: f64) {
-    let _ = writeln!(o, r#"<g text-anchor="middle">"#);
-    for &t in xticks {
-        let px = sx.map(t);
+    tick_labels(o, "middle", xticks, xstep, |t| (sx.map(t), bottom + 16.0));
+}
+
+/// Tick labels anchored at `at(tick)` (pixels).
+fn tick_labels(
+    o: &mut String,
+    anchor: &str,
+    ticks: &[f64],
+    step: f64,
+    at: impl Fn(f64) -> (f64, f64),
+) {
+    let _ = writeln!(o, r#"<g text-anchor="{anchor}">"#);
+    for &t in ticks {
+        let (x, y) = at(t);
         let _ = writeln!(
             o,
-            r#"<text x="{px:.1}" y="{}">{}</text>"#,
-            bottom + 16.0,
-            xml_escape(&tick_label(t, xstep))
+            r#"<text x="{x:.1}" y="{y:.1}">{}</text>"#,
+            xml_escape(&tick_label(t, step))
         );
     }
     let _ = writeln!(o, "</g>");
