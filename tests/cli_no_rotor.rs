@@ -88,6 +88,17 @@ fn validate_without_a_rotor_takes_at_or_the_band_and_else_asks_for_at() {
     for f in ["speed 2.5 Hz", "speed 3 Hz", "speed 3.5 Hz"] {
         assert!(out.contains(f), "{f} in\n{out}");
     }
+    // a programme from rest: its middle and top speed (nothing to compare at 0 Hz)
+    let out = w.ok(&[
+        "validate",
+        "sdof.toml",
+        "-q",
+        "--set",
+        "rotor.profile=[[0,0],[1,3],[2,2]]",
+    ]);
+    let speeds: Vec<&str> = out.lines().filter(|l| l.starts_with("speed ")).collect();
+    assert_eq!(speeds.len(), 2, "{out}");
+    assert!(speeds[0].starts_with("speed 1.5 Hz:") && speeds[1].starts_with("speed 3 Hz:"));
 }
 
 #[test]
@@ -171,6 +182,22 @@ fn check_prints_every_kind_of_programme() {
         let out = w.ok(&["check", &name]);
         assert!(out.contains(says), "{says} in\n{out}");
     }
+    // a bad point: exit 2 with file, line:column, key and what is valid
+    let (text, line, column) = edited_paper(
+        "run_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }",
+        "profile = [[0.0, 0.0], [20.0, 50.0], [15.0, 50.0]]",
+    );
+    w.write("bad.toml", &text);
+    let e = w.fails(&["check", "bad.toml"], EXIT_BAD_INPUT);
+    // the third point starts 37 characters into `profile = [[0.0, 0.0], [20.0, 50.0], [15…`
+    let at = format!(
+        "bad.toml:{line}:{}: `rotor.profile[3]`: point 3:",
+        column + 37
+    );
+    assert!(
+        e.contains(&at) && e.contains("times strictly increasing"),
+        "{at} in\n{e}"
+    );
     // --set gives a case without [rotor] a programme
     w.write("none.toml", &edit(PAPER, RUN_UP, ""));
     let out = w.ok(&[
