@@ -14,6 +14,7 @@ mod modes;
 mod response;
 mod signals;
 mod simulate;
+mod simulate_plot;
 mod sweep;
 mod tune;
 mod validate;

@@ -9,13 +9,12 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use super::export::check_extension;
+use super::simulate_plot::PlotCollector;
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
 use rheodyn::evaluation::RunUp;
-use rheodyn::model::Case;
-use rheodyn::model::Rotor;
-use rheodyn::output::{
-    self, lock, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, Panel, Plot, RunStatus, Series,
-};
+use rheodyn::model::{Case, Model, Rotor};
+use rheodyn::output::runup_plot::write_run_up_svg;
+use rheodyn::output::{self, lock, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
 use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
 use rheodyn::time::{Integrator, Progress, StepObserver, StepSignals, StopReason};
 
@@ -45,55 +44,13 @@ pub struct Args {
     /// Output: .h5 (default out/<case-stem>.h5) or .csv (short runs).
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
-    /// Plot the observed points' vertical (x) acceleration and the rotor speed.
+    /// Run-up plot: tracked level of the vertical axis against rotor speed per observed point
+    /// with the steady state, band, limit and peak; absorber strokes below (SPEC §7).
     #[arg(long)]
     pub plot: Option<PathBuf>,
     /// No progress output.
     #[arg(long, short = 'q')]
     pub quiet: bool,
-}
-
-/// Min/max envelope of a few channels in a fixed number of time buckets (bounded memory).
-struct Envelope {
-    channels: Vec<usize>,
-    duration: f64,
-    buckets: usize,
-    min: Vec<f64>,
-    max: Vec<f64>,
-}
-
-impl Envelope {
-    fn new(channels: Vec<usize>, duration: f64, buckets: usize) -> Self {
-        let n = channels.len() * buckets;
-        Envelope {
-            channels,
-            duration,
-            buckets,
-            min: vec![f64::INFINITY; n],
-            max: vec![f64::NEG_INFINITY; n],
-        }
-    }
-    fn add(&mut self, t: f64, row: &[f64]) {
-        let b = ((t / self.duration.max(f64::MIN_POSITIVE)) * self.buckets as f64) as usize;
-        let b = b.min(self.buckets - 1);
-        for (k, &c) in self.channels.iter().enumerate() {
-            let i = k * self.buckets + b;
-            self.min[i] = self.min[i].min(row[c]);
-            self.max[i] = self.max[i].max(row[c]);
-        }
-    }
-    fn series(&self, k: usize, label: String) -> Series {
-        let (mut x, mut y) = (Vec::new(), Vec::new());
-        for b in 0..self.buckets {
-            let i = k * self.buckets + b;
-            if self.min[i].is_finite() {
-                let t = (b as f64 + 0.5) / self.buckets as f64 * self.duration;
-                x.extend([t, t]);
-                y.extend([self.min[i], self.max[i]]);
-            }
-        }
-        Series { label, x, y }
-    }
 }
 
 /// Where the tracking rows go (SPEC §6, §7): a table of the HDF5 trace, or a CSV file beside
@@ -147,14 +104,12 @@ struct CliObserver<'a> {
     start: Instant,
     bar: Option<indicatif::ProgressBar>,
     quiet: bool,
-    envelope: Option<Envelope>,
+    model: &'a Model,
+    plot: Option<PlotCollector>,
 }
 
 impl StepObserver for CliObserver<'_> {
     fn record(&mut self, row: &[f64]) -> Result<(), String> {
-        if let Some(e) = &mut self.envelope {
-            e.add(row[0], row);
-        }
         self.sink.append(row).map_err(|e| e.to_string())?;
         self.rows += 1;
         Ok(())
@@ -168,6 +123,9 @@ impl StepObserver for CliObserver<'_> {
         let Some(tracked) = self.run_up.step(s) else {
             return Ok(());
         };
+        if let Some(p) = &mut self.plot {
+            p.add(self.model, tracked);
+        }
         match &mut self.tracking {
             Some(TrackingOut::Table(id)) => self.sink.append_table(*id, tracked),
             Some(TrackingOut::Csv { sink, columns, row }) => {
@@ -300,12 +258,7 @@ pub fn plan(case: &Case, a: &Args) -> Result<(TimeSettings, Tolerance, Rotor), F
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = load(&a.case, &a.set)?;
     let (settings, tolerance, rotor) = plan(&case, a)?;
-    let (dt, duration, every, history) = (
-        settings.dt(),
-        settings.duration(),
-        settings.every(),
-        settings.history(),
-    );
+    let (dt, every, history) = (settings.dt(), settings.every(), settings.history());
     let step = super::guards::step(&a.case, &model, &rotor, dt)?;
     let out = default_output(&case, a.output.as_ref(), "h5");
     let ext = check_extension(&out, &["h5", "csv"], "-o")?;
@@ -405,16 +358,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         );
         b
     });
-    let envelope = a.plot.as_ref().map(|_| {
-        let mut idx: Vec<usize> = channels
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.path.starts_with("observe/") && c.path.ends_with("acceleration/x"))
-            .map(|(i, _)| i)
-            .collect();
-        idx.push(1); // rotor speed
-        Envelope::new(idx, duration, 2000)
-    });
+    let plot = a
+        .plot
+        .as_ref()
+        .and_then(|_| PlotCollector::new(&model, run_up.tracker()));
     let started = Instant::now();
     let mut obs = CliObserver {
         sink: sink.as_mut(),
@@ -426,14 +373,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         start: started,
         bar,
         quiet: a.quiet,
-        envelope,
+        model: &model,
+        plot,
     };
     let sol = integ.run(&mut obs);
     if let Some(b) = &obs.bar {
         b.finish_and_clear();
     }
     let rows = obs.rows;
-    let envelope = obs.envelope.take();
+    let plot = obs.plot.take();
     let summary = obs.run_up.summary();
     let tracking = obs.tracking.take();
     let status = match &sol.stop {
@@ -507,34 +455,26 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         );
     }
     outln!("{}", summary.to_string().trim_end());
-    if let (Some(p), Some(env)) = (&a.plot, envelope) {
-        let names: Vec<String> = channels
-            .iter()
-            .filter(|c| c.path.starts_with("observe/") && c.path.ends_with("acceleration/x"))
-            .map(|c| c.path.split('/').nth(1).unwrap_or("").to_string())
-            .collect();
-        let accel = Panel {
-            y_label: "vertical (x) acceleration, m/s²".into(),
-            series: names
-                .iter()
-                .enumerate()
-                .map(|(k, n)| env.series(k, format!("{n} (min/max envelope)")))
-                .collect(),
+    if let Some(p) = &a.plot {
+        let Some(collected) = plot else {
+            errln!(
+                "warning: no plot: the case has no loads, so there is no order to track ({} not written)",
+                p.display()
+            );
+            return Ok(exit_code(&sol.stop));
         };
-        let speed = Panel {
-            y_label: "rotor speed, Hz".into(),
-            series: vec![env.series(names.len(), "rotor speed".into())],
-        };
-        let plot = Plot {
-            title: case.title.clone(),
-            x_label: "time, s".into(),
-            panels: vec![accel, speed],
-        };
+        let ev = &case.evaluation;
+        let figure = collected.plot(&model, &case.title, ev.band_hz, ev.limit_db);
         let _tmp = super::claim::temporary(p);
-        output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
+        write_run_up_svg(&figure, p).map_err(|e| Failure::run(e.to_string()))?;
         outln!("plot -> {}", p.display());
     }
-    Ok(match sol.stop {
+    Ok(exit_code(&sol.stop))
+}
+
+/// The exit status of a run that stopped for `stop` (its output written).
+fn exit_code(stop: &StopReason) -> i32 {
+    match stop {
         StopReason::Completed => EXIT_OK,
         StopReason::Interrupted(_) => EXIT_INTERRUPTED,
         StopReason::BlowUp { t } => {
@@ -545,5 +485,5 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             errln!("error: {e}");
             EXIT_RUN_FAILED
         }
-    })
+    }
 }

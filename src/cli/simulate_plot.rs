@@ -1,0 +1,145 @@
+//! `simulate --plot`: the run-up plot (SPEC §7) filled from the tracking rows as they come
+//! and, at the end, the frequency-domain steady state over the speeds the run tracked.
+//!
+//! Shown: the lowest load order (every case has one; with several orders the others are in
+//! `/tracking`), the vertical axis of every observed point; level `L = 20 log10(a/a0)` of the
+//! tracked acceleration amplitude (the case's reference); the steady state at the same order,
+//! `ResponseTable` level at excitation frequency `k · f_rot`, on 400 speeds spanning the
+//! tracked speeds; strokes as tracked amplitudes.
+
+use rheodyn::evaluation::OrderTracker;
+use rheodyn::frequency::{solve_response, ResponseTable};
+use rheodyn::model::{Model, BODY_DOFS};
+use rheodyn::output::runup_plot::{RunUpPlot, StrokeCurve, TrackedCurve};
+
+/// Speeds of the steady-state curve.
+const STEADY_POINTS: usize = 400;
+
+/// Collects the plotted curves from the tracking rows.
+pub struct PlotCollector {
+    order: u32,
+    /// Tracking-row index of the order's speed.
+    speed: usize,
+    /// (name, amplitude index, curve) per observed point's vertical acceleration.
+    points: Vec<(String, usize, Vec<(f64, f64)>)>,
+    /// (name, amplitude index, clearance, curve) per absorber stage.
+    strokes: Vec<(String, usize, Option<f64>, Vec<(f64, f64)>)>,
+}
+
+impl PlotCollector {
+    /// The curves of `model` in the rows of `tracker`; `None` when nothing is tracked.
+    pub fn new(model: &Model, tracker: &OrderTracker) -> Option<PlotCollector> {
+        let order = *tracker.orders().first()?;
+        let v = BODY_DOFS[model.vertical.index()];
+        let points = model
+            .observers
+            .iter()
+            .filter_map(|o| {
+                let i = tracker
+                    .amplitude_index(order, &format!("observe/{}/acceleration/{v}", o.name))?;
+                Some((o.name.clone(), i, Vec::new()))
+            })
+            .collect();
+        let strokes = model
+            .absorbers
+            .iter()
+            .flat_map(|a| {
+                (1..=a.stages).filter_map(move |k| {
+                    let i = tracker
+                        .amplitude_index(order, &format!("absorbers/{}/{k}/stroke", a.name))?;
+                    Some((format!("{}.{k}", a.name), i, a.clearance_m, Vec::new()))
+                })
+            })
+            .collect();
+        Some(PlotCollector {
+            order,
+            speed: tracker.time_index(order)? + 1,
+            points,
+            strokes,
+        })
+    }
+
+    /// A tracking row.
+    pub fn add(&mut self, model: &Model, row: &[f64]) {
+        let f = row[self.speed];
+        for (_, i, c) in &mut self.points {
+            c.push((f, model.levels.level_db(row[*i])));
+        }
+        for (_, i, _, c) in &mut self.strokes {
+            c.push((f, row[*i]));
+        }
+    }
+
+    /// The plot, with the steady state solved over the tracked speeds.
+    pub fn plot(
+        self,
+        model: &Model,
+        title: &str,
+        band: Option<(f64, f64)>,
+        limit: Option<f64>,
+    ) -> RunUpPlot {
+        let v = BODY_DOFS[model.vertical.index()];
+        let speeds = self.points.first().map_or(&[][..], |p| p.2.as_slice());
+        let (lo, hi) = speeds
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                (l.min(p.0), h.max(p.0))
+            });
+        let grid: Vec<f64> = if lo.is_finite() && hi > lo {
+            (0..STEADY_POINTS)
+                .map(|i| lo + (hi - lo) * i as f64 / (STEADY_POINTS - 1) as f64)
+                .collect()
+        } else if lo.is_finite() {
+            vec![lo]
+        } else {
+            Vec::new()
+        };
+        let k = f64::from(self.order);
+        let excitation: Vec<f64> = grid.iter().map(|f| k * f).collect();
+        let q = solve_response(model, &excitation, self.order);
+        let table = ResponseTable::new(model, &excitation, &q, self.order);
+        let columns = table.columns_by_name();
+        let points = self
+            .points
+            .into_iter()
+            .map(|(name, _, tracked)| {
+                let steady = columns
+                    .get(format!("{name}.{v}.level_db").as_str())
+                    .map_or_else(Vec::new, |l| {
+                        grid.iter().copied().zip(l.iter().copied()).collect()
+                    });
+                let peak = tracked
+                    .iter()
+                    .copied()
+                    .filter(|p| p.1.is_finite())
+                    .max_by(|a, b| a.1.total_cmp(&b.1));
+                TrackedCurve {
+                    name,
+                    tracked,
+                    steady,
+                    peak,
+                }
+            })
+            .collect();
+        RunUpPlot {
+            title: title.to_string(),
+            level_label: format!(
+                "{v} level, {}",
+                model.levels.describe().replace("m/s^2", "m/s²")
+            ),
+            order: self.order,
+            points,
+            band_hz: band,
+            limit_db: limit,
+            strokes: self
+                .strokes
+                .into_iter()
+                .map(|(name, _, clearance_m, tracked)| StrokeCurve {
+                    name,
+                    tracked,
+                    clearance_m,
+                })
+                .collect(),
+        }
+    }
+}
