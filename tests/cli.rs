@@ -519,6 +519,38 @@ fn simulate_hdf5_layout_csv_and_plot() {
     }
     want.sort();
     assert_eq!(tracking, want, "SPEC §6 /tracking layout");
+    // /summary (SPEC §7) holds what the tracking rows say: the peak level of paw1.x is the
+    // level of the largest tracked amplitude (peak re 2.8e-4 m/s², the case's reference), at
+    // that row's speed and time
+    let amp = dataset(&f, "tracking/order1/observe/paw1/acceleration/x/amplitude");
+    let tt = dataset(&f, "tracking/order1/time");
+    let ts = dataset(&f, "tracking/order1/speed_hz");
+    assert!(!amp.is_empty() && amp.len() == tt.len() && amp.len() == ts.len());
+    let (i, a) = amp
+        .iter()
+        .copied()
+        .enumerate()
+        .max_by(|x, y| x.1.total_cmp(&y.1))
+        .unwrap();
+    let summary = f.group("summary").expect("/summary");
+    let level = f64_attr(&summary, "order1.paw1.x.peak_level_db");
+    assert!(
+        (level - 20.0 * (a / 2.8e-4).log10()).abs() < 1e-9,
+        "{level}"
+    );
+    assert_eq!(
+        f64_attr(&summary, "order1.paw1.x.peak_level_db_time_s"),
+        tt[i]
+    );
+    assert_eq!(
+        f64_attr(&summary, "order1.paw1.x.peak_level_db_speed_hz"),
+        ts[i]
+    );
+    assert_eq!(f64_attr(&summary, "limit_db"), 46.0);
+    assert!(
+        str_attr(&summary, "verdict").starts_with("no verdict"),
+        "0.2 s from 46 Hz never reaches the band"
+    );
     for p in &expected {
         let d = dataset(&f, p);
         assert_eq!(d.len(), time.len(), "{p}");

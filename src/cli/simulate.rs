@@ -58,12 +58,14 @@ pub struct Args {
 /// complete, claimed like the trace).
 enum TrackingOut {
     Table(usize),
-    Csv {
-        sink: CsvSink,
-        /// The columns of the tracking row written to the CSV (time and speed once).
-        columns: Vec<usize>,
-        row: Vec<f64>,
-    },
+    Csv(Box<TrackingCsv>),
+}
+
+/// The tracking CSV and the columns of the tracking row it holds (time and speed once).
+struct TrackingCsv {
+    sink: CsvSink,
+    columns: Vec<usize>,
+    row: Vec<f64>,
 }
 
 /// The tracking CSV beside a CSV trace `out`: `<stem>.tracking.csv`.
@@ -128,7 +130,8 @@ impl StepObserver for CliObserver<'_> {
         }
         match &mut self.tracking {
             Some(TrackingOut::Table(id)) => self.sink.append_table(*id, tracked),
-            Some(TrackingOut::Csv { sink, columns, row }) => {
+            Some(TrackingOut::Csv(csv)) => {
+                let TrackingCsv { sink, columns, row } = csv.as_mut();
                 for (o, &c) in row.iter_mut().zip(columns.iter()) {
                     *o = tracked[c];
                 }
@@ -146,7 +149,7 @@ impl StepObserver for CliObserver<'_> {
                 .set_attr("steps_written", AttrValue::U64(self.rows))
                 .and_then(|_| self.sink.flush())
                 .and_then(|_| match &mut self.tracking {
-                    Some(TrackingOut::Csv { sink, .. }) => sink.flush(),
+                    Some(TrackingOut::Csv(csv)) => csv.sink.flush(),
                     _ => Ok(()),
                 })
             {
@@ -339,11 +342,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         let mut t = CsvSink::create_streaming(w).map_err(|e| Failure::run(e.to_string()))?;
         t.start(&csv_channels, &[])
             .map_err(|e| Failure::run(e.to_string()))?;
-        Some(TrackingOut::Csv {
+        Some(TrackingOut::Csv(Box::new(TrackingCsv {
             sink: t,
             row: vec![0.0; columns.len()],
             columns,
-        })
+        })))
     } else {
         sink.add_table(&tracking_channels)
             .map_err(|e| Failure::run(e.to_string()))?
@@ -394,7 +397,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let rows = sink.rows_stored();
     drop(sink);
     let tracking_finish = match tracking {
-        Some(TrackingOut::Csv { mut sink, .. }) => sink.finish(&status),
+        Some(TrackingOut::Csv(mut csv)) => csv.sink.finish(&status),
         _ => Ok(()),
     };
     if finish.is_ok() {

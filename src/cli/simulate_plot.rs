@@ -15,15 +15,18 @@ use rheodyn::output::runup_plot::{RunUpPlot, StrokeCurve, TrackedCurve};
 /// Speeds of the steady-state curve.
 const STEADY_POINTS: usize = 400;
 
+/// (speed Hz, value) in time order.
+type Curve = Vec<(f64, f64)>;
+
 /// Collects the plotted curves from the tracking rows.
 pub struct PlotCollector {
     order: u32,
     /// Tracking-row index of the order's speed.
     speed: usize,
     /// (name, amplitude index, curve) per observed point's vertical acceleration.
-    points: Vec<(String, usize, Vec<(f64, f64)>)>,
+    points: Vec<(String, usize, Curve)>,
     /// (name, amplitude index, clearance, curve) per absorber stage.
-    strokes: Vec<(String, usize, Option<f64>, Vec<(f64, f64)>)>,
+    strokes: Vec<(String, usize, Option<f64>, Curve)>,
 }
 
 impl PlotCollector {

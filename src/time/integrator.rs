@@ -35,7 +35,7 @@ use super::derived::DerivedQuantities;
 use super::history::{HistoryError, MaterialHistory};
 use super::rotor;
 use crate::channel::Channel;
-use crate::model::{Coordinate, Model, Rotor, BODY_DOFS};
+use crate::model::{Coordinate, Model, Rotor};
 use crate::settings::TimeSettings;
 use crate::simd::{Kernels, PAD};
 
@@ -379,7 +379,7 @@ impl<'m> Integrator<'m> {
             .iter()
             .map(|o| std::array::from_fn(|ax| sparse(o.map.row(ax).iter().copied())))
             .collect();
-        let width = Self::channel_list(model, Some(&derived)).len();
+        let width = super::trace::channel_list(model, Some(&derived)).len();
         Ok(Integrator {
             model,
             rotor,
@@ -405,49 +405,25 @@ impl<'m> Integrator<'m> {
     /// observed points only (the plain trace the benchmarks compare against).
     pub fn without_derived(mut self) -> Self {
         self.derived = None;
-        self.row = vec![0.0; Self::channel_list(self.model, None).len()];
+        self.row = vec![0.0; super::trace::channel_list(self.model, None).len()];
         self
     }
 
     /// The channels of a written row, in order (SPEC §6 layout).
     pub fn channels(&self) -> Vec<Channel> {
-        Self::channel_list(self.model, self.derived.as_ref())
+        super::trace::channel_list(self.model, self.derived.as_ref())
     }
 
     /// Per channel of a written row ([`Self::channels`]), its combination of the step's
     /// signals ([`StepSignals::basis`]): `(basis index, coefficient)`; empty for time, speed
     /// and phase (given in [`StepSignals`] themselves).
     pub fn trace_map(&self) -> Vec<Vec<(usize, f64)>> {
-        let n = self.model.dim();
-        let mut map: Vec<Vec<(usize, f64)>> = vec![Vec::new(); 3];
-        for k in 0..3 {
-            for d in 0..6 {
-                map.push(self.body_index[d].map_or_else(Vec::new, |i| vec![(k * n + i, 1.0)]));
-            }
-        }
-        for (i, c) in self.model.coordinates.iter().enumerate() {
-            if let Coordinate::AbsorberMass { .. } = c {
-                map.push(vec![(i, 1.0)]);
-            }
-        }
-        for o in &self.observed {
-            for k in 0..3 {
-                for b in o {
-                    map.push(b.iter().map(|&(c, x)| (k * n + c, x)).collect());
-                }
-            }
-        }
-        if let Some(d) = &self.derived {
-            // the derived map acts on [q; v; integrals]: integrals sit after a in the basis
-            for row in d.linear_rows() {
-                map.push(
-                    row.into_iter()
-                        .map(|(j, x)| (if j < 2 * n { j } else { j + n }, x))
-                        .collect(),
-                );
-            }
-        }
-        map
+        super::trace::trace_map(
+            self.model,
+            &self.body_index,
+            &self.observed,
+            self.derived.as_ref(),
+        )
     }
 
     /// The step's signals into the internal buffer.
@@ -469,89 +445,6 @@ impl<'m> Integrator<'m> {
             phase_rad,
             basis: &self.basis,
         }
-    }
-
-    fn channel_list(model: &Model, derived: Option<&DerivedQuantities>) -> Vec<Channel> {
-        let ch = |path: String, units: &str, long: String| Channel::nested(path, units, long);
-        let mut c = vec![
-            ch("time".into(), "s", "time".into()),
-            ch("rotor/speed_hz".into(), "Hz", "rotor speed".into()),
-            ch("rotor/phase_rad".into(), "rad", "rotor phase".into()),
-        ];
-        for (kind, lin, ang) in [
-            ("displacement", "m", "rad"),
-            ("velocity", "m s-1", "rad s-1"),
-            ("acceleration", "m s-2", "rad s-2"),
-        ] {
-            for (d, name) in BODY_DOFS.iter().enumerate() {
-                c.push(ch(
-                    format!("body/{kind}/{name}"),
-                    if d < 3 { lin } else { ang },
-                    format!("body {kind} {name}"),
-                ));
-            }
-        }
-        for (i, coord) in model.coordinates.iter().enumerate() {
-            if let Coordinate::AbsorberMass { .. } = coord {
-                let (abs, k) = model.names[i]
-                    .rsplit_once('.')
-                    .expect("absorber coordinate names are <absorber>.<k>");
-                c.push(ch(
-                    format!("absorbers/{abs}/{k}/displacement"),
-                    "m",
-                    format!("absorber {abs} mass {k} displacement along its axis"),
-                ));
-            }
-        }
-        for o in &model.observers {
-            for (kind, units) in [
-                ("displacement", "m"),
-                ("velocity", "m s-1"),
-                ("acceleration", "m s-2"),
-            ] {
-                for ax in ["x", "y", "z"] {
-                    c.push(ch(
-                        format!("observe/{}/{kind}/{ax}", o.name),
-                        units,
-                        format!("point {} {kind} along {ax}", o.name),
-                    ));
-                }
-            }
-        }
-        let Some(d) = derived else {
-            return c;
-        };
-        let split = |name: &str| -> (String, String) {
-            let (a, b) = name
-                .rsplit_once('.')
-                .expect("element names are <support>.<axis> and <absorber>.<k>");
-            (a.to_owned(), b.to_owned())
-        };
-        for name in &d.force_names {
-            let (sup, ax) = split(name);
-            c.push(ch(
-                format!("supports/{sup}/force/{ax}"),
-                "N",
-                format!("force of support {sup} on the foundation along {ax}"),
-            ));
-        }
-        for &a in &d.foundation_axes {
-            let ax = BODY_DOFS[a];
-            c.push(ch(
-                format!("foundation/force/{ax}"),
-                "N",
-                format!("total force on the foundation along {ax}"),
-            ));
-        }
-        for name in &d.stroke_names {
-            let (abs, k) = split(name);
-            c.push(ch(
-                format!("absorbers/{abs}/{k}/stroke"),
-                "m",
-                format!("stroke of absorber {abs} stage {k} (s_k - s_k-1)"),
-            ));
-        }
-        c
     }
 
     /// Number of exponentials in each hereditary material's history (0 for direct).

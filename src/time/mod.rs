@@ -7,6 +7,7 @@ pub mod history;
 pub mod integrator;
 pub mod rotor;
 pub mod step_check;
+mod trace;
 
 pub use crate::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
 pub use derived::DerivedQuantities;
