@@ -520,3 +520,58 @@ fn slow_ramp_follows_the_steady_state_curve() {
     assert!(n > 500, "{n} windows");
     assert!(worst < tol, "largest deviation {worst:e} > {tol:e}");
 }
+
+/// Every channel of a written row is its combination of the step's signals
+/// ([`Integrator::trace_map`]), which is what tracking fits: checked on the paper machine
+/// (6 body coordinates, 4 absorbers, 2 hereditary materials) at every written row.
+#[test]
+fn trace_map_reproduces_every_written_row() {
+    struct Check {
+        map: Vec<Vec<(usize, f64)>>,
+        last: Vec<f64>,
+        worst: f64,
+        rows: usize,
+    }
+    impl StepObserver for Check {
+        fn every_step(&self) -> bool {
+            true
+        }
+        fn step(&mut self, s: &StepSignals<'_>) -> Result<(), String> {
+            self.last = self
+                .map
+                .iter()
+                .map(|c| c.iter().map(|&(j, x)| x * s.basis[j]).sum())
+                .collect();
+            self.last[..3].copy_from_slice(&[s.t, s.speed_hz, s.phase_rad]);
+            Ok(())
+        }
+        fn record(&mut self, row: &[f64]) -> Result<(), String> {
+            for (a, b) in row.iter().zip(&self.last) {
+                self.worst = self.worst.max((a - b).abs() / a.abs().max(1e-300));
+            }
+            self.rows += 1;
+            Ok(())
+        }
+    }
+    let case = Case::load(Path::new("cases/paper_machine.toml")).unwrap();
+    let model = Model::build(&case).unwrap();
+    let settings = TimeSettings::new(
+        TimeStep::new(1e-4).unwrap(),
+        0.2,
+        HistoryMethod::fast(1e-10).unwrap(),
+        7,
+    )
+    .unwrap();
+    let integ = Integrator::new(&model, Rotor::Constant { speed_hz: 50.0 }, settings).unwrap();
+    let mut c = Check {
+        map: integ.trace_map(),
+        last: Vec::new(),
+        worst: 0.0,
+        rows: 0,
+    };
+    assert_eq!(c.map.len(), integ.channels().len());
+    integ.run(&mut c);
+    assert_eq!(c.rows, 2000 / 7 + 2);
+    // the same sums in a different order: round-off only (a wrong coefficient is O(1))
+    assert!(c.worst < 1e-9, "largest relative difference {:e}", c.worst);
+}

@@ -68,7 +68,29 @@ impl RunUpSummary {
             p.speed_hz,
             p.t
         );
-        match self.evaluation.limit_db {
+        // with a band, say so when the run goes over the limit outside it (a passage
+        // through a resonance on the way up)
+        let outside = match (self.evaluation.band_hz, self.evaluation.limit_db) {
+            (Some(_), Some(limit)) => self
+                .orders
+                .iter()
+                .flat_map(|o| o.axes.iter())
+                .filter_map(|a| a.level_db.map(|p| (a, p)))
+                .max_by(|x, y| x.1.value.total_cmp(&y.1.value))
+                .filter(|(_, q)| q.value > limit)
+                .map(|(a, q)| {
+                    format!(
+                        "; outside the band the level reaches {:.2} dB ({} at {:.2} Hz, t = {:.2} s)",
+                        q.value,
+                        a.name(),
+                        q.speed_hz,
+                        q.t
+                    )
+                })
+                .unwrap_or_default(),
+            _ => String::new(),
+        };
+        let verdict = match self.evaluation.limit_db {
             Some(limit) if p.value <= limit => format!(
                 "WITHIN THE LIMIT {}: loudest {at}, {:.2} dB under the {limit} dB limit",
                 self.scope(),
@@ -83,7 +105,8 @@ impl RunUpSummary {
                 "loudest {}: {at} (no [evaluation] limit_db to judge against)",
                 self.scope()
             ),
-        }
+        };
+        verdict + &outside
     }
 
     /// Warning lines: every absorber stage whose largest stroke exceeds its clearance.
