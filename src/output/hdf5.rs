@@ -131,6 +131,18 @@ fn create_channel(
     Ok((ds, name))
 }
 
+/// Whether `values` are a whole number of `n`-channel rows.
+fn whole_rows(path: &Path, values: usize, n: usize) -> Result<(), OutputError> {
+    if values.is_multiple_of(n) {
+        Ok(())
+    } else {
+        Err(OutputError::invalid(
+            path,
+            format!("append of {values} values is not a whole number of {n}-channel rows"),
+        ))
+    }
+}
+
 /// Overwrite-or-create a scalar attribute `name` of `loc` holding `value`.
 fn put_scalar_attr<T: H5Type>(loc: &Location, name: &str, value: &T) -> ::hdf5::Result<()> {
     let dtype = Datatype::from_type::<T>()?;
@@ -438,15 +450,7 @@ impl ChannelSink for Hdf5Sink {
         if n == 0 {
             return Err(OutputError::invalid(&path, "append before start"));
         }
-        if !rows.len().is_multiple_of(n) {
-            return Err(OutputError::invalid(
-                &path,
-                format!(
-                    "append of {} values is not a whole number of {n}-channel rows",
-                    rows.len()
-                ),
-            ));
-        }
+        whole_rows(&path, rows.len(), n)?;
         let mut rest = rows;
         while !rest.is_empty() {
             let buffered = inner.buffers[0].len();
@@ -518,15 +522,7 @@ impl ChannelSink for Hdf5Sink {
             return Err(OutputError::invalid(&path, format!("no table {table}")));
         };
         let n = t.names.len();
-        if !rows.len().is_multiple_of(n) {
-            return Err(OutputError::invalid(
-                &path,
-                format!(
-                    "append of {} values is not a whole number of {n}-channel rows",
-                    rows.len()
-                ),
-            ));
-        }
+        whole_rows(&path, rows.len(), n)?;
         for row in rows.chunks_exact(n) {
             for (buf, &v) in t.buffers.iter_mut().zip(row) {
                 buf.push(v);
