@@ -131,14 +131,16 @@ fn an_ill_conditioned_assembled_model_is_refused() {
     assert!(d.message.contains("ill-conditioned"), "{shown}");
     assert!(d.message.contains("A1.1"), "names the coordinate: {shown}");
     // every shipped case passes the same checks (they run in Model::build)
-    for c in [
-        "paper_machine",
-        "paper_machine_3dof",
-        "two_mass_absorber",
-        "sdof",
-    ] {
-        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("cases/{c}.toml"));
-        let case = Case::load(&p).unwrap_or_else(|e| panic!("{c}: {e}"));
-        Model::build(&case).unwrap_or_else(|e| panic!("{c}: {e}"));
+    let mut built = 0;
+    for e in std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases")).expect("cases/")
+    {
+        let p = e.expect("entry").path();
+        if p.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let case = Case::load(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        Model::build(&case).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+        built += 1;
     }
+    assert!(built >= 6, "every shipped case was built ({built})");
 }

@@ -10,6 +10,7 @@
 
 mod cli_common;
 
+use std::path::Path;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
@@ -24,7 +25,17 @@ fn check_every_shipped_case() {
     let w = Work::new();
     // (case, coordinates, materials with their ∫R when pinned)
     type Expect<'a> = (&'a str, &'a [&'a str], &'a [(&'a str, &'a str)]);
-    let expect: [Expect; 4] = [
+    let one_mass: &[&str] = &[
+        "x", "y", "z", "rx", "ry", "rz", "A1.1", "A2.1", "A3.1", "A4.1",
+    ];
+    let two_mass: &[&str] = &[
+        "x", "y", "z", "rx", "ry", "rz", "A1.1", "A1.2", "A2.1", "A2.2", "A3.1", "A3.2", "A4.1",
+        "A4.2",
+    ];
+    let paper_materials: &[(&str, &str)] = &[("mount", "0.128364"), ("absorber", "0.023414")];
+    let expect: [Expect; 6] = [
+        ("paper_machine_startup", one_mass, paper_materials),
+        ("paper_machine_startup_two_mass", two_mass, paper_materials),
         (
             "paper_machine",
             &[
@@ -47,6 +58,23 @@ fn check_every_shipped_case() {
             &[("mount", "0.128364"), ("absorber", "0.023414")],
         ),
     ];
+    // the list covers every case shipped in cases/ (a new case cannot be left out)
+    let mut shipped: Vec<String> =
+        std::fs::read_dir(Path::new(env!("CARGO_MANIFEST_DIR")).join("cases"))
+            .expect("cases/")
+            .filter_map(|e| {
+                let p = e.expect("entry").path();
+                (p.extension()? == "toml")
+                    .then(|| p.file_stem().unwrap().to_string_lossy().into_owned())
+            })
+            .collect();
+    shipped.sort();
+    let mut listed: Vec<String> = expect.iter().map(|e| e.0.to_string()).collect();
+    listed.sort();
+    assert_eq!(
+        listed, shipped,
+        "check_every_shipped_case must list every cases/*.toml"
+    );
     for (case, coords, materials) in expect {
         let out = w.ok(&["check", &format!("cases/{case}.toml")]);
         let ctx = format!("check {case}:\n{out}");

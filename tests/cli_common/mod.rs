@@ -11,9 +11,11 @@ use std::time::{Duration, Instant};
 use hdf5::types::{VarLenAscii, VarLenUnicode};
 use tempfile::TempDir;
 
-pub const CASES: [&str; 4] = [
+pub const CASES: [&str; 6] = [
     "paper_machine",
     "paper_machine_3dof",
+    "paper_machine_startup",
+    "paper_machine_startup_two_mass",
     "sdof",
     "two_mass_absorber",
 ];
