@@ -2,8 +2,11 @@
 //! paper machine either load into a model with finite matrices or fail with a located message
 //! that starts with the file name.
 //!
-//! The default case count (256 per property) keeps this file well under 30 s in release. For a
-//! longer run: `PROPTEST_CASES=20000 cargo test --release --test case_fuzz`.
+//! Every property runs 256 cases from one fixed seed (`common::reproducible`: the same cases
+//! every run, failures persisted in `tests/case_fuzz.proptest-regressions`); the
+//! random-text properties guard against panics in the parser, the paper-machine properties
+//! reach the schema, the value validators and the model builder — how often each outcome occurs
+//! is measured and required by `the_fuzz_properties_reach_the_validators`.
 
 mod common;
 
@@ -15,10 +18,26 @@ use rheodyn::model::{Case, LoadShape, Model};
 
 const FILE: &str = "cases/fuzzed.toml";
 
+/// How far a fuzzed text got.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Outcome {
+    /// Not TOML at all: rejected by the TOML parser.
+    NotToml,
+    /// TOML, rejected by the schema, the value validators or the model builder.
+    Rejected,
+    /// Loaded into a model.
+    Accepted,
+}
+
 /// Load (parse, then assemble: the library's two checks); on error the message must be
 /// non-empty and start with the file name, and a location must lie inside the text. On success
 /// the model must have finite matrices.
 fn check(text: &str) -> Result<(), TestCaseError> {
+    load(text).map(|_| ())
+}
+
+fn load(text: &str) -> Result<Outcome, TestCaseError> {
+    let toml = text.parse::<toml::Table>().is_ok();
     match Case::parse(Path::new(FILE), text).and_then(|case| Model::build(&case)) {
         Err(e) => {
             let shown = e.to_string();
@@ -54,9 +73,14 @@ fn check(text: &str) -> Result<(), TestCaseError> {
                 };
                 prop_assert!(ok && l.phase_rad.is_finite(), "load {:?}", l);
             }
+            return Ok(Outcome::Accepted);
         }
     }
-    Ok(())
+    Ok(if toml {
+        Outcome::Rejected
+    } else {
+        Outcome::NotToml
+    })
 }
 
 /// Byte ranges of the numbers in `text` (outside words such as `paw1`).
@@ -190,12 +214,59 @@ fn apply(text: &str, m: &Mutation) -> String {
     }
 }
 
+/// Every number of the paper machine scaled by a factor from 0.2 to 5 or its sign flipped
+/// (the structure stays valid, so these exercise the value validators and the model builder).
+fn scaled_numbers() -> impl Strategy<Value = Vec<(usize, f64)>> {
+    proptest::collection::vec(
+        (
+            any::<usize>(),
+            prop_oneof![4 => 0.2f64..5.0, 1 => -5.0f64..-0.2],
+        ),
+        1..4,
+    )
+}
+
+fn scale_numbers(reps: &[(usize, f64)]) -> String {
+    let mut text = PAPER_MACHINE.to_string();
+    for (i, f) in reps {
+        let nums = numbers(&text);
+        let s = nums[i % nums.len()].clone();
+        let v: f64 = text[s.clone()].parse().expect("a number of the case");
+        let is_int = !text[s.clone()].contains(['.', 'e', 'E']);
+        let new = if is_int {
+            format!("{}", (v * f).round() as i64)
+        } else {
+            format!("{:e}", v * f)
+        };
+        text = format!("{}{}{}", &text[..s.start], new, &text[s.end..]);
+    }
+    text
+}
+
+fn mutated(muts: &[Mutation]) -> String {
+    let mut text = PAPER_MACHINE.to_string();
+    for m in muts {
+        text = apply(&text, m);
+    }
+    text
+}
+
+fn replaced(reps: &[(usize, String)]) -> String {
+    let mut text = PAPER_MACHINE.to_string();
+    for (i, r) in reps {
+        text = apply(&text, &Mutation::ReplaceNumber(*i, r.clone()));
+    }
+    text
+}
+
+const CASES: u32 = 256;
+
+/// TOML-looking lines: keys, numbers, strings, arrays, table headers.
+const TOML_LIKE: &str =
+    "([a-z_]{1,8} = (-?[0-9.e]{1,6}|\"[a-z]{0,5}\"|\\[[0-9., -]{0,12}\\]|nan|inf)\n|\\[{1,2}[a-z.]{1,10}\\]{1,2}\n){0,12}";
+
 proptest! {
-    // no failure files (tests/ has no lib.rs for them); PROPTEST_CASES still applies
-    #![proptest_config(ProptestConfig {
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::reproducible::config(CASES))]
 
     #[test]
     fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..512)) {
@@ -209,18 +280,14 @@ proptest! {
 
     #[test]
     fn toml_like_text_never_panics(
-        text in "([a-z_]{1,8} = (-?[0-9.e]{1,6}|\"[a-z]{0,5}\"|\\[[0-9., -]{0,12}\\]|nan|inf)\n|\\[{1,2}[a-z.]{1,10}\\]{1,2}\n){0,12}"
+        text in TOML_LIKE
     ) {
         check(&text)?;
     }
 
     #[test]
     fn mutated_paper_machine_never_panics(muts in proptest::collection::vec(mutation(), 1..5)) {
-        let mut text = PAPER_MACHINE.to_string();
-        for m in &muts {
-            text = apply(&text, m);
-        }
-        check(&text)?;
+        check(&mutated(&muts))?;
     }
 
     /// Only numbers changed (the structure stays valid), so many of these reach validation
@@ -229,12 +296,78 @@ proptest! {
     fn paper_machine_with_replaced_numbers(
         reps in proptest::collection::vec((any::<usize>(), replacement()), 1..4)
     ) {
-        let mut text = PAPER_MACHINE.to_string();
-        for (i, r) in reps {
-            text = apply(&text, &Mutation::ReplaceNumber(i, r));
-        }
-        check(&text)?;
+        check(&replaced(&reps))?;
     }
+
+    /// Numbers scaled within their order of magnitude or negated: most load, the rest are
+    /// refused by the value validators (negative masses, ∫R ≥ 1, …).
+    #[test]
+    fn paper_machine_with_scaled_numbers(reps in scaled_numbers()) {
+        check(&scale_numbers(&reps))?;
+    }
+}
+
+/// Draw the cases of a property from the same fixed seed and count the outcomes.
+fn outcomes<S: Strategy>(strategy: S, text: impl Fn(&S::Value) -> String) -> [usize; 3] {
+    use proptest::strategy::ValueTree;
+    let mut runner = common::reproducible::runner(CASES);
+    let mut n = [0; 3];
+    for _ in 0..CASES {
+        let v = strategy.new_tree(&mut runner).expect("a value").current();
+        match load(&text(&v)).expect("the property holds") {
+            Outcome::NotToml => n[0] += 1,
+            Outcome::Rejected => n[1] += 1,
+            Outcome::Accepted => n[2] += 1,
+        }
+    }
+    n
+}
+
+/// The measured reach of each property (not TOML / rejected by a validator / loaded, of 256):
+/// the text properties stop in the TOML parser (their job: no panic on any input); the
+/// paper-machine properties must reach the validators and the model builder often.
+#[test]
+fn the_fuzz_properties_reach_the_validators() {
+    let bytes = outcomes(proptest::collection::vec(any::<u8>(), 0..512), |b| {
+        String::from_utf8_lossy(b).into_owned()
+    });
+    let unicode = outcomes("\\PC*", |t: &String| t.clone());
+    let toml_like = outcomes(TOML_LIKE, |t: &String| t.clone());
+    let mutated = outcomes(proptest::collection::vec(mutation(), 1..5), |m| mutated(m));
+    let replaced = outcomes(
+        proptest::collection::vec((any::<usize>(), replacement()), 1..4),
+        |r| replaced(r),
+    );
+    let scaled = outcomes(scaled_numbers(), |r| scale_numbers(r));
+    for (name, n) in [
+        ("arbitrary_bytes", bytes),
+        ("arbitrary_unicode", unicode),
+        ("toml_like_text", toml_like),
+        ("mutated_paper_machine", mutated),
+        ("paper_machine_with_replaced_numbers", replaced),
+        ("paper_machine_with_scaled_numbers", scaled),
+    ] {
+        eprintln!(
+            "{name}: not TOML {}, rejected by a validator {}, loaded {} (of {CASES})",
+            n[0], n[1], n[2]
+        );
+    }
+    // the structure-keeping properties reach the validators in most cases, both ways
+    for (name, n) in [("replaced", replaced), ("scaled", scaled)] {
+        assert!(n[0] == 0, "{name}: every case is TOML ({n:?})");
+        assert!(
+            n[1] >= CASES as usize / 10,
+            "{name}: too few refused ({n:?})"
+        );
+        assert!(
+            n[2] >= CASES as usize / 10,
+            "{name}: too few loaded ({n:?})"
+        );
+    }
+    assert!(
+        mutated[1] + mutated[2] >= CASES as usize / 4,
+        "mutated: {mutated:?}"
+    );
 }
 
 #[test]

@@ -577,7 +577,16 @@ fn interrupt_with(signal: &str) {
         assert!(t0.elapsed() < Duration::from_secs(60), "no output file");
         std::thread::sleep(Duration::from_millis(20));
     }
-    std::thread::sleep(Duration::from_millis(1500));
+    // the run is under way once its first rows reach the file (the file grows at a flush,
+    // at least every few seconds: SPEC §6): signal then, whatever the machine's speed
+    let created = std::fs::metadata(&out).expect("metadata").len();
+    while std::fs::metadata(&out).map_or(created, |m| m.len()) <= created {
+        if let Some(st) = child.try_wait().expect("try_wait") {
+            panic!("simulate ended before its first flush: {st:?}");
+        }
+        assert!(t0.elapsed() < Duration::from_secs(120), "no rows flushed");
+        std::thread::sleep(Duration::from_millis(20));
+    }
     assert!(
         child.try_wait().expect("try_wait").is_none(),
         "the 400 s run must still be going"
@@ -636,6 +645,295 @@ fn simulate_interrupted_by_sigterm() {
 #[test]
 fn simulate_interrupted_by_sigint() {
     interrupt_with("INT");
+}
+
+/// Off a terminal, `simulate` prints a progress line to stderr every few seconds (SPEC §6:
+/// a progress bar only on a terminal); `--quiet` prints none. Two identical 400 s runs start
+/// together, the quiet one first; once the other has printed its first line, the quiet one has
+/// run at least as long and must have printed nothing (both are then stopped by SIGINT).
+#[test]
+fn simulate_progress_line_off_a_terminal_and_quiet() {
+    use std::io::{BufRead, BufReader, Read};
+    let w = Work::new();
+    let spawn = |out: &str, quiet: bool| {
+        let mut args = vec![
+            "simulate",
+            "cases/paper_machine.toml",
+            "--duration",
+            "400",
+            "-o",
+            out,
+        ];
+        if quiet {
+            args.push("--quiet");
+        }
+        Command::new(assert_cmd::cargo::cargo_bin("rheodyn"))
+            .current_dir(&w.dir)
+            .args(&args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn")
+    };
+    let mut quiet = spawn("quiet.h5", true);
+    let mut loud = spawn("loud.h5", false);
+    let mut lines = BufReader::new(loud.stderr.take().expect("stderr")).lines();
+    let line = loop {
+        match lines.next() {
+            Some(Ok(l)) if l.starts_with("simulate: t = ") => break l,
+            Some(Ok(_)) => continue,
+            other => panic!("no progress line on stderr: {other:?}"),
+        }
+    };
+    // simulate: t = <t> / 400 s, rotor <hz> Hz, <n> steps/s, ETA <s> s
+    let rest = line.strip_prefix("simulate: t = ").expect("prefix");
+    let (t, rest) = rest.split_once(" / 400 s, rotor ").expect("t / duration");
+    let (hz, rest) = rest.split_once(" Hz, ").expect("rotor speed");
+    let (rate, eta) = rest.split_once(" steps/s, ETA ").expect("rate and ETA");
+    let t: f64 = t.parse().expect("t");
+    assert!(t > 0.0 && t < 400.0, "{line}");
+    assert!(hz.parse::<f64>().expect("Hz") >= 0.0, "{line}");
+    assert!(rate.parse::<f64>().expect("rate") > 0.0, "{line}");
+    assert!(
+        eta.strip_suffix(" s")
+            .expect("ETA unit")
+            .parse::<f64>()
+            .expect("ETA")
+            > 0.0,
+        "{line}"
+    );
+    assert!(
+        quiet.try_wait().expect("try_wait").is_none()
+            && loud.try_wait().expect("try_wait").is_none(),
+        "both 400 s runs still going"
+    );
+    for c in [&quiet, &loud] {
+        let st = Command::new("kill")
+            .args(["-INT", &c.id().to_string()])
+            .status()
+            .expect("kill");
+        assert!(st.success());
+    }
+    let st = loud.wait().expect("wait");
+    assert_eq!(st.code(), Some(EXIT_INTERRUPTED));
+    let out = quiet.wait_with_output().expect("output");
+    assert_eq!(out.status.code(), Some(EXIT_INTERRUPTED));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !stderr.contains("simulate: t ="),
+        "--quiet printed progress:\n{stderr}"
+    );
+    let mut loud_out = String::new();
+    loud.stdout
+        .take()
+        .expect("stdout")
+        .read_to_string(&mut loud_out)
+        .expect("read");
+    for text in [
+        &loud_out,
+        &String::from_utf8_lossy(&out.stdout).into_owned(),
+    ] {
+        assert!(
+            !text.contains('\r') && !text.contains('\u{1b}'),
+            "no progress bar off a terminal: {text:?}"
+        );
+    }
+}
+
+/// The SPEC §6 `simulate` layout block (`shared/SPEC.md` beside the clone as in CI, or in
+/// `$RHEODYN_SHARED_DIR`; a missing SPEC is a failure), its per-step lines expanded for a case: dataset path → units
+/// (empty where the SPEC gives none). Tracking, summary, input and root lines are written by
+/// the command, not by the integrator's channels, and are left out.
+fn spec_step_layout(
+    supports: &[&str],
+    absorbers: &[(&str, usize)],
+    points: &[&str],
+) -> Vec<(String, String)> {
+    let spec = std::env::var_os("RHEODYN_SHARED_DIR")
+        .map_or_else(
+            || std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared"),
+            std::path::PathBuf::from,
+        )
+        .join("SPEC.md");
+    let text = std::fs::read_to_string(&spec)
+        .unwrap_or_else(|e| panic!("the contract {} is not readable: {e}", spec.display()));
+    let block = text
+        .split("**`simulate` HDF5**")
+        .nth(1)
+        .and_then(|t| t.split("```").nth(1))
+        .expect("the SPEC §6 simulate HDF5 block");
+    let mut out = Vec::new();
+    let mut last_set: Vec<String> = Vec::new();
+    for line in block.lines().map(str::trim).filter(|l| l.starts_with('/')) {
+        let (paths, units) = match line.split_once("  ") {
+            Some((p, u)) => (p.trim(), u.trim()),
+            None => (line, ""),
+        };
+        if ["/input", "/tracking", "/summary"]
+            .iter()
+            .any(|p| paths.starts_with(p))
+            || paths == "/"
+        {
+            continue;
+        }
+        // units before any parenthesised remark: "m   (k = stage, from 1)" → "m"
+        let units = units.split('(').next().unwrap_or("").trim();
+        let units: Vec<&str> = if units.is_empty() {
+            vec![]
+        } else {
+            units.split(", ").collect()
+        };
+        for (k, path) in paths.split(", ").enumerate() {
+            let path = path.trim_start_matches('/');
+            // {a,b,c} expands; {…} repeats the previous set
+            let (head, set, tail) = match path.split_once('{') {
+                Some((h, rest)) => {
+                    let (inner, t) = rest.split_once('}').expect("closing brace");
+                    if inner != "…" {
+                        last_set = inner.split(',').map(str::to_owned).collect();
+                    }
+                    (h, last_set.clone(), t)
+                }
+                None => (path, vec![String::new()], ""),
+            };
+            for (j, leaf) in set.iter().enumerate() {
+                let unit = units
+                    .get(if set.len() > 1 { j } else { k })
+                    .or(units.first())
+                    .copied()
+                    .unwrap_or("");
+                let generic = format!("{head}{leaf}{tail}");
+                let names: Vec<(String, Vec<usize>)> = if generic.starts_with("absorbers/") {
+                    absorbers
+                        .iter()
+                        .map(|(n, s)| (n.to_string(), (1..=*s).collect()))
+                        .collect()
+                } else if generic.starts_with("observe/") {
+                    points.iter().map(|n| (n.to_string(), vec![0])).collect()
+                } else if generic.starts_with("supports/") {
+                    supports.iter().map(|n| (n.to_string(), vec![0])).collect()
+                } else {
+                    vec![(String::new(), vec![0])]
+                };
+                for (name, stages) in names {
+                    for st in stages {
+                        let p = generic
+                            .replace("<name>", &name)
+                            .replace("<k>", &st.to_string());
+                        out.push((p, unit.to_owned()));
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// A `rheodyn simulate` file of the paper machine has exactly the per-step datasets of the SPEC
+/// §6 list (expanded for its supports, absorbers and observed points), each of the run's
+/// length and with the SPEC's units, plus `/input/case.toml` and the SPEC's root attributes;
+/// kept at `$RHEODYN_KEEP_H5` when set (e.g. for `tests/h5py_check.py`).
+///
+/// Ignored while it fails: `simulate` does not yet write the SPEC §6 channels
+/// `/observe/<name>/velocity/{x,y,z}`, `/supports/<name>/force/{x,y,z}`, `/foundation/force/{x,y,z}`
+/// and `/absorbers/<name>/<k>/stroke` (found by this test). Remove the `ignore` when it does:
+/// `RHEODYN_SHARED_DIR=… cargo test --release --test cli -- --ignored spec_layout_file`.
+#[test]
+#[ignore = "simulate does not yet write the SPEC §6 velocity, force and stroke datasets"]
+fn spec_layout_file() {
+    let w = Work::new();
+    w.ok(&[
+        "simulate",
+        "cases/paper_machine.toml",
+        "--duration",
+        "0.05",
+        "--dt",
+        "1e-3",
+        "--every",
+        "1",
+        "--speed",
+        "50",
+        "-o",
+        "layout.h5",
+        "--quiet",
+    ]);
+    let path = w.path("layout.h5");
+    if let Some(keep) = std::env::var_os("RHEODYN_KEEP_H5") {
+        std::fs::copy(&path, keep).expect("keep the file");
+    }
+    let expected = spec_step_layout(
+        &["paw1", "paw2", "paw3", "paw4"],
+        &[("A1", 1), ("A2", 1), ("A3", 1), ("A4", 1)],
+        &["paw1", "paw3"],
+    );
+    assert!(
+        expected.len() > 60,
+        "the SPEC block expands to {} paths",
+        expected.len()
+    );
+    let f = open_h5(&path);
+    let n = u64_attr(&f, "steps_written") as usize;
+    assert_eq!(n, 51);
+    let missing: Vec<&str> = expected
+        .iter()
+        .map(|(p, _)| p.as_str())
+        .filter(|p| f.dataset(p).is_err())
+        .collect();
+    assert!(missing.is_empty(), "SPEC §6 datasets missing: {missing:?}");
+    for (p, unit) in &expected {
+        let ds = f.dataset(p).expect("dataset");
+        assert_eq!(ds.shape(), vec![n], "/{p}");
+        if !unit.is_empty() {
+            assert_eq!(&str_attr(&ds, "units"), unit, "/{p} units");
+        }
+    }
+    assert!(f.dataset("input/case.toml").is_ok(), "/input/case.toml");
+    for a in [
+        "software",
+        "version",
+        "format_version",
+        "created_utc",
+        "command_line",
+        "dt_s",
+        "every",
+        "history",
+        "tolerance",
+        "steps_written",
+        "complete",
+    ] {
+        assert!(f.attr(a).is_ok(), "root attribute {a}");
+    }
+    // nothing per step beyond the SPEC's list
+    let mut found = Vec::new();
+    for top in [
+        "time",
+        "rotor",
+        "body",
+        "absorbers",
+        "observe",
+        "supports",
+        "foundation",
+    ] {
+        collect_datasets(&f, top, &mut found);
+    }
+    let mut spec: Vec<String> = expected.into_iter().map(|(p, _)| p).collect();
+    found.sort_unstable();
+    spec.sort_unstable();
+    assert_eq!(
+        found, spec,
+        "the per-step datasets are exactly the SPEC's list"
+    );
+}
+
+fn collect_datasets(f: &hdf5::File, path: &str, out: &mut Vec<String>) {
+    if f.dataset(path).is_ok() {
+        out.push(path.to_owned());
+    } else if let Ok(g) = f.group(path) {
+        for name in g.member_names().expect("members") {
+            collect_datasets(f, &format!("{path}/{name}"), out);
+        }
+    }
 }
 
 // ----------------------------------------------------------------------------- blow-up

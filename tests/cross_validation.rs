@@ -296,11 +296,10 @@ fn random_check(
 }
 
 proptest! {
+    // the same 16 machines every run (fixed seed), failures persisted beside this file
     #![proptest_config(ProptestConfig {
-        cases: 16,
-        failure_persistence: None,
         max_shrink_iters: 8,
-        ..ProptestConfig::default()
+        ..common::reproducible::config(16)
     })]
 
     /// Random inertia (full matrix) and centre of mass, 3–4 supports, torsion springs, one-
@@ -315,10 +314,8 @@ proptest! {
 
 proptest! {
     #![proptest_config(ProptestConfig {
-        cases: 64,
-        failure_persistence: None,
         max_shrink_iters: 0,
-        ..ProptestConfig::default()
+        ..common::reproducible::config(64)
     })]
 
     /// The heavier version: purely hereditary damping (no viscous damping, no elastic

@@ -1,11 +1,15 @@
-//! Frequency-domain response against closed forms derived by hand.
+//! Frequency-domain response against closed forms derived by hand, with the kernel image
+//! `F(ω)` from mpmath (`tests/reference/kernel_fourier_mpmath.py`), never from rheodyn's
+//! `RelaxationKernel::fourier`. The tolerances are round-off: a 1- or 2-coordinate complex
+//! solve with the condition of the system near resonance (≲ 1e3 here) on a kernel image that
+//! rheodyn evaluates to a few ulp.
 
 mod common;
 
 use common::catalogue::{RkParams, Sdof, TwoMass};
+use common::kernel_image::fourier;
 use num_complex::Complex64;
 use rheodyn::frequency::{solve_response, ResponseTable};
-use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::Model;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -41,7 +45,7 @@ fn single_degree_of_freedom_matches_its_closed_form() {
         let freqs: Vec<f64> = (0..200).map(|i| 0.1 + 0.05 * i as f64).collect();
         let q = solve_response(&model, &freqs, 1);
         for (f, qi) in freqs.iter().zip(&q) {
-            let x = sdof.amplitude(TWO_PI * f);
+            let x = sdof.amplitude(*f);
             assert!(
                 (qi[0] - x).norm() <= 1e-12 * x.norm(),
                 "{f} Hz: rheodyn {} vs closed form {x} ({sdof:?})",
@@ -53,8 +57,8 @@ fn single_degree_of_freedom_matches_its_closed_form() {
         let lv = table.column("mass.x.level_db").expect("level column");
         for (i, f) in freqs.iter().enumerate() {
             let w = TWO_PI * f;
-            let expect =
-                20.0 * (w * w * sdof.amplitude(w).norm() / std::f64::consts::SQRT_2 / 1e-6).log10();
+            let expect = 20.0
+                * (w * w * sdof.amplitude(*f).norm() / std::f64::consts::SQRT_2 / 1e-6).log10();
             assert!(
                 (lv[i] - expect).abs() < 1e-10,
                 "level at {f} Hz: {} vs {expect}",
@@ -64,37 +68,18 @@ fn single_degree_of_freedom_matches_its_closed_form() {
     }
 }
 
-/// `[[k1' + k2' − ω²m1, −k2'], [−k2', k2' − ω²m2]] X = [F i, 0]` with `k' = k(1 − F(ω)) − iωd`.
-fn two_mass_closed_form(t: &TwoMass, w: f64) -> (Complex64, Complex64) {
-    let img = |p: Option<RkParams>| {
-        p.map_or(Complex64::new(0.0, 0.0), |k| {
-            RelaxationKernel::RzhanitsynKoltunov {
-                a: k.a,
-                alpha: k.alpha,
-                beta: k.beta,
-            }
-            .fourier(Complex64::new(w, 0.0))
-        })
-    };
-    let f2 = img(t.kernel2);
+/// `[[k1' + k2' − ω²m1, −k2'], [−k2', k2' − ω²m2]] X = [F i, 0]` with `k' = k(1 − F(ω)) − iωd`
+/// at `ω = 2π f_hz`, `k2` from the tuning rule `m2 ω_t² = k2 Re[1 − F2(ω_t)]`.
+fn two_mass_closed_form(t: &TwoMass, f_hz: f64) -> (Complex64, Complex64) {
+    let w = TWO_PI * f_hz;
+    let f2 = fourier(t.kernel2, f_hz);
     let wt = TWO_PI * t.tuned_hz;
-    let k2 = t.m2 * wt * wt / (1.0 - f2_at(t, wt)).re;
-    let k1p = t.k1 * (1.0 - img(t.kernel1));
+    let k2 = t.m2 * wt * wt / (1.0 - fourier(t.kernel2, t.tuned_hz)).re;
+    let k1p = t.k1 * (1.0 - fourier(t.kernel1, f_hz));
     let k2p = k2 * (1.0 - f2) - Complex64::i() * w * t.damping2;
     let det = (k1p + k2p - w * w * t.m1) * (k2p - w * w * t.m2) - k2p * k2p;
     let f = Complex64::i() * t.force;
     (f * (k2p - w * w * t.m2) / det, f * k2p / det)
-}
-
-fn f2_at(t: &TwoMass, w: f64) -> Complex64 {
-    t.kernel2.map_or(Complex64::new(0.0, 0.0), |k| {
-        RelaxationKernel::RzhanitsynKoltunov {
-            a: k.a,
-            alpha: k.alpha,
-            beta: k.beta,
-        }
-        .fourier(Complex64::new(w, 0.0))
-    })
 }
 
 #[test]
@@ -119,7 +104,7 @@ fn two_mass_absorber_matches_its_closed_form() {
         let freqs: Vec<f64> = (0..300).map(|i| 2.0 + 0.1 * i as f64).collect();
         let q = solve_response(&model, &freqs, 1);
         for (f, qi) in freqs.iter().zip(&q) {
-            let (x1, x2) = two_mass_closed_form(&t, TWO_PI * f);
+            let (x1, x2) = two_mass_closed_form(&t, *f);
             let scale = x1.norm().max(x2.norm());
             assert!(
                 (qi[0] - x1).norm() <= 1e-11 * scale && (qi[1] - x2).norm() <= 1e-11 * scale,

@@ -8,28 +8,10 @@ use rheodyn::frequency::{complex_modes, solve_response, ModeSettings};
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::Model;
 
-const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
-
-/// Independent scalar solve of `m ω² = c0 (1 − F(ω)) − iωd` by fixed-point iteration
-/// `ω ← sqrt((c0 (1 − F(ω)) − iωd)/m)` (principal root, Re ω > 0).
+/// The root of `m ω² = c0 (1 − F(ω)) − iωd` from mpmath's Newton iteration at 30 digits
+/// (`tests/reference/kernel_fourier_mpmath.py`).
 fn sdof_root(s: &Sdof) -> Complex64 {
-    let k = s.kernel.map_or(RelaxationKernel::Elastic, |p| {
-        RelaxationKernel::RzhanitsynKoltunov {
-            a: p.a,
-            alpha: p.alpha,
-            beta: p.beta,
-        }
-    });
-    let mut w = Complex64::new((s.stiffness / s.mass).sqrt(), 0.0);
-    for _ in 0..500 {
-        let wn =
-            ((s.stiffness * (1.0 - k.fourier(w)) - Complex64::i() * w * s.damping) / s.mass).sqrt();
-        if (wn - w).norm() < 1e-15 * w.norm() {
-            return wn;
-        }
-        w = wn;
-    }
-    w
+    common::kernel_image::sdof_root(s.mass, s.stiffness, s.damping, s.kernel)
 }
 
 #[test]
@@ -83,6 +65,12 @@ fn vanishing_memory_gives_the_elastic_eigenvalues() {
     let model = Model::build(&case).expect("the model assembles");
     let (elastic, _) = model.elastic_modes();
     let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
+    // one root per elastic mode: a lost or extra root is a failure, not hidden by a zip
+    assert_eq!(
+        modes.len(),
+        elastic.len(),
+        "{modes:?} vs elastic {elastic:?}"
+    );
     for (m, f) in modes.iter().zip(&elastic) {
         assert!(
             (m.f_hz() - f).abs() < 1e-7 * f,
@@ -157,7 +145,6 @@ fn damping_ratio_of_an_isolated_mode_matches_the_half_power_bandwidth() {
         (zeta_bw - zeta).abs() < 0.02 * zeta,
         "half-power ζ = {zeta_bw:.6e}, root ζ = {zeta:.6e}"
     );
-    let _ = TWO_PI;
 }
 
 #[test]

@@ -92,3 +92,77 @@ fn node_weights_and_elastic_kernel() {
     let e = ProductWeights::new(&RelaxationKernel::Elastic, 1e-3, 10);
     assert!(e.a.iter().chain(&e.b).all(|&v| v == 0.0));
 }
+
+/// `R(t)` itself (used by the sum-of-exponentials check and the settle-time estimate): its
+/// integral over [t1, t2] by composite Simpson in `u = s^α` (which removes the weak singularity:
+/// `∫ R ds = ∫ (A/α) e^{−β u^{1/α}} du`) against `A β^{−α} [γ(α, βt2) − γ(α, βt1)]` from the
+/// positive-series lower incomplete gamma. The integrand `e^{−β u^{1/α}}` is smooth except for a
+/// `u^{1/α−2}` second derivative at `u = 0` (α > 1/2), which slows Simpson there: with 20000
+/// panels the worst error is 2e−13 (α = 0.7 on [0, 0.5]); 1e−11 is asserted, relative to
+/// `∫₀^{t2} R` (the reference is a difference of two partial integrals, each good to ~1e−15).
+#[test]
+fn kernel_value_integrates_to_the_incomplete_gamma_closed_form() {
+    for (a, alpha, beta) in [
+        (0.01, 0.1, 0.05),
+        (0.05, 0.3, 0.5),
+        (0.1, 0.7, 2.0),
+        (2.0, 1.0, 4.0),
+    ] {
+        let k = rk(a, alpha, beta);
+        for (t1, t2) in [(0.0, 0.5), (0.5, 3.0), (3.0, 10.0)] {
+            let (u1, u2) = (f64::powf(t1, alpha), f64::powf(t2, alpha));
+            let n = 20000;
+            let hu = (u2 - u1) / n as f64;
+            let g = |u: f64| {
+                let s = u.powf(1.0 / alpha);
+                // R(s) ds = R(s) s^{1−α} du / α
+                if s == 0.0 {
+                    a / alpha
+                } else {
+                    k.value(s) * s.powf(1.0 - alpha) / alpha
+                }
+            };
+            let simpson = (0..=n)
+                .map(|i| {
+                    let w = if i == 0 || i == n {
+                        1.0
+                    } else if i % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    w * g(u1 + i as f64 * hu)
+                })
+                .sum::<f64>()
+                * hu
+                / 3.0;
+            let whole = a * beta.powf(-alpha) * lower_gamma(alpha, beta * t2);
+            let exact = whole - a * beta.powf(-alpha) * lower_gamma(alpha, beta * t1);
+            assert!(
+                (simpson - exact).abs() <= 1e-11 * whole,
+                "A={a} α={alpha} β={beta} on [{t1}, {t2}]: ∫R = {simpson:e} vs {exact:e}"
+            );
+        }
+    }
+    assert_eq!(RelaxationKernel::Elastic.value(1.0), 0.0);
+}
+
+/// An elastic material carries no memory: the model has no hereditary group for it (only the
+/// hereditary material's springs are convolved).
+#[test]
+fn elastic_materials_form_no_hereditary_group() {
+    let text = common::catalogue::PAPER_MACHINE.replace(
+        "[materials.absorber]\nkernel = \"rzhanitsyn-koltunov\"\nA = 0.001\nalpha = 0.05\nbeta = 0.025",
+        "[materials.absorber]\nkernel = \"elastic\"",
+    );
+    assert_ne!(text, common::catalogue::PAPER_MACHINE);
+    let model = rheodyn::model::Model::build(&common::catalogue::case_from("elastic.toml", &text))
+        .expect("the model assembles");
+    let groups: Vec<&str> = model
+        .hereditary
+        .iter()
+        .map(|h| h.material.as_str())
+        .collect();
+    assert_eq!(groups, ["mount"]);
+    assert!(!RelaxationKernel::Elastic.is_hereditary() && rk(0.01, 0.1, 0.05).is_hereditary());
+}

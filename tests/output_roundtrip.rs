@@ -1,8 +1,8 @@
 //! Round trips through the output layer: CSV, HDF5 (values, layout, attributes, interrupted
 //! runs, a killed writer process) and SVG.
 //!
-//! Set `RHEODYN_KEEP_H5=/some/file.h5` to keep the SPEC §6 layout file written by
-//! `spec_layout_file` (e.g. to run `tests/h5py_check.py` on it).
+//! The SPEC §6 layout of a real `simulate` file is checked against the SPEC's own list in
+//! `tests/cli.rs` (`spec_layout_file`).
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;
@@ -403,12 +403,14 @@ fn hdf5_misuse_is_an_error() {
     );
 }
 
-/// Child side of `hdf5_killed_writer_leaves_flushed_rows`: does nothing unless run by it.
+/// Child side of `hdf5_killed_writer_leaves_flushed_rows`, which runs it (`--ignored --exact`)
+/// with `RHEODYN_CHILD_H5` set: ignored in every other run, and a failure when run without it.
 #[test]
+#[ignore = "the child process of hdf5_killed_writer_leaves_flushed_rows, run by it"]
 fn child_writer_process() {
-    let Ok(path) = std::env::var("RHEODYN_CHILD_H5") else {
-        return;
-    };
+    let path = std::env::var("RHEODYN_CHILD_H5").expect(
+        "RHEODYN_CHILD_H5 names the file to write: this is the child of hdf5_killed_writer_leaves_flushed_rows, run it through that test",
+    );
     let channels = test_channels();
     let nc = channels.len();
     let mut sink = Hdf5Sink::create(Path::new(&path), Some("a = 1\n")).expect("create");
@@ -427,9 +429,6 @@ fn child_writer_process() {
 
 #[test]
 fn hdf5_killed_writer_leaves_flushed_rows() {
-    if std::env::var_os("RHEODYN_CHILD_H5").is_some() {
-        return;
-    }
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("killed.h5");
     let exe = std::env::current_exe().expect("test binary");
@@ -437,6 +436,7 @@ fn hdf5_killed_writer_leaves_flushed_rows() {
         .args([
             "--exact",
             "child_writer_process",
+            "--ignored",
             "--nocapture",
             "--test-threads=1",
         ])
@@ -486,80 +486,6 @@ fn hdf5_killed_writer_leaves_flushed_rows() {
     child.kill().expect("SIGKILL");
     let _ = child.wait();
     check(&path, 5000);
-}
-
-/// The full SPEC §6 `simulate` layout, kept at `$RHEODYN_KEEP_H5` when set.
-#[test]
-fn spec_layout_file() {
-    let dir = tempfile::tempdir().expect("tempdir");
-    let path = match std::env::var_os("RHEODYN_KEEP_H5") {
-        Some(p) => std::path::PathBuf::from(p),
-        None => dir.path().join("layout.h5"),
-    };
-    let mut channels = vec![
-        Channel::new("time", "time", "s", "time"),
-        Channel::new("rotor/speed_hz", "rotor.speed_hz", "Hz", "rotor speed"),
-        Channel::new("rotor/phase_rad", "rotor.phase_rad", "rad", "rotor phase"),
-    ];
-    for (q, unit) in [
-        ("displacement", ""),
-        ("velocity", " s-1"),
-        ("acceleration", " s-2"),
-    ] {
-        for (axis, base) in [
-            ("x", "m"),
-            ("y", "m"),
-            ("z", "m"),
-            ("rx", "rad"),
-            ("ry", "rad"),
-            ("rz", "rad"),
-        ] {
-            channels.push(Channel::new(
-                &format!("body/{q}/{axis}"),
-                &format!("body.{q}.{axis}"),
-                &format!("{base}{unit}"),
-                &format!("body {q} {axis}"),
-            ));
-        }
-    }
-    channels.push(Channel::new(
-        "absorbers/dva/1/displacement",
-        "dva.1",
-        "m",
-        "absorber dva stage 1 displacement",
-    ));
-    for (q, unit) in [("displacement", "m"), ("acceleration", "m s-2")] {
-        for axis in ["x", "y", "z"] {
-            channels.push(Channel::new(
-                &format!("observe/paw/{q}/{axis}"),
-                &format!("paw.{q}.{axis}"),
-                unit,
-                &format!("paw {q} {axis}"),
-            ));
-        }
-    }
-    let nc = channels.len();
-    let mut sink = Hdf5Sink::create(&path, Some("[simulate]\ndt = 1e-4\n")).expect("create");
-    let mut attrs = standard_attrs();
-    attrs.push(("dt_s".into(), AttrValue::F64(1e-4)));
-    attrs.push(("every".into(), AttrValue::U64(10)));
-    attrs.push(("history".into(), "fast".into()));
-    attrs.push(("tolerance".into(), AttrValue::F64(1e-10)));
-    sink.start(&channels, &attrs).expect("start");
-    let n = 10_000;
-    for k in 0..10 {
-        let mut block = rows(k * n / 10, (k + 1) * n / 10, nc);
-        for (i, row) in block.chunks_exact_mut(nc).enumerate() {
-            row[0] = (k * n / 10 + i) as f64 * 1e-3; // time, increasing
-        }
-        sink.append(&block).expect("append");
-        sink.flush().expect("flush");
-    }
-    sink.finish(&RunStatus::complete(n as u64)).expect("finish");
-    let f = hdf5::File::open(&path).expect("open");
-    for ch in &channels {
-        assert_eq!(f.dataset(&ch.path).expect("ds").shape(), vec![n]);
-    }
 }
 
 // ---------------------------------------------------------------------------------------- SVG

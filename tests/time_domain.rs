@@ -207,62 +207,6 @@ fn paper_mount_sdof_at_50_hz_matches_the_inverse_laplace_transform() {
     check_against_laplace("sdof_paper_sine", s, [1e-4, 5e-5, 2.5e-5], 0.5, 2e-4);
 }
 
-/// 4th-order Runge–Kutta on the equivalent ODE of exponential kernels (α = 1):
-/// `z_m' = q − β_m z_m`, `M q'' + C q' + K q − Σ_m A_m K_m z_m = f`.
-fn exponential_kernel_reference(
-    model: &Model,
-    rotor: &Rotor,
-    dt: f64,
-    steps: usize,
-) -> Vec<Vec<f64>> {
-    use nalgebra::DVector;
-    use rheodyn::kernel::RelaxationKernel;
-    let n = model.dim();
-    let mats: Vec<(f64, f64)> = model
-        .hereditary
-        .iter()
-        .map(|h| match h.kernel {
-            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
-                assert_eq!(alpha, 1.0);
-                (a, beta)
-            }
-            RelaxationKernel::Elastic => unreachable!(),
-        })
-        .collect();
-    let minv = model.mass.clone().try_inverse().unwrap();
-    let nz = mats.len();
-    let deriv = |t: f64, y: &DVector<f64>| -> DVector<f64> {
-        let q = y.rows(0, n);
-        let v = y.rows(n, n);
-        let mut f = vec![0.0; n];
-        rheodyn::time::rotor::loads_into(model, rotor, t, &mut f);
-        let mut force = DVector::from_vec(f) - &model.damping * v - &model.stiffness * q;
-        for (m, (a, _)) in mats.iter().enumerate() {
-            force += &model.hereditary[m].stiffness * y.rows(2 * n + m * n, n) * *a;
-        }
-        let mut d = DVector::zeros(y.len());
-        d.rows_mut(0, n).copy_from(&v);
-        d.rows_mut(n, n).copy_from(&(&minv * force));
-        for (m, (_, b)) in mats.iter().enumerate() {
-            let z = y.rows(2 * n + m * n, n);
-            d.rows_mut(2 * n + m * n, n).copy_from(&(q - z * *b));
-        }
-        d
-    };
-    let mut y = DVector::zeros(2 * n + nz * n);
-    let mut out = vec![y.rows(0, n).iter().copied().collect()];
-    for k in 0..steps {
-        let t = k as f64 * dt;
-        let k1 = deriv(t, &y);
-        let k2 = deriv(t + dt / 2.0, &(&y + &k1 * (dt / 2.0)));
-        let k3 = deriv(t + dt / 2.0, &(&y + &k2 * (dt / 2.0)));
-        let k4 = deriv(t + dt, &(&y + &k3 * dt));
-        y += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
-        out.push(y.rows(0, n).iter().copied().collect());
-    }
-    out
-}
-
 #[test]
 fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_ode() {
     // the paper machine with both kernels replaced by exponential ones, at constant 50 Hz
@@ -278,7 +222,10 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
     let case = common::catalogue::case_from("paper_exp.toml", &text);
     let model = Model::build(&case).expect("the model assembles");
     let duration = 0.2;
-    let reference = exponential_kernel_reference(&model, &case.rotor, 1e-5, 20_000);
+    // the equivalent ODE, built from the case text by separate code (tests/common), RK4 at 1e-5 s
+    let ode = common::ode_reference::OdeMachine::from_case(&text, 48.0);
+    assert_eq!(ode.dim(), model.dim());
+    let reference = ode.rk4(1e-5, 20_000);
     let peak = reference
         .iter()
         .flatten()
@@ -407,7 +354,6 @@ fn paper_machine_and_two_stage_absorbers_converge_at_second_order() {
             "observed orders {o1:.3}, {o2:.3} (differences {d1:e}, {d2:e}, {d3:e})"
         );
     }
-    let _ = paper_machine();
 }
 
 #[test]
@@ -453,8 +399,11 @@ fn fast_history_agrees_with_direct_on_the_paper_case_for_alpha_from_005_to_1() {
             "alpha = {alpha}: max |fast − direct| / peak = {:.2e}",
             diff / peak
         );
+        // the fit's 1e-10 kernel tolerance gives at most 7.0e-13 of the peak here (α = 0.1 and
+        // 0.05, measured; 7.2e-13 with RHEODYN_SIMD=off); 3e-12 leaves a 4× margin, so a fit
+        // five times worse than its tolerance fails
         assert!(
-            diff <= 1e-9 * peak,
+            diff <= 3e-12 * peak,
             "alpha = {alpha}: fast and direct differ by {:e} of the peak",
             diff / peak
         );

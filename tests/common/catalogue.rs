@@ -113,18 +113,13 @@ impl Sdof {
         case_from("sdof.toml", &self.toml())
     }
 
-    /// Closed form: `X = F / (c0 (1 − F_R(ω)) − iωd − ω² m)` for `F sin ωt`, returned as the
-    /// complex amplitude of `x(t) = Re(X e^{−iωt})` (force amplitude `F·i`).
-    pub fn amplitude(&self, omega: f64) -> num_complex::Complex64 {
+    /// Closed form: `X = F / (c0 (1 − F_R(ω)) − iωd − ω² m)` for `F sin ωt` at `ω = 2π f_hz`,
+    /// returned as the complex amplitude of `x(t) = Re(X e^{−iωt})` (force amplitude `F·i`),
+    /// with the kernel image from the mpmath table (`super::kernel_image`), not rheodyn's.
+    pub fn amplitude(&self, f_hz: f64) -> num_complex::Complex64 {
         use num_complex::Complex64;
-        let fr = self.kernel.map_or(Complex64::new(0.0, 0.0), |k| {
-            rheodyn::kernel::RelaxationKernel::RzhanitsynKoltunov {
-                a: k.a,
-                alpha: k.alpha,
-                beta: k.beta,
-            }
-            .fourier(Complex64::new(omega, 0.0))
-        });
+        let omega = 2.0 * std::f64::consts::PI * f_hz;
+        let fr = super::kernel_image::fourier(self.kernel, f_hz);
         let d = self.stiffness * (1.0 - fr)
             - Complex64::i() * omega * self.damping
             - omega * omega * self.mass;

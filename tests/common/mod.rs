@@ -4,6 +4,10 @@
 
 pub mod case_edits;
 pub mod catalogue;
+pub mod kernel_image;
+pub mod minimax;
+pub mod ode_reference;
+pub mod reproducible;
 
 /// Lower incomplete gamma γ(c, x) by its positive series `x^c e^{−x} Σ xⁿ/(c)_{n+1}`.
 pub fn lower_gamma(c: f64, x: f64) -> f64 {
