@@ -4,6 +4,8 @@
 //! (`tests/cli_common`).
 
 mod cli_common;
+#[path = "common/minimax.rs"]
+mod minimax;
 
 use cli_common::*;
 
@@ -303,13 +305,120 @@ fn tune_csv_plot_and_optimum_line() {
     );
     assert!(curve.first().expect("first").0 >= 49.0 - 1e-9);
     assert!(curve.last().expect("last").0 <= 53.0 + 1e-9);
-    // the optimum is no worse than every tuning on the curve (to the printed precision)
-    let min = curve.iter().map(|c| c.1).fold(f64::INFINITY, f64::min);
+    // the optimum and the curve against the independent minimax search (tests/common/minimax.rs,
+    // converged to 1e-8 Hz): the printed optimum to its printed digits (0.0001 Hz, 0.01 dB: half
+    // a unit of each, plus 1e-5 for the two searches), every curve row to 1e-6 dB (both band
+    // maxima refined to 1e-9 Hz on the same curve), and no row better than the optimum
+    let case = rheodyn::model::Case::parse(
+        std::path::Path::new("cases/paper_machine.toml"),
+        include_str!("../cases/paper_machine.toml"),
+    )
+    .expect("the paper machine");
+    let (t_ind, l_ind) = minimax::minimax(&case, (48.0, 51.25), (49.0, 53.0));
     assert!(
-        db <= min + 0.01,
-        "optimum {db} dB vs curve minimum {min} dB"
+        (hz - t_ind).abs() <= 5e-5 + 1e-5,
+        "optimum {hz} Hz vs {t_ind} Hz"
     );
+    assert!(
+        (db - l_ind).abs() <= 5e-3 + 1e-5,
+        "optimum {db} dB vs {l_ind} dB"
+    );
+    for (t, l) in curve.iter().step_by(10) {
+        let g = minimax::band_max(&case.retuned(*t), (48.0, 51.25)).0;
+        assert!((l - g).abs() < 1e-6, "curve at {t} Hz: {l} vs {g} dB");
+        assert!(
+            g >= l_ind - 1e-6,
+            "{t} Hz ({g} dB) better than the optimum {l_ind} dB"
+        );
+    }
     let svg = w.read("t.svg");
     assert!(svg.trim_end().ends_with("</svg>"));
     assert!(!w.path("out").exists());
+}
+
+// ------------------------------------------------------------------------------ orders
+
+/// 100 kg on a damped elastic spring (1e5 N/m, 200 N·s/m) along x, with a 10 N load of order 1
+/// and a 30 N load of order 2 at G.
+const TWO_ORDERS: &str = "[body]\nmass = 100.0\ninertia = [1.0, 1.0, 1.0]\ndofs = [\"x\"]\n\
+[[support]]\nname = \"spring\"\nat = [0.0, 0.0, 0.0]\nstiffness = [1e5, 0.0, 0.0]\ndamping = [200.0, 0.0, 0.0]\n\
+[[force]]\nname = \"first\"\nkind = \"harmonic\"\nat = [0.0, 0.0, 0.0]\ndirection = \"x\"\namplitude = 10.0\n\
+[[force]]\nname = \"second\"\nkind = \"harmonic\"\nat = [0.0, 0.0, 0.0]\ndirection = \"x\"\namplitude = 30.0\norder = 2\n\
+[rotor]\nspeed_hz = 2.0\n[[observe]]\nname = \"g\"\nat = [0.0, 0.0, 0.0]\n";
+
+/// By hand: `|X| = F / |k − m ω² − iωd|` at the excitation frequency `ω = 2π f_hz`.
+fn two_orders_amplitude(force: f64, f_hz: f64) -> f64 {
+    let w = 2.0 * std::f64::consts::PI * f_hz;
+    force / (1e5 - 100.0 * w * w).hypot(200.0 * w)
+}
+
+/// `response --order 2` responds to the order-2 load alone (rows are excitation frequencies),
+/// `--order 1` (the default) to the order-1 load alone.
+#[test]
+fn response_of_order_2_is_the_order_2_load_alone() {
+    let w = Work::new();
+    w.write("orders.toml", TWO_ORDERS);
+    for (order, force) in [("2", 30.0), ("1", 10.0)] {
+        let out = format!("r{order}.csv");
+        w.ok(&[
+            "response",
+            "orders.toml",
+            "--from",
+            "1",
+            "--to",
+            "9",
+            "--points",
+            "9",
+            "--order",
+            order,
+            "-o",
+            &out,
+        ]);
+        let (header, rows) = csv_table(&w.read(&out));
+        let (fc, ac) = (
+            header.iter().position(|h| h == "f_hz").expect("f_hz"),
+            header
+                .iter()
+                .position(|h| h == "g.x.amp_m")
+                .expect("g.x.amp_m"),
+        );
+        assert_eq!(rows.len(), 9);
+        for r in &rows {
+            let (f, a) = (num(&r[fc]), num(&r[ac]));
+            let want = two_orders_amplitude(force, f);
+            // the CSV prints 17 significant digits: round-off of the 1×1 solve
+            assert!(
+                (a - want).abs() <= 1e-12 * want,
+                "--order {order} at {f} Hz: {a:e} against {want:e}"
+            );
+        }
+    }
+}
+
+/// `validate` fits every order present: at 2 Hz rotor speed the order-2 load excites 4 Hz,
+/// and both orders' rows agree with the hand formula (to the printed 7 digits) and between the
+/// domains.
+#[test]
+fn validate_fits_order_2_as_well_as_order_1() {
+    let w = Work::new();
+    w.write("orders.toml", TWO_ORDERS);
+    let out = w.ok(&["validate", "orders.toml", "--at", "2", "--quiet"]);
+    for (order, force, f_exc) in [(1u32, 10.0, 2.0), (2, 30.0, 4.0)] {
+        let row: Vec<&str> = out
+            .lines()
+            .map(str::split_whitespace)
+            .map(Iterator::collect::<Vec<&str>>)
+            .find(|v| v.len() >= 4 && v[0] == "g.x" && v[1] == order.to_string())
+            .unwrap_or_else(|| panic!("no g.x row of order {order}:\n{out}"));
+        let (a_time, a_freq) = (num(row[2]), num(row[3]));
+        let want = two_orders_amplitude(force, f_exc);
+        assert!(
+            (a_freq - want).abs() <= 1e-6 * want,
+            "order {order}: frequency domain {a_freq:e} against {want:e}\n{out}"
+        );
+        assert!(
+            (a_time - want).abs() <= 1e-3 * want,
+            "order {order}: time domain {a_time:e} against {want:e}\n{out}"
+        );
+    }
 }

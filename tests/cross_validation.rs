@@ -18,7 +18,9 @@ mod common;
 
 use std::time::Instant;
 
-use common::catalogue::{paper_machine, paper_machine_3dof, random_machine, RandomMachineOptions};
+use common::catalogue::{
+    paper_machine, paper_machine_3dof, random_machine, two_mass_absorber, RandomMachineOptions,
+};
 use proptest::prelude::*;
 use rheodyn::frequency::{complex_modes, ModeSettings};
 use rheodyn::kernel::RelaxationKernel;
@@ -128,6 +130,22 @@ fn paper_machine_3dof_form() {
         let r = check("paper 3-DOF", &case, f, TOL);
         // the reduced model compares only its kept body coordinates
         assert!(r.channels.iter().all(|c| !c.name().starts_with("body.y")));
+    }
+}
+
+/// The two-mass absorber case (each absorber a 6 + 3 kg chain, `cases/two_mass_absorber.toml`):
+/// time against frequency domain at its own vertical mode and in the operating band, every
+/// channel (both stages' masses and strokes included) to the suite's tolerance.
+#[test]
+fn two_mass_absorber_case() {
+    let case = two_mass_absorber();
+    let own = vertical_mode_hz(&case);
+    for f in [own, 49.5] {
+        let r = check("two-mass absorbers", &case, f, TOL);
+        assert!(
+            r.channels.iter().any(|c| c.name() == "A1.2.stroke"),
+            "second stages compared"
+        );
     }
 }
 

@@ -15,20 +15,12 @@ use num_complex::Complex64;
 mod common;
 
 use common::catalogue::{paper_machine, RkParams, Sdof, TwoMass};
+use common::kernel_image::fourier;
 use rheodyn::frequency::FrequencyWorkspace;
-use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Model, Rotor};
 use rheodyn::settings::{TimeSettings, TimeStep, Tolerance};
 use rheodyn::steady::{validate_at, Channels, ValidateSettings};
 use rheodyn::time::{DerivedQuantities, HistoryMethod, Integrator};
-
-fn rk(p: &RkParams) -> RelaxationKernel {
-    RelaxationKernel::RzhanitsynKoltunov {
-        a: p.a,
-        alpha: p.alpha,
-        beta: p.beta,
-    }
-}
 
 fn params(a: f64, alpha: f64, beta: f64) -> RkParams {
     RkParams { a, alpha, beta }
@@ -57,12 +49,12 @@ fn two_mass_forces_and_stroke_against_closed_form() {
     let mut ws = FrequencyWorkspace::new(&model);
     for f in [5.0, 11.5, 12.0, 12.5, 20.0] {
         let w = 2.0 * PI * f;
-        let wc = Complex64::new(w, 0.0);
         // by hand: c2 from the tuning rule m2 ω_t² = c2 Re[1 − F2(ω_t)]
         let wt = 2.0 * PI * sys.tuned_hz;
-        let c2 = sys.m2 * wt * wt / (1.0 - rk(&k2p).fourier(Complex64::new(wt, 0.0))).re;
-        let z1 = sys.k1 * (1.0 - rk(&k1p).fourier(wc));
-        let z2 = c2 * (1.0 - rk(&k2p).fourier(wc)) - Complex64::i() * w * sys.damping2;
+        // the kernel images from the mpmath table (tests/common/kernel_image.rs)
+        let c2 = sys.m2 * wt * wt / (1.0 - fourier(Some(k2p), sys.tuned_hz)).re;
+        let z1 = sys.k1 * (1.0 - fourier(Some(k1p), f));
+        let z2 = c2 * (1.0 - fourier(Some(k2p), f)) - Complex64::i() * w * sys.damping2;
         // [z1 + z2 − ω²m1, −z2; −z2, z2 − ω²m2] X = [iF, 0]
         let a11 = z1 + z2 - w * w * sys.m1;
         let a22 = z2 - w * w * sys.m2;

@@ -132,3 +132,36 @@ fn an_undamped_elastic_absorber_holds_its_attachment_point_still_at_the_tuned_fr
     );
     assert!((q[0][1].norm() - t.force / k2).abs() < 1e-12 * t.force / k2);
 }
+
+/// The unbalance's sense of rotation (SPEC §1): `U Ω² [cos(Φ+ν) e₁ + sin(Φ+ν) e₂]`,
+/// `e₂ = axis × e₁`. On a body free in x and y only, with equal elastic springs `k` in x and y at
+/// G and the rotor along z with reference x (e₁ = x, e₂ = z × x = y), the complex amplitudes
+/// (e^{−iωt}: cos ↔ 1, sin ↔ i) are by hand `X = U Ω² / (k − m ω²)` and `Y = i X`: y lags x by a
+/// quarter turn, the force turns from +x to +y. The rotor axis reversed (−z) turns it the other
+/// way, `Y = −i X`. Round-off only: 1e−13 relative.
+#[test]
+fn unbalance_turns_from_e1_towards_axis_cross_e1() {
+    let (m, k, u, f_rot) = (100.0, 1e5, 0.01, 3.0);
+    for (axis, sense) in [("\"z\"", 1.0), ("[0.0, 0.0, -1.0]", -1.0)] {
+        let text = format!(
+            "[body]\nmass = {m:e}\ninertia = [1.0, 1.0, 1.0]\ndofs = [\"x\", \"y\"]\n\
+             [[support]]\nat = [0.0, 0.0, 0.0]\nstiffness = [{k:e}, {k:e}, 0.0]\n\
+             [[force]]\nname = \"rotor\"\nkind = \"unbalance\"\nat = [0.0, 0.0, 0.0]\naxis = {axis}\nmass_radius = {u:e}\nreference = \"x\"\n\
+             [rotor]\nspeed_hz = {f_rot:e}\n[[observe]]\nname = \"g\"\nat = [0.0, 0.0, 0.0]\n"
+        );
+        let case = common::catalogue::case_from("unbalance.toml", &text);
+        let model = Model::build(&case).expect("the model assembles");
+        for f in [1.0, 3.0, 7.5] {
+            let w = TWO_PI * f;
+            let x = Complex64::new(u * w * w / (k - m * w * w), 0.0);
+            let y = Complex64::i() * sense * x;
+            let q = &solve_response(&model, &[f], 1)[0];
+            assert!(
+                (q[0] - x).norm() <= 1e-13 * x.norm() && (q[1] - y).norm() <= 1e-13 * x.norm(),
+                "axis {axis} at {f} Hz: ({}, {}) against ({x}, {y})",
+                q[0],
+                q[1]
+            );
+        }
+    }
+}

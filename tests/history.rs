@@ -218,3 +218,34 @@ fn fast_history_matches_direct_over_2e4_steps() {
 fn fast_history_matches_direct_over_1e5_steps() {
     fast_vs_direct(100_000);
 }
+
+/// A direct history run past the horizon it was built for extends its weights on the way and
+/// gives bit for bit the sums of one built for the whole run (the integrator always builds for
+/// the whole run, so only this use reaches the extension); its length counts the values pushed.
+#[test]
+fn direct_history_past_its_horizon_matches_one_built_for_the_run() {
+    use rheodyn::time::history::DirectHistory;
+    let k = rk(0.05, 0.3, 0.5);
+    let h = TimeStep::new(1e-2).unwrap();
+    let mut short = DirectHistory::new(&k, h, 2, 4);
+    let mut long = DirectHistory::new(&k, h, 2, 64);
+    assert!(short.is_empty() && short.len() == 0);
+    let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
+    for n in 0..64 {
+        let t = n as f64 * 1e-2;
+        let y = [(3.0 * t).sin(), 1.0 - t * t];
+        short.push(&y);
+        long.push(&y);
+        assert_eq!(short.len(), n + 1);
+        assert!(!short.is_empty());
+        short.integral_without_newest(&mut a);
+        long.integral_without_newest(&mut b);
+        assert_eq!(
+            a.map(f64::to_bits),
+            b.map(f64::to_bits),
+            "after {} values",
+            n + 1
+        );
+    }
+    assert!(b[0].abs() > 0.0 && b[1].abs() > 0.0);
+}
