@@ -165,3 +165,48 @@ fn unbalance_turns_from_e1_towards_axis_cross_e1() {
         }
     }
 }
+
+/// A load's phase (SPEC §2): `F sin(Φ + ν)` has the complex amplitude `F i e^{−iν}`, an
+/// unbalance `U Ω² [cos(Φ+ν) e₁ + sin(Φ+ν) e₂]` has `U Ω² e^{−iν} (e₁ + i e₂)`. By hand on the
+/// body free in x and y with equal springs (as above), ν = 30°: `X = F i e^{−iν} / (k − m ω²)`
+/// for a harmonic load along x, and `X = U Ω² e^{−iν} / (k − m ω²)`, `Y = i X` for the
+/// unbalance. Round-off only: 1e−13 relative.
+#[test]
+fn load_phase_enters_as_e_to_the_minus_i_nu() {
+    let (m, k, f_rot) = (100.0, 1e5, 3.0);
+    let nu = 30f64.to_radians();
+    let e = Complex64::from_polar(1.0, -nu);
+    let body = format!(
+        "[body]\nmass = {m:e}\ninertia = [1.0, 1.0, 1.0]\ndofs = [\"x\", \"y\"]\n\
+         [[support]]\nat = [0.0, 0.0, 0.0]\nstiffness = [{k:e}, {k:e}, 0.0]\n\
+         [rotor]\nspeed_hz = {f_rot:e}\n[[observe]]\nname = \"g\"\nat = [0.0, 0.0, 0.0]\n"
+    );
+    let harmonic = "[[force]]\nname = \"h\"\nkind = \"harmonic\"\nat = [0.0, 0.0, 0.0]\ndirection = \"x\"\namplitude = 7.0\nphase_deg = 30.0\n";
+    let unbalance = "[[force]]\nname = \"u\"\nkind = \"unbalance\"\nat = [0.0, 0.0, 0.0]\naxis = \"z\"\nmass_radius = 0.01\nreference = \"x\"\nphase_deg = 30.0\n";
+    for f in [1.0, 7.5] {
+        let w = TWO_PI * f;
+        let d = k - m * w * w;
+        for (load, x, y) in [
+            (
+                harmonic,
+                Complex64::i() * e * 7.0 / d,
+                Complex64::new(0.0, 0.0),
+            ),
+            (
+                unbalance,
+                e * 0.01 * w * w / d,
+                Complex64::i() * e * 0.01 * w * w / d,
+            ),
+        ] {
+            let case = common::catalogue::case_from("phase.toml", &format!("{body}{load}"));
+            let model = Model::build(&case).expect("the model assembles");
+            let q = &solve_response(&model, &[f], 1)[0];
+            assert!(
+                (q[0] - x).norm() <= 1e-13 * x.norm() && (q[1] - y).norm() <= 1e-13 * x.norm(),
+                "{load} at {f} Hz: ({}, {}) against ({x}, {y})",
+                q[0],
+                q[1]
+            );
+        }
+    }
+}
