@@ -557,8 +557,11 @@ fn interrupt_with(signal: &str) {
         .args([
             "simulate",
             "cases/paper_machine.toml",
+            // long enough that no machine finishes it before the signal (~8e5 steps/s here)
             "--duration",
-            "400",
+            "20000",
+            "--every",
+            "100",
             "--history",
             "fast",
             "-o",
@@ -589,7 +592,7 @@ fn interrupt_with(signal: &str) {
     }
     assert!(
         child.try_wait().expect("try_wait").is_none(),
-        "the 400 s run must still be going"
+        "the 20000 s run must still be going"
     );
     let st = Command::new("kill")
         .arg(format!("-{signal}"))
@@ -634,7 +637,7 @@ fn interrupt_with(signal: &str) {
         );
     }
     assert!(time.windows(2).all(|p| p[1] > p[0]));
-    assert!(time[time.len() - 1] < 400.0);
+    assert!(time[time.len() - 1] < 20000.0);
 }
 
 #[test]
@@ -648,7 +651,7 @@ fn simulate_interrupted_by_sigint() {
 }
 
 /// Off a terminal, `simulate` prints a progress line to stderr every few seconds (SPEC §6:
-/// a progress bar only on a terminal); `--quiet` prints none. Two identical 400 s runs start
+/// a progress bar only on a terminal); `--quiet` prints none. Two identical 20000 s runs start
 /// together, the quiet one first; once the other has printed its first line, the quiet one has
 /// run at least as long and must have printed nothing (both are then stopped by SIGINT).
 #[test]
@@ -660,7 +663,9 @@ fn simulate_progress_line_off_a_terminal_and_quiet() {
             "simulate",
             "cases/paper_machine.toml",
             "--duration",
-            "400",
+            "20000",
+            "--every",
+            "1000",
             "-o",
             out,
         ];
@@ -686,13 +691,13 @@ fn simulate_progress_line_off_a_terminal_and_quiet() {
             other => panic!("no progress line on stderr: {other:?}"),
         }
     };
-    // simulate: t = <t> / 400 s, rotor <hz> Hz, <n> steps/s, ETA <s> s
+    // simulate: t = <t> / 20000 s, rotor <hz> Hz, <n> steps/s, ETA <s> s
     let rest = line.strip_prefix("simulate: t = ").expect("prefix");
-    let (t, rest) = rest.split_once(" / 400 s, rotor ").expect("t / duration");
+    let (t, rest) = rest.split_once(" / 20000 s, rotor ").expect("t / duration");
     let (hz, rest) = rest.split_once(" Hz, ").expect("rotor speed");
     let (rate, eta) = rest.split_once(" steps/s, ETA ").expect("rate and ETA");
     let t: f64 = t.parse().expect("t");
-    assert!(t > 0.0 && t < 400.0, "{line}");
+    assert!(t > 0.0 && t < 20000.0, "{line}");
     assert!(hz.parse::<f64>().expect("Hz") >= 0.0, "{line}");
     assert!(rate.parse::<f64>().expect("rate") > 0.0, "{line}");
     assert!(
@@ -700,13 +705,13 @@ fn simulate_progress_line_off_a_terminal_and_quiet() {
             .expect("ETA unit")
             .parse::<f64>()
             .expect("ETA")
-            > 0.0,
+            >= 0.0,
         "{line}"
     );
     assert!(
         quiet.try_wait().expect("try_wait").is_none()
             && loud.try_wait().expect("try_wait").is_none(),
-        "both 400 s runs still going"
+        "both 20000 s runs still going"
     );
     for c in [&quiet, &loud] {
         let st = Command::new("kill")

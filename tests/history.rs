@@ -229,7 +229,8 @@ fn direct_history_past_its_horizon_matches_one_built_for_the_run() {
     let h = TimeStep::new(1e-2).unwrap();
     let mut short = DirectHistory::new(&k, h, 2, 4);
     let mut long = DirectHistory::new(&k, h, 2, 64);
-    assert!(short.is_empty() && short.len() == 0);
+    assert!(short.is_empty());
+    assert_eq!(short.len(), 0);
     let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
     for n in 0..64 {
         let t = n as f64 * 1e-2;
