@@ -250,3 +250,39 @@ fn direct_history_past_its_horizon_matches_one_built_for_the_run() {
     }
     assert!(b[0].abs() > 0.0 && b[1].abs() > 0.0);
 }
+
+/// What a fast history reports of itself (shown by `check` and stored with a trace): its window,
+/// a sum of several exponentials whose achieved kernel error is positive (the weakly singular
+/// kernel is no finite exponential sum) and within the tolerance, and the count of values; the
+/// direct history has no exponentials and no kernel error.
+#[test]
+fn fast_history_reports_its_window_terms_error_and_length() {
+    use rheodyn::time::history::{FastHistory, DEFAULT_WINDOW};
+    use rheodyn::Tolerance;
+    let k = rk(0.01, 0.1, 0.05);
+    let h = TimeStep::new(1e-4).unwrap();
+    let tol = Tolerance::new(1e-10).unwrap();
+    let mut fast = FastHistory::new(&k, h, 2, tol, 10_000).unwrap();
+    assert_eq!(fast.window(), DEFAULT_WINDOW);
+    assert_eq!(
+        FastHistory::with_window(&k, h, 2, tol, 10_000, 7)
+            .unwrap()
+            .window(),
+        7
+    );
+    assert!(fast.terms() >= 5, "{} exponentials", fast.terms());
+    let e = fast.kernel_error();
+    assert!(e > 0.0 && e <= 1e-10, "achieved kernel error {e:e}");
+    assert!(fast.is_empty());
+    assert_eq!(fast.len(), 0);
+    for n in 0..3 {
+        fast.push(&[1.0, 2.0]);
+        assert_eq!(fast.len(), n + 1);
+        assert!(!fast.is_empty());
+    }
+    let m = MaterialHistory::new(&k, h, 2, HistoryMethod::Fast(tol), 10_000).unwrap();
+    assert_eq!(m.terms(), fast.terms());
+    assert_eq!(m.kernel_error().to_bits(), e.to_bits());
+    let d = MaterialHistory::new(&k, h, 2, HistoryMethod::Direct, 10_000).unwrap();
+    assert_eq!((d.terms(), d.kernel_error()), (0, 0.0));
+}
