@@ -1,11 +1,15 @@
-//! Frequency-domain response against closed forms derived by hand.
+//! Frequency-domain response against closed forms derived by hand, with the kernel image
+//! `F(ω)` from mpmath (`tests/reference/kernel_fourier_mpmath.py`), never from rheodyn's
+//! `RelaxationKernel::fourier`. The tolerances are round-off: a 1- or 2-coordinate complex
+//! solve with the condition of the system near resonance (≲ 1e3 here) on a kernel image that
+//! rheodyn evaluates to a few ulp.
 
 mod common;
 
 use common::catalogue::{RkParams, Sdof, TwoMass};
+use common::kernel_image::fourier;
 use num_complex::Complex64;
 use rheodyn::frequency::{solve_response, ResponseTable};
-use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::Model;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -41,7 +45,7 @@ fn single_degree_of_freedom_matches_its_closed_form() {
         let freqs: Vec<f64> = (0..200).map(|i| 0.1 + 0.05 * i as f64).collect();
         let q = solve_response(&model, &freqs, 1);
         for (f, qi) in freqs.iter().zip(&q) {
-            let x = sdof.amplitude(TWO_PI * f);
+            let x = sdof.amplitude(*f);
             assert!(
                 (qi[0] - x).norm() <= 1e-12 * x.norm(),
                 "{f} Hz: rheodyn {} vs closed form {x} ({sdof:?})",
@@ -53,8 +57,8 @@ fn single_degree_of_freedom_matches_its_closed_form() {
         let lv = table.column("mass.x.level_db").expect("level column");
         for (i, f) in freqs.iter().enumerate() {
             let w = TWO_PI * f;
-            let expect =
-                20.0 * (w * w * sdof.amplitude(w).norm() / std::f64::consts::SQRT_2 / 1e-6).log10();
+            let expect = 20.0
+                * (w * w * sdof.amplitude(*f).norm() / std::f64::consts::SQRT_2 / 1e-6).log10();
             assert!(
                 (lv[i] - expect).abs() < 1e-10,
                 "level at {f} Hz: {} vs {expect}",
@@ -64,37 +68,18 @@ fn single_degree_of_freedom_matches_its_closed_form() {
     }
 }
 
-/// `[[k1' + k2' − ω²m1, −k2'], [−k2', k2' − ω²m2]] X = [F i, 0]` with `k' = k(1 − F(ω)) − iωd`.
-fn two_mass_closed_form(t: &TwoMass, w: f64) -> (Complex64, Complex64) {
-    let img = |p: Option<RkParams>| {
-        p.map_or(Complex64::new(0.0, 0.0), |k| {
-            RelaxationKernel::RzhanitsynKoltunov {
-                a: k.a,
-                alpha: k.alpha,
-                beta: k.beta,
-            }
-            .fourier(Complex64::new(w, 0.0))
-        })
-    };
-    let f2 = img(t.kernel2);
+/// `[[k1' + k2' − ω²m1, −k2'], [−k2', k2' − ω²m2]] X = [F i, 0]` with `k' = k(1 − F(ω)) − iωd`
+/// at `ω = 2π f_hz`, `k2` from the tuning rule `m2 ω_t² = k2 Re[1 − F2(ω_t)]`.
+fn two_mass_closed_form(t: &TwoMass, f_hz: f64) -> (Complex64, Complex64) {
+    let w = TWO_PI * f_hz;
+    let f2 = fourier(t.kernel2, f_hz);
     let wt = TWO_PI * t.tuned_hz;
-    let k2 = t.m2 * wt * wt / (1.0 - f2_at(t, wt)).re;
-    let k1p = t.k1 * (1.0 - img(t.kernel1));
+    let k2 = t.m2 * wt * wt / (1.0 - fourier(t.kernel2, t.tuned_hz)).re;
+    let k1p = t.k1 * (1.0 - fourier(t.kernel1, f_hz));
     let k2p = k2 * (1.0 - f2) - Complex64::i() * w * t.damping2;
     let det = (k1p + k2p - w * w * t.m1) * (k2p - w * w * t.m2) - k2p * k2p;
     let f = Complex64::i() * t.force;
     (f * (k2p - w * w * t.m2) / det, f * k2p / det)
-}
-
-fn f2_at(t: &TwoMass, w: f64) -> Complex64 {
-    t.kernel2.map_or(Complex64::new(0.0, 0.0), |k| {
-        RelaxationKernel::RzhanitsynKoltunov {
-            a: k.a,
-            alpha: k.alpha,
-            beta: k.beta,
-        }
-        .fourier(Complex64::new(w, 0.0))
-    })
 }
 
 #[test]
@@ -119,7 +104,7 @@ fn two_mass_absorber_matches_its_closed_form() {
         let freqs: Vec<f64> = (0..300).map(|i| 2.0 + 0.1 * i as f64).collect();
         let q = solve_response(&model, &freqs, 1);
         for (f, qi) in freqs.iter().zip(&q) {
-            let (x1, x2) = two_mass_closed_form(&t, TWO_PI * f);
+            let (x1, x2) = two_mass_closed_form(&t, *f);
             let scale = x1.norm().max(x2.norm());
             assert!(
                 (qi[0] - x1).norm() <= 1e-11 * scale && (qi[1] - x2).norm() <= 1e-11 * scale,
@@ -146,4 +131,82 @@ fn an_undamped_elastic_absorber_holds_its_attachment_point_still_at_the_tuned_fr
         q[1][0].norm()
     );
     assert!((q[0][1].norm() - t.force / k2).abs() < 1e-12 * t.force / k2);
+}
+
+/// The unbalance's sense of rotation (SPEC §1): `U Ω² [cos(Φ+ν) e₁ + sin(Φ+ν) e₂]`,
+/// `e₂ = axis × e₁`. On a body free in x and y only, with equal elastic springs `k` in x and y at
+/// G and the rotor along z with reference x (e₁ = x, e₂ = z × x = y), the complex amplitudes
+/// (e^{−iωt}: cos ↔ 1, sin ↔ i) are by hand `X = U Ω² / (k − m ω²)` and `Y = i X`: y lags x by a
+/// quarter turn, the force turns from +x to +y. The rotor axis reversed (−z) turns it the other
+/// way, `Y = −i X`. Round-off only: 1e−13 relative.
+#[test]
+fn unbalance_turns_from_e1_towards_axis_cross_e1() {
+    let (m, k, u, f_rot) = (100.0, 1e5, 0.01, 3.0);
+    for (axis, sense) in [("\"z\"", 1.0), ("[0.0, 0.0, -1.0]", -1.0)] {
+        let text = format!(
+            "[body]\nmass = {m:e}\ninertia = [1.0, 1.0, 1.0]\ndofs = [\"x\", \"y\"]\n\
+             [[support]]\nat = [0.0, 0.0, 0.0]\nstiffness = [{k:e}, {k:e}, 0.0]\n\
+             [[force]]\nname = \"rotor\"\nkind = \"unbalance\"\nat = [0.0, 0.0, 0.0]\naxis = {axis}\nmass_radius = {u:e}\nreference = \"x\"\n\
+             [rotor]\nspeed_hz = {f_rot:e}\n[[observe]]\nname = \"g\"\nat = [0.0, 0.0, 0.0]\n"
+        );
+        let case = common::catalogue::case_from("unbalance.toml", &text);
+        let model = Model::build(&case).expect("the model assembles");
+        for f in [1.0, 3.0, 7.5] {
+            let w = TWO_PI * f;
+            let x = Complex64::new(u * w * w / (k - m * w * w), 0.0);
+            let y = Complex64::i() * sense * x;
+            let q = &solve_response(&model, &[f], 1)[0];
+            assert!(
+                (q[0] - x).norm() <= 1e-13 * x.norm() && (q[1] - y).norm() <= 1e-13 * x.norm(),
+                "axis {axis} at {f} Hz: ({}, {}) against ({x}, {y})",
+                q[0],
+                q[1]
+            );
+        }
+    }
+}
+
+/// A load's phase (SPEC §2): `F sin(Φ + ν)` has the complex amplitude `F i e^{−iν}`, an
+/// unbalance `U Ω² [cos(Φ+ν) e₁ + sin(Φ+ν) e₂]` has `U Ω² e^{−iν} (e₁ + i e₂)`. By hand on the
+/// body free in x and y with equal springs (as above), ν = 30°: `X = F i e^{−iν} / (k − m ω²)`
+/// for a harmonic load along x, and `X = U Ω² e^{−iν} / (k − m ω²)`, `Y = i X` for the
+/// unbalance. Round-off only: 1e−13 relative.
+#[test]
+fn load_phase_enters_as_e_to_the_minus_i_nu() {
+    let (m, k, f_rot) = (100.0, 1e5, 3.0);
+    let nu = 30f64.to_radians();
+    let e = Complex64::from_polar(1.0, -nu);
+    let body = format!(
+        "[body]\nmass = {m:e}\ninertia = [1.0, 1.0, 1.0]\ndofs = [\"x\", \"y\"]\n\
+         [[support]]\nat = [0.0, 0.0, 0.0]\nstiffness = [{k:e}, {k:e}, 0.0]\n\
+         [rotor]\nspeed_hz = {f_rot:e}\n[[observe]]\nname = \"g\"\nat = [0.0, 0.0, 0.0]\n"
+    );
+    let harmonic = "[[force]]\nname = \"h\"\nkind = \"harmonic\"\nat = [0.0, 0.0, 0.0]\ndirection = \"x\"\namplitude = 7.0\nphase_deg = 30.0\n";
+    let unbalance = "[[force]]\nname = \"u\"\nkind = \"unbalance\"\nat = [0.0, 0.0, 0.0]\naxis = \"z\"\nmass_radius = 0.01\nreference = \"x\"\nphase_deg = 30.0\n";
+    for f in [1.0, 7.5] {
+        let w = TWO_PI * f;
+        let d = k - m * w * w;
+        for (load, x, y) in [
+            (
+                harmonic,
+                Complex64::i() * e * 7.0 / d,
+                Complex64::new(0.0, 0.0),
+            ),
+            (
+                unbalance,
+                e * 0.01 * w * w / d,
+                Complex64::i() * e * 0.01 * w * w / d,
+            ),
+        ] {
+            let case = common::catalogue::case_from("phase.toml", &format!("{body}{load}"));
+            let model = Model::build(&case).expect("the model assembles");
+            let q = &solve_response(&model, &[f], 1)[0];
+            assert!(
+                (q[0] - x).norm() <= 1e-13 * x.norm() && (q[1] - y).norm() <= 1e-13 * x.norm(),
+                "{load} at {f} Hz: ({}, {}) against ({x}, {y})",
+                q[0],
+                q[1]
+            );
+        }
+    }
 }
