@@ -4,7 +4,7 @@
 //! speed f for every observed point, a solid polyline in time order (a hold or a coast-down
 //! revisits speeds), with the frequency-domain steady-state curve of the same point dashed in
 //! the same colour; the operating band shaded; the limit as a labelled horizontal line; the
-//! peak of each tracked curve marked with a dot and "<dB> dB at <Hz> Hz". Bottom panel (only
+//! peak of each tracked curve marked with a dot and "`<dB> dB at <Hz> Hz`". Bottom panel (only
 //! when there are strokes): the tracked stroke amplitude of every absorber stage in mm against
 //! rotor speed, with the end-stop clearance as a dashed line.
 //!
