@@ -210,3 +210,72 @@ fn load_phase_enters_as_e_to_the_minus_i_nu() {
         }
     }
 }
+
+/// `D_t(ω)`, `∂D_t/∂ω` and the memory part of a damped hereditary oscillator, written out by
+/// hand at the homotopy parameters t = 1 (the model), 0.5 and 0 (elastic) used by the natural
+/// frequencies: `D_t = c0 − t iωd − ω²m − t F c0`, `∂D_t/∂ω = −t i d − 2ωm − t F' c0` with
+/// `F' = iα F / (β − iω)` (the derivative of `A Γ(α) (β − iω)^{−α}`) and F from mpmath.
+/// Tolerance: each entry is a sum of four terms computed to a few ulp (rheodyn's F to a few
+/// ulp of the mpmath value), so 1e−13 of the sum of the terms' sizes; a changed operator or a
+/// dropped t moves an entry by about its smallest term, ≥ 1e−3 of that sum here.
+#[test]
+fn dynamic_stiffness_its_derivative_and_memory_part_by_hand() {
+    use nalgebra::DMatrix;
+    use rheodyn::frequency::dynamic::{
+        dynamic_stiffness_at, dynamic_stiffness_derivative_at, dynamic_stiffness_into,
+        memory_stiffness,
+    };
+    use rheodyn::frequency::{dynamic_stiffness, dynamic_stiffness_derivative};
+    let sdof = Sdof {
+        damping: 300.0,
+        kernel: Some(RkParams {
+            a: 0.1,
+            alpha: 0.7,
+            beta: 2.0,
+        }),
+        ..Sdof::reference()
+    };
+    let k = sdof.kernel.expect("hereditary");
+    let model = Model::build(&sdof.case()).expect("the model assembles");
+    let (m, c0, d) = (sdof.mass, sdof.stiffness, sdof.damping);
+    let i = Complex64::i();
+    let check = |what: &str, got: Complex64, want: Complex64, scale: f64| {
+        assert!(
+            (got - want).norm() <= 1e-13 * scale,
+            "{what}: rheodyn {got} vs by hand {want}"
+        );
+    };
+    // 0.1, 1.95 and 10.05 Hz: below, near and above the 5 Hz resonance (table frequencies)
+    for n in [0, 37, 199] {
+        let f = 0.1 + 0.05 * n as f64;
+        let w = TWO_PI * f;
+        let fw = fourier(Some(k), f);
+        let dfw = i * k.alpha * fw / Complex64::new(k.beta, -w);
+        let wc = Complex64::new(w, 0.0);
+        // the sizes of the terms of D and of ∂D/∂ω
+        let scale = c0 + w * w * m + w * d + fw.norm() * c0;
+        let scale_d = d + 2.0 * w * m + dfw.norm() * c0;
+        let mut got = DMatrix::zeros(1, 1);
+        for t in [1.0, 0.5, 0.0] {
+            let want = c0 - i * t * w * d - w * w * m - t * fw * c0;
+            dynamic_stiffness_at(&model, t, wc, &mut got);
+            check(&format!("D_{t} at {f} Hz"), got[(0, 0)], want, scale);
+            let want = -i * t * d - 2.0 * w * m - t * dfw * c0;
+            dynamic_stiffness_derivative_at(&model, t, wc, &mut got);
+            check(&format!("dD_{t}/dω at {f} Hz"), got[(0, 0)], want, scale_d);
+        }
+        let want = c0 * (1.0 - fw) - i * w * d - w * w * m;
+        check("D", dynamic_stiffness(&model, wc)[(0, 0)], want, scale);
+        dynamic_stiffness_into(&model, wc, &mut got);
+        check("D (into)", got[(0, 0)], want, scale);
+        let want = -i * d - 2.0 * w * m - dfw * c0;
+        let got_d = dynamic_stiffness_derivative(&model, wc)[(0, 0)];
+        check("dD/dω", got_d, want, scale_d);
+        check(
+            "memory part",
+            memory_stiffness(&model, wc)[(0, 0)],
+            fw * c0,
+            c0,
+        );
+    }
+}

@@ -418,4 +418,64 @@ mod tests {
             Err(NotAPoint { point: 2, .. })
         ));
     }
+
+    /// The summary figures and the time before the start, by hand: a profile whose extremes
+    /// lie inside it (neither first nor last point), a run-up, a run-down and a constant
+    /// speed. Every value is a sum or product of a few exactly representable numbers, so the
+    /// speeds compare exactly and the phases to 1e−12 relative (a few roundings of 2π·x).
+    #[test]
+    fn summary_figures_and_the_time_before_the_start_by_hand() {
+        let pts = [(0.0, 20.0), (1.0, 5.0), (3.0, 40.0), (4.0, 25.0)];
+        let p = SpeedProfile::new(&pts).expect("valid profile");
+        assert_eq!(p.len(), 4);
+        assert!(!p.is_empty());
+        assert_eq!(p.points().collect::<Vec<_>>(), pts.to_vec());
+        let r = Rotor::Profile(p);
+        assert_eq!(r.speed_range(), (5.0, 40.0));
+        assert_eq!(r.max_speed_hz(), 40.0);
+        assert_eq!(r.final_speed_hz(), 25.0);
+        assert_eq!(r.settled_from_s(), 4.0);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs();
+        // mid-segment at t = 2 on [1, 3] (5 → 40 Hz): f = 5 + 35/2 = 22.5 Hz;
+        // Φ(1) = 2π (20 + 5)/2 = 2π·12.5, Φ(2) = Φ(1) + 2π (5 + 35/4) = 2π·26.25
+        assert_eq!(r.speed_hz(2.0), 22.5);
+        assert!(close(r.phase(2.0), 2.0 * PI * 26.25), "{}", r.phase(2.0));
+        // before t = 0 the first speed is held: Φ = 2π f₀ t < 0
+        assert_eq!(r.speed_hz(-0.5), 20.0);
+        assert!(close(r.phase(-0.5), -2.0 * PI * 10.0), "{}", r.phase(-0.5));
+
+        let up = Rotor::RunUp {
+            from_hz: 10.0,
+            to_hz: 30.0,
+            duration_s: 2.0,
+        };
+        assert_eq!(up.speed_hz(-0.25), 10.0);
+        assert!(close(up.phase(-0.25), -2.0 * PI * 2.5));
+        // mid-ramp t = 1: f = 20 Hz, Φ = 2π (10·1 + 20·1²/(2·2)) = 2π·15
+        assert_eq!(up.speed_hz(1.0), 20.0);
+        assert!(close(up.phase(1.0), 2.0 * PI * 15.0));
+        // held after the ramp: Φ(2) = 2π·40, Φ(3) = 2π (40 + 30)
+        assert_eq!(up.speed_hz(3.0), 30.0);
+        assert!(close(up.phase(3.0), 2.0 * PI * 70.0));
+        assert_eq!(up.speed_range(), (10.0, 30.0));
+        assert_eq!(up.max_speed_hz(), 30.0);
+        assert_eq!(up.final_speed_hz(), 30.0);
+        assert_eq!(up.settled_from_s(), 2.0);
+        let down = Rotor::RunUp {
+            from_hz: 30.0,
+            to_hz: 10.0,
+            duration_s: 2.0,
+        };
+        assert_eq!(down.speed_range(), (10.0, 30.0));
+        assert_eq!(down.max_speed_hz(), 30.0);
+        assert_eq!(down.final_speed_hz(), 10.0);
+
+        let c = Rotor::Constant { speed_hz: 7.5 };
+        assert_eq!(c.speed_hz(2.0), 7.5);
+        assert!(close(c.phase(2.0), 2.0 * PI * 15.0));
+        assert_eq!(c.speed_range(), (7.5, 7.5));
+        assert_eq!(c.max_speed_hz(), 7.5);
+        assert_eq!(c.final_speed_hz(), 7.5);
+        assert_eq!(c.settled_from_s(), 0.0);
+    }
 }
