@@ -14,6 +14,20 @@ use rheodyn::model::Model;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
 
+/// The reference oscillator with viscous damping 300 N s/m and a stiffer-memory kernel
+/// (A = 0.1, α = 0.7, β = 2: in the mpmath table).
+fn damped_sdof() -> Sdof {
+    Sdof {
+        damping: 300.0,
+        kernel: Some(RkParams {
+            a: 0.1,
+            alpha: 0.7,
+            beta: 2.0,
+        }),
+        ..Sdof::reference()
+    }
+}
+
 #[test]
 fn single_degree_of_freedom_matches_its_closed_form() {
     for sdof in [
@@ -22,15 +36,7 @@ fn single_degree_of_freedom_matches_its_closed_form() {
             ..Sdof::reference()
         },
         Sdof::reference(),
-        Sdof {
-            damping: 300.0,
-            kernel: Some(RkParams {
-                a: 0.1,
-                alpha: 0.7,
-                beta: 2.0,
-            }),
-            ..Sdof::reference()
-        },
+        damped_sdof(),
         Sdof {
             kernel: Some(RkParams {
                 a: 1.0,
@@ -226,15 +232,7 @@ fn dynamic_stiffness_its_derivative_and_memory_part_by_hand() {
         memory_stiffness,
     };
     use rheodyn::frequency::{dynamic_stiffness, dynamic_stiffness_derivative};
-    let sdof = Sdof {
-        damping: 300.0,
-        kernel: Some(RkParams {
-            a: 0.1,
-            alpha: 0.7,
-            beta: 2.0,
-        }),
-        ..Sdof::reference()
-    };
+    let sdof = damped_sdof();
     let k = sdof.kernel.expect("hereditary");
     let model = Model::build(&sdof.case()).expect("the model assembles");
     let (m, c0, d) = (sdof.mass, sdof.stiffness, sdof.damping);
