@@ -175,9 +175,12 @@ fn simulate_to_a_full_disk(size: &str, duration: &str) -> u64 {
 }
 
 #[test]
-#[ignore = "needs root: mounts a 2 MB tmpfs (run by .ci/run)"]
-fn simulate_on_a_full_2mb_disk_keeps_a_readable_incomplete_trace() {
-    let n = simulate_to_a_full_disk("2m", "30");
+#[ignore = "needs root: mounts a 4 MB tmpfs (run by .ci/run)"]
+fn simulate_on_a_full_4mb_disk_keeps_a_readable_incomplete_trace() {
+    // the smallest disk that holds one block: with the SPEC §6 derived channels and /tracking
+    // the trace has ~150 datasets, and one block of 4096 rows takes ~2.1 MB on disk (a 2 MB
+    // disk fills before the first block: still a readable incomplete file, with no rows)
+    let n = simulate_to_a_full_disk("4m", "30");
     assert!(n >= 4096, "at least one block of rows: {n}");
 }
 
