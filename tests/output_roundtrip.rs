@@ -239,7 +239,7 @@ fn hdf5_roundtrip_layout_and_attributes() {
         assert_eq!(ds.chunk(), Some(vec![DEFAULT_CHUNK_ROWS]));
         let filters = ds.filters();
         assert!(
-            filters.contains(&Filter::Shuffle) && filters.contains(&Filter::Deflate(4)),
+            filters.contains(&Filter::Shuffle) && filters.contains(&Filter::Deflate(1)),
             "{filters:?}"
         );
         assert_eq!(
