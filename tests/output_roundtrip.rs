@@ -8,6 +8,9 @@ use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Command, Stdio};
 
+mod cli_common;
+
+use cli_common::str_attr;
 use hdf5::filters::Filter;
 use hdf5::types::{VarLenAscii, VarLenUnicode};
 use rheodyn::output::hdf5::DEFAULT_CHUNK_ROWS;
@@ -26,19 +29,6 @@ fn rows(from: usize, to: usize, ncol: usize) -> Vec<f64> {
     (from..to)
         .flat_map(|r| (0..ncol).map(move |c| value(r, c)))
         .collect()
-}
-
-fn str_attr(loc: &hdf5::Location, name: &str) -> String {
-    let a = loc
-        .attr(name)
-        .unwrap_or_else(|e| panic!("attribute {name}: {e}"));
-    if let Ok(s) = a.read_scalar::<VarLenAscii>() {
-        return s.as_str().to_owned();
-    }
-    a.read_scalar::<VarLenUnicode>()
-        .expect("string attribute")
-        .as_str()
-        .to_owned()
 }
 
 // ---------------------------------------------------------------------------------------- CSV
