@@ -111,7 +111,9 @@ fn check_order(case: &Case, order: u32) -> Result<(), Failure> {
     } else {
         bad(
             "order",
-            format!("order={order}: the case has no loads of that order; orders present: {orders:?}"),
+            format!(
+                "order={order}: the case has no loads of that order; orders present: {orders:?}"
+            ),
         )
     }
 }
@@ -373,10 +375,7 @@ pub fn simulate(
     }
     let every = o.every.unwrap_or(ts.every());
     if every == 0 {
-        return bad(
-            "every",
-            "every=0: keep every N-th step with N >= 1".into(),
-        );
+        return bad("every", "every=0: keep every N-th step with N >= 1".into());
     }
     let tolerance = match o.tolerance {
         Some(t) => Tolerance::new(t).or_else(|_| {
@@ -439,11 +438,12 @@ pub fn simulate(
             message: format!("{}: the case has no [rotor] speed programme: add a [rotor] table or run at a constant speed with speed_hz=…", case.path.display()),
         }))?,
     };
-    let settings = TimeSettings::new(dt, duration, history, every)
-        .map_err(|e| Failure::Option(OptionError {
+    let settings = TimeSettings::new(dt, duration, history, every).map_err(|e| {
+        Failure::Option(OptionError {
             option: "duration",
             message: format!("{}: {e}", case.path.display()),
-        }))?;
+        })
+    })?;
     let step = check_step(model, &rotor, dt).map_err(|e| {
         Failure::Option(OptionError {
             option: "dt",

@@ -1,7 +1,7 @@
 //! `rheodyn._rheodyn`: the Python extension module of rheodyn (pyo3 + numpy).
 //!
-//! A [`PyCase`] (`rheodyn.Case`) is a validated case and its assembled model; each of its
-//! computing methods is one call of [`calls`] with the Python keyword arguments as options,
+//! A `PyCase` (`rheodyn.Case`) is a validated case and its assembled model; each of its
+//! computing methods is one call of `calls` with the Python keyword arguments as options,
 //! run with the GIL released, its result converted to Python values (numpy arrays for
 //! columns). Errors: `rheodyn.CaseError` (a `ValueError`) for a case that does not validate,
 //! with attributes `file`, `line`, `column`, `key`; `ValueError` naming the keyword for a bad
@@ -224,7 +224,13 @@ impl PyCase {
     #[staticmethod]
     fn load(py: Python<'_>, path: PathBuf) -> PyResult<PyCase> {
         let source = std::fs::read_to_string(&path).map_err(|source| {
-            load_error(py, LoadError::Case(CaseError::Read { path: path.clone(), source }))
+            load_error(
+                py,
+                LoadError::Case(CaseError::Read {
+                    path: path.clone(),
+                    source,
+                }),
+            )
         })?;
         PyCase::build(py, &path, source, Vec::new())
     }
@@ -243,7 +249,13 @@ impl PyCase {
     /// validated again exactly like a file with that `--set` (`CaseError` naming the key).
     fn set(&self, py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<PyCase> {
         let path = KeyPath::parse(key).map_err(|e| {
-            case_error(py, format!("{}: {}", self.case.path.display(), e), &self.case.path, None, key)
+            case_error(
+                py,
+                format!("{}: {}", self.case.path.display(), e),
+                &self.case.path,
+                None,
+                key,
+            )
         })?;
         let mut overrides = self.overrides.clone();
         overrides.push(Override::new(path, toml_value(value)?));
@@ -420,7 +432,9 @@ impl PyCase {
         };
         if let Some(p) = &progress {
             if !p.is_callable() {
-                return Err(PyTypeError::new_err("progress must be callable: progress(t, duration)"));
+                return Err(PyTypeError::new_err(
+                    "progress must be callable: progress(t, duration)",
+                ));
             }
         }
         let callback: Option<Py<PyAny>> = progress.map(Bound::unbind);
@@ -470,10 +484,7 @@ impl PyCase {
         d.set_item("tracking", tracking)?;
         d.set_item("summary", attrs_dict(py, &out.summary.attrs())?)?;
         d.set_item("stop_reason", out.stop.describe())?;
-        d.set_item(
-            "complete",
-            out.stop == rheodyn::time::StopReason::Completed,
-        )?;
+        d.set_item("complete", out.stop == rheodyn::time::StopReason::Completed)?;
         d.set_item("steps", out.steps)?;
         d.set_item("dt_s", out.settings.dt().get())?;
         d.set_item("every", out.settings.every())?;
