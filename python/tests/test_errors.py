@@ -79,7 +79,7 @@ def test_a_missing_file_is_file_not_found():
     [
         (lambda c: c.response(points=0), "points"),
         (lambda c: c.response(from_hz=-1.0), "from_hz"),
-        (lambda c: c.response(from_hz=50.0, to_hz=40.0), "to_hz"),
+        (lambda c: c.response(to_hz=-1.0), "to_hz"),
         (lambda c: c.response(order=2), "order"),
         (lambda c: c.tune(band=(51.25, 48)), "band"),
         (lambda c: c.tune(band=(48, 51.25), search=(0, 10)), "search"),
