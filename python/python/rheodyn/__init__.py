@@ -28,7 +28,10 @@ command writes: columns keyed by their CSV names, ``simulate``'s ``/summary`` at
   computes; ``progress(t, duration)`` is called about every 0.1 s of wall time and once at
   the end; Ctrl-C raises ``KeyboardInterrupt`` within about 0.1 s.
 * ``case.validate(at=None, tolerance=1e-3, dt=None, max_duration=300.0, progress=None)``
-  -> dict (``max_error``, ``settled``, ``agrees``, ``reports`` per speed).
+  -> dict (``max_error``, ``settled``, ``agrees``, ``speeds``, ``reports``: per speed its
+  ``speed_hz``, ``dt``, ``max_error``, ``worst`` channel and every compared channel);
+  ``progress(i, t, t_end)`` for the ``i``-th speed, about every 0.1 s; Ctrl-C raises
+  ``KeyboardInterrupt`` once the speed being validated is done.
 
 Errors: :class:`CaseError` (a ``ValueError``) for a case that does not validate, with
 ``file``, ``line``, ``column`` and ``key``; ``ValueError`` naming the keyword (attribute
