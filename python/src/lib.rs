@@ -495,8 +495,8 @@ impl PyCase {
 
     /// Time domain against frequency domain at constant speeds (`rheodyn validate`): a
     /// dict with `max_error`, `settled`, `agrees` (every error within `tolerance` and every
-    /// transient settled) and `reports`, one dict per speed. Ctrl-C is honoured between
-    /// progress reports: it raises `KeyboardInterrupt` once the current speed is done.
+    /// transient settled) and `reports`, one dict per speed. The library's validation has no
+    /// stop hook: Ctrl-C (seen at a progress report) raises `KeyboardInterrupt` when it returns.
     #[pyo3(signature = (at = None, tolerance = 1e-3, dt = None, max_duration = 300.0, progress = None))]
     fn validate<'py>(
         &self,

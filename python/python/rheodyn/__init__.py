@@ -30,8 +30,8 @@ command writes: columns keyed by their CSV names, ``simulate``'s ``/summary`` at
 * ``case.validate(at=None, tolerance=1e-3, dt=None, max_duration=300.0, progress=None)``
   -> dict (``max_error``, ``settled``, ``agrees``, ``speeds``, ``reports``: per speed its
   ``speed_hz``, ``dt``, ``max_error``, ``worst`` channel and every compared channel);
-  ``progress(i, t, t_end)`` for the ``i``-th speed, about every 0.1 s; Ctrl-C raises
-  ``KeyboardInterrupt`` once the speed being validated is done.
+  ``progress(i, t, t_end)`` for the ``i``-th speed, about every 0.1 s; the library's
+  validation has no stop hook, so Ctrl-C raises ``KeyboardInterrupt`` when it returns.
 
 Errors: :class:`CaseError` (a ``ValueError``) for a case that does not validate, with
 ``file``, ``line``, ``column`` and ``key``; ``ValueError`` naming the keyword (attribute
