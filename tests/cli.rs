@@ -744,13 +744,26 @@ fn interrupt_with(signal: &str) {
     }
     assert!(time.windows(2).all(|p| p[1] > p[0]));
     assert!(time[time.len() - 1] < 20000.0);
-    // the tracking rows up to the stop are there too, readable and complete rows
+    // the tracking rows up to the stop are there too, readable and complete rows. The signal
+    // comes when the file first grows, which on a loaded machine can be before the rotor has
+    // turned one window (8 revolutions from 46 Hz: 0.174 s); assert what holds either way: rows
+    // exactly when the trace reached the end of the first window (issue 22, item 0)
     let tt = dataset(&f, "tracking/order1/time");
     let ta = dataset(&f, "tracking/order1/observe/paw1/acceleration/x/amplitude");
-    assert!(!tt.is_empty(), "tracking rows written before the stop");
+    // (within 10 ms: the last trace row is written every 10th step, the window ends on a step)
+    let first_window_s = 8.0 / 46.0;
+    let reached = time[time.len() - 1];
+    assert!(
+        (tt.is_empty() || reached > first_window_s - 0.01)
+            && (!tt.is_empty() || reached < first_window_s + 0.01),
+        "tracking rows exactly when the run reached the first window's end ({first_window_s} s); stopped at {reached} s with {} rows",
+        tt.len()
+    );
     assert_eq!(tt.len(), ta.len());
     assert!(tt.iter().chain(&ta).all(|x| x.is_finite()));
-    assert!(tt[tt.len() - 1] < time[time.len() - 1]);
+    if let Some(last) = tt.last() {
+        assert!(*last < reached);
+    }
     // and the summary of the part run: a verdict once the run has reached the band (48 Hz),
     // and a statement that it has none before (the signal comes at the first flush, whose
     // simulated time depends on the machine's speed)
