@@ -63,6 +63,7 @@ pub mod frequency;
 pub mod kernel;
 pub mod model;
 pub mod output;
+pub mod plan;
 pub mod settings;
 mod simd;
 pub mod steady;

@@ -12,21 +12,91 @@
 
 use std::fmt;
 
-/// A value of the time-domain settings that is out of range.
+/// A value of the time-domain settings that is out of range. Its text is the rule
+/// ([`SettingsError::rule`]) followed by the value (`, got …`).
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum SettingsError {
     /// The time step is not finite and > 0.
-    #[error("the time step must be finite and > 0 s, got {0}")]
+    #[error("{rule}, got {0}", rule = self.rule())]
     TimeStep(f64),
     /// The fast-history tolerance is outside `(1e−15, 0.1)`.
-    #[error("the fast-history tolerance must satisfy 1e-15 < tolerance < 0.1, got {0}")]
+    #[error("{rule}, got {0}", rule = self.rule())]
     Tolerance(f64),
-    /// The duration is not finite and ≥ 0.
-    #[error("the duration must be finite and >= 0 s, got {0}")]
+    /// The duration is not finite and > 0.
+    #[error("{rule}, got {0}", rule = self.rule())]
     Duration(f64),
-    /// The output decimation is 0.
-    #[error("every must be a whole number >= 1")]
-    Every,
+    /// The output decimation is outside `1..=1e9`.
+    #[error("{rule}, got {0}", rule = self.rule())]
+    Every(i64),
+    /// The agreement tolerance of the cross-validation is outside `(0, 1)`.
+    #[error("{rule}, got {0}", rule = self.rule())]
+    Agreement(f64),
+}
+
+impl SettingsError {
+    /// The rule that was broken, without the value.
+    pub fn rule(&self) -> &'static str {
+        match self {
+            SettingsError::TimeStep(_) => "the time step must be finite and > 0 s",
+            SettingsError::Tolerance(_) => {
+                "the fast-history tolerance must satisfy 1e-15 < tolerance < 0.1"
+            }
+            SettingsError::Duration(_) => "the duration must be finite and > 0 s",
+            SettingsError::Every(_) => {
+                "every must be a whole number >= 1 (write every N-th step, N at most 1e9)"
+            }
+            SettingsError::Agreement(_) => "the agreement tolerance must satisfy 0 < tolerance < 1",
+        }
+    }
+}
+
+/// The largest output decimation `every` (write every N-th step).
+pub const MAX_EVERY: u64 = 1_000_000_000;
+
+/// A simulated duration (s), if it is finite and > 0: the one check of a duration.
+pub fn check_duration(duration: f64) -> Result<f64, SettingsError> {
+    if duration.is_finite() && duration > 0.0 {
+        Ok(duration)
+    } else {
+        Err(SettingsError::Duration(duration))
+    }
+}
+
+/// An output decimation, if it is `1..=`[`MAX_EVERY`]: the one check of `every`.
+pub fn check_every(every: i64) -> Result<usize, SettingsError> {
+    if (1..=MAX_EVERY as i64).contains(&every) {
+        Ok(every as usize)
+    } else {
+        Err(SettingsError::Every(every))
+    }
+}
+
+/// The agreement required of every channel by the cross-validation (`rheodyn validate`),
+/// relative to its own amplitude: `0 < tol < 1`.
+///
+/// ```
+/// use rheodyn::settings::AgreementTolerance;
+/// assert_eq!(AgreementTolerance::new(1e-3).unwrap().get(), 1e-3);
+/// assert!(AgreementTolerance::new(0.0).is_err());
+/// assert!(AgreementTolerance::new(1.0).is_err());
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+pub struct AgreementTolerance(f64);
+
+impl AgreementTolerance {
+    /// A tolerance, if `0 < tol < 1`.
+    pub fn new(tol: f64) -> Result<AgreementTolerance, SettingsError> {
+        if tol.is_finite() && tol > 0.0 && tol < 1.0 {
+            Ok(AgreementTolerance(tol))
+        } else {
+            Err(SettingsError::Agreement(tol))
+        }
+    }
+
+    /// The tolerance.
+    pub fn get(self) -> f64 {
+        self.0
+    }
 }
 
 /// The uniform time step `h` of a run (s): finite and > 0.
@@ -142,6 +212,8 @@ impl Default for HistoryMethod {
 /// use rheodyn::{HistoryMethod, TimeSettings, TimeStep};
 /// let s = TimeSettings::new(TimeStep::new(1e-4)?, 0.5, HistoryMethod::Direct, 10)?;
 /// assert_eq!(s.steps(), 5000);
+/// assert!(TimeSettings::new(TimeStep::new(1e-4)?, 0.0, HistoryMethod::Direct, 10).is_err());
+/// assert!(TimeSettings::new(TimeStep::new(1e-4)?, 0.5, HistoryMethod::Direct, 0).is_err());
 /// # Ok::<(), rheodyn::SettingsError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -153,20 +225,17 @@ pub struct TimeSettings {
 }
 
 impl TimeSettings {
-    /// Settings from a step, a duration (finite, ≥ 0 s), a history method and the output
-    /// decimation `every` (≥ 1: every `every`-th step is written; the first, t = 0, always).
+    /// Settings from a step, a duration (finite, > 0 s, [`check_duration`]), a history method
+    /// and the output decimation `every` (1 to 1e9, [`check_every`]: every `every`-th step is
+    /// written; the first, t = 0, always).
     pub fn new(
         dt: TimeStep,
         duration: f64,
         history: HistoryMethod,
         every: usize,
     ) -> Result<TimeSettings, SettingsError> {
-        if !(duration.is_finite() && duration >= 0.0) {
-            return Err(SettingsError::Duration(duration));
-        }
-        if every == 0 {
-            return Err(SettingsError::Every);
-        }
+        let duration = check_duration(duration)?;
+        let every = check_every(i64::try_from(every).unwrap_or(i64::MAX))?;
         Ok(TimeSettings {
             dt,
             duration,
@@ -201,7 +270,7 @@ impl TimeSettings {
     pub fn with_dt(self, dt: TimeStep) -> TimeSettings {
         TimeSettings { dt, ..self }
     }
-    /// The same settings with another duration (finite, ≥ 0 s).
+    /// The same settings with another duration (finite, > 0 s).
     pub fn with_duration(self, duration: f64) -> Result<TimeSettings, SettingsError> {
         TimeSettings::new(self.dt, duration, self.history, self.every)
     }
@@ -209,7 +278,7 @@ impl TimeSettings {
     pub fn with_history(self, history: HistoryMethod) -> TimeSettings {
         TimeSettings { history, ..self }
     }
-    /// The same settings with another output decimation (≥ 1).
+    /// The same settings with another output decimation (1 to 1e9).
     pub fn with_every(self, every: usize) -> Result<TimeSettings, SettingsError> {
         TimeSettings::new(self.dt, self.duration, self.history, every)
     }

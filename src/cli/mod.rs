@@ -8,7 +8,6 @@ pub(crate) mod stdout;
 mod check;
 mod claim;
 mod export;
-mod guards;
 mod merge;
 mod modes;
 mod response;
@@ -24,6 +23,7 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand};
 
 use rheodyn::model::{Case, CaseError, Model};
+use rheodyn::plan::{PlanError, PlanOption};
 use rheodyn::study::{LoadError, Override};
 
 /// Exit statuses.
@@ -110,6 +110,37 @@ impl Failure {
 impl From<CaseError> for Failure {
     fn from(e: CaseError) -> Self {
         Failure::bad_input(e.to_string())
+    }
+}
+
+/// The flag of a plan's option.
+pub(crate) fn flag(o: PlanOption) -> String {
+    match o {
+        PlanOption::Dt => "--dt",
+        PlanOption::Duration => "--duration",
+        PlanOption::History => "--history",
+        PlanOption::Tolerance => "--tolerance",
+        PlanOption::Every => "--every",
+        PlanOption::Speed => "--speed",
+        PlanOption::At => "--at",
+        PlanOption::MaxDuration => "--max-duration",
+        PlanOption::From => "--from",
+        PlanOption::To => "--to",
+        PlanOption::Points => "--points",
+        PlanOption::Order => "--order",
+        PlanOption::Band => "--band",
+        PlanOption::Search => "--search",
+        PlanOption::Quantity => "--quantity",
+        PlanOption::Channel => "--channel",
+        PlanOption::Mistune => "--mistune",
+    }
+    .to_string()
+}
+
+/// A refused plan: exit 2, the message naming the flags.
+impl From<PlanError> for Failure {
+    fn from(e: PlanError) -> Self {
+        Failure::bad_input(e.describe(flag))
     }
 }
 

@@ -5,10 +5,11 @@ use std::path::PathBuf;
 use super::export::{check_extension, write_table};
 use super::{default_output, load, Failure, EXIT_OK};
 use rheodyn::frequency::negligible::structurally_zero;
-use rheodyn::frequency::{solve_response, ResponseTable};
-use rheodyn::model::{Case, Model};
+use rheodyn::frequency::ResponseTable;
+use rheodyn::model::Model;
 use rheodyn::output::number::sig;
 use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
+use rheodyn::plan::{ResponseOptions, ResponsePlan};
 use rheodyn::study::headline::level_maxima;
 
 #[derive(clap::Args, Debug)]
@@ -40,61 +41,27 @@ pub struct Args {
     pub bare: bool,
 }
 
-fn grid(case: &Case, a: &Args) -> Result<Vec<f64>, Failure> {
-    let mut g = case.response;
-    if let Some(f) = a.from {
-        g.from_hz = f;
+/// The options of a response, from the flags.
+pub fn options(a: &Args) -> ResponseOptions {
+    ResponseOptions {
+        from_hz: a.from,
+        to_hz: a.to,
+        points: a.points,
+        order: a.order,
     }
-    if let Some(t) = a.to {
-        g.to_hz = t;
-    }
-    if let Some(p) = a.points {
-        g.points = p;
-    }
-    if !(g.from_hz.is_finite() && g.from_hz > 0.0 && g.to_hz.is_finite() && g.to_hz >= g.from_hz) {
-        return Err(Failure::bad_input(format!(
-            "--from {} --to {}: need 0 < from <= to (Hz)",
-            g.from_hz, g.to_hz
-        )));
-    }
-    if g.points == 0 || g.points > 10_000_000 {
-        return Err(Failure::bad_input(format!(
-            "--points {}: need 1 to 10000000 points",
-            g.points
-        )));
-    }
-    Ok(g.frequencies())
-}
-
-/// The excitation frequencies of a run, with its order checked against the case.
-pub fn plan(case: &Case, a: &Args) -> Result<Vec<f64>, Failure> {
-    let freqs = grid(case, a)?;
-    let orders = case.orders();
-    if !orders.contains(&a.order) {
-        return Err(Failure::bad_input(format!(
-            "--order {}: the case has no loads of that order; orders present: {orders:?}",
-            a.order
-        )));
-    }
-    Ok(freqs)
-}
-
-/// The response table of a case over `freqs`.
-pub fn table(model: &Model, freqs: &[f64], order: u32) -> ResponseTable {
-    let q = solve_response(model, freqs, order);
-    ResponseTable::new(model, freqs, &q, order)
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = load(&a.case, &a.set)?;
-    let freqs = plan(&case, a)?;
+    let plan = ResponsePlan::with_model(&case, &model, options(a))?;
+    let freqs = plan.frequencies().to_vec();
     let out = default_output(&case, a.output.as_ref(), "csv");
     check_extension(&out, &["csv", "h5"], "-o")?;
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
     let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
-    let table = table(&model, &freqs, a.order);
+    let table = plan.solve();
     let channels = table.channels();
     let columns: Vec<Vec<f64>> = table.columns.iter().map(|c| c.values.clone()).collect();
     let mut attrs = output::standard_attrs();
@@ -154,8 +121,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             .then(|| {
                 // the bare body of a valid case assembles (its matrices are part of the case's)
                 let m = Model::build(&case.without_absorbers()).map_err(Failure::from)?;
-                let qb = solve_response(&m, &freqs, a.order);
-                Ok::<_, Failure>(ResponseTable::new(&m, &freqs, &qb, a.order))
+                Ok::<_, Failure>(plan.solve_for(&m))
             })
             .transpose()?;
         let bare_columns = bare.as_ref().map(ResponseTable::columns_by_name);

@@ -12,11 +12,11 @@ use super::export::check_extension;
 use super::simulate_plot::PlotCollector;
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
 use rheodyn::evaluation::RunUp;
-use rheodyn::model::{Case, Model, Rotor};
+use rheodyn::model::Model;
 use rheodyn::output::runup_plot::write_run_up_svg;
 use rheodyn::output::{self, lock, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
-use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
-use rheodyn::time::{Integrator, Progress, StepObserver, StepSignals, StopReason};
+use rheodyn::plan::{HistoryChoice, SimulateOptions, SimulatePlan};
+use rheodyn::time::{Progress, StepObserver, StepSignals, StopReason};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -183,92 +183,36 @@ impl StepObserver for CliObserver<'_> {
     }
 }
 
-/// The speed programme of a run: `--speed HZ` (constant), else the case's `[rotor]`; a case
-/// without one needs `--speed`.
-pub fn programme(case: &Case, speed: Option<f64>) -> Result<Rotor, Failure> {
-    match speed {
-        Some(s) if !(s.is_finite() && s > 0.0) => Err(Failure::bad_input(format!(
-            "--speed {s}: must be finite and > 0 Hz"
-        ))),
-        Some(s) => Ok(Rotor::Constant { speed_hz: s }),
-        None => case.rotor.clone().ok_or_else(|| {
-            Failure::bad_input(format!(
-                "{}: the case has no [rotor] speed programme: add a [rotor] table (speed_hz, run_up or profile) or run at a constant speed with --speed HZ",
-                case.path.display()
-            ))
+/// The options of a run, from the flags.
+pub fn options(a: &Args) -> SimulateOptions {
+    SimulateOptions {
+        dt: a.dt,
+        duration_s: a.duration,
+        history: a.history.as_deref().map(|h| match h {
+            "direct" => HistoryChoice::Direct,
+            _ => HistoryChoice::Fast,
         }),
+        tolerance: a.tolerance,
+        every: a.every.map(|e| e as u64),
+        speed_hz: a.speed,
     }
-}
-
-/// The time settings, the tolerance a fast history would use and the rotor programme of a
-/// run: the case's, with the command's options over them, checked.
-pub fn plan(case: &Case, a: &Args) -> Result<(TimeSettings, Tolerance, Rotor), Failure> {
-    let ts = case.time;
-    let dt = match a.dt {
-        None => ts.dt(),
-        Some(d) => TimeStep::new(d).map_err(|_| {
-            Failure::bad_input(format!("--dt {d}: the time step must be finite and > 0 s"))
-        })?,
-    };
-    let duration = a.duration.unwrap_or(ts.duration());
-    if !(duration.is_finite() && duration > 0.0) {
-        return Err(Failure::bad_input(format!(
-            "--duration {duration}: must be finite and > 0 s"
-        )));
-    }
-    let every = a.every.unwrap_or(ts.every());
-    if every == 0 {
-        return Err(Failure::bad_input(
-            "--every 0: write every N-th step with N >= 1",
-        ));
-    }
-    // the tolerance a fast run uses: --tolerance, else the case's, else the default
-    let tolerance = match a.tolerance {
-        Some(t) => Tolerance::new(t).map_err(|_| {
-            Failure::bad_input(format!("--tolerance {t}: need 1e-15 < tolerance < 0.1"))
-        })?,
-        None => match ts.history() {
-            HistoryMethod::Fast(t) => t,
-            HistoryMethod::Direct => Tolerance::DEFAULT,
-        },
-    };
-    let history = match a.history.as_deref() {
-        Some("direct") => HistoryMethod::Direct,
-        Some(_) => HistoryMethod::Fast(tolerance),
-        None => match ts.history() {
-            HistoryMethod::Direct => HistoryMethod::Direct,
-            HistoryMethod::Fast(_) => HistoryMethod::Fast(tolerance),
-        },
-    };
-    super::guards::whole_steps(duration, dt.get())?;
-    let steps = (duration / dt.get()).round();
-    if steps > 1e10 {
-        return Err(Failure::bad_input(format!(
-            "--duration / --dt = {steps:e} steps: at most 1e10"
-        )));
-    }
-    if history == HistoryMethod::Direct && steps > 2e6 {
-        return Err(Failure::bad_input(format!(
-            "--history direct with {steps:e} steps: the direct history costs O(N²) work and O(N) memory; use --history fast (the default) for runs over 2e6 steps"
-        )));
-    }
-    let rotor = programme(case, a.speed)?;
-    let settings = TimeSettings::new(dt, duration, history, every)
-        .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
-    Ok((settings, tolerance, rotor))
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = load(&a.case, &a.set)?;
-    let (settings, tolerance, rotor) = plan(&case, a)?;
+    let plan = SimulatePlan::with_model(&case, &model, options(a))?;
+    for w in plan.warnings() {
+        errln!("warning: {w}");
+    }
+    let (settings, tolerance) = (plan.settings(), plan.tolerance());
     let (dt, every, history) = (settings.dt(), settings.every(), settings.history());
-    let step = super::guards::step(&a.case, &model, &rotor, dt)?;
     let out = default_output(&case, a.output.as_ref(), "h5");
     let ext = check_extension(&out, &["h5", "csv"], "-o")?;
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
-    let integ = Integrator::new(&model, rotor, settings)
+    let integ = plan
+        .integrator()
         .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
     let channels: Vec<Channel> = integ.channels();
     let terms = integ.history_terms();
@@ -308,7 +252,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     attrs.push(("history".into(), AttrValue::Str(history.name().into())));
     attrs.push(("tolerance".into(), AttrValue::F64(tolerance.get())));
     attrs.push(("steps_written".into(), AttrValue::U64(0)));
-    attrs.extend(super::guards::step_attrs(&step));
+    attrs.extend(plan.step_attrs());
     attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
     attrs.push((
         "kernel_error".into(),

@@ -14,17 +14,15 @@ use clap::Parser;
 
 use super::{response, simulate, tune, validate};
 use super::{Cli, Command, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
-use rheodyn::evaluation::RunUp;
-use rheodyn::frequency::{complex_modes, ModeSettings};
 use rheodyn::model::{Case, Model};
-use rheodyn::study::headline::{
-    level_maxima, run_up_columns, run_up_figures, validate_speeds, AXES,
+use rheodyn::plan::{
+    ModesOptions, ModesPlan, PlanError, ResponsePlan, SimulatePlan, TunePlan, ValidatePlan,
 };
+use rheodyn::study::headline::{level_maxima, run_up_columns, run_up_figures, AXES};
 use rheodyn::study::run::check_output;
 use rheodyn::study::{
     parse_with, sweep, Headline, Plan, Progress, Shard, Study, SweepError, SweepOptions,
 };
-use rheodyn::time::{Integrator, Progress as StepProgress, StepObserver, StepSignals, StopReason};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -48,26 +46,6 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// A `simulate` point: the run-up evaluation of every step; a stop request reaches it too.
-struct RunUpObserver(RunUp);
-
-impl StepObserver for RunUpObserver {
-    fn record(&mut self, _row: &[f64]) -> Result<(), String> {
-        Ok(())
-    }
-    fn every_step(&self) -> bool {
-        true
-    }
-    fn step(&mut self, s: &StepSignals<'_>) -> Result<(), String> {
-        self.0.step(s);
-        Ok(())
-    }
-    fn progress(&mut self, _p: &StepProgress) -> Option<StopReason> {
-        super::signals::stop_requested()
-            .then(|| StopReason::Interrupted("signal (Ctrl-C or SIGTERM)".into()))
-    }
-}
-
 fn channel_columns(model: &Model, suffix: &str) -> Vec<String> {
     model
         .observers
@@ -82,8 +60,9 @@ struct CommandHeadline {
     base: Model,
 }
 
-fn msg(f: Failure) -> String {
-    f.message
+/// A refused point's message, naming the flags as the command does.
+fn msg(e: PlanError) -> String {
+    e.describe(super::flag)
 }
 
 impl Headline for CommandHeadline {
@@ -108,9 +87,9 @@ impl Headline for CommandHeadline {
         match &self.command {
             Command::Check(_) => Ok(vec![model.dim() as f64]),
             Command::Response(a) => {
-                let freqs = response::plan(case, a).map_err(msg)?;
-                let table = response::table(model, &freqs, a.order);
-                let m = level_maxima(model, &table);
+                let plan =
+                    ResponsePlan::with_model(case, model, response::options(a)).map_err(msg)?;
+                let m = level_maxima(model, &plan.solve());
                 let top = m
                     .iter()
                     .map(|m| m.level_db)
@@ -118,8 +97,9 @@ impl Headline for CommandHeadline {
                 Ok(m.iter().map(|m| m.level_db).chain([top]).collect())
             }
             Command::Modes(_) => {
-                let modes =
-                    complex_modes(model, &ModeSettings::default()).map_err(|e| e.to_string())?;
+                let modes = ModesPlan::with_model(model, ModesOptions::default())
+                    .solve()
+                    .map_err(|e| e.to_string())?;
                 let mut f: Vec<f64> = modes.iter().map(|m| m.f_hz()).collect();
                 f.resize(self.base.dim().max(f.len()), f64::NAN);
                 Ok(f)
@@ -127,33 +107,32 @@ impl Headline for CommandHeadline {
             Command::Tune(a) => {
                 // what `tune` prints: the optimum of the reachable chosen channels, or none
                 // (NaN) when the objective is insensitive to the tuning
-                let p = tune::plan(case, a).map_err(msg)?;
-                let (_, r, has_optimum) = tune::solve(case, model, &p, a.order).map_err(msg)?;
-                Ok(if has_optimum {
-                    vec![r.optimum_hz, r.optimum.level_db]
+                let options = tune::options(a).map_err(|f| f.message)?;
+                let plan = TunePlan::with_model(case, model, options).map_err(msg)?;
+                let o = plan.solve().map_err(|e| e.to_string())?;
+                Ok(if o.has_optimum {
+                    vec![o.result.optimum_hz, o.result.optimum.level_db]
                 } else {
                     vec![f64::NAN, f64::NAN]
                 })
             }
             Command::Validate(a) => {
-                let (speeds, settings) = validate::plan(case, a).map_err(msg)?;
-                let s = validate_speeds(model, &speeds, &settings, &mut |_, _, _| {}, &mut |_| {})
+                let options = validate::options(a).map_err(|f| f.message)?;
+                let plan = ValidatePlan::with_model(case, model, options).map_err(msg)?;
+                let s = plan
+                    .run(&mut |_, _, _| {}, &mut |_| {})
                     .map_err(|(f, e)| format!("at {f} Hz: {e}"))?;
                 Ok(vec![s.max_error, if s.settled { 1.0 } else { 0.0 }])
             }
             Command::Simulate(a) => {
-                let (settings, _, rotor) = simulate::plan(case, a).map_err(msg)?;
-                // the same step guard as `simulate` (a step at or above the Nyquist limit of
-                // the forcing is refused; warnings are the command's, not a study row's)
-                rheodyn::time::step_check::check_step(model, &rotor, settings.dt())
+                // the same plan as `simulate` (its step guard included; warnings are the
+                // command's, not a study row's); a stop request ends the point
+                let plan =
+                    SimulatePlan::with_model(case, model, simulate::options(a)).map_err(msg)?;
+                let summary = plan
+                    .run_summary(&super::signals::stop_requested)
                     .map_err(|e| e.to_string())?;
-                let integ = Integrator::new(model, rotor, settings).map_err(|e| e.to_string())?;
-                let mut obs = RunUpObserver(RunUp::new(model, &case.evaluation, &integ));
-                let sol = integ.run(&mut obs);
-                if !matches!(sol.stop, StopReason::Completed) {
-                    return Err(format!("simulate stopped: {}", sol.stop.describe()));
-                }
-                Ok(run_up_figures(model, &obs.0.summary()))
+                Ok(run_up_figures(model, &summary))
             }
             Command::Sweep(_) | Command::Merge(_) => {
                 Err("a study cannot run sweep or merge".into())
@@ -287,11 +266,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         // a simulate point without a speed programme (no [rotor], no --speed) cannot run:
         // refused before any work
         if let Command::Simulate(sa) = &command {
-            simulate::programme(&case, sa.speed).map_err(|e| {
+            rheodyn::plan::simulate::programme(&case, sa.speed).map_err(|e| {
                 Failure::bad_input(format!(
                     "{}: grid point {g}: {}",
                     study.path.display(),
-                    e.message
+                    msg(e)
                 ))
             })?;
         }

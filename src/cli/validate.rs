@@ -20,10 +20,8 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use super::{load, Failure, EXIT_DISAGREE, EXIT_OK, EXIT_RUN_FAILED};
-use rheodyn::model::{Case, Rotor};
-use rheodyn::settings::TimeStep;
-use rheodyn::steady::{SpeedReport, ValidateError, ValidateSettings};
-use rheodyn::study::headline::validate_speeds;
+use rheodyn::plan::{ValidateOptions, ValidatePlan};
+use rheodyn::steady::{SpeedReport, ValidateError};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -50,98 +48,37 @@ pub struct Args {
     pub quiet: bool,
 }
 
-/// Parse `F1,F2,…` (finite, > 0).
+/// Parse `F1,F2,…` into numbers (their rule is the plan's).
 pub fn parse_speeds(s: &str) -> Result<Vec<f64>, Failure> {
-    let bad = |item: &str| {
-        Failure::bad_input(format!(
-            "--at {s}: `{item}` is not a speed; expected comma-separated speeds in Hz > 0, e.g. 45,50,55"
-        ))
-    };
-    let mut out = Vec::new();
-    for item in s.split(',') {
-        let item = item.trim();
-        let f: f64 = item.parse().map_err(|_| bad(item))?;
-        if !(f.is_finite() && f > 0.0) {
-            return Err(bad(item));
-        }
-        out.push(f);
-    }
-    if out.is_empty() {
-        return Err(bad(""));
-    }
-    Ok(out)
-}
-
-/// The default speeds of a case (module docs); `None` when it has neither `[rotor]` nor
-/// `[evaluation] band_hz`.
-pub fn default_speeds(case: &Case) -> Option<Vec<f64>> {
-    let (lo, hi) = match (&case.rotor, case.evaluation.band_hz) {
-        (Some(Rotor::Constant { speed_hz }), _) => return Some(vec![*speed_hz]),
-        (Some(r), _) => r.speed_range(),
-        (None, Some(band)) => band,
-        (None, None) => return None,
-    };
-    let mut v: Vec<f64> = [lo, 0.5 * (lo + hi), hi]
-        .into_iter()
-        .filter(|&f| f > 0.0)
-        .collect();
-    v.dedup();
-    Some(v)
-}
-
-/// The speeds and settings of a run, checked against the case.
-pub fn plan(case: &Case, a: &Args) -> Result<(Vec<f64>, ValidateSettings), Failure> {
-    let speeds = match &a.at {
-        Some(s) => parse_speeds(s)?,
-        None => default_speeds(case).ok_or_else(|| {
-            Failure::bad_input(format!(
-                "{}: the case has no [rotor] and no [evaluation] band_hz to take speeds from: give the speeds with --at, e.g. --at 45,50,55",
-                case.path.display()
-            ))
-        })?,
-    };
-    if !(a.tolerance.is_finite() && a.tolerance > 0.0 && a.tolerance < 1.0) {
-        return Err(Failure::bad_input(format!(
-            "--tolerance {}: need 0 < tolerance < 1",
-            a.tolerance
-        )));
-    }
-    let dt =
-        a.dt.map(|h| {
-            TimeStep::new(h).map_err(|_| {
-                Failure::bad_input(format!("--dt {h}: the time step must be finite and > 0 s"))
+    s.split(',')
+        .map(str::trim)
+        .map(|item| {
+            item.parse().map_err(|_| {
+                Failure::bad_input(format!(
+                    "--at {s}: `{item}` is not a speed; expected comma-separated speeds in Hz > 0, e.g. 45,50,55"
+                ))
             })
         })
-        .transpose()?;
-    if !(a.max_duration.is_finite() && a.max_duration > 0.0) {
-        return Err(Failure::bad_input(format!(
-            "--max-duration {}: must be finite and > 0 s",
-            a.max_duration
-        )));
-    }
-    if case.forces.is_empty() {
-        return Err(Failure::bad_input(format!(
-            "{}: the case has no [[force]]: nothing to validate",
-            case.path.display()
-        )));
-    }
-    let settings = ValidateSettings {
+        .collect()
+}
+
+/// The options of a validation, from the flags.
+pub fn options(a: &Args) -> Result<ValidateOptions, Failure> {
+    Ok(ValidateOptions {
+        at_hz: a.at.as_deref().map(parse_speeds).transpose()?,
         tolerance: a.tolerance,
-        dt,
-        max_duration: a.max_duration,
-        ..ValidateSettings::default()
-    };
-    Ok((speeds, settings))
+        dt: a.dt,
+        max_duration_s: a.max_duration,
+    })
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = load(&a.case, &a.set)?;
-    let (speeds, settings) = plan(&case, a)?;
-    if let Some(h) = settings.dt {
-        for &f in &speeds {
-            super::guards::step(&a.case, &model, &Rotor::Constant { speed_hz: f }, h)?;
-        }
+    let plan = ValidatePlan::with_model(&case, &model, options(a)?)?;
+    for w in plan.warnings() {
+        errln!("warning: {w}");
     }
+    let speeds = plan.speeds();
     let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(1000 * speeds.len() as u64);
         b.set_style(
@@ -172,24 +109,23 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             print_report(r);
         }
     };
-    let summary =
-        match validate_speeds(&model, &speeds, &settings, &mut on_progress, &mut on_report) {
-            Ok(s) => s,
-            Err((f, e)) => {
-                if let Some(b) = &bar {
-                    b.finish_and_clear();
-                }
-                let status = match e {
-                    ValidateError::BlowUp { .. } => EXIT_RUN_FAILED,
-                    ValidateError::CannotSettle(_) => super::EXIT_CANNOT_VALIDATE,
-                    _ => super::EXIT_BAD_INPUT,
-                };
-                return Err(Failure {
-                    status,
-                    message: format!("{} at {f} Hz: {e}", a.case.display()),
-                });
+    let summary = match plan.run(&mut on_progress, &mut on_report) {
+        Ok(s) => s,
+        Err((f, e)) => {
+            if let Some(b) = &bar {
+                b.finish_and_clear();
             }
-        };
+            let status = match e {
+                ValidateError::BlowUp { .. } => EXIT_RUN_FAILED,
+                ValidateError::CannotSettle(_) => super::EXIT_CANNOT_VALIDATE,
+                _ => super::EXIT_BAD_INPUT,
+            };
+            return Err(Failure {
+                status,
+                message: format!("{} at {f} Hz: {e}", a.case.display()),
+            });
+        }
+    };
     let (worst, all_settled) = (summary.max_error, summary.settled);
     if let Some(b) = &bar {
         b.finish_and_clear();

@@ -39,7 +39,7 @@ pub use error::{CaseError, Diagnostic, Location};
 pub use programme::{ProfileError, Rotor, SpeedProfile};
 pub use types::{
     default_reference, Absorber, AbsorberStage, Axis, Body, Case, Evaluation, Force, ForceKind,
-    HistoryMethod, LevelReference, Material, ObservePoint, ResponseGrid, StageTuning,
+    GridError, HistoryMethod, LevelReference, Material, ObservePoint, ResponseGrid, StageTuning,
     StiffnessForm, Support, TimeSettings, Torsion, BODY_DOFS,
 };
 

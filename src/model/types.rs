@@ -242,7 +242,76 @@ pub struct ResponseGrid {
     pub points: usize,
 }
 
+/// A frequency grid that breaks its rules (`0 < from_hz <= to_hz`, finite; 1 to
+/// [`ResponseGrid::MAX_POINTS`] points). Its text is the rule ([`GridError::rule`]) and the value.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum GridError {
+    /// The lowest frequency is not finite and > 0.
+    #[error("{rule}, got {0}", rule = self.rule())]
+    From(f64),
+    /// The highest frequency is not finite and > 0.
+    #[error("{rule}, got {0}", rule = self.rule())]
+    To(f64),
+    /// The highest frequency is below the lowest.
+    #[error("to_hz = {to_hz} must be >= from_hz = {from_hz}")]
+    Reversed {
+        /// The lowest frequency (Hz).
+        from_hz: f64,
+        /// The highest frequency (Hz).
+        to_hz: f64,
+    },
+    /// The number of points is outside `1..=MAX_POINTS`.
+    #[error("{rule}, got {0}", rule = self.rule())]
+    Points(i64),
+}
+
+impl GridError {
+    /// The rule that was broken, without the value.
+    pub fn rule(&self) -> &'static str {
+        match self {
+            GridError::From(_) => "the lowest frequency (Hz) must be a finite number > 0",
+            GridError::To(_) => "the highest frequency (Hz) must be a finite number > 0",
+            GridError::Reversed { .. } => "need 0 < from <= to (Hz)",
+            GridError::Points(_) => "points must be a whole number from 1 to 10000000",
+        }
+    }
+}
+
 impl ResponseGrid {
+    /// The most points of a grid.
+    pub const MAX_POINTS: i64 = 10_000_000;
+
+    /// A grid from `from_hz` to `to_hz` with `points` frequencies, if `0 < from_hz <= to_hz`
+    /// (finite) and `1 <= points <= MAX_POINTS`: the one check of a grid (the case's
+    /// `[response]` and `rheodyn response` both use it).
+    ///
+    /// ```
+    /// use rheodyn::model::{GridError, ResponseGrid};
+    /// assert_eq!(ResponseGrid::new(1.0, 2.0, 3).unwrap().frequencies(), [1.0, 1.5, 2.0]);
+    /// assert_eq!(ResponseGrid::new(0.0, 2.0, 3), Err(GridError::From(0.0)));
+    /// assert!(matches!(ResponseGrid::new(3.0, 2.0, 3), Err(GridError::Reversed { .. })));
+    /// assert_eq!(ResponseGrid::new(1.0, 2.0, 0), Err(GridError::Points(0)));
+    /// ```
+    pub fn new(from_hz: f64, to_hz: f64, points: i64) -> Result<ResponseGrid, GridError> {
+        if !(from_hz.is_finite() && from_hz > 0.0) {
+            return Err(GridError::From(from_hz));
+        }
+        if !(to_hz.is_finite() && to_hz > 0.0) {
+            return Err(GridError::To(to_hz));
+        }
+        if !(1..=Self::MAX_POINTS).contains(&points) {
+            return Err(GridError::Points(points));
+        }
+        if to_hz < from_hz {
+            return Err(GridError::Reversed { from_hz, to_hz });
+        }
+        Ok(ResponseGrid {
+            from_hz,
+            to_hz,
+            points: points as usize,
+        })
+    }
+
     /// The grid frequencies: linear from `from_hz` to `to_hz` inclusive; one point is `from_hz`.
     pub fn frequencies(&self) -> Vec<f64> {
         if self.points == 1 {

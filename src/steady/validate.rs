@@ -45,12 +45,9 @@ pub fn validate_models(
     settings: &ValidateSettings,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<SpeedReport, ValidateError> {
-    let tol = settings.tolerance;
-    if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
-        return Err(ValidateError::Settings(format!(
-            "tolerance {tol}: need 0 < tolerance < 1"
-        )));
-    }
+    let tol = crate::settings::AgreementTolerance::new(settings.tolerance)
+        .map_err(|e| ValidateError::Settings(e.to_string()))?
+        .get();
     if !(speed_hz.is_finite() && speed_hz > 0.0) {
         return Err(ValidateError::Settings(format!(
             "speed {speed_hz} Hz: must be finite and > 0"

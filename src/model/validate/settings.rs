@@ -5,51 +5,46 @@ use toml::Spanned;
 use super::{Res, Validator};
 use crate::model::diagnostics::one_of;
 use crate::model::schema::{RawEvaluation, RawResponse, RawTime};
-use crate::model::{Evaluation, ResponseGrid, Rotor};
-use crate::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
+use crate::model::{Evaluation, GridError, ResponseGrid, Rotor};
+use crate::settings::{
+    check_duration, check_every, HistoryMethod, TimeSettings, TimeStep, Tolerance,
+};
 
 impl Validator<'_> {
     pub(super) fn response(&self, r: Option<&Spanned<RawResponse>>) -> Res<ResponseGrid> {
-        let mut g = ResponseGrid {
-            from_hz: 1.0,
-            to_hz: 100.0,
-            points: 991,
+        let (mut from, mut to, mut points) = (1.0, 100.0, 991);
+        let Some(r) = r else {
+            return Ok(ResponseGrid::new(from, to, points).expect("the default grid is valid"));
         };
-        let Some(r) = r else { return Ok(g) };
         let raw = r.get_ref();
         if let Some(f) = &raw.from_hz {
-            g.from_hz = self.positive(f, "response.from_hz", "the lowest frequency (Hz)")?;
+            from = *f.get_ref();
         }
         if let Some(f) = &raw.to_hz {
-            g.to_hz = self.positive(f, "response.to_hz", "the highest frequency (Hz)")?;
+            to = *f.get_ref();
         }
         if let Some(p) = &raw.points {
-            if !(1..=10_000_000).contains(p.get_ref()) {
-                return self.err(
-                    Some(p.span()),
-                    "response.points",
-                    format!(
-                        "points must be a whole number from 1 to 10000000, got {}",
-                        p.get_ref()
-                    ),
-                );
-            }
-            g.points = *p.get_ref() as usize;
+            points = *p.get_ref();
         }
-        if g.to_hz < g.from_hz {
-            // point at the value given in the file (to_hz, else from_hz)
-            let at = raw
-                .to_hz
-                .as_ref()
-                .or(raw.from_hz.as_ref())
-                .map(Spanned::span);
-            return self.err(
-                at,
-                "response.to_hz",
-                format!("to_hz = {} must be >= from_hz = {}", g.to_hz, g.from_hz),
-            );
-        }
-        Ok(g)
+        ResponseGrid::new(from, to, points).or_else(|e| {
+            let (at, key) = match e {
+                GridError::From(_) => (raw.from_hz.as_ref(), "response.from_hz"),
+                GridError::To(_) => (raw.to_hz.as_ref(), "response.to_hz"),
+                GridError::Points(_) => {
+                    return self.err(
+                        raw.points.as_ref().map(Spanned::span),
+                        "response.points",
+                        e.to_string(),
+                    )
+                }
+                // point at the value given in the file (to_hz, else from_hz)
+                GridError::Reversed { .. } => (
+                    raw.to_hz.as_ref().or(raw.from_hz.as_ref()),
+                    "response.to_hz",
+                ),
+            };
+            self.err(at.map(Spanned::span), key, e.to_string())
+        })
     }
 
     /// `[time]`; the default duration is the programme's last change of speed (the end of a
@@ -70,20 +65,14 @@ impl Validator<'_> {
             if let Some(v) = &raw.dt {
                 dt = match TimeStep::new(*v.get_ref()) {
                     Ok(h) => h,
-                    Err(_) => {
-                        return self.err(
-                            Some(v.span()),
-                            "time.dt",
-                            format!(
-                                "the time step (s) must be a finite number > 0, got {}",
-                                v.get_ref()
-                            ),
-                        )
-                    }
+                    Err(e) => return self.err(Some(v.span()), "time.dt", e.to_string()),
                 };
             }
             if let Some(v) = &raw.duration {
-                duration = self.positive(v, "time.duration", "the simulated duration (s)")?;
+                duration = match check_duration(*v.get_ref()) {
+                    Ok(d) => d,
+                    Err(e) => return self.err(Some(v.span()), "time.duration", e.to_string()),
+                };
             }
             if let Some(h) = &raw.history {
                 fast = match h.get_ref().as_str() {
@@ -103,20 +92,23 @@ impl Validator<'_> {
             }
             if let Some(v) = &raw.tolerance {
                 let x = *v.get_ref();
-                tolerance = match Tolerance::new(x) {
-                    Ok(t) => t,
-                    Err(_) => return self.err(Some(v.span()), "time.tolerance", format!("tolerance must satisfy 1e-15 < tolerance < 0.1 (relative kernel error of the fast history, default 1e-10), got {x}")),
-                };
+                tolerance =
+                    match Tolerance::new(x) {
+                        Ok(t) => t,
+                        Err(e) => return self.err(
+                            Some(v.span()),
+                            "time.tolerance",
+                            format!(
+                                "{e} (relative kernel error of the fast history, default 1e-10)"
+                            ),
+                        ),
+                    };
             }
             if let Some(v) = &raw.every {
-                if !(1..=1_000_000_000).contains(v.get_ref()) {
-                    return self.err(
-                        Some(v.span()),
-                        "time.every",
-                        format!("every must be a whole number >= 1, got {}", v.get_ref()),
-                    );
-                }
-                every = *v.get_ref() as usize;
+                every = match check_every(*v.get_ref()) {
+                    Ok(e) => e,
+                    Err(e) => return self.err(Some(v.span()), "time.every", e.to_string()),
+                };
             }
         }
         let history = if fast {

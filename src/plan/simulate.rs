@@ -1,0 +1,278 @@
+//! The plan of `simulate`: time settings, tolerance, speed programme and step check of a run
+//! (rules in [`super`]).
+
+use std::borrow::Cow;
+
+use super::{build, check_speed, PlanError, PlanModel, PlanOption};
+use crate::evaluation::{RunUp, RunUpSummary};
+use crate::model::{Case, Model, Rotor};
+use crate::output::AttrValue;
+use crate::settings::{
+    check_duration, check_every, HistoryMethod, TimeSettings, TimeStep, Tolerance,
+};
+use crate::time::step_check::{check_step, StepCheck};
+use crate::time::{Integrator, IntegratorError, Progress, StepObserver, StepSignals, StopReason};
+
+/// The most steps of a run.
+pub const MAX_STEPS: f64 = 1e10;
+/// The most steps of a run with the direct history (O(N²) work, O(N) memory).
+pub const MAX_DIRECT_STEPS: f64 = 2e6;
+
+/// The history evaluation asked for (its tolerance is [`SimulateOptions::tolerance`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HistoryChoice {
+    /// The sum-of-exponentials tail.
+    Fast,
+    /// The full sum (the reference).
+    Direct,
+}
+
+/// The options of a run; `None` is the case's value (`[time]`, `[rotor]`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SimulateOptions {
+    /// Time step (s).
+    pub dt: Option<f64>,
+    /// Simulated duration (s).
+    pub duration_s: Option<f64>,
+    /// History evaluation.
+    pub history: Option<HistoryChoice>,
+    /// Relative kernel tolerance of the fast history.
+    pub tolerance: Option<f64>,
+    /// Write every N-th step.
+    pub every: Option<u64>,
+    /// Run at this constant rotor speed (Hz) instead of the case's programme.
+    pub speed_hz: Option<f64>,
+}
+
+/// A checked run: settings, tolerance, programme and step check (warnings included).
+#[derive(Debug, Clone)]
+pub struct SimulatePlan<'a> {
+    case: &'a Case,
+    model: PlanModel<'a>,
+    settings: TimeSettings,
+    tolerance: Tolerance,
+    rotor: Rotor,
+    step: StepCheck,
+}
+
+/// Why a planned run gave no summary.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulateRunError {
+    /// The integrator refused the settings.
+    #[error("{0}")]
+    Integrator(#[from] IntegratorError),
+    /// The run stopped before the end.
+    #[error("simulate stopped: {}", .0.describe())]
+    Stopped(StopReason),
+}
+
+/// The speed programme of a run: `speed_hz` (constant), else the case's `[rotor]`; a case
+/// without one needs `speed_hz`.
+pub fn programme(case: &Case, speed_hz: Option<f64>) -> Result<Rotor, PlanError> {
+    match speed_hz {
+        Some(s) => Ok(Rotor::Constant {
+            speed_hz: check_speed(PlanOption::Speed, s, &s.to_string())?,
+        }),
+        None => case.rotor.clone().ok_or_else(|| PlanError::NoRotor {
+            path: case.path.clone(),
+        }),
+    }
+}
+
+/// The run covers exactly `duration`: at least one step, and a whole number of them.
+pub fn whole_steps(duration_s: f64, dt: TimeStep) -> Result<f64, PlanError> {
+    let dt = dt.get();
+    let n = duration_s / dt;
+    if n < 1.0 - 1e-9 {
+        return Err(PlanError::ShorterThanStep { duration_s, dt });
+    }
+    if (n - n.round()).abs() > 1e-6 {
+        return Err(PlanError::NotWholeSteps { duration_s, dt });
+    }
+    Ok(n.round())
+}
+
+fn settings_of(
+    case: &Case,
+    o: &SimulateOptions,
+) -> Result<(TimeSettings, Tolerance, Rotor), PlanError> {
+    let ts = case.time;
+    let dt = match o.dt {
+        None => ts.dt(),
+        Some(d) => TimeStep::new(d).map_err(|e| PlanError::invalid(PlanOption::Dt, d, e.rule()))?,
+    };
+    let duration = match o.duration_s {
+        None => ts.duration(),
+        Some(d) => {
+            check_duration(d).map_err(|e| PlanError::invalid(PlanOption::Duration, d, e.rule()))?
+        }
+    };
+    let every = match o.every {
+        None => ts.every(),
+        Some(e) => check_every(i64::try_from(e).unwrap_or(i64::MAX))
+            .map_err(|err| PlanError::invalid(PlanOption::Every, e, err.rule()))?,
+    };
+    // the tolerance a fast run uses: the option, else the case's, else the default
+    let tolerance = match o.tolerance {
+        Some(t) => {
+            Tolerance::new(t).map_err(|e| PlanError::invalid(PlanOption::Tolerance, t, e.rule()))?
+        }
+        None => match ts.history() {
+            HistoryMethod::Fast(t) => t,
+            HistoryMethod::Direct => Tolerance::DEFAULT,
+        },
+    };
+    let history = match (o.history, ts.history()) {
+        (Some(HistoryChoice::Direct), _) | (None, HistoryMethod::Direct) => HistoryMethod::Direct,
+        _ => HistoryMethod::Fast(tolerance),
+    };
+    let steps = whole_steps(duration, dt)?;
+    if steps > MAX_STEPS {
+        return Err(PlanError::TooManySteps { steps });
+    }
+    if history == HistoryMethod::Direct && steps > MAX_DIRECT_STEPS {
+        return Err(PlanError::DirectTooLong { steps });
+    }
+    let rotor = programme(case, o.speed_hz)?;
+    let settings =
+        TimeSettings::new(dt, duration, history, every).map_err(|e| PlanError::Settings {
+            path: case.path.clone(),
+            message: e.to_string(),
+        })?;
+    Ok((settings, tolerance, rotor))
+}
+
+impl<'a> SimulatePlan<'a> {
+    /// The plan of a run of `case` (its model built here).
+    pub fn new(case: &'a Case, options: SimulateOptions) -> Result<SimulatePlan<'a>, PlanError> {
+        let (settings, tolerance, rotor) = settings_of(case, &options)?;
+        Self::finish(case, build(case)?, settings, tolerance, rotor)
+    }
+
+    /// [`SimulatePlan::new`] with the case's model already built.
+    pub fn with_model(
+        case: &'a Case,
+        model: &'a Model,
+        options: SimulateOptions,
+    ) -> Result<SimulatePlan<'a>, PlanError> {
+        let (settings, tolerance, rotor) = settings_of(case, &options)?;
+        Self::finish(case, Cow::Borrowed(model), settings, tolerance, rotor)
+    }
+
+    fn finish(
+        case: &'a Case,
+        model: PlanModel<'a>,
+        settings: TimeSettings,
+        tolerance: Tolerance,
+        rotor: Rotor,
+    ) -> Result<SimulatePlan<'a>, PlanError> {
+        let step =
+            check_step(&model, &rotor, settings.dt()).map_err(|error| PlanError::Aliased {
+                path: case.path.clone(),
+                error,
+            })?;
+        Ok(SimulatePlan {
+            case,
+            model,
+            settings,
+            tolerance,
+            rotor,
+            step,
+        })
+    }
+
+    /// The case.
+    pub fn case(&self) -> &Case {
+        self.case
+    }
+    /// The model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+    /// Step, duration, history and decimation of the run.
+    pub fn settings(&self) -> TimeSettings {
+        self.settings
+    }
+    /// The tolerance a fast history uses (recorded even for a direct run).
+    pub fn tolerance(&self) -> Tolerance {
+        self.tolerance
+    }
+    /// The speed programme.
+    pub fn rotor(&self) -> &Rotor {
+        &self.rotor
+    }
+    /// What the step resolves.
+    pub fn step_check(&self) -> &StepCheck {
+        &self.step
+    }
+    /// One sentence per under-resolved forcing or mode (empty when the step resolves all).
+    pub fn warnings(&self) -> &[String] {
+        &self.step.warnings
+    }
+
+    /// The step check as trace attributes: `step_warnings` ("none" or the sentences joined by
+    /// "; "), `steps_per_period_forcing`, `steps_per_period_highest_mode`.
+    pub fn step_attrs(&self) -> Vec<(String, AttrValue)> {
+        let check = &self.step;
+        vec![
+            (
+                "step_warnings".into(),
+                AttrValue::Str(if check.warnings.is_empty() {
+                    "none".into()
+                } else {
+                    check.warnings.join("; ")
+                }),
+            ),
+            (
+                "steps_per_period_forcing".into(),
+                AttrValue::F64(check.forcing_steps_per_period),
+            ),
+            (
+                "steps_per_period_highest_mode".into(),
+                AttrValue::F64(check.mode_steps_per_period),
+            ),
+        ]
+    }
+
+    /// The integrator of the run.
+    pub fn integrator(&self) -> Result<Integrator<'_>, IntegratorError> {
+        Integrator::new(&self.model, self.rotor.clone(), self.settings)
+    }
+
+    /// Run to the end with the run-up evaluation of every step (SPEC §7) and nothing stored;
+    /// `stop()` is asked about every 4096 steps and ends the run early when true (an error).
+    pub fn run_summary(&self, stop: &dyn Fn() -> bool) -> Result<RunUpSummary, SimulateRunError> {
+        let integ = self.integrator()?;
+        let mut obs = RunUpObserver {
+            run_up: RunUp::new(&self.model, &self.case.evaluation, &integ),
+            stop,
+        };
+        let sol = integ.run(&mut obs);
+        match sol.stop {
+            StopReason::Completed => Ok(obs.run_up.summary()),
+            other => Err(SimulateRunError::Stopped(other)),
+        }
+    }
+}
+
+/// The run-up evaluation of every step; a stop request reaches it too.
+struct RunUpObserver<'s> {
+    run_up: RunUp,
+    stop: &'s dyn Fn() -> bool,
+}
+
+impl StepObserver for RunUpObserver<'_> {
+    fn record(&mut self, _row: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
+    fn every_step(&self) -> bool {
+        true
+    }
+    fn step(&mut self, s: &StepSignals<'_>) -> Result<(), String> {
+        self.run_up.step(s);
+        Ok(())
+    }
+    fn progress(&mut self, _p: &Progress) -> Option<StopReason> {
+        (self.stop)().then(|| StopReason::Interrupted("stop requested".into()))
+    }
+}
