@@ -221,7 +221,7 @@ fn unknown_history_and_time_ranges() {
     rejects(
         &[("dt = 1e-4", "dt = ‸0.0")],
         "time.dt",
-        &["finite number > 0"],
+        &["the time step must be finite and > 0 s, got 0"],
     );
     rejects(
         &[("every = 10", "every = ‸0")],

@@ -369,7 +369,7 @@ pub(crate) fn check_speed(option: PlanOption, f: f64, value: &str) -> Result<f64
         Err(PlanError::invalid(
             option,
             value,
-            "a rotor speed must be finite and > 0 Hz",
+            "must be finite and > 0 Hz",
         ))
     }
 }

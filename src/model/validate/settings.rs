@@ -92,17 +92,18 @@ impl Validator<'_> {
             }
             if let Some(v) = &raw.tolerance {
                 let x = *v.get_ref();
-                tolerance =
-                    match Tolerance::new(x) {
-                        Ok(t) => t,
-                        Err(e) => return self.err(
+                tolerance = match Tolerance::new(x) {
+                    Ok(t) => t,
+                    Err(e) => {
+                        return self.err(
                             Some(v.span()),
                             "time.tolerance",
                             format!(
                                 "{e} (relative kernel error of the fast history, default 1e-10)"
                             ),
-                        ),
-                    };
+                        )
+                    }
+                };
             }
             if let Some(v) = &raw.every {
                 every = match check_every(*v.get_ref()) {
