@@ -14,6 +14,13 @@
 //!   or [`simulate_in_memory`] for a run kept in memory;
 //! * cross-validation: [`validate_models`], [`validate_at`] (time domain against frequency domain, SPEC §4).
 //!
+//! Every command of the binary is a [`plan`]: its options ([`plan::SimulateOptions`],
+//! [`plan::ValidateOptions`], [`plan::ResponseOptions`], [`plan::TuneOptions`],
+//! [`plan::ModesOptions`]) are checked against the case once, by `XxxPlan::new`, which holds
+//! every guard of the command and refuses with a [`plan::PlanError`] naming the option; the
+//! plan then runs with the functions above. The command line only maps its flags to these
+//! options, so a library user gets the same guards.
+//!
 //! Errors are typed: [`CaseError`] (with a [`Diagnostic`]: file, line, column, key),
 //! [`SettingsError`], [`IntegratorError`], [`ModesError`], [`ValidateError`].
 //!
@@ -37,6 +44,7 @@
 //!   other quadrature of the kernel, sums of exponentials;
 //! * [`frequency`]: the dynamic stiffness `D(ω)`, response, natural frequencies, tuning;
 //! * [`time`]: the step-by-step integrator with direct and fast histories;
+//! * [`plan`]: every command's options, guards and run, checked once against the case;
 //! * [`steady`]: steady-state harmonic fit of a time history and cross-validation;
 //! * [`evaluation`]: run-up evaluation: order tracking from every step and the summary (SPEC §7);
 //! * [`study`]: design studies: `--set` overrides, grids and seeded Monte Carlo draws of a

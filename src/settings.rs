@@ -4,7 +4,13 @@
 //! * [`TimeStep`]: the uniform step `h` (finite, > 0 s);
 //! * [`HistoryMethod`]: `direct`, or `fast` with a [`Tolerance`] (the relative error of the
 //!   sum-of-exponentials kernel on the tail, `1e−15 < tol < 0.1`);
-//! * [`TimeSettings`]: step, duration, history and output decimation of one run.
+//! * [`TimeSettings`]: step, duration (finite, > 0 s, [`check_duration`]), history and output
+//!   decimation (1 to 1e9, [`check_every`]) of one run;
+//! * [`AgreementTolerance`]: the agreement the cross-validation requires (`0 < tol < 1`).
+//!
+//! These are the only checks of these rules: the case's `[time]` table, the command plans
+//! ([`crate::plan`]) and the cross-validation call them and keep their text
+//! ([`SettingsError::rule`]) in their located messages.
 //!
 //! Whoever holds one of these values holds a valid one: the integrator and the histories do not
 //! check them again. Every check returns a [`SettingsError`] that the case loader and the
