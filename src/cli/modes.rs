@@ -5,9 +5,10 @@ use std::path::PathBuf;
 use super::export::check_extension;
 use super::{default_output, load, Failure, EXIT_OK};
 use rheodyn::frequency::participation::{mode_label, normalised_shape};
-use rheodyn::frequency::{complex_modes, ComplexMode, ModeSettings};
+use rheodyn::frequency::ComplexMode;
 use rheodyn::model::Model;
 use rheodyn::output;
+use rheodyn::plan::{ModesOptions, ModesPlan};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -25,8 +26,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let out = default_output(&case, a.output.as_ref(), "modes.csv");
     check_extension(&out, &["csv"], "-o")?;
     let _claims = super::claim::claim_all([out.as_path(), shapes_path(&out).as_path()])?;
-    let modes =
-        complex_modes(&model, &ModeSettings::default()).map_err(|e| Failure::run(e.to_string()))?;
+    let modes = ModesPlan::with_model(&model, ModesOptions::default())
+        .solve()
+        .map_err(|e| Failure::run(e.to_string()))?;
     outln!(
         "complex natural frequencies of {} (time factor e^(-iωt); decay = −Im ω):",
         case.title
