@@ -655,3 +655,69 @@ fn a_bad_step_in_the_case_and_on_the_command_line_breaks_the_same_rule() {
         "{e}"
     );
 }
+
+/// `sweep` evaluates its points through the same plans: a point the plan refuses fails with
+/// the plan's message (the flags named as the command names them), and an accepted point's
+/// figures are those of the plan run in the library.
+#[test]
+fn a_sweep_point_is_planned_as_its_command() {
+    let w = Work::new();
+    let study = |args: &str| {
+        format!(
+            "case = \"cases/sdof.toml\"\ncommand = \"response\"\nargs = [{args}]\n[[vary]]\nkey = \"materials.spring.A\"\nvalues = [0.04, 0.05]\n"
+        )
+    };
+    w.write("bad.toml", &study("\"--order\", \"7\""));
+    w.fails(
+        &["sweep", "bad.toml", "-o", "bad.csv", "-q"],
+        EXIT_RUN_FAILED,
+    );
+    let (header, rows) = csv_table(&w.read("bad.csv"));
+    let error = header
+        .iter()
+        .position(|h| h == "error")
+        .expect("error column");
+    let case = load(SDOF);
+    let e = ResponsePlan::new(
+        &case,
+        ResponseOptions {
+            order: 7,
+            ..ResponseOptions::default()
+        },
+    )
+    .expect_err("refused");
+    assert_eq!(rows.len(), 2);
+    for r in &rows {
+        assert_eq!(r[error], e.describe(flag), "{r:?}");
+    }
+    // an accepted point: its largest level is the plan's (point 1, A = 0.05, is the case)
+    w.write("ok.toml", &study("\"--points\", \"11\""));
+    w.ok(&["sweep", "ok.toml", "-o", "ok.csv", "-q"]);
+    let (header, rows) = csv_table(&w.read("ok.csv"));
+    let col = header
+        .iter()
+        .position(|h| h == "max_level_db")
+        .expect("max_level_db");
+    let table = ResponsePlan::new(
+        &case,
+        ResponseOptions {
+            points: Some(11),
+            ..ResponseOptions::default()
+        },
+    )
+    .expect("accepted")
+    .solve();
+    let top = case
+        .observers
+        .iter()
+        .flat_map(|o| ["x", "y", "z"].map(|ax| format!("{}.{ax}.level_db", o.name)))
+        .filter_map(|name| table.column(&name).map(<[f64]>::to_vec))
+        .flatten()
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(top.is_finite(), "{top}");
+    let swept = num(&rows[1][col]);
+    assert!(
+        (swept - top).abs() <= 1e-9 * top.abs().max(1.0),
+        "sweep {swept} against the plan {top}"
+    );
+}
