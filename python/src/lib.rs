@@ -28,6 +28,7 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use calls::{Failure, Pace};
 use rheodyn::model::{Case, CaseError, Diagnostic, Model};
 use rheodyn::output::AttrValue;
+use rheodyn::plan::{PlanError, ResponseOptions, SimulateOptions, TuneOptions, ValidateOptions};
 use rheodyn::study::overrides::KeyPath;
 use rheodyn::study::{parse_with, LoadError, Override};
 
@@ -97,22 +98,40 @@ fn load_error(py: Python<'_>, e: LoadError) -> PyErr {
     }
 }
 
-/// A failed call: `ValueError` naming the option, `RuntimeError`, or the exception that
-/// stopped a run.
+/// A failed call: `ValueError` naming the option (a `CaseError` when the case itself does
+/// not assemble), `RuntimeError`, or the exception that stopped a run.
 fn failure(py: Python<'_>, f: Failure, stopped: Option<PyErr>) -> PyErr {
-    match f {
-        Failure::Option(o) => {
-            let err = PyValueError::new_err(o.message);
-            match err.value(py).setattr("option", o.option) {
-                Ok(()) => err,
-                Err(e) => e,
-            }
+    let value_error = |message: String, option: Option<&str>| {
+        let err = PyValueError::new_err(message);
+        match err.value(py).setattr("option", option) {
+            Ok(()) => err,
+            Err(e) => e,
         }
+    };
+    match f {
+        Failure::Plan(PlanError::Case(e)) => match e.diagnostic() {
+            Some(d) => diagnostic_error(py, e.to_string(), d),
+            None => PyOSError::new_err(e.to_string()),
+        },
+        Failure::Plan(e) => value_error(
+            e.describe(|o| calls::keyword(o).to_string()),
+            e.option().map(calls::keyword),
+        ),
+        Failure::Option { option, message } => value_error(message, Some(option)),
         Failure::Run(m) => PyRuntimeError::new_err(m),
         Failure::Stopped => {
             stopped.unwrap_or_else(|| PyKeyboardInterrupt::new_err("the run was stopped"))
         }
     }
+}
+
+/// Issue each warning as a `UserWarning`.
+fn warn_all(py: Python<'_>, warnings: &[String]) -> PyResult<()> {
+    for w in warnings {
+        let msg = CString::new(w.replace('\0', " ")).unwrap_or_default();
+        PyErr::warn(py, &py.get_type::<PyUserWarning>(), &msg, 1)?;
+    }
+    Ok(())
 }
 
 /// A Python value as a TOML value: bool, int, float, str, a list/tuple of values, a dict
@@ -306,7 +325,7 @@ impl PyCase {
         points: Option<usize>,
         order: u32,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let o = calls::ResponseOptions {
+        let o = ResponseOptions {
             from_hz,
             to_hz,
             points,
@@ -351,8 +370,12 @@ impl PyCase {
         Ok(d)
     }
 
-    /// Minimax tuning of every absorber over a rotor speed band (`rheodyn tune`).
-    #[pyo3(signature = (band, search = None, order = 1, quantity = "acceleration"))]
+    /// Minimax tuning of every absorber over a rotor speed band (`rheodyn tune`): `band`
+    /// and `search` are `(LO, HI)` in Hz, `channels` as `--channel` (`"paw1.x,paw3"`,
+    /// `"*.x"`), `mistune` a relative common detuning (the robust optimum), `vary_damping`
+    /// also optimises a common damping ratio.
+    #[pyo3(signature = (band, search = None, order = 1, quantity = "acceleration", channels = None, mistune = None, vary_damping = false))]
+    #[allow(clippy::too_many_arguments)]
     fn tune<'py>(
         &self,
         py: Python<'py>,
@@ -360,23 +383,29 @@ impl PyCase {
         search: Option<(f64, f64)>,
         order: u32,
         quantity: &str,
+        channels: Option<String>,
+        mistune: Option<f64>,
+        vary_damping: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let o = calls::TuneOptions {
-            band,
-            search,
+        let o = TuneOptions {
+            band_hz: band,
+            search_hz: search,
             order,
             quantity: quantity.to_string(),
+            channels,
+            mistune,
+            vary_damping,
         };
         let t = py
-            .detach(|| calls::tune(&self.case, &self.model, &o))
+            .detach(|| calls::tune(&self.case, &self.model, o))
             .map_err(|f| failure(py, f, None))?;
         let name = |&(p, ax): &(usize, usize)| {
             format!("{}.{}", self.case.observers[p].name, ["x", "y", "z"][ax])
         };
-        let r = &t.result;
+        let r = &t.outcome.result;
         let d = PyDict::new(py);
-        d.set_item("has_optimum", t.has_optimum)?;
-        if t.has_optimum {
+        d.set_item("has_optimum", t.outcome.has_optimum)?;
+        if t.outcome.has_optimum {
             d.set_item("optimum_hz", r.optimum_hz)?;
             d.set_item("max_level_db", r.optimum.level_db)?;
             d.set_item("worst_channel", name(&(r.optimum.point, r.optimum.axis)))?;
@@ -397,8 +426,36 @@ impl PyCase {
         d.set_item("channels", t.channels.iter().map(name).collect::<Vec<_>>())?;
         d.set_item(
             "unreachable",
-            t.unreachable.iter().map(name).collect::<Vec<_>>(),
+            t.outcome
+                .judged
+                .unreachable
+                .iter()
+                .map(name)
+                .collect::<Vec<_>>(),
         )?;
+        match &t.robust {
+            Some(rb) => {
+                let rd = PyDict::new(py);
+                rd.set_item("mistune", rb.mistune)?;
+                rd.set_item("robust_hz", rb.robust_hz)?;
+                rd.set_item("robust_level_db", rb.robust_level_db)?;
+                rd.set_item("robust_worst_db", rb.robust_worst_db)?;
+                rd.set_item("nominal_hz", rb.nominal_hz)?;
+                rd.set_item("nominal_worst_db", rb.nominal_worst_db)?;
+                d.set_item("robust", rd)?;
+            }
+            None => d.set_item("robust", py.None())?,
+        }
+        match &t.damping {
+            Some(dm) => {
+                let dd = PyDict::new(py);
+                dd.set_item("tuned_hz", dm.tuned_hz)?;
+                dd.set_item("damping_ratio", dm.damping_ratio)?;
+                dd.set_item("level_db", dm.level_db)?;
+                d.set_item("damping", dd)?;
+            }
+            None => d.set_item("damping", py.None())?,
+        }
         Ok(d)
     }
 
@@ -416,19 +473,19 @@ impl PyCase {
         py: Python<'py>,
         dt: Option<f64>,
         duration: Option<f64>,
-        every: Option<usize>,
+        every: Option<u64>,
         speed_hz: Option<f64>,
         history: Option<String>,
         tolerance: Option<f64>,
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let o = calls::SimulateOptions {
+        let o = SimulateOptions {
             dt,
-            duration,
+            duration_s: duration,
+            history: calls::history(history.as_deref()).map_err(|f| failure(py, f, None))?,
+            tolerance,
             every,
             speed_hz,
-            history,
-            tolerance,
         };
         if let Some(p) = &progress {
             if !p.is_callable() {
@@ -459,13 +516,10 @@ impl PyCase {
                     }
                 })
             };
-            calls::simulate(&self.case, &self.model, &o, &mut hook)
+            calls::simulate(&self.case, &self.model, o, &mut hook)
         });
         let out = outcome.map_err(|f| failure(py, f, stopped))?;
-        for w in &out.warnings {
-            let msg = CString::new(w.replace('\0', " ")).unwrap_or_default();
-            PyErr::warn(py, &py.get_type::<PyUserWarning>(), &msg, 1)?;
-        }
+        warn_all(py, &out.warnings)?;
         if let Some(cb) = &callback {
             cb.call1(py, (out.t, out.settings.duration()))?;
         }
@@ -507,11 +561,11 @@ impl PyCase {
         max_duration: f64,
         progress: Option<Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let o = calls::ValidateOptions {
-            at,
+        let o = ValidateOptions {
+            at_hz: at,
             tolerance,
             dt,
-            max_duration,
+            max_duration_s: max_duration,
         };
         let callback: Option<Py<PyAny>> = progress.map(Bound::unbind);
         let mut stopped: Option<PyErr> = None;
@@ -531,12 +585,13 @@ impl PyCase {
                     }
                 });
             };
-            calls::validate(&self.case, &self.model, &o, &mut hook)
+            calls::validate(&self.case, &self.model, o, &mut hook)
         });
         if let Some(e) = stopped {
             return Err(e);
         }
         let out = outcome.map_err(|f| failure(py, f, None))?;
+        warn_all(py, &out.warnings)?;
         let reports = PyList::empty(py);
         for r in &out.reports {
             let d = PyDict::new(py);

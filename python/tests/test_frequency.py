@@ -86,3 +86,40 @@ def test_tune_search_and_order_options_equal_the_cli(cli, tmp_path):
     assert got["tuned_hz"][0] == 47 and got["tuned_hz"][-1] == 53
     m = re.search(r"^optimum: (\S+) Hz", p.stdout, re.M)
     assert f"{got['optimum_hz']:.4f}" == m.group(1)
+
+
+def test_tune_channels_mistune_and_damping_equal_the_cli(cli, tmp_path):
+    out = tmp_path / "t.tune.csv"
+    p = cli("tune", PAPER, "--band", "48:51.25", "--channel", "paw1.x", "--mistune", 0.02,
+            "--vary", "damping", "-o", out)
+    want = read_csv(out)
+    got = rheodyn.Case.load(PAPER).tune(band=(48, 51.25), channels="paw1.x", mistune=0.02, vary_damping=True)
+    assert got["channels"] == ["paw1.x"]
+    assert same(got["max_level_db_curve"], floats(want["max_level_db"]))
+    m = re.search(r"^optimum: (\S+) Hz, max level (\S+) dB", p.stdout, re.M)
+    assert (f"{got['optimum_hz']:.4f}", f"{got['max_level_db']:.2f}") == m.groups()
+    rb = re.search(r"^robust optimum: (\S+) Hz, max level (\S+) dB", p.stdout, re.M)
+    assert (f"{got['robust']['robust_hz']:.4f}", f"{got['robust']['robust_level_db']:.2f}") == rb.groups()
+    worst = re.search(r"(\S+) dB worst; nominal \S+ Hz \S+ dB nominal, (\S+) dB worst", p.stdout)
+    assert f"{got['robust']['robust_worst_db']:.2f}" == worst.group(1)
+    assert f"{got['robust']['nominal_worst_db']:.2f}" == worst.group(2)
+    # the robust optimum is worse at nominal tuning and better in the worst case
+    assert got["robust"]["robust_level_db"] >= got["max_level_db"] - 1e-9
+    assert got["robust"]["robust_worst_db"] <= got["robust"]["nominal_worst_db"] + 1e-9
+    d = re.search(r"^optimum with damping: (.*)$", p.stdout, re.M).group(1)
+    if d.startswith("none better"):
+        assert got["damping"]["damping_ratio"] is None
+    else:
+        assert f"{got['damping']['tuned_hz']:.4f}" == re.match(r"(\S+) Hz", d).group(1)
+
+
+def test_tune_channel_option_errors_name_the_option():
+    case = rheodyn.Case.load(PAPER)
+    import pytest
+
+    with pytest.raises(ValueError) as e:
+        case.tune(band=(48, 51.25), channels="paw9.x")
+    assert e.value.option == "channels" and "paw9" in str(e.value)
+    with pytest.raises(ValueError) as e:
+        case.tune(band=(48, 51.25), mistune=0.7)
+    assert e.value.option == "mistune"
