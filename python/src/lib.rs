@@ -1,8 +1,9 @@
 //! `rheodyn._rheodyn`: the Python extension module of rheodyn (pyo3 + numpy).
 //!
 //! A `PyCase` (`rheodyn.Case`) is a validated case and its assembled model; each of its
-//! computing methods is one call of `calls` with the Python keyword arguments as options,
-//! run with the GIL released, its result converted to Python values (numpy arrays for
+//! computing methods is one call of `calls` with the Python keyword arguments as the
+//! options of the command's plan (`rheodyn::plan`: the command line's guards), run with the
+//! GIL released, its result converted to Python values (numpy arrays for
 //! columns). Errors: `rheodyn.CaseError` (a `ValueError`) for a case that does not validate,
 //! with attributes `file`, `line`, `column`, `key`; `ValueError` naming the keyword for a bad
 //! option (attribute `option`); `RuntimeError` for a computation that fails;

@@ -102,3 +102,19 @@ def test_bad_options_raise_value_error_naming_the_option(call, option):
     assert not isinstance(e.value, rheodyn.CaseError)
     assert e.value.option == option
     assert option in str(e.value)
+
+
+def test_what_a_command_needs_of_the_case_is_a_value_error():
+    sdof = (CASES / "sdof.toml").read_text()
+    with pytest.raises(ValueError) as e:
+        rheodyn.Case.from_toml(sdof, name="sdof.toml").tune(band=(2, 4))
+    assert str(e.value) == "sdof.toml: the case has no [[absorber]] to tune"
+    assert e.value.option is None
+    without_rotor = sdof.replace("[rotor]\nspeed_hz = 3.0\n", "")
+    assert without_rotor != sdof
+    case = rheodyn.Case.from_toml(without_rotor, name="sdof.toml")
+    with pytest.raises(ValueError) as e:
+        case.simulate(duration=0.1)
+    assert "no [rotor] speed programme" in str(e.value) and "speed_hz" in str(e.value)
+    # given a constant speed it runs
+    assert case.simulate(duration=0.1, speed_hz=3.0).complete

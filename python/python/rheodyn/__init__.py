@@ -21,8 +21,10 @@ command writes: columns keyed by their CSV names, ``simulate``'s ``/summary`` at
 * ``case.response(from_hz=None, to_hz=None, points=None, order=1)`` -> dict of numpy arrays.
 * ``case.modes()`` -> dict of numpy arrays (``mode``, ``f_hz``, ``decay_1_per_s``,
   ``damping_ratio``, ``dominant``).
-* ``case.tune(band, search=None, order=1, quantity="acceleration")`` -> dict
-  (``optimum_hz``, ``max_level_db``, ``tuned_hz``, ``max_level_db_curve``, ...).
+* ``case.tune(band, search=None, order=1, quantity="acceleration", channels=None,
+  mistune=None, vary_damping=False)`` -> dict (``optimum_hz``, ``max_level_db``,
+  ``worst_channel``, ``tuned_hz``, ``max_level_db_curve``, ``channels``, ``unreachable``,
+  ``robust`` with ``mistune``, ``damping`` with ``vary_damping``).
 * ``case.simulate(dt=None, duration=None, every=None, speed_hz=None, history=None,
   tolerance=None, progress=None)`` -> :class:`Simulation`. The GIL is released while it
   computes; ``progress(t, duration)`` is called about every 0.1 s of wall time and once at
@@ -33,9 +35,12 @@ command writes: columns keyed by their CSV names, ``simulate``'s ``/summary`` at
   ``progress(i, t, t_end)`` for the ``i``-th speed, about every 0.1 s; the library's
   validation has no stop hook, so Ctrl-C raises ``KeyboardInterrupt`` when it returns.
 
-Errors: :class:`CaseError` (a ``ValueError``) for a case that does not validate, with
-``file``, ``line``, ``column`` and ``key``; ``ValueError`` naming the keyword (attribute
-``option``) for a bad option; ``RuntimeError`` for a computation that fails.
+Every option is checked by the command's plan in the library (``rheodyn::plan``), the same
+guards as the command line's, before any work. Errors: :class:`CaseError` (a ``ValueError``)
+for a case that does not validate, with ``file``, ``line``, ``column`` and ``key``;
+``ValueError`` naming the keyword (attribute ``option``; ``None`` when the case lacks what
+the command needs, e.g. an absorber to tune) for a bad option; ``RuntimeError`` for a
+computation that fails.
 """
 
 from ._rheodyn import Case, CaseError, __version__
