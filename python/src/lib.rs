@@ -463,7 +463,7 @@ impl PyCase {
     /// A time-domain run kept in memory (`rheodyn simulate`), as a `rheodyn.Simulation`
     /// made from the dict: `channels` (numpy
     /// arrays keyed by the CSV trace names, `time` first), `tracking` (keyed by the HDF5
-    /// paths `tracking/order1/…`), `summary` (the `/summary` attributes), `stop_reason`,
+    /// paths `tracking/order1/…`), `paths` and `units` (of each channel), `summary` (the `/summary` attributes), `stop_reason`,
     /// `complete`, `steps`, `dt_s`, `every`, `history`, `warnings`. `progress(t, duration)`
     /// is called about every 0.1 s of wall time and once at the end; Ctrl-C stops the run
     /// with `KeyboardInterrupt`, an exception of `progress` stops it with that exception.
@@ -526,8 +526,12 @@ impl PyCase {
         }
         let width = out.channels.len();
         let channels = PyDict::new(py);
+        let paths = PyDict::new(py);
+        let units = PyDict::new(py);
         for (i, c) in out.channels.iter().enumerate() {
             channels.set_item(c.name(), array(py, column(&out.rows, width, i)))?;
+            paths.set_item(c.name(), &c.path)?;
+            units.set_item(c.name(), &c.units)?;
         }
         let tw = out.tracking_channels.len();
         let tracking = PyDict::new(py);
@@ -536,6 +540,8 @@ impl PyCase {
         }
         let d = PyDict::new(py);
         d.set_item("channels", channels)?;
+        d.set_item("paths", paths)?;
+        d.set_item("units", units)?;
         d.set_item("tracking", tracking)?;
         d.set_item("summary", attrs_dict(py, &out.summary.attrs())?)?;
         d.set_item("stop_reason", out.stop.describe())?;

@@ -31,6 +31,14 @@ def test_simulate_summary_equals_the_hdf5_summary(cli, tmp_path, short_startup):
         want = {k: v for k, v in f["summary"].attrs.items()}
         assert f.attrs["dt_s"] == sim.dt_s and int(f.attrs["every"]) == sim.every
         assert (f.attrs["history"].decode() if isinstance(f.attrs["history"], bytes) else f.attrs["history"]) == sim.history
+        # every trace channel: the dataset at its path, same values and units
+        assert set(sim.paths) == set(sim.keys())
+        for name, path in sim.paths.items():
+            ds = f[path]
+            assert same(sim[name], ds[...]), name
+            u = ds.attrs["units"]
+            assert (u.decode() if isinstance(u, bytes) else u) == sim.units[name], name
+    assert sim.units["observe.paw1.acceleration.x"] == "m s-2"
     assert set(want) == set(sim.summary)
     for k, v in want.items():
         v = v.decode() if isinstance(v, bytes) else v

@@ -53,7 +53,8 @@ class Simulation:
 
     ``sim["observe.paw1.acceleration.x"]`` (or ``sim.channels[...]``): a trace channel as a
     numpy array, keyed by its name in the CSV trace of ``rheodyn simulate -o x.csv`` (``time``
-    first, every ``every``-th step); ``sim.time``; ``sim.tracking``: the order-tracking rows
+    first, every ``every``-th step); ``sim.time``; ``sim.paths`` and ``sim.units``: each
+    channel's HDF5 dataset path (``observe/paw1/acceleration/x``) and units (``m s-2``); ``sim.tracking``: the order-tracking rows
     keyed by their HDF5 paths (``tracking/order1/...``); ``sim.summary``: the SPEC section 7
     summary, the ``/summary`` attributes of the HDF5 trace; ``sim.complete``,
     ``sim.stop_reason``, ``sim.steps``, ``sim.dt_s``, ``sim.every``, ``sim.history``,
@@ -62,6 +63,8 @@ class Simulation:
 
     def __init__(self, fields):
         self.channels = fields["channels"]
+        self.paths = fields["paths"]
+        self.units = fields["units"]
         self.tracking = fields["tracking"]
         self.summary = fields["summary"]
         self.stop_reason = fields["stop_reason"]
