@@ -461,9 +461,9 @@ impl PyCase {
     }
 
     /// A time-domain run kept in memory (`rheodyn simulate`), as a `rheodyn.Simulation`
-    /// made from the dict: `channels` (numpy
-    /// arrays keyed by the CSV trace names, `time` first), `tracking` (keyed by the HDF5
-    /// paths `tracking/order1/…`), `paths` and `units` (of each channel), `summary` (the `/summary` attributes), `stop_reason`,
+    /// made from the dict: `channels` (numpy arrays keyed by the CSV trace names, `time`
+    /// first), `paths` and `units` (of each channel), `tracking` (keyed by the HDF5 paths
+    /// `tracking/order1/…`), `summary` (the `/summary` attributes), `stop_reason`,
     /// `complete`, `steps`, `dt_s`, `every`, `history`, `warnings`. `progress(t, duration)`
     /// is called about every 0.1 s of wall time and once at the end; Ctrl-C stops the run
     /// with `KeyboardInterrupt`, an exception of `progress` stops it with that exception.
