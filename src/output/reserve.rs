@@ -82,7 +82,7 @@ mod tests {
             }
             Reserved::Unsupported => {
                 // the temporary directory's file system cannot reserve: nothing to check here;
-                // the disk-full test on a tmpfs (tests/disk_full.rs) covers the real thing
+                // the disk-full test on a tmpfs (tests/it/disk_full.rs) covers the real thing
             }
         }
         // an absurd request on any real disk is refused as a full disk

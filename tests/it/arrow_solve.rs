@@ -4,7 +4,7 @@
 //! factors and solves, so the trajectories agree to round-off (measured: 5e−13 of the peak
 //! over 3000 steps).
 
-mod common;
+use crate::common;
 
 use common::catalogue::{case_from, PAPER_MACHINE};
 use rheodyn::model::{Model, Rotor};
@@ -102,7 +102,7 @@ fn arrow_solve_matches_the_dense_product() {
 
 /// The benchmark cases with 50 and 200 small absorbers, both solves over the same steps: they
 /// agree, and the wall time of the stepping of each is printed (measured here, never asserted):
-/// `cargo test --release --test arrow_solve -- --ignored --nocapture`.
+/// `cargo test --release --test it -- arrow_solve:: --ignored --nocapture`.
 #[test]
 #[ignore]
 fn many_absorber_benchmark_cases() {

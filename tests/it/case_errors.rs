@@ -6,7 +6,7 @@
 //! Every invalid case is `cases/paper_machine.toml` with a small edit. In the replacement text a
 //! `‸` marks where the error must be located; it is removed before parsing.
 
-mod common;
+use crate::common;
 
 use common::case_edits::*;
 

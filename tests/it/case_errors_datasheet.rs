@@ -8,7 +8,7 @@
 //! References are independent of the code under test: the closed form
 //! `F(ω) = I (1 − iω/β)^{−α}`, `I = A Γ(α) β^{−α}`, evaluated here with tabulated Γ values.
 
-mod common;
+use crate::common;
 
 use common::case_edits::*;
 use common::catalogue::PAPER_MACHINE;

@@ -7,7 +7,7 @@
 //! Every invalid case is `cases/paper_machine.toml` with a small edit. In the replacement text a
 //! `‸` marks where the error must be located; it is removed before parsing.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 
@@ -507,7 +507,7 @@ fn response_and_time_settings_load() {
     assert_eq!(c.response.frequencies(), vec![50.0]);
 }
 
-// ---- found by tests/case_fuzz.rs ---------------------------------------------------------
+// ---- found by tests/it/case_fuzz.rs ---------------------------------------------------------
 
 #[test]
 fn values_that_overflow_together_are_rejected() {

@@ -3,12 +3,12 @@
 //! that starts with the file name.
 //!
 //! Every property runs 256 cases from one fixed seed (`common::reproducible`: the same cases
-//! every run, failures persisted in `tests/case_fuzz.proptest-regressions`); the
+//! every run, failures persisted in `tests/it/case_fuzz.proptest-regressions`); the
 //! random-text properties guard against panics in the parser, the paper-machine properties
 //! reach the schema, the value validators and the model builder — how often each outcome occurs
 //! is measured and required by `the_fuzz_properties_reach_the_validators`.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

@@ -1,11 +1,11 @@
 //! Guards against cases that are valid value by value but physically impossible or
-//! numerically hopeless (issue 10, items 8 and 9), in the style of `tests/case_errors.rs`:
+//! numerically hopeless (issue 10, items 8 and 9), in the style of `tests/it/case_errors.rs`:
 //! the paper machine with one edit, the diagnostic's file, line:column (where the value has
 //! one), key and message checked. The impossible inertia is a rule of the loader (it has a
 //! place in the file); magnitudes and conditioning are checked by `Model::build`, the one check
 //! of the assembled model.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

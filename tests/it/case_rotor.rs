@@ -6,7 +6,7 @@
 //! Every invalid case is `cases/paper_machine.toml` with its run-up replaced; a `‸` marks where
 //! the error must be located.
 
-mod common;
+use crate::common;
 
 use std::path::Path;
 

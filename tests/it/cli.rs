@@ -8,7 +8,7 @@
 //! by SIGTERM / SIGINT (exit 130, readable partial file); inputs that used to blow up are
 //! refused before the run (exit 2).
 
-mod cli_common;
+use crate::cli_common;
 
 use std::path::Path;
 use std::process::Stdio;
@@ -1107,7 +1107,7 @@ every = 1
 fn simulate_numerical_blow_up() {
     // Issue 10 (items 7, 8): the two inputs that used to blow up at the first step (exit 3)
     // are now refused before the run (exit 2), naming the key or the step limit; a blow-up
-    // of a model built past the loader is tested in tests/guards.rs.
+    // of a model built past the loader is tested in tests/it/guards.rs.
     let w = Work::new();
     // finite on its own, U·Ω² = 1e305·(2π·50)² overflows: outside the range of unbalances
     w.write("cases/overflow.toml", &blow_up_case("1e305"));

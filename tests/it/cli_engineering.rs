@@ -4,12 +4,12 @@
 //! reach, says when the objective is flat, and finds a tuning robust to mistuning; `response`
 //! does not present round-off as a level.
 
-mod cli_common;
+use crate::cli_common;
 
 use cli_common::*;
 
-const PAPER: &str = include_str!("../cases/paper_machine.toml");
-const UNREACHABLE: &str = include_str!("cases/unreachable_side_load.toml");
+const PAPER: &str = include_str!("../../cases/paper_machine.toml");
+const UNREACHABLE: &str = include_str!("../cases/unreachable_side_load.toml");
 
 /// `rheodyn tune CASE --band 48:51.25 EXTRA…`, which must succeed; its stdout.
 fn tune(w: &Work, case: &str, extra: &[&str]) -> String {

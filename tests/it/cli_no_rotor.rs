@@ -3,12 +3,12 @@
 //! `simulate` refuse it with one sentence naming `[rotor]` and `--speed` (exit 2, nothing
 //! written) and `--speed HZ` runs it; `check` prints each kind of programme.
 
-mod cli_common;
+use crate::cli_common;
 
 use cli_common::*;
 
-const PAPER: &str = include_str!("../cases/paper_machine.toml");
-const SDOF: &str = include_str!("../cases/sdof.toml");
+const PAPER: &str = include_str!("../../cases/paper_machine.toml");
+const SDOF: &str = include_str!("../../cases/sdof.toml");
 const RUN_UP: &str = "[rotor]\n# run-up through the converter's operating band 48-51.25 Hz\nrun_up = { from_hz = 46.0, to_hz = 53.0, duration_s = 30.0 }\n";
 
 /// `text` with `from` (occurring exactly once) replaced by `to`.

@@ -2,7 +2,7 @@
 //! a warning line for every stage whose largest stroke exceeds `clearance_m`, none when the
 //! clearance holds, and the same figures in `/summary`.
 
-mod cli_common;
+use crate::cli_common;
 
 use cli_common::*;
 

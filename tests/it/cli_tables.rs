@@ -1,11 +1,10 @@
 //! End-to-end tests of the `rheodyn` result tables (SPEC §6): the `response` CSV column layout,
 //! HDF5 and SVG, the `modes` CSV, the `tune` CSV, plot and optimum line. Every command runs as a
 //! child process in a temporary working directory holding a copy of `cases/`
-//! (`tests/cli_common`).
+//! (`tests/it/cli_common`).
 
-mod cli_common;
-#[path = "common/minimax.rs"]
-mod minimax;
+use crate::cli_common;
+use crate::common::minimax;
 
 use cli_common::*;
 
@@ -371,13 +370,13 @@ fn tune_csv_plot_and_optimum_line() {
     );
     assert!(curve.first().expect("first").0 >= 49.0 - 1e-9);
     assert!(curve.last().expect("last").0 <= 53.0 + 1e-9);
-    // the optimum and the curve against the independent minimax search (tests/common/minimax.rs,
+    // the optimum and the curve against the independent minimax search (tests/it/common/minimax.rs,
     // converged to 1e-8 Hz): the printed optimum to its printed digits (0.0001 Hz, 0.01 dB: half
     // a unit of each, plus 1e-5 for the two searches), every curve row to 1e-6 dB (both band
     // maxima refined to 1e-9 Hz on the same curve), and no row better than the optimum
     let case = rheodyn::model::Case::parse(
         std::path::Path::new("cases/paper_machine.toml"),
-        include_str!("../cases/paper_machine.toml"),
+        include_str!("../../cases/paper_machine.toml"),
     )
     .expect("the paper machine");
     let (t_ind, l_ind) = minimax::minimax(&case, (48.0, 51.25), (49.0, 53.0));

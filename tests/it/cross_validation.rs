@@ -11,10 +11,10 @@
 //! measured errors sit just below `tol/2` by design, and tightening the tolerance tightens them
 //! (`convergence_under_step_refinement`).
 //!
-//! Measured errors are printed; `cargo test --release --test cross_validation -- --nocapture`
+//! Measured errors are printed; `cargo test --release --test it -- cross_validation:: --nocapture`
 //! shows them. The heavier suite: `-- --ignored`.
 
-mod common;
+use crate::common;
 
 use std::time::Instant;
 

@@ -11,8 +11,8 @@
 
 use std::f64::consts::PI;
 
+use crate::common;
 use num_complex::Complex64;
-mod common;
 
 use common::catalogue::{paper_machine, RkParams, Sdof, TwoMass};
 use common::kernel_image::fourier;
@@ -51,7 +51,7 @@ fn two_mass_forces_and_stroke_against_closed_form() {
         let w = 2.0 * PI * f;
         // by hand: c2 from the tuning rule m2 ω_t² = c2 Re[1 − F2(ω_t)]
         let wt = 2.0 * PI * sys.tuned_hz;
-        // the kernel images from the mpmath table (tests/common/kernel_image.rs)
+        // the kernel images from the mpmath table (tests/it/common/kernel_image.rs)
         let c2 = sys.m2 * wt * wt / (1.0 - fourier(Some(k2p), sys.tuned_hz)).re;
         let z1 = sys.k1 * (1.0 - fourier(Some(k1p), f));
         let z2 = c2 * (1.0 - fourier(Some(k2p), f)) - Complex64::i() * w * sys.damping2;

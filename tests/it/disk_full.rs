@@ -2,7 +2,7 @@
 //! a full disk"). Each test mounts its own tmpfs and therefore needs root; they are ignored by
 //! a plain `cargo test` and run by `.ci/run` (as root) with
 //!
-//!     RHEODYN_PYTHON=<python with h5py> cargo test --release --test disk_full -- --ignored
+//!     RHEODYN_PYTHON=<python with h5py> cargo test --release --test it -- disk_full:: --ignored
 //!
 //! They fail loudly — never skip — when the tmpfs cannot be mounted or no h5py is given.
 //!
@@ -12,7 +12,7 @@
 //! as completed, `<stem>.incomplete.h5` that HDF5 and h5py open with every row written before
 //! the failure, `complete = false` and `stop_reason`; the earlier file is untouched.
 
-mod cli_common;
+use crate::cli_common;
 
 use std::fs;
 use std::path::{Path, PathBuf};

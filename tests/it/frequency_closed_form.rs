@@ -4,7 +4,7 @@
 //! solve with the condition of the system near resonance (≲ 1e3 here) on a kernel image that
 //! rheodyn evaluates to a few ulp.
 
-mod common;
+use crate::common;
 
 use common::catalogue::{RkParams, Sdof, TwoMass};
 use common::kernel_image::fourier;

@@ -1,6 +1,6 @@
 //! Complex natural frequencies against independent solves.
 
-mod common;
+use crate::common;
 
 use common::catalogue::{paper_machine, RkParams, Sdof};
 use num_complex::Complex64;

@@ -16,8 +16,8 @@
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
+use crate::common;
 use num_complex::Complex64;
-mod common;
 
 use common::catalogue::{paper_machine, two_mass_absorber};
 use rheodyn::frequency::{solve_response, FrequencyWorkspace, ResponseTable};

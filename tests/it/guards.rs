@@ -3,7 +3,7 @@
 //! negative numbers reaching the validators. Each test starts from the reproduction of the
 //! issue (which used to "complete" with exit 0).
 
-mod cli_common;
+use crate::cli_common;
 
 use std::path::Path;
 
@@ -301,9 +301,9 @@ fn needed_duration_of_the_exponential_mount(w: &Work) -> f64 {
 
 /// The duration the refusal names does settle and agree. Heavy (about 3200 s of simulated
 /// time at 3378 steps per period, twice: about 10 minutes on one core):
-/// `cargo test --release --test guards -- --ignored`.
+/// `cargo test --release --test it -- guards:: --ignored`.
 #[test]
-#[ignore = "heavy: ~10 min; cargo test --release --test guards -- --ignored"]
+#[ignore = "heavy: ~10 min; cargo test --release --test it -- guards:: --ignored"]
 fn the_duration_the_refusal_names_settles_and_agrees() {
     let w = Work::new();
     let needed = needed_duration_of_the_exponential_mount(&w);

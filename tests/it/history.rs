@@ -1,6 +1,6 @@
 //! Memory histories against closed forms (linear and harmonic y) and fast against direct.
 
-mod common;
+use crate::common;
 use common::lower_gamma;
 
 use num_complex::Complex64;

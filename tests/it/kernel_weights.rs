@@ -2,7 +2,7 @@
 //! cross-checked against incomplete-gamma closed forms at 80 digits, see
 //! `tests/reference/weights_mpmath.py`), the total-integral identity and the α = 1 closed form.
 
-mod common;
+use crate::common;
 use common::lower_gamma;
 
 use rheodyn::kernel::weights::{interval_weights, ProductWeights};
@@ -14,7 +14,7 @@ fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
 
 #[test]
 fn weights_match_mpmath_reference() {
-    let text = include_str!("reference/weights_mpmath.csv");
+    let text = include_str!("../reference/weights_mpmath.csv");
     let mut rows = 0;
     let mut worst: f64 = 0.0;
     for line in text.lines().skip(1) {

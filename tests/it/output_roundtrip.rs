@@ -2,13 +2,13 @@
 //! runs, a killed writer process) and SVG.
 //!
 //! The SPEC §6 layout of a real `simulate` file is checked against the SPEC's own list in
-//! `tests/cli.rs` (`spec_layout_file`).
+//! `tests/it/cli.rs` (`spec_layout_file`).
 
 use std::io::{BufRead, BufReader};
 use std::path::Path;
 use std::process::{Command, Stdio};
 
-mod cli_common;
+use crate::cli_common;
 
 use cli_common::str_attr;
 use hdf5::filters::Filter;
@@ -422,10 +422,16 @@ fn hdf5_killed_writer_leaves_flushed_rows() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("killed.h5");
     let exe = std::env::current_exe().expect("test binary");
+    // the harness names a test by its module path without the crate (`output_roundtrip::…`
+    // in the one integration-test binary), and `--exact` wants that full name
+    let child_test = match module_path!().split_once("::") {
+        Some((_, module)) => format!("{module}::child_writer_process"),
+        None => "child_writer_process".to_owned(),
+    };
     let mut child = Command::new(exe)
         .args([
             "--exact",
-            "child_writer_process",
+            child_test.as_str(),
             "--ignored",
             "--nocapture",
             "--test-threads=1",

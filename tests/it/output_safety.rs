@@ -1,9 +1,9 @@
 //! SPEC §6 "Output files never lie and never corrupt", end to end with real processes
 //! (issue 10, items 1, 3–6): two writers of one path, interruption of every command by real
 //! signals, closed and full standard streams, unusable output paths. The full-disk cases need
-//! a small real file system and run as root: `tests/disk_full.rs`.
+//! a small real file system and run as root: `tests/it/disk_full.rs`.
 
-mod cli_common;
+use crate::cli_common;
 
 use std::fs;
 use std::io::BufRead;

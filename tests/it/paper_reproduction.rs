@@ -7,13 +7,13 @@
 //! references' error:
 //! - levels: the numpy model of `tests/reference/frequency_channels.py` (tables
 //!   `paper_machine_channels.csv`, `paper_machine_bare_channels.csv`), which agrees with
-//!   rheodyn's solve to 1e−10 in amplitude (`tests/frequency_reference.rs`), i.e. 8.7e−10 dB:
+//!   rheodyn's solve to 1e−10 in amplitude (`tests/it/frequency_reference.rs`), i.e. 8.7e−10 dB:
 //!   1e−8 dB is asserted (ten times that);
 //! - the bare vertical mode: the mpmath root of the decoupled vertical oscillator
 //!   (`tests/reference/sdof_roots_mpmath.csv`, 30 digits);
-//! - the optimal tuning: the independent minimax search of `tests/common/minimax.rs`.
+//! - the optimal tuning: the independent minimax search of `tests/it/common/minimax.rs`.
 
-mod common;
+use crate::common;
 
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -177,7 +177,7 @@ fn absorbers_tuned_to_51_5_hz_keep_the_band_below_40_db() {
     assert!(b.level_db <= 40.0, "{b:?}");
 }
 
-/// The optimum of `tune` against the independent minimax search (`tests/common/minimax.rs`).
+/// The optimum of `tune` against the independent minimax search (`tests/it/common/minimax.rs`).
 /// Both searches stop at ≤ 1e−8 Hz in the tuning; at the minimax optimum the band maximum is
 /// V-shaped with slopes of a few dB/Hz, so the two optima agree to ~1e−7 Hz and ~1e−7 dB:
 /// 1e−5 Hz and 1e−5 dB are asserted (100×). No tuning on `tune`'s curve may be better than the

@@ -1,6 +1,6 @@
 //! Time-domain integrator against references that are not the code under test.
 
-mod common;
+use crate::common;
 
 use common::catalogue::{paper_machine, RkParams, Sdof};
 use rheodyn::model::{Model, Rotor};
@@ -222,7 +222,7 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
     let case = common::catalogue::case_from("paper_exp.toml", &text);
     let model = Model::build(&case).expect("the model assembles");
     let duration = 0.2;
-    // the equivalent ODE, built from the case text by separate code (tests/common), RK4 at 1e-5 s
+    // the equivalent ODE, built from the case text by separate code (tests/it/common), RK4 at 1e-5 s
     let ode = common::ode_reference::OdeMachine::from_case(&text, 48.0);
     assert_eq!(ode.dim(), model.dim());
     let reference = ode.rk4(1e-5, 20_000);

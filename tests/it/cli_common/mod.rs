@@ -1,7 +1,6 @@
 //! The working directory, runner and readers shared by the tests that run `rheodyn` as a real
-//! child process (`tests/cli.rs`, `tests/cli_tables.rs`, `tests/output_safety.rs`,
-//! `tests/disk_full.rs`, `tests/guards.rs`). Each test binary uses a part of it.
-#![allow(dead_code)]
+//! child process (`tests/it/cli.rs`, `tests/it/cli_tables.rs`, `tests/it/output_safety.rs`,
+//! `tests/it/disk_full.rs`, `tests/it/guards.rs`, …).
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -33,7 +32,7 @@ pub fn bin() -> PathBuf {
 /// A working directory (`dir`) with the shipped `cases/*.toml` ([`CASES`]) copied in.
 pub struct Work {
     pub dir: PathBuf,
-    _tmp: Option<TempDir>,
+    _tmp: TempDir,
 }
 
 impl Work {
@@ -42,17 +41,7 @@ impl Work {
         let tmp = tempfile::tempdir().expect("tempdir");
         let w = Work {
             dir: tmp.path().to_owned(),
-            _tmp: Some(tmp),
-        };
-        w.copy_cases();
-        w
-    }
-
-    /// In `dir` (which must exist; left in place).
-    pub fn at(dir: &Path) -> Work {
-        let w = Work {
-            dir: dir.to_owned(),
-            _tmp: None,
+            _tmp: tmp,
         };
         w.copy_cases();
         w

@@ -1,4 +1,4 @@
-//! Edits of the paper machine for the loader tests (`tests/case_errors*.rs`): apply a few text
+//! Edits of the paper machine for the loader tests (`tests/it/case_errors*.rs`): apply a few text
 //! replacements, mark where the error must be located with `‸`, and check the diagnostic.
 
 use std::path::Path;

@@ -6,26 +6,21 @@
 
 use std::path::Path;
 
-use rheodyn::model::{Case, CaseError};
+use rheodyn::model::Case;
 
 /// `cases/paper_machine.toml` (the seed paper's rotor-converter).
-pub const PAPER_MACHINE: &str = include_str!("../../cases/paper_machine.toml");
+pub const PAPER_MACHINE: &str = include_str!("../../../cases/paper_machine.toml");
 
 /// `cases/paper_machine_3dof.toml`: the seed's simplified vertical model (`dofs = [x, ry, rz]`).
-pub const PAPER_MACHINE_3DOF: &str = include_str!("../../cases/paper_machine_3dof.toml");
+pub const PAPER_MACHINE_3DOF: &str = include_str!("../../../cases/paper_machine_3dof.toml");
 
 /// `cases/two_mass_absorber.toml`: each absorber split into a two-mass chain (6 + 3 kg).
-pub const TWO_MASS_ABSORBER: &str = include_str!("../../cases/two_mass_absorber.toml");
+pub const TWO_MASS_ABSORBER: &str = include_str!("../../../cases/two_mass_absorber.toml");
 
 /// Parse catalogue text (a catalogue entry that does not parse is a bug: panic with context).
 pub fn case_from(name: &str, text: &str) -> Case {
     Case::parse(Path::new(name), text)
         .unwrap_or_else(|e| panic!("catalogue case {name} is invalid: {e}"))
-}
-
-/// Parse catalogue text, keeping the error (for loader tests).
-pub fn try_case(name: &str, text: &str) -> Result<Case, CaseError> {
-    Case::parse(Path::new(name), text)
 }
 
 /// The paper machine as a validated case.

@@ -1,6 +1,6 @@
 //! An independent minimax tuning search (SPEC §2 `tune`), for checking `rheodyn::frequency::tuning`:
 //! levels from the coordinate solve (`solve_response`, itself checked against the numpy model
-//! in `tests/frequency_reference.rs` to 1e−10) with the point kinematics `d = u + rot × r` and
+//! in `tests/it/frequency_reference.rs` to 1e−10) with the point kinematics `d = u + rot × r` and
 //! the level formula written out here; the band maximum from a 0.001 Hz grid refined by
 //! golden-section around its largest sample; the outer minimum from a scan of the search range
 //! refined by golden-section on its bracket. None of `tuning.rs`, `objective.rs` or the

@@ -1,6 +1,5 @@
 //! Independent references shared by the integration tests (not the library's code), and the
-//! catalogue of reference problems ([`catalogue`]). Each test crate uses only part of this.
-#![allow(dead_code)]
+//! catalogue of reference problems ([`catalogue`]).
 
 pub mod case_edits;
 pub mod catalogue;

@@ -1,6 +1,6 @@
 //! One proptest configuration for every property suite: a fixed seed (the same cases every
 //! run; `PROPTEST_RNG_SEED` cannot silently change them) and failures persisted beside the test
-//! file (`tests/<suite>.proptest-regressions`, replayed first on the next run: commit them).
+//! file (`tests/it/<suite>.proptest-regressions`, replayed first on the next run: commit them).
 
 use proptest::test_runner::{Config, FileFailurePersistence, RngAlgorithm, RngSeed, TestRunner};
 

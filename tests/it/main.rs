@@ -1,0 +1,41 @@
+//! The integration tests, one test binary (issue 24): each former `tests/<name>.rs` is the
+//! module `<name>` here (`tests/it/<name>.rs`), so a test's full name is `<name>::<test>` and
+//! `cargo test --release --test it -- <name>::` runs one suite. One binary links once instead
+//! of once per file (BENCHMARKS.md, "Test suite build").
+//!
+//! The shared helpers: `common` (independent references, the catalogue of reference problems,
+//! the proptest configuration) and `cli_common` (the working directory, runner and readers of
+//! the tests that run `rheodyn` as a child process). The binary needs the `cli` feature
+//! (Cargo.toml), which implies `hdf5`.
+
+mod cli_common;
+mod common;
+
+mod arrow_solve;
+mod case_errors;
+mod case_errors_datasheet;
+mod case_errors_values;
+mod case_fuzz;
+mod case_guards;
+mod case_rotor;
+mod cli;
+mod cli_engineering;
+mod cli_no_rotor;
+mod cli_run_up;
+mod cli_tables;
+mod cross_validation;
+mod derived_quantities;
+mod disk_full;
+mod frequency_closed_form;
+mod frequency_modes;
+mod frequency_reference;
+mod guards;
+mod history;
+mod kernel_weights;
+mod output_roundtrip;
+mod output_safety;
+mod paper_reproduction;
+mod run_up;
+mod study;
+mod study_resume;
+mod time_domain;
