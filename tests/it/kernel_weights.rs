@@ -1,0 +1,168 @@
+//! Product-trapezoidal weights against independent references: mpmath (tanh-sinh at 50 digits,
+//! cross-checked against incomplete-gamma closed forms at 80 digits, see
+//! `tests/reference/weights_mpmath.py`), the total-integral identity and the α = 1 closed form.
+
+use crate::common;
+use common::lower_gamma;
+
+use rheodyn::kernel::weights::{interval_weights, ProductWeights};
+use rheodyn::kernel::RelaxationKernel;
+
+fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
+    RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta }
+}
+
+#[test]
+fn weights_match_mpmath_reference() {
+    let text = include_str!("../reference/weights_mpmath.csv");
+    let mut rows = 0;
+    let mut worst: f64 = 0.0;
+    for line in text.lines().skip(1) {
+        let f: Vec<f64> = line.split(',').map(|v| v.trim().parse().unwrap()).collect();
+        let (alpha, beta, a, h, j, ea, eb) = (f[0], f[1], f[2], f[3], f[4] as usize, f[5], f[6]);
+        let (wa, wb) = interval_weights(&rk(a, alpha, beta), h, j);
+        let ra = (wa - ea).abs() / ea;
+        let rb = (wb - eb).abs() / eb;
+        worst = worst.max(ra).max(rb);
+        assert!(
+            ra < 1e-14 && rb < 1e-14,
+            "α={alpha} βh={} j={j}: a={wa:e} (ref {ea:e}, rel {ra:e}), b={wb:e} (ref {eb:e}, rel {rb:e})",
+            beta * h
+        );
+        rows += 1;
+    }
+    assert!(rows > 200, "only {rows} reference rows");
+    println!("{rows} rows, worst relative error {worst:e}");
+}
+
+#[test]
+fn weights_sum_to_the_kernel_integral() {
+    // Σ_{j<n} (a_j + b_j) = ∫₀^{nh} R = A β^{−α} γ(α, βnh)
+    for &alpha in &[0.01, 0.05, 0.1, 0.5, 0.9, 0.999, 1.0] {
+        for &(beta, h, n) in &[
+            (0.05, 1e-3, 1000usize),
+            (2.0, 0.01, 500),
+            (1e-6, 0.1, 100),
+            (40.0, 0.01, 300),
+        ] {
+            let k = rk(0.01, alpha, beta);
+            let w = ProductWeights::new(&k, h, n);
+            let s: f64 = w.a.iter().zip(&w.b).map(|(a, b)| a + b).sum();
+            let exact = 0.01 * beta.powf(-alpha) * lower_gamma(alpha, beta * h * n as f64);
+            let r = (s - exact).abs() / exact;
+            assert!(
+                r < 1e-13,
+                "α={alpha} β={beta} h={h} n={n}: Σ={s:e} vs {exact:e} (rel {r:e})"
+            );
+        }
+    }
+}
+
+#[test]
+fn exponential_kernel_has_closed_form_weights() {
+    // α = 1: a_j = A h e^{−xj} (x − 1 + e^{−x})/x², b_j = A h e^{−xj} (1 − (1+x)e^{−x})/x², x = βh
+    let (a, h) = (0.3, 0.01);
+    for &beta in &[100.0, 250.0, 500.0] {
+        let x: f64 = beta * h;
+        let k = rk(a, 1.0, beta);
+        for &j in &[0usize, 1, 2, 7, 30] {
+            let (wa, wb) = interval_weights(&k, h, j);
+            let e = (-x * j as f64).exp();
+            let ea = a * h * e * (x - 1.0 + (-x).exp()) / (x * x);
+            let eb = a * h * e * (1.0 - (1.0 + x) * (-x).exp()) / (x * x);
+            assert!(
+                (wa - ea).abs() < 2e-15 * ea,
+                "βh={x} j={j}: a {wa:e} vs {ea:e}"
+            );
+            assert!(
+                (wb - eb).abs() < 2e-15 * eb,
+                "βh={x} j={j}: b {wb:e} vs {eb:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn node_weights_and_elastic_kernel() {
+    let k = rk(0.01, 0.1, 0.05);
+    let w = ProductWeights::new(&k, 1e-3, 10);
+    assert_eq!(w.node_weight(0, 5), w.a[0]);
+    assert_eq!(w.node_weight(3, 5), w.a[3] + w.b[2]);
+    assert_eq!(w.node_weight(5, 5), w.b[4]);
+    let e = ProductWeights::new(&RelaxationKernel::Elastic, 1e-3, 10);
+    assert!(e.a.iter().chain(&e.b).all(|&v| v == 0.0));
+}
+
+/// `R(t)` itself (used by the sum-of-exponentials check and the settle-time estimate): its
+/// integral over [t1, t2] by composite Simpson in `u = s^α` (which removes the weak singularity:
+/// `∫ R ds = ∫ (A/α) e^{−β u^{1/α}} du`) against `A β^{−α} [γ(α, βt2) − γ(α, βt1)]` from the
+/// positive-series lower incomplete gamma. The integrand `e^{−β u^{1/α}}` is smooth except for a
+/// `u^{1/α−2}` second derivative at `u = 0` (α > 1/2), which slows Simpson there: with 20000
+/// panels the worst error is 2e−13 (α = 0.7 on [0, 0.5]); 1e−11 is asserted, relative to
+/// `∫₀^{t2} R` (the reference is a difference of two partial integrals, each good to ~1e−15).
+#[test]
+fn kernel_value_integrates_to_the_incomplete_gamma_closed_form() {
+    for (a, alpha, beta) in [
+        (0.01, 0.1, 0.05),
+        (0.05, 0.3, 0.5),
+        (0.1, 0.7, 2.0),
+        (2.0, 1.0, 4.0),
+    ] {
+        let k = rk(a, alpha, beta);
+        for (t1, t2) in [(0.0, 0.5), (0.5, 3.0), (3.0, 10.0)] {
+            let (u1, u2) = (f64::powf(t1, alpha), f64::powf(t2, alpha));
+            let n = 20000;
+            let hu = (u2 - u1) / n as f64;
+            let g = |u: f64| {
+                let s = u.powf(1.0 / alpha);
+                // R(s) ds = R(s) s^{1−α} du / α
+                if s == 0.0 {
+                    a / alpha
+                } else {
+                    k.value(s) * s.powf(1.0 - alpha) / alpha
+                }
+            };
+            let simpson = (0..=n)
+                .map(|i| {
+                    let w = if i == 0 || i == n {
+                        1.0
+                    } else if i % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    w * g(u1 + i as f64 * hu)
+                })
+                .sum::<f64>()
+                * hu
+                / 3.0;
+            let whole = a * beta.powf(-alpha) * lower_gamma(alpha, beta * t2);
+            let exact = whole - a * beta.powf(-alpha) * lower_gamma(alpha, beta * t1);
+            assert!(
+                (simpson - exact).abs() <= 1e-11 * whole,
+                "A={a} α={alpha} β={beta} on [{t1}, {t2}]: ∫R = {simpson:e} vs {exact:e}"
+            );
+        }
+    }
+    assert_eq!(RelaxationKernel::Elastic.value(1.0), 0.0);
+}
+
+/// An elastic material carries no memory: the model has no hereditary group for it (only the
+/// hereditary material's springs are convolved).
+#[test]
+fn elastic_materials_form_no_hereditary_group() {
+    let text = common::catalogue::PAPER_MACHINE.replace(
+        "[materials.absorber]\nkernel = \"rzhanitsyn-koltunov\"\nA = 0.001\nalpha = 0.05\nbeta = 0.025",
+        "[materials.absorber]\nkernel = \"elastic\"",
+    );
+    assert_ne!(text, common::catalogue::PAPER_MACHINE);
+    let model = rheodyn::model::Model::build(&common::catalogue::case_from("elastic.toml", &text))
+        .expect("the model assembles");
+    let groups: Vec<&str> = model
+        .hereditary
+        .iter()
+        .map(|h| h.material.as_str())
+        .collect();
+    assert_eq!(groups, ["mount"]);
+    assert!(!RelaxationKernel::Elastic.is_hereditary() && rk(0.01, 0.1, 0.05).is_hereditary());
+}
