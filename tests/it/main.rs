@@ -35,6 +35,7 @@ mod kernel_weights;
 mod output_roundtrip;
 mod output_safety;
 mod paper_reproduction;
+mod plans;
 mod run_up;
 mod study;
 mod study_resume;

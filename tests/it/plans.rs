@@ -4,7 +4,7 @@
 //! names); options the library accepts, the binary accepts and runs; and one validator per
 //! rule: the case file and the command line refuse a bad step with the same rule text.
 
-mod cli_common;
+use crate::cli_common;
 
 use std::path::Path;
 
