@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use super::export::{check_extension, write_table};
 use super::{default_output, load, Failure, EXIT_OK};
+use rheodyn::channel::{ChannelId, Dof, Quantity};
 use rheodyn::frequency::negligible::structurally_zero;
 use rheodyn::frequency::{solve_response, ResponseTable};
 use rheodyn::model::{Case, Model};
@@ -158,14 +159,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 Ok::<_, Failure>(ResponseTable::new(&m, &freqs, &qb, a.order))
             })
             .transpose()?;
-        let bare_columns = bare.as_ref().map(ResponseTable::columns_by_name);
-        let columns_of_table = table.columns_by_name();
+        let bare_columns = bare.as_ref().map(ResponseTable::columns_by_id);
+        let columns_of_table = table.columns_by_id();
         let mut panels = Vec::new();
-        for ax in ["x", "y", "z"] {
+        for axis in Dof::TRANSLATIONS {
+            let ax = axis.name();
             let mut series = Vec::new();
-            for o in &case.observers {
-                let name = format!("{}.{ax}.level_db", o.name);
-                if let Some(y) = columns_of_table.get(name.as_str()) {
+            for (p, o) in case.observers.iter().enumerate() {
+                let level = ChannelId::point(p, Quantity::Acceleration, axis).level();
+                if let Some(y) = columns_of_table.get(&level) {
                     series.push(Series {
                         label: format!(
                             "{} ({})",
@@ -180,7 +182,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                         y: y.to_vec(),
                     });
                 }
-                if let Some(y) = bare_columns.as_ref().and_then(|b| b.get(name.as_str())) {
+                if let Some(y) = bare_columns.as_ref().and_then(|b| b.get(&level)) {
                     series.push(Series {
                         label: format!("{} (bare, no absorbers)", o.name),
                         x: freqs.clone(),

@@ -76,26 +76,6 @@ pub fn tracking_csv_path(out: &std::path::Path) -> PathBuf {
     out.with_file_name(format!("{stem}.tracking.csv"))
 }
 
-/// The CSV form of the tracking channels: `time`, `speed_hz` once (the windows of every order
-/// are the same revolutions), then `order<k>.<channel>.amplitude` / `.phase_deg`; and the
-/// columns of the tracking row they come from.
-fn tracking_csv_channels(channels: &[Channel]) -> (Vec<Channel>, Vec<usize>) {
-    let mut out = Vec::new();
-    let mut cols = Vec::new();
-    for (i, c) in channels.iter().enumerate() {
-        let rest = c.path.strip_prefix("tracking/").unwrap_or(&c.path);
-        let (order, what) = rest.split_once('/').unwrap_or(("", rest));
-        let name = match what {
-            "time" | "speed_hz" if out.iter().any(|c: &Channel| c.csv_name == what) => continue,
-            "time" | "speed_hz" => what.to_string(),
-            _ => format!("{order}.{}", what.replace('/', ".")),
-        };
-        out.push(Channel::new(&c.path, &name, &c.units, &c.long_name));
-        cols.push(i);
-    }
-    (out, cols)
-}
-
 struct CliObserver<'a> {
     sink: &'a mut dyn ChannelSink,
     tracking: Option<TrackingOut>,
@@ -338,7 +318,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let tracking = if tracking_channels.is_empty() {
         None
     } else if let Some(w) = &tracking_writing {
-        let (csv_channels, columns) = tracking_csv_channels(&tracking_channels);
+        let (csv_channels, columns) = rheodyn::channel::tracking_csv(&tracking_channels);
         let mut t = CsvSink::create_streaming(w).map_err(|e| Failure::run(e.to_string()))?;
         t.start(&csv_channels, &[])
             .map_err(|e| Failure::run(e.to_string()))?;

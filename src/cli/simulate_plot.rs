@@ -7,6 +7,7 @@
 //! `ResponseTable` level at excitation frequency `k · f_rot`, on 400 speeds spanning the
 //! tracked speeds; strokes as tracked amplitudes.
 
+use rheodyn::channel::{ChannelId, Dof, Quantity};
 use rheodyn::evaluation::OrderTracker;
 use rheodyn::frequency::{solve_response, ResponseTable};
 use rheodyn::model::{Model, BODY_DOFS};
@@ -23,8 +24,8 @@ pub struct PlotCollector {
     order: u32,
     /// Tracking-row index of the order's speed.
     speed: usize,
-    /// (name, amplitude index, curve) per observed point's vertical acceleration.
-    points: Vec<(String, usize, Curve)>,
+    /// (name, channel, amplitude index, curve) per observed point's vertical acceleration.
+    points: Vec<(String, ChannelId, usize, Curve)>,
     /// (name, amplitude index, clearance, curve) per absorber stage.
     strokes: Vec<(String, usize, Option<f64>, Curve)>,
 }
@@ -33,23 +34,24 @@ impl PlotCollector {
     /// The curves of `model` in the rows of `tracker`; `None` when nothing is tracked.
     pub fn new(model: &Model, tracker: &OrderTracker) -> Option<PlotCollector> {
         let order = *tracker.orders().first()?;
-        let v = BODY_DOFS[model.vertical.index()];
+        let vertical = Dof::from(model.vertical);
         let points = model
             .observers
             .iter()
-            .filter_map(|o| {
-                let i = tracker
-                    .amplitude_index(order, &format!("observe/{}/acceleration/{v}", o.name))?;
-                Some((o.name.clone(), i, Vec::new()))
+            .enumerate()
+            .filter_map(|(p, o)| {
+                let id = ChannelId::point(p, Quantity::Acceleration, vertical);
+                let i = tracker.amplitude_index_of(order, id)?;
+                Some((o.name.clone(), id, i, Vec::new()))
             })
             .collect();
         let strokes = model
             .absorbers
             .iter()
-            .flat_map(|a| {
+            .enumerate()
+            .flat_map(|(ai, a)| {
                 (1..=a.stages).filter_map(move |k| {
-                    let i = tracker
-                        .amplitude_index(order, &format!("absorbers/{}/{k}/stroke", a.name))?;
+                    let i = tracker.amplitude_index_of(order, ChannelId::stroke(ai, k - 1))?;
                     Some((format!("{}.{k}", a.name), i, a.clearance_m, Vec::new()))
                 })
             })
@@ -65,7 +67,7 @@ impl PlotCollector {
     /// A tracking row.
     pub fn add(&mut self, model: &Model, row: &[f64]) {
         let f = row[self.speed];
-        for (_, i, c) in &mut self.points {
+        for (_, _, i, c) in &mut self.points {
             c.push((f, model.levels.level_db(row[*i])));
         }
         for (_, i, _, c) in &mut self.strokes {
@@ -82,7 +84,7 @@ impl PlotCollector {
         limit: Option<f64>,
     ) -> RunUpPlot {
         let v = BODY_DOFS[model.vertical.index()];
-        let speeds = self.points.first().map_or(&[][..], |p| p.2.as_slice());
+        let speeds = self.points.first().map_or(&[][..], |p| p.3.as_slice());
         let (lo, hi) = speeds
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
@@ -101,13 +103,13 @@ impl PlotCollector {
         let excitation: Vec<f64> = grid.iter().map(|f| k * f).collect();
         let q = solve_response(model, &excitation, self.order);
         let table = ResponseTable::new(model, &excitation, &q, self.order);
-        let columns = table.columns_by_name();
+        let columns = table.columns_by_id();
         let points = self
             .points
             .into_iter()
-            .map(|(name, _, tracked)| {
+            .map(|(name, id, _, tracked)| {
                 let steady = columns
-                    .get(format!("{name}.{v}.level_db").as_str())
+                    .get(&id.level())
                     .map_or_else(Vec::new, |l| {
                         grid.iter().copied().zip(l.iter().copied()).collect()
                     });

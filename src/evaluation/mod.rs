@@ -42,25 +42,18 @@ pub mod tracking;
 pub use summary::{AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary, SummaryBuilder};
 pub use tracking::OrderTracker;
 
-use crate::channel::Channel;
+use crate::channel::{Channel, ChannelId};
 use crate::model::{Evaluation, Model};
 use crate::time::{Integrator, StepSignals};
 
-/// The trace columns order tracking fits (SPEC §7): body and absorber-mass displacements,
-/// observed points' displacement, velocity and acceleration, support and foundation forces,
-/// absorber strokes.
+/// The trace columns order tracking fits (SPEC §7, [`ChannelId::is_tracked_signal`]): body
+/// and absorber-mass displacements, observed points' displacement, velocity and acceleration,
+/// support and foundation forces, absorber strokes; in trace order.
 pub fn tracked_columns(trace: &[Channel]) -> Vec<usize> {
     trace
         .iter()
         .enumerate()
-        .filter(|(_, c)| {
-            let p = c.path.as_str();
-            p.starts_with("body/displacement/")
-                || p.starts_with("absorbers/")
-                || p.starts_with("observe/")
-                || p.starts_with("supports/")
-                || p.starts_with("foundation/")
-        })
+        .filter(|(_, c)| c.id.is_some_and(ChannelId::is_tracked_signal))
         .map(|(i, _)| i)
         .collect()
 }

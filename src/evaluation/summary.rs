@@ -16,7 +16,7 @@
 //!   order and the transient together), and the largest tracked order-k amplitude.
 //!   Stroke margin: `clearance_m − max |stroke|` (negative: the stops are hit).
 
-use crate::channel::Channel;
+use crate::channel::{Channel, ChannelId, ChannelIndex, Dof, Quantity};
 use crate::model::{Evaluation, LevelReference, Model, BODY_DOFS};
 use crate::time::StepSignals;
 
@@ -214,19 +214,20 @@ impl SummaryBuilder {
                 let list = model
                     .observers
                     .iter()
-                    .flat_map(|o| {
+                    .enumerate()
+                    .flat_map(|(p, o)| {
                         axis_order.iter().map(move |&a| {
-                            let ax = BODY_DOFS[a];
+                            let ax = Dof::TRANSLATIONS[a];
                             AxisTrack {
                                 point: o.name.clone(),
                                 axis: a,
-                                acc: tracker.amplitude_index(
+                                acc: tracker.amplitude_index_of(
                                     k,
-                                    &format!("observe/{}/acceleration/{ax}", o.name),
+                                    ChannelId::point(p, Quantity::Acceleration, ax),
                                 ),
-                                vel: tracker.amplitude_index(
+                                vel: tracker.amplitude_index_of(
                                     k,
-                                    &format!("observe/{}/velocity/{ax}", o.name),
+                                    ChannelId::point(p, Quantity::Velocity, ax),
                                 ),
                                 level: Running::default(),
                                 velocity: Running::default(),
@@ -240,13 +241,14 @@ impl SummaryBuilder {
                 (tracker.time_index(k), list)
             })
             .collect();
-        let extreme = |path: String, name: String, clearance_m: Option<f64>| {
-            let column = trace.iter().position(|c| c.path == path)?;
+        let index = ChannelIndex::new(trace);
+        let extreme = |id: ChannelId, name: String, clearance_m: Option<f64>| {
+            let column = index.get(id)?;
             Some(ExtremeTrack {
                 tracked: tracker
                     .orders()
                     .iter()
-                    .map(|&k| (tracker.amplitude_index(k, &path), Running::default()))
+                    .map(|&k| (tracker.amplitude_index_of(k, id), Running::default()))
                     .collect(),
                 name,
                 combo: map[column].clone(),
@@ -255,18 +257,24 @@ impl SummaryBuilder {
             })
         };
         let mut strokes = Vec::new();
-        for a in &model.absorbers {
+        for (ai, a) in model.absorbers.iter().enumerate() {
             for k in 1..=a.stages {
                 strokes.extend(extreme(
-                    format!("absorbers/{}/{k}/stroke", a.name),
+                    ChannelId::stroke(ai, k - 1),
                     format!("{}.{k}", a.name),
                     a.clearance_m,
                 ));
             }
         }
-        let foundation = BODY_DOFS[..3]
+        let foundation = Dof::TRANSLATIONS
             .iter()
-            .filter_map(|ax| extreme(format!("foundation/force/{ax}"), ax.to_string(), None))
+            .filter_map(|&ax| {
+                extreme(
+                    ChannelId::foundation_force(ax),
+                    ax.name().to_string(),
+                    None,
+                )
+            })
             .collect();
         SummaryBuilder {
             levels: model.levels,

@@ -46,7 +46,7 @@ use std::f64::consts::PI;
 
 use nalgebra::DMatrix;
 
-use crate::channel::Channel;
+use crate::channel::{position, Channel, ChannelId, Measure, Quantity};
 use crate::simd::Kernels;
 
 /// The sums of one revolution.
@@ -199,46 +199,38 @@ impl OrderTracker {
         self.windows
     }
 
-    /// The channels of a tracking row (SPEC §6): per order k, `tracking/order<k>/time`,
-    /// `…/speed_hz`, then for every tracked channel `…/<path>/amplitude` and `…/phase_deg`.
+    /// The channels of a tracking row (SPEC §6, [`crate::channel`]): per order k,
+    /// `tracking/order<k>/time`, `…/speed_hz`, then for every tracked channel
+    /// `…/<path>/amplitude` and `…/phase_deg`.
     pub fn channels(&self) -> Vec<Channel> {
         let mut v = Vec::with_capacity(self.out.len());
         for &k in &self.orders {
-            let g = format!("tracking/order{k}");
-            v.push(Channel::nested(
-                format!("{g}/time"),
-                "s",
-                format!("order {k} tracking window centre (mean time of its steps)"),
-            ));
-            v.push(Channel::nested(
-                format!("{g}/speed_hz"),
-                "Hz",
-                format!("order {k} tracking window mean rotor speed"),
-            ));
+            v.push(Channel::tracking_clock(k, Quantity::Time));
+            v.push(Channel::tracking_clock(k, Quantity::Speed));
             for c in &self.channels {
-                v.push(Channel::nested(
-                    format!("{g}/{}/amplitude", c.path),
-                    &c.units,
-                    format!("order {k} amplitude of {}", c.long_name),
-                ));
-                v.push(Channel::nested(
-                    format!("{g}/{}/phase_deg", c.path),
-                    "deg",
-                    format!(
-                        "order {k} phase of {} (y = A cos(k Phi + phase))",
-                        c.long_name
-                    ),
-                ));
+                v.push(c.tracked(k, Measure::Amplitude));
+                v.push(c.tracked(k, Measure::Phase));
             }
         }
         v
     }
 
-    /// Index in a tracking row of order `k`'s amplitude of the tracked channel at `path`
-    /// (the phase follows it); `None` if either is not tracked.
+    /// Index in a tracking row of order `k`'s amplitude of the tracked channel `id` (a trace
+    /// channel's id; the phase follows it); `None` if either is not tracked.
+    pub fn amplitude_index_of(&self, order: u32, id: ChannelId) -> Option<usize> {
+        let j = position(&self.channels, id)?;
+        self.amplitude_at(order, j)
+    }
+
+    /// [`Self::amplitude_index_of`] by the tracked channel's HDF5 path (a convenience for
+    /// users; the library looks tracked channels up by id).
     pub fn amplitude_index(&self, order: u32, path: &str) -> Option<usize> {
-        let o = self.orders.iter().position(|&k| k == order)?;
         let j = self.channels.iter().position(|c| c.path == path)?;
+        self.amplitude_at(order, j)
+    }
+
+    fn amplitude_at(&self, order: u32, j: usize) -> Option<usize> {
+        let o = self.orders.iter().position(|&k| k == order)?;
         Some(o * (2 + 2 * self.channels.len()) + 2 + 2 * j)
     }
 
@@ -376,6 +368,7 @@ impl OrderTracker {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::channel::Dof;
 
     /// The row layout read three independent ways — the channel list's paths and units, the
     /// index functions, and the values a known signal puts there — for two orders and two
@@ -386,9 +379,18 @@ mod tests {
     /// whole revolutions) give ≲ 1e−12; 1e−10 is far below the O(1) a misplaced value makes.
     #[test]
     fn row_layout_indices_and_names_agree_with_a_known_signal() {
+        // two channels with ids (the index functions look channels up by id)
+        let (id_a, id_b) = (
+            ChannelId::body(Quantity::Displacement, Dof::X),
+            ChannelId::foundation_force(Dof::Z),
+        );
+        let with_id = |mut c: Channel, id| {
+            c.id = Some(id);
+            c
+        };
         let ch = vec![
-            Channel::nested("a", "m", "signal a"),
-            Channel::nested("b", "N", "signal b"),
+            with_id(Channel::nested("a", "m", "signal a"), id_a),
+            with_id(Channel::nested("b", "N", "signal b"), id_b),
         ];
         let mut tr =
             OrderTracker::new(ch.clone(), vec![vec![(0, 1.0)], vec![(1, 1.0)]], &[1, 3], 2);
@@ -418,6 +420,20 @@ mod tests {
         assert_eq!(tr.amplitude_index(3, "b"), Some(10));
         assert_eq!(tr.amplitude_index(2, "a"), None);
         assert_eq!(tr.amplitude_index(1, "c"), None);
+        // the same by id
+        assert_eq!(tr.amplitude_index_of(1, id_a), Some(2));
+        assert_eq!(tr.amplitude_index_of(1, id_b), Some(4));
+        assert_eq!(tr.amplitude_index_of(3, id_a), Some(8));
+        assert_eq!(tr.amplitude_index_of(3, id_b), Some(10));
+        assert_eq!(tr.amplitude_index_of(2, id_a), None);
+        assert_eq!(
+            tr.amplitude_index_of(1, ChannelId::foundation_force(Dof::X)),
+            None
+        );
+        // the tracking channels carry the tracked ids
+        assert_eq!(names[2].id, Some(id_a.tracked(1).amplitude()));
+        assert_eq!(names[11].id, Some(id_b.tracked(3).phase()));
+        assert_eq!(names[6].id, Some(ChannelId::TIME.tracked(3)));
 
         // 1 s at 10 Hz, 100 steps a revolution: revolutions 0..=9 seen, 0..=8 complete, a
         // window of 2 at each completion from the second: 8 windows

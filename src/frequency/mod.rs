@@ -5,6 +5,7 @@
 //! excitation ω = k·2π·f_rot solves `D(ω) Q = F̂`, with `F sin(Φ+ν) → F·i·e^{−iν}` and
 //! `cos(Φ+ν) → e^{−iν}`; `q(t) = Re(Q e^{−iωt})`.
 
+pub mod channels;
 pub mod dynamic;
 pub mod interference;
 pub mod modes;
@@ -16,6 +17,7 @@ pub mod robust;
 pub mod tuning;
 pub mod vary;
 
+pub use channels::Channels;
 pub use dynamic::{dynamic_stiffness, dynamic_stiffness_derivative};
 pub use modes::{complex_modes, ComplexMode, ModeSettings, ModesError};
 pub use response::{load_amplitudes, solve_response, Column, FrequencyWorkspace, ResponseTable};

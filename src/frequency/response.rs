@@ -12,16 +12,18 @@
 //!   the one order's harmonic.
 //!
 //! The forces and strokes are the compared channels of `validate`
-//! ([`crate::steady::Channels`]): one implementation serves both.
+//! ([`super::channels::Channels`]): one implementation serves both. Every column is built
+//! from its [`ChannelId`] (the names are [`crate::channel`]'s) and found by it
+//! ([`ResponseTable::column_of`], [`ResponseTable::columns_by_id`]).
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use rayon::prelude::*;
 
 use super::dynamic::dynamic_stiffness_into;
-use crate::channel::Channel;
-use crate::model::{LevelReference, LoadShape, Model, BODY_DOFS};
-use crate::steady::{ChannelKind, Channels};
+use super::channels::Channels;
+use crate::channel::{Channel, ChannelId, ChannelKind, Dof, Quantity};
+use crate::model::{LevelReference, LoadShape, Model};
 
 /// Complex amplitudes `F̂` of the loads of one order at excitation ω (rad/s), into `out`.
 pub fn load_amplitudes_into(model: &Model, omega: f64, order: u32, out: &mut DVector<Complex64>) {
@@ -103,32 +105,25 @@ pub fn solve_response(model: &Model, freqs: &[f64], order: u32) -> Vec<DVector<C
 /// docs), in the order of [`Channels`]: support elements, foundation axes, stages.
 fn force_and_stroke_columns(model: &Model, freqs: &[f64], q: &[DVector<Complex64>]) -> Vec<Column> {
     let ch = Channels::new(model);
-    let picked: Vec<(usize, &str)> = (0..ch.len())
-        .filter_map(|j| match ch.kinds[j] {
-            ChannelKind::SupportForce | ChannelKind::FoundationForce => Some((j, "_n")),
-            ChannelKind::Stroke => Some((j, "_m")),
-            _ => None,
+    let picked: Vec<usize> = (0..ch.len())
+        .filter(|&j| {
+            matches!(
+                ch.kinds[j],
+                ChannelKind::SupportForce | ChannelKind::FoundationForce | ChannelKind::Stroke
+            )
         })
         .collect();
     let mut values = vec![Vec::with_capacity(freqs.len()); picked.len()];
     for (f, qi) in freqs.iter().zip(q) {
         let y = ch.complex(model, 2.0 * std::f64::consts::PI * f, qi);
-        for (v, (j, _)) in values.iter_mut().zip(&picked) {
+        for (v, j) in values.iter_mut().zip(&picked) {
             v.push(y[*j].norm());
         }
     }
     picked
         .iter()
         .zip(values)
-        .map(|((j, suffix), v)| {
-            let c = &ch.channels[*j];
-            Column::new(
-                format!("{}{suffix}", c.name()),
-                &c.units,
-                format!("{}, amplitude", c.long_name),
-                v,
-            )
-        })
+        .map(|(&j, v)| Column::of(model, ch.ids[j].amplitude(), v))
         .collect()
 }
 
@@ -142,11 +137,19 @@ pub struct Column {
 }
 
 impl Column {
-    fn new(name: String, units: &str, long_name: String, values: Vec<f64>) -> Column {
+    /// The column of channel `id` of `model` with `values`.
+    fn of(model: &Model, id: ChannelId, values: Vec<f64>) -> Column {
         Column {
-            channel: Channel::flat(name, units, long_name),
+            channel: id
+                .channel(model)
+                .expect("every response-table id names a channel"),
             values,
         }
+    }
+
+    /// The column's id (every column of a [`ResponseTable`] has one).
+    pub fn id(&self) -> Option<ChannelId> {
+        self.channel.id
     }
 
     /// The column's name (its CSV header).
@@ -175,30 +178,23 @@ impl ResponseTable {
         q: &[DVector<Complex64>],
         order: u32,
     ) -> ResponseTable {
-        let mut cols = vec![Column::new(
-            "f_hz".into(),
-            "Hz",
-            "excitation frequency".into(),
-            freqs.to_vec(),
-        )];
+        let mut cols = vec![Column::of(model, ChannelId::FREQUENCY, freqs.to_vec())];
         let mut phases = Vec::new();
         let phase = |z: Complex64| -z.arg().to_degrees();
-        for (d, dof) in BODY_DOFS.iter().enumerate() {
-            let unit = if d < 3 { "m" } else { "rad" };
+        for dof in Dof::ALL {
+            let id = ChannelId::body(Quantity::Displacement, dof);
             let vals: Vec<Option<Complex64>> = q
                 .iter()
-                .map(|qi| model.body_index(d).map(|i| qi[i]))
+                .map(|qi| model.body_index(dof.index()).map(|i| qi[i]))
                 .collect();
-            cols.push(Column::new(
-                format!("body.{dof}.amp_{unit}"),
-                unit,
-                format!("body {dof} amplitude"),
+            cols.push(Column::of(
+                model,
+                id.amplitude(),
                 vals.iter().map(|v| v.map_or(0.0, |z| z.norm())).collect(),
             ));
-            phases.push(Column::new(
-                format!("body.{dof}.phase_deg"),
-                "deg",
-                format!("body {dof} phase"),
+            phases.push(Column::of(
+                model,
+                id.phase(),
                 vals.iter().map(|v| v.map_or(0.0, phase)).collect(),
             ));
         }
@@ -207,35 +203,31 @@ impl ResponseTable {
                 let i = model
                     .absorber_index(ai, k)
                     .expect("absorber coordinate exists");
-                cols.push(Column::new(
-                    format!("{}.{}.amp_m", a.name, k + 1),
-                    "m",
-                    format!("absorber {} mass {} amplitude", a.name, k + 1),
+                let id = ChannelId::absorber_mass(ai, k);
+                cols.push(Column::of(
+                    model,
+                    id.amplitude(),
                     q.iter().map(|qi| qi[i].norm()).collect(),
                 ));
-                phases.push(Column::new(
-                    format!("{}.{}.phase_deg", a.name, k + 1),
-                    "deg",
-                    format!("absorber {} mass {} phase", a.name, k + 1),
+                phases.push(Column::of(
+                    model,
+                    id.phase(),
                     q.iter().map(|qi| phase(qi[i])).collect(),
                 ));
             }
         }
         let mut velocities = Vec::new();
-        for o in &model.observers {
+        for (p, o) in model.observers.iter().enumerate() {
             let disp: Vec<DVector<Complex64>> = q
                 .iter()
                 .map(|qi| o.map.map(|x| Complex64::new(x, 0.0)) * qi)
                 .collect();
-            for (ax, axis) in ["x", "y", "z"].iter().enumerate() {
+            for axis in Dof::TRANSLATIONS {
+                let ax = axis.index();
                 let amp: Vec<f64> = disp.iter().map(|d| d[ax].norm()).collect();
-                velocities.push(Column::new(
-                    format!("{}.{axis}.vel_mm_s_rms", o.name),
-                    "mm/s",
-                    format!(
-                        "point {} velocity along {axis}, RMS of the harmonic (1000·ω·amplitude/√2)",
-                        o.name
-                    ),
+                velocities.push(Column::of(
+                    model,
+                    ChannelId::point(p, Quantity::Velocity, axis).rms(),
                     amp.iter()
                         .zip(freqs)
                         .map(|(a, f)| 1000.0 * 2.0 * std::f64::consts::PI * f * a / 2f64.sqrt())
@@ -245,26 +237,16 @@ impl ResponseTable {
                     let w = 2.0 * std::f64::consts::PI * f;
                     model.levels.level_db(a * w * w)
                 });
-                cols.push(Column::new(
-                    format!("{}.{axis}.amp_m", o.name),
-                    "m",
-                    format!("point {} displacement amplitude along {axis}", o.name),
-                    amp.clone(),
-                ));
-                cols.push(Column::new(
-                    format!("{}.{axis}.level_db", o.name),
-                    "dB",
-                    format!(
-                        "point {} acceleration level along {axis}, {}",
-                        o.name,
-                        model.levels.describe()
-                    ),
+                let id = ChannelId::point(p, Quantity::Displacement, axis);
+                cols.push(Column::of(model, id.amplitude(), amp.clone()));
+                cols.push(Column::of(
+                    model,
+                    ChannelId::point(p, Quantity::Acceleration, axis).level(),
                     lvl.collect(),
                 ));
-                phases.push(Column::new(
-                    format!("{}.{axis}.phase_deg", o.name),
-                    "deg",
-                    format!("point {} displacement phase along {axis}", o.name),
+                phases.push(Column::of(
+                    model,
+                    id.phase(),
                     disp.iter().map(|d| phase(d[ax])).collect(),
                 ));
             }
@@ -279,7 +261,26 @@ impl ResponseTable {
         }
     }
 
-    /// A column by name (a linear search: for many look-ups, [`ResponseTable::columns_by_name`]).
+    /// The column of channel `id` (a linear search: for many look-ups,
+    /// [`ResponseTable::columns_by_id`]).
+    pub fn column_of(&self, id: ChannelId) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .find(|c| c.channel.id == Some(id))
+            .map(|c| c.values.as_slice())
+    }
+
+    /// Every column by id, built once: a look-up per observed point and axis is then O(1),
+    /// and a summary of N points costs O(N), not O(N²).
+    pub fn columns_by_id(&self) -> std::collections::HashMap<ChannelId, &[f64]> {
+        self.columns
+            .iter()
+            .filter_map(|c| Some((c.channel.id?, c.values.as_slice())))
+            .collect()
+    }
+
+    /// A column by its CSV name (a convenience for users: the library and the commands look
+    /// columns up by id, [`ResponseTable::column_of`]).
     pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.columns
             .iter()
@@ -287,8 +288,8 @@ impl ResponseTable {
             .map(|c| c.values.as_slice())
     }
 
-    /// Every column by name, built once: a look-up per observed point and axis is then O(1),
-    /// and a summary of N points costs O(N), not O(N²).
+    /// Every column by CSV name, built once (a convenience for users, like
+    /// [`ResponseTable::column`]).
     pub fn columns_by_name(&self) -> std::collections::HashMap<&str, &[f64]> {
         self.columns
             .iter()

@@ -10,6 +10,7 @@
 //! * `tune` ([`crate::frequency::tune`]) and `modes` ([`crate::frequency::complex_modes`])
 //!   report what their library functions return.
 
+use crate::channel::{ChannelId, Dof, Quantity};
 use crate::evaluation::summary::zone;
 use crate::evaluation::{Peak, RunUpSummary};
 use crate::frequency::ResponseTable;
@@ -33,15 +34,15 @@ pub struct LevelMaximum {
 /// For every observed point and axis (case order, x y z), the largest finite level of the
 /// response table and its frequency.
 pub fn level_maxima(model: &Model, table: &ResponseTable) -> Vec<LevelMaximum> {
-    // columns by name, built once: a look-up per observed point and axis stays O(1), so the
+    // columns by id, built once: a look-up per observed point and axis stays O(1), so the
     // maxima of N points cost O(N) (issue 10, item 11)
-    let columns = table.columns_by_name();
-    let freqs = columns.get("f_hz").copied().unwrap_or(&[]);
+    let columns = table.columns_by_id();
+    let freqs = columns.get(&ChannelId::FREQUENCY).copied().unwrap_or(&[]);
     let mut out = Vec::new();
-    for o in &model.observers {
-        for ax in AXES {
+    for (p, o) in model.observers.iter().enumerate() {
+        for (axis, ax) in Dof::TRANSLATIONS.into_iter().zip(AXES) {
             let col = columns
-                .get(format!("{}.{ax}.level_db", o.name).as_str())
+                .get(&ChannelId::point(p, Quantity::Acceleration, axis).level())
                 .copied()
                 .unwrap_or(&[]);
             let best = col

@@ -6,91 +6,65 @@
 
 use super::arrow::Sparse;
 use super::derived::DerivedQuantities;
-use crate::channel::Channel;
-use crate::model::{Coordinate, Model, BODY_DOFS};
+use crate::channel::{Channel, ChannelId, Dof, Quantity};
+use crate::model::{Coordinate, ElementKind, Model};
 
-/// The channels of a written row, in order (SPEC §6 layout).
-pub(crate) fn channel_list(model: &Model, derived: Option<&DerivedQuantities>) -> Vec<Channel> {
-    let ch = |path: String, units: &str, long: String| Channel::nested(path, units, long);
-    let mut c = vec![
-        ch("time".into(), "s", "time".into()),
-        ch("rotor/speed_hz".into(), "Hz", "rotor speed".into()),
-        ch("rotor/phase_rad".into(), "rad", "rotor phase".into()),
-    ];
-    for (kind, lin, ang) in [
-        ("displacement", "m", "rad"),
-        ("velocity", "m s-1", "rad s-1"),
-        ("acceleration", "m s-2", "rad s-2"),
+/// The ids of a written row's channels, in order (SPEC §6 layout; the order of
+/// [`trace_map`]).
+pub(crate) fn channel_ids(model: &Model, derived: Option<&DerivedQuantities>) -> Vec<ChannelId> {
+    let mut c = vec![ChannelId::TIME, ChannelId::ROTOR_SPEED, ChannelId::ROTOR_ANGLE];
+    for q in [
+        Quantity::Displacement,
+        Quantity::Velocity,
+        Quantity::Acceleration,
     ] {
-        for (d, name) in BODY_DOFS.iter().enumerate() {
-            c.push(ch(
-                format!("body/{kind}/{name}"),
-                if d < 3 { lin } else { ang },
-                format!("body {kind} {name}"),
-            ));
+        c.extend(Dof::ALL.iter().map(|&d| ChannelId::body(q, d)));
+    }
+    for coord in &model.coordinates {
+        if let Coordinate::AbsorberMass { absorber, stage } = *coord {
+            c.push(ChannelId::absorber_mass(absorber, stage));
         }
     }
-    for (i, coord) in model.coordinates.iter().enumerate() {
-        if let Coordinate::AbsorberMass { .. } = coord {
-            let (abs, k) = model.names[i]
-                .rsplit_once('.')
-                .expect("absorber coordinate names are <absorber>.<k>");
-            c.push(ch(
-                format!("absorbers/{abs}/{k}/displacement"),
-                "m",
-                format!("absorber {abs} mass {k} displacement along its axis"),
-            ));
-        }
-    }
-    for o in &model.observers {
-        for (kind, units) in [
-            ("displacement", "m"),
-            ("velocity", "m s-1"),
-            ("acceleration", "m s-2"),
+    for p in 0..model.observers.len() {
+        for q in [
+            Quantity::Displacement,
+            Quantity::Velocity,
+            Quantity::Acceleration,
         ] {
-            for ax in ["x", "y", "z"] {
-                c.push(ch(
-                    format!("observe/{}/{kind}/{ax}", o.name),
-                    units,
-                    format!("point {} {kind} along {ax}", o.name),
-                ));
-            }
+            c.extend(Dof::TRANSLATIONS.iter().map(|&ax| ChannelId::point(p, q, ax)));
         }
     }
     let Some(d) = derived else {
         return c;
     };
-    let split = |name: &str| -> (String, String) {
-        let (a, b) = name
-            .rsplit_once('.')
-            .expect("element names are <support>.<axis> and <absorber>.<k>");
-        (a.to_owned(), b.to_owned())
-    };
-    for name in &d.force_names {
-        let (sup, ax) = split(name);
-        c.push(ch(
-            format!("supports/{sup}/force/{ax}"),
-            "N",
-            format!("force of support {sup} on the foundation along {ax}"),
-        ));
+    // the order of the derived quantities: support elements, foundation axes, stages
+    let mut strokes = Vec::new();
+    for e in &model.elements {
+        match e.kind {
+            ElementKind::Support { support, axis } => {
+                c.push(ChannelId::support_force(support, Dof::TRANSLATIONS[axis]));
+            }
+            ElementKind::AbsorberStage { absorber, stage } => {
+                strokes.push(ChannelId::stroke(absorber, stage));
+            }
+            ElementKind::Torsion { .. } => {}
+        }
     }
-    for &a in &d.foundation_axes {
-        let ax = BODY_DOFS[a];
-        c.push(ch(
-            format!("foundation/force/{ax}"),
-            "N",
-            format!("total force on the foundation along {ax}"),
-        ));
-    }
-    for name in &d.stroke_names {
-        let (abs, k) = split(name);
-        c.push(ch(
-            format!("absorbers/{abs}/{k}/stroke"),
-            "m",
-            format!("stroke of absorber {abs} stage {k} (s_k - s_k-1)"),
-        ));
-    }
+    c.extend(
+        d.foundation_axes
+            .iter()
+            .map(|&a| ChannelId::foundation_force(Dof::TRANSLATIONS[a])),
+    );
+    c.extend(strokes);
     c
+}
+
+/// The channels of a written row, in order (SPEC §6 layout).
+pub(crate) fn channel_list(model: &Model, derived: Option<&DerivedQuantities>) -> Vec<Channel> {
+    channel_ids(model, derived)
+        .into_iter()
+        .map(|id| id.channel(model).expect("every trace id names a channel"))
+        .collect()
 }
 
 /// Per channel of [`channel_list`], its combination of the step's signals: `(index, coefficient)`;

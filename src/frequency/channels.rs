@@ -1,0 +1,184 @@
+//! The harmonic channels of a model (SPEC §4): the channels `validate` compares, as rows
+//! acting on the coordinate amplitudes `Q` at a circular frequency ω (`e^{−iωt}`,
+//! `Δ_e = b_eᵀ Q`):
+//!
+//! * body coordinates and absorber masses `Q_i`; observed point `B(r) Q` per axis; stroke of
+//!   stage k `−b_eᵀ Q` (`s_k − s_{k−1}`, `s_0 = nᵀB(p) Q_body`);
+//! * support force `(c0_e [1 − F_m(ω)] − iω d_e) Δ_e`; foundation = Σ over supports per axis.
+//!
+//! The list and the kinds are [`crate::channel::compared_ids`] and
+//! [`crate::channel::ChannelKind`]; the response table's force and stroke columns use these
+//! rows, and the cross-validation ([`crate::steady`]) samples the same channels in the time
+//! domain and judges the error.
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64;
+
+use crate::channel::{compared_ids, Channel, ChannelId, ChannelKind};
+use crate::model::{ElementKind, Model};
+
+/// `(b_e, c0_e, d_e, hereditary material)` of a support element.
+type ForceTerm = (DVector<f64>, f64, f64, Option<usize>);
+
+/// A force channel in the frequency domain: `Σ_e (c0_e [1 − F_m(ω)] − iω d_e) b_eᵀ Q`.
+#[derive(Debug, Clone)]
+struct ForceRow {
+    /// Every summed support element.
+    terms: Vec<ForceTerm>,
+}
+
+/// The compared channels of a model (module docs).
+#[derive(Debug, Clone)]
+pub struct Channels {
+    /// The id of every channel, in order.
+    pub ids: Vec<ChannelId>,
+    /// Name, units and description of every channel (each with its id,
+    /// [`crate::channel::compared_ids`]).
+    pub channels: Vec<Channel>,
+    /// The kind of every channel.
+    pub kinds: Vec<ChannelKind>,
+    /// Rows of the displacement-type channels (coordinates, observed points), `lin × n`.
+    pub(crate) linear: DMatrix<f64>,
+    /// Support elements, then foundation axes.
+    forces: Vec<ForceRow>,
+    /// `−b_e` of each stroke.
+    strokes: Vec<DVector<f64>>,
+}
+
+impl Channels {
+    /// The channels of `model` (module docs).
+    pub fn new(model: &Model) -> Channels {
+        let n = model.dim();
+        let ids = compared_ids(model);
+        let channels: Vec<Channel> = ids
+            .iter()
+            .map(|id| id.channel(model).expect("every compared id names a channel"))
+            .collect();
+        let kinds = ids
+            .iter()
+            .map(|&id| ChannelKind::of(id).expect("every compared id has a kind"))
+            .collect();
+        let mut rows: Vec<Vec<f64>> = Vec::new();
+        let mut forces = Vec::new();
+        let mut foundation: [Vec<ForceTerm>; 3] = Default::default();
+        let mut strokes = Vec::new();
+        // the identity rows of the coordinates, then the observed points along x, y, z (the
+        // order of `compared_ids`)
+        for i in 0..n {
+            let mut r = vec![0.0; n];
+            r[i] = 1.0;
+            rows.push(r);
+        }
+        for o in &model.observers {
+            for ax in 0..3 {
+                rows.push((0..n).map(|c| o.map[(ax, c)]).collect());
+            }
+        }
+        for e in &model.elements {
+            let term = (e.b.clone(), e.stiffness, e.damping, e.hereditary);
+            match e.kind {
+                ElementKind::Support { axis, .. } => {
+                    foundation[axis].push(term.clone());
+                    forces.push(ForceRow { terms: vec![term] });
+                }
+                ElementKind::AbsorberStage { .. } => strokes.push(-&e.b),
+                ElementKind::Torsion { .. } => {}
+            }
+        }
+        forces.extend(
+            foundation
+                .into_iter()
+                .filter(|t| !t.is_empty())
+                .map(|terms| ForceRow { terms }),
+        );
+        let linear = DMatrix::from_fn(rows.len(), n, |r, c| rows[r][c]);
+        Channels {
+            ids,
+            channels,
+            kinds,
+            linear,
+            forces,
+            strokes,
+        }
+    }
+
+    /// Number of channels.
+    pub fn len(&self) -> usize {
+        self.channels.len()
+    }
+
+    /// Whether there are no channels.
+    pub fn is_empty(&self) -> bool {
+        self.channels.is_empty()
+    }
+
+    /// The channel's name (e.g. `paw1.x.force`).
+    pub fn name(&self, j: usize) -> &str {
+        self.channels[j].name()
+    }
+
+    /// Units of channel `j` (`m`, `rad` or `N`).
+    pub fn units(&self, j: usize) -> &str {
+        &self.channels[j].units
+    }
+
+    /// Index of the channel named `name` (a convenience for users; the library looks
+    /// channels up by id, [`Self::position`]).
+    pub fn index(&self, name: &str) -> Option<usize> {
+        self.channels.iter().position(|c| c.name() == name)
+    }
+
+    /// Index of the channel `id` (a [`crate::channel::Measure::Harmonic`] id).
+    pub fn position(&self, id: ChannelId) -> Option<usize> {
+        self.ids.iter().position(|&i| i == id)
+    }
+
+    /// The channels as rows acting on `Q` at circular frequency ω (`m × n`), and their
+    /// derivative with respect to a relative perturbation δ of ω in the inertia and damping
+    /// terms and of `−δ F` in the memory (the step rule's model of the discrete scheme).
+    pub fn complex_rows(
+        &self,
+        model: &Model,
+        omega: f64,
+    ) -> (DMatrix<Complex64>, DMatrix<Complex64>) {
+        let n = model.dim();
+        let m = self.len();
+        let mut rows = DMatrix::<Complex64>::zeros(m, n);
+        let mut drows = DMatrix::<Complex64>::zeros(m, n);
+        let lin = self.linear.nrows();
+        for r in 0..lin {
+            for c in 0..n {
+                rows[(r, c)] = Complex64::new(self.linear[(r, c)], 0.0);
+            }
+        }
+        let w = Complex64::new(omega, 0.0);
+        let fm: Vec<Complex64> = model
+            .hereditary
+            .iter()
+            .map(|h| h.kernel.fourier(w))
+            .collect();
+        for (k, f) in self.forces.iter().enumerate() {
+            for (b, c0, d, mat) in &f.terms {
+                let fe = mat.map_or(Complex64::new(0.0, 0.0), |i| fm[i]);
+                let coef = *c0 * (1.0 - fe) - Complex64::i() * omega * d;
+                let dcoef = *c0 * fe - Complex64::i() * omega * d;
+                for c in 0..n {
+                    rows[(lin + k, c)] += coef * b[c];
+                    drows[(lin + k, c)] += dcoef * b[c];
+                }
+            }
+        }
+        let off = lin + self.forces.len();
+        for (k, b) in self.strokes.iter().enumerate() {
+            for c in 0..n {
+                rows[(off + k, c)] = Complex64::new(b[c], 0.0);
+            }
+        }
+        (rows, drows)
+    }
+
+    /// Frequency-domain channel amplitudes at ω for coordinate amplitudes `q`.
+    pub fn complex(&self, model: &Model, omega: f64, q: &DVector<Complex64>) -> DVector<Complex64> {
+        self.complex_rows(model, omega).0 * q
+    }
+}
