@@ -292,7 +292,11 @@ impl ChannelId {
 
     /// The stroke of stage `stage` (from 0) of absorber `absorber`.
     pub fn stroke(absorber: usize, stage: usize) -> ChannelId {
-        ChannelId::value(Element::Absorber { absorber, stage }, Quantity::Stroke, None)
+        ChannelId::value(
+            Element::Absorber { absorber, stage },
+            Quantity::Stroke,
+            None,
+        )
     }
 
     /// Observed point `point`'s `quantity` along `axis`.
@@ -439,9 +443,12 @@ fn describe(id: ChannelId, model: &Model) -> Option<(String, String, String, boo
                     format!("body {word} {dof}"),
                     true,
                 ),
-                (M::Harmonic, Q::Displacement) => {
-                    (format!("body.{dof}"), s(units), format!("body {dof}"), false)
-                }
+                (M::Harmonic, Q::Displacement) => (
+                    format!("body.{dof}"),
+                    s(units),
+                    format!("body {dof}"),
+                    false,
+                ),
                 (M::Amplitude, Q::Displacement) => (
                     format!("body.{dof}.amp_{units}"),
                     s(units),

@@ -42,7 +42,10 @@
 //! * [`study`]: design studies: `--set` overrides, grids and seeded Monte Carlo draws of a
 //!   case, the parallel, resumable, sharded sweep and its result tables (`.h5` tables with
 //!   feature `hdf5`);
-//! * [`channel`]: the named, unit-carrying channel every result table and trace uses;
+//! * [`channel`]: what a result channel is ([`channel::ChannelId`]: element, quantity, axis,
+//!   measure, tracked order) and how it is written ([`Channel`]: HDF5 path, CSV name, units),
+//!   derived in one place for every trace, tracking, response and compared channel; the
+//!   channel table of SPEC §6;
 //! * [`output`]: CSV, HDF5 (feature `hdf5`, default) and SVG exporters.
 //!
 //! # Features

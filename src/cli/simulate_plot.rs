@@ -108,11 +108,9 @@ impl PlotCollector {
             .points
             .into_iter()
             .map(|(name, id, _, tracked)| {
-                let steady = columns
-                    .get(&id.level())
-                    .map_or_else(Vec::new, |l| {
-                        grid.iter().copied().zip(l.iter().copied()).collect()
-                    });
+                let steady = columns.get(&id.level()).map_or_else(Vec::new, |l| {
+                    grid.iter().copied().zip(l.iter().copied()).collect()
+                });
                 let peak = tracked
                     .iter()
                     .copied()

@@ -268,13 +268,7 @@ impl SummaryBuilder {
         }
         let foundation = Dof::TRANSLATIONS
             .iter()
-            .filter_map(|&ax| {
-                extreme(
-                    ChannelId::foundation_force(ax),
-                    ax.name().to_string(),
-                    None,
-                )
-            })
+            .filter_map(|&ax| extreme(ChannelId::foundation_force(ax), ax.name().to_string(), None))
             .collect();
         SummaryBuilder {
             levels: model.levels,

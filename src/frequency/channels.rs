@@ -52,7 +52,10 @@ impl Channels {
         let ids = compared_ids(model);
         let channels: Vec<Channel> = ids
             .iter()
-            .map(|id| id.channel(model).expect("every compared id names a channel"))
+            .map(|id| {
+                id.channel(model)
+                    .expect("every compared id names a channel")
+            })
             .collect();
         let kinds = ids
             .iter()

@@ -20,8 +20,8 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use super::dynamic::dynamic_stiffness_into;
 use super::channels::Channels;
+use super::dynamic::dynamic_stiffness_into;
 use crate::channel::{Channel, ChannelId, ChannelKind, Dof, Quantity};
 use crate::model::{LevelReference, LoadShape, Model};
 

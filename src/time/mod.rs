@@ -46,7 +46,8 @@ pub fn simulate_in_memory(
     Ok((channels, trace, sol))
 }
 
-/// Index of a channel by its HDF5 path.
+/// Index of a channel by its HDF5 path (a convenience for users; the library looks channels
+/// up by id, [`crate::channel::position`]).
 pub fn channel_index(channels: &[Channel], path: &str) -> Option<usize> {
     channels.iter().position(|c| c.path == path)
 }

@@ -12,7 +12,11 @@ use crate::model::{Coordinate, ElementKind, Model};
 /// The ids of a written row's channels, in order (SPEC §6 layout; the order of
 /// [`trace_map`]).
 pub(crate) fn channel_ids(model: &Model, derived: Option<&DerivedQuantities>) -> Vec<ChannelId> {
-    let mut c = vec![ChannelId::TIME, ChannelId::ROTOR_SPEED, ChannelId::ROTOR_ANGLE];
+    let mut c = vec![
+        ChannelId::TIME,
+        ChannelId::ROTOR_SPEED,
+        ChannelId::ROTOR_ANGLE,
+    ];
     for q in [
         Quantity::Displacement,
         Quantity::Velocity,
@@ -31,7 +35,11 @@ pub(crate) fn channel_ids(model: &Model, derived: Option<&DerivedQuantities>) ->
             Quantity::Velocity,
             Quantity::Acceleration,
         ] {
-            c.extend(Dof::TRANSLATIONS.iter().map(|&ax| ChannelId::point(p, q, ax)));
+            c.extend(
+                Dof::TRANSLATIONS
+                    .iter()
+                    .map(|&ax| ChannelId::point(p, q, ax)),
+            );
         }
     }
     let Some(d) = derived else {
