@@ -5,8 +5,9 @@
 
 use std::path::Path;
 
+use rheodyn::channel::{ChannelId, Dof, Quantity};
 use rheodyn::evaluation::RunUp;
-use rheodyn::study::headline::level_maxima;
+use rheodyn::study::headline::{level_maxima, run_up_columns, run_up_figures};
 use rheodyn::time::{channel_index, Integrator, StepObserver, StepSignals};
 use rheodyn::{solve_response, Case, HistoryMethod, Model, ResponseTable, Rotor, TimeSettings};
 use rheodyn::{Channel, TimeStep};
@@ -106,13 +107,14 @@ fn run_up_summary_finds_every_channel_by_id() {
         let k = model.orders[o];
         assert_eq!(order.order, k);
         assert_eq!(order.axes.len(), 3 * model.observers.len());
-        for p in &model.observers {
-            for ax in ["x", "y", "z"] {
+        for (pi, p) in model.observers.iter().enumerate() {
+            for (dof, ax) in Dof::TRANSLATIONS.into_iter().zip(["x", "y", "z"]) {
                 let a = order
                     .axes
                     .iter()
                     .find(|a| a.point == p.name && a.axis == ax)
                     .unwrap_or_else(|| panic!("{}.{ax} in the summary", p.name));
+                assert_eq!(a.id, ChannelId::point(pi, Quantity::Acceleration, dof));
                 let g = format!("tracking/order{k}/observe/{}", p.name);
                 let acc = column_max(
                     &keep.rows,
@@ -159,6 +161,37 @@ fn run_up_summary_finds_every_channel_by_id() {
     {
         assert!(*m > 0.0, "{path} moves");
         same(e.max.expect("max").value, *m, path);
+    }
+    // the study figures (found in the summary by id): the vertical peaks and the foundation
+    // maxima, recomputed from the by-name figures above
+    let names = run_up_columns(&model);
+    let figures = run_up_figures(&model, &summary);
+    assert_eq!(names.len(), figures.len());
+    let v = ["x", "y", "z"][model.vertical.index()];
+    for p in &model.observers {
+        let i = names
+            .iter()
+            .position(|n| *n == format!("{}.{v}.peak_level_db", p.name))
+            .unwrap();
+        let want = summary
+            .orders
+            .iter()
+            .flat_map(|o| &o.axes)
+            .filter(|a| a.point == p.name && a.axis == v)
+            .map(|a| {
+                a.judged_level(case.evaluation.band_hz.is_some())
+                    .unwrap()
+                    .value
+            })
+            .fold(f64::NEG_INFINITY, f64::max);
+        same(figures[i], want, &names[i]);
+    }
+    for e in &summary.foundation {
+        let i = names
+            .iter()
+            .position(|n| *n == format!("foundation.{}.max_force_n", e.name))
+            .unwrap();
+        same(figures[i], e.max.unwrap().value, &names[i]);
     }
 }
 

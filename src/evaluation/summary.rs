@@ -48,6 +48,9 @@ impl Running {
 /// One observed point along one axis at one order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AxisSummary {
+    /// The tracked channel: the point's acceleration along the axis (its level and, with
+    /// [`crate::channel::Quantity::Velocity`], its velocity); look summaries up by it.
+    pub id: ChannelId,
     /// Observed point.
     pub point: String,
     /// Axis name (`x`, `y`, `z`).
@@ -109,6 +112,9 @@ pub struct OrderSummary {
 /// largest tracked amplitude per order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Extreme {
+    /// The trace channel: [`ChannelId::stroke`] or [`ChannelId::foundation_force`]; look
+    /// extremes up by it.
+    pub id: ChannelId,
     /// `<absorber>.<k>` or the axis (`x`, `y`, `z`).
     pub name: String,
     /// Largest `|value|` over every step.
@@ -157,6 +163,7 @@ pub fn zone(v_mm_s: f64, bounds: &[f64; 3]) -> char {
 
 #[derive(Debug, Clone)]
 struct AxisTrack {
+    id: ChannelId,
     point: String,
     axis: usize,
     acc: Option<usize>,
@@ -170,6 +177,7 @@ struct AxisTrack {
 
 #[derive(Debug, Clone)]
 struct ExtremeTrack {
+    id: ChannelId,
     name: String,
     /// The channel as a combination of the step's signals.
     combo: Vec<(usize, f64)>,
@@ -219,6 +227,7 @@ impl SummaryBuilder {
                         axis_order.iter().map(move |&a| {
                             let ax = Dof::TRANSLATIONS[a];
                             AxisTrack {
+                                id: ChannelId::point(p, Quantity::Acceleration, ax),
                                 point: o.name.clone(),
                                 axis: a,
                                 acc: tracker.amplitude_index_of(
@@ -245,6 +254,7 @@ impl SummaryBuilder {
         let extreme = |id: ChannelId, name: String, clearance_m: Option<f64>| {
             let column = index.get(id)?;
             Some(ExtremeTrack {
+                id,
                 tracked: tracker
                     .orders()
                     .iter()
@@ -345,6 +355,7 @@ impl SummaryBuilder {
                             a.velocity.0
                         };
                         AxisSummary {
+                            id: a.id,
                             point: a.point.clone(),
                             axis: BODY_DOFS[a.axis].to_string(),
                             vertical: a.axis == self.vertical,
@@ -363,6 +374,7 @@ impl SummaryBuilder {
         let extremes = |list: &[ExtremeTrack]| -> Vec<Extreme> {
             list.iter()
                 .map(|e| Extreme {
+                    id: e.id,
                     name: e.name.clone(),
                     max: e.max.0,
                     tracked: e.tracked.iter().map(|(_, r)| r.0).collect(),

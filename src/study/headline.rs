@@ -143,15 +143,16 @@ fn foundation_axes(model: &Model) -> Vec<usize> {
 /// The figures of [`run_up_columns`] from a run's summary.
 pub fn run_up_figures(model: &Model, summary: &RunUpSummary) -> Vec<f64> {
     let banded = summary.evaluation.band_hz.is_some();
-    let v = BODY_DOFS[model.vertical.index()];
+    let vertical = Dof::from(model.vertical);
     let value = |p: Option<Peak>| p.map_or(f64::NAN, |p| p.value);
     let mut out = Vec::new();
-    for o in &model.observers {
+    for p in 0..model.observers.len() {
+        let id = ChannelId::point(p, Quantity::Acceleration, vertical);
         let axes = summary
             .orders
             .iter()
             .flat_map(|os| os.axes.iter())
-            .filter(|a| a.point == o.name && a.axis == v);
+            .filter(|a| a.id == id);
         let (mut level, mut vel) = (f64::NAN, f64::NAN);
         for a in axes {
             level = level.max(value(a.judged_level(banded)));
@@ -184,7 +185,7 @@ pub fn run_up_figures(model: &Model, summary: &RunUpSummary) -> Vec<f64> {
             summary
                 .foundation
                 .iter()
-                .find(|e| e.name == BODY_DOFS[a])
+                .find(|e| e.id == ChannelId::foundation_force(Dof::TRANSLATIONS[a]))
                 .map_or(f64::NAN, |e| value(e.max)),
         );
     }
