@@ -11,7 +11,12 @@
 //! * support force `(c0_e [1 − F_m(ω)] − iω d_e) Δ_e`; foundation = Σ over supports per axis.
 //!
 //! The time domain samples the same channels from the state and, for the forces, the memory
-//! integral the step used ([`crate::time::DerivedQuantities`]).
+//! integral the step used ([`crate::time::DerivedQuantities`]; [`Channels::sampler`]).
+//!
+//! The list, the names and the kinds are defined below both domains
+//! ([`crate::channel::compared_ids`], [`ChannelKind`], the ids' names in [`crate::channel`]);
+//! the frequency-domain rows are [`crate::frequency::channels`]; this module adds the
+//! time-domain sampler and the error denominators.
 //!
 //! # Kinds and the error
 //!
