@@ -16,7 +16,7 @@
 //!   order and the transient together), and the largest tracked order-k amplitude.
 //!   Stroke margin: `clearance_m − max |stroke|` (negative: the stops are hit).
 
-use crate::channel::Channel;
+use crate::channel::{Channel, ChannelId, ChannelIndex, Dof, Quantity};
 use crate::model::{Evaluation, LevelReference, Model, BODY_DOFS};
 use crate::time::StepSignals;
 
@@ -48,6 +48,9 @@ impl Running {
 /// One observed point along one axis at one order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AxisSummary {
+    /// The tracked channel: the point's acceleration along the axis (its level and, with
+    /// [`crate::channel::Quantity::Velocity`], its velocity); look summaries up by it.
+    pub id: ChannelId,
     /// Observed point.
     pub point: String,
     /// Axis name (`x`, `y`, `z`).
@@ -109,6 +112,9 @@ pub struct OrderSummary {
 /// largest tracked amplitude per order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Extreme {
+    /// The trace channel: [`ChannelId::stroke`] or [`ChannelId::foundation_force`]; look
+    /// extremes up by it.
+    pub id: ChannelId,
     /// `<absorber>.<k>` or the axis (`x`, `y`, `z`).
     pub name: String,
     /// Largest `|value|` over every step.
@@ -157,6 +163,7 @@ pub fn zone(v_mm_s: f64, bounds: &[f64; 3]) -> char {
 
 #[derive(Debug, Clone)]
 struct AxisTrack {
+    id: ChannelId,
     point: String,
     axis: usize,
     acc: Option<usize>,
@@ -170,6 +177,7 @@ struct AxisTrack {
 
 #[derive(Debug, Clone)]
 struct ExtremeTrack {
+    id: ChannelId,
     name: String,
     /// The channel as a combination of the step's signals.
     combo: Vec<(usize, f64)>,
@@ -214,19 +222,21 @@ impl SummaryBuilder {
                 let list = model
                     .observers
                     .iter()
-                    .flat_map(|o| {
+                    .enumerate()
+                    .flat_map(|(p, o)| {
                         axis_order.iter().map(move |&a| {
-                            let ax = BODY_DOFS[a];
+                            let ax = Dof::TRANSLATIONS[a];
                             AxisTrack {
+                                id: ChannelId::point(p, Quantity::Acceleration, ax),
                                 point: o.name.clone(),
                                 axis: a,
-                                acc: tracker.amplitude_index(
+                                acc: tracker.amplitude_index_of(
                                     k,
-                                    &format!("observe/{}/acceleration/{ax}", o.name),
+                                    ChannelId::point(p, Quantity::Acceleration, ax),
                                 ),
-                                vel: tracker.amplitude_index(
+                                vel: tracker.amplitude_index_of(
                                     k,
-                                    &format!("observe/{}/velocity/{ax}", o.name),
+                                    ChannelId::point(p, Quantity::Velocity, ax),
                                 ),
                                 level: Running::default(),
                                 velocity: Running::default(),
@@ -240,13 +250,15 @@ impl SummaryBuilder {
                 (tracker.time_index(k), list)
             })
             .collect();
-        let extreme = |path: String, name: String, clearance_m: Option<f64>| {
-            let column = trace.iter().position(|c| c.path == path)?;
+        let index = ChannelIndex::new(trace);
+        let extreme = |id: ChannelId, name: String, clearance_m: Option<f64>| {
+            let column = index.get(id)?;
             Some(ExtremeTrack {
+                id,
                 tracked: tracker
                     .orders()
                     .iter()
-                    .map(|&k| (tracker.amplitude_index(k, &path), Running::default()))
+                    .map(|&k| (tracker.amplitude_index_of(k, id), Running::default()))
                     .collect(),
                 name,
                 combo: map[column].clone(),
@@ -255,18 +267,18 @@ impl SummaryBuilder {
             })
         };
         let mut strokes = Vec::new();
-        for a in &model.absorbers {
+        for (ai, a) in model.absorbers.iter().enumerate() {
             for k in 1..=a.stages {
                 strokes.extend(extreme(
-                    format!("absorbers/{}/{k}/stroke", a.name),
+                    ChannelId::stroke(ai, k - 1),
                     format!("{}.{k}", a.name),
                     a.clearance_m,
                 ));
             }
         }
-        let foundation = BODY_DOFS[..3]
+        let foundation = Dof::TRANSLATIONS
             .iter()
-            .filter_map(|ax| extreme(format!("foundation/force/{ax}"), ax.to_string(), None))
+            .filter_map(|&ax| extreme(ChannelId::foundation_force(ax), ax.name().to_string(), None))
             .collect();
         SummaryBuilder {
             levels: model.levels,
@@ -343,6 +355,7 @@ impl SummaryBuilder {
                             a.velocity.0
                         };
                         AxisSummary {
+                            id: a.id,
                             point: a.point.clone(),
                             axis: BODY_DOFS[a.axis].to_string(),
                             vertical: a.axis == self.vertical,
@@ -361,6 +374,7 @@ impl SummaryBuilder {
         let extremes = |list: &[ExtremeTrack]| -> Vec<Extreme> {
             list.iter()
                 .map(|e| Extreme {
+                    id: e.id,
                     name: e.name.clone(),
                     max: e.max.0,
                     tracked: e.tracked.iter().map(|(_, r)| r.0).collect(),

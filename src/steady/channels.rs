@@ -11,7 +11,12 @@
 //! * support force `(c0_e [1 − F_m(ω)] − iω d_e) Δ_e`; foundation = Σ over supports per axis.
 //!
 //! The time domain samples the same channels from the state and, for the forces, the memory
-//! integral the step used ([`crate::time::DerivedQuantities`]).
+//! integral the step used ([`crate::time::DerivedQuantities`]; [`Channels::sampler`]).
+//!
+//! The list, the names and the kinds are defined below both domains
+//! ([`crate::channel::compared_ids`], [`ChannelKind`], the ids' names in [`crate::channel`]);
+//! the frequency-domain rows are [`crate::frequency::channels`]; this module adds the
+//! time-domain sampler and the error denominators.
 //!
 //! # Kinds and the error
 //!
@@ -29,263 +34,18 @@
 //! excite) is compared to `1e−9` of the largest amplitude of the same units, so at the default
 //! tolerance its channels agree while their round-off stays below `1e−12` of that.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 use num_complex::Complex64;
 
-use crate::channel::Channel;
-use crate::model::{Coordinate, ElementKind, Model, BODY_DOFS};
+pub use crate::channel::ChannelKind;
+pub use crate::frequency::channels::Channels;
+use crate::model::Model;
 use crate::time::{DerivedQuantities, Integrator, State};
 
 /// The floor of the error's denominator, relative to the largest channel of the kind (60 dB).
 pub const KIND_FLOOR: f64 = 1e-3;
 
-/// A kind of channel: one physical quantity, compared against its own largest amplitude.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum ChannelKind {
-    /// Body translations x, y, z (m).
-    BodyTranslation,
-    /// Body rotations rx, ry, rz (rad).
-    BodyRotation,
-    /// Absorber-mass displacements (m).
-    AbsorberMass,
-    /// Observed-point displacements (m).
-    ObservedPoint,
-    /// Support forces on the foundation, one per support and axis (N).
-    SupportForce,
-    /// Foundation totals per body axis (N).
-    FoundationForce,
-    /// Absorber strokes (m).
-    Stroke,
-}
-
-impl ChannelKind {
-    /// Every kind, in table order.
-    pub const ALL: [ChannelKind; 7] = [
-        ChannelKind::BodyTranslation,
-        ChannelKind::BodyRotation,
-        ChannelKind::AbsorberMass,
-        ChannelKind::ObservedPoint,
-        ChannelKind::SupportForce,
-        ChannelKind::FoundationForce,
-        ChannelKind::Stroke,
-    ];
-
-    /// Units of the kind's channels.
-    pub fn units(self) -> &'static str {
-        match self {
-            ChannelKind::BodyRotation => "rad",
-            ChannelKind::SupportForce | ChannelKind::FoundationForce => "N",
-            _ => "m",
-        }
-    }
-
-    /// The kind in words (table headings).
-    pub fn describe(self) -> &'static str {
-        match self {
-            ChannelKind::BodyTranslation => "body translations",
-            ChannelKind::BodyRotation => "body rotations",
-            ChannelKind::AbsorberMass => "absorber-mass displacements",
-            ChannelKind::ObservedPoint => "observed-point displacements",
-            ChannelKind::SupportForce => "support forces",
-            ChannelKind::FoundationForce => "foundation forces",
-            ChannelKind::Stroke => "absorber strokes",
-        }
-    }
-}
-
-/// `(b_e, c0_e, d_e, hereditary material)` of a support element.
-type ForceTerm = (DVector<f64>, f64, f64, Option<usize>);
-
-/// A force channel in the frequency domain: `Σ_e (c0_e [1 − F_m(ω)] − iω d_e) b_eᵀ Q`.
-#[derive(Debug, Clone)]
-struct ForceRow {
-    /// Every summed support element.
-    terms: Vec<ForceTerm>,
-}
-
-/// The compared channels of a model (module docs).
-#[derive(Debug, Clone)]
-pub struct Channels {
-    /// Name, units and description of every channel.
-    pub channels: Vec<Channel>,
-    /// The kind of every channel.
-    pub kinds: Vec<ChannelKind>,
-    /// Rows of the displacement-type channels (coordinates, observed points), `lin × n`.
-    linear: DMatrix<f64>,
-    /// Support elements, then foundation axes.
-    forces: Vec<ForceRow>,
-    /// `−b_e` of each stroke.
-    strokes: Vec<DVector<f64>>,
-}
-
 impl Channels {
-    /// The channels of `model` (module docs).
-    pub fn new(model: &Model) -> Channels {
-        let n = model.dim();
-        let mut channels = Vec::new();
-        let mut kinds = Vec::new();
-        let mut push = |name: String, kind: ChannelKind, long: String| {
-            channels.push(Channel::flat(name, kind.units(), long));
-            kinds.push(kind);
-        };
-        let mut rows: Vec<Vec<f64>> = Vec::new();
-        for (i, c) in model.coordinates.iter().enumerate() {
-            let mut r = vec![0.0; n];
-            r[i] = 1.0;
-            rows.push(r);
-            match c {
-                Coordinate::Body(d) => {
-                    let dof = BODY_DOFS[*d];
-                    let kind = if *d >= 3 {
-                        ChannelKind::BodyRotation
-                    } else {
-                        ChannelKind::BodyTranslation
-                    };
-                    push(format!("body.{dof}"), kind, format!("body {dof}"));
-                }
-                Coordinate::AbsorberMass { .. } => push(
-                    model.names[i].clone(),
-                    ChannelKind::AbsorberMass,
-                    format!("absorber mass {}", model.names[i]),
-                ),
-            }
-        }
-        for o in &model.observers {
-            for (ax, axis) in ["x", "y", "z"].iter().enumerate() {
-                push(
-                    format!("{}.{axis}", o.name),
-                    ChannelKind::ObservedPoint,
-                    format!("point {} along {axis}", o.name),
-                );
-                rows.push((0..n).map(|c| o.map[(ax, c)]).collect());
-            }
-        }
-        let linear = DMatrix::from_fn(rows.len(), n, |r, c| rows[r][c]);
-        let mut forces = Vec::new();
-        let mut foundation: [Vec<ForceTerm>; 3] = Default::default();
-        let mut strokes = Vec::new();
-        let mut stroke_names = Vec::new();
-        let axis_name = |axis: usize| BODY_DOFS[axis];
-        for e in &model.elements {
-            let term = (e.b.clone(), e.stiffness, e.damping, e.hereditary);
-            match e.kind {
-                ElementKind::Support { axis, .. } => {
-                    push(
-                        format!("{}.force", e.name),
-                        ChannelKind::SupportForce,
-                        format!("force of support element {} on the foundation", e.name),
-                    );
-                    foundation[axis].push(term.clone());
-                    forces.push(ForceRow { terms: vec![term] });
-                }
-                ElementKind::AbsorberStage { .. } => {
-                    stroke_names.push(e.name.clone());
-                    strokes.push(-&e.b);
-                }
-                ElementKind::Torsion { .. } => {}
-            }
-        }
-        for (axis, terms) in foundation.into_iter().enumerate() {
-            if !terms.is_empty() {
-                let a = axis_name(axis);
-                push(
-                    format!("foundation.{a}.force"),
-                    ChannelKind::FoundationForce,
-                    format!("total force on the foundation along {a}"),
-                );
-                forces.push(ForceRow { terms });
-            }
-        }
-        for s in stroke_names {
-            push(
-                format!("{s}.stroke"),
-                ChannelKind::Stroke,
-                format!("stroke of absorber stage {s}"),
-            );
-        }
-        Channels {
-            channels,
-            kinds,
-            linear,
-            forces,
-            strokes,
-        }
-    }
-
-    /// Number of channels.
-    pub fn len(&self) -> usize {
-        self.channels.len()
-    }
-
-    /// Whether there are no channels.
-    pub fn is_empty(&self) -> bool {
-        self.channels.is_empty()
-    }
-
-    /// The channel's name (e.g. `paw1.x.force`).
-    pub fn name(&self, j: usize) -> &str {
-        self.channels[j].name()
-    }
-
-    /// Units of channel `j` (`m`, `rad` or `N`).
-    pub fn units(&self, j: usize) -> &str {
-        &self.channels[j].units
-    }
-
-    /// Index of the channel named `name`.
-    pub fn index(&self, name: &str) -> Option<usize> {
-        self.channels.iter().position(|c| c.name() == name)
-    }
-
-    /// The channels as rows acting on `Q` at circular frequency ω (`m × n`), and their
-    /// derivative with respect to a relative perturbation δ of ω in the inertia and damping
-    /// terms and of `−δ F` in the memory (the step rule's model of the discrete scheme).
-    pub fn complex_rows(
-        &self,
-        model: &Model,
-        omega: f64,
-    ) -> (DMatrix<Complex64>, DMatrix<Complex64>) {
-        let n = model.dim();
-        let m = self.len();
-        let mut rows = DMatrix::<Complex64>::zeros(m, n);
-        let mut drows = DMatrix::<Complex64>::zeros(m, n);
-        let lin = self.linear.nrows();
-        for r in 0..lin {
-            for c in 0..n {
-                rows[(r, c)] = Complex64::new(self.linear[(r, c)], 0.0);
-            }
-        }
-        let w = Complex64::new(omega, 0.0);
-        let fm: Vec<Complex64> = model
-            .hereditary
-            .iter()
-            .map(|h| h.kernel.fourier(w))
-            .collect();
-        for (k, f) in self.forces.iter().enumerate() {
-            for (b, c0, d, mat) in &f.terms {
-                let fe = mat.map_or(Complex64::new(0.0, 0.0), |i| fm[i]);
-                let coef = *c0 * (1.0 - fe) - Complex64::i() * omega * d;
-                let dcoef = *c0 * fe - Complex64::i() * omega * d;
-                for c in 0..n {
-                    rows[(lin + k, c)] += coef * b[c];
-                    drows[(lin + k, c)] += dcoef * b[c];
-                }
-            }
-        }
-        let off = lin + self.forces.len();
-        for (k, b) in self.strokes.iter().enumerate() {
-            for c in 0..n {
-                rows[(off + k, c)] = Complex64::new(b[c], 0.0);
-            }
-        }
-        (rows, drows)
-    }
-
-    /// Frequency-domain channel amplitudes at ω for coordinate amplitudes `q`.
-    pub fn complex(&self, model: &Model, omega: f64, q: &DVector<Complex64>) -> DVector<Complex64> {
-        self.complex_rows(model, omega).0 * q
-    }
-
     /// A time-domain sampler for an integrator of the same model.
     pub fn sampler(&self, model: &Model, integ: &Integrator) -> Sampler {
         let derived = DerivedQuantities::new(model, integ);

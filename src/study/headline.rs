@@ -10,6 +10,7 @@
 //! * `tune` ([`crate::frequency::tune`]) and `modes` ([`crate::frequency::complex_modes`])
 //!   report what their library functions return.
 
+use crate::channel::{ChannelId, Dof, Quantity};
 use crate::evaluation::summary::zone;
 use crate::evaluation::{Peak, RunUpSummary};
 use crate::frequency::ResponseTable;
@@ -33,15 +34,15 @@ pub struct LevelMaximum {
 /// For every observed point and axis (case order, x y z), the largest finite level of the
 /// response table and its frequency.
 pub fn level_maxima(model: &Model, table: &ResponseTable) -> Vec<LevelMaximum> {
-    // columns by name, built once: a look-up per observed point and axis stays O(1), so the
+    // columns by id, built once: a look-up per observed point and axis stays O(1), so the
     // maxima of N points cost O(N) (issue 10, item 11)
-    let columns = table.columns_by_name();
-    let freqs = columns.get("f_hz").copied().unwrap_or(&[]);
+    let columns = table.columns_by_id();
+    let freqs = columns.get(&ChannelId::FREQUENCY).copied().unwrap_or(&[]);
     let mut out = Vec::new();
-    for o in &model.observers {
-        for ax in AXES {
+    for (p, o) in model.observers.iter().enumerate() {
+        for (axis, ax) in Dof::TRANSLATIONS.into_iter().zip(AXES) {
             let col = columns
-                .get(format!("{}.{ax}.level_db", o.name).as_str())
+                .get(&ChannelId::point(p, Quantity::Acceleration, axis).level())
                 .copied()
                 .unwrap_or(&[]);
             let best = col
@@ -142,15 +143,16 @@ fn foundation_axes(model: &Model) -> Vec<usize> {
 /// The figures of [`run_up_columns`] from a run's summary.
 pub fn run_up_figures(model: &Model, summary: &RunUpSummary) -> Vec<f64> {
     let banded = summary.evaluation.band_hz.is_some();
-    let v = BODY_DOFS[model.vertical.index()];
+    let vertical = Dof::from(model.vertical);
     let value = |p: Option<Peak>| p.map_or(f64::NAN, |p| p.value);
     let mut out = Vec::new();
-    for o in &model.observers {
+    for p in 0..model.observers.len() {
+        let id = ChannelId::point(p, Quantity::Acceleration, vertical);
         let axes = summary
             .orders
             .iter()
             .flat_map(|os| os.axes.iter())
-            .filter(|a| a.point == o.name && a.axis == v);
+            .filter(|a| a.id == id);
         let (mut level, mut vel) = (f64::NAN, f64::NAN);
         for a in axes {
             level = level.max(value(a.judged_level(banded)));
@@ -183,7 +185,7 @@ pub fn run_up_figures(model: &Model, summary: &RunUpSummary) -> Vec<f64> {
             summary
                 .foundation
                 .iter()
-                .find(|e| e.name == BODY_DOFS[a])
+                .find(|e| e.id == ChannelId::foundation_force(Dof::TRANSLATIONS[a]))
                 .map_or(f64::NAN, |e| value(e.max)),
         );
     }
