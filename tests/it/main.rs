@@ -18,6 +18,7 @@ mod case_errors_values;
 mod case_fuzz;
 mod case_guards;
 mod case_rotor;
+mod channels;
 mod cli;
 mod cli_engineering;
 mod cli_no_rotor;
