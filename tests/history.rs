@@ -5,7 +5,7 @@ use common::lower_gamma;
 
 use num_complex::Complex64;
 use rheodyn::kernel::RelaxationKernel;
-use rheodyn::time::history::{HistoryMethod, MaterialHistory};
+use rheodyn::time::history::{HistoryMethod, HistoryState, MaterialHistory};
 use rheodyn::TimeStep;
 
 fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
@@ -28,8 +28,8 @@ fn complex_moment(alpha: f64, z: Complex64, t: f64) -> Complex64 {
 }
 
 /// Full memory integral of step n+1 from a history holding y_0 … y_n and the newest y_{n+1}.
-fn full(h: &mut MaterialHistory, newest: &[f64], out: &mut [f64]) {
-    h.integral_without_newest(out);
+fn full(h: &mut MaterialHistory, st: &HistoryState, newest: &[f64], out: &mut [f64]) {
+    h.integral_without_newest(st, out);
     let w0 = h.newest_weight();
     for (o, y) in out.iter_mut().zip(newest) {
         *o += w0 * y;
@@ -53,14 +53,15 @@ fn direct_history_is_exact_for_linear_data() {
             let n_steps = 800;
             let mut hist =
                 MaterialHistory::new(&k, TimeStep::new(step).unwrap(), 2, method, n_steps).unwrap();
+            let mut st = hist.start();
             let mut out = [0.0; 2];
             let mut worst: f64 = 0.0;
             for n in 0..n_steps {
                 let t = n as f64 * step;
-                hist.push(&[c0[0] + c1[0] * t, c0[1] + c1[1] * t]);
+                hist.push(&mut st, &[c0[0] + c1[0] * t, c0[1] + c1[1] * t]);
                 let t1 = t + step;
                 let newest = [c0[0] + c1[0] * t1, c0[1] + c1[1] * t1];
-                full(&mut hist, &newest, &mut out);
+                full(&mut hist, &st, &newest, &mut out);
                 let g0 = a * beta.powf(-alpha) * lower_gamma(alpha, beta * t1);
                 let g1 = a * beta.powf(-alpha - 1.0) * lower_gamma(alpha + 1.0, beta * t1);
                 for d in 0..2 {
@@ -101,11 +102,12 @@ fn direct_history_converges_at_second_order_for_harmonic_data() {
             let mut hist =
                 MaterialHistory::new(&k, TimeStep::new(h).unwrap(), 1, HistoryMethod::Direct, n)
                     .unwrap();
+            let mut st = hist.start();
             for m in 0..n {
-                hist.push(&[(omega * m as f64 * h).sin()]);
+                hist.push(&mut st, &[(omega * m as f64 * h).sin()]);
             }
             let mut out = [0.0];
-            full(&mut hist, &[(omega * t_end).sin()], &mut out);
+            full(&mut hist, &st, &[(omega * t_end).sin()], &mut out);
             errs.push((out[0] - exact).abs());
         }
         let orders: Vec<f64> = errs.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
@@ -180,16 +182,17 @@ fn fast_vs_direct(steps: usize) {
         )
         .unwrap();
         assert_eq!(direct.newest_weight(), fast.newest_weight());
+        let (mut sd, mut sf) = (direct.start(), fast.start());
         let (mut y, mut yn) = (vec![0.0; dim], vec![0.0; dim]);
         let (mut od, mut of) = (vec![0.0; dim], vec![0.0; dim]);
         let (mut max_val, mut max_diff): (f64, f64) = (0.0, 0.0);
         for n in 0..steps {
             sig.at(n as f64 * h, &mut y);
-            direct.push(&y);
-            fast.push(&y);
+            direct.push(&mut sd, &y);
+            fast.push(&mut sf, &y);
             sig.at((n + 1) as f64 * h, &mut yn);
-            full(&mut direct, &yn, &mut od);
-            full(&mut fast, &yn, &mut of);
+            full(&mut direct, &sd, &yn, &mut od);
+            full(&mut fast, &sf, &yn, &mut of);
             for d in 0..dim {
                 max_val = max_val.max(od[d].abs());
                 max_diff = max_diff.max((od[d] - of[d]).abs());
@@ -229,18 +232,19 @@ fn direct_history_past_its_horizon_matches_one_built_for_the_run() {
     let h = TimeStep::new(1e-2).unwrap();
     let mut short = DirectHistory::new(&k, h, 2, 4);
     let mut long = DirectHistory::new(&k, h, 2, 64);
-    assert!(short.is_empty());
-    assert_eq!(short.len(), 0);
+    let (mut ss, mut sl) = (short.start(), long.start());
+    assert!(ss.is_empty());
+    assert_eq!(ss.len(), 0);
     let (mut a, mut b) = ([0.0; 2], [0.0; 2]);
     for n in 0..64 {
         let t = n as f64 * 1e-2;
         let y = [(3.0 * t).sin(), 1.0 - t * t];
-        short.push(&y);
-        long.push(&y);
-        assert_eq!(short.len(), n + 1);
-        assert!(!short.is_empty());
-        short.integral_without_newest(&mut a);
-        long.integral_without_newest(&mut b);
+        short.push(&mut ss, &y);
+        long.push(&mut sl, &y);
+        assert_eq!(ss.len(), n + 1);
+        assert!(!ss.is_empty());
+        short.integral_without_newest(&ss, &mut a);
+        long.integral_without_newest(&sl, &mut b);
         assert_eq!(
             a.map(f64::to_bits),
             b.map(f64::to_bits),
@@ -262,7 +266,8 @@ fn fast_history_reports_its_window_terms_error_and_length() {
     let k = rk(0.01, 0.1, 0.05);
     let h = TimeStep::new(1e-4).unwrap();
     let tol = Tolerance::new(1e-10).unwrap();
-    let mut fast = FastHistory::new(&k, h, 2, tol, 10_000).unwrap();
+    let fast = FastHistory::new(&k, h, 2, tol, 10_000).unwrap();
+    let mut st = fast.start();
     assert_eq!(fast.window(), DEFAULT_WINDOW);
     assert_eq!(
         FastHistory::with_window(&k, h, 2, tol, 10_000, 7)
@@ -273,12 +278,12 @@ fn fast_history_reports_its_window_terms_error_and_length() {
     assert!(fast.terms() >= 5, "{} exponentials", fast.terms());
     let e = fast.kernel_error();
     assert!(e > 0.0 && e <= 1e-10, "achieved kernel error {e:e}");
-    assert!(fast.is_empty());
-    assert_eq!(fast.len(), 0);
+    assert!(st.is_empty());
+    assert_eq!(st.len(), 0);
     for n in 0..3 {
-        fast.push(&[1.0, 2.0]);
-        assert_eq!(fast.len(), n + 1);
-        assert!(!fast.is_empty());
+        fast.push(&mut st, &[1.0, 2.0]);
+        assert_eq!(st.len(), n + 1);
+        assert!(!st.is_empty());
     }
     let m = MaterialHistory::new(&k, h, 2, HistoryMethod::Fast(tol), 10_000).unwrap();
     assert_eq!(m.terms(), fast.terms());

@@ -39,8 +39,10 @@ pub mod report;
 pub mod summary;
 pub mod tracking;
 
-pub use summary::{AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary, SummaryBuilder};
-pub use tracking::OrderTracker;
+pub use summary::{
+    AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary, SummaryBuilder, SummaryState,
+};
+pub use tracking::{OrderTracker, RunUpStateError, TrackerState};
 
 use crate::channel::Channel;
 use crate::model::{Evaluation, Model};
@@ -63,6 +65,16 @@ pub fn tracked_columns(trace: &[Channel]) -> Vec<usize> {
         })
         .map(|(i, _)| i)
         .collect()
+}
+
+/// What a [`RunUp`] has accumulated (the tracker's and the summary's), serialisable: a
+/// run continued from a checkpoint gives the same tracking rows and summary, bit for bit.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunUpState {
+    /// The tracker's.
+    pub tracker: TrackerState,
+    /// The summary's.
+    pub summary: SummaryState,
 }
 
 /// Order tracking and the summary of one run, fed with every step.
@@ -105,5 +117,23 @@ impl RunUp {
     /// The summary so far.
     pub fn summary(&self) -> RunUpSummary {
         self.summary.summary()
+    }
+
+    /// What has been accumulated so far ([`Self::restore`] continues from it).
+    pub fn state(&self) -> RunUpState {
+        RunUpState {
+            tracker: self.tracker.state(),
+            summary: self.summary.state(),
+        }
+    }
+
+    /// Continue from `state`, taken from the [`RunUp`] of the same model, evaluation and
+    /// integrator; nothing changes when it does not fit.
+    pub fn restore(&mut self, state: RunUpState) -> Result<(), RunUpStateError> {
+        let (mut tracker, mut summary) = (self.tracker.clone(), self.summary.clone());
+        tracker.restore(state.tracker)?;
+        summary.restore(state.summary)?;
+        (self.tracker, self.summary) = (tracker, summary);
+        Ok(())
     }
 }

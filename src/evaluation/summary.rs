@@ -16,14 +16,16 @@
 //!   order and the transient together), and the largest tracked order-k amplitude.
 //!   Stroke margin: `clearance_m − max |stroke|` (negative: the stops are hit).
 
+use serde::{Deserialize, Serialize};
+
 use crate::channel::Channel;
 use crate::model::{Evaluation, LevelReference, Model, BODY_DOFS};
 use crate::time::StepSignals;
 
-use super::tracking::OrderTracker;
+use super::tracking::{OrderTracker, RunUpStateError};
 
 /// The largest value of a quantity and where it occurs.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Peak {
     /// The value (units of the quantity).
     pub value: f64,
@@ -34,7 +36,7 @@ pub struct Peak {
 }
 
 /// A running maximum.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 struct Running(Option<Peak>);
 
 impl Running {
@@ -193,7 +195,83 @@ pub struct SummaryBuilder {
     steps: u64,
 }
 
+/// What a [`SummaryBuilder`] has accumulated: every running maximum and the counts
+/// (serialisable, to continue a run bit for bit).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SummaryState {
+    /// Per order, per axis: level, velocity, band level, band velocity, acceleration.
+    axes: Vec<Vec<[Running; 5]>>,
+    /// Strokes then foundation axes: the maximum and the tracked maxima per order.
+    extremes: Vec<(Running, Vec<Running>)>,
+    windows: u64,
+    steps: u64,
+}
+
 impl SummaryBuilder {
+    /// What the builder has accumulated ([`Self::restore`] continues from it).
+    pub fn state(&self) -> SummaryState {
+        SummaryState {
+            axes: self
+                .axes
+                .iter()
+                .map(|(_, list)| {
+                    list.iter()
+                        .map(|a| [a.level, a.velocity, a.band_level, a.band_velocity, a.accel])
+                        .collect()
+                })
+                .collect(),
+            extremes: self
+                .strokes
+                .iter()
+                .chain(&self.foundation)
+                .map(|e| (e.max, e.tracked.iter().map(|(_, r)| *r).collect()))
+                .collect(),
+            windows: self.windows,
+            steps: self.steps,
+        }
+    }
+
+    /// Continue from `state` (of a builder of the same model, evaluation and tracker).
+    pub fn restore(&mut self, state: SummaryState) -> Result<(), RunUpStateError> {
+        let axes_fit = state.axes.len() == self.axes.len()
+            && state
+                .axes
+                .iter()
+                .zip(&self.axes)
+                .all(|(s, (_, a))| s.len() == a.len());
+        let extremes: Vec<&mut ExtremeTrack> = self
+            .strokes
+            .iter_mut()
+            .chain(&mut self.foundation)
+            .collect();
+        let extremes_fit = state.extremes.len() == extremes.len()
+            && state
+                .extremes
+                .iter()
+                .zip(&extremes)
+                .all(|((_, t), e)| t.len() == e.tracked.len());
+        if !(axes_fit && extremes_fit) {
+            return Err(RunUpStateError {
+                what: "the summary's maxima are of other points, orders or stages",
+            });
+        }
+        for (e, (max, tracked)) in extremes.into_iter().zip(state.extremes) {
+            e.max = max;
+            for ((_, r), s) in e.tracked.iter_mut().zip(tracked) {
+                *r = s;
+            }
+        }
+        for ((_, list), s) in self.axes.iter_mut().zip(state.axes) {
+            for (a, [level, velocity, band_level, band_velocity, accel]) in list.iter_mut().zip(s) {
+                (a.level, a.velocity, a.band_level, a.band_velocity, a.accel) =
+                    (level, velocity, band_level, band_velocity, accel);
+            }
+        }
+        self.windows = state.windows;
+        self.steps = state.steps;
+        Ok(())
+    }
+
     /// A summary of `model` judged by `evaluation`, for a trace of `trace` channels with
     /// their combinations `map` of the step's signals ([`crate::time::Integrator::trace_map`]),
     /// tracked by `tracker`.

@@ -45,12 +45,13 @@ use std::collections::VecDeque;
 use std::f64::consts::PI;
 
 use nalgebra::DMatrix;
+use serde::{Deserialize, Serialize};
 
 use crate::channel::Channel;
 use crate::simd::Kernels;
 
 /// The sums of one revolution.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct Block {
     /// Revolution index `⌊Φ / 2π⌋`.
     rev: u64,
@@ -146,7 +147,56 @@ pub struct OrderTracker {
     windows: u64,
 }
 
+/// What an [`OrderTracker`] has accumulated: the open revolution, the complete ones of the
+/// next window and the count of windows (serialisable, to continue a run bit for bit).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TrackerState {
+    current: Option<Block>,
+    done: Vec<Block>,
+    windows: u64,
+}
+
+/// A [`TrackerState`] or [`crate::evaluation::RunUpState`] of another tracker or summary
+/// (other orders, channels, window or case).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("the run-up evaluation state does not fit this run ({what})")]
+pub struct RunUpStateError {
+    /// What does not fit.
+    pub what: &'static str,
+}
+
 impl OrderTracker {
+    /// What the tracker has accumulated ([`Self::restore`] continues from it).
+    pub fn state(&self) -> TrackerState {
+        TrackerState {
+            current: self.current.clone(),
+            done: self.done.iter().cloned().collect(),
+            windows: self.windows,
+        }
+    }
+
+    /// Continue from `state` (of a tracker of the same orders, channels and window): the
+    /// following steps give the rows, bit for bit, of the tracker `state` was taken from.
+    pub fn restore(&mut self, state: TrackerState) -> Result<(), RunUpStateError> {
+        let q = self.phi.len() - 1;
+        let m = self.columns.len();
+        let fits = |b: &Block| b.ff.len() == q * q && b.ft.len() == q && b.yf.len() == (q + 1) * m;
+        if state.done.len() > self.window_rev {
+            return Err(RunUpStateError {
+                what: "more complete revolutions than a window",
+            });
+        }
+        if !state.current.iter().chain(&state.done).all(fits) {
+            return Err(RunUpStateError {
+                what: "the tracker's sums have other sizes",
+            });
+        }
+        self.current = state.current;
+        self.done = state.done.into();
+        self.windows = state.windows;
+        Ok(())
+    }
+
     /// Track `channels`, channel i being `Σ c·signal_j` over `combos[i]` = `(j, c)`, at the
     /// given load orders over windows of `window_rev` revolutions (at least 1).
     pub fn new(

@@ -10,6 +10,16 @@
 //! split into the part known before the step, `integral_without_newest = Σ_{j≥1} W_j y_{n+1−j}`,
 //! and `newest_weight() = W_0 = a_0`, which the integrator puts into its effective stiffness.
 //!
+//! # Weights and state
+//!
+//! A history is two things (SPEC §9: the state is separate from the solver): the immutable
+//! weights ([`DirectHistory`], [`FastHistory`], [`MaterialHistory`]: built once from the
+//! kernel and the step) and the values that evolve as the run goes ([`DirectState`],
+//! [`FastState`], [`HistoryState`]: started by `start`, advanced by `push`). The state is
+//! `serde`-serialisable and holds every number the next `push` and `integral_without_newest`
+//! read, so a history continued from a deserialised state gives bit for bit the sums of one
+//! that was never interrupted.
+//!
 //! * [`DirectHistory`] stores every `y` and evaluates the full sum (O(N) per step): the reference.
 //! * [`FastHistory`] keeps the exact weights on the last `n0` intervals (`s < δ = n0 h`) and
 //!   replaces `R` on `[δ, t]` by a sum of exponentials `Σ_k w_k e^{−μ_k s}`
@@ -26,9 +36,11 @@
 //!   The window is [`DEFAULT_WINDOW`] = 32 steps: the local sum then costs about as much as the
 //!   ≈ 60–75 exponentials, and a longer window saves only ~2 terms per doubling. Memory is
 //!   `2 (n0 + 1) r` values for the (mirrored) ring buffer plus `3K + K r` for the K exponentials, all
-//!   allocated at construction; `push` and `integral_without_newest` never allocate.
+//!   allocated by `new` and `start`; `push` and `integral_without_newest` never allocate.
 //!   The fit horizon is `T = (horizon_steps + 1) h`; beyond it the tail accuracy is not
 //!   guaranteed (the merged slowest exponential drifts as `(λ_c s)²`).
+
+use serde::{Deserialize, Serialize};
 
 use crate::kernel::soe::{ExponentialSum, FitError};
 use crate::kernel::weights::ProductWeights;
@@ -51,17 +63,36 @@ pub enum HistoryError {
     Fit(#[from] FitError),
 }
 
-/// Full-sum history (the reference).
+/// The evolving part of a [`DirectHistory`]: every value pushed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DirectState {
+    /// `y_0 … y_{count−1}`, each `dim` values.
+    values: Vec<f64>,
+    count: usize,
+}
+
+impl DirectState {
+    /// Number of values pushed.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether nothing was pushed.
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+}
+
+/// Full-sum history (the reference): the weights; the values are a [`DirectState`].
 #[derive(Debug, Clone)]
 pub struct DirectHistory {
     kernel: RelaxationKernel,
     h: f64,
     dim: usize,
+    horizon_steps: usize,
     weights: ProductWeights,
     /// `W_j = a_j + b_{j−1}` for `j ≥ 1` (index j; entry 0 unused).
     node: Vec<f64>,
-    values: Vec<f64>,
-    count: usize,
 }
 
 impl DirectHistory {
@@ -72,13 +103,25 @@ impl DirectHistory {
             kernel: *kernel,
             h,
             dim,
+            horizon_steps,
             weights: ProductWeights::new(kernel, h, 1),
             node: vec![0.0],
-            values: Vec::with_capacity((horizon_steps + 1) * dim),
-            count: 0,
         };
         d.ensure_intervals(horizon_steps + 1);
         d
+    }
+
+    /// An empty state (nothing pushed), with room for the horizon.
+    pub fn start(&self) -> DirectState {
+        DirectState {
+            values: Vec::with_capacity((self.horizon_steps + 1) * self.dim),
+            count: 0,
+        }
+    }
+
+    /// Whether `st` can be a state of this history (its values are whole `dim`-vectors).
+    pub fn fits(&self, st: &DirectState) -> bool {
+        st.values.len() == st.count * self.dim
     }
 
     fn ensure_intervals(&mut self, count: usize) {
@@ -91,32 +134,33 @@ impl DirectHistory {
         }
     }
 
-    /// Append `y_n`.
-    pub fn push(&mut self, y: &[f64]) {
+    /// Append `y_n` to `st`.
+    pub fn push(&self, st: &mut DirectState, y: &[f64]) {
         assert_eq!(y.len(), self.dim);
-        self.values.extend_from_slice(y);
-        self.count += 1;
+        st.values.extend_from_slice(y);
+        st.count += 1;
     }
 
-    /// `Σ_{j=1}^{n+1} W_j y_{n+1−j}` after `y_0 … y_n` were pushed (zero if none).
-    pub fn integral_without_newest(&mut self, out: &mut [f64]) {
+    /// `Σ_{j=1}^{n+1} W_j y_{n+1−j}` after `y_0 … y_n` were pushed to `st` (zero if none);
+    /// extends the weights when `st` holds more values than the horizon.
+    pub fn integral_without_newest(&mut self, st: &DirectState, out: &mut [f64]) {
         assert_eq!(out.len(), self.dim);
         out.fill(0.0);
-        if self.count == 0 {
+        if st.count == 0 {
             return;
         }
-        let n = self.count - 1;
+        let n = st.count - 1;
         self.ensure_intervals(n + 1);
         let dim = self.dim;
         for j in 1..=n {
             let w = self.node[j];
-            let y = &self.values[(n + 1 - j) * dim..(n + 2 - j) * dim];
+            let y = &st.values[(n + 1 - j) * dim..(n + 2 - j) * dim];
             for (o, v) in out.iter_mut().zip(y) {
                 *o += w * v;
             }
         }
         let w = self.weights.b[n];
-        for (o, v) in out.iter_mut().zip(&self.values[..dim]) {
+        for (o, v) in out.iter_mut().zip(&st.values[..dim]) {
             *o += w * v;
         }
     }
@@ -125,7 +169,24 @@ impl DirectHistory {
     pub fn newest_weight(&self) -> f64 {
         self.weights.a[0]
     }
+}
 
+/// The evolving part of a [`FastHistory`]: the window of the last values and the tail's
+/// exponential accumulators.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FastState {
+    /// Mirrored ring of the last `n0 + 1` values, coordinate-major: `y_m[d]` is stored at
+    /// `d·2c + (m mod c)` and again at `d·2c + (m mod c) + c` (c = n0 + 1), so the window is
+    /// always one contiguous slice per coordinate.
+    ring: Vec<f64>,
+    /// Tail state, terms-contiguous per coordinate: `tail[d·K + k]`.
+    tail: Vec<f64>,
+    /// `Σ_k tail[d·K + k]`, kept up to date by `push`.
+    tail_sum: Vec<f64>,
+    count: usize,
+}
+
+impl FastState {
     /// Number of values pushed.
     pub fn len(&self) -> usize {
         self.count
@@ -137,7 +198,8 @@ impl DirectHistory {
     }
 }
 
-/// Local window plus sum-of-exponentials tail.
+/// Local window plus sum-of-exponentials tail: the weights and coefficients; the values are a
+/// [`FastState`].
 #[derive(Debug, Clone)]
 pub struct FastHistory {
     dim: usize,
@@ -145,10 +207,6 @@ pub struct FastHistory {
     /// `a_j`, `b_j`, `j < n0`.
     a: Vec<f64>,
     b: Vec<f64>,
-    /// Mirrored ring of the last `n0 + 1` values, coordinate-major: `y_m[d]` is stored at
-    /// `d·2c + (m mod c)` and again at `d·2c + (m mod c) + c` (c = n0 + 1), so the window is
-    /// always one contiguous slice per coordinate.
-    ring: Vec<f64>,
     /// Window weights in slice order: `local_rev[i] = local[n0 − i]`.
     local_rev: Vec<f64>,
     /// The inner-loop kernels (vector or portable, [`crate::simd`]).
@@ -157,11 +215,6 @@ pub struct FastHistory {
     decay: Vec<f64>,
     ca: Vec<f64>,
     cb: Vec<f64>,
-    /// Tail state, terms-contiguous per coordinate: `state[d·K + k]`.
-    state: Vec<f64>,
-    /// `Σ_k state[d·K + k]`, kept up to date by `push`.
-    tail_sum: Vec<f64>,
-    count: usize,
     kernel_error: f64,
 }
 
@@ -207,63 +260,79 @@ impl FastHistory {
             n0,
             a: w.a,
             b: w.b,
-            ring: vec![0.0; 2 * (n0 + 1) * dim],
             local_rev,
             kernels: Kernels::detect(),
             terms,
             decay: tail.decay,
             ca: tail.ca,
             cb: tail.cb,
-            state: vec![0.0; terms * dim],
-            tail_sum: vec![0.0; dim],
-            count: 0,
             kernel_error: soe.achieved_error,
         })
     }
 
-    /// `y_m[d]` (m within the last n0 + 1 values).
-    fn value(&self, m: usize, d: usize) -> f64 {
-        let c = self.n0 + 1;
-        self.ring[d * 2 * c + m % c]
+    /// An empty state (nothing pushed).
+    pub fn start(&self) -> FastState {
+        FastState {
+            ring: vec![0.0; 2 * (self.n0 + 1) * self.dim],
+            tail: vec![0.0; self.terms * self.dim],
+            tail_sum: vec![0.0; self.dim],
+            count: 0,
+        }
     }
 
-    /// Append `y_n`, updating the exponential tail if an interval left the window.
-    pub fn push(&mut self, y: &[f64]) {
+    /// Whether `st` can be a state of this history (window, terms and dimension).
+    pub fn fits(&self, st: &FastState) -> bool {
+        st.ring.len() == 2 * (self.n0 + 1) * self.dim
+            && st.tail.len() == self.terms * self.dim
+            && st.tail_sum.len() == self.dim
+    }
+
+    /// `y_m[d]` (m within the last n0 + 1 values).
+    fn value(&self, st: &FastState, m: usize, d: usize) -> f64 {
+        let c = self.n0 + 1;
+        st.ring[d * 2 * c + m % c]
+    }
+
+    /// Append `y_n` to `st`, updating the exponential tail if an interval left the window.
+    pub fn push(&self, st: &mut FastState, y: &[f64]) {
         assert_eq!(y.len(), self.dim);
-        let n = self.count;
+        let n = st.count;
         let c = self.n0 + 1;
         let s = n % c;
         for (d, v) in y.iter().enumerate() {
-            self.ring[d * 2 * c + s] = *v;
-            self.ring[d * 2 * c + s + c] = *v;
+            st.ring[d * 2 * c + s] = *v;
+            st.ring[d * 2 * c + s + c] = *v;
         }
-        self.count += 1;
+        st.count += 1;
         if n >= self.n0 {
             let kt = self.terms;
             for d in 0..self.dim {
-                let (yn, yo) = (self.value(n + 1 - self.n0, d), self.value(n - self.n0, d));
-                let st = &mut self.state[d * kt..(d + 1) * kt];
-                self.tail_sum[d] =
+                let (yn, yo) = (
+                    self.value(st, n + 1 - self.n0, d),
+                    self.value(st, n - self.n0, d),
+                );
+                let tail = &mut st.tail[d * kt..(d + 1) * kt];
+                st.tail_sum[d] =
                     self.kernels
-                        .tail_update(st, &self.decay, &self.ca, &self.cb, yn, yo);
+                        .tail_update(tail, &self.decay, &self.ca, &self.cb, yn, yo);
             }
         }
     }
 
-    /// `Σ_{j=1}^{n+1} W_j y_{n+1−j}` after `y_0 … y_n` were pushed (zero if none).
-    pub fn integral_without_newest(&self, out: &mut [f64]) {
+    /// `Σ_{j=1}^{n+1} W_j y_{n+1−j}` after `y_0 … y_n` were pushed to `st` (zero if none).
+    pub fn integral_without_newest(&self, st: &FastState, out: &mut [f64]) {
         assert_eq!(out.len(), self.dim);
         out.fill(0.0);
-        if self.count == 0 {
+        if st.count == 0 {
             return;
         }
-        let n = self.count - 1;
+        let n = st.count - 1;
         if n < self.n0 {
             // start-up: all intervals local, y_0 carries the end weight b_n
             for (d, o) in out.iter_mut().enumerate() {
-                let mut acc = self.b[n] * self.value(0, d);
+                let mut acc = self.b[n] * self.value(st, 0, d);
                 for j in 1..=n {
-                    acc += (self.a[j] + self.b[j - 1]) * self.value(n + 1 - j, d);
+                    acc += (self.a[j] + self.b[j - 1]) * self.value(st, n + 1 - j, d);
                 }
                 *o = acc;
             }
@@ -276,8 +345,8 @@ impl FastHistory {
             let base = d * 2 * c + start;
             *o = self
                 .kernels
-                .dot(&self.local_rev, &self.ring[base..base + self.n0])
-                + self.tail_sum[d];
+                .dot(&self.local_rev, &st.ring[base..base + self.n0])
+                + st.tail_sum[d];
         }
     }
 
@@ -307,19 +376,9 @@ impl FastHistory {
     pub fn kernel_error(&self) -> f64 {
         self.kernel_error
     }
-
-    /// Number of values pushed.
-    pub fn len(&self) -> usize {
-        self.count
-    }
-
-    /// Whether nothing was pushed.
-    pub fn is_empty(&self) -> bool {
-        self.count == 0
-    }
 }
 
-/// The history of one hereditary material, by either method (static dispatch).
+/// The history of one hereditary material, by either method (static dispatch): the weights.
 #[derive(Debug, Clone)]
 pub enum MaterialHistory {
     /// Full sum.
@@ -327,6 +386,34 @@ pub enum MaterialHistory {
     /// Window plus exponential tail.
     Fast(FastHistory),
 }
+
+/// The evolving part of a [`MaterialHistory`] (of the same method).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum HistoryState {
+    /// Of a [`DirectHistory`].
+    Direct(DirectState),
+    /// Of a [`FastHistory`].
+    Fast(FastState),
+}
+
+impl HistoryState {
+    /// Number of values pushed.
+    pub fn len(&self) -> usize {
+        match self {
+            HistoryState::Direct(s) => s.len(),
+            HistoryState::Fast(s) => s.len(),
+        }
+    }
+
+    /// Whether nothing was pushed.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// A state of the other method than its history: a state is only ever given to the history
+/// that started it (the integrator checks deserialised states with [`MaterialHistory::fits`]).
+const MISMATCH: &str = "a history state of the other method";
 
 impl MaterialHistory {
     /// A history of a `dim`-vector with step `h`, sized for `horizon_steps` steps.
@@ -354,19 +441,40 @@ impl MaterialHistory {
         }
     }
 
-    /// Append the newest value.
-    pub fn push(&mut self, y: &[f64]) {
+    /// An empty state (nothing pushed).
+    pub fn start(&self) -> HistoryState {
         match self {
-            MaterialHistory::Direct(d) => d.push(y),
-            MaterialHistory::Fast(f) => f.push(y),
+            MaterialHistory::Direct(d) => HistoryState::Direct(d.start()),
+            MaterialHistory::Fast(f) => HistoryState::Fast(f.start()),
         }
     }
 
-    /// The memory integral of the next step without its newest term.
-    pub fn integral_without_newest(&mut self, out: &mut [f64]) {
-        match self {
-            MaterialHistory::Direct(d) => d.integral_without_newest(out),
-            MaterialHistory::Fast(f) => f.integral_without_newest(out),
+    /// Whether `st` can be a state of this history: the same method, sizes that fit.
+    pub fn fits(&self, st: &HistoryState) -> bool {
+        match (self, st) {
+            (MaterialHistory::Direct(d), HistoryState::Direct(s)) => d.fits(s),
+            (MaterialHistory::Fast(f), HistoryState::Fast(s)) => f.fits(s),
+            _ => false,
+        }
+    }
+
+    /// Append the newest value to `st`.
+    pub fn push(&self, st: &mut HistoryState, y: &[f64]) {
+        match (self, st) {
+            (MaterialHistory::Direct(d), HistoryState::Direct(s)) => d.push(s, y),
+            (MaterialHistory::Fast(f), HistoryState::Fast(s)) => f.push(s, y),
+            _ => panic!("{MISMATCH}"),
+        }
+    }
+
+    /// The memory integral of the next step without its newest term, from `st`.
+    pub fn integral_without_newest(&mut self, st: &HistoryState, out: &mut [f64]) {
+        match (self, st) {
+            (MaterialHistory::Direct(d), HistoryState::Direct(s)) => {
+                d.integral_without_newest(s, out)
+            }
+            (MaterialHistory::Fast(f), HistoryState::Fast(s)) => f.integral_without_newest(s, out),
+            _ => panic!("{MISMATCH}"),
         }
     }
 
@@ -419,7 +527,8 @@ mod tests {
                 .unwrap()
                 .with_kernels(k)
         };
-        let (mut v, mut p) = (make(vector), make(Kernels::PORTABLE));
+        let (v, p) = (make(vector), make(Kernels::PORTABLE));
+        let (mut sv, mut sp) = (v.start(), p.start());
         let (mut iv, mut ip) = (vec![0.0; dim], vec![0.0; dim]);
         let mut worst: f64 = 0.0;
         for n in 0..steps {
@@ -429,10 +538,10 @@ mod tests {
                     (2.0 * std::f64::consts::PI * (50.0 + d as f64) * t).sin() + 0.1 * d as f64
                 })
                 .collect();
-            v.push(&y);
-            p.push(&y);
-            v.integral_without_newest(&mut iv);
-            p.integral_without_newest(&mut ip);
+            v.push(&mut sv, &y);
+            p.push(&mut sp, &y);
+            v.integral_without_newest(&sv, &mut iv);
+            p.integral_without_newest(&sp, &mut ip);
             // Σ_j |W_j| |y| ≤ ∫R · max|y| ≤ 1.3 (∫R < 1, |y| ≤ 1.2): the scale of the sums
             for (a, b) in iv.iter().zip(&ip) {
                 worst = worst.max((a - b).abs());

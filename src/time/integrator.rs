@@ -29,10 +29,11 @@
 //! [`StepObserver`] every `every` steps, so memory does not grow with the run.
 
 use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
 
 use super::arrow::{sparse, sparse_memory_factor, ArrowUpdate, Sparse};
 use super::derived::DerivedQuantities;
-use super::history::{HistoryError, MaterialHistory};
+use super::history::{HistoryError, HistoryState, MaterialHistory};
 use super::rotor;
 use crate::channel::Channel;
 use crate::model::{Coordinate, Model, Rotor};
@@ -49,25 +50,104 @@ pub enum StepSolve {
     Dense,
 }
 
-/// Mutable state of the integration.
-#[derive(Debug, Clone)]
+/// The state of a run (SPEC §9): every number that evolves and that the next step reads —
+/// step index, time, `q`, `v`, `a` and the memory history of every hereditary material
+/// (the direct history's past values, or the fast history's window and exponential
+/// accumulators). The [`Integrator`] holds only what is fixed for the run (model, `K_eff⁻¹`,
+/// weights, settings) and scratch space, and steps a `&mut State`.
+///
+/// The state is `serde`-serialisable: stepped on after a round trip through any format that
+/// keeps `f64` bits (the checkpoints of [`super::checkpoint`]), it gives bit for bit the run
+/// that was never interrupted, on a processor that takes the same inner-loop path
+/// ([`crate::simd`]: vector or portable kernels round differently). A deserialised state is
+/// checked against the integrator by [`Integrator::check_state`] before it is stepped.
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct State {
     /// Step index n.
     pub step: usize,
     /// Time `t_n = n h` (s).
     pub t: f64,
     /// Displacements `q_n`.
+    #[serde(with = "dvector")]
     pub q: DVector<f64>,
     /// Velocities `v_n`.
+    #[serde(with = "dvector")]
     pub v: DVector<f64>,
     /// Accelerations `a_n`.
+    #[serde(with = "dvector")]
     pub a: DVector<f64>,
+    /// The history of every hereditary material (the order of [`Model::hereditary`]).
+    histories: Vec<HistoryState>,
+}
+
+impl State {
+    /// The history state of every hereditary material (the order of [`Model::hereditary`]).
+    pub fn histories(&self) -> &[HistoryState] {
+        &self.histories
+    }
+}
+
+/// `DVector<f64>` as a plain sequence of `f64` (serde).
+mod dvector {
+    use nalgebra::DVector;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &DVector<f64>, s: S) -> Result<S::Ok, S::Error> {
+        v.as_slice().serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<DVector<f64>, D::Error> {
+        Ok(DVector::from_vec(Vec::<f64>::deserialize(d)?))
+    }
+}
+
+/// Why a state cannot be stepped by an integrator ([`Integrator::check_state`]): it is not
+/// one this integrator's run can reach.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StateError {
+    /// `q`, `v` or `a` has another length than the model's coordinates.
+    #[error("the state has {found} coordinates, the model {expected}")]
+    Coordinates {
+        /// Length found.
+        found: usize,
+        /// The model's coordinates.
+        expected: usize,
+    },
+    /// The step index is past the run's last step, or the time is not the step's.
+    #[error(
+        "the state at step {step}, t = {t} s is not a step of this run ({steps} steps of {dt} s)"
+    )]
+    Step {
+        /// Step index of the state.
+        step: usize,
+        /// Time of the state (s).
+        t: f64,
+        /// Steps of the run.
+        steps: usize,
+        /// Time step of the run (s).
+        dt: f64,
+    },
+    /// Another number of material histories than the model's hereditary materials.
+    #[error("the state has {found} material histories, the model {expected} hereditary materials")]
+    Materials {
+        /// Histories found.
+        found: usize,
+        /// The model's hereditary materials.
+        expected: usize,
+    },
+    /// A history of another method, window, number of exponentials or dimension, or holding
+    /// another number of values than the step's.
+    #[error("the history of material {material} does not fit this run (another history method, tolerance or length)")]
+    History {
+        /// Material name.
+        material: String,
+    },
 }
 
 /// Why a run stopped.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StopReason {
-    /// Reached the requested duration.
+    /// Reached the requested duration ([`Integrator::run`]) or step ([`Integrator::run_to`]).
     Completed,
     /// The observer asked to stop (Ctrl-C, SIGTERM).
     Interrupted(String),
@@ -180,7 +260,7 @@ impl StepObserver for MemoryTrace {
 pub struct Solution {
     /// Why the run stopped.
     pub stop: StopReason,
-    /// Steps taken.
+    /// The step index reached (the steps taken since t = 0).
     pub steps_taken: usize,
     /// Rows handed to the observer.
     pub rows_written: usize,
@@ -483,9 +563,12 @@ impl<'m> Integrator<'m> {
             .cholesky()
             .map(|c| c.solve(&self.f))
             .unwrap_or_else(|| DVector::zeros(n));
+        let mut histories = Vec::with_capacity(self.memories.len());
         for m in &mut self.memories {
             m.y.fill(0.0);
-            m.history.push(&m.y);
+            let mut h = m.history.start();
+            m.history.push(&mut h, &m.y);
+            histories.push(h);
         }
         State {
             step: 0,
@@ -493,7 +576,53 @@ impl<'m> Integrator<'m> {
             q: DVector::zeros(n),
             v: DVector::zeros(n),
             a,
+            histories,
         }
+    }
+
+    /// Whether `s` is a state this integrator's run can reach (a deserialised checkpoint's):
+    /// the model's coordinates, a step of the run at its time (`t = n h`, to the bit), and
+    /// one history per hereditary material of this run's method, window and number of
+    /// exponentials, holding the step's `n + 1` values.
+    pub fn check_state(&self, s: &State) -> Result<(), StateError> {
+        let n = self.model.dim();
+        for len in [s.q.len(), s.v.len(), s.a.len()] {
+            if len != n {
+                return Err(StateError::Coordinates {
+                    found: len,
+                    expected: n,
+                });
+            }
+        }
+        let (steps, h) = (self.settings.steps(), self.settings.dt().get());
+        let t = s.step as f64 * h;
+        if s.step > steps || s.t.to_bits() != t.to_bits() {
+            return Err(StateError::Step {
+                step: s.step,
+                t: s.t,
+                steps,
+                dt: h,
+            });
+        }
+        if s.histories.len() != self.memories.len() {
+            return Err(StateError::Materials {
+                found: s.histories.len(),
+                expected: self.memories.len(),
+            });
+        }
+        for ((m, hs), mat) in self
+            .memories
+            .iter()
+            .zip(&s.histories)
+            .zip(&self.model.hereditary)
+        {
+            if !m.history.fits(hs) || hs.len() != s.step + 1 {
+                return Err(StateError::History {
+                    material: mat.material.clone(),
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Advance one step in place. Returns false if the new state is not finite.
@@ -505,10 +634,10 @@ impl<'m> Integrator<'m> {
         x[..n].copy_from_slice(s.q.as_slice());
         x[n..2 * n].copy_from_slice(s.v.as_slice());
         x[2 * n..3 * n].copy_from_slice(s.a.as_slice());
-        for m in &mut self.memories {
+        for (m, hs) in self.memories.iter_mut().zip(&s.histories) {
             let r = m.y.len();
             m.history
-                .integral_without_newest(&mut x[m.offset..m.offset + r]);
+                .integral_without_newest(hs, &mut x[m.offset..m.offset + r]);
         }
         rotor::load_coefficients(self.model, &self.rotor, t1, &mut x[self.load_offset..]);
         // Δ = U x: column-major axpy sweep over columns padded to `stride` rows, four
@@ -556,7 +685,7 @@ impl<'m> Integrator<'m> {
             finite &= q.is_finite() && an.is_finite();
         }
         let sparse_factors = self.arrow.is_some();
-        for m in &mut self.memories {
+        for (m, hs) in self.memories.iter_mut().zip(&mut s.histories) {
             let r = m.y.len();
             if sparse_factors {
                 for (y, col) in m.y.iter_mut().zip(&m.cols) {
@@ -571,7 +700,7 @@ impl<'m> Integrator<'m> {
                     }
                 }
             }
-            m.history.push(&m.y);
+            m.history.push(hs, &m.y);
         }
         s.step += 1;
         s.t = t1;
@@ -621,24 +750,68 @@ impl<'m> Integrator<'m> {
 
     /// Run to the requested duration, writing every `every`-th step to `observer`.
     pub fn run(mut self, observer: &mut dyn StepObserver) -> Solution {
+        let s = self.initial_state();
+        let steps = self.settings.steps();
+        self.drive(s, true, steps, observer)
+    }
+
+    /// Run from `from` to step `until` (at most the run's last step), or until the observer
+    /// stops, and hand back the state reached in [`Solution::final_state`] — to checkpoint it
+    /// and continue later with another call (the run is then the same, bit for bit, as one
+    /// [`Integrator::run`]).
+    ///
+    /// `from = None` starts at the initial state and writes its row first, as `run` does;
+    /// `Some(state)` continues a state this run reached before (checked by
+    /// [`Integrator::check_state`]) whose step was already given to the observer: its row is
+    /// not written again. Rows are written at every `every`-th step and at the run's last step,
+    /// as by `run`; [`Solution::rows_written`] counts those of this call.
+    /// [`StopReason::Completed`] means `until` was reached.
+    pub fn run_to(
+        &mut self,
+        from: Option<State>,
+        until: usize,
+        observer: &mut dyn StepObserver,
+    ) -> Result<Solution, StateError> {
+        let until = until.min(self.settings.steps());
+        Ok(match from {
+            None => {
+                let s = self.initial_state();
+                self.drive(s, true, until, observer)
+            }
+            Some(s) => {
+                self.check_state(&s)?;
+                self.drive(s, false, until, observer)
+            }
+        })
+    }
+
+    /// Step `s` to `until`, its own row (and step signals) first when `first`.
+    fn drive(
+        &mut self,
+        mut s: State,
+        first: bool,
+        until: usize,
+        observer: &mut dyn StepObserver,
+    ) -> Solution {
         let steps = self.settings.steps();
         let every = self.settings.every();
         let each = observer.every_step();
-        let mut s = self.initial_state();
         let mut rows = 0;
         let mut stop = StopReason::Completed;
-        let first = if each {
-            observer.step(&self.fill_basis(&s))
-        } else {
-            Ok(())
-        };
-        let row = self.fill_row(&s).to_vec();
-        if let Err(e) = first.and_then(|()| observer.record(&row)) {
-            stop = StopReason::RecordFailed(e);
-        } else {
-            rows += 1;
+        if first {
+            let signals = if each {
+                observer.step(&self.fill_basis(&s))
+            } else {
+                Ok(())
+            };
+            let row = self.fill_row(&s).to_vec();
+            if let Err(e) = signals.and_then(|()| observer.record(&row)) {
+                stop = StopReason::RecordFailed(e);
+            } else {
+                rows += 1;
+            }
         }
-        while stop == StopReason::Completed && s.step < steps {
+        while stop == StopReason::Completed && s.step < until {
             if !self.step(&mut s) {
                 stop = StopReason::BlowUp { t: s.t };
                 break;
@@ -683,5 +856,10 @@ impl<'m> Integrator<'m> {
                 .map(|m| m.history.kernel_error())
                 .collect(),
         }
+    }
+
+    /// The run's time settings.
+    pub fn settings(&self) -> TimeSettings {
+        self.settings
     }
 }

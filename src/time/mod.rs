@@ -2,6 +2,7 @@
 //! memory term, the rotor programme and loads, and the memory histories.
 
 mod arrow;
+pub mod checkpoint;
 pub mod derived;
 pub mod history;
 pub mod integrator;
@@ -13,8 +14,8 @@ pub use crate::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
 pub use derived::DerivedQuantities;
 pub use history::HistoryError;
 pub use integrator::{
-    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StepObserver, StepSignals,
-    StepSolve, StopReason,
+    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StateError, StepObserver,
+    StepSignals, StepSolve, StopReason,
 };
 
 use crate::channel::Channel;
