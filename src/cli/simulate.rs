@@ -1,8 +1,13 @@
-//! `rheodyn simulate CASE [--dt --duration --history --every --speed HZ] [-o FILE.h5|.csv] [--plot FILE.svg]`
+//! `rheodyn simulate CASE [--dt --duration --history --every --speed HZ] [-o FILE.h5|.csv] [--plot FILE.svg]
+//! [--checkpoint-every SECONDS] [--continue]`
 //!
 //! The trace is streamed to the sink as the run goes (flushed at least every 2 s of wall time);
 //! Ctrl-C and SIGTERM stop the run cleanly, a non-finite state stops it with the time; every
-//! stop leaves a readable file with `complete = false` and `stop_reason`.
+//! stop leaves a readable file with `complete = false` and `stop_reason`. With
+//! `--checkpoint-every` the run can be continued from its last checkpoint by `--continue`
+//! ([`checkpoint`]).
+
+mod checkpoint;
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -51,6 +56,14 @@ pub struct Args {
     /// No progress output.
     #[arg(long, short = 'q')]
     pub quiet: bool,
+    /// Write `<output-stem>.checkpoint` every SECONDS of simulated time (rounded to whole
+    /// steps), after flushing the trace, so that `--continue` can carry an interrupted run on.
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    pub checkpoint_every: Option<f64>,
+    /// Continue the interrupted run of the same case and flags from its checkpoint
+    /// (`<output-stem>.checkpoint`, written by `--checkpoint-every`).
+    #[arg(long = "continue")]
+    pub resume: bool,
 }
 
 /// Where the tracking rows go (SPEC §6, §7): a table of the HDF5 trace, or a CSV file beside
@@ -101,6 +114,8 @@ struct CliObserver<'a> {
     tracking: Option<TrackingOut>,
     run_up: RunUp,
     rows: u64,
+    /// Tracking rows written.
+    tracking_rows: u64,
     last_flush: Instant,
     last_line: Instant,
     start: Instant,
@@ -128,6 +143,7 @@ impl StepObserver for CliObserver<'_> {
         if let Some(p) = &mut self.plot {
             p.add(self.model, tracked);
         }
+        self.tracking_rows += 1;
         match &mut self.tracking {
             Some(TrackingOut::Table(id)) => self.sink.append_table(*id, tracked),
             Some(TrackingOut::Csv(csv)) => {
@@ -268,12 +284,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
-    let integ = Integrator::new(&model, rotor, settings)
+    // checkpoints (--checkpoint-every, --continue): checked before any work
+    let checkpoints = checkpoint::Checkpoints::new(&case, a, &settings, &rotor, &ext, &out)?;
+    let mut integ = Integrator::new(&model, rotor, settings)
         .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
     let channels: Vec<Channel> = integ.channels();
     let terms = integ.history_terms();
 
-    let run_up = RunUp::new(&model, &case.evaluation, &integ);
+    let mut run_up = RunUp::new(&model, &case.evaluation, &integ);
     // a CSV trace gets its tracking table beside it
     let tracking_csv = (ext == "csv").then(|| tracking_csv_path(&out));
 
@@ -289,70 +307,100 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(w) = &tracking_writing {
         lock::check_usable(w).map_err(|e| Failure::bad_input(format!("{e}.")))?;
     }
+    let mut plot = a
+        .plot
+        .as_ref()
+        .and_then(|_| PlotCollector::new(&model, run_up.tracker()));
+    // --continue: the checkpoint read and checked (exit 2) before anything is written
+    let resumed = if a.resume {
+        Some(checkpoint::prepare(
+            &checkpoints,
+            &integ,
+            &mut run_up,
+            &mut plot,
+            &writing,
+            tracking_writing.as_deref(),
+        )?)
+    } else {
+        None
+    };
     // stop cleanly on Ctrl-C / SIGTERM from here on (before the output exists)
     let _cooperation = super::signals::cooperate();
-    // the run can start: only now is the output created, as <stem>.incomplete.<ext> until
-    // it is complete (an earlier file at the path is untouched until then)
-    let mut sink: Box<dyn ChannelSink> = if ext == "h5" {
-        Box::new(
-            Hdf5Sink::create(&writing, Some(&case.text))
-                .map_err(|e| Failure::run(e.to_string()))?
-                .with_chunk_rows(output::hdf5::chunk_rows_for(channels.len())),
-        )
+    let (mut sink, tracking, start) = if let Some(resumed) = resumed {
+        checkpoint::reopen(
+            resumed,
+            &ext,
+            &writing,
+            &channels,
+            tracking_writing.as_deref(),
+            &run_up.tracker().channels(),
+        )?
     } else {
-        Box::new(CsvSink::create_streaming(&writing).map_err(|e| Failure::run(e.to_string()))?)
-    };
-    let mut attrs = output::standard_attrs();
-    attrs.push(("dt_s".into(), AttrValue::F64(dt.get())));
-    attrs.push(("every".into(), AttrValue::U64(every as u64)));
-    attrs.push(("history".into(), AttrValue::Str(history.name().into())));
-    attrs.push(("tolerance".into(), AttrValue::F64(tolerance.get())));
-    attrs.push(("steps_written".into(), AttrValue::U64(0)));
-    attrs.extend(super::guards::step_attrs(&step));
-    attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
-    attrs.push((
-        "kernel_error".into(),
-        AttrValue::Str(format!(
-            "{:?}",
-            integ
-                .kernel_errors()
-                .iter()
-                .map(|e| format!("{e:.3e}"))
-                .collect::<Vec<_>>()
-        )),
-    ));
-    attrs.push((
-        "materials".into(),
-        AttrValue::Str(
-            model
-                .hereditary
-                .iter()
-                .map(|h| h.material.clone())
-                .collect::<Vec<_>>()
-                .join(","),
-        ),
-    ));
-    sink.start(&channels, &attrs)
-        .map_err(|e| Failure::run(e.to_string()))?;
-    let tracking_channels = run_up.tracker().channels();
-    let tracking = if tracking_channels.is_empty() {
-        None
-    } else if let Some(w) = &tracking_writing {
-        let (csv_channels, columns) = tracking_csv_channels(&tracking_channels);
-        let mut t = CsvSink::create_streaming(w).map_err(|e| Failure::run(e.to_string()))?;
-        t.start(&csv_channels, &[])
+        // a fresh run: a checkpoint left at the output belongs to an earlier run
+        let _ = std::fs::remove_file(&checkpoints.path);
+        // the run can start: only now is the output created, as <stem>.incomplete.<ext> until
+        // it is complete (an earlier file at the path is untouched until then)
+        let mut sink: Box<dyn ChannelSink> = if ext == "h5" {
+            Box::new(
+                Hdf5Sink::create(&writing, Some(&case.text))
+                    .map_err(|e| Failure::run(e.to_string()))?
+                    .with_chunk_rows(output::hdf5::chunk_rows_for(channels.len())),
+            )
+        } else {
+            Box::new(CsvSink::create_streaming(&writing).map_err(|e| Failure::run(e.to_string()))?)
+        };
+        let mut attrs = output::standard_attrs();
+        attrs.push(("dt_s".into(), AttrValue::F64(dt.get())));
+        attrs.push(("every".into(), AttrValue::U64(every as u64)));
+        attrs.push(("history".into(), AttrValue::Str(history.name().into())));
+        attrs.push(("tolerance".into(), AttrValue::F64(tolerance.get())));
+        attrs.push(("steps_written".into(), AttrValue::U64(0)));
+        attrs.extend(super::guards::step_attrs(&step));
+        attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
+        attrs.push((
+            "kernel_error".into(),
+            AttrValue::Str(format!(
+                "{:?}",
+                integ
+                    .kernel_errors()
+                    .iter()
+                    .map(|e| format!("{e:.3e}"))
+                    .collect::<Vec<_>>()
+            )),
+        ));
+        attrs.push((
+            "materials".into(),
+            AttrValue::Str(
+                model
+                    .hereditary
+                    .iter()
+                    .map(|h| h.material.clone())
+                    .collect::<Vec<_>>()
+                    .join(","),
+            ),
+        ));
+        sink.start(&channels, &attrs)
             .map_err(|e| Failure::run(e.to_string()))?;
-        Some(TrackingOut::Csv(Box::new(TrackingCsv {
-            sink: t,
-            row: vec![0.0; columns.len()],
-            columns,
-        })))
-    } else {
-        sink.add_table(&tracking_channels)
-            .map_err(|e| Failure::run(e.to_string()))?
-            .map(TrackingOut::Table)
+        let tracking_channels = run_up.tracker().channels();
+        let tracking = if tracking_channels.is_empty() {
+            None
+        } else if let Some(w) = &tracking_writing {
+            let (csv_channels, columns) = tracking_csv_channels(&tracking_channels);
+            let mut t = CsvSink::create_streaming(w).map_err(|e| Failure::run(e.to_string()))?;
+            t.start(&csv_channels, &[])
+                .map_err(|e| Failure::run(e.to_string()))?;
+            Some(TrackingOut::Csv(Box::new(TrackingCsv {
+                sink: t,
+                row: vec![0.0; columns.len()],
+                columns,
+            })))
+        } else {
+            sink.add_table(&tracking_channels)
+                .map_err(|e| Failure::run(e.to_string()))?
+                .map(TrackingOut::Table)
+        };
+        (sink, tracking, None)
     };
-
     let bar = (!a.quiet && std::io::stdout().is_terminal()).then(|| {
         let b = indicatif::ProgressBar::new(settings.steps() as u64);
         b.set_style(
@@ -361,16 +409,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         );
         b
     });
-    let plot = a
-        .plot
-        .as_ref()
-        .and_then(|_| PlotCollector::new(&model, run_up.tracker()));
     let started = Instant::now();
     let mut obs = CliObserver {
         sink: sink.as_mut(),
         tracking,
         run_up,
-        rows: 0,
+        rows: start.as_ref().map_or(0, |s: &checkpoint::Start| s.rows),
+        tracking_rows: start.as_ref().map_or(0, |s| s.tracking_rows),
         last_flush: Instant::now(),
         last_line: Instant::now(),
         start: started,
@@ -379,7 +424,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         model: &model,
         plot,
     };
-    let sol = integ.run(&mut obs);
+    let first_step = start.as_ref().map_or(0, |s| s.state.step);
+    if let Some(b) = &obs.bar {
+        b.set_position(first_step as u64);
+    }
+    let sol = checkpoint::run_legs(&mut integ, &checkpoints, start.map(|s| s.state), &mut obs)?;
     if let Some(b) = &obs.bar {
         b.finish_and_clear();
     }
@@ -414,12 +463,22 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if complete && finish.is_ok() {
         finish = output::commit(&writing, &out);
     }
+    if complete && finish.is_ok() {
+        // the run is complete: nothing to continue any more
+        let _ = std::fs::remove_file(&checkpoints.path);
+    }
     let (out, tracking_file) = if complete && finish.is_ok() {
         (out, tracking_csv)
     } else {
         (writing, tracking_writing)
     };
     let elapsed = started.elapsed().as_secs_f64();
+    if first_step > 0 {
+        outln!(
+            "simulate: continued from the checkpoint at step {first_step} (t = {} s)",
+            first_step as f64 * dt.get()
+        );
+    }
     outln!(
         "simulate: {} steps (dt {} s, {} history{}), {} rows -> {} in {:.2} s ({:.0} steps/s): {}",
         sol.steps_taken,
@@ -439,7 +498,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         rows,
         out.display(),
         elapsed,
-        sol.steps_taken as f64 / elapsed.max(1e-9),
+        (sol.steps_taken - first_step) as f64 / elapsed.max(1e-9),
         match &finish {
             Ok(()) => sol.stop.describe(),
             Err(_) => "failed: the trace could not be completed (complete = false)".into(),

@@ -18,7 +18,9 @@ const STEADY_POINTS: usize = 400;
 /// (speed Hz, value) in time order.
 type Curve = Vec<(f64, f64)>;
 
-/// Collects the plotted curves from the tracking rows.
+/// Collects the plotted curves from the tracking rows (serialisable: a continued run carries
+/// on with the curves of its checkpoint).
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct PlotCollector {
     order: u32,
     /// Tracking-row index of the order's speed.
@@ -60,6 +62,23 @@ impl PlotCollector {
             points,
             strokes,
         })
+    }
+
+    /// Whether `other` collects the same curves from the same tracking-row columns (a
+    /// checkpoint's collector fits this run).
+    pub fn same_layout(&self, other: &PlotCollector) -> bool {
+        let points = |c: &PlotCollector| -> Vec<(String, usize)> {
+            c.points.iter().map(|(n, i, _)| (n.clone(), *i)).collect()
+        };
+        let strokes = |c: &PlotCollector| -> Vec<(String, usize)> {
+            c.strokes
+                .iter()
+                .map(|(n, i, _, _)| (n.clone(), *i))
+                .collect()
+        };
+        (self.order, self.speed) == (other.order, other.speed)
+            && points(self) == points(other)
+            && strokes(self) == strokes(other)
     }
 
     /// A tracking row.

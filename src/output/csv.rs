@@ -81,6 +81,60 @@ impl CsvSink {
         self.rows_written
     }
 
+    /// Continue the streaming CSV table at `path` of `columns` columns whose first `bytes`
+    /// bytes hold its header and `rows` rows (as [`ChannelSink::bytes_written`] and
+    /// [`Self::rows_written`] told after a flush): the file is cut to those bytes and the
+    /// next rows are appended. Refused (nothing changed) when the file is shorter or its
+    /// `bytes`-th byte does not end a line.
+    pub fn reopen_streaming(
+        path: &Path,
+        columns: usize,
+        bytes: u64,
+        rows: u64,
+    ) -> Result<Self, OutputError> {
+        use std::io::{Read, Seek, SeekFrom};
+        let mut file = std::fs::OpenOptions::new()
+            .read(true)
+            .write(true)
+            .open(path)
+            .map_err(|e| OutputError::io(path, "open to continue", e))?;
+        let len = file
+            .metadata()
+            .map_err(|e| OutputError::io(path, "read the length", e))?
+            .len();
+        let mut last = [0u8];
+        let ends_a_line = bytes > 0
+            && len >= bytes
+            && file.seek(SeekFrom::Start(bytes - 1)).is_ok()
+            && file.read_exact(&mut last).is_ok()
+            && last[0] == b'\n';
+        if columns == 0 || !ends_a_line {
+            return Err(OutputError::invalid(
+                path,
+                format!(
+                    "holds {len} bytes, not the {bytes} bytes of {rows} rows the checkpoint recorded"
+                ),
+            ));
+        }
+        file.set_len(bytes)
+            .and_then(|()| file.seek(SeekFrom::End(0)).map(|_| ()))
+            .and_then(|()| file.sync_data())
+            .map_err(|e| OutputError::io(path, "cut back to the checkpoint", e))?;
+        Ok(CsvSink {
+            path: path.to_owned(),
+            writing: path.to_owned(),
+            atomic: false,
+            out: Some(BufWriter::with_capacity(1 << 16, file)),
+            columns,
+            rows_written: rows,
+            line: String::new(),
+            bytes_written: bytes,
+            pending: std::collections::VecDeque::new(),
+            good: (bytes, rows),
+            failed: false,
+        })
+    }
+
     fn writer(&mut self) -> Result<&mut BufWriter<File>, OutputError> {
         match self.out.as_mut() {
             Some(w) => Ok(w),
@@ -247,6 +301,10 @@ impl ChannelSink for CsvSink {
 
     fn rows_stored(&self) -> u64 {
         self.rows_written
+    }
+
+    fn bytes_written(&self) -> Option<u64> {
+        Some(self.bytes_written)
     }
 
     /// Close the file. An atomic sink is renamed into place when `status.complete`, and

@@ -385,6 +385,110 @@ impl Hdf5Sink {
         })
     }
 
+    /// Continue the file at `path` written by a sink of `channels` (and of the further
+    /// tables `tables`, in [`ChannelSink::add_table`] order) from its first `rows` rows (and
+    /// `tables[i].1` rows of each table), as they were after a flush: every dataset is cut
+    /// back to those rows (rows written after them are dropped), `complete` is set `false`,
+    /// `steps_written` to `rows`, and an earlier `stop_reason` is removed. The sink is then
+    /// started: the next [`append`](ChannelSink::append) continues at row `rows`, and the
+    /// tables are 0, 1, … for [`append_table`](ChannelSink::append_table). Refused when a
+    /// dataset is missing or holds fewer rows.
+    pub fn reopen(
+        path: &Path,
+        channels: &[Channel],
+        rows: u64,
+        tables: &[(&[Channel], u64)],
+        chunk_rows: usize,
+    ) -> Result<Self, OutputError> {
+        let file = File::with_options()
+            .with_fapl(|fapl| fapl.file_locking(false).chunk_cache(0, 0, 1.0))
+            .open_rw(path)
+            .map_err(|e| OutputError::hdf5(path, "open to continue", e))?;
+        let open = |ch: &Channel, rows: u64| -> Result<(Dataset, String), OutputError> {
+            let name = ch.path.trim_matches('/').to_owned();
+            let ds = file
+                .dataset(&name)
+                .map_err(|e| OutputError::hdf5(path, format!("open dataset /{name}"), e))?;
+            let len = ds.shape().first().copied().unwrap_or(0) as u64;
+            if ds.ndim() != 1 || len < rows {
+                return Err(OutputError::invalid(
+                    path,
+                    format!(
+                        "dataset /{name} holds {len} rows, not the {rows} the checkpoint recorded"
+                    ),
+                ));
+            }
+            Ok((ds, name))
+        };
+        let to_len = |rows: u64| {
+            usize::try_from(rows)
+                .map_err(|_| OutputError::invalid(path, "dataset length overflows usize"))
+        };
+        let chunk = chunk_rows.max(1);
+        let (mut datasets, mut names, mut buffers) = (Vec::new(), Vec::new(), Vec::new());
+        for ch in channels {
+            let (ds, name) = open(ch, rows)?;
+            datasets.push(ds);
+            names.push(name);
+            buffers.push(Vec::with_capacity(chunk));
+        }
+        let mut extra = Vec::new();
+        for (chs, n) in tables {
+            let mut t = ExtraTable {
+                datasets: Vec::new(),
+                names: Vec::new(),
+                buffers: Vec::new(),
+                rows_written: *n,
+            };
+            for ch in *chs {
+                let (ds, name) = open(ch, *n)?;
+                t.datasets.push(ds);
+                t.names.push(name);
+                t.buffers.push(Vec::with_capacity(EXTRA_CHUNK_ROWS));
+            }
+            extra.push(t);
+        }
+        // every check passed: only now is the file changed
+        for (ds, name) in datasets.iter().zip(&names) {
+            ds.resize(to_len(rows)?)
+                .map_err(|e| OutputError::hdf5(path, format!("cut dataset /{name}"), e))?;
+        }
+        for t in &extra {
+            for (ds, name) in t.datasets.iter().zip(&t.names) {
+                ds.resize(to_len(t.rows_written)?)
+                    .map_err(|e| OutputError::hdf5(path, format!("cut dataset /{name}"), e))?;
+            }
+        }
+        let sync = std::fs::OpenOptions::new().write(true).open(path).ok();
+        let inner = Inner {
+            file,
+            sync,
+            disk_full: None,
+            datasets,
+            chunk,
+            names,
+            buffers,
+            rows_written: rows,
+            extra,
+        };
+        if inner.has_root_attr("stop_reason") {
+            inner
+                .file
+                .delete_attr("stop_reason")
+                .map_err(|e| OutputError::hdf5(path, "remove attribute /stop_reason", e))?;
+        }
+        inner.root_attr(path, "complete", &AttrValue::Bool(false))?;
+        inner.root_attr(path, "steps_written", &AttrValue::U64(rows))?;
+        let mut sink = Hdf5Sink {
+            path: path.to_owned(),
+            chunk_rows: chunk,
+            inner: Some(inner),
+            stored: 0,
+        };
+        sink.flush()?;
+        Ok(sink)
+    }
+
     /// Use chunks of `rows` rows (at least 1) instead of [`DEFAULT_CHUNK_ROWS`]; before
     /// [`start`](ChannelSink::start).
     pub fn with_chunk_rows(mut self, rows: usize) -> Self {

@@ -134,6 +134,12 @@ pub trait ChannelSink {
     fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError>;
     /// Rows that are in the file (after a failure: the rows kept, not those appended).
     fn rows_stored(&self) -> u64;
+    /// Bytes of the table handed to the file, for formats continued by cutting the file back
+    /// to a length (CSV, [`CsvSink::reopen_streaming`]); `None` for the others (HDF5 is cut
+    /// back by rows).
+    fn bytes_written(&self) -> Option<u64> {
+        None
+    }
     /// Declare a further table of its own length in the same file (HDF5: datasets at the
     /// channels' paths, SPEC §6 `/tracking`), after [`ChannelSink::start`]. `None`: the format
     /// holds one table per file (CSV), so the caller writes the table elsewhere.
