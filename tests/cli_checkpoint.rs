@@ -124,7 +124,10 @@ fn interrupted_csv_run_continued_equals_the_uninterrupted_run() {
     assert_eq!(code, Some(EXIT_INTERRUPTED));
     assert!(w.path("c.incomplete.csv").exists());
     assert!(w.path("c.tracking.incomplete.csv").exists());
-    // the stopped run's rows go past the checkpoint: the continuation cuts them back
+    // the stopped run's rows go past its last checkpoint (it stops at a progress check, every
+    // 1024 steps, never at a checkpoint, every 20 000): the continuation cuts them back
+    let rows = w.read("c.incomplete.csv").lines().count() - 1;
+    assert!(((rows - 1) * 100) % 20_000 != 0, "{rows} rows");
     w.ok(&args("c.csv", &["--continue"]));
     assert!(!w.path("c.checkpoint").exists());
     assert!(!w.path("c.incomplete.csv").exists());
@@ -137,6 +140,8 @@ fn interrupted_csv_run_continued_equals_the_uninterrupted_run() {
     assert!(ta == tb, "tracking CSVs differ");
 }
 
+/// Refusals first; then the checkpoint put back is continued, and the run stopped by SIGINT
+/// (rows flushed past its checkpoint) ends equal to the uninterrupted one.
 #[test]
 fn foreign_missing_and_damaged_checkpoints_are_refused_changing_nothing() {
     let w = Work::new();
@@ -153,16 +158,22 @@ fn foreign_missing_and_damaged_checkpoints_are_refused_changing_nothing() {
         interrupted(&w, "r.h5", "r.checkpoint", "INT"),
         Some(EXIT_INTERRUPTED)
     );
+    let rows = u64_attr(&open_h5(&w.path("r.incomplete.h5")), "steps_written");
+    assert!(
+        ((rows - 1) * 100) % 20_000 != 0,
+        "{rows} rows: past the last checkpoint"
+    );
     let trace = std::fs::read(w.path("r.incomplete.h5")).expect("trace");
     let checkpoint = std::fs::read(w.path("r.checkpoint")).expect("checkpoint");
     let unchanged = || {
         assert!(std::fs::read(w.path("r.incomplete.h5")).unwrap() == trace);
         assert!(!w.path("r.h5").exists());
     };
-    // another --dt, another case, another --every
+    // another --dt, --tolerance, --speed, case text (--set)
     for extra in [
         &["--continue", "--dt", "5e-5"][..],
-        &["--continue", "--every", "50"][..],
+        &["--continue", "--tolerance", "1e-6"][..],
+        &["--continue", "--speed", "50"][..],
         &["--continue", "--set", "absorber[*].mass=[6.5, 3.0]"][..],
     ] {
         let e = w.fails(&args("r.h5", extra), EXIT_BAD_INPUT);
@@ -203,4 +214,7 @@ fn foreign_missing_and_damaged_checkpoints_are_refused_changing_nothing() {
     std::fs::write(w.path("r.checkpoint"), &checkpoint).expect("write");
     w.ok(&args("r.h5", &["--continue"]));
     assert!(w.path("r.h5").exists() && !w.path("r.checkpoint").exists());
+    // and cuts the rows past the checkpoint back: the same file as a run never stopped
+    w.ok(&args("u.h5", &[]));
+    same_h5(&w.path("r.h5"), &w.path("u.h5"));
 }
