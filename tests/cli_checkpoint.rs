@@ -127,7 +127,7 @@ fn interrupted_csv_run_continued_equals_the_uninterrupted_run() {
     // the stopped run's rows go past its last checkpoint (it stops at a progress check, every
     // 1024 steps, never at a checkpoint, every 20 000): the continuation cuts them back
     let rows = w.read("c.incomplete.csv").lines().count() - 1;
-    assert!(((rows - 1) * 100) % 20_000 != 0, "{rows} rows");
+    assert!(!((rows - 1) * 100).is_multiple_of(20_000), "{rows} rows");
     w.ok(&args("c.csv", &["--continue"]));
     assert!(!w.path("c.checkpoint").exists());
     assert!(!w.path("c.incomplete.csv").exists());
@@ -160,7 +160,7 @@ fn foreign_missing_and_damaged_checkpoints_are_refused_changing_nothing() {
     );
     let rows = u64_attr(&open_h5(&w.path("r.incomplete.h5")), "steps_written");
     assert!(
-        ((rows - 1) * 100) % 20_000 != 0,
+        !((rows - 1) * 100).is_multiple_of(20_000),
         "{rows} rows: past the last checkpoint"
     );
     let trace = std::fs::read(w.path("r.incomplete.h5")).expect("trace");

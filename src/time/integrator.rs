@@ -27,6 +27,18 @@
 //!
 //! The step works in place on buffers sized once ([`Integrator::new`]); outputs go to a
 //! [`StepObserver`] every `every` steps, so memory does not grow with the run.
+//!
+//! # Solver and state (SPEC §9)
+//!
+//! The [`Integrator`] is the solver: the model, `K_eff⁻¹` and the fused update, the history
+//! weights, the settings and scratch space — nothing in it changes from step to step but the
+//! scratch, which every step overwrites before reading. Everything that evolves is a
+//! [`State`]: step index, time, `q`, `v`, `a` and every material's history state
+//! ([`super::history::HistoryState`]); [`Integrator::step`] advances a `&mut State`. (The rotor
+//! phase is not accumulated: it is the exact integral of the programme at `t`.) A state is
+//! serialisable; [`Integrator::run_to`] runs from the initial state or from a given one up to a
+//! step and hands the state back, so a run can be checkpointed ([`super::checkpoint`]) and
+//! continued later, by another process, with the same rows bit for bit as [`Integrator::run`].
 
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
@@ -59,7 +71,7 @@ pub enum StepSolve {
 /// The state is `serde`-serialisable: stepped on after a round trip through any format that
 /// keeps `f64` bits (the checkpoints of [`super::checkpoint`]), it gives bit for bit the run
 /// that was never interrupted, on a processor that takes the same inner-loop path
-/// ([`crate::simd`]: vector or portable kernels round differently). A deserialised state is
+/// (the vector and the portable inner-loop kernels round differently). A deserialised state is
 /// checked against the integrator by [`Integrator::check_state`] before it is stepped.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct State {

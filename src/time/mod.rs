@@ -1,5 +1,10 @@
 //! Time domain (SPEC §3): Newmark average acceleration with product-integration of every
 //! memory term, the rotor programme and loads, and the memory histories.
+//!
+//! The solver ([`Integrator`], fixed for a run) is separate from the run's state ([`State`],
+//! serialisable): [`Integrator::run_to`] continues a state, [`checkpoint`] turns states into
+//! checkpoint bytes that are refused by another run, so a checkpointed run continued is the
+//! uninterrupted run bit for bit (SPEC §9).
 
 mod arrow;
 pub mod checkpoint;
