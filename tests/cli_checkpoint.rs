@@ -131,7 +131,10 @@ fn interrupted_csv_run_continued_equals_the_uninterrupted_run() {
     w.ok(&args("c.csv", &["--continue"]));
     assert!(!w.path("c.checkpoint").exists());
     assert!(!w.path("c.incomplete.csv").exists());
+    // a fresh run starts over: a checkpoint left at its output is removed
+    std::fs::write(w.path("u.checkpoint"), b"left by an earlier run").expect("write");
     w.ok(&args("u.csv", &[]));
+    assert!(!w.path("u.checkpoint").exists());
     let (a, b) = (w.read("c.csv"), w.read("u.csv"));
     assert_eq!(a.lines().count(), 3002, "header and 3001 rows");
     assert!(a == b, "CSV traces differ");
