@@ -625,3 +625,117 @@ fn svg_degenerate_inputs() {
     assert_balanced(&svg);
     assert!(!svg.contains("NaN") && !svg.contains("inf"));
 }
+
+// ------------------------------------------------------------------- continued at a mark
+
+/// A streaming CSV reopened at the length and rows it had after a flush (`simulate
+/// --continue`) drops the rows written after that mark and continues: the file equals one
+/// written straight; a mark the file cannot hold (longer, or not at a line end) is refused
+/// and the file is unchanged.
+#[test]
+fn csv_reopened_at_a_mark_equals_the_straight_file() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let channels = test_channels();
+    let nc = channels.len();
+    let straight = dir.path().join("straight.csv");
+    let mut s = CsvSink::create_streaming(&straight).expect("create");
+    s.start(&channels, &[]).expect("start");
+    s.append(&rows(0, 100, nc)).expect("append");
+    s.finish(&RunStatus::complete(100)).expect("finish");
+
+    let path = dir.path().join("cut.csv");
+    let mut s = CsvSink::create_streaming(&path).expect("create");
+    s.start(&channels, &[]).expect("start");
+    s.append(&rows(0, 40, nc)).expect("append");
+    s.flush().expect("flush");
+    let bytes = s.bytes_written().expect("a CSV sink counts its bytes");
+    s.append(&rows(40, 55, nc)).expect("append");
+    s.flush().expect("flush");
+    drop(s);
+    let before = std::fs::read(&path).expect("read");
+    assert!(before.len() as u64 > bytes);
+    for (b, why) in [(before.len() as u64 + 1, "longer"), (bytes - 2, "mid-line")] {
+        assert!(
+            CsvSink::reopen_streaming(&path, nc, b, 40).is_err(),
+            "{why} mark accepted"
+        );
+        assert!(
+            std::fs::read(&path).expect("read") == before,
+            "{why}: file changed"
+        );
+    }
+    let mut s = CsvSink::reopen_streaming(&path, nc, bytes, 40).expect("reopen");
+    assert_eq!(s.rows_written(), 40);
+    s.append(&rows(40, 100, nc)).expect("append");
+    s.finish(&RunStatus::complete(100)).expect("finish");
+    assert!(std::fs::read(&path).unwrap() == std::fs::read(&straight).unwrap());
+}
+
+/// An HDF5 trace and a further table reopened at the rows they had after a flush drop the
+/// rows after it and continue: every dataset equals the straight values, the file is
+/// complete without the stop reason of the interrupted writer; a mark past the rows stored
+/// is refused, the datasets unchanged.
+#[test]
+fn hdf5_reopened_at_a_mark_continues_bit_for_bit() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("cut.h5");
+    let channels = test_channels();
+    let nc = channels.len();
+    let table = vec![
+        Channel::new("tracking/time", "t", "s", "window time"),
+        Channel::new("tracking/amplitude", "a", "m", "amplitude"),
+    ];
+    let mark = DEFAULT_CHUNK_ROWS + 904;
+    let mut s = Hdf5Sink::create(&path, None).expect("create");
+    s.start(&channels, &standard_attrs()).expect("start");
+    let id = s
+        .add_table(&table)
+        .expect("table")
+        .expect("HDF5 holds tables");
+    s.append(&rows(0, mark, nc)).expect("append");
+    s.append_table(id, &rows(0, 7, 2)).expect("table rows");
+    s.flush().expect("flush");
+    s.append(&rows(mark, mark + 2000, nc)).expect("append");
+    s.append_table(id, &rows(7, 11, 2)).expect("table rows");
+    s.flush().expect("flush");
+    drop(s); // an interrupted writer: stop_reason set, complete = false
+    let too_many = [(&table[..], 7u64)];
+    assert!(Hdf5Sink::reopen(&path, &channels, (mark + 5000) as u64, &too_many, 4096).is_err());
+    {
+        let f = hdf5::File::open(&path).expect("open");
+        assert_eq!(
+            cli_common::dataset(&f, "time").len(),
+            mark + 2000,
+            "unchanged"
+        );
+    }
+    let tables = [(&table[..], 7u64)];
+    let mut s = Hdf5Sink::reopen(&path, &channels, mark as u64, &tables, DEFAULT_CHUNK_ROWS)
+        .expect("reopen");
+    s.append(&rows(mark, 3 * DEFAULT_CHUNK_ROWS + 5, nc))
+        .expect("append");
+    s.append_table(0, &rows(7, 12, 2)).expect("table rows");
+    let total = 3 * DEFAULT_CHUNK_ROWS + 5;
+    s.finish(&RunStatus::complete(total as u64))
+        .expect("finish");
+    let f = hdf5::File::open(&path).expect("open");
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let want = rows(0, total, nc);
+    for (c, ch) in channels.iter().enumerate() {
+        let got = cli_common::dataset(&f, &ch.path);
+        let col: Vec<f64> = want.iter().skip(c).step_by(nc).copied().collect();
+        assert!(bits(&got) == bits(&col), "{}", ch.path);
+    }
+    let want = rows(0, 12, 2);
+    for (c, ch) in table.iter().enumerate() {
+        let got = cli_common::dataset(&f, &ch.path);
+        let col: Vec<f64> = want.iter().skip(c).step_by(2).copied().collect();
+        assert!(bits(&got) == bits(&col), "{}", ch.path);
+    }
+    assert!(cli_common::bool_attr(&f, "complete"));
+    assert_eq!(cli_common::u64_attr(&f, "steps_written"), total as u64);
+    assert!(
+        f.attr("stop_reason").is_err(),
+        "the old stop reason removed"
+    );
+}
