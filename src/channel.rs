@@ -90,7 +90,9 @@ use crate::model::{Axis, ElementKind, Model, BODY_DOFS};
 
 /// A body axis: translations x, y, z and rotations rx, ry, rz (the order of
 /// [`crate::model::BODY_DOFS`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum Dof {
     /// Translation along x.
     X,
@@ -140,7 +142,7 @@ impl From<Axis> for Dof {
 }
 
 /// The part of the machine (or of the run) a channel belongs to. Indices, never names.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Element {
     /// The run itself (its time).
     Run,
@@ -167,7 +169,7 @@ pub enum Element {
 }
 
 /// The physical quantity of a channel.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Quantity {
     /// Time (s).
     Time,
@@ -223,7 +225,7 @@ impl Quantity {
 }
 
 /// What is taken of the quantity.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub enum Measure {
     /// Its value: the time history of a trace, the abscissa of a table, the tracking window's
     /// time and speed.
@@ -241,7 +243,7 @@ pub enum Measure {
 }
 
 /// A channel's identity (module docs): element, quantity, axis, measure, tracked order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 pub struct ChannelId {
     /// The part of the machine.
     pub element: Element,

@@ -1,7 +1,13 @@
 //! Time domain (SPEC §3): Newmark average acceleration with product-integration of every
 //! memory term, the rotor programme and loads, and the memory histories.
+//!
+//! The solver ([`Integrator`], fixed for a run) is separate from the run's state ([`State`],
+//! serialisable): [`Integrator::run_to`] continues a state, [`checkpoint`] turns states into
+//! checkpoint bytes that are refused by another run, so a checkpointed run continued is the
+//! uninterrupted run bit for bit (SPEC §9).
 
 mod arrow;
+pub mod checkpoint;
 pub mod derived;
 pub mod history;
 pub mod integrator;
@@ -13,8 +19,8 @@ pub use crate::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
 pub use derived::DerivedQuantities;
 pub use history::HistoryError;
 pub use integrator::{
-    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StepObserver, StepSignals,
-    StepSolve, StopReason,
+    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StateError, StepObserver,
+    StepSignals, StepSolve, StopReason,
 };
 
 use crate::channel::Channel;
