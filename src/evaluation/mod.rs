@@ -39,30 +39,35 @@ pub mod report;
 pub mod summary;
 pub mod tracking;
 
-pub use summary::{AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary, SummaryBuilder};
-pub use tracking::OrderTracker;
+pub use summary::{
+    AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary, SummaryBuilder, SummaryState,
+};
+pub use tracking::{OrderTracker, RunUpStateError, TrackerState};
 
-use crate::channel::Channel;
+use crate::channel::{Channel, ChannelId};
 use crate::model::{Evaluation, Model};
 use crate::time::{Integrator, StepSignals};
 
-/// The trace columns order tracking fits (SPEC §7): body and absorber-mass displacements,
-/// observed points' displacement, velocity and acceleration, support and foundation forces,
-/// absorber strokes.
+/// The trace columns order tracking fits (SPEC §7, [`ChannelId::is_tracked_signal`]): body
+/// and absorber-mass displacements, observed points' displacement, velocity and acceleration,
+/// support and foundation forces, absorber strokes; in trace order.
 pub fn tracked_columns(trace: &[Channel]) -> Vec<usize> {
     trace
         .iter()
         .enumerate()
-        .filter(|(_, c)| {
-            let p = c.path.as_str();
-            p.starts_with("body/displacement/")
-                || p.starts_with("absorbers/")
-                || p.starts_with("observe/")
-                || p.starts_with("supports/")
-                || p.starts_with("foundation/")
-        })
+        .filter(|(_, c)| c.id.is_some_and(ChannelId::is_tracked_signal))
         .map(|(i, _)| i)
         .collect()
+}
+
+/// What a [`RunUp`] has accumulated (the tracker's and the summary's), serialisable: a
+/// run continued from a checkpoint gives the same tracking rows and summary, bit for bit.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RunUpState {
+    /// The tracker's.
+    pub tracker: TrackerState,
+    /// The summary's.
+    pub summary: SummaryState,
 }
 
 /// Order tracking and the summary of one run, fed with every step.
@@ -105,5 +110,23 @@ impl RunUp {
     /// The summary so far.
     pub fn summary(&self) -> RunUpSummary {
         self.summary.summary()
+    }
+
+    /// What has been accumulated so far ([`Self::restore`] continues from it).
+    pub fn state(&self) -> RunUpState {
+        RunUpState {
+            tracker: self.tracker.state(),
+            summary: self.summary.state(),
+        }
+    }
+
+    /// Continue from `state`, taken from the [`RunUp`] of the same model, evaluation and
+    /// integrator; nothing changes when it does not fit.
+    pub fn restore(&mut self, state: RunUpState) -> Result<(), RunUpStateError> {
+        let (mut tracker, mut summary) = (self.tracker.clone(), self.summary.clone());
+        tracker.restore(state.tracker)?;
+        summary.restore(state.summary)?;
+        (self.tracker, self.summary) = (tracker, summary);
+        Ok(())
     }
 }

@@ -16,14 +16,16 @@
 //!   order and the transient together), and the largest tracked order-k amplitude.
 //!   Stroke margin: `clearance_m − max |stroke|` (negative: the stops are hit).
 
-use crate::channel::Channel;
+use serde::{Deserialize, Serialize};
+
+use crate::channel::{Channel, ChannelId, ChannelIndex, Dof, Quantity};
 use crate::model::{Evaluation, LevelReference, Model, BODY_DOFS};
 use crate::time::StepSignals;
 
-use super::tracking::OrderTracker;
+use super::tracking::{OrderTracker, RunUpStateError};
 
 /// The largest value of a quantity and where it occurs.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Peak {
     /// The value (units of the quantity).
     pub value: f64,
@@ -34,7 +36,7 @@ pub struct Peak {
 }
 
 /// A running maximum.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 struct Running(Option<Peak>);
 
 impl Running {
@@ -48,6 +50,9 @@ impl Running {
 /// One observed point along one axis at one order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AxisSummary {
+    /// The tracked channel: the point's acceleration along the axis (its level and, with
+    /// [`crate::channel::Quantity::Velocity`], its velocity); look summaries up by it.
+    pub id: ChannelId,
     /// Observed point.
     pub point: String,
     /// Axis name (`x`, `y`, `z`).
@@ -109,6 +114,9 @@ pub struct OrderSummary {
 /// largest tracked amplitude per order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Extreme {
+    /// The trace channel: [`ChannelId::stroke`] or [`ChannelId::foundation_force`]; look
+    /// extremes up by it.
+    pub id: ChannelId,
     /// `<absorber>.<k>` or the axis (`x`, `y`, `z`).
     pub name: String,
     /// Largest `|value|` over every step.
@@ -157,6 +165,7 @@ pub fn zone(v_mm_s: f64, bounds: &[f64; 3]) -> char {
 
 #[derive(Debug, Clone)]
 struct AxisTrack {
+    id: ChannelId,
     point: String,
     axis: usize,
     acc: Option<usize>,
@@ -170,6 +179,7 @@ struct AxisTrack {
 
 #[derive(Debug, Clone)]
 struct ExtremeTrack {
+    id: ChannelId,
     name: String,
     /// The channel as a combination of the step's signals.
     combo: Vec<(usize, f64)>,
@@ -193,7 +203,83 @@ pub struct SummaryBuilder {
     steps: u64,
 }
 
+/// What a [`SummaryBuilder`] has accumulated: every running maximum and the counts
+/// (serialisable, to continue a run bit for bit).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SummaryState {
+    /// Per order, per axis: level, velocity, band level, band velocity, acceleration.
+    axes: Vec<Vec<[Running; 5]>>,
+    /// Strokes then foundation axes: the maximum and the tracked maxima per order.
+    extremes: Vec<(Running, Vec<Running>)>,
+    windows: u64,
+    steps: u64,
+}
+
 impl SummaryBuilder {
+    /// What the builder has accumulated ([`Self::restore`] continues from it).
+    pub fn state(&self) -> SummaryState {
+        SummaryState {
+            axes: self
+                .axes
+                .iter()
+                .map(|(_, list)| {
+                    list.iter()
+                        .map(|a| [a.level, a.velocity, a.band_level, a.band_velocity, a.accel])
+                        .collect()
+                })
+                .collect(),
+            extremes: self
+                .strokes
+                .iter()
+                .chain(&self.foundation)
+                .map(|e| (e.max, e.tracked.iter().map(|(_, r)| *r).collect()))
+                .collect(),
+            windows: self.windows,
+            steps: self.steps,
+        }
+    }
+
+    /// Continue from `state` (of a builder of the same model, evaluation and tracker).
+    pub fn restore(&mut self, state: SummaryState) -> Result<(), RunUpStateError> {
+        let axes_fit = state.axes.len() == self.axes.len()
+            && state
+                .axes
+                .iter()
+                .zip(&self.axes)
+                .all(|(s, (_, a))| s.len() == a.len());
+        let extremes: Vec<&mut ExtremeTrack> = self
+            .strokes
+            .iter_mut()
+            .chain(&mut self.foundation)
+            .collect();
+        let extremes_fit = state.extremes.len() == extremes.len()
+            && state
+                .extremes
+                .iter()
+                .zip(&extremes)
+                .all(|((_, t), e)| t.len() == e.tracked.len());
+        if !(axes_fit && extremes_fit) {
+            return Err(RunUpStateError {
+                what: "the summary's maxima are of other points, orders or stages",
+            });
+        }
+        for (e, (max, tracked)) in extremes.into_iter().zip(state.extremes) {
+            e.max = max;
+            for ((_, r), s) in e.tracked.iter_mut().zip(tracked) {
+                *r = s;
+            }
+        }
+        for ((_, list), s) in self.axes.iter_mut().zip(state.axes) {
+            for (a, [level, velocity, band_level, band_velocity, accel]) in list.iter_mut().zip(s) {
+                (a.level, a.velocity, a.band_level, a.band_velocity, a.accel) =
+                    (level, velocity, band_level, band_velocity, accel);
+            }
+        }
+        self.windows = state.windows;
+        self.steps = state.steps;
+        Ok(())
+    }
+
     /// A summary of `model` judged by `evaluation`, for a trace of `trace` channels with
     /// their combinations `map` of the step's signals ([`crate::time::Integrator::trace_map`]),
     /// tracked by `tracker`.
@@ -214,19 +300,21 @@ impl SummaryBuilder {
                 let list = model
                     .observers
                     .iter()
-                    .flat_map(|o| {
+                    .enumerate()
+                    .flat_map(|(p, o)| {
                         axis_order.iter().map(move |&a| {
-                            let ax = BODY_DOFS[a];
+                            let ax = Dof::TRANSLATIONS[a];
                             AxisTrack {
+                                id: ChannelId::point(p, Quantity::Acceleration, ax),
                                 point: o.name.clone(),
                                 axis: a,
-                                acc: tracker.amplitude_index(
+                                acc: tracker.amplitude_index_of(
                                     k,
-                                    &format!("observe/{}/acceleration/{ax}", o.name),
+                                    ChannelId::point(p, Quantity::Acceleration, ax),
                                 ),
-                                vel: tracker.amplitude_index(
+                                vel: tracker.amplitude_index_of(
                                     k,
-                                    &format!("observe/{}/velocity/{ax}", o.name),
+                                    ChannelId::point(p, Quantity::Velocity, ax),
                                 ),
                                 level: Running::default(),
                                 velocity: Running::default(),
@@ -240,13 +328,15 @@ impl SummaryBuilder {
                 (tracker.time_index(k), list)
             })
             .collect();
-        let extreme = |path: String, name: String, clearance_m: Option<f64>| {
-            let column = trace.iter().position(|c| c.path == path)?;
+        let index = ChannelIndex::new(trace);
+        let extreme = |id: ChannelId, name: String, clearance_m: Option<f64>| {
+            let column = index.get(id)?;
             Some(ExtremeTrack {
+                id,
                 tracked: tracker
                     .orders()
                     .iter()
-                    .map(|&k| (tracker.amplitude_index(k, &path), Running::default()))
+                    .map(|&k| (tracker.amplitude_index_of(k, id), Running::default()))
                     .collect(),
                 name,
                 combo: map[column].clone(),
@@ -255,18 +345,18 @@ impl SummaryBuilder {
             })
         };
         let mut strokes = Vec::new();
-        for a in &model.absorbers {
+        for (ai, a) in model.absorbers.iter().enumerate() {
             for k in 1..=a.stages {
                 strokes.extend(extreme(
-                    format!("absorbers/{}/{k}/stroke", a.name),
+                    ChannelId::stroke(ai, k - 1),
                     format!("{}.{k}", a.name),
                     a.clearance_m,
                 ));
             }
         }
-        let foundation = BODY_DOFS[..3]
+        let foundation = Dof::TRANSLATIONS
             .iter()
-            .filter_map(|ax| extreme(format!("foundation/force/{ax}"), ax.to_string(), None))
+            .filter_map(|&ax| extreme(ChannelId::foundation_force(ax), ax.name().to_string(), None))
             .collect();
         SummaryBuilder {
             levels: model.levels,
@@ -343,6 +433,7 @@ impl SummaryBuilder {
                             a.velocity.0
                         };
                         AxisSummary {
+                            id: a.id,
                             point: a.point.clone(),
                             axis: BODY_DOFS[a.axis].to_string(),
                             vertical: a.axis == self.vertical,
@@ -361,6 +452,7 @@ impl SummaryBuilder {
         let extremes = |list: &[ExtremeTrack]| -> Vec<Extreme> {
             list.iter()
                 .map(|e| Extreme {
+                    id: e.id,
                     name: e.name.clone(),
                     max: e.max.0,
                     tracked: e.tracked.iter().map(|(_, r)| r.0).collect(),
