@@ -76,7 +76,7 @@ def test_tune_equals_the_cli(cli, tmp_path):
     assert got["max_level_db"] <= got["max_level_db_curve"].min() + 1e-9
 
 
-def test_tune_search_and_order_options_equal_the_cli(cli, tmp_path):
+def test_tune_search_and_quantity_options_equal_the_cli(cli, tmp_path):
     out = tmp_path / "t.tune.csv"
     p = cli("tune", PAPER, "--band", "48:51.25", "--search", "47:53", "--quantity", "velocity", "-o", out)
     want = read_csv(out)
