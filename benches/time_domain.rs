@@ -12,8 +12,7 @@ use std::time::Instant;
 
 use criterion::Criterion;
 use rheodyn::evaluation::RunUp;
-use rheodyn::kernel::RelaxationKernel;
-use rheodyn::model::{Case, Model, Rotor};
+use rheodyn::model::{Case, Model};
 use rheodyn::time::{HistoryMethod, Integrator, StepObserver, StepSignals, TimeSettings, TimeStep};
 
 /// The shipped paper machine (`cases/paper_machine.toml`).
@@ -47,19 +46,36 @@ impl StepObserver for Sampled {
     }
 }
 
+/// The paper machine at a constant 50 Hz, its kernels' α set to `alpha`, or every material
+/// elastic (`memoryless`): the case text edited and validated again (a validated case is not
+/// edited in place).
 fn case_with_alpha(alpha: Option<f64>, memoryless: bool) -> Case {
-    let mut c = paper_machine();
-    c.rotor = Some(Rotor::Constant { speed_hz: 50.0 });
-    for m in &mut c.materials {
-        if memoryless {
-            m.kernel = RelaxationKernel::Elastic;
-        } else if let (Some(al), RelaxationKernel::RzhanitsynKoltunov { alpha, .. }) =
-            (alpha, &mut m.kernel)
-        {
-            *alpha = al;
+    let c = paper_machine();
+    let mut text = String::new();
+    let mut in_material = false;
+    for line in c.text.lines() {
+        if line.starts_with('[') {
+            in_material = line.starts_with("[materials.");
         }
+        let t = line.trim_start();
+        let kernel_key = ["A =", "alpha =", "beta ="]
+            .iter()
+            .any(|k| t.starts_with(k));
+        let out = if line.starts_with("run_up =") || line.starts_with("profile =") {
+            "speed_hz = 50.0".to_string()
+        } else if in_material && memoryless && t.starts_with("kernel =") {
+            "kernel = \"elastic\"".to_string()
+        } else if in_material && memoryless && kernel_key {
+            continue;
+        } else if let (true, Some(al), true) = (in_material, alpha, t.starts_with("alpha =")) {
+            format!("alpha = {al:?}")
+        } else {
+            line.to_string()
+        };
+        text.push_str(&out);
+        text.push('\n');
     }
-    c
+    Case::parse(&c.path, &text).expect("the edited paper machine validates")
 }
 
 fn vmhwm_kb() -> u64 {

@@ -772,12 +772,16 @@ fn interrupt_with(signal: &str) {
     let speeds = dataset(&f, "tracking/order1/speed_hz");
     if speeds.iter().any(|&v| v >= 48.0) {
         assert!(verdict.contains(" dB at "), "{verdict}");
-    } else {
+    } else if let Some(last) = speeds.last() {
         assert_eq!(
-            verdict,
-            "no verdict: no tracking window in the band 48-51.25 Hz",
-            "stopped at {} Hz",
-            speeds[speeds.len() - 1]
+            verdict, "no verdict: no tracking window in the band 48-51.25 Hz",
+            "stopped at {last} Hz"
+        );
+    } else {
+        // stopped before the first window: said so, not judged
+        assert!(
+            verdict.starts_with("no verdict: no tracking window"),
+            "{verdict}"
         );
     }
 }

@@ -225,16 +225,61 @@ fn premature_start_is_extended_by_the_window_check() {
 // Negative control.
 
 fn perturbed(case: &Case, material: &str, f: impl Fn(&mut f64, &mut f64, &mut f64)) -> Case {
-    let mut c = case.clone();
-    let m = c
+    let m = case
         .materials
-        .iter_mut()
+        .iter()
         .find(|m| m.name == material)
         .expect("material");
-    match &mut m.kernel {
-        RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => f(a, alpha, beta),
-        RelaxationKernel::Elastic => panic!("{material} is elastic"),
+    let RelaxationKernel::RzhanitsynKoltunov {
+        mut a,
+        mut alpha,
+        mut beta,
+    } = m.kernel
+    else {
+        panic!("{material} is elastic")
+    };
+    f(&mut a, &mut alpha, &mut beta);
+    // the same springs, another kernel: every absorber's stiffness pinned at the case's own
+    // (its `tuned_hz` would re-derive it from the perturbed kernel), the material's parameters
+    // replaced in its table; the text is validated like any case
+    let mut text = String::new();
+    let mut absorbers = case.absorbers.iter();
+    let mut in_material = false;
+    for line in case.text.lines() {
+        if line.starts_with('[') {
+            in_material = line.trim() == format!("[materials.{material}]");
+        }
+        let t = line.trim_start();
+        let replaced = if t.starts_with("tuned_hz =") {
+            let stiffness: Vec<String> = absorbers
+                .next()
+                .expect("one tuned_hz line per absorber")
+                .stages
+                .iter()
+                .map(|s| format!("{:?}", s.stiffness))
+                .collect();
+            format!("stiffness = [{}]", stiffness.join(", "))
+        } else if in_material && t.starts_with("A =") {
+            format!("A = {a:?}")
+        } else if in_material && t.starts_with("alpha =") {
+            format!("alpha = {alpha:?}")
+        } else if in_material && t.starts_with("beta =") {
+            format!("beta = {beta:?}")
+        } else {
+            line.to_string()
+        };
+        text.push_str(&replaced);
+        text.push('\n');
     }
+    let c = Case::parse(&case.path, &text).expect("the perturbed case validates");
+    assert!(
+        c.absorbers.iter().zip(&case.absorbers).all(|(x, y)| x
+            .stages
+            .iter()
+            .zip(&y.stages)
+            .all(|(p, q)| p.stiffness == q.stiffness)),
+        "the springs are the case's"
+    );
     c
 }
 

@@ -56,12 +56,18 @@ fn single_degree_of_freedom_root_matches_an_independent_solve() {
 
 #[test]
 fn vanishing_memory_gives_the_elastic_eigenvalues() {
-    let mut case = paper_machine();
-    for m in &mut case.materials {
-        if let RelaxationKernel::RzhanitsynKoltunov { a, .. } = &mut m.kernel {
-            *a *= 1e-9;
-        }
-    }
+    let base = paper_machine();
+    let sets: Vec<String> = base
+        .materials
+        .iter()
+        .filter_map(|m| match m.kernel {
+            RelaxationKernel::RzhanitsynKoltunov { a, .. } => {
+                Some(format!("materials.{}.A={:?}", m.name, a * 1e-9))
+            }
+            RelaxationKernel::Elastic => None,
+        })
+        .collect();
+    let case = common::catalogue::with_set(&base, &sets);
     let model = Model::build(&case).expect("the model assembles");
     let (elastic, _) = model.elastic_modes();
     let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");

@@ -3,7 +3,7 @@
 use crate::common;
 
 use common::catalogue::{paper_machine, RkParams, Sdof};
-use rheodyn::model::{Model, Rotor};
+use rheodyn::model::Model;
 use rheodyn::time::{channel_index, simulate_in_memory, HistoryMethod, TimeSettings, TimeStep};
 
 fn read_reference(name: &str) -> Vec<(f64, f64)> {
@@ -360,15 +360,14 @@ fn paper_machine_and_two_stage_absorbers_converge_at_second_order() {
 fn fast_history_agrees_with_direct_on_the_paper_case_for_alpha_from_005_to_1() {
     // 1.5e4 steps here; the 1e5-step comparison is in `cargo bench --bench time_domain`
     for alpha in [0.05, 0.1, 0.5, 0.9, 1.0] {
-        let mut case = paper_machine();
-        case.rotor = Some(Rotor::Constant { speed_hz: 50.0 });
-        for m in &mut case.materials {
-            if let rheodyn::kernel::RelaxationKernel::RzhanitsynKoltunov { alpha: a, .. } =
-                &mut m.kernel
-            {
-                *a = alpha;
+        let base = paper_machine();
+        let mut sets = vec!["rotor.speed_hz=50.0".to_string()];
+        for m in &base.materials {
+            if let rheodyn::kernel::RelaxationKernel::RzhanitsynKoltunov { .. } = m.kernel {
+                sets.push(format!("materials.{}.alpha={alpha:?}", m.name));
             }
         }
+        let case = common::catalogue::with_set(&base, &sets);
         let model = Model::build(&case).expect("the model assembles");
         let run = |history| {
             let (ch, trace, sol) = simulate_in_memory(

@@ -23,6 +23,18 @@ pub fn case_from(name: &str, text: &str) -> Case {
         .unwrap_or_else(|e| panic!("catalogue case {name} is invalid: {e}"))
 }
 
+/// `case` with `--set KEY=VALUE` overrides, validated exactly like the file (a case is
+/// changed by re-validating its text, never by editing the validated value).
+pub fn with_set(case: &Case, sets: &[String]) -> Case {
+    let overrides: Vec<rheodyn::study::Override> = sets
+        .iter()
+        .map(|s| rheodyn::study::Override::parse(s).unwrap_or_else(|e| panic!("{s}: {e}")))
+        .collect();
+    rheodyn::study::parse_with(&case.path, &case.text, &overrides)
+        .unwrap_or_else(|e| panic!("{sets:?}: {e}"))
+        .0
+}
+
 /// The paper machine as a validated case.
 pub fn paper_machine() -> Case {
     case_from("cases/paper_machine.toml", PAPER_MACHINE)
