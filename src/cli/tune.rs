@@ -9,7 +9,7 @@ use rheodyn::frequency::vary::{ZETA_MAX, ZETA_MIN};
 use rheodyn::output::number::sig;
 use rheodyn::output::{self, AttrValue, Channel, Panel, Plot, Series};
 use rheodyn::plan::tune::RANGE_RULE;
-use rheodyn::plan::{TuneOptions, TunePlan};
+use rheodyn::plan::{TuneFindings, TuneOptions, TunePlan};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -138,6 +138,22 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         out.display()
     );
     let band_text = format!("{}:{}", sig(band.0, 8), sig(band.1, 8));
+    let found = p.findings(&outcome)?;
+    let references = format!(
+        "  bare machine (no absorbers): {:.2} dB; the case's own tuning ({:.4} Hz): {:.2} dB",
+        found.bare.level_db, found.own_hz, found.own.level_db
+    );
+    let own_warning = |found: &TuneFindings| {
+        if let Some(e) = found.own_worse_than_bare_db() {
+            errln!(
+                "warning: the case's own tuning ({:.4} Hz) is {:.2} dB worse than no absorbers at all ({:.2} dB against {:.2} dB bare)",
+                found.own_hz,
+                e,
+                found.own.level_db,
+                found.bare.level_db
+            );
+        }
+    };
     if !has_optimum {
         outln!(
             "no optimum: the largest level over {band_text} varies by {} dB (< {FLAT_DB} dB) over tunings {}..{} Hz: {} is insensitive to the tuning (choose other --channel or --quantity, or another --search)",
@@ -146,6 +162,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             sig(search.1, 6),
             if j.reachable.is_empty() { "every chosen channel" } else { "the objective" }
         );
+        outln!("{references}");
+        own_warning(&found);
         return Ok(EXIT_OK);
     }
     let point = case
@@ -163,6 +181,44 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         "  largest level at the optimum: {point}.{axis} at {:.4} Hz",
         r.optimum.f_hz
     );
+    let pct = |x: f64| {
+        format!(
+            "{}{} %",
+            if x < 0.0 { "−" } else { "+" },
+            sig(100.0 * x.abs(), 3)
+        )
+    };
+    outln!(
+        "  {}",
+        found
+            .detuned
+            .iter()
+            .enumerate()
+            .map(|(i, d)| format!(
+                "at ±{} %{}: {:.2} dB (worst at {})",
+                sig(100.0 * d.detuning, 3),
+                if i == 0 {
+                    " common detuning of every absorber"
+                } else {
+                    ""
+                },
+                d.worst_db(),
+                pct(d.worst_side())
+            ))
+            .collect::<Vec<_>>()
+            .join("; ")
+    );
+    outln!("{references}");
+    own_warning(&found);
+    if let Some(e) = found.optimum_worse_than_bare_db() {
+        errln!(
+            "warning: the optimum ({:.4} Hz) is {:.2} dB worse than no absorbers at all ({:.2} dB against {:.2} dB bare): over {band_text} the absorbers cannot help",
+            found.optimum_hz,
+            e,
+            found.optimum_db,
+            found.bare.level_db
+        );
+    }
     if let Some(rb) = p.robust(&outcome)? {
         let m = rb.mistune;
         outln!(

@@ -35,6 +35,13 @@ pub fn worst_case(eval: &(dyn Fn(f64) -> f64 + Sync), t: f64, mistune: f64, poin
         .reduce(|| f64::NEG_INFINITY, f64::max)
 }
 
+/// The band maxima of tuning `t` detuned by `−m` and by `+m` (common relative detuning of
+/// every absorber): `(eval(t (1 − m)), eval(t (1 + m)))`, the two ends of [`worst_case`]'s
+/// interval.
+pub fn detuned_pair(eval: &(dyn Fn(f64) -> f64 + Sync), t: f64, m: f64) -> (f64, f64) {
+    rayon::join(|| eval(t * (1.0 - m)), || eval(t * (1.0 + m)))
+}
+
 /// A robust tuning against the nominal one.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobustTuning {

@@ -55,7 +55,7 @@ pub mod validate;
 pub use modes::{ModesOptions, ModesPlan};
 pub use response::{ResponseOptions, ResponsePlan};
 pub use simulate::{HistoryChoice, SimulateOptions, SimulatePlan, SimulateRunError};
-pub use tune::{Judged, TuneOptions, TuneOutcome, TunePlan};
+pub use tune::{Detuned, Judged, TuneFindings, TuneOptions, TuneOutcome, TunePlan};
 pub use validate::{ValidateOptions, ValidatePlan};
 
 use std::path::PathBuf;

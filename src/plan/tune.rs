@@ -1,11 +1,29 @@
 //! The plan of `tune`: band, search range, quantity and channels of a minimax tuning (rules
 //! in [`super`]).
+//!
+//! What a tuning found is stated against three references ([`TunePlan::findings`],
+//! [`TuneFindings`]), every one the band maximum of the same objective (the judged channels,
+//! quantity, load order and band as the optimum, [`band_maximum`]):
+//! * **sensitivity**: the optimum with every absorber detuned together by `−x` and by `+x`
+//!   for each `x` of [`SENSITIVITY_DETUNINGS`] (±1 %, ±2 %; [`detuned_pair`]), the worse
+//!   side named;
+//! * **the bare machine**: the case without its absorbers ([`Case::without_absorbers`]);
+//! * **the case's own tuning**: the case as given (every absorber at its own `tuned_hz` or
+//!   stiffness), with its reference tuning.
+//!
+//! The case's own tuning or the optimum is *worse than no absorbers* when its band maximum is
+//! more than [`WORSE_DB`] above the bare machine's ([`TuneFindings::own_worse_than_bare_db`],
+//! [`TuneFindings::optimum_worse_than_bare_db`]).
 
 use std::borrow::Cow;
 
 use super::{build, check_order, PlanError, PlanModel, PlanOption};
-use crate::frequency::robust::{robust_tune, unreachable_channels, without, RobustTuning};
-use crate::frequency::tuning::{tune, Objective, Quantity, TuneSettings, TuningResult};
+use crate::frequency::robust::{
+    detuned_pair, robust_tune, unreachable_channels, without, RobustTuning,
+};
+use crate::frequency::tuning::{
+    band_maximum, tune, BandMaximum, Objective, Quantity, TuneSettings, TuningResult,
+};
 use crate::frequency::vary::{tune_with_damping, DampedOptimum};
 use crate::model::{one_of, Axis, Case, CaseError, Model};
 
@@ -70,6 +88,78 @@ pub struct TuneOutcome {
     /// Whether there is an optimum: not when every chosen channel is unreachable or the
     /// objective is flat over the search.
     pub has_optimum: bool,
+}
+
+/// The common relative detunings of every absorber at which the optimum is always reported
+/// (±1 %, ±2 %; module docs).
+pub const SENSITIVITY_DETUNINGS: [f64; 2] = [0.01, 0.02];
+
+/// A band maximum more than this above the bare machine's is worse than no absorbers (dB):
+/// half the 0.01 dB to which levels are printed.
+pub const WORSE_DB: f64 = 0.005;
+
+/// The optimum's band maximum with every absorber detuned together by `−detuning` and by
+/// `+detuning`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Detuned {
+    /// The relative common detuning (e.g. 0.02 for ±2 %).
+    pub detuning: f64,
+    /// The band maximum at the optimum × (1 − detuning) (dB).
+    pub minus_db: f64,
+    /// The band maximum at the optimum × (1 + detuning) (dB).
+    pub plus_db: f64,
+}
+
+impl Detuned {
+    /// The worse of the two sides (dB).
+    pub fn worst_db(&self) -> f64 {
+        self.minus_db.max(self.plus_db)
+    }
+    /// The worse side's signed detuning: `−detuning` or `+detuning` (`+` on a tie).
+    pub fn worst_side(&self) -> f64 {
+        if self.minus_db > self.plus_db {
+            -self.detuning
+        } else {
+            self.detuning
+        }
+    }
+}
+
+/// The optimum against detuning, the bare machine and the case's own tuning (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TuneFindings {
+    /// The optimum's reference tuning (Hz).
+    pub optimum_hz: f64,
+    /// Its band maximum (dB).
+    pub optimum_db: f64,
+    /// At each of [`SENSITIVITY_DETUNINGS`], in that order.
+    pub detuned: Vec<Detuned>,
+    /// The band maximum of the case without absorbers.
+    pub bare: BandMaximum,
+    /// The case's own reference tuning (first absorber, first stage; Hz).
+    pub own_hz: f64,
+    /// The band maximum of the case as given.
+    pub own: BandMaximum,
+}
+
+impl TuneFindings {
+    /// The case's own band maximum minus the bare machine's (dB; > 0: worse than none).
+    pub fn own_excess_db(&self) -> f64 {
+        self.own.level_db - self.bare.level_db
+    }
+    /// The optimum's band maximum minus the bare machine's (dB).
+    pub fn optimum_excess_db(&self) -> f64 {
+        self.optimum_db - self.bare.level_db
+    }
+    /// How much the case's own tuning is worse than no absorbers (dB), if by more than
+    /// [`WORSE_DB`].
+    pub fn own_worse_than_bare_db(&self) -> Option<f64> {
+        Some(self.own_excess_db()).filter(|&e| e > WORSE_DB)
+    }
+    /// How much the optimum is worse than no absorbers (dB), if by more than [`WORSE_DB`].
+    pub fn optimum_worse_than_bare_db(&self) -> Option<f64> {
+        Some(self.optimum_excess_db()).filter(|&e| e > WORSE_DB)
+    }
 }
 
 /// A checked tuning.
@@ -310,6 +400,53 @@ impl<'a> TunePlan<'a> {
             judged,
             result,
             has_optimum,
+        })
+    }
+
+    /// The band maximum of the judged objective of `outcome` for another model of the case
+    /// (same channels, quantity, order and band).
+    fn band_maximum_of(&self, outcome: &TuneOutcome, model: &Model) -> BandMaximum {
+        let k = f64::from(self.order);
+        band_maximum(
+            model,
+            self.band.0 * k,
+            self.band.1 * k,
+            self.order,
+            &outcome.judged.settings,
+        )
+    }
+
+    /// What `outcome` found against detuning, the bare machine and the case's own tuning
+    /// (module docs). Fails only if a detuned or the bare case does not assemble.
+    pub fn findings(&self, outcome: &TuneOutcome) -> Result<TuneFindings, CaseError> {
+        let opt = outcome.result.optimum_hz;
+        for m in SENSITIVITY_DETUNINGS {
+            Model::build(&self.case.retuned(opt * (1.0 - m)))?;
+            Model::build(&self.case.retuned(opt * (1.0 + m)))?;
+        }
+        let bare_model = Model::build(&self.case.without_absorbers())?;
+        let eval = |t: f64| {
+            self.band_maximum_of(outcome, &Model::assemble(&self.case.retuned(t)))
+                .level_db
+        };
+        let detuned = SENSITIVITY_DETUNINGS
+            .iter()
+            .map(|&m| {
+                let (minus_db, plus_db) = detuned_pair(&eval, opt, m);
+                Detuned {
+                    detuning: m,
+                    minus_db,
+                    plus_db,
+                }
+            })
+            .collect();
+        Ok(TuneFindings {
+            optimum_hz: opt,
+            optimum_db: outcome.result.optimum.level_db,
+            detuned,
+            bare: self.band_maximum_of(outcome, &bare_model),
+            own_hz: self.case.reference_tuning_hz().unwrap_or(f64::NAN),
+            own: self.band_maximum_of(outcome, &self.model),
         })
     }
 
