@@ -69,11 +69,18 @@ fn check_warns_of_the_mode_inside_the_run_up() {
         .lines()
         .find(|l| l.contains("interference: mode") && l.contains("at 52.865 Hz"))
         .unwrap_or_else(|| panic!("no warning of the 52.86 Hz mode\n{out}"));
+    // judged where the machine operates: the hold at the top of the run-up and the band
     assert!(
-        line.contains("the run-up's speeds 46–53 Hz (coincides at 52.865 Hz)"),
+        line.contains("the hold from t = 30 s at 53 Hz (-0.25 % from order × 53 Hz)"),
         "{line}"
     );
     assert!(line.contains("[evaluation] band_hz 48–51.25 Hz"), "{line}");
+    // and passed on the run-up 46 → 53 Hz in 30 s at t = 30 (52.865 − 46) / 7 = 29.42 s
+    let passed = out
+        .lines()
+        .find(|l| l.starts_with("passed on the run-up, order 1"))
+        .unwrap_or_else(|| panic!("no passage line\n{out}"));
+    assert!(passed.contains("52.865 Hz at t = 29.42"), "{passed}");
     // the loss factor and ratio of each material across the loads' speeds (46 → 53 Hz)
     assert!(
         out.contains("    at 46 Hz: loss factor 0.008919, dynamic-to-static ratio 1.08614"),

@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use super::{load, Failure, SetArgs, EXIT_OK};
-use rheodyn::frequency::interference::{interferences, MARGIN};
+use rheodyn::frequency::interference::{campbell, SegmentKind, MARGIN};
 use rheodyn::frequency::participation::{mode_label, shape_label};
 use rheodyn::frequency::{complex_modes, ModeSettings};
 use rheodyn::kernel::fit::MAX_MISFIT;
@@ -306,22 +306,16 @@ fn describe_rotor(rotor: Option<&Rotor>) -> String {
     }
 }
 
-/// The rotor's speed range and the operating band, named, as rotor speeds (Hz).
-fn speed_ranges(case: &Case) -> Vec<(String, (f64, f64))> {
+/// The rotor's whole speed range (when there are loads) and the operating band, as rotor
+/// speeds (Hz).
+fn speed_ranges(case: &Case) -> Vec<(f64, f64)> {
     let mut r = Vec::new();
     if !case.forces.is_empty() {
         if let Some(rotor) = &case.rotor {
-            let name = match rotor {
-                Rotor::Constant { .. } => "the rotor speed",
-                Rotor::RunUp { .. } => "the run-up's speeds",
-                Rotor::Profile(_) => "the profile's speeds",
-            };
-            r.push((name.to_string(), rotor.speed_range()));
+            r.push(rotor.speed_range());
         }
     }
-    if let Some(b) = case.evaluation.band_hz {
-        r.push(("[evaluation] band_hz".to_string(), b));
-    }
+    r.extend(case.evaluation.band_hz);
     r
 }
 
@@ -330,7 +324,7 @@ fn speed_ranges(case: &Case) -> Vec<(String, (f64, f64))> {
 fn spanning_frequencies(case: &Case) -> Vec<f64> {
     let orders = case.orders();
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
-    for (_, (a, b)) in speed_ranges(case) {
+    for (a, b) in speed_ranges(case) {
         for &k in &orders {
             lo = lo.min(a * f64::from(k));
             hi = hi.max(b * f64::from(k));
@@ -348,7 +342,9 @@ fn spanning_frequencies(case: &Case) -> Vec<f64> {
 }
 
 /// The hereditary natural frequencies with damping ratios and names, and the warnings: no
-/// loads, no observed points, coordinates not restrained, interference with order × speed.
+/// loads, no observed points, coordinates not restrained; the modes the programme's ramps
+/// pass (one line per order and direction) and the interference of order × speed at its holds
+/// and in the band (warnings).
 fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
     let modes =
         complex_modes(model, &ModeSettings::default()).map_err(|e| Failure::run(e.to_string()))?;
@@ -386,10 +382,40 @@ fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
             ));
         }
     }
-    // one warning per mode and order, naming every range it lies in
-    let found = interferences(&modes, &case.orders(), &speed_ranges(case));
+    // with loads only: without them no speed excites anything
+    let orders = if case.forces.is_empty() {
+        Vec::new()
+    } else {
+        case.orders()
+    };
+    let c = campbell(
+        &modes,
+        &orders,
+        case.rotor.as_ref(),
+        case.evaluation.band_hz,
+    );
+    // passing through modes on a ramp is expected: one line per order and direction
+    for &k in &orders {
+        for kind in [SegmentKind::RunUp, SegmentKind::CoastDown] {
+            let items: Vec<String> = c
+                .passages
+                .iter()
+                .filter(|p| p.order == k && p.kind == kind)
+                .map(|p| format!("{} Hz at t = {:.3} s", sig(p.f_hz, 5), p.t_s))
+                .collect();
+            if !items.is_empty() {
+                outln!(
+                    "passed on the {}, order {k} (expected, not warned): {}",
+                    kind.name(),
+                    items.join(", ")
+                );
+            }
+        }
+    }
+    // one warning per mode and order, naming every operating range it lies in
+    let found = &c.interferences;
     let mut seen: Vec<(usize, u32)> = Vec::new();
-    for x in &found {
+    for x in found {
         if seen.contains(&(x.mode, x.order)) {
             continue;
         }
@@ -408,7 +434,11 @@ fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
                         sig(y.speed_hz, 5)
                     )
                 };
-                format!("{} {}–{} Hz ({at})", y.range, sig(lo, 6), sig(hi, 6))
+                if lo == hi {
+                    format!("{} at {} Hz ({at})", y.range, sig(lo, 6))
+                } else {
+                    format!("{} {}–{} Hz ({at})", y.range, sig(lo, 6), sig(hi, 6))
+                }
             })
             .collect();
         warnings.push(format!(
