@@ -226,6 +226,41 @@ fn tune_prints_sensitivity_bare_and_own_and_warns_when_the_own_tuning_is_worse_t
         "{excess} vs {own} − {bare}"
     );
     assert!(excess > 1.0, "{warn}");
+    assert!(!err.contains("warning: the optimum"), "{err}");
+
+    // absorbers searched only at 49–50 Hz for a band above them, 52–54 Hz: their upper split
+    // mode lies in the band whatever the tuning, so even the optimum is worse than none
+    let (out, err) = w.expect(
+        &[
+            "tune",
+            "cases/paper_machine_startup.toml",
+            "--band",
+            "52:54",
+            "--search",
+            "49:50",
+            "-o",
+            "t.csv",
+        ],
+        0,
+    );
+    let opt = line_starting(&out, "optimum:");
+    let (opt_hz, opt_db) = (
+        number_after(opt, "optimum:"),
+        number_after(opt, "max level"),
+    );
+    let refs = line_starting(&out, "bare machine (no absorbers):");
+    let bare = number_after(refs, "(no absorbers):");
+    let warn = line_starting(&err, "warning: the optimum (");
+    assert!(warn.contains(&format!("({opt_hz:.4} Hz) is ")), "{warn}");
+    let excess = number_after(warn, "Hz) is");
+    assert!(
+        (excess - (opt_db - bare)).abs() <= 0.011 && excess > 1.0,
+        "{warn}\n{out}"
+    );
+    assert!(
+        warn.contains("no tuning searched (49..50 Hz) helps over 52:54"),
+        "{warn}"
+    );
 }
 
 /// Rows of `check`'s hereditary table: (mode number, f_hz).

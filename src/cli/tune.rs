@@ -212,11 +212,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     own_warning(&found);
     if let Some(e) = found.optimum_worse_than_bare_db() {
         errln!(
-            "warning: the optimum ({:.4} Hz) is {:.2} dB worse than no absorbers at all ({:.2} dB against {:.2} dB bare): over {band_text} the absorbers cannot help",
+            "warning: the optimum ({:.4} Hz) is {:.2} dB worse than no absorbers at all ({:.2} dB against {:.2} dB bare): no tuning searched ({}..{} Hz) helps over {band_text}",
             found.optimum_hz,
             e,
             found.optimum_db,
-            found.bare.level_db
+            found.bare.level_db,
+            sig(search.0, 6),
+            sig(search.1, 6)
         );
     }
     if let Some(rb) = p.robust(&outcome)? {
