@@ -88,6 +88,7 @@ fn detuned_bare_and_own_band_maxima_agree_with_a_fine_grid_of_reparsed_cases() {
     assert_eq!(found.optimum_hz, opt);
     assert_band_max("optimum", found.optimum_db, grid_band_max(&tuned_text(opt)));
 
+    let bare = grid_band_max(&bare_text());
     assert_eq!(found.detuned.len(), SENSITIVITY_DETUNINGS.len());
     for (d, &m) in found.detuned.iter().zip(&SENSITIVITY_DETUNINGS) {
         assert_eq!(d.detuning, m);
@@ -104,12 +105,20 @@ fn detuned_bare_and_own_band_maxima_agree_with_a_fine_grid_of_reparsed_cases() {
             "{d:?} vs {}",
             found.optimum_db
         );
+        // above the bare machine, by the grid's difference
+        let worst = minus.max(plus);
+        match found.above_bare_db(d.worst_db()) {
+            Some(e) => assert!(worst > bare && (e - (worst - bare)).abs() < 0.01, "{d:?}"),
+            None => assert!(worst <= bare + 0.01, "{d:?} bare {bare}"),
+        }
     }
+    // the optimum is fragile: 2 % off, it is worse than no absorbers; 1 % off, it is not
+    assert!(found.above_bare_db(found.detuned[1].worst_db()).is_some());
+    assert!(found.above_bare_db(found.detuned[0].worst_db()).is_none());
     // ±2 % is at least as bad as ±1 % on its worse side here (the band maximum grows away
     // from the optimum)
     assert!(found.detuned[1].worst_db() >= found.detuned[0].worst_db());
 
-    let bare = grid_band_max(&bare_text());
     assert_band_max("bare", found.bare.level_db, bare);
     // the case as given: every absorber at 50 Hz
     assert_eq!(found.own_hz, 50.0);
@@ -205,6 +214,30 @@ fn tune_prints_sensitivity_bare_and_own_and_warns_when_the_own_tuning_is_worse_t
     );
     let bare = number_after(refs, "(no absorbers):");
     let own = number_after(refs, "(50.0000 Hz):");
+    // each detuning's worst level, marked when above the bare machine (by the difference)
+    for item in sens.split("; at ") {
+        let x = number_after(item, "±");
+        let level = number_after(item, ": ");
+        let paren = item
+            .split(" (worst at ")
+            .nth(1)
+            .unwrap_or_else(|| panic!("{sens}"));
+        if level > bare + 0.01 {
+            assert!(paren.contains("dB above the bare machine"), "±{x}: {sens}");
+            let e = number_after(paren, "; ");
+            assert!((e - (level - bare)).abs() <= 0.011, "{sens}");
+        } else {
+            assert!(!paren.contains("above the bare machine"), "±{x}: {sens}");
+        }
+    }
+    // on this case 2 % off the optimum is above the bare machine (the library test shows it)
+    assert!(
+        sens.split("; at ±2 %")
+            .nth(1)
+            .unwrap()
+            .contains("above the bare machine"),
+        "{sens}"
+    );
     assert!(own < bare, "{refs}");
     assert!(!err.contains("warning:"), "{err}");
     // the CSV keeps its SPEC §6 columns

@@ -195,7 +195,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             .iter()
             .enumerate()
             .map(|(i, d)| format!(
-                "at ±{} %{}: {:.2} dB (worst at {})",
+                "at ±{} %{}: {:.2} dB (worst at {}{})",
                 sig(100.0 * d.detuning, 3),
                 if i == 0 {
                     " common detuning of every absorber"
@@ -203,7 +203,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                     ""
                 },
                 d.worst_db(),
-                pct(d.worst_side())
+                pct(d.worst_side()),
+                found
+                    .above_bare_db(d.worst_db())
+                    .map_or(String::new(), |e| format!(
+                        "; {e:.2} dB above the bare machine"
+                    ))
             ))
             .collect::<Vec<_>>()
             .join("; ")

@@ -6,7 +6,7 @@
 //! quantity, load order and band as the optimum, [`band_maximum`]):
 //! * **sensitivity**: the optimum with every absorber detuned together by `−x` and by `+x`
 //!   for each `x` of [`SENSITIVITY_DETUNINGS`] (±1 %, ±2 %; [`detuned_pair`]), the worse
-//!   side named;
+//!   side named, and how far it is above the bare machine ([`TuneFindings::above_bare_db`]);
 //! * **the bare machine**: the case without its absorbers ([`Case::without_absorbers`]);
 //! * **the case's own tuning**: the case as given (every absorber at its own `tuned_hz` or
 //!   stiffness), with its reference tuning.
@@ -151,14 +151,19 @@ impl TuneFindings {
     pub fn optimum_excess_db(&self) -> f64 {
         self.optimum_db - self.bare.level_db
     }
+    /// How much a band maximum `level_db` of the same objective is above the bare machine's
+    /// (dB), if by more than [`WORSE_DB`] (e.g. a [`Detuned::worst_db`]).
+    pub fn above_bare_db(&self, level_db: f64) -> Option<f64> {
+        Some(level_db - self.bare.level_db).filter(|&e| e > WORSE_DB)
+    }
     /// How much the case's own tuning is worse than no absorbers (dB), if by more than
     /// [`WORSE_DB`].
     pub fn own_worse_than_bare_db(&self) -> Option<f64> {
-        Some(self.own_excess_db()).filter(|&e| e > WORSE_DB)
+        self.above_bare_db(self.own.level_db)
     }
     /// How much the optimum is worse than no absorbers (dB), if by more than [`WORSE_DB`].
     pub fn optimum_worse_than_bare_db(&self) -> Option<f64> {
-        Some(self.optimum_excess_db()).filter(|&e| e > WORSE_DB)
+        self.above_bare_db(self.optimum_db)
     }
 }
 
