@@ -43,3 +43,4 @@ mod run_up;
 mod study;
 mod study_resume;
 mod time_domain;
+mod tune_check;

@@ -8,15 +8,15 @@
 //! the crossing times from the closed form `t = f_n / (k r)` of a linear run-up from rest at
 //! rate `r`.
 
-mod cli_common;
-mod common;
+use crate::cli_common;
+use crate::common;
 
 use cli_common::*;
 use common::catalogue::case_from;
 use rheodyn::plan::tune::SENSITIVITY_DETUNINGS;
 use rheodyn::plan::{ResponseOptions, ResponsePlan, TuneOptions, TunePlan};
 
-const STARTUP: &str = include_str!("../cases/paper_machine_startup.toml");
+const STARTUP: &str = include_str!("../../cases/paper_machine_startup.toml");
 /// Every absorber of the start-up case is tuned by this line (all four at 50 Hz).
 const TUNING_LINE: &str = "tuned_hz = [50.0]";
 /// The run-up of the start-up case: 0 → 51.25 Hz in 30 s (Hz/s).
