@@ -6,9 +6,9 @@ use rheodyn::frequency::solve_response;
 use rheodyn::model::Model;
 
 /// The shipped paper machine (`cases/paper_machine.toml`).
-fn paper_machine() -> rheodyn::Case {
+fn paper_machine() -> rheodyn::model::Case {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml");
-    rheodyn::Case::load(&path).expect("the shipped case loads")
+    rheodyn::model::Case::load(&path).expect("the shipped case loads")
 }
 
 fn bench(c: &mut Criterion) {

@@ -10,7 +10,7 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rheodyn::frequency::{solve_response, ResponseTable};
 use rheodyn::model::{Case, Model};
 use rheodyn::study::headline::level_maxima;
-use rheodyn::study::run::Silent;
+use rheodyn::study::Silent;
 use rheodyn::study::{sweep, Headline, Plan, Shard, Study, SweepOptions};
 
 /// The `response` headline: the largest level of every observed axis over the grid.

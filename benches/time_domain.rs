@@ -13,12 +13,13 @@ use std::time::Instant;
 use criterion::Criterion;
 use rheodyn::evaluation::RunUp;
 use rheodyn::model::{Case, Model};
-use rheodyn::time::{HistoryMethod, Integrator, StepObserver, StepSignals, TimeSettings, TimeStep};
+use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
+use rheodyn::time::{Integrator, StepObserver, StepSignals};
 
 /// The shipped paper machine (`cases/paper_machine.toml`).
-fn paper_machine() -> rheodyn::Case {
+fn paper_machine() -> rheodyn::model::Case {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml");
-    rheodyn::Case::load(&path).expect("the shipped case loads")
+    rheodyn::model::Case::load(&path).expect("the shipped case loads")
 }
 
 /// Keeps the largest |value| per channel: no memory growth.
@@ -53,7 +54,7 @@ fn case_with_alpha(alpha: Option<f64>, memoryless: bool) -> Case {
     let c = paper_machine();
     let mut text = String::new();
     let mut in_material = false;
-    for line in c.text.lines() {
+    for line in c.text().lines() {
         if line.starts_with('[') {
             in_material = line.starts_with("[materials.");
         }
@@ -75,7 +76,7 @@ fn case_with_alpha(alpha: Option<f64>, memoryless: bool) -> Case {
         text.push_str(&out);
         text.push('\n');
     }
-    Case::parse(&c.path, &text).expect("the edited paper machine validates")
+    Case::parse(c.path(), &text).expect("the edited paper machine validates")
 }
 
 fn vmhwm_kb() -> u64 {
@@ -103,7 +104,7 @@ fn child(spec: &str) {
     let settings =
         TimeSettings::new(TimeStep::new(dt).unwrap(), steps as f64 * dt, history, 10).unwrap();
     let t0 = Instant::now();
-    let integ = Integrator::new(&model, case.rotor.clone().expect("[rotor]"), settings)
+    let integ = Integrator::new(&model, case.rotor().cloned().expect("[rotor]"), settings)
         .expect("integrator");
     let setup = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
@@ -158,7 +159,7 @@ fn agreement(alpha: f64, steps: usize) -> f64 {
         )
         .unwrap();
         let mut s = Sampled(Vec::new());
-        Integrator::new(&model, case.rotor.clone().expect("[rotor]"), settings)
+        Integrator::new(&model, case.rotor().cloned().expect("[rotor]"), settings)
             .expect("integrator")
             .run(&mut s);
         s.0
@@ -197,7 +198,10 @@ const TRACKING_GROUP: &str = "simulate_tracking_paper_machine";
 fn tracking_bench(c: &mut Criterion) {
     let case = paper_machine();
     let model = Model::build(&case).expect("the model assembles");
-    let rotor = case.rotor.clone().expect("the paper machine has a run-up");
+    let rotor = case
+        .rotor()
+        .cloned()
+        .expect("the paper machine has a run-up");
     let steps = 200_000usize;
     let settings = TimeSettings::new(
         TimeStep::new(1e-4).unwrap(),
@@ -220,7 +224,7 @@ fn tracking_bench(c: &mut Criterion) {
     g.bench_function("derived + tracking", |b| {
         b.iter(|| {
             let integ = Integrator::new(&model, rotor.clone(), settings).expect("integrator");
-            let run_up = RunUp::new(&model, &case.evaluation, &integ);
+            let run_up = RunUp::new(&model, &case.evaluation(), &integ);
             integ.run(&mut Tracked(Peak(Vec::new()), run_up))
         })
     });

@@ -8,7 +8,8 @@
 
 use std::path::Path;
 
-use rheodyn::{solve_response, Case, Model, ResponseTable};
+use rheodyn::frequency::{solve_response, ResponseTable};
+use rheodyn::model::{Case, Model};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     // a case assembled by a program: four paws at the corners, one absorber tuned to 50 Hz
@@ -60,19 +61,22 @@ at = [-0.25, 0.2, 0.35]
     let model = Model::build(&case)?;
     println!(
         "{}: {} coordinates ({})",
-        case.title,
+        case.title(),
         model.dim(),
-        model.names.join(", ")
+        model.names().join(", ")
     );
 
     let freqs: Vec<f64> = (0..=20).map(|i| 45.0 + 0.5 * i as f64).collect();
     let q = solve_response(&model, &freqs, 1);
     let table = ResponseTable::new(&model, &freqs, &q, 1);
-    let vertical = model.vertical.name();
+    let vertical = model.vertical().name();
     let level = table
         .column(&format!("paw1.{vertical}.level_db"))
         .expect("paw1 is observed");
-    println!("f_hz   paw1.{vertical} level ({})", model.levels.describe());
+    println!(
+        "f_hz   paw1.{vertical} level ({})",
+        model.levels().describe()
+    );
     for (f, l) in freqs.iter().zip(level) {
         println!("{f:5.1}  {l:7.2}");
     }

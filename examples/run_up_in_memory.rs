@@ -8,8 +8,9 @@
 
 use std::path::Path;
 
+use rheodyn::model::{Case, Model, Rotor};
+use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
 use rheodyn::time::{channel_index, simulate_in_memory, StopReason};
-use rheodyn::{Case, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml");
@@ -25,7 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     assert_eq!(solution.stop, StopReason::Completed);
     println!(
         "{}: {} steps, {} rows of {} channels in memory, {:?} exponentials per material",
-        case.title,
+        case.title(),
         solution.steps_taken,
         trace.rows(),
         channels.len(),
@@ -33,8 +34,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
 
     let speed = trace.column(channel_index(&channels, "rotor/speed_hz").expect("speed"));
-    let vertical = model.vertical.name();
-    for o in &model.observers {
+    let vertical = model.vertical().name();
+    for o in model.observers() {
         let path = format!("observe/{}/acceleration/{vertical}", o.name);
         let c = channel_index(&channels, &path).expect("observed point");
         let a = trace.column(c);

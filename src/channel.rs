@@ -71,7 +71,7 @@
 //!
 //! ```
 //! use rheodyn::channel::{ChannelId, Dof, Quantity};
-//! use rheodyn::{Case, Model};
+//! use rheodyn::model::{Case, Model};
 //! let model = Model::build(&Case::load(std::path::Path::new("cases/paper_machine.toml"))?)?;
 //! let p = model.observers.iter().position(|o| o.name == "paw1").unwrap();
 //! let acc = ChannelId::point(p, Quantity::Acceleration, Dof::X);
@@ -81,7 +81,7 @@
 //!     acc.tracked(1).amplitude().channel(&model).unwrap().path,
 //!     "tracking/order1/observe/paw1/acceleration/x/amplitude"
 //! );
-//! # Ok::<(), rheodyn::CaseError>(())
+//! # Ok::<(), rheodyn::model::CaseError>(())
 //! ```
 
 use std::collections::HashMap;
@@ -741,7 +741,7 @@ pub fn compared_ids(model: &Model) -> Vec<ChannelId> {
 /// A named 1-D channel: how a channel is written (its [`ChannelId`] says what it is).
 ///
 /// ```
-/// use rheodyn::Channel;
+/// use rheodyn::channel::Channel;
 /// let c = Channel::nested("body/displacement/x", "m", "body displacement x");
 /// assert_eq!(c.csv_name, "body.displacement.x");
 /// ```

@@ -25,7 +25,8 @@
 //! [`SettingsError`], [`IntegratorError`], [`ModesError`], [`ValidateError`].
 //!
 //! ```
-//! use rheodyn::{solve_response, Case, Model, ResponseTable};
+//! use rheodyn::frequency::{ResponseTable, solve_response};
+//! use rheodyn::model::{Case, Model};
 //! let case = Case::load(std::path::Path::new("cases/paper_machine.toml"))?;
 //! let model = Model::build(&case)?;
 //! let freqs = [49.0, 50.0, 51.0];
@@ -33,7 +34,7 @@
 //! let table = ResponseTable::new(&model, &freqs, &q, 1);
 //! let level = table.column("paw1.x.level_db").expect("an observed point");
 //! assert!(level.iter().all(|l| l.is_finite()));
-//! # Ok::<(), rheodyn::CaseError>(())
+//! # Ok::<(), rheodyn::model::CaseError>(())
 //! ```
 //!
 //! # Modules
@@ -80,13 +81,3 @@ mod simd;
 pub mod steady;
 pub mod study;
 pub mod time;
-
-pub use channel::Channel;
-pub use frequency::{
-    complex_modes, solve_response, tune, ComplexMode, ModeSettings, ModesError, ResponseTable,
-    TuneSettings, TuningResult,
-};
-pub use model::{Case, CaseError, Diagnostic, LevelReference, Model, Rotor};
-pub use settings::{HistoryMethod, SettingsError, TimeSettings, TimeStep, Tolerance};
-pub use steady::{validate_at, validate_models, SpeedReport, ValidateError, ValidateSettings};
-pub use time::{simulate_in_memory, Integrator, IntegratorError, MemoryTrace, Solution};

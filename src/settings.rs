@@ -108,7 +108,7 @@ impl AgreementTolerance {
 /// The uniform time step `h` of a run (s): finite and > 0.
 ///
 /// ```
-/// use rheodyn::TimeStep;
+/// use rheodyn::settings::TimeStep;
 /// assert_eq!(TimeStep::new(1e-4).unwrap().get(), 1e-4);
 /// assert!(TimeStep::new(0.0).is_err());
 /// assert!(TimeStep::new(f64::NAN).is_err());
@@ -180,7 +180,7 @@ impl HistoryMethod {
     /// `fast` with a tolerance, if it is valid.
     ///
     /// ```
-    /// use rheodyn::HistoryMethod;
+    /// use rheodyn::settings::HistoryMethod;
     /// assert!(HistoryMethod::fast(1e-10).is_ok());
     /// assert!(HistoryMethod::fast(0.5).is_err());
     /// ```
@@ -215,12 +215,12 @@ impl Default for HistoryMethod {
 /// construction.
 ///
 /// ```
-/// use rheodyn::{HistoryMethod, TimeSettings, TimeStep};
+/// use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
 /// let s = TimeSettings::new(TimeStep::new(1e-4)?, 0.5, HistoryMethod::Direct, 10)?;
 /// assert_eq!(s.steps(), 5000);
 /// assert!(TimeSettings::new(TimeStep::new(1e-4)?, 0.0, HistoryMethod::Direct, 10).is_err());
 /// assert!(TimeSettings::new(TimeStep::new(1e-4)?, 0.5, HistoryMethod::Direct, 0).is_err());
-/// # Ok::<(), rheodyn::SettingsError>(())
+/// # Ok::<(), rheodyn::settings::SettingsError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TimeSettings {

@@ -244,9 +244,9 @@ pub fn simulate(
     let plan = SimulatePlan::with_model(case, model, o)?;
     let integ = plan
         .integrator()
-        .map_err(|e| Failure::Run(format!("{}: {e}", case.path.display())))?;
+        .map_err(|e| Failure::Run(format!("{}: {e}", case.path().display())))?;
     let channels = integ.channels();
-    let run_up = RunUp::new(model, &case.evaluation, &integ);
+    let run_up = RunUp::new(model, &case.evaluation(), &integ);
     let tracking_channels = run_up.tracker().channels();
     let mut obs = Collect {
         rows: Vec::new(),
@@ -328,7 +328,7 @@ pub fn validate(
     let mut reports = Vec::new();
     let summary = plan
         .run(progress, &mut |r| reports.push(r.clone()))
-        .map_err(|(f, e)| Failure::Run(format!("{} at {f} Hz: {e}", case.path.display())))?;
+        .map_err(|(f, e)| Failure::Run(format!("{} at {f} Hz: {e}", case.path().display())))?;
     Ok(ValidateOutcome {
         speeds: plan.speeds().to_vec(),
         reports,

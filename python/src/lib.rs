@@ -30,7 +30,7 @@ use calls::{Failure, Pace};
 use rheodyn::model::{Case, CaseError, Diagnostic, Model};
 use rheodyn::output::AttrValue;
 use rheodyn::plan::{PlanError, ResponseOptions, SimulateOptions, TuneOptions, ValidateOptions};
-use rheodyn::study::overrides::KeyPath;
+use rheodyn::study::KeyPath;
 use rheodyn::study::{parse_with, LoadError, Override};
 
 pyo3::create_exception!(
@@ -271,33 +271,33 @@ impl PyCase {
         let path = KeyPath::parse(key).map_err(|e| {
             case_error(
                 py,
-                format!("{}: {}", self.case.path.display(), e),
-                &self.case.path,
+                format!("{}: {}", self.case.path().display(), e),
+                self.case.path(),
                 None,
                 key,
             )
         })?;
         let mut overrides = self.overrides.clone();
         overrides.push(Override::new(path, toml_value(value)?));
-        PyCase::build(py, &self.case.path, self.source.clone(), overrides)
+        PyCase::build(py, self.case.path(), self.source.clone(), overrides)
     }
 
     /// The case's title.
     #[getter]
     fn title(&self) -> &str {
-        &self.case.title
+        self.case.title()
     }
 
     /// The case file's path (or the name given to `from_toml`), as a str.
     #[getter]
     fn path(&self) -> String {
-        self.case.path.display().to_string()
+        self.case.path().display().to_string()
     }
 
     /// The case TOML with every override applied (what the runs use).
     #[getter]
     fn text(&self) -> &str {
-        &self.case.text
+        self.case.text()
     }
 
     /// The overrides applied, as `KEY=VALUE` (TOML values).
@@ -307,7 +307,7 @@ impl PyCase {
     }
 
     fn __repr__(&self) -> String {
-        let mut s = format!("Case({:?}, title={:?}", self.path(), self.case.title);
+        let mut s = format!("Case({:?}, title={:?}", self.path(), self.case.title());
         if !self.overrides.is_empty() {
             s.push_str(&format!(", overrides={:?}", self.overrides()));
         }
@@ -401,7 +401,7 @@ impl PyCase {
             .detach(|| calls::tune(&self.case, &self.model, o))
             .map_err(|f| failure(py, f, None))?;
         let name = |&(p, ax): &(usize, usize)| {
-            format!("{}.{}", self.case.observers[p].name, ["x", "y", "z"][ax])
+            format!("{}.{}", self.case.observers()[p].name, ["x", "y", "z"][ax])
         };
         let r = &t.outcome.result;
         let d = PyDict::new(py);

@@ -25,32 +25,36 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let path = &a.case;
     let (case, model) = load(path, &a.set)?;
     let spanning = spanning_frequencies(&case);
-    outln!("case: {} ({})", case.title, path.display());
-    outln!("coordinates ({}): {}", model.dim(), model.names.join(", "));
+    outln!("case: {} ({})", case.title(), path.display());
+    outln!(
+        "coordinates ({}): {}",
+        model.dim(),
+        model.names().join(", ")
+    );
     let abs_mass: f64 = case
-        .absorbers
+        .absorbers()
         .iter()
         .flat_map(|a| a.stages.iter().map(|s| s.mass))
         .sum();
     outln!(
         "body: mass {} kg, inertia about the centre of mass [{}; {}; {}] kg·m², centre of mass {} m",
-        sig(case.body.mass, 6),
-        row3(case.body.inertia.row(0).iter()),
-        row3(case.body.inertia.row(1).iter()),
-        row3(case.body.inertia.row(2).iter()),
-        sig3(case.body.centre_of_mass.into(), 6)
+        sig(case.body().mass, 6),
+        row3(case.body().inertia.row(0).iter()),
+        row3(case.body().inertia.row(1).iter()),
+        row3(case.body().inertia.row(2).iter()),
+        sig3(case.body().centre_of_mass.into(), 6)
     );
     outln!(
         "absorber masses: {} kg in {} absorbers; total moving mass {} kg",
         sig(abs_mass, 6),
-        case.absorbers.len(),
-        sig(case.body.mass + abs_mass, 6)
+        case.absorbers().len(),
+        sig(case.body().mass + abs_mass, 6)
     );
     outln!("materials:");
-    if case.materials.is_empty() {
+    if case.materials().is_empty() {
         outln!("  (none: all elements elastic)");
     }
-    for m in &case.materials {
+    for m in case.materials() {
         match m.kernel {
             RelaxationKernel::Elastic => outln!("  {}: elastic", m.name),
             RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
@@ -96,7 +100,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             }
         }
     }
-    for s in &case.supports {
+    for s in case.supports() {
         if s.stiffness_form != StiffnessForm::Instantaneous {
             outln!(
                 "support {}: {} given; instantaneous stiffness c0 = {} N/m",
@@ -108,15 +112,18 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     outln!(
         "elements: {} ({} supports, {} torsion sets, {} absorber stages)",
-        model.elements.len(),
-        case.supports.len(),
-        case.torsions.len(),
-        case.absorbers.iter().map(|a| a.stages.len()).sum::<usize>()
+        model.elements().len(),
+        case.supports().len(),
+        case.torsions().len(),
+        case.absorbers()
+            .iter()
+            .map(|a| a.stages.len())
+            .sum::<usize>()
     );
-    for a in &case.absorbers {
+    for a in case.absorbers() {
         let mat = a
             .material
-            .map_or("elastic".to_string(), |m| case.materials[m].name.clone());
+            .map_or("elastic".to_string(), |m| case.materials()[m].name.clone());
         outln!(
             "absorber {} at {} axis {}, material {mat}:",
             a.name,
@@ -142,7 +149,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         }
     }
     outln!("loads:");
-    for f in &case.forces {
+    for f in case.forces() {
         let what = match &f.kind {
             ForceKind::Harmonic {
                 direction,
@@ -172,11 +179,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if orders.len() > 1 {
         outln!("  orders present: {orders:?}; `response --order K` shows one order and leaves the others out");
     }
-    outln!("rotor: {}", describe_rotor(case.rotor.as_ref()));
-    outln!("levels: {}", case.levels.describe());
+    outln!("rotor: {}", describe_rotor(case.rotor()));
+    outln!("levels: {}", case.levels().describe());
     outln!(
         "observed points: {}",
-        case.observers
+        case.observers()
             .iter()
             .map(|o| o.name.as_str())
             .collect::<Vec<_>>()
@@ -208,11 +215,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         );
     }
     dynamics(&case, &model)?;
-    let time = &case.time;
+    let time = &case.time();
     // a direct case still reports the tolerance a fast run of it would use
     let tolerance = match time.history() {
-        rheodyn::HistoryMethod::Fast(t) => t,
-        rheodyn::HistoryMethod::Direct => Tolerance::DEFAULT,
+        rheodyn::settings::HistoryMethod::Fast(t) => t,
+        rheodyn::settings::HistoryMethod::Direct => Tolerance::DEFAULT,
     };
     outln!(
         "time defaults: dt {} s, duration {} s, history {}, tolerance {:e}, every {}",
@@ -223,7 +230,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         time.every()
     );
     let steps = time.steps().min(10_000_000_000);
-    for h in &model.hereditary {
+    for h in model.hereditary() {
         match FastHistory::new(&h.kernel, time.dt(), 1, tolerance, steps.saturating_add(1)) {
             Ok(f) => outln!(
                 "fast history of {}: window {} steps, {} exponentials over {} s, achieved kernel error {:.2e} (tolerance {:e})",
@@ -310,12 +317,12 @@ fn describe_rotor(rotor: Option<&Rotor>) -> String {
 /// speeds (Hz).
 fn speed_ranges(case: &Case) -> Vec<(f64, f64)> {
     let mut r = Vec::new();
-    if !case.forces.is_empty() {
-        if let Some(rotor) = &case.rotor {
+    if !case.forces().is_empty() {
+        if let Some(rotor) = &case.rotor() {
             r.push(rotor.speed_range());
         }
     }
-    r.extend(case.evaluation.band_hz);
+    r.extend(case.evaluation().band_hz);
     r
 }
 
@@ -331,7 +338,7 @@ fn spanning_frequencies(case: &Case) -> Vec<f64> {
         }
     }
     if hi <= 0.0 {
-        (lo, hi) = (case.response.from_hz, case.response.to_hz);
+        (lo, hi) = (case.response().from_hz, case.response().to_hz);
     }
     // a start from rest: the speeds that matter begin where the loads do
     let lo = lo.max(hi / 10.0).max(f64::MIN_POSITIVE);
@@ -367,10 +374,10 @@ fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
         );
     }
     let mut warnings = Vec::new();
-    if case.forces.is_empty() {
+    if case.forces().is_empty() {
         warnings.push("no loads ([[force]]): nothing excites the machine; `response` and `tune` have nothing to show".to_string());
     }
-    if case.observers.is_empty() {
+    if case.observers().is_empty() {
         warnings.push("no observed points ([[observe]]): `response` shows body coordinates only and `tune` has no levels to minimise".to_string());
     }
     for (i, m) in modes.iter().enumerate() {
@@ -383,17 +390,12 @@ fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
         }
     }
     // with loads only: without them no speed excites anything
-    let orders = if case.forces.is_empty() {
+    let orders = if case.forces().is_empty() {
         Vec::new()
     } else {
         case.orders()
     };
-    let c = campbell(
-        &modes,
-        &orders,
-        case.rotor.as_ref(),
-        case.evaluation.band_hz,
-    );
+    let c = campbell(&modes, &orders, case.rotor(), case.evaluation().band_hz);
     // passing through modes on a ramp is expected: one line per order and direction
     for &k in &orders {
         for kind in [SegmentKind::RunUp, SegmentKind::CoastDown] {

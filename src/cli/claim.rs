@@ -32,7 +32,7 @@ pub fn claim_all<'a>(paths: impl IntoIterator<Item = &'a Path>) -> Result<Vec<Cl
     let paths: Vec<&Path> = paths.into_iter().collect();
     // every path checked before anything (a directory, a lock) is created for any of them
     for p in &paths {
-        rheodyn::output::lock::check_usable(p).map_err(|e| Failure::bad_input(format!("{e}.")))?;
+        rheodyn::output::check_usable(p).map_err(|e| Failure::bad_input(format!("{e}.")))?;
     }
     paths.into_iter().map(claim).collect()
 }

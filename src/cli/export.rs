@@ -3,7 +3,8 @@
 use std::path::Path;
 
 use super::Failure;
-use rheodyn::output::{AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
+use rheodyn::channel::Channel;
+use rheodyn::output::{AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
 
 /// The output kind of a path, or a bad-input failure naming what would be valid.
 pub fn check_extension(path: &Path, allowed: &[&str], flag: &str) -> Result<String, Failure> {

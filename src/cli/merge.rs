@@ -16,7 +16,7 @@ pub struct Args {
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
-    rheodyn::study::run::check_output(&a.output).map_err(|e| Failure::bad_input(e.to_string()))?;
+    rheodyn::study::check_output(&a.output).map_err(|e| Failure::bad_input(e.to_string()))?;
     if a.parts.contains(&a.output) {
         return Err(Failure::bad_input(format!(
             "{}: the output is also one of the parts",

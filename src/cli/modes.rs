@@ -31,7 +31,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         .map_err(|e| Failure::run(e.to_string()))?;
     outln!(
         "complex natural frequencies of {} (time factor e^(-iωt); decay = −Im ω):",
-        case.title
+        case.title()
     );
     outln!(
         "{:>4} {:>12} {:>14} {:>14} {:>12} {:>10}  participation (kinetic energy)",

@@ -68,15 +68,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let mut attrs = output::standard_attrs();
     attrs.push((
         "level_reference_accel".into(),
-        AttrValue::F64(case.levels.reference_accel),
+        AttrValue::F64(case.levels().reference_accel),
     ));
     attrs.push((
         "level_amplitude".into(),
-        AttrValue::Str(if case.levels.peak { "peak" } else { "rms" }.into()),
+        AttrValue::Str(if case.levels().peak { "peak" } else { "rms" }.into()),
     ));
     attrs.push(("order".into(), AttrValue::U64(a.order as u64)));
     let tmp = super::claim::temporary(&out);
-    write_table(&out, &channels, &columns, &attrs, &case.text)?;
+    write_table(&out, &channels, &columns, &attrs, case.text())?;
     drop(tmp);
     outln!(
         "response: {} frequencies {}..{} Hz, order {} -> {}",
@@ -86,7 +86,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         a.order,
         out.display()
     );
-    outln!("levels: {}", case.levels.describe());
+    outln!("levels: {}", case.levels().describe());
     // levels are 20 log10 of amplitudes: compare amplitudes through the levels
     let maxima = level_maxima(&model, &table);
     let loudest = maxima
@@ -131,14 +131,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         for axis in Dof::TRANSLATIONS {
             let ax = axis.name();
             let mut series = Vec::new();
-            for (p, o) in case.observers.iter().enumerate() {
+            for (p, o) in case.observers().iter().enumerate() {
                 let level = ChannelId::point(p, Quantity::Acceleration, axis).level();
                 if let Some(y) = columns_of_table.get(&level) {
                     series.push(Series {
                         label: format!(
                             "{} ({})",
                             o.name,
-                            if case.absorbers.is_empty() {
+                            if case.absorbers().is_empty() {
                                 "no absorbers"
                             } else {
                                 "with absorbers"
@@ -171,7 +171,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             }
         }
         let plot = Plot {
-            title: format!("{} — {}", case.title, case.levels.describe()),
+            title: format!("{} — {}", case.title(), case.levels().describe()),
             x_label: "excitation frequency, Hz".into(),
             panels,
         };

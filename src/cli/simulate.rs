@@ -16,10 +16,11 @@ use std::time::{Duration, Instant};
 use super::export::check_extension;
 use super::simulate_plot::PlotCollector;
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
+use rheodyn::channel::Channel;
 use rheodyn::evaluation::RunUp;
 use rheodyn::model::Model;
 use rheodyn::output::runup_plot::write_run_up_svg;
-use rheodyn::output::{self, lock, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
+use rheodyn::output::{self, AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
 use rheodyn::plan::{HistoryChoice, SimulateOptions, SimulatePlan};
 use rheodyn::time::{Progress, StepObserver, StepSignals, StopReason};
 
@@ -215,7 +216,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let channels: Vec<Channel> = integ.channels();
     let terms = integ.history_terms();
 
-    let mut run_up = RunUp::new(&model, &case.evaluation, &integ);
+    let mut run_up = RunUp::new(&model, &case.evaluation(), &integ);
     // a CSV trace gets its tracking table beside it
     let tracking_csv = (ext == "csv").then(|| tracking_csv_path(&out));
 
@@ -225,11 +226,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             .chain(tracking_csv.as_deref())
             .chain(a.plot.as_deref()),
     )?;
-    let writing = lock::incomplete_path(&out);
-    lock::check_usable(&writing).map_err(|e| Failure::bad_input(format!("{e}.")))?;
-    let tracking_writing = tracking_csv.as_deref().map(lock::incomplete_path);
+    let writing = output::incomplete_path(&out);
+    output::check_usable(&writing).map_err(|e| Failure::bad_input(format!("{e}.")))?;
+    let tracking_writing = tracking_csv.as_deref().map(output::incomplete_path);
     if let Some(w) = &tracking_writing {
-        lock::check_usable(w).map_err(|e| Failure::bad_input(format!("{e}.")))?;
+        output::check_usable(w).map_err(|e| Failure::bad_input(format!("{e}.")))?;
     }
     let mut plot = a
         .plot
@@ -266,9 +267,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         // it is complete (an earlier file at the path is untouched until then)
         let mut sink: Box<dyn ChannelSink> = if ext == "h5" {
             Box::new(
-                Hdf5Sink::create(&writing, Some(&case.text))
+                Hdf5Sink::create(&writing, Some(case.text()))
                     .map_err(|e| Failure::run(e.to_string()))?
-                    .with_chunk_rows(output::hdf5::chunk_rows_for(channels.len())),
+                    .with_chunk_rows(output::chunk_rows_for(channels.len())),
             )
         } else {
             Box::new(CsvSink::create_streaming(&writing).map_err(|e| Failure::run(e.to_string()))?)
@@ -296,7 +297,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             "materials".into(),
             AttrValue::Str(
                 model
-                    .hereditary
+                    .hereditary()
                     .iter()
                     .map(|h| h.material.clone())
                     .collect::<Vec<_>>()
@@ -449,8 +450,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             );
             return Ok(exit_code(&sol.stop));
         };
-        let ev = &case.evaluation;
-        let figure = collected.plot(&model, &case.title, ev.band_hz, ev.limit_db);
+        let ev = &case.evaluation();
+        let figure = collected.plot(&model, case.title(), ev.band_hz, ev.limit_db);
         let _tmp = super::claim::temporary(p);
         write_run_up_svg(&figure, p).map_err(|e| Failure::run(e.to_string()))?;
         outln!("plot -> {}", p.display());

@@ -36,9 +36,9 @@ impl PlotCollector {
     /// The curves of `model` in the rows of `tracker`; `None` when nothing is tracked.
     pub fn new(model: &Model, tracker: &OrderTracker) -> Option<PlotCollector> {
         let order = *tracker.orders().first()?;
-        let vertical = Dof::from(model.vertical);
+        let vertical = Dof::from(model.vertical());
         let points = model
-            .observers
+            .observers()
             .iter()
             .enumerate()
             .filter_map(|(p, o)| {
@@ -48,7 +48,7 @@ impl PlotCollector {
             })
             .collect();
         let strokes = model
-            .absorbers
+            .absorbers()
             .iter()
             .enumerate()
             .flat_map(|(ai, a)| {
@@ -90,7 +90,7 @@ impl PlotCollector {
     pub fn add(&mut self, model: &Model, row: &[f64]) {
         let f = row[self.speed];
         for (_, _, i, c) in &mut self.points {
-            c.push((f, model.levels.level_db(row[*i])));
+            c.push((f, model.levels().level_db(row[*i])));
         }
         for (_, i, _, c) in &mut self.strokes {
             c.push((f, row[*i]));
@@ -105,7 +105,7 @@ impl PlotCollector {
         band: Option<(f64, f64)>,
         limit: Option<f64>,
     ) -> RunUpPlot {
-        let v = BODY_DOFS[model.vertical.index()];
+        let v = BODY_DOFS[model.vertical().index()];
         let speeds = self.points.first().map_or(&[][..], |p| p.3.as_slice());
         let (lo, hi) = speeds
             .iter()
@@ -150,7 +150,7 @@ impl PlotCollector {
             title: title.to_string(),
             level_label: format!(
                 "{v} level, {}",
-                model.levels.describe().replace("m/s^2", "m/s²")
+                model.levels().describe().replace("m/s^2", "m/s²")
             ),
             order: self.order,
             points,

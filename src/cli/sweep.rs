@@ -18,8 +18,8 @@ use rheodyn::model::{Case, Model};
 use rheodyn::plan::{
     ModesOptions, ModesPlan, PlanError, ResponsePlan, SimulatePlan, TunePlan, ValidatePlan,
 };
+use rheodyn::study::check_output;
 use rheodyn::study::headline::{level_maxima, run_up_columns, run_up_figures, AXES};
-use rheodyn::study::run::check_output;
 use rheodyn::study::{
     parse_with, sweep, Headline, Plan, Progress, Shard, Study, SweepError, SweepOptions,
 };
@@ -48,7 +48,7 @@ pub struct Args {
 
 fn channel_columns(model: &Model, suffix: &str) -> Vec<String> {
     model
-        .observers
+        .observers()
         .iter()
         .flat_map(|o| AXES.map(|ax| format!("{}.{ax}.{suffix}", o.name)))
         .collect()
@@ -266,7 +266,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         // a simulate point without a speed programme (no [rotor], no --speed) cannot run:
         // refused before any work
         if let Command::Simulate(sa) = &command {
-            rheodyn::plan::simulate::programme(&case, sa.speed).map_err(|e| {
+            rheodyn::plan::programme(&case, sa.speed).map_err(|e| {
                 Failure::bad_input(format!(
                     "{}: grid point {g}: {}",
                     study.path.display(),

@@ -4,11 +4,12 @@ use std::path::PathBuf;
 
 use super::export::{check_extension, write_table};
 use super::{default_output, load, Failure, EXIT_OK};
+use rheodyn::channel::Channel;
 use rheodyn::frequency::robust::FLAT_DB;
 use rheodyn::frequency::vary::{ZETA_MAX, ZETA_MIN};
 use rheodyn::output::number::sig;
-use rheodyn::output::{self, AttrValue, Channel, Panel, Plot, Series};
-use rheodyn::plan::tune::RANGE_RULE;
+use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
+use rheodyn::plan::RANGE_RULE;
 use rheodyn::plan::{TuneFindings, TuneOptions, TunePlan};
 
 #[derive(clap::Args, Debug)]
@@ -88,11 +89,11 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
     let name =
-        |&(p, ax): &(usize, usize)| format!("{}.{}", case.observers[p].name, ["x", "y", "z"][ax]);
+        |&(p, ax): &(usize, usize)| format!("{}.{}", case.observers()[p].name, ["x", "y", "z"][ax]);
     let outcome = p.solve()?;
     let (j, r, has_optimum) = (&outcome.judged, &outcome.result, outcome.has_optimum);
     let (unreachable, channels) = (&j.unreachable, p.channels());
-    outln!("levels: {}", quantity.describe(&case.levels));
+    outln!("levels: {}", quantity.describe(&case.levels()));
     outln!(
         "channels: {}",
         channels.iter().map(name).collect::<Vec<_>>().join(", ")
@@ -117,7 +118,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             "dB",
             &format!(
                 "largest level over the band, {}",
-                quantity.describe(&case.levels)
+                quantity.describe(&case.levels())
             ),
         ),
     ];
@@ -128,7 +129,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let mut attrs = output::standard_attrs();
     attrs.push(("band".into(), AttrValue::Str(a.band.clone())));
     let tmp = super::claim::temporary(&out);
-    write_table(&out, &channels_out, &cols, &attrs, &case.text)?;
+    write_table(&out, &channels_out, &cols, &attrs, case.text())?;
     drop(tmp);
     outln!(
         "curve: {} tunings {}..{} Hz -> {}",
@@ -167,7 +168,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         return Ok(EXIT_OK);
     }
     let point = case
-        .observers
+        .observers()
         .get(r.optimum.point)
         .map_or("-", |o| o.name.as_str());
     let axis = ["x", "y", "z"][r.optimum.axis];
@@ -263,11 +264,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         let plot = Plot {
             title: format!(
                 "{}: largest level over {}–{} Hz",
-                case.title, band.0, band.1
+                case.title(),
+                band.0,
+                band.1
             ),
             x_label: "absorber tuning, Hz".into(),
             panels: vec![Panel {
-                y_label: format!("max level, {}", case.levels.describe()),
+                y_label: format!("max level, {}", case.levels().describe()),
                 series: vec![Series {
                     label: "max level over the band".into(),
                     x: cols[0].clone(),

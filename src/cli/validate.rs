@@ -148,7 +148,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
 }
 
 fn print_report(r: &rheodyn::steady::SpeedReport) {
-    use rheodyn::steady::ChannelKind;
+    use rheodyn::channel::ChannelKind;
     let st = &r.step;
     outln!();
     outln!(

@@ -16,7 +16,8 @@
 //! ```
 //! use rheodyn::evaluation::RunUp;
 //! use rheodyn::time::{Integrator, StepObserver, StepSignals};
-//! use rheodyn::{Case, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
+//! use rheodyn::model::{Case, Model, Rotor};
+//! use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
 //! let case = Case::load(std::path::Path::new("cases/sdof.toml"))?;
 //! let model = Model::build(&case)?;
 //! let settings = TimeSettings::new(TimeStep::new(1e-3)?, 2.05, HistoryMethod::Direct, 10)?;
@@ -36,8 +37,8 @@
 //! ```
 
 pub mod report;
-pub mod summary;
-pub mod tracking;
+pub(crate) mod summary;
+pub(crate) mod tracking;
 
 pub use summary::{
     AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary, SummaryBuilder, SummaryState,

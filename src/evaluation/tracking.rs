@@ -110,7 +110,7 @@ impl Block {
 ///
 /// ```
 /// use rheodyn::evaluation::OrderTracker;
-/// use rheodyn::Channel;
+/// use rheodyn::channel::Channel;
 /// // one signal at 10 Hz, y = 2 cos(Φ + 0.3); the channel is the signal itself
 /// let ch = vec![Channel::nested("y", "m", "y")];
 /// let mut tr = OrderTracker::new(ch, vec![vec![(0, 1.0)]], &[1], 4);

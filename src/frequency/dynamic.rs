@@ -77,13 +77,13 @@ pub fn dynamic_stiffness_into(model: &Model, omega: Complex64, out: &mut DMatrix
 /// ```
 /// use num_complex::Complex64;
 /// use rheodyn::frequency::dynamic_stiffness;
-/// use rheodyn::{Case, Model};
+/// use rheodyn::model::{Case, Model};
 /// let model = Model::build(&Case::load(std::path::Path::new("cases/sdof.toml"))?)?;
 /// // at ω = 0 the memory term is ∫R: D(0) = K − Σ_m (∫R_m) K_m, the relaxed stiffness
 /// let d = dynamic_stiffness(&model, Complex64::new(0.0, 0.0));
 /// let relaxed = model.relaxed_stiffness();
 /// assert!((d[(0, 0)].re - relaxed[(0, 0)]).abs() < 1e-9 * relaxed[(0, 0)]);
-/// # Ok::<(), rheodyn::CaseError>(())
+/// # Ok::<(), rheodyn::model::CaseError>(())
 /// ```
 pub fn dynamic_stiffness(model: &Model, omega: Complex64) -> DMatrix<Complex64> {
     let mut d = DMatrix::zeros(model.dim(), model.dim());
@@ -98,7 +98,7 @@ pub fn dynamic_stiffness(model: &Model, omega: Complex64) -> DMatrix<Complex64> 
 /// ```
 /// use num_complex::Complex64;
 /// use rheodyn::frequency::{dynamic_stiffness, dynamic_stiffness_derivative};
-/// use rheodyn::{Case, Model};
+/// use rheodyn::model::{Case, Model};
 /// let model = Model::build(&Case::load(std::path::Path::new("cases/paper_machine.toml"))?)?;
 /// // against a central difference of D at a complex frequency
 /// let (w, h) = (Complex64::new(2.0 * std::f64::consts::PI * 50.0, -3.0), 1e-3);
@@ -106,7 +106,7 @@ pub fn dynamic_stiffness(model: &Model, omega: Complex64) -> DMatrix<Complex64> 
 ///     / Complex64::new(2.0 * h, 0.0);
 /// let d = dynamic_stiffness_derivative(&model, w);
 /// assert!((d - &fd).norm() <= 1e-6 * fd.norm());
-/// # Ok::<(), rheodyn::CaseError>(())
+/// # Ok::<(), rheodyn::model::CaseError>(())
 /// ```
 pub fn dynamic_stiffness_derivative(model: &Model, omega: Complex64) -> DMatrix<Complex64> {
     let mut d = DMatrix::zeros(model.dim(), model.dim());

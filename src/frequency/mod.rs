@@ -5,20 +5,23 @@
 //! excitation ω = k·2π·f_rot solves `D(ω) Q = F̂`, with `F sin(Φ+ν) → F·i·e^{−iν}` and
 //! `cos(Φ+ν) → e^{−iν}`; `q(t) = Re(Q e^{−iωt})`.
 
-pub mod channels;
-pub mod dynamic;
+pub(crate) mod channels;
+pub(crate) mod dynamic;
 pub mod interference;
-pub mod modes;
+pub(crate) mod modes;
 pub mod negligible;
-pub mod objective;
+pub(crate) mod objective;
 pub mod participation;
-pub mod response;
+pub(crate) mod response;
 pub mod robust;
-pub mod tuning;
+pub(crate) mod tuning;
 pub mod vary;
 
 pub use channels::Channels;
-pub use dynamic::{dynamic_stiffness, dynamic_stiffness_derivative};
-pub use modes::{complex_modes, ComplexMode, ModeSettings, ModesError};
+pub use dynamic::{
+    dynamic_stiffness, dynamic_stiffness_at, dynamic_stiffness_derivative,
+    dynamic_stiffness_derivative_at, dynamic_stiffness_into, memory_stiffness,
+};
+pub use modes::{complex_modes, mac, residual, ComplexMode, ModeSettings, ModesError};
 pub use response::{load_amplitudes, solve_response, Column, FrequencyWorkspace, ResponseTable};
-pub use tuning::{band_maximum, tune, BandMaximum, TuneSettings, TuningResult};
+pub use tuning::{band_maximum, max_level_at, tune, BandMaximum, TuneSettings, TuningResult};

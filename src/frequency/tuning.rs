@@ -10,7 +10,7 @@
 //! the best sample by golden-section search on its bracket.
 
 use super::modes::{complex_modes, ModeSettings};
-pub use super::objective::{Objective, Quantity};
+pub(crate) use super::objective::{Objective, Quantity};
 use super::response::FrequencyWorkspace;
 use crate::model::{Case, CaseError, Model};
 

@@ -24,7 +24,7 @@ pub mod weights;
 
 use num_complex::Complex64;
 
-pub use special::gamma;
+pub(crate) use special::gamma;
 
 /// A relaxation kernel `R(t)` of a hereditary material.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -125,31 +125,88 @@ pub struct Observer {
 #[derive(Debug, Clone)]
 pub struct Model {
     /// What each kept coordinate is.
-    pub coordinates: Vec<Coordinate>,
+    pub(crate) coordinates: Vec<Coordinate>,
     /// Names of the coordinates: `x … rz`, `<absorber>.<k>`.
-    pub names: Vec<String>,
+    pub(crate) names: Vec<String>,
     /// `M` over the kept coordinates.
-    pub mass: DMatrix<f64>,
+    pub(crate) mass: DMatrix<f64>,
     /// `K` over all elements (instantaneous stiffness).
-    pub stiffness: DMatrix<f64>,
+    pub(crate) stiffness: DMatrix<f64>,
     /// `C` over all elements.
-    pub damping: DMatrix<f64>,
+    pub(crate) damping: DMatrix<f64>,
     /// `K_m` of every hereditary material in use.
-    pub hereditary: Vec<HereditaryStiffness>,
+    pub(crate) hereditary: Vec<HereditaryStiffness>,
     /// Every spring element with a nonzero stiffness or damping.
-    pub elements: Vec<Element>,
+    pub(crate) elements: Vec<Element>,
     /// The loads in case order.
-    pub loads: Vec<Load>,
+    pub(crate) loads: Vec<Load>,
     /// The observed points in case order.
-    pub observers: Vec<Observer>,
+    pub(crate) observers: Vec<Observer>,
     /// Absorbers in case order: name, number of stages, end-stop clearance.
-    pub absorbers: Vec<AbsorberLabel>,
+    pub(crate) absorbers: Vec<AbsorberLabel>,
     /// How levels in dB are referred.
-    pub levels: LevelReference,
+    pub(crate) levels: LevelReference,
     /// The distinct load orders, ascending.
-    pub orders: Vec<u32>,
+    pub(crate) orders: Vec<u32>,
     /// The vertical body axis.
-    pub vertical: Axis,
+    pub(crate) vertical: Axis,
+}
+
+/// Read access: the fields are the validated model's, so they cannot be changed from
+/// outside the crate (a changed case is a new one: `study::load_with` with overrides).
+impl Model {
+    /// What each kept coordinate is.
+    pub fn coordinates(&self) -> &[Coordinate] {
+        &self.coordinates
+    }
+    /// Names of the coordinates: `x … rz`, `<absorber>.<k>`.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+    /// `M` over the kept coordinates.
+    pub fn mass(&self) -> &DMatrix<f64> {
+        &self.mass
+    }
+    /// `K` over all elements (instantaneous stiffness).
+    pub fn stiffness(&self) -> &DMatrix<f64> {
+        &self.stiffness
+    }
+    /// `C` over all elements.
+    pub fn damping(&self) -> &DMatrix<f64> {
+        &self.damping
+    }
+    /// `K_m` of every hereditary material in use.
+    pub fn hereditary(&self) -> &[HereditaryStiffness] {
+        &self.hereditary
+    }
+    /// Every spring element with a nonzero stiffness or damping.
+    pub fn elements(&self) -> &[Element] {
+        &self.elements
+    }
+    /// The loads in case order.
+    pub fn loads(&self) -> &[Load] {
+        &self.loads
+    }
+    /// The observed points in case order.
+    pub fn observers(&self) -> &[Observer] {
+        &self.observers
+    }
+    /// Absorbers in case order: name, number of stages, end-stop clearance.
+    pub fn absorbers(&self) -> &[AbsorberLabel] {
+        &self.absorbers
+    }
+    /// How levels in dB are referred.
+    pub fn levels(&self) -> LevelReference {
+        self.levels
+    }
+    /// The distinct load orders, ascending.
+    pub fn orders(&self) -> &[u32] {
+        &self.orders
+    }
+    /// The vertical body axis.
+    pub fn vertical(&self) -> Axis {
+        self.vertical
+    }
 }
 
 /// The labels of one absorber in the model.
@@ -172,12 +229,12 @@ impl Model {
     /// are rejected too. Each is a [`CaseError::Invalid`] naming the case file and the key.
     ///
     /// ```
-    /// use rheodyn::{Case, Model};
+    /// use rheodyn::model::{Case, Model};
     /// let case = Case::load(std::path::Path::new("cases/two_mass_absorber.toml"))?;
     /// let model = Model::build(&case)?;
     /// assert_eq!(model.dim(), model.names.len());
     /// assert!(model.mass.clone().cholesky().is_some());
-    /// # Ok::<(), rheodyn::CaseError>(())
+    /// # Ok::<(), rheodyn::model::CaseError>(())
     /// ```
     pub fn build(case: &Case) -> Result<Model, CaseError> {
         let model = Model::assemble(case);

@@ -20,7 +20,7 @@ mod absorber;
 mod assembly;
 mod conditioning;
 mod diagnostics;
-pub mod error;
+pub(crate) mod error;
 mod programme;
 mod schema;
 mod stiffness;
@@ -39,8 +39,8 @@ pub use error::{CaseError, Diagnostic, Location};
 pub use programme::{ProfileError, Rotor, SpeedProfile};
 pub use types::{
     default_reference, Absorber, AbsorberStage, Axis, Body, Case, Evaluation, Force, ForceKind,
-    GridError, HistoryMethod, LevelReference, Material, ObservePoint, ResponseGrid, StageTuning,
-    StiffnessForm, Support, TimeSettings, Torsion, BODY_DOFS,
+    GridError, LevelReference, Material, ObservePoint, ResponseGrid, StageTuning, StiffnessForm,
+    Support, Torsion, BODY_DOFS,
 };
 
 /// `[r]×`, the cross-product matrix: `[r]× v = r × v`.

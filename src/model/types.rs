@@ -9,7 +9,7 @@ pub use super::stiffness::StiffnessForm;
 use crate::kernel::fit::Fit;
 use crate::kernel::RelaxationKernel;
 use crate::model::Rotor;
-pub use crate::settings::{HistoryMethod, TimeSettings};
+use crate::settings::TimeSettings;
 
 /// The six body coordinates, in the order of `q`.
 pub const BODY_DOFS: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
@@ -359,36 +359,102 @@ impl Default for Evaluation {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Case {
     /// The case file (for messages and default output names).
-    pub path: PathBuf,
+    pub(crate) path: PathBuf,
     /// The case text as read (stored with every HDF5 result).
-    pub text: String,
+    pub(crate) text: String,
     /// `title`, or the path.
-    pub title: String,
+    pub(crate) title: String,
     /// How levels are referred (`[levels]`).
-    pub levels: LevelReference,
+    pub(crate) levels: LevelReference,
     /// The rigid body (`[body]`).
-    pub body: Body,
+    pub(crate) body: Body,
     /// Materials in name order (`[materials.*]`).
-    pub materials: Vec<Material>,
+    pub(crate) materials: Vec<Material>,
     /// Supports (`[[support]]`).
-    pub supports: Vec<Support>,
+    pub(crate) supports: Vec<Support>,
     /// Torsion springs (`[[torsion]]`).
-    pub torsions: Vec<Torsion>,
+    pub(crate) torsions: Vec<Torsion>,
     /// Absorbers (`[[absorber]]`).
-    pub absorbers: Vec<Absorber>,
+    pub(crate) absorbers: Vec<Absorber>,
     /// Loads (`[[force]]`).
-    pub forces: Vec<Force>,
+    pub(crate) forces: Vec<Force>,
     /// Speed programme (`[rotor]`, optional: only `simulate` needs one, and its `--speed`
     /// replaces a missing one).
-    pub rotor: Option<Rotor>,
+    pub(crate) rotor: Option<Rotor>,
     /// Observed points (`[[observe]]`).
-    pub observers: Vec<ObservePoint>,
+    pub(crate) observers: Vec<ObservePoint>,
     /// Frequency grid of `rheodyn response` (`[response]`).
-    pub response: ResponseGrid,
+    pub(crate) response: ResponseGrid,
     /// Settings of `rheodyn simulate` (`[time]`).
-    pub time: TimeSettings,
+    pub(crate) time: TimeSettings,
     /// Run-up criteria (`[evaluation]`).
-    pub evaluation: Evaluation,
+    pub(crate) evaluation: Evaluation,
+}
+
+/// Read access: the fields are the validated case's, so they cannot be changed from
+/// outside the crate (a changed case is a new one: `study::load_with` with overrides).
+impl Case {
+    /// The case file (for messages and default output names).
+    pub fn path(&self) -> &std::path::Path {
+        &self.path
+    }
+    /// The case text as read (stored with every HDF5 result).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+    /// `title`, or the path.
+    pub fn title(&self) -> &str {
+        &self.title
+    }
+    /// How levels are referred (`[levels]`).
+    pub fn levels(&self) -> LevelReference {
+        self.levels
+    }
+    /// The rigid body (`[body]`).
+    pub fn body(&self) -> &Body {
+        &self.body
+    }
+    /// Materials in name order (`[materials.*]`).
+    pub fn materials(&self) -> &[Material] {
+        &self.materials
+    }
+    /// Supports (`[[support]]`).
+    pub fn supports(&self) -> &[Support] {
+        &self.supports
+    }
+    /// Torsion springs (`[[torsion]]`).
+    pub fn torsions(&self) -> &[Torsion] {
+        &self.torsions
+    }
+    /// Absorbers (`[[absorber]]`).
+    pub fn absorbers(&self) -> &[Absorber] {
+        &self.absorbers
+    }
+    /// Loads (`[[force]]`).
+    pub fn forces(&self) -> &[Force] {
+        &self.forces
+    }
+    /// Speed programme (`[rotor]`, optional: only `simulate` needs one, and its `--speed`
+    /// replaces a missing one).
+    pub fn rotor(&self) -> Option<&Rotor> {
+        self.rotor.as_ref()
+    }
+    /// Observed points (`[[observe]]`).
+    pub fn observers(&self) -> &[ObservePoint] {
+        &self.observers
+    }
+    /// Frequency grid of `rheodyn response` (`[response]`).
+    pub fn response(&self) -> ResponseGrid {
+        self.response
+    }
+    /// Settings of `rheodyn simulate` (`[time]`).
+    pub fn time(&self) -> TimeSettings {
+        self.time
+    }
+    /// Run-up criteria (`[evaluation]`).
+    pub fn evaluation(&self) -> Evaluation {
+        self.evaluation
+    }
 }
 impl Case {
     /// The kernel of a material index (`None` = elastic).

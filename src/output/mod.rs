@@ -24,24 +24,24 @@
 //! run at a time; `<stem>.incomplete.<ext>`), `reserve` (feature `hdf5`: disk space reserved
 //! before each block of HDF5 rows, so that a full disk stops a trace cleanly).
 
-pub mod csv;
+pub(crate) mod csv;
 #[cfg(feature = "hdf5")]
-pub mod hdf5;
-pub mod lock;
+pub(crate) mod hdf5;
+pub(crate) mod lock;
 pub mod number;
 #[cfg(feature = "hdf5")]
 pub mod reserve;
 pub mod runup_plot;
-pub mod svg;
+pub(crate) mod svg;
 
 use std::path::{Path, PathBuf};
 
 pub use self::csv::CsvSink;
 #[cfg(feature = "hdf5")]
-pub use self::hdf5::Hdf5Sink;
-pub use self::lock::{OutputLock, OutputLockError};
+pub use self::hdf5::{chunk_rows_for, Hdf5Sink, DEFAULT_CHUNK_ROWS};
+pub use self::lock::{check_usable, incomplete_path, lock_path, OutputLock, OutputLockError};
 pub use self::svg::{write_svg, Panel, Plot, Series};
-pub use crate::channel::Channel;
+pub(crate) use crate::channel::Channel;
 
 /// Version of the on-disk layout written by the exporters (root attribute `format_version`).
 pub const FORMAT_VERSION: &str = "1.0";

@@ -46,17 +46,23 @@
 //! Warnings are data ([`SimulatePlan::warnings`], [`ValidatePlan::warnings`]); nothing here
 //! prints.
 
-pub mod modes;
-pub mod response;
-pub mod simulate;
-pub mod tune;
-pub mod validate;
+pub(crate) mod modes;
+pub(crate) mod response;
+pub(crate) mod simulate;
+pub(crate) mod tune;
+pub(crate) mod validate;
 
 pub use modes::{ModesOptions, ModesPlan};
 pub use response::{ResponseOptions, ResponsePlan};
-pub use simulate::{HistoryChoice, SimulateOptions, SimulatePlan, SimulateRunError};
-pub use tune::{Detuned, Judged, TuneFindings, TuneOptions, TuneOutcome, TunePlan};
-pub use validate::{ValidateOptions, ValidatePlan};
+pub use simulate::{
+    programme, whole_steps, HistoryChoice, SimulateOptions, SimulatePlan, SimulateRunError,
+    MAX_DIRECT_STEPS, MAX_STEPS,
+};
+pub use tune::{
+    default_search, parse_channels, Band, Detuned, Judged, TuneFindings, TuneOptions, TuneOutcome,
+    TunePlan, RANGE_RULE, SENSITIVITY_DETUNINGS, WORSE_DB,
+};
+pub use validate::{default_speeds, ValidateOptions, ValidatePlan};
 
 use std::path::PathBuf;
 

@@ -37,8 +37,8 @@
 use nalgebra::DVector;
 use num_complex::Complex64;
 
-pub use crate::channel::ChannelKind;
-pub use crate::frequency::channels::Channels;
+pub(crate) use crate::channel::ChannelKind;
+pub(crate) use crate::frequency::channels::Channels;
 use crate::model::Model;
 use crate::time::{DerivedQuantities, Integrator, State};
 

@@ -66,16 +66,17 @@
 //! Predicted per channel from Newmark's period error and verified from the runs at `h` and
 //! `2h` ([`step`]); the compared time-domain amplitudes are those of the run at `h`.
 
-pub mod channels;
+pub(crate) mod channels;
 mod fit;
 mod run;
 mod settle;
-pub mod step;
+pub(crate) mod step;
 mod validate;
 
 use num_complex::Complex64;
 
-pub use channels::{ChannelKind, Channels, Sampler, KIND_FLOOR};
+pub(crate) use channels::{ChannelKind, Channels};
+pub use channels::{Sampler, KIND_FLOOR};
 pub use fit::{fit_harmonics, FitResult, HarmonicFit};
 pub use settle::CannotSettle;
 pub use step::{predict_step, sensitivities, step_error_estimate, StepPrediction, MAX_REFINEMENTS};

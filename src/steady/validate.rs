@@ -20,8 +20,8 @@ use crate::settings::TimeStep;
 /// Validate a model at one constant speed: the same model in both engines.
 ///
 /// ```
-/// use rheodyn::steady::{validate_at, ValidateSettings};
-/// use rheodyn::{Case, Model};
+/// use rheodyn::steady::{ValidateSettings, validate_at};
+/// use rheodyn::model::{Case, Model};
 /// let model = Model::build(&Case::load(std::path::Path::new("cases/sdof.toml"))?)?;
 /// let report = validate_at(&model, 3.0, &ValidateSettings::default())?;
 /// assert!(report.max_error <= 1e-3, "{}", report.max_error);

@@ -12,19 +12,21 @@
 //! This layer knows nothing of the command line: a command's options are parsed by the
 //! binary, which hands the sweep a [`run::Headline`] evaluator.
 
-pub mod file;
+pub(crate) mod file;
 #[cfg(feature = "hdf5")]
 pub mod h5;
 pub mod headline;
-pub mod overrides;
-pub mod points;
-pub mod run;
-pub mod shard;
-pub mod table;
+pub(crate) mod overrides;
+pub(crate) mod points;
+pub(crate) mod run;
+pub(crate) mod shard;
+pub(crate) mod table;
 
 pub use file::{Study, StudyError};
-pub use overrides::{load_with, parse_with, LoadError, Override, OverrideError};
+pub use overrides::{load_with, parse_with, KeyPath, LoadError, Override, OverrideError};
 pub use points::{Plan, Point};
-pub use run::{sweep, Headline, Progress, SweepError, SweepOptions, SweepOutcome};
+pub use run::{
+    check_output, sweep, Headline, Progress, Silent, SweepError, SweepOptions, SweepOutcome,
+};
 pub use shard::Shard;
 pub use table::{merge, Table, TableError};

@@ -21,8 +21,9 @@
 //! renamed) is the caller's: [`crate::output::write_atomic`].
 //!
 //! ```
-//! use rheodyn::time::checkpoint::{decode, encode, CheckpointError, Fingerprint};
-//! use rheodyn::{HistoryMethod, Rotor, TimeSettings, TimeStep};
+//! use rheodyn::time::checkpoint::{CheckpointError, Fingerprint, decode, encode};
+//! use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
+//! use rheodyn::model::Rotor;
 //! let settings = TimeSettings::new(TimeStep::new(1e-3)?, 0.1, HistoryMethod::Direct, 1)?;
 //! let rotor = Rotor::Constant { speed_hz: 10.0 };
 //! let run = Fingerprint::of_run("title = \"a\"", &settings, &rotor, &[]);

@@ -45,7 +45,7 @@ use serde::{Deserialize, Serialize};
 use crate::kernel::soe::{ExponentialSum, FitError};
 use crate::kernel::weights::ProductWeights;
 use crate::kernel::RelaxationKernel;
-pub use crate::settings::HistoryMethod;
+pub(crate) use crate::settings::HistoryMethod;
 use crate::settings::{TimeStep, Tolerance};
 use crate::simd::Kernels;
 

@@ -8,16 +8,15 @@
 
 mod arrow;
 pub mod checkpoint;
-pub mod derived;
+pub(crate) mod derived;
 pub mod history;
-pub mod integrator;
+pub(crate) mod integrator;
 pub mod rotor;
 pub mod step_check;
 mod trace;
 
-pub use crate::settings::{HistoryMethod, TimeSettings, TimeStep, Tolerance};
+pub(crate) use crate::settings::TimeSettings;
 pub use derived::DerivedQuantities;
-pub use history::HistoryError;
 pub use integrator::{
     Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StateError, StepObserver,
     StepSignals, StepSolve, StopReason,
@@ -29,7 +28,8 @@ use crate::channel::Channel;
 ///
 /// ```
 /// use rheodyn::time::{channel_index, simulate_in_memory};
-/// use rheodyn::{Case, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
+/// use rheodyn::model::{Case, Model, Rotor};
+/// use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
 /// let case = Case::load(std::path::Path::new("cases/sdof.toml"))?;
 /// let model = Model::build(&case)?;
 /// let settings = TimeSettings::new(TimeStep::new(1e-3)?, 0.1, HistoryMethod::Direct, 1)?;

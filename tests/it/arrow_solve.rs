@@ -8,8 +8,9 @@ use crate::common;
 
 use common::catalogue::{case_from, PAPER_MACHINE};
 use rheodyn::model::{Model, Rotor};
+use rheodyn::settings::HistoryMethod;
 use rheodyn::settings::{TimeSettings, TimeStep, Tolerance};
-use rheodyn::time::{HistoryMethod, Integrator, StepSolve};
+use rheodyn::time::{Integrator, StepSolve};
 
 /// The paper machine with `extra` more absorbers: two-stage chains on oblique axes, spread
 /// over the body, some viscous, all on the absorber material.

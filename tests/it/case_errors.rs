@@ -13,8 +13,8 @@ use common::case_edits::*;
 #[test]
 fn the_paper_machine_loads() {
     let c = accepts(&[]);
-    assert_eq!(c.absorbers.len(), 4);
-    assert_eq!(c.forces.len(), 2);
+    assert_eq!(c.absorbers().len(), 4);
+    assert_eq!(c.forces().len(), 2);
 }
 
 // ---- unknown keys, every level ------------------------------------------------------------

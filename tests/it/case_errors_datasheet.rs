@@ -226,17 +226,17 @@ fn rel(a: f64, b: f64, scale: f64) -> f64 {
 fn same_model(a: &Case, b: &Case, tol: f64) {
     let (ma, mb) = (Model::build(a).unwrap(), Model::build(b).unwrap());
     for (x, y) in [
-        (&ma.mass, &mb.mass),
-        (&ma.stiffness, &mb.stiffness),
-        (&ma.damping, &mb.damping),
+        (ma.mass(), mb.mass()),
+        (ma.stiffness(), mb.stiffness()),
+        (ma.damping(), mb.damping()),
     ] {
         let s = x.amax().max(1e-300);
         for (p, q) in x.iter().zip(y.iter()) {
             assert!(rel(*p, *q, s) <= tol, "{p} vs {q}");
         }
     }
-    assert_eq!(ma.hereditary.len(), mb.hereditary.len());
-    for (h, g) in ma.hereditary.iter().zip(&mb.hereditary) {
+    assert_eq!(ma.hereditary().len(), mb.hereditary().len());
+    for (h, g) in ma.hereditary().iter().zip(mb.hereditary()) {
         let s = h.stiffness.amax();
         for (p, q) in h.stiffness.iter().zip(g.stiffness.iter()) {
             assert!(rel(*p, *q, s) <= tol, "K_m: {p} vs {q}");
@@ -327,7 +327,11 @@ fn a_fitted_case_recovers_the_kernel_reproduces_its_datasheet_and_the_parameter_
         ),
     );
     let fitted = load(&text);
-    let mount = fitted.materials.iter().find(|m| m.name == "mount").unwrap();
+    let mount = fitted
+        .materials()
+        .iter()
+        .find(|m| m.name == "mount")
+        .unwrap();
     let fit = mount.fit.as_ref().expect("a fitted material keeps its fit");
     let RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } = mount.kernel else {
         panic!("a fitted kernel is Rzhanitsyn–Koltunov")
@@ -371,7 +375,7 @@ fn a_fitted_case_recovers_the_kernel_reproduces_its_datasheet_and_the_parameter_
     );
     let m = load(&text);
     let fit = m
-        .materials
+        .materials()
         .iter()
         .find(|m| m.name == "mount")
         .unwrap()

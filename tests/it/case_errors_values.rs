@@ -162,7 +162,7 @@ fn rotor_with_neither_speed_nor_run_up() {
         ),
         (RUN_UP, ""),
     ]);
-    assert_eq!(c.rotor, None);
+    assert_eq!(c.rotor().cloned(), None);
     assert_eq!(c.speed_hz(), None);
 }
 
@@ -330,10 +330,10 @@ fn full_inertia_matrix_loads() {
         "inertia = [[26.0, 0.5, -0.2], [0.5, 26.0, 0.1], [-0.2, 0.1, 14.6]]",
     )]);
     let j = Matrix3::new(26.0, 0.5, -0.2, 0.5, 26.0, 0.1, -0.2, 0.1, 14.6);
-    assert_eq!(c.body.inertia, j);
+    assert_eq!(c.body().inertia, j);
     let p = accepts(&[]);
     assert_eq!(
-        p.body.inertia,
+        p.body().inertia,
         Matrix3::from_diagonal(&Vector3::new(26.0, 26.0, 14.6))
     );
 }
@@ -341,8 +341,8 @@ fn full_inertia_matrix_loads() {
 #[test]
 fn centre_of_mass_and_reduced_dofs_load() {
     let c = accepts(&[(INERTIA, "inertia = [26.0, 26.0, 14.6]\ncentre_of_mass = [0.1, 0.0, -0.02]\ndofs = [\"rz\", \"x\", \"ry\"]")]);
-    assert_eq!(c.body.centre_of_mass, Vector3::new(0.1, 0.0, -0.02));
-    assert_eq!(c.body.dofs, vec![0, 4, 5]);
+    assert_eq!(c.body().centre_of_mass, Vector3::new(0.1, 0.0, -0.02));
+    assert_eq!(c.body().dofs, vec![0, 4, 5]);
 }
 
 #[test]
@@ -351,10 +351,10 @@ fn axis_vectors_are_normalised() {
         "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"",
         "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = [3.0, 0.0, -4.0]",
     )]);
-    assert!(close(&c.absorbers[1].axis, &Vector3::new(0.6, 0.0, -0.8)));
-    assert!(close(&c.absorbers[0].axis, &Vector3::x()));
+    assert!(close(&c.absorbers()[1].axis, &Vector3::new(0.6, 0.0, -0.8)));
+    assert!(close(&c.absorbers()[0].axis, &Vector3::x()));
     let c = accepts(&[(REAR, "name = \"bearing-rear\"\nkind = \"harmonic\"\nat = [0.0, 0.0, -0.3]\ndirection = [0.0, 2.0, 0.0]\namplitude = 7.524")]);
-    match &c.forces[1].kind {
+    match &c.forces()[1].kind {
         ForceKind::Harmonic {
             direction,
             amplitude,
@@ -369,19 +369,19 @@ fn axis_vectors_are_normalised() {
 #[test]
 fn two_stage_absorbers_load() {
     let c = accepts(&[(A2, "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"\nmass = [4.5, 3.0]\ntuned_hz = [48.0, 52.0]\ndamping = [1.0, 2.0]")]);
-    let s = &c.absorbers[1].stages;
+    let s = &c.absorbers()[1].stages;
     assert_eq!(s.len(), 2);
     assert_eq!((s[0].mass, s[1].mass), (4.5, 3.0));
     assert_eq!((s[0].damping, s[1].damping), (1.0, 2.0));
     assert_eq!(s[0].tuning, StageTuning::TunedHz(48.0));
     assert_eq!(s[1].tuning, StageTuning::TunedHz(52.0));
     assert!(s[0].stiffness > 0.0 && s[1].stiffness > 0.0);
-    assert!((c.stage_tuned_hz(&c.absorbers[1], &s[1]) - 52.0).abs() < 1e-9);
+    assert!((c.stage_tuned_hz(&c.absorbers()[1], &s[1]) - 52.0).abs() < 1e-9);
     // 6 body coordinates + 1 + 2 + 1 + 1 absorber masses
     assert_eq!(Model::build(&c).expect("the model assembles").dim(), 11);
 
     let c = accepts(&[(A2, "name = \"A2\"\nat = [-0.25, -0.2, 0.35]\naxis = \"x\"\nmass = [4.5, 3.0]\nstiffness = [4e5, 3e5]")]);
-    let s = &c.absorbers[1].stages;
+    let s = &c.absorbers()[1].stages;
     assert_eq!((s[0].stiffness, s[1].stiffness), (4e5, 3e5));
     assert_eq!(s[1].tuning, StageTuning::Stiffness);
     assert_eq!((s[0].damping, s[1].damping), (0.0, 0.0));
@@ -393,7 +393,7 @@ fn unbalance_e1(axis: &str, reference: Option<&str>) -> (Vector3<f64>, Vector3<f
         text.push_str(&format!("\nreference = {r}"));
     }
     let c = accepts(&[(REAR, &text)]);
-    match &c.forces[1].kind {
+    match &c.forces()[1].kind {
         ForceKind::Unbalance {
             axis,
             e1,
@@ -447,11 +447,11 @@ fn unbalance_explicit_reference() {
 #[test]
 fn order_and_phase_load() {
     let c = accepts(&[(REAR, &format!("{REAR}\norder = 2\nphase_deg = 90.0"))]);
-    let f = &c.forces[1];
+    let f = &c.forces()[1];
     assert_eq!(f.order, 2);
     assert!((f.phase_rad - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
-    assert_eq!(c.forces[0].order, 1);
-    assert_eq!(c.forces[0].phase_rad, 0.0);
+    assert_eq!(c.forces()[0].order, 1);
+    assert_eq!(c.forces()[0].phase_rad, 0.0);
     assert_eq!(c.orders(), vec![1, 2]);
 }
 
@@ -459,7 +459,7 @@ fn order_and_phase_load() {
 fn run_up_and_constant_speed_load() {
     let c = accepts(&[]);
     assert_eq!(
-        c.rotor,
+        c.rotor().cloned(),
         Some(Rotor::RunUp {
             from_hz: 46.0,
             to_hz: 53.0,
@@ -468,43 +468,47 @@ fn run_up_and_constant_speed_load() {
     );
     assert_eq!(c.speed_hz(), Some(53.0));
     let c = accepts(&[(RUN_UP, "speed_hz = 49.5")]);
-    assert_eq!(c.rotor, Some(Rotor::Constant { speed_hz: 49.5 }));
+    assert_eq!(c.rotor().cloned(), Some(Rotor::Constant { speed_hz: 49.5 }));
     // a run-up down is allowed (from > to)
     let c = accepts(&[(
         RUN_UP,
         "run_up = { from_hz = 53.0, to_hz = 46.0, duration_s = 10.0 }",
     )]);
-    assert!(matches!(c.rotor, Some(Rotor::RunUp { from_hz, .. }) if from_hz == 53.0));
+    assert!(matches!(c.rotor().cloned(), Some(Rotor::RunUp { from_hz, .. }) if from_hz == 53.0));
 }
 
 #[test]
 fn levels_rms_and_peak_load() {
     let c = accepts(&[]);
-    assert!(c.levels.peak);
-    assert_eq!(c.levels.reference_accel, 2.8e-4);
+    assert!(c.levels().peak);
+    assert_eq!(c.levels().reference_accel, 2.8e-4);
     let c = accepts(&[("amplitude = \"peak\"", "amplitude = \"rms\"")]);
-    assert!(!c.levels.peak);
+    assert!(!c.levels().peak);
     let c = accepts(&[(
         "[levels]\nreference_accel = 2.8e-4\namplitude = \"peak\"\n",
         "",
     )]);
-    assert!(!c.levels.peak);
-    assert_eq!(c.levels.reference_accel, 1e-6);
+    assert!(!c.levels().peak);
+    assert_eq!(c.levels().reference_accel, 1e-6);
 }
 
 #[test]
 fn response_and_time_settings_load() {
     let c = accepts(&[]);
     assert_eq!(
-        (c.response.from_hz, c.response.to_hz, c.response.points),
+        (
+            c.response().from_hz,
+            c.response().to_hz,
+            c.response().points
+        ),
         (5.0, 60.0, 2201)
     );
     assert_eq!(
-        (c.time.dt().get(), c.time.duration(), c.time.every()),
+        (c.time().dt().get(), c.time().duration(), c.time().every()),
         (1e-4, 40.0, 10)
     );
     let c = accepts(&[(RESPONSE, "from_hz = 50.0\nto_hz = 50.0\npoints = 1")]);
-    assert_eq!(c.response.frequencies(), vec![50.0]);
+    assert_eq!(c.response().frequencies(), vec![50.0]);
 }
 
 // ---- found by tests/it/case_fuzz.rs ---------------------------------------------------------
@@ -565,15 +569,15 @@ fn vertical_axis_is_one_of_x_y_z() {
         "vertical",
         &["string"],
     );
-    assert_eq!(accepts(&[]).body.vertical, Axis::X);
+    assert_eq!(accepts(&[]).body().vertical, Axis::X);
     let default = accepts(&[("vertical = \"x\"\n", "")]);
     assert_eq!(
-        default.body.vertical,
+        default.body().vertical,
         Axis::Z,
         "the default vertical axis is z"
     );
     let y = accepts(&[("vertical = \"x\"", "vertical = \"y\"")]);
-    assert_eq!(y.body.vertical, Axis::Y);
+    assert_eq!(y.body().vertical, Axis::Y);
 }
 
 #[test]
@@ -594,8 +598,8 @@ fn evaluation_band_is_an_increasing_pair_from_zero() {
         );
     }
     let c = accepts(&[("band_hz = [48.0, 51.25]", "band_hz = [0.0, 51.25]")]);
-    assert_eq!(c.evaluation.band_hz, Some((0.0, 51.25)));
-    assert_eq!(accepts(&[]).evaluation.band_hz, Some((48.0, 51.25)));
+    assert_eq!(c.evaluation().band_hz, Some((0.0, 51.25)));
+    assert_eq!(accepts(&[]).evaluation().band_hz, Some((48.0, 51.25)));
 }
 
 #[test]
@@ -612,9 +616,9 @@ fn evaluation_limit_must_be_finite() {
         "limit_db",
         &["expected a number"],
     );
-    assert_eq!(accepts(&[]).evaluation.limit_db, Some(46.0));
+    assert_eq!(accepts(&[]).evaluation().limit_db, Some(46.0));
     let c = accepts(&[("limit_db = 46.0", "limit_db = -3.5")]);
-    assert_eq!(c.evaluation.limit_db, Some(-3.5));
+    assert_eq!(c.evaluation().limit_db, Some(-3.5));
 }
 
 #[test]
@@ -638,7 +642,7 @@ fn evaluation_zones_are_three_increasing_positive_numbers() {
         );
     }
     assert_eq!(
-        accepts(&[]).evaluation.zones_mm_s,
+        accepts(&[]).evaluation().zones_mm_s,
         [1.4, 2.8, 4.5],
         "ISO 10816-1 default"
     );
@@ -646,7 +650,7 @@ fn evaluation_zones_are_three_increasing_positive_numbers() {
         "limit_db = 46.0",
         "limit_db = 46.0\nzones_mm_s = [0.71, 1.8, 4.5]",
     )]);
-    assert_eq!(c.evaluation.zones_mm_s, [0.71, 1.8, 4.5]);
+    assert_eq!(c.evaluation().zones_mm_s, [0.71, 1.8, 4.5]);
 }
 
 #[test]
@@ -666,9 +670,9 @@ fn evaluation_window_is_a_positive_whole_number_of_revolutions() {
         "window_rev",
         &["expected a whole number"],
     );
-    assert_eq!(accepts(&[]).evaluation.window_rev, 8);
+    assert_eq!(accepts(&[]).evaluation().window_rev, 8);
     let c = accepts(&[("limit_db = 46.0", "limit_db = 46.0\nwindow_rev = 16")]);
-    assert_eq!(c.evaluation.window_rev, 16);
+    assert_eq!(c.evaluation().window_rev, 16);
 }
 
 #[test]
@@ -683,9 +687,9 @@ fn evaluation_table_is_optional_and_strict() {
         .find("[evaluation]")
         .expect("the paper machine has [evaluation]")];
     let c = Case::parse(Path::new(FILE), cut).expect("a case without [evaluation] loads");
-    assert_eq!(c.evaluation, Evaluation::default());
-    assert_eq!(c.evaluation.band_hz, None);
-    assert_eq!(c.evaluation.limit_db, None);
+    assert_eq!(c.evaluation(), Evaluation::default());
+    assert_eq!(c.evaluation().band_hz, None);
+    assert_eq!(c.evaluation().limit_db, None);
 }
 
 #[test]
@@ -698,11 +702,11 @@ fn absorber_clearance_must_be_positive() {
         );
     }
     let c = accepts(&[(A2, &format!("{A2}\nclearance_m = 0.002"))]);
-    assert_eq!(c.absorbers[1].clearance_m, Some(0.002));
-    assert_eq!(c.absorbers[0].clearance_m, None, "optional");
+    assert_eq!(c.absorbers()[1].clearance_m, Some(0.002));
+    assert_eq!(c.absorbers()[0].clearance_m, None, "optional");
     let m = Model::build(&c).expect("the model assembles");
     assert_eq!(
-        m.absorbers[1].clearance_m,
+        m.absorbers()[1].clearance_m,
         Some(0.002),
         "the model carries it"
     );

@@ -51,16 +51,20 @@ fn load(text: &str) -> Result<Outcome, TestCaseError> {
         }
         Ok(m) => {
             let finite = |x: &f64| x.is_finite();
-            prop_assert!(m.mass.iter().all(finite), "mass matrix {}", m.mass);
-            prop_assert!(m.stiffness.iter().all(finite), "stiffness {}", m.stiffness);
-            prop_assert!(m.damping.iter().all(finite), "damping {}", m.damping);
-            for h in &m.hereditary {
+            prop_assert!(m.mass().iter().all(finite), "mass matrix {}", m.mass());
+            prop_assert!(
+                m.stiffness().iter().all(finite),
+                "stiffness {}",
+                m.stiffness()
+            );
+            prop_assert!(m.damping().iter().all(finite), "damping {}", m.damping());
+            for h in m.hereditary() {
                 prop_assert!(h.stiffness.iter().all(finite));
             }
-            for o in &m.observers {
+            for o in m.observers() {
                 prop_assert!(o.map.iter().all(finite));
             }
-            for l in &m.loads {
+            for l in m.loads() {
                 let ok = match &l.shape {
                     LoadShape::Harmonic { vector, amplitude } => {
                         amplitude.is_finite() && vector.iter().all(finite)

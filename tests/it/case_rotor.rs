@@ -13,9 +13,9 @@ use std::path::Path;
 use common::case_edits::*;
 use common::catalogue::PAPER_MACHINE;
 use rheodyn::model::{Model, Rotor};
+use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
 use rheodyn::study::{parse_with, LoadError, Override};
 use rheodyn::time::simulate_in_memory;
-use rheodyn::{HistoryMethod, TimeSettings, TimeStep};
 
 const PROFILE_RULES: &str = "the first at t_s = 0, times strictly increasing, speeds >= 0 Hz";
 
@@ -29,17 +29,17 @@ fn a_profile_loads_with_its_points_and_default_duration() {
         ),
         ("duration = 40.0\n", ""),
     ]);
-    let Some(Rotor::Profile(p)) = &c.rotor else {
-        panic!("a profile: {:?}", c.rotor)
+    let Some(Rotor::Profile(p)) = &c.rotor() else {
+        panic!("a profile: {:?}", c.rotor())
     };
     let pts: Vec<(f64, f64)> = p.points().collect();
     assert_eq!(pts, [(0.0, 0.0), (20.0, 50.0), (40.0, 50.0), (60.0, 0.0)]);
     // default duration: the last change of speed plus a 10 s hold
-    assert_eq!(c.time.duration(), 70.0);
+    assert_eq!(c.time().duration(), 70.0);
     assert_eq!(c.speed_hz(), Some(0.0));
     // a run-up's default is its end plus 10 s too
     let c = accepts(&[("duration = 40.0\n", "")]);
-    assert_eq!(c.time.duration(), 40.0);
+    assert_eq!(c.time().duration(), 40.0);
 }
 
 #[test]
@@ -48,12 +48,12 @@ fn a_run_up_may_start_from_rest_or_run_down_to_rest() {
         RUN_UP,
         "run_up = { from_hz = 0.0, to_hz = 51.25, duration_s = 30.0 }",
     )]);
-    assert!(matches!(c.rotor, Some(Rotor::RunUp { from_hz, .. }) if from_hz == 0.0));
+    assert!(matches!(c.rotor().cloned(), Some(Rotor::RunUp { from_hz, .. }) if from_hz == 0.0));
     let c = accepts(&[(
         RUN_UP,
         "run_up = { from_hz = 50.0, to_hz = 0.0, duration_s = 20.0 }",
     )]);
-    assert_eq!(c.rotor.as_ref().map(Rotor::speed_range), Some((0.0, 50.0)));
+    assert_eq!(c.rotor().map(Rotor::speed_range), Some((0.0, 50.0)));
     rejects(
         &[(
             RUN_UP,
@@ -129,7 +129,7 @@ fn profile_errors_name_the_point_and_what_is_valid() {
     );
 }
 
-fn paper_with(overrides: &[&str]) -> Result<rheodyn::Case, LoadError> {
+fn paper_with(overrides: &[&str]) -> Result<rheodyn::model::Case, LoadError> {
     let o: Vec<Override> = overrides
         .iter()
         .map(|s| Override::parse(s).expect("override syntax"))
@@ -140,16 +140,16 @@ fn paper_with(overrides: &[&str]) -> Result<rheodyn::Case, LoadError> {
 #[test]
 fn set_replaces_the_programme_and_names_the_override_in_errors() {
     let c = paper_with(&["rotor.profile=[[0,0],[10,50]]"]).expect("valid override");
-    assert!(matches!(&c.rotor, Some(Rotor::Profile(p)) if p.len() == 2));
+    assert!(matches!(&c.rotor().cloned(), Some(Rotor::Profile(p)) if p.len() == 2));
     let c = paper_with(&["rotor.speed_hz=49.5"]).expect("valid override");
-    assert_eq!(c.rotor, Some(Rotor::Constant { speed_hz: 49.5 }));
+    assert_eq!(c.rotor().cloned(), Some(Rotor::Constant { speed_hz: 49.5 }));
     // one point of a profile
     let c = paper_with(&[
         "rotor.profile=[[0,0],[10,50],[20,50]]",
         "rotor.profile[3]=[25.0, 40.0]",
     ])
     .expect("valid override");
-    let Some(Rotor::Profile(p)) = &c.rotor else {
+    let Some(Rotor::Profile(p)) = &c.rotor() else {
         panic!("profile")
     };
     assert_eq!(p.points().last(), Some((25.0, 40.0)));
@@ -173,7 +173,7 @@ fn a_profile_through_the_run_up_points_runs_the_identical_trace() {
         let settings =
             TimeSettings::new(TimeStep::new(5e-4).unwrap(), 1.5, HistoryMethod::Direct, 1).unwrap();
         let (_, trace, sol) =
-            simulate_in_memory(&model, case.rotor.clone().expect("[rotor]"), settings)
+            simulate_in_memory(&model, case.rotor().cloned().expect("[rotor]"), settings)
                 .expect("runs");
         assert_eq!(sol.stop, rheodyn::time::StopReason::Completed);
         trace

@@ -5,12 +5,15 @@
 
 use std::path::Path;
 
+use rheodyn::channel::Channel;
 use rheodyn::channel::{ChannelId, Dof, Quantity};
 use rheodyn::evaluation::RunUp;
+use rheodyn::frequency::{solve_response, ResponseTable};
+use rheodyn::model::{Case, Model, Rotor};
+use rheodyn::settings::TimeStep;
+use rheodyn::settings::{HistoryMethod, TimeSettings};
 use rheodyn::study::headline::{level_maxima, run_up_columns, run_up_figures};
 use rheodyn::time::{channel_index, Integrator, StepObserver, StepSignals};
-use rheodyn::{solve_response, Case, HistoryMethod, Model, ResponseTable, Rotor, TimeSettings};
-use rheodyn::{Channel, TimeStep};
 
 /// Keeps every tracking row and every step's value of chosen trace channels.
 struct Keep {
@@ -75,7 +78,7 @@ fn run_up_summary_finds_every_channel_by_id() {
     let map = integ.trace_map();
     // the strokes and foundation forces, by their SPEC names
     let mut extremes = Vec::new();
-    for a in &model.absorbers {
+    for a in model.absorbers() {
         for k in 1..=a.stages {
             extremes.push(format!("absorbers/{}/{k}/stroke", a.name));
         }
@@ -86,11 +89,11 @@ fn run_up_summary_finds_every_channel_by_id() {
         }
     }
     assert!(
-        model.absorbers.iter().any(|a| a.stages == 2),
+        model.absorbers().iter().any(|a| a.stages == 2),
         "a two-stage absorber"
     );
     let mut keep = Keep {
-        run_up: RunUp::new(&model, &case.evaluation, &integ),
+        run_up: RunUp::new(&model, &case.evaluation(), &integ),
         rows: Vec::new(),
         combos: extremes
             .iter()
@@ -102,12 +105,12 @@ fn run_up_summary_finds_every_channel_by_id() {
     let tracking = keep.run_up.tracker().channels();
     let summary = keep.run_up.summary();
     assert!(keep.rows.len() > 2, "tracking windows");
-    assert_eq!(summary.orders.len(), model.orders.len());
+    assert_eq!(summary.orders.len(), model.orders().len());
     for (o, order) in summary.orders.iter().enumerate() {
-        let k = model.orders[o];
+        let k = model.orders()[o];
         assert_eq!(order.order, k);
-        assert_eq!(order.axes.len(), 3 * model.observers.len());
-        for (pi, p) in model.observers.iter().enumerate() {
+        assert_eq!(order.axes.len(), 3 * model.observers().len());
+        for (pi, p) in model.observers().iter().enumerate() {
             for (dof, ax) in Dof::TRANSLATIONS.into_iter().zip(["x", "y", "z"]) {
                 let a = order
                     .axes
@@ -128,7 +131,7 @@ fn run_up_summary_finds_every_channel_by_id() {
                 same(a.acceleration.expect("acceleration").value, acc, &what);
                 same(
                     a.level_db.expect("level").value,
-                    model.levels.level_db(acc),
+                    model.levels().level_db(acc),
                     &what,
                 );
                 same(
@@ -167,8 +170,8 @@ fn run_up_summary_finds_every_channel_by_id() {
     let names = run_up_columns(&model);
     let figures = run_up_figures(&model, &summary);
     assert_eq!(names.len(), figures.len());
-    let v = ["x", "y", "z"][model.vertical.index()];
-    for p in &model.observers {
+    let v = ["x", "y", "z"][model.vertical().index()];
+    for p in model.observers() {
         let i = names
             .iter()
             .position(|n| *n == format!("{}.{v}.peak_level_db", p.name))
@@ -179,7 +182,7 @@ fn run_up_summary_finds_every_channel_by_id() {
             .flat_map(|o| &o.axes)
             .filter(|a| a.point == p.name && a.axis == v)
             .map(|a| {
-                a.judged_level(case.evaluation.band_hz.is_some())
+                a.judged_level(case.evaluation().band_hz.is_some())
                     .unwrap()
                     .value
             })
@@ -203,7 +206,7 @@ fn level_maxima_find_every_point_by_id() {
     let q = solve_response(&model, &freqs, 1);
     let table = ResponseTable::new(&model, &freqs, &q, 1);
     let maxima = level_maxima(&model, &table);
-    assert_eq!(maxima.len(), 3 * model.observers.len());
+    assert_eq!(maxima.len(), 3 * model.observers().len());
     let f = table.column("f_hz").unwrap();
     for m in &maxima {
         let col = table

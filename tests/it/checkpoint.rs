@@ -6,9 +6,10 @@
 use std::path::Path;
 
 use rheodyn::evaluation::{RunUp, RunUpState};
+use rheodyn::model::{Case, Model, Rotor};
+use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
 use rheodyn::time::checkpoint::{decode, encode, Fingerprint};
 use rheodyn::time::{Integrator, State, StateError, StepObserver, StepSignals, StopReason};
-use rheodyn::{Case, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
 
 /// Every written row, every tracking row, fed by every step.
 struct Keep {
@@ -38,7 +39,7 @@ impl StepObserver for Keep {
 
 fn keep(model: &Model, case: &Case, integ: &Integrator) -> Keep {
     Keep {
-        run_up: RunUp::new(model, &case.evaluation, integ),
+        run_up: RunUp::new(model, &case.evaluation(), integ),
         rows: Vec::new(),
         tracking: Vec::new(),
         windows: Vec::new(),
@@ -77,7 +78,7 @@ fn setup(case: &str, rotor: Rotor, dt: f64, duration: f64, history: HistoryMetho
 /// Run straight, then in legs ending at `cuts` — each leg's state and run-up state through
 /// checkpoint bytes into a fresh integrator and a fresh evaluation — and compare.
 fn straight_equals_continued(s: &Setup, cuts: &[usize]) {
-    let fp = Fingerprint::of_run(&s.case.text, &s.settings, &s.rotor, &[]);
+    let fp = Fingerprint::of_run(s.case.text(), &s.settings, &s.rotor, &[]);
     let straight_integ = Integrator::new(&s.model, s.rotor.clone(), s.settings).unwrap();
     let mut straight = keep(&s.model, &s.case, &straight_integ);
     let sol = straight_integ.run(&mut straight);
@@ -157,7 +158,7 @@ fn two_mass_absorber_continues_bit_for_bit_with_both_histories() {
             0.45,
             history,
         );
-        assert!(!s.model.hereditary.is_empty() && !s.model.absorbers.is_empty());
+        assert!(!s.model.hereditary().is_empty() && !s.model.absorbers().is_empty());
         straight_equals_continued(&s, &[1, 1733, 2950]);
     }
 }
@@ -176,7 +177,7 @@ fn paper_machine_run_up_continues_bit_for_bit_with_both_histories() {
             0.4,
             history,
         );
-        assert!(!s.model.hereditary.is_empty() && !s.model.absorbers.is_empty());
+        assert!(!s.model.hereditary().is_empty() && !s.model.absorbers().is_empty());
         straight_equals_continued(&s, &[2011]);
     }
 }

@@ -98,7 +98,7 @@ fn vertical_mode_hz(case: &Case) -> f64 {
     let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
     modes
         .iter()
-        .find(|m| model.names[m.dominant] == BODY_DOFS[0])
+        .find(|m| model.names()[m.dominant] == BODY_DOFS[0])
         .expect("a vertical mode")
         .f_hz()
 }
@@ -226,7 +226,7 @@ fn premature_start_is_extended_by_the_window_check() {
 
 fn perturbed(case: &Case, material: &str, f: impl Fn(&mut f64, &mut f64, &mut f64)) -> Case {
     let m = case
-        .materials
+        .materials()
         .iter()
         .find(|m| m.name == material)
         .expect("material");
@@ -243,9 +243,9 @@ fn perturbed(case: &Case, material: &str, f: impl Fn(&mut f64, &mut f64, &mut f6
     // (its `tuned_hz` would re-derive it from the perturbed kernel), the material's parameters
     // replaced in its table; the text is validated like any case
     let mut text = String::new();
-    let mut absorbers = case.absorbers.iter();
+    let mut absorbers = case.absorbers().iter();
     let mut in_material = false;
-    for line in case.text.lines() {
+    for line in case.text().lines() {
         if line.starts_with('[') {
             in_material = line.trim() == format!("[materials.{material}]");
         }
@@ -271,9 +271,9 @@ fn perturbed(case: &Case, material: &str, f: impl Fn(&mut f64, &mut f64, &mut f6
         text.push_str(&replaced);
         text.push('\n');
     }
-    let c = Case::parse(&case.path, &text).expect("the perturbed case validates");
+    let c = Case::parse(case.path(), &text).expect("the perturbed case validates");
     assert!(
-        c.absorbers.iter().zip(&case.absorbers).all(|(x, y)| x
+        c.absorbers().iter().zip(case.absorbers()).all(|(x, y)| x
             .stages
             .iter()
             .zip(&y.stages)
@@ -353,7 +353,7 @@ fn random_check(
         seed,
         r.max_error,
         tol,
-        case.text
+        case.text()
     );
     Ok(())
 }

@@ -16,11 +16,13 @@ use num_complex::Complex64;
 
 use common::catalogue::{paper_machine, RkParams, Sdof, TwoMass};
 use common::kernel_image::fourier;
+use rheodyn::frequency::Channels;
 use rheodyn::frequency::FrequencyWorkspace;
 use rheodyn::model::{Model, Rotor};
+use rheodyn::settings::HistoryMethod;
 use rheodyn::settings::{TimeSettings, TimeStep, Tolerance};
-use rheodyn::steady::{validate_at, Channels, ValidateSettings};
-use rheodyn::time::{DerivedQuantities, HistoryMethod, Integrator};
+use rheodyn::steady::{validate_at, ValidateSettings};
+use rheodyn::time::{DerivedQuantities, Integrator};
 
 fn params(a: f64, alpha: f64, beta: f64) -> RkParams {
     RkParams { a, alpha, beta }
@@ -187,13 +189,13 @@ fn foundation_balances_loads_minus_inertia_in_the_time_domain() {
             .time
     };
     // x: body translation along x carries M0 and every absorber mass moves along x itself
-    let m0 = case.body.mass;
+    let m0 = case.body().mass;
     let mut inertia = Complex64::new(m0 * w * w, 0.0) * get("body.x");
-    for a in &case.absorbers {
+    for a in case.absorbers() {
         inertia += Complex64::new(a.stages[0].mass * w * w, 0.0) * get(&format!("{}.1", a.name));
     }
     let loads: f64 = case
-        .forces
+        .forces()
         .iter()
         .map(|f| match &f.kind {
             rheodyn::model::ForceKind::Harmonic {

@@ -227,11 +227,11 @@ fn load_phase_enters_as_e_to_the_minus_i_nu() {
 #[test]
 fn dynamic_stiffness_its_derivative_and_memory_part_by_hand() {
     use nalgebra::DMatrix;
-    use rheodyn::frequency::dynamic::{
+    use rheodyn::frequency::{dynamic_stiffness, dynamic_stiffness_derivative};
+    use rheodyn::frequency::{
         dynamic_stiffness_at, dynamic_stiffness_derivative_at, dynamic_stiffness_into,
         memory_stiffness,
     };
-    use rheodyn::frequency::{dynamic_stiffness, dynamic_stiffness_derivative};
     let sdof = damped_sdof();
     let k = sdof.kernel.expect("hereditary");
     let model = Model::build(&sdof.case()).expect("the model assembles");

@@ -58,7 +58,7 @@ fn single_degree_of_freedom_root_matches_an_independent_solve() {
 fn vanishing_memory_gives_the_elastic_eigenvalues() {
     let base = paper_machine();
     let sets: Vec<String> = base
-        .materials
+        .materials()
         .iter()
         .filter_map(|m| match m.kernel {
             RelaxationKernel::RzhanitsynKoltunov { a, .. } => {
@@ -227,7 +227,7 @@ fn symmetric_machine_with_repeated_roots_is_followed_without_duplicates() {
     for (i, a) in modes.iter().enumerate() {
         for b in modes.iter().skip(i + 1) {
             if (a.omega - b.omega).norm() < 1e-9 * a.omega.norm() {
-                let m = rheodyn::frequency::modes::mac(&a.shape, &b.shape);
+                let m = rheodyn::frequency::mac(&a.shape, &b.shape);
                 assert!(
                     m < 0.5,
                     "two roots at {} Hz with parallel shapes (MAC {m})",

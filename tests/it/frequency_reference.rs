@@ -20,9 +20,9 @@ use crate::common;
 use num_complex::Complex64;
 
 use common::catalogue::{paper_machine, two_mass_absorber};
+use rheodyn::frequency::Channels;
 use rheodyn::frequency::{solve_response, FrequencyWorkspace, ResponseTable};
 use rheodyn::model::{Case, Model};
-use rheodyn::steady::Channels;
 
 fn reference(file: &str) -> Vec<(f64, HashMap<String, Complex64>)> {
     let path = format!("{}/tests/reference/{file}", env!("CARGO_MANIFEST_DIR"));

@@ -5,8 +5,9 @@ use common::lower_gamma;
 
 use num_complex::Complex64;
 use rheodyn::kernel::RelaxationKernel;
-use rheodyn::time::history::{HistoryMethod, HistoryState, MaterialHistory};
-use rheodyn::TimeStep;
+use rheodyn::settings::HistoryMethod;
+use rheodyn::settings::TimeStep;
+use rheodyn::time::history::{HistoryState, MaterialHistory};
 
 fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
     RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta }
@@ -261,8 +262,8 @@ fn direct_history_past_its_horizon_matches_one_built_for_the_run() {
 /// direct history has no exponentials and no kernel error.
 #[test]
 fn fast_history_reports_its_window_terms_error_and_length() {
+    use rheodyn::settings::Tolerance;
     use rheodyn::time::history::{FastHistory, DEFAULT_WINDOW};
-    use rheodyn::Tolerance;
     let k = rk(0.01, 0.1, 0.05);
     let h = TimeStep::new(1e-4).unwrap();
     let tol = Tolerance::new(1e-10).unwrap();

@@ -159,7 +159,7 @@ fn elastic_materials_form_no_hereditary_group() {
     let model = rheodyn::model::Model::build(&common::catalogue::case_from("elastic.toml", &text))
         .expect("the model assembles");
     let groups: Vec<&str> = model
-        .hereditary
+        .hereditary()
         .iter()
         .map(|h| h.material.as_str())
         .collect();

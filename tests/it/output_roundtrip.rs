@@ -13,10 +13,11 @@ use crate::cli_common;
 use cli_common::str_attr;
 use hdf5::filters::Filter;
 use hdf5::types::{VarLenAscii, VarLenUnicode};
-use rheodyn::output::hdf5::DEFAULT_CHUNK_ROWS;
+use rheodyn::channel::Channel;
+use rheodyn::output::DEFAULT_CHUNK_ROWS;
 use rheodyn::output::{
-    standard_attrs, write_svg, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink, OutputError,
-    Panel, Plot, RunStatus, Series,
+    standard_attrs, write_svg, AttrValue, ChannelSink, CsvSink, Hdf5Sink, OutputError, Panel, Plot,
+    RunStatus, Series,
 };
 
 fn value(row: usize, col: usize) -> f64 {

@@ -20,7 +20,7 @@ use std::f64::consts::PI;
 
 use common::catalogue::{paper_machine, paper_machine_3dof, two_mass_absorber};
 use common::minimax;
-use rheodyn::frequency::tuning::{band_maximum, max_level_at, tune, TuneSettings};
+use rheodyn::frequency::{band_maximum, max_level_at, tune, TuneSettings};
 use rheodyn::frequency::{complex_modes, FrequencyWorkspace, ModeSettings};
 use rheodyn::model::{Model, BODY_DOFS};
 
@@ -82,10 +82,10 @@ fn shipped_case_is_the_shared_one() {
     );
     // the 3-DOF case is the same machine with dofs = [x, ry, rz]
     let (a, b) = (paper_machine(), paper_machine_3dof());
-    assert_eq!(b.body.dofs, vec![0, 4, 5]);
+    assert_eq!(b.body().dofs, vec![0, 4, 5]);
     assert_eq!(
-        (&a.supports, &a.absorbers, &a.forces, &a.materials),
-        (&b.supports, &b.absorbers, &b.forces, &b.materials)
+        (a.supports(), a.absorbers(), a.forces(), a.materials()),
+        (b.supports(), b.absorbers(), b.forces(), b.materials())
     );
 }
 
@@ -99,7 +99,7 @@ fn vertical_natural_frequency_on_the_mounts() {
     let modes = complex_modes(&model, &ModeSettings::default()).unwrap();
     let x = modes
         .iter()
-        .find(|m| model.names[m.dominant] == BODY_DOFS[0])
+        .find(|m| model.names()[m.dominant] == BODY_DOFS[0])
         .expect("a vertical mode");
     let root = common::kernel_image::sdof_root(
         350.0,

@@ -594,7 +594,7 @@ fn tune_refusals_are_the_plans() {
         },
     )
     .expect("accepted");
-    let points = case.observers.len();
+    let points = case.observers().len();
     assert_eq!(plan.channels().len(), 1 + points);
     assert_eq!(plan.channels()[0], (0, 0));
 }
@@ -708,7 +708,7 @@ fn a_sweep_point_is_planned_as_its_command() {
     .expect("accepted")
     .solve();
     let top = case
-        .observers
+        .observers()
         .iter()
         .flat_map(|o| ["x", "y", "z"].map(|ax| format!("{}.{ax}.level_db", o.name)))
         .filter_map(|name| table.column(&name).map(<[f64]>::to_vec))

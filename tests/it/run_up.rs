@@ -10,10 +10,13 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 use num_complex::Complex64;
+use rheodyn::channel::Channel;
 use rheodyn::evaluation::{OrderTracker, RunUp};
-use rheodyn::steady::Channels;
+use rheodyn::frequency::solve_response;
+use rheodyn::frequency::Channels;
+use rheodyn::model::{Case, Model, Rotor};
+use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
 use rheodyn::time::{Integrator, StepObserver, StepSignals};
-use rheodyn::{solve_response, Case, Channel, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
 
 /// Keeps every tracking row and, optionally, every step's value of one trace channel (its
 /// combination of the step's signals).
@@ -62,7 +65,7 @@ fn run(
     let channels = integ.channels();
     let map = integ.trace_map();
     let mut keep = Keep {
-        run_up: RunUp::new(model, &case.evaluation, &integ),
+        run_up: RunUp::new(model, &case.evaluation(), &integ),
         rows: Vec::new(),
         channel: raw.map(|p| map[channels.iter().position(|c| c.path == p).expect(p)].clone()),
         raw: Vec::new(),

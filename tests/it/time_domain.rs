@@ -4,7 +4,8 @@ use crate::common;
 
 use common::catalogue::{paper_machine, RkParams, Sdof};
 use rheodyn::model::Model;
-use rheodyn::time::{channel_index, simulate_in_memory, HistoryMethod, TimeSettings, TimeStep};
+use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
+use rheodyn::time::{channel_index, simulate_in_memory};
 
 fn read_reference(name: &str) -> Vec<(f64, f64)> {
     let path = format!("{}/tests/reference/{name}.csv", env!("CARGO_MANIFEST_DIR"));
@@ -30,7 +31,7 @@ fn sdof_trace(
     let model = Model::build(&case).expect("the model assembles");
     let (ch, trace, sol) = simulate_in_memory(
         &model,
-        case.rotor.clone().expect("the case has a [rotor]"),
+        case.rotor().cloned().expect("the case has a [rotor]"),
         TimeSettings::new(TimeStep::new(dt).unwrap(), duration, history, every).unwrap(),
     )
     .expect("integrator");
@@ -142,7 +143,7 @@ fn weakly_singular_sdof_step_response_matches_the_inverse_laplace_transform() {
     for dt in [1e-3, 5e-4, 2.5e-4] {
         let (ch, trace, _) = simulate_in_memory(
             &model,
-            case.rotor.clone().expect("the case has a [rotor]"),
+            case.rotor().cloned().expect("the case has a [rotor]"),
             TimeSettings::new(TimeStep::new(dt).unwrap(), 4.0, HistoryMethod::Direct, 1).unwrap(),
         )
         .unwrap();
@@ -237,7 +238,7 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
             let every = (4e-4 / dt).round() as usize;
             let (ch, trace, _) = simulate_in_memory(
                 &model,
-                case.rotor.clone().expect("the case has a [rotor]"),
+                case.rotor().cloned().expect("the case has a [rotor]"),
                 TimeSettings::new(
                     TimeStep::new(dt).unwrap(),
                     duration,
@@ -248,8 +249,8 @@ fn six_dof_body_with_absorbers_and_exponential_kernels_matches_the_equivalent_od
             )
             .unwrap();
             let mut v = Vec::new();
-            for name in &model.names {
-                let path = if model.names.iter().position(|n| n == name).unwrap() < 6 {
+            for name in model.names() {
+                let path = if model.names().iter().position(|n| n == name).unwrap() < 6 {
                     format!("body/displacement/{name}")
                 } else {
                     let (a, k) = name.rsplit_once('.').unwrap();
@@ -316,7 +317,7 @@ fn paper_machine_and_two_stage_absorbers_converge_at_second_order() {
                 let every = (4e-4 / dt).round() as usize;
                 let (ch, trace, _) = simulate_in_memory(
                     &model,
-                    case.rotor.clone().expect("the case has a [rotor]"),
+                    case.rotor().cloned().expect("the case has a [rotor]"),
                     TimeSettings::new(
                         TimeStep::new(dt).unwrap(),
                         0.1,
@@ -362,7 +363,7 @@ fn fast_history_agrees_with_direct_on_the_paper_case_for_alpha_from_005_to_1() {
     for alpha in [0.05, 0.1, 0.5, 0.9, 1.0] {
         let base = paper_machine();
         let mut sets = vec!["rotor.speed_hz=50.0".to_string()];
-        for m in &base.materials {
+        for m in base.materials() {
             if let rheodyn::kernel::RelaxationKernel::RzhanitsynKoltunov { .. } = m.kernel {
                 sets.push(format!("materials.{}.alpha={alpha:?}", m.name));
             }
@@ -372,7 +373,7 @@ fn fast_history_agrees_with_direct_on_the_paper_case_for_alpha_from_005_to_1() {
         let run = |history| {
             let (ch, trace, sol) = simulate_in_memory(
                 &model,
-                case.rotor.clone().expect("the case has a [rotor]"),
+                case.rotor().cloned().expect("the case has a [rotor]"),
                 TimeSettings::new(TimeStep::new(1e-4).unwrap(), 1.5, history, 5).unwrap(),
             )
             .unwrap();

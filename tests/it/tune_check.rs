@@ -13,7 +13,7 @@ use crate::common;
 
 use cli_common::*;
 use common::catalogue::case_from;
-use rheodyn::plan::tune::SENSITIVITY_DETUNINGS;
+use rheodyn::plan::SENSITIVITY_DETUNINGS;
 use rheodyn::plan::{ResponseOptions, ResponsePlan, TuneOptions, TunePlan};
 
 const STARTUP: &str = include_str!("../../cases/paper_machine_startup.toml");

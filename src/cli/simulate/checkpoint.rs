@@ -28,9 +28,10 @@ use serde::{Deserialize, Serialize};
 use super::super::simulate_plot::PlotCollector;
 use super::{Args, CliObserver, TrackingCsv, TrackingOut};
 use crate::cli::Failure;
+use rheodyn::channel::Channel;
 use rheodyn::evaluation::{RunUp, RunUpState};
 use rheodyn::model::{Case, Rotor};
-use rheodyn::output::{self, AttrValue, Channel, ChannelSink, CsvSink, Hdf5Sink};
+use rheodyn::output::{self, AttrValue, ChannelSink, CsvSink, Hdf5Sink};
 use rheodyn::settings::TimeSettings;
 use rheodyn::time::checkpoint::{decode, encode, Fingerprint};
 use rheodyn::time::{Integrator, Solution, State, StopReason};
@@ -111,7 +112,7 @@ impl Checkpoints {
         Ok(Checkpoints {
             path: checkpoint_path(out),
             every,
-            fingerprint: Fingerprint::of_run(&case.text, settings, rotor, &[ext, plot]),
+            fingerprint: Fingerprint::of_run(case.text(), settings, rotor, &[ext, plot]),
         })
     }
 
@@ -298,7 +299,7 @@ pub fn reopen(
                     channels,
                     rows,
                     &tables,
-                    output::hdf5::chunk_rows_for(channels.len()),
+                    output::chunk_rows_for(channels.len()),
                 )
                 .map_err(refuse)?;
                 let tracking = (!tables.is_empty()).then_some(TrackingOut::Table(0));

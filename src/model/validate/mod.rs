@@ -35,9 +35,9 @@ impl Case {
     /// Read and validate a case file.
     ///
     /// ```
-    /// let case = rheodyn::Case::load(std::path::Path::new("cases/sdof.toml"))?;
+    /// let case = rheodyn::model::Case::load(std::path::Path::new("cases/sdof.toml"))?;
     /// assert_eq!(case.body.mass, case.body.mass.max(0.0));
-    /// # Ok::<(), rheodyn::CaseError>(())
+    /// # Ok::<(), rheodyn::model::CaseError>(())
     /// ```
     pub fn load(path: &Path) -> Result<Case, CaseError> {
         let text = std::fs::read_to_string(path).map_err(|source| CaseError::Read {

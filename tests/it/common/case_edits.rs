@@ -82,9 +82,9 @@ pub fn accepts(edits: &[(&str, &str)]) -> Case {
     let case = parse(&text).unwrap_or_else(|e| panic!("must load: {e}"));
     let m = Model::build(&case).expect("the model assembles");
     assert!(m
-        .mass
+        .mass()
         .iter()
-        .chain(m.stiffness.iter())
+        .chain(m.stiffness().iter())
         .all(|x| x.is_finite()));
     case
 }

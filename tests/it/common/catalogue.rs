@@ -30,7 +30,7 @@ pub fn with_set(case: &Case, sets: &[String]) -> Case {
         .iter()
         .map(|s| rheodyn::study::Override::parse(s).unwrap_or_else(|e| panic!("{s}: {e}")))
         .collect();
-    rheodyn::study::parse_with(&case.path, &case.text, &overrides)
+    rheodyn::study::parse_with(case.path(), case.text(), &overrides)
         .unwrap_or_else(|e| panic!("{sets:?}: {e}"))
         .0
 }

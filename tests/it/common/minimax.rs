@@ -40,9 +40,9 @@ pub fn golden_min(mut a: f64, mut b: f64, tol: f64, g: &mut dyn FnMut(f64) -> f6
 /// each excitation frequency, for the loads of order 1. Needs the full six body coordinates.
 pub fn max_levels(case: &Case, freqs: &[f64]) -> Vec<f64> {
     let model = Model::build(case).expect("the model assembles");
-    assert_eq!(&model.names[..6], ["x", "y", "z", "rx", "ry", "rz"]);
+    assert_eq!(&model.names()[..6], ["x", "y", "z", "rx", "ry", "rz"]);
     let q = solve_response(&model, freqs, 1);
-    let lv = case.levels;
+    let lv = case.levels();
     freqs
         .iter()
         .zip(&q)
@@ -50,7 +50,7 @@ pub fn max_levels(case: &Case, freqs: &[f64]) -> Vec<f64> {
             let w = 2.0 * std::f64::consts::PI * f;
             let (u, rot) = ([q[0], q[1], q[2]], [q[3], q[4], q[5]]);
             let mut top = f64::NEG_INFINITY;
-            for o in &case.observers {
+            for o in case.observers() {
                 let r = [o.at[0], o.at[1], o.at[2]];
                 let d: [Complex64; 3] = [
                     u[0] + rot[1] * r[2] - rot[2] * r[1],
