@@ -3,16 +3,16 @@
 //!
 //! # The face
 //!
-//! A [`Case`] is a validated case file ([`Case::load`], [`Case::parse`]); a [`Model`] is its
-//! assembled equations of motion ([`Model::build`], the one check of the assembled matrices),
+//! A [`model::Case`] is a validated case file ([`model::Case::load`], [`model::Case::parse`]); a [`model::Model`] is its
+//! assembled equations of motion ([`model::Model::build`], the one check of the assembled matrices),
 //! carrying everything the results are named and judged by (coordinate and absorber labels,
 //! the level reference, the load orders), so that every computation needs only the model:
 //!
-//! * frequency domain: [`solve_response`] and [`ResponseTable`] (amplitudes, levels),
-//!   [`complex_modes`] (complex natural frequencies), [`tune`] (minimax absorber tuning);
-//! * time domain: [`Integrator`] with [`TimeSettings`] ([`TimeStep`], [`HistoryMethod`]),
-//!   or [`simulate_in_memory`] for a run kept in memory;
-//! * cross-validation: [`validate_models`], [`validate_at`] (time domain against frequency domain, SPEC §4).
+//! * frequency domain: [`frequency::solve_response`] and [`frequency::ResponseTable`] (amplitudes, levels),
+//!   [`frequency::complex_modes`] (complex natural frequencies), [`frequency::tune`] (minimax absorber tuning);
+//! * time domain: [`time::Integrator`] with [`settings::TimeSettings`] ([`settings::TimeStep`], [`settings::HistoryMethod`]),
+//!   or [`time::simulate_in_memory`] for a run kept in memory;
+//! * cross-validation: [`steady::validate_models`], [`steady::validate_at`] (time domain against frequency domain, SPEC §4).
 //!
 //! Every command of the binary is a [`plan`]: its options ([`plan::SimulateOptions`],
 //! [`plan::ValidateOptions`], [`plan::ResponseOptions`], [`plan::TuneOptions`],
@@ -21,8 +21,16 @@
 //! plan then runs with the functions above. The command line only maps its flags to these
 //! options, so a library user gets the same guards.
 //!
-//! Errors are typed: [`CaseError`] (with a [`Diagnostic`]: file, line, column, key),
-//! [`SettingsError`], [`IntegratorError`], [`ModesError`], [`ValidateError`].
+//! Every item has one path, its module's (`rheodyn::model::Case`, `rheodyn::plan::SimulatePlan`):
+//! the crate root re-exports nothing, and a module whose files are one concept re-exports its
+//! files' items (`frequency::tune`, not `frequency::tuning::tune`). [`model::Case`] and
+//! [`model::Model`] are sealed: their fields are read through accessors (`case.absorbers()`,
+//! `model.observers()`), so what [`model::Case::parse`] validated and [`model::Model::build`]
+//! checked cannot be changed afterwards; a changed case is a re-validated text
+//! ([`study::parse_with`] with `--set` overrides).
+//!
+//! Errors are typed: [`model::CaseError`] (with a [`model::Diagnostic`]: file, line, column, key),
+//! [`settings::SettingsError`], [`time::IntegratorError`], [`frequency::ModesError`], [`steady::ValidateError`].
 //!
 //! ```
 //! use rheodyn::frequency::{ResponseTable, solve_response};
@@ -39,7 +47,7 @@
 //!
 //! # Modules
 //!
-//! * [`model`]: case file → validated [`Case`] → matrices ([`Model`]);
+//! * [`model`]: case file → validated [`model::Case`] → matrices ([`model::Model`]);
 //! * [`settings`]: the time-domain vocabulary, validated at construction;
 //! * [`kernel`]: relaxation kernels, Fourier images, product-integration weights and every
 //!   other quadrature of the kernel, sums of exponentials;
@@ -52,7 +60,7 @@
 //!   case, the parallel, resumable, sharded sweep and its result tables (`.h5` tables with
 //!   feature `hdf5`);
 //! * [`channel`]: what a result channel is ([`channel::ChannelId`]: element, quantity, axis,
-//!   measure, tracked order) and how it is written ([`Channel`]: HDF5 path, CSV name, units),
+//!   measure, tracked order) and how it is written ([`channel::Channel`]: HDF5 path, CSV name, units),
 //!   derived in one place for every trace, tracking, response and compared channel; the
 //!   channel table of SPEC §6;
 //! * [`output`]: CSV, HDF5 (feature `hdf5`, default) and SVG exporters.

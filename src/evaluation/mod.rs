@@ -2,11 +2,11 @@
 //! summary that answers the engineer's question — what level the observed points reach, at
 //! which speed, and whether that is within the case's limit.
 //!
-//! * [`tracking`]: per load order k, least-squares fits
+//! * `tracking`: per load order k, least-squares fits
 //!   `y ≈ a cos(kΦ) + b sin(kΦ) + c + d (t − t_c)` over windows of `window_rev` revolutions
 //!   centred on every revolution; amplitude `√(a² + b²)`, phase `−atan2(b, a)` (the frequency
 //!   domain's `e^{−iωt}` convention);
-//! * [`summary`]: the peaks of the tracked levels (`20 log10(a/a0)`, the case's reference),
+//! * `summary`: the peaks of the tracked levels (`20 log10(a/a0)`, the case's reference),
 //!   velocities (mm/s RMS), strokes and foundation forces, the band maxima, margins and
 //!   velocity zones;
 //! * [`report`]: the verdict, the printed table and the `/summary` attributes.

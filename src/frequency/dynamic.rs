@@ -92,7 +92,7 @@ pub fn dynamic_stiffness(model: &Model, omega: Complex64) -> DMatrix<Complex64> 
 }
 
 /// `dD/dω = −iC − 2ωM − Σ_m F_m'(ω) K_m` (allocating): the sensitivity of the dynamic
-/// stiffness to frequency (Newton's method on `det D = 0`, [`super::modes`], uses it at every
+/// stiffness to frequency (Newton's method on `det D = 0`, `super::modes`, uses it at every
 /// homotopy step).
 ///
 /// ```

@@ -20,7 +20,7 @@ use std::path::{Path, PathBuf};
 use super::{atomic_target, commit, ensure_parent_dir, validate_channels};
 use super::{AttrValue, Channel, ChannelSink, OutputError, RunStatus};
 
-/// CSV exporter, see the [module documentation](self).
+/// CSV exporter, see the module documentation(self).
 #[derive(Debug)]
 pub struct CsvSink {
     /// The file the table ends up in.

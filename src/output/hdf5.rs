@@ -53,7 +53,7 @@ pub const MIN_CHUNK_ROWS: usize = 256;
 pub const BUFFER_BUDGET_BYTES: usize = 8 << 20;
 
 /// Rows per chunk for a trace of `channels` channels: [`DEFAULT_CHUNK_ROWS`], or fewer (not
-/// below [`MIN_CHUNK_ROWS`]) when one chunk per channel would exceed [`BUFFER_BUDGET_BYTES`]
+/// below `MIN_CHUNK_ROWS`) when one chunk per channel would exceed `BUFFER_BUDGET_BYTES`
 /// — the sink buffers one chunk per channel, so this bounds the memory per observed point.
 pub fn chunk_rows_for(channels: usize) -> usize {
     (BUFFER_BUDGET_BYTES / (8 * channels.max(1))).clamp(MIN_CHUNK_ROWS, DEFAULT_CHUNK_ROWS)
@@ -69,7 +69,7 @@ pub const DEFLATE_LEVEL: u8 = 1;
 /// Path of the case-file dataset.
 pub const CASE_TOML_PATH: &str = "input/case.toml";
 
-/// HDF5 exporter, see the [module documentation](self).
+/// HDF5 exporter, see the module documentation(self).
 #[derive(Debug)]
 pub struct Hdf5Sink {
     path: PathBuf,

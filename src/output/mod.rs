@@ -17,10 +17,10 @@
 //! only once complete, so a failed run never clobbers an existing result.
 //! [`ensure_parent_dir`] creates the output directory (`out/` by default) when missing.
 //!
-//! Submodules: [`csv`] ([`CsvSink`]), `hdf5` (`Hdf5Sink`, the SPEC §6 `simulate` layout;
-//! feature `hdf5`, default), [`svg`] (line plots with stacked panels), [`runup_plot`] (the
+//! Submodules: `csv` ([`CsvSink`]), `hdf5` (`Hdf5Sink`, the SPEC §6 `simulate` layout;
+//! feature `hdf5`, default), `svg` (line plots with stacked panels), [`runup_plot`] (the
 //! run-up plot of `simulate --plot`: tracked and steady-state levels, band, limit, peaks,
-//! strokes), [`lock`] (claiming an output path before any work: usable, and written by one
+//! strokes), `lock` (claiming an output path before any work: usable, and written by one
 //! run at a time; `<stem>.incomplete.<ext>`), `reserve` (feature `hdf5`: disk space reserved
 //! before each block of HDF5 rows, so that a full disk stops a trace cleanly).
 

@@ -17,7 +17,7 @@
 //! which case the clearance is stated in a note instead of squashing the curves. Legends sit
 //! right of the panels, never over the curves. Non-finite values are skipped (they break a
 //! line). Drawing primitives (ticks, scales, decimated polylines) are shared with
-//! [`super::svg`].
+//! `super::svg`.
 
 use std::fmt::Write as _;
 use std::path::Path;

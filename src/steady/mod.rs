@@ -15,11 +15,11 @@
 //! a start from rest); they are fitted but not compared. The channels — body coordinates,
 //! absorber masses, observed points, support and foundation forces, absorber strokes — their
 //! kinds and the per-channel error `|Q̃_k − Q_k| / max(|Q_k|, 1e−3 · largest of the kind)`
-//! (amplitude *and* phase) are defined in [`channels`] (one [`Channel`] each).
+//! (amplitude *and* phase) are defined in `channels` (one [`Channel`] each).
 //!
 //! # Error budget
 //!
-//! The tolerance `tol` is split: the estimated step error `ε_h = tol/2` ([`step`]), the
+//! The tolerance `tol` is split: the estimated step error `ε_h = tol/2` (`step`), the
 //! residual transient `ε_t = tol/4` (below), and `tol/4` left for everything else (the fast
 //! history's kernel error, 1e−10; round-off of the fit; the inaccuracy of the two estimates).
 //! Every budget is relative to each channel's own error denominator.
@@ -64,7 +64,7 @@
 //! # Step
 //!
 //! Predicted per channel from Newmark's period error and verified from the runs at `h` and
-//! `2h` ([`step`]); the compared time-domain amplitudes are those of the run at `h`.
+//! `2h` (`step`); the compared time-domain amplitudes are those of the run at `h`.
 
 pub(crate) mod channels;
 mod fit;
@@ -93,7 +93,7 @@ pub struct ValidateSettings {
     /// the largest of its kind; SPEC default 1e−3). The step and the settle time are chosen
     /// from it (budgets in the module docs).
     pub tolerance: f64,
-    /// Time step; `None` chooses it from the speed and the tolerance ([`step`]). A given step
+    /// Time step; `None` chooses it from the speed and the tolerance (`step`). A given step
     /// is not refined, but its error is still estimated from `2·dt`.
     pub dt: Option<TimeStep>,
     /// History evaluation of the time domain (default fast, 1e−10).
@@ -171,7 +171,7 @@ pub struct ChannelComparison {
     /// `paw1.x.force` (support, axis), `foundation.x.force`, `A1.1.stroke`; units `m`, `rad`
     /// or `N`.
     pub channel: Channel,
-    /// The kind it is judged within ([`channels`]).
+    /// The kind it is judged within (`channels`).
     pub kind: ChannelKind,
     /// Load order.
     pub order: u32,

@@ -1,12 +1,12 @@
 //! Design studies (SPEC §6 `--set`, `sweep`, `merge`; §8): many variants of one case.
 //!
-//! * [`overrides`]: `--set KEY=VALUE` applied to the case TOML before validation;
-//! * [`file`](mod@file): the study file (`case`, `command`, `args`, `[[vary]]`, `[random]`);
-//! * [`points`]: grid expansion, seeded draws, the stable point index, hashes;
-//! * [`shard`]: `--shard I/N` and Slurm job arrays;
-//! * [`table`]: result rows (CSV), the incomplete file, `merge`; `h5`: the same as HDF5
+//! * `overrides`: `--set KEY=VALUE` applied to the case TOML before validation;
+//! * `file`: the study file (`case`, `command`, `args`, `[[vary]]`, `[random]`);
+//! * `points`: grid expansion, seeded draws, the stable point index, hashes;
+//! * `shard`: `--shard I/N` and Slurm job arrays;
+//! * `table`: result rows (CSV), the incomplete file, `merge`; `h5`: the same as HDF5
 //!   (feature `hdf5`);
-//! * [`run`]: the parallel, resumable sweep over a shard's points;
+//! * `run`: the parallel, resumable sweep over a shard's points;
 //! * [`headline`]: each command's headline figures, shared with the commands themselves.
 //!
 //! This layer knows nothing of the command line: a command's options are parsed by the
