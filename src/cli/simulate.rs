@@ -391,7 +391,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             return Ok(exit_code(&sol.stop));
         };
         let ev = &case.evaluation;
-        let figure = collected.plot(&model, &case.title, ev.band_hz, ev.limit_db);
+        let loudest = summary
+            .loudest()
+            .and_then(|(_, a, _)| Some((a.name(), a.id.axis?)));
+        let figure = collected.plot(&model, &case.title, ev.band_hz, ev.limit_db, loudest);
         let _tmp = super::claim::temporary(p);
         write_run_up_svg(&figure, p).map_err(|e| Failure::run(e.to_string()))?;
         outln!("plot -> {}", p.display());

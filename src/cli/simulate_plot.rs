@@ -2,16 +2,19 @@
 //! and, at the end, the frequency-domain steady state over the speeds the run tracked.
 //!
 //! Shown: the lowest load order (every case has one; with several orders the others are in
-//! `/tracking`), the vertical axis of every observed point; level `L = 20 log10(a/a0)` of the
-//! tracked acceleration amplitude (the case's reference); the steady state at the same order,
-//! `ResponseTable` level at excitation frequency `k · f_rot`, on 400 speeds spanning the
-//! tracked speeds; strokes as tracked amplitudes.
+//! `/tracking`), the vertical axis of every observed point and, when the verdict's loudest
+//! judged channel is along another axis, that axis too (at the shown order; the rows of
+//! every translational axis are kept, the axis is chosen after the run from the summary);
+//! level `L = 20 log10(a/a0)` of the tracked acceleration amplitude (the case's reference)
+//! with the time of each tracking row; the steady state at the same order, `ResponseTable`
+//! level at excitation frequency `k · f_rot`, on 400 speeds spanning the tracked speeds;
+//! strokes as tracked amplitudes.
 
 use rheodyn::channel::{ChannelId, Dof, Quantity};
 use rheodyn::evaluation::OrderTracker;
 use rheodyn::frequency::{solve_response, ResponseTable};
-use rheodyn::model::{Model, BODY_DOFS};
-use rheodyn::output::runup_plot::{RunUpPlot, StrokeCurve, TrackedCurve};
+use rheodyn::model::Model;
+use rheodyn::output::runup_plot::{AxisLevels, RunUpPlot, StrokeCurve, TrackedCurve};
 
 /// Speeds of the steady-state curve.
 const STEADY_POINTS: usize = 400;
@@ -19,13 +22,18 @@ const STEADY_POINTS: usize = 400;
 /// (speed Hz, value) in time order.
 type Curve = Vec<(f64, f64)>;
 
+/// One observed point along one axis: channel, amplitude index, curve.
+type AxisCurve = (ChannelId, usize, Curve);
+
 /// Collects the plotted curves from the tracking rows.
 pub struct PlotCollector {
     order: u32,
-    /// Tracking-row index of the order's speed.
-    speed: usize,
-    /// (name, channel, amplitude index, curve) per observed point's vertical acceleration.
-    points: Vec<(String, ChannelId, usize, Curve)>,
+    /// Tracking-row index of the order's time; its speed is the next.
+    time: usize,
+    /// Time of every row.
+    times: Vec<f64>,
+    /// (name, per translational axis x, y, z) per observed point's acceleration.
+    points: Vec<(String, [Option<AxisCurve>; 3])>,
     /// (name, amplitude index, clearance, curve) per absorber stage.
     strokes: Vec<(String, usize, Option<f64>, Curve)>,
 }
@@ -34,15 +42,17 @@ impl PlotCollector {
     /// The curves of `model` in the rows of `tracker`; `None` when nothing is tracked.
     pub fn new(model: &Model, tracker: &OrderTracker) -> Option<PlotCollector> {
         let order = *tracker.orders().first()?;
-        let vertical = Dof::from(model.vertical);
         let points = model
             .observers
             .iter()
             .enumerate()
-            .filter_map(|(p, o)| {
-                let id = ChannelId::point(p, Quantity::Acceleration, vertical);
-                let i = tracker.amplitude_index_of(order, id)?;
-                Some((o.name.clone(), id, i, Vec::new()))
+            .map(|(p, o)| {
+                let axes = Dof::TRANSLATIONS.map(|d| {
+                    let id = ChannelId::point(p, Quantity::Acceleration, d);
+                    let i = tracker.amplitude_index_of(order, id)?;
+                    Some((id, i, Vec::new()))
+                });
+                (o.name.clone(), axes)
             })
             .collect();
         let strokes = model
@@ -58,7 +68,8 @@ impl PlotCollector {
             .collect();
         Some(PlotCollector {
             order,
-            speed: tracker.time_index(order)? + 1,
+            time: tracker.time_index(order)?,
+            times: Vec::new(),
             points,
             strokes,
         })
@@ -66,25 +77,36 @@ impl PlotCollector {
 
     /// A tracking row.
     pub fn add(&mut self, model: &Model, row: &[f64]) {
-        let f = row[self.speed];
-        for (_, _, i, c) in &mut self.points {
-            c.push((f, model.levels.level_db(row[*i])));
+        let f = row[self.time + 1];
+        self.times.push(row[self.time]);
+        for (_, axes) in &mut self.points {
+            for (_, i, c) in axes.iter_mut().flatten() {
+                c.push((f, model.levels.level_db(row[*i])));
+            }
         }
         for (_, i, _, c) in &mut self.strokes {
             c.push((f, row[*i]));
         }
     }
 
-    /// The plot, with the steady state solved over the tracked speeds.
+    /// The plot, with the steady state solved over the tracked speeds; `loudest` is the
+    /// verdict's loudest judged channel (`RunUpSummary::loudest`): its name and axis, drawn
+    /// as a panel of its own when it is not the vertical axis.
     pub fn plot(
         self,
         model: &Model,
         title: &str,
         band: Option<(f64, f64)>,
         limit: Option<f64>,
+        loudest: Option<(String, Dof)>,
     ) -> RunUpPlot {
-        let v = BODY_DOFS[model.vertical.index()];
-        let speeds = self.points.first().map_or(&[][..], |p| p.3.as_slice());
+        let vertical = Dof::from(model.vertical);
+        let speeds = self
+            .points
+            .iter()
+            .flat_map(|p| p.1.iter().flatten())
+            .next()
+            .map_or(&[][..], |a| a.2.as_slice());
         let (lo, hi) = speeds
             .iter()
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
@@ -104,34 +126,52 @@ impl PlotCollector {
         let q = solve_response(model, &excitation, self.order);
         let table = ResponseTable::new(model, &excitation, &q, self.order);
         let columns = table.columns_by_id();
-        let points = self
-            .points
-            .into_iter()
-            .map(|(name, id, _, tracked)| {
-                let steady = columns.get(&id.level()).map_or_else(Vec::new, |l| {
-                    grid.iter().copied().zip(l.iter().copied()).collect()
-                });
-                let peak = tracked
-                    .iter()
-                    .copied()
-                    .filter(|p| p.1.is_finite())
-                    .max_by(|a, b| a.1.total_cmp(&b.1));
-                TrackedCurve {
-                    name,
-                    tracked,
-                    steady,
-                    peak,
-                }
+        let times = self.times;
+        let curves = |dof: Dof| -> Vec<TrackedCurve> {
+            self.points
+                .iter()
+                .filter_map(|(name, axes)| {
+                    let (id, _, tracked) = axes[dof.index()].as_ref()?;
+                    let steady = columns.get(&id.level()).map_or_else(Vec::new, |l| {
+                        grid.iter().copied().zip(l.iter().copied()).collect()
+                    });
+                    let peak = tracked
+                        .iter()
+                        .copied()
+                        .filter(|p| p.1.is_finite())
+                        .max_by(|a, b| a.1.total_cmp(&b.1));
+                    Some(TrackedCurve {
+                        name: name.clone(),
+                        tracked: tracked.clone(),
+                        time_s: times.clone(),
+                        steady,
+                        peak,
+                    })
+                })
+                .collect()
+        };
+        let label = |d: Dof| {
+            format!(
+                "{} level, {}",
+                d.name(),
+                model.levels.describe().replace("m/s^2", "m/s²")
+            )
+        };
+        let other = loudest
+            .filter(|(_, d)| *d != vertical && d.index() < 3)
+            .map(|(channel, d)| AxisLevels {
+                axis: d.name().to_owned(),
+                channel,
+                level_label: label(d),
+                points: curves(d),
             })
-            .collect();
+            .filter(|a| !a.points.is_empty());
         RunUpPlot {
             title: title.to_string(),
-            level_label: format!(
-                "{v} level, {}",
-                model.levels.describe().replace("m/s^2", "m/s²")
-            ),
+            level_label: label(vertical),
+            vertical_axis: vertical.name().to_owned(),
             order: self.order,
-            points,
+            points: curves(vertical),
             band_hz: band,
             limit_db: limit,
             strokes: self
@@ -143,6 +183,7 @@ impl PlotCollector {
                     clearance_m,
                 })
                 .collect(),
+            loudest: other,
         }
     }
 }

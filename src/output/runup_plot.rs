@@ -1,46 +1,64 @@
 //! The run-up plot of `simulate --plot` (SPEC §7), as a hand-written SVG document.
 //!
-//! Top panel: the tracked order level L(f) = 20 log10(a/a0) of the vertical axis against rotor
-//! speed f for every observed point, a solid polyline in time order (a hold or a coast-down
-//! revisits speeds), with the frequency-domain steady-state curve of the same point dashed in
-//! the same colour; the operating band shaded; the limit as a labelled horizontal line; the
-//! peak of each tracked curve marked with a dot and "`<dB> dB at <Hz> Hz`". Bottom panel (only
-//! when there are strokes): the tracked stroke amplitude of every absorber stage in mm against
-//! rotor speed, with the end-stop clearance as a dashed line.
+//! Panels, top to bottom, each headed by the axis it shows:
+//! - **Levels, vertical axis**: the tracked order level L(f) = 20 log10(a/a0) against rotor
+//!   speed f for every observed point, in time order, with the frequency-domain steady-state
+//!   curve of the same point dashed in the same colour; the operating band shaded; the limit
+//!   as a labelled horizontal line; the peak of each tracked curve marked with a dot and
+//!   "`<dB> dB at <Hz> Hz`". The direction of the speed decides the line style: where the
+//!   tracked speed rises or holds (run-up, hold) the line is solid, where it falls (a
+//!   coast-down, found from consecutive tracked speeds) it is dotted, and the legend has a
+//!   "coast-down" entry, so a coast-down drawn over the run-up is told apart.
+//! - **Levels, the verdict's loudest axis** ([`RunUpPlot::loudest`]), drawn the same way,
+//!   only when the loudest judged channel is not on the vertical axis.
+//! - **Strokes** (only when there are strokes): the tracked stroke amplitude of every absorber
+//!   stage in mm against rotor speed, with the end-stop clearance as a dashed line.
+//! - **Holds** (only when a tracked curve has times and a hold, i.e. consecutive tracked
+//!   values at one speed): on a speed axis a hold is one vertical line, so its level over
+//!   time is drawn in a panel of its own against time (s): the tracked level of every point
+//!   during the hold(s) (the loudest axis when it is drawn, else the vertical one), with the
+//!   steady state at the hold speed dashed, and the limit.
 //!
 //! Ranges: the speed axis spans the tracked speeds (the programme's), its lower end rounded
 //! down to a tick, a small margin beyond the top speed; the steady-state curve is drawn over
-//! the programme's speeds only. The level axis spans the levels
-//! shown, with a floor of [`LEVEL_SPAN_DB`] below the loudest so that a curve starting near
-//! rest (−∞ dB at zero speed) does not flatten the rest. The stroke axis starts at zero and
-//! includes the clearance unless it exceeds [`CLEARANCE_ON_SCALE`] × the largest stroke, in
-//! which case the clearance is stated in a note instead of squashing the curves. Legends sit
-//! right of the panels, never over the curves. Non-finite values are skipped (they break a
-//! line). Drawing primitives (ticks, scales, decimated polylines) are shared with
-//! [`super::svg`].
+//! the programme's speeds only. The level axis spans the levels shown, with a floor of
+//! [`LEVEL_SPAN_DB`] below the loudest so that a curve starting near rest (−∞ dB at zero
+//! speed) does not flatten the rest. The stroke axis starts at zero and includes the
+//! clearance unless it exceeds [`CLEARANCE_ON_SCALE`] × the largest stroke, in which case the
+//! clearance is stated in a note instead of squashing the curves. Legends sit right of the
+//! panels, never over the curves. Non-finite values are skipped (they break a line).
+//!
+//! Text never overlaps other text and stays on the canvas, by the width model of
+//! [`layout`] (0.6 em per character, 0.65 em bold; 0.8 em above and 0.25 em below the
+//! baseline): peak labels are placed beside their marker at the nearest position clear of
+//! every other label, marker and fixed text (and, where possible, of the curves), with a
+//! leader line when placed away from it; panels move down below a tall legend; clearance
+//! labels and notes shift clear of one another. Drawing primitives (ticks, scales,
+//! decimated polylines) are shared with [`super::svg`].
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 use super::svg::{
-    grid, nice_step, path_data, polylines, x_tick_labels, xml_escape, y_tick_labels, Scale, Series,
-    PALETTE,
+    grid, nice_step, nice_ticks, path_data, polylines, x_tick_labels, xml_escape, y_tick_labels,
+    Scale, Series, PALETTE,
 };
 use super::{write_atomic, OutputError};
 
 mod axes;
+mod layout;
 use axes::{level_axis, speed_axis, stroke_axis};
+use layout::{place_label, text_box, text_width, Anchor, Rect};
 
-/// Everything `simulate --plot` draws (SPEC §7): top panel, tracked order level of the
-/// vertical axis against rotor speed per observed point, with the frequency-domain
-/// steady-state curve dashed in the same colour; band shaded; limit line; peak marked. Bottom
-/// panel: absorber strokes (tracked amplitude) against rotor speed, with clearance lines.
+/// Everything `simulate --plot` draws (SPEC §7, module docs).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct RunUpPlot {
     /// Case title.
     pub title: String,
-    /// y label, e.g. "x level, dB re 2.8e-4 m/s² (peak)".
+    /// y label of the vertical axis, e.g. "x level, dB re 2.8e-4 m/s² (peak)".
     pub level_label: String,
+    /// Name of the vertical axis (`"x"`), for the panel heading; empty: "vertical axis".
+    pub vertical_axis: String,
     /// Tracked order shown.
     pub order: u32,
     /// One per observed point (vertical axis).
@@ -51,6 +69,21 @@ pub struct RunUpPlot {
     pub limit_db: Option<f64>,
     /// One per absorber stage (may be empty: no panel).
     pub strokes: Vec<StrokeCurve>,
+    /// The axis of the verdict's loudest channel, when it is not the vertical one.
+    pub loudest: Option<AxisLevels>,
+}
+
+/// The levels of every observed point along one (non-vertical) axis.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AxisLevels {
+    /// Axis name (`"y"`).
+    pub axis: String,
+    /// The verdict's loudest channel on it (`"paw2.y"`).
+    pub channel: String,
+    /// y label, e.g. "y level, dB re 2.8e-4 m/s² (peak)".
+    pub level_label: String,
+    /// One per observed point.
+    pub points: Vec<TrackedCurve>,
 }
 
 /// The tracked and steady-state level of one observed point.
@@ -60,6 +93,9 @@ pub struct TrackedCurve {
     pub name: String,
     /// (rotor speed Hz, level dB), in time order.
     pub tracked: Vec<(f64, f64)>,
+    /// Time (s) of each tracked value (same length as `tracked`; empty: not known, and no
+    /// hold panel).
+    pub time_s: Vec<f64>,
     /// (rotor speed Hz, steady-state level dB), ascending speed.
     pub steady: Vec<(f64, f64)>,
     /// (speed Hz, dB) of the largest tracked level.
@@ -77,6 +113,63 @@ pub struct StrokeCurve {
     pub clearance_m: Option<f64>,
 }
 
+/// Which way the speed goes between two consecutive tracked values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Direction {
+    /// Rising speed (run-up).
+    Up,
+    /// The same speed (hold).
+    Hold,
+    /// Falling speed (coast-down).
+    Down,
+}
+
+/// The direction between each pair of consecutive tracked values (`tracked.len() − 1`
+/// entries): speeds within 1e-6 of the largest speed of each other are a hold.
+pub fn directions(tracked: &[(f64, f64)]) -> Vec<Direction> {
+    let top = tracked
+        .iter()
+        .map(|p| p.0.abs())
+        .filter(|f| f.is_finite())
+        .fold(0.0, f64::max);
+    let eps = 1e-6 * top.max(1e-3);
+    tracked
+        .windows(2)
+        .map(|w| {
+            let d = w[1].0 - w[0].0;
+            if d > eps {
+                Direction::Up
+            } else if d < -eps {
+                Direction::Down
+            } else {
+                Direction::Hold
+            }
+        })
+        .collect()
+}
+
+/// The index ranges `[a, b]` (b > a) of the holds of `tracked`: maximal runs of consecutive
+/// values at one speed.
+pub fn holds(tracked: &[(f64, f64)]) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut start: Option<usize> = None;
+    let dirs = directions(tracked);
+    for (i, d) in dirs.iter().enumerate() {
+        match (*d == Direction::Hold, start) {
+            (true, None) => start = Some(i),
+            (false, Some(a)) => {
+                out.push((a, i));
+                start = None;
+            }
+            _ => {}
+        }
+    }
+    if let Some(a) = start {
+        out.push((a, dirs.len()));
+    }
+    out
+}
+
 /// The level axis reaches at most this far (dB) below the loudest level shown.
 pub const LEVEL_SPAN_DB: f64 = 60.0;
 /// A clearance larger than this multiple of the largest stroke is stated, not drawn.
@@ -88,14 +181,18 @@ const TOP: f64 = 72.0;
 const LEVEL_HEIGHT: f64 = 340.0;
 const STROKE_GAP: f64 = 48.0;
 const STROKE_HEIGHT: f64 = 210.0;
+const HOLD_HEIGHT: f64 = 200.0;
+/// Below a panel with an axis title.
+const TITLED_GAP: f64 = 72.0;
 const BOTTOM: f64 = 58.0;
 const LEGEND_GAP: f64 = 16.0;
 const LEGEND_ROW: f64 = 18.0;
-/// Approximate advance of a 12 px Helvetica character, for layout.
-const CHAR_W: f64 = 6.8;
 const BAND_FILL: &str = "#f2c14e";
 const LIMIT_COLOUR: &str = "#222222";
 const DASH: &str = "7 4";
+/// The coast-down's dots.
+const DOTS: &str = "0.1 4.5";
+const PEAK_FONT: f64 = 12.0;
 
 /// Write atomically (parent directory created).
 pub fn write_run_up_svg(plot: &RunUpPlot, path: &Path) -> Result<(), OutputError> {
@@ -109,22 +206,13 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
     let longest = legend_level
         .iter()
         .chain(&legend_stroke)
-        .map(|e| e.label.chars().count())
-        .max()
-        .unwrap_or(0);
-    let legend_w = 44.0 + CHAR_W * longest as f64;
+        .map(|e| text_width(&e.label, 12.0, false))
+        .fold(0.0, f64::max);
+    let legend_w = 48.0 + longest;
     let x0 = LEFT;
     let x1 = LEFT + PLOT_WIDTH;
     let width = (x1 + LEGEND_GAP + legend_w + 12.0).ceil();
     let has_strokes = plot.strokes.iter().any(|s| !s.tracked.is_empty());
-    let level_bottom = TOP + LEVEL_HEIGHT;
-    let stroke_top = level_bottom + STROKE_GAP;
-    let last_bottom = if has_strokes {
-        stroke_top + STROKE_HEIGHT
-    } else {
-        level_bottom
-    };
-    let height = last_bottom + BOTTOM;
 
     let (xlo, xhi, xticks, top_hz) = speed_axis(plot);
     let xstep = nice_step(xhi - xlo, 8);
@@ -136,14 +224,15 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
     };
 
     let mut o = String::new();
+    let coast = plot
+        .points
+        .iter()
+        .chain(plot.loudest.iter().flat_map(|l| &l.points))
+        .any(|p| directions(&p.tracked).contains(&Direction::Down));
+    let title_size = 16f64.min(PLOT_WIDTH / (0.65 * plot.title.chars().count().max(1) as f64));
     let _ = writeln!(
         o,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="Helvetica, Arial, sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(o, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let _ = writeln!(
-        o,
-        r#"<text x="{}" y="26" text-anchor="middle" font-size="16" font-weight="bold">{}</text>"#,
+        r#"<text x="{}" y="26" text-anchor="middle" font-size="{title_size:.1}" font-weight="bold">{}</text>"#,
         (x0 + x1) / 2.0,
         xml_escape(&plot.title)
     );
@@ -152,158 +241,557 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
         r##"<text x="{}" y="48" text-anchor="middle" font-size="12" fill="#444">{}</text>"##,
         (x0 + x1) / 2.0,
         xml_escape(&format!(
-            "order {}: tracked level (solid) and frequency-domain steady state (dashed)",
-            plot.order
+            "order {}: tracked level (solid{}) and frequency-domain steady state (dashed)",
+            plot.order,
+            if coast { "; coast-down dotted" } else { "" }
         ))
     );
 
-    // Top panel: levels.
-    let (ylo, yhi, yticks) = level_axis(plot, xlo, top_hz);
+    // Levels of the vertical axis.
+    let top = TOP;
+    let vertical = if plot.vertical_axis.is_empty() {
+        "vertical axis".to_owned()
+    } else {
+        format!("{} axis (vertical)", plot.vertical_axis)
+    };
+    heading(&mut o, x0, top, &vertical);
+    let bottom = level_panel(
+        &mut o,
+        "levels",
+        plot,
+        &plot.points,
+        &plot.level_label,
+        top,
+        sx,
+        (&xticks, xstep, top_hz),
+    );
+    let legend_bottom = legend(&mut o, &legend_level, x1 + LEGEND_GAP, top, legend_w);
+    let mut last = bottom;
+    let mut next = (bottom + STROKE_GAP).max(legend_bottom + 28.0);
+    if let Some(l) = &plot.loudest {
+        let top = next;
+        heading(
+            &mut o,
+            x0,
+            top,
+            &format!(
+                "{} axis: the verdict's loudest channel, {}",
+                l.axis, l.channel
+            ),
+        );
+        last = level_panel(
+            &mut o,
+            "levels-loudest",
+            plot,
+            &l.points,
+            &l.level_label,
+            top,
+            sx,
+            (&xticks, xstep, top_hz),
+        );
+        next = last + STROKE_GAP;
+    }
+    if has_strokes {
+        let top = next;
+        heading(&mut o, x0, top, "absorber strokes (tracked amplitude)");
+        last = stroke_panel(&mut o, plot, top, sx, (&xticks, xstep));
+        let lb = legend(&mut o, &legend_stroke, x1 + LEGEND_GAP, top, legend_w);
+        next = (last + STROKE_GAP).max(lb + 28.0);
+    }
+    axis_title(&mut o, sx, last, "rotor speed, Hz");
+    let _ = next;
+    let held = plot.loudest.as_ref().map_or(&plot.points, |l| &l.points);
+    let axis = plot
+        .loudest
+        .as_ref()
+        .map_or(plot.vertical_axis.as_str(), |l| l.axis.as_str());
+    if let Some(b) = hold_panel(&mut o, plot, held, axis, last + TITLED_GAP, x0, x1) {
+        last = b;
+    }
+    let height = (last + BOTTOM).ceil();
+    let mut doc = String::new();
+    let _ = writeln!(
+        doc,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="Helvetica, Arial, sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(doc, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    doc.push_str(&o);
+    doc.push_str("</svg>\n");
+    doc
+}
+
+/// The heading of the panel whose frame starts at `top`.
+fn heading(o: &mut String, x0: f64, top: f64, text: &str) {
+    let _ = writeln!(
+        o,
+        r##"<text class="heading" x="{x0}" y="{:.1}" font-weight="bold" fill="#333">{}</text>"##,
+        top - 8.0,
+        xml_escape(text)
+    );
+}
+
+/// One panel of levels against speed; returns its bottom.
+#[allow(clippy::too_many_arguments)]
+fn level_panel(
+    o: &mut String,
+    id: &str,
+    plot: &RunUpPlot,
+    points: &[TrackedCurve],
+    y_label: &str,
+    top: f64,
+    sx: Scale,
+    (xticks, xstep, top_hz): (&[f64], f64, f64),
+) -> f64 {
+    let (x0, x1) = (sx.p0, sx.p1);
+    let bottom = top + LEVEL_HEIGHT;
+    let (ylo, yhi, yticks) = level_axis(points, plot.limit_db, sx.d0, top_hz);
     let sy = Scale {
         d0: ylo,
         d1: yhi,
-        p0: level_bottom,
-        p1: TOP,
+        p0: bottom,
+        p1: top,
     };
-    let _ = writeln!(o, r#"<g class="panel" id="levels">"#);
-    frame_start(&mut o, "levels", sx, sy, &xticks, &yticks, xstep);
+    let _ = writeln!(o, r#"<g class="panel" id="{id}">"#);
+    frame_start(o, id, sx, sy, xticks, &yticks, xstep);
     if let Some((b0, b1)) = plot.band_hz.filter(|b| b.0.is_finite() && b.1.is_finite()) {
-        let (b0, b1) = (b0.min(b1).max(xlo), b0.max(b1).min(xhi));
+        let (b0, b1) = (b0.min(b1).max(sx.d0), b0.max(b1).min(sx.d1));
         if b1 > b0 {
             let (p0, p1) = (sx.map(b0), sx.map(b1));
             let _ = writeln!(
                 o,
-                r#"<rect class="band" x="{p0:.1}" y="{TOP}" width="{:.1}" height="{LEVEL_HEIGHT}" fill="{BAND_FILL}" fill-opacity="0.28"/>"#,
+                r#"<rect class="band" x="{p0:.1}" y="{top}" width="{:.1}" height="{LEVEL_HEIGHT}" fill="{BAND_FILL}" fill-opacity="0.28"/>"#,
                 p1 - p0
             );
         }
     }
     let _ = writeln!(
         o,
-        r#"<g clip-path="url(#clip-levels)" fill="none" stroke-linejoin="round">"#
+        r#"<g clip-path="url(#clip-{id})" fill="none" stroke-linejoin="round">"#
     );
     // Every drawn vertex (pixels), for placing the peak labels clear of the curves.
     let mut drawn: Vec<(f64, f64)> = Vec::new();
     // Dashed steady states under the solid tracked lines; points that coincide (symmetric
     // paws) stay visible because earlier lines are drawn wider.
-    let n = plot.points.len();
-    for (class, dash) in [("steady", true), ("tracked", false)] {
-        for (j, p) in plot.points.iter().enumerate() {
-            let colour = PALETTE[j % PALETTE.len()];
-            let width = line_width(j, n);
-            let data: Vec<(f64, f64)> = if dash {
-                p.steady.iter().copied().filter(|q| q.0 <= top_hz).collect()
-            } else {
-                p.tracked.clone()
-            };
+    let n = points.len();
+    for (j, p) in points.iter().enumerate() {
+        let data: Vec<(f64, f64)> = p.steady.iter().copied().filter(|q| q.0 <= top_hz).collect();
+        let lines = polylines(&series(&data), sx, sy);
+        drawn.extend(lines.iter().flatten());
+        let d = path_data(&lines);
+        if !d.is_empty() {
+            let _ = writeln!(
+                o,
+                r#"<path class="steady" stroke="{}" stroke-width="{:.2}" stroke-dasharray="{DASH}" d="{d}"/>"#,
+                PALETTE[j % PALETTE.len()],
+                line_width(j, n)
+            );
+        }
+    }
+    for (j, p) in points.iter().enumerate() {
+        let colour = PALETTE[j % PALETTE.len()];
+        let width = line_width(j, n);
+        let dirs = directions(&p.tracked);
+        for (class, down) in [("tracked", false), ("coast-down", true)] {
+            let data = pairs_where(&p.tracked, &dirs, |d| (d == Direction::Down) == down);
             let lines = polylines(&series(&data), sx, sy);
             drawn.extend(lines.iter().flatten());
             let d = path_data(&lines);
-            if !d.is_empty() {
-                let dash = if dash {
-                    format!(r#" stroke-dasharray="{DASH}""#)
-                } else {
-                    String::new()
-                };
-                let _ = writeln!(
-                    o,
-                    r#"<path class="{class}" stroke="{colour}" stroke-width="{width:.2}"{dash} d="{d}"/>"#
-                );
+            if d.is_empty() {
+                continue;
             }
+            let style = if down {
+                format!(r#" stroke-dasharray="{DOTS}" stroke-linecap="round""#)
+            } else {
+                String::new()
+            };
+            let w = if down { width + 1.4 } else { width };
+            let _ = writeln!(
+                o,
+                r#"<path class="{class}" stroke="{colour}" stroke-width="{w:.2}"{style} d="{d}"/>"#
+            );
         }
     }
     let _ = writeln!(o, "</g>");
-    if let Some(limit) = plot
-        .limit_db
-        .filter(|l| l.is_finite() && (ylo..=yhi).contains(l))
-    {
-        let py = sy.map(limit);
-        let _ = writeln!(
-            o,
-            r#"<line class="limit" x1="{x0}" y1="{py:.1}" x2="{x1}" y2="{py:.1}" stroke="{LIMIT_COLOUR}" stroke-width="1.4"/>"#
-        );
-        let _ = writeln!(
-            o,
-            r#"<text x="{:.1}" y="{:.1}" fill="{LIMIT_COLOUR}" {HALO}>limit {} dB</text>"#,
-            x0 + 6.0,
-            py - 5.0,
-            fmt_num(limit)
-        );
-    }
-    peak_markers(&mut o, plot, sx, sy, &drawn);
-    frame_end(&mut o, sx, sy, &plot.level_label);
-    legend(&mut o, &legend_level, x1 + LEGEND_GAP, TOP, legend_w);
-    if !has_strokes {
-        axis_title(&mut o, sx, level_bottom);
-    }
+    let frame = Rect {
+        x0,
+        y0: top,
+        x1,
+        y1: bottom,
+    };
+    let mut obstacles = Vec::new();
+    limit_line(o, plot.limit_db, sx, sy, &mut obstacles);
+    peak_markers(o, points, sx, sy, frame, &drawn, &mut obstacles);
+    frame_end(o, sx, sy, y_label);
     let _ = writeln!(o, "</g>");
+    bottom
+}
 
-    // Bottom panel: strokes.
-    if has_strokes {
-        let axis = stroke_axis(&plot.strokes);
-        let sy = Scale {
-            d0: axis.lo,
-            d1: axis.hi,
-            p0: stroke_top + STROKE_HEIGHT,
-            p1: stroke_top,
+/// The tracked values of the pairs whose direction passes `keep`, a NaN between runs.
+fn pairs_where(
+    tracked: &[(f64, f64)],
+    dirs: &[Direction],
+    keep: impl Fn(Direction) -> bool,
+) -> Vec<(f64, f64)> {
+    if tracked.len() == 1 {
+        return if keep(Direction::Up) {
+            tracked.to_vec()
+        } else {
+            Vec::new()
         };
-        let _ = writeln!(o, r#"<g class="panel" id="strokes">"#);
-        frame_start(&mut o, "strokes", sx, sy, &xticks, &axis.ticks, xstep);
+    }
+    let mut out = Vec::new();
+    let mut open = false;
+    for (i, &d) in dirs.iter().enumerate() {
+        if keep(d) {
+            if !open {
+                out.push(tracked[i]);
+                open = true;
+            }
+            out.push(tracked[i + 1]);
+        } else if open {
+            out.push((f64::NAN, f64::NAN));
+            open = false;
+        }
+    }
+    out
+}
+
+/// The limit line and its label (clear of the frame's top), the label's box added to
+/// `obstacles`.
+fn limit_line(o: &mut String, limit: Option<f64>, sx: Scale, sy: Scale, obstacles: &mut Vec<Rect>) {
+    let Some(limit) = limit.filter(|l| l.is_finite() && (sy.d0..=sy.d1).contains(l)) else {
+        return;
+    };
+    let (x0, x1) = (sx.p0, sx.p1);
+    let py = sy.map(limit);
+    let _ = writeln!(
+        o,
+        r#"<line class="limit" x1="{x0}" y1="{py:.1}" x2="{x1}" y2="{py:.1}" stroke="{LIMIT_COLOUR}" stroke-width="1.4"/>"#
+    );
+    let text = format!("limit {} dB", fmt_num(limit));
+    let mut y = py - 5.0;
+    if y - 0.8 * 12.0 < sy.p1 + 2.0 {
+        y = py + 14.0;
+    }
+    obstacles.push(text_box(&text, x0 + 6.0, y, 12.0, Anchor::Start, false));
+    let _ = writeln!(
+        o,
+        r#"<text x="{:.1}" y="{y:.1}" fill="{LIMIT_COLOUR}" {HALO}>{text}</text>"#,
+        x0 + 6.0,
+    );
+}
+
+/// The strokes panel; returns its bottom.
+fn stroke_panel(
+    o: &mut String,
+    plot: &RunUpPlot,
+    top: f64,
+    sx: Scale,
+    (xticks, xstep): (&[f64], f64),
+) -> f64 {
+    let (x0, x1) = (sx.p0, sx.p1);
+    let bottom = top + STROKE_HEIGHT;
+    let axis = stroke_axis(&plot.strokes);
+    let sy = Scale {
+        d0: axis.lo,
+        d1: axis.hi,
+        p0: bottom,
+        p1: top,
+    };
+    let _ = writeln!(o, r#"<g class="panel" id="strokes">"#);
+    frame_start(o, "strokes", sx, sy, xticks, &axis.ticks, xstep);
+    let _ = writeln!(
+        o,
+        r#"<g clip-path="url(#clip-strokes)" fill="none" stroke-linejoin="round">"#
+    );
+    for (j, s) in plot.strokes.iter().enumerate() {
+        let colour = PALETTE[j % PALETTE.len()];
+        let width = line_width(j, plot.strokes.len());
+        let mm: Vec<(f64, f64)> = s.tracked.iter().map(|&(f, a)| (f, a * 1e3)).collect();
+        let d = path_data(&polylines(&series(&mm), sx, sy));
+        if !d.is_empty() {
+            let _ = writeln!(
+                o,
+                r#"<path class="stroke" stroke="{colour}" stroke-width="{width:.2}" d="{d}"/>"#
+            );
+        }
+    }
+    let _ = writeln!(o, "</g>");
+    let mut placed: Vec<Rect> = Vec::new();
+    for c in &axis.clearances {
+        let py = sy.map(c.mm);
         let _ = writeln!(
             o,
-            r#"<g clip-path="url(#clip-strokes)" fill="none" stroke-linejoin="round">"#
+            r#"<line class="clearance" x1="{x0}" y1="{py:.1}" x2="{x1}" y2="{py:.1}" stroke="{}" stroke-width="1.4" stroke-dasharray="{DASH}"/>"#,
+            c.colour
         );
-        for (j, s) in plot.strokes.iter().enumerate() {
-            let colour = PALETTE[j % PALETTE.len()];
-            let width = line_width(j, plot.strokes.len());
-            let mm: Vec<(f64, f64)> = s.tracked.iter().map(|&(f, a)| (f, a * 1e3)).collect();
-            let d = path_data(&polylines(&series(&mm), sx, sy));
-            if !d.is_empty() {
-                let _ = writeln!(
-                    o,
-                    r#"<path class="stroke" stroke="{colour}" stroke-width="{width:.2}" d="{d}"/>"#
-                );
+        let mut y = py - 5.0;
+        if y - 0.8 * 12.0 < top + 2.0 {
+            y = py + 14.0;
+        }
+        let mut x = x0 + 6.0;
+        while let Some(r) = placed.iter().find(|r| {
+            r.grown(2.0)
+                .hits(&text_box(&c.label, x, y, 12.0, Anchor::Start, false))
+        }) {
+            x = r.x1 + 12.0;
+        }
+        placed.push(text_box(&c.label, x, y, 12.0, Anchor::Start, false));
+        let _ = writeln!(
+            o,
+            r#"<text x="{x:.1}" y="{y:.1}" fill="{}" {HALO}>{}</text>"#,
+            c.colour,
+            xml_escape(&c.label)
+        );
+    }
+    if let Some(note) = &axis.note {
+        let mut y = top + 16.0;
+        while placed.iter().any(|r| {
+            r.grown(2.0)
+                .hits(&text_box(note, x1 - 6.0, y, 12.0, Anchor::End, false))
+        }) {
+            y += 4.0;
+        }
+        let _ = writeln!(
+            o,
+            r#"<text class="note" x="{:.1}" y="{y:.1}" text-anchor="end" fill="{LIMIT_COLOUR}" {HALO}>{}</text>"#,
+            x1 - 6.0,
+            xml_escape(note)
+        );
+    }
+    frame_end(o, sx, sy, "stroke amplitude, mm");
+    let _ = writeln!(o, "</g>");
+    bottom
+}
+
+/// Linear interpolation of the ascending `curve` at `f` (`None` outside it).
+fn interpolate(curve: &[(f64, f64)], f: f64) -> Option<f64> {
+    let tol = 1e-9 * f.abs().max(1.0);
+    let (first, last) = (curve.first()?, curve.last()?);
+    if (f - first.0).abs() <= tol {
+        return Some(first.1).filter(|v| v.is_finite());
+    }
+    if (f - last.0).abs() <= tol {
+        return Some(last.1).filter(|v| v.is_finite());
+    }
+    let i = curve.iter().position(|p| p.0 >= f).filter(|&i| i > 0)?;
+    let (a, b) = (curve[i - 1], curve[i]);
+    let t = (f - a.0) / (b.0 - a.0);
+    Some(a.1 + t * (b.1 - a.1)).filter(|v| v.is_finite())
+}
+
+/// The level during the holds against time (module docs); returns its bottom, `None` when
+/// there is no hold with known times.
+fn hold_panel(
+    o: &mut String,
+    plot: &RunUpPlot,
+    points: &[TrackedCurve],
+    axis: &str,
+    top: f64,
+    x0: f64,
+    x1: f64,
+) -> Option<f64> {
+    // (point, hold ranges) with times
+    let held: Vec<(usize, Vec<(usize, usize)>)> = points
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.time_s.len() == p.tracked.len())
+        .map(|(j, p)| (j, holds(&p.tracked)))
+        .filter(|(_, h)| !h.is_empty())
+        .collect();
+    if held.is_empty() {
+        return None;
+    }
+    let mut ts = Vec::new();
+    let mut levels = Vec::new();
+    let mut speeds: Vec<f64> = Vec::new();
+    for (j, hs) in &held {
+        let p = &points[*j];
+        for &(a, b) in hs {
+            ts.extend_from_slice(&p.time_s[a..=b]);
+            levels.extend(p.tracked[a..=b].iter().map(|q| q.1));
+            let f = p.tracked[a].0;
+            if let Some(s) = interpolate(&p.steady, f) {
+                levels.push(s);
+            }
+            if !speeds
+                .iter()
+                .any(|g| (g - f).abs() <= 1e-6 * f.abs().max(1.0))
+            {
+                speeds.push(f);
             }
         }
-        let _ = writeln!(o, "</g>");
-        for c in &axis.clearances {
-            let py = sy.map(c.mm);
-            let _ = writeln!(
-                o,
-                r#"<line class="clearance" x1="{x0}" y1="{py:.1}" x2="{x1}" y2="{py:.1}" stroke="{}" stroke-width="1.4" stroke-dasharray="{DASH}"/>"#,
-                c.colour
-            );
-            let _ = writeln!(
-                o,
-                r#"<text x="{:.1}" y="{:.1}" fill="{}" {HALO}>{}</text>"#,
-                x0 + 6.0,
-                py - 5.0,
-                c.colour,
-                xml_escape(&c.label)
-            );
-        }
-        if let Some(note) = &axis.note {
-            let _ = writeln!(
-                o,
-                r#"<text class="note" x="{:.1}" y="{:.1}" text-anchor="end" fill="{LIMIT_COLOUR}" {HALO}>{}</text>"#,
-                x1 - 6.0,
-                stroke_top + 16.0,
-                xml_escape(note)
-            );
-        }
-        frame_end(&mut o, sx, sy, "stroke amplitude, mm");
-        legend(
-            &mut o,
-            &legend_stroke,
-            x1 + LEGEND_GAP,
-            stroke_top,
-            legend_w,
-        );
-        axis_title(&mut o, sx, stroke_top + STROKE_HEIGHT);
-        let _ = writeln!(o, "</g>");
     }
-    o.push_str("</svg>\n");
-    o
+    let fin = |v: &Vec<f64>| {
+        v.iter()
+            .filter(|x| x.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                (l.min(x), h.max(x))
+            })
+    };
+    let (t0, t1) = fin(&ts);
+    let (l0, l1) = fin(&levels);
+    if !(t0.is_finite() && l0.is_finite()) {
+        return None;
+    }
+    let (mut l0, mut l1) = (l0, l1);
+    if let Some(l) = plot.limit_db.filter(|l| l.is_finite()) {
+        if l >= l0 - 10.0 && l <= l1 + 10.0 {
+            (l0, l1) = (l0.min(l), l1.max(l));
+        }
+    }
+    let span = (l1 - l0).max(1.0);
+    let (ylo, yhi, yticks) = nice_ticks(l0 - 0.05 * span, l1 + 0.1 * span, 5);
+    let (tlo, thi, tticks) = nice_ticks(t0, t1, 8);
+    let tstep = if tticks.len() > 1 {
+        tticks[1] - tticks[0]
+    } else {
+        1.0
+    };
+    let bottom = top + HOLD_HEIGHT;
+    let sx = Scale {
+        d0: tlo,
+        d1: thi,
+        p0: x0,
+        p1: x1,
+    };
+    let sy = Scale {
+        d0: ylo,
+        d1: yhi,
+        p0: bottom,
+        p1: top,
+    };
+    let at: Vec<String> = speeds.iter().map(|f| fmt_num(*f)).collect();
+    let axis_name = if axis.is_empty() { "vertical" } else { axis };
+    heading(
+        o,
+        x0,
+        top,
+        &format!(
+            "{axis_name} axis during the hold{} at {} Hz, against time (dashed: steady state)",
+            if speeds.len() > 1 { "s" } else { "" },
+            at.join(", ")
+        ),
+    );
+    let _ = writeln!(o, r#"<g class="panel" id="holds">"#);
+    frame_start(o, "holds", sx, sy, &tticks, &yticks, tstep);
+    let _ = writeln!(
+        o,
+        r#"<g clip-path="url(#clip-holds)" fill="none" stroke-linejoin="round">"#
+    );
+    let n = points.len();
+    for (j, hs) in &held {
+        let p = &points[*j];
+        let colour = PALETTE[j % PALETTE.len()];
+        let width = line_width(*j, n);
+        let mut data = Vec::new();
+        let mut steady = Vec::new();
+        for &(a, b) in hs {
+            data.extend((a..=b).map(|i| (p.time_s[i], p.tracked[i].1)));
+            data.push((f64::NAN, f64::NAN));
+            if let Some(s) = interpolate(&p.steady, p.tracked[a].0) {
+                steady.extend([(p.time_s[a], s), (p.time_s[b], s), (f64::NAN, f64::NAN)]);
+            }
+        }
+        let d = path_data(&polylines(&series(&steady), sx, sy));
+        if !d.is_empty() {
+            let _ = writeln!(
+                o,
+                r#"<path class="hold-steady" stroke="{colour}" stroke-width="{width:.2}" stroke-dasharray="{DASH}" d="{d}"/>"#
+            );
+        }
+        let d = path_data(&polylines(&series(&data), sx, sy));
+        if !d.is_empty() {
+            let _ = writeln!(
+                o,
+                r#"<path class="hold" stroke="{colour}" stroke-width="{width:.2}" d="{d}"/>"#
+            );
+        }
+    }
+    let _ = writeln!(o, "</g>");
+    let mut obstacles = Vec::new();
+    limit_line(o, plot.limit_db, sx, sy, &mut obstacles);
+    let label = plot
+        .level_label
+        .split(" re ")
+        .next()
+        .unwrap_or("level, dB")
+        .replacen(
+            &plot.vertical_axis,
+            axis,
+            usize::from(!plot.vertical_axis.is_empty()),
+        );
+    frame_end(o, sx, sy, &label);
+    axis_title(o, sx, bottom, "time, s");
+    let _ = writeln!(o, "</g>");
+    Some(bottom)
+}
+
+/// Peak dots and their labels ([`place_label`]): a label placed away from its dot gets a
+/// thin leader line. Every dot and label box joins `obstacles`.
+fn peak_markers(
+    o: &mut String,
+    points: &[TrackedCurve],
+    sx: Scale,
+    sy: Scale,
+    frame: Rect,
+    drawn: &[(f64, f64)],
+    obstacles: &mut Vec<Rect>,
+) {
+    let peaks: Vec<(usize, f64, f64)> = points
+        .iter()
+        .enumerate()
+        .filter_map(|(j, p)| {
+            let (f, db) = p.peak.filter(|q| q.0.is_finite() && q.1.is_finite())?;
+            ((sx.d0..=sx.d1).contains(&f) && (sy.d0..=sy.d1).contains(&db)).then_some((j, f, db))
+        })
+        .collect();
+    for &(j, f, db) in &peaks {
+        let (px, py) = (sx.map(f), sy.map(db));
+        obstacles.push(Rect {
+            x0: px - 5.0,
+            y0: py - 5.0,
+            x1: px + 5.0,
+            y1: py + 5.0,
+        });
+        let _ = writeln!(
+            o,
+            r#"<circle class="peak" cx="{px:.1}" cy="{py:.1}" r="4.5" fill="{}" stroke="white" stroke-width="1.2"/>"#,
+            PALETTE[j % PALETTE.len()]
+        );
+    }
+    let mut labels = String::new();
+    for &(j, f, db) in &peaks {
+        let colour = PALETTE[j % PALETTE.len()];
+        let (px, py) = (sx.map(f), sy.map(db));
+        let text = format!("{db:.1} dB at {f:.2} Hz");
+        let Some(p) = place_label(&text, PEAK_FONT, (px, py), frame, obstacles, drawn) else {
+            continue;
+        };
+        obstacles.push(p.rect);
+        let mid = (p.rect.y0 + p.rect.y1) / 2.0;
+        if (mid - py).abs() > 16.0 {
+            let lx = match p.anchor {
+                Anchor::Start => p.rect.x0 + 4.0,
+                _ => p.rect.x1 - 4.0,
+            };
+            let ly = if mid < py { p.rect.y1 } else { p.rect.y0 };
+            let _ = writeln!(
+                o,
+                r#"<line class="leader" x1="{px:.1}" y1="{:.1}" x2="{lx:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="0.8"/>"#,
+                if mid < py { py - 5.0 } else { py + 5.0 },
+            );
+        }
+        let _ = writeln!(
+            labels,
+            r#"<text class="peak-label" x="{:.1}" y="{:.1}" text-anchor="{}" fill="{colour}" font-weight="bold" {HALO}>{}</text>"#,
+            p.x,
+            p.y,
+            p.anchor.svg(),
+            xml_escape(&text)
+        );
+    }
+    o.push_str(&labels);
 }
 
 /// White outline behind text drawn over curves.
@@ -385,74 +873,13 @@ fn frame_end(o: &mut String, sx: Scale, sy: Scale, y_label: &str) {
     );
 }
 
-fn axis_title(o: &mut String, sx: Scale, bottom: f64) {
+fn axis_title(o: &mut String, sx: Scale, bottom: f64, text: &str) {
     let _ = writeln!(
         o,
-        r#"<text x="{}" y="{}" text-anchor="middle" font-size="13">rotor speed, Hz</text>"#,
+        r#"<text x="{}" y="{}" text-anchor="middle" font-size="13">{text}</text>"#,
         (sx.p0 + sx.p1) / 2.0,
         bottom + 40.0
     );
-}
-
-/// Peak dots and their labels. A label goes right of its dot (left near the right edge),
-/// raised above every curve drawn under it and above earlier labels; a label raised far from
-/// its dot gets a thin leader line.
-fn peak_markers(o: &mut String, plot: &RunUpPlot, sx: Scale, sy: Scale, drawn: &[(f64, f64)]) {
-    const TEXT_H: f64 = 12.0;
-    let mut placed: Vec<(f64, f64, f64)> = Vec::new(); // (left, right, baseline)
-    let mut labels = String::new();
-    for (j, p) in plot.points.iter().enumerate() {
-        let Some((f, db)) = p.peak.filter(|q| q.0.is_finite() && q.1.is_finite()) else {
-            continue;
-        };
-        if !(sx.d0..=sx.d1).contains(&f) || !(sy.d0..=sy.d1).contains(&db) {
-            continue;
-        }
-        let colour = PALETTE[j % PALETTE.len()];
-        let (px, py) = (sx.map(f), sy.map(db));
-        let _ = writeln!(
-            o,
-            r#"<circle class="peak" cx="{px:.1}" cy="{py:.1}" r="4.5" fill="{colour}" stroke="white" stroke-width="1.2"/>"#
-        );
-        let text = format!("{db:.1} dB at {f:.2} Hz");
-        let w = CHAR_W * text.chars().count() as f64;
-        let right = px + 8.0 + w <= sx.p1 - 4.0;
-        let left = if right { px + 8.0 } else { px - 8.0 - w };
-        let (l, r) = (left - 3.0, left + w + 3.0);
-        let highest = drawn
-            .iter()
-            .filter(|v| (l..=r).contains(&v.0))
-            .fold(py, |a, v| a.min(v.1));
-        let mut base = (py - 7.0).min(highest - 5.0);
-        while let Some(b) = placed
-            .iter()
-            .find(|b| l < b.1 && r > b.0 && base > b.2 - TEXT_H - 3.0 && base - TEXT_H - 3.0 < b.2)
-        {
-            base = b.2 - TEXT_H - 4.0;
-        }
-        let base = base.max(sy.p1 + TEXT_H + 2.0);
-        placed.push((l, r, base));
-        if py - base > 22.0 {
-            let lx = if right { left + 4.0 } else { left + w - 4.0 };
-            let _ = writeln!(
-                o,
-                r#"<line class="leader" x1="{px:.1}" y1="{:.1}" x2="{lx:.1}" y2="{:.1}" stroke="{colour}" stroke-width="0.8"/>"#,
-                py - 5.0,
-                base + 3.0
-            );
-        }
-        let (tx, anchor) = if right {
-            (left, "start")
-        } else {
-            (left + w, "end")
-        };
-        let _ = writeln!(
-            labels,
-            r#"<text class="peak-label" x="{tx:.1}" y="{base:.1}" text-anchor="{anchor}" fill="{colour}" font-weight="bold" {HALO}>{}</text>"#,
-            xml_escape(&text)
-        );
-    }
-    o.push_str(&labels);
 }
 
 /// How a legend entry is drawn.
@@ -460,6 +887,7 @@ fn peak_markers(o: &mut String, plot: &RunUpPlot, sx: Scale, sy: Scale, drawn: &
 enum Swatch {
     Line(&'static str),
     Dashed(&'static str),
+    Dotted(&'static str),
     Band,
     Dot,
 }
@@ -496,6 +924,17 @@ fn level_legend(plot: &RunUpPlot) -> Vec<LegendEntry> {
             label: format!("limit {} dB", fmt_num(l)),
         });
     }
+    if plot
+        .points
+        .iter()
+        .chain(plot.loudest.iter().flat_map(|l| &l.points))
+        .any(|p| directions(&p.tracked).contains(&Direction::Down))
+    {
+        v.push(LegendEntry {
+            swatch: Swatch::Dotted("#555555"),
+            label: "coast-down (tracked)".to_owned(),
+        });
+    }
     if plot.points.iter().any(|p| p.peak.is_some()) {
         v.push(LegendEntry {
             swatch: Swatch::Dot,
@@ -517,9 +956,10 @@ fn stroke_legend(strokes: &[StrokeCurve]) -> Vec<LegendEntry> {
         .collect()
 }
 
-fn legend(o: &mut String, entries: &[LegendEntry], lx: f64, ly: f64, w: f64) {
+/// The legend box at `(lx, ly)`; returns its bottom (`ly` when empty).
+fn legend(o: &mut String, entries: &[LegendEntry], lx: f64, ly: f64, w: f64) -> f64 {
     if entries.is_empty() {
-        return;
+        return ly;
     }
     let h = 8.0 + LEGEND_ROW * entries.len() as f64;
     let _ = writeln!(
@@ -537,6 +977,10 @@ fn legend(o: &mut String, entries: &[LegendEntry], lx: f64, ly: f64, w: f64) {
             Swatch::Dashed(c) => writeln!(
                 o,
                 r#"<line x1="{a:.1}" y1="{mid:.1}" x2="{b:.1}" y2="{mid:.1}" stroke="{c}" stroke-width="2" stroke-dasharray="{DASH}"/>"#
+            ),
+            Swatch::Dotted(c) => writeln!(
+                o,
+                r#"<line x1="{a:.1}" y1="{mid:.1}" x2="{b:.1}" y2="{mid:.1}" stroke="{c}" stroke-width="2.4" stroke-dasharray="{DOTS}" stroke-linecap="round"/>"#
             ),
             Swatch::Band => writeln!(
                 o,
@@ -558,7 +1002,10 @@ fn legend(o: &mut String, entries: &[LegendEntry], lx: f64, ly: f64, w: f64) {
         );
     }
     let _ = writeln!(o, "</g>");
+    ly + h
 }
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod text_boxes;

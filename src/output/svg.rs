@@ -269,7 +269,7 @@ pub(crate) fn y_tick_labels(o: &mut String, x0: f64, sy: Scale, yticks: &[f64], 
 
 /// Tick labels of an x axis, centred below the frame edge `bottom`.
 pub(crate) fn x_tick_labels(o: &mut String, bottom: f64, sx: Scale, xticks: &[f64], xstep: f64) {
-    tick_labels(o, "middle", xticks, xstep, |t| (sx.map(t), bottom + 16.0));
+    tick_labels(o, "middle", xticks, xstep, |t| (sx.map(t), bottom + 18.0));
 }
 
 /// Tick labels anchored at `at(tick)` (pixels).

@@ -1,7 +1,9 @@
 //! The axes of the run-up plot: the speed range of the programme, the level range floored
 //! below the loudest level, the stroke range and what it shows of the clearances.
 
-use super::{fmt_num, RunUpPlot, StrokeCurve, CLEARANCE_ON_SCALE, LEVEL_SPAN_DB, LIMIT_COLOUR};
+use super::{
+    fmt_num, RunUpPlot, StrokeCurve, TrackedCurve, CLEARANCE_ON_SCALE, LEVEL_SPAN_DB, LIMIT_COLOUR,
+};
 use crate::output::svg::{finite_range, nice_step, nice_ticks, PALETTE};
 
 /// The speed axis: `(lo, hi, ticks)` over the tracked speeds (strokes included), else the
@@ -51,9 +53,13 @@ pub(super) fn speed_axis(plot: &RunUpPlot) -> (f64, f64, Vec<f64>, f64) {
 /// The level axis: the levels shown (tracked; steady state over the programme's speeds;
 /// the limit), floored at [`LEVEL_SPAN_DB`] below the loudest, with headroom for the peak
 /// labels.
-pub(super) fn level_axis(plot: &RunUpPlot, xlo: f64, xhi: f64) -> (f64, f64, Vec<f64>) {
-    let shown: Vec<f64> = plot
-        .points
+pub(super) fn level_axis(
+    points: &[TrackedCurve],
+    limit_db: Option<f64>,
+    xlo: f64,
+    xhi: f64,
+) -> (f64, f64, Vec<f64>) {
+    let shown: Vec<f64> = points
         .iter()
         .flat_map(|p| {
             p.tracked
@@ -61,7 +67,7 @@ pub(super) fn level_axis(plot: &RunUpPlot, xlo: f64, xhi: f64) -> (f64, f64, Vec
                 .chain(p.steady.iter().filter(|q| (xlo..=xhi).contains(&q.0)))
         })
         .map(|q| q.1)
-        .chain(plot.limit_db)
+        .chain(limit_db)
         .collect();
     let (lo, hi) = finite_range(shown.iter());
     if lo > hi {
