@@ -38,6 +38,7 @@ mod output_safety;
 mod paper_reproduction;
 mod plans;
 mod run_up;
+mod run_up_plot;
 mod study;
 mod study_resume;
 mod time_domain;
