@@ -29,7 +29,7 @@
 //! panels, never over the curves. Non-finite values are skipped (they break a line).
 //!
 //! Text never overlaps other text and stays on the canvas, by the width model of
-//! [`layout`] (0.6 em per character, 0.65 em bold; 0.8 em above and 0.25 em below the
+//! the layout (0.6 em per character, 0.65 em bold; 0.8 em above and 0.25 em below the
 //! baseline): peak labels are placed beside their marker at the nearest position clear of
 //! every other label, marker and fixed text (and, where possible, of the curves), with a
 //! leader line when placed away from it; panels move down below a tall legend; clearance

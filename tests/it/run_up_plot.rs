@@ -92,7 +92,7 @@ fn hold_and_coast_down_are_told_apart() {
         .collect();
     let (lo, hi) = (ticks[0], ticks[ticks.len() - 1]);
     assert!(
-        lo >= 7.0 && lo <= 8.5 && hi >= 10.9 && hi <= 12.0,
+        (7.0..=8.5).contains(&lo) && (10.9..=12.0).contains(&hi),
         "{ticks:?}"
     );
 }
