@@ -12,7 +12,8 @@
 //! - **Levels, the verdict's loudest axis** ([`RunUpPlot::loudest`]), drawn the same way,
 //!   only when the loudest judged channel is not on the vertical axis.
 //! - **Strokes** (only when there are strokes): the tracked stroke amplitude of every absorber
-//!   stage in mm against rotor speed, with the end-stop clearance as a dashed line.
+//!   stage in mm against rotor speed (a coast-down dotted, as above), with the end-stop
+//!   clearance as a dashed line.
 //! - **Holds** (only when a tracked curve has times and a hold, i.e. consecutive tracked
 //!   values at one speed): on a speed axis a hold is one vertical line, so its level over
 //!   time is drawn in a panel of its own against time (s): the tracked level of every point
@@ -508,11 +509,24 @@ fn stroke_panel(
         let colour = PALETTE[j % PALETTE.len()];
         let width = line_width(j, plot.strokes.len());
         let mm: Vec<(f64, f64)> = s.tracked.iter().map(|&(f, a)| (f, a * 1e3)).collect();
-        let d = path_data(&polylines(&series(&mm), sx, sy));
-        if !d.is_empty() {
+        let dirs = directions(&mm);
+        for (class, down) in [("stroke", false), ("stroke coast-down", true)] {
+            let data = pairs_where(&mm, &dirs, |d| (d == Direction::Down) == down);
+            let d = path_data(&polylines(&series(&data), sx, sy));
+            if d.is_empty() {
+                continue;
+            }
+            let (style, w) = if down {
+                (
+                    format!(r#" stroke-dasharray="{DOTS}" stroke-linecap="round""#),
+                    width + 1.4,
+                )
+            } else {
+                (String::new(), width)
+            };
             let _ = writeln!(
                 o,
-                r#"<path class="stroke" stroke="{colour}" stroke-width="{width:.2}" d="{d}"/>"#
+                r#"<path class="{class}" stroke="{colour}" stroke-width="{w:.2}"{style} d="{d}"/>"#
             );
         }
     }
