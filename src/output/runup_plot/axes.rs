@@ -7,8 +7,8 @@ use super::{
 use crate::output::svg::{finite_range, nice_step, nice_ticks, PALETTE};
 
 /// The speed axis: `(lo, hi, ticks)` over the tracked speeds (strokes included), else the
-/// steady-state speeds; `lo` rounded down to a tick, `hi` up to one when it is within 2 % of
-/// the span of it, else 1.5 % of the span beyond the top speed (so that a hold there is not
+/// steady-state speeds; `lo` rounded down to a tick, `hi` up to one when that is 1–2 % of
+/// the span beyond the top speed, else 1.5 % of the span beyond it (so that a hold there is not
 /// drawn on the frame); the ticks inside; and the top speed, beyond which no steady state is
 /// drawn.
 pub(super) fn speed_axis(plot: &RunUpPlot) -> (f64, f64, Vec<f64>, f64) {
@@ -40,7 +40,7 @@ pub(super) fn speed_axis(plot: &RunUpPlot) -> (f64, f64, Vec<f64>, f64) {
     let step = nice_step(hi - lo, 8);
     let lo = (lo / step).floor() * step;
     let up = (hi / step).ceil() * step;
-    let hi = if up - hi <= 0.02 * (hi - lo) {
+    let hi = if up - hi <= 0.02 * (hi - lo) && up - hi >= 0.01 * (hi - lo) {
         up
     } else {
         hi + 0.015 * (hi - lo)
