@@ -41,6 +41,7 @@ pub fn keyword(o: PlanOption) -> &'static str {
         PlanOption::Quantity => "quantity",
         PlanOption::Channel => "channels",
         PlanOption::Mistune => "mistune",
+        PlanOption::CheckpointEvery => "checkpoint_every",
     }
 }
 

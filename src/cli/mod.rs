@@ -133,6 +133,7 @@ pub(crate) fn flag(o: PlanOption) -> String {
         PlanOption::Quantity => "--quantity",
         PlanOption::Channel => "--channel",
         PlanOption::Mistune => "--mistune",
+        PlanOption::CheckpointEvery => "--checkpoint-every",
     }
     .to_string()
 }

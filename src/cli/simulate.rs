@@ -192,6 +192,7 @@ pub fn options(a: &Args) -> SimulateOptions {
         tolerance: a.tolerance,
         every: a.every.map(|e| e as u64),
         speed_hz: a.speed,
+        checkpoint_every_s: a.checkpoint_every,
     }
 }
 
@@ -209,7 +210,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         check_extension(p, &["svg"], "--plot")?;
     }
     // checkpoints (--checkpoint-every, --continue): checked before any work
-    let checkpoints = checkpoint::Checkpoints::new(&case, a, &settings, plan.rotor(), &ext, &out)?;
+    let checkpoints = checkpoint::Checkpoints::new(
+        &case,
+        a,
+        &settings,
+        plan.rotor(),
+        plan.checkpoint_every_steps(),
+        &ext,
+        &out,
+    )?;
     let mut integ = plan
         .integrator()
         .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;

@@ -106,6 +106,8 @@ pub enum PlanOption {
     Channel,
     /// The relative common detuning of a robust tuning.
     Mistune,
+    /// The simulated time between two checkpoints of a run (s).
+    CheckpointEvery,
 }
 
 impl PlanOption {
@@ -129,6 +131,7 @@ impl PlanOption {
             PlanOption::Quantity => "quantity",
             PlanOption::Channel => "channels",
             PlanOption::Mistune => "mistune",
+            PlanOption::CheckpointEvery => "checkpoint_every_s",
         }
     }
 }

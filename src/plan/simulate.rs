@@ -42,6 +42,9 @@ pub struct SimulateOptions {
     pub every: Option<u64>,
     /// Run at this constant rotor speed (Hz) instead of the case's programme.
     pub speed_hz: Option<f64>,
+    /// Write a checkpoint every this much simulated time (s): finite and at least one step;
+    /// rounded to whole steps.
+    pub checkpoint_every_s: Option<f64>,
 }
 
 /// A checked run: settings, tolerance, programme and step check (warnings included).
@@ -53,6 +56,7 @@ pub struct SimulatePlan<'a> {
     tolerance: Tolerance,
     rotor: Rotor,
     step: StepCheck,
+    checkpoint_every: Option<usize>,
 }
 
 /// Why a planned run gave no summary.
@@ -142,11 +146,30 @@ fn settings_of(
     Ok((settings, tolerance, rotor))
 }
 
+/// `checkpoint_every_s` in whole steps of `settings`: finite and at least one step.
+fn checkpoint_steps(
+    every_s: Option<f64>,
+    settings: &TimeSettings,
+) -> Result<Option<usize>, PlanError> {
+    let Some(s) = every_s else { return Ok(None) };
+    let dt = settings.dt().get();
+    let steps = (s / dt).round();
+    if !(s.is_finite() && s > 0.0 && steps >= 1.0) {
+        return Err(PlanError::Invalid {
+            option: PlanOption::CheckpointEvery,
+            value: s.to_string(),
+            rule: format!("must be finite and at least one time step ({dt} s) of simulated time"),
+        });
+    }
+    Ok(Some(steps.min(usize::MAX as f64) as usize))
+}
+
 impl<'a> SimulatePlan<'a> {
     /// The plan of a run of `case` (its model built here).
     pub fn new(case: &'a Case, options: SimulateOptions) -> Result<SimulatePlan<'a>, PlanError> {
         let (settings, tolerance, rotor) = settings_of(case, &options)?;
-        Self::finish(case, build(case)?, settings, tolerance, rotor)
+        let every = checkpoint_steps(options.checkpoint_every_s, &settings)?;
+        Self::finish(case, build(case)?, settings, tolerance, rotor, every)
     }
 
     /// [`SimulatePlan::new`] with the case's model already built.
@@ -156,7 +179,15 @@ impl<'a> SimulatePlan<'a> {
         options: SimulateOptions,
     ) -> Result<SimulatePlan<'a>, PlanError> {
         let (settings, tolerance, rotor) = settings_of(case, &options)?;
-        Self::finish(case, Cow::Borrowed(model), settings, tolerance, rotor)
+        let every = checkpoint_steps(options.checkpoint_every_s, &settings)?;
+        Self::finish(
+            case,
+            Cow::Borrowed(model),
+            settings,
+            tolerance,
+            rotor,
+            every,
+        )
     }
 
     fn finish(
@@ -165,6 +196,7 @@ impl<'a> SimulatePlan<'a> {
         settings: TimeSettings,
         tolerance: Tolerance,
         rotor: Rotor,
+        checkpoint_every: Option<usize>,
     ) -> Result<SimulatePlan<'a>, PlanError> {
         let step =
             check_step(&model, &rotor, settings.dt()).map_err(|error| PlanError::Aliased {
@@ -178,7 +210,13 @@ impl<'a> SimulatePlan<'a> {
             tolerance,
             rotor,
             step,
+            checkpoint_every,
         })
+    }
+
+    /// The steps between two checkpoints (`checkpoint_every_s` in whole steps), if asked for.
+    pub fn checkpoint_every_steps(&self) -> Option<usize> {
+        self.checkpoint_every
     }
 
     /// The case.

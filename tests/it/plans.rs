@@ -40,6 +40,7 @@ fn flag(o: PlanOption) -> String {
         O::Quantity => "--quantity",
         O::Channel => "--channel",
         O::Mistune => "--mistune",
+        O::CheckpointEvery => "--checkpoint-every",
     }
     .into()
 }

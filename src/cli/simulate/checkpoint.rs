@@ -92,22 +92,11 @@ impl Checkpoints {
         a: &Args,
         settings: &TimeSettings,
         rotor: &Rotor,
+        every_steps: Option<usize>,
         ext: &str,
         out: &Path,
     ) -> Result<Checkpoints, Failure> {
-        let every = match a.checkpoint_every {
-            None => None,
-            Some(s) => {
-                let dt = settings.dt().get();
-                let steps = (s / dt).round();
-                if !(s.is_finite() && s > 0.0 && steps >= 1.0) {
-                    return Err(Failure::bad_input(format!(
-                        "--checkpoint-every {s}: must be finite and at least one time step ({dt} s) of simulated time"
-                    )));
-                }
-                Some(steps.min(usize::MAX as f64) as usize)
-            }
-        };
+        let every = every_steps;
         let plot = if a.plot.is_some() { "plot" } else { "no plot" };
         Ok(Checkpoints {
             path: checkpoint_path(out),
