@@ -487,6 +487,7 @@ impl PyCase {
             tolerance,
             every,
             speed_hz,
+            checkpoint_every_s: None,
         };
         if let Some(p) = &progress {
             if !p.is_callable() {
