@@ -35,6 +35,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod accuracy;
 pub mod report;
 pub mod summary;
 pub mod tracking;
@@ -63,6 +64,8 @@ pub fn tracked_columns(trace: &[Channel]) -> Vec<usize> {
 pub struct RunUp {
     tracker: OrderTracker,
     summary: SummaryBuilder,
+    /// The error bars of the verdict (issue 19 point 4).
+    accuracy: accuracy::AccuracyContext,
 }
 
 impl RunUp {
@@ -72,14 +75,35 @@ impl RunUp {
         let trace = integ.channels();
         let map = integ.trace_map();
         let columns = tracked_columns(&trace);
+        // accuracy (issue 19 point 4): the modes' poles bound the windows and the error bars
+        let poles = crate::frequency::complex_modes(model, &Default::default())
+            .map(|m| accuracy::ModePole::from_modes(&m))
+            .unwrap_or_default();
+        let accuracy = accuracy::AccuracyContext::new(model, integ.dt(), poles.clone());
         let tracker = OrderTracker::new(
             columns.iter().map(|&c| trace[c].clone()).collect(),
             columns.iter().map(|&c| map[c].clone()).collect(),
             &model.orders,
             evaluation.window_rev,
-        );
+        )
+        .with_rule(tracking::WindowRule {
+            min_rev: accuracy::MIN_WINDOW_REV,
+            max_smear_db: accuracy::MAX_SMEAR_DB,
+            poles,
+        });
         let summary = SummaryBuilder::new(model, evaluation, &trace, &map, &tracker);
-        RunUp { tracker, summary }
+        RunUp {
+            tracker,
+            summary,
+            accuracy,
+        }
+    }
+
+    /// Fixed windows of `window_rev` revolutions, never adapted (module docs of
+    /// [`tracking`], "Adaptive windows"): to see what a fixed window does.
+    pub fn fixed_windows(mut self) -> RunUp {
+        self.tracker = self.tracker.without_rule();
+        self
     }
 
     /// The tracker (its channels and the indices of a tracking row).
@@ -90,13 +114,24 @@ impl RunUp {
     /// A step (every step, in order); the tracking row when it completes a window.
     pub fn step(&mut self, s: &StepSignals<'_>) -> Option<&[f64]> {
         self.summary.step(s);
-        let out = self.tracker.step(s.t, s.speed_hz, s.phase_rad, s.basis)?;
+        self.tracker.step(s.t, s.speed_hz, s.phase_rad, s.basis)?;
+        if let Some(span) = self.tracker.last_span() {
+            self.accuracy.window(span);
+        }
+        let out = self.tracker.row();
         self.summary.tracked(out);
         Some(out)
     }
 
-    /// The summary so far.
+    /// The summary so far, with its error bars ([`accuracy`]).
     pub fn summary(&self) -> RunUpSummary {
-        self.summary.summary()
+        let mut s = self.summary.summary();
+        s.accuracy = Some(self.accuracy.assess(
+            &s,
+            self.tracker.window_rev(),
+            self.tracker.rule().is_some(),
+            self.tracker.adapted(),
+        ));
+        s
     }
 }

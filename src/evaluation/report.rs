@@ -90,6 +90,25 @@ impl RunUpSummary {
                 .unwrap_or_default(),
             _ => String::new(),
         };
+        // the error bar; UNDECIDED within it (issue 19 point 4, super::accuracy)
+        let acc = self.accuracy.as_ref();
+        let bar = acc
+            .filter(|_| self.evaluation.limit_db.is_some())
+            .and_then(|a| a.error_bar())
+            .map(|b| format!(" {b}"))
+            .unwrap_or_default();
+        if let (Some(a), Some(limit)) = (acc, self.evaluation.limit_db) {
+            if a.state == Some(super::accuracy::VerdictState::Undecided) {
+                let m = limit - p.value;
+                return format!(
+                    "UNDECIDED {}: loudest {at}, {:.2} dB {} the {limit} dB limit{bar}: {}",
+                    self.scope(),
+                    m.abs(),
+                    if m >= 0.0 { "under" } else { "over" },
+                    a.remedy()
+                ) + &outside;
+            }
+        }
         let verdict = match self.evaluation.limit_db {
             Some(limit) if p.value <= limit => format!(
                 "WITHIN THE LIMIT {}: loudest {at}, {:.2} dB under the {limit} dB limit",
@@ -106,7 +125,7 @@ impl RunUpSummary {
                 self.scope()
             ),
         };
-        verdict + &outside
+        verdict + &bar + &outside
     }
 
     /// Warning lines: every absorber stage whose largest stroke exceeds its clearance.
@@ -215,6 +234,9 @@ impl RunUpSummary {
                     v.push((format!("{k}.stroke_margin_m"), m.into()));
                 }
             }
+        }
+        if let Some(a) = &self.accuracy {
+            v.extend(a.attrs(self)); // issue 19 point 4
         }
         v
     }
@@ -353,6 +375,9 @@ fn largest(list: &[Extreme]) -> f64 {
 impl fmt::Display for RunUpSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(f, "verdict: {}", self.verdict())?;
+        if let Some(w) = self.accuracy.as_ref().and_then(|a| a.windows_line()) {
+            writeln!(f, "{w}")?; // issue 19 point 4
+        }
         writeln!(
             f,
             "order tracking: {} windows of {} revolutions over {} steps; (v) = vertical axis",

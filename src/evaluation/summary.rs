@@ -149,6 +149,9 @@ pub struct RunUpSummary {
     pub foundation: Vec<Extreme>,
     /// Steps seen.
     pub steps: u64,
+    /// The error bars and the verdict's state ([`super::accuracy`]; set by
+    /// [`super::RunUp::summary`]).
+    pub accuracy: Option<super::accuracy::Accuracy>,
 }
 
 /// Velocity zone by the boundaries `[A/B, B/C, C/D]`.
@@ -390,6 +393,7 @@ impl SummaryBuilder {
             strokes: extremes(&self.strokes),
             foundation: extremes(&self.foundation),
             steps: self.steps,
+            accuracy: None,
         }
     }
 }

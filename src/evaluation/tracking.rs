@@ -58,6 +58,9 @@ struct Block {
     t0: f64,
     /// `Σ speed`.
     speed: f64,
+    /// Lowest and highest speed of the block's steps.
+    lo: f64,
+    hi: f64,
     /// `Σ φ_i φ_j`, q × q row-major (the last basis function is 1: `Σ φ_i`, N).
     ff: Vec<f64>,
     /// `Σ φ_i τ` (the last: `Σ τ`).
@@ -74,6 +77,8 @@ impl Block {
             rev: 0,
             t0: 0.0,
             speed: 0.0,
+            lo: f64::INFINITY,
+            hi: f64::NEG_INFINITY,
             ff: vec![0.0; q * q],
             ft: vec![0.0; q],
             tt: 0.0,
@@ -85,6 +90,8 @@ impl Block {
         self.rev = rev;
         self.t0 = t0;
         self.speed = 0.0;
+        self.lo = f64::INFINITY;
+        self.hi = f64::NEG_INFINITY;
         self.tt = 0.0;
         for v in [&mut self.ff, &mut self.ft, &mut self.yf] {
             v.fill(0.0);
@@ -144,6 +151,60 @@ pub struct OrderTracker {
     kernels: Kernels,
     out: Vec<f64>,
     windows: u64,
+    /// The adaptive-window rule (`None`: always `window_rev`).
+    rule: Option<WindowRule>,
+    /// The span of the last fitted window.
+    last: Option<WindowSpan>,
+    /// What the rule did so far.
+    adapted: Option<Adapted>,
+}
+
+/// The speed span of one fitted window.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WindowSpan {
+    /// Window centre: the mean time of its steps (s), as in the tracking row.
+    pub t: f64,
+    /// Revolutions fitted.
+    pub revolutions: u32,
+    /// Lowest rotor speed over the window's steps (Hz).
+    pub speed_lo_hz: f64,
+    /// Highest rotor speed over the window's steps (Hz).
+    pub speed_hi_hz: f64,
+}
+
+/// The adaptive-window rule (module docs, "Adaptive windows"): a window of the last
+/// `n ≤ window_rev` revolutions, n the largest whose predicted smear
+/// ([`super::accuracy::smear_db`] over the modes `poles` at every tracked order) is at most
+/// `max_smear_db`, and at least `min_rev`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WindowRule {
+    /// Fewest revolutions of a window (≥ 1; 2 lets the fit tell the order from the trend).
+    pub min_rev: u32,
+    /// The largest predicted smear of a window (dB).
+    pub max_smear_db: f64,
+    /// The modes (frequency, half-power bandwidth).
+    pub poles: Vec<super::accuracy::ModePole>,
+}
+
+/// What the adaptive-window rule did: the windows it shortened.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Adapted {
+    /// Windows shortened below `window_rev`.
+    pub windows: u64,
+    /// Fewest and most revolutions of a shortened window.
+    pub min_rev: u32,
+    /// Most revolutions of a shortened window.
+    pub max_rev: u32,
+    /// Centre times of the first and the last shortened window (s).
+    pub t_first: f64,
+    /// See `t_first`.
+    pub t_last: f64,
+    /// Speed span (Hz) the full `window_rev` would have had at the worst shortened window.
+    pub full_span_hz: f64,
+    /// Its predicted smear (dB) with `window_rev`.
+    pub full_smear_db: f64,
+    /// The mode (Hz) that decides it.
+    pub mode_hz: f64,
 }
 
 impl OrderTracker {
@@ -181,7 +242,114 @@ impl OrderTracker {
             out: vec![0.0; orders.len() * (2 + 2 * channels_len)],
             windows: 0,
             columns,
+            rule: None,
+            last: None,
+            adapted: None,
         }
+    }
+
+    /// Adapt the windows by `rule` (module docs, "Adaptive windows").
+    pub fn with_rule(mut self, rule: WindowRule) -> OrderTracker {
+        self.rule = Some(rule);
+        self
+    }
+
+    /// Drop the adaptive-window rule: every window `window_rev` revolutions.
+    pub fn without_rule(mut self) -> OrderTracker {
+        self.rule = None;
+        self
+    }
+
+    /// The adaptive-window rule, if any.
+    pub fn rule(&self) -> Option<&WindowRule> {
+        self.rule.as_ref()
+    }
+
+    /// The longest window (revolutions).
+    pub fn window_rev(&self) -> u32 {
+        self.window_rev as u32
+    }
+
+    /// The last tracking row ([`Self::channels`]; zeros before the first window).
+    pub fn row(&self) -> &[f64] {
+        &self.out
+    }
+
+    /// The span of the last fitted window.
+    pub fn last_span(&self) -> Option<WindowSpan> {
+        self.last
+    }
+
+    /// The windows the rule shortened so far (`None`: none).
+    pub fn adapted(&self) -> Option<Adapted> {
+        self.adapted
+    }
+
+    /// Speed span (lo, hi, Hz) of the last `n` complete blocks.
+    fn span(&self, n: usize) -> (f64, f64) {
+        self.done
+            .iter()
+            .rev()
+            .take(n)
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), b| {
+                (lo.min(b.lo), hi.max(b.hi))
+            })
+    }
+
+    /// The predicted smear (dB) and the deciding mode of a window of the last `n` blocks.
+    fn smear(&self, rule: &WindowRule, n: usize) -> (f64, f64) {
+        let (lo, hi) = self.span(n);
+        let mut worst = (0.0, f64::NAN);
+        for &k in &self.orders {
+            let k = f64::from(k);
+            for p in &rule.poles {
+                let e = super::accuracy::smear_db(k * 0.5 * (lo + hi), k * (hi - lo), p);
+                if e > worst.0 {
+                    worst = (e, p.f_hz);
+                }
+            }
+        }
+        worst
+    }
+
+    /// The revolutions of the window to fit now, `None` to wait for more blocks.
+    fn choose(&mut self) -> Option<usize> {
+        let avail = self.done.len().min(self.window_rev);
+        let Some(rule) = &self.rule else {
+            return (avail == self.window_rev).then_some(avail);
+        };
+        let min = (rule.min_rev.max(1) as usize).min(self.window_rev);
+        if avail < min {
+            return None;
+        }
+        let ok = |n: usize| self.smear(rule, n).0 <= rule.max_smear_db;
+        if avail < self.window_rev && ok(avail) {
+            return None; // a longer window may still be within the rule
+        }
+        let n = (min..=avail).rev().find(|&n| ok(n)).unwrap_or(min);
+        if n < self.window_rev {
+            let (lo, hi) = self.span(avail);
+            let (e, mode) = self.smear(rule, avail);
+            let a = self.adapted.get_or_insert(Adapted {
+                windows: 0,
+                min_rev: n as u32,
+                max_rev: n as u32,
+                t_first: f64::NAN,
+                t_last: f64::NAN,
+                full_span_hz: 0.0,
+                full_smear_db: 0.0,
+                mode_hz: f64::NAN,
+            });
+            a.windows += 1;
+            a.min_rev = a.min_rev.min(n as u32);
+            a.max_rev = a.max_rev.max(n as u32);
+            if e > a.full_smear_db {
+                a.full_smear_db = e;
+                a.full_span_hz = hi - lo;
+                a.mode_hz = mode;
+            }
+        }
+        Some(n)
     }
 
     /// The orders tracked, ascending as given.
@@ -260,8 +428,17 @@ impl OrderTracker {
                     let old = self.done.pop_front().expect("a block");
                     self.spare.push(old);
                 }
-                if self.done.len() == self.window_rev {
-                    emitted = self.fit();
+                if let Some(n) = self.choose() {
+                    emitted = self.fit(n);
+                    if emitted && n < self.window_rev {
+                        let t = self.out[0];
+                        if let Some(a) = &mut self.adapted {
+                            if a.t_first.is_nan() {
+                                a.t_first = t;
+                            }
+                            a.t_last = t;
+                        }
+                    }
                 }
             }
             None => {
@@ -289,6 +466,8 @@ impl OrderTracker {
         self.phi[q - 1] = 1.0;
         self.phi[q] = tau;
         b.speed += speed;
+        b.lo = b.lo.min(speed);
+        b.hi = b.hi.max(speed);
         b.tt += tau * tau;
         for i in 0..q {
             let pi = self.phi[i];
@@ -302,12 +481,14 @@ impl OrderTracker {
             .outer_accumulate(&mut b.yf, &self.values, &self.phi);
     }
 
-    /// Fit the window of the complete blocks into `out`; false if it is degenerate.
-    fn fit(&mut self) -> bool {
+    /// Fit the window of the last `revs` complete blocks into `out`; false if it is
+    /// degenerate.
+    fn fit(&mut self, revs: usize) -> bool {
         let q = self.phi.len() - 1;
         let p = q + 1;
         let m = self.columns.len();
-        let n: f64 = self.done.iter().map(Block::n).sum();
+        let skip = self.done.len() - revs;
+        let n: f64 = self.done.iter().skip(skip).map(Block::n).sum();
         if n < p as f64 {
             return false;
         }
@@ -315,13 +496,14 @@ impl OrderTracker {
         let tc = self
             .done
             .iter()
+            .skip(skip)
             .map(|b| b.t0 * b.n() + b.tau())
             .sum::<f64>()
             / n;
-        let speed = self.done.iter().map(|b| b.speed).sum::<f64>() / n;
+        let speed = self.done.iter().skip(skip).map(|b| b.speed).sum::<f64>() / n;
         let mut g = DMatrix::<f64>::zeros(p, p);
         let mut r = DMatrix::<f64>::zeros(p, m);
-        for b in &self.done {
+        for b in self.done.iter().skip(skip) {
             let d = b.t0 - tc;
             for i in 0..q {
                 for j in 0..q {
@@ -361,6 +543,13 @@ impl OrderTracker {
             }
         }
         self.windows += 1;
+        let (lo, hi) = self.span(revs);
+        self.last = Some(WindowSpan {
+            t: tc,
+            revolutions: revs as u32,
+            speed_lo_hz: lo,
+            speed_hi_hz: hi,
+        });
         true
     }
 }

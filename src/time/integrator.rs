@@ -286,6 +286,16 @@ impl<'m> Integrator<'m> {
         Self::new_with(model, rotor, settings, StepSolve::Auto)
     }
 
+    /// The time step (s).
+    pub fn dt(&self) -> f64 {
+        self.settings.dt().get()
+    }
+
+    /// The speed programme.
+    pub fn rotor(&self) -> &Rotor {
+        &self.rotor
+    }
+
     /// [`Integrator::new`] with a choice of the step's solve.
     pub fn new_with(
         model: &'m Model,

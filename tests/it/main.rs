@@ -11,6 +11,7 @@
 mod cli_common;
 mod common;
 
+mod accuracy;
 mod arrow_solve;
 mod case_errors;
 mod case_errors_datasheet;
