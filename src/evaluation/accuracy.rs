@@ -40,6 +40,16 @@
 //! the error is zero. The remedy names the window that brings it under the margin's tenth
 //! (`window_rev N`, the span scaling with N on a ramp).
 //!
+//! # A passage
+//!
+//! The tracked maximum of a passage through a resonance is not at the resonance: the response
+//! lags the sweep (its envelope builds up and decays over `1/decay`), so its maximum sits past
+//! `f_m`, where the quasi-steady `ρ` of the figure's own centre would be small while the window
+//! still smeared the resonance on the way. So a mode within the figure's excitation span plus
+//! [`LAG_DECAYS`] decay times of sweep (`k · rate · 3/decay`, `rate` the speed change per
+//! second over the window) counts at its resonance, `x_c = 0` ([`passage_error_db`]); others
+//! at their distance. At a hold the span and the rate are zero: no tracking error.
+//!
 //! It bounds the tracker's smear of the response, not the physical difference between a fast
 //! sweep and the steady state (the response of a fast passage is lower and later than the
 //! steady-state peak: that is the response, tracked).
@@ -132,6 +142,43 @@ pub fn tracking_error_db(f_hz: f64, span_hz: f64, poles: &[ModePole]) -> (f64, O
             },
         )
 }
+
+/// The tracking error (dB) of a tracked maximum at excitation frequency `f_hz` over the
+/// excitation span `span_hz` on a sweep of `rate_hz_s` (module docs, "A passage"): a mode within
+/// the span plus the response's lag (`LAG_DECAYS / decay` of sweep) of the figure counts at its
+/// resonance (`x_c = 0`), any other as [`tracking_error_db`] does.
+pub fn passage_error_db(
+    f_hz: f64,
+    span_hz: f64,
+    rate_hz_s: f64,
+    poles: &[ModePole],
+) -> (f64, Option<f64>) {
+    poles
+        .iter()
+        .map(|p| {
+            let decay = PI * p.bandwidth_hz;
+            let reach = span_hz + rate_hz_s.abs() * LAG_DECAYS / decay;
+            let centre = if (f_hz - p.f_hz).abs() <= reach {
+                p.f_hz
+            } else {
+                f_hz
+            };
+            (smear_db(centre, span_hz, p), p.f_hz)
+        })
+        .fold(
+            (0.0, None),
+            |best, (e, f)| {
+                if e > best.0 {
+                    (e, Some(f))
+                } else {
+                    best
+                }
+            },
+        )
+}
+
+/// How many decay times (`1/decay`) a passage's tracked maximum may lag the resonance.
+pub const LAG_DECAYS: f64 = 3.0;
 
 /// The step error (dB) of a level with step sensitivity `s` at `omega` (rad/s), step `h` (s).
 pub fn step_error_db(s: f64, omega: f64, h: f64) -> f64 {
@@ -310,7 +357,13 @@ impl AccuracyContext {
         let (span_hz, revolutions) =
             span.map_or((0.0, 0), |s| (s.speed_hi_hz - s.speed_lo_hz, s.revolutions));
         let k = f64::from(order);
-        let (tracking_db, mode_hz) = tracking_error_db(k * p.speed_hz, k * span_hz, &self.poles);
+        let rate = if revolutions > 0 {
+            span_hz * p.speed_hz / f64::from(revolutions)
+        } else {
+            0.0
+        };
+        let (tracking_db, mode_hz) =
+            passage_error_db(k * p.speed_hz, k * span_hz, k * rate, &self.poles);
         Some(FigureError {
             order,
             speed_hz: p.speed_hz,
@@ -373,7 +426,9 @@ impl AccuracyContext {
                         let k = f64::from(fe.order);
                         let n = (1..fe.revolutions).rev().find(|&n| {
                             let span = fe.span_hz * f64::from(n) / f64::from(fe.revolutions);
-                            tracking_error_db(k * fe.speed_hz, k * span, &self.poles).0 <= target
+                            let rate = span * fe.speed_hz / f64::from(n);
+                            passage_error_db(k * fe.speed_hz, k * span, k * rate, &self.poles).0
+                                <= target
                         });
                         remedy_window_rev = Some(n.unwrap_or(0));
                     }

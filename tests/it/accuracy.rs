@@ -134,3 +134,170 @@ fn step_error_bar_brackets_the_observed_step_error() {
         }
     }
 }
+
+/// The SDOF's mode: (frequency, half-power bandwidth) in Hz, from the complex modes.
+fn sdof_pole(model: &Model) -> (f64, f64) {
+    let modes = rheodyn::frequency::complex_modes(model, &Default::default()).unwrap();
+    let m = modes.iter().find(|m| m.f_hz() > 0.0).unwrap();
+    (m.f_hz(), 2.0 * m.decay() / (2.0 * std::f64::consts::PI))
+}
+
+/// The peak tracked level of the mass (dB) and its error bar of a linear ramp 4 → 6 Hz over
+/// `ramp_s`, windows of `window_rev`.
+fn ramp_peak(
+    model: &Model,
+    case: &Case,
+    ramp_s: f64,
+    window_rev: u32,
+    fixed: bool,
+) -> (f64, RunUpSummary) {
+    let mut case = case.clone();
+    case.evaluation.window_rev = window_rev;
+    let rotor = Rotor::RunUp {
+        from_hz: 4.0,
+        to_hz: 6.0,
+        duration_s: ramp_s,
+    };
+    let (s, _) = run(model, &case, rotor, 1e-3, ramp_s, fixed);
+    let l = s.orders[0]
+        .axes
+        .iter()
+        .find(|a| a.name() == "mass.x")
+        .unwrap()
+        .level_db
+        .unwrap()
+        .value;
+    (l, s)
+}
+
+/// The tracking part of the error bar brackets the smear actually made: a ramp through the
+/// SDOF resonance at a rate where 32 revolutions span about one half-power bandwidth (r ≈ 1:
+/// a predicted smear of ~2 dB), tracked with fixed 32-revolution windows, against the same run
+/// tracked with 2-revolution windows (which span 1/16 of it: their own smear is ~1/256 of it,
+/// r² scaling). The prediction assumes the quasi-steady response; the real passage at this
+/// rate is already a little broader and lower (2πζW/r ≈ 6 decay times per bandwidth), so its
+/// smear is less: the bar must be ≥ the observed difference and within a factor 10 of it.
+#[test]
+fn tracking_error_bar_brackets_the_smear_of_a_long_window() {
+    let (case, model) = sdof();
+    let (fn_hz, b) = sdof_pole(&model);
+    for r in [0.5, 1.0] {
+        // span of W revolutions at f_n: α W / f_n = r B
+        let alpha = r * b * fn_hz / 16.0;
+        let ramp_s = 2.0 / alpha;
+        assert!(ramp_s < 200.0, "{ramp_s} s: bandwidth {b} Hz");
+        let (l32, s32) = ramp_peak(&model, &case, ramp_s, 16, true);
+        let (l2, _) = ramp_peak(&model, &case, ramp_s, 2, true);
+        let e = s32.accuracy.as_ref().unwrap().verdict.unwrap();
+        let observed = l2 - l32;
+        assert!(
+            observed > 0.0,
+            "a long window lowers the peak: {l2} vs {l32}"
+        );
+        assert!(
+            e.tracking_db >= observed && e.tracking_db <= 10.0 * observed,
+            "r = {r}: predicted {} dB, observed {observed} dB (2 rev {l2}, 32 rev {l32}; span {} Hz over {} rev)",
+            e.tracking_db,
+            e.span_hz,
+            e.revolutions
+        );
+        assert_eq!(e.revolutions, 16);
+        assert!(e.mode_hz.is_some_and(|f| (f - fn_hz).abs() < 1e-9));
+    }
+}
+
+/// `window_rev = 64` on the same passage (r ≈ 2 at the resonance with fixed windows) is
+/// corrected by the adaptive rule: the tracked peak is the 2-revolution peak to within its
+/// (small) stated tracking error, where fixed 64-revolution windows lose dBs; the summary says
+/// it shortened the windows, near the SDOF's mode.
+#[test]
+fn adaptive_windows_correct_a_long_window_rev() {
+    let (case, model) = sdof();
+    let (fn_hz, b) = sdof_pole(&model);
+    let ramp_s = 2.0 / (b * fn_hz / 64.0);
+    let (l64, _) = ramp_peak(&model, &case, ramp_s, 64, true);
+    let (la, sa) = ramp_peak(&model, &case, ramp_s, 64, false);
+    let (l2, _) = ramp_peak(&model, &case, ramp_s, 2, true);
+    let acc = sa.accuracy.as_ref().unwrap();
+    let e = acc.verdict.unwrap();
+    eprintln!(
+        "fixed 64 {l64}, adapted {la} ±{}, 2 rev {l2}",
+        e.tracking_db
+    );
+    assert!(l2 - l64 > 1.0, "fixed 64 revolutions smear: {l64} vs {l2}");
+    assert!(
+        (la - l2).abs() <= e.tracking_db.max(0.02) + 0.05,
+        "adapted {la} dB vs 2-revolution {l2} dB, stated ±{}",
+        e.tracking_db
+    );
+    assert!(e.revolutions < 64 && e.revolutions >= 2);
+    let a = acc.adapted.unwrap();
+    assert!((a.mode_hz - fn_hz).abs() < 1e-9);
+    let text = sa.to_string();
+    assert!(
+        text.contains("tracking windows: 64 revolutions, shortened to"),
+        "{text}"
+    );
+}
+
+/// A limit inside the error bar is UNDECIDED and names a step; at that step the predicted
+/// step error is under a tenth of the margin. A coarse run (12 steps a period near the SDOF
+/// resonance) with the limit put 1/3 of its bar under its level.
+#[test]
+fn a_margin_inside_the_error_bar_is_undecided_with_a_step_named() {
+    let (mut case, model) = sdof();
+    let speed = 4.8;
+    let h = 1.0 / (speed * 12.0);
+    let (s, _) = run(
+        &model,
+        &case,
+        Rotor::Constant { speed_hz: speed },
+        h,
+        10.0,
+        false,
+    );
+    let e = s.accuracy.as_ref().unwrap().verdict.unwrap();
+    assert!(e.step_db > 0.05, "{}", e.step_db);
+    let level = s.loudest().unwrap().2.value;
+    case.evaluation.limit_db = Some(level - e.total_db() / 3.0);
+    let (s, _) = run(
+        &model,
+        &case,
+        Rotor::Constant { speed_hz: speed },
+        h,
+        10.0,
+        false,
+    );
+    let acc = s.accuracy.as_ref().unwrap();
+    assert_eq!(acc.state, Some(VerdictState::Undecided));
+    let v = s.verdict();
+    assert!(v.starts_with("UNDECIDED over the whole run"), "{v}");
+    let dt = acc.remedy_dt_s.unwrap();
+    assert!(v.contains(&format!("rerun with --dt {dt:e}")), "{v}");
+    let margin = (case.evaluation.limit_db.unwrap() - level).abs();
+    let after = step_error_db(e.sensitivity, 2.0 * std::f64::consts::PI * speed, dt);
+    assert!(
+        after <= margin / 10.0 && dt < h,
+        "{dt} s: {after} dB vs margin {margin}"
+    );
+    let attrs = s.attrs();
+    let get = |k: &str| {
+        attrs
+            .iter()
+            .find(|(n, _)| n == k)
+            .map(|(_, v)| format!("{v:?}"))
+    };
+    assert!(get("verdict_state").unwrap().contains("undecided"));
+    assert!(get("verdict_error_db").is_some() && get("verdict_step_error_db").is_some());
+    // well away from the bar it is decided
+    case.evaluation.limit_db = Some(level + 3.0 * e.total_db());
+    let (s, _) = run(
+        &model,
+        &case,
+        Rotor::Constant { speed_hz: speed },
+        h,
+        10.0,
+        false,
+    );
+    assert_eq!(s.accuracy.unwrap().state, Some(VerdictState::Within));
+}
