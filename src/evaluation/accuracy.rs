@@ -222,7 +222,7 @@ pub fn step_sensitivity(model: &Model, id: ChannelId, order: u32, speed_hz: f64)
     let f = f64::from(order) * speed_hz;
     let q = FrequencyWorkspace::new(model).solve(model, f, order)?;
     let y = ch.complex(model, 2.0 * PI * f, &q);
-    if !(y[j].norm() > 0.0) {
+    if y[j].norm() == 0.0 || y[j].norm().is_nan() {
         return None;
     }
     let den: Vec<f64> = y.iter().map(|z| z.norm().max(f64::MIN_POSITIVE)).collect();
