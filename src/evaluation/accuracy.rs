@@ -116,9 +116,10 @@ pub fn smear_db(f_hz: f64, span_hz: f64, pole: &ModePole) -> f64 {
     let xc = (f_hz - pole.f_hz) / half;
     let w = span_hz / pole.bandwidth_hz;
     let z = Complex64::new(xc, 1.0);
-    let rho = if w < 1e-4 {
-        // ⟨1/(x+i)⟩ = 1/z + w²/(3z³) + …: ρ = 1 + w²/(3z²)
-        1.0 + w * w / (3.0 * z * z)
+    let rho = if w < 1e-2 {
+        // ⟨1/(x+i)⟩ = 1/z + w²/(3z³) + w⁴/(5z⁵) + w⁶/(7z⁷) + …: the logarithms cancel to ε/w² here
+        let u = w * w / (z * z);
+        1.0 + u / 3.0 + u * u / 5.0 + u * u * u / 7.0
     } else {
         z / (2.0 * w) * (Complex64::new(xc + w, 1.0).ln() - Complex64::new(xc - w, 1.0).ln())
     };
@@ -608,10 +609,15 @@ mod tests {
             }
         }
         assert_eq!(smear_db(10.0, 0.0, &pole), 0.0);
-        // series branch continuous with the logarithm
-        let a = smear_db(10.0, 0.4 * 0.99e-4, &pole);
-        let b = smear_db(10.0, 0.4 * 1.01e-4, &pole);
-        assert!((a - b).abs() < 1e-9 && a > 0.0);
+        // the series branch (w < 1e-2) and the logarithm agree with the closed form there
+        for w in [0.99e-2, 1.01e-2, 1e-3] {
+            let got = smear_db(10.0, 0.4 * w, &pole);
+            let closed = -20.0 * (w.atan() / w).log10();
+            assert!(
+                (got - closed).abs() < 1e-9 * closed.max(1e-6),
+                "{w}: {got} vs {closed}"
+            );
+        }
     }
 
     /// The remedy step brings the predicted error to the target (rounded down: at or under).

@@ -28,6 +28,18 @@
 //! a hold every revolution gives a window; a coast-down to rest ends with its last complete
 //! revolution.
 //!
+//! # Adaptive windows
+//!
+//! With a [`WindowRule`] (what [`super::RunUp`] sets, from the model's complex modes) the
+//! window fitted when a revolution completes is the last `n ≤ W` complete revolutions, `n` the
+//! largest whose predicted smear ([`super::accuracy::smear_db`]: the window average of the
+//! quasi-steady one-pole response over the window's excitation span `k (f_hi − f_lo)`, at every
+//! tracked order k and mode) is at most `max_smear_db`, and at least `min_rev` (so the fit still
+//! separates the order from its trend `c + d t`). While fewer than W revolutions are complete
+//! and those within the rule could still grow, nothing is fitted (so at a constant speed the
+//! windows are exactly the fixed ones: the smear of a zero span is zero). [`Adapted`] records
+//! the windows shortened and where; [`WindowSpan`] the span of every window fitted.
+//!
 //! # Cost
 //!
 //! With the basis `φ = [cos k₁Φ, sin k₁Φ, …, 1]` (q functions) and `τ = t − t_b` measured

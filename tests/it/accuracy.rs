@@ -301,3 +301,26 @@ fn a_margin_inside_the_error_bar_is_undecided_with_a_step_named() {
     );
     assert_eq!(s.accuracy.unwrap().state, Some(VerdictState::Within));
 }
+
+/// The bar on the start-up (40 s simulated; ~1 min at dt 1e−4, so ignored by default:
+/// `cargo test --release --test it -- accuracy::startup --ignored`): the converged run (dt
+/// 1e−4) is within the limit, decided; at dt 8e−4 and 5e−4 (24 and 39 steps a period at
+/// 51.25 Hz) the verdict is never a definite "over" — UNDECIDED, naming a smaller step.
+#[test]
+#[ignore]
+fn startup_coarse_step_is_undecided_not_wrong() {
+    let case = Case::load(Path::new("cases/paper_machine_startup.toml")).unwrap();
+    let model = Model::build(&case).unwrap();
+    let rotor = case.rotor.clone().unwrap();
+    let (fine, _) = run(&model, &case, rotor.clone(), 1e-4, 40.0, false);
+    let acc = fine.accuracy.as_ref().unwrap();
+    assert_eq!(acc.state, Some(VerdictState::Within), "{}", fine.verdict());
+    for dt in [8e-4, 5e-4] {
+        let (s, _) = run(&model, &case, rotor.clone(), dt, 40.0, false);
+        let acc = s.accuracy.as_ref().unwrap();
+        assert_ne!(acc.state, Some(VerdictState::Over), "{}", s.verdict());
+        if acc.state == Some(VerdictState::Undecided) {
+            assert!(acc.remedy_dt_s.is_some_and(|h| h < dt), "{}", s.verdict());
+        }
+    }
+}
