@@ -12,8 +12,9 @@ use std::path::Path;
 
 use rheodyn::evaluation::accuracy::{step_error_db, step_sensitivity, VerdictState};
 use rheodyn::evaluation::{RunUp, RunUpSummary};
+use rheodyn::model::{Case, Evaluation, Model, Rotor};
+use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
 use rheodyn::time::{Integrator, StepObserver, StepSignals};
-use rheodyn::{Case, HistoryMethod, Model, Rotor, TimeSettings, TimeStep};
 
 struct Keep {
     run_up: RunUp,
@@ -44,7 +45,7 @@ fn sdof() -> (Case, Model) {
 /// Run and return the summary and the last tracking row; `fixed` drops the adaptive rule.
 fn run(
     model: &Model,
-    case: &Case,
+    ev: &Evaluation,
     rotor: Rotor,
     dt: f64,
     duration: f64,
@@ -58,7 +59,7 @@ fn run(
     )
     .unwrap();
     let integ = Integrator::new(model, rotor, settings).unwrap();
-    let mut run_up = RunUp::new(model, &case.evaluation, &integ);
+    let mut run_up = RunUp::new(model, ev, &integ);
     if fixed {
         run_up = run_up.fixed_windows();
     }
@@ -82,12 +83,13 @@ fn db(a: f64) -> f64 {
 #[test]
 fn step_error_bar_brackets_the_observed_step_error() {
     let (case, model) = sdof();
+    let ev = case.evaluation();
     for speed in [3.0, 4.8, 7.0] {
         for per_period in [16.0, 32.0] {
             let h = 1.0 / (speed * per_period);
             let (coarse, row_c) = run(
                 &model,
-                &case,
+                &ev,
                 Rotor::Constant { speed_hz: speed },
                 h,
                 20.0,
@@ -95,7 +97,7 @@ fn step_error_bar_brackets_the_observed_step_error() {
             );
             let (_, row_f) = run(
                 &model,
-                &case,
+                &ev,
                 Rotor::Constant { speed_hz: speed },
                 h / 8.0,
                 20.0,
@@ -115,7 +117,7 @@ fn step_error_bar_brackets_the_observed_step_error() {
                         .unwrap();
                 let integ =
                     Integrator::new(&model, Rotor::Constant { speed_hz: speed }, settings).unwrap();
-                RunUp::new(&model, &case.evaluation, &integ)
+                RunUp::new(&model, &case.evaluation(), &integ)
             };
             let i = run_up.tracker().amplitude_index_of(1, id).unwrap();
             let observed = (db(row_c[i]) - db(row_f[i])).abs();
@@ -151,14 +153,14 @@ fn ramp_peak(
     window_rev: u32,
     fixed: bool,
 ) -> (f64, RunUpSummary) {
-    let mut case = case.clone();
-    case.evaluation.window_rev = window_rev;
+    let mut ev = case.evaluation();
+    ev.window_rev = window_rev;
     let rotor = Rotor::RunUp {
         from_hz: 4.0,
         to_hz: 6.0,
         duration_s: ramp_s,
     };
-    let (s, _) = run(model, &case, rotor, 1e-3, ramp_s, fixed);
+    let (s, _) = run(model, &ev, rotor, 1e-3, ramp_s, fixed);
     let l = s.orders[0]
         .axes
         .iter()
@@ -245,12 +247,13 @@ fn adaptive_windows_correct_a_long_window_rev() {
 /// resonance) with the limit put 1/3 of its bar under its level.
 #[test]
 fn a_margin_inside_the_error_bar_is_undecided_with_a_step_named() {
-    let (mut case, model) = sdof();
+    let (case, model) = sdof();
+    let mut ev = case.evaluation();
     let speed = 4.8;
     let h = 1.0 / (speed * 12.0);
     let (s, _) = run(
         &model,
-        &case,
+        &ev,
         Rotor::Constant { speed_hz: speed },
         h,
         10.0,
@@ -259,10 +262,10 @@ fn a_margin_inside_the_error_bar_is_undecided_with_a_step_named() {
     let e = s.accuracy.as_ref().unwrap().verdict.unwrap();
     assert!(e.step_db > 0.05, "{}", e.step_db);
     let level = s.loudest().unwrap().2.value;
-    case.evaluation.limit_db = Some(level - e.total_db() / 3.0);
+    ev.limit_db = Some(level - e.total_db() / 3.0);
     let (s, _) = run(
         &model,
-        &case,
+        &ev,
         Rotor::Constant { speed_hz: speed },
         h,
         10.0,
@@ -274,7 +277,7 @@ fn a_margin_inside_the_error_bar_is_undecided_with_a_step_named() {
     assert!(v.starts_with("UNDECIDED over the whole run"), "{v}");
     let dt = acc.remedy_dt_s.unwrap();
     assert!(v.contains(&format!("rerun with --dt {dt:e}")), "{v}");
-    let margin = (case.evaluation.limit_db.unwrap() - level).abs();
+    let margin = (ev.limit_db.unwrap() - level).abs();
     let after = step_error_db(e.sensitivity, 2.0 * std::f64::consts::PI * speed, dt);
     assert!(
         after <= margin / 10.0 && dt < h,
@@ -290,10 +293,10 @@ fn a_margin_inside_the_error_bar_is_undecided_with_a_step_named() {
     assert!(get("verdict_state").unwrap().contains("undecided"));
     assert!(get("verdict_error_db").is_some() && get("verdict_step_error_db").is_some());
     // well away from the bar it is decided
-    case.evaluation.limit_db = Some(level + 3.0 * e.total_db());
+    ev.limit_db = Some(level + 3.0 * e.total_db());
     let (s, _) = run(
         &model,
-        &case,
+        &ev,
         Rotor::Constant { speed_hz: speed },
         h,
         10.0,
@@ -311,12 +314,13 @@ fn a_margin_inside_the_error_bar_is_undecided_with_a_step_named() {
 fn startup_coarse_step_is_undecided_not_wrong() {
     let case = Case::load(Path::new("cases/paper_machine_startup.toml")).unwrap();
     let model = Model::build(&case).unwrap();
-    let rotor = case.rotor.clone().unwrap();
-    let (fine, _) = run(&model, &case, rotor.clone(), 1e-4, 40.0, false);
+    let rotor = case.rotor().cloned().unwrap();
+    let ev = case.evaluation();
+    let (fine, _) = run(&model, &ev, rotor.clone(), 1e-4, 40.0, false);
     let acc = fine.accuracy.as_ref().unwrap();
     assert_eq!(acc.state, Some(VerdictState::Within), "{}", fine.verdict());
     for dt in [8e-4, 5e-4] {
-        let (s, _) = run(&model, &case, rotor.clone(), dt, 40.0, false);
+        let (s, _) = run(&model, &ev, rotor.clone(), dt, 40.0, false);
         let acc = s.accuracy.as_ref().unwrap();
         assert_ne!(acc.state, Some(VerdictState::Over), "{}", s.verdict());
         if acc.state == Some(VerdictState::Undecided) {
