@@ -35,7 +35,10 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod coverage;
+pub mod overall;
 pub mod report;
+pub mod segments;
 pub mod summary;
 pub mod tracking;
 
@@ -58,6 +61,11 @@ pub fn tracked_columns(trace: &[Channel]) -> Vec<usize> {
         .collect()
 }
 
+/// The agreement tolerance of the settle rule that decides when a constant-speed run is in
+/// steady operation (`validate`'s default, SPEC §6: the residual transient below a quarter of
+/// it, relative to each channel).
+pub const SETTLE_TOLERANCE: f64 = 1e-3;
+
 /// Order tracking and the summary of one run, fed with every step.
 #[derive(Debug, Clone)]
 pub struct RunUp {
@@ -78,7 +86,31 @@ impl RunUp {
             &model.orders,
             evaluation.window_rev,
         );
-        let summary = SummaryBuilder::new(model, evaluation, &trace, &map, &tracker);
+        let rotor = integ.rotor();
+        let duration = integ.duration();
+        // a hold switched on at t = 0 (a constant speed, or a profile that starts at speed) is
+        // judged once settled by validate's rule (segments module docs)
+        let start = segments::segments(rotor, duration)
+            .first()
+            .copied()
+            .filter(|s| s.kind == segments::SegmentKind::Hold && s.t0 == 0.0);
+        let settle_s = start.and_then(|s| {
+            crate::steady::settle_time_at(model, s.f0, SETTLE_TOLERANCE)
+                .ok()
+                .map(|e| e.t_settle)
+                .filter(|t| t.is_finite())
+        });
+        let summary = SummaryBuilder::new(
+            model,
+            evaluation,
+            &trace,
+            &map,
+            &tracker,
+            rotor,
+            duration,
+            integ.dt(),
+            settle_s,
+        );
         RunUp { tracker, summary }
     }
 

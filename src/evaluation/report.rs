@@ -9,6 +9,7 @@
 
 use std::fmt;
 
+use super::segments::OperatingSource;
 use super::summary::{AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary};
 use crate::frequency::negligible::structurally_zero;
 use crate::output::AttrValue;
@@ -44,8 +45,8 @@ impl RunUpSummary {
     pub fn verdict(&self) -> String {
         if self.windows == 0 {
             return format!(
-                "no verdict: no tracking window (the rotor turned fewer than {} revolutions{})",
-                self.evaluation.window_rev,
+                "no verdict: {}{}",
+                self.not_tracked(),
                 if self.orders.is_empty() {
                     "; or the case has no loads"
                 } else {
@@ -68,45 +69,92 @@ impl RunUpSummary {
             p.speed_hz,
             p.t
         );
-        // with a band, say so when the run goes over the limit outside it (a passage
-        // through a resonance on the way up)
-        let outside = match (self.evaluation.band_hz, self.evaluation.limit_db) {
-            (Some(_), Some(limit)) => self
-                .orders
-                .iter()
-                .flat_map(|o| o.axes.iter())
-                .filter_map(|a| a.level_db.map(|p| (a, p)))
-                .max_by(|x, y| x.1.value.total_cmp(&y.1.value))
-                .filter(|(_, q)| q.value > limit)
-                .map(|(a, q)| {
-                    format!(
-                        "; outside the band the level reaches {:.2} dB ({} at {:.2} Hz, t = {:.2} s)",
-                        q.value,
-                        a.name(),
-                        q.speed_hz,
-                        q.t
-                    )
-                })
-                .unwrap_or_default(),
-            _ => String::new(),
+        let cov = self.coverage.as_ref().filter(|c| !c.complete());
+        let scope = match cov {
+            Some(c) if !c.covered.is_empty() => format!(
+                "over the covered {} Hz of the band {}",
+                c.covered_text(),
+                self.scope().trim_start_matches("in the band ")
+            ),
+            _ => self.scope(),
         };
-        let verdict = match self.evaluation.limit_db {
-            Some(limit) if p.value <= limit => format!(
-                "WITHIN THE LIMIT {}: loudest {at}, {:.2} dB under the {limit} dB limit",
-                self.scope(),
+        let mut verdict = match (self.evaluation.limit_db, cov) {
+            (Some(limit), Some(c)) if p.value <= limit => format!(
+                "NOT COVERED: the band was not run in full (not run: {} Hz), so no pass; within the limit {scope}: loudest {at}, {:.2} dB under the {limit} dB limit",
+                c.uncovered_text(),
                 limit - p.value
             ),
-            Some(limit) => format!(
-                "OVER THE LIMIT {}: loudest {at}, {:.2} dB over the {limit} dB limit",
-                self.scope(),
+            (Some(limit), _) if p.value <= limit => format!(
+                "WITHIN THE LIMIT {scope}: loudest {at}, {:.2} dB under the {limit} dB limit",
+                limit - p.value
+            ),
+            (Some(limit), _) => format!(
+                "OVER THE LIMIT {scope}: loudest {at}, {:.2} dB over the {limit} dB limit",
                 p.value - limit
             ),
-            None => format!(
-                "loudest {}: {at} (no [evaluation] limit_db to judge against)",
-                self.scope()
+            (None, _) => format!("loudest {scope}: {at} (no [evaluation] limit_db to judge against)"),
+        };
+        if let Some(c) = cov {
+            if self.evaluation.limit_db.is_none_or(|l| p.value > l) {
+                verdict += &format!("; not run: {} Hz", c.uncovered_text());
+            }
+            if let Some(m) = &c.steady_state_max {
+                verdict += &format!(
+                    "; steady state there (frequency domain, not simulated): up to {:.2} dB (order {} {} at {:.2} Hz)",
+                    m.level_db, m.order, m.channel, m.speed_hz
+                );
+            }
+        }
+        verdict += &match self.operating {
+            OperatingSource::Holds { settled_from_s: Some(ts) } => format!(
+                "; operation judged from t = {ts:.2} s, settled"
+            ),
+            OperatingSource::Holds { settled_from_s: None } => String::new(),
+            OperatingSource::Ramp => format!(
+                "; operating level taken from the ramp's windows {}: no hold {}",
+                if self.banded() { "in the band" } else { "over the run" },
+                if self.banded() { "in the band" } else { "in the run" }
+            ),
+            OperatingSource::Unsettled { settle_s } => format!(
+                "; not settled: the run ends before the settle time t = {settle_s:.2} s, so the level judged includes the switch-on transient"
             ),
         };
-        verdict + &outside
+        verdict + &self.passage_text()
+    }
+
+    /// "not tracked: shorter than one window (8 revolutions = 1.33 s at 6 Hz)".
+    pub fn not_tracked(&self) -> String {
+        let w = self.evaluation.window_rev;
+        let f = self.final_speed_hz;
+        if f > 0.0 {
+            format!(
+                "not tracked: shorter than one window ({w} revolutions = {:.2} s at {} Hz)",
+                f64::from(w) / f,
+                super::coverage::short(f)
+            )
+        } else {
+            format!(
+                "not tracked: shorter than one window ({w} revolutions; the rotor ends at rest)"
+            )
+        }
+    }
+
+    /// The passage's transient peak (and its own limit), or empty.
+    fn passage_text(&self) -> String {
+        let Some((p, name)) = &self.passage else {
+            return String::new();
+        };
+        let judged = match self.evaluation.passage_limit_db {
+            Some(l) if p.value <= l => {
+                format!(", within the {l} dB passage limit by {:.2} dB", l - p.value)
+            }
+            Some(l) => format!(", OVER the {l} dB passage limit by {:.2} dB", p.value - l),
+            None => " (not judged: no passage_limit_db)".into(),
+        };
+        format!(
+            "; passage peak {:.2} dB ({name} at {:.2} Hz, t = {:.2} s){judged}",
+            p.value, p.speed_hz, p.t
+        )
     }
 
     /// Warning lines: every absorber stage whose largest stroke exceeds its clearance.
@@ -167,6 +215,75 @@ impl RunUpSummary {
         if let Some(l) = self.evaluation.limit_db {
             v.push(("limit_db".into(), l.into()));
         }
+        if let Some(l) = self.evaluation.passage_limit_db {
+            v.push(("passage_limit_db".into(), l.into()));
+        }
+        v.push((
+            "operating_source".into(),
+            match self.operating {
+                OperatingSource::Holds { .. } => "holds",
+                OperatingSource::Ramp => "ramp",
+                OperatingSource::Unsettled { .. } => "unsettled",
+            }
+            .into(),
+        ));
+        match self.operating {
+            OperatingSource::Holds {
+                settled_from_s: Some(t),
+            }
+            | OperatingSource::Unsettled { settle_s: t } => {
+                v.push(("settled_from_s".into(), t.into()));
+            }
+            _ => {}
+        }
+        for (i, g) in self.segments.iter().enumerate() {
+            let k = format!("segment{i}");
+            let seg = &g.segment;
+            v.push((format!("{k}.kind"), seg.kind.name().into()));
+            v.push((format!("{k}.t_start_s"), seg.t0.into()));
+            v.push((format!("{k}.t_end_s"), seg.t1.into()));
+            v.push((format!("{k}.speed_start_hz"), seg.f0.into()));
+            v.push((format!("{k}.speed_end_hz"), seg.f1.into()));
+            v.push((format!("{k}.windows"), AttrValue::U64(g.windows)));
+            let (lo, hi) = g.covered_hz.unwrap_or((f64::NAN, f64::NAN));
+            v.push((format!("{k}.covered_lo_hz"), lo.into()));
+            v.push((format!("{k}.covered_hi_hz"), hi.into()));
+            if let Some((p, name)) = &g.peak_level_db {
+                v.push((format!("{k}.peak_level_db"), p.value.into()));
+                v.push((format!("{k}.peak_level_time_s"), p.t.into()));
+                v.push((format!("{k}.peak_level_channel"), name.clone().into()));
+            }
+        }
+        for (key, named) in [("switch_on", &self.switch_on), ("passage", &self.passage)] {
+            if let Some((p, name)) = named {
+                v.push((format!("{key}_peak_level_db"), p.value.into()));
+                v.push((format!("{key}_peak_level_db_speed_hz"), p.speed_hz.into()));
+                v.push((format!("{key}_peak_level_db_time_s"), p.t.into()));
+                v.push((format!("{key}_peak_channel"), name.clone().into()));
+            }
+        }
+        if let (Some((p, _)), Some(l)) = (&self.passage, self.evaluation.passage_limit_db) {
+            v.push(("passage_margin_db".into(), (l - p.value).into()));
+        }
+        if let Some(c) = &self.coverage {
+            v.push(("covered_hz".into(), c.covered_text().into()));
+            v.push(("uncovered_hz".into(), c.uncovered_text().into()));
+            if let Some(m) = &c.steady_state_max {
+                v.push(("uncovered_steady_state_max_db".into(), m.level_db.into()));
+                v.push((
+                    "uncovered_steady_state_max_speed_hz".into(),
+                    m.speed_hz.into(),
+                ));
+                v.push((
+                    "uncovered_steady_state_max_channel".into(),
+                    format!("order{} {}", m.order, m.channel).into(),
+                ));
+            }
+        }
+        if let Some((lo, hi)) = self.overall_range_hz {
+            v.push(("overall_range_lo_hz".into(), lo.into()));
+            v.push(("overall_range_hi_hz".into(), hi.into()));
+        }
         let peak = |v: &mut Vec<(String, AttrValue)>, key: String, p: Option<Peak>| {
             let p = p.unwrap_or(Peak {
                 value: f64::NAN,
@@ -193,9 +310,28 @@ impl RunUpSummary {
                 if let Some(m) = a.margin_db {
                     v.push((format!("{k}.margin_db"), m.into()));
                 }
-                if let Some(z) = a.zone {
-                    v.push((format!("{k}.zone"), z.to_string().into()));
-                }
+                peak(
+                    &mut v,
+                    format!("{k}.operating_level_db"),
+                    a.operating_level_db,
+                );
+            }
+        }
+        for a in &self.overall {
+            let k = a.name();
+            peak(
+                &mut v,
+                format!("{k}.overall_velocity_mm_s"),
+                a.velocity_mm_s,
+            );
+            peak(&mut v, format!("{k}.overall_level_db"), a.level_db);
+            peak(
+                &mut v,
+                format!("{k}.run_overall_velocity_mm_s"),
+                a.run_velocity_mm_s,
+            );
+            if let Some(z) = a.zone {
+                v.push((format!("{k}.zone"), z.to_string().into()));
             }
         }
         for (list, prefix, what) in [
@@ -258,7 +394,7 @@ fn order_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary, o: &OrderSummary) -
     if banded {
         write!(f, " {:>19}", "in band vel")?;
     }
-    writeln!(f, " {:>4}", "zone")?;
+    writeln!(f)?;
     for a in &o.axes {
         let name = if a.vertical {
             format!("{} (v)", a.name())
@@ -268,6 +404,10 @@ fn order_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary, o: &OrderSummary) -
         let zero = a
             .acceleration
             .is_none_or(|p| structurally_zero(p.value, loudest));
+        if s.windows == 0 {
+            writeln!(f, "  {name:<w$} {}", s.not_tracked())?;
+            continue;
+        }
         if zero {
             writeln!(f, "  {name:<w$} zero (not excited)")?;
             continue;
@@ -291,7 +431,132 @@ fn order_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary, o: &OrderSummary) -
         if banded {
             write!(f, " {:>19}", at(a.band_velocity_mm_s, 3))?;
         }
-        writeln!(f, " {:>4}", a.zone.map_or('-', |z| z))?;
+        writeln!(f)?;
+    }
+    Ok(())
+}
+
+fn segment_lines(f: &mut fmt::Formatter<'_>, s: &RunUpSummary) -> fmt::Result {
+    writeln!(
+        f,
+        "segments (operation: holds{}; passage: ramps and boundaries):",
+        if s.banded() { " in the band" } else { "" }
+    )?;
+    for g in &s.segments {
+        let seg = &g.segment;
+        write!(
+            f,
+            "  {:<10} t {:.2}-{:.2} s, {:.2}-{:.2} Hz, {} windows",
+            seg.kind.name(),
+            seg.t0,
+            seg.t1,
+            seg.f0,
+            seg.f1,
+            g.windows
+        )?;
+        if let Some((p, name)) = &g.peak_level_db {
+            write!(
+                f,
+                "; peak {:.2} dB ({name} at {:.2} Hz, t = {:.2} s)",
+                p.value, p.speed_hz, p.t
+            )?;
+        }
+        if let Some((p, name)) = &g.peak_overall_mm_s {
+            write!(f, "; overall {:.3} mm/s ({name})", p.value)?;
+        }
+        writeln!(f)?;
+    }
+    if let Some((p, name)) = &s.switch_on {
+        let from = match s.operating {
+            OperatingSource::Holds {
+                settled_from_s: Some(t),
+            } => format!("operation is judged from t = {t:.2} s, settled"),
+            OperatingSource::Unsettled { settle_s } => {
+                format!("the run ends before it settles (t = {settle_s:.2} s)")
+            }
+            _ => "operation is judged once settled".into(),
+        };
+        writeln!(
+            f,
+            "switch-on transient: {:.2} dB at t = {:.2} s ({name}), not judged: {from}",
+            p.value, p.t
+        )?;
+    }
+    if let Some(c) = &s.coverage {
+        if c.complete() {
+            writeln!(
+                f,
+                "coverage: the band {} Hz was run in full",
+                super::coverage::ranges_text(&[c.band_hz])
+            )?;
+        } else {
+            write!(
+                f,
+                "coverage: covered {} Hz; not run: {} Hz",
+                if c.covered.is_empty() {
+                    "none of the band".to_string()
+                } else {
+                    c.covered_text()
+                },
+                c.uncovered_text()
+            )?;
+            if let Some(m) = &c.steady_state_max {
+                write!(
+                    f,
+                    "; steady state there (frequency domain, not simulated): max {:.2} dB (order {} {} at {:.2} Hz)",
+                    m.level_db, m.order, m.channel, m.speed_hz
+                )?;
+            }
+            writeln!(f)?;
+        }
+    }
+    Ok(())
+}
+
+fn overall_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary) -> fmt::Result {
+    if s.overall.is_empty() {
+        return Ok(());
+    }
+    let range = match (s.evaluation.overall_range_hz, s.overall_range_hz) {
+        (Some((lo, hi)), _) => format!("{lo}-{hi} Hz (overall_range_hz)"),
+        _ => "ISO 20816 10-1000 Hz (2-1000 Hz below 10 Hz rotor speed)".into(),
+    };
+    writeln!(
+        f,
+        "overall (every order and the transient, {range}) of steady operation; the zones judge these:"
+    )?;
+    let w = s
+        .overall
+        .iter()
+        .map(|a| a.name().len() + 4)
+        .max()
+        .unwrap_or(8)
+        .max(8);
+    writeln!(
+        f,
+        "  {:<w$} {:>21} {:>9} {:>19} {:>4} {:>21}",
+        "point", "velocity mm/s RMS", "t s", "level dB", "zone", "run max mm/s"
+    )?;
+    for a in &s.overall {
+        let name = if a.vertical {
+            format!("{} (v)", a.name())
+        } else {
+            a.name()
+        };
+        if s.windows == 0 {
+            writeln!(f, "  {name:<w$} {}", s.not_tracked())?;
+            continue;
+        }
+        writeln!(
+            f,
+            "  {name:<w$} {:>21} {:>9} {:>19} {:>4} {:>21}",
+            at(a.velocity_mm_s, 3),
+            a.velocity_mm_s
+                .map_or_else(|| "-".into(), |p| format!("{:.2}", p.t)),
+            at(a.level_db, 2),
+            a.zone.map_or('-', |z| z),
+            at(a.run_velocity_mm_s, 3)
+        )?;
     }
     Ok(())
 }
@@ -358,6 +623,8 @@ impl fmt::Display for RunUpSummary {
             "order tracking: {} windows of {} revolutions over {} steps; (v) = vertical axis",
             self.windows, self.evaluation.window_rev, self.steps
         )?;
+        segment_lines(f, self)?;
+        overall_table(f, self)?;
         for o in &self.orders {
             order_table(f, self, o)?;
         }

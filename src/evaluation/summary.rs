@@ -17,9 +17,12 @@
 //!   Stroke margin: `clearance_m − max |stroke|` (negative: the stops are hit).
 
 use crate::channel::{Channel, ChannelId, ChannelIndex, Dof, Quantity};
-use crate::model::{Evaluation, LevelReference, Model, BODY_DOFS};
+use crate::model::{Evaluation, LevelReference, Model, Rotor, BODY_DOFS};
 use crate::time::StepSignals;
 
+use super::coverage::{split_band, steady_state_max, Coverage};
+use super::overall::OverallBuilder;
+use super::segments::{segments, Classifier, OperatingSource, Role, Segment, SegmentKind};
 use super::tracking::OrderTracker;
 
 /// The largest value of a quantity and where it occurs.
@@ -68,9 +71,19 @@ pub struct AxisSummary {
     /// Largest tracked acceleration amplitude over the run (m/s²): tells round-off from a
     /// level.
     pub acceleration: Option<Peak>,
-    /// `limit_db − level` over the band (over the run without a band).
+    /// Largest tracked level of steady operation ([`super::segments`]; what `limit_db`
+    /// judges).
+    pub operating_level_db: Option<Peak>,
+    /// Largest tracked velocity of steady operation (mm/s RMS).
+    pub operating_velocity_mm_s: Option<Peak>,
+    /// Largest tracked level of the passages (ramps, segment boundaries; dB).
+    pub passage_level_db: Option<Peak>,
+    /// Largest tracked level of the switch-on transient of a constant-speed run (dB).
+    pub switch_on_level_db: Option<Peak>,
+    /// `limit_db − level` of steady operation.
     pub margin_db: Option<f64>,
-    /// Velocity zone A–D of the band's (the run's) largest velocity.
+    /// Velocity zone A–D of this order's operating velocity alone (the judged zone is the
+    /// overall one, [`OverallSummary::zone`]).
     pub zone: Option<char>,
 }
 
@@ -80,22 +93,17 @@ impl AxisSummary {
         format!("{}.{}", self.point, self.axis)
     }
 
-    /// The judged level: the band's maximum with a band, the run's without.
+    /// The judged level: steady operation's maximum ([`super::segments`]; in the band with a
+    /// band). `banded` is kept for the callers; the operating level already honours the band.
     pub fn judged_level(&self, banded: bool) -> Option<Peak> {
-        if banded {
-            self.band_level_db
-        } else {
-            self.level_db
-        }
+        let _ = banded;
+        self.operating_level_db
     }
 
-    /// The judged velocity: the band's maximum with a band, the run's without.
+    /// The judged velocity: steady operation's maximum, likewise.
     pub fn judged_velocity(&self, banded: bool) -> Option<Peak> {
-        if banded {
-            self.band_velocity_mm_s
-        } else {
-            self.velocity_mm_s
-        }
+        let _ = banded;
+        self.operating_velocity_mm_s
     }
 }
 
@@ -132,6 +140,50 @@ impl Extreme {
     }
 }
 
+/// One segment of the programme as run ([`super::segments`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SegmentSummary {
+    /// The segment.
+    pub segment: Segment,
+    /// Tracking windows centred in it.
+    pub windows: u64,
+    /// The covered speeds (lowest and highest window speed, Hz).
+    pub covered_hz: Option<(f64, f64)>,
+    /// Its largest tracked level over every order, point and axis, and that channel
+    /// (`order<k> <point>.<axis>`).
+    pub peak_level_db: Option<(Peak, String)>,
+    /// Its largest overall velocity (mm/s RMS) over every point and axis, and that channel.
+    pub peak_overall_mm_s: Option<(Peak, String)>,
+}
+
+/// The overall levels of one observed point along one axis ([`super::overall`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverallSummary {
+    /// The point's acceleration channel along the axis.
+    pub id: ChannelId,
+    /// Observed point.
+    pub point: String,
+    /// Axis name.
+    pub axis: String,
+    /// Whether this is the case's vertical axis.
+    pub vertical: bool,
+    /// Largest overall RMS velocity of steady operation (mm/s).
+    pub velocity_mm_s: Option<Peak>,
+    /// Largest overall acceleration level of steady operation (dB, the case's reference).
+    pub level_db: Option<Peak>,
+    /// Largest overall RMS velocity over every window of the run (mm/s).
+    pub run_velocity_mm_s: Option<Peak>,
+    /// Velocity zone A–D of the operating overall velocity: the judged zone.
+    pub zone: Option<char>,
+}
+
+impl OverallSummary {
+    /// `<point>.<axis>`.
+    pub fn name(&self) -> String {
+        format!("{}.{}", self.point, self.axis)
+    }
+}
+
 /// The run-up summary (module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunUpSummary {
@@ -149,6 +201,22 @@ pub struct RunUpSummary {
     pub foundation: Vec<Extreme>,
     /// Steps seen.
     pub steps: u64,
+    /// The programme's segments as run.
+    pub segments: Vec<SegmentSummary>,
+    /// Where the operating level comes from.
+    pub operating: OperatingSource,
+    /// The loudest tracked level of the switch-on transient (and its channel).
+    pub switch_on: Option<(Peak, String)>,
+    /// The loudest tracked level of the passages (and its channel).
+    pub passage: Option<(Peak, String)>,
+    /// How the run covers `band_hz` (`None` without a band).
+    pub coverage: Option<Coverage>,
+    /// Overall levels per observed point and axis.
+    pub overall: Vec<OverallSummary>,
+    /// The overall frequency range (Hz) of the last window (`None`: no window).
+    pub overall_range_hz: Option<(f64, f64)>,
+    /// The speed the run ends at (Hz) and the step (s): for "shorter than one window".
+    pub final_speed_hz: f64,
 }
 
 /// Velocity zone by the boundaries `[A/B, B/C, C/D]`.
@@ -173,6 +241,43 @@ struct AxisTrack {
     band_level: Running,
     band_velocity: Running,
     accel: Running,
+    /// Per [`Role`] (operation, switch-on, passage) and the passages in the band: level and
+    /// velocity.
+    by_role: [(Running, Running); 4],
+}
+
+/// Index into `by_role`.
+fn role_index(r: Role) -> usize {
+    match r {
+        Role::Operation => 0,
+        Role::SwitchOn => 1,
+        Role::Passage => 2,
+    }
+}
+
+#[derive(Debug, Clone)]
+struct OverallTrack {
+    id: ChannelId,
+    point: String,
+    axis: usize,
+    /// Per role as `by_role`: velocity and level; then over every window.
+    by_role: [(Running, Running); 4],
+    all: Running,
+}
+
+#[derive(Debug, Clone)]
+struct SegmentTrack {
+    windows: u64,
+    speeds: Option<(f64, f64)>,
+    level: (Running, String),
+    overall: (Running, String),
+}
+
+fn offer_named(r: &mut (Running, String), v: f64, speed: f64, t: f64, name: impl Fn() -> String) {
+    if v.is_finite() && r.0 .0.is_none_or(|p| v > p.value) {
+        r.0.offer(v, speed, t);
+        r.1 = name();
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -199,18 +304,34 @@ pub struct SummaryBuilder {
     foundation: Vec<ExtremeTrack>,
     windows: u64,
     steps: u64,
+    classifier: Classifier,
+    segs: Vec<SegmentTrack>,
+    /// Windows per role (`by_role` order).
+    role_windows: [u64; 4],
+    overall: OverallBuilder,
+    overall_tracks: Vec<OverallTrack>,
+    overall_range: Option<(f64, f64)>,
+    /// The model, for the steady state over uncovered speeds.
+    model: Box<Model>,
+    final_speed_hz: f64,
 }
 
 impl SummaryBuilder {
     /// A summary of `model` judged by `evaluation`, for a trace of `trace` channels with
     /// their combinations `map` of the step's signals ([`crate::time::Integrator::trace_map`]),
-    /// tracked by `tracker`.
+    /// tracked by `tracker`; the run follows `rotor` for `duration` s in steps of `h` s, and a
+    /// hold switched on at t = 0 is settled from `settle_s` ([`super::segments`]).
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         model: &Model,
         evaluation: &Evaluation,
         trace: &[Channel],
         map: &[Vec<(usize, f64)>],
         tracker: &OrderTracker,
+        rotor: &Rotor,
+        duration: f64,
+        h: f64,
+        settle_s: Option<f64>,
     ) -> SummaryBuilder {
         let vertical = model.vertical.index();
         let mut axis_order = vec![vertical];
@@ -243,6 +364,7 @@ impl SummaryBuilder {
                                 band_level: Running::default(),
                                 band_velocity: Running::default(),
                                 accel: Running::default(),
+                                by_role: Default::default(),
                             }
                         })
                     })
@@ -280,7 +402,37 @@ impl SummaryBuilder {
             .iter()
             .filter_map(|&ax| extreme(ChannelId::foundation_force(ax), ax.name().to_string(), None))
             .collect();
+        let segs = segments(rotor, duration);
+        let seg_tracks = segs
+            .iter()
+            .map(|_| SegmentTrack {
+                windows: 0,
+                speeds: None,
+                level: (Running::default(), String::new()),
+                overall: (Running::default(), String::new()),
+            })
+            .collect();
+        let overall = OverallBuilder::new(model, evaluation, &index, map, h);
+        let overall_tracks = overall
+            .axes()
+            .into_iter()
+            .map(|(id, p, a)| OverallTrack {
+                id,
+                point: model.observers[p].name.clone(),
+                axis: a,
+                by_role: Default::default(),
+                all: Running::default(),
+            })
+            .collect();
         SummaryBuilder {
+            classifier: Classifier::new(segs, evaluation.band_hz, evaluation.window_rev, settle_s),
+            segs: seg_tracks,
+            role_windows: [0; 4],
+            overall,
+            overall_tracks,
+            overall_range: None,
+            model: Box::new(model.clone()),
+            final_speed_hz: rotor.speed_hz(duration),
             levels: model.levels,
             evaluation: *evaluation,
             vertical,
@@ -296,6 +448,29 @@ impl SummaryBuilder {
     /// A step (every step).
     pub fn step(&mut self, s: &StepSignals<'_>) {
         self.steps += 1;
+        if let Some(w) = self.overall.step(s) {
+            let role = role_index(self.classifier.role(w.t, w.speed_hz));
+            let in_band = self.classifier.in_band(w.speed_hz);
+            let seg = self.classifier.segment_of(w.t);
+            self.overall_range = Some(w.range_hz);
+            for (i, o) in self.overall_tracks.iter_mut().enumerate() {
+                let v = w.velocity_mm_s[i];
+                let l = self
+                    .levels
+                    .level_db(std::f64::consts::SQRT_2 * w.accel_rms[i]);
+                o.all.offer(v, w.speed_hz, w.t);
+                o.by_role[role].0.offer(v, w.speed_hz, w.t);
+                o.by_role[role].1.offer(l, w.speed_hz, w.t);
+                if role == 2 && in_band {
+                    o.by_role[3].0.offer(v, w.speed_hz, w.t);
+                    o.by_role[3].1.offer(l, w.speed_hz, w.t);
+                }
+                if let Some(k) = seg {
+                    let name = || format!("{}.{}", o.point, BODY_DOFS[o.axis]);
+                    offer_named(&mut self.segs[k].overall, v, w.speed_hz, w.t, name);
+                }
+            }
+        }
         for e in self.strokes.iter_mut().chain(self.foundation.iter_mut()) {
             let v: f64 = e.combo.iter().map(|&(j, c)| c * s.basis[j]).sum();
             e.max.offer(v.abs(), s.speed_hz, s.t);
@@ -310,6 +485,24 @@ impl SummaryBuilder {
             let Some(ti) = *time else { continue };
             let (t, speed) = (row[ti], row[ti + 1]);
             let inside = band.is_some_and(|(lo, hi)| speed >= lo && speed <= hi);
+            let role = role_index(self.classifier.role(t, speed));
+            let in_band = self.classifier.in_band(speed);
+            let seg = self.classifier.segment_of(t);
+            if o == 0 {
+                self.role_windows[role] += 1;
+                if role == 2 && in_band {
+                    self.role_windows[3] += 1;
+                }
+                if let Some(k) = seg {
+                    let sg = &mut self.segs[k];
+                    sg.windows += 1;
+                    sg.speeds = Some(
+                        sg.speeds
+                            .map_or((speed, speed), |(a, b)| (a.min(speed), b.max(speed))),
+                    );
+                }
+            }
+            let order = self.orders[o];
             for a in axes.iter_mut() {
                 if let Some(i) = a.acc {
                     let l = self.levels.level_db(row[i]);
@@ -318,12 +511,24 @@ impl SummaryBuilder {
                     if inside {
                         a.band_level.offer(l, speed, t);
                     }
+                    a.by_role[role].0.offer(l, speed, t);
+                    if role == 2 && in_band {
+                        a.by_role[3].0.offer(l, speed, t);
+                    }
+                    if let Some(k) = seg {
+                        let name = || format!("order{order} {}.{}", a.point, BODY_DOFS[a.axis]);
+                        offer_named(&mut self.segs[k].level, l, speed, t, name);
+                    }
                 }
                 if let Some(i) = a.vel {
                     let v = 1e3 * row[i] / std::f64::consts::SQRT_2;
                     a.velocity.offer(v, speed, t);
                     if inside {
                         a.band_velocity.offer(v, speed, t);
+                    }
+                    a.by_role[role].1.offer(v, speed, t);
+                    if role == 2 && in_band {
+                        a.by_role[3].1.offer(v, speed, t);
                     }
                 }
             }
@@ -338,8 +543,30 @@ impl SummaryBuilder {
     /// The summary so far.
     pub fn summary(&self) -> RunUpSummary {
         let ev = self.evaluation;
-        let banded = ev.band_hz.is_some();
-        let orders = self
+        // where the operating level comes from (segments module docs)
+        let hold_at_start = self
+            .classifier
+            .segments()
+            .first()
+            .is_some_and(|s| s.kind == SegmentKind::Hold && s.t0 == 0.0);
+        let (operating, op) = if self.role_windows[0] > 0 {
+            (
+                OperatingSource::Holds {
+                    settled_from_s: self.classifier.settle_s().filter(|_| hold_at_start),
+                },
+                0,
+            )
+        } else if self.role_windows[1] > 0 {
+            (
+                OperatingSource::Unsettled {
+                    settle_s: self.classifier.settle_s().unwrap_or(f64::NAN),
+                },
+                1,
+            )
+        } else {
+            (OperatingSource::Ramp, 3)
+        };
+        let orders: Vec<OrderSummary> = self
             .orders
             .iter()
             .zip(&self.axes)
@@ -348,13 +575,13 @@ impl SummaryBuilder {
                 axes: axes
                     .iter()
                     .map(|a| {
-                        let judged = if banded { a.band_level.0 } else { a.level.0 };
-                        let judged_v = if banded {
-                            a.band_velocity.0
-                        } else {
-                            a.velocity.0
-                        };
+                        let judged = a.by_role[op].0 .0;
+                        let judged_v = a.by_role[op].1 .0;
                         AxisSummary {
+                            operating_level_db: judged,
+                            operating_velocity_mm_s: judged_v,
+                            passage_level_db: a.by_role[2].0 .0,
+                            switch_on_level_db: a.by_role[1].0 .0,
                             id: a.id,
                             point: a.point.clone(),
                             axis: BODY_DOFS[a.axis].to_string(),
@@ -382,7 +609,68 @@ impl SummaryBuilder {
                 })
                 .collect()
         };
+        let loudest = |pick: &dyn Fn(&AxisSummary) -> Option<Peak>| -> Option<(Peak, String)> {
+            orders
+                .iter()
+                .flat_map(|o: &OrderSummary| {
+                    o.axes.iter().filter_map(move |a| {
+                        pick(a).map(|p| (p, format!("order{} {}", o.order, a.name())))
+                    })
+                })
+                .max_by(|x, y| x.0.value.total_cmp(&y.0.value))
+        };
+        let switch_on = loudest(&|a| a.switch_on_level_db);
+        let passage = loudest(&|a| a.passage_level_db);
+        let segments = self
+            .classifier
+            .segments()
+            .iter()
+            .zip(&self.segs)
+            .map(|(s, t)| SegmentSummary {
+                segment: *s,
+                windows: t.windows,
+                covered_hz: t.speeds,
+                peak_level_db: t.level.0 .0.map(|p| (p, t.level.1.clone())),
+                peak_overall_mm_s: t.overall.0 .0.map(|p| (p, t.overall.1.clone())),
+            })
+            .collect::<Vec<_>>();
+        let coverage = ev.band_hz.map(|band| {
+            let covered: Vec<(f64, f64)> = segments.iter().filter_map(|s| s.covered_hz).collect();
+            let (covered, uncovered) = split_band(band, &covered);
+            let steady = steady_state_max(&self.model, &uncovered);
+            Coverage {
+                band_hz: band,
+                covered,
+                uncovered,
+                steady_state_max: steady,
+            }
+        });
+        let overall = self
+            .overall_tracks
+            .iter()
+            .map(|o| {
+                let v = o.by_role[op].0 .0;
+                OverallSummary {
+                    id: o.id,
+                    point: o.point.clone(),
+                    axis: BODY_DOFS[o.axis].to_string(),
+                    vertical: o.axis == self.vertical,
+                    velocity_mm_s: v,
+                    level_db: o.by_role[op].1 .0,
+                    run_velocity_mm_s: o.all.0,
+                    zone: v.map(|p| zone(p.value, &ev.zones_mm_s)),
+                }
+            })
+            .collect();
         RunUpSummary {
+            segments,
+            operating,
+            switch_on,
+            passage,
+            coverage,
+            overall,
+            overall_range_hz: self.overall_range,
+            final_speed_hz: self.final_speed_hz,
             levels: self.levels,
             evaluation: ev,
             windows: self.windows,

@@ -193,4 +193,6 @@ pub(crate) struct RawEvaluation {
     pub(crate) limit_db: Option<Spanned<f64>>,
     pub(crate) zones_mm_s: Option<Spanned<Vec<f64>>>,
     pub(crate) window_rev: Option<Spanned<i64>>,
+    pub(crate) passage_limit_db: Option<Spanned<f64>>,
+    pub(crate) overall_range_hz: Option<Spanned<Vec<f64>>>,
 }

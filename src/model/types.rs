@@ -342,6 +342,12 @@ pub struct Evaluation {
     pub zones_mm_s: [f64; 3],
     /// Order-tracking window in revolutions (≥ 1, default 8).
     pub window_rev: u32,
+    /// The allowed transient peak of a passage (a ramp through resonances; dB, the case's
+    /// reference); `None`: passages are reported, not judged.
+    pub passage_limit_db: Option<f64>,
+    /// The frequency range of the overall levels `[lo, hi]` (Hz, `0 ≤ lo < hi`); `None`: ISO
+    /// 20816, 10–1000 Hz (2–1000 Hz below 10 Hz rotor speed).
+    pub overall_range_hz: Option<(f64, f64)>,
 }
 
 impl Default for Evaluation {
@@ -351,6 +357,8 @@ impl Default for Evaluation {
             limit_db: None,
             zones_mm_s: [1.4, 2.8, 4.5],
             window_rev: 8,
+            passage_limit_db: None,
+            overall_range_hz: None,
         }
     }
 }

@@ -79,7 +79,7 @@ pub use channels::{ChannelKind, Channels, Sampler, KIND_FLOOR};
 pub use fit::{fit_harmonics, FitResult, HarmonicFit};
 pub use settle::CannotSettle;
 pub use step::{predict_step, sensitivities, step_error_estimate, StepPrediction, MAX_REFINEMENTS};
-pub use validate::{validate_at, validate_models};
+pub use validate::{settle_time_at, validate_at, validate_models};
 
 use crate::channel::Channel;
 use crate::settings::{HistoryMethod, TimeStep};

@@ -239,3 +239,49 @@ fn channel_response(
         .map(|(&k, qk)| ch.complex(model, 2.0 * PI * k as f64 * speed_hz, qk))
         .collect()
 }
+
+/// The time (s) from which a start from rest at the constant `speed_hz` is settled, by the
+/// very rule [`validate_models`] uses to start its fit ([`super`] "Settle time": the modal part
+/// `max ln(3 r/ε_t)/σ` and the kernel-memory part, with `ε_t = tolerance/4`, rounded up to whole
+/// rotor periods). `simulate`'s summary judges a constant-speed run from here
+/// ([`crate::evaluation::segments`]).
+///
+/// ```
+/// use rheodyn::steady::settle_time_at;
+/// use rheodyn::{Case, Model};
+/// let model = Model::build(&Case::load(std::path::Path::new("cases/sdof.toml"))?)?;
+/// let s = settle_time_at(&model, 3.0, 1e-3)?;
+/// assert!(s.t_settle > 0.0 && (s.t_settle * 3.0 - (s.t_settle * 3.0).round()).abs() < 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn settle_time_at(
+    model: &Model,
+    speed_hz: f64,
+    tolerance: f64,
+) -> Result<super::SettleEstimate, ValidateError> {
+    let tol = crate::settings::AgreementTolerance::new(tolerance)
+        .map_err(|e| ValidateError::Settings(e.to_string()))?
+        .get();
+    if !(speed_hz.is_finite() && speed_hz > 0.0) {
+        return Err(ValidateError::Settings(format!(
+            "speed {speed_hz} Hz: must be finite and > 0"
+        )));
+    }
+    let orders = model.orders.clone();
+    if orders.is_empty() {
+        return Err(ValidateError::NoLoads);
+    }
+    let ch = Channels::new(model);
+    let q = frequency_response(model, speed_hz, &orders)?;
+    let y = channel_response(model, &ch, speed_hz, &orders, &q);
+    let den = ch.denominators(&y);
+    let den_min: Vec<f64> = (0..ch.len())
+        .map(|j| den.iter().map(|d| d[j]).fold(f64::INFINITY, f64::min))
+        .collect();
+    let mut s = settle_time(model, &ch, speed_hz, &orders, &q, &den_min, tol / 4.0)?;
+    let period = 1.0 / speed_hz;
+    if s.t_settle.is_finite() {
+        s.t_settle = (s.t_settle / period).ceil() * period;
+    }
+    Ok(s)
+}

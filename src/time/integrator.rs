@@ -619,6 +619,21 @@ impl<'m> Integrator<'m> {
         &self.row
     }
 
+    /// The speed programme the run follows.
+    pub fn rotor(&self) -> &Rotor {
+        &self.rotor
+    }
+
+    /// The requested duration (s).
+    pub fn duration(&self) -> f64 {
+        self.settings.duration()
+    }
+
+    /// The time step (s).
+    pub fn dt(&self) -> f64 {
+        self.settings.dt().get()
+    }
+
     /// Run to the requested duration, writing every `every`-th step to `observer`.
     pub fn run(mut self, observer: &mut dyn StepObserver) -> Solution {
         let steps = self.settings.steps();

@@ -186,6 +186,31 @@ impl Validator<'_> {
             }
             ev.window_rev = *w.get_ref() as u32;
         }
+        if let Some(l) = &raw.passage_limit_db {
+            let x = *l.get_ref();
+            if !x.is_finite() {
+                return self.err(
+                    Some(l.span()),
+                    "evaluation.passage_limit_db",
+                    format!("the allowed passage peak must be a finite number of dB, got {x}"),
+                );
+            }
+            ev.passage_limit_db = Some(x);
+        }
+        if let Some(b) = &raw.overall_range_hz {
+            match b.get_ref().as_slice() {
+                [lo, hi] if lo.is_finite() && hi.is_finite() && *lo >= 0.0 && lo < hi => {
+                    ev.overall_range_hz = Some((*lo, *hi));
+                }
+                v => {
+                    return self.err(
+                        Some(b.span()),
+                        "evaluation.overall_range_hz",
+                        format!("the frequency range of the overall levels must be [lo, hi] in Hz with 0 <= lo < hi (default ISO 20816: [10, 1000], [2, 1000] below 10 Hz rotor speed), got {v:?}"),
+                    )
+                }
+            }
+        }
         Ok(ev)
     }
 }

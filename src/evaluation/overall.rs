@@ -1,0 +1,311 @@
+//! Overall (broadband) levels from the signal itself (SPEC §7, issue 19 point 3): per observed
+//! point and axis, the overall RMS velocity (mm/s) and the overall acceleration level over each
+//! window — every order and the transient together — in the ISO 20816 frequency range. The
+//! velocity zones judge this overall value (the per-order tables stay, unzoned).
+//!
+//! # Windows
+//!
+//! The same windows as order tracking's fixed rule ([`super::tracking`]): steps are grouped by
+//! revolution `⌊Φ/2π⌋`, and when a revolution completes, the last `W = window_rev` complete
+//! revolutions are one window (centre: the mean time of its steps; speed: their mean speed).
+//!
+//! # Method
+//!
+//! For each window and channel (the point's velocity and acceleration along the axis, built
+//! from the step's signals exactly as the trace channel is):
+//!
+//! 1. remove the mean and the linear trend (least squares over the window's samples `x_n`);
+//! 2. multiply by the periodic Hann window `w_n = ½ (1 − cos 2πn/N)`, `n = 0 … N−1`, and
+//!    zero-pad to `M = 2^⌈log₂ N⌉`;
+//! 3. FFT (radix 2): `X_k = Σ_n w_n x_n e^{−2πi kn/M}`, bin frequency `|f_k| = min(k, M−k)/(M h)`
+//!    (h the time step);
+//! 4. mean square in the range: `x²_rms = Σ_{lo ≤ |f_k| ≤ hi} |X_k|² / (M Σ_n w_n²)` — Parseval
+//!    (`Σ_k |X_k|² = M Σ_n (w_n x_n)²`) with the Hann power correction `Σ w²` (`Σ (w x)² ≈
+//!    mean(x²) Σ w²`, exact for a sinusoid with a whole number of cycles in the window above
+//!    one cycle). Both signs of frequency are summed, so a sinusoid `A cos ωt` in the range gives
+//!    `A/√2`. Hann's leakage falls off as the sixth power of the distance in bins, so a
+//!    component three bins (3/window length) or more outside the range is excluded to ~1e−4 of
+//!    its energy, one inside is kept likewise.
+//!
+//! **Range**: `[evaluation] overall_range_hz = [lo, hi]` when given; otherwise ISO 20816:
+//! 10–1000 Hz, or 2–1000 Hz for a window whose rotor speed is below 10 Hz (600 rpm). Bins above
+//! the Nyquist frequency `1/(2h)` do not exist: the range is cut there.
+//!
+//! **Figures**: overall velocity `1000 · v_rms` (mm/s RMS); overall acceleration level
+//! `20 log10(a_rms / a0)` with the case's RMS reference, `20 log10(√2 a_rms / a0)` (the
+//! equivalent sine's peak) with a peak reference.
+
+use std::f64::consts::PI;
+
+use num_complex::Complex64;
+
+use crate::channel::{ChannelId, ChannelIndex, Dof, Quantity};
+use crate::model::{Evaluation, Model};
+use crate::time::StepSignals;
+
+/// ISO 20816's range (Hz) at a rotor speed (Hz): 10–1000, or 2–1000 below 10 Hz (600 rpm).
+pub fn iso_range_hz(speed_hz: f64) -> (f64, f64) {
+    if speed_hz < 10.0 {
+        (2.0, 1000.0)
+    } else {
+        (10.0, 1000.0)
+    }
+}
+
+/// In-place radix-2 FFT (`len` a power of two), `X_k = Σ x_n e^{−2πi kn/M}`.
+fn fft(x: &mut [Complex64]) {
+    let n = x.len();
+    debug_assert!(n.is_power_of_two());
+    let mut j = 0;
+    for i in 1..n {
+        let mut bit = n >> 1;
+        while j & bit != 0 {
+            j ^= bit;
+            bit >>= 1;
+        }
+        j |= bit;
+        if i < j {
+            x.swap(i, j);
+        }
+    }
+    let mut len = 2;
+    while len <= n {
+        let w = Complex64::from_polar(1.0, -2.0 * PI / len as f64);
+        for start in (0..n).step_by(len) {
+            let mut wk = Complex64::new(1.0, 0.0);
+            for k in 0..len / 2 {
+                let a = x[start + k];
+                let b = x[start + k + len / 2] * wk;
+                x[start + k] = a + b;
+                x[start + k + len / 2] = a - b;
+                wk *= w;
+            }
+        }
+        len <<= 1;
+    }
+}
+
+/// The RMS of `x` (samples every `h` s) in the frequency range `[lo, hi]` Hz by the module's
+/// method (detrend, Hann, zero-padded FFT, Parseval with the Hann power correction).
+///
+/// ```
+/// use rheodyn::evaluation::overall::band_rms;
+/// let h = 1e-3;
+/// let x: Vec<f64> = (0..1000)
+///     .map(|n| 3.0 * (2.0 * std::f64::consts::PI * 30.0 * n as f64 * h).cos() + 0.7 + 2.0 * n as f64 * h)
+///     .collect();
+/// let r = band_rms(&x, h, 10.0, 1000.0);
+/// assert!((r / (3.0 / 2f64.sqrt()) - 1.0).abs() < 1e-3, "{r}");
+/// ```
+pub fn band_rms(x: &[f64], h: f64, lo: f64, hi: f64) -> f64 {
+    let n = x.len();
+    if n < 3 {
+        return f64::NAN;
+    }
+    let nf = n as f64;
+    let tm = 0.5 * (nf - 1.0);
+    let xm = x.iter().sum::<f64>() / nf;
+    let (mut sxt, mut stt) = (0.0, 0.0);
+    for (i, &v) in x.iter().enumerate() {
+        let d = i as f64 - tm;
+        sxt += d * (v - xm);
+        stt += d * d;
+    }
+    let slope = sxt / stt;
+    let m = n.next_power_of_two();
+    let mut buf = vec![Complex64::new(0.0, 0.0); m];
+    let mut sw2 = 0.0;
+    for (i, &v) in x.iter().enumerate() {
+        let w = 0.5 * (1.0 - (2.0 * PI * i as f64 / nf).cos());
+        sw2 += w * w;
+        buf[i] = Complex64::new(w * (v - xm - slope * (i as f64 - tm)), 0.0);
+    }
+    fft(&mut buf);
+    let df = 1.0 / (m as f64 * h);
+    let hi = hi.min(0.5 / h);
+    let sum: f64 = buf
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| {
+            let f = (*k).min(m - k) as f64 * df;
+            f >= lo && f <= hi
+        })
+        .map(|(_, z)| z.norm_sqr())
+        .sum();
+    (sum / (m as f64 * sw2)).sqrt()
+}
+
+/// One window's overall figures, per point and axis (the order of [`OverallBuilder::axes`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverallWindow {
+    /// Centre time (s).
+    pub t: f64,
+    /// Mean rotor speed (Hz).
+    pub speed_hz: f64,
+    /// The range used (Hz).
+    pub range_hz: (f64, f64),
+    /// Overall RMS velocity (mm/s) per axis.
+    pub velocity_mm_s: Vec<f64>,
+    /// Overall RMS acceleration (m/s²) per axis.
+    pub accel_rms: Vec<f64>,
+}
+
+/// Computes the overall figures of every window from the steps (module docs).
+#[derive(Debug, Clone)]
+pub struct OverallBuilder {
+    window_rev: usize,
+    range_hz: Option<(f64, f64)>,
+    /// Per point and axis: (channel id of the acceleration, combo of velocity, combo of
+    /// acceleration).
+    axes: Vec<(ChannelId, Vec<(usize, f64)>, Vec<(usize, f64)>)>,
+    /// Per axis: observed point and axis index.
+    where_: Vec<(usize, usize)>,
+    /// Per complete or current revolution: its index, the steps' times and speeds, and per
+    /// axis the velocity and acceleration samples.
+    revs: std::collections::VecDeque<Rev>,
+    h: f64,
+    last: Option<OverallWindow>,
+}
+
+#[derive(Debug, Clone)]
+struct Rev {
+    index: i64,
+    t: Vec<f64>,
+    speed: Vec<f64>,
+    vel: Vec<Vec<f64>>,
+    acc: Vec<Vec<f64>>,
+}
+
+impl OverallBuilder {
+    /// For `model`'s observed points in a trace of `index` with the combinations `map`
+    /// ([`crate::time::Integrator::trace_map`]), steps of `h` s, judged by `evaluation`.
+    pub fn new(
+        model: &Model,
+        evaluation: &Evaluation,
+        index: &ChannelIndex,
+        map: &[Vec<(usize, f64)>],
+        h: f64,
+    ) -> OverallBuilder {
+        let vertical = model.vertical.index();
+        let mut axis_order = vec![vertical];
+        axis_order.extend((0..3).filter(|&a| a != vertical));
+        let mut axes = Vec::new();
+        let mut where_ = Vec::new();
+        for p in 0..model.observers.len() {
+            for &a in &axis_order {
+                let ax = Dof::TRANSLATIONS[a];
+                let acc = ChannelId::point(p, Quantity::Acceleration, ax);
+                let vel = ChannelId::point(p, Quantity::Velocity, ax);
+                if let (Some(ci), Some(vi)) = (index.get(acc), index.get(vel)) {
+                    axes.push((acc, map[vi].clone(), map[ci].clone()));
+                    where_.push((p, a));
+                }
+            }
+        }
+        OverallBuilder {
+            window_rev: evaluation.window_rev.max(1) as usize,
+            range_hz: evaluation.overall_range_hz,
+            axes,
+            where_,
+            revs: Default::default(),
+            h,
+            last: None,
+        }
+    }
+
+    /// The acceleration channel, observed point and axis index of every axis, in window order.
+    pub fn axes(&self) -> Vec<(ChannelId, usize, usize)> {
+        self.axes
+            .iter()
+            .zip(&self.where_)
+            .map(|(a, &(p, x))| (a.0, p, x))
+            .collect()
+    }
+
+    /// A step; the window's figures when it completes one.
+    pub fn step(&mut self, s: &StepSignals<'_>) -> Option<&OverallWindow> {
+        if self.axes.is_empty() {
+            return None;
+        }
+        let index = (s.phase_rad / (2.0 * PI)).floor() as i64;
+        let mut done = false;
+        if self.revs.back().is_none_or(|r| r.index != index) {
+            // the revolution at the back is complete: a window when there are W of them
+            if self.revs.len() >= self.window_rev {
+                self.last = Some(self.window());
+                done = true;
+            }
+            let n = self.axes.len();
+            self.revs.push_back(Rev {
+                index,
+                t: Vec::new(),
+                speed: Vec::new(),
+                vel: vec![Vec::new(); n],
+                acc: vec![Vec::new(); n],
+            });
+            while self.revs.len() > self.window_rev {
+                self.revs.pop_front();
+            }
+        }
+        let r = self.revs.back_mut().expect("a revolution");
+        r.t.push(s.t);
+        r.speed.push(s.speed_hz);
+        for (i, (_, v, a)) in self.axes.iter().enumerate() {
+            r.vel[i].push(v.iter().map(|&(j, c)| c * s.basis[j]).sum());
+            r.acc[i].push(a.iter().map(|&(j, c)| c * s.basis[j]).sum());
+        }
+        if done {
+            self.last.as_ref()
+        } else {
+            None
+        }
+    }
+
+    /// The window of the last `W` complete revolutions (every one kept, before the new one).
+    fn window(&self) -> OverallWindow {
+        let revs: Vec<&Rev> = self.revs.iter().collect();
+        let n: usize = revs.iter().map(|r| r.t.len()).sum();
+        let t = revs.iter().flat_map(|r| r.t.iter()).sum::<f64>() / n as f64;
+        let speed = revs.iter().flat_map(|r| r.speed.iter()).sum::<f64>() / n as f64;
+        let range = self.range_hz.unwrap_or_else(|| iso_range_hz(speed));
+        let gather = |i: usize, acc: bool| -> Vec<f64> {
+            revs.iter()
+                .flat_map(|r| if acc { &r.acc[i] } else { &r.vel[i] }.iter().copied())
+                .collect()
+        };
+        let (lo, hi) = range;
+        OverallWindow {
+            t,
+            speed_hz: speed,
+            range_hz: range,
+            velocity_mm_s: (0..self.axes.len())
+                .map(|i| 1e3 * band_rms(&gather(i, false), self.h, lo, hi))
+                .collect(),
+            accel_rms: (0..self.axes.len())
+                .map(|i| band_rms(&gather(i, true), self.h, lo, hi))
+                .collect(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fft_matches_a_direct_dft() {
+        let x: Vec<Complex64> = (0..16)
+            .map(|n| Complex64::new((n as f64 * 0.7).sin(), (n as f64 * 0.3).cos()))
+            .collect();
+        let mut y = x.clone();
+        fft(&mut y);
+        for (k, yk) in y.iter().enumerate() {
+            let d: Complex64 = x
+                .iter()
+                .enumerate()
+                .map(|(n, v)| v * Complex64::from_polar(1.0, -2.0 * PI * (k * n) as f64 / 16.0))
+                .sum();
+            assert!((d - yk).norm() < 1e-12);
+        }
+    }
+}
