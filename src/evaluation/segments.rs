@@ -236,10 +236,13 @@ impl Classifier {
             return Role::Passage;
         }
         let half = 0.5 * self.window_rev / speed;
-        // a hair of slack for the times of the steps that bound the window
-        let slack = 1e-9 * s.t1.max(1.0) + 0.5 / speed.max(1.0) * 1e-6;
+        // the window's centre is the mean time of its steps, within a step of the exact one
+        let slack = 0.05 / speed;
         let (start, end) = (t - half, t + half);
         if start < s.t0 - slack || end > s.t1 + slack {
+            return Role::Passage;
+        }
+        if !self.in_band(speed) {
             return Role::Passage;
         }
         if s.t0 == 0.0 {
@@ -249,11 +252,7 @@ impl Classifier {
                 }
             }
         }
-        if self.in_band(speed) {
-            Role::Operation
-        } else {
-            Role::Passage
-        }
+        Role::Operation
     }
 }
 

@@ -41,3 +41,4 @@ mod run_up;
 mod study;
 mod study_resume;
 mod time_domain;
+mod verdict;
