@@ -2,7 +2,9 @@
 //! speeds the run covered.
 //!
 //! * **Covered speeds** of a segment: from the lowest to the highest mean speed of its
-//!   tracking windows (the tracked speeds); the run covers the union over its segments.
+//!   tracking windows (the tracked speeds), extended to the speed of its boundary with a
+//!   neighbouring segment that has windows too (windows are a revolution apart, so the speeds
+//!   between the two last windows are run); the run covers the union over its segments.
 //! * **Uncovered** parts of the band: the band minus the covered speeds, each named
 //!   `lo-hi` Hz ("not run: 29.6-40 Hz"). A band that is not covered in full is never judged
 //!   "within the limit": the verdict says which part was judged and which was not run.

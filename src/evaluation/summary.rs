@@ -635,7 +635,26 @@ impl SummaryBuilder {
             })
             .collect::<Vec<_>>();
         let coverage = ev.band_hz.map(|band| {
-            let covered: Vec<(f64, f64)> = segments.iter().filter_map(|s| s.covered_hz).collect();
+            // windows are a revolution apart: a segment whose neighbour has windows too is
+            // covered up to the speed of their common boundary (coverage module docs)
+            let has = |i: usize| segments.get(i).is_some_and(|s| s.covered_hz.is_some());
+            let covered: Vec<(f64, f64)> = segments
+                .iter()
+                .enumerate()
+                .filter_map(|(i, s)| {
+                    let (mut lo, mut hi) = s.covered_hz?;
+                    for (near, f) in [
+                        (i > 0 && has(i - 1), s.segment.f0),
+                        (has(i + 1), s.segment.f1),
+                    ] {
+                        if near {
+                            lo = lo.min(f);
+                            hi = hi.max(f);
+                        }
+                    }
+                    Some((lo, hi))
+                })
+                .collect();
             let (covered, uncovered) = split_band(band, &covered);
             let steady = steady_state_max(&self.model, &uncovered);
             Coverage {
