@@ -80,6 +80,9 @@ pub fn short(x: f64) -> String {
     s.to_string()
 }
 
+/// Speed intervals `(lo, hi)` (Hz), ascending and disjoint.
+pub type Ranges = Vec<(f64, f64)>;
+
 /// Union of intervals, ascending and disjoint.
 pub fn union(mut r: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     r.retain(|(a, b)| a.is_finite() && b.is_finite() && a <= b);
@@ -102,7 +105,7 @@ pub fn union(mut r: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
 /// assert_eq!(c, [(29.0, 29.6)]);
 /// assert_eq!(u, [(29.6, 40.0)]);
 /// ```
-pub fn split_band(band: (f64, f64), covered: &[(f64, f64)]) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+pub fn split_band(band: (f64, f64), covered: &[(f64, f64)]) -> (Ranges, Ranges) {
     let (lo, hi) = band;
     let inside: Vec<(f64, f64)> = union(covered.to_vec())
         .into_iter()

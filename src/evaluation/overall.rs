@@ -135,6 +135,9 @@ pub fn band_rms(x: &[f64], h: f64, lo: f64, hi: f64) -> f64 {
     (sum / (m as f64 * sw2)).sqrt()
 }
 
+/// A channel as a combination of the step's signals (index, coefficient).
+type Combo = Vec<(usize, f64)>;
+
 /// One window's overall figures, per point and axis (the order of [`OverallBuilder::axes`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct OverallWindow {
@@ -157,7 +160,7 @@ pub struct OverallBuilder {
     range_hz: Option<(f64, f64)>,
     /// Per point and axis: (channel id of the acceleration, combo of velocity, combo of
     /// acceleration).
-    axes: Vec<(ChannelId, Vec<(usize, f64)>, Vec<(usize, f64)>)>,
+    axes: Vec<(ChannelId, Combo, Combo)>,
     /// Per axis: observed point and axis index.
     where_: Vec<(usize, usize)>,
     /// Per complete or current revolution: its index, the steps' times and speeds, and per
