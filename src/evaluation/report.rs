@@ -1,5 +1,8 @@
-//! The run-up summary as an engineer reads it: a one-line verdict, then a compact table per
-//! order, the absorber strokes against their clearance and the foundation forces
+//! The run-up summary as an engineer reads it: a one-line verdict, the segments of the
+//! programme (kind, time and speed span, windows, peak level and overall velocity), the
+//! switch-on transient and the coverage of the band, a compact table per order (peak, the
+//! judged operating level and its margin, velocities), the overall levels per point and axis
+//! with the judged zone, the absorber strokes against their clearance and the foundation forces
 //! ([`RunUpSummary::verdict`], the `Display` of [`RunUpSummary`]); and as the attributes of
 //! `/summary` in HDF5 ([`RunUpSummary::attrs`]).
 //!
@@ -41,7 +44,11 @@ impl RunUpSummary {
             .max_by(|x, y| x.2.value.total_cmp(&y.2.value))
     }
 
-    /// The one-line verdict: within the limit or not, by how much, and where.
+    /// The one-line verdict: within the limit or not, by how much, and where — of steady
+    /// operation only ([`super::segments`]); a band not run in full reads `NOT COVERED: …, so no
+    /// pass` (never "within the limit") with the uncovered speeds and their steady-state maximum
+    /// ([`super::coverage`]); then where the operating level comes from and the passage peak
+    /// against `passage_limit_db`.
     pub fn verdict(&self) -> String {
         if self.windows == 0 {
             return format!(
@@ -365,7 +372,6 @@ fn at(p: Option<Peak>, digits: usize) -> String {
 }
 
 fn order_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary, o: &OrderSummary) -> fmt::Result {
-    let banded = s.banded();
     let loudest = o
         .axes
         .iter()
@@ -384,17 +390,15 @@ fn order_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary, o: &OrderSummary) -
         .max()
         .unwrap_or(8)
         .max(8);
-    write!(f, "  {:<w$} {:>19} {:>9}", "point", "peak dB", "t s")?;
-    if banded {
-        write!(f, " {:>19} {:>9}", "in band dB", "margin")?;
-    } else if s.evaluation.limit_db.is_some() {
+    write!(
+        f,
+        "  {:<w$} {:>19} {:>9} {:>19}",
+        "point", "peak dB", "t s", "operation dB"
+    )?;
+    if s.evaluation.limit_db.is_some() {
         write!(f, " {:>9}", "margin")?;
     }
-    write!(f, " {:>19}", "peak vel")?;
-    if banded {
-        write!(f, " {:>19}", "in band vel")?;
-    }
-    writeln!(f)?;
+    writeln!(f, " {:>19} {:>19}", "peak vel", "operation vel")?;
     for a in &o.axes {
         let name = if a.vertical {
             format!("{} (v)", a.name())
@@ -422,16 +426,16 @@ fn order_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary, o: &OrderSummary) -
             a.level_db
                 .map_or_else(|| "-".into(), |p| format!("{:.2}", p.t))
         )?;
-        if banded {
-            write!(f, " {:>19} {margin:>9}", at(a.band_level_db, 2))?;
-        } else if s.evaluation.limit_db.is_some() {
+        write!(f, " {:>19}", at(a.operating_level_db, 2))?;
+        if s.evaluation.limit_db.is_some() {
             write!(f, " {margin:>9}")?;
         }
-        write!(f, " {:>19}", at(a.velocity_mm_s, 3))?;
-        if banded {
-            write!(f, " {:>19}", at(a.band_velocity_mm_s, 3))?;
-        }
-        writeln!(f)?;
+        writeln!(
+            f,
+            " {:>19} {:>19}",
+            at(a.velocity_mm_s, 3),
+            at(a.operating_velocity_mm_s, 3)
+        )?;
     }
     Ok(())
 }
@@ -624,10 +628,10 @@ impl fmt::Display for RunUpSummary {
             self.windows, self.evaluation.window_rev, self.steps
         )?;
         segment_lines(f, self)?;
-        overall_table(f, self)?;
         for o in &self.orders {
             order_table(f, self, o)?;
         }
+        overall_table(f, self)?;
         if !self.strokes.is_empty() {
             writeln!(
                 f,

@@ -7,10 +7,15 @@
 //! * **Velocity**: the tracked order-k velocity amplitude as RMS in mm/s, `1000 · v / √2`.
 //! * **Band maxima**: the largest of each over the windows whose mean rotor speed lies in
 //!   `band_hz` (inclusive).
-//! * **Margin** to `limit_db`: `limit − L_max` over the band (the whole run without a band);
-//!   positive is under the limit.
-//! * **Velocity zone** of the band's (the run's) largest velocity by `zones_mm_s`
-//!   `[z1, z2, z3]`: A for `v ≤ z1`, B for `v ≤ z2`, C for `v ≤ z3`, D above.
+//! * **Operating level**: the largest over the windows of steady operation
+//!   ([`super::segments`]: holds in the band, a constant-speed run once settled; the ramp's
+//!   in-band windows when there is no hold in the band). **Margin** to `limit_db`:
+//!   `limit − L_max` of operation; positive is under the limit. Passage and switch-on peaks are
+//!   kept apart.
+//! * **Velocity zone** by `zones_mm_s` `[z1, z2, z3]` (A for `v ≤ z1`, B for `v ≤ z2`, C for
+//!   `v ≤ z3`, D above): the judged zone is that of the operating *overall* velocity per point
+//!   and axis ([`super::overall`]); [`AxisSummary::zone`] is one order's alone.
+//! * **Coverage** of the band ([`super::coverage`]).
 //! * **Stroke** of every absorber stage and **foundation force** per axis: the largest
 //!   `|value|` over every step of the run (what the end stops and the foundation see: every
 //!   order and the transient together), and the largest tracked order-k amplitude.
