@@ -9,6 +9,13 @@
 //! * [`summary`]: the peaks of the tracked levels (`20 log10(a/a0)`, the case's reference),
 //!   velocities (mm/s RMS), strokes and foundation forces, the band maxima, margins and
 //!   velocity zones;
+//! * [`segments`]: the programme's run-up, hold and coast-down segments, and which windows are
+//!   steady operation (judged by `limit_db` and the zones), switch-on transient or passage
+//!   (judged only by `passage_limit_db`);
+//! * [`coverage`]: which part of `band_hz` the run covered, and the steady-state maximum over
+//!   the rest;
+//! * [`overall`]: overall RMS velocity and acceleration level per point and axis from the
+//!   signal itself, in the ISO 20816 range;
 //! * [`report`]: the verdict, the printed table and the `/summary` attributes.
 //!
 //! [`RunUp`] ties them to a trace: feed it the row of every step.
