@@ -65,10 +65,16 @@ impl Coverage {
     }
 }
 
-/// `a-b, c-d` (Hz values as given, up to 4 decimals).
+/// `a-b, c-d` (Hz values as given, up to 4 decimals; a single speed `a`).
 pub fn ranges_text(r: &[(f64, f64)]) -> String {
     r.iter()
-        .map(|(a, b)| format!("{}-{}", short(*a), short(*b)))
+        .map(|(a, b)| {
+            if a == b {
+                short(*a)
+            } else {
+                format!("{}-{}", short(*a), short(*b))
+            }
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }

@@ -496,11 +496,11 @@ fn segment_lines(f: &mut fmt::Formatter<'_>, s: &RunUpSummary) -> fmt::Result {
         } else {
             write!(
                 f,
-                "coverage: covered {} Hz; not run: {} Hz",
+                "coverage: {}; not run: {} Hz",
                 if c.covered.is_empty() {
-                    "none of the band".to_string()
+                    "none of the band was run".to_string()
                 } else {
-                    c.covered_text()
+                    format!("covered {} Hz", c.covered_text())
                 },
                 c.uncovered_text()
             )?;
