@@ -707,3 +707,44 @@ fn absorber_clearance_must_be_positive() {
         "the model carries it"
     );
 }
+
+#[test]
+fn evaluation_passage_limit_and_overall_range_are_checked() {
+    for bad in ["inf", "nan"] {
+        rejects(
+            &[(
+                "limit_db = 46.0",
+                &format!("limit_db = 46.0\npassage_limit_db = ‸{bad}"),
+            )],
+            "evaluation.passage_limit_db",
+            &["finite number of dB"],
+        );
+    }
+    for bad in ["[10.0]", "[1000.0, 10.0]", "[-1.0, 10.0]", "[10.0, inf]"] {
+        rejects(
+            &[(
+                "limit_db = 46.0",
+                &format!("limit_db = 46.0\noverall_range_hz = ‸{bad}"),
+            )],
+            "evaluation.overall_range_hz",
+            &["[lo, hi] in Hz", "ISO 20816"],
+        );
+    }
+    assert_eq!(accepts(&[]).evaluation.passage_limit_db, None);
+    assert_eq!(accepts(&[]).evaluation.overall_range_hz, None);
+    let c = accepts(&[(
+        "limit_db = 46.0",
+        "limit_db = 46.0\npassage_limit_db = 56.0\noverall_range_hz = [2.0, 500.0]",
+    )]);
+    assert_eq!(c.evaluation.passage_limit_db, Some(56.0));
+    assert_eq!(c.evaluation.overall_range_hz, Some((2.0, 500.0)));
+    // a misspelt key is named with the suggestion
+    rejects(
+        &[(
+            "limit_db = 46.0",
+            "limit_db = 46.0\n‸pasage_limit_db = 56.0",
+        )],
+        "pasage_limit_db",
+        &["passage_limit_db"],
+    );
+}
