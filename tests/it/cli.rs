@@ -772,6 +772,13 @@ fn interrupt_with(signal: &str) {
     let speeds = dataset(&f, "tracking/order1/speed_hz");
     if speeds.iter().any(|&v| v >= 48.0) {
         assert!(verdict.contains(" dB at "), "{verdict}");
+    } else if speeds.is_empty() {
+        // stopped before the first window's end (issue 19, point 5)
+        assert!(
+            verdict
+                .starts_with("no verdict: not tracked: shorter than one window (8 revolutions = "),
+            "{verdict}"
+        );
     } else {
         assert_eq!(
             verdict,
