@@ -73,7 +73,7 @@
 //! use rheodyn::channel::{ChannelId, Dof, Quantity};
 //! use rheodyn::model::{Case, Model};
 //! let model = Model::build(&Case::load(std::path::Path::new("cases/paper_machine.toml"))?)?;
-//! let p = model.observers.iter().position(|o| o.name == "paw1").unwrap();
+//! let p = model.observers().iter().position(|o| o.name == "paw1").unwrap();
 //! let acc = ChannelId::point(p, Quantity::Acceleration, Dof::X);
 //! assert_eq!(acc.channel(&model).unwrap().path, "observe/paw1/acceleration/x");
 //! assert_eq!(acc.level().channel(&model).unwrap().csv_name, "paw1.x.level_db");

@@ -102,7 +102,14 @@ impl PlotCollector {
     }
 
     /// A tracking row.
+    ///
+    /// A row whose window centre is not later than the last one drawn is left out of the plot
+    /// (it stays in the file): an adaptive window that grows back moves its centre back in time,
+    /// and drawn against speed that would read as a coast-down.
     pub fn add(&mut self, model: &Model, row: &[f64]) {
+        if self.times.last().is_some_and(|&t| row[self.time] <= t) {
+            return;
+        }
         let f = row[self.time + 1];
         self.times.push(row[self.time]);
         for (_, axes) in &mut self.points {

@@ -317,6 +317,16 @@ pub struct AccuracyContext {
 }
 
 impl AccuracyContext {
+    /// The spans of the windows recorded so far (part of a run's saved state).
+    pub fn spans(&self) -> &[WindowSpan] {
+        &self.spans
+    }
+
+    /// Continue with the spans of a saved state.
+    pub fn restore_spans(&mut self, spans: Vec<WindowSpan>) {
+        self.spans = spans;
+    }
+
     /// The context of a run of `model` at step `dt_s`, the modes' poles `poles`.
     pub fn new(model: &Model, dt_s: f64, poles: Vec<ModePole>) -> AccuracyContext {
         AccuracyContext {

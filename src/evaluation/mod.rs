@@ -9,6 +9,13 @@
 //! * `summary`: the peaks of the tracked levels (`20 log10(a/a0)`, the case's reference),
 //!   velocities (mm/s RMS), strokes and foundation forces, the band maxima, margins and
 //!   velocity zones;
+//! * [`segments`]: the programme's run-up, hold and coast-down segments, and which windows are
+//!   steady operation (judged by `limit_db` and the zones), switch-on transient or passage
+//!   (judged only by `passage_limit_db`);
+//! * [`coverage`]: which part of `band_hz` the run covered, and the steady-state maximum over
+//!   the rest;
+//! * [`overall`]: overall RMS velocity and acceleration level per point and axis from the
+//!   signal itself, in the ISO 20816 range;
 //! * [`report`]: the verdict, the printed table and the `/summary` attributes.
 //!
 //! [`RunUp`] ties them to a trace: feed it the row of every step.
@@ -28,7 +35,7 @@
 //!     fn every_step(&self) -> bool { true }
 //!     fn step(&mut self, s: &StepSignals) -> Result<(), String> { self.0.step(s); Ok(()) }
 //! }
-//! let mut obs = Obs(RunUp::new(&model, &case.evaluation, &integ));
+//! let mut obs = Obs(RunUp::new(&model, &case.evaluation(), &integ));
 //! integ.run(&mut obs);
 //! let summary = obs.0.summary();
 //! // 20 complete revolutions, 8-revolution windows: one per revolution from the 8th
@@ -37,7 +44,10 @@
 //! ```
 
 pub mod accuracy;
+pub mod coverage;
+pub mod overall;
 pub mod report;
+pub mod segments;
 pub(crate) mod summary;
 pub(crate) mod tracking;
 
@@ -70,7 +80,14 @@ pub struct RunUpState {
     pub tracker: TrackerState,
     /// The summary's.
     pub summary: SummaryState,
+    /// The spans of the windows so far (the error bars are judged over them).
+    pub spans: Vec<tracking::WindowSpan>,
 }
+
+/// The agreement tolerance of the settle rule that decides when a constant-speed run is in
+/// steady operation (`validate`'s default, SPEC §6: the residual transient below a quarter of
+/// it, relative to each channel).
+pub const SETTLE_TOLERANCE: f64 = 1e-3;
 
 /// Order tracking and the summary of one run, fed with every step.
 #[derive(Debug, Clone)]
@@ -104,7 +121,31 @@ impl RunUp {
             max_smear_db: accuracy::MAX_SMEAR_DB,
             poles,
         });
-        let summary = SummaryBuilder::new(model, evaluation, &trace, &map, &tracker);
+        let rotor = integ.rotor();
+        let duration = integ.duration();
+        // a hold switched on at t = 0 (a constant speed, or a profile that starts at speed) is
+        // judged once settled by validate's rule (segments module docs)
+        let start = segments::segments(rotor, duration)
+            .first()
+            .copied()
+            .filter(|s| s.kind == segments::SegmentKind::Hold && s.t0 == 0.0);
+        let settle_s = start.and_then(|s| {
+            crate::steady::settle_time_at(model, s.f0, SETTLE_TOLERANCE)
+                .ok()
+                .map(|e| e.t_settle)
+                .filter(|t| t.is_finite())
+        });
+        let summary = SummaryBuilder::new(
+            model,
+            evaluation,
+            &trace,
+            &map,
+            &tracker,
+            rotor,
+            duration,
+            integ.dt(),
+            settle_s,
+        );
         RunUp {
             tracker,
             summary,
@@ -153,6 +194,7 @@ impl RunUp {
         RunUpState {
             tracker: self.tracker.state(),
             summary: self.summary.state(),
+            spans: self.accuracy.spans().to_vec(),
         }
     }
 
@@ -163,6 +205,7 @@ impl RunUp {
         tracker.restore(state.tracker)?;
         summary.restore(state.summary)?;
         (self.tracker, self.summary) = (tracker, summary);
+        self.accuracy.restore_spans(state.spans);
         Ok(())
     }
 }

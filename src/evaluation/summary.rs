@@ -7,10 +7,15 @@
 //! * **Velocity**: the tracked order-k velocity amplitude as RMS in mm/s, `1000 · v / √2`.
 //! * **Band maxima**: the largest of each over the windows whose mean rotor speed lies in
 //!   `band_hz` (inclusive).
-//! * **Margin** to `limit_db`: `limit − L_max` over the band (the whole run without a band);
-//!   positive is under the limit.
-//! * **Velocity zone** of the band's (the run's) largest velocity by `zones_mm_s`
-//!   `[z1, z2, z3]`: A for `v ≤ z1`, B for `v ≤ z2`, C for `v ≤ z3`, D above.
+//! * **Operating level**: the largest over the windows of steady operation
+//!   ([`super::segments`]: holds in the band, a constant-speed run once settled; the ramp's
+//!   in-band windows when there is no hold in the band). **Margin** to `limit_db`:
+//!   `limit − L_max` of operation; positive is under the limit. Passage and switch-on peaks are
+//!   kept apart.
+//! * **Velocity zone** by `zones_mm_s` `[z1, z2, z3]` (A for `v ≤ z1`, B for `v ≤ z2`, C for
+//!   `v ≤ z3`, D above): the judged zone is that of the operating *overall* velocity per point
+//!   and axis ([`super::overall`]); [`AxisSummary::zone`] is one order's alone.
+//! * **Coverage** of the band ([`super::coverage`]).
 //! * **Stroke** of every absorber stage and **foundation force** per axis: the largest
 //!   `|value|` over every step of the run (what the end stops and the foundation see: every
 //!   order and the transient together), and the largest tracked order-k amplitude.
@@ -19,9 +24,12 @@
 use serde::{Deserialize, Serialize};
 
 use crate::channel::{Channel, ChannelId, ChannelIndex, Dof, Quantity};
-use crate::model::{Evaluation, LevelReference, Model, BODY_DOFS};
+use crate::model::{Evaluation, LevelReference, Model, Rotor, BODY_DOFS};
 use crate::time::StepSignals;
 
+use super::coverage::{split_band, steady_state_max, Coverage};
+use super::overall::OverallBuilder;
+use super::segments::{segments, Classifier, OperatingSource, Role, Segment, SegmentKind};
 use super::tracking::{OrderTracker, RunUpStateError};
 
 /// The largest value of a quantity and where it occurs.
@@ -70,9 +78,19 @@ pub struct AxisSummary {
     /// Largest tracked acceleration amplitude over the run (m/s²): tells round-off from a
     /// level.
     pub acceleration: Option<Peak>,
-    /// `limit_db − level` over the band (over the run without a band).
+    /// Largest tracked level of steady operation ([`super::segments`]; what `limit_db`
+    /// judges).
+    pub operating_level_db: Option<Peak>,
+    /// Largest tracked velocity of steady operation (mm/s RMS).
+    pub operating_velocity_mm_s: Option<Peak>,
+    /// Largest tracked level of the passages (ramps, segment boundaries; dB).
+    pub passage_level_db: Option<Peak>,
+    /// Largest tracked level of the switch-on transient of a constant-speed run (dB).
+    pub switch_on_level_db: Option<Peak>,
+    /// `limit_db − level` of steady operation.
     pub margin_db: Option<f64>,
-    /// Velocity zone A–D of the band's (the run's) largest velocity.
+    /// Velocity zone A–D of this order's operating velocity alone (the judged zone is the
+    /// overall one, [`OverallSummary::zone`]).
     pub zone: Option<char>,
 }
 
@@ -82,22 +100,17 @@ impl AxisSummary {
         format!("{}.{}", self.point, self.axis)
     }
 
-    /// The judged level: the band's maximum with a band, the run's without.
+    /// The judged level: steady operation's maximum ([`super::segments`]; in the band with a
+    /// band). `banded` is kept for the callers; the operating level already honours the band.
     pub fn judged_level(&self, banded: bool) -> Option<Peak> {
-        if banded {
-            self.band_level_db
-        } else {
-            self.level_db
-        }
+        let _ = banded;
+        self.operating_level_db
     }
 
-    /// The judged velocity: the band's maximum with a band, the run's without.
+    /// The judged velocity: steady operation's maximum, likewise.
     pub fn judged_velocity(&self, banded: bool) -> Option<Peak> {
-        if banded {
-            self.band_velocity_mm_s
-        } else {
-            self.velocity_mm_s
-        }
+        let _ = banded;
+        self.operating_velocity_mm_s
     }
 }
 
@@ -134,6 +147,50 @@ impl Extreme {
     }
 }
 
+/// One segment of the programme as run ([`super::segments`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SegmentSummary {
+    /// The segment.
+    pub segment: Segment,
+    /// Tracking windows centred in it.
+    pub windows: u64,
+    /// The covered speeds (lowest and highest window speed, Hz).
+    pub covered_hz: Option<(f64, f64)>,
+    /// Its largest tracked level over every order, point and axis, and that channel
+    /// (`order<k> <point>.<axis>`).
+    pub peak_level_db: Option<(Peak, String)>,
+    /// Its largest overall velocity (mm/s RMS) over every point and axis, and that channel.
+    pub peak_overall_mm_s: Option<(Peak, String)>,
+}
+
+/// The overall levels of one observed point along one axis ([`super::overall`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OverallSummary {
+    /// The point's acceleration channel along the axis.
+    pub id: ChannelId,
+    /// Observed point.
+    pub point: String,
+    /// Axis name.
+    pub axis: String,
+    /// Whether this is the case's vertical axis.
+    pub vertical: bool,
+    /// Largest overall RMS velocity of steady operation (mm/s).
+    pub velocity_mm_s: Option<Peak>,
+    /// Largest overall acceleration level of steady operation (dB, the case's reference).
+    pub level_db: Option<Peak>,
+    /// Largest overall RMS velocity over every window of the run (mm/s).
+    pub run_velocity_mm_s: Option<Peak>,
+    /// Velocity zone A–D of the operating overall velocity: the judged zone.
+    pub zone: Option<char>,
+}
+
+impl OverallSummary {
+    /// `<point>.<axis>`.
+    pub fn name(&self) -> String {
+        format!("{}.{}", self.point, self.axis)
+    }
+}
+
 /// The run-up summary (module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunUpSummary {
@@ -154,6 +211,22 @@ pub struct RunUpSummary {
     /// The error bars and the verdict's state ([`super::accuracy`]; set by
     /// [`super::RunUp::summary`]).
     pub accuracy: Option<super::accuracy::Accuracy>,
+    /// The programme's segments as run.
+    pub segments: Vec<SegmentSummary>,
+    /// Where the operating level comes from.
+    pub operating: OperatingSource,
+    /// The loudest tracked level of the switch-on transient (and its channel).
+    pub switch_on: Option<(Peak, String)>,
+    /// The loudest tracked level of the passages (and its channel).
+    pub passage: Option<(Peak, String)>,
+    /// How the run covers `band_hz` (`None` without a band).
+    pub coverage: Option<Coverage>,
+    /// Overall levels per observed point and axis.
+    pub overall: Vec<OverallSummary>,
+    /// The overall frequency range (Hz) of the last window (`None`: no window).
+    pub overall_range_hz: Option<(f64, f64)>,
+    /// The speed the run ends at (Hz) and the step (s): for "shorter than one window".
+    pub final_speed_hz: f64,
 }
 
 /// Velocity zone by the boundaries `[A/B, B/C, C/D]`.
@@ -178,6 +251,43 @@ struct AxisTrack {
     band_level: Running,
     band_velocity: Running,
     accel: Running,
+    /// Per [`Role`] (operation, switch-on, passage) and the passages in the band: level and
+    /// velocity.
+    by_role: [(Running, Running); 4],
+}
+
+/// Index into `by_role`.
+fn role_index(r: Role) -> usize {
+    match r {
+        Role::Operation => 0,
+        Role::SwitchOn => 1,
+        Role::Passage => 2,
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct OverallTrack {
+    id: ChannelId,
+    point: String,
+    axis: usize,
+    /// Per role as `by_role`: velocity and level; then over every window.
+    by_role: [(Running, Running); 4],
+    all: Running,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct SegmentTrack {
+    windows: u64,
+    speeds: Option<(f64, f64)>,
+    level: (Running, String),
+    overall: (Running, String),
+}
+
+fn offer_named(r: &mut (Running, String), v: f64, speed: f64, t: f64, name: impl Fn() -> String) {
+    if v.is_finite() && r.0 .0.is_none_or(|p| v > p.value) {
+        r.0.offer(v, speed, t);
+        r.1 = name();
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -204,6 +314,16 @@ pub struct SummaryBuilder {
     foundation: Vec<ExtremeTrack>,
     windows: u64,
     steps: u64,
+    classifier: Classifier,
+    segs: Vec<SegmentTrack>,
+    /// Windows per role (`by_role` order).
+    role_windows: [u64; 4],
+    overall: OverallBuilder,
+    overall_tracks: Vec<OverallTrack>,
+    overall_range: Option<(f64, f64)>,
+    /// The model, for the steady state over uncovered speeds.
+    model: Box<Model>,
+    final_speed_hz: f64,
 }
 
 /// What a [`SummaryBuilder`] has accumulated: every running maximum and the counts
@@ -216,6 +336,21 @@ pub struct SummaryState {
     extremes: Vec<(Running, Vec<Running>)>,
     windows: u64,
     steps: u64,
+    /// The verdict's running figures: per order and axis the maxima per window role, the
+    /// segments', the windows per role, the overall levels' builder and maxima.
+    verdict: VerdictState,
+}
+
+/// The part of [`SummaryState`] the verdict accumulates (issue 19: segments, roles, overall).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct VerdictState {
+    by_role: Vec<Vec<[(Running, Running); 4]>>,
+    segs: Vec<SegmentTrack>,
+    role_windows: [u64; 4],
+    overall: OverallBuilder,
+    overall_tracks: Vec<OverallTrack>,
+    overall_range: Option<(f64, f64)>,
+    final_speed_hz: f64,
 }
 
 impl SummaryBuilder {
@@ -239,6 +374,19 @@ impl SummaryBuilder {
                 .collect(),
             windows: self.windows,
             steps: self.steps,
+            verdict: VerdictState {
+                by_role: self
+                    .axes
+                    .iter()
+                    .map(|(_, list)| list.iter().map(|a| a.by_role).collect())
+                    .collect(),
+                segs: self.segs.clone(),
+                role_windows: self.role_windows,
+                overall: self.overall.clone(),
+                overall_tracks: self.overall_tracks.clone(),
+                overall_range: self.overall_range,
+                final_speed_hz: self.final_speed_hz,
+            },
         }
     }
 
@@ -261,7 +409,15 @@ impl SummaryBuilder {
                 .iter()
                 .zip(&extremes)
                 .all(|((_, t), e)| t.len() == e.tracked.len());
-        if !(axes_fit && extremes_fit) {
+        let v = &state.verdict;
+        let verdict_fit = v.by_role.len() == self.axes.len()
+            && v.by_role
+                .iter()
+                .zip(&self.axes)
+                .all(|(s, (_, a))| s.len() == a.len())
+            && v.segs.len() == self.segs.len()
+            && v.overall_tracks.len() == self.overall_tracks.len();
+        if !(axes_fit && extremes_fit && verdict_fit) {
             return Err(RunUpStateError {
                 what: "the summary's maxima are of other points, orders or stages",
             });
@@ -280,18 +436,36 @@ impl SummaryBuilder {
         }
         self.windows = state.windows;
         self.steps = state.steps;
+        let v = state.verdict;
+        for ((_, list), s) in self.axes.iter_mut().zip(v.by_role) {
+            for (a, r) in list.iter_mut().zip(s) {
+                a.by_role = r;
+            }
+        }
+        self.segs = v.segs;
+        self.role_windows = v.role_windows;
+        self.overall = v.overall;
+        self.overall_tracks = v.overall_tracks;
+        self.overall_range = v.overall_range;
+        self.final_speed_hz = v.final_speed_hz;
         Ok(())
     }
 
     /// A summary of `model` judged by `evaluation`, for a trace of `trace` channels with
     /// their combinations `map` of the step's signals ([`crate::time::Integrator::trace_map`]),
-    /// tracked by `tracker`.
+    /// tracked by `tracker`; the run follows `rotor` for `duration` s in steps of `h` s, and a
+    /// hold switched on at t = 0 is settled from `settle_s` ([`super::segments`]).
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         model: &Model,
         evaluation: &Evaluation,
         trace: &[Channel],
         map: &[Vec<(usize, f64)>],
         tracker: &OrderTracker,
+        rotor: &Rotor,
+        duration: f64,
+        h: f64,
+        settle_s: Option<f64>,
     ) -> SummaryBuilder {
         let vertical = model.vertical.index();
         let mut axis_order = vec![vertical];
@@ -324,6 +498,7 @@ impl SummaryBuilder {
                                 band_level: Running::default(),
                                 band_velocity: Running::default(),
                                 accel: Running::default(),
+                                by_role: Default::default(),
                             }
                         })
                     })
@@ -361,7 +536,37 @@ impl SummaryBuilder {
             .iter()
             .filter_map(|&ax| extreme(ChannelId::foundation_force(ax), ax.name().to_string(), None))
             .collect();
+        let segs = segments(rotor, duration);
+        let seg_tracks = segs
+            .iter()
+            .map(|_| SegmentTrack {
+                windows: 0,
+                speeds: None,
+                level: (Running::default(), String::new()),
+                overall: (Running::default(), String::new()),
+            })
+            .collect();
+        let overall = OverallBuilder::new(model, evaluation, &index, map, h);
+        let overall_tracks = overall
+            .axes()
+            .into_iter()
+            .map(|(id, p, a)| OverallTrack {
+                id,
+                point: model.observers[p].name.clone(),
+                axis: a,
+                by_role: Default::default(),
+                all: Running::default(),
+            })
+            .collect();
         SummaryBuilder {
+            classifier: Classifier::new(segs, evaluation.band_hz, evaluation.window_rev, settle_s),
+            segs: seg_tracks,
+            role_windows: [0; 4],
+            overall,
+            overall_tracks,
+            overall_range: None,
+            model: Box::new(model.clone()),
+            final_speed_hz: rotor.speed_hz(duration),
             levels: model.levels,
             evaluation: *evaluation,
             vertical,
@@ -377,6 +582,29 @@ impl SummaryBuilder {
     /// A step (every step).
     pub fn step(&mut self, s: &StepSignals<'_>) {
         self.steps += 1;
+        if let Some(w) = self.overall.step(s) {
+            let role = role_index(self.classifier.role(w.t, w.speed_hz));
+            let in_band = self.classifier.in_band(w.speed_hz);
+            let seg = self.classifier.segment_of(w.t);
+            self.overall_range = Some(w.range_hz);
+            for (i, o) in self.overall_tracks.iter_mut().enumerate() {
+                let v = w.velocity_mm_s[i];
+                let l = self
+                    .levels
+                    .level_db(std::f64::consts::SQRT_2 * w.accel_rms[i]);
+                o.all.offer(v, w.speed_hz, w.t);
+                o.by_role[role].0.offer(v, w.speed_hz, w.t);
+                o.by_role[role].1.offer(l, w.speed_hz, w.t);
+                if role == 2 && in_band {
+                    o.by_role[3].0.offer(v, w.speed_hz, w.t);
+                    o.by_role[3].1.offer(l, w.speed_hz, w.t);
+                }
+                if let Some(k) = seg {
+                    let name = || format!("{}.{}", o.point, BODY_DOFS[o.axis]);
+                    offer_named(&mut self.segs[k].overall, v, w.speed_hz, w.t, name);
+                }
+            }
+        }
         for e in self.strokes.iter_mut().chain(self.foundation.iter_mut()) {
             let v: f64 = e.combo.iter().map(|&(j, c)| c * s.basis[j]).sum();
             e.max.offer(v.abs(), s.speed_hz, s.t);
@@ -391,6 +619,24 @@ impl SummaryBuilder {
             let Some(ti) = *time else { continue };
             let (t, speed) = (row[ti], row[ti + 1]);
             let inside = band.is_some_and(|(lo, hi)| speed >= lo && speed <= hi);
+            let role = role_index(self.classifier.role(t, speed));
+            let in_band = self.classifier.in_band(speed);
+            let seg = self.classifier.segment_of(t);
+            if o == 0 {
+                self.role_windows[role] += 1;
+                if role == 2 && in_band {
+                    self.role_windows[3] += 1;
+                }
+                if let Some(k) = seg {
+                    let sg = &mut self.segs[k];
+                    sg.windows += 1;
+                    sg.speeds = Some(
+                        sg.speeds
+                            .map_or((speed, speed), |(a, b)| (a.min(speed), b.max(speed))),
+                    );
+                }
+            }
+            let order = self.orders[o];
             for a in axes.iter_mut() {
                 if let Some(i) = a.acc {
                     let l = self.levels.level_db(row[i]);
@@ -399,12 +645,24 @@ impl SummaryBuilder {
                     if inside {
                         a.band_level.offer(l, speed, t);
                     }
+                    a.by_role[role].0.offer(l, speed, t);
+                    if role == 2 && in_band {
+                        a.by_role[3].0.offer(l, speed, t);
+                    }
+                    if let Some(k) = seg {
+                        let name = || format!("order{order} {}.{}", a.point, BODY_DOFS[a.axis]);
+                        offer_named(&mut self.segs[k].level, l, speed, t, name);
+                    }
                 }
                 if let Some(i) = a.vel {
                     let v = 1e3 * row[i] / std::f64::consts::SQRT_2;
                     a.velocity.offer(v, speed, t);
                     if inside {
                         a.band_velocity.offer(v, speed, t);
+                    }
+                    a.by_role[role].1.offer(v, speed, t);
+                    if role == 2 && in_band {
+                        a.by_role[3].1.offer(v, speed, t);
                     }
                 }
             }
@@ -419,8 +677,30 @@ impl SummaryBuilder {
     /// The summary so far.
     pub fn summary(&self) -> RunUpSummary {
         let ev = self.evaluation;
-        let banded = ev.band_hz.is_some();
-        let orders = self
+        // where the operating level comes from (segments module docs)
+        let hold_at_start = self
+            .classifier
+            .segments()
+            .first()
+            .is_some_and(|s| s.kind == SegmentKind::Hold && s.t0 == 0.0);
+        let (operating, op) = if self.role_windows[0] > 0 {
+            (
+                OperatingSource::Holds {
+                    settled_from_s: self.classifier.settle_s().filter(|_| hold_at_start),
+                },
+                0,
+            )
+        } else if self.role_windows[1] > 0 {
+            (
+                OperatingSource::Unsettled {
+                    settle_s: self.classifier.settle_s().unwrap_or(f64::NAN),
+                },
+                1,
+            )
+        } else {
+            (OperatingSource::Ramp, 3)
+        };
+        let orders: Vec<OrderSummary> = self
             .orders
             .iter()
             .zip(&self.axes)
@@ -429,13 +709,13 @@ impl SummaryBuilder {
                 axes: axes
                     .iter()
                     .map(|a| {
-                        let judged = if banded { a.band_level.0 } else { a.level.0 };
-                        let judged_v = if banded {
-                            a.band_velocity.0
-                        } else {
-                            a.velocity.0
-                        };
+                        let judged = a.by_role[op].0 .0;
+                        let judged_v = a.by_role[op].1 .0;
                         AxisSummary {
+                            operating_level_db: judged,
+                            operating_velocity_mm_s: judged_v,
+                            passage_level_db: a.by_role[2].0 .0,
+                            switch_on_level_db: a.by_role[1].0 .0,
                             id: a.id,
                             point: a.point.clone(),
                             axis: BODY_DOFS[a.axis].to_string(),
@@ -463,7 +743,87 @@ impl SummaryBuilder {
                 })
                 .collect()
         };
+        let loudest = |pick: &dyn Fn(&AxisSummary) -> Option<Peak>| -> Option<(Peak, String)> {
+            orders
+                .iter()
+                .flat_map(|o: &OrderSummary| {
+                    o.axes.iter().filter_map(move |a| {
+                        pick(a).map(|p| (p, format!("order{} {}", o.order, a.name())))
+                    })
+                })
+                .max_by(|x, y| x.0.value.total_cmp(&y.0.value))
+        };
+        let switch_on = loudest(&|a| a.switch_on_level_db);
+        let passage = loudest(&|a| a.passage_level_db);
+        let segments = self
+            .classifier
+            .segments()
+            .iter()
+            .zip(&self.segs)
+            .map(|(s, t)| SegmentSummary {
+                segment: *s,
+                windows: t.windows,
+                covered_hz: t.speeds,
+                peak_level_db: t.level.0 .0.map(|p| (p, t.level.1.clone())),
+                peak_overall_mm_s: t.overall.0 .0.map(|p| (p, t.overall.1.clone())),
+            })
+            .collect::<Vec<_>>();
+        let coverage = ev.band_hz.map(|band| {
+            // windows are a revolution apart: a segment whose neighbour has windows too is
+            // covered up to the speed of their common boundary (coverage module docs)
+            let has = |i: usize| segments.get(i).is_some_and(|s| s.covered_hz.is_some());
+            let covered: Vec<(f64, f64)> = segments
+                .iter()
+                .enumerate()
+                .filter_map(|(i, s)| {
+                    let (mut lo, mut hi) = s.covered_hz?;
+                    for (near, f) in [
+                        (i > 0 && has(i - 1), s.segment.f0),
+                        (has(i + 1), s.segment.f1),
+                    ] {
+                        if near {
+                            lo = lo.min(f);
+                            hi = hi.max(f);
+                        }
+                    }
+                    Some((lo, hi))
+                })
+                .collect();
+            let (covered, uncovered) = split_band(band, &covered);
+            let steady = steady_state_max(&self.model, &uncovered);
+            Coverage {
+                band_hz: band,
+                covered,
+                uncovered,
+                steady_state_max: steady,
+            }
+        });
+        let overall = self
+            .overall_tracks
+            .iter()
+            .map(|o| {
+                let v = o.by_role[op].0 .0;
+                OverallSummary {
+                    id: o.id,
+                    point: o.point.clone(),
+                    axis: BODY_DOFS[o.axis].to_string(),
+                    vertical: o.axis == self.vertical,
+                    velocity_mm_s: v,
+                    level_db: o.by_role[op].1 .0,
+                    run_velocity_mm_s: o.all.0,
+                    zone: v.map(|p| zone(p.value, &ev.zones_mm_s)),
+                }
+            })
+            .collect();
         RunUpSummary {
+            segments,
+            operating,
+            switch_on,
+            passage,
+            coverage,
+            overall,
+            overall_range_hz: self.overall_range,
+            final_speed_hz: self.final_speed_hz,
             levels: self.levels,
             evaluation: ev,
             windows: self.windows,

@@ -173,7 +173,7 @@ pub struct OrderTracker {
 }
 
 /// The speed span of one fitted window.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WindowSpan {
     /// Window centre: the mean time of its steps (s), as in the tracking row.
     pub t: f64,
@@ -200,7 +200,7 @@ pub struct WindowRule {
 }
 
 /// What the adaptive-window rule did: the windows it shortened.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Adapted {
     /// Windows shortened below `window_rev`.
     pub windows: u64,
@@ -227,6 +227,9 @@ pub struct TrackerState {
     current: Option<Block>,
     done: Vec<Block>,
     windows: u64,
+    /// The span of the last window and what the adaptive rule did so far.
+    last: Option<WindowSpan>,
+    adapted: Option<Adapted>,
 }
 
 /// A [`TrackerState`] or [`crate::evaluation::RunUpState`] of another tracker or summary
@@ -245,6 +248,8 @@ impl OrderTracker {
             current: self.current.clone(),
             done: self.done.iter().cloned().collect(),
             windows: self.windows,
+            last: self.last,
+            adapted: self.adapted,
         }
     }
 
@@ -267,6 +272,8 @@ impl OrderTracker {
         self.current = state.current;
         self.done = state.done.into();
         self.windows = state.windows;
+        self.last = state.last;
+        self.adapted = state.adapted;
         Ok(())
     }
 

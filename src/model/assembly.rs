@@ -232,8 +232,8 @@ impl Model {
     /// use rheodyn::model::{Case, Model};
     /// let case = Case::load(std::path::Path::new("cases/two_mass_absorber.toml"))?;
     /// let model = Model::build(&case)?;
-    /// assert_eq!(model.dim(), model.names.len());
-    /// assert!(model.mass.clone().cholesky().is_some());
+    /// assert_eq!(model.dim(), model.names().len());
+    /// assert!(model.mass().clone().cholesky().is_some());
     /// # Ok::<(), rheodyn::model::CaseError>(())
     /// ```
     pub fn build(case: &Case) -> Result<Model, CaseError> {

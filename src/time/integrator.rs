@@ -770,6 +770,11 @@ impl<'m> Integrator<'m> {
         &self.row
     }
 
+    /// The requested duration (s).
+    pub fn duration(&self) -> f64 {
+        self.settings.duration()
+    }
+
     /// Run to the requested duration, writing every `every`-th step to `observer`.
     pub fn run(mut self, observer: &mut dyn StepObserver) -> Solution {
         let s = self.initial_state();

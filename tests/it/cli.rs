@@ -778,9 +778,10 @@ fn interrupt_with(signal: &str) {
             "stopped at {last} Hz"
         );
     } else {
-        // stopped before the first window: said so, not judged
+        // stopped before the first window's end (issue 19, point 5)
         assert!(
-            verdict.starts_with("no verdict: no tracking window"),
+            verdict
+                .starts_with("no verdict: not tracked: shorter than one window (8 revolutions = "),
             "{verdict}"
         );
     }

@@ -46,3 +46,4 @@ mod study;
 mod study_resume;
 mod time_domain;
 mod tune_check;
+mod verdict;

@@ -36,7 +36,7 @@ impl Case {
     ///
     /// ```
     /// let case = rheodyn::model::Case::load(std::path::Path::new("cases/sdof.toml"))?;
-    /// assert_eq!(case.body.mass, case.body.mass.max(0.0));
+    /// assert_eq!(case.body().mass, case.body().mass.max(0.0));
     /// # Ok::<(), rheodyn::model::CaseError>(())
     /// ```
     pub fn load(path: &Path) -> Result<Case, CaseError> {
