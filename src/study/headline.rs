@@ -11,7 +11,6 @@
 //!   report what their library functions return.
 
 use crate::channel::{ChannelId, Dof, Quantity};
-use crate::evaluation::summary::zone;
 use crate::evaluation::{Peak, RunUpSummary};
 use crate::frequency::ResponseTable;
 use crate::model::{ElementKind, Model, BODY_DOFS};
@@ -101,8 +100,8 @@ pub fn validate_speeds(
 
 /// The columns of a `simulate` point (SPEC §7 summary figures): per observed point, along the
 /// vertical axis, the largest tracked level (dB, the case's reference; inside `band_hz` when
-/// the case has one), the largest tracked velocity (mm/s RMS, likewise) and its zone
-/// (1 = A … 4 = D); then the margin to `limit_db` over every point and axis (NaN without a
+/// the case has one), the largest tracked velocity (mm/s RMS, likewise) and the zone of the
+/// overall velocity of steady operation (1 = A … 4 = D, the summary's judged zone); then the margin to `limit_db` over every point and axis (NaN without a
 /// limit), the largest stroke of any absorber stage (m, over every step) and the largest
 /// foundation force per axis with a support (N, over every step). With several load orders a
 /// point's figure is its largest over the orders.
@@ -158,11 +157,14 @@ pub fn run_up_figures(model: &Model, summary: &RunUpSummary) -> Vec<f64> {
             level = level.max(value(a.judged_level(banded)));
             vel = vel.max(value(a.judged_velocity(banded)));
         }
-        let zone = if vel.is_nan() {
-            f64::NAN
-        } else {
-            f64::from(zone(vel, &summary.evaluation.zones_mm_s) as u8 - b'A' + 1)
-        };
+        // the judged zone: of the overall velocity of steady operation (every order and the
+        // transient together, issue 19 point 3), as the summary's overall table gives it
+        let zone = summary
+            .overall
+            .iter()
+            .find(|o| o.id == id)
+            .and_then(|o| o.zone)
+            .map_or(f64::NAN, |z| f64::from(z as u8 - b'A' + 1));
         out.extend([level, vel, zone]);
     }
     let loudest = summary.loudest().map(|(_, _, p)| p.value);

@@ -188,6 +188,22 @@ fn run_up_summary_finds_every_channel_by_id() {
             })
             .fold(f64::NEG_INFINITY, f64::max);
         same(figures[i], want, &names[i]);
+        // the zone column is the zone of the overall velocity of steady operation (issue 19,
+        // point 3: zones judge the overall value), counted here from the boundaries
+        let j = names
+            .iter()
+            .position(|n| *n == format!("{}.{v}.zone", p.name))
+            .unwrap();
+        let overall = summary
+            .overall
+            .iter()
+            .find(|o| o.point == p.name && o.axis == v)
+            .and_then(|o| o.velocity_mm_s)
+            .expect("an overall velocity of operation")
+            .value;
+        let bounds = case.evaluation().zones_mm_s;
+        let want_zone = 1 + bounds.iter().filter(|&&b| overall > b).count();
+        same(figures[j], want_zone as f64, &names[j]);
     }
     for e in &summary.foundation {
         let i = names
