@@ -5,7 +5,7 @@
 //!
 //! # Time step
 //!
-//! The step-error prediction `validate` uses ([`crate::steady::step`], "Prediction"): Newmark's
+//! The step-error prediction `validate` uses (`crate::steady::step`, "Prediction"): Newmark's
 //! average-acceleration rule and the product-trapezoidal memory integral put the discrete steady
 //! state at order k, rotor speed f, `ω = 2πkf`, off the frequency domain's by `S δ` (relative),
 //! `δ = (ωh)²/12`, with the channel's sensitivity `S` from

@@ -52,9 +52,10 @@ pub(crate) mod summary;
 pub(crate) mod tracking;
 
 pub use summary::{
-    AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary, SummaryBuilder, SummaryState,
+    zone, AxisSummary, Extreme, OrderSummary, OverallSummary, Peak, RunUpSummary, SegmentSummary,
+    SummaryBuilder, SummaryState,
 };
-pub use tracking::{OrderTracker, RunUpStateError, TrackerState};
+pub use tracking::{Adapted, OrderTracker, RunUpStateError, TrackerState, WindowRule, WindowSpan};
 
 use crate::channel::{Channel, ChannelId};
 use crate::model::{Evaluation, Model};
@@ -154,7 +155,7 @@ impl RunUp {
     }
 
     /// Fixed windows of `window_rev` revolutions, never adapted (module docs of
-    /// [`tracking`], "Adaptive windows"): to see what a fixed window does.
+    /// `tracking`, "Adaptive windows"): to see what a fixed window does.
     pub fn fixed_windows(mut self) -> RunUp {
         self.tracker = self.tracker.without_rule();
         self

@@ -5,7 +5,7 @@
 //!
 //! # Windows
 //!
-//! The same windows as order tracking's fixed rule ([`super::tracking`]): steps are grouped by
+//! The same windows as order tracking's fixed rule (`super::tracking`): steps are grouped by
 //! revolution `⌊Φ/2π⌋`, and when a revolution completes, the last `W = window_rev` complete
 //! revolutions are one window (centre: the mean time of its steps; speed: their mean speed).
 //!
