@@ -12,7 +12,10 @@ use rheodyn::frequency::robust::RobustTuning;
 use rheodyn::frequency::vary::DampedOptimum;
 use rheodyn::frequency::ResponseTable;
 use rheodyn::model::{Case, Model};
-use rheodyn::plan::{HistoryChoice, ModesOptions, ModesPlan, PlanError, PlanOption, ResponseOptions, ResponsePlan, SimulateOptions, SimulatePlan, TuneOptions, TunePlan, ValidateOptions, ValidatePlan};
+use rheodyn::plan::{
+    HistoryChoice, ModesOptions, ModesPlan, PlanError, PlanOption, ResponseOptions, ResponsePlan,
+    SimulateOptions, SimulatePlan, TuneOptions, TunePlan, ValidateOptions, ValidatePlan,
+};
 use rheodyn::settings::TimeSettings;
 use rheodyn::steady::SpeedReport;
 use rheodyn::study::headline::ValidateSummary;

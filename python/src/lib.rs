@@ -31,7 +31,7 @@ use rheodyn::model::{Case, CaseError, Diagnostic, Model};
 use rheodyn::output::AttrValue;
 use rheodyn::plan::{PlanError, ResponseOptions, SimulateOptions, TuneOptions, ValidateOptions};
 use rheodyn::study::KeyPath;
-use rheodyn::study::{LoadError, Override, parse_with};
+use rheodyn::study::{parse_with, LoadError, Override};
 
 pyo3::create_exception!(
     rheodyn,
