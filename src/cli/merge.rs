@@ -1,7 +1,14 @@
 //! `rheodyn merge OUT PART…`: join the result tables of a study's shards in point order.
 //! Refuses (exit 2, naming them) missing, repeated or foreign points; nothing is written then.
+//!
+//! Files are told apart by what they are, not how they are spelled (`./o/p0.csv`,
+//! `o/../o/p0.csv`, an absolute path or a link: the same device and inode): a part given twice
+//! is refused, and so is an output that is one of the parts. The output is claimed like every
+//! output (SPEC §6: usable, not written by another run) before any part is read, so an
+//! unusable output path is bad input (exit 2).
 
-use std::path::PathBuf;
+use std::os::unix::fs::MetadataExt;
+use std::path::{Path, PathBuf};
 
 use super::{Failure, EXIT_OK};
 use rheodyn::study::{merge, TableError};
@@ -15,16 +22,46 @@ pub struct Args {
     pub parts: Vec<PathBuf>,
 }
 
+/// The identity of an existing file: device and inode (links and spellings resolved).
+fn identity(p: &Path) -> Option<(u64, u64)> {
+    std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()))
+}
+
+/// Refuse an output that is a part, and a part given twice, whatever their spelling.
+fn check_distinct(output: &Path, parts: &[PathBuf]) -> Result<(), Failure> {
+    let out = identity(output);
+    let mut seen: Vec<((u64, u64), &Path)> = Vec::new();
+    for p in parts {
+        let Some(id) = identity(p) else {
+            // an unreadable part is named by the merge itself
+            continue;
+        };
+        if out == Some(id) {
+            return Err(Failure::bad_input(format!(
+                "{}: the output is the part {} (the same file): merge into a new path; nothing was written",
+                output.display(),
+                p.display()
+            )));
+        }
+        if let Some((_, first)) = seen.iter().find(|(i, _)| *i == id) {
+            return Err(Failure::bad_input(format!(
+                "merge: the parts {} and {} are the same file: give each shard's table once; nothing was written",
+                first.display(),
+                p.display()
+            )));
+        }
+        seen.push((id, p));
+    }
+    Ok(())
+}
+
 pub fn run(a: &Args) -> Result<i32, Failure> {
     rheodyn::study::check_output(&a.output).map_err(|e| Failure::bad_input(e.to_string()))?;
-    if a.parts.contains(&a.output) {
-        return Err(Failure::bad_input(format!(
-            "{}: the output is also one of the parts",
-            a.output.display()
-        )));
-    }
+    check_distinct(&a.output, &a.parts)?;
+    let _claim = super::claim::claim_all([a.output.as_path()])?;
     // an unreadable or foreign part is bad input
     let table = merge(&a.parts).map_err(|e| Failure::bad_input(e.to_string()))?;
+    let _tmp = super::claim::temporary(&a.output);
     table
         .write(&a.output)
         .map_err(|e: TableError| Failure::run(e.to_string()))?;

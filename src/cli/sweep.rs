@@ -18,8 +18,8 @@ use rheodyn::model::{Case, Model};
 use rheodyn::plan::{
     ModesOptions, ModesPlan, PlanError, ResponsePlan, SimulatePlan, TunePlan, ValidatePlan,
 };
-use rheodyn::study::check_output;
 use rheodyn::study::headline::{level_maxima, run_up_columns, run_up_figures, AXES};
+use rheodyn::study::{check_output, incomplete_path};
 use rheodyn::study::{
     parse_with, sweep, Headline, Plan, Progress, Shard, Study, SweepError, SweepOptions,
 };
@@ -217,6 +217,11 @@ impl Progress for Bar {
     }
 }
 
+/// The files a sweep writing `output` writes: the table and its incomplete file.
+fn claimed_names(output: &std::path::Path) -> Vec<PathBuf> {
+    vec![output.to_path_buf(), incomplete_path(output)]
+}
+
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let study = Study::load(&a.study).map_err(|e| Failure::bad_input(e.to_string()))?;
     let command = parse_command(&study)?;
@@ -248,6 +253,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(format!("{stem}.csv")));
     check_output(&output).map_err(|e| Failure::bad_input(e.to_string()))?;
+    // the table and the incomplete file it is built in are claimed before any work, like
+    // every output (SPEC §6): a second run writing either is refused, naming this one, and
+    // changes nothing
+    let _claims = super::claim::claim_all(claimed_names(&output).iter().map(PathBuf::as_path))?;
     // every grid point must be a valid case before any work (a drawn point that is not
     // valid is a failed point, recorded in its row)
     for g in 0..study.grid_points() {
@@ -316,6 +325,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         b.finish_and_clear();
     }
     let o = outcome?;
+    for n in &o.notes {
+        errln!("{n}");
+    }
     outln!(
         "sweep {}: {} `{}` points{}, {} selected: {} kept from an earlier run, {} computed, {} failed -> {}{}",
         a.study.display(),

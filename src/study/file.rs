@@ -28,7 +28,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::overrides::KeyPath;
+use super::overrides::{ConcretePath, KeyPath};
 use crate::model::one_of;
 use crate::model::{CaseError, Diagnostic};
 
@@ -266,42 +266,83 @@ impl Study {
         };
         let case_doc: toml_edit::DocumentMut = match case_text.parse() {
             Ok(d) => d,
-            Err(_) => {
-                // the case's own error, with its line
-                crate::model::Case::parse(&case_path, &case_text)?;
-                return c.err(Some(raw.case.span()), "case", "the case is not valid TOML");
+            Err(e) => {
+                // where the case stops being TOML, without echoing its text: `case` may name
+                // a file that is no case at all (`/etc/passwd`)
+                let at = e
+                    .span()
+                    .map(|s| crate::model::error::Location::of_offset(&case_text, s.start));
+                return c.err(
+                    Some(raw.case.span()),
+                    "case",
+                    format!(
+                        "{} is not a TOML case file: it is not valid TOML{} (a case is the TOML file of SPEC §5)",
+                        case_path.display(),
+                        at.map_or_else(String::new, |l| format!(
+                            " from its line {}, column {}",
+                            l.line, l.column
+                        ))
+                    ),
+                );
             }
         };
-        let key = |s: &Spanned<String>, name: &str| -> Result<KeyPath, StudyError> {
-            let k = KeyPath::parse(s.get_ref()).map_err(|e| {
-                StudyError::from(CaseError::invalid(
-                    path,
-                    text,
-                    Some(s.span()),
-                    name,
-                    e.message.clone(),
-                ))
-            })?;
-            match k.expand(&case_doc) {
-                Ok(p) if !p.is_empty() => Ok(k),
-                Ok(_) => c.err(
-                    Some(s.span()),
-                    name,
-                    format!("`{k}` selects nothing in the case"),
-                ),
-                Err(m) => c.err(
-                    Some(s.span()),
-                    name,
-                    format!("`{k}`: {m} (in {})", case_path.display()),
-                ),
-            }
-        };
+        let key =
+            |s: &Spanned<String>, name: &str| -> Result<(KeyPath, Vec<ConcretePath>), StudyError> {
+                let k = KeyPath::parse(s.get_ref()).map_err(|e| {
+                    StudyError::from(CaseError::invalid(
+                        path,
+                        text,
+                        Some(s.span()),
+                        name,
+                        e.message.clone(),
+                    ))
+                })?;
+                match k.expand(&case_doc) {
+                    Ok(p) if !p.is_empty() => Ok((k, p)),
+                    Ok(_) => c.err(
+                        Some(s.span()),
+                        name,
+                        format!("`{k}` selects nothing in the case"),
+                    ),
+                    Err(m) => c.err(
+                        Some(s.span()),
+                        name,
+                        format!("`{k}`: {m} (in {})", case_path.display()),
+                    ),
+                }
+            };
         let mut vary = Vec::new();
+        // the elements each earlier [[vary]] sets: a second key setting one of them (or a
+        // table holding one, or an element of one) would make a column that is ignored
+        let mut varied: Vec<(usize, Vec<ConcretePath>)> = Vec::new();
         let mut grid: u64 = 1;
         for (i, v) in raw.vary.iter().enumerate() {
             let name = format!("vary[{}]", i + 1);
             let r = v.get_ref();
-            let k = key(&r.key, &format!("{name}.key"))?;
+            let (k, paths) = key(&r.key, &format!("{name}.key"))?;
+            for (j, earlier) in &varied {
+                let overlap = paths.iter().find_map(|p| {
+                    earlier
+                        .iter()
+                        .find(|q| p.0.starts_with(&q.0) || q.0.starts_with(&p.0))
+                        .map(|q| (p, q))
+                });
+                if let Some((p, q)) = overlap {
+                    let first = &raw.vary[*j].get_ref().key;
+                    let at = crate::model::error::Location::of_offset(text, first.span().start);
+                    return c.err(
+                        Some(r.key.span()),
+                        &format!("{name}.key"),
+                        format!(
+                            "`{k}` sets `{p}`, which vary[{}] (`{}`, line {}) already sets as `{q}`: vary each key once (give all its values in one [[vary]])",
+                            j + 1,
+                            first.get_ref(),
+                            at.line
+                        ),
+                    );
+                }
+            }
+            varied.push((i, paths));
             let values = match (&r.values, &r.range) {
                 (Some(vals), None) => {
                     if vals.get_ref().is_empty() {
@@ -391,7 +432,7 @@ impl Study {
                 for (i, p) in rr.perturb.iter().enumerate() {
                     let name = format!("random.perturb[{}]", i + 1);
                     let pr = p.get_ref();
-                    let k = key(&pr.key, &format!("{name}.key"))?;
+                    let (k, _) = key(&pr.key, &format!("{name}.key"))?;
                     let law = match (&pr.relative_sd, &pr.uniform) {
                         (Some(sd), None) => {
                             let s = *sd.get_ref();

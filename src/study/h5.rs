@@ -5,8 +5,9 @@
 //!
 //! A column is `uint64` when every cell is a whole number written plainly (`point`,
 //! `study_points`), `float64` when every cell is a number in its shortest round-trip form or
-//! empty (NaN; the headline figures), else (and for a column of empty cells) variable-length UTF-8 text (values set as TOML,
-//! `status`, `error`, hashes). Each typing reads back to exactly the cell text, so a table
+//! empty (NaN; the headline figures, also when no point has a figure: a column of empty
+//! cells is `float64` NaN), else variable-length UTF-8 text (values set as TOML, `status`,
+//! `error` — always text —, hashes). Each typing reads back to exactly the cell text, so a table
 //! round-trips CSV → HDF5 → CSV unchanged, and `--resume` and `merge` accept either format.
 //! While a sweep runs, [`H5RowWriter`] extends every dataset by one row per finished point
 //! and flushes the file.
@@ -25,10 +26,13 @@ fn err(path: &Path, what: &str, e: impl std::fmt::Display) -> TableError {
     }
 }
 
-/// The narrowest kind that reads back to exactly these cells (text when all are empty).
-pub fn kind_of<'a>(cells: impl Iterator<Item = &'a str> + Clone) -> Kind {
-    if cells.clone().all(str::is_empty) {
+/// The narrowest kind that reads back to exactly these cells; a column of empty cells is a
+/// float column of NaN (a figure no point has), except `error` (text: no point failed).
+pub fn kind_of<'a>(name: &str, cells: impl Iterator<Item = &'a str> + Clone) -> Kind {
+    if name == "error" {
         Kind::Text
+    } else if cells.clone().all(str::is_empty) {
+        Kind::F64
     } else if cells
         .clone()
         .all(|c| c.parse::<u64>().is_ok_and(|v| v.to_string() == c))
@@ -151,7 +155,7 @@ pub fn write(table: &Table, path: &Path) -> Result<(), TableError> {
         let file = create_file(&tmp)?;
         for (k, name) in table.header.iter().enumerate() {
             let cells: Vec<&str> = table.rows.iter().map(|r| r[k].as_str()).collect();
-            let kind = kind_of(cells.iter().copied());
+            let kind = kind_of(name, cells.iter().copied());
             let ds = dataset(&file, &tmp, name, kind, cells.len())?;
             write_cells(&ds, &tmp, kind, &cells, 0)?;
         }
@@ -201,7 +205,14 @@ pub fn read(path: &Path) -> Result<Table, TableError> {
         .map_err(|e| err(path, &format!("read /{name}"), e))?;
         cols.push(cells);
     }
-    let n = cols.iter().map(Vec::len).min().unwrap_or(0);
+    // rows every dataset holds, and no more than the writer counted as finished (a kill
+    // between extending the datasets and counting the row leaves that row out)
+    let counted = file
+        .attr("rows")
+        .and_then(|a| a.read_scalar::<u64>())
+        .ok()
+        .map_or(usize::MAX, |r| usize::try_from(r).unwrap_or(usize::MAX));
+    let n = cols.iter().map(Vec::len).min().unwrap_or(0).min(counted);
     let rows = (0..n)
         .map(|i| cols.iter().map(|c| c[i].clone()).collect())
         .collect();

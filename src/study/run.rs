@@ -80,6 +80,9 @@ pub struct SweepOutcome {
     pub written: PathBuf,
     /// Indices of the points run now, in the order they finished.
     pub computed_points: Vec<u64>,
+    /// What the sweep has to say about the files it read (`--resume`: a torn last row left
+    /// out and computed again), one sentence each.
+    pub notes: Vec<String>,
 }
 
 /// Errors of a sweep: bad input (exit 2) or a failed write (exit 3).
@@ -102,22 +105,46 @@ impl From<TableError> for SweepError {
     }
 }
 
-/// The finished rows an earlier run left for the selected points.
+/// The finished rows an earlier run left for the selected points, and what was said about
+/// the files read (a torn last row left out).
 fn resumable(
     paths: &[PathBuf],
     head: &[String],
     plan: &Plan,
     study: &Study,
     shard: Shard,
-) -> Result<Vec<Vec<String>>, SweepError> {
+) -> Result<(Vec<Vec<String>>, Vec<String>), SweepError> {
     let mut kept = Vec::new();
+    let mut notes = Vec::new();
     let mut have = HashSet::new();
     for p in paths.iter().filter(|p| p.exists()) {
-        let t = Table::read(p)?;
+        let (t, torn) = Table::read_resumable(p)?;
         if t.header != head {
             return Err(SweepError::BadInput(format!(
                 "--resume: {} has other columns than this study writes: it is the result of another study or command; remove it or run without --resume",
                 p.display()
+            )));
+        }
+        if let Some(m) = torn {
+            notes.push(format!("--resume: {m}; its point is computed again"));
+        }
+        // rows of points this shard does not run: the file is the table of another shard
+        // layout (or of the whole study), which a run of this shard would replace with its
+        // own rows only
+        let mut outside: Vec<u64> = t
+            .rows
+            .iter()
+            .filter_map(|r| Table::point(r))
+            .filter(|&i| i < plan.total && !shard.contains(i))
+            .collect();
+        if !outside.is_empty() {
+            outside.sort_unstable();
+            outside.dedup();
+            return Err(SweepError::BadInput(format!(
+                "--resume --shard {shard}: {} holds {} points this shard does not run ({}): it is the table of another shard layout or of the whole study; nothing was changed: resume it with the --shard it was made with, or write this shard to another -o",
+                p.display(),
+                outside.len(),
+                super::table::ranges(&outside, 10)
             )));
         }
         for r in &t.rows {
@@ -141,7 +168,7 @@ fn resumable(
             }
         }
     }
-    Ok(kept)
+    Ok((kept, notes))
 }
 
 /// One point's row.
@@ -207,7 +234,7 @@ pub fn sweep(
     let columns = headline.columns();
     let head = header(&plan.columns, &columns);
     let incomplete = incomplete_path(&opts.output);
-    let kept = if opts.resume {
+    let (kept, notes) = if opts.resume {
         resumable(
             &[incomplete.clone(), opts.output.clone()],
             &head,
@@ -216,7 +243,7 @@ pub fn sweep(
             opts.shard,
         )?
     } else {
-        Vec::new()
+        (Vec::new(), Vec::new())
     };
     let done: HashSet<u64> = kept.iter().filter_map(|r| Table::point(r)).collect();
     let todo: Vec<u64> = (0..plan.total)
@@ -239,7 +266,7 @@ pub fn sweep(
         .collect();
     // the kept rows go to a new file beside the incomplete one, which replaces it only once
     // they are all written (a kill meanwhile loses nothing); the finished points follow
-    let staging = crate::output::atomic_target(&incomplete);
+    let staging = staging_path(&incomplete);
     // an unusable output path is bad input, found before any point runs
     let writer = RowWriter::create(&staging, &head, &kinds).map_err(|e| {
         let why = match e {
@@ -333,7 +360,22 @@ pub fn sweep(
         interrupted,
         written,
         computed_points,
+        notes,
     })
+}
+
+/// The new incomplete file, written beside `incomplete` and renamed over it: a hidden name
+/// of this process that keeps the table's format (`.h5` stays HDF5).
+fn staging_path(incomplete: &Path) -> PathBuf {
+    let name = incomplete
+        .file_name()
+        .map_or_else(|| "study".into(), |n| n.to_string_lossy().into_owned());
+    let ext = if super::table::is_h5(incomplete) {
+        "h5"
+    } else {
+        "csv"
+    };
+    incomplete.with_file_name(format!(".{name}.{}.tmp.{ext}", std::process::id()))
 }
 
 /// Whether `path` is a usable table path (`.csv` or `.h5`).

@@ -37,6 +37,16 @@ pub enum TableError {
     Refused(String),
 }
 
+const UNENDED: &str = "is not ended by a newline";
+
+fn not_a_table(path: &Path) -> TableError {
+    TableError::Refused(format!(
+        "{}: not a rheodyn study table (its header must start with `point` and end with {})",
+        path.display(),
+        TAIL.join(",")
+    ))
+}
+
 fn io(path: &Path, e: impl std::fmt::Display) -> TableError {
     TableError::Io {
         path: path.to_path_buf(),
@@ -100,73 +110,131 @@ impl Table {
         self.tail(row, 4).parse().ok()
     }
 
-    /// Read a result table (`.h5`: HDF5, else CSV); every row must have the header's width
-    /// and a point index (a last row cut short by a kill is left out).
+    /// Read a result table (`.h5`: HDF5, else CSV). Every row must be whole: the header's
+    /// width, a point index, UTF-8; a row that is not is an error naming the file and line,
+    /// the last row included (a shard whose last row was cut short is not finished).
     pub fn read(path: &Path) -> Result<Table, TableError> {
-        let t = if is_h5(path) {
-            read_h5(path)?
+        let (t, torn) = Table::read_rows(path, false)?;
+        debug_assert!(torn.is_none());
+        Ok(t)
+    }
+
+    /// Read a table an interrupted run may have left (`--resume`): as [`Table::read`], but a
+    /// torn LAST row — cut short by a kill or a full disk: not ended by a newline, or not
+    /// whole — is left out and described in the second value (a malformed row before the
+    /// last is still an error: it was not the run's own last write).
+    pub fn read_resumable(path: &Path) -> Result<(Table, Option<String>), TableError> {
+        Table::read_rows(path, true)
+    }
+
+    fn read_rows(path: &Path, drop_torn: bool) -> Result<(Table, Option<String>), TableError> {
+        let (t, torn) = if is_h5(path) {
+            (read_h5(path)?, None)
         } else {
-            Table::read_csv(path)?
+            Table::read_csv(path, drop_torn)?
         };
         let n = t.header.len();
         if t.header.first().map(String::as_str) != Some("point")
             || n < 1 + TAIL.len()
             || t.header[n - TAIL.len()..] != TAIL
         {
-            return Err(TableError::Refused(format!(
-                "{}: not a rheodyn study table (its header must start with `point` and end with {})",
-                path.display(),
-                TAIL.join(",")
-            )));
+            return Err(not_a_table(path));
         }
-        Ok(t)
+        Ok((t, torn))
     }
 
-    fn read_csv(path: &Path) -> Result<Table, TableError> {
+    fn read_csv(path: &Path, drop_torn: bool) -> Result<(Table, Option<String>), TableError> {
+        let bytes = std::fs::read(path).map_err(|e| io(path, e))?;
+        let ends_whole = bytes.last().is_none_or(|&b| b == b'\n');
         let mut r = csv::ReaderBuilder::new()
-            .has_headers(true)
+            .has_headers(false)
             .flexible(true)
-            .from_path(path)
-            .map_err(|e| io(path, e))?;
-        let header: Vec<String> = r
-            .headers()
-            .map_err(|e| io(path, e))?
-            .iter()
-            .map(str::to_string)
-            .collect();
+            .from_reader(bytes.as_slice());
+        // every record with the line it starts on (a record that is not CSV ends the file)
+        let mut records: Vec<(u64, Result<Vec<String>, String>)> = Vec::new();
+        let mut rec = csv::ByteRecord::new();
+        loop {
+            let line = r.position().line();
+            match r.read_byte_record(&mut rec) {
+                Ok(false) => break,
+                Ok(true) => {
+                    let cells: Result<Vec<String>, String> = rec
+                        .iter()
+                        .map(|c| {
+                            std::str::from_utf8(c)
+                                .map(str::to_string)
+                                .map_err(|_| "is not UTF-8 text".to_string())
+                        })
+                        .collect();
+                    records.push((line, cells));
+                }
+                Err(e) => {
+                    records.push((line, Err(format!("is not CSV ({e})"))));
+                    break;
+                }
+            }
+        }
+        let mut records = records.into_iter();
+        let header = match records.next() {
+            Some((_, Ok(h))) => h,
+            _ => return Err(not_a_table(path)),
+        };
         if header.first().map(String::as_str) != Some("point")
             || header.len() < 1 + TAIL.len()
             || header[header.len() - TAIL.len()..] != TAIL
         {
-            return Err(TableError::Refused(format!(
-                "{}: not a rheodyn study table (its header must start with `point` and end with {})",
-                path.display(),
-                TAIL.join(",")
-            )));
+            return Err(not_a_table(path));
         }
+        let records: Vec<_> = records.collect();
+        let last = records.len();
         let mut rows = Vec::new();
-        for (i, rec) in r.records().enumerate() {
-            let rec = match rec {
-                Ok(rec) => rec,
-                // a row cut short by a kill is the last one: it is not a finished row
-                Err(_) => break,
-            };
-            let row: Vec<String> = rec.iter().map(str::to_string).collect();
-            if row.len() != header.len() || Table::point(&row).is_none() {
-                if r.is_done() {
-                    break;
+        let mut torn = None;
+        for (k, (line, cells)) in records.into_iter().enumerate() {
+            let is_last = k + 1 == last;
+            let (row, problem) = match cells {
+                Err(m) => (None, Some(m)),
+                Ok(row) => {
+                    let problem = if row.len() != header.len() {
+                        Some(format!(
+                            "has {} fields, the header {}",
+                            row.len(),
+                            header.len()
+                        ))
+                    } else if Table::point(&row).is_none() {
+                        Some("has no point index in its first field".to_string())
+                    } else if is_last && !ends_whole {
+                        Some(UNENDED.to_string())
+                    } else {
+                        None
+                    };
+                    (Some(row), problem)
                 }
-                return Err(TableError::Refused(format!(
-                    "{}: row {} has {} fields, the header {}",
-                    path.display(),
-                    i + 2,
-                    row.len(),
-                    header.len()
-                )));
+            };
+            match (problem, row) {
+                (None, Some(row)) => rows.push(row),
+                (None, None) => {}
+                (Some(m), _) if drop_torn && is_last => {
+                    torn = Some(format!(
+                        "{}: the last row (line {line}) {m}: it was cut short (a kill or a full disk) and is left out",
+                        path.display()
+                    ));
+                }
+                // a hand-made table may end without a newline: its last row is whole
+                (Some(m), Some(row)) if m == UNENDED => rows.push(row),
+                (Some(m), _) => {
+                    return Err(TableError::Refused(format!(
+                        "{}: line {line}: the row {m}{}",
+                        path.display(),
+                        if is_last {
+                            " (a table whose last row was cut short is unfinished: run its sweep again with --resume)"
+                        } else {
+                            ""
+                        }
+                    )))
+                }
             }
-            rows.push(row);
         }
-        Ok(Table { header, rows })
+        Ok((Table { header, rows }, torn))
     }
 
     /// CSV text of the table.
