@@ -10,6 +10,9 @@ use std::time::{Duration, Instant};
 use hdf5::types::{VarLenAscii, VarLenUnicode};
 use tempfile::TempDir;
 
+pub mod disk;
+pub use disk::*;
+
 pub const CASES: [&str; 6] = [
     "paper_machine",
     "paper_machine_3dof",
