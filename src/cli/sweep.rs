@@ -4,7 +4,9 @@
 //! what the command does, and computes its figures with the same functions); the sweep itself
 //! is [`rheodyn::study::sweep`]. Exit 0 when every point ran, 3 when any point failed (its error
 //! is in its row) or a row could not be written, 2 for bad input, 130 when interrupted (every
-//! finished row is kept in `<stem>.incomplete.csv`; `--resume` carries on).
+//! finished row is kept in `<stem>.incomplete.<ext>`; `--resume` carries on). The table and
+//! its incomplete file are claimed before any work (SPEC §6): a second run writing either is
+//! refused (exit 2, naming it).
 
 use std::io::IsTerminal;
 use std::path::PathBuf;

@@ -258,6 +258,11 @@ impl H5RowWriter {
         })
     }
 
+    /// The file was renamed to `to`: later errors name it.
+    pub fn renamed(&mut self, to: &Path) {
+        self.path = to.to_path_buf();
+    }
+
     /// Append one row (one cell per column) and flush the file.
     pub fn write(&mut self, row: &[String]) -> Result<(), TableError> {
         for ((ds, kind), cell) in self.datasets.iter().zip(row) {

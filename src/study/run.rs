@@ -15,7 +15,14 @@
 //! as failed. `resume` keeps every row of the incomplete file (or of a
 //! finished output) whose point is selected, whose status is `ok` and whose point hash is the
 //! expected one; failed points are run again. A row of another study (hash) is refused rather
-//! than silently dropped.
+//! than silently dropped, and so is a table holding points the shard does not run (another
+//! shard layout's, or the whole study's: the run would replace it with its own rows only). A
+//! torn last row (a kill or a full disk cut it short) is left out, said in
+//! [`SweepOutcome::notes`], and its point runs again; a malformed row before it is an error.
+//!
+//! The incomplete file has the table's format (`.h5`: an HDF5 file with `complete = false`
+//! from its creation). Claiming the paths against a second writer is the caller's (the
+//! binary claims the table and its incomplete file before calling [`sweep`]).
 
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
@@ -268,7 +275,7 @@ pub fn sweep(
     // they are all written (a kill meanwhile loses nothing); the finished points follow
     let staging = staging_path(&incomplete);
     // an unusable output path is bad input, found before any point runs
-    let writer = RowWriter::create(&staging, &head, &kinds).map_err(|e| {
+    let mut writer = RowWriter::create(&staging, &head, &kinds).map_err(|e| {
         let why = match e {
             TableError::Io { message, .. } => message,
             other => other.to_string(),
@@ -279,12 +286,18 @@ pub fn sweep(
         ))
     })?;
     for r in &kept {
-        writer.write(r)?;
+        if let Err(e) = writer.write(r) {
+            drop(writer);
+            let _ = std::fs::remove_file(&staging);
+            return Err(e.into());
+        }
     }
-    std::fs::rename(&staging, &incomplete).map_err(|e| {
+    // the rows go on into the incomplete file, and errors name it
+    if let Err(e) = writer.rename(&incomplete) {
+        drop(writer);
         let _ = std::fs::remove_file(&staging);
-        SweepError::Write(format!("{}: {e}", incomplete.display()))
-    })?;
+        return Err(e.into());
+    }
     progress.start(todo.len() as u64, kept.len() as u64);
     let finished: Mutex<Vec<(Vec<String>, bool)>> = Mutex::new(Vec::new());
     let write_error: Mutex<Option<TableError>> = Mutex::new(None);

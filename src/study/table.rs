@@ -12,6 +12,10 @@
 //! a sweep runs, rows are appended to `<stem>.incomplete.<ext>` in the order points finish,
 //! each flushed; at the end the rows are written sorted by point to the output path (beside
 //! it, then renamed into place) and the incomplete file is removed.
+//!
+//! Reading is strict ([`Table::read`], used by `merge`): every row whole and UTF-8, else an
+//! error naming the file and line. [`Table::read_resumable`] (`--resume`) leaves out only a
+//! torn last row — the one write a kill or a full disk can cut short.
 
 use std::collections::BTreeMap;
 use std::fs::File;
@@ -370,6 +374,18 @@ impl RowWriter {
             path: path.to_path_buf(),
             inner: Mutex::new(sink),
         })
+    }
+
+    /// Rename the file being written to `to` (same directory); later errors name `to`.
+    pub fn rename(&mut self, to: &Path) -> Result<(), TableError> {
+        std::fs::rename(&self.path, to).map_err(|e| io(to, e))?;
+        self.path = to.to_path_buf();
+        match self.inner.get_mut().unwrap_or_else(|p| p.into_inner()) {
+            Sink::Csv(_) => {}
+            #[cfg(feature = "hdf5")]
+            Sink::H5(h) => h.renamed(to),
+        }
+        Ok(())
     }
 
     /// Append one row and flush it.

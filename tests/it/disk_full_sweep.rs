@@ -18,8 +18,8 @@ use std::io::Write;
 
 use cli_common::*;
 
-/// A `check` study of 300 points: rows of ~130 bytes, ~40 KB in all.
-const MANY: &str = "case = \"cases/paper_machine.toml\"\ncommand = \"check\"\n[[vary]]\nkey = \"absorber[*].mass\"\nrange = { from = 6.0, to = 12.0, points = 300 }\n";
+/// A `check` study of 1000 points: rows of ~70 bytes, ~75 KB in all.
+const MANY: &str = "case = \"cases/paper_machine.toml\"\ncommand = \"check\"\n[[vary]]\nkey = \"absorber[*].mass\"\nrange = { from = 6.0, to = 12.0, points = 1000 }\n";
 
 const PAGE: u64 = 4096;
 
@@ -53,23 +53,48 @@ fn a_sweep_that_fills_the_disk_resumes_past_its_torn_last_row() {
     let (disk, w) = on_small_disk("1m");
     w.write("many.toml", MANY);
     // the table a roomy disk gets
-    w.ok(&["sweep", "many.toml", "-o", "ref.csv", "--jobs", "1", "--quiet"]);
+    w.ok(&[
+        "sweep",
+        "many.toml",
+        "-o",
+        "ref.csv",
+        "--jobs",
+        "1",
+        "--quiet",
+    ]);
     let reference = w.read("ref.csv");
-    assert!(reference.len() as u64 > 6 * PAGE, "the table outgrows the room left");
+    assert!(
+        reference.len() as u64 > 6 * PAGE,
+        "the table outgrows the room left"
+    );
     // room for the lock file and a few pages of rows
     fill_leaving(&disk.dir, 4);
     let (stdout, e) = w.expect(
-        &["sweep", "many.toml", "-o", "disk/t.csv", "--jobs", "1", "--quiet"],
+        &[
+            "sweep",
+            "many.toml",
+            "-o",
+            "disk/t.csv",
+            "--jobs",
+            "1",
+            "--quiet",
+        ],
         EXIT_RUN_FAILED,
     );
     assert!(
         e.contains("disk/t.incomplete.csv") && e.contains("No space left on device"),
         "names the file and the OS error:\n{e}"
     );
-    assert!(!stdout.contains("computed ->"), "no table reported: {stdout}");
+    assert!(
+        !stdout.contains("computed ->"),
+        "no table reported: {stdout}"
+    );
     assert!(!w.path("disk/t.csv").exists(), "no table");
     let torn = fs::read(w.path("disk/t.incomplete.csv")).expect("incomplete");
-    assert!(torn.len() as u64 >= 2 * PAGE, "rows were written before the disk filled");
+    assert!(
+        torn.len() as u64 >= 2 * PAGE,
+        "rows were written before the disk filled"
+    );
     assert!(
         !torn.ends_with(b"\n"),
         "the disk filled in the middle of a row (the case this test is about)"
@@ -102,10 +127,14 @@ fn a_sweep_that_fills_the_disk_resumes_past_its_torn_last_row() {
     assert!(
         stdout.contains(&format!(
             "{whole} kept from an earlier run, {} computed, 0 failed",
-            300 - whole
+            1000 - whole
         )),
         "{stdout}"
     );
     assert_eq!(w.read("disk/t.csv"), reference);
-    assert_eq!(w.listing("disk"), ["t.csv"], "no lock, temporary or incomplete file");
+    assert_eq!(
+        w.listing("disk"),
+        ["t.csv"],
+        "no lock, temporary or incomplete file"
+    );
 }

@@ -74,12 +74,18 @@ fn two_sweeps_to_one_table_the_second_is_refused_and_changes_nothing() {
     let mut first = w.spawn(&["sweep", "slow.toml", "-o", "o/am.csv", "--jobs", "1"]);
     // the first sweep has claimed its table once its incomplete file exists
     let incomplete = w.path("o/am.incomplete.csv");
-    wait_for(&mut first, "the first sweep's incomplete file", LONG, || {
-        incomplete.exists()
-    });
+    wait_for(
+        &mut first,
+        "the first sweep's incomplete file",
+        LONG,
+        || incomplete.exists(),
+    );
     let before = fs::read(&incomplete).expect("incomplete");
     for out in ["o/am.csv", "o/am.incomplete.csv"] {
-        let e = w.fails(&["sweep", "other.toml", "-o", out, "--jobs", "1"], EXIT_BAD_INPUT);
+        let e = w.fails(
+            &["sweep", "other.toml", "-o", out, "--jobs", "1"],
+            EXIT_BAD_INPUT,
+        );
         assert!(
             e.contains("o/am") && e.contains(&format!("pid {}", first.id())),
             "names the path and the first sweep:\n{e}"
@@ -91,7 +97,10 @@ fn two_sweeps_to_one_table_the_second_is_refused_and_changes_nothing() {
         EXIT_BAD_INPUT,
     );
     assert!(e.contains(&format!("pid {}", first.id())), "{e}");
-    assert!(!w.path("o/am.csv").exists(), "no table written by the refused runs");
+    assert!(
+        !w.path("o/am.csv").exists(),
+        "no table written by the refused runs"
+    );
     let after = fs::read(&incomplete).expect("incomplete");
     assert!(
         after.starts_with(&before),
@@ -115,9 +124,12 @@ fn an_interrupted_hdf5_sweep_leaves_an_hdf5_incomplete_table_and_resumes() {
     w.write("slow.toml", SLOW);
     let mut child = w.spawn(&["sweep", "slow.toml", "-o", "o/amh.h5", "--jobs", "1"]);
     let incomplete = w.path("o/amh.incomplete.h5");
-    wait_for(&mut child, "two rows in the incomplete HDF5 table", LONG, || {
-        h5_rows(&incomplete).is_some_and(|n| n >= 2)
-    });
+    wait_for(
+        &mut child,
+        "two rows in the incomplete HDF5 table",
+        LONG,
+        || h5_rows(&incomplete).is_some_and(|n| n >= 2),
+    );
     signal(&child, "INT");
     let out = finish(child, LONG);
     assert_eq!(
@@ -133,14 +145,24 @@ fn an_interrupted_hdf5_sweep_leaves_an_hdf5_incomplete_table_and_resumes() {
     assert!(!bool_attr(&f, "complete"));
     let kept = u64_attr(&f, "rows") as usize;
     assert!((2..6).contains(&kept), "{kept} rows");
-    let points = f.dataset("point").expect("point").read_raw::<u64>().expect("read");
+    let points = f
+        .dataset("point")
+        .expect("point")
+        .read_raw::<u64>()
+        .expect("read");
     assert_eq!(points.len(), kept);
     let levels = dataset(&f, "max_level_db");
     assert!(levels.iter().all(|l| l.is_finite()), "{levels:?}");
     drop(f);
     // --resume continues from it: the kept rows are not computed again
     let stdout = w.ok(&[
-        "sweep", "slow.toml", "-o", "o/amh.h5", "--jobs", "1", "--resume",
+        "sweep",
+        "slow.toml",
+        "-o",
+        "o/amh.h5",
+        "--jobs",
+        "1",
+        "--resume",
     ]);
     assert!(
         stdout.contains(&format!(
@@ -151,13 +173,20 @@ fn an_interrupted_hdf5_sweep_leaves_an_hdf5_incomplete_table_and_resumes() {
     );
     let f = open_h5(&w.path("o/amh.h5"));
     assert!(bool_attr(&f, "complete"));
-    let all = f.dataset("point").expect("point").read_raw::<u64>().expect("read");
+    let all = f
+        .dataset("point")
+        .expect("point")
+        .read_raw::<u64>()
+        .expect("read");
     assert_eq!(all, (0..6).collect::<Vec<u64>>());
     let final_levels = dataset(&f, "max_level_db");
     for (p, l) in points.iter().zip(&levels) {
         assert_eq!(final_levels[*p as usize], *l, "point {p} kept as it was");
     }
-    assert!(!incomplete.exists(), "the incomplete file is gone once complete");
+    assert!(
+        !incomplete.exists(),
+        "the incomplete file is gone once complete"
+    );
 }
 
 // ------------------------------------------------------------------------------ item 6
@@ -195,7 +224,10 @@ fn resume_leaves_out_a_torn_last_row_computes_it_again_and_says_so() {
     unended.push_str(&lines[7][..lines[7].len() - 1]);
     w.write("o/u.incomplete.csv", &unended);
     let stdout = w.ok(&["sweep", "s.toml", "-o", "o/u.csv", "--resume", "--quiet"]);
-    assert!(stdout.contains("6 kept from an earlier run, 6 computed"), "{stdout}");
+    assert!(
+        stdout.contains("6 kept from an earlier run, 6 computed"),
+        "{stdout}"
+    );
     assert_eq!(w.read("o/u.csv"), reference);
     // a malformed row in the middle was not the run's last write: an error naming the line
     let mut mid: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
@@ -218,26 +250,39 @@ fn resume_with_another_shard_layout_is_refused_and_loses_no_row() {
     w.ok(&["sweep", "s.toml", "-o", "all.csv", "--quiet"]);
     let all = w.read("all.csv");
     let e = w.fails(
-        &["sweep", "s.toml", "-o", "all.csv", "--resume", "--shard", "0/3", "--quiet"],
+        &[
+            "sweep", "s.toml", "-o", "all.csv", "--resume", "--shard", "0/3", "--quiet",
+        ],
         EXIT_BAD_INPUT,
     );
     assert!(
-        e.contains("all.csv") && e.contains("0/3") && e.contains("8 points this shard does not run"),
+        e.contains("all.csv")
+            && e.contains("0/3")
+            && e.contains("8 points this shard does not run"),
         "says what the file holds and what was asked:\n{e}"
     );
     assert_eq!(w.read("all.csv"), all, "every row kept");
     // a shard's table resumed as another shard
-    w.ok(&["sweep", "s.toml", "-o", "p1.csv", "--shard", "1/3", "--quiet"]);
+    w.ok(&[
+        "sweep", "s.toml", "-o", "p1.csv", "--shard", "1/3", "--quiet",
+    ]);
     let p1 = w.read("p1.csv");
     let e = w.fails(
-        &["sweep", "s.toml", "-o", "p1.csv", "--resume", "--shard", "0/2", "--quiet"],
+        &[
+            "sweep", "s.toml", "-o", "p1.csv", "--resume", "--shard", "0/2", "--quiet",
+        ],
         EXIT_BAD_INPUT,
     );
     assert!(e.contains("p1.csv") && e.contains("0/2"), "{e}");
     assert_eq!(w.read("p1.csv"), p1);
     // the same layout resumes (nothing to compute)
-    let stdout = w.ok(&["sweep", "s.toml", "-o", "p1.csv", "--resume", "--shard", "1/3"]);
-    assert!(stdout.contains("4 kept from an earlier run, 0 computed"), "{stdout}");
+    let stdout = w.ok(&[
+        "sweep", "s.toml", "-o", "p1.csv", "--resume", "--shard", "1/3",
+    ]);
+    assert!(
+        stdout.contains("4 kept from an earlier run, 0 computed"),
+        "{stdout}"
+    );
     assert_eq!(w.read("p1.csv"), p1);
 }
 
@@ -329,7 +374,10 @@ fn merge_refuses_a_row_that_is_not_utf8_naming_file_and_line() {
         &["merge", "m.csv", "o/p0.csv", "o/p1.csv", "o/cut.csv"],
         EXIT_BAD_INPUT,
     );
-    assert!(e.contains("o/cut.csv: line 5") && e.contains("cut short"), "{e}");
+    assert!(
+        e.contains("o/cut.csv: line 5") && e.contains("cut short"),
+        "{e}"
+    );
     assert!(!w.path("m.csv").exists());
 }
 
@@ -393,17 +441,17 @@ fn a_case_that_is_not_toml_is_refused_without_echoing_its_text() {
         foreign.push("/etc/passwd".into());
     }
     for case in &foreign {
-        w.write(
-            "s.toml",
-            &format!("case = {case:?}\ncommand = \"check\"\n"),
-        );
+        w.write("s.toml", &format!("case = {case:?}\ncommand = \"check\"\n"));
         let e = w.fails(&["sweep", "s.toml", "-o", "t.csv"], EXIT_BAD_INPUT);
         assert!(
             e.contains("s.toml:1:8") && e.contains("is not a TOML case file"),
             "{e}"
         );
         let first = if case.ends_with("passwd") {
-            passwd.as_deref().and_then(|p| p.lines().next()).unwrap_or("")
+            passwd
+                .as_deref()
+                .and_then(|p| p.lines().next())
+                .unwrap_or("")
         } else {
             secret
         };

@@ -87,4 +87,3 @@ pub fn on_small_disk(size: &str) -> (SmallDisk, Work) {
     std::os::unix::fs::symlink(&disk.dir, w.path("disk")).expect("symlink");
     (disk, w)
 }
-
