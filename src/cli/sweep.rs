@@ -258,6 +258,16 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     // the table and the incomplete file it is built in are claimed before any work, like
     // every output (SPEC §6): a second run writing either is refused, naming this one, and
     // changes nothing
+    for p in claimed_names(&output) {
+        if let Err(rheodyn::output::OutputLockError::Unusable { reason, .. }) =
+            rheodyn::output::check_usable(&p)
+        {
+            return Err(Failure::bad_input(format!(
+                "-o {}: cannot write there: {reason}",
+                output.display()
+            )));
+        }
+    }
     let _claims = super::claim::claim_all(claimed_names(&output).iter().map(PathBuf::as_path))?;
     // every grid point must be a valid case before any work (a drawn point that is not
     // valid is a failed point, recorded in its row)
