@@ -220,7 +220,7 @@ fn resume_leaves_out_a_torn_last_row_computes_it_again_and_says_so() {
     assert_eq!(w.read("o/t.csv"), reference);
     // a torn row whose cells are all there but whose line has no end is left out as well
     let mut unended = lines[..7].join("\n");
-    unended.push_str("\n");
+    unended.push('\n');
     unended.push_str(&lines[7][..lines[7].len() - 1]);
     w.write("o/u.incomplete.csv", &unended);
     let stdout = w.ok(&["sweep", "s.toml", "-o", "o/u.csv", "--resume", "--quiet"]);
