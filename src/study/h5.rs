@@ -10,7 +10,8 @@
 //! `error` — always text —, hashes). Each typing reads back to exactly the cell text, so a table
 //! round-trips CSV → HDF5 → CSV unchanged, and `--resume` and `merge` accept either format.
 //! While a sweep runs, [`H5RowWriter`] extends every dataset by one row per finished point
-//! and flushes the file.
+//! and flushes the file; that incomplete table is an HDF5 file from its creation, with
+//! `complete = false` and a `stop_reason` (why it ends before every point ran).
 
 use std::path::Path;
 
@@ -48,6 +49,10 @@ pub fn kind_of<'a>(name: &str, cells: impl Iterator<Item = &'a str> + Clone) -> 
         Kind::Text
     }
 }
+
+/// `stop_reason` of an incomplete table while its sweep runs (or when it was killed).
+const RUNNING: &str =
+    "the sweep was still running (or was killed): the rows are the points finished so far";
 
 fn text(path: &Path, s: &str) -> Result<VarLenUnicode, TableError> {
     s.replace('\0', " ")
@@ -249,6 +254,12 @@ impl H5RowWriter {
             datasets.push((dataset(&file, path, name, kind, 0)?, kind));
         }
         root_attrs(&file, path, header, false, 0)?;
+        let running = text(path, RUNNING)?;
+        file.new_attr::<VarLenUnicode>()
+            .shape(())
+            .create("stop_reason")
+            .and_then(|a| a.as_writer().write_scalar(&running))
+            .map_err(|e| err(path, "stop_reason", e))?;
         file.flush().map_err(|e| err(path, "flush", e))?;
         Ok(H5RowWriter {
             path: path.to_path_buf(),
@@ -256,6 +267,16 @@ impl H5RowWriter {
             datasets,
             rows: 0,
         })
+    }
+
+    /// Say why the table ends before every point ran (root attribute `stop_reason`).
+    pub fn stop(&mut self, reason: &str) -> Result<(), TableError> {
+        let v = text(&self.path, reason)?;
+        self.file
+            .attr("stop_reason")
+            .and_then(|a| a.as_writer().write_scalar(&v))
+            .map_err(|e| err(&self.path, "stop_reason", e))?;
+        self.file.flush().map_err(|e| err(&self.path, "flush", e))
     }
 
     /// The file was renamed to `to`: later errors name it.

@@ -339,11 +339,19 @@ pub fn sweep(
             s.spawn(worker);
         }
     });
-    drop(writer);
     if let Some(e) = write_error.into_inner().unwrap_or_else(|p| p.into_inner()) {
+        // the file may not take even this (a full disk): the rows it holds are what counts
+        let _ = writer.stopped(&format!("a row could not be written: {e}"));
         return Err(e.into());
     }
     let finished = finished.into_inner().unwrap_or_else(|p| p.into_inner());
+    if finished.len() < todo.len() {
+        writer.stopped(&format!(
+            "stopped on request: {} of the {selected} selected points finished; run again with --resume",
+            kept.len() + finished.len()
+        ))?;
+    }
+    drop(writer);
     let computed_points: Vec<u64> = finished
         .iter()
         .filter_map(|(r, _)| Table::point(r))

@@ -388,6 +388,16 @@ impl RowWriter {
         Ok(())
     }
 
+    /// Record why the table ends before every point ran (HDF5: root attribute `stop_reason`;
+    /// a CSV table has no place for it).
+    pub fn stopped(&self, reason: &str) -> Result<(), TableError> {
+        match &mut *self.inner.lock().unwrap_or_else(|p| p.into_inner()) {
+            Sink::Csv(_) => Ok(()),
+            #[cfg(feature = "hdf5")]
+            Sink::H5(h) => h.stop(reason),
+        }
+    }
+
     /// Append one row and flush it.
     pub fn write(&self, row: &[String]) -> Result<(), TableError> {
         let mut w = self.inner.lock().unwrap_or_else(|p| p.into_inner());

@@ -143,6 +143,11 @@ fn an_interrupted_hdf5_sweep_leaves_an_hdf5_incomplete_table_and_resumes() {
     assert!(bytes.starts_with(b"\x89HDF\r\n\x1a\n"), "an HDF5 file");
     let f = open_h5(&incomplete);
     assert!(!bool_attr(&f, "complete"));
+    let why = str_attr(&f, "stop_reason");
+    assert!(
+        why.contains("stopped on request") && why.contains("--resume"),
+        "{why}"
+    );
     let kept = u64_attr(&f, "rows") as usize;
     assert!((2..6).contains(&kept), "{kept} rows");
     let points = f
