@@ -21,7 +21,7 @@ use cli_common::*;
 /// A fast study: `check` over 12 absorber masses (one `coordinates` figure per point).
 const FAST: &str = "case = \"cases/paper_machine.toml\"\ncommand = \"check\"\n[[vary]]\nkey = \"absorber[*].mass\"\nrange = { from = 6.0, to = 12.0, points = 12 }\n";
 
-/// Another fast study (other columns: `tune`'s figures).
+/// Another fast study (other columns: `modes`' figures).
 const OTHER: &str = "case = \"cases/paper_machine.toml\"\ncommand = \"modes\"\n[[vary]]\nkey = \"absorber[*].tuned_hz\"\nvalues = [[49.0], [50.0]]\n";
 
 /// A slow study: each point a fine response grid (seconds on one thread).
@@ -69,7 +69,8 @@ fn a_sweep_is_refused_while_another_run_holds_its_table_or_incomplete_file() {
 #[test]
 fn two_sweeps_to_one_table_the_second_is_refused_and_changes_nothing() {
     let w = Work::new();
-    w.write("slow.toml", SLOW);
+    // 40 slow points: the first sweep is still running whatever the load (it is stopped)
+    w.write("slow.toml", &SLOW.replace("points = 6", "points = 40"));
     w.write("other.toml", OTHER);
     let mut first = w.spawn(&["sweep", "slow.toml", "-o", "o/am.csv", "--jobs", "1"]);
     // the first sweep has claimed its table once its incomplete file exists
