@@ -1,7 +1,9 @@
-//! Writing finished tables (response, modes, tune) atomically as CSV or HDF5 by extension.
+//! Writing finished tables (response, tune) as CSV or HDF5 by extension, staged beside the
+//! output path and renamed into place with the command's other outputs ([`Staged`]).
 
 use std::path::Path;
 
+use super::claim::Staged;
 use super::Failure;
 use rheodyn::channel::Channel;
 use rheodyn::output::{AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
@@ -28,8 +30,10 @@ pub fn check_extension(path: &Path, allowed: &[&str], flag: &str) -> Result<Stri
     }
 }
 
-/// Write columns (all of equal length) to `path`: CSV, or HDF5 for `.h5` with the case text.
-pub fn write_table(
+/// Stage the table of `columns` (all of equal length) for the output `path` ([`Staged`]):
+/// CSV, or HDF5 for `.h5` with the case text; it replaces `path` when the stage is committed.
+pub fn stage_table(
+    staged: &mut Staged,
     path: &Path,
     channels: &[Channel],
     columns: &[Vec<f64>],
@@ -43,28 +47,31 @@ pub fn write_table(
             data.push(c[r]);
         }
     }
-    let fail = |e: rheodyn::output::OutputError| Failure::run(e.to_string());
     let is_h5 = path
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("h5"));
-    if is_h5 {
-        let tmp = rheodyn::output::atomic_target(path);
-        rheodyn::output::ensure_parent_dir(path).map_err(fail)?;
-        let result = (|| {
-            let mut sink = Hdf5Sink::create(&tmp, Some(case_text))?;
-            sink.start(channels, attrs)?;
-            sink.append(&data)?;
-            sink.finish(&RunStatus::complete(rows as u64))
-        })();
-        if let Err(e) = result {
-            let _ = std::fs::remove_file(&tmp);
-            return Err(fail(e));
-        }
-        rheodyn::output::commit(&tmp, path).map_err(fail)
-    } else {
-        let mut sink = CsvSink::create(path).map_err(fail)?;
-        sink.start(channels, attrs).map_err(fail)?;
-        sink.append(&data).map_err(fail)?;
-        sink.finish(&RunStatus::complete(rows as u64)).map_err(fail)
-    }
+    staged.stage(path, |file| {
+        let status = RunStatus::complete(rows as u64);
+        let result = if is_h5 {
+            Hdf5Sink::create(file, Some(case_text)).and_then(|mut sink| {
+                sink.start(channels, attrs)?;
+                sink.append(&data)?;
+                sink.finish(&status)
+            })
+        } else {
+            // written straight into the staged file, which is renamed into place on commit
+            CsvSink::create_streaming(file).and_then(|mut sink| {
+                sink.start(channels, attrs)?;
+                sink.append(&data)?;
+                sink.finish(&status)
+            })
+        };
+        // the message names the output path, not its temporary sibling
+        result.map_err(|e| {
+            Failure::run(
+                e.to_string()
+                    .replace(&file.display().to_string(), &path.display().to_string()),
+            )
+        })
+    })
 }

@@ -7,7 +7,6 @@ use super::{default_output, load, Failure, EXIT_OK};
 use rheodyn::frequency::participation::{mode_label, normalised_shape};
 use rheodyn::frequency::ComplexMode;
 use rheodyn::model::Model;
-use rheodyn::output;
 use rheodyn::plan::{ModesOptions, ModesPlan};
 
 #[derive(clap::Args, Debug)]
@@ -80,14 +79,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let shapes_out = shapes_path(&out);
     let shapes = shapes_csv(&model, &modes)
         .map_err(|e| Failure::run(format!("{}: {e}", shapes_out.display())))?;
-    {
-        let _tmp = super::claim::temporary(&out);
-        output::write_atomic(&out, &text).map_err(|e| Failure::run(e.to_string()))?;
-    }
-    {
-        let _tmp = super::claim::temporary(&shapes_out);
-        output::write_atomic(&shapes_out, &shapes).map_err(|e| Failure::run(e.to_string()))?;
-    }
+    // both tables beside their paths first, then renamed into place together: an
+    // interruption leaves both earlier files as they were
+    let mut staged = super::claim::Staged::new();
+    staged.stage_bytes(&out, &text)?;
+    staged.stage_bytes(&shapes_out, &shapes)?;
+    staged.commit()?;
     outln!("-> {}", out.display());
     outln!(
         "shapes (normalised: largest coordinate = 1, real; body m and rad, absorber masses and observed points m) -> {}",

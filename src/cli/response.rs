@@ -2,7 +2,8 @@
 
 use std::path::PathBuf;
 
-use super::export::{check_extension, write_table};
+use super::claim::Staged;
+use super::export::{check_extension, stage_table};
 use super::{default_output, load, Failure, EXIT_OK};
 use rheodyn::channel::{ChannelId, Dof, Quantity};
 use rheodyn::frequency::negligible::structurally_zero;
@@ -75,18 +76,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         AttrValue::Str(if case.levels().peak { "peak" } else { "rms" }.into()),
     ));
     attrs.push(("order".into(), AttrValue::U64(a.order as u64)));
-    let tmp = super::claim::temporary(&out);
-    write_table(&out, &channels, &columns, &attrs, case.text())?;
-    drop(tmp);
-    outln!(
-        "response: {} frequencies {}..{} Hz, order {} -> {}",
-        freqs.len(),
-        sig(freqs[0], 8),
-        sig(freqs[freqs.len() - 1], 8),
-        a.order,
-        out.display()
-    );
-    outln!("levels: {}", case.levels().describe());
+    // the table and the plot are staged beside their paths and renamed into place together
+    // (an interruption leaves both as they were)
+    let mut staged = Staged::new();
+    stage_table(&mut staged, &out, &channels, &columns, &attrs, case.text())?;
     // levels are 20 log10 of amplitudes: compare amplitudes through the levels
     let maxima = level_maxima(&model, &table);
     let loudest = maxima
@@ -101,6 +94,20 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             0.0
         }
     };
+    if let Some(p) = &a.plot {
+        let plot = response_plot(&case, &plan, &table, a.bare, loudest)?;
+        staged.stage_bytes(p, output::render_svg(&plot).as_bytes())?;
+    }
+    staged.commit()?;
+    outln!(
+        "response: {} frequencies {}..{} Hz, order {} -> {}",
+        freqs.len(),
+        sig(freqs[0], 8),
+        sig(freqs[freqs.len() - 1], 8),
+        a.order,
+        out.display()
+    );
+    outln!("levels: {}", case.levels().describe());
     for m in &maxima {
         if structurally_zero(amplitude(m.level_db), amplitude(loudest)) {
             outln!(
@@ -117,67 +124,84 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         }
     }
     if let Some(p) = &a.plot {
-        let bare = a
-            .bare
-            .then(|| {
-                // the bare body of a valid case assembles (its matrices are part of the case's)
-                let m = Model::build(&case.without_absorbers()).map_err(Failure::from)?;
-                Ok::<_, Failure>(plan.solve_for(&m))
-            })
-            .transpose()?;
-        let bare_columns = bare.as_ref().map(ResponseTable::columns_by_id);
-        let columns_of_table = table.columns_by_id();
-        let mut panels = Vec::new();
-        for axis in Dof::TRANSLATIONS {
-            let ax = axis.name();
-            let mut series = Vec::new();
-            for (p, o) in case.observers().iter().enumerate() {
-                let level = ChannelId::point(p, Quantity::Acceleration, axis).level();
-                if let Some(y) = columns_of_table.get(&level) {
-                    series.push(Series {
-                        label: format!(
-                            "{} ({})",
-                            o.name,
-                            if case.absorbers().is_empty() {
-                                "no absorbers"
-                            } else {
-                                "with absorbers"
-                            }
-                        ),
-                        x: freqs.clone(),
-                        y: y.to_vec(),
-                    });
-                }
-                if let Some(y) = bare_columns.as_ref().and_then(|b| b.get(&level)) {
-                    series.push(Series {
-                        label: format!("{} (bare, no absorbers)", o.name),
-                        x: freqs.clone(),
-                        y: y.to_vec(),
-                    });
-                }
-            }
-            // skip an axis that never moves: all levels −∞, or only round-off
-            let top = series
-                .iter()
-                .flat_map(|s| s.y.iter())
-                .copied()
-                .filter(|v| v.is_finite())
-                .fold(f64::NEG_INFINITY, f64::max);
-            if !structurally_zero(amplitude(top), amplitude(loudest)) {
-                panels.push(Panel {
-                    y_label: format!("level along {ax}, dB"),
-                    series,
-                });
-            }
-        }
-        let plot = Plot {
-            title: format!("{} — {}", case.title(), case.levels().describe()),
-            x_label: "excitation frequency, Hz".into(),
-            panels,
-        };
-        let _tmp = super::claim::temporary(p);
-        output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
         outln!("plot -> {}", p.display());
     }
     Ok(EXIT_OK)
+}
+
+/// The `--plot` of a response: the levels of every observed point along each translation
+/// that moves, with the bare body (no absorbers) overlaid when `bare`.
+fn response_plot(
+    case: &rheodyn::model::Case,
+    plan: &ResponsePlan,
+    table: &ResponseTable,
+    bare: bool,
+    loudest: f64,
+) -> Result<Plot, Failure> {
+    let freqs = plan.frequencies().to_vec();
+    let amplitude = |db: f64| {
+        if db.is_finite() {
+            10f64.powf(db / 20.0)
+        } else {
+            0.0
+        }
+    };
+    let bare = bare
+        .then(|| {
+            // the bare body of a valid case assembles (its matrices are part of the case's)
+            let m = Model::build(&case.without_absorbers()).map_err(Failure::from)?;
+            Ok::<_, Failure>(plan.solve_for(&m))
+        })
+        .transpose()?;
+    let bare_columns = bare.as_ref().map(ResponseTable::columns_by_id);
+    let columns_of_table = table.columns_by_id();
+    let mut panels = Vec::new();
+    for axis in Dof::TRANSLATIONS {
+        let ax = axis.name();
+        let mut series = Vec::new();
+        for (p, o) in case.observers().iter().enumerate() {
+            let level = ChannelId::point(p, Quantity::Acceleration, axis).level();
+            if let Some(y) = columns_of_table.get(&level) {
+                series.push(Series {
+                    label: format!(
+                        "{} ({})",
+                        o.name,
+                        if case.absorbers().is_empty() {
+                            "no absorbers"
+                        } else {
+                            "with absorbers"
+                        }
+                    ),
+                    x: freqs.clone(),
+                    y: y.to_vec(),
+                });
+            }
+            if let Some(y) = bare_columns.as_ref().and_then(|b| b.get(&level)) {
+                series.push(Series {
+                    label: format!("{} (bare, no absorbers)", o.name),
+                    x: freqs.clone(),
+                    y: y.to_vec(),
+                });
+            }
+        }
+        // skip an axis that never moves: all levels −∞, or only round-off
+        let top = series
+            .iter()
+            .flat_map(|s| s.y.iter())
+            .copied()
+            .filter(|v| v.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
+        if !structurally_zero(amplitude(top), amplitude(loudest)) {
+            panels.push(Panel {
+                y_label: format!("level along {ax}, dB"),
+                series,
+            });
+        }
+    }
+    let plot = Plot {
+        title: format!("{} — {}", case.title(), case.levels().describe()),
+        x_label: "excitation frequency, Hz".into(),
+        panels,
+    };
+    Ok(plot)
 }

@@ -8,9 +8,15 @@
 //!   process at once;
 //! * otherwise (the frequency-domain commands, `validate`, `check`, `simulate` before and after
 //!   its run) the process ends at once with status 130 after removing every file registered
-//!   with [`remove_on_interrupt`] (temporary files of write-and-rename outputs, output locks):
+//!   with [`create_registered`] (temporary files of write-and-rename outputs, output locks):
 //!   an interrupted command leaves no temporary file behind and never touches the file at its
 //!   output path.
+//!
+//! A file registered for removal is created while the registry is held
+//! ([`create_registered`]), and the renames that put finished outputs into place run while it
+//! is held too ([`commit_guarded`]): a signal that arrives meanwhile waits for them, so it
+//! never finds a file created but not yet registered (left behind), nor outputs half
+//! renamed; after a commit its message says that the outputs are in place.
 //!
 //! The process ends with `_exit` from the signal thread (ctrlc runs the handler in a thread of
 //! its own, not in signal context), so no library clean-up code (HDF5's `atexit`) races the
@@ -23,6 +29,8 @@ use std::sync::Mutex;
 static STOP: AtomicBool = AtomicBool::new(false);
 static COOPERATING: AtomicBool = AtomicBool::new(false);
 static CLEANUP: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// Set (under the registry) once finished outputs were renamed into place.
+static COMMITTED: AtomicBool = AtomicBool::new(false);
 
 /// Route SIGINT and SIGTERM to this module (once, at start-up).
 pub fn install() {
@@ -34,13 +42,24 @@ fn on_signal() {
     if COOPERATING.load(Ordering::SeqCst) && !again {
         return;
     }
+    exit_interrupted()
+}
+
+/// End the process as an interrupted command (status 130): every registered file removed.
+fn exit_interrupted() -> ! {
     // hold the registry until the end: nothing can be registered (created) after the sweep
     let files = CLEANUP.lock().unwrap_or_else(|p| p.into_inner());
     for f in files.iter() {
         let _ = std::fs::remove_file(f);
     }
     super::stdout::flush();
-    errln!("interrupted (SIGINT or SIGTERM): stopped, nothing at the output path was changed");
+    if COMMITTED.load(Ordering::SeqCst) {
+        errln!(
+            "interrupted (SIGINT or SIGTERM) after the outputs were complete and in place: stopped"
+        );
+    } else {
+        errln!("interrupted (SIGINT or SIGTERM): stopped, nothing at the output path was changed");
+    }
     // SAFETY: `_exit` ends the process immediately; it takes no pointers.
     unsafe { libc::_exit(super::EXIT_INTERRUPTED) }
 }
@@ -72,16 +91,38 @@ impl Drop for Cooperation {
     }
 }
 
-/// Remove `path` if the process is ended by a signal while the guard lives.
-pub fn remove_on_interrupt(path: &Path) -> Registered {
-    CLEANUP
-        .lock()
-        .unwrap_or_else(|p| p.into_inner())
-        .push(path.to_owned());
-    Registered(path.to_owned())
+/// Run `create` (which creates `path`) and, when it succeeds, register `path` for removal,
+/// both while the registry is held: a signal meanwhile waits, then removes the file. A
+/// failed `create` registers nothing (the path may be another run's file).
+pub fn create_registered<T, E>(
+    path: &Path,
+    create: impl FnOnce() -> Result<T, E>,
+) -> Result<(T, Registered), E> {
+    let mut files = CLEANUP.lock().unwrap_or_else(|p| p.into_inner());
+    let value = create()?;
+    files.push(path.to_owned());
+    Ok((value, Registered(path.to_owned())))
 }
 
-/// See [`remove_on_interrupt`]; dropping it unregisters the path (the file stays).
+/// Run `commit` (the renames that put finished outputs into place) while the registry is
+/// held, so that a signal meanwhile waits for it and then says the outputs are in place.
+/// A signal that came before (outside [`cooperate`]) ends the process instead, nothing
+/// renamed.
+pub fn commit_guarded<T, E>(commit: impl FnOnce() -> Result<T, E>) -> Result<T, E> {
+    let files = CLEANUP.lock().unwrap_or_else(|p| p.into_inner());
+    if STOP.load(Ordering::SeqCst) && !COOPERATING.load(Ordering::SeqCst) {
+        drop(files);
+        exit_interrupted();
+    }
+    let r = commit();
+    if r.is_ok() {
+        COMMITTED.store(true, Ordering::SeqCst);
+    }
+    drop(files);
+    r
+}
+
+/// See [`create_registered`]; dropping it unregisters the path (the file stays).
 #[must_use]
 pub struct Registered(PathBuf);
 

@@ -13,13 +13,14 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use super::claim::Staged;
 use super::export::check_extension;
 use super::simulate_plot::PlotCollector;
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
 use rheodyn::channel::Channel;
 use rheodyn::evaluation::RunUp;
 use rheodyn::model::Model;
-use rheodyn::output::runup_plot::write_run_up_svg;
+use rheodyn::output::runup_plot::render_run_up_svg;
 use rheodyn::output::{self, AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
 use rheodyn::plan::{HistoryChoice, SimulateOptions, SimulatePlan};
 use rheodyn::time::{Progress, StepObserver, StepSignals, StopReason};
@@ -229,18 +230,17 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     // a CSV trace gets its tracking table beside it
     let tracking_csv = (ext == "csv").then(|| tracking_csv_path(&out));
 
-    // the output paths are claimed (usable, not written by another run) before any work
+    // every name the run writes is claimed (usable, not written by another run) before any
+    // work: the trace, its tracking CSV, the plot and the checkpoint, each with its
+    // <stem>.incomplete.<ext>
     let _claims = super::claim::claim_all(
         std::iter::once(out.as_path())
             .chain(tracking_csv.as_deref())
-            .chain(a.plot.as_deref()),
+            .chain(a.plot.as_deref())
+            .chain(std::iter::once(checkpoints.path.as_path())),
     )?;
     let writing = output::incomplete_path(&out);
-    output::check_usable(&writing).map_err(|e| Failure::bad_input(format!("{e}.")))?;
     let tracking_writing = tracking_csv.as_deref().map(output::incomplete_path);
-    if let Some(w) = &tracking_writing {
-        output::check_usable(w).map_err(|e| Failure::bad_input(format!("{e}.")))?;
-    }
     let mut plot = a
         .plot
         .as_ref()
@@ -386,20 +386,69 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if finish.is_ok() {
         finish = tracking_finish;
     }
+    let mut finish = finish.map_err(|e| e.to_string());
     // only a complete trace takes the output path; anything else stays <stem>.incomplete.<ext>
-    // (and so does its tracking CSV)
+    // (and so do its tracking CSV and its plot)
     let complete = status.complete && finish.is_ok();
+    // the plot, drawn before anything is renamed: a complete run's goes into place with the
+    // trace; any other run's is the partial picture, marked so in its title, and goes to
+    // <plot-stem>.incomplete.svg (an earlier plot at the path is kept)
+    let svg = match (&a.plot, plot) {
+        (Some(_), Some(collected)) => {
+            let ev = &case.evaluation();
+            let loudest = summary
+                .loudest()
+                .and_then(|(_, a, _)| Some((a.name(), a.id.axis?)));
+            let title = if complete {
+                case.title().to_string()
+            } else {
+                format!(
+                    "INCOMPLETE (run stopped at t = {:.3} s: {}) {}",
+                    sol.final_state.t,
+                    match &finish {
+                        Ok(()) => sol.stop.describe(),
+                        Err(_) => "the trace could not be completed".into(),
+                    },
+                    case.title()
+                )
+            };
+            let figure = collected.plot(&model, &title, ev.band_hz, ev.limit_db, loudest);
+            Some(render_run_up_svg(&figure))
+        }
+        _ => None,
+    };
+    let mut plot_file = None;
     if complete {
+        // the tracking CSV, the trace and the plot renamed into place together
+        let mut staged = Staged::new();
         if let (Some(w), Some(t)) = (&tracking_writing, &tracking_csv) {
-            finish = output::commit(w, t);
+            staged.adopt(w, t);
+        }
+        staged.adopt(&writing, &out);
+        if let (Some(p), Some(svg)) = (&a.plot, &svg) {
+            finish = staged.stage_bytes(p, svg.as_bytes()).map_err(|f| f.message);
+            plot_file = Some(p.clone());
+        }
+        if finish.is_ok() {
+            finish = staged.commit().map_err(|f| f.message);
         }
     }
     if complete && finish.is_ok() {
-        finish = output::commit(&writing, &out);
-    }
-    if complete && finish.is_ok() {
-        // the run is complete: nothing to continue any more
+        // the run is complete: nothing to continue any more, no partial plot to keep
         let _ = std::fs::remove_file(&checkpoints.path);
+        if let Some(p) = &a.plot {
+            let _ = std::fs::remove_file(output::incomplete_path(p));
+        }
+    } else if let (Some(p), Some(svg)) = (&a.plot, &svg) {
+        let partial = output::incomplete_path(p);
+        let mut staged = Staged::new();
+        match staged
+            .stage_bytes(&partial, svg.as_bytes())
+            .and_then(|()| staged.commit())
+        {
+            Ok(()) => plot_file = Some(partial),
+            Err(f) => errln!("warning: the partial plot was not written: {}", f.message),
+        }
     }
     let (out, tracking_file) = if complete && finish.is_ok() {
         (out, tracking_csv)
@@ -442,7 +491,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         outln!("tracking -> {}", t.display());
     }
     if let Err(e) = finish {
-        return Err(Failure::run(e.to_string()));
+        if let Some(p) = &plot_file {
+            outln!(
+                "plot (incomplete, as far as the run went) -> {}",
+                p.display()
+            );
+        }
+        return Err(Failure::run(e));
     }
     if sol.stop != StopReason::Completed {
         outln!(
@@ -452,21 +507,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     outln!("{}", summary.to_string().trim_end());
     if let Some(p) = &a.plot {
-        let Some(collected) = plot else {
-            errln!(
+        match &plot_file {
+            Some(f) if complete => outln!("plot -> {}", f.display()),
+            Some(f) => outln!("plot (incomplete, as far as the run went) -> {}", f.display()),
+            None if svg.is_none() => errln!(
                 "warning: no plot: the case has no loads, so there is no order to track ({} not written)",
                 p.display()
-            );
-            return Ok(exit_code(&sol.stop));
-        };
-        let ev = &case.evaluation();
-        let loudest = summary
-            .loudest()
-            .and_then(|(_, a, _)| Some((a.name(), a.id.axis?)));
-        let figure = collected.plot(&model, case.title(), ev.band_hz, ev.limit_db, loudest);
-        let _tmp = super::claim::temporary(p);
-        write_run_up_svg(&figure, p).map_err(|e| Failure::run(e.to_string()))?;
-        outln!("plot -> {}", p.display());
+            ),
+            None => {}
+        }
     }
     Ok(exit_code(&sol.stop))
 }

@@ -1,8 +1,14 @@
 //! `rheodyn tune CASE --band LO:HI [--search LO:HI] [-o FILE.csv] [--plot FILE.svg]`
+//!
+//! Every figure (the curve, the references, the robust and damped optima) is computed before
+//! any file is written; the curve and the plot are then staged and renamed into place
+//! together ([`super::claim::Staged`]), so an interrupted tuning leaves both paths as they
+//! were.
 
 use std::path::PathBuf;
 
-use super::export::{check_extension, write_table};
+use super::claim::Staged;
+use super::export::{check_extension, stage_table};
 use super::{default_output, load, Failure, EXIT_OK};
 use rheodyn::channel::Channel;
 use rheodyn::frequency::robust::FLAT_DB;
@@ -126,11 +132,46 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         r.curve.iter().map(|c| c.0).collect::<Vec<_>>(),
         r.curve.iter().map(|c| c.1).collect(),
     ];
+    let band_text = format!("{}:{}", sig(band.0, 8), sig(band.1, 8));
+    let found = p.findings(&outcome)?;
+    // the slow parts (robust and damped optima) before any file is written
+    let robust = if has_optimum {
+        p.robust(&outcome)?
+    } else {
+        None
+    };
+    let damping = if has_optimum {
+        p.damping(&outcome)?
+    } else {
+        None
+    };
     let mut attrs = output::standard_attrs();
     attrs.push(("band".into(), AttrValue::Str(a.band.clone())));
-    let tmp = super::claim::temporary(&out);
-    write_table(&out, &channels_out, &cols, &attrs, case.text())?;
-    drop(tmp);
+    let mut staged = Staged::new();
+    stage_table(&mut staged, &out, &channels_out, &cols, &attrs, case.text())?;
+    // (no plot when there is no optimum, as before: the plot marks the optimum's curve)
+    let plot_path = a.plot.as_ref().filter(|_| has_optimum);
+    if let Some(pl) = plot_path {
+        let plot = Plot {
+            title: format!(
+                "{}: largest level over {}–{} Hz",
+                case.title(),
+                band.0,
+                band.1
+            ),
+            x_label: "absorber tuning, Hz".into(),
+            panels: vec![Panel {
+                y_label: format!("max level, {}", case.levels().describe()),
+                series: vec![Series {
+                    label: "max level over the band".into(),
+                    x: cols[0].clone(),
+                    y: cols[1].clone(),
+                }],
+            }],
+        };
+        staged.stage_bytes(pl, output::render_svg(&plot).as_bytes())?;
+    }
+    staged.commit()?;
     outln!(
         "curve: {} tunings {}..{} Hz -> {}",
         r.curve.len(),
@@ -138,8 +179,6 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         sig(search.1, 6),
         out.display()
     );
-    let band_text = format!("{}:{}", sig(band.0, 8), sig(band.1, 8));
-    let found = p.findings(&outcome)?;
     let references = format!(
         "  bare machine (no absorbers): {:.2} dB; the case's own tuning ({:.4} Hz): {:.2} dB",
         found.bare.level_db, found.own_hz, found.own.level_db
@@ -227,7 +266,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             sig(search.1, 6)
         );
     }
-    if let Some(rb) = p.robust(&outcome)? {
+    if let Some(rb) = robust {
         let m = rb.mistune;
         outln!(
             "robust optimum: {:.4} Hz, max level {:.2} dB over {band_text}",
@@ -245,7 +284,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             rb.nominal_worst_db
         );
     }
-    if let Some(d) = p.damping(&outcome)? {
+    if let Some(d) = damping {
         match d.damping_ratio {
             Some(z) => outln!(
                 "optimum with damping: {:.4} Hz, damping ratio {} (every absorber stage), max level {:.2} dB over {band_text}",
@@ -260,27 +299,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             ),
         }
     }
-    if let Some(p) = &a.plot {
-        let plot = Plot {
-            title: format!(
-                "{}: largest level over {}–{} Hz",
-                case.title(),
-                band.0,
-                band.1
-            ),
-            x_label: "absorber tuning, Hz".into(),
-            panels: vec![Panel {
-                y_label: format!("max level, {}", case.levels().describe()),
-                series: vec![Series {
-                    label: "max level over the band".into(),
-                    x: cols[0].clone(),
-                    y: cols[1].clone(),
-                }],
-            }],
-        };
-        let _tmp = super::claim::temporary(p);
-        output::write_svg(&plot, p).map_err(|e| Failure::run(e.to_string()))?;
-        outln!("plot -> {}", p.display());
+    if let Some(pl) = plot_path {
+        outln!("plot -> {}", pl.display());
     }
     Ok(EXIT_OK)
 }

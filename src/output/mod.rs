@@ -40,7 +40,7 @@ pub use self::csv::CsvSink;
 #[cfg(feature = "hdf5")]
 pub use self::hdf5::{chunk_rows_for, Hdf5Sink, DEFAULT_CHUNK_ROWS};
 pub use self::lock::{check_usable, incomplete_path, lock_path, OutputLock, OutputLockError};
-pub use self::svg::{write_svg, Panel, Plot, Series};
+pub use self::svg::{render_svg, write_svg, Panel, Plot, Series};
 pub(crate) use crate::channel::Channel;
 
 /// Version of the on-disk layout written by the exporters (root attribute `format_version`).
