@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 
 use super::signals::{commit_guarded, create_registered, Registered};
 use super::Failure;
-use rheodyn::output::{atomic_target, incomplete_path, lock_path, OutputLock};
+use rheodyn::output::{atomic_target, incomplete_path, lock_path, OutputLock, OutputLockError};
 
 /// A claimed file name; released when dropped.
 pub struct Claim {
@@ -107,18 +107,33 @@ pub fn claim_all<'a>(paths: impl IntoIterator<Item = &'a Path>) -> Result<Vec<Cl
     for (_, name, owner) in keyed {
         match claim(&name) {
             Ok(c) => claims.push(c),
-            Err(mut f) if name.as_path() != owner => {
-                f.message = format!(
-                    "{} (the name a run writing {} keeps its partial result under)",
-                    f.message.trim_end_matches('.'),
-                    owner.display()
-                ) + ".";
-                return Err(f);
+            Err(f) => {
+                drop(claims);
+                return Err(refusal(&paths, &name, owner, f));
             }
-            Err(f) => return Err(f),
         }
     }
     Ok(claims)
+}
+
+/// The refusal `f` of the name `name` (written for the output `owner`): about the first path
+/// given (the command's output) when another run holds that too, the plainest message;
+/// otherwise about `name`, saying which output it belongs to.
+fn refusal(paths: &[&Path], name: &Path, owner: &Path, mut f: Failure) -> Failure {
+    if let Some(&first) = paths.first().filter(|&&p| p != name) {
+        // (a probe that gets the lock drops it at once)
+        if let Err(e @ OutputLockError::Busy { .. }) = OutputLock::acquire(first) {
+            return Failure::bad_input(format!("{e}."));
+        }
+    }
+    if name != owner {
+        f.message = format!(
+            "{} (the name a run writing {} keeps its partial result under).",
+            f.message.trim_end_matches('.'),
+            owner.display()
+        );
+    }
+    f
 }
 
 /// Finished outputs written beside their paths, renamed into place together by
