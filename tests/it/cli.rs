@@ -658,26 +658,29 @@ fn interrupt_with(signal: &str) {
     let w = Work::new();
     // the trace is written as <stem>.incomplete.h5 until complete (SPEC §6)
     let out = w.path("long.incomplete.h5");
-    let mut child = Command::new(assert_cmd::cargo::cargo_bin("rheodyn"))
-        .current_dir(&w.dir)
-        .args([
-            "simulate",
-            "cases/paper_machine.toml",
-            // long enough that no machine finishes it before the signal (~8e5 steps/s here)
-            "--duration",
-            "20000",
-            "--every",
-            "100",
-            "--history",
-            "fast",
-            "-o",
-            "long.h5",
-        ])
-        .stdin(Stdio::null())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
+    // killed if an assertion fails first (no 20000 s run left behind)
+    let mut child = Guarded::new(
+        Command::new(assert_cmd::cargo::cargo_bin("rheodyn"))
+            .current_dir(&w.dir)
+            .args([
+                "simulate",
+                "cases/paper_machine.toml",
+                // long enough that no machine finishes it before the signal (~8e5 steps/s here)
+                "--duration",
+                "20000",
+                "--every",
+                "100",
+                "--history",
+                "fast",
+                "-o",
+                "long.h5",
+            ])
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("spawn"),
+    );
     let t0 = Instant::now();
     while !out.exists() {
         if let Some(st) = child.try_wait().expect("try_wait") {
@@ -715,7 +718,7 @@ fn interrupt_with(signal: &str) {
         }
         std::thread::sleep(Duration::from_millis(20));
     }
-    let output = child.wait_with_output().expect("output");
+    let output = child.take().wait_with_output().expect("output");
     let stdout = String::from_utf8_lossy(&output.stdout);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(
@@ -819,14 +822,16 @@ fn simulate_progress_line_off_a_terminal_and_quiet() {
         if quiet {
             args.push("--quiet");
         }
-        Command::new(assert_cmd::cargo::cargo_bin("rheodyn"))
-            .current_dir(&w.dir)
-            .args(&args)
-            .stdin(Stdio::null())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .expect("spawn")
+        Guarded::new(
+            Command::new(assert_cmd::cargo::cargo_bin("rheodyn"))
+                .current_dir(&w.dir)
+                .args(&args)
+                .stdin(Stdio::null())
+                .stdout(Stdio::piped())
+                .stderr(Stdio::piped())
+                .spawn()
+                .expect("spawn"),
+        )
     };
     let mut quiet = spawn("quiet.h5", true);
     let mut loud = spawn("loud.h5", false);
@@ -860,7 +865,7 @@ fn simulate_progress_line_off_a_terminal_and_quiet() {
             && loud.try_wait().expect("try_wait").is_none(),
         "both 20000 s runs still going"
     );
-    for c in [&quiet, &loud] {
+    for c in [&*quiet, &*loud] {
         let st = Command::new("kill")
             .args(["-INT", &c.id().to_string()])
             .status()
@@ -869,7 +874,7 @@ fn simulate_progress_line_off_a_terminal_and_quiet() {
     }
     let st = loud.wait().expect("wait");
     assert_eq!(st.code(), Some(EXIT_INTERRUPTED));
-    let out = quiet.wait_with_output().expect("output");
+    let out = quiet.take().wait_with_output().expect("output");
     assert_eq!(out.status.code(), Some(EXIT_INTERRUPTED));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(

@@ -20,7 +20,7 @@ const LONG: Duration = Duration::from_secs(120);
 #[test]
 fn a_second_writer_of_the_same_path_is_refused_and_the_first_completes() {
     let w = Work::new();
-    let first = w.spawn(&[
+    let first = w.spawn_guarded(&[
         "simulate",
         "cases/paper_machine.toml",
         "--duration",
@@ -63,7 +63,7 @@ fn a_second_writer_of_the_same_path_is_refused_and_the_first_completes() {
         first.try_wait().expect("try_wait").is_none(),
         "the first run is still going (the refusal raced nothing)"
     );
-    let out = finish(first, Duration::from_secs(600));
+    let out = finish(first.take(), Duration::from_secs(600));
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -115,7 +115,7 @@ fn interrupt(w: &Work, it: &Interruption, sig: &str) {
     }
     let mut args: Vec<&str> = vec![it.command];
     args.extend(it.args.iter().map(String::as_str));
-    let mut child = w.spawn(&args);
+    let mut child = w.spawn_guarded(&args);
     match it.event {
         Event::FirstLine => {
             let mut line = String::new();
@@ -133,7 +133,7 @@ fn interrupt(w: &Work, it: &Interruption, sig: &str) {
         it.command
     );
     signal(&child, sig);
-    let out = finish(child, Duration::from_secs(60));
+    let out = finish(child.take(), Duration::from_secs(60));
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(
         out.status.code(),
@@ -245,7 +245,7 @@ fn an_interrupted_response_leaves_no_temporary_file() {
     let w = Work::new();
     w.write("r.csv", "earlier\n");
     // a long table: the CSV of 1e6 frequencies takes a second or more to write
-    let mut child = w.spawn(&[
+    let mut child = w.spawn_guarded(&[
         "response",
         "cases/sdof.toml",
         "--points",
@@ -259,7 +259,7 @@ fn an_interrupted_response_leaves_no_temporary_file() {
         w.path(&tmp).exists()
     });
     signal(&child, "TERM");
-    let out = finish(child, Duration::from_secs(60));
+    let out = finish(child.take(), Duration::from_secs(60));
     assert_eq!(out.status.code(), Some(EXIT_INTERRUPTED));
     assert_eq!(w.listing(""), ["cases", "r.csv"]);
     assert_eq!(
@@ -527,8 +527,8 @@ fn the_incomplete_tracking_and_checkpoint_names_of_a_live_run_are_claimed() {
             "--quiet",
         ]
     };
-    let mut h5 = w.spawn(&long("o/ss.h5"));
-    let mut csv = w.spawn(&long("o/t.csv"));
+    let mut h5 = w.spawn_guarded(&long("o/ss.h5"));
+    let mut csv = w.spawn_guarded(&long("o/t.csv"));
     // synchronised on each run's partial trace existing: its names are claimed from before
     wait_for(&mut h5, "o/ss.incomplete.h5", LONG, || {
         w.path("o/ss.incomplete.h5").exists()
@@ -596,7 +596,7 @@ fn the_incomplete_tracking_and_checkpoint_names_of_a_live_run_are_claimed() {
         signal(c, "INT");
     }
     for c in [h5, csv] {
-        let out = finish(c, LONG);
+        let out = finish(c.take(), LONG);
         assert_eq!(out.status.code(), Some(EXIT_INTERRUPTED));
     }
     // each partial trace is the first run's own
@@ -661,7 +661,7 @@ fn an_interrupted_simulate_keeps_the_earlier_plot_and_marks_its_partial_plot() {
     let w = Work::new();
     w.write("s.svg", SENTINEL);
     w.write("s.h5", SENTINEL);
-    let mut child = w.spawn(&[
+    let mut child = w.spawn_guarded(&[
         "simulate",
         "cases/paper_machine.toml",
         "--duration",
@@ -682,7 +682,7 @@ fn an_interrupted_simulate_keeps_the_earlier_plot_and_marks_its_partial_plot() {
         fs::metadata(&trace).map_or(created, |m| m.len()) > created
     });
     signal(&child, "TERM");
-    let out = finish(child, LONG);
+    let out = finish(child.take(), LONG);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(
         out.status.code(),
@@ -752,7 +752,7 @@ fn an_interrupted_tune_leaves_its_curve_and_plot_as_they_were() {
     let w = Work::new();
     w.write("t.csv", SENTINEL);
     w.write("t.svg", SENTINEL);
-    let mut child = w.spawn(&[
+    let mut child = w.spawn_guarded(&[
         "tune",
         "cases/paper_machine.toml",
         "--band",
@@ -770,7 +770,7 @@ fn an_interrupted_tune_leaves_its_curve_and_plot_as_they_were() {
     // the curve is solved; the references and the robust and damped optima follow
     wait_for_line(&lines, "levels: ", LONG);
     signal(&child, "INT");
-    let out = finish(child, LONG);
+    let out = finish(child.take(), LONG);
     let stderr = String::from_utf8_lossy(&out.stderr);
     let rest: Vec<String> = lines.try_iter().collect();
     match out.status.code() {
@@ -810,7 +810,7 @@ fn a_response_interrupted_while_writing_keeps_both_its_table_and_its_plot() {
     let w = Work::new();
     w.write("r.csv", "earlier\n");
     w.write("r.svg", SENTINEL);
-    let mut child = w.spawn(&[
+    let mut child = w.spawn_guarded(&[
         "response",
         "cases/sdof.toml",
         "--points",
@@ -825,7 +825,7 @@ fn a_response_interrupted_while_writing_keeps_both_its_table_and_its_plot() {
         w.path(&tmp).exists()
     });
     signal(&child, "TERM");
-    let out = finish(child, LONG);
+    let out = finish(child.take(), LONG);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(EXIT_INTERRUPTED), "{stderr}");
     assert!(

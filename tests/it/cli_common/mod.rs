@@ -107,6 +107,11 @@ impl Work {
             .expect("spawn rheodyn")
     }
 
+    /// [`Self::spawn`], killed if the test ends (panics) before it is [`Guarded::take`]n.
+    pub fn spawn_guarded(&self, args: &[&str]) -> Guarded {
+        Guarded::new(self.spawn(args))
+    }
+
     /// `rheodyn ARGS`, which must succeed; its stdout.
     pub fn ok(&self, args: &[&str]) -> String {
         let out = self.run(args);
@@ -139,6 +144,46 @@ impl Work {
 }
 
 // ------------------------------------------------------------------------ child processes
+
+/// A child process that is killed (SIGKILL) and reaped when dropped, also when the test
+/// panics first: a failing test never leaves a long run behind to load the machine (and so
+/// make the next tests' timing worse). [`Guarded::take`] hands the child on (to [`finish`]).
+pub struct Guarded(Option<Child>);
+
+impl Guarded {
+    /// Guard `child`.
+    pub fn new(child: Child) -> Guarded {
+        Guarded(Some(child))
+    }
+
+    /// The child, no longer guarded.
+    pub fn take(mut self) -> Child {
+        self.0.take().expect("guarded child")
+    }
+}
+
+impl std::ops::Deref for Guarded {
+    type Target = Child;
+    fn deref(&self) -> &Child {
+        self.0.as_ref().expect("guarded child")
+    }
+}
+
+impl std::ops::DerefMut for Guarded {
+    fn deref_mut(&mut self) -> &mut Child {
+        self.0.as_mut().expect("guarded child")
+    }
+}
+
+impl Drop for Guarded {
+    fn drop(&mut self) {
+        if let Some(c) = &mut self.0 {
+            // (std never signals a child it has already reaped)
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
 
 /// Wait until `cond()` holds (polling), failing if `child` ends first or after `limit`.
 pub fn wait_for(child: &mut Child, what: &str, limit: Duration, mut cond: impl FnMut() -> bool) {
