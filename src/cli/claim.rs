@@ -201,12 +201,22 @@ impl Staged {
         });
     }
 
-    /// Rename every staged file into place, in the order staged, while a signal waits; a
-    /// signal that came before (outside [`super::signals::cooperate`]) ends the command with
-    /// nothing renamed.
-    pub fn commit(mut self) -> Result<(), Failure> {
+    /// Rename every staged file (the command's complete outputs) into place, in the order
+    /// staged, while a signal waits; a signal that came before (outside
+    /// [`super::signals::cooperate`]) ends the command with nothing renamed.
+    pub fn commit(self) -> Result<(), Failure> {
+        self.rename_all(true)
+    }
+
+    /// [`Self::commit`] for partial results (`<stem>.incomplete.<ext>`): a later signal does
+    /// not say that the outputs are complete.
+    pub fn commit_partial(self) -> Result<(), Failure> {
+        self.rename_all(false)
+    }
+
+    fn rename_all(mut self, finished: bool) -> Result<(), Failure> {
         let files = std::mem::take(&mut self.files);
-        let result = commit_guarded(|| {
+        let result = commit_guarded(finished, || {
             for f in &files {
                 std::fs::rename(&f.from, &f.to).map_err(|e| {
                     format!(

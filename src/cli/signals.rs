@@ -104,18 +104,18 @@ pub fn create_registered<T, E>(
     Ok((value, Registered(path.to_owned())))
 }
 
-/// Run `commit` (the renames that put finished outputs into place) while the registry is
-/// held, so that a signal meanwhile waits for it and then says the outputs are in place.
-/// A signal that came before (outside [`cooperate`]) ends the process instead, nothing
-/// renamed.
-pub fn commit_guarded<T, E>(commit: impl FnOnce() -> Result<T, E>) -> Result<T, E> {
+/// Run `commit` (renames that put files into place) while the registry is held, so that a
+/// signal meanwhile waits for it; when `finished` (the command's complete outputs), a signal
+/// after it says the outputs are in place. A signal that came before (outside
+/// [`cooperate`]) ends the process instead, nothing renamed.
+pub fn commit_guarded<T, E>(finished: bool, commit: impl FnOnce() -> Result<T, E>) -> Result<T, E> {
     let files = CLEANUP.lock().unwrap_or_else(|p| p.into_inner());
     if STOP.load(Ordering::SeqCst) && !COOPERATING.load(Ordering::SeqCst) {
         drop(files);
         exit_interrupted();
     }
     let r = commit();
-    if r.is_ok() {
+    if finished && r.is_ok() {
         COMMITTED.store(true, Ordering::SeqCst);
     }
     drop(files);

@@ -3,7 +3,12 @@
 //!
 //! The trace is streamed to the sink as the run goes (flushed at least every 2 s of wall time);
 //! Ctrl-C and SIGTERM stop the run cleanly, a non-finite state stops it with the time; every
-//! stop leaves a readable file with `complete = false` and `stop_reason`. With
+//! stop leaves a readable file with `complete = false` and `stop_reason`. Every name the run
+//! writes (trace, tracking CSV, plot, checkpoint, each with its `<stem>.incomplete.<ext>`) is
+//! claimed before any work ([`super::claim`]). A complete run renames its trace, tracking
+//! CSV and `--plot` into place together; any other run leaves every file at those paths as it
+//! was and writes its partial plot to `<plot-stem>.incomplete.svg`, `INCOMPLETE` in its
+//! title. With
 //! `--checkpoint-every` the run can be continued from its last checkpoint by `--continue`
 //! ([`checkpoint`]).
 
@@ -444,7 +449,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         let mut staged = Staged::new();
         match staged
             .stage_bytes(&partial, svg.as_bytes())
-            .and_then(|()| staged.commit())
+            .and_then(|()| staged.commit_partial())
         {
             Ok(()) => plot_file = Some(partial),
             Err(f) => errln!("warning: the partial plot was not written: {}", f.message),
