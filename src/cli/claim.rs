@@ -244,3 +244,36 @@ impl Drop for Staged {
         remove_temporaries(&self.files);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn partial_result_names_are_recognised_with_the_output_they_belong_to() {
+        let of = |p: &str| partial_result_of(Path::new(p));
+        assert_eq!(of("o/ss.incomplete.h5").as_deref(), Some("ss.h5"));
+        assert_eq!(
+            of("t.tracking.incomplete.csv").as_deref(),
+            Some("t.tracking.csv")
+        );
+        assert_eq!(of("run.incomplete").as_deref(), Some("run"));
+        for plain in [
+            "ss.h5",
+            "incomplete.h5",
+            "an.incompleteness.csv",
+            "x.incomplete.h5.csv",
+        ] {
+            assert_eq!(of(plain), None, "{plain}");
+        }
+        // every partial-result name the commands write is recognised as one
+        for out in ["o/ss.h5", "t.csv", "p.svg", "x.checkpoint", "noext"] {
+            let p = incomplete_path(Path::new(out));
+            assert_eq!(
+                of(p.to_str().unwrap()).as_deref(),
+                Path::new(out).file_name().and_then(|n| n.to_str()),
+                "{out}"
+            );
+        }
+    }
+}
