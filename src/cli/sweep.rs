@@ -21,7 +21,7 @@ use rheodyn::plan::{
     ModesOptions, ModesPlan, PlanError, ResponsePlan, SimulatePlan, TunePlan, ValidatePlan,
 };
 use rheodyn::study::headline::{level_maxima, run_up_columns, run_up_figures, AXES};
-use rheodyn::study::{check_output, incomplete_path};
+use rheodyn::study::check_output;
 use rheodyn::study::{
     parse_with, sweep, Headline, Plan, Progress, Shard, Study, SweepError, SweepOptions,
 };
@@ -219,10 +219,6 @@ impl Progress for Bar {
     }
 }
 
-/// The files a sweep writing `output` writes: the table and its incomplete file.
-fn claimed_names(output: &std::path::Path) -> Vec<PathBuf> {
-    vec![output.to_path_buf(), incomplete_path(output)]
-}
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let study = Study::load(&a.study).map_err(|e| Failure::bad_input(e.to_string()))?;
@@ -268,7 +264,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             )));
         }
     }
-    let _claims = super::claim::claim_all(claimed_names(&output).iter().map(PathBuf::as_path))?;
+    let _claims = super::claim::claim_all([output.as_path()])?;
     // every grid point must be a valid case before any work (a drawn point that is not
     // valid is a failed point, recorded in its row)
     for g in 0..study.grid_points() {
