@@ -41,6 +41,7 @@ use ::hdf5::plist::file_create::FileSpaceStrategy;
 use ::hdf5::types::{VarLenAscii, VarLenUnicode};
 use ::hdf5::{Dataset, Datatype, File, H5Type, Location, SimpleExtents};
 
+use super::reserve::CLOSING_MARGIN;
 use super::{ensure_parent_dir, to_ascii, validate_channels};
 use super::{AttrValue, Channel, ChannelSink, OutputError, RunStatus};
 
@@ -73,6 +74,8 @@ pub const CASE_TOML_PATH: &str = "input/case.toml";
 #[derive(Debug)]
 pub struct Hdf5Sink {
     path: PathBuf,
+    /// The hidden sibling the file is built in until it is published at `path` (module docs).
+    building: Option<PathBuf>,
     chunk_rows: usize,
     inner: Option<Inner>,
     /// Rows in the file once finished.
@@ -93,9 +96,18 @@ struct Inner {
     /// Per channel, rows not yet written to the file.
     buffers: Vec<Vec<f64>>,
     rows_written: u64,
+    /// The last value of channel `time` written (when the first channel is `time`).
+    last_time: Option<f64>,
     /// Further tables of their own length ([`ChannelSink::add_table`]).
     extra: Vec<ExtraTable>,
+    /// Bytes every reservation keeps free for closing: [`CLOSING_MARGIN`] plus
+    /// [`CLOSING_BYTES_PER_CHANNEL`] per dataset (the `/summary` attributes grow with them).
+    closing: u64,
 }
+
+/// Bytes of closing margin per dataset on top of [`CLOSING_MARGIN`] (the `/summary`
+/// attributes, a few per channel, and the chunk index updates at close).
+pub const CLOSING_BYTES_PER_CHANNEL: u64 = 1024;
 
 /// Rows per chunk of the datasets of a further table.
 pub const EXTRA_CHUNK_ROWS: usize = 256;
@@ -185,56 +197,189 @@ fn put_attr(loc: &Location, name: &str, value: &AttrValue) -> ::hdf5::Result<()>
     }
 }
 
+/// The file-access properties of every file: no HDF5 file locking (readers may open the file
+/// while the run continues), no chunk cache, and the HDF5 1.8 file format: an object with
+/// many attributes (`/summary`) keeps them in dense, name-indexed storage, so that adding one
+/// does not scan all the others (the earliest format stores them all in the object header and
+/// makes writing `n` attributes take time in `n^2`); no SWMR flags (HDF5 1.10 format).
+fn file_access(
+    fapl: &mut ::hdf5::plist::file_access::FileAccessBuilder,
+) -> &mut ::hdf5::plist::file_access::FileAccessBuilder {
+    use ::hdf5::plist::file_access::LibraryVersion;
+    fapl.file_locking(false)
+        .chunk_cache(0, 0, 1.0)
+        .libver_bounds(LibraryVersion::V18, LibraryVersion::V110)
+}
+
+/// The closing margin of a file of `channels` datasets (see [`CLOSING_BYTES_PER_CHANNEL`]).
+fn closing_margin(channels: usize) -> u64 {
+    CLOSING_MARGIN + CLOSING_BYTES_PER_CHANNEL * channels as u64
+}
+
+/// Write, at `path`, the smallest honest file of a run whose trace did not fit on the disk:
+/// the standard attributes, `complete = false`, `steps_written = 0` and `stop_reason = why`
+/// (built beside it and renamed into place; nothing is left when even that does not fit).
+fn write_tombstone(path: &Path, why: &str) {
+    let building = super::atomic_target(path);
+    let written = (|| -> ::hdf5::Result<()> {
+        let file = File::with_options()
+            .with_fapl(file_access)
+            .create(&building)?;
+        for (name, value) in super::standard_attrs() {
+            put_attr(&file, &name, &value)?;
+        }
+        put_attr(&file, "complete", &AttrValue::Bool(false))?;
+        put_attr(&file, "steps_written", &AttrValue::U64(0))?;
+        put_attr(&file, "stop_reason", &AttrValue::Str(why.to_owned()))?;
+        file.flush()?;
+        file.close()
+    })();
+    let synced = written.is_ok()
+        && std::fs::File::open(&building).is_ok_and(|f| f.sync_all().is_ok())
+        && std::fs::rename(&building, path).is_ok();
+    if !synced {
+        let _ = std::fs::remove_file(&building);
+    }
+}
+
+/// Write `attrs` as attributes of `loc`: the names present are read once (not once per
+/// attribute), so that writing many attributes takes time linear in their number.
+fn put_attrs(loc: &Location, attrs: &[(String, AttrValue)]) -> Result<(), (String, ::hdf5::Error)> {
+    let present: std::collections::HashSet<String> = loc
+        .attr_names()
+        .map_err(|e| (String::new(), e))?
+        .into_iter()
+        .collect();
+    for (name, value) in attrs {
+        let r = if present.contains(name) {
+            put_attr(loc, name, value)
+        } else {
+            new_attr(loc, name, value)
+        };
+        r.map_err(|e| (name.clone(), e))?;
+    }
+    Ok(())
+}
+
+/// Create attribute `name` of `loc`, known not to exist, holding `value`.
+fn new_attr(loc: &Location, name: &str, value: &AttrValue) -> ::hdf5::Result<()> {
+    fn create<T: H5Type>(loc: &Location, name: &str, v: &T) -> ::hdf5::Result<()> {
+        loc.new_attr::<T>()
+            .shape(())
+            .create(name)?
+            .as_writer()
+            .write_scalar(v)
+    }
+    match value {
+        AttrValue::Str(s) if s.is_ascii() && !s.contains('\0') => create(loc, name, &ascii(s)),
+        AttrValue::Str(s) => {
+            let u = s.replace('\0', " ");
+            let v: VarLenUnicode = u.parse().map_err(|e| ::hdf5::Error::from(format!("{e}")))?;
+            create(loc, name, &v)
+        }
+        AttrValue::F64(v) => create(loc, name, v),
+        AttrValue::U64(v) => create(loc, name, v),
+        AttrValue::Bool(v) => create(loc, name, v),
+    }
+}
+
+/// The bytes `attrs` can take in dense attribute storage (generous: name, value, heap and
+/// index records).
+fn attrs_bytes(attrs: &[(String, AttrValue)]) -> u64 {
+    attrs
+        .iter()
+        .map(|(n, v)| {
+            let value = match v {
+                AttrValue::Str(s) => 2 * s.len() as u64 + 16,
+                _ => 8,
+            };
+            2 * n.len() as u64 + value + 192
+        })
+        .sum::<u64>()
+        + 16 * 1024
+}
+
 impl Inner {
     fn root_attr(&self, path: &Path, name: &str, value: &AttrValue) -> Result<(), OutputError> {
         put_attr(&self.file, name, value)
             .map_err(|e| OutputError::hdf5(path, format!("write attribute /{name}"), e))
     }
 
-    /// Write every buffered row. Idempotent on failure: the buffers are kept and the same
-    /// rows go to the same place on the next try.
-    fn write_buffers(&mut self, path: &Path) -> Result<(), OutputError> {
-        let n = self.buffers.first().map_or(0, Vec::len);
-        if self.disk_full.is_some() {
-            for buf in &mut self.buffers {
-                buf.clear();
-            }
+    /// Rows buffered for the main table.
+    fn buffered(&self) -> usize {
+        self.buffers.first().map_or(0, Vec::len)
+    }
+
+    /// The space the next `k` buffered rows can take in every dataset: the whole chunks they
+    /// touch from the start of the chunk holding row `rows_written` (a partial chunk is
+    /// rewritten whole, to a new place), uncompressed plus 1/64, and the chunk index.
+    fn rows_bytes(&self, k: usize) -> u64 {
+        if k == 0 {
+            return 0;
         }
-        if n == 0 || self.disk_full.is_some() {
+        let chunk = self.chunk.max(1) as u64;
+        let rows = self.rows_written + k as u64 - self.rows_written / chunk * chunk;
+        let bytes = rows * 8 * self.names.len() as u64;
+        bytes + bytes / 64 + 512 * self.names.len() as u64
+    }
+
+    /// The space the buffered rows of every further table can take (as [`Self::rows_bytes`]).
+    fn extra_bytes(&self) -> u64 {
+        self.extra
+            .iter()
+            .map(|t| {
+                let n = t.buffers.first().map_or(0, Vec::len) as u64;
+                if n == 0 {
+                    return 0;
+                }
+                let width = t.names.len() as u64;
+                let bytes = (n + EXTRA_CHUNK_ROWS as u64) * 8 * width;
+                bytes + bytes / 64 + 512 * width
+            })
+            .sum()
+    }
+
+    /// Drop every buffered row (of every table).
+    fn clear_buffers(&mut self) {
+        self.buffers.iter_mut().for_each(Vec::clear);
+        for t in &mut self.extra {
+            t.buffers.iter_mut().for_each(Vec::clear);
+        }
+    }
+
+    /// Write the first `k` buffered rows of the main table, without a reservation, and
+    /// remove them from the buffers. Idempotent on failure: the buffers are kept and the same
+    /// rows go to the same place on the next try.
+    fn write_main_rows(&mut self, path: &Path, k: usize) -> Result<(), OutputError> {
+        if k == 0 {
             return Ok(());
         }
         let start = usize::try_from(self.rows_written)
             .map_err(|_| OutputError::invalid(path, "dataset length overflows usize"))?;
-        let end = start + n;
-        self.reserve_rows(path, start, end)?;
+        let end = start + k;
         for ((ds, buf), name) in self.datasets.iter().zip(&self.buffers).zip(&self.names) {
             ds.resize(end)
                 .map_err(|e| OutputError::hdf5(path, format!("extend dataset /{name}"), e))?;
-            ds.write_slice(buf.as_slice(), start..end)
+            ds.write_slice(&buf[..k], start..end)
                 .map_err(|e| OutputError::hdf5(path, format!("write dataset /{name}"), e))?;
         }
+        if self.names.first().is_some_and(|n| n == "time") {
+            self.last_time = self.buffers[0].get(k - 1).copied();
+        }
         for buf in &mut self.buffers {
-            buf.clear();
+            buf.drain(..k);
         }
         self.rows_written = end as u64;
         Ok(())
     }
 
-    /// Write the buffered rows of every further table (dropped once the disk was full).
-    fn write_extra(&mut self, path: &Path) -> Result<(), OutputError> {
-        for t in 0..self.extra.len() {
-            let n = self.extra[t].buffers.first().map_or(0, Vec::len);
-            if self.disk_full.is_some() {
-                self.extra[t].buffers.iter_mut().for_each(Vec::clear);
-                continue;
-            }
+    /// Write the buffered rows of every further table, without a reservation.
+    fn write_extra_rows(&mut self, path: &Path) -> Result<(), OutputError> {
+        for table in &mut self.extra {
+            let n = table.buffers.first().map_or(0, Vec::len);
             if n == 0 {
                 continue;
             }
-            let width = self.extra[t].names.len() as u64;
-            let bytes = (n + EXTRA_CHUNK_ROWS) as u64 * 8 * width;
-            self.reserve_bytes(path, bytes + bytes / 64 + 512 * width)?;
-            let table = &mut self.extra[t];
             let start = usize::try_from(table.rows_written)
                 .map_err(|_| OutputError::invalid(path, "dataset length overflows usize"))?;
             let end = start + n;
@@ -248,6 +393,35 @@ impl Inner {
             table.rows_written = end as u64;
         }
         Ok(())
+    }
+
+    /// Write every buffered row of the main table (after reserving its space).
+    fn write_buffers(&mut self, path: &Path) -> Result<(), OutputError> {
+        if self.disk_full.is_some() {
+            self.clear_buffers();
+            return Ok(());
+        }
+        let n = self.buffered();
+        if n == 0 {
+            return Ok(());
+        }
+        self.reserve_bytes(path, self.rows_bytes(n))?;
+        self.write_main_rows(path, n)
+    }
+
+    /// Write the buffered rows of every further table (after reserving their space; dropped
+    /// once the disk was full).
+    fn write_extra(&mut self, path: &Path) -> Result<(), OutputError> {
+        if self.disk_full.is_some() {
+            self.clear_buffers();
+            return Ok(());
+        }
+        let bytes = self.extra_bytes();
+        if bytes == 0 {
+            return Ok(());
+        }
+        self.reserve_bytes(path, bytes)?;
+        self.write_extra_rows(path)
     }
 
     fn flush(&mut self, path: &Path) -> Result<(), OutputError> {
@@ -265,24 +439,16 @@ impl Inner {
         Ok(())
     }
 
-    /// Reserve the space rows `start..end` can take in every dataset (the whole chunks they
-    /// touch, uncompressed, plus 1/64 and the chunk index), see [`super::reserve`].
-    fn reserve_rows(&mut self, path: &Path, start: usize, end: usize) -> Result<(), OutputError> {
-        let chunk = self.chunk.max(1);
-        let rows = (end - start / chunk * chunk) as u64;
-        let bytes = rows * 8 * self.names.len() as u64;
-        self.reserve_bytes(path, bytes + bytes / 64 + 512 * self.names.len() as u64)
-    }
-
     /// Reserve `bytes` plus the closing margin past the end of the file. The first full-disk
-    /// failure is returned and stops all further writing: buffered rows are dropped and later
-    /// calls succeed without writing, so that the file can still be closed (module docs).
+    /// failure is returned and stops all further writing, after keeping what still fits
+    /// ([`Self::keep_what_fits`]); later calls succeed without writing, so that the file can
+    /// still be closed (module docs).
     fn reserve_bytes(&mut self, path: &Path, bytes: u64) -> Result<(), OutputError> {
-        use super::reserve::{is_disk_full, reserve, CLOSING_MARGIN};
+        use super::reserve::{is_disk_full, reserve};
         let (Some(f), None) = (&self.sync, &self.disk_full) else {
             return Ok(());
         };
-        let len = bytes + CLOSING_MARGIN;
+        let len = bytes + self.closing;
         match reserve(f, len) {
             Ok(_) => Ok(()),
             Err(e) => {
@@ -293,17 +459,50 @@ impl Inner {
                     e,
                 );
                 if full {
-                    self.disk_full = Some(format!(
-                        "disk full: {err}; the file holds the {} rows written before",
-                        self.rows_written
-                    ));
-                    for buf in &mut self.buffers {
-                        buf.clear();
-                    }
+                    self.keep_what_fits(path, &err);
                 }
                 Err(err)
             }
         }
+    }
+
+    /// The disk is full (`err`): write the buffered rows that still fit — the further tables'
+    /// (a few rows) if they do, then as many of the main table's as the space left holds
+    /// ([`super::reserve::reserve_most`]) — drop the rest and stop all further writing.
+    fn keep_what_fits(&mut self, path: &Path, err: &OutputError) {
+        use super::reserve::{reserve, reserve_most};
+        let Some(f) = self.sync.as_ref() else {
+            return;
+        };
+        let closing = self.closing;
+        let extra = self.extra_bytes();
+        let keep_extra = extra > 0 && reserve(f, extra + closing).is_ok();
+        let base = if keep_extra { extra } else { 0 } + closing;
+        let n = self.buffered();
+        let k = if n == 0 {
+            0
+        } else {
+            reserve_most(f, n as u64, |k| base + self.rows_bytes(k as usize))
+                .ok()
+                .flatten()
+                .unwrap_or(0) as usize
+        };
+        let mut lost = String::new();
+        if keep_extra {
+            if let Err(e) = self.write_extra_rows(path) {
+                lost = format!(" ({e})");
+            }
+        }
+        if let Err(e) = self.write_main_rows(path, k) {
+            lost = format!(" ({e})");
+        }
+        let dropped = self.buffered();
+        self.clear_buffers();
+        self.disk_full = Some(format!(
+            "disk full: {err}; the file holds the {} rows written before ({dropped} computed rows \
+             did not fit){lost}",
+            self.rows_written
+        ));
     }
 
     /// The status to record: incomplete with the disk-full reason once the disk was full;
@@ -318,6 +517,11 @@ impl Inner {
         }
     }
 
+    /// Rows of each further table in the file.
+    fn extra_rows(&self) -> Vec<u64> {
+        self.extra.iter().map(|t| t.rows_written).collect()
+    }
+
     fn has_root_attr(&self, name: &str) -> bool {
         self.file
             .attr_names()
@@ -327,20 +531,37 @@ impl Inner {
 }
 
 impl Hdf5Sink {
-    /// Create (truncate) the HDF5 file at `path`, its parent directory if missing, with
-    /// `complete = false` and, when given, `/input/case.toml` holding `input_case_toml`.
+    /// Create the HDF5 file to be published at `path` (its parent directory created if
+    /// missing), with `complete = false` and, when given, `/input/case.toml` holding
+    /// `input_case_toml`. The file is built in a hidden sibling and appears at `path` (replacing
+    /// a file there) only once its whole skeleton is flushed: at the first
+    /// [`append`](ChannelSink::append), [`append_table`](ChannelSink::append_table),
+    /// [`flush`](ChannelSink::flush) or [`finish`](ChannelSink::finish) (module docs).
     pub fn create(path: &Path, input_case_toml: Option<&str>) -> Result<Self, OutputError> {
         ensure_parent_dir(path)?;
+        let building = super::atomic_target(path);
+        let result = Self::build(path, &building, input_case_toml);
+        if result.is_err() {
+            let _ = std::fs::remove_file(&building);
+        }
+        result
+    }
+
+    fn build(
+        path: &Path,
+        building: &Path,
+        input_case_toml: Option<&str>,
+    ) -> Result<Self, OutputError> {
         let file = File::with_options()
-            .with_fapl(|fapl| fapl.file_locking(false).chunk_cache(0, 0, 1.0))
+            .with_fapl(file_access)
             .with_fcpl(|fcpl| {
                 fcpl.file_space_strategy(FileSpaceStrategy::PageAggregation)
                     .istore_k(CHUNK_BTREE_K)
             })
-            .create(path)
+            .create(building)
             .map_err(|e| OutputError::hdf5(path, "create file", e))?;
-        let sync = std::fs::OpenOptions::new().write(true).open(path).ok();
-        let inner = Inner {
+        let sync = std::fs::OpenOptions::new().write(true).open(building).ok();
+        let mut inner = Inner {
             file,
             sync,
             disk_full: None,
@@ -349,8 +570,19 @@ impl Hdf5Sink {
             names: Vec::new(),
             buffers: Vec::new(),
             rows_written: 0,
+            last_time: None,
             extra: Vec::new(),
+            closing: CLOSING_MARGIN,
         };
+        let text_len = input_case_toml.map_or(0, str::len) as u64;
+        if let Err(e) = inner.reserve_bytes(path, 2 * text_len + 4096) {
+            if let Some(why) = inner.disk_full.take() {
+                drop(inner);
+                let _ = std::fs::remove_file(building);
+                write_tombstone(path, &why);
+            }
+            return Err(e);
+        }
         inner.root_attr(path, "complete", &AttrValue::Bool(false))?;
         inner.root_attr(path, "steps_written", &AttrValue::U64(0))?;
         if let Some(text) = input_case_toml {
@@ -379,6 +611,7 @@ impl Hdf5Sink {
         }
         Ok(Hdf5Sink {
             path: path.to_owned(),
+            building: Some(building.to_owned()),
             chunk_rows: DEFAULT_CHUNK_ROWS,
             inner: Some(inner),
             stored: 0,
@@ -401,7 +634,7 @@ impl Hdf5Sink {
         chunk_rows: usize,
     ) -> Result<Self, OutputError> {
         let file = File::with_options()
-            .with_fapl(|fapl| fapl.file_locking(false).chunk_cache(0, 0, 1.0))
+            .with_fapl(file_access)
             .open_rw(path)
             .map_err(|e| OutputError::hdf5(path, "open to continue", e))?;
         let open = |ch: &Channel, rows: u64| -> Result<(Dataset, String), OutputError> {
@@ -469,6 +702,10 @@ impl Hdf5Sink {
             names,
             buffers,
             rows_written: rows,
+            last_time: None,
+            closing: closing_margin(
+                channels.len() + tables.iter().map(|t| t.0.len()).sum::<usize>(),
+            ),
             extra,
         };
         if inner.has_root_attr("stop_reason") {
@@ -481,6 +718,7 @@ impl Hdf5Sink {
         inner.root_attr(path, "steps_written", &AttrValue::U64(rows))?;
         let mut sink = Hdf5Sink {
             path: path.to_owned(),
+            building: None,
             chunk_rows: chunk,
             inner: Some(inner),
             stored: 0,
@@ -508,6 +746,29 @@ impl Hdf5Sink {
         })
     }
 
+    /// Flush the file built so far and move it from its hidden sibling to the path: from then
+    /// on the file at the path is valid HDF5 after every flush (module docs). Once only.
+    fn publish(&mut self) -> Result<(), OutputError> {
+        let Some(building) = self.building.clone() else {
+            return Ok(());
+        };
+        let path = self.path.clone();
+        self.inner()?.flush(&path)?;
+        std::fs::rename(&building, &path).map_err(|e| {
+            OutputError::io(
+                &path,
+                format!("rename {} into place", building.display()),
+                e,
+            )
+        })?;
+        self.building = None;
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            // the new name durable too (best effort: some file systems refuse a directory fsync)
+            let _ = std::fs::File::open(dir).and_then(|d| d.sync_all());
+        }
+        Ok(())
+    }
+
     fn inner(&mut self) -> Result<&mut Inner, OutputError> {
         match self.inner.as_mut() {
             Some(i) => Ok(i),
@@ -533,6 +794,7 @@ impl ChannelSink for Hdf5Sink {
         }
         validate_channels(&path, channels)?;
         inner.chunk = chunk;
+        inner.closing = closing_margin(channels.len());
         inner.reserve_bytes(&path, 4096 * channels.len() as u64)?;
         for ch in channels {
             let (ds, name) = create_channel(&inner.file, &path, ch, chunk)?;
@@ -550,11 +812,12 @@ impl ChannelSink for Hdf5Sink {
     fn append(&mut self, rows: &[f64]) -> Result<(), OutputError> {
         let path = self.path.clone();
         let chunk = self.chunk_rows;
-        let inner = self.inner()?;
-        let n = inner.names.len();
-        if n == 0 {
+        if self.inner()?.names.is_empty() {
             return Err(OutputError::invalid(&path, "append before start"));
         }
+        self.publish()?;
+        let inner = self.inner()?;
+        let n = inner.names.len();
         whole_rows(&path, rows.len(), n)?;
         let mut rest = rows;
         while !rest.is_empty() {
@@ -581,6 +844,9 @@ impl ChannelSink for Hdf5Sink {
 
     fn flush(&mut self) -> Result<(), OutputError> {
         let path = self.path.clone();
+        if self.building.is_some() {
+            return self.publish();
+        }
         self.inner()?.flush(&path)
     }
 
@@ -603,6 +869,8 @@ impl ChannelSink for Hdf5Sink {
                 format!("channel path {:?} is already in the file", c.path),
             ));
         }
+        let width: usize = inner.extra.iter().map(|t| t.names.len()).sum();
+        inner.closing = closing_margin(inner.names.len() + width + channels.len());
         inner.reserve_bytes(&path, 4096 * channels.len() as u64)?;
         let mut table = ExtraTable {
             datasets: Vec::new(),
@@ -622,6 +890,7 @@ impl ChannelSink for Hdf5Sink {
 
     fn append_table(&mut self, table: usize, rows: &[f64]) -> Result<(), OutputError> {
         let path = self.path.clone();
+        self.publish()?;
         let inner = self.inner()?;
         let Some(t) = inner.extra.get_mut(table) else {
             return Err(OutputError::invalid(&path, format!("no table {table}")));
@@ -654,17 +923,53 @@ impl ChannelSink for Hdf5Sink {
                 .create_group(g)
                 .map_err(|e| OutputError::hdf5(&path, format!("create group /{g}"), e))?,
         };
-        for (name, value) in attrs {
-            put_attr(&loc, name, value)
-                .map_err(|e| OutputError::hdf5(&path, format!("write attribute /{g}/{name}"), e))?;
+        // the space these attributes take, reserved (the disk may be full by now)
+        if let Some(f) = &inner.sync {
+            if let Err(e) = super::reserve::reserve(f, attrs_bytes(attrs) + CLOSING_MARGIN) {
+                let err = OutputError::io(
+                    &path,
+                    format!("reserve disk space for the attributes of /{g}"),
+                    e,
+                );
+                let before = inner.disk_full.take().map_or_else(
+                    || format!("disk full: the file holds all {} rows", inner.rows_written),
+                    |why| format!("{why}"),
+                );
+                inner.disk_full = Some(format!("{before}; /{g} not written: {err}"));
+                return Err(err);
+            }
         }
-        Ok(())
+        let mut all = attrs.to_vec();
+        if inner.disk_full.is_some() {
+            // the values describe the run as computed: say what of it the file lacks
+            let upto = inner
+                .last_time
+                .map_or_else(String::new, |t| format!(", to t = {t} s"));
+            let tables = inner.extra_rows();
+            all.push((
+                "not_in_file".to_owned(),
+                AttrValue::Str(format!(
+                    "the disk filled: these values describe the run as computed up to its stop, \
+                     but the file holds only its first {} rows{upto}{}",
+                    inner.rows_written,
+                    if tables.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" and {tables:?} rows of the further tables (/tracking)")
+                    }
+                )),
+            ));
+        }
+        put_attrs(&loc, &all).map_err(|(name, e)| {
+            OutputError::hdf5(&path, format!("write attribute /{g}/{name}"), e)
+        })
     }
 
     fn finish(&mut self, status: &RunStatus) -> Result<(), OutputError> {
         let path = self.path.clone();
         self.inner()?.write_buffers(&path)?;
         self.inner()?.write_extra(&path)?;
+        self.publish()?;
         let Some(inner) = self.inner.take() else {
             return Err(OutputError::invalid(&path, "HDF5 output already finished"));
         };
@@ -708,14 +1013,32 @@ impl Drop for Hdf5Sink {
             return;
         };
         let path = self.path.clone();
-        if !inner.has_root_attr("stop_reason") {
-            let _ = inner.root_attr(
-                &path,
-                "stop_reason",
-                &AttrValue::from("output closed before the run finished"),
-            );
+        if let Some(building) = self.building.take() {
+            // never published: nothing of the run is at the path; a full disk leaves the
+            // smallest file that says so
+            let why = inner.disk_full.clone();
+            drop(inner);
+            let _ = std::fs::remove_file(&building);
+            if let Some(why) = why {
+                write_tombstone(&path, &why);
+            }
+            return;
         }
-        if let Err(e) = inner.flush(&path) {
+        let flushed = inner.flush(&path);
+        if !inner.has_root_attr("stop_reason") {
+            let why = inner
+                .disk_full
+                .clone()
+                .unwrap_or_else(|| "output closed before the run finished".to_owned());
+            let _ = inner.root_attr(&path, "stop_reason", &AttrValue::Str(why));
+        }
+        let closed = flushed.and_then(|()| {
+            inner
+                .file
+                .flush()
+                .map_err(|e| OutputError::hdf5(&path, "flush file", e))
+        });
+        if let Err(e) = closed {
             use std::io::Write;
             // never panics (a closed or full stderr is not a reason to abort in a drop)
             let _ = writeln!(std::io::stderr(), "warning: {e}");

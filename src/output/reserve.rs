@@ -9,6 +9,10 @@
 //! is written: the output is marked incomplete and closed, and the closing writes fit in the
 //! space reserved before (every reservation includes [`CLOSING_MARGIN`]).
 //!
+//! As the disk fills, the reservation shrinks with it ([`reserve_most`]): the largest part of
+//! a block that still fits is found and written, so that a disk too small for a whole block
+//! still keeps the rows that fit, before the writer stops.
+//!
 //! A file system without `fallocate` (`EOPNOTSUPP`) gets no reservation; the writer then relies
 //! on its own error handling as before.
 
@@ -49,6 +53,40 @@ pub fn reserve(file: &File, len: u64) -> std::io::Result<Reserved> {
         Some(libc::EOPNOTSUPP) | Some(libc::ENOSYS) => Ok(Reserved::Unsupported),
         _ => Err(e),
     }
+}
+
+/// The largest `k <= max` for which [`reserve`]`(file, bytes_for(k))` succeeds, that space
+/// then reserved; `None` when not even `bytes_for(0)` fits. `bytes_for` must not decrease.
+/// A bisection: at most `log2(max) + 2` reservations.
+///
+/// Errors: any OS error other than a full disk.
+pub fn reserve_most(
+    file: &File,
+    max: u64,
+    bytes_for: impl Fn(u64) -> u64,
+) -> std::io::Result<Option<u64>> {
+    let fits = |k: u64| match reserve(file, bytes_for(k)) {
+        Ok(_) => Ok(true),
+        Err(e) if is_disk_full(&e) => Ok(false),
+        Err(e) => Err(e),
+    };
+    if fits(max)? {
+        return Ok(Some(max));
+    }
+    if !fits(0)? {
+        return Ok(None);
+    }
+    // invariant: `lo` fits (reserved), `hi` does not
+    let (mut lo, mut hi) = (0, max);
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if fits(mid)? {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(Some(lo))
 }
 
 /// Is `e` a full disk (or a full quota)?
