@@ -105,9 +105,17 @@ struct Inner {
     closing: u64,
 }
 
-/// Bytes of closing margin per dataset on top of [`CLOSING_MARGIN`] (the `/summary`
-/// attributes, a few per channel, and the chunk index updates at close).
-pub const CLOSING_BYTES_PER_CHANNEL: u64 = 1024;
+/// Bytes of closing margin per dataset on top of [`CLOSING_MARGIN`] before a block of rows
+/// (the `/summary` attributes, a few per channel, and the chunk index updates at close).
+pub const CLOSING_BYTES_PER_CHANNEL: u64 = 512;
+
+/// Bytes reserved per dataset for creating it (object header, attributes, link).
+pub const SKELETON_BYTES_PER_CHANNEL: u64 = 1024;
+
+/// The smaller closing margin of the skeleton and of a flush: the root attributes only
+/// (`/summary`, when it no longer fits, is not written and `stop_reason` says so), so that a
+/// nearly full disk still gets the whole skeleton, valid and honest, with no rows.
+pub const SKELETON_CLOSING: u64 = 32 * 1024;
 
 /// Rows per chunk of the datasets of a further table.
 pub const EXTRA_CHUNK_ROWS: usize = 256;
@@ -427,7 +435,7 @@ impl Inner {
     fn flush(&mut self, path: &Path) -> Result<(), OutputError> {
         self.write_buffers(path)?;
         self.write_extra(path)?;
-        self.reserve_bytes(path, 0)?;
+        self.reserve_with(path, 0, SKELETON_CLOSING)?;
         self.root_attr(path, "steps_written", &AttrValue::U64(self.rows_written))?;
         self.file
             .flush()
@@ -444,11 +452,16 @@ impl Inner {
     /// ([`Self::keep_what_fits`]); later calls succeed without writing, so that the file can
     /// still be closed (module docs).
     fn reserve_bytes(&mut self, path: &Path, bytes: u64) -> Result<(), OutputError> {
+        self.reserve_with(path, bytes, self.closing)
+    }
+
+    /// [`Self::reserve_bytes`] with the closing margin `closing`.
+    fn reserve_with(&mut self, path: &Path, bytes: u64, closing: u64) -> Result<(), OutputError> {
         use super::reserve::{is_disk_full, reserve};
         let (Some(f), None) = (&self.sync, &self.disk_full) else {
             return Ok(());
         };
-        let len = bytes + self.closing;
+        let len = bytes + closing;
         match reserve(f, len) {
             Ok(_) => Ok(()),
             Err(e) => {
@@ -572,10 +585,10 @@ impl Hdf5Sink {
             rows_written: 0,
             last_time: None,
             extra: Vec::new(),
-            closing: CLOSING_MARGIN,
+            closing: closing_margin(0),
         };
         let text_len = input_case_toml.map_or(0, str::len) as u64;
-        if let Err(e) = inner.reserve_bytes(path, 2 * text_len + 4096) {
+        if let Err(e) = inner.reserve_with(path, 2 * text_len + 4096, SKELETON_CLOSING) {
             if let Some(why) = inner.disk_full.take() {
                 drop(inner);
                 let _ = std::fs::remove_file(building);
@@ -795,7 +808,11 @@ impl ChannelSink for Hdf5Sink {
         validate_channels(&path, channels)?;
         inner.chunk = chunk;
         inner.closing = closing_margin(channels.len());
-        inner.reserve_bytes(&path, 4096 * channels.len() as u64)?;
+        inner.reserve_with(
+            &path,
+            SKELETON_BYTES_PER_CHANNEL * channels.len() as u64,
+            SKELETON_CLOSING,
+        )?;
         for ch in channels {
             let (ds, name) = create_channel(&inner.file, &path, ch, chunk)?;
             inner.datasets.push(ds);
@@ -871,7 +888,11 @@ impl ChannelSink for Hdf5Sink {
         }
         let width: usize = inner.extra.iter().map(|t| t.names.len()).sum();
         inner.closing = closing_margin(inner.names.len() + width + channels.len());
-        inner.reserve_bytes(&path, 4096 * channels.len() as u64)?;
+        inner.reserve_with(
+            &path,
+            SKELETON_BYTES_PER_CHANNEL * channels.len() as u64,
+            SKELETON_CLOSING,
+        )?;
         let mut table = ExtraTable {
             datasets: Vec::new(),
             names: Vec::new(),
@@ -925,7 +946,7 @@ impl ChannelSink for Hdf5Sink {
         };
         // the space these attributes take, reserved (the disk may be full by now)
         if let Some(f) = &inner.sync {
-            if let Err(e) = super::reserve::reserve(f, attrs_bytes(attrs) + CLOSING_MARGIN) {
+            if let Err(e) = super::reserve::reserve(f, attrs_bytes(attrs) + SKELETON_CLOSING) {
                 let err = OutputError::io(
                     &path,
                     format!("reserve disk space for the attributes of /{g}"),

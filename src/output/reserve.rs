@@ -20,8 +20,8 @@ use std::fs::File;
 use std::os::unix::io::AsRawFd;
 
 /// Bytes reserved on top of every block for the metadata the writer adds when it flushes or
-/// closes (chunk index, attributes, object headers).
-pub const CLOSING_MARGIN: u64 = 256 * 1024;
+/// closes (chunk index, attributes, object headers); a writer adds its own share per column.
+pub const CLOSING_MARGIN: u64 = 64 * 1024;
 
 /// Result of a reservation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -247,3 +247,148 @@ fn a_csv_trace_on_a_full_disk_keeps_whole_rows() {
     );
     assert!(stdout.contains(&format!("{rows} rows")), "{stdout}");
 }
+
+// ------------------------------------------ issue 22 item 5: nearly full disks, HDF5 trace
+
+/// Bytes free for an unprivileged file on the file system of `dir`.
+fn free_bytes(dir: &Path) -> u64 {
+    let c = std::ffi::CString::new(dir.as_os_str().as_encoded_bytes()).expect("path");
+    // SAFETY: an all-zero statvfs is valid; statvfs fills it for a NUL-terminated path.
+    let mut s: libc::statvfs = unsafe { std::mem::zeroed() };
+    let r = unsafe { libc::statvfs(c.as_ptr(), &mut s) };
+    assert_eq!(r, 0, "statvfs {}", dir.display());
+    s.f_bavail as u64 * s.f_frsize as u64
+}
+
+/// Fill the file system of `dir` with a file `filler` until `free` bytes are left.
+fn fill_to(dir: &Path, free: u64) {
+    let have = free_bytes(dir);
+    assert!(have > free, "only {have} bytes free");
+    fs::write(dir.join("filler"), vec![0u8; (have - free) as usize]).expect("fill");
+    let left = free_bytes(dir);
+    assert!(left.abs_diff(free) <= 8192, "{left} bytes left, not {free}");
+}
+
+/// h5py's view of a trace left on a full disk: it opens; `complete` is false; `stop_reason`
+/// says the disk was full; `steps_written` rows in `/time` (or, when not even the datasets
+/// fitted, no datasets and `steps_written = 0`). Prints `rows has_time`.
+fn h5py_full_disk_view(file: &Path) -> (u64, bool) {
+    let probe = "import sys, h5py\nf = h5py.File(sys.argv[1], 'r')\nassert not f.attrs['complete']\nwhy = str(f.attrs['stop_reason'])\nassert 'disk full' in why and 'No space left' in why, why\nn = int(f.attrs['steps_written'])\nif 'time' in f:\n    assert f['time'].shape == (n,), (f['time'].shape, n)\n    assert 'input' in f and 'observe' in f and 'tracking' in f\nelse:\n    assert n == 0 and len(f.keys()) == 0, list(f.keys())\nprint(n, 'time' in f)\n";
+    let out = Command::new(python())
+        .args(["-c", probe])
+        .arg(file)
+        .output()
+        .expect("run python");
+    assert!(
+        out.status.success(),
+        "h5py probe of {}: {}",
+        file.display(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = String::from_utf8_lossy(&out.stdout).into_owned();
+    let mut it = s.split_whitespace();
+    let n = it.next().and_then(|x| x.parse().ok()).expect("rows");
+    (n, it.next() == Some("True"))
+}
+
+#[test]
+#[ignore = "needs root: mounts 3 MB tmpfs (run by .ci/run)"]
+fn simulate_on_a_nearly_full_disk_leaves_an_honest_readable_file() {
+    // issue 22 item 5: with 8–20 KB free `t.incomplete.h5` was unreadable; with 24–200 KB
+    // free it opened without /time and `stop_reason` said "output closed before the run
+    // finished". Now: exit 3 naming the path and the OS error, nothing completed, the earlier
+    // file untouched, no temporary left, and the file h5py opens says the disk was full —
+    // with the whole skeleton and `steps_written` rows, or (when not even the datasets fit)
+    // no datasets and 0 rows.
+    let mut with_time = 0;
+    for kb in [8u64, 16, 24, 64, 128, 200] {
+        let (disk, w) = on_small_disk("3m");
+        fill_to(&disk.dir, kb * 1024);
+        w.write("disk/t.h5", "earlier\n");
+        let (stdout, e) = w.expect(
+            &[
+                "simulate",
+                "cases/paper_machine.toml",
+                "--duration",
+                "5",
+                "-o",
+                "disk/t.h5",
+                "--quiet",
+            ],
+            EXIT_RUN_FAILED,
+        );
+        assert!(
+            e.contains("disk/t.incomplete.h5") && e.contains("No space left on device"),
+            "{kb} KB free: names the path and the OS error:\n{e}"
+        );
+        assert!(!stdout.contains("completed"), "{kb} KB: {stdout}");
+        assert_eq!(w.read("disk/t.h5"), "earlier\n");
+        let listing = w.listing("disk");
+        if listing.iter().any(|f| f == "t.incomplete.h5") {
+            let (n, has_time) = h5py_full_disk_view(&w.path("disk/t.incomplete.h5"));
+            with_time += usize::from(has_time);
+            eprintln!("{kb} KB free: {n} rows, /time {has_time}");
+        } else {
+            eprintln!("{kb} KB free: no file");
+        }
+        for f in &listing {
+            assert!(
+                ["filler", "t.h5", "t.incomplete.h5"].contains(&f.as_str()),
+                "{kb} KB free: no temporary or lock left: {listing:?}"
+            );
+        }
+    }
+    assert!(with_time > 0, "with 200 KB free the skeleton fits");
+}
+
+#[test]
+#[ignore = "needs root: mounts a 2 MB tmpfs (run by .ci/run)"]
+fn simulate_on_a_2mb_disk_keeps_the_rows_that_fit() {
+    // issue 22 item 5: a 2 MB disk filled before the first block of 4096 rows and kept 0 rows
+    // of a run that computed thousands; the reservation now shrinks to the rows that fit.
+    let n = simulate_to_a_full_disk("2m", "30");
+    assert!(
+        n > 100 && n < 4096,
+        "part of the first block kept: {n} rows"
+    );
+}
+
+#[test]
+#[ignore = "needs root: mounts a 4 MB tmpfs (run by .ci/run)"]
+fn a_disk_filling_mid_run_keeps_the_tracking_and_says_what_the_summary_lacks() {
+    // issue 22 item 5: filling mid-run, the file had 4096 rows but /tracking was empty, and
+    // /summary reported 50 windows up to t = 8.19 s. Now the tracking windows computed are
+    // kept, and /summary says the file lacks part of the run it describes.
+    let (_disk, w) = on_small_disk("4m");
+    let args = [
+        "simulate",
+        "cases/paper_machine.toml",
+        "--duration",
+        "30",
+        "-o",
+        "disk/t.h5",
+        "--quiet",
+    ];
+    let n = check_full_disk_trace(&w, "disk", &args, 1e-3);
+    let f = open_h5(&w.path("disk/t.incomplete.h5"));
+    let t = dataset(&f, "time");
+    let tt = dataset(&f, "tracking/order1/time");
+    assert!(
+        !tt.is_empty(),
+        "tracking windows kept ({n} rows to t = {})",
+        t[t.len() - 1]
+    );
+    assert!(tt.iter().all(|x| x.is_finite()));
+    assert!(
+        tt.windows(2).all(|p| p[1] > p[0]),
+        "windows in time order: {tt:?}"
+    );
+    let amp = dataset(&f, "tracking/order1/observe/paw1/acceleration/x/amplitude");
+    assert_eq!(amp.len(), tt.len());
+    let summary = f.group("summary").expect("/summary");
+    let note = str_attr(&summary, "not_in_file");
+    assert!(
+        note.contains(&format!("first {n} rows")) && note.contains("disk filled"),
+        "{note}"
+    );
+}
