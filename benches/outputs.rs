@@ -6,8 +6,12 @@
 //! * `simulate_observed/N`: `rheodyn simulate CASE --duration 0.1 --every 1` to HDF5 for
 //!   N = 100, 400, 1600 points; besides the time, the child's peak resident memory (from
 //!   `wait4`) is printed, and the memory per observed point as the slope between N values.
+//! * `simulate_format/{h5,csv}/N`: `rheodyn simulate CASE --duration 0.5` (`--every` of the
+//!   case) to HDF5 and to CSV, for N = 25 and 200 points (issue 22 item 10: HDF5 took 62 s at
+//!   200 points against 0.74 s for CSV, its `/summary` attributes written in time `n^2`).
+//!   The goal: HDF5 within 2x of CSV at 200 points, and the 25 -> 200 ratio the same for both.
 //!
-//! Run: `cargo bench --bench outputs`.
+//! Run: `cargo bench --bench outputs` (one group: `cargo bench --bench outputs -- simulate_format`).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -112,6 +116,29 @@ fn bench(c: &mut Criterion) {
         });
         eprintln!("simulate_observed/{n}: peak resident memory {peak} kB");
         peaks.push((n, peak));
+    }
+    g.finish();
+
+    let mut g = c.benchmark_group("simulate_format");
+    g.sample_size(10);
+    for n in [25, 200] {
+        let case = case_with_points(dir.path(), n);
+        let case = case.to_str().expect("utf-8");
+        for ext in ["h5", "csv"] {
+            let out = format!("f{n}.{ext}");
+            let args = [
+                "simulate",
+                case,
+                "--duration",
+                "0.5",
+                "-o",
+                out.as_str(),
+                "--quiet",
+            ];
+            g.bench_with_input(BenchmarkId::new(ext, n), &n, |b, _| {
+                b.iter_custom(|iters| (0..iters).map(|_| run(&args, dir.path()).0).sum())
+            });
+        }
     }
     g.finish();
     for w in peaks.windows(2) {
