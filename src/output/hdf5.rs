@@ -952,10 +952,9 @@ impl ChannelSink for Hdf5Sink {
                     format!("reserve disk space for the attributes of /{g}"),
                     e,
                 );
-                let before = inner.disk_full.take().map_or_else(
-                    || format!("disk full: the file holds all {} rows", inner.rows_written),
-                    |why| format!("{why}"),
-                );
+                let before = inner.disk_full.take().unwrap_or_else(|| {
+                    format!("disk full: the file holds all {} rows", inner.rows_written)
+                });
                 inner.disk_full = Some(format!("{before}; /{g} not written: {err}"));
                 return Err(err);
             }
