@@ -13,6 +13,19 @@
 //!   every [`flush`](ChannelSink::flush)) and `stop_reason` when the run stopped early;
 //! * optionally `/input/case.toml`, a scalar variable-length UTF-8 string dataset.
 //!
+//! The file is valid HDF5 from its first appearance at its path: it is built in a hidden
+//! sibling (`.<name>.<pid>.tmp`) — root attributes with `complete = false`, `/input/case.toml`,
+//! every dataset of [`start`](ChannelSink::start) and [`add_table`](ChannelSink::add_table) —
+//! and moved to the path, flushed, at the first [`append`](ChannelSink::append),
+//! [`append_table`](ChannelSink::append_table), [`flush`](ChannelSink::flush) or
+//! [`finish`](ChannelSink::finish); a sink dropped before leaves nothing at the path (a
+//! process killed before leaves only the hidden sibling).
+//!
+//! The file format is HDF5 1.8's (superblock version 2, no SWMR flags): an object with many
+//! attributes (`/summary`, a few per channel) keeps them in dense, name-indexed storage, so
+//! writing them takes time linear in their number (the earliest format scans the object
+//! header on every attribute added: 62 s for the 15 000 attributes of 200 observed points).
+//!
 //! Rows are buffered in memory per channel and written one chunk at a time; `flush` writes
 //! the partial buffers too, calls `H5Fflush` and `fsync`s the file, so that after it another
 //! process (h5py) can read every row so far, even if this process is then killed. HDF5 file
@@ -22,9 +35,15 @@
 //!
 //! HDF5's chunk cache is off: every block of rows goes to the file when written (the memory of
 //! a trace is this sink's own buffers, one chunk per channel), and before each block the space
-//! it can take is reserved past the end of the file ([`super::reserve`]); on a full disk
-//! nothing more is written and the file is closed with `complete = false` and a `stop_reason`
-//! naming the path and the OS error. File space is allocated by aggregation without reuse of
+//! it can take is reserved past the end of the file ([`super::reserve`]); on a full disk the
+//! rows that still fit are written (the further tables' buffered rows, then as many of the
+//! block's rows as the space left holds), nothing more is written, and the file is closed with
+//! `complete = false` and a `stop_reason` naming the path and the OS error. Attributes of a
+//! group written after that ([`set_group_attrs`](ChannelSink::set_group_attrs), `/summary`)
+//! get `not_in_file`, saying which rows the file lacks of the run they describe; when they do
+//! not fit either they are not written and `stop_reason` says so. When not even the skeleton
+//! fits, the path gets the smallest honest file (root attributes, `steps_written = 0`,
+//! `stop_reason`), or nothing when that does not fit either. File space is allocated by aggregation without reuse of
 //! freed space (`H5F_FSPACE_STRATEGY_AGGR`): a chunk rewritten after a flush goes to a new
 //! place, so the chunks that the last flushed index points to are never overwritten and a
 //! killed writer's file still reads back every flushed row.
