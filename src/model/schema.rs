@@ -1,6 +1,11 @@
 //! The case file's serde schema (SPEC §5): the raw tables exactly as written, with the span of
 //! every value so that the validator ([`super::validate`]) can point at it. Nothing here is
 //! checked beyond TOML types; unknown keys are rejected by `deny_unknown_fields`.
+//!
+//! Fixed-length arrays (`at`, `stiffness`, `centre_of_mass`, `inertia`, an axis vector …) are
+//! read as [`RawVector`]s of any length, never as `[f64; N]`: serde fills an `[f64; 3]` from the
+//! first three elements of a longer TOML array and drops the rest silently, so the validator
+//! checks every length itself and names the key, the expected length and the given one.
 
 use std::collections::BTreeMap;
 
@@ -10,7 +15,7 @@ use toml::Spanned;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawCase {
-    pub(crate) title: Option<String>,
+    pub(crate) title: Option<Spanned<String>>,
     pub(crate) levels: Option<RawLevels>,
     pub(crate) body: Option<Spanned<RawBody>>,
     #[serde(default)]
@@ -38,11 +43,16 @@ pub(crate) struct RawLevels {
     pub(crate) amplitude: Option<Spanned<String>>,
 }
 
+/// A numeric array as written, of any length: the validator checks the length a key needs.
+pub(crate) type RawVector = Vec<f64>;
+
 #[derive(Debug, Deserialize)]
 #[serde(untagged)]
 pub(crate) enum RawInertia {
-    Principal([f64; 3]),
-    Full([[f64; 3]; 3]),
+    /// `[Jx, Jy, Jz]` (three values, checked by the validator).
+    Principal(RawVector),
+    /// `[[..], [..], [..]]` (three rows of three, checked by the validator).
+    Full(Vec<RawVector>),
 }
 
 #[derive(Debug, Deserialize)]
@@ -50,7 +60,7 @@ pub(crate) enum RawInertia {
 pub(crate) struct RawBody {
     pub(crate) mass: Option<Spanned<f64>>,
     pub(crate) inertia: Option<Spanned<RawInertia>>,
-    pub(crate) centre_of_mass: Option<Spanned<[f64; 3]>>,
+    pub(crate) centre_of_mass: Option<Spanned<RawVector>>,
     pub(crate) dofs: Option<Spanned<Vec<Spanned<String>>>>,
     pub(crate) vertical: Option<Spanned<String>>,
 }
@@ -87,27 +97,28 @@ pub(crate) struct RawDynamicStiffness<T> {
 #[serde(untagged)]
 pub(crate) enum RawAxis {
     Name(String),
-    Vector([f64; 3]),
+    /// `[x, y, z]` (three values, checked by the validator).
+    Vector(RawVector),
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawSupport {
     pub(crate) name: Option<Spanned<String>>,
-    pub(crate) at: Spanned<[f64; 3]>,
-    pub(crate) stiffness: Option<Spanned<[f64; 3]>>,
-    pub(crate) static_stiffness: Option<Spanned<[f64; 3]>>,
-    pub(crate) dynamic_stiffness: Option<Spanned<RawDynamicStiffness<[f64; 3]>>>,
-    pub(crate) damping: Option<Spanned<[f64; 3]>>,
+    pub(crate) at: Spanned<RawVector>,
+    pub(crate) stiffness: Option<Spanned<RawVector>>,
+    pub(crate) static_stiffness: Option<Spanned<RawVector>>,
+    pub(crate) dynamic_stiffness: Option<Spanned<RawDynamicStiffness<RawVector>>>,
+    pub(crate) damping: Option<Spanned<RawVector>>,
     pub(crate) material: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawTorsion {
-    pub(crate) name: Option<String>,
-    pub(crate) stiffness: Spanned<[f64; 3]>,
-    pub(crate) damping: Option<Spanned<[f64; 3]>>,
+    pub(crate) name: Option<Spanned<String>>,
+    pub(crate) stiffness: Spanned<RawVector>,
+    pub(crate) damping: Option<Spanned<RawVector>>,
     pub(crate) material: Option<Spanned<String>>,
 }
 
@@ -115,7 +126,7 @@ pub(crate) struct RawTorsion {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawAbsorber {
     pub(crate) name: Option<Spanned<String>>,
-    pub(crate) at: Spanned<[f64; 3]>,
+    pub(crate) at: Spanned<RawVector>,
     pub(crate) axis: Spanned<RawAxis>,
     pub(crate) mass: Spanned<Vec<f64>>,
     pub(crate) tuned_hz: Option<Spanned<Vec<f64>>>,
@@ -132,7 +143,7 @@ pub(crate) struct RawAbsorber {
 pub(crate) struct RawForce {
     pub(crate) name: Option<Spanned<String>>,
     pub(crate) kind: Spanned<String>,
-    pub(crate) at: Spanned<[f64; 3]>,
+    pub(crate) at: Spanned<RawVector>,
     pub(crate) direction: Option<Spanned<RawAxis>>,
     pub(crate) amplitude: Option<Spanned<f64>>,
     pub(crate) axis: Option<Spanned<RawAxis>>,
@@ -166,7 +177,7 @@ pub(crate) type RawProfilePoint = Spanned<Vec<Spanned<f64>>>;
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawObserve {
     pub(crate) name: Option<Spanned<String>>,
-    pub(crate) at: Spanned<[f64; 3]>,
+    pub(crate) at: Spanned<RawVector>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -15,6 +15,7 @@ mod accuracy;
 mod arrow_solve;
 mod case_errors;
 mod case_errors_datasheet;
+mod case_errors_lengths;
 mod case_errors_values;
 mod case_fuzz;
 mod case_guards;

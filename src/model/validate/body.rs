@@ -57,11 +57,40 @@ impl Validator<'_> {
                 "missing: principal moments [Jx, Jy, Jz] or a full 3×3 matrix (kg·m²)",
             );
         };
-        let j = match inertia.get_ref() {
-            RawInertia::Principal(p) => Matrix3::from_diagonal(&Vector3::from(*p)),
-            RawInertia::Full(m) => Matrix3::from_fn(|r, c| m[r][c]),
-        };
         let key = "body.inertia";
+        let j = match inertia.get_ref() {
+            RawInertia::Principal(p) => {
+                let p: [f64; 3] = self.fixed_at(
+                    p,
+                    Some(inertia.span()),
+                    key,
+                    "[Jx, Jy, Jz] (principal moments, kg·m²) or three rows [[..], [..], [..]]",
+                )?;
+                Matrix3::from_diagonal(&Vector3::from(p))
+            }
+            RawInertia::Full(m) => {
+                if m.len() != 3 {
+                    return self.err(
+                        Some(inertia.span()),
+                        key,
+                        format!(
+                            "expected exactly 3 rows of a 3×3 matrix [[..], [..], [..]] (kg·m²), got {} rows",
+                            m.len()
+                        ),
+                    );
+                }
+                let mut rows = [[0.0; 3]; 3];
+                for (i, (row, r)) in rows.iter_mut().zip(m).enumerate() {
+                    *row = self.fixed_at(
+                        r,
+                        Some(inertia.span()),
+                        key,
+                        &format!("in row {} of the 3×3 matrix (kg·m²)", i + 1),
+                    )?;
+                }
+                Matrix3::from_fn(|r, c| rows[r][c])
+            }
+        };
         if j.iter().any(|x| !x.is_finite()) {
             return self.err(
                 Some(inertia.span()),

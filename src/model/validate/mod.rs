@@ -26,7 +26,7 @@ use nalgebra::Vector3;
 use toml::Spanned;
 
 use super::diagnostics::{key_of_toml_error, one_of, toml_error_message};
-use super::schema::{RawAxis, RawCase};
+use super::schema::{RawAxis, RawCase, RawVector};
 use super::{Case, CaseError, Material, ObservePoint, StiffnessForm, Support, Torsion};
 use crate::kernel::RelaxationKernel;
 use datasheet::{instantaneous, StiffnessKeys};
@@ -91,8 +91,41 @@ impl Validator<'_> {
         Ok(x)
     }
 
-    pub(super) fn finite3(&self, v: &Spanned<[f64; 3]>, key: &str) -> Res<Vector3<f64>> {
-        let a = *v.get_ref();
+    /// Exactly `N` values, or an error naming the key, the expected form (`form`, e.g.
+    /// `[x, y, z] (m)`), the expected length and what was given.
+    pub(super) fn fixed<const N: usize>(
+        &self,
+        v: &Spanned<RawVector>,
+        key: &str,
+        form: &str,
+    ) -> Res<[f64; N]> {
+        self.fixed_at(v.get_ref(), Some(v.span()), key, form)
+    }
+
+    /// [`Self::fixed`] of an array without its own span (inside an untagged value).
+    pub(super) fn fixed_at<const N: usize>(
+        &self,
+        v: &[f64],
+        span: Option<Range<usize>>,
+        key: &str,
+        form: &str,
+    ) -> Res<[f64; N]> {
+        match <[f64; N]>::try_from(v) {
+            Ok(a) => Ok(a),
+            Err(_) => self.err(
+                span,
+                key,
+                format!(
+                    "expected exactly {N} values {form}, got {}: {}",
+                    v.len(),
+                    shown_values(v)
+                ),
+            ),
+        }
+    }
+
+    pub(super) fn finite3(&self, v: &Spanned<RawVector>, key: &str) -> Res<Vector3<f64>> {
+        let a: [f64; 3] = self.fixed(v, key, "[x, y, z] (m)")?;
         if a.iter().any(|x| !x.is_finite()) {
             return self.err(
                 Some(v.span()),
@@ -105,11 +138,11 @@ impl Validator<'_> {
 
     pub(super) fn non_negative3(
         &self,
-        v: &Spanned<[f64; 3]>,
+        v: &Spanned<RawVector>,
         key: &str,
         what: &str,
     ) -> Res<[f64; 3]> {
-        let a = *v.get_ref();
+        let a: [f64; 3] = self.fixed(v, key, &format!("[x, y, z]: {what} along x, y, z"))?;
         if a.iter().any(|x| !(x.is_finite() && *x >= 0.0)) {
             return self.err(
                 Some(v.span()),
@@ -128,11 +161,11 @@ impl Validator<'_> {
     ) -> Res<String> {
         let Some(s) = given else { return Ok(default) };
         let n = s.get_ref().trim();
-        if n.is_empty() || n.contains(['/', '.']) || n.chars().any(char::is_whitespace) {
+        if let Some(why) = name_fault(n) {
             return self.err(
                 Some(s.span()),
                 key,
-                format!("name \"{n}\" is not valid: use a non-empty name without spaces, '.' or '/' (it becomes a column and an HDF5 group)"),
+                format!("name {n:?} is not valid ({why}): {NAME_RULE}"),
             );
         }
         Ok(n.to_string())
@@ -172,7 +205,8 @@ impl Validator<'_> {
                 ),
             },
             RawAxis::Vector(a) => {
-                let n = Vector3::from(*a);
+                let a: [f64; 3] = self.fixed_at(a, Some(v.span()), key, "[x, y, z] (an axis vector)")?;
+                let n = Vector3::from(a);
                 let norm = n.norm();
                 if !(norm.is_finite() && norm > 0.0) {
                     return self.err(
@@ -212,6 +246,19 @@ impl Validator<'_> {
     }
 
     pub(super) fn case(&self, raw: RawCase) -> Res<Case> {
+        if let Some((c, span)) = raw.title.as_ref().and_then(|t| {
+            let c = t.get_ref().chars().find(|c| c.is_control())?;
+            Some((c, t.span()))
+        }) {
+            return self.err(
+                Some(span),
+                "title",
+                format!(
+                    "the title holds the control character U+{:04X}: a title is written into plots (SVG) and HDF5 attributes, use printable characters only",
+                    c as u32
+                ),
+            );
+        }
         let levels = self.levels(raw.levels)?;
         let Some(body) = raw.body else {
             return self.err(
@@ -224,6 +271,16 @@ impl Validator<'_> {
 
         let mut materials = Vec::new();
         for (name, m) in &raw.materials {
+            if let Some(c) = name.chars().find(|c| c.is_control()) {
+                return self.err(
+                    Some(m.span()),
+                    &format!("materials.{}", name.escape_debug()),
+                    format!(
+                        "the material name {name:?} holds the control character U+{:04X}: a material name is printed and named by `--set materials.<name>.…`, use letters, digits, '_' or '-'",
+                        c as u32
+                    ),
+                );
+            }
             materials.push(self.material_def(name, m)?);
         }
         let mat_names: Vec<String> = materials
@@ -293,10 +350,11 @@ impl Validator<'_> {
             let key = format!("torsion[{}]", i + 1);
             let r = t.get_ref();
             torsions.push(Torsion {
-                name: r
-                    .name
-                    .clone()
-                    .unwrap_or_else(|| format!("torsion{}", i + 1)),
+                name: self.name(
+                    r.name.as_ref(),
+                    &format!("{key}.name"),
+                    format!("torsion{}", i + 1),
+                )?,
                 stiffness: self.non_negative3(
                     &r.stiffness,
                     &format!("{key}.stiffness"),
@@ -376,7 +434,7 @@ impl Validator<'_> {
         Ok(Case {
             path: self.path.to_path_buf(),
             text: self.text.to_string(),
-            title: raw.title.unwrap_or_else(|| self.path.display().to_string()),
+            title: raw.title.map(Spanned::into_inner).unwrap_or_else(|| self.path.display().to_string()),
             levels,
             body,
             materials,
@@ -390,5 +448,42 @@ impl Validator<'_> {
             time,
             evaluation,
         })
+    }
+}
+
+/// Which characters a name may hold (a name becomes part of file paths, HDF5 group names and
+/// CSV column headers `<name>.<axis>.…`).
+pub(crate) const NAME_RULE: &str = "a name is 1 to 64 characters, each an ASCII letter (A–Z, a–z), a digit (0–9), '_' or '-', so without spaces, '.' or '/' (it becomes part of CSV column headers, HDF5 group names and file names)";
+
+/// The first reason `n` (already trimmed) is not a valid name, or `None` when it is one.
+pub(crate) fn name_fault(n: &str) -> Option<String> {
+    if n.is_empty() {
+        return Some("it is empty".into());
+    }
+    if n.chars().count() > 64 {
+        return Some(format!("it has {} characters", n.chars().count()));
+    }
+    n.chars()
+        .find(|c| !(c.is_ascii_alphanumeric() || matches!(c, '_' | '-')))
+        .map(|c| {
+            if c.is_control() {
+                format!("it holds the control character U+{:04X}", c as u32)
+            } else if c.is_whitespace() {
+                format!("it holds the space character U+{:04X}", c as u32)
+            } else {
+                format!("it holds {c:?}")
+            }
+        })
+}
+
+/// An array for a message: all of it when short, else its first values and its length (a
+/// 3 000 000-element array must not make a 3 000 000-number message).
+pub(super) fn shown_values(v: &[f64]) -> String {
+    const SHOWN: usize = 6;
+    if v.len() <= SHOWN {
+        format!("{v:?}")
+    } else {
+        let head: Vec<String> = v[..SHOWN].iter().map(|x| format!("{x:?}")).collect();
+        format!("[{}, … ({} more)]", head.join(", "), v.len() - SHOWN)
     }
 }
