@@ -172,13 +172,23 @@ pub fn main() -> i32 {
 fn run_command() -> i32 {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
-        Err(e) => {
+        Err(e) if e.use_stderr() => {
+            // a usage error: exit 2 whether or not stderr can take the message
             let _ = e.print();
-            return if e.use_stderr() {
-                EXIT_BAD_INPUT
+            return EXIT_BAD_INPUT;
+        }
+        Err(e) => {
+            // `--help`, `--version`: stdout like every other output, so that a stdout that
+            // cannot be written (`> /dev/full`) is a failure (exit 3, said on stderr) by
+            // `stdout::finish`, and a closed pipe (`| head -1`) ends quietly
+            let rendered = e.render();
+            let shown = if std::io::IsTerminal::is_terminal(&std::io::stdout()) {
+                rendered.ansi().to_string()
             } else {
-                EXIT_OK
+                rendered.to_string()
             };
+            stdout::text(stdout::Stream::Out, &shown);
+            return EXIT_OK;
         }
     };
     let result = match cli.command {

@@ -56,19 +56,23 @@ fn record(st: &mut State, e: std::io::Error) {
 
 /// Write `args` and a line break to the stream (see the module docs: never panics).
 pub fn line(stream: Stream, args: fmt::Arguments) {
+    write(stream, |w| w.write_fmt(args).and_then(|()| w.write_all(b"\n")));
+}
+
+/// Write `text` as it is (no line break added) to the stream, e.g. clap's rendered `--help`
+/// (see the module docs: never panics; a failure is remembered for [`finish`]).
+pub fn text(stream: Stream, text: &str) {
+    write(stream, |w| w.write_all(text.as_bytes()));
+}
+
+fn write(stream: Stream, f: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) {
     let mut st = state(stream);
     if st.closed {
         return;
     }
     let result = match stream {
-        Stream::Out => {
-            let mut w = std::io::stdout().lock();
-            w.write_fmt(args).and_then(|()| w.write_all(b"\n"))
-        }
-        Stream::Err => {
-            let mut w = std::io::stderr().lock();
-            w.write_fmt(args).and_then(|()| w.write_all(b"\n"))
-        }
+        Stream::Out => f(&mut std::io::stdout().lock()),
+        Stream::Err => f(&mut std::io::stderr().lock()),
     };
     if let Err(e) = result {
         record(&mut st, e);
