@@ -43,6 +43,7 @@ mod paper_reproduction;
 mod plans;
 mod run_up;
 mod run_up_plot;
+mod stdout_full;
 mod study;
 mod study_resume;
 mod time_domain;
