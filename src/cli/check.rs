@@ -1,15 +1,17 @@
 //! `rheodyn check CASE`: validate and print the model.
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use super::{load, Failure, SetArgs, EXIT_OK};
 use rheodyn::frequency::interference::{campbell, SegmentKind, MARGIN};
 use rheodyn::frequency::participation::{mode_label, shape_label};
-use rheodyn::frequency::{complex_modes, ModeSettings};
+use rheodyn::frequency::{complex_modes_observed, ModeSettings};
 use rheodyn::kernel::fit::MAX_MISFIT;
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Case, ForceKind, Model, Rotor, StageTuning, StiffnessForm};
 use rheodyn::output::number::{sig, sig3};
+use rheodyn::plan::{duration, modes_work, REFUSE_SECONDS};
 use rheodyn::settings::Tolerance;
 use rheodyn::time::history::FastHistory;
 
@@ -19,11 +21,27 @@ pub struct Args {
     pub case: PathBuf,
     #[command(flatten)]
     pub set: SetArgs,
+    /// No progress bar.
+    #[arg(long, short = 'q')]
+    pub quiet: bool,
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let path = &a.case;
     let (case, model) = load(path, &a.set)?;
+    // the hereditary modes grow as coordinates⁴: said before any work, refused when hours
+    let work = modes_work(model.dim());
+    if work.is_refused() {
+        return Err(Failure::bad_input(format!(
+            "{}: {work}, more than the limit of {}: refused before any work; to reduce it: {}",
+            path.display(),
+            duration(REFUSE_SECONDS),
+            work.reduce
+        )));
+    }
+    if work.is_long() {
+        errln!("warning: {work}");
+    }
     let spanning = spanning_frequencies(&case);
     outln!("case: {} ({})", case.title(), path.display());
     outln!(
@@ -214,7 +232,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             shape_label(&model, &col)
         );
     }
-    dynamics(&case, &model)?;
+    dynamics(&case, &model, !a.quiet && std::io::stdout().is_terminal())?;
     let time = &case.time();
     // a direct case still reports the tolerance a fast run of it would use
     let tolerance = match time.history() {
@@ -352,9 +370,28 @@ fn spanning_frequencies(case: &Case) -> Vec<f64> {
 /// loads, no observed points, coordinates not restrained; the modes the programme's ramps
 /// pass (one line per order and direction) and the interference of order × speed at its holds
 /// and in the band (warnings).
-fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
-    let modes =
-        complex_modes(model, &ModeSettings::default()).map_err(|e| Failure::run(e.to_string()))?;
+fn dynamics(case: &Case, model: &Model, show_progress: bool) -> Result<(), Failure> {
+    // a progress bar on stderr while the modes are followed (on a terminal, not --quiet)
+    let bar = show_progress.then(|| {
+        let b = indicatif::ProgressBar::new(model.dim() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} hereditary modes, ETA {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let modes = complex_modes_observed(model, &ModeSettings::default(), &mut |done, total| {
+        if let Some(b) = &bar {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        }
+    });
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let modes = modes.map_err(|e| Failure::run(e.to_string()))?;
     outln!("hereditary natural frequencies (the roots of det D(ω) = 0 that `modes` finds):");
     outln!(
         "  {:>4} {:>12} {:>14} {:>14}  participation (kinetic energy)",

@@ -282,11 +282,23 @@ pub fn complex_modes(
     model: &Model,
     settings: &ModeSettings,
 ) -> Result<Vec<ComplexMode>, ModesError> {
+    complex_modes_observed(model, settings, &mut |_, _| {})
+}
+
+/// [`complex_modes`] reporting its progress: `progress(done, total)` before each mode is
+/// followed and once at the end (`done == total`, the number of modes); the work of each mode
+/// is about the same (`crate::plan::modes_work` estimates the whole).
+pub fn complex_modes_observed(
+    model: &Model,
+    settings: &ModeSettings,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Vec<ComplexMode>, ModesError> {
     let (elastic_hz, shapes) = model.elastic_modes();
     let n = model.dim();
     let fmax = elastic_hz.iter().copied().fold(0.0, f64::max);
     let mut out: Vec<ComplexMode> = Vec::with_capacity(n);
     for (j, &f0) in elastic_hz.iter().enumerate() {
+        progress(j, elastic_hz.len());
         let v0 =
             DVector::from_iterator(n, shapes.column(j).iter().map(|x| Complex64::new(*x, 0.0)));
         let w0 = Complex64::new(2.0 * std::f64::consts::PI * f0, 0.0);
@@ -368,6 +380,7 @@ pub fn complex_modes(
             residual: res,
         });
     }
+    progress(elastic_hz.len(), elastic_hz.len());
     for a in 0..out.len() {
         for b in a + 1..out.len() {
             let (wa, wb) = (out[a].omega, out[b].omega);

@@ -43,15 +43,22 @@
 //!   - `mistune`: `0 < M < 0.5`.
 //! * `modes` ([`ModesPlan`]): no option; the case assembles.
 //!
+//! The work of the long commands is estimated before they start ([`cost`]: the hereditary
+//! modes' `n⁴`, a validation's planned time steps): a validation estimated above
+//! [`REFUSE_SECONDS`] is refused ([`PlanError::TooMuchWork`]), one above [`WARN_SECONDS`]
+//! is warned about.
+//!
 //! Warnings are data ([`SimulatePlan::warnings`], [`ValidatePlan::warnings`]); nothing here
 //! prints.
 
+pub(crate) mod cost;
 pub(crate) mod modes;
 pub(crate) mod response;
 pub(crate) mod simulate;
 pub(crate) mod tune;
 pub(crate) mod validate;
 
+pub use cost::{duration, modes_work, WorkEstimate, REFUSE_SECONDS, WARN_SECONDS};
 pub use modes::{ModesOptions, ModesPlan};
 pub use response::{ResponseOptions, ResponsePlan};
 pub use simulate::{
@@ -227,6 +234,15 @@ pub enum PlanError {
         /// The orders of the case's loads.
         present: Vec<u32>,
     },
+    /// The estimated work is above [`REFUSE_SECONDS`] ([`cost`]): refused before any work.
+    TooMuchWork {
+        /// The case file.
+        path: PathBuf,
+        /// The estimate, with how to reduce it.
+        estimate: WorkEstimate,
+        /// The options that reduce it (named in the message after `estimate.reduce`).
+        options: Vec<PlanOption>,
+    },
     /// The case does not assemble, or a setting built from the options does not hold
     /// (located at the case file).
     Case(#[from] CaseError),
@@ -345,6 +361,24 @@ impl PlanError {
                 "{} {order}: the case has no loads of that order; orders present: {present:?}",
                 name(O::Order)
             ),
+            PlanError::TooMuchWork {
+                path,
+                estimate,
+                options,
+            } => {
+                let flags: Vec<String> = options.iter().map(|o| name(*o)).collect();
+                format!(
+                    "{}: {estimate}, more than the limit of {}: refused before any work; to reduce it: {}{}",
+                    path.display(),
+                    duration(REFUSE_SECONDS),
+                    estimate.reduce,
+                    if flags.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({})", flags.join(", "))
+                    }
+                )
+            }
             PlanError::Case(e) => e.to_string(),
             PlanError::Settings { path, message } => format!("{}: {message}", path.display()),
         }

@@ -2,10 +2,10 @@
 
 use std::borrow::Cow;
 
-use super::{build, check_speed, PlanError, PlanModel, PlanOption};
+use super::{build, check_speed, PlanError, PlanModel, PlanOption, WorkEstimate};
 use crate::model::{Case, Model, Rotor};
 use crate::settings::{check_duration, AgreementTolerance, TimeStep};
-use crate::steady::{SpeedReport, ValidateError, ValidateSettings};
+use crate::steady::{validate_models, SpeedReport, ValidateError, ValidateSettings};
 use crate::study::headline::{validate_speeds, ValidateSummary};
 use crate::time::step_check::check_step;
 
@@ -148,12 +148,70 @@ impl<'a> ValidatePlan<'a> {
                 warnings.extend(check.warnings);
             }
         }
-        Ok(ValidatePlan {
+        let mut plan = ValidatePlan {
             model,
             speeds,
             settings,
             warnings,
-        })
+        };
+        let work = plan.work();
+        if work.is_refused() {
+            return Err(PlanError::TooMuchWork {
+                path: case.path.clone(),
+                estimate: work,
+                options: vec![
+                    PlanOption::Tolerance,
+                    PlanOption::Dt,
+                    PlanOption::MaxDuration,
+                    PlanOption::At,
+                ],
+            });
+        }
+        if work.is_long() {
+            plan.warnings.push(work.to_string());
+        }
+        Ok(plan)
+    }
+
+    /// The cost model of the validation ([`super::cost`]): at every speed the hereditary modes
+    /// of its settle time and the time steps of its first two runs (at `2·dt` and `dt`, over
+    /// two fit windows: a lower bound, the settle time comes on top), the step chosen by the
+    /// validation's own rule before any step; a speed whose plan fails is left out (its error
+    /// is the run's).
+    pub fn work(&self) -> WorkEstimate {
+        let planning = ValidateSettings {
+            max_steps: Some(0.0),
+            ..self.settings
+        };
+        let (mut steps, mut finest) = (0.0, None::<(f64, f64)>);
+        for &f in &self.speeds {
+            if let Err(ValidateError::TooMuchWork { steps: n, dt, .. }) =
+                validate_models(&self.model, &self.model, f, &planning, &mut |_, _| {})
+            {
+                steps += n;
+                if finest.is_none_or(|(h, _)| dt < h) {
+                    finest = Some((dt, f));
+                }
+            }
+        }
+        let n = self.model.dim();
+        WorkEstimate {
+            what: format!(
+                "the validation at {} speed{} ({n} coordinates)",
+                self.speeds.len(),
+                if self.speeds.len() == 1 { "" } else { "s" }
+            ),
+            count: match finest {
+                Some((h, f)) => format!(
+                    "the modes of every speed and at least {steps:.2e} time steps, dt down to {h:.3e} s at {f} Hz"
+                ),
+                None => "no speed could be planned".into(),
+            },
+            // each speed's settle time follows the hereditary modes, then the steps
+            seconds: super::cost::steps_seconds(steps, n)
+                + self.speeds.len() as f64 * super::modes_work(n).seconds,
+            reduce: "a larger tolerance (the chosen step grows as its square root), a given coarser step, a shorter longest duration or fewer speeds".into(),
+        }
     }
 
     /// The model.

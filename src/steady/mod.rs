@@ -105,6 +105,11 @@ pub struct ValidateSettings {
     /// Start of the first fit window (s); `None` (default): the settle-time rule. A start that
     /// is too early is caught by the consecutive-window confirmation, which runs on.
     pub settle_s: Option<f64>,
+    /// Most time steps the first two runs of a speed (at `2·dt` and at `dt`, over two fit
+    /// windows at least: the settle time comes on top) may take; more is
+    /// [`ValidateError::TooMuchWork`], said before the settle time's modes and any step. `None` (default): no limit. `Some(0.0)` only plans: it returns the
+    /// work of the speed in that error (the cost model of [`crate::plan::ValidatePlan`]).
+    pub max_steps: Option<f64>,
 }
 
 impl Default for ValidateSettings {
@@ -116,6 +121,7 @@ impl Default for ValidateSettings {
             window_s: 1.0,
             max_duration: 300.0,
             settle_s: None,
+            max_steps: None,
         }
     }
 }
@@ -162,6 +168,22 @@ pub enum ValidateError {
     /// The transient outlives the simulated-time limit: the case cannot be validated at
     /// that speed (decided before any step is taken).
     CannotSettle(#[from] Box<CannotSettle>),
+    #[error("the validation at {speed_hz} Hz would take at least {steps:.3e} time steps (dt {dt:.4e} s over {duration_s:.4} s simulated, at 2·dt and at dt, before the settle time), more than the limit of {limit:.3e}")]
+    /// The first runs of a speed would take more steps than
+    /// [`ValidateSettings::max_steps`] (decided before any step is taken).
+    TooMuchWork {
+        /// Rotor speed (Hz).
+        speed_hz: f64,
+        /// Steps of the runs at `2·dt` and at `dt` over two fit windows (the least the speed
+        /// takes).
+        steps: f64,
+        /// The step (s).
+        dt: f64,
+        /// Simulated time of each run (s): two fit windows.
+        duration_s: f64,
+        /// The limit.
+        limit: f64,
+    },
 }
 
 /// One channel at one order: time-domain fit against the frequency domain.

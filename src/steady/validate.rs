@@ -92,6 +92,21 @@ pub fn validate_models(
     let mut h = settings
         .dt
         .map_or(period / predicted.steps_per_period as f64, TimeStep::get);
+    // the least work of the first two runs (at 2h and at h over two fit windows; the settle
+    // time comes on top), before the settle time's modes and any step (issue 22, item 11)
+    if let Some(limit) = settings.max_steps {
+        let duration_s = 2.0 * ((settings.window_s / period).ceil().max(20.0)) * period;
+        let steps = 1.5 * duration_s / h;
+        if !(steps <= limit) {
+            return Err(ValidateError::TooMuchWork {
+                speed_hz,
+                steps,
+                dt: h,
+                duration_s,
+                limit,
+            });
+        }
+    }
     let den_min: Vec<f64> = (0..tch.len())
         .map(|j| den_t.iter().map(|d| d[j]).fold(f64::INFINITY, f64::min))
         .collect();

@@ -49,3 +49,4 @@ mod study_resume;
 mod time_domain;
 mod tune_check;
 mod verdict;
+mod work_estimates;

@@ -1,0 +1,148 @@
+//! Issue 22, item 11: no work is silent for long. The long commands estimate their work
+//! before they start (`rheodyn::plan::cost`): `check` at 200 absorbers (61 s) says so on
+//! stderr before it starts, at 3000 absorbers (a month of hereditary modes) it is refused with
+//! exit 2, the estimate and how to reduce it; `validate --tolerance 1e-12` (days of time
+//! steps) is refused, or warned about at one speed; the hereditary modes report their progress
+//! to an observer (the progress bar of `check`). Cases with many absorbers are generated here.
+
+use std::io::{BufRead, BufReader};
+use std::time::{Duration, Instant};
+
+use crate::cli_common::*;
+use crate::common::catalogue::paper_machine;
+use rheodyn::frequency::{complex_modes, complex_modes_observed, ModeSettings};
+use rheodyn::model::Model;
+use rheodyn::plan::{PlanError, ValidateOptions, ValidatePlan};
+
+#[test]
+fn check_refuses_three_thousand_absorbers_at_once() {
+    let w = Work::new();
+    w.write("huge.toml", &heavy_case(3000));
+    let t0 = Instant::now();
+    let (stdout, stderr) = w.expect(&["check", "huge.toml"], EXIT_BAD_INPUT);
+    assert!(t0.elapsed() < Duration::from_secs(30), "{:?}", t0.elapsed());
+    assert!(stdout.is_empty(), "refused before anything is printed: {stdout}");
+    for s in [
+        "huge.toml",
+        "the hereditary modes of 3010 coordinates: about",
+        "days",
+        "coordinates⁴",
+        "refused before any work",
+        "fewer absorbers",
+    ] {
+        assert!(stderr.contains(s), "{s:?} in: {stderr}");
+    }
+}
+
+#[test]
+fn check_at_two_hundred_absorbers_says_how_long_before_it_starts() {
+    // before: 61 s with no output at all; now the first line on stderr is the estimate
+    let w = Work::new();
+    w.write("many.toml", &heavy_case(200));
+    let mut child = w.spawn(&["check", "many.toml"]);
+    let mut first = String::new();
+    BufReader::new(child.stderr.take().expect("stderr"))
+        .read_line(&mut first)
+        .expect("read stderr");
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(
+        first.starts_with("warning: the hereditary modes of 210 coordinates: about "),
+        "{first}"
+    );
+    assert!(first.contains("coordinates⁴"), "{first}");
+    // a small case says nothing of the kind
+    let (_, stderr) = w.expect(&["check", "cases/paper_machine.toml"], 0);
+    assert!(!stderr.contains("about"), "{stderr}");
+}
+
+#[test]
+fn the_modes_report_their_progress_to_an_observer() {
+    let case = paper_machine();
+    let model = Model::build(&case).expect("model");
+    let mut calls = Vec::new();
+    let modes = complex_modes_observed(&model, &ModeSettings::default(), &mut |d, t| {
+        calls.push((d, t))
+    })
+    .expect("modes");
+    let n = model.dim();
+    assert_eq!(modes.len(), n);
+    // one call before each mode and one at the end, in order, each of the same total
+    let expected: Vec<(usize, usize)> = (0..=n).map(|d| (d, n)).collect();
+    assert_eq!(calls, expected);
+    // the observed search is the search
+    let plain = complex_modes(&model, &ModeSettings::default()).expect("modes");
+    for (a, b) in modes.iter().zip(&plain) {
+        assert_eq!(a.omega, b.omega);
+    }
+}
+
+#[test]
+fn validate_at_a_tolerance_of_1e_12_is_refused_before_any_step() {
+    // before: > 100 s of silence (the three default speeds would take days)
+    let w = Work::new();
+    let t0 = Instant::now();
+    let stderr = w.fails(
+        &["validate", "cases/paper_machine.toml", "--tolerance", "1e-12"],
+        EXIT_BAD_INPUT,
+    );
+    assert!(t0.elapsed() < Duration::from_secs(60), "{:?}", t0.elapsed());
+    for s in [
+        "the validation at 3 speeds (10 coordinates): about",
+        "time steps",
+        "refused before any work",
+        "--tolerance",
+        "--dt",
+        "--max-duration",
+        "--at",
+    ] {
+        assert!(stderr.contains(s), "{s:?} in: {stderr}");
+    }
+}
+
+#[test]
+fn a_long_validation_is_warned_about_and_a_short_one_is_not() {
+    let case = paper_machine();
+    // one speed at 1e-12: hours (a warning, the plan is made)
+    let plan = ValidatePlan::new(
+        &case,
+        ValidateOptions {
+            at_hz: Some(vec![50.0]),
+            tolerance: 1e-12,
+            ..ValidateOptions::default()
+        },
+    )
+    .expect("one speed is warned about, not refused");
+    let work = plan.work();
+    assert!(work.is_long() && !work.is_refused(), "{work}");
+    assert!(
+        plan.warnings().iter().any(|w| w.contains("about") && w.contains(" h (")),
+        "{:?}",
+        plan.warnings()
+    );
+    // the step the estimate rests on is the step the validation takes at that tolerance: the
+    // rule's 2e7 steps per period at 50 Hz (predict_step's cap)
+    assert!(work.count.contains("dt down to 1.000e-9 s at 50 Hz"), "{work}");
+    // the default tolerance: seconds, no warning
+    let plan = ValidatePlan::new(
+        &case,
+        ValidateOptions {
+            at_hz: Some(vec![50.0]),
+            ..ValidateOptions::default()
+        },
+    )
+    .expect("plan");
+    assert!(!plan.work().is_long(), "{}", plan.work());
+    assert!(plan.warnings().is_empty(), "{:?}", plan.warnings());
+    // the three default speeds at 1e-12: refused, naming the options that reduce the work
+    let e = ValidatePlan::new(
+        &case,
+        ValidateOptions {
+            tolerance: 1e-12,
+            ..ValidateOptions::default()
+        },
+    )
+    .expect_err("days of work are refused");
+    assert!(matches!(e, PlanError::TooMuchWork { .. }), "{e}");
+    assert!(e.to_string().contains("tolerance"), "{e}");
+}
