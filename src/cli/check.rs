@@ -11,7 +11,7 @@ use rheodyn::kernel::fit::MAX_MISFIT;
 use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Case, ForceKind, Model, Rotor, StageTuning, StiffnessForm};
 use rheodyn::output::number::{sig, sig3};
-use rheodyn::plan::{duration, modes_work, REFUSE_SECONDS};
+use rheodyn::plan::{duration, modes_work, WorkEstimate, REFUSE_SECONDS};
 use rheodyn::settings::Tolerance;
 use rheodyn::time::history::FastHistory;
 
@@ -28,17 +28,15 @@ pub struct Args {
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let path = &a.case;
-    let (case, model) = load(path, &a.set)?;
-    // the hereditary modes grow as coordinates⁴: said before any work, refused when hours
-    let work = modes_work(model.dim());
-    if work.is_refused() {
-        return Err(Failure::bad_input(format!(
-            "{}: {work}, more than the limit of {}: refused before any work; to reduce it: {}",
-            path.display(),
-            duration(REFUSE_SECONDS),
-            work.reduce
-        )));
+    // the hereditary modes grow as coordinates⁴: refused when hours, before the model of
+    // thousands of coordinates is even assembled (the count is the validated case's)
+    if a.set.set.is_empty() {
+        if let Ok(case) = Case::load(path) {
+            refuse_long(path, case_coordinates(&case))?;
+        }
     }
+    let (case, model) = load(path, &a.set)?;
+    let work = refuse_long(path, model.dim())?;
     if work.is_long() {
         errln!("warning: {work}");
     }
@@ -263,6 +261,31 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         }
     }
     Ok(EXIT_OK)
+}
+
+/// The coordinates of a case's model: the body's kept coordinates and one per absorber
+/// stage.
+fn case_coordinates(case: &Case) -> usize {
+    case.body().dofs.len()
+        + case
+            .absorbers()
+            .iter()
+            .map(|a| a.stages.len())
+            .sum::<usize>()
+}
+
+/// The estimate of the hereditary modes of `n` coordinates; exit 2 when it is refused.
+fn refuse_long(path: &std::path::Path, n: usize) -> Result<WorkEstimate, Failure> {
+    let work = modes_work(n);
+    if work.is_refused() {
+        return Err(Failure::bad_input(format!(
+            "{}: {work}, more than the limit of {}: refused before any work; to reduce it: {}",
+            path.display(),
+            duration(REFUSE_SECONDS),
+            work.reduce
+        )));
+    }
+    Ok(work)
 }
 
 fn row3<'a>(v: impl Iterator<Item = &'a f64>) -> String {

@@ -56,7 +56,9 @@ fn record(st: &mut State, e: std::io::Error) {
 
 /// Write `args` and a line break to the stream (see the module docs: never panics).
 pub fn line(stream: Stream, args: fmt::Arguments) {
-    write(stream, |w| w.write_fmt(args).and_then(|()| w.write_all(b"\n")));
+    write(stream, |w| {
+        w.write_fmt(args).and_then(|()| w.write_all(b"\n"))
+    });
 }
 
 /// Write `text` as it is (no line break added) to the stream, e.g. clap's rendered `--help`

@@ -22,6 +22,8 @@ pub use dynamic::{
     dynamic_stiffness, dynamic_stiffness_at, dynamic_stiffness_derivative,
     dynamic_stiffness_derivative_at, dynamic_stiffness_into, memory_stiffness,
 };
-pub use modes::{complex_modes, complex_modes_observed, mac, residual, ComplexMode, ModeSettings, ModesError};
+pub use modes::{
+    complex_modes, complex_modes_observed, mac, residual, ComplexMode, ModeSettings, ModesError,
+};
 pub use response::{load_amplitudes, solve_response, Column, FrequencyWorkspace, ResponseTable};
 pub use tuning::{band_maximum, max_level_at, tune, BandMaximum, TuneSettings, TuningResult};

@@ -165,7 +165,10 @@ fn the_paper_s_stiffness_with_a_fourth_value_is_refused() {
             "name = \"paw1\"\nat = [-0.25, 0.2, 0.35]\nstiffness = ‸[1e5, 0, 0, 1]",
         )],
         "support[1].stiffness",
-        &["expected exactly 3 values", "got 4: [100000.0, 0.0, 0.0, 1.0]"],
+        &[
+            "expected exactly 3 values",
+            "got 4: [100000.0, 0.0, 0.0, 1.0]",
+        ],
     );
 }
 
@@ -223,7 +226,12 @@ fn a_full_inertia_matrix_needs_three_rows_of_three() {
 #[test]
 fn a_nul_or_other_control_character_in_a_name_is_refused_at_load() {
     // item 13: `name = "A\u00001"` passed `check` and failed `simulate` after it started
-    for (escaped, code) in [("\\u0000", "U+0000"), ("\\u0007", "U+0007"), ("\\u001b", "U+001B"), ("\\u007f", "U+007F")] {
+    for (escaped, code) in [
+        ("\\u0000", "U+0000"),
+        ("\\u0007", "U+0007"),
+        ("\\u001b", "U+001B"),
+        ("\\u007f", "U+007F"),
+    ] {
         rejects(
             &[("name = \"A1\"", &format!("name = ‸\"A{escaped}1\""))],
             "absorber[1].name",
@@ -232,7 +240,10 @@ fn a_nul_or_other_control_character_in_a_name_is_refused_at_load() {
     }
     for (from, key) in [
         ("name = \"paw2\"", "support[2].name"),
-        ("name = \"paw3\"\nat = [-0.25, 0.2, -0.35]\n\n[response]", "observe[2].name"),
+        (
+            "name = \"paw3\"\nat = [-0.25, 0.2, -0.35]\n\n[response]",
+            "observe[2].name",
+        ),
         ("name = \"bearing-rear\"", "force[2].name"),
     ] {
         let to = from.replacen("name = \"", "name = ‸\"x\\u0000", 1);
@@ -255,7 +266,10 @@ fn names_outside_the_documented_characters_are_refused() {
         rejects(
             &[("name = \"A1\"", &format!("name = ‸\"{bad}\""))],
             "absorber[1].name",
-            &["is not valid", "ASCII letter (A–Z, a–z), a digit (0–9), '_' or '-'"],
+            &[
+                "is not valid",
+                "ASCII letter (A–Z, a–z), a digit (0–9), '_' or '-'",
+            ],
         );
     }
     let long = "a".repeat(65);
@@ -265,7 +279,10 @@ fn names_outside_the_documented_characters_are_refused() {
         &["65 characters", "1 to 64 characters"],
     );
     // what the documented set allows loads
-    let c = accepts(&[("name = \"A1\"", &format!("name = \"Stage_1-front{}\"", "a".repeat(40)))]);
+    let c = accepts(&[(
+        "name = \"A1\"",
+        &format!("name = \"Stage_1-front{}\"", "a".repeat(40)),
+    )]);
     assert!(c.absorbers()[0].name.starts_with("Stage_1-front"));
 }
 
@@ -280,6 +297,9 @@ fn a_control_character_in_the_title_or_a_material_name_is_refused() {
     let e = parse(&text).expect_err("a control character in a material name is refused");
     let d = e.diagnostic().expect("a content error").clone();
     assert!(d.key.starts_with("materials.mo"), "{e}");
-    assert!(d.message.contains("U+0001") && d.message.contains("control character"), "{e}");
+    assert!(
+        d.message.contains("U+0001") && d.message.contains("control character"),
+        "{e}"
+    );
     assert!(d.location.is_some(), "{e}");
 }

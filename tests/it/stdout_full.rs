@@ -62,7 +62,11 @@ fn help_still_prints_and_ends_quietly_on_a_closed_pipe() {
     }
     assert!(w.ok(&["--version"]).starts_with("rheodyn "));
     // the reading end is gone before the command starts: exit 0, nothing on stderr
-    for args in [vec!["--help"], vec!["simulate", "--help"], vec!["--version"]] {
+    for args in [
+        vec!["--help"],
+        vec!["simulate", "--help"],
+        vec!["--version"],
+    ] {
         let (reader, writer) = std::io::pipe().expect("pipe");
         drop(reader);
         let out = w
@@ -76,7 +80,9 @@ fn help_still_prints_and_ends_quietly_on_a_closed_pipe() {
         assert!(stderr.is_empty(), "{args:?}: {stderr}");
     }
     // a usage error is still exit 2 on stderr
-    assert!(w.fails(&["--no-such-flag"], EXIT_BAD_INPUT).contains("--no-such-flag"));
+    assert!(w
+        .fails(&["--no-such-flag"], EXIT_BAD_INPUT)
+        .contains("--no-such-flag"));
 }
 
 #[test]
@@ -85,9 +91,30 @@ fn every_command_s_printout_to_a_full_device_fails() {
     for args in [
         vec!["check", "cases/sdof.toml"],
         vec!["modes", "cases/sdof.toml", "-o", "o/m.csv"],
-        vec!["response", "cases/sdof.toml", "--points", "11", "-o", "o/r.csv"],
-        vec!["simulate", "cases/sdof.toml", "--duration", "0.1", "-o", "o/s.h5"],
-        vec!["tune", "cases/paper_machine.toml", "--band", "48:51.25", "-o", "o/t.csv"],
+        vec![
+            "response",
+            "cases/sdof.toml",
+            "--points",
+            "11",
+            "-o",
+            "o/r.csv",
+        ],
+        vec![
+            "simulate",
+            "cases/sdof.toml",
+            "--duration",
+            "0.1",
+            "-o",
+            "o/s.h5",
+        ],
+        vec![
+            "tune",
+            "cases/paper_machine.toml",
+            "--band",
+            "48:51.25",
+            "-o",
+            "o/t.csv",
+        ],
         vec!["validate", "cases/sdof.toml"],
     ] {
         refuses_full_stdout(&w, &args);

@@ -21,7 +21,10 @@ fn check_refuses_three_thousand_absorbers_at_once() {
     let t0 = Instant::now();
     let (stdout, stderr) = w.expect(&["check", "huge.toml"], EXIT_BAD_INPUT);
     assert!(t0.elapsed() < Duration::from_secs(30), "{:?}", t0.elapsed());
-    assert!(stdout.is_empty(), "refused before anything is printed: {stdout}");
+    assert!(
+        stdout.is_empty(),
+        "refused before anything is printed: {stdout}"
+    );
     for s in [
         "huge.toml",
         "the hereditary modes of 3010 coordinates: about",
@@ -83,7 +86,12 @@ fn validate_at_a_tolerance_of_1e_12_is_refused_before_any_step() {
     let w = Work::new();
     let t0 = Instant::now();
     let stderr = w.fails(
-        &["validate", "cases/paper_machine.toml", "--tolerance", "1e-12"],
+        &[
+            "validate",
+            "cases/paper_machine.toml",
+            "--tolerance",
+            "1e-12",
+        ],
         EXIT_BAD_INPUT,
     );
     assert!(t0.elapsed() < Duration::from_secs(60), "{:?}", t0.elapsed());
@@ -116,13 +124,18 @@ fn a_long_validation_is_warned_about_and_a_short_one_is_not() {
     let work = plan.work();
     assert!(work.is_long() && !work.is_refused(), "{work}");
     assert!(
-        plan.warnings().iter().any(|w| w.contains("about") && w.contains(" h (")),
+        plan.warnings()
+            .iter()
+            .any(|w| w.contains("about") && w.contains(" h (")),
         "{:?}",
         plan.warnings()
     );
     // the step the estimate rests on is the step the validation takes at that tolerance: the
     // rule's 2e7 steps per period at 50 Hz (predict_step's cap)
-    assert!(work.count.contains("dt down to 1.000e-9 s at 50 Hz"), "{work}");
+    assert!(
+        work.count.contains("dt down to 1.000e-9 s at 50 Hz"),
+        "{work}"
+    );
     // the default tolerance: seconds, no warning
     let plan = ValidatePlan::new(
         &case,

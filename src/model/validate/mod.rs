@@ -205,7 +205,8 @@ impl Validator<'_> {
                 ),
             },
             RawAxis::Vector(a) => {
-                let a: [f64; 3] = self.fixed_at(a, Some(v.span()), key, "[x, y, z] (an axis vector)")?;
+                let a: [f64; 3] =
+                    self.fixed_at(a, Some(v.span()), key, "[x, y, z] (an axis vector)")?;
                 let n = Vector3::from(a);
                 let norm = n.norm();
                 if !(norm.is_finite() && norm > 0.0) {
@@ -434,7 +435,10 @@ impl Validator<'_> {
         Ok(Case {
             path: self.path.to_path_buf(),
             text: self.text.to_string(),
-            title: raw.title.map(Spanned::into_inner).unwrap_or_else(|| self.path.display().to_string()),
+            title: raw
+                .title
+                .map(Spanned::into_inner)
+                .unwrap_or_else(|| self.path.display().to_string()),
             levels,
             body,
             materials,
