@@ -168,7 +168,8 @@ impl<'a> ValidatePlan<'a> {
             });
         }
         if work.is_long() {
-            plan.warnings.push(work.to_string());
+            plan.warnings
+                .push(format!("{work}; to reduce it: {}", work.reduce));
         }
         Ok(plan)
     }

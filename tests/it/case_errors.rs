@@ -224,7 +224,7 @@ fn inertia_must_be_positive_definite() {
 fn inertia_of_the_wrong_shape() {
     rejects(
         &[(INERTIA, "inertia = ‸[26.0, 26.0]")],
-        "inertia",
+        "body.inertia",
         &["[Jx, Jy, Jz]", "3×3"],
     );
 }

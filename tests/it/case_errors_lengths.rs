@@ -116,14 +116,13 @@ fn every_fixed_length_key_refuses_one_more_value() {
     // item 12: `stiffness = [1e5, 0, 0, 1]` used to load as [1e5, 0, 0]
     for (from, to, key, n) in fixed_keys() {
         let to = to.replace("{}", &values(n + 1));
-        rejects(
-            &[(from, &to)],
-            key,
-            &[
-                &format!("expected exactly {n} values"),
-                &format!("got {}", n + 1),
-            ],
-        );
+        let says = if key.starts_with("evaluation.") {
+            // the evaluation's pairs and triples keep their rule's message, with the count
+            format!("got {} values", n + 1)
+        } else {
+            format!("expected exactly {n} values")
+        };
+        rejects(&[(from, &to)], key, &[&says, &format!("got {}", n + 1)]);
     }
 }
 
@@ -131,14 +130,12 @@ fn every_fixed_length_key_refuses_one_more_value() {
 fn every_fixed_length_key_refuses_one_value_fewer() {
     for (from, to, key, n) in fixed_keys() {
         let to = to.replace("{}", &values(n - 1));
-        rejects(
-            &[(from, &to)],
-            key,
-            &[
-                &format!("expected exactly {n} values"),
-                &format!("got {}", n - 1),
-            ],
-        );
+        let says = if key.starts_with("evaluation.") {
+            format!("got {} value", n - 1)
+        } else {
+            format!("expected exactly {n} values")
+        };
+        rejects(&[(from, &to)], key, &[&says, &format!("got {}", n - 1)]);
     }
 }
 

@@ -81,9 +81,30 @@ fn the_modes_report_their_progress_to_an_observer() {
 }
 
 #[test]
-fn validate_at_a_tolerance_of_1e_12_is_refused_before_any_step() {
-    // before: > 100 s of silence (the three default speeds would take days)
+fn validate_at_a_tolerance_of_1e_12_says_how_long_or_is_refused_before_any_step() {
+    // before: > 100 s of silence; now the estimate (hours) is the first line on stderr
     let w = Work::new();
+    let out = w.run(&[
+        "validate",
+        "cases/paper_machine.toml",
+        "--tolerance",
+        "1e-12",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let first = stderr.lines().next().unwrap_or_default();
+    assert!(
+        first.starts_with("warning: the validation at 3 speeds (10 coordinates): about "),
+        "{stderr}"
+    );
+    assert!(
+        first.contains(" h (") && first.contains("time steps"),
+        "{stderr}"
+    );
+    assert!(
+        first.contains("to reduce it: a larger tolerance"),
+        "{stderr}"
+    );
+    // eight speeds: days, refused with exit 2 before any step, naming the flags that help
     let t0 = Instant::now();
     let stderr = w.fails(
         &[
@@ -91,12 +112,14 @@ fn validate_at_a_tolerance_of_1e_12_is_refused_before_any_step() {
             "cases/paper_machine.toml",
             "--tolerance",
             "1e-12",
+            "--at",
+            "46,47,48,49,50,51,52,53",
         ],
         EXIT_BAD_INPUT,
     );
     assert!(t0.elapsed() < Duration::from_secs(60), "{:?}", t0.elapsed());
     for s in [
-        "the validation at 3 speeds (10 coordinates): about",
+        "the validation at 8 speeds (10 coordinates): about",
         "time steps",
         "refused before any work",
         "--tolerance",
@@ -147,10 +170,11 @@ fn a_long_validation_is_warned_about_and_a_short_one_is_not() {
     .expect("plan");
     assert!(!plan.work().is_long(), "{}", plan.work());
     assert!(plan.warnings().is_empty(), "{:?}", plan.warnings());
-    // the three default speeds at 1e-12: refused, naming the options that reduce the work
+    // eight speeds at 1e-12: refused, naming the options that reduce the work
     let e = ValidatePlan::new(
         &case,
         ValidateOptions {
+            at_hz: Some((46..=53).map(f64::from).collect()),
             tolerance: 1e-12,
             ..ValidateOptions::default()
         },

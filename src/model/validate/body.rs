@@ -64,7 +64,7 @@ impl Validator<'_> {
                     p,
                     Some(inertia.span()),
                     key,
-                    "[Jx, Jy, Jz] (principal moments, kg·m²) or three rows [[..], [..], [..]]",
+                    "[Jx, Jy, Jz] (principal moments, kg·m²) or a full 3×3 matrix [[..], [..], [..]]",
                 )?;
                 Matrix3::from_diagonal(&Vector3::from(p))
             }

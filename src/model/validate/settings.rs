@@ -147,7 +147,9 @@ impl Validator<'_> {
                         Some(b.span()),
                         "evaluation.band_hz",
                         format!(
-                        "the operating speed band must be [lo, hi] in Hz with 0 <= lo < hi, got {}",
+                        "the operating speed band must be [lo, hi] in Hz with 0 <= lo < hi, got {} value{}: {}",
+                        v.len(),
+                        if v.len() == 1 { "" } else { "s" },
                         super::shown_values(v)
                     ),
                     )
@@ -181,7 +183,7 @@ impl Validator<'_> {
                     return self.err(
                         Some(z.span()),
                         "evaluation.zones_mm_s",
-                        format!("the velocity zone boundaries A/B, B/C, C/D must be three positive, strictly increasing numbers in mm/s RMS (default [1.4, 2.8, 4.5], ISO 10816-1), got {}", super::shown_values(v)),
+                        format!("the velocity zone boundaries A/B, B/C, C/D must be three positive, strictly increasing numbers in mm/s RMS (default [1.4, 2.8, 4.5], ISO 10816-1), got {} value{}: {}", v.len(), if v.len() == 1 { "" } else { "s" }, super::shown_values(v)),
                     )
                 }
             }
@@ -224,7 +226,7 @@ impl Validator<'_> {
                     return self.err(
                         Some(b.span()),
                         "evaluation.overall_range_hz",
-                        format!("the frequency range of the overall levels must be [lo, hi] in Hz with 0 <= lo < hi (default ISO 20816: [10, 1000], [2, 1000] below 10 Hz rotor speed), got {}", super::shown_values(v)),
+                        format!("the frequency range of the overall levels must be [lo, hi] in Hz with 0 <= lo < hi (default ISO 20816: [10, 1000], [2, 1000] below 10 Hz rotor speed), got {} value{}: {}", v.len(), if v.len() == 1 { "" } else { "s" }, super::shown_values(v)),
                     )
                 }
             }
