@@ -7,7 +7,6 @@ use rheodyn::frequency::interference::{campbell, SegmentKind, MARGIN};
 use rheodyn::frequency::participation::{mode_label, shape_label};
 use rheodyn::frequency::{complex_modes, ModeSettings};
 use rheodyn::kernel::fit::MAX_MISFIT;
-use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Case, ForceKind, Model, Rotor, StageTuning, StiffnessForm};
 use rheodyn::output::number::{sig, sig3};
 use rheodyn::settings::Tolerance;
@@ -55,19 +54,38 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         outln!("  (none: all elements elastic)");
     }
     for m in case.materials() {
-        match m.kernel {
-            RelaxationKernel::Elastic => outln!("  {}: elastic", m.name),
-            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
-                // a fitted kernel prints to 6 significant digits (the fit is not more exact)
-                let (a, alpha, beta) = match m.fit {
-                    Some(_) => (sig(a, 6), sig(alpha, 6), sig(beta, 6)),
-                    None => (a.to_string(), alpha.to_string(), beta.to_string()),
-                };
+        // a fitted kernel prints to 6 significant digits (the fit is not more exact)
+        let num = |v: f64| match m.fit {
+            Some(_) => sig(v, 6),
+            None => v.to_string(),
+        };
+        match m.kernel.terms() {
+            [] => outln!("  {}: elastic", m.name),
+            [t] => outln!(
+                "  {}: rzhanitsyn-koltunov A = {}, alpha = {}, beta = {}; ∫R = A·Γ(α)·β^(−α) = {:.6}",
+                m.name,
+                num(t.a),
+                num(t.alpha),
+                num(t.beta),
+                m.kernel.integral()
+            ),
+            terms => {
                 outln!(
-                    "  {}: rzhanitsyn-koltunov A = {a}, alpha = {alpha}, beta = {beta}; ∫R = A·Γ(α)·β^(−α) = {:.6}",
+                    "  {}: {} terms R = Σ Aᵢ e^(−βᵢt) t^(αᵢ−1); ∫R = Σ Aᵢ·Γ(αᵢ)·βᵢ^(−αᵢ) = {:.6}",
                     m.name,
+                    terms.len(),
                     m.kernel.integral()
                 );
+                for (i, t) in terms.iter().enumerate() {
+                    outln!(
+                        "    term {}: A = {}, alpha = {}, beta = {} (∫ = {:.6})",
+                        i + 1,
+                        num(t.a),
+                        num(t.alpha),
+                        num(t.beta),
+                        t.integral()
+                    );
+                }
             }
         }
         if let Some(fit) = &m.fit {

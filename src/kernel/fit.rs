@@ -146,11 +146,9 @@ fn kernel_of(p: &[f64]) -> RelaxationKernel {
     let alpha = logistic(p[0]).max(1e-6);
     let beta = p[1].exp();
     let integral = (1.0 - 1e-9) * logistic(p[2]);
-    RelaxationKernel::RzhanitsynKoltunov {
-        a: integral * beta.powf(alpha) / gamma(alpha),
-        alpha,
-        beta,
-    }
+    // an inadmissible point (β over- or underflowing) is the elastic kernel: a 100 % misfit
+    RelaxationKernel::single(integral * beta.powf(alpha) / gamma(alpha), alpha, beta)
+        .unwrap_or(RelaxationKernel::Elastic)
 }
 
 struct Problem<'a> {
@@ -294,9 +292,10 @@ pub fn fit_datasheet(sheet: &Datasheet) -> Result<Fit, FitError> {
     let worst_misfit = worst.map_or(0.0, |w| w.misfit());
     if worst_misfit.is_nan() || worst_misfit > MAX_MISFIT {
         let w = worst.expect("a datasheet has data");
-        let RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } = kernel else {
-            unreachable!("the fit builds a Rzhanitsyn–Koltunov kernel")
-        };
+        let (a, alpha, beta) = kernel
+            .terms()
+            .first()
+            .map_or((0.0, 0.0, 0.0), |t| (t.a, t.alpha, t.beta));
         return Err(FitError::Misfit {
             a,
             alpha,
@@ -332,31 +331,15 @@ mod tests {
     fn recovers_a_known_kernel_from_its_own_datasheet() {
         // admissible kernels (∫R = 0.22 and 0.54), one slow and one fast against the data
         for truth in [
-            RelaxationKernel::RzhanitsynKoltunov {
-                a: 0.05,
-                alpha: 0.25,
-                beta: 0.5,
-            },
-            RelaxationKernel::RzhanitsynKoltunov {
-                a: 5.0,
-                alpha: 0.6,
-                beta: 80.0,
-            },
+            RelaxationKernel::single(0.05, 0.25, 0.5).unwrap(),
+            RelaxationKernel::single(5.0, 0.6, 80.0).unwrap(),
         ] {
             let sheet = sheet_of(&truth, &[5.0, 10.0, 20.0, 50.0, 100.0, 200.0]);
             let fit = fit_datasheet(&sheet).expect("data from an admissible kernel fits");
             assert!(fit.worst_misfit < 1e-6, "{fit:?}");
-            let (
-                RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta },
-                RelaxationKernel::RzhanitsynKoltunov {
-                    a: a0,
-                    alpha: al0,
-                    beta: b0,
-                },
-            ) = (fit.kernel, truth)
-            else {
-                unreachable!()
-            };
+            let (t, t0) = (fit.kernel.terms()[0], truth.terms()[0]);
+            let (a, alpha, beta) = (t.a, t.alpha, t.beta);
+            let (a0, al0, b0) = (t0.a, t0.alpha, t0.beta);
             assert!((alpha - al0).abs() < 1e-3 * al0, "{alpha} vs {al0}");
             assert!((beta / b0 - 1.0).abs() < 1e-2, "{beta} vs {b0}");
             assert!((a / a0 - 1.0).abs() < 1e-2, "{a} vs {a0}");

@@ -4,20 +4,28 @@
 //! `−c0 [Δ(t) − ∫₀ᵗ R(t−τ) Δ(τ) dτ]` (SPEC §1). The kernels are
 //!
 //! * `elastic`: `R ≡ 0`;
-//! * Rzhanitsyn–Koltunov: `R(t) = A e^{−βt} t^{α−1}`, `0 < α ≤ 1`, `β > 0`, `A > 0`
-//!   (α = 1 is the exponential kernel of the standard linear solid).
+//! * a sum of Rzhanitsyn–Koltunov terms (SPEC §1, "several terms"):
+//!   `R(t) = Σᵢ Aᵢ e^{−βᵢt} t^{αᵢ−1}`, each term with `Aᵢ > 0`, `0 < αᵢ ≤ 1`, `βᵢ > 0`
+//!   (an `αᵢ = 1` term is an exponential, i.e. a Maxwell/Prony term; one term with `α = 1` is
+//!   the standard linear solid). One term is the classic single Rzhanitsyn–Koltunov kernel.
 //!
-//! Closed forms used here:
-//! * `∫₀^∞ R = A Γ(α) β^{−α}` (must be `< 1` for a stable, positive long-term modulus);
+//! Closed forms used here (each a sum over the terms):
+//! * `∫₀^∞ R = Σᵢ Aᵢ Γ(αᵢ) βᵢ^{−αᵢ}` (must be `< 1` for a stable, positive long-term modulus);
 //! * Fourier image with time factor `e^{−iωt}`:
-//!   `F(ω) = ∫₀^∞ R(s) e^{iωs} ds = A Γ(α) (β − iω)^{−α}` (principal branch), valid by
-//!   analytic continuation for complex ω with `Im ω > −β`;
+//!   `F(ω) = ∫₀^∞ R(s) e^{iωs} ds = Σᵢ Aᵢ Γ(αᵢ) (βᵢ − iω)^{−αᵢ}` (principal branch), valid by
+//!   analytic continuation for complex ω with `Im ω > −minᵢ βᵢ`;
 //!   `1 − F = 1 − Γᶜ − iΓˢ` with `Γᶜ = ∫R cos ωs`, `Γˢ = ∫R sin ωs` (the seed's eq. 5).
 //!
+//! A kernel is validated once, at construction ([`RelaxationKernel::from_terms`]): every
+//! hereditary kernel in the crate has admissible terms and `∫R < 1`. It stays `Copy`: the
+//! terms live in a fixed-capacity array of at most [`MAX_TERMS`] terms ([`KernelTerms`]).
+//!
 //! Submodules: [`weights`] (product-integration weights of the kernel against hat functions),
-//! [`soe`] (sum-of-exponentials approximation of the kernel tail for the fast history).
+//! [`soe`] (one sum-of-exponentials approximation of the whole kernel's tail for the fast
+//! history), [`prony`] (Prony series `g`, `τ` as FE material cards write them, both ways).
 
 pub mod fit;
+pub mod prony;
 pub mod soe;
 pub mod special;
 pub mod weights;
@@ -26,23 +34,207 @@ use num_complex::Complex64;
 
 pub(crate) use special::gamma;
 
+/// The largest number of terms a kernel may have.
+pub const MAX_TERMS: usize = 16;
+
+/// The margin below 1 that `∫R` must keep: above the rounding of Γ (Γ(1) evaluates to
+/// 1 − 2.2e-16, which would let `A = β`, `α = 1`, i.e. `∫R = 1` and a zero long-term
+/// stiffness, through).
+pub const INTEGRAL_MARGIN: f64 = 1e-12;
+
+/// One term `A e^{−βt} t^{α−1}` of a relaxation kernel.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KernelTerm {
+    /// Amplitude `A > 0` (units s^−α).
+    pub a: f64,
+    /// Singularity exponent, `0 < α ≤ 1` (1: an exponential term).
+    pub alpha: f64,
+    /// Decay rate `β > 0` (1/s).
+    pub beta: f64,
+}
+
+impl KernelTerm {
+    /// `A e^{−βt} t^{α−1}` for `t > 0`.
+    pub fn value(&self, t: f64) -> f64 {
+        self.a * (-self.beta * t).exp() * t.powf(self.alpha - 1.0)
+    }
+
+    /// `∫₀^∞ = A Γ(α) β^{−α}`.
+    pub fn integral(&self) -> f64 {
+        self.a * gamma(self.alpha) * self.beta.powf(-self.alpha)
+    }
+
+    /// `A Γ(α) (β − iω)^{−α}`.
+    pub fn fourier(&self, omega: Complex64) -> Complex64 {
+        let z = Complex64::new(self.beta, 0.0) - Complex64::i() * omega;
+        if self.alpha == 1.0 {
+            return self.a / z;
+        }
+        self.a * gamma(self.alpha) * z.powf(-self.alpha)
+    }
+
+    /// `i α A Γ(α) (β − iω)^{−α−1}`.
+    pub fn fourier_derivative(&self, omega: Complex64) -> Complex64 {
+        let z = Complex64::new(self.beta, 0.0) - Complex64::i() * omega;
+        if self.alpha == 1.0 {
+            return Complex64::i() * self.a / (z * z);
+        }
+        Complex64::i() * self.alpha * self.a * gamma(self.alpha) * z.powf(-self.alpha - 1.0)
+    }
+
+    /// Whether `A > 0`, `0 < α ≤ 1`, `β > 0` (all finite); the first violation otherwise.
+    pub fn check(&self, index: usize) -> Result<(), KernelError> {
+        if !(self.a.is_finite() && self.a > 0.0) {
+            return Err(KernelError::Amplitude { index, a: self.a });
+        }
+        if !(self.alpha > 0.0 && self.alpha <= 1.0) {
+            return Err(KernelError::Exponent {
+                index,
+                alpha: self.alpha,
+            });
+        }
+        if !(self.beta.is_finite() && self.beta > 0.0) {
+            return Err(KernelError::Decay {
+                index,
+                beta: self.beta,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Why terms do not make a kernel.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum KernelError {
+    /// No terms (the kernel without memory is [`RelaxationKernel::Elastic`]).
+    #[error("a hereditary kernel needs at least one term")]
+    NoTerms,
+    /// More than [`MAX_TERMS`] terms.
+    #[error("a kernel has at most {max} terms, got {count}")]
+    TooMany {
+        /// Number of terms given.
+        count: usize,
+        /// [`MAX_TERMS`].
+        max: usize,
+    },
+    /// A term's amplitude is not finite and > 0.
+    #[error("term {index}: A must be finite and > 0, got {a}")]
+    Amplitude {
+        /// Index of the term (from 0).
+        index: usize,
+        /// The amplitude.
+        a: f64,
+    },
+    /// A term's exponent is outside `(0, 1]`.
+    #[error("term {index}: alpha must satisfy 0 < alpha <= 1, got {alpha}")]
+    Exponent {
+        /// Index of the term (from 0).
+        index: usize,
+        /// The exponent.
+        alpha: f64,
+    },
+    /// A term's decay rate is not finite and > 0.
+    #[error("term {index}: beta must be finite and > 0 (the kernel must be integrable: ∫R = A·Γ(α)·β^(−α)), got {beta}")]
+    Decay {
+        /// Index of the term (from 0).
+        index: usize,
+        /// The decay rate.
+        beta: f64,
+    },
+    /// `∫R ≥ 1`: the long-term stiffness would not be positive.
+    #[error("∫R = Σ Aᵢ·Γ(αᵢ)·βᵢ^(−αᵢ) = {sum} = {integral:.6} must be < 1 (the long-term stiffness would not be positive): lower A or raise beta")]
+    Integral {
+        /// `∫R`.
+        integral: f64,
+        /// The sum written out with every term's numbers, e.g. `0.01·Γ(0.1)·0.05^(−0.1)`.
+        sum: String,
+    },
+}
+
+/// The terms of a hereditary kernel: between 1 and [`MAX_TERMS`] admissible terms with
+/// `∫R < 1` (a fixed-capacity array, so that a kernel is `Copy`). Built only by
+/// [`RelaxationKernel::from_terms`]; read with [`KernelTerms::as_slice`].
+#[derive(Debug, Clone, Copy)]
+pub struct KernelTerms {
+    terms: [KernelTerm; MAX_TERMS],
+    len: usize,
+}
+
+impl KernelTerms {
+    /// The terms.
+    pub fn as_slice(&self) -> &[KernelTerm] {
+        &self.terms[..self.len]
+    }
+}
+
+impl PartialEq for KernelTerms {
+    fn eq(&self, other: &Self) -> bool {
+        self.as_slice() == other.as_slice()
+    }
+}
+
 /// A relaxation kernel `R(t)` of a hereditary material.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RelaxationKernel {
     /// No memory: `R ≡ 0`.
     Elastic,
-    /// `R(t) = A e^{−βt} t^{α−1}`.
-    RzhanitsynKoltunov {
-        /// Amplitude `A > 0` (units s^−α).
-        a: f64,
-        /// Singularity exponent, `0 < α ≤ 1`.
-        alpha: f64,
-        /// Decay rate `β > 0` (1/s).
-        beta: f64,
-    },
+    /// `R(t) = Σᵢ Aᵢ e^{−βᵢt} t^{αᵢ−1}` (validated terms).
+    Terms(KernelTerms),
 }
 
+const NO_TERMS: [KernelTerm; 0] = [];
+
 impl RelaxationKernel {
+    /// A kernel of the given terms: each term admissible (`A > 0`, `0 < α ≤ 1`, `β > 0`, all
+    /// finite), at most [`MAX_TERMS`] of them, and `∫R = Σ Aᵢ Γ(αᵢ) βᵢ^{−αᵢ} < 1` (with the
+    /// margin [`INTEGRAL_MARGIN`]).
+    pub fn from_terms(terms: Vec<KernelTerm>) -> Result<RelaxationKernel, KernelError> {
+        if terms.is_empty() {
+            return Err(KernelError::NoTerms);
+        }
+        if terms.len() > MAX_TERMS {
+            return Err(KernelError::TooMany {
+                count: terms.len(),
+                max: MAX_TERMS,
+            });
+        }
+        for (i, t) in terms.iter().enumerate() {
+            t.check(i)?;
+        }
+        let integral: f64 = terms.iter().map(KernelTerm::integral).sum();
+        if integral.is_nan() || integral >= 1.0 - INTEGRAL_MARGIN {
+            let sum = terms
+                .iter()
+                .map(|t| format!("{}·Γ({})·{}^(−{})", t.a, t.alpha, t.beta, t.alpha))
+                .collect::<Vec<_>>()
+                .join(" + ");
+            return Err(KernelError::Integral { integral, sum });
+        }
+        let mut arr = [KernelTerm {
+            a: 0.0,
+            alpha: 0.0,
+            beta: 0.0,
+        }; MAX_TERMS];
+        arr[..terms.len()].copy_from_slice(&terms);
+        Ok(RelaxationKernel::Terms(KernelTerms {
+            terms: arr,
+            len: terms.len(),
+        }))
+    }
+
+    /// The one-term kernel `A e^{−βt} t^{α−1}` (validated as [`RelaxationKernel::from_terms`]).
+    pub fn single(a: f64, alpha: f64, beta: f64) -> Result<RelaxationKernel, KernelError> {
+        Self::from_terms(vec![KernelTerm { a, alpha, beta }])
+    }
+
+    /// The terms (none for the elastic kernel).
+    pub fn terms(&self) -> &[KernelTerm] {
+        match self {
+            RelaxationKernel::Elastic => &NO_TERMS,
+            RelaxationKernel::Terms(t) => t.as_slice(),
+        }
+    }
+
     /// Whether the kernel has memory at all.
     pub fn is_hereditary(&self) -> bool {
         !matches!(self, RelaxationKernel::Elastic)
@@ -50,45 +242,28 @@ impl RelaxationKernel {
 
     /// `R(t)` for `t > 0`.
     pub fn value(&self, t: f64) -> f64 {
-        match *self {
-            RelaxationKernel::Elastic => 0.0,
-            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
-                a * (-beta * t).exp() * t.powf(alpha - 1.0)
-            }
-        }
+        self.terms().iter().map(|k| k.value(t)).sum()
     }
 
-    /// `∫₀^∞ R(t) dt = A Γ(α) β^{−α}`: the relative loss of stiffness at infinitely slow loading.
+    /// `∫₀^∞ R(t) dt = Σᵢ Aᵢ Γ(αᵢ) βᵢ^{−αᵢ}`: the relative loss of stiffness at infinitely slow
+    /// loading.
     pub fn integral(&self) -> f64 {
-        match *self {
-            RelaxationKernel::Elastic => 0.0,
-            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
-                a * gamma(alpha) * beta.powf(-alpha)
-            }
-        }
+        self.terms().iter().map(KernelTerm::integral).sum()
     }
 
-    /// Fourier image `F(ω) = A Γ(α) (β − iω)^{−α}` for a complex frequency ω
+    /// Fourier image `F(ω) = Σᵢ Aᵢ Γ(αᵢ) (βᵢ − iω)^{−αᵢ}` for a complex frequency ω
     /// (time factor `e^{−iωt}`; real ω is the steady-state case).
     pub fn fourier(&self, omega: Complex64) -> Complex64 {
-        match *self {
-            RelaxationKernel::Elastic => Complex64::new(0.0, 0.0),
-            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
-                let z = Complex64::new(beta, 0.0) - Complex64::i() * omega;
-                a * gamma(alpha) * z.powf(-alpha)
-            }
-        }
+        self.terms()
+            .iter()
+            .fold(Complex64::new(0.0, 0.0), |s, k| s + k.fourier(omega))
     }
 
-    /// `dF/dω = i α A Γ(α) (β − iω)^{−α−1}`.
+    /// `dF/dω = Σᵢ i αᵢ Aᵢ Γ(αᵢ) (βᵢ − iω)^{−αᵢ−1}`.
     pub fn fourier_derivative(&self, omega: Complex64) -> Complex64 {
-        match *self {
-            RelaxationKernel::Elastic => Complex64::new(0.0, 0.0),
-            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
-                let z = Complex64::new(beta, 0.0) - Complex64::i() * omega;
-                Complex64::i() * alpha * a * gamma(alpha) * z.powf(-alpha - 1.0)
-            }
-        }
+        self.terms().iter().fold(Complex64::new(0.0, 0.0), |s, k| {
+            s + k.fourier_derivative(omega)
+        })
     }
 
     /// The complex stiffness factor `1 − F(ω)` at a real circular frequency.
@@ -136,7 +311,7 @@ mod tests {
             (0.05, 0.5, 1.0, 3.0),
             (0.2, 1.0, 2.0, 0.7),
         ] {
-            let k = RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta };
+            let k = RelaxationKernel::single(a, alpha, beta).unwrap();
             let omega = 2.0 * std::f64::consts::PI * f_hz;
             let f = k.fourier(Complex64::new(omega, 0.0));
             let (gc, gs) = direct_transform(a, alpha, beta, omega);
@@ -150,11 +325,7 @@ mod tests {
 
     #[test]
     fn integral_is_the_zero_frequency_image() {
-        let k = RelaxationKernel::RzhanitsynKoltunov {
-            a: 0.01,
-            alpha: 0.1,
-            beta: 0.05,
-        };
+        let k = RelaxationKernel::single(0.01, 0.1, 0.05).unwrap();
         let f0 = k.fourier(Complex64::new(0.0, 0.0));
         assert!((f0.re - k.integral()).abs() < 1e-15 && f0.im == 0.0);
         // paper's mount kernel: A Γ(0.1) 0.05^(-0.1) = 0.01 · 9.513507698668732 · 1.349282...
@@ -166,11 +337,7 @@ mod tests {
     fn exponential_kernel_image_is_rational() {
         // α = 1: F = A/(β − iω)
         let (a, beta) = (0.3, 2.0);
-        let k = RelaxationKernel::RzhanitsynKoltunov {
-            a,
-            alpha: 1.0,
-            beta,
-        };
+        let k = RelaxationKernel::single(a, 1.0, beta).unwrap();
         for &w in &[0.0, 0.5, 10.0, 300.0] {
             let f = k.fourier(Complex64::new(w, 0.0));
             let e = a / Complex64::new(beta, -w);
@@ -180,11 +347,7 @@ mod tests {
 
     #[test]
     fn derivative_matches_finite_difference() {
-        let k = RelaxationKernel::RzhanitsynKoltunov {
-            a: 0.01,
-            alpha: 0.1,
-            beta: 0.05,
-        };
+        let k = RelaxationKernel::single(0.01, 0.1, 0.05).unwrap();
         let w = Complex64::new(120.0, -3.0);
         let h = 1e-4;
         let fd = (k.fourier(w + h) - k.fourier(w - h)) / (2.0 * h);

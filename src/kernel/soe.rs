@@ -86,34 +86,42 @@ impl ExponentialSum {
         if !(delta > 0.0 && t_max > delta && delta.is_finite() && t_max.is_finite()) {
             return Err(FitError::Interval { delta, t_max });
         }
-        let (amp, alpha, beta) = match *kernel {
-            RelaxationKernel::Elastic => {
-                return Ok(ExponentialSum {
-                    weights: vec![],
-                    rates: vec![],
-                    achieved_error: 0.0,
-                })
-            }
-            RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => (a, alpha, beta),
-        };
-        if alpha == 1.0 {
+        if !kernel.is_hereditary() {
             return Ok(ExponentialSum {
-                weights: vec![amp],
-                rates: vec![beta],
+                weights: vec![],
+                rates: vec![],
                 achieved_error: 0.0,
             });
         }
-        if !(alpha > 0.0 && alpha < 1.0) {
-            return Err(FitError::Exponent { alpha });
+        let terms = kernel.terms();
+        for t in terms {
+            if !(t.alpha > 0.0 && t.alpha <= 1.0) {
+                return Err(FitError::Exponent { alpha: t.alpha });
+            }
         }
+        let worst_alpha = terms
+            .iter()
+            .map(|t| t.alpha)
+            .filter(|&a| a < 1.0)
+            .fold(1.0, f64::min);
         let mut target = tol;
         for _ in 0..4 {
-            let (w, lam) = trapezoid_nodes(alpha, delta, t_max, target);
-            let err = measured_error(&w, &lam, alpha, delta, t_max);
+            let (mut weights, mut rates) = (Vec::new(), Vec::new());
+            for t in terms {
+                if t.alpha == 1.0 {
+                    weights.push(t.a);
+                    rates.push(t.beta);
+                    continue;
+                }
+                let (w, lam) = trapezoid_nodes(t.alpha, delta, t_max, target);
+                weights.extend(w.iter().map(|w| t.a * w));
+                rates.extend(lam.iter().map(|l| l + t.beta));
+            }
+            let err = measured_error(&weights, &rates, kernel, delta, t_max);
             if err <= tol {
                 return Ok(ExponentialSum {
-                    weights: w.iter().map(|w| amp * w).collect(),
-                    rates: lam.iter().map(|l| l + beta).collect(),
+                    weights,
+                    rates,
                     achieved_error: err,
                 });
             }
@@ -123,7 +131,7 @@ impl ExponentialSum {
             tol,
             delta,
             t_max,
-            alpha,
+            alpha: worst_alpha,
         })
     }
 }
@@ -263,8 +271,19 @@ fn trapezoid_nodes(alpha: f64, delta: f64, t_max: f64, target: f64) -> (Vec<f64>
     (w, lam)
 }
 
-/// Max relative error of `Σ w_k e^{−λ_k s}` against `s^{α−1}` on log-spaced points.
-fn measured_error(w: &[f64], lam: &[f64], alpha: f64, delta: f64, t_max: f64) -> f64 {
+/// Max relative error of `Σ w_k e^{−μ_k s}` against the kernel `R(s)` on log-spaced points of
+/// `[δ, T]`. Both sides are scaled by `e^{β_min s}` (every rate is at least the smallest
+/// decay rate `β_min`), so that the comparison stays meaningful where `R` itself would
+/// underflow.
+fn measured_error(
+    w: &[f64],
+    rates: &[f64],
+    kernel: &RelaxationKernel,
+    delta: f64,
+    t_max: f64,
+) -> f64 {
+    let terms = kernel.terms();
+    let beta_min = terms.iter().map(|t| t.beta).fold(f64::INFINITY, f64::min);
     let ratio = (t_max / delta).ln();
     let mut worst: f64 = 0.0;
     for i in 0..SAMPLES {
@@ -273,8 +292,15 @@ fn measured_error(w: &[f64], lam: &[f64], alpha: f64, delta: f64, t_max: f64) ->
         } else {
             delta * (ratio * i as f64 / (SAMPLES - 1) as f64).exp()
         };
-        let approx: f64 = w.iter().zip(lam).map(|(w, l)| w * (-l * s).exp()).sum();
-        let exact = s.powf(alpha - 1.0);
+        let approx: f64 = w
+            .iter()
+            .zip(rates)
+            .map(|(w, m)| w * (-(m - beta_min) * s).exp())
+            .sum();
+        let exact: f64 = terms
+            .iter()
+            .map(|t| t.a * (-(t.beta - beta_min) * s).exp() * s.powf(t.alpha - 1.0))
+            .sum();
         worst = worst.max((approx - exact).abs() / exact);
     }
     worst
@@ -318,11 +344,12 @@ mod tests {
             (0.01, 0.5, 0.05),
             (0.01, 0.95, 0.05),
             (0.01, 0.999, 0.05),
-            (0.01, 0.01, 0.05),
+            // A = 0.005: ∫R = 0.51 (the relative error does not depend on A)
+            (0.005, 0.01, 0.05),
         ] {
             for &(delta, t_max) in &[(1e-3, 40.0), (1e-3, 3600.0), (1e-2, 40.0), (1e-2, 3600.0)] {
                 for &tol in &[1e-10, 1e-6, 1e-13] {
-                    let k = RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta };
+                    let k = RelaxationKernel::single(a, alpha, beta).unwrap();
                     let (n, e) = check(k, delta, t_max, tol);
                     println!("α={alpha} δ={delta} T={t_max} tol={tol:e}: {n} terms, error {e:.2e}");
                 }
@@ -332,11 +359,7 @@ mod tests {
 
     #[test]
     fn exponential_and_elastic_kernels_are_exact() {
-        let k = RelaxationKernel::RzhanitsynKoltunov {
-            a: 0.3,
-            alpha: 1.0,
-            beta: 2.0,
-        };
+        let k = RelaxationKernel::single(0.3, 1.0, 2.0).unwrap();
         let s = ExponentialSum::fit(&k, 1e-3, 100.0, Tolerance::DEFAULT).unwrap();
         assert_eq!((s.weights.clone(), s.rates.clone()), (vec![0.3], vec![2.0]));
         let e = ExponentialSum::fit(&RelaxationKernel::Elastic, 1e-3, 100.0, Tolerance::DEFAULT)

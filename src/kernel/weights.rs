@@ -28,10 +28,12 @@
 //!   split into `⌈x/4⌉` panels so that `e^{−xu}` is resolved. The moments are never
 //!   differenced, so the weights keep full relative accuracy for large `j` (tested to `j = 10⁶`).
 //!
-//! The elastic kernel has all weights zero.
+//! The weights are linear in `R`: a kernel of several terms has, on every interval, the sum
+//! of its terms' weights, each computed as above (exact against that term's own weak
+//! singularity `s^{αᵢ−1}`). The elastic kernel has all weights zero.
 
 use super::special::gauss_legendre;
-use super::RelaxationKernel;
+use super::{KernelTerm, RelaxationKernel};
 
 /// Number of Gauss–Legendre points per panel for `j ≥ 1`.
 const GL_POINTS: usize = 20;
@@ -127,20 +129,27 @@ fn interval_weights_with(
     h: f64,
     j: usize,
 ) -> (f64, f64) {
-    match *kernel {
-        RelaxationKernel::Elastic => (0.0, 0.0),
-        RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } => {
-            let x = beta * h;
-            let scale = a * h.powf(alpha);
-            if j == 0 {
-                let (ia, ib) = first_interval_integrals(alpha, x);
-                (scale * ia, scale * ib)
-            } else {
-                let (ia, ib) = later_interval_integrals(rule, alpha, x, j);
-                let e = (-x * j as f64).exp();
-                (scale * e * ia, scale * e * ib)
-            }
-        }
+    let (mut sa, mut sb) = (0.0, 0.0);
+    for t in kernel.terms() {
+        let (a, b) = term_interval_weights(rule, t, h, j);
+        sa += a;
+        sb += b;
+    }
+    (sa, sb)
+}
+
+/// `(a_j, b_j)` of one term `A e^{−βs} s^{α−1}`.
+fn term_interval_weights(rule: &UnitRule, term: &KernelTerm, h: f64, j: usize) -> (f64, f64) {
+    let KernelTerm { a, alpha, beta } = *term;
+    let x = beta * h;
+    let scale = a * h.powf(alpha);
+    if j == 0 {
+        let (ia, ib) = first_interval_integrals(alpha, x);
+        (scale * ia, scale * ib)
+    } else {
+        let (ia, ib) = later_interval_integrals(rule, alpha, x, j);
+        let e = (-x * j as f64).exp();
+        (scale * e * ia, scale * e * ib)
     }
 }
 

@@ -58,11 +58,7 @@ mod tests {
 
     #[test]
     fn written_values_are_what_the_kernel_makes_of_c0() {
-        let k = RelaxationKernel::RzhanitsynKoltunov {
-            a: 0.01,
-            alpha: 0.1,
-            beta: 0.05,
-        };
+        let k = RelaxationKernel::single(0.01, 0.1, 0.05).unwrap();
         let c0 = 1.2951e6;
         // static: the ω → 0 limit of c0 |1 − F|, i.e. c0 (1 − ∫R)
         let ks = c0 * k.complex_modulus(0.0).norm();

@@ -515,11 +515,7 @@ mod tests {
             eprintln!("SKIPPED: this processor has no AVX2+FMA, only the portable path exists");
             return;
         };
-        let kernel = RelaxationKernel::RzhanitsynKoltunov {
-            a: 0.01,
-            alpha: 0.1,
-            beta: 0.05,
-        };
+        let kernel = RelaxationKernel::single(0.01, 0.1, 0.05).unwrap();
         let h = TimeStep::new(1e-4).unwrap();
         let (dim, steps) = (3, 3000);
         let make = |k| {

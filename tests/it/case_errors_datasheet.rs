@@ -14,7 +14,6 @@ use common::case_edits::*;
 use common::catalogue::PAPER_MACHINE;
 use num_complex::Complex64;
 use rheodyn::frequency::solve_response;
-use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Case, Model};
 use std::path::Path;
 
@@ -333,8 +332,8 @@ fn a_fitted_case_recovers_the_kernel_reproduces_its_datasheet_and_the_parameter_
         .find(|m| m.name == "mount")
         .unwrap();
     let fit = mount.fit.as_ref().expect("a fitted material keeps its fit");
-    let RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } = mount.kernel else {
-        panic!("a fitted kernel is Rzhanitsyn–Koltunov")
+    let [rheodyn::kernel::KernelTerm { a, alpha, beta }] = *mount.kernel.terms() else {
+        panic!("a fitted kernel is one Rzhanitsyn–Koltunov term")
     };
     // recovers the kernel the data came from
     assert!((alpha / 0.25 - 1.0).abs() < 1e-3, "alpha {alpha}");

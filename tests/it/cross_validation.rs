@@ -23,7 +23,6 @@ use common::catalogue::{
 };
 use proptest::prelude::*;
 use rheodyn::frequency::{complex_modes, ModeSettings};
-use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::{Case, Model, BODY_DOFS};
 use rheodyn::steady::{validate_at, validate_models, SpeedReport, ValidateError, ValidateSettings};
 
@@ -230,13 +229,13 @@ fn perturbed(case: &Case, material: &str, f: impl Fn(&mut f64, &mut f64, &mut f6
         .iter()
         .find(|m| m.name == material)
         .expect("material");
-    let RelaxationKernel::RzhanitsynKoltunov {
+    let [rheodyn::kernel::KernelTerm {
         mut a,
         mut alpha,
         mut beta,
-    } = m.kernel
+    }] = *m.kernel.terms()
     else {
-        panic!("{material} is elastic")
+        panic!("{material} is not one Rzhanitsyn–Koltunov term")
     };
     f(&mut a, &mut alpha, &mut beta);
     // the same springs, another kernel: every absorber's stiffness pinned at the case's own

@@ -5,7 +5,6 @@ use crate::common;
 use common::catalogue::{paper_machine, RkParams, Sdof};
 use num_complex::Complex64;
 use rheodyn::frequency::{complex_modes, solve_response, ModeSettings};
-use rheodyn::kernel::RelaxationKernel;
 use rheodyn::model::Model;
 
 /// The root of `m ω² = c0 (1 − F(ω)) − iωd` from mpmath's Newton iteration at 30 digits
@@ -60,11 +59,9 @@ fn vanishing_memory_gives_the_elastic_eigenvalues() {
     let sets: Vec<String> = base
         .materials()
         .iter()
-        .filter_map(|m| match m.kernel {
-            RelaxationKernel::RzhanitsynKoltunov { a, .. } => {
-                Some(format!("materials.{}.A={:?}", m.name, a * 1e-9))
-            }
-            RelaxationKernel::Elastic => None,
+        .filter_map(|m| match *m.kernel.terms() {
+            [t] => Some(format!("materials.{}.A={:?}", m.name, t.a * 1e-9)),
+            _ => None,
         })
         .collect();
     let case = common::catalogue::with_set(&base, &sets);

@@ -10,7 +10,7 @@ use rheodyn::settings::TimeStep;
 use rheodyn::time::history::{HistoryState, MaterialHistory};
 
 fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
-    RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta }
+    RelaxationKernel::single(a, alpha, beta).unwrap()
 }
 
 /// `∫₀ᵗ e^{−zs} s^{α−1} ds = t^α e^{−zt} Σ (zt)ⁿ/(α)_{n+1}` for complex z (|zt| moderate).

@@ -9,7 +9,7 @@ use rheodyn::kernel::weights::{interval_weights, ProductWeights};
 use rheodyn::kernel::RelaxationKernel;
 
 fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
-    RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta }
+    RelaxationKernel::single(a, alpha, beta).unwrap()
 }
 
 #[test]

@@ -364,7 +364,7 @@ fn fast_history_agrees_with_direct_on_the_paper_case_for_alpha_from_005_to_1() {
         let base = paper_machine();
         let mut sets = vec!["rotor.speed_hz=50.0".to_string()];
         for m in base.materials() {
-            if let rheodyn::kernel::RelaxationKernel::RzhanitsynKoltunov { .. } = m.kernel {
+            if m.kernel.is_hereditary() {
                 sets.push(format!("materials.{}.alpha={alpha:?}", m.name));
             }
         }

@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Vector3};
 use toml::Spanned;
 
 use super::{Res, Validator};
-use crate::kernel::RelaxationKernel;
+use crate::kernel::{KernelTerm, RelaxationKernel};
 use crate::model::diagnostics::one_of;
 use crate::model::schema::{RawBody, RawInertia, RawLevels, RawMaterial};
 use crate::model::{Axis, Body, CaseError, LevelReference, Material, BODY_DOFS};
@@ -217,22 +217,22 @@ impl Validator<'_> {
                 if !(be.is_finite() && be > 0.0) {
                     return self.err(Some(beta.span()), &format!("{key}.beta"), format!("beta must be finite and > 0 (the kernel must be integrable: ∫R = A·Γ(α)·β^(−α)), got {be}"));
                 }
-                let k = RelaxationKernel::RzhanitsynKoltunov {
+                let int = KernelTerm {
                     a: av,
                     alpha: al,
                     beta: be,
-                };
-                let int = k.integral();
-                // a margin above the rounding of Γ (Γ(1) evaluates to 1 − 2.2e-16, which let
-                // A = β, α = 1, i.e. ∫R = 1 and a zero long-term stiffness, through)
-                if int.is_nan() || int >= 1.0 - 1e-12 {
-                    return self.err(
-                        Some(m.span()),
-                        &key,
-                        format!("∫R = A·Γ(alpha)·beta^(−alpha) = {av}·{:.6}·{be}^(−{al}) = {int:.6} must be < 1 (the long-term stiffness would not be positive): lower A or raise beta", crate::kernel::gamma(al)),
-                    );
                 }
-                k
+                .integral();
+                match RelaxationKernel::single(av, al, be) {
+                    Ok(k) => k,
+                    Err(_) => {
+                        return self.err(
+                            Some(m.span()),
+                            &key,
+                            format!("∫R = A·Γ(alpha)·beta^(−alpha) = {av}·{:.6}·{be}^(−{al}) = {int:.6} must be < 1 (the long-term stiffness would not be positive): lower A or raise beta", crate::kernel::gamma(al)),
+                        );
+                    }
+                }
             }
             other => {
                 return self.err(
