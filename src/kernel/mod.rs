@@ -174,6 +174,10 @@ impl PartialEq for KernelTerms {
 }
 
 /// A relaxation kernel `R(t)` of a hereditary material.
+///
+/// `Copy` (the terms are a fixed-capacity array of [`MAX_TERMS`]): a kernel is a small value
+/// read by every element of its material, never boxed.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum RelaxationKernel {
     /// No memory: `R ≡ 0`.

@@ -379,6 +379,8 @@ impl FastHistory {
 }
 
 /// The history of one hereditary material, by either method (static dispatch): the weights.
+// the direct history holds its (Copy, fixed-capacity) kernel inline; one per material
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum MaterialHistory {
     /// Full sum.
