@@ -7,6 +7,8 @@ use rheodyn::frequency::interference::{campbell, SegmentKind, MARGIN};
 use rheodyn::frequency::participation::{mode_label, shape_label};
 use rheodyn::frequency::{complex_modes, ModeSettings};
 use rheodyn::kernel::fit::MAX_MISFIT;
+use rheodyn::kernel::prony::fit_prony;
+use rheodyn::kernel::MAX_TERMS;
 use rheodyn::model::{Case, ForceKind, Model, Rotor, StageTuning, StiffnessForm};
 use rheodyn::output::number::{sig, sig3};
 use rheodyn::settings::Tolerance;
@@ -18,10 +20,43 @@ pub struct Args {
     pub case: PathBuf,
     #[command(flatten)]
     pub set: SetArgs,
+    /// Also print every hereditary material as a Prony series fitted over this band,
+    /// `F_LO,F_HI` in Hz (for export to FE: `g` and `tau_s` of
+    /// G(t)/G₀ = 1 − Σ gᵢ (1 − e^(−t/τᵢ))), with its misfit in F over the band.
+    #[arg(long, value_name = "F_LO,F_HI")]
+    pub prony: Option<String>,
+    /// Number of Prony terms of `--prony`.
+    #[arg(long, value_name = "N", default_value_t = 6, requires = "prony")]
+    pub prony_terms: usize,
+}
+
+/// `F_LO,F_HI` of `--prony`, or a bad-input failure naming the flag.
+fn prony_band(s: &str) -> Result<(f64, f64), Failure> {
+    let bad = |why: &str| {
+        Failure::bad_input(format!("--prony {s}: {why}; expected F_LO,F_HI in Hz with 0 < F_LO < F_HI, e.g. --prony 1,1000"))
+    };
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    let [lo, hi] = parts[..] else {
+        return Err(bad("needs exactly two numbers"));
+    };
+    let (Ok(lo), Ok(hi)) = (lo.parse::<f64>(), hi.parse::<f64>()) else {
+        return Err(bad("not numbers"));
+    };
+    if !(lo.is_finite() && hi.is_finite() && lo > 0.0 && hi > lo) {
+        return Err(bad("not a band"));
+    }
+    Ok((lo, hi))
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let path = &a.case;
+    let band = a.prony.as_deref().map(prony_band).transpose()?;
+    if band.is_some() && !(1..=MAX_TERMS).contains(&a.prony_terms) {
+        return Err(Failure::bad_input(format!(
+            "--prony-terms {}: must be 1 to {MAX_TERMS}",
+            a.prony_terms
+        )));
+    }
     let (case, model) = load(path, &a.set)?;
     let spanning = spanning_frequencies(&case);
     outln!("case: {} ({})", case.title(), path.display());
@@ -88,6 +123,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 }
             }
         }
+        if let Some(p) = &m.prony {
+            outln!(
+                "    from the Prony series g = [{}], tau_s = [{}] s: Aᵢ = gᵢ/τᵢ, αᵢ = 1, βᵢ = 1/τᵢ (Σ g = {:.6})",
+                p.g().iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", "),
+                p.tau_s().iter().map(|v| v.to_string()).collect::<Vec<_>>().join(", "),
+                p.g().iter().sum::<f64>()
+            );
+        }
         if let Some(fit) = &m.fit {
             outln!(
                 "    fitted to the datasheet ({} values): worst relative misfit {} % (limit {} %)",
@@ -117,6 +160,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 );
             }
         }
+    }
+    if let Some((lo, hi)) = band {
+        print_prony(&case, lo, hi, a.prony_terms)?;
     }
     for s in case.supports() {
         if s.stiffness_form != StiffnessForm::Instantaneous {
@@ -478,6 +524,34 @@ fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
         for w in warnings {
             outln!("  warning: {w}");
         }
+    }
+    Ok(())
+}
+
+/// `--prony`: every hereditary material as a Prony series over `[lo, hi]` Hz.
+fn print_prony(case: &Case, lo: f64, hi: f64, terms: usize) -> Result<(), Failure> {
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| x.to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    outln!(
+        "Prony series over {} to {} Hz ({terms} relaxation times asked; G(t)/G₀ = 1 − Σ gᵢ (1 − e^(−t/τᵢ)), for FE):",
+        sig(lo, 6),
+        sig(hi, 6)
+    );
+    for m in case.materials().iter().filter(|m| m.kernel.is_hereditary()) {
+        let fit = fit_prony(&m.kernel, lo, hi, terms)
+            .map_err(|e| Failure::bad_input(format!("--prony: material {}: {e}", m.name)))?;
+        outln!(
+            "  {}: {} terms, worst misfit |F_prony − F|/|F| in the band {} %",
+            m.name,
+            fit.series.g().len(),
+            sig(100.0 * fit.misfit, 3)
+        );
+        outln!("    g = [{}]", list(fit.series.g()));
+        outln!("    tau_s = [{}]", list(fit.series.tau_s()));
     }
     Ok(())
 }

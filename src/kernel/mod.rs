@@ -61,6 +61,9 @@ impl KernelTerm {
 
     /// `∫₀^∞ = A Γ(α) β^{−α}`.
     pub fn integral(&self) -> f64 {
+        if self.alpha == 1.0 {
+            return self.a / self.beta;
+        }
         self.a * gamma(self.alpha) * self.beta.powf(-self.alpha)
     }
 

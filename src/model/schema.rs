@@ -64,6 +64,28 @@ pub(crate) struct RawMaterial {
     pub(crate) alpha: Option<Spanned<f64>>,
     pub(crate) beta: Option<Spanned<f64>>,
     pub(crate) fit: Option<Spanned<RawFit>>,
+    /// `terms = [{ A, alpha, beta }, …]`: a kernel of several terms.
+    pub(crate) terms: Option<Spanned<Vec<Spanned<RawTerm>>>>,
+    /// `prony = { g = [..], tau_s = [..] }`: a Prony series.
+    pub(crate) prony: Option<Spanned<RawProny>>,
+}
+
+/// One term `{ A, alpha, beta }` of `terms = [..]`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawTerm {
+    #[serde(rename = "A")]
+    pub(crate) a: Option<Spanned<f64>>,
+    pub(crate) alpha: Option<Spanned<f64>>,
+    pub(crate) beta: Option<Spanned<f64>>,
+}
+
+/// `prony = { g, tau_s }`: relative moduli and relaxation times of a Prony series.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawProny {
+    pub(crate) g: Option<Spanned<Vec<Spanned<f64>>>>,
+    pub(crate) tau_s: Option<Spanned<Vec<Spanned<f64>>>>,
 }
 
 /// `fit = { hz, loss_factor, dynamic_to_static }`: a datasheet to fit the kernel to.

@@ -7,6 +7,7 @@ use nalgebra::{Matrix3, Vector3};
 
 pub use super::stiffness::StiffnessForm;
 use crate::kernel::fit::Fit;
+use crate::kernel::prony::PronySeries;
 use crate::kernel::RelaxationKernel;
 use crate::model::Rotor;
 use crate::settings::TimeSettings;
@@ -112,6 +113,9 @@ pub struct Material {
     pub kernel: RelaxationKernel,
     /// The datasheet fit the kernel came from (`fit = { … }`), if it was given that way.
     pub fit: Option<Fit>,
+    /// The Prony series the kernel came from (`prony = { g, tau_s }`), if it was given that
+    /// way (the kernel is its exact equivalent, [`PronySeries::kernel`]).
+    pub prony: Option<PronySeries>,
 }
 
 /// A support (mount, paw) at a body point: three axial springs along x, y, z.

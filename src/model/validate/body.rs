@@ -173,9 +173,13 @@ impl Validator<'_> {
                 if let Some(f) = &r.fit {
                     return self.err(Some(f.span()), &format!("{key}.fit"), "an elastic material has nothing to fit: remove `fit` or use kernel = \"rzhanitsyn-koltunov\"");
                 }
+                self.refuse_terms_of_elastic(&key, r)?;
                 RelaxationKernel::Elastic
             }
             "rzhanitsyn-koltunov" => {
+                if let Some(kernel) = self.terms_kernel(&key, m)? {
+                    return Ok(kernel.into_material(name));
+                }
                 if let Some(f) = &r.fit {
                     for (v, k) in [(&r.a, "A"), (&r.alpha, "alpha"), (&r.beta, "beta")] {
                         if let Some(v) = v {
@@ -187,10 +191,11 @@ impl Validator<'_> {
                         name: name.to_string(),
                         kernel: fit.kernel,
                         fit: Some(fit),
+                        prony: None,
                     });
                 }
                 let get = |v: &Option<Spanned<f64>>, k: &str| -> Res<Spanned<f64>> {
-                    v.clone().ok_or_else(|| CaseError::invalid(self.path, self.text, Some(m.span()), format!("{key}.{k}"), "missing: the Rzhanitsyn–Koltunov kernel needs `A`, `alpha` and `beta` (R = A e^(−βt) t^(α−1)), or a datasheet `fit = { hz = [..], loss_factor = [..], dynamic_to_static = [..] }`".to_string()))
+                    v.clone().ok_or_else(|| CaseError::invalid(self.path, self.text, Some(m.span()), format!("{key}.{k}"), "missing: the Rzhanitsyn–Koltunov kernel needs `A`, `alpha` and `beta` (R = A e^(−βt) t^(α−1)), or several `terms = [{ A, alpha, beta }, …]`, or a Prony series `prony = { g = [..], tau_s = [..] }`, or a datasheet `fit = { hz = [..], loss_factor = [..], dynamic_to_static = [..] }`".to_string()))
                 };
                 let (a, alpha, beta) = (
                     get(&r.a, "A")?,
@@ -249,6 +254,7 @@ impl Validator<'_> {
             name: name.to_string(),
             kernel,
             fit: None,
+            prony: None,
         })
     }
 }

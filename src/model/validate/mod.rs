@@ -17,6 +17,7 @@ mod datasheet;
 mod force;
 mod rotor;
 mod settings;
+mod terms;
 
 use std::collections::HashMap;
 use std::ops::Range;
