@@ -252,7 +252,7 @@ pub fn fit_prony(
             rhs[2 * i] = t.re * scale;
             rhs[2 * i + 1] = t.im * scale;
         }
-        let g = nnls(&m, &rhs);
+        let g = super::special::nnls(&m, &rhs);
         let misfit = band_misfit(kernel, &g, &tau, f_lo, f_hi);
         if best.as_ref().is_none_or(|b| misfit < b.0) {
             best = Some((misfit, g, tau));
@@ -283,56 +283,4 @@ fn band_misfit(kernel: &RelaxationKernel, g: &[f64], tau: &[f64], f_lo: f64, f_h
             (p - exact).norm() / exact.norm()
         })
         .fold(0.0, f64::max)
-}
-
-/// Least squares `min ‖M x − b‖` subject to `x ≥ 0` (Lawson & Hanson, *Solving Least Squares
-/// Problems*, 1974, ch. 23), the unconstrained sub-problems by SVD.
-fn nnls(m: &DMatrix<f64>, b: &DVector<f64>) -> Vec<f64> {
-    let n = m.ncols();
-    let mut x = DVector::zeros(n);
-    let mut passive = vec![false; n];
-    let tol = 1e-12 * m.norm() * b.norm();
-    let solve_passive = |passive: &[bool]| -> DVector<f64> {
-        let idx: Vec<usize> = (0..n).filter(|&j| passive[j]).collect();
-        let sub = m.select_columns(&idx);
-        let z = sub
-            .svd(true, true)
-            .solve(b, 1e-14)
-            .unwrap_or_else(|_| DVector::zeros(idx.len()));
-        let mut full = DVector::zeros(n);
-        for (k, &j) in idx.iter().enumerate() {
-            full[j] = z[k];
-        }
-        full
-    };
-    for _ in 0..(3 * n + 10) {
-        let w = m.transpose() * (b - m * &x);
-        let candidate = (0..n)
-            .filter(|&j| !passive[j] && w[j] > tol)
-            .max_by(|&i, &j| w[i].total_cmp(&w[j]));
-        let Some(j) = candidate else { break };
-        passive[j] = true;
-        loop {
-            let z = solve_passive(&passive);
-            if (0..n).all(|k| !passive[k] || z[k] > 0.0) {
-                x = z;
-                break;
-            }
-            // step back to the boundary and release the variables that reached zero
-            let mut alpha = 1.0f64;
-            for k in 0..n {
-                if passive[k] && z[k] <= 0.0 {
-                    alpha = alpha.min(x[k] / (x[k] - z[k]));
-                }
-            }
-            x = &x + (&z - &x) * alpha;
-            for k in 0..n {
-                if passive[k] && x[k] <= 1e-300 {
-                    passive[k] = false;
-                    x[k] = 0.0;
-                }
-            }
-        }
-    }
-    x.iter().copied().collect()
 }

@@ -38,11 +38,14 @@
 //! dyadic Gauss–Legendre instead; the log-trapezoidal rule needs fewer nodes per decade.
 
 use super::special::gamma;
-use super::RelaxationKernel;
+use super::{KernelTerm, RelaxationKernel};
 use crate::settings::Tolerance;
 
 /// Number of log-spaced sample points on which the achieved error is measured.
 const SAMPLES: usize = 4096;
+
+/// Number of log-spaced points on which the share of each exponential is bounded (pruning).
+const PRUNE_SAMPLES: usize = 1024;
 
 /// `R(s) ≈ Σ_k weights[k] e^{−rates[k] s}` on `[δ, T]`.
 #[derive(Debug, Clone, PartialEq)]
@@ -119,6 +122,11 @@ impl ExponentialSum {
             }
             let err = measured_error(&weights, &rates, kernel, delta, t_max);
             if err <= tol {
+                if terms.len() > 1 {
+                    if let Some(pruned) = prune(&weights, &rates, kernel, delta, t_max, tol, err) {
+                        return Ok(pruned);
+                    }
+                }
                 return Ok(ExponentialSum {
                     weights,
                     rates,
@@ -271,6 +279,99 @@ fn trapezoid_nodes(alpha: f64, delta: f64, t_max: f64, target: f64) -> (Vec<f64>
     (w, lam)
 }
 
+/// The largest number of exponentials one term of the kernel needs alone (a lower bound for
+/// the sum of all of them).
+fn single_term_count(terms: &[KernelTerm], delta: f64, t_max: f64, target: f64) -> usize {
+    terms
+        .iter()
+        .map(|t| {
+            if t.alpha == 1.0 {
+                1
+            } else {
+                trapezoid_nodes(t.alpha, delta, t_max, target).0.len()
+            }
+        })
+        .max()
+        .unwrap_or(0)
+}
+
+/// The sum of several terms without the exponentials that matter nowhere on `[δ, T]` against
+/// the whole kernel: with `c_k = max_s w_k e^{−μ_k s} / R(s)` (on [`PRUNE_SAMPLES`]
+/// log-spaced points), the exponentials of smallest `c_k` are dropped while `Σ c_k` stays
+/// within the error left (`tol − err`); typically the slow nodes of a fast-decaying term,
+/// negligible where a slower term dominates. The result is measured again and kept only if
+/// it meets `tol`.
+fn prune(
+    weights: &[f64],
+    rates: &[f64],
+    kernel: &RelaxationKernel,
+    delta: f64,
+    t_max: f64,
+    tol: f64,
+    err: f64,
+) -> Option<ExponentialSum> {
+    let beta_min = kernel
+        .terms()
+        .iter()
+        .map(|t| t.beta)
+        .fold(f64::INFINITY, f64::min);
+    let ratio = (t_max / delta).ln();
+    let samples: Vec<(f64, f64)> = (0..PRUNE_SAMPLES)
+        .map(|i| {
+            let s = delta * (ratio * i as f64 / (PRUNE_SAMPLES - 1) as f64).exp();
+            (s, scaled_kernel(kernel, beta_min, s))
+        })
+        .collect();
+    let mut share: Vec<(f64, usize)> = weights
+        .iter()
+        .zip(rates)
+        .enumerate()
+        .map(|(k, (w, m))| {
+            let c = samples
+                .iter()
+                .map(|&(s, e)| w * (-(m - beta_min) * s).exp() / e)
+                .fold(0.0, f64::max);
+            (c, k)
+        })
+        .collect();
+    share.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let budget = 0.5 * (tol - err);
+    let mut used = 0.0;
+    let mut drop = vec![false; weights.len()];
+    for &(c, k) in &share {
+        if used + c > budget {
+            break;
+        }
+        used += c;
+        drop[k] = true;
+    }
+    if !drop.iter().any(|d| *d) {
+        return None;
+    }
+    let (w, m): (Vec<f64>, Vec<f64>) = weights
+        .iter()
+        .zip(rates)
+        .zip(&drop)
+        .filter(|(_, d)| !**d)
+        .map(|((w, m), _)| (*w, *m))
+        .unzip();
+    let achieved = measured_error(&w, &m, kernel, delta, t_max);
+    (achieved <= tol).then_some(ExponentialSum {
+        weights: w,
+        rates: m,
+        achieved_error: achieved,
+    })
+}
+
+/// `e^{β_min s} R(s)`.
+fn scaled_kernel(kernel: &RelaxationKernel, beta_min: f64, s: f64) -> f64 {
+    kernel
+        .terms()
+        .iter()
+        .map(|t| t.a * (-(t.beta - beta_min) * s).exp() * s.powf(t.alpha - 1.0))
+        .sum()
+}
+
 /// Max relative error of `Σ w_k e^{−μ_k s}` against the kernel `R(s)` on log-spaced points of
 /// `[δ, T]`. Both sides are scaled by `e^{β_min s}` (every rate is at least the smallest
 /// decay rate `β_min`), so that the comparison stays meaningful where `R` itself would
@@ -297,10 +398,7 @@ fn measured_error(
             .zip(rates)
             .map(|(w, m)| w * (-(m - beta_min) * s).exp())
             .sum();
-        let exact: f64 = terms
-            .iter()
-            .map(|t| t.a * (-(t.beta - beta_min) * s).exp() * s.powf(t.alpha - 1.0))
-            .sum();
+        let exact = scaled_kernel(kernel, beta_min, s);
         worst = worst.max((approx - exact).abs() / exact);
     }
     worst
@@ -331,7 +429,11 @@ mod tests {
             worst <= tol,
             "{kernel:?} on [{delta}, {t_max}]: independent error {worst:e} > {tol:e}"
         );
-        assert!(soe.len() <= 150, "{} terms", soe.len());
+        assert!(
+            soe.len() <= 150 * kernel.terms().len(),
+            "{} terms",
+            soe.len()
+        );
         (soe.len(), worst)
     }
 
@@ -352,6 +454,49 @@ mod tests {
                     let k = RelaxationKernel::single(a, alpha, beta).unwrap();
                     let (n, e) = check(k, delta, t_max, tol);
                     println!("α={alpha} δ={delta} T={t_max} tol={tol:e}: {n} terms, error {e:.2e}");
+                }
+            }
+        }
+    }
+
+    /// A kernel of several terms gets one sum: within the tolerance against the whole kernel
+    /// on points off the fitting samples, and no longer than the terms' own sums together.
+    #[test]
+    fn several_terms_share_one_sum() {
+        let kernels = [
+            vec![
+                (0.004, 0.1, 0.05),
+                (0.1, 0.3, 5.0),
+                (2.0, 0.6, 50.0),
+                (20.0, 1.0, 500.0),
+            ],
+            vec![
+                (0.002, 0.1, 0.05),
+                (0.003, 0.2, 0.5),
+                (0.01, 0.3, 5.0),
+                (0.02, 0.5, 20.0),
+            ],
+            vec![(0.003, 0.1, 0.05), (0.003, 0.1, 0.06)],
+        ];
+        for terms in kernels {
+            let k = RelaxationKernel::from_terms(
+                terms
+                    .iter()
+                    .map(|&(a, alpha, beta)| KernelTerm { a, alpha, beta })
+                    .collect(),
+            )
+            .unwrap();
+            for &(delta, t_max) in &[(3.2e-3, 40.0), (3.2e-3, 3600.0)] {
+                for &tol in &[1e-10, 1e-6] {
+                    let union: usize = k
+                        .terms()
+                        .iter()
+                        .map(|t| single_term_count(&[*t], delta, t_max, tol))
+                        .sum();
+                    let one = single_term_count(k.terms(), delta, t_max, tol);
+                    let (n, e) = check(k, delta, t_max, tol);
+                    println!("{terms:?} δ={delta} T={t_max} tol={tol:e}: {n} exponentials (longest term alone {one}, the terms' own sums together {union}), error {e:.2e}");
+                    assert!(n <= union, "{n} exponentials, more than the terms' {union}");
                 }
             }
         }

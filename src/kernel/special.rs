@@ -3,8 +3,11 @@
 //! * `gamma(x)`: Lanczos approximation (g = 7, n = 9, Godfrey's coefficients), with the
 //!   reflection formula `Γ(x)Γ(1−x) = π / sin(πx)` below 1/2; relative error ≈ 1e−15.
 //! * `gauss_legendre(n)`: nodes and weights on [−1, 1] by Newton iteration on `P_n`.
+//! * `nnls` (crate-private): non-negative least squares (Prony fits, reduced exponential sums).
 
 use std::f64::consts::PI;
+
+use nalgebra::{DMatrix, DVector};
 
 const LANCZOS_G: f64 = 7.0;
 const LANCZOS: [f64; 9] = [
@@ -72,6 +75,85 @@ fn legendre(n: usize, z: f64) -> (f64, f64) {
     }
     let dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
     (p1, dp)
+}
+
+/// Least squares `min ‖M x − b‖` subject to `x ≥ 0` (Lawson & Hanson, *Solving Least Squares
+/// Problems*, 1974, ch. 23) on the columns scaled to unit norm, the unconstrained
+/// sub-problems by Householder QR of the passive columns. A column that comes back
+/// non-positive right after it was added (round-off at the resolution limit) is not tried
+/// again.
+pub(crate) fn nnls(m: &DMatrix<f64>, b: &DVector<f64>) -> Vec<f64> {
+    let n = m.ncols();
+    let norms: Vec<f64> = (0..n).map(|k| m.column(k).norm()).collect();
+    let mut a = m.clone();
+    for (k, &nk) in norms.iter().enumerate() {
+        if nk > 0.0 {
+            a.column_mut(k).unscale_mut(nk);
+        }
+    }
+    let mut x = DVector::zeros(n);
+    let mut passive = vec![false; n];
+    let mut excluded: Vec<bool> = norms
+        .iter()
+        .map(|&nk| !(nk > 0.0 && nk.is_finite()))
+        .collect();
+    let tol = 1e-15 * b.norm();
+    let solve_passive = |passive: &[bool]| -> DVector<f64> {
+        let idx: Vec<usize> = (0..n).filter(|&j| passive[j]).collect();
+        let qr = a.select_columns(&idx).qr();
+        let mut qb = b.clone();
+        qr.q_tr_mul(&mut qb);
+        let z = qr
+            .r()
+            .solve_upper_triangular(&qb.rows(0, idx.len()).into_owned())
+            .unwrap_or_else(|| DVector::zeros(idx.len()));
+        let mut full = DVector::zeros(n);
+        for (k, &j) in idx.iter().enumerate() {
+            full[j] = z[k];
+        }
+        full
+    };
+    for _ in 0..(20 * n + 10) {
+        let w = a.transpose() * (b - &a * &x);
+        let candidate = (0..n)
+            .filter(|&j| !passive[j] && !excluded[j] && w[j] > tol)
+            .max_by(|&i, &j| w[i].total_cmp(&w[j]));
+        let Some(j) = candidate else { break };
+        passive[j] = true;
+        let mut first = true;
+        loop {
+            let z = solve_passive(&passive);
+            if (0..n).all(|k| !passive[k] || z[k] > 0.0) {
+                x = z;
+                break;
+            }
+            if first && z[j] <= 0.0 {
+                // the new column does not help at this resolution
+                passive[j] = false;
+                excluded[j] = true;
+                break;
+            }
+            first = false;
+            // step back to the boundary and release the variables that reached zero
+            let mut alpha = 1.0f64;
+            for k in 0..n {
+                if passive[k] && z[k] <= 0.0 {
+                    alpha = alpha.min(x[k] / (x[k] - z[k]));
+                }
+            }
+            x = &x + (&z - &x) * alpha;
+            for k in 0..n {
+                if passive[k] && x[k] <= 1e-300 {
+                    passive[k] = false;
+                    x[k] = 0.0;
+                }
+            }
+        }
+    }
+    x.iter()
+        .zip(&norms)
+        .map(|(x, nk)| if *x > 0.0 { x / nk } else { 0.0 })
+        .collect()
 }
 
 #[cfg(test)]
