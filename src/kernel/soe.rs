@@ -38,7 +38,7 @@
 //! dyadic Gauss–Legendre instead; the log-trapezoidal rule needs fewer nodes per decade.
 
 use super::special::gamma;
-use super::{KernelTerm, RelaxationKernel};
+use super::RelaxationKernel;
 use crate::settings::Tolerance;
 
 /// Number of log-spaced sample points on which the achieved error is measured.
@@ -281,7 +281,8 @@ fn trapezoid_nodes(alpha: f64, delta: f64, t_max: f64, target: f64) -> (Vec<f64>
 
 /// The largest number of exponentials one term of the kernel needs alone (a lower bound for
 /// the sum of all of them).
-fn single_term_count(terms: &[KernelTerm], delta: f64, t_max: f64, target: f64) -> usize {
+#[cfg(test)]
+fn single_term_count(terms: &[super::KernelTerm], delta: f64, t_max: f64, target: f64) -> usize {
     terms
         .iter()
         .map(|t| {
@@ -407,6 +408,7 @@ fn measured_error(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kernel::KernelTerm;
 
     /// Independent dense check against `kernel.value` on points not on the fitting sample.
     fn check(kernel: RelaxationKernel, delta: f64, t_max: f64, tol: f64) -> (usize, f64) {

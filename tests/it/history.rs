@@ -162,9 +162,18 @@ impl Signal {
 }
 
 fn fast_vs_direct(steps: usize) {
-    let (dim, h) = (3, 1e-3);
-    for &alpha in &[0.05, 0.1, 0.5, 0.95, 1.0] {
-        let k = rk(0.01, alpha, 0.05);
+    let kernels: Vec<(f64, RelaxationKernel)> = [0.05, 0.1, 0.5, 0.95, 1.0]
+        .iter()
+        .map(|&alpha| (alpha, rk(0.01, alpha, 0.05)))
+        .collect();
+    fast_vs_direct_on(steps, 1e-3, &kernels);
+}
+
+/// Fast against direct on `kernels` (each with a seed for its signal): within 1e-9 of the
+/// peak memory integral.
+fn fast_vs_direct_on(steps: usize, h: f64, kernels: &[(f64, RelaxationKernel)]) {
+    let dim = 3;
+    for &(alpha, k) in kernels {
         let sig = Signal::new(dim, 0x9E37_79B9_7F4A_7C15 ^ (alpha * 1e6) as u64);
         let mut direct = MaterialHistory::new(
             &k,
@@ -215,6 +224,69 @@ fn fast_vs_direct(steps: usize) {
 #[test]
 fn fast_history_matches_direct_over_2e4_steps() {
     fast_vs_direct(20_000);
+}
+
+/// A material of several terms (two fractional, one exponential; and a four-term Prony
+/// series): one fast history against the direct sum, 1e-9 of the peak (SPEC §3).
+#[test]
+fn fast_history_matches_direct_on_multi_term_materials() {
+    use rheodyn::kernel::prony::PronySeries;
+    use rheodyn::kernel::KernelTerm;
+    let three = RelaxationKernel::from_terms(vec![
+        KernelTerm {
+            a: 0.004,
+            alpha: 0.1,
+            beta: 0.05,
+        },
+        KernelTerm {
+            a: 0.5,
+            alpha: 0.5,
+            beta: 40.0,
+        },
+        KernelTerm {
+            a: 30.0,
+            alpha: 1.0,
+            beta: 400.0,
+        },
+    ])
+    .unwrap();
+    let prony = PronySeries::new(vec![0.1, 0.15, 0.2, 0.05], vec![1e-3, 1e-2, 0.1, 1.0])
+        .unwrap()
+        .kernel()
+        .unwrap();
+    assert_eq!(prony.terms().len(), 4);
+    fast_vs_direct_on(10_000, 1e-4, &[(0.31, three), (0.77, prony)]);
+}
+
+/// A Prony standard linear solid `g = 0.3`, `τ = 0.05 s` held at a unit elongation relaxes as
+/// `G(t)/G₀ = 1 − g (1 − e^{−t/τ})`: `1 − ∫₀ᵗ R` from the memory integral of y ≡ 1 (which the
+/// linear interpolant represents exactly), by both methods, within 1e-8.
+#[test]
+fn prony_standard_linear_solid_relaxes_as_its_exponential() {
+    use rheodyn::kernel::prony::PronySeries;
+    let (g, tau) = (0.3, 0.05);
+    let series = PronySeries::new(vec![g], vec![tau]).unwrap();
+    let k = series.kernel().unwrap();
+    let [t] = *k.terms() else { panic!("one term") };
+    assert_eq!((t.a, t.alpha, t.beta), (g / tau, 1.0, 1.0 / tau));
+    let (h, steps) = (1e-3, 1000);
+    for method in [HistoryMethod::Direct, HistoryMethod::fast(1e-10).unwrap()] {
+        let mut hist =
+            MaterialHistory::new(&k, TimeStep::new(h).unwrap(), 1, method, steps).unwrap();
+        let mut st = hist.start();
+        let mut out = [0.0];
+        let mut worst: f64 = 0.0;
+        for n in 0..steps {
+            hist.push(&mut st, &[1.0]);
+            full(&mut hist, &st, &[1.0], &mut out);
+            let t = (n + 1) as f64 * h;
+            let exact = 1.0 - g * (1.0 - (-t / tau).exp());
+            assert!((series.relaxation(t) - exact).abs() < 1e-15);
+            worst = worst.max((1.0 - out[0] - exact).abs());
+        }
+        println!("{method:?}: worst |G/G₀ − exact| {worst:e}");
+        assert!(worst <= 1e-8, "{method:?}: {worst:e}");
+    }
 }
 
 #[test]

@@ -166,3 +166,65 @@ fn elastic_materials_form_no_hereditary_group() {
     assert_eq!(groups, ["mount"]);
     assert!(!RelaxationKernel::Elastic.is_hereditary() && rk(0.01, 0.1, 0.05).is_hereditary());
 }
+
+/// The three-term kernel of `tests/reference/multi_term_mpmath.py` (two fractional terms and
+/// an exponential one): its Fourier image (≤ 1e-12 of |F|) and its product-integration
+/// weights (≤ 1e-12 relative) against mpmath, which computes both without rheodyn's formulas
+/// (a ray quadrature and incomplete gamma functions, cross-checked).
+#[test]
+fn three_term_kernel_matches_mpmath_reference() {
+    use num_complex::Complex64;
+    use rheodyn::kernel::KernelTerm;
+    let k = RelaxationKernel::from_terms(vec![
+        KernelTerm {
+            a: 0.004,
+            alpha: 0.1,
+            beta: 0.05,
+        },
+        KernelTerm {
+            a: 0.5,
+            alpha: 0.5,
+            beta: 40.0,
+        },
+        KernelTerm {
+            a: 30.0,
+            alpha: 1.0,
+            beta: 400.0,
+        },
+    ])
+    .unwrap();
+    let text = include_str!("../reference/multi_term_mpmath.csv");
+    let (mut nf, mut nw) = (0, 0);
+    let (mut worst_f, mut worst_w): (f64, f64) = (0.0, 0.0);
+    for line in text.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let x: f64 = f[1].parse().unwrap();
+        let (p, q): (f64, f64) = (f[3].parse().unwrap(), f[4].parse().unwrap());
+        match f[0] {
+            "F" => {
+                let e = Complex64::new(p, q);
+                let got = k.fourier(Complex64::new(x, 0.0));
+                let r = (got - e).norm() / e.norm();
+                worst_f = worst_f.max(r);
+                assert!(r <= 1e-12, "F({x}) = {got}, mpmath {e} (rel {r:e})");
+                if x == 0.0 {
+                    assert!((k.integral() - p).abs() <= 1e-12 * p);
+                }
+                nf += 1;
+            }
+            _ => {
+                let j: usize = f[2].parse().unwrap();
+                let (wa, wb) = interval_weights(&k, x, j);
+                let (ra, rb) = ((wa - p).abs() / p, (wb - q).abs() / q);
+                worst_w = worst_w.max(ra).max(rb);
+                assert!(
+                    ra <= 1e-12 && rb <= 1e-12,
+                    "h={x} j={j}: a={wa:e} (ref {p:e}), b={wb:e} (ref {q:e})"
+                );
+                nw += 1;
+            }
+        }
+    }
+    assert!(nf >= 9 && nw >= 12, "{nf} F rows, {nw} weight rows");
+    println!("three terms: F worst {worst_f:e} ({nf} rows), weights worst {worst_w:e} ({nw} rows)");
+}

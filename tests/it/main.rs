@@ -36,6 +36,7 @@ mod frequency_reference;
 mod guards;
 mod history;
 mod kernel_weights;
+mod multi_term;
 mod output_roundtrip;
 mod output_safety;
 mod paper_reproduction;
