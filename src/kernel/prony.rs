@@ -12,7 +12,9 @@
 //! The reverse, [`fit_prony`], represents any kernel by a Prony series over a stated
 //! frequency band `[f_lo, f_hi]`, for export to FE. Method: `n` relaxation times
 //! log-spaced over `[1/(2π f_hi c), c/(2π f_lo)]` (the band's time scales, widened by a factor
-//! `c` chosen from 1, 2, 4, 10, 30 for the smallest misfit); then the moduli `g ≥ 0` by
+//! `c` chosen from 1, 2, 4, 10, 30 for the smallest misfit), then each moved by factors
+//! `e^{±0.5}`, `e^{±0.2}`, `e^{±0.05}`, `e^{±0.01}` while the misfit falls; for given times the
+//! moduli `g ≥ 0` by
 //! non-negative least squares (Lawson–Hanson) on the relative residual
 //! `(Σ gᵢ/(1 − iωτᵢ) − F(ω)) / |F(ω)|` (real and imaginary parts) at
 //! [`FIT_SAMPLES`] log-spaced frequencies of the band. Terms whose `g` comes out 0 are
@@ -234,13 +236,10 @@ pub fn fit_prony(
         .iter()
         .map(|&w| kernel.fourier(Complex64::new(w, 0.0)))
         .collect();
-    let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
-    for widen in [1.0, 2.0, 4.0, 10.0, 30.0] {
-        let tau: Vec<f64> = band(f_lo / widen, f_hi * widen, n_terms)
-            .map(|f| 1.0 / (two_pi * f))
-            .collect();
+    // moduli g ≥ 0 for given relaxation times, and the misfit they leave
+    let solve = |tau: &[f64]| -> (f64, Vec<f64>) {
         let rows = 2 * omegas.len();
-        let mut m = DMatrix::zeros(rows, n_terms);
+        let mut m = DMatrix::zeros(rows, tau.len());
         let mut rhs = DVector::zeros(rows);
         for (i, (&w, &t)) in omegas.iter().zip(&targets).enumerate() {
             let scale = 1.0 / t.norm();
@@ -253,12 +252,39 @@ pub fn fit_prony(
             rhs[2 * i + 1] = t.im * scale;
         }
         let g = super::special::nnls(&m, &rhs);
-        let misfit = band_misfit(kernel, &g, &tau, f_lo, f_hi);
+        (band_misfit(kernel, &g, tau, f_lo, f_hi), g)
+    };
+    let mut best: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+    for widen in [1.0, 2.0, 4.0, 10.0, 30.0] {
+        let tau: Vec<f64> = band(f_lo / widen, f_hi * widen, n_terms)
+            .map(|f| 1.0 / (two_pi * f))
+            .collect();
+        let (misfit, g) = solve(&tau);
         if best.as_ref().is_none_or(|b| misfit < b.0) {
             best = Some((misfit, g, tau));
         }
     }
-    let (misfit, g, tau) = best.expect("at least one widening tried");
+    // then each relaxation time moved by factors e^{±step} while the misfit falls
+    let (mut misfit, mut g, mut tau) = best.expect("at least one widening tried");
+    for step in [0.5f64, 0.2, 0.05, 0.01] {
+        for _ in 0..4 {
+            let mut improved = false;
+            for i in 0..tau.len() {
+                for dir in [1.0, -1.0] {
+                    let mut trial = tau.clone();
+                    trial[i] *= (dir * step).exp();
+                    let (m, tg) = solve(&trial);
+                    if m < misfit {
+                        (misfit, g, tau) = (m, tg, trial);
+                        improved = true;
+                    }
+                }
+            }
+            if !improved {
+                break;
+            }
+        }
+    }
     let (g, tau): (Vec<f64>, Vec<f64>) = g.iter().zip(&tau).filter(|(g, _)| **g > 0.0).unzip();
     let series = PronySeries::new(g, tau).map_err(|e| PronyError::Fitted(Box::new(e)))?;
     Ok(PronyFit {

@@ -13,6 +13,20 @@ fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
     RelaxationKernel::single(a, alpha, beta).unwrap()
 }
 
+/// A kernel `A e^{−βs} s^{α−1}` for the linear algebra of weights and histories, where
+/// `∫R < 1` does not matter: when `A` itself is not admissible (the references tabulate
+/// such kernels), the kernel of `A/2^k` and the factor `2^k` to scale the (linear, exactly
+/// scaled by a power of two) results back.
+fn rk_linear(a: f64, alpha: f64, beta: f64) -> (RelaxationKernel, f64) {
+    let mut f = 1.0;
+    loop {
+        if let Ok(k) = RelaxationKernel::single(a / f, alpha, beta) {
+            return (k, f);
+        }
+        f *= 2.0;
+    }
+}
+
 /// `∫₀ᵗ e^{−zs} s^{α−1} ds = t^α e^{−zt} Σ (zt)ⁿ/(α)_{n+1}` for complex z (|zt| moderate).
 fn complex_moment(alpha: f64, z: Complex64, t: f64) -> Complex64 {
     let w = z * t;
@@ -92,7 +106,7 @@ fn direct_history_converges_at_second_order_for_harmonic_data() {
     // ∫₀ᵗ R(s) sin(ω(t−s)) ds = Im[e^{iωt} A ∫₀ᵗ e^{−(β+iω)s} s^{α−1} ds]
     let (a, beta, omega, t_end) = (0.2, 0.5, 2.0 * std::f64::consts::PI, 1.0);
     for &alpha in &[0.05, 0.1, 0.5, 0.95, 1.0] {
-        let k = rk(a, alpha, beta);
+        let (k, scale) = rk_linear(a, alpha, beta);
         let exact = (Complex64::new(0.0, omega * t_end).exp()
             * a
             * complex_moment(alpha, Complex64::new(beta, omega), t_end))
@@ -109,7 +123,7 @@ fn direct_history_converges_at_second_order_for_harmonic_data() {
             }
             let mut out = [0.0];
             full(&mut hist, &st, &[(omega * t_end).sin()], &mut out);
-            errs.push((out[0] - exact).abs());
+            errs.push((scale * out[0] - exact).abs());
         }
         let orders: Vec<f64> = errs.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
         println!("α={alpha}: exact {exact:.15e}, errors {errs:?}, orders {orders:.3?}");

@@ -12,6 +12,20 @@ fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
     RelaxationKernel::single(a, alpha, beta).unwrap()
 }
 
+/// A kernel `A e^{−βs} s^{α−1}` for the linear algebra of weights and histories, where
+/// `∫R < 1` does not matter: when `A` itself is not admissible (the references tabulate
+/// such kernels), the kernel of `A/2^k` and the factor `2^k` to scale the (linear, exactly
+/// scaled by a power of two) results back.
+fn rk_linear(a: f64, alpha: f64, beta: f64) -> (RelaxationKernel, f64) {
+    let mut f = 1.0;
+    loop {
+        if let Ok(k) = RelaxationKernel::single(a / f, alpha, beta) {
+            return (k, f);
+        }
+        f *= 2.0;
+    }
+}
+
 #[test]
 fn weights_match_mpmath_reference() {
     let text = include_str!("../reference/weights_mpmath.csv");
@@ -20,7 +34,9 @@ fn weights_match_mpmath_reference() {
     for line in text.lines().skip(1) {
         let f: Vec<f64> = line.split(',').map(|v| v.trim().parse().unwrap()).collect();
         let (alpha, beta, a, h, j, ea, eb) = (f[0], f[1], f[2], f[3], f[4] as usize, f[5], f[6]);
-        let (wa, wb) = interval_weights(&rk(a, alpha, beta), h, j);
+        let (k, scale) = rk_linear(a, alpha, beta);
+        let (wa, wb) = interval_weights(&k, h, j);
+        let (wa, wb) = (scale * wa, scale * wb);
         let ra = (wa - ea).abs() / ea;
         let rb = (wb - eb).abs() / eb;
         worst = worst.max(ra).max(rb);
@@ -45,9 +61,9 @@ fn weights_sum_to_the_kernel_integral() {
             (1e-6, 0.1, 100),
             (40.0, 0.01, 300),
         ] {
-            let k = rk(0.01, alpha, beta);
+            let (k, scale) = rk_linear(0.01, alpha, beta);
             let w = ProductWeights::new(&k, h, n);
-            let s: f64 = w.a.iter().zip(&w.b).map(|(a, b)| a + b).sum();
+            let s: f64 = scale * w.a.iter().zip(&w.b).map(|(a, b)| a + b).sum::<f64>();
             let exact = 0.01 * beta.powf(-alpha) * lower_gamma(alpha, beta * h * n as f64);
             let r = (s - exact).abs() / exact;
             assert!(

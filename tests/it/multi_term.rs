@@ -125,7 +125,7 @@ fn inadmissible_terms_are_refused_with_the_formula() {
         );
     }
     rejects(
-        &[(MOUNT, "[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\n‸A = 0.01\nterms = [{ A = 0.01, alpha = 0.1, beta = 0.05 }]")],
+        &[(MOUNT, "[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nA = ‸0.01\nterms = [{ A = 0.01, alpha = 0.1, beta = 0.05 }]")],
         "materials.mount.A",
         &["not both"],
     );
