@@ -250,9 +250,75 @@ fn criterion_median(name: &str) -> Option<f64> {
         .map(|ns| ns * 1e-9)
 }
 
+/// The fast history's cost per step (push + memory integral of a 6-vector, dt = 1e-4 s,
+/// 1e5-step horizon, tolerance 1e-10) of a one-term material against four-term ones (issue 20:
+/// a four-term material ≤ 1.3× a one-term one): the paper mount's kernel; four terms of one
+/// fractional and three exponential (Prony) terms; four fractional terms. Prints the number of
+/// exponentials of each. Run: `cargo bench --bench time_domain -- terms`.
+fn terms_bench(c: &mut Criterion) {
+    use rheodyn::kernel::{KernelTerm, RelaxationKernel};
+    use rheodyn::settings::Tolerance;
+    use rheodyn::time::history::FastHistory;
+    let t = |a, alpha, beta| KernelTerm { a, alpha, beta };
+    let materials = [
+        ("one term", vec![t(0.01, 0.1, 0.05)]),
+        (
+            "four terms, one fractional",
+            vec![
+                t(0.01, 0.1, 0.05),
+                t(10.0, 1.0, 100.0),
+                t(3.0, 1.0, 30.0),
+                t(0.5, 1.0, 5.0),
+            ],
+        ),
+        (
+            "four terms, all fractional",
+            vec![
+                t(0.002, 0.1, 0.05),
+                t(0.003, 0.2, 0.5),
+                t(0.01, 0.3, 5.0),
+                t(0.02, 0.5, 20.0),
+            ],
+        ),
+    ];
+    let dim = 6;
+    let mut group = c.benchmark_group("fast_history_terms");
+    for (name, terms) in materials {
+        let kernel = RelaxationKernel::from_terms(terms).expect("admissible");
+        let h = FastHistory::new(
+            &kernel,
+            TimeStep::new(1e-4).unwrap(),
+            dim,
+            Tolerance::DEFAULT,
+            100_000,
+        )
+        .expect("fits");
+        println!("{name}: {} exponentials", h.terms());
+        let mut st = h.start();
+        let mut out = vec![0.0; dim];
+        let mut n = 0usize;
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                let y: Vec<f64> = (0..dim).map(|d| ((n + d) as f64 * 1e-3).sin()).collect();
+                h.push(&mut st, &y);
+                h.integral_without_newest(&st, &mut out);
+                n += 1;
+                std::hint::black_box(&out);
+            })
+        });
+    }
+    group.finish();
+}
+
 fn main() {
     if let Ok(spec) = std::env::var("RHEODYN_BENCH_CHILD") {
         child(&spec);
+        return;
+    }
+    if std::env::args().skip(1).any(|a| a == "terms") {
+        let mut c = Criterion::default().configure_from_args();
+        terms_bench(&mut c);
+        c.final_summary();
         return;
     }
     if std::env::args().skip(1).any(|a| a.contains("tracking")) {
