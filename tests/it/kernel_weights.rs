@@ -9,7 +9,21 @@ use rheodyn::kernel::weights::{interval_weights, ProductWeights};
 use rheodyn::kernel::RelaxationKernel;
 
 fn rk(a: f64, alpha: f64, beta: f64) -> RelaxationKernel {
-    RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta }
+    RelaxationKernel::single(a, alpha, beta).unwrap()
+}
+
+/// A kernel `A e^{−βs} s^{α−1}` for the linear algebra of weights and histories, where
+/// `∫R < 1` does not matter: when `A` itself is not admissible (the references tabulate
+/// such kernels), the kernel of `A/2^k` and the factor `2^k` to scale the (linear, exactly
+/// scaled by a power of two) results back.
+fn rk_linear(a: f64, alpha: f64, beta: f64) -> (RelaxationKernel, f64) {
+    let mut f = 1.0;
+    loop {
+        if let Ok(k) = RelaxationKernel::single(a / f, alpha, beta) {
+            return (k, f);
+        }
+        f *= 2.0;
+    }
 }
 
 #[test]
@@ -20,7 +34,9 @@ fn weights_match_mpmath_reference() {
     for line in text.lines().skip(1) {
         let f: Vec<f64> = line.split(',').map(|v| v.trim().parse().unwrap()).collect();
         let (alpha, beta, a, h, j, ea, eb) = (f[0], f[1], f[2], f[3], f[4] as usize, f[5], f[6]);
-        let (wa, wb) = interval_weights(&rk(a, alpha, beta), h, j);
+        let (k, scale) = rk_linear(a, alpha, beta);
+        let (wa, wb) = interval_weights(&k, h, j);
+        let (wa, wb) = (scale * wa, scale * wb);
         let ra = (wa - ea).abs() / ea;
         let rb = (wb - eb).abs() / eb;
         worst = worst.max(ra).max(rb);
@@ -45,9 +61,9 @@ fn weights_sum_to_the_kernel_integral() {
             (1e-6, 0.1, 100),
             (40.0, 0.01, 300),
         ] {
-            let k = rk(0.01, alpha, beta);
+            let (k, scale) = rk_linear(0.01, alpha, beta);
             let w = ProductWeights::new(&k, h, n);
-            let s: f64 = w.a.iter().zip(&w.b).map(|(a, b)| a + b).sum();
+            let s: f64 = scale * w.a.iter().zip(&w.b).map(|(a, b)| a + b).sum::<f64>();
             let exact = 0.01 * beta.powf(-alpha) * lower_gamma(alpha, beta * h * n as f64);
             let r = (s - exact).abs() / exact;
             assert!(
@@ -165,4 +181,66 @@ fn elastic_materials_form_no_hereditary_group() {
         .collect();
     assert_eq!(groups, ["mount"]);
     assert!(!RelaxationKernel::Elastic.is_hereditary() && rk(0.01, 0.1, 0.05).is_hereditary());
+}
+
+/// The three-term kernel of `tests/reference/multi_term_mpmath.py` (two fractional terms and
+/// an exponential one): its Fourier image (≤ 1e-12 of |F|) and its product-integration
+/// weights (≤ 1e-12 relative) against mpmath, which computes both without rheodyn's formulas
+/// (a ray quadrature and incomplete gamma functions, cross-checked).
+#[test]
+fn three_term_kernel_matches_mpmath_reference() {
+    use num_complex::Complex64;
+    use rheodyn::kernel::KernelTerm;
+    let k = RelaxationKernel::from_terms(vec![
+        KernelTerm {
+            a: 0.004,
+            alpha: 0.1,
+            beta: 0.05,
+        },
+        KernelTerm {
+            a: 0.5,
+            alpha: 0.5,
+            beta: 40.0,
+        },
+        KernelTerm {
+            a: 30.0,
+            alpha: 1.0,
+            beta: 400.0,
+        },
+    ])
+    .unwrap();
+    let text = include_str!("../reference/multi_term_mpmath.csv");
+    let (mut nf, mut nw) = (0, 0);
+    let (mut worst_f, mut worst_w): (f64, f64) = (0.0, 0.0);
+    for line in text.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let x: f64 = f[1].parse().unwrap();
+        let (p, q): (f64, f64) = (f[3].parse().unwrap(), f[4].parse().unwrap());
+        match f[0] {
+            "F" => {
+                let e = Complex64::new(p, q);
+                let got = k.fourier(Complex64::new(x, 0.0));
+                let r = (got - e).norm() / e.norm();
+                worst_f = worst_f.max(r);
+                assert!(r <= 1e-12, "F({x}) = {got}, mpmath {e} (rel {r:e})");
+                if x == 0.0 {
+                    assert!((k.integral() - p).abs() <= 1e-12 * p);
+                }
+                nf += 1;
+            }
+            _ => {
+                let j: usize = f[2].parse().unwrap();
+                let (wa, wb) = interval_weights(&k, x, j);
+                let (ra, rb) = ((wa - p).abs() / p, (wb - q).abs() / q);
+                worst_w = worst_w.max(ra).max(rb);
+                assert!(
+                    ra <= 1e-12 && rb <= 1e-12,
+                    "h={x} j={j}: a={wa:e} (ref {p:e}), b={wb:e} (ref {q:e})"
+                );
+                nw += 1;
+            }
+        }
+    }
+    assert!(nf >= 9 && nw >= 12, "{nf} F rows, {nw} weight rows");
+    println!("three terms: F worst {worst_f:e} ({nf} rows), weights worst {worst_w:e} ({nw} rows)");
 }

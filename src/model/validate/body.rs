@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Vector3};
 use toml::Spanned;
 
 use super::{Res, Validator};
-use crate::kernel::RelaxationKernel;
+use crate::kernel::{KernelTerm, RelaxationKernel};
 use crate::model::diagnostics::one_of;
 use crate::model::schema::{RawBody, RawInertia, RawLevels, RawMaterial};
 use crate::model::{Axis, Body, CaseError, LevelReference, Material, BODY_DOFS};
@@ -202,9 +202,13 @@ impl Validator<'_> {
                 if let Some(f) = &r.fit {
                     return self.err(Some(f.span()), &format!("{key}.fit"), "an elastic material has nothing to fit: remove `fit` or use kernel = \"rzhanitsyn-koltunov\"");
                 }
+                self.refuse_terms_of_elastic(&key, r)?;
                 RelaxationKernel::Elastic
             }
             "rzhanitsyn-koltunov" => {
+                if let Some(kernel) = self.terms_kernel(&key, m)? {
+                    return Ok(kernel.into_material(name));
+                }
                 if let Some(f) = &r.fit {
                     for (v, k) in [(&r.a, "A"), (&r.alpha, "alpha"), (&r.beta, "beta")] {
                         if let Some(v) = v {
@@ -216,10 +220,11 @@ impl Validator<'_> {
                         name: name.to_string(),
                         kernel: fit.kernel,
                         fit: Some(fit),
+                        prony: None,
                     });
                 }
                 let get = |v: &Option<Spanned<f64>>, k: &str| -> Res<Spanned<f64>> {
-                    v.clone().ok_or_else(|| CaseError::invalid(self.path, self.text, Some(m.span()), format!("{key}.{k}"), "missing: the Rzhanitsyn–Koltunov kernel needs `A`, `alpha` and `beta` (R = A e^(−βt) t^(α−1)), or a datasheet `fit = { hz = [..], loss_factor = [..], dynamic_to_static = [..] }`".to_string()))
+                    v.clone().ok_or_else(|| CaseError::invalid(self.path, self.text, Some(m.span()), format!("{key}.{k}"), "missing: the Rzhanitsyn–Koltunov kernel needs `A`, `alpha` and `beta` (R = A e^(−βt) t^(α−1)), or several `terms = [{ A, alpha, beta }, …]`, or a Prony series `prony = { g = [..], tau_s = [..] }`, or a datasheet `fit = { hz = [..], loss_factor = [..], dynamic_to_static = [..] }`".to_string()))
                 };
                 let (a, alpha, beta) = (
                     get(&r.a, "A")?,
@@ -246,22 +251,22 @@ impl Validator<'_> {
                 if !(be.is_finite() && be > 0.0) {
                     return self.err(Some(beta.span()), &format!("{key}.beta"), format!("beta must be finite and > 0 (the kernel must be integrable: ∫R = A·Γ(α)·β^(−α)), got {be}"));
                 }
-                let k = RelaxationKernel::RzhanitsynKoltunov {
+                let int = KernelTerm {
                     a: av,
                     alpha: al,
                     beta: be,
-                };
-                let int = k.integral();
-                // a margin above the rounding of Γ (Γ(1) evaluates to 1 − 2.2e-16, which let
-                // A = β, α = 1, i.e. ∫R = 1 and a zero long-term stiffness, through)
-                if int.is_nan() || int >= 1.0 - 1e-12 {
-                    return self.err(
-                        Some(m.span()),
-                        &key,
-                        format!("∫R = A·Γ(alpha)·beta^(−alpha) = {av}·{:.6}·{be}^(−{al}) = {int:.6} must be < 1 (the long-term stiffness would not be positive): lower A or raise beta", crate::kernel::gamma(al)),
-                    );
                 }
-                k
+                .integral();
+                match RelaxationKernel::single(av, al, be) {
+                    Ok(k) => k,
+                    Err(_) => {
+                        return self.err(
+                            Some(m.span()),
+                            &key,
+                            format!("∫R = A·Γ(alpha)·beta^(−alpha) = {av}·{:.6}·{be}^(−{al}) = {int:.6} must be < 1 (the long-term stiffness would not be positive): lower A or raise beta", crate::kernel::gamma(al)),
+                        );
+                    }
+                }
             }
             other => {
                 return self.err(
@@ -278,6 +283,7 @@ impl Validator<'_> {
             name: name.to_string(),
             kernel,
             fit: None,
+            prony: None,
         })
     }
 }
