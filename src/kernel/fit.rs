@@ -1,21 +1,47 @@
-//! A Rzhanitsyn–Koltunov kernel from a datasheet (SPEC §1, §5 `fit`): the loss factor and the
-//! dynamic-to-static stiffness ratio at a few frequencies.
+//! A relaxation kernel from a datasheet (SPEC §1, §5 `fit`): the loss factor and/or the
+//! dynamic-to-static stiffness ratio at one or more frequencies, fitted by as many kernel
+//! terms as the data need, with the instantaneous stiffness kept physical.
 //!
-//! With `F(ω) = A Γ(α) (β − iω)^{−α}` and `I = ∫₀^∞ R = A Γ(α) β^{−α}`,
+//! # What is fitted
+//!
+//! For a kernel of terms `Rᵢ(t) = Aᵢ e^{−βᵢt} t^{αᵢ−1}` with `Iᵢ = Aᵢ Γ(αᵢ) βᵢ^{−αᵢ}` (its
+//! `∫Rᵢ`), `F(ω) = Σ Iᵢ (1 − iω/βᵢ)^{−αᵢ}` and `I = Σ Iᵢ`:
 //!
 //! * loss factor `η(ω) = Im F / (1 − Re F)`,
-//! * dynamic-to-static ratio `r(ω) = |1 − F(ω)| / (1 − I)`.
+//! * dynamic-to-static ratio `r(ω) = |1 − F(ω)| / (1 − I)`,
+//! * instantaneous-to-static ratio `c0 / static = 1 / (1 − I)`.
 //!
-//! Both depend on `(I, α, ω/β)` only: `F(ω) = I (1 − iω/β)^{−α}`. The fit therefore works in
-//! the parametrisation `α = σ(p₁)`, `β = e^{p₂}`, `I = (1 − 10⁻⁹) σ(p₃)` (σ the logistic
-//! function), which maps all of ℝ³ onto the admissible set `0 < α < 1`, `β > 0`, `0 < I < 1`
-//! — the bounds cannot be violated — and `A = I β^α / Γ(α)`. It minimises the sum of squared
-//! *relative* residuals `(model/data − 1)²` over every datum with the Nelder–Mead simplex
-//! method of the `argmin` crate from a grid of starts (α, β relative to the data's
-//! frequencies, I), then restarts from the best point to polish. Should the least-squares
-//! optimum miss some datum by more than [`MAX_MISFIT`], the worst relative misfit itself is
-//! then minimised from there (a minimax polish) before the fit is refused. The worst relative
-//! misfit is reported.
+//! **The bound.** A fitted material keeps `c0/static ≤ B` (`max_instant_to_static`, default
+//! [`DEFAULT_MAX_INSTANT_TO_STATIC`]), i.e. `I ≤ 1 − 1/B`. Every parametrisation below maps
+//! all of ℝⁿ into the admissible set with the sum's `I` under that bound, so no optimiser step
+//! can leave it: the total is `I = (1 − 1/B) σ(p₀)` (σ the logistic function) and the terms'
+//! shares are positive.
+//!
+//! **The datasheet's range.** The data are targets; so is the datasheet's curve *between* them
+//! (each quantity interpolated linearly in `log f`–`log value` between neighbouring data, three
+//! points per interval): a fit must hold over the range, not only at the data. A datasheet at a
+//! single frequency is fitted under a stated assumption ([`Assumption`]): the loss factor is
+//! constant over [`SINGLE_FREQUENCY_DECADES`] decade either side (the ratio, if given, is a
+//! target at its own frequency only); a single-frequency datasheet without a loss factor is
+//! refused (nothing fixes the shape of the relaxation).
+//!
+//! **Term by term.** The fit tries, in order, and stops at the first whose worst relative
+//! misfit over the targets is within [`TARGET_MISFIT`] (2 %):
+//!
+//! 1. one Rzhanitsyn–Koltunov term (`α = σ(p₁)`, `β = e^{p₂}`, `I = (1 − 1/B) σ(p₀)`), fitted
+//!    to the data (and assumed points) alone — the kernel a datasheet of one such material
+//!    gives back exactly;
+//! 2. `n = 1, 2, …, `[`MAX_TERMS`] Maxwell (Prony, `α = 1`) terms with rates `βᵢ = e^{pᵢ}`
+//!    spread over the targets' frequencies and shares `softmax(q)` of `I` — a broad
+//!    relaxation spectrum, which a loss factor flat over a band needs — fitted to every
+//!    target; each `n` starts from the best `n − 1` fit plus a term at its worst target, and
+//!    from spectra spread evenly in `log β`.
+//!
+//! Each fit minimises the sum of squared relative residuals `(model/target − 1)²` with the
+//! Nelder–Mead simplex of the `argmin` crate from several starts, restarted to polish. Should
+//! no candidate come within [`MAX_MISFIT`] (5 %), the worst relative misfit itself is
+//! minimised from the best one (a minimax polish) before the datasheet is refused with the
+//! best kernel and its misfit ([`FitError::Misfit`]).
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
@@ -26,6 +52,28 @@ use crate::output::number::sig;
 
 /// The largest worst-case relative misfit a fitted kernel may have (5 %).
 pub const MAX_MISFIT: f64 = 0.05;
+
+/// The fit adds terms until its worst relative misfit over the datasheet's range is within
+/// this (2 %), or [`MAX_TERMS`] are used.
+pub const TARGET_MISFIT: f64 = 0.02;
+
+/// A fit whose `∫R` is above this share of the bound `1 − 1/B` leans on the bound.
+const BOUND_MARGIN: f64 = 0.95;
+
+/// The most Maxwell terms a fit uses.
+pub const MAX_TERMS: usize = 6;
+
+/// Default of `max_instant_to_static`: the instantaneous stiffness of a fitted material is at
+/// most 5× its static (relaxed) stiffness. Elastomer mounts have dynamic-to-static ratios of
+/// 1.1–2 over the structural band (up to about 3 for highly damped compounds); 5 leaves room
+/// for the stiffening beyond the datasheet's range, while the glassy stiffness of rubber
+/// (10³× the static one, reached only far above any forcing) stays out of the model, where it
+/// would create modes nobody excites and cost a tiny time step.
+pub const DEFAULT_MAX_INSTANT_TO_STATIC: f64 = 5.0;
+
+/// A single-frequency datasheet's loss factor is assumed constant over this many decades
+/// either side of its frequency.
+pub const SINGLE_FREQUENCY_DECADES: f64 = 1.0;
 
 /// Datasheet values of a material: frequencies and, at each, the loss factor and/or the
 /// dynamic-to-static ratio (either list may be absent; the given ones have one value per
@@ -88,40 +136,119 @@ impl FitPoint {
     }
 }
 
+/// What a fit assumed beyond the data.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Assumption {
+    /// A single-frequency datasheet: its loss factor is taken as constant over `decades`
+    /// decades either side of `hz`.
+    ConstantLossFactor {
+        /// The datasheet's frequency (Hz).
+        hz: f64,
+        /// Decades either side.
+        decades: f64,
+    },
+}
+
+impl std::fmt::Display for Assumption {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Assumption::ConstantLossFactor { hz, decades } => {
+                let k = 10f64.powf(decades);
+                write!(
+                    f,
+                    "a datasheet at one frequency: its loss factor is assumed constant over {} decade either side, {}–{} Hz",
+                    sig(decades, 3),
+                    sig(hz / k, 4),
+                    sig(hz * k, 4)
+                )
+            }
+        }
+    }
+}
+
 /// A fitted kernel and how well it reproduces the data.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fit {
-    /// The kernel (always admissible: `0 < α ≤ 1`, `β > 0`, `∫R < 1`).
+    /// The kernel (always admissible: `0 < αᵢ ≤ 1`, `βᵢ > 0`, `∫R ≤ 1 − 1/B`).
     pub kernel: RelaxationKernel,
     /// Every datum with the fitted value.
     pub points: Vec<FitPoint>,
-    /// The worst relative misfit `max |fitted/data − 1|`.
+    /// The worst relative misfit at the data, `max |fitted/data − 1|`.
     pub worst_misfit: f64,
+    /// The worst relative misfit over the datasheet's range: the data, the curve between
+    /// them and any assumed points (≥ [`worst_misfit`](Self::worst_misfit)).
+    pub range_misfit: f64,
+    /// The bound `B` on `c0/static` the fit kept.
+    pub max_instant_to_static: f64,
+    /// What the fit assumed beyond the data, if anything.
+    pub assumption: Option<Assumption>,
+}
+
+impl Fit {
+    /// The fitted material's instantaneous-to-static stiffness ratio `1/(1 − ∫R)` (≤ the bound).
+    pub fn instant_to_static(&self) -> f64 {
+        1.0 / (1.0 - self.kernel.integral())
+    }
 }
 
 /// Why a datasheet could not be fitted.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FitError {
     /// The best admissible kernel misses some datum by more than [`MAX_MISFIT`].
-    #[error("no admissible Rzhanitsyn–Koltunov kernel (0 < alpha <= 1, beta > 0, ∫R < 1) reproduces the data to {:.0} %: the best (A = {}, alpha = {}, beta = {}) misses {quantity} at {hz} Hz by {:.1} % (data {data}, kernel {})", MAX_MISFIT * 100.0, sig(*a, 4), sig(*alpha, 4), sig(*beta, 4), worst * 100.0, sig(*fitted, 4))]
+    #[error("no admissible Rzhanitsyn–Koltunov kernel (up to {MAX_TERMS} terms, each 0 < alpha <= 1 and beta > 0, with c0/static = 1/(1 − ∫R) <= max_instant_to_static = {}) reproduces the data to {:.0} %: the best ({}; c0/static {}) misses {quantity} at {} Hz by {:.1} % (data {}, kernel {})", sig(*bound, 4), MAX_MISFIT * 100.0, describe_terms(terms), sig(1.0 / (1.0 - terms.iter().map(|t| t.2).sum::<f64>()), 4), sig(*hz, 6), worst * 100.0, sig(*data, 6), sig(*fitted, 4))]
     Misfit {
-        /// The best kernel's `A`.
-        a: f64,
-        /// Its `α`.
-        alpha: f64,
-        /// Its `β`.
-        beta: f64,
+        /// The best kernel's terms `(A, α, β)`… as `(A, α, I)`: see [`FitError::best_terms`].
+        terms: Vec<(f64, f64, f64, f64)>,
+        /// The bound on `c0/static`.
+        bound: f64,
         /// Its worst relative misfit.
         worst: f64,
         /// Where: frequency (Hz).
         hz: f64,
         /// Where: which quantity (its key).
         quantity: &'static str,
-        /// The datum there.
+        /// The datasheet's value there (interpolated between data, or assumed).
         data: f64,
         /// The kernel's value there.
         fitted: f64,
     },
+    /// A single-frequency datasheet needs its loss factor.
+    #[error("a datasheet at a single frequency needs its `loss_factor` (assumed constant over a decade either side): the dynamic-to-static ratio alone does not fix the relaxation")]
+    SingleFrequencyNeedsLossFactor,
+    /// `max_instant_to_static` must be finite and > 1.
+    #[error("max_instant_to_static must be finite and > 1 (c0 ≥ static for any kernel), got {0}")]
+    Bound(f64),
+}
+
+impl FitError {
+    /// The best kernel's terms `(A, α, β)` of a [`FitError::Misfit`].
+    pub fn best_terms(&self) -> Vec<(f64, f64, f64)> {
+        match self {
+            FitError::Misfit { terms, .. } => terms.iter().map(|t| (t.0, t.1, t.3)).collect(),
+            _ => Vec::new(),
+        }
+    }
+}
+
+/// `A = …, alpha = …, beta = …` per term of `(A, α, I, β)`.
+fn describe_terms(terms: &[(f64, f64, f64, f64)]) -> String {
+    let list: Vec<String> = terms
+        .iter()
+        .map(|t| {
+            format!(
+                "A = {}, alpha = {}, beta = {}",
+                sig(t.0, 4),
+                sig(t.1, 4),
+                sig(t.3, 4)
+            )
+        })
+        .collect();
+    format!(
+        "{} term{}: {}",
+        terms.len(),
+        if terms.len() == 1 { "" } else { "s" },
+        list.join("; ")
+    )
 }
 
 impl RelaxationKernel {
@@ -137,26 +264,207 @@ impl RelaxationKernel {
     }
 }
 
+/// One term as the fit holds it: `α`, `β` and its integral `I = A Γ(α) β^{−α}`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Term {
+    alpha: f64,
+    beta: f64,
+    integral: f64,
+}
+
+impl Term {
+    fn a(&self) -> f64 {
+        self.integral * self.beta.powf(self.alpha) / gamma(self.alpha)
+    }
+}
+
 fn logistic(p: f64) -> f64 {
     1.0 / (1.0 + (-p).exp())
 }
 
-/// The kernel of a point of the unconstrained parametrisation.
-fn kernel_of(p: &[f64]) -> RelaxationKernel {
-    let alpha = logistic(p[0]).max(1e-6);
-    let beta = p[1].exp();
-    let integral = (1.0 - 1e-9) * logistic(p[2]);
-    RelaxationKernel::RzhanitsynKoltunov {
-        a: integral * beta.powf(alpha) / gamma(alpha),
-        alpha,
-        beta,
+fn logit(x: f64) -> f64 {
+    (x / (1.0 - x)).ln()
+}
+
+/// The two families of kernels the fit tries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Family {
+    /// One Rzhanitsyn–Koltunov term: `p = [I, α, ln β]` (3 parameters).
+    Fractional,
+    /// `n` Maxwell terms: `p = [I, ln β₁ … ln βₙ, q₁ … q_{n−1}]` (2n parameters).
+    Maxwell(usize),
+}
+
+impl Family {
+    /// The terms of a point of the unconstrained parametrisation; `max_integral = 1 − 1/B`.
+    fn terms(self, p: &[f64], max_integral: f64) -> Vec<Term> {
+        let total = max_integral * logistic(p[0]);
+        match self {
+            Family::Fractional => vec![Term {
+                alpha: logistic(p[1]).max(1e-6),
+                beta: p[2].exp(),
+                integral: total,
+            }],
+            Family::Maxwell(n) => {
+                // shares softmax(q₁ … q_{n−1}, 0)
+                let q = |i: usize| if i + 1 < n { p[1 + n + i] } else { 0.0 };
+                let top = (0..n).map(q).fold(f64::NEG_INFINITY, f64::max);
+                let e: Vec<f64> = (0..n).map(|i| (q(i) - top).exp()).collect();
+                let sum: f64 = e.iter().sum();
+                (0..n)
+                    .map(|i| Term {
+                        alpha: 1.0,
+                        beta: p[1 + i].exp(),
+                        integral: total * e[i] / sum,
+                    })
+                    .collect()
+            }
+        }
     }
 }
 
+/// `1 − F(ω)` and `1 − I` of terms.
+fn modulus(terms: &[Term], omega: f64) -> (Complex64, f64) {
+    let mut f = Complex64::new(0.0, 0.0);
+    let mut i = 0.0;
+    for t in terms {
+        let z = Complex64::new(1.0, -omega / t.beta);
+        f += t.integral
+            * if t.alpha == 1.0 {
+                z.inv()
+            } else {
+                z.powf(-t.alpha)
+            };
+        i += t.integral;
+    }
+    (1.0 - f, 1.0 - i)
+}
+
+fn quantity_of(terms: &[Term], q: Quantity, omega: f64) -> f64 {
+    let (m, relaxed) = modulus(terms, omega);
+    match q {
+        Quantity::LossFactor => -m.im / m.re,
+        Quantity::DynamicToStatic => m.norm() / relaxed,
+    }
+}
+
+/// A value the fit aims at.
+#[derive(Debug, Clone, Copy)]
+struct Target {
+    hz: f64,
+    omega: f64,
+    quantity: Quantity,
+    value: f64,
+    /// A datum (not interpolated between data).
+    datum: bool,
+    /// Assumed (a single-frequency datasheet's extension).
+    assumed: bool,
+    /// Between two data: any value within `[value, upper]` (the two data's range) is met.
+    upper: f64,
+}
+
+impl Target {
+    /// Whether a family's fit is held to this target: a Maxwell sum to every one (its loss
+    /// factor has a peak per term and can ripple between the data), a single fractional term
+    /// to the data and assumed points (its loss factor and ratio are smooth with at most one
+    /// maximum: between two data they do what a smooth curve through them does).
+    fn applies(&self, family: Family) -> bool {
+        self.datum || self.assumed || family != Family::Fractional
+    }
+
+    /// The relative residual of a model value: against the value, or for a point between two
+    /// data, by how much it leaves their range.
+    fn residual(&self, model: f64) -> f64 {
+        if model > self.upper {
+            model / self.upper - 1.0
+        } else if model < self.value {
+            model / self.value - 1.0
+        } else {
+            0.0
+        }
+    }
+}
+
+fn target(hz: f64, quantity: Quantity, value: f64, datum: bool, assumed: bool) -> Target {
+    Target {
+        hz,
+        omega: 2.0 * std::f64::consts::PI * hz,
+        quantity,
+        value,
+        datum,
+        assumed,
+        upper: value,
+    }
+}
+
+/// The targets of a datasheet and the assumption made, if any.
+fn targets(sheet: &Datasheet) -> Result<(Vec<Target>, Option<Assumption>), FitError> {
+    let mut distinct = sheet.hz.clone();
+    distinct.sort_by(f64::total_cmp);
+    distinct.dedup();
+    let mut out = Vec::new();
+    let single = distinct.len() == 1;
+    if single && sheet.loss_factor.is_none() {
+        return Err(FitError::SingleFrequencyNeedsLossFactor);
+    }
+    for (list, q) in [
+        (&sheet.loss_factor, Quantity::LossFactor),
+        (&sheet.dynamic_to_static, Quantity::DynamicToStatic),
+    ] {
+        let Some(v) = list else { continue };
+        let mut data: Vec<(f64, f64)> = sheet.hz.iter().copied().zip(v.iter().copied()).collect();
+        data.sort_by(|a, b| a.0.total_cmp(&b.0));
+        out.extend(data.iter().map(|&(h, d)| target(h, q, d, true, false)));
+        for w in data.windows(2) {
+            let ((h0, d0), (h1, d1)) = (w[0], w[1]);
+            if h1 <= h0 {
+                continue;
+            }
+            for s in [0.25, 0.5, 0.75] {
+                let h = h0 * (h1 / h0).powf(s);
+                out.push(Target {
+                    upper: d0.max(d1),
+                    ..target(h, q, d0.min(d1), false, false)
+                });
+            }
+        }
+    }
+    let mut assumption = None;
+    if single {
+        let (hz, eta) = (
+            distinct[0],
+            sheet.loss_factor.as_ref().expect("checked above")[0],
+        );
+        let steps = 4;
+        for k in -steps..=steps {
+            if k != 0 {
+                let h = hz * 10f64.powf(SINGLE_FREQUENCY_DECADES * f64::from(k) / f64::from(steps));
+                out.push(target(h, Quantity::LossFactor, eta, false, true));
+            }
+        }
+        assumption = Some(Assumption::ConstantLossFactor {
+            hz,
+            decades: SINGLE_FREQUENCY_DECADES,
+        });
+    }
+    Ok((out, assumption))
+}
+
+/// The cost of a point: sum of squared relative residuals, or the worst absolute one.
 struct Problem<'a> {
-    data: &'a [(f64, Quantity, f64)],
-    /// Minimise the worst relative residual instead of the sum of squares.
+    targets: &'a [Target],
+    family: Family,
+    max_integral: f64,
     minimax: bool,
+}
+
+impl Problem<'_> {
+    fn residuals<'b>(&'b self, terms: &'b [Term]) -> impl Iterator<Item = f64> + 'b {
+        self.targets
+            .iter()
+            .filter(move |t| t.applies(self.family))
+            .map(move |t| t.residual(quantity_of(terms, t.quantity, t.omega)))
+    }
 }
 
 impl CostFunction for Problem<'_> {
@@ -167,28 +475,27 @@ impl CostFunction for Problem<'_> {
         if !p.iter().all(|x| x.is_finite() && x.abs() < 700.0) {
             return Ok(f64::INFINITY);
         }
-        let k = kernel_of(p);
-        let residuals = self.data.iter().map(|&(hz, q, d)| q.of(&k, hz) / d - 1.0);
+        let terms = self.family.terms(p, self.max_integral);
         let s: f64 = if self.minimax {
-            residuals.map(f64::abs).fold(0.0, f64::max)
+            self.residuals(&terms).map(f64::abs).fold(0.0, f64::max)
         } else {
-            residuals.map(|r| r * r).sum()
+            self.residuals(&terms).map(|r| r * r).sum()
         };
         Ok(if s.is_finite() { s } else { f64::INFINITY })
     }
 }
 
 /// Nelder–Mead from `start` with a simplex of size `step`; the best point and its cost.
-fn minimise(problem: Problem<'_>, start: [f64; 3], step: f64) -> Option<(Vec<f64>, f64)> {
+fn minimise(problem: Problem<'_>, start: &[f64], step: f64, iters: u64) -> Option<(Vec<f64>, f64)> {
     let mut simplex = vec![start.to_vec()];
-    for i in 0..3 {
+    for i in 0..start.len() {
         let mut v = start.to_vec();
         v[i] += step;
         simplex.push(v);
     }
     let solver = NelderMead::new(simplex).with_sd_tolerance(1e-14).ok()?;
     let res = Executor::new(problem, solver)
-        .configure(|s| s.max_iters(3000))
+        .configure(|s| s.max_iters(iters))
         .run()
         .ok()?;
     let state = res.state();
@@ -196,123 +503,250 @@ fn minimise(problem: Problem<'_>, start: [f64; 3], step: f64) -> Option<(Vec<f64
     Some((best, state.get_best_cost()))
 }
 
-/// Fit a Rzhanitsyn–Koltunov kernel to a datasheet (at least three numbers in all, every
-/// value finite and > 0 — the case loader checks that and says where).
-pub fn fit_datasheet(sheet: &Datasheet) -> Result<Fit, FitError> {
-    let mut data = Vec::new();
-    for (list, q) in [
-        (&sheet.loss_factor, Quantity::LossFactor),
-        (&sheet.dynamic_to_static, Quantity::DynamicToStatic),
-    ] {
-        if let Some(v) = list {
-            data.extend(sheet.hz.iter().zip(v).map(|(&hz, &d)| (hz, q, d)));
+/// A candidate fit: its family, point and worst misfit over every target.
+#[derive(Debug, Clone)]
+struct Candidate {
+    family: Family,
+    p: Vec<f64>,
+    worst: f64,
+}
+
+/// The worst relative misfit of terms of a family over the targets it is held to, and where.
+fn worst_over(targets: &[Target], terms: &[Term], family: Family) -> (f64, usize) {
+    let mut w = (0.0, 0);
+    for (k, t) in targets
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| t.applies(family))
+    {
+        let m = t.residual(quantity_of(terms, t.quantity, t.omega)).abs();
+        if m.is_nan() || m > w.0 {
+            w = (if m.is_nan() { f64::INFINITY } else { m }, k);
         }
     }
-    // starts: α over (0, 1), β from far below to far above the data's circular frequencies,
-    // ∫R small to large
-    let w_mid = sheet
-        .hz
-        .iter()
-        .map(|h| (2.0 * std::f64::consts::PI * h).ln())
-        .sum::<f64>()
-        / sheet.hz.len().max(1) as f64;
-    let mut best: Option<(Vec<f64>, f64)> = None;
-    for alpha in [0.05f64, 0.2, 0.5, 0.9] {
-        for lb in [-8.0, -4.0, -1.0, 1.0, 3.0] {
-            for int in [0.05f64, 0.3, 0.7] {
-                let start = [
-                    (alpha / (1.0 - alpha)).ln(),
-                    w_mid + lb,
-                    (int / (1.0 - int)).ln(),
-                ];
-                if let Some(r) = minimise(
-                    Problem {
-                        data: &data,
-                        minimax: false,
-                    },
-                    start,
-                    0.5,
-                ) {
-                    if best.as_ref().is_none_or(|b| r.1 < b.1) {
-                        best = Some(r);
-                    }
+    w
+}
+
+struct Fitter<'a> {
+    targets: &'a [Target],
+    max_integral: f64,
+}
+
+impl Fitter<'_> {
+    fn problem(&self, family: Family, minimax: bool) -> Problem<'_> {
+        Problem {
+            targets: self.targets,
+            family,
+            max_integral: self.max_integral,
+            minimax,
+        }
+    }
+
+    fn candidate(&self, family: Family, p: Vec<f64>) -> Candidate {
+        let worst = worst_over(self.targets, &family.terms(&p, self.max_integral), family).0;
+        Candidate { family, p, worst }
+    }
+
+    /// Least squares from every start, then polished from the best.
+    fn least_squares(&self, family: Family, starts: &[Vec<f64>]) -> Candidate {
+        let iters = match family {
+            Family::Fractional => 3000,
+            Family::Maxwell(n) => 1500 + 1000 * n as u64,
+        };
+        let mut best: Option<(Vec<f64>, f64)> = None;
+        for s in starts {
+            if let Some(r) = minimise(self.problem(family, false), s, 0.5, iters) {
+                if best.as_ref().is_none_or(|b| r.1 < b.1) {
+                    best = Some(r);
                 }
             }
         }
-    }
-    let (mut p, mut cost) = best.unwrap_or((vec![0.0, w_mid, -2.0], f64::INFINITY));
-    // polish: restart from the best point with a small simplex (Nelder–Mead may stall)
-    for step in [0.1, 0.01] {
-        if let Some(r) = minimise(
-            Problem {
-                data: &data,
-                minimax: false,
-            },
-            [p[0], p[1], p[2]],
-            step,
-        ) {
-            if r.1 <= cost {
-                (p, cost) = r;
+        let (mut p, mut cost) = best.unwrap_or((starts[0].clone(), f64::INFINITY));
+        // polish: restart from the best point with smaller simplices (Nelder–Mead may stall)
+        for step in [0.2, 0.05, 0.01] {
+            if let Some(r) = minimise(self.problem(family, false), &p, step, iters) {
+                if r.1 <= cost {
+                    (p, cost) = r;
+                }
             }
         }
+        self.candidate(family, p)
     }
-    // the least-squares optimum is not the minimax one: before refusing, minimise the worst
-    // relative misfit itself from there (so a refusal means no kernel near it does better)
-    let worst_of = |p: &[f64]| {
-        let k = kernel_of(p);
-        data.iter()
-            .map(|&(hz, q, d)| (q.of(&k, hz) / d - 1.0).abs())
-            .fold(0.0, f64::max)
-    };
-    if worst_of(&p) > MAX_MISFIT {
+
+    /// The worst relative misfit itself minimised from a candidate.
+    fn minimax(&self, c: &Candidate) -> Candidate {
+        let mut best = c.clone();
         for step in [0.5, 0.1, 0.01] {
-            let problem = Problem {
-                data: &data,
-                minimax: true,
-            };
-            if let Some(r) = minimise(problem, [p[0], p[1], p[2]], step) {
-                if worst_of(&r.0) < worst_of(&p) {
-                    p = r.0;
+            if let Some(r) = minimise(self.problem(c.family, true), &best.p, step, 4000) {
+                let cand = self.candidate(c.family, r.0);
+                if cand.worst < best.worst {
+                    best = cand;
                 }
             }
         }
+        best
     }
-    let kernel = kernel_of(&p);
-    let points: Vec<FitPoint> = data
+}
+
+/// Fit a kernel to a datasheet (every value finite and > 0, one per frequency — the case
+/// loader checks that and says where), keeping `c0/static ≤ max_instant_to_static`.
+pub fn fit_datasheet(sheet: &Datasheet, max_instant_to_static: f64) -> Result<Fit, FitError> {
+    let b = max_instant_to_static;
+    let (terms, family, assumption) = fit_terms(sheet, b)?;
+    let (targets, _) = targets(sheet)?;
+    let kernel = kernel_of(&terms);
+    let points: Vec<FitPoint> = targets
         .iter()
-        .map(|&(hz, quantity, d)| FitPoint {
-            hz,
-            quantity,
-            data: d,
-            fitted: quantity.of(&kernel, hz),
+        .filter(|t| t.datum)
+        .map(|t| FitPoint {
+            hz: t.hz,
+            quantity: t.quantity,
+            data: t.value,
+            fitted: t.quantity.of(&kernel, t.hz),
         })
         .collect();
-    let worst = points
-        .iter()
-        .copied()
-        .max_by(|a, b| a.misfit().total_cmp(&b.misfit()));
-    let worst_misfit = worst.map_or(0.0, |w| w.misfit());
-    if worst_misfit.is_nan() || worst_misfit > MAX_MISFIT {
-        let w = worst.expect("a datasheet has data");
-        let RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta } = kernel else {
-            unreachable!("the fit builds a Rzhanitsyn–Koltunov kernel")
-        };
+    let worst_misfit = points.iter().map(FitPoint::misfit).fold(0.0, f64::max);
+    let (range_misfit, k) = worst_over(&targets, &terms, family);
+    if range_misfit.is_nan() || range_misfit > MAX_MISFIT {
+        let w = targets[k];
         return Err(FitError::Misfit {
-            a,
-            alpha,
-            beta,
-            worst: worst_misfit,
+            terms: terms
+                .iter()
+                .map(|t| (t.a(), t.alpha, t.integral, t.beta))
+                .collect(),
+            bound: b,
+            worst: range_misfit,
             hz: w.hz,
             quantity: w.quantity.key(),
-            data: w.data,
-            fitted: w.fitted,
+            data: w.value,
+            fitted: quantity_of(&terms, w.quantity, w.omega),
         });
     }
     Ok(Fit {
         kernel,
         points,
         worst_misfit,
+        range_misfit: range_misfit.max(worst_misfit),
+        max_instant_to_static: b,
+        assumption,
     })
+}
+
+/// The fitted terms (the best found, within the misfit or not) and the assumption made.
+#[allow(clippy::type_complexity)]
+fn fit_terms(
+    sheet: &Datasheet,
+    b: f64,
+) -> Result<(Vec<Term>, Family, Option<Assumption>), FitError> {
+    if !(b.is_finite() && b > 1.0) {
+        return Err(FitError::Bound(b));
+    }
+    let (targets, assumption) = targets(sheet)?;
+    let fitter = Fitter {
+        targets: &targets,
+        max_integral: 1.0 - 1.0 / b,
+    };
+    let ln_w: Vec<f64> = targets.iter().map(|t| t.omega.ln()).collect();
+    let lo = ln_w.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = ln_w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let mid = 0.5 * (lo + hi);
+    // the share of the bound a start spends
+    let shares = [0.05f64, 0.3, 0.7].map(logit);
+
+    // 1. one Rzhanitsyn–Koltunov term
+    let mut starts = Vec::new();
+    for alpha in [0.05f64, 0.2, 0.5, 0.9] {
+        for lb in [-8.0, -4.0, -1.0, 1.0, 3.0] {
+            for &s in &shares {
+                starts.push(vec![s, logit(alpha), mid + lb]);
+            }
+        }
+    }
+    let first = fitter.least_squares(Family::Fractional, &starts);
+    // a fit that leans on the bound is set by the bound, not by the data: it is taken only
+    // when no fit within the target stays clear of it
+    let clear = |c: &Candidate| {
+        let i: f64 = c
+            .family
+            .terms(&c.p, fitter.max_integral)
+            .iter()
+            .map(|t| t.integral)
+            .sum();
+        i < BOUND_MARGIN * fitter.max_integral
+    };
+    let mut accepted: Option<Candidate> = None;
+    let mut leaning: Option<Candidate> = None;
+    let mut consider = |c: &Candidate| {
+        if c.worst <= TARGET_MISFIT {
+            if clear(c) {
+                accepted.get_or_insert_with(|| c.clone());
+            } else {
+                leaning.get_or_insert_with(|| c.clone());
+            }
+        }
+        accepted.is_some()
+    };
+    let mut done = consider(&first);
+    let mut best = first;
+    // 2. n Maxwell terms, n = 1, 2, …
+    let mut previous: Option<Candidate> = None;
+    for n in 1..=MAX_TERMS {
+        if done {
+            break;
+        }
+        let family = Family::Maxwell(n);
+        let mut starts = Vec::new();
+        // spread evenly in ln β over the targets' frequencies, a little beyond
+        let (a, z) = (lo - 0.5, hi + 0.5);
+        for &s in &shares {
+            let mut p = vec![s];
+            p.extend((0..n).map(|i| a + (z - a) * (i as f64 + 0.5) / n as f64));
+            p.extend(std::iter::repeat_n(0.0, n - 1));
+            starts.push(p);
+        }
+        // the previous fit plus a term at its worst target
+        if let Some(c) = &previous {
+            let terms = c.family.terms(&c.p, fitter.max_integral);
+            let (_, k) = worst_over(&targets, &terms, family);
+            let m = n - 1;
+            let mut p = vec![c.p[0]];
+            p.extend_from_slice(&c.p[1..=m]);
+            p.push(targets[k].omega.ln());
+            // the old shares relative to the new term's (q = 0): the new one starts small
+            let q_old: Vec<f64> = (0..m)
+                .map(|i| if i + 1 < m { c.p[1 + m + i] } else { 0.0 })
+                .collect();
+            p.extend(q_old.iter().map(|q| q + 2.0));
+            starts.push(p);
+        }
+        let c = fitter.least_squares(family, &starts);
+        done = consider(&c);
+        if c.worst < best.worst {
+            best = c.clone();
+        }
+        previous = Some(c);
+    }
+    if let Some(c) = accepted.or(leaning) {
+        best = c;
+    }
+    if best.worst > MAX_MISFIT {
+        best = fitter.minimax(&best);
+    }
+    Ok((
+        best.family.terms(&best.p, fitter.max_integral),
+        best.family,
+        assumption,
+    ))
+}
+
+/// The kernel of the fit's terms.
+fn kernel_of(terms: &[Term]) -> RelaxationKernel {
+    let t = terms[0];
+    RelaxationKernel::RzhanitsynKoltunov {
+        a: t.a(),
+        alpha: t.alpha,
+        beta: t.beta,
+    }
 }
 
 #[cfg(test)]
@@ -325,6 +759,40 @@ mod tests {
             hz: hz.to_vec(),
             loss_factor: Some(hz.iter().map(|&h| k.loss_factor(w(h))).collect()),
             dynamic_to_static: Some(hz.iter().map(|&h| k.dynamic_to_static(w(h))).collect()),
+        }
+    }
+
+    #[test]
+    fn explore() {
+        for (hz, eta, ratio) in [
+            (vec![10.0, 20.0, 30.0], vec![0.1, 0.1, 0.1], None),
+            (vec![10.0, 20.0, 30.0], vec![0.03, 0.03, 0.03], None),
+            (vec![10.0, 100.0], vec![0.1, 0.12], Some(vec![1.2, 1.33])),
+            (
+                vec![10.0, 30.0, 100.0],
+                vec![0.1, 0.11, 0.12],
+                Some(vec![1.2, 1.27, 1.33]),
+            ),
+            (vec![10.0], vec![0.1], Some(vec![1.2])),
+        ] {
+            let sheet = Datasheet {
+                hz,
+                loss_factor: Some(eta),
+                dynamic_to_static: ratio,
+            };
+            let t0 = std::time::Instant::now();
+            let (tg, _) = targets(&sheet).unwrap();
+            let (terms, family, _) = fit_terms(&sheet, 5.0).unwrap();
+            let (range, _) = worst_over(&tg, &terms, family);
+            let (m5, rel) = modulus(&terms, 31.4);
+            eprintln!(
+                "{:?} {} range {range} I {} Re(1-F(5 Hz)) {}",
+                t0.elapsed(),
+                terms.len(),
+                1.0 - rel,
+                m5.re
+            );
+            eprintln!("{terms:?}");
         }
     }
 
@@ -344,7 +812,8 @@ mod tests {
             },
         ] {
             let sheet = sheet_of(&truth, &[5.0, 10.0, 20.0, 50.0, 100.0, 200.0]);
-            let fit = fit_datasheet(&sheet).expect("data from an admissible kernel fits");
+            let fit = fit_datasheet(&sheet, DEFAULT_MAX_INSTANT_TO_STATIC)
+                .expect("data from an admissible kernel fits");
             assert!(fit.worst_misfit < 1e-6, "{fit:?}");
             let (
                 RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta },
@@ -376,9 +845,10 @@ mod tests {
             loss_factor: Some(vec![0.5, 0.01, 0.5]),
             dynamic_to_static: None,
         };
-        match fit_datasheet(&sheet) {
+        match fit_datasheet(&sheet, DEFAULT_MAX_INSTANT_TO_STATIC) {
             Err(FitError::Misfit { worst, .. }) => assert!(worst > MAX_MISFIT),
             Ok(f) => panic!("must be refused, got {f:?}"),
+            Err(e) => panic!("refused for the wrong reason: {e}"),
         }
         // a dynamic stiffness below the static one: |1 − F| ≥ 1 − ∫R for this kernel
         let sheet = Datasheet {
@@ -386,6 +856,6 @@ mod tests {
             loss_factor: None,
             dynamic_to_static: Some(vec![0.5, 0.6, 0.7]),
         };
-        assert!(fit_datasheet(&sheet).is_err());
+        assert!(fit_datasheet(&sheet, DEFAULT_MAX_INSTANT_TO_STATIC).is_err());
     }
 }

@@ -64,6 +64,7 @@ pub(crate) struct RawMaterial {
     pub(crate) alpha: Option<Spanned<f64>>,
     pub(crate) beta: Option<Spanned<f64>>,
     pub(crate) fit: Option<Spanned<RawFit>>,
+    pub(crate) max_instant_to_static: Option<Spanned<f64>>,
 }
 
 /// `fit = { hz, loss_factor, dynamic_to_static }`: a datasheet to fit the kernel to.

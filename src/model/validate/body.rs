@@ -173,6 +173,9 @@ impl Validator<'_> {
                 if let Some(f) = &r.fit {
                     return self.err(Some(f.span()), &format!("{key}.fit"), "an elastic material has nothing to fit: remove `fit` or use kernel = \"rzhanitsyn-koltunov\"");
                 }
+                if let Some(b) = &r.max_instant_to_static {
+                    return self.err(Some(b.span()), &format!("{key}.max_instant_to_static"), "an elastic material has c0/static = 1: remove `max_instant_to_static` or use kernel = \"rzhanitsyn-koltunov\"");
+                }
                 RelaxationKernel::Elastic
             }
             "rzhanitsyn-koltunov" => {
@@ -182,7 +185,9 @@ impl Validator<'_> {
                             return self.err(Some(v.span()), &format!("{key}.{k}"), "give either `A`, `alpha`, `beta` or `fit = { hz, loss_factor, dynamic_to_static }`, not both: the fit sets the kernel parameters");
                         }
                     }
-                    let fit = self.datasheet_fit(&key, f)?;
+                    let bound =
+                        self.instant_to_static_bound(&key, r.max_instant_to_static.as_ref())?;
+                    let fit = self.datasheet_fit(&key, f, bound)?;
                     return Ok(Material {
                         name: name.to_string(),
                         kernel: fit.kernel,
@@ -245,6 +250,9 @@ impl Validator<'_> {
                 );
             }
         };
+        if let Some(b) = &r.max_instant_to_static {
+            self.check_instant_to_static(&key, b, &kernel)?;
+        }
         Ok(Material {
             name: name.to_string(),
             kernel,

@@ -1,14 +1,18 @@
 //! Rules of what engineers have on a datasheet (SPEC §5): a material's `fit = { hz,
-//! loss_factor, dynamic_to_static }`, and a spring's `static_stiffness` or
-//! `dynamic_stiffness = { hz, value }` instead of the instantaneous `stiffness`.
+//! loss_factor, dynamic_to_static }` (distinct frequencies, one value per frequency in each
+//! list, a loss factor when there is one frequency) and its `max_instant_to_static` (the bound
+//! on `c0/static` a fit keeps and a given kernel must meet; finite and > 1), and a spring's
+//! `static_stiffness` or `dynamic_stiffness = { hz, value }` instead of the instantaneous
+//! `stiffness`.
 
 use toml::Spanned;
 
 use super::{Res, Validator};
-use crate::kernel::fit::{fit_datasheet, Datasheet, Fit};
+use crate::kernel::fit::{fit_datasheet, Datasheet, Fit, FitError, DEFAULT_MAX_INSTANT_TO_STATIC};
 use crate::kernel::RelaxationKernel;
 use crate::model::schema::{RawDynamicStiffness, RawFit};
 use crate::model::StiffnessForm;
+use crate::output::number::sig;
 
 /// The three written forms of a stiffness, as parsed (any may be absent).
 pub(super) struct StiffnessKeys<'a, T> {
@@ -18,8 +22,45 @@ pub(super) struct StiffnessKeys<'a, T> {
 }
 
 impl Validator<'_> {
-    /// Fit a material's kernel to its datasheet; every rule is located at its list.
-    pub(super) fn datasheet_fit(&self, key: &str, f: &Spanned<RawFit>) -> Res<Fit> {
+    /// `max_instant_to_static` of a material: finite and > 1, default
+    /// [`DEFAULT_MAX_INSTANT_TO_STATIC`].
+    pub(super) fn instant_to_static_bound(&self, key: &str, b: Option<&Spanned<f64>>) -> Res<f64> {
+        let Some(b) = b else {
+            return Ok(DEFAULT_MAX_INSTANT_TO_STATIC);
+        };
+        let v = *b.get_ref();
+        if !(v.is_finite() && v > 1.0) {
+            return self.err(
+                Some(b.span()),
+                &format!("{key}.max_instant_to_static"),
+                format!("the bound on c0/static = 1/(1 − ∫R) must be finite and > 1 (the instantaneous stiffness is never below the static one; default {DEFAULT_MAX_INSTANT_TO_STATIC}), got {v}"),
+            );
+        }
+        Ok(v)
+    }
+
+    /// A given kernel against the material's `max_instant_to_static`, when the key is given.
+    pub(super) fn check_instant_to_static(
+        &self,
+        key: &str,
+        b: &Spanned<f64>,
+        kernel: &RelaxationKernel,
+    ) -> Res<()> {
+        let bound = self.instant_to_static_bound(key, Some(b))?;
+        let ratio = 1.0 / (1.0 - kernel.integral());
+        if ratio > bound {
+            return self.err(
+                Some(b.span()),
+                &format!("{key}.max_instant_to_static"),
+                format!("the kernel's c0/static = 1/(1 − ∫R) = {} exceeds max_instant_to_static = {bound}: lower the kernel's ∫R or raise the bound", sig(ratio, 6)),
+            );
+        }
+        Ok(())
+    }
+
+    /// Fit a material's kernel to its datasheet within `c0/static ≤ bound`; every rule is
+    /// located at its list.
+    pub(super) fn datasheet_fit(&self, key: &str, f: &Spanned<RawFit>, bound: f64) -> Res<Fit> {
         let r = f.get_ref();
         let Some(hz) = &r.hz else {
             return self.err(Some(f.span()), &format!("{key}.fit.hz"), "missing: give the datasheet frequencies `hz = [..]` (Hz), with `loss_factor` and/or `dynamic_to_static` at each");
@@ -35,7 +76,18 @@ impl Validator<'_> {
             return self.err(Some(f.span()), &format!("{key}.fit"), "give `loss_factor = [..]` and/or `dynamic_to_static = [..]`, one value per frequency of `hz`");
         }
         let n = hz.get_ref().len();
-        let mut total = 0;
+        let mut sorted = hz.get_ref().clone();
+        sorted.sort_by(f64::total_cmp);
+        if let Some(w) = sorted.windows(2).find(|w| w[0] == w[1]) {
+            return self.err(
+                Some(hz.span()),
+                &format!("{key}.fit.hz"),
+                format!(
+                    "datasheet frequencies must be distinct: {} Hz is given twice",
+                    w[0]
+                ),
+            );
+        }
         for (list, k) in [
             (&r.loss_factor, "loss_factor"),
             (&r.dynamic_to_static, "dynamic_to_static"),
@@ -58,17 +110,27 @@ impl Validator<'_> {
                     format!("every `{k}` value must be finite and > 0, got {x}"),
                 );
             }
-            total += n;
         }
-        if total < 3 {
-            return self.err(Some(f.span()), &format!("{key}.fit"), format!("a fit of A, alpha and beta needs at least three numbers in all (loss factors and dynamic-to-static ratios), got {total}"));
+        if n == 0 {
+            return self.err(
+                Some(hz.span()),
+                &format!("{key}.fit.hz"),
+                "give at least one datasheet frequency",
+            );
+        }
+        if n == 1 && r.loss_factor.is_none() {
+            return self.err(
+                Some(f.span()),
+                &format!("{key}.fit.loss_factor"),
+                FitError::SingleFrequencyNeedsLossFactor.to_string(),
+            );
         }
         let sheet = Datasheet {
             hz: hz.get_ref().clone(),
             loss_factor: r.loss_factor.as_ref().map(|v| v.get_ref().clone()),
             dynamic_to_static: r.dynamic_to_static.as_ref().map(|v| v.get_ref().clone()),
         };
-        fit_datasheet(&sheet)
+        fit_datasheet(&sheet, bound)
             .or_else(|e| self.err(Some(f.span()), &format!("{key}.fit"), e.to_string()))
     }
 
