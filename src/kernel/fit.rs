@@ -47,7 +47,7 @@ use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 use num_complex::Complex64;
 
-use super::{gamma, RelaxationKernel};
+use super::{gamma, KernelError, KernelTerm, RelaxationKernel};
 use crate::output::number::sig;
 
 /// The largest worst-case relative misfit a fitted kernel may have (5 %).
@@ -195,10 +195,10 @@ impl Fit {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FitError {
     /// The best admissible kernel misses some datum by more than [`MAX_MISFIT`].
-    #[error("no admissible Rzhanitsyn–Koltunov kernel (up to {MAX_TERMS} terms, each 0 < alpha <= 1 and beta > 0, with c0/static = 1/(1 − ∫R) <= max_instant_to_static = {}) reproduces the data to {:.0} %: the best ({}; c0/static {}) misses {quantity} at {} Hz by {:.1} % (data {}, kernel {})", sig(*bound, 4), MAX_MISFIT * 100.0, describe_terms(terms), sig(1.0 / (1.0 - terms.iter().map(|t| t.2).sum::<f64>()), 4), sig(*hz, 6), worst * 100.0, sig(*data, 6), sig(*fitted, 4))]
+    #[error("no admissible Rzhanitsyn–Koltunov kernel (up to {MAX_TERMS} terms, each 0 < alpha <= 1 and beta > 0, with c0/static = 1/(1 − ∫R) <= max_instant_to_static = {}) reproduces the data to {:.0} %: the best ({}; c0/static {}) misses {quantity} at {} Hz by {:.1} % (data {}, kernel {})", sig(*bound, 4), MAX_MISFIT * 100.0, describe_terms(terms), sig(1.0 / (1.0 - terms.iter().map(KernelTerm::integral).sum::<f64>()), 4), sig(*hz, 6), worst * 100.0, sig(*data, 6), sig(*fitted, 4))]
     Misfit {
-        /// The best kernel's terms `(A, α, β)`… as `(A, α, I)`: see [`FitError::best_terms`].
-        terms: Vec<(f64, f64, f64, f64)>,
+        /// The best kernel's terms.
+        terms: Vec<KernelTerm>,
         /// The bound on `c0/static`.
         bound: f64,
         /// Its worst relative misfit.
@@ -218,28 +218,21 @@ pub enum FitError {
     /// `max_instant_to_static` must be finite and > 1.
     #[error("max_instant_to_static must be finite and > 1 (c0 ≥ static for any kernel), got {0}")]
     Bound(f64),
+    /// The fitted terms do not make a kernel (not expected: every fit is admissible).
+    #[error("the fitted terms are not a kernel: {0}")]
+    Kernel(#[from] KernelError),
 }
 
-impl FitError {
-    /// The best kernel's terms `(A, α, β)` of a [`FitError::Misfit`].
-    pub fn best_terms(&self) -> Vec<(f64, f64, f64)> {
-        match self {
-            FitError::Misfit { terms, .. } => terms.iter().map(|t| (t.0, t.1, t.3)).collect(),
-            _ => Vec::new(),
-        }
-    }
-}
-
-/// `A = …, alpha = …, beta = …` per term of `(A, α, I, β)`.
-fn describe_terms(terms: &[(f64, f64, f64, f64)]) -> String {
+/// `A = …, alpha = …, beta = …` per term.
+fn describe_terms(terms: &[KernelTerm]) -> String {
     let list: Vec<String> = terms
         .iter()
         .map(|t| {
             format!(
                 "A = {}, alpha = {}, beta = {}",
-                sig(t.0, 4),
-                sig(t.1, 4),
-                sig(t.3, 4)
+                sig(t.a, 4),
+                sig(t.alpha, 4),
+                sig(t.beta, 4)
             )
         })
         .collect();
@@ -593,8 +586,21 @@ impl Fitter<'_> {
 pub fn fit_datasheet(sheet: &Datasheet, max_instant_to_static: f64) -> Result<Fit, FitError> {
     let b = max_instant_to_static;
     let (terms, family, assumption) = fit_terms(sheet, b)?;
+    // a term with a vanishing share (its amplitude underflowed) is left out
+    let total: f64 = terms.iter().map(|t| t.integral).sum();
+    let terms: Vec<Term> = terms
+        .into_iter()
+        .filter(|t| t.integral > 1e-12 * total && t.a() > 0.0 && t.a().is_finite())
+        .collect();
     let (targets, _) = targets(sheet)?;
-    let kernel = kernel_of(&terms);
+    let kernel_terms: Vec<KernelTerm> = terms
+        .iter()
+        .map(|t| KernelTerm {
+            a: t.a(),
+            alpha: t.alpha,
+            beta: t.beta,
+        })
+        .collect();
     let points: Vec<FitPoint> = targets
         .iter()
         .filter(|t| t.datum)
@@ -602,7 +608,7 @@ pub fn fit_datasheet(sheet: &Datasheet, max_instant_to_static: f64) -> Result<Fi
             hz: t.hz,
             quantity: t.quantity,
             data: t.value,
-            fitted: t.quantity.of(&kernel, t.hz),
+            fitted: quantity_of(&terms, t.quantity, t.omega),
         })
         .collect();
     let worst_misfit = points.iter().map(FitPoint::misfit).fold(0.0, f64::max);
@@ -610,10 +616,7 @@ pub fn fit_datasheet(sheet: &Datasheet, max_instant_to_static: f64) -> Result<Fi
     if range_misfit.is_nan() || range_misfit > MAX_MISFIT {
         let w = targets[k];
         return Err(FitError::Misfit {
-            terms: terms
-                .iter()
-                .map(|t| (t.a(), t.alpha, t.integral, t.beta))
-                .collect(),
+            terms: kernel_terms,
             bound: b,
             worst: range_misfit,
             hz: w.hz,
@@ -622,6 +625,19 @@ pub fn fit_datasheet(sheet: &Datasheet, max_instant_to_static: f64) -> Result<Fi
             fitted: quantity_of(&terms, w.quantity, w.omega),
         });
     }
+    let kernel = RelaxationKernel::from_terms(kernel_terms)?;
+    // the data as the kernel itself gives them
+    let points: Vec<FitPoint> = points
+        .into_iter()
+        .map(|p| FitPoint {
+            fitted: p.quantity.of(&kernel, p.hz),
+            ..p
+        })
+        .collect();
+    let worst_misfit = points
+        .iter()
+        .map(FitPoint::misfit)
+        .fold(worst_misfit, f64::max);
     Ok(Fit {
         kernel,
         points,
@@ -739,16 +755,6 @@ fn fit_terms(
     ))
 }
 
-/// The kernel of the fit's terms.
-fn kernel_of(terms: &[Term]) -> RelaxationKernel {
-    let t = terms[0];
-    RelaxationKernel::RzhanitsynKoltunov {
-        a: t.a(),
-        alpha: t.alpha,
-        beta: t.beta,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -800,32 +806,17 @@ mod tests {
     fn recovers_a_known_kernel_from_its_own_datasheet() {
         // admissible kernels (∫R = 0.22 and 0.54), one slow and one fast against the data
         for truth in [
-            RelaxationKernel::RzhanitsynKoltunov {
-                a: 0.05,
-                alpha: 0.25,
-                beta: 0.5,
-            },
-            RelaxationKernel::RzhanitsynKoltunov {
-                a: 5.0,
-                alpha: 0.6,
-                beta: 80.0,
-            },
+            RelaxationKernel::single(0.05, 0.25, 0.5).unwrap(),
+            RelaxationKernel::single(5.0, 0.6, 80.0).unwrap(),
         ] {
             let sheet = sheet_of(&truth, &[5.0, 10.0, 20.0, 50.0, 100.0, 200.0]);
             let fit = fit_datasheet(&sheet, DEFAULT_MAX_INSTANT_TO_STATIC)
                 .expect("data from an admissible kernel fits");
             assert!(fit.worst_misfit < 1e-6, "{fit:?}");
-            let (
-                RelaxationKernel::RzhanitsynKoltunov { a, alpha, beta },
-                RelaxationKernel::RzhanitsynKoltunov {
-                    a: a0,
-                    alpha: al0,
-                    beta: b0,
-                },
-            ) = (fit.kernel, truth)
-            else {
-                unreachable!()
-            };
+            let (t, t0) = (fit.kernel.terms(), truth.terms()[0]);
+            assert_eq!(t.len(), 1, "one term gives the data back: {fit:?}");
+            let (a, alpha, beta) = (t[0].a, t[0].alpha, t[0].beta);
+            let (a0, al0, b0) = (t0.a, t0.alpha, t0.beta);
             assert!((alpha - al0).abs() < 1e-3 * al0, "{alpha} vs {al0}");
             assert!((beta / b0 - 1.0).abs() < 1e-2, "{beta} vs {b0}");
             assert!((a / a0 - 1.0).abs() < 1e-2, "{a} vs {a0}");
