@@ -6,11 +6,12 @@ use super::{load, Failure, SetArgs, EXIT_OK};
 use rheodyn::frequency::interference::{campbell, SegmentKind, MARGIN};
 use rheodyn::frequency::participation::{mode_label, shape_label};
 use rheodyn::frequency::{complex_modes, ModeSettings};
-use rheodyn::kernel::fit::MAX_MISFIT;
+use rheodyn::kernel::fit::{MAX_MISFIT, MAX_TERMS, TARGET_MISFIT};
 use rheodyn::model::{Case, ForceKind, Model, Rotor, StageTuning, StiffnessForm};
 use rheodyn::output::number::{sig, sig3};
 use rheodyn::settings::Tolerance;
 use rheodyn::time::history::FastHistory;
+use rheodyn::time::step_check::MIN_STEPS_PER_PERIOD;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -88,13 +89,32 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 }
             }
         }
+        if m.kernel.is_hereditary() {
+            // the instantaneous stiffness against the static one, and the bound a fit keeps
+            let bound = match &m.fit {
+                Some(f) => format!(
+                    " (fitted within max_instant_to_static = {})",
+                    sig(f.max_instant_to_static, 4)
+                ),
+                None => String::new(),
+            };
+            outln!(
+                "    c0/static = 1/(1 − ∫R) = {}{bound}",
+                sig(1.0 / (1.0 - m.kernel.integral()), 5)
+            );
+        }
         if let Some(fit) = &m.fit {
             outln!(
-                "    fitted to the datasheet ({} values): worst relative misfit {} % (limit {} %)",
+                "    fitted to the datasheet ({} values): worst relative misfit {} % (limit {} %); over its range {} % (terms are added up to {} % or {MAX_TERMS} Maxwell terms)",
                 fit.points.len(),
                 sig(100.0 * fit.worst_misfit, 3),
-                sig(100.0 * MAX_MISFIT, 3)
+                sig(100.0 * MAX_MISFIT, 3),
+                sig(100.0 * fit.range_misfit, 3),
+                sig(100.0 * TARGET_MISFIT, 3)
             );
+            if let Some(a) = &fit.assumption {
+                outln!("    assumed: {a}");
+            }
             for p in &fit.points {
                 outln!(
                     "      {} at {} Hz: datasheet {}, kernel {} ({} %)",
@@ -232,7 +252,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             shape_label(&model, &col)
         );
     }
-    dynamics(&case, &model)?;
+    dynamics(&case, &model, &spanning)?;
     let time = &case.time();
     // a direct case still reports the tolerance a fast run of it would use
     let tolerance = match time.history() {
@@ -370,7 +390,7 @@ fn spanning_frequencies(case: &Case) -> Vec<f64> {
 /// loads, no observed points, coordinates not restrained; the modes the programme's ramps
 /// pass (one line per order and direction) and the interference of order × speed at its holds
 /// and in the band (warnings).
-fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
+fn dynamics(case: &Case, model: &Model, spanning: &[f64]) -> Result<(), Failure> {
     let modes =
         complex_modes(model, &ModeSettings::default()).map_err(|e| Failure::run(e.to_string()))?;
     outln!("hereditary natural frequencies (the roots of det D(ω) = 0 that `modes` finds):");
@@ -391,7 +411,21 @@ fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
             mode_label(model, m)
         );
     }
-    let mut warnings = Vec::new();
+    if let Some((i, m)) = modes
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.f_hz().total_cmp(&b.1.f_hz()))
+    {
+        outln!(
+            "highest hereditary mode: mode {} at {} Hz (elastic {} Hz, {}); resolving it takes dt <= {:.3e} s ({MIN_STEPS_PER_PERIOD} steps per period)",
+            i + 1,
+            sig(m.f_hz(), 5),
+            sig(m.elastic_hz, 5),
+            mode_label(model, m),
+            1.0 / (MIN_STEPS_PER_PERIOD * m.f_hz().max(m.elastic_hz))
+        );
+    }
+    let mut warnings = fitted_mode_warnings(case, model, &modes, spanning);
     if case.forces().is_empty() {
         warnings.push("no loads ([[force]]): nothing excites the machine; `response` and `tune` have nothing to show".to_string());
     }
@@ -480,4 +514,66 @@ fn dynamics(case: &Case, model: &Model) -> Result<(), Failure> {
         }
     }
     Ok(())
+}
+
+/// A mode this many times above the highest forcing frequency is "far above" it.
+const FAR_ABOVE: f64 = 10.0;
+
+/// The warnings of a case with a fitted material in use: a mode (hereditary, or the elastic
+/// one the time step must resolve) more than [`FAR_ABOVE`]× above every forcing frequency —
+/// with the step it costs — and a mode the kernels move by more than a factor 2 from its
+/// elastic value.
+fn fitted_mode_warnings(
+    case: &Case,
+    model: &Model,
+    modes: &[rheodyn::frequency::ComplexMode],
+    spanning: &[f64],
+) -> Vec<String> {
+    let fitted: Vec<String> = case
+        .materials()
+        .iter()
+        .filter(|m| m.fit.is_some() && model.hereditary().iter().any(|h| h.material == m.name))
+        .map(|m| {
+            format!(
+                "{} (c0/static {})",
+                m.name,
+                sig(1.0 / (1.0 - m.kernel.integral()), 4)
+            )
+        })
+        .collect();
+    let mut out = Vec::new();
+    if fitted.is_empty() {
+        return out;
+    }
+    let fitted = fitted.join(", ");
+    let forcing = spanning.iter().copied().fold(0.0, f64::max);
+    for (i, m) in modes.iter().enumerate() {
+        let f = m.f_hz().max(m.elastic_hz);
+        if forcing > 0.0 && f > FAR_ABOVE * forcing {
+            out.push(format!(
+                "mode {} at {} Hz (elastic {} Hz, {}) is {}× the highest forcing frequency {} Hz, with the fitted material {fitted}: a time step resolving it costs dt <= {:.3e} s ({MIN_STEPS_PER_PERIOD} steps per period); a lower max_instant_to_static or a datasheet reaching higher frequencies keeps the stiffness there physical",
+                i + 1,
+                sig(m.f_hz(), 5),
+                sig(m.elastic_hz, 5),
+                mode_label(model, m),
+                sig(f / forcing, 3),
+                sig(forcing, 5),
+                1.0 / (MIN_STEPS_PER_PERIOD * f)
+            ));
+        }
+        if m.elastic_hz > 0.0 && m.omega.norm() > 0.0 {
+            let shift = m.f_hz() / m.elastic_hz;
+            if !(0.5..=2.0).contains(&shift) {
+                out.push(format!(
+                    "mode {} at {} Hz ({}) is {}× its elastic value {} Hz (more than a factor 2), with the fitted material {fitted}: the fit relaxes the stiffness far from its instantaneous value; check the stiffness form (c0, static_stiffness or dynamic_stiffness) and the datasheet",
+                    i + 1,
+                    sig(m.f_hz(), 5),
+                    mode_label(model, m),
+                    sig(shift, 3),
+                    sig(m.elastic_hz, 5)
+                ));
+            }
+        }
+    }
+    out
 }

@@ -82,11 +82,51 @@ fn fit_needs_a_list_per_frequency() {
 }
 
 #[test]
-fn fit_needs_three_numbers() {
+fn fit_at_one_frequency_needs_its_loss_factor() {
+    // issue 20: one frequency is enough (the loss factor is assumed constant over a decade
+    // either side), but not without the loss factor
     rejects(
-        &[(MOUNT, "[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nfit = ‸{ hz = [10.0, 50.0], loss_factor = [0.02, 0.017] }")],
-        "materials.mount.fit",
-        &["at least three numbers", "got 2"],
+        &[(MOUNT, "[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nfit = ‸{ hz = [10.0], dynamic_to_static = [1.3] }")],
+        "materials.mount.fit.loss_factor",
+        &["a single frequency needs its `loss_factor`", "constant over a decade"],
+    );
+    accepts(&[(MOUNT, "[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nfit = { hz = [10.0], loss_factor = [0.1] }")]);
+    rejects(
+        &[(MOUNT, "[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nfit = { hz = ‸[10.0, 50.0, 10.0], loss_factor = [0.02, 0.017, 0.015] }")],
+        "materials.mount.fit.hz",
+        &["distinct", "10 Hz is given twice"],
+    );
+    rejects(
+        &[(MOUNT, "[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nfit = { hz = ‸[], loss_factor = [] }")],
+        "materials.mount.fit.hz",
+        &["at least one datasheet frequency"],
+    );
+}
+
+#[test]
+fn max_instant_to_static_rules() {
+    for bad in ["1.0", "0.5", "nan", "inf"] {
+        rejects(
+            &[(MOUNT, &format!("[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\n{FIT}\nmax_instant_to_static = ‸{bad}"))],
+            "materials.mount.max_instant_to_static",
+            &["finite and > 1"],
+        );
+    }
+    // a given kernel is checked against it: the mount's c0/static is 1/(1 − 0.128364) = 1.1473
+    rejects(
+        &[(MOUNT, "[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nA = 0.01\nalpha = 0.1\nbeta = 0.05\nmax_instant_to_static = ‸1.1")],
+        "materials.mount.max_instant_to_static",
+        &["c0/static = 1/(1 − ∫R) = 1.14727", "exceeds max_instant_to_static = 1.1"],
+    );
+    accepts(&[(MOUNT, "[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nA = 0.01\nalpha = 0.1\nbeta = 0.05\nmax_instant_to_static = 1.2")]);
+    // an elastic material has none
+    rejects(
+        &[(
+            MOUNT,
+            "[materials.mount]\nkernel = \"elastic\"\nmax_instant_to_static = ‸2.0",
+        )],
+        "materials.mount.max_instant_to_static",
+        &["an elastic material has c0/static = 1"],
     );
 }
 
@@ -112,7 +152,7 @@ fn fit_refused_when_no_kernel_reproduces_the_data() {
     let d = rejects(
         &[(MOUNT, "[materials.mount]\nkernel = \"rzhanitsyn-koltunov\"\nfit = ‸{ hz = [10.0, 50.0, 100.0], loss_factor = [0.5, 0.01, 0.5] }")],
         "materials.mount.fit",
-        &["no admissible Rzhanitsyn–Koltunov kernel", "to 5 %", "misses loss_factor"],
+        &["no admissible Rzhanitsyn–Koltunov kernel", "to 5 %", "misses loss_factor", "the best (", "c0/static", "max_instant_to_static = 5"],
     );
     // the misfit is stated, and it is above 5 %
     let pct: f64 = d

@@ -28,6 +28,7 @@ mod cli_no_rotor;
 mod cli_run_up;
 mod cli_tables;
 mod cross_validation;
+mod datasheet_fit;
 mod derived_quantities;
 mod disk_full;
 mod frequency_closed_form;
