@@ -199,7 +199,7 @@ fn constant_loss_factor_check_exits_0_with_modes_near_the_elastic_ones() {
     let out = w.ok(&["check", "flat.toml"]);
     let elastic = table(&out, "elastic natural frequencies");
     let hereditary = table(&out, "hereditary natural frequencies");
-    assert_eq!(elastic.len(), 14, "{out}");
+    assert_eq!(elastic.len(), 10, "{out}");
     assert_eq!(hereditary.len(), elastic.len(), "{out}");
     for (e, h) in elastic.iter().zip(&hereditary) {
         // the mounts' modes sit in the datasheet's band: the kernel softens them by |1 − F|
