@@ -33,7 +33,7 @@ fn check_every_shipped_case() {
         "A4.2",
     ];
     let paper_materials: &[(&str, &str)] = &[("mount", "0.128364"), ("absorber", "0.023414")];
-    let expect: [Expect; 6] = [
+    let expect: [Expect; 7] = [
         ("paper_machine_startup", one_mass, paper_materials),
         ("paper_machine_startup_two_mass", two_mass, paper_materials),
         (
@@ -49,6 +49,11 @@ fn check_every_shipped_case() {
             &[("mount", "0.128364"), ("absorber", "0.023414")],
         ),
         ("sdof", &["x"], &[("spring", "")]),
+        (
+            "skid_datasheet",
+            &["x", "y", "z", "rx", "ry", "rz", "DE.1"],
+            &[("mount", ""), ("absorber_rubber", "0.120000")],
+        ),
         (
             "two_mass_absorber",
             &[

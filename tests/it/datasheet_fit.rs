@@ -447,3 +447,99 @@ fn an_impossible_datasheet_is_refused_with_the_best_kernel_and_its_misfit() {
         .unwrap());
     assert!(pct > 5.0, "{err}");
 }
+
+/// The shipped `cases/skid_datasheet.toml` (issue 20, item 4): mounts from a constant-η
+/// datasheet given by their static stiffness, an absorber spring from a Prony card. `check`
+/// shows both materials and no warning of the fit; a short `simulate` and `response` run; and
+/// the two engines agree at the running speed and at the vertical mode as on the other shipped
+/// cases (every channel to 1e−3, SPEC §4).
+#[test]
+fn the_skid_datasheet_case_checks_runs_and_agrees_in_both_domains() {
+    let w = Work::new();
+    let path = "cases/skid_datasheet.toml";
+    let out = w.ok(&["check", path]);
+    // the mount: fitted within 2 % over its range, c0/static within the default bound
+    let misfit = value_after(&out, "over its range ");
+    assert!(misfit <= 2.0, "{out}");
+    let r = value_after(&out, "c0/static = 1/(1 − ∫R) = ");
+    assert!(r > 1.0, "{out}");
+    let mount = out
+        .lines()
+        .skip_while(|l| !l.trim_start().starts_with("mount: "))
+        .find(|l| l.contains("c0/static = "))
+        .unwrap();
+    assert!(
+        mount.contains("(fitted within max_instant_to_static = 5)"),
+        "{mount}"
+    );
+    let r = num(mount
+        .split("= ")
+        .nth(2)
+        .unwrap()
+        .split_whitespace()
+        .next()
+        .unwrap());
+    assert!(r > 1.0 && r < 2.0, "{mount}");
+    // the absorber spring: the Prony series' terms A = g/τ, β = 1/τ, c0/static 1/(1 − Σg)
+    assert!(out.contains("term 1: A = 4, alpha = 1, beta = 50"), "{out}");
+    assert!(
+        out.contains("term 2: A = 20, alpha = 1, beta = 500"),
+        "{out}"
+    );
+    assert!(out.contains("c0/static = 1/(1 − ∫R) = 1.1364\n"), "{out}");
+    // the static stiffness is c0 (1 − ∫R): c0 = 3.8e5 · c0/static
+    let c0 = out
+        .lines()
+        .find_map(|l| l.split("support mount1: static_stiffness (relaxed, c0 (1 − ∫R)) given; instantaneous stiffness c0 = [").nth(1))
+        .map(|v| num(v.split(',').next().unwrap()))
+        .unwrap_or_else(|| panic!("{out}"));
+    // (c0/static is printed to 5 digits)
+    assert!(
+        (c0 / (2.0e5 * r) - 1.0).abs() < 1e-4,
+        "{c0} vs {}",
+        2.0e5 * r
+    );
+    assert!(
+        !out.contains("more than a factor 2") && !out.contains("highest forcing"),
+        "{out}"
+    );
+    // a short simulate and the response
+    w.ok(&["simulate", path, "--duration", "0.2", "-o", "s.csv", "-q"]);
+    let (head, rows) = csv_table(&w.read("s.csv"));
+    assert!(head.iter().any(|h| h.contains("DE")), "{head:?}");
+    // every 5th step of 2e-4 s over 0.2 s
+    assert!(
+        rows.len() >= 200 && rows.len() <= 202,
+        "{} rows",
+        rows.len()
+    );
+    assert!(rows.iter().flatten().all(|v| num(v).is_finite()));
+    w.ok(&["response", path, "-o", "r.csv"]);
+    let (_, rows) = csv_table(&w.read("r.csv"));
+    assert_eq!(rows.len(), 381);
+    // time against frequency domain, as for the other shipped cases
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(path)).unwrap();
+    let case = load(&text);
+    let model = Model::build(&case).unwrap();
+    let modes = complex_modes(&model, &ModeSettings::default()).unwrap();
+    let vertical = modes
+        .iter()
+        .find(|m| model.names()[m.dominant] == "z")
+        .expect("a vertical mode")
+        .f_hz();
+    let settings = rheodyn::steady::ValidateSettings {
+        tolerance: 1e-3,
+        ..rheodyn::steady::ValidateSettings::default()
+    };
+    for f in [24.75, vertical] {
+        let r = rheodyn::steady::validate_at(&model, f, &settings)
+            .unwrap_or_else(|e| panic!("skid at {f} Hz: {e}"));
+        assert!(r.settled, "skid at {f} Hz: transient not confirmed dead");
+        assert!(
+            r.max_error <= 1e-3,
+            "skid at {f} Hz: max error {:e} ({:?})",
+            r.max_error,
+            r.worst()
+        );
+    }
+}

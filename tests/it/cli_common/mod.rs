@@ -10,12 +10,13 @@ use std::time::{Duration, Instant};
 use hdf5::types::{VarLenAscii, VarLenUnicode};
 use tempfile::TempDir;
 
-pub const CASES: [&str; 6] = [
+pub const CASES: [&str; 7] = [
     "paper_machine",
     "paper_machine_3dof",
     "paper_machine_startup",
     "paper_machine_startup_two_mass",
     "sdof",
+    "skid_datasheet",
     "two_mass_absorber",
 ];
 
