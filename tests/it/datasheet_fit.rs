@@ -216,11 +216,12 @@ fn constant_loss_factor_check_exits_0_with_modes_near_the_elastic_ones() {
     // c0/static printed for every hereditary material, within the bound for the fitted one
     let lines: Vec<&str> = out.lines().filter(|l| l.contains("c0/static = ")).collect();
     assert_eq!(lines.len(), 2, "{out}");
+    // (materials are listed by name: the absorber's first, the fitted mount's second)
     assert!(
-        lines[0].contains("(fitted within max_instant_to_static = 5)"),
+        lines[1].contains("(fitted within max_instant_to_static = 5)"),
         "{out}"
     );
-    let r = value_after(&out, "c0/static = 1/(1 − ∫R) = ");
+    let r = value_after(lines[1], "c0/static = 1/(1 − ∫R) = ");
     assert!(r > 1.0 && r < 2.0, "{out}");
     // the highest hereditary mode
     let top = hereditary.iter().map(|r| r[1]).fold(0.0f64, f64::max);
