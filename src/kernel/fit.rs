@@ -17,25 +17,30 @@
 //! can leave it: the total is `I = (1 − 1/B) σ(p₀)` (σ the logistic function) and the terms'
 //! shares are positive.
 //!
-//! **The datasheet's range.** The data are targets; so is the datasheet's curve *between* them
-//! (each quantity interpolated linearly in `log f`–`log value` between neighbouring data, three
-//! points per interval): a fit must hold over the range, not only at the data. A datasheet at a
+//! **The datasheet's range.** The data are targets; so is the datasheet's curve *between* them:
+//! three points per interval between neighbouring data of a quantity, where any value within
+//! the two data's range is met and a value outside misses by its distance from it (a flat
+//! datasheet must stay flat to the tolerance, a rising one must not ripple). A datasheet at a
 //! single frequency is fitted under a stated assumption ([`Assumption`]): the loss factor is
 //! constant over [`SINGLE_FREQUENCY_DECADES`] decade either side (the ratio, if given, is a
 //! target at its own frequency only); a single-frequency datasheet without a loss factor is
 //! refused (nothing fixes the shape of the relaxation).
 //!
 //! **Term by term.** The fit tries, in order, and stops at the first whose worst relative
-//! misfit over the targets is within [`TARGET_MISFIT`] (2 %):
+//! misfit over the targets is within [`TARGET_MISFIT`] (2 %) with its `∫R` clear of the bound
+//! (below 95 % of `1 − 1/B`: a fit that leans on the bound is set by the bound, not by the
+//! data — a flat loss factor from one fractional term with `α → 0` is one — and is taken only
+//! when no fit within the target stays clear of it):
 //!
-//! 1. one Rzhanitsyn–Koltunov term (`α = σ(p₁)`, `β = e^{p₂}`, `I = (1 − 1/B) σ(p₀)`), fitted
-//!    to the data (and assumed points) alone — the kernel a datasheet of one such material
-//!    gives back exactly;
+//! 1. one Rzhanitsyn–Koltunov term (`α = σ(p₁)`, `β = e^{p₂}`, `I = (1 − 1/B) σ(p₀)`), held to
+//!    the data and assumed points (its loss factor and ratio are smooth with one maximum, so
+//!    between data it does what a smooth curve through them does) — the kernel a datasheet of
+//!    one such material gives back exactly;
 //! 2. `n = 1, 2, …, `[`MAX_TERMS`] Maxwell (Prony, `α = 1`) terms with rates `βᵢ = e^{pᵢ}`
-//!    spread over the targets' frequencies and shares `softmax(q)` of `I` — a broad
-//!    relaxation spectrum, which a loss factor flat over a band needs — fitted to every
-//!    target; each `n` starts from the best `n − 1` fit plus a term at its worst target, and
-//!    from spectra spread evenly in `log β`.
+//!    and shares `softmax(q)` of `I` — a broad relaxation spectrum, which a loss factor flat
+//!    over a band needs — held to every target; each `n` starts from spectra spread evenly in
+//!    `log β` over the targets' frequencies and from the best `n − 1` fit plus a term at its
+//!    worst target.
 //!
 //! Each fit minimises the sum of squared relative residuals `(model/target − 1)²` with the
 //! Nelder–Mead simplex of the `argmin` crate from several starts, restarted to polish. Should
@@ -768,37 +773,120 @@ mod tests {
         }
     }
 
+    /// `η` of a kernel's terms by the closed form `F = Σ A Γ(α) (β − iω)^{−α}` (`A/(β − iω)`
+    /// for a Maxwell term).
+    fn eta_of(k: &RelaxationKernel, hz: f64) -> f64 {
+        let w = 2.0 * std::f64::consts::PI * hz;
+        let f: Complex64 = k
+            .terms()
+            .iter()
+            .map(|t| {
+                if t.alpha == 1.0 {
+                    t.a / Complex64::new(t.beta, -w)
+                } else {
+                    t.a * gamma(t.alpha) * Complex64::new(t.beta, -w).powf(-t.alpha)
+                }
+            })
+            .sum();
+        f.im / (1.0 - f.re)
+    }
+
     #[test]
-    fn explore() {
-        for (hz, eta, ratio) in [
-            (vec![10.0, 20.0, 30.0], vec![0.1, 0.1, 0.1], None),
-            (vec![10.0, 20.0, 30.0], vec![0.03, 0.03, 0.03], None),
-            (vec![10.0, 100.0], vec![0.1, 0.12], Some(vec![1.2, 1.33])),
-            (
-                vec![10.0, 30.0, 100.0],
-                vec![0.1, 0.11, 0.12],
-                Some(vec![1.2, 1.27, 1.33]),
-            ),
-            (vec![10.0], vec![0.1], Some(vec![1.2])),
-        ] {
+    fn a_flat_loss_factor_is_fitted_over_its_range_clear_of_the_bound() {
+        for eta in [0.03, 0.1, 0.25] {
             let sheet = Datasheet {
-                hz,
-                loss_factor: Some(eta),
-                dynamic_to_static: ratio,
+                hz: vec![10.0, 20.0, 30.0],
+                loss_factor: Some(vec![eta; 3]),
+                dynamic_to_static: None,
             };
-            let t0 = std::time::Instant::now();
-            let (tg, _) = targets(&sheet).unwrap();
-            let (terms, family, _) = fit_terms(&sheet, 5.0).unwrap();
-            let (range, _) = worst_over(&tg, &terms, family);
-            let (m5, rel) = modulus(&terms, 31.4);
-            eprintln!(
-                "{:?} {} range {range} I {} Re(1-F(5 Hz)) {}",
-                t0.elapsed(),
-                terms.len(),
-                1.0 - rel,
-                m5.re
+            let fit = fit_datasheet(&sheet, DEFAULT_MAX_INSTANT_TO_STATIC).unwrap();
+            for k in 0..=30 {
+                let hz = 10.0 * 3f64.powf(f64::from(k) / 30.0);
+                let e = eta_of(&fit.kernel, hz);
+                assert!(
+                    (e / eta - 1.0).abs() <= TARGET_MISFIT,
+                    "η = {eta}: {e} at {hz} Hz"
+                );
+            }
+            assert!(fit.range_misfit <= TARGET_MISFIT && fit.worst_misfit <= fit.range_misfit);
+            let r = fit.instant_to_static();
+            assert!(
+                r < BOUND_MARGIN * DEFAULT_MAX_INSTANT_TO_STATIC,
+                "η = {eta}: c0/static {r}"
             );
-            eprintln!("{terms:?}");
+            assert!(fit.assumption.is_none());
+        }
+    }
+
+    #[test]
+    fn every_point_of_the_parametrisations_is_admissible_within_the_bound() {
+        // a deterministic spread of points, far out included
+        let mut x = 0.123_f64;
+        let mut next = || {
+            x = (x * 3.7 + 0.31).fract();
+            60.0 * (x - 0.5)
+        };
+        for b in [1.05, 2.0, 5.0, 100.0] {
+            let max = 1.0 - 1.0 / b;
+            for family in [
+                Family::Fractional,
+                Family::Maxwell(1),
+                Family::Maxwell(3),
+                Family::Maxwell(6),
+            ] {
+                let n = match family {
+                    Family::Fractional => 3,
+                    Family::Maxwell(n) => 2 * n,
+                };
+                for _ in 0..200 {
+                    let p: Vec<f64> = (0..n).map(|_| next()).collect();
+                    let terms = family.terms(&p, max);
+                    let total: f64 = terms.iter().map(|t| t.integral).sum();
+                    assert!(total <= max * (1.0 + 1e-12), "{family:?} {p:?}: ∫R {total}");
+                    for t in &terms {
+                        assert!(t.alpha > 0.0 && t.alpha <= 1.0 && t.beta > 0.0);
+                        assert!(t.integral >= 0.0);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_single_frequency_needs_the_loss_factor_and_a_bound_above_one() {
+        let ratio_only = Datasheet {
+            hz: vec![10.0],
+            loss_factor: None,
+            dynamic_to_static: Some(vec![1.3]),
+        };
+        assert_eq!(
+            fit_datasheet(&ratio_only, 5.0),
+            Err(FitError::SingleFrequencyNeedsLossFactor)
+        );
+        let sheet = Datasheet {
+            hz: vec![10.0],
+            loss_factor: Some(vec![0.1]),
+            dynamic_to_static: None,
+        };
+        for b in [1.0, 0.5, f64::NAN, f64::INFINITY] {
+            assert!(matches!(fit_datasheet(&sheet, b), Err(FitError::Bound(_))));
+        }
+        let fit = fit_datasheet(&sheet, 5.0).unwrap();
+        assert_eq!(
+            fit.assumption,
+            Some(Assumption::ConstantLossFactor {
+                hz: 10.0,
+                decades: SINGLE_FREQUENCY_DECADES
+            })
+        );
+        // held over the assumed decade either side, to the misfit it reports
+        for k in -4..=4 {
+            let hz = 10.0 * 10f64.powf(f64::from(k) / 4.0);
+            let e = eta_of(&fit.kernel, hz);
+            assert!(
+                (e / 0.1 - 1.0).abs() <= fit.range_misfit + 1e-9,
+                "{e} at {hz} Hz"
+            );
         }
     }
 
