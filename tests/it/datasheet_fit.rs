@@ -362,9 +362,9 @@ fn max_instant_to_static_bounds_the_fit() {
     // a loss factor 0.1 over a factor 3 in frequency cannot come with c0/static 1.05: the
     // kernel's whole relaxation ∫R ≤ 0.048 cannot make Im F/(1 − Re F) reach 0.1 over a band
     let text = sdof_with(&format!("{fit}\nmax_instant_to_static = 1.05"));
-    let e = Case::parse(Path::new("case.toml"), &text)
-        .err()
-        .expect("refused");
+    let Err(e) = Case::parse(Path::new("case.toml"), &text) else {
+        panic!("c0/static 1.05 must be refused")
+    };
     let d = e.diagnostic().unwrap();
     assert_eq!(d.key, "materials.spring.fit", "{e}");
     assert!(
