@@ -74,6 +74,7 @@ pub(crate) struct RawMaterial {
     pub(crate) alpha: Option<Spanned<f64>>,
     pub(crate) beta: Option<Spanned<f64>>,
     pub(crate) fit: Option<Spanned<RawFit>>,
+    pub(crate) max_instant_to_static: Option<Spanned<f64>>,
     /// `terms = [{ A, alpha, beta }, …]`: a kernel of several terms.
     pub(crate) terms: Option<Spanned<Vec<Spanned<RawTerm>>>>,
     /// `prony = { g = [..], tau_s = [..] }`: a Prony series.

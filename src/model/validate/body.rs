@@ -202,12 +202,19 @@ impl Validator<'_> {
                 if let Some(f) = &r.fit {
                     return self.err(Some(f.span()), &format!("{key}.fit"), "an elastic material has nothing to fit: remove `fit` or use kernel = \"rzhanitsyn-koltunov\"");
                 }
+                if let Some(b) = &r.max_instant_to_static {
+                    return self.err(Some(b.span()), &format!("{key}.max_instant_to_static"), "an elastic material has c0/static = 1: remove `max_instant_to_static` or use kernel = \"rzhanitsyn-koltunov\"");
+                }
                 self.refuse_terms_of_elastic(&key, r)?;
                 RelaxationKernel::Elastic
             }
             "rzhanitsyn-koltunov" => {
                 if let Some(kernel) = self.terms_kernel(&key, m)? {
-                    return Ok(kernel.into_material(name));
+                    let material = kernel.into_material(name);
+                    if let Some(b) = &r.max_instant_to_static {
+                        self.check_instant_to_static(&key, b, &material.kernel)?;
+                    }
+                    return Ok(material);
                 }
                 if let Some(f) = &r.fit {
                     for (v, k) in [(&r.a, "A"), (&r.alpha, "alpha"), (&r.beta, "beta")] {
@@ -215,7 +222,9 @@ impl Validator<'_> {
                             return self.err(Some(v.span()), &format!("{key}.{k}"), "give either `A`, `alpha`, `beta` or `fit = { hz, loss_factor, dynamic_to_static }`, not both: the fit sets the kernel parameters");
                         }
                     }
-                    let fit = self.datasheet_fit(&key, f)?;
+                    let bound =
+                        self.instant_to_static_bound(&key, r.max_instant_to_static.as_ref())?;
+                    let fit = self.datasheet_fit(&key, f, bound)?;
                     return Ok(Material {
                         name: name.to_string(),
                         kernel: fit.kernel,
@@ -279,6 +288,9 @@ impl Validator<'_> {
                 );
             }
         };
+        if let Some(b) = &r.max_instant_to_static {
+            self.check_instant_to_static(&key, b, &kernel)?;
+        }
         Ok(Material {
             name: name.to_string(),
             kernel,

@@ -13,12 +13,14 @@ use tempfile::TempDir;
 pub mod disk;
 pub use disk::*;
 
-pub const CASES: [&str; 6] = [
+pub const CASES: [&str; 8] = [
     "paper_machine",
     "paper_machine_3dof",
     "paper_machine_startup",
     "paper_machine_startup_two_mass",
     "sdof",
+    "sdof_multi_term",
+    "skid_datasheet",
     "two_mass_absorber",
 ];
 
