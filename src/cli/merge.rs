@@ -61,10 +61,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let _claim = super::claim::claim_all([a.output.as_path()])?;
     // an unreadable or foreign part is bad input
     let table = merge(&a.parts).map_err(|e| Failure::bad_input(e.to_string()))?;
-    let _tmp = super::claim::temporary(&a.output);
-    table
-        .write(&a.output)
-        .map_err(|e: TableError| Failure::run(e.to_string()))?;
+    let mut staged = super::claim::Staged::new();
+    staged.stage(&a.output, |tmp| {
+        table
+            .write(tmp)
+            .map_err(|e: TableError| Failure::run(e.to_string()))
+    })?;
+    staged.commit()?;
     outln!(
         "merge: {} points from {} parts -> {}",
         table.rows.len(),

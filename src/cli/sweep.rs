@@ -21,7 +21,7 @@ use rheodyn::plan::{
     ModesOptions, ModesPlan, PlanError, ResponsePlan, SimulatePlan, TunePlan, ValidatePlan,
 };
 use rheodyn::study::headline::{level_maxima, run_up_columns, run_up_figures, AXES};
-use rheodyn::study::check_output;
+use rheodyn::study::{check_output, incomplete_path};
 use rheodyn::study::{
     parse_with, sweep, Headline, Plan, Progress, Shard, Study, SweepError, SweepOptions,
 };
@@ -254,7 +254,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     // the table and the incomplete file it is built in are claimed before any work, like
     // every output (SPEC §6): a second run writing either is refused, naming this one, and
     // changes nothing
-    for p in claimed_names(&output) {
+    for p in [output.clone(), incomplete_path(&output)] {
         if let Err(rheodyn::output::OutputLockError::Unusable { reason, .. }) =
             rheodyn::output::check_usable(&p)
         {

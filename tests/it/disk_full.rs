@@ -15,6 +15,8 @@
 use crate::cli_common;
 
 use std::fs;
+use std::path::Path;
+use std::process::Command;
 
 use cli_common::*;
 
