@@ -64,7 +64,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let mut staged = super::claim::Staged::new();
     staged.stage(&a.output, |tmp| {
         table
-            .write(tmp)
+            .write_as(tmp, rheodyn::study::is_h5(&a.output))
             .map_err(|e: TableError| Failure::run(e.to_string()))
     })?;
     staged.commit()?;

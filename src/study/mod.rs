@@ -29,4 +29,4 @@ pub use run::{
     check_output, sweep, Headline, Progress, Silent, SweepError, SweepOptions, SweepOutcome,
 };
 pub use shard::Shard;
-pub use table::{incomplete_path, merge, Table, TableError};
+pub use table::{incomplete_path, is_h5, merge, Table, TableError};

@@ -253,7 +253,13 @@ impl Table {
 
     /// Write the table to `path` atomically (beside it, then renamed): HDF5 for `.h5`, else CSV.
     pub fn write(&self, path: &Path) -> Result<(), TableError> {
-        if is_h5(path) {
+        self.write_as(path, is_h5(path))
+    }
+
+    /// [`Self::write`] in the format a name does not tell (a staged temporary beside the
+    /// output): HDF5 when `hdf5`, else CSV.
+    pub fn write_as(&self, path: &Path, hdf5: bool) -> Result<(), TableError> {
+        if hdf5 {
             return write_h5(self, path);
         }
         let bytes = self.to_csv().map_err(|e| io(path, e))?;

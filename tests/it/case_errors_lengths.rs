@@ -164,7 +164,7 @@ fn the_paper_s_stiffness_with_a_fourth_value_is_refused() {
         "support[1].stiffness",
         &[
             "expected exactly 3 values",
-            "got 4: [100000.0, 0.0, 0.0, 1.0]",
+            "got 4 values: [100000.0, 0.0, 0.0, 1.0]",
         ],
     );
 }

@@ -82,16 +82,23 @@ fn two_sweeps_to_one_table_the_second_is_refused_and_changes_nothing() {
         || incomplete.exists(),
     );
     let before = fs::read(&incomplete).expect("incomplete");
-    for out in ["o/am.csv", "o/am.incomplete.csv"] {
-        let e = w.fails(
-            &["sweep", "other.toml", "-o", out, "--jobs", "1"],
-            EXIT_BAD_INPUT,
-        );
-        assert!(
-            e.contains("o/am") && e.contains(&format!("pid {}", first.id())),
-            "names the path and the first sweep:\n{e}"
-        );
-    }
+    let e = w.fails(
+        &["sweep", "other.toml", "-o", "o/am.csv", "--jobs", "1"],
+        EXIT_BAD_INPUT,
+    );
+    assert!(
+        e.contains("o/am") && e.contains(&format!("pid {}", first.id())),
+        "names the path and the first sweep:\n{e}"
+    );
+    // the incomplete name is no output name at all (it is the first table's partial result)
+    let e = w.fails(
+        &["sweep", "other.toml", "-o", "o/am.incomplete.csv", "--jobs", "1"],
+        EXIT_BAD_INPUT,
+    );
+    assert!(
+        e.contains("o/am.incomplete.csv") && e.contains("partial result"),
+        "{e}"
+    );
     // a response to the table is refused too (its claim meets the sweep's)
     let e = w.fails(
         &["response", "cases/paper_machine.toml", "-o", "o/am.csv"],

@@ -117,8 +117,9 @@ impl Validator<'_> {
                 span,
                 key,
                 format!(
-                    "expected exactly {N} values {form}, got {}: {}",
+                    "expected exactly {N} values {form}, got {} value{}: {}",
                     v.len(),
+                    if v.len() == 1 { "" } else { "s" },
                     shown_values(v)
                 ),
             ),

@@ -133,11 +133,6 @@ impl Validator<'_> {
         let Some(e) = e else { return Ok(ev) };
         let raw = e.get_ref();
         if let Some(b) = &raw.band_hz {
-            self.fixed::<2>(
-                b,
-                "evaluation.band_hz",
-                "[lo, hi] (the operating speed band, Hz)",
-            )?;
             match b.get_ref().as_slice() {
                 [lo, hi] if lo.is_finite() && hi.is_finite() && *lo >= 0.0 && lo < hi => {
                     ev.band_hz = Some((*lo, *hi));
@@ -168,11 +163,6 @@ impl Validator<'_> {
             ev.limit_db = Some(x);
         }
         if let Some(z) = &raw.zones_mm_s {
-            self.fixed::<3>(
-                z,
-                "evaluation.zones_mm_s",
-                "[A/B, B/C, C/D] (velocity zone boundaries, mm/s RMS)",
-            )?;
             match z.get_ref().as_slice() {
                 [a, b, c]
                     if [a, b, c].iter().all(|x| x.is_finite() && **x > 0.0) && a < b && b < c =>
@@ -213,11 +203,6 @@ impl Validator<'_> {
             ev.passage_limit_db = Some(x);
         }
         if let Some(b) = &raw.overall_range_hz {
-            self.fixed::<2>(
-                b,
-                "evaluation.overall_range_hz",
-                "[lo, hi] (the frequency range of the overall levels, Hz)",
-            )?;
             match b.get_ref().as_slice() {
                 [lo, hi] if lo.is_finite() && hi.is_finite() && *lo >= 0.0 && lo < hi => {
                     ev.overall_range_hz = Some((*lo, *hi));

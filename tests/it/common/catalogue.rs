@@ -311,9 +311,11 @@ pub fn random_machine_toml(seed: u64, opt: &RandomMachineOptions) -> (String, f6
         let alpha = g.range(0.1, 1.0);
         let beta = g.range(0.05, 2.0);
         let integral = g.range(0.05, 0.3);
-        let a_unit = rheodyn::kernel::RelaxationKernel::single(1.0, alpha, beta)
+        // ∫R is linear in A: measured at an A admissible for every α, β drawn (∫R < 0.03)
+        let a_unit = rheodyn::kernel::RelaxationKernel::single(1e-3, alpha, beta)
             .unwrap()
-            .integral();
+            .integral()
+            / 1e-3;
         let _ = writeln!(
             t,
             "[materials.{m}]\nkernel = \"rzhanitsyn-koltunov\"\nA = {:e}\nalpha = {alpha:e}\nbeta = {beta:e}",
