@@ -12,7 +12,7 @@ use rheodyn::kernel::prony::fit_prony;
 use rheodyn::kernel::MAX_TERMS;
 use rheodyn::model::{Case, ForceKind, Model, Rotor, StageTuning, StiffnessForm};
 use rheodyn::output::number::{sig, sig3};
-use rheodyn::plan::{duration, modes_work, WorkEstimate, REFUSE_SECONDS};
+use rheodyn::plan::{modes_work, WorkEstimate};
 use rheodyn::settings::Tolerance;
 use rheodyn::time::history::FastHistory;
 use rheodyn::time::step_check::MIN_STEPS_PER_PERIOD;
@@ -63,18 +63,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             a.prony_terms
         )));
     }
-    // the hereditary modes grow as coordinates⁴: refused when hours, before the model of
-    // thousands of coordinates is even assembled (the count is the validated case's)
-    if a.set.set.is_empty() {
-        if let Ok(case) = Case::load(path) {
-            refuse_long(path, case_coordinates(&case))?;
-        }
-    }
-    let (case, model) = load(path, &a.set)?;
-    let work = refuse_long(path, model.dim())?;
-    if work.is_long() {
-        errln!("warning: {work}");
-    }
+    let (case, model) = load_for_modes(path, &a.set)?;
     let spanning = spanning_frequencies(&case);
     outln!("case: {} ({})", case.title(), path.display());
     outln!(
@@ -358,15 +347,35 @@ fn case_coordinates(case: &Case) -> usize {
             .sum::<usize>()
 }
 
+/// [`load`] for a command that follows the hereditary modes (`check`, `modes`): their work
+/// grows as coordinates⁴, so it is refused when hours before the model of thousands of
+/// coordinates is even assembled (the count is the validated case's), and warned about on
+/// stderr when above a minute.
+pub(super) fn load_for_modes(
+    path: &std::path::Path,
+    set: &SetArgs,
+) -> Result<(Case, Model), Failure> {
+    if set.set.is_empty() {
+        if let Ok(case) = Case::load(path) {
+            refuse_long(path, case_coordinates(&case))?;
+        }
+    }
+    let (case, model) = load(path, set)?;
+    let work = refuse_long(path, model.dim())?;
+    if work.is_long() {
+        errln!("warning: {work}");
+    }
+    Ok((case, model))
+}
+
 /// The estimate of the hereditary modes of `n` coordinates; exit 2 when it is refused.
 fn refuse_long(path: &std::path::Path, n: usize) -> Result<WorkEstimate, Failure> {
     let work = modes_work(n);
     if work.is_refused() {
         return Err(Failure::bad_input(format!(
-            "{}: {work}, more than the limit of {}: refused before any work; to reduce it: {}",
+            "{}: {}",
             path.display(),
-            duration(REFUSE_SECONDS),
-            work.reduce
+            work.refusal()
         )));
     }
     Ok(work)

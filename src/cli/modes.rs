@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use super::export::check_extension;
-use super::{default_output, load, Failure, EXIT_OK};
+use super::{default_output, Failure, EXIT_OK};
 use rheodyn::frequency::participation::{mode_label, normalised_shape};
 use rheodyn::frequency::ComplexMode;
 use rheodyn::model::Model;
@@ -21,7 +21,7 @@ pub struct Args {
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
-    let (case, model) = load(&a.case, &a.set)?;
+    let (case, model) = super::check::load_for_modes(&a.case, &a.set)?;
     let out = default_output(&case, a.output.as_ref(), "modes.csv");
     check_extension(&out, &["csv"], "-o")?;
     let _claims = super::claim::claim_all([out.as_path(), shapes_path(&out).as_path()])?;

@@ -17,8 +17,10 @@ use clap::Parser;
 use super::{response, simulate, tune, validate};
 use super::{Cli, Command, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
 use rheodyn::model::{Case, Model};
+use rheodyn::output::number::sig;
 use rheodyn::plan::{
     ModesOptions, ModesPlan, PlanError, ResponsePlan, SimulatePlan, TunePlan, ValidatePlan,
+    WorkEstimate,
 };
 use rheodyn::study::headline::{level_maxima, run_up_columns, run_up_figures, AXES};
 use rheodyn::study::{check_output, incomplete_path};
@@ -182,6 +184,94 @@ fn parse_command(study: &Study) -> Result<Command, Failure> {
     Ok(cli.command)
 }
 
+/// Points checked before the rate of [`check_grid`] is measured (or half a second, whichever
+/// comes first).
+const RATE_POINTS: u64 = 4096;
+
+/// Every grid point must be a valid case before any work (a drawn point that is not valid is
+/// a failed point, recorded in its row). The check itself is work — about 0.1 ms a point, so
+/// hours for a 10⁸-point grid — so it is measured on the first points (up to
+/// [`RATE_POINTS`] or half a second) and said up front: a warning on stderr with the estimate
+/// above [`WARN_SECONDS`](rheodyn::plan::WARN_SECONDS), refused (exit 2, nothing written)
+/// above [`REFUSE_SECONDS`]; on a terminal a progress bar follows it.
+fn check_grid(
+    study: &Study,
+    plan: &Plan,
+    command: &Command,
+    show_progress: bool,
+) -> Result<(), Failure> {
+    let grid = study.grid_points();
+    let samples = study.random.as_ref().map_or(1, |r| r.samples);
+    let start = std::time::Instant::now();
+    let bar = (show_progress && grid > RATE_POINTS).then(|| {
+        let b = indicatif::ProgressBar::new(grid);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} grid points checked, ETA {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    });
+    let mut measured = false;
+    for g in 0..grid {
+        let p = plan.point(study, g * samples).map_err(|e| {
+            Failure::bad_input(format!(
+                "{}: point {}: {e}",
+                study.path.display(),
+                g * samples
+            ))
+        })?;
+        let grid_only = &p.overrides[..p.grid_overrides];
+        let (case, _) = parse_with(&study.case_path, &study.case_text, grid_only).map_err(|e| {
+            Failure::bad_input(format!("{}: grid point {g}: {e}", study.path.display()))
+        })?;
+        // a simulate point without a speed programme (no [rotor], no --speed) cannot run:
+        // refused before any work
+        if let Command::Simulate(sa) = command {
+            rheodyn::plan::programme(&case, sa.speed).map_err(|e| {
+                Failure::bad_input(format!(
+                    "{}: grid point {g}: {}",
+                    study.path.display(),
+                    msg(e)
+                ))
+            })?;
+        }
+        let done = g + 1;
+        if !measured && done < grid && (done == RATE_POINTS || start.elapsed().as_secs_f64() > 0.5)
+        {
+            measured = true;
+            let per_point = start.elapsed().as_secs_f64() / done as f64;
+            let work = WorkEstimate {
+                what: format!("checking every one of the {grid} grid points before any work"),
+                count: format!(
+                    "{} ms a point, measured on the first {done}",
+                    sig(per_point * 1e3, 2)
+                ),
+                seconds: per_point * grid as f64,
+                reduce: "fewer points in the study's [[vary]] ranges (the sweep then computes every point, which takes longer still)".into(),
+            };
+            if work.is_refused() {
+                return Err(Failure::bad_input(format!(
+                    "{}: {}",
+                    study.path.display(),
+                    work.refusal()
+                )));
+            }
+            if work.is_long() {
+                errln!("warning: {}: {work}; to reduce it: {}", study.path.display(), work.reduce);
+            }
+        }
+        if let Some(b) = &bar {
+            b.set_position(done);
+        }
+    }
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    Ok(())
+}
+
 /// A progress bar with points done, kept, failed and ETA.
 #[derive(Default)]
 struct Bar {
@@ -265,33 +355,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         }
     }
     let _claims = super::claim::claim_all([output.as_path()])?;
-    // every grid point must be a valid case before any work (a drawn point that is not
-    // valid is a failed point, recorded in its row)
-    for g in 0..study.grid_points() {
-        let samples = study.random.as_ref().map_or(1, |r| r.samples);
-        let p = plan.point(&study, g * samples).map_err(|e| {
-            Failure::bad_input(format!(
-                "{}: point {}: {e}",
-                study.path.display(),
-                g * samples
-            ))
-        })?;
-        let grid_only = &p.overrides[..p.grid_overrides];
-        let (case, _) = parse_with(&study.case_path, &study.case_text, grid_only).map_err(|e| {
-            Failure::bad_input(format!("{}: grid point {g}: {e}", study.path.display()))
-        })?;
-        // a simulate point without a speed programme (no [rotor], no --speed) cannot run:
-        // refused before any work
-        if let Command::Simulate(sa) = &command {
-            rheodyn::plan::programme(&case, sa.speed).map_err(|e| {
-                Failure::bad_input(format!(
-                    "{}: grid point {g}: {}",
-                    study.path.display(),
-                    msg(e)
-                ))
-            })?;
-        }
-    }
+    check_grid(&study, &plan, &command, !a.quiet && std::io::stdout().is_terminal())?;
     let headline = CommandHeadline { command, base };
     // a first signal only asks the sweep to stop (finished rows are kept, exit 130); a
     // second ends the process at once ([`super::signals`])

@@ -30,8 +30,8 @@
 //! the partial buffers too, calls `H5Fflush` and `fsync`s the file, so that after it another
 //! process (h5py) can read every row so far, even if this process is then killed. HDF5 file
 //! locking is disabled for the writer so readers may open the file while the run continues,
-//! and the default (earliest) file-format bounds are kept: no SWMR consistency flags that
-//! would make a killed writer's file unopenable without `h5clear`.
+//! and no SWMR consistency flags are set (they would make a killed writer's file unopenable
+//! without `h5clear`).
 //!
 //! HDF5's chunk cache is off: every block of rows goes to the file when written (the memory of
 //! a trace is this sink's own buffers, one chunk per channel), and before each block the space

@@ -48,6 +48,15 @@ impl WorkEstimate {
     pub fn is_refused(&self) -> bool {
         !(self.seconds <= REFUSE_SECONDS)
     }
+
+    /// The sentence refusing it: the estimate, the limit and how to reduce it.
+    pub fn refusal(&self) -> String {
+        format!(
+            "{self}, more than the limit of {}: refused before any work; to reduce it: {}",
+            duration(REFUSE_SECONDS),
+            self.reduce
+        )
+    }
 }
 
 impl fmt::Display for WorkEstimate {

@@ -368,10 +368,9 @@ impl PlanError {
             } => {
                 let flags: Vec<String> = options.iter().map(|o| name(*o)).collect();
                 format!(
-                    "{}: {estimate}, more than the limit of {}: refused before any work; to reduce it: {}{}",
+                    "{}: {}{}",
                     path.display(),
-                    duration(REFUSE_SECONDS),
-                    estimate.reduce,
+                    estimate.refusal(),
                     if flags.is_empty() {
                         String::new()
                     } else {

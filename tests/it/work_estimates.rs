@@ -183,3 +183,53 @@ fn a_long_validation_is_warned_about_and_a_short_one_is_not() {
     assert!(matches!(e, PlanError::TooMuchWork { .. }), "{e}");
     assert!(e.to_string().contains("tolerance"), "{e}");
 }
+
+#[test]
+fn a_sweep_of_a_hundred_million_points_says_how_long_its_checks_take_before_them() {
+    // before: `sweep` of a 10⁸-point grid spent more than 30 s checking its points with no
+    // output at all; now, within the first second of checking, stderr says how long the
+    // checks take (measured on the first points) and how to reduce them
+    let w = Work::new();
+    w.write(
+        "big.toml",
+        "case = \"cases/paper_machine.toml\"\ncommand = \"check\"\n[[vary]]\nkey = \"absorber[*].mass\"\nrange = { from = 6.0, to = 12.0, points = 10000 }\n[[vary]]\nkey = \"absorber[*].tuned_hz\"\nrange = { from = 49.0, to = 51.0, points = 10000 }\n",
+    );
+    let mut child = w.spawn(&["sweep", "big.toml", "-o", "o/big.csv"]);
+    let mut first = String::new();
+    BufReader::new(child.stderr.take().expect("stderr"))
+        .read_line(&mut first)
+        .expect("read stderr");
+    let _ = child.kill();
+    let _ = child.wait();
+    // a warning (hours) or, on a slow machine, the refusal (more than 12 h)
+    assert!(
+        first.starts_with("warning: big.toml: checking every one of the 100000000 grid points before any work: about ")
+            || first.starts_with("error: big.toml: checking every one of the 100000000 grid points"),
+        "{first}"
+    );
+    for s in ["ms a point, measured on the first", "fewer points"] {
+        assert!(first.contains(s), "{s:?} in {first}");
+    }
+    assert!(!w.path("o/big.csv").exists(), "nothing written");
+    // a small study says nothing of the kind
+    w.write(
+        "small.toml",
+        "case = \"cases/paper_machine.toml\"\ncommand = \"check\"\n[[vary]]\nkey = \"absorber[*].mass\"\nrange = { from = 6.0, to = 12.0, points = 3 }\n",
+    );
+    let (_, stderr) = w.expect(&["sweep", "small.toml", "-o", "o/small.csv", "--quiet"], 0);
+    assert!(!stderr.contains("grid points"), "{stderr}");
+}
+
+#[test]
+fn modes_refuses_three_thousand_absorbers_like_check() {
+    let w = Work::new();
+    w.write("huge.toml", &heavy_case(3000));
+    let (stdout, stderr) = w.expect(&["modes", "huge.toml", "-o", "m.csv"], EXIT_BAD_INPUT);
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(
+        stderr.contains("the hereditary modes of 3010 coordinates: about")
+            && stderr.contains("refused before any work"),
+        "{stderr}"
+    );
+    assert!(!w.path("m.csv").exists() && !w.path("m.shapes.csv").exists());
+}
