@@ -303,7 +303,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             shape_label(&model, &col)
         );
     }
-    dynamics(&case, &model, &spanning, !a.quiet && std::io::stdout().is_terminal())?;
+    dynamics(
+        &case,
+        &model,
+        &spanning,
+        !a.quiet && std::io::stdout().is_terminal(),
+    )?;
     let time = &case.time();
     // a direct case still reports the tolerance a fast run of it would use
     let tolerance = match time.history() {

@@ -259,7 +259,11 @@ fn check_grid(
                 )));
             }
             if work.is_long() {
-                errln!("warning: {}: {work}; to reduce it: {}", study.path.display(), work.reduce);
+                errln!(
+                    "warning: {}: {work}; to reduce it: {}",
+                    study.path.display(),
+                    work.reduce
+                );
             }
         }
         if let Some(b) = &bar {
@@ -309,7 +313,6 @@ impl Progress for Bar {
     }
 }
 
-
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let study = Study::load(&a.study).map_err(|e| Failure::bad_input(e.to_string()))?;
     let command = parse_command(&study)?;
@@ -355,7 +358,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         }
     }
     let _claims = super::claim::claim_all([output.as_path()])?;
-    check_grid(&study, &plan, &command, !a.quiet && std::io::stdout().is_terminal())?;
+    check_grid(
+        &study,
+        &plan,
+        &command,
+        !a.quiet && std::io::stdout().is_terminal(),
+    )?;
     let headline = CommandHeadline { command, base };
     // a first signal only asks the sweep to stop (finished rows are kept, exit 130); a
     // second ends the process at once ([`super::signals`])

@@ -46,7 +46,7 @@ impl WorkEstimate {
     }
     /// Whether it is refused ([`REFUSE_SECONDS`]).
     pub fn is_refused(&self) -> bool {
-        !(self.seconds <= REFUSE_SECONDS)
+        self.seconds.is_nan() || self.seconds > REFUSE_SECONDS
     }
 
     /// The sentence refusing it: the estimate, the limit and how to reduce it.

@@ -239,7 +239,7 @@ pub enum PlanError {
         /// The case file.
         path: PathBuf,
         /// The estimate, with how to reduce it.
-        estimate: WorkEstimate,
+        estimate: Box<WorkEstimate>,
         /// The options that reduce it (named in the message after `estimate.reduce`).
         options: Vec<PlanOption>,
     },

@@ -158,7 +158,7 @@ impl<'a> ValidatePlan<'a> {
         if work.is_refused() {
             return Err(PlanError::TooMuchWork {
                 path: case.path.clone(),
-                estimate: work,
+                estimate: Box::new(work),
                 options: vec![
                     PlanOption::Tolerance,
                     PlanOption::Dt,

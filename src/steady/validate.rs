@@ -97,7 +97,7 @@ pub fn validate_models(
     if let Some(limit) = settings.max_steps {
         let duration_s = 2.0 * ((settings.window_s / period).ceil().max(20.0)) * period;
         let steps = 1.5 * duration_s / h;
-        if !(steps <= limit) {
+        if steps.is_nan() || steps > limit {
             return Err(ValidateError::TooMuchWork {
                 speed_hz,
                 steps,

@@ -92,7 +92,14 @@ fn two_sweeps_to_one_table_the_second_is_refused_and_changes_nothing() {
     );
     // the incomplete name is no output name at all (it is the first table's partial result)
     let e = w.fails(
-        &["sweep", "other.toml", "-o", "o/am.incomplete.csv", "--jobs", "1"],
+        &[
+            "sweep",
+            "other.toml",
+            "-o",
+            "o/am.incomplete.csv",
+            "--jobs",
+            "1",
+        ],
         EXIT_BAD_INPUT,
     );
     assert!(
