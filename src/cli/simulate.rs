@@ -412,7 +412,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                     sol.final_state.t,
                     match &finish {
                         Ok(()) => sol.stop.describe(),
-                        Err(_) => "the trace could not be completed".into(),
+                        Err(_) => "its trace could not be written to the end".into(),
                     },
                     case.title()
                 )
@@ -489,7 +489,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         (sol.steps_taken - first_step) as f64 / elapsed.max(1e-9),
         match &finish {
             Ok(()) => sol.stop.describe(),
-            Err(_) => "failed: the trace could not be completed (complete = false)".into(),
+            Err(_) => "failed: the trace could not be written to the end (complete = false)".into(),
         }
     );
     if let Some(t) = &tracking_file {

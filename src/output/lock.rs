@@ -175,10 +175,20 @@ impl OutputLock {
                     .collect::<Vec<_>>()
                     .join(" ")
             );
-            file.set_len(0)
+            let written = file
+                .set_len(0)
                 .and_then(|()| file.write_all(who.as_bytes()))
-                .and_then(|()| file.flush())
-                .map_err(unusable)?;
+                .and_then(|()| file.flush());
+            match written {
+                Ok(()) => {}
+                // a full disk holds the lock (flock needs no space) but not who holds it: the
+                // file is left empty (another run is told "a run that is just starting"),
+                // and the run's own writes meet the full disk as a run failure (exit 3)
+                Err(e) if matches!(e.raw_os_error(), Some(libc::ENOSPC | libc::EDQUOT)) => {
+                    let _ = file.set_len(0);
+                }
+                Err(e) => return Err(unusable(e)),
+            }
             return Ok(OutputLock { file, lock_path });
         }
     }
