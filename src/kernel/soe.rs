@@ -110,6 +110,7 @@ impl ExponentialSum {
         let mut target = tol;
         for _ in 0..4 {
             let (mut weights, mut rates) = (Vec::new(), Vec::new());
+            let mut longest = 1;
             for t in terms {
                 if t.alpha == 1.0 {
                     weights.push(t.a);
@@ -117,13 +118,22 @@ impl ExponentialSum {
                     continue;
                 }
                 let (w, lam) = trapezoid_nodes(t.alpha, delta, t_max, target);
+                longest = longest.max(w.len());
                 weights.extend(w.iter().map(|w| t.a * w));
                 rates.extend(lam.iter().map(|l| l + t.beta));
             }
             let err = measured_error(&weights, &rates, kernel, delta, t_max);
             if err <= tol {
                 if terms.len() > 1 {
-                    if let Some(pruned) = prune(&weights, &rates, kernel, delta, t_max, tol, err) {
+                    let pruned = prune(&weights, &rates, kernel, delta, t_max, tol, err);
+                    let (w, m) = match &pruned {
+                        Some(p) => (&p.weights[..], &p.rates[..]),
+                        None => (&weights[..], &rates[..]),
+                    };
+                    if let Some(reduced) = reduce(w, m, kernel, delta, t_max, tol, longest) {
+                        return Ok(reduced);
+                    }
+                    if let Some(pruned) = pruned {
                         return Ok(pruned);
                     }
                 }
@@ -364,6 +374,122 @@ fn prune(
     })
 }
 
+/// Samples of `[δ, T]` on which [`reduce`] weighs the sum (log-spaced).
+const REDUCE_SAMPLES: usize = 1024;
+
+/// Ranks [`reduce`] tries before it keeps the sum it was given.
+const REDUCE_TRIES: usize = 6;
+
+/// The sum of several terms compressed to fewer exponentials: the terms' own sums overlap
+/// (nodes of different terms with nearby rates), so their union is redundant (four fractional
+/// terms: 231 exponentials, where one term alone needs 59). Scaled by `e^{β_min s}` (rates
+/// `ν_k = μ_k − β_min ≥ 0`), the sum is the impulse response `bᵀ e^{−diag(ν) s} b` of a
+/// symmetric system with `b_k = √w_k`; its state along the trajectory, weighted for the
+/// *relative* error on `[δ, T]`, gives the rows of `G_ik = √(q_i) b_k e^{−ν_k s_i} / R(s_i)`
+/// (`q_i = s_i Δln s`, [`REDUCE_SAMPLES`] log-spaced points). The right singular vectors
+/// `V_r` of its `r` largest singular values span what matters (proper orthogonal
+/// decomposition: for a symmetric system the two Gramians coincide, so this is a time-limited,
+/// relatively weighted balanced truncation). The Galerkin projection
+/// `A_r = −V_rᵀ diag(ν) V_r`, diagonalised `A_r = −U diag(ν') Uᵀ`, gives `r` rates
+/// `ν'_j + β_min`, all within the original ones (eigenvalues of a compression); the weights
+/// are then refitted to them by least squares on the relative error ([`refit_weights`]: the
+/// projected weights `(Uᵀ V_rᵀ b)_j²` alone miss by 1e−3, the refitted ones reach 1e−11). The
+/// smallest `r` tried (from the longest one-term sum up, [`REDUCE_TRIES`] ranks) whose sum
+/// meets `tol` on the same measurement as every sum is kept; `None` when none does (the fit
+/// then keeps the union). The least squares floor is near 1e−12 over four decades of `[δ, T]`
+/// and near 1e−9 over six (a one-hour horizon at a 1 ms window): there a tolerance of 1e−10
+/// keeps the union.
+fn reduce(
+    weights: &[f64],
+    rates: &[f64],
+    kernel: &RelaxationKernel,
+    delta: f64,
+    t_max: f64,
+    tol: f64,
+    min_rank: usize,
+) -> Option<ExponentialSum> {
+    use nalgebra::{DMatrix, DVector, SymmetricEigen};
+    let n = weights.len();
+    if n < 8 {
+        return None;
+    }
+    let beta_min = kernel
+        .terms()
+        .iter()
+        .map(|t| t.beta)
+        .fold(f64::INFINITY, f64::min);
+    let nu: Vec<f64> = rates.iter().map(|m| (m - beta_min).max(0.0)).collect();
+    let b: Vec<f64> = weights.iter().map(|w| w.max(0.0).sqrt()).collect();
+    let ratio = (t_max / delta).ln();
+    let dl = ratio / (REDUCE_SAMPLES - 1) as f64;
+    let g = DMatrix::from_fn(REDUCE_SAMPLES, n, |i, k| {
+        let s = delta * (dl * i as f64).exp();
+        (s * dl).sqrt() * b[k] * (-nu[k] * s).exp() / scaled_kernel(kernel, beta_min, s)
+    });
+    let svd = g.svd(false, true);
+    let v_t = svd.v_t?;
+    // singular values in decreasing order, with their rows of Vᵀ
+    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+    order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
+    let try_rank = |r: usize| -> Option<ExponentialSum> {
+        let vr = DMatrix::from_fn(n, r, |k, j| v_t[(order[j], k)]);
+        let a_r = vr.transpose() * DMatrix::from_diagonal(&DVector::from_vec(nu.clone())) * &vr;
+        let b_r = vr.transpose() * DVector::from_vec(b.clone());
+        let eig = SymmetricEigen::new(a_r);
+        let c = eig.eigenvectors.transpose() * b_r;
+        let m: Vec<f64> = eig
+            .eigenvalues
+            .iter()
+            .map(|l| l.max(0.0) + beta_min)
+            .collect();
+        let w0: Vec<f64> = c.iter().map(|x| x * x).collect();
+        let w = refit_weights(&m, kernel, delta, t_max, beta_min).unwrap_or(w0);
+        let achieved = measured_error(&w, &m, kernel, delta, t_max);
+        (achieved <= tol).then_some(ExponentialSum {
+            weights: w,
+            rates: m,
+            achieved_error: achieved,
+        })
+    };
+    // the shortest rank that meets the tolerance, searched upward from the longest sum of one
+    // term alone (no shorter sum can hold that term), at most REDUCE_TRIES ranks
+    let mut r = min_rank.max(4);
+    for _ in 0..REDUCE_TRIES {
+        if r >= n {
+            break;
+        }
+        if let Some(sum) = try_rank(r) {
+            return Some(sum);
+        }
+        r += (n / 32).max(2);
+    }
+    None
+}
+
+/// Weights of the rates `m` by least squares on the relative error `Σ w_k e^{−m_k s}/R(s) − 1`
+/// at `4·`[`REDUCE_SAMPLES`] log-spaced points of `[δ, T]` (SVD, singular values below 1e−15
+/// of the largest dropped). The weights may have either sign.
+fn refit_weights(
+    m: &[f64],
+    kernel: &RelaxationKernel,
+    delta: f64,
+    t_max: f64,
+    beta_min: f64,
+) -> Option<Vec<f64>> {
+    use nalgebra::{DMatrix, DVector};
+    let rows = 4 * REDUCE_SAMPLES;
+    let ratio = (t_max / delta).ln();
+    let s_at = |i: usize| delta * (ratio * i as f64 / (rows - 1) as f64).exp();
+    let a = DMatrix::from_fn(rows, m.len(), |i, k| {
+        let s = s_at(i);
+        (-(m[k] - beta_min) * s).exp() / scaled_kernel(kernel, beta_min, s)
+    });
+    let y = DVector::from_element(rows, 1.0);
+    let svd = a.svd(true, true);
+    let x = svd.solve(&y, 1e-15).ok()?;
+    Some(x.iter().copied().collect())
+}
+
 /// `e^{β_min s} R(s)`.
 fn scaled_kernel(kernel: &RelaxationKernel, beta_min: f64, s: f64) -> f64 {
     kernel
@@ -499,6 +625,18 @@ mod tests {
                     let (n, e) = check(k, delta, t_max, tol);
                     println!("{terms:?} δ={delta} T={t_max} tol={tol:e}: {n} exponentials (longest term alone {one}, the terms' own sums together {union}), error {e:.2e}");
                     assert!(n <= union, "{n} exponentials, more than the terms' {union}");
+                    // compressed (reduce): about as long as the longest term's own sum, so a
+                    // step costs about what a one-term material's does (issue 20: ≤ 1.3×)
+                    // over the four decades of a 40 s horizon (over six, at 1e-10, the least
+                    // squares floor of 1e-9 keeps the union: reduce's docs)
+                    let fractional = k.terms().iter().filter(|t| t.alpha < 1.0).count();
+                    let extra = k.terms().len() - fractional;
+                    if t_max <= 40.0 || tol >= 1e-6 {
+                        assert!(
+                            n as f64 <= 1.3 * (one + extra) as f64,
+                            "{n} exponentials, more than 1.3 × {one} (+ {extra} exponential terms)"
+                        );
+                    }
                 }
             }
         }

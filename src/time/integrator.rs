@@ -43,6 +43,9 @@
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+/// Steps between two calls of [`StepObserver::progress`].
+pub const PROGRESS_EVERY: usize = 128;
+
 use super::arrow::{sparse, sparse_memory_factor, ArrowUpdate, Sparse};
 use super::derived::DerivedQuantities;
 use super::history::{HistoryError, HistoryState, MaterialHistory};
@@ -217,8 +220,11 @@ pub trait StepObserver {
     fn step(&mut self, _signals: &StepSignals<'_>) -> Result<(), String> {
         Ok(())
     }
-    /// Called about every 1000 steps; return `Some(reason)` to stop the run
-    /// ([`StopReason::Interrupted`] or [`StopReason::RecordFailed`]).
+    /// Called every [`PROGRESS_EVERY`] steps; return `Some(reason)` to stop the run
+    /// ([`StopReason::Interrupted`] or [`StopReason::RecordFailed`]). Often enough that a stop
+    /// asked for is answered within a fraction of a second even where a step is slow (a
+    /// trace of 200 observed points: 0.6 ms a step, 80 ms between calls), so an observer
+    /// that does more than read a flag limits its own work.
     fn progress(&mut self, _p: &Progress) -> Option<StopReason> {
         None
     }
@@ -858,7 +864,7 @@ impl<'m> Integrator<'m> {
                 }
                 rows += 1;
             }
-            if s.step.is_multiple_of(1024) {
+            if s.step.is_multiple_of(PROGRESS_EVERY) {
                 let p = Progress {
                     t: s.t,
                     duration: self.settings.duration(),
