@@ -51,7 +51,7 @@
 //! Warnings are data ([`SimulatePlan::warnings`], [`ValidatePlan::warnings`]); nothing here
 //! prints.
 
-pub(crate) mod cost;
+pub mod cost;
 pub(crate) mod modes;
 pub(crate) mod response;
 pub(crate) mod simulate;

@@ -220,7 +220,7 @@ pub trait StepObserver {
     fn step(&mut self, _signals: &StepSignals<'_>) -> Result<(), String> {
         Ok(())
     }
-    /// Called every [`PROGRESS_EVERY`] steps; return `Some(reason)` to stop the run
+    /// Called every 128 steps (`PROGRESS_EVERY`); return `Some(reason)` to stop the run
     /// ([`StopReason::Interrupted`] or [`StopReason::RecordFailed`]). Often enough that a stop
     /// asked for is answered within a fraction of a second even where a step is slow (a
     /// trace of 200 observed points: 0.6 ms a step, 80 ms between calls), so an observer
