@@ -397,6 +397,8 @@ impl RowWriter {
     /// Record why the table ends before every point ran (HDF5: root attribute `stop_reason`;
     /// a CSV table has no place for it).
     pub fn stopped(&self, reason: &str) -> Result<(), TableError> {
+        #[cfg(not(feature = "hdf5"))]
+        let _ = reason;
         match &mut *self.inner.lock().unwrap_or_else(|p| p.into_inner()) {
             Sink::Csv(_) => Ok(()),
             #[cfg(feature = "hdf5")]
