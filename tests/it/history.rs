@@ -245,25 +245,7 @@ fn fast_history_matches_direct_over_2e4_steps() {
 #[test]
 fn fast_history_matches_direct_on_multi_term_materials() {
     use rheodyn::kernel::prony::PronySeries;
-    use rheodyn::kernel::KernelTerm;
-    let three = RelaxationKernel::from_terms(vec![
-        KernelTerm {
-            a: 0.004,
-            alpha: 0.1,
-            beta: 0.05,
-        },
-        KernelTerm {
-            a: 0.5,
-            alpha: 0.5,
-            beta: 40.0,
-        },
-        KernelTerm {
-            a: 30.0,
-            alpha: 1.0,
-            beta: 400.0,
-        },
-    ])
-    .unwrap();
+    let three = crate::common::catalogue::three_term_kernel();
     let prony = PronySeries::new(vec![0.1, 0.15, 0.2, 0.05], vec![1e-3, 1e-2, 0.1, 1.0])
         .unwrap()
         .kernel()

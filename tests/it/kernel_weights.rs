@@ -190,25 +190,7 @@ fn elastic_materials_form_no_hereditary_group() {
 #[test]
 fn three_term_kernel_matches_mpmath_reference() {
     use num_complex::Complex64;
-    use rheodyn::kernel::KernelTerm;
-    let k = RelaxationKernel::from_terms(vec![
-        KernelTerm {
-            a: 0.004,
-            alpha: 0.1,
-            beta: 0.05,
-        },
-        KernelTerm {
-            a: 0.5,
-            alpha: 0.5,
-            beta: 40.0,
-        },
-        KernelTerm {
-            a: 30.0,
-            alpha: 1.0,
-            beta: 400.0,
-        },
-    ])
-    .unwrap();
+    let k = crate::common::catalogue::three_term_kernel();
     let text = include_str!("../reference/multi_term_mpmath.csv");
     let (mut nf, mut nw) = (0, 0);
     let (mut worst_f, mut worst_w): (f64, f64) = (0.0, 0.0);

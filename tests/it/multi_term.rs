@@ -17,24 +17,7 @@ fn mount(case: &rheodyn::model::Case) -> &rheodyn::model::Material {
 }
 
 fn three() -> RelaxationKernel {
-    RelaxationKernel::from_terms(vec![
-        KernelTerm {
-            a: 0.004,
-            alpha: 0.1,
-            beta: 0.05,
-        },
-        KernelTerm {
-            a: 0.5,
-            alpha: 0.5,
-            beta: 40.0,
-        },
-        KernelTerm {
-            a: 30.0,
-            alpha: 1.0,
-            beta: 400.0,
-        },
-    ])
-    .unwrap()
+    crate::common::catalogue::three_term_kernel()
 }
 
 #[test]

@@ -36,6 +36,19 @@ pub fn with_set(case: &Case, sets: &[String]) -> Case {
 }
 
 /// The paper machine as a validated case.
+/// The three-term kernel of `tests/reference/multi_term_mpmath.py` and
+/// `cases/sdof_multi_term.toml`: two fractional terms and one exponential (Maxwell) term.
+pub fn three_term_kernel() -> rheodyn::kernel::RelaxationKernel {
+    use rheodyn::kernel::{KernelTerm, RelaxationKernel};
+    let t = |a, alpha, beta| KernelTerm { a, alpha, beta };
+    RelaxationKernel::from_terms(vec![
+        t(0.004, 0.1, 0.05),
+        t(0.5, 0.5, 40.0),
+        t(30.0, 1.0, 400.0),
+    ])
+    .unwrap()
+}
+
 pub fn paper_machine() -> Case {
     case_from("cases/paper_machine.toml", PAPER_MACHINE)
 }
