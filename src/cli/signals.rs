@@ -3,7 +3,8 @@
 //! [`install`] is called once at start-up. A signal then does one of two things:
 //!
 //! * while a command [`cooperate`]s (`simulate` during its run), it only raises the flag read
-//!   by [`stop_requested`]: the command stops at its next step, closes its partial result with
+//!   by [`stop_requested`] and says so on stderr at once (from the signal thread, whatever the
+//!   main thread is doing): the command stops at its next step, closes its partial result with
 //!   `complete = false` and `stop_reason`, and exits 130 itself; a second signal ends the
 //!   process at once;
 //! * otherwise (the frequency-domain commands, `validate`, `check`, `simulate` before and after
@@ -38,12 +39,22 @@ pub fn install() {
 }
 
 fn on_signal() {
-    let again = STOP.swap(true, Ordering::SeqCst);
-    if COOPERATING.load(Ordering::SeqCst) && !again {
-        return;
+    if COOPERATING.load(Ordering::SeqCst) && !STOP.load(Ordering::SeqCst) {
+        // answered at once, whatever the main thread is doing (closing a large file can take
+        // a second); said before the flag is raised, so it comes before anything the command
+        // prints once it has stopped
+        errln!("{ACKNOWLEDGED}");
+        if !STOP.swap(true, Ordering::SeqCst) {
+            return;
+        }
     }
+    STOP.store(true, Ordering::SeqCst);
     exit_interrupted()
 }
+
+/// What a first signal prints at once while a command [`cooperate`]s.
+pub const ACKNOWLEDGED: &str = "signal received (SIGINT or SIGTERM): stopping, writing what was \
+     computed as an incomplete result (a second signal ends at once)";
 
 /// End the process as an interrupted command (status 130): every registered file removed.
 fn exit_interrupted() -> ! {

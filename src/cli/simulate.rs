@@ -96,6 +96,9 @@ pub fn tracking_csv_path(out: &std::path::Path) -> PathBuf {
     out.with_file_name(format!("{stem}.tracking.csv"))
 }
 
+/// Shortest time between two flushes of the outputs during a run.
+const FLUSH_EVERY: Duration = Duration::from_secs(2);
+
 struct CliObserver<'a> {
     sink: &'a mut dyn ChannelSink,
     tracking: Option<TrackingOut>,
@@ -104,6 +107,10 @@ struct CliObserver<'a> {
     /// Tracking rows written.
     tracking_rows: u64,
     last_flush: Instant,
+    /// Time between flushes: 2 s, or ten times the last flush when that took longer (a trace
+    /// of thousands of channels), so that flushing stays a tenth of the run and a signal
+    /// rarely waits for one in progress.
+    flush_every: Duration,
     last_line: Instant,
     start: Instant,
     bar: Option<indicatif::ProgressBar>,
@@ -146,7 +153,12 @@ impl StepObserver for CliObserver<'_> {
     }
 
     fn progress(&mut self, p: &Progress) -> Option<StopReason> {
-        if self.last_flush.elapsed() >= Duration::from_secs(2) {
+        if super::signals::stop_requested() {
+            // no periodic flush now: the close that follows writes the same rows
+            return Some(StopReason::Interrupted("signal (Ctrl-C or SIGTERM)".into()));
+        }
+        if self.last_flush.elapsed() >= self.flush_every {
+            let began = Instant::now();
             if let Err(e) = self
                 .sink
                 .set_attr("steps_written", AttrValue::U64(self.rows))
@@ -159,6 +171,7 @@ impl StepObserver for CliObserver<'_> {
                 return Some(StopReason::RecordFailed(e.to_string()));
             }
             self.last_flush = Instant::now();
+            self.flush_every = FLUSH_EVERY.max(10 * began.elapsed());
         }
         let rate = p.step as f64 / self.start.elapsed().as_secs_f64().max(1e-9);
         if let Some(bar) = &self.bar {
@@ -178,9 +191,6 @@ impl StepObserver for CliObserver<'_> {
                 eta
             );
             self.last_line = Instant::now();
-        }
-        if super::signals::stop_requested() {
-            return Some(StopReason::Interrupted("signal (Ctrl-C or SIGTERM)".into()));
         }
         None
     }
@@ -356,6 +366,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         rows: start.as_ref().map_or(0, |s: &checkpoint::Start| s.rows),
         tracking_rows: start.as_ref().map_or(0, |s| s.tracking_rows),
         last_flush: Instant::now(),
+        flush_every: FLUSH_EVERY,
         last_line: Instant::now(),
         start: started,
         bar,

@@ -277,15 +277,94 @@ fn put_attrs(loc: &Location, attrs: &[(String, AttrValue)]) -> Result<(), (Strin
         .map_err(|e| (String::new(), e))?
         .into_iter()
         .collect();
+    let mut numeric = Vec::new();
     for (name, value) in attrs {
-        let r = if present.contains(name) {
-            put_attr(loc, name, value)
-        } else {
-            new_attr(loc, name, value)
+        let r = match value {
+            _ if present.contains(name) => put_attr(loc, name, value),
+            AttrValue::F64(v) => {
+                numeric.push((name.as_str(), Numeric::F64(*v)));
+                Ok(())
+            }
+            AttrValue::U64(v) => {
+                numeric.push((name.as_str(), Numeric::U64(*v)));
+                Ok(())
+            }
+            _ => new_attr(loc, name, value),
         };
         r.map_err(|e| (name.clone(), e))?;
     }
-    Ok(())
+    new_numeric_attrs(loc, &numeric)
+}
+
+/// Create the scalar numeric attributes `(name, value)` of `loc`, known not to exist, with
+/// raw library calls sharing one scalar dataspace (the high-level builder copies a datatype,
+/// a dataspace and a property list per attribute: a third of the time of the 15 000
+/// `/summary` attributes of 200 observed points, which a signal waits for).
+fn new_numeric_attrs(
+    loc: &Location,
+    attrs: &[(&str, Numeric)],
+) -> Result<(), (String, ::hdf5::Error)> {
+    use hdf5_sys::{h5a, h5p::H5P_DEFAULT, h5s, h5t};
+    ::hdf5::sync::sync(|| {
+        // SAFETY: every id passed is open (the location is, the dataspace and attributes are
+        // created here and closed once); the values are read from live locals of the type the
+        // memory datatype names; the library lock is held.
+        unsafe {
+            let space = h5s::H5Screate(h5s::H5S_class_t::H5S_SCALAR);
+            if space < 0 {
+                return Err((
+                    String::new(),
+                    ::hdf5::Error::from("create a scalar dataspace"),
+                ));
+            }
+            let mut result = Ok(());
+            for (name, value) in attrs {
+                let failed = |what: &str| (name.to_string(), ::hdf5::Error::from(what.to_owned()));
+                let Ok(cname) = std::ffi::CString::new(*name) else {
+                    result = Err(failed("an attribute name holds a NUL byte"));
+                    break;
+                };
+                let (file_type, mem_type, ptr) = match value {
+                    Numeric::F64(v) => (
+                        *h5t::H5T_IEEE_F64LE,
+                        *h5t::H5T_NATIVE_DOUBLE,
+                        std::ptr::from_ref(v).cast::<std::ffi::c_void>(),
+                    ),
+                    Numeric::U64(v) => (
+                        *h5t::H5T_STD_U64LE,
+                        *h5t::H5T_NATIVE_ULLONG,
+                        std::ptr::from_ref(v).cast::<std::ffi::c_void>(),
+                    ),
+                };
+                let attr = h5a::H5Acreate2(
+                    loc.id(),
+                    cname.as_ptr(),
+                    file_type,
+                    space,
+                    H5P_DEFAULT,
+                    H5P_DEFAULT,
+                );
+                if attr < 0 {
+                    result = Err(failed("create the attribute"));
+                    break;
+                }
+                let written = h5a::H5Awrite(attr, mem_type, ptr);
+                let closed = h5a::H5Aclose(attr);
+                if written < 0 || closed < 0 {
+                    result = Err(failed("write the attribute"));
+                    break;
+                }
+            }
+            h5s::H5Sclose(space);
+            result
+        }
+    })
+}
+
+/// A scalar numeric attribute value for [`new_numeric_attrs`].
+enum Numeric {
+    F64(f64),
+    U64(u64),
 }
 
 /// Create attribute `name` of `loc`, known not to exist, holding `value`.

@@ -734,6 +734,15 @@ fn interrupt_with(signal: &str) {
         output.status
     );
     assert!(stdout.contains("interrupted"), "{stdout}");
+    // the signal is answered at once (issue 22 item 10), from the signal thread, before the
+    // stop flag is raised: the line is there whenever the run stopped on the signal
+    assert!(
+        stderr.contains(
+            "signal received (SIGINT or SIGTERM): stopping, writing what was computed as an \
+             incomplete result"
+        ),
+        "no acknowledgement of the signal:\n{stderr}"
+    );
 
     let f = open_h5(&out);
     assert!(!bool_attr(&f, "complete"), "complete = false");
