@@ -7,8 +7,8 @@
 //! writes (trace, tracking CSV, plot, checkpoint, each with its `<stem>.incomplete.<ext>`) is
 //! claimed before any work ([`super::claim`]). A complete run renames its trace, tracking
 //! CSV and `--plot` into place together; any other run leaves every file at those paths as it
-//! was and writes its partial plot to `<plot-stem>.incomplete.svg`, `INCOMPLETE` in its
-//! title. With
+//! was and writes its partial plot to `<plot-stem>.incomplete.svg`, `INCOMPLETE` in a red
+//! line above its title. With
 //! `--checkpoint-every` the run can be continued from its last checkpoint by `--continue`
 //! ([`checkpoint`]).
 
@@ -415,20 +415,18 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             let loudest = summary
                 .loudest()
                 .and_then(|(_, a, _)| Some((a.name(), a.id.axis?)));
-            let title = if complete {
-                case.title().to_string()
-            } else {
-                format!(
-                    "INCOMPLETE (run stopped at t = {:.3} s: {}) {}",
+            let mut figure =
+                collected.plot(&model, &case.title(), ev.band_hz, ev.limit_db, loudest);
+            if !complete {
+                figure.banner = Some(format!(
+                    "INCOMPLETE (run stopped at t = {:.3} s: {})",
                     sol.final_state.t,
                     match &finish {
                         Ok(()) => sol.stop.describe(),
                         Err(_) => "its trace could not be written to the end".into(),
-                    },
-                    case.title()
-                )
-            };
-            let figure = collected.plot(&model, &title, ev.band_hz, ev.limit_db, loudest);
+                    }
+                ));
+            }
             Some(render_run_up_svg(&figure))
         }
         _ => None,

@@ -201,6 +201,7 @@ impl PlotCollector {
             .filter(|a| !a.points.is_empty());
         RunUpPlot {
             title: title.to_string(),
+            banner: None,
             level_label: label(vertical),
             vertical_axis: vertical.name().to_owned(),
             order: self.order,

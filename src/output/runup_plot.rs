@@ -56,6 +56,10 @@ use layout::{place_label, text_box, text_width, Anchor, Rect};
 pub struct RunUpPlot {
     /// Case title.
     pub title: String,
+    /// A line drawn above the title, bold and red, at the title's size: the state of a run
+    /// that did not finish (`INCOMPLETE (run stopped at t = … s: reason)`); `None` for a
+    /// complete run.
+    pub banner: Option<String>,
     /// y label of the vertical axis, e.g. "x level, dB re 2.8e-4 m/s² (peak)".
     pub level_label: String,
     /// Name of the vertical axis (`"x"`), for the panel heading; empty: "vertical axis".
@@ -179,6 +183,10 @@ pub const CLEARANCE_ON_SCALE: f64 = 5.0;
 const LEFT: f64 = 80.0;
 const PLOT_WIDTH: f64 = 700.0;
 const TOP: f64 = 72.0;
+/// The line a banner takes above the title ([`RunUpPlot::banner`]).
+const BANNER_LINE: f64 = 24.0;
+/// The smallest font size of a banner (px).
+const BANNER_MIN_SIZE: f64 = 11.0;
 const LEVEL_HEIGHT: f64 = 340.0;
 const STROKE_GAP: f64 = 48.0;
 const STROKE_HEIGHT: f64 = 210.0;
@@ -230,17 +238,47 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
         .iter()
         .chain(plot.loudest.iter().flat_map(|l| &l.points))
         .any(|p| directions(&p.tracked).contains(&Direction::Down));
-    let title_size = 16f64.min(PLOT_WIDTH / (0.65 * plot.title.chars().count().max(1) as f64));
+    // the banner (when given) on a line of its own above the title, everything below it
+    // moved down by one line
+    let shift = if plot.banner.is_some() {
+        BANNER_LINE
+    } else {
+        0.0
+    };
+    let fitted = |text: &str| 16f64.min(PLOT_WIDTH / (0.65 * text.chars().count().max(1) as f64));
+    if let Some(banner) = &plot.banner {
+        // never below 11 px: a longer line is cut (with "…") to what fits the canvas
+        let fits = ((width - 24.0) / (0.65 * BANNER_MIN_SIZE)) as usize;
+        let shown: String = if banner.chars().count() > fits {
+            banner
+                .chars()
+                .take(fits.saturating_sub(1))
+                .chain(['…'])
+                .collect()
+        } else {
+            banner.clone()
+        };
+        let _ = writeln!(
+            o,
+            r##"<text class="banner" x="{:.1}" y="26" text-anchor="middle" font-size="{:.1}" font-weight="bold" fill="#c00000">{}</text>"##,
+            width / 2.0,
+            fitted(&shown).max(BANNER_MIN_SIZE),
+            xml_escape(&shown)
+        );
+    }
     let _ = writeln!(
         o,
-        r#"<text x="{}" y="26" text-anchor="middle" font-size="{title_size:.1}" font-weight="bold">{}</text>"#,
+        r#"<text x="{}" y="{}" text-anchor="middle" font-size="{:.1}" font-weight="bold">{}</text>"#,
         (x0 + x1) / 2.0,
+        26.0 + shift,
+        fitted(&plot.title),
         xml_escape(&plot.title)
     );
     let _ = writeln!(
         o,
-        r##"<text x="{}" y="48" text-anchor="middle" font-size="12" fill="#444">{}</text>"##,
+        r##"<text x="{}" y="{}" text-anchor="middle" font-size="12" fill="#444">{}</text>"##,
         (x0 + x1) / 2.0,
+        48.0 + shift,
         xml_escape(&format!(
             "order {}: tracked level (solid{}) and frequency-domain steady state (dashed)",
             plot.order,
@@ -249,7 +287,7 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
     );
 
     // Levels of the vertical axis.
-    let top = TOP;
+    let top = TOP + shift;
     let vertical = if plot.vertical_axis.is_empty() {
         "vertical axis".to_owned()
     } else {

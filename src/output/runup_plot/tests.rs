@@ -60,6 +60,7 @@ fn resonance_plot(strokes: Vec<StrokeCurve>) -> RunUpPlot {
         .collect();
     RunUpPlot {
         title: "rotor-converter start-up".to_owned(),
+        banner: None,
         level_label: "x level, dB re 2.8e-4 m/s² (peak)".to_owned(),
         vertical_axis: "x".to_owned(),
         loudest: None,
@@ -760,4 +761,66 @@ fn look_at(name: &str, svg: &str) {
     if let Ok(dir) = std::env::var("RHEODYN_PLOT_DIR") {
         let _ = std::fs::write(format!("{dir}/{name}.svg"), svg);
     }
+}
+
+/// An interrupted run's plot says so on a line of its own, red and readable (not shrunk into
+/// the title), above the title, with every text still apart.
+#[test]
+fn an_incomplete_run_is_marked_on_its_own_line_above_the_title() {
+    let mut plot = resonance_plot(stroke_curves(Some(2e-4)));
+    let banner =
+        "INCOMPLETE (run stopped at t = 15.501 s: interrupted: signal (Ctrl-C or SIGTERM))";
+    plot.banner = Some(banner.to_owned());
+    let svg = render_run_up_svg(&plot);
+    look_at("incomplete", &svg);
+    assert_text_apart(&svg);
+    let doc = parse(&svg);
+    let texts: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .collect();
+    let find = |s: &str| {
+        *texts
+            .iter()
+            .find(|n| n.text() == Some(s))
+            .unwrap_or_else(|| panic!("no text {s:?}"))
+    };
+    let (b, t) = (find(banner), find("rotor-converter start-up"));
+    assert!(
+        attr(b, "font-size") >= 11.0,
+        "readable: {}",
+        attr(b, "font-size")
+    );
+    assert_eq!(b.attribute("fill"), Some("#c00000"));
+    assert_eq!(attr(t, "font-size"), 16.0, "the title keeps its size");
+    assert!(
+        attr(b, "y") + 16.0 <= attr(t, "y"),
+        "above the title, a line apart"
+    );
+    // everything below moved down by that line: the first panel's frame too
+    let plain = render_run_up_svg(&resonance_plot(stroke_curves(Some(2e-4))));
+    let first_frame = |svg: &str| {
+        let d = parse(svg);
+        let y = d
+            .descendants()
+            .filter(|n| n.has_tag_name("rect") && n.attribute("stroke") == Some("#333"))
+            .map(|n| attr(n, "y"))
+            .fold(f64::INFINITY, f64::min);
+        y
+    };
+    assert_eq!(first_frame(&svg), first_frame(&plain) + 24.0);
+    // a reason too long for the canvas is cut, never shrunk below 11 px or off the canvas
+    plot.banner = Some(format!(
+        "INCOMPLETE (run stopped: {})",
+        "disk full ".repeat(60)
+    ));
+    let svg = render_run_up_svg(&plot);
+    assert_text_apart(&svg);
+    let doc = parse(&svg);
+    let b = doc
+        .descendants()
+        .find(|n| n.attribute("class") == Some("banner"))
+        .expect("banner");
+    assert_eq!(attr(b, "font-size"), 11.0);
+    assert!(b.text().is_some_and(|t| t.ends_with('…')));
 }
