@@ -65,7 +65,13 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     staged.stage(&a.output, |tmp| {
         table
             .write_as(tmp, rheodyn::study::is_h5(&a.output))
-            .map_err(|e: TableError| Failure::run(e.to_string()))
+            .map_err(|e: TableError| {
+                // named by the path asked for, not by the hidden temporary it was written as
+                let shown = e
+                    .to_string()
+                    .replace(&tmp.display().to_string(), &a.output.display().to_string());
+                Failure::run(shown)
+            })
     })?;
     staged.commit()?;
     outln!(

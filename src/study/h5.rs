@@ -156,22 +156,28 @@ fn write_cells(
 /// Write a finished table (`complete = true`) beside `path`, then rename it into place.
 pub fn write(table: &Table, path: &Path) -> Result<(), TableError> {
     let tmp = crate::output::atomic_target(path);
+    write_to(table, &tmp)?;
+    crate::output::commit(&tmp, path).map_err(|e| err(path, "rename into place", e))
+}
+
+/// Write `table` to `path` itself (no temporary of its own; removed when the write fails):
+/// for a staged temporary its caller renames into place.
+pub fn write_to(table: &Table, path: &Path) -> Result<(), TableError> {
     let result = (|| {
-        let file = create_file(&tmp)?;
+        let file = create_file(path)?;
         for (k, name) in table.header.iter().enumerate() {
             let cells: Vec<&str> = table.rows.iter().map(|r| r[k].as_str()).collect();
             let kind = kind_of(name, cells.iter().copied());
-            let ds = dataset(&file, &tmp, name, kind, cells.len())?;
-            write_cells(&ds, &tmp, kind, &cells, 0)?;
+            let ds = dataset(&file, path, name, kind, cells.len())?;
+            write_cells(&ds, path, kind, &cells, 0)?;
         }
-        root_attrs(&file, &tmp, &table.header, true, table.rows.len() as u64)?;
-        file.flush().map_err(|e| err(&tmp, "flush", e))
+        root_attrs(&file, path, &table.header, true, table.rows.len() as u64)?;
+        file.flush().map_err(|e| err(path, "flush", e))
     })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e);
+    if result.is_err() {
+        let _ = std::fs::remove_file(path);
     }
-    crate::output::commit(&tmp, path).map_err(|e| err(path, "rename into place", e))
+    result
 }
 
 /// Read a table written by [`write()`] or [`H5RowWriter`].

@@ -253,17 +253,25 @@ impl Table {
 
     /// Write the table to `path` atomically (beside it, then renamed): HDF5 for `.h5`, else CSV.
     pub fn write(&self, path: &Path) -> Result<(), TableError> {
-        self.write_as(path, is_h5(path))
-    }
-
-    /// [`Self::write`] in the format a name does not tell (a staged temporary beside the
-    /// output): HDF5 when `hdf5`, else CSV.
-    pub fn write_as(&self, path: &Path, hdf5: bool) -> Result<(), TableError> {
-        if hdf5 {
+        if is_h5(path) {
             return write_h5(self, path);
         }
         let bytes = self.to_csv().map_err(|e| io(path, e))?;
         crate::output::write_atomic(path, &bytes).map_err(|e| io(path, e))
+    }
+
+    /// Write the table to `path` itself (no temporary of its own, synced), in the format a
+    /// name does not tell: HDF5 when `hdf5`, else CSV. For a staged temporary beside the
+    /// output, which the caller renames into place.
+    pub fn write_as(&self, path: &Path, hdf5: bool) -> Result<(), TableError> {
+        if hdf5 {
+            return write_h5_to(self, path);
+        }
+        use std::io::Write;
+        let bytes = self.to_csv().map_err(|e| io(path, e))?;
+        std::fs::File::create(path)
+            .and_then(|mut f| f.write_all(&bytes).and_then(|()| f.sync_all()))
+            .map_err(|e| io(path, e))
     }
 
     /// Sort rows by point.
@@ -297,6 +305,11 @@ fn write_h5(table: &Table, path: &Path) -> Result<(), TableError> {
 }
 
 #[cfg(feature = "hdf5")]
+fn write_h5_to(table: &Table, path: &Path) -> Result<(), TableError> {
+    super::h5::write_to(table, path)
+}
+
+#[cfg(feature = "hdf5")]
 fn h5_sink(path: &Path, header: &[String], kinds: &[Kind]) -> Result<Sink, TableError> {
     Ok(Sink::H5(super::h5::H5RowWriter::create(
         path, header, kinds,
@@ -318,6 +331,11 @@ fn read_h5(path: &Path) -> Result<Table, TableError> {
 
 #[cfg(not(feature = "hdf5"))]
 fn write_h5(_: &Table, path: &Path) -> Result<(), TableError> {
+    Err(without_hdf5(path))
+}
+
+#[cfg(not(feature = "hdf5"))]
+fn write_h5_to(_: &Table, path: &Path) -> Result<(), TableError> {
     Err(without_hdf5(path))
 }
 

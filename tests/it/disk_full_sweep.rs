@@ -138,3 +138,38 @@ fn a_sweep_that_fills_the_disk_resumes_past_its_torn_last_row() {
         "no lock, temporary or incomplete file"
     );
 }
+
+/// `merge` onto a full disk: exit 3 naming the output path asked for (not the hidden
+/// temporary the table was being written as) and the OS error; nothing left on the disk.
+#[test]
+#[ignore = "needs root: mounts a tmpfs (run by .ci/run)"]
+fn a_merge_that_fills_the_disk_names_its_output_and_leaves_nothing() {
+    let (disk, w) = on_small_disk("1m");
+    w.write("many.toml", MANY);
+    for k in 0..2 {
+        w.ok(&[
+            "sweep",
+            "many.toml",
+            "-o",
+            &format!("p{k}.csv"),
+            "--shard",
+            &format!("{k}/2"),
+            "--jobs",
+            "1",
+            "--quiet",
+        ]);
+    }
+    // room for the lock file and a page or two: the merged table (~75 KB) cannot fit
+    fill_leaving(&disk.dir, 3);
+    let (stdout, e) = w.expect(
+        &["merge", "disk/m.csv", "p0.csv", "p1.csv"],
+        EXIT_RUN_FAILED,
+    );
+    assert!(
+        e.contains("disk/m.csv: No space left on device"),
+        "names the output and the OS error:\n{e}"
+    );
+    assert!(!e.contains(".tmp"), "no hidden temporary named:\n{e}");
+    assert!(!stdout.contains("points from"), "{stdout}");
+    assert_eq!(w.listing("disk"), ["filler"], "no table, lock or temporary");
+}
