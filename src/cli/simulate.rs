@@ -415,8 +415,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             let loudest = summary
                 .loudest()
                 .and_then(|(_, a, _)| Some((a.name(), a.id.axis?)));
-            let mut figure =
-                collected.plot(&model, &case.title(), ev.band_hz, ev.limit_db, loudest);
+            let mut figure = collected.plot(&model, case.title(), ev.band_hz, ev.limit_db, loudest);
             if !complete {
                 figure.banner = Some(format!(
                     "INCOMPLETE (run stopped at t = {:.3} s: {})",

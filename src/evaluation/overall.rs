@@ -17,8 +17,9 @@
 //! 1. remove the mean and the linear trend (least squares over the window's samples `x_n`);
 //! 2. multiply by the periodic Hann window `w_n = ½ (1 − cos 2πn/N)`, `n = 0 … N−1`, and
 //!    zero-pad to `M = 2^⌈log₂ N⌉`;
-//! 3. FFT (radix 2): `X_k = Σ_n w_n x_n e^{−2πi kn/M}`, bin frequency `|f_k| = min(k, M−k)/(M h)`
-//!    (h the time step);
+//! 3. FFT (`realfft`: real input, the half spectrum `k = 0 … M/2`, each bin but `0` and `M/2`
+//!    standing for itself and its mirror `M − k`): `X_k = Σ_n w_n x_n e^{−2πi kn/M}`, bin
+//!    frequency `|f_k| = min(k, M−k)/(M h)` (h the time step);
 //! 4. mean square in the range: `x²_rms = Σ_{lo ≤ |f_k| ≤ hi} |X_k|² / (M Σ_n w_n²)` — Parseval
 //!    (`Σ_k |X_k|² = M Σ_n (w_n x_n)²`) with the Hann power correction `Σ w²` (`Σ (w x)² ≈
 //!    mean(x²) Σ w²`, exact for a sinusoid with a whole number of cycles in the window above
@@ -52,39 +53,6 @@ pub fn iso_range_hz(speed_hz: f64) -> (f64, f64) {
     }
 }
 
-/// In-place radix-2 FFT (`len` a power of two), `X_k = Σ x_n e^{−2πi kn/M}`.
-fn fft(x: &mut [Complex64]) {
-    let n = x.len();
-    debug_assert!(n.is_power_of_two());
-    let mut j = 0;
-    for i in 1..n {
-        let mut bit = n >> 1;
-        while j & bit != 0 {
-            j ^= bit;
-            bit >>= 1;
-        }
-        j |= bit;
-        if i < j {
-            x.swap(i, j);
-        }
-    }
-    let mut len = 2;
-    while len <= n {
-        let w = Complex64::from_polar(1.0, -2.0 * PI / len as f64);
-        for start in (0..n).step_by(len) {
-            let mut wk = Complex64::new(1.0, 0.0);
-            for k in 0..len / 2 {
-                let a = x[start + k];
-                let b = x[start + k + len / 2] * wk;
-                x[start + k] = a + b;
-                x[start + k + len / 2] = a - b;
-                wk *= w;
-            }
-        }
-        len <<= 1;
-    }
-}
-
 /// The RMS of `x` (samples every `h` s) in the frequency range `[lo, hi]` Hz by the module's
 /// method (detrend, Hann, zero-padded FFT, Parseval with the Hann power correction).
 ///
@@ -113,26 +81,80 @@ pub fn band_rms(x: &[f64], h: f64, lo: f64, hi: f64) -> f64 {
     }
     let slope = sxt / stt;
     let m = n.next_power_of_two();
-    let mut buf = vec![Complex64::new(0.0, 0.0); m];
-    let mut sw2 = 0.0;
-    for (i, &v) in x.iter().enumerate() {
-        let w = 0.5 * (1.0 - (2.0 * PI * i as f64 / nf).cos());
-        sw2 += w * w;
-        buf[i] = Complex64::new(w * (v - xm - slope * (i as f64 - tm)), 0.0);
-    }
-    fft(&mut buf);
-    let df = 1.0 / (m as f64 * h);
-    let hi = hi.min(0.5 / h);
-    let sum: f64 = buf
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| {
-            let f = (*k).min(m - k) as f64 * df;
-            f >= lo && f <= hi
-        })
-        .map(|(_, z)| z.norm_sqr())
-        .sum();
-    (sum / (m as f64 * sw2)).sqrt()
+    SPECTRA.with(|cell| {
+        let sp = &mut *cell.borrow_mut();
+        if sp.hann.len() > HANN_KEPT {
+            sp.hann.clear();
+        }
+        let (hann, hann_power) = sp.hann.entry(n).or_insert_with(|| {
+            let w: Vec<f64> = (0..n)
+                .map(|i| 0.5 * (1.0 - (2.0 * PI * i as f64 / nf).cos()))
+                .collect();
+            let p = w.iter().map(|w| w * w).sum();
+            (w, p)
+        });
+        let hann_power = *hann_power;
+        let plan = sp.planner.plan_fft_forward(m);
+        sp.input.clear();
+        sp.input.extend(
+            x.iter()
+                .zip(hann.iter())
+                .enumerate()
+                .map(|(i, (&v, &w))| w * (v - xm - slope * (i as f64 - tm))),
+        );
+        sp.input.resize(m, 0.0);
+        sp.output.resize(m / 2 + 1, Complex64::new(0.0, 0.0));
+        sp.scratch
+            .resize(plan.get_scratch_len(), Complex64::new(0.0, 0.0));
+        if plan
+            .process_with_scratch(&mut sp.input, &mut sp.output, &mut sp.scratch)
+            .is_err()
+        {
+            return f64::NAN;
+        }
+        let df = 1.0 / (m as f64 * h);
+        let hi = hi.min(0.5 / h);
+        // the bins k and M − k (both signs of frequency) have |f| = k df: the half spectrum
+        // counts twice, except k = 0 and k = M/2, which are their own mirror
+        let sum: f64 = sp
+            .output
+            .iter()
+            .enumerate()
+            .filter(|(k, _)| {
+                let f = *k as f64 * df;
+                f >= lo && f <= hi
+            })
+            .map(|(k, z)| {
+                let twice = if k == 0 || 2 * k == m { 1.0 } else { 2.0 };
+                twice * z.norm_sqr()
+            })
+            .sum();
+        (sum / (m as f64 * hann_power)).sqrt()
+    })
+}
+
+/// The per-thread FFT plans (by length), the Hann windows (and their power `Σ w²`) by window
+/// length and the buffers of [`band_rms`]: sized once, reused by every window (a run-up's
+/// windows differ in length by a step or a few as the speed changes).
+struct Spectra {
+    planner: realfft::RealFftPlanner<f64>,
+    hann: std::collections::HashMap<usize, (Vec<f64>, f64)>,
+    input: Vec<f64>,
+    output: Vec<Complex64>,
+    scratch: Vec<Complex64>,
+}
+
+/// Window lengths whose Hann window [`band_rms`] keeps (~13 kB each at 1600 samples).
+const HANN_KEPT: usize = 512;
+
+thread_local! {
+    static SPECTRA: std::cell::RefCell<Spectra> = std::cell::RefCell::new(Spectra {
+        planner: realfft::RealFftPlanner::new(),
+        hann: std::collections::HashMap::new(),
+        input: Vec::new(),
+        output: Vec::new(),
+        scratch: Vec::new(),
+    });
 }
 
 /// A channel as a combination of the step's signals (index, coefficient).
@@ -272,9 +294,11 @@ impl OverallBuilder {
         let speed = revs.iter().flat_map(|r| r.speed.iter()).sum::<f64>() / n as f64;
         let range = self.range_hz.unwrap_or_else(|| iso_range_hz(speed));
         let gather = |i: usize, acc: bool| -> Vec<f64> {
-            revs.iter()
-                .flat_map(|r| if acc { &r.acc[i] } else { &r.vel[i] }.iter().copied())
-                .collect()
+            let mut x = Vec::with_capacity(n);
+            for r in &revs {
+                x.extend_from_slice(if acc { &r.acc[i] } else { &r.vel[i] });
+            }
+            x
         };
         let (lo, hi) = range;
         OverallWindow {
@@ -295,20 +319,67 @@ impl OverallBuilder {
 mod tests {
     use super::*;
 
-    #[test]
-    fn fft_matches_a_direct_dft() {
-        let x: Vec<Complex64> = (0..16)
-            .map(|n| Complex64::new((n as f64 * 0.7).sin(), (n as f64 * 0.3).cos()))
+    /// The module's formula evaluated term by term (a direct DFT of the detrended, windowed,
+    /// zero-padded samples over every bin of both signs): the reference for the FFT path.
+    fn band_rms_direct(x: &[f64], h: f64, lo: f64, hi: f64) -> f64 {
+        let n = x.len();
+        let nf = n as f64;
+        let tm = 0.5 * (nf - 1.0);
+        let xm = x.iter().sum::<f64>() / nf;
+        let stt: f64 = (0..n).map(|i| (i as f64 - tm).powi(2)).sum();
+        let sxt: f64 = (0..n).map(|i| (i as f64 - tm) * (x[i] - xm)).sum();
+        let slope = sxt / stt;
+        let m = n.next_power_of_two();
+        let w: Vec<f64> = (0..n)
+            .map(|i| 0.5 * (1.0 - (2.0 * PI * i as f64 / nf).cos()))
             .collect();
-        let mut y = x.clone();
-        fft(&mut y);
-        for (k, yk) in y.iter().enumerate() {
-            let d: Complex64 = x
+        let y: Vec<f64> = (0..n)
+            .map(|i| w[i] * (x[i] - xm - slope * (i as f64 - tm)))
+            .collect();
+        let hi = hi.min(0.5 / h);
+        let mut sum = 0.0;
+        for k in 0..m {
+            let f = k.min(m - k) as f64 / (m as f64 * h);
+            if f < lo || f > hi {
+                continue;
+            }
+            let z: Complex64 = y
                 .iter()
                 .enumerate()
-                .map(|(n, v)| v * Complex64::from_polar(1.0, -2.0 * PI * (k * n) as f64 / 16.0))
+                .map(|(i, v)| {
+                    v * Complex64::from_polar(1.0, -2.0 * PI * (k * i % m) as f64 / m as f64)
+                })
                 .sum();
-            assert!((d - yk).norm() < 1e-12);
+            sum += z.norm_sqr();
+        }
+        (sum / (m as f64 * w.iter().map(|v| v * v).sum::<f64>())).sqrt()
+    }
+
+    #[test]
+    fn band_rms_equals_the_direct_sum_over_the_bins() {
+        let h = 1e-3;
+        // a broadband signal: tones in and out of the range, a trend, a deterministic
+        // pseudo-random part; lengths that pad (300 -> 512) and that do not (256)
+        for n in [300usize, 256, 37] {
+            let x: Vec<f64> = (0..n)
+                .map(|i| {
+                    let t = i as f64 * h;
+                    3.0 * (2.0 * PI * 30.0 * t).cos()
+                        + 0.5 * (2.0 * PI * 4.0 * t).sin()
+                        + 0.2 * (2.0 * PI * 450.0 * t).cos()
+                        + 0.7
+                        + 2.0 * t
+                        + ((i * 7919 % 101) as f64 / 101.0 - 0.5)
+                })
+                .collect();
+            for (lo, hi) in [(10.0, 1000.0), (2.0, 1000.0), (0.0, 100.0), (50.0, 200.0)] {
+                let fast = band_rms(&x, h, lo, hi);
+                let direct = band_rms_direct(&x, h, lo, hi);
+                assert!(
+                    (fast - direct).abs() <= 1e-12 * direct.max(1e-300),
+                    "n = {n}, [{lo}, {hi}]: {fast} vs {direct}"
+                );
+            }
         }
     }
 }
