@@ -116,17 +116,17 @@ pub fn band_rms(x: &[f64], h: f64, lo: f64, hi: f64) -> f64 {
         let hi = hi.min(0.5 / h);
         // the bins k and M − k (both signs of frequency) have |f| = k df: the half spectrum
         // counts twice, except k = 0 and k = M/2, which are their own mirror
-        let sum: f64 = sp
-            .output
-            .iter()
-            .enumerate()
-            .filter(|(k, _)| {
-                let f = *k as f64 * df;
-                f >= lo && f <= hi
-            })
-            .map(|(k, z)| {
+        // the bins with lo ≤ k df ≤ hi
+        let first = (lo / df).ceil().max(0.0) as usize;
+        let end = if hi >= 0.0 {
+            ((hi / df).floor() as usize + 1).min(m / 2 + 1)
+        } else {
+            0
+        };
+        let sum: f64 = (first..end.max(first))
+            .map(|k| {
                 let twice = if k == 0 || 2 * k == m { 1.0 } else { 2.0 };
-                twice * z.norm_sqr()
+                twice * sp.output[k].norm_sqr()
             })
             .sum();
         (sum / (m as f64 * hann_power)).sqrt()

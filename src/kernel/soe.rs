@@ -110,7 +110,6 @@ impl ExponentialSum {
         let mut target = tol;
         for _ in 0..4 {
             let (mut weights, mut rates) = (Vec::new(), Vec::new());
-            let mut longest = 1;
             for t in terms {
                 if t.alpha == 1.0 {
                     weights.push(t.a);
@@ -118,7 +117,6 @@ impl ExponentialSum {
                     continue;
                 }
                 let (w, lam) = trapezoid_nodes(t.alpha, delta, t_max, target);
-                longest = longest.max(w.len());
                 weights.extend(w.iter().map(|w| t.a * w));
                 rates.extend(lam.iter().map(|l| l + t.beta));
             }
@@ -130,12 +128,17 @@ impl ExponentialSum {
                         Some(p) => (&p.weights[..], &p.rates[..]),
                         None => (&weights[..], &rates[..]),
                     };
-                    if let Some(reduced) = reduce(w, m, kernel, delta, t_max, tol, longest) {
+                    if let Some(reduced) = reduce(w, m, kernel, delta, t_max, tol, 4) {
                         return Ok(reduced);
                     }
                     if let Some(pruned) = pruned {
                         return Ok(pruned);
                     }
+                } else if let Some(reduced) = reduce(&weights, &rates, kernel, delta, t_max, tol, 4)
+                {
+                    // one fractional term: its quadrature nodes are redundant too (paper
+                    // mount on [3.2 ms, 100 s] at 1e−10: 62 -> 42 exponentials)
+                    return Ok(reduced);
                 }
                 return Ok(ExponentialSum {
                     weights,
@@ -377,12 +380,10 @@ fn prune(
 /// Samples of `[δ, T]` on which [`reduce`] weighs the sum (log-spaced).
 const REDUCE_SAMPLES: usize = 1024;
 
-/// Ranks [`reduce`] tries before it keeps the sum it was given.
-const REDUCE_TRIES: usize = 6;
-
-/// The sum of several terms compressed to fewer exponentials: the terms' own sums overlap
-/// (nodes of different terms with nearby rates), so their union is redundant (four fractional
-/// terms: 231 exponentials, where one term alone needs 59). Scaled by `e^{β_min s}` (rates
+/// A sum compressed to fewer exponentials. The terms' own sums overlap (nodes of different
+/// terms with nearby rates), so their union is redundant (four fractional terms: 231
+/// exponentials, where one term alone needs 59); and one fractional term's quadrature nodes
+/// are redundant too (the paper mount at 1e−10 on `[3.2 ms, 100 s]`: 62 nodes, 42 kept). Scaled by `e^{β_min s}` (rates
 /// `ν_k = μ_k − β_min ≥ 0`), the sum is the impulse response `bᵀ e^{−diag(ν) s} b` of a
 /// symmetric system with `b_k = √w_k`; its state along the trajectory, weighted for the
 /// *relative* error on `[δ, T]`, gives the rows of `G_ik = √(q_i) b_k e^{−ν_k s_i} / R(s_i)`
@@ -394,9 +395,9 @@ const REDUCE_TRIES: usize = 6;
 /// `ν'_j + β_min`, all within the original ones (eigenvalues of a compression); the weights
 /// are then refitted to them by least squares on the relative error ([`refit_weights`]: the
 /// projected weights `(Uᵀ V_rᵀ b)_j²` alone miss by 1e−3, the refitted ones reach 1e−11). The
-/// smallest `r` tried (from the longest one-term sum up, [`REDUCE_TRIES`] ranks) whose sum
-/// meets `tol` on the same measurement as every sum is kept; `None` when none does (the fit
-/// then keeps the union). The least squares floor is near 1e−12 over four decades of `[δ, T]`
+/// smallest `r` (bisection on `[min_rank, n − 1]`) whose sum meets `tol` on the same
+/// measurement as every sum is kept; `None` when none does (the fit then keeps the sum it
+/// had). The least squares floor is near 1e−12 over four decades of `[δ, T]`
 /// and near 1e−9 over six (a one-hour horizon at a 1 ms window): there a tolerance of 1e−10
 /// keeps the union.
 fn reduce(
@@ -444,26 +445,34 @@ fn reduce(
             .collect();
         let w0: Vec<f64> = c.iter().map(|x| x * x).collect();
         let w = refit_weights(&m, kernel, delta, t_max, beta_min).unwrap_or(w0);
-        let achieved = measured_error(&w, &m, kernel, delta, t_max);
+        // measured on the common points and between them (the refit's least squares sees
+        // only the former: between them a low rank can miss by 50× the tolerance)
+        let achieved = [0.0, 0.5, std::f64::consts::FRAC_1_SQRT_2]
+            .iter()
+            .map(|&o| measured_error_at(&w, &m, kernel, delta, t_max, o))
+            .fold(0.0, f64::max);
         (achieved <= tol).then_some(ExponentialSum {
             weights: w,
             rates: m,
             achieved_error: achieved,
         })
     };
-    // the shortest rank that meets the tolerance, searched upward from the longest sum of one
-    // term alone (no shorter sum can hold that term), at most REDUCE_TRIES ranks
-    let mut r = min_rank.max(4);
-    for _ in 0..REDUCE_TRIES {
-        if r >= n {
-            break;
+    // the shortest rank that meets the tolerance, by bisection on [min_rank, n − 1] (a
+    // larger rank keeps more of the sum, so success is monotone in practice; every sum
+    // returned is measured, so a rank where it is not costs only optimality)
+    let (mut lo, mut hi) = (min_rank.max(4), n - 1);
+    let mut best = None;
+    while lo <= hi {
+        let mid = (lo + hi) / 2;
+        match try_rank(mid) {
+            Some(sum) => {
+                best = Some(sum);
+                hi = mid - 1;
+            }
+            None => lo = mid + 1,
         }
-        if let Some(sum) = try_rank(r) {
-            return Some(sum);
-        }
-        r += (n / 32).max(2);
     }
-    None
+    best
 }
 
 /// Weights of the rates `m` by least squares on the relative error `Σ w_k e^{−m_k s}/R(s) − 1`
@@ -510,6 +519,20 @@ fn measured_error(
     delta: f64,
     t_max: f64,
 ) -> f64 {
+    measured_error_at(w, rates, kernel, delta, t_max, 0.0)
+}
+
+/// [`measured_error`] on the log-spaced points moved by `offset` (a fraction of their
+/// spacing): `offset > 0` gives points between those [`refit_weights`] fits on, where a sum
+/// fitted by least squares shows what it does between its data.
+fn measured_error_at(
+    w: &[f64],
+    rates: &[f64],
+    kernel: &RelaxationKernel,
+    delta: f64,
+    t_max: f64,
+    offset: f64,
+) -> f64 {
     let terms = kernel.terms();
     let beta_min = terms.iter().map(|t| t.beta).fold(f64::INFINITY, f64::min);
     let ratio = (t_max / delta).ln();
@@ -518,7 +541,7 @@ fn measured_error(
         let s = if i == SAMPLES - 1 {
             t_max
         } else {
-            delta * (ratio * i as f64 / (SAMPLES - 1) as f64).exp()
+            delta * (ratio * (i as f64 + offset) / (SAMPLES - 1) as f64).exp()
         };
         let approx: f64 = w
             .iter()
