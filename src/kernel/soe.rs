@@ -110,6 +110,7 @@ impl ExponentialSum {
         let mut target = tol;
         for _ in 0..4 {
             let (mut weights, mut rates) = (Vec::new(), Vec::new());
+            let mut longest = 1;
             for t in terms {
                 if t.alpha == 1.0 {
                     weights.push(t.a);
@@ -117,6 +118,7 @@ impl ExponentialSum {
                     continue;
                 }
                 let (w, lam) = trapezoid_nodes(t.alpha, delta, t_max, target);
+                longest = longest.max(w.len());
                 weights.extend(w.iter().map(|w| t.a * w));
                 rates.extend(lam.iter().map(|l| l + t.beta));
             }
@@ -128,17 +130,12 @@ impl ExponentialSum {
                         Some(p) => (&p.weights[..], &p.rates[..]),
                         None => (&weights[..], &rates[..]),
                     };
-                    if let Some(reduced) = reduce(w, m, kernel, delta, t_max, tol, 4) {
+                    if let Some(reduced) = reduce(w, m, kernel, delta, t_max, tol, longest) {
                         return Ok(reduced);
                     }
                     if let Some(pruned) = pruned {
                         return Ok(pruned);
                     }
-                } else if let Some(reduced) = reduce(&weights, &rates, kernel, delta, t_max, tol, 4)
-                {
-                    // one fractional term: its quadrature nodes are redundant too (paper
-                    // mount on [3.2 ms, 100 s] at 1e−10: 62 -> 42 exponentials)
-                    return Ok(reduced);
                 }
                 return Ok(ExponentialSum {
                     weights,
@@ -382,8 +379,10 @@ const REDUCE_SAMPLES: usize = 1024;
 
 /// A sum compressed to fewer exponentials. The terms' own sums overlap (nodes of different
 /// terms with nearby rates), so their union is redundant (four fractional terms: 231
-/// exponentials, where one term alone needs 59); and one fractional term's quadrature nodes
-/// are redundant too (the paper mount at 1e−10 on `[3.2 ms, 100 s]`: 62 nodes, 42 kept). Scaled by `e^{β_min s}` (rates
+/// exponentials, where one term alone needs 59). (One fractional term's own nodes are
+/// redundant too — the paper mount at 1e−10 on `[3.2 ms, 100 s]`: 62 nodes, 41 suffice — but
+/// compressing them costs 0.15 s per material for ~4 % of a step, so a single term keeps its
+/// quadrature.) Scaled by `e^{β_min s}` (rates
 /// `ν_k = μ_k − β_min ≥ 0`), the sum is the impulse response `bᵀ e^{−diag(ν) s} b` of a
 /// symmetric system with `b_k = √w_k`; its state along the trajectory, weighted for the
 /// *relative* error on `[δ, T]`, gives the rows of `G_ik = √(q_i) b_k e^{−ν_k s_i} / R(s_i)`
@@ -395,8 +394,8 @@ const REDUCE_SAMPLES: usize = 1024;
 /// `ν'_j + β_min`, all within the original ones (eigenvalues of a compression); the weights
 /// are then refitted to them by least squares on the relative error ([`refit_weights`]: the
 /// projected weights `(Uᵀ V_rᵀ b)_j²` alone miss by 1e−3, the refitted ones reach 1e−11). The
-/// smallest `r` (bisection on `[min_rank, n − 1]`) whose sum meets `tol` on the same
-/// measurement as every sum is kept; `None` when none does (the fit then keeps the sum it
+/// smallest `r` (bisection on `[min_rank, n − 1]`) whose sum meets `tol` on the points every
+/// sum is measured on and between them (the least squares sees only the former) is kept; `None` when none does (the fit then keeps the sum it
 /// had). The least squares floor is near 1e−12 over four decades of `[δ, T]`
 /// and near 1e−9 over six (a one-hour horizon at a 1 ms window): there a tolerance of 1e−10
 /// keeps the union.
@@ -457,9 +456,10 @@ fn reduce(
             achieved_error: achieved,
         })
     };
-    // the shortest rank that meets the tolerance, by bisection on [min_rank, n − 1] (a
-    // larger rank keeps more of the sum, so success is monotone in practice; every sum
-    // returned is measured, so a rank where it is not costs only optimality)
+    // the shortest rank that meets the tolerance, by bisection on [min_rank, n − 1] (from the
+    // longest one-term sum: below it the tries cost setup time for little; a larger rank
+    // keeps more of the sum, so success is monotone in practice; every sum returned is
+    // measured, so a rank where it is not costs only optimality)
     let (mut lo, mut hi) = (min_rank.max(4), n - 1);
     let mut best = None;
     while lo <= hi {
