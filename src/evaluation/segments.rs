@@ -35,63 +35,12 @@
 //! judgement (the error bar of the tracking resolution) is not made here.
 
 use crate::model::Rotor;
+pub use crate::model::{Segment, SegmentKind};
 
-/// What a segment of the programme does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SegmentKind {
-    /// Speed rising.
-    RunUp,
-    /// Speed constant.
-    Hold,
-    /// Speed falling.
-    CoastDown,
-}
-
-impl SegmentKind {
-    /// `run-up`, `hold`, `coast-down`.
-    pub fn name(self) -> &'static str {
-        match self {
-            SegmentKind::RunUp => "run-up",
-            SegmentKind::Hold => "hold",
-            SegmentKind::CoastDown => "coast-down",
-        }
-    }
-}
-
-/// One segment of the programme.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Segment {
-    /// What it does.
-    pub kind: SegmentKind,
-    /// Start time (s).
-    pub t0: f64,
-    /// End time (s).
-    pub t1: f64,
-    /// Speed at the start (Hz).
-    pub f0: f64,
-    /// Speed at the end (Hz).
-    pub f1: f64,
-}
-
-impl Segment {
-    /// The lowest and highest speed of the segment (Hz).
-    pub fn speed_span(&self) -> (f64, f64) {
-        (self.f0.min(self.f1), self.f0.max(self.f1))
-    }
-}
-
-/// The breakpoints of a programme over `[0, duration]`: `(t, f)` with increasing t, the last
-/// at `duration` (module docs).
+/// The programme's points over `[0, duration]`: `(t, f)` with increasing t, the last at
+/// `duration` (module docs).
 fn breakpoints(rotor: &Rotor, duration: f64) -> Vec<(f64, f64)> {
-    let mut pts: Vec<(f64, f64)> = match rotor {
-        Rotor::Constant { speed_hz } => vec![(0.0, *speed_hz)],
-        Rotor::RunUp {
-            from_hz,
-            to_hz,
-            duration_s,
-        } => vec![(0.0, *from_hz), (*duration_s, *to_hz)],
-        Rotor::Profile(p) => p.points().collect(),
-    };
+    let mut pts = rotor.points();
     pts.retain(|&(t, _)| t < duration);
     // the end of the run, on the programme
     pts.push((duration, rotor.speed_hz(duration)));
@@ -117,13 +66,7 @@ pub fn segments(rotor: &Rotor, duration: f64) -> Vec<Segment> {
         if t1 <= t0 {
             continue;
         }
-        let kind = if f1 > f0 {
-            SegmentKind::RunUp
-        } else if f1 < f0 {
-            SegmentKind::CoastDown
-        } else {
-            SegmentKind::Hold
-        };
+        let kind = SegmentKind::between(f0, f1);
         if kind == SegmentKind::Hold && f0 == 0.0 {
             continue;
         }

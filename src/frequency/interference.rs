@@ -4,7 +4,7 @@
 //!
 //! Which speeds count ([`campbell`]): the machine *operates* at the holds of its speed
 //! programme and in `[evaluation] band_hz`; it only *passes* the speeds of a ramp.
-//! * The programme splits into segments ([`programme_segments`]): a constant `speed_hz` is one
+//! * The programme splits into segments ([`Rotor::segments`]): a constant `speed_hz` is one
 //!   hold; a run-up (or run-down) is one ramp, then a hold at its final speed; a profile is a
 //!   ramp between each two points of different speeds, a hold between two points of the same
 //!   speed, and a hold at its last speed. A hold at 0 Hz excites nothing and is left out.
@@ -18,6 +18,7 @@
 
 use super::modes::ComplexMode;
 use crate::model::Rotor;
+pub use crate::model::{Segment, SegmentKind};
 
 /// Relative distance between a natural frequency and an order × speed that counts as
 /// interference (±10 %).
@@ -81,104 +82,6 @@ pub fn interferences(
     out
 }
 
-/// What a segment of the speed programme does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SegmentKind {
-    /// The speed rises.
-    RunUp,
-    /// The speed falls (a coast-down or run-down).
-    CoastDown,
-    /// The speed is constant.
-    Hold,
-}
-
-impl SegmentKind {
-    /// `run-up`, `coast-down` or `hold`.
-    pub fn name(self) -> &'static str {
-        match self {
-            SegmentKind::RunUp => "run-up",
-            SegmentKind::CoastDown => "coast-down",
-            SegmentKind::Hold => "hold",
-        }
-    }
-}
-
-/// A straight piece of the speed programme, from `(from_s, from_hz)` to `(to_s, to_hz)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Segment {
-    /// Ramp up, ramp down or hold.
-    pub kind: SegmentKind,
-    /// Start time (s).
-    pub from_s: f64,
-    /// End time (s); `f64::INFINITY` for the final hold (held to the end of any run).
-    pub to_s: f64,
-    /// Speed at the start (Hz).
-    pub from_hz: f64,
-    /// Speed at the end (Hz); equal to `from_hz` for a hold.
-    pub to_hz: f64,
-}
-
-impl Segment {
-    fn new(from_s: f64, from_hz: f64, to_s: f64, to_hz: f64) -> Segment {
-        let kind = if to_hz > from_hz {
-            SegmentKind::RunUp
-        } else if to_hz < from_hz {
-            SegmentKind::CoastDown
-        } else {
-            SegmentKind::Hold
-        };
-        Segment {
-            kind,
-            from_s,
-            to_s,
-            from_hz,
-            to_hz,
-        }
-    }
-
-    /// When the segment's speed is `speed_hz` (s), if it is ever (a ramp: on its line, ends
-    /// included; a hold: never, it does not pass).
-    pub fn time_at(&self, speed_hz: f64) -> Option<f64> {
-        let (lo, hi) = (self.from_hz.min(self.to_hz), self.from_hz.max(self.to_hz));
-        if self.kind == SegmentKind::Hold || speed_hz < lo || speed_hz > hi {
-            return None;
-        }
-        let t = self.from_s
-            + (speed_hz - self.from_hz) * (self.to_s - self.from_s) / (self.to_hz - self.from_hz);
-        Some(t.clamp(self.from_s, self.to_s))
-    }
-}
-
-/// The segments of a speed programme, in time order (module docs).
-pub fn programme_segments(rotor: &Rotor) -> Vec<Segment> {
-    let points: Vec<(f64, f64)> = match rotor {
-        Rotor::Constant { speed_hz } => vec![(0.0, *speed_hz)],
-        &Rotor::RunUp {
-            from_hz,
-            to_hz,
-            duration_s,
-        } => vec![(0.0, from_hz), (duration_s, to_hz)],
-        Rotor::Profile(p) => p.points().collect(),
-    };
-    let mut out: Vec<Segment> = Vec::new();
-    for w in points.windows(2) {
-        let s = Segment::new(w[0].0, w[0].1, w[1].0, w[1].1);
-        // two holds in a row at the same speed are one
-        match out.last_mut() {
-            Some(last) if last.kind == SegmentKind::Hold && s.kind == SegmentKind::Hold => {
-                last.to_s = s.to_s;
-            }
-            _ => out.push(s),
-        }
-    }
-    let &(t_end, f_end) = points.last().expect("a programme has a point");
-    match out.last_mut() {
-        Some(last) if last.kind == SegmentKind::Hold => last.to_s = f64::INFINITY,
-        _ => out.push(Segment::new(t_end, f_end, f64::INFINITY, f_end)),
-    }
-    out
-}
-
 /// The speed ranges the machine operates in (module docs): every hold of the programme above
 /// 0 Hz, named by its speed and times, and `[evaluation] band_hz`, as rotor speeds (Hz).
 pub fn operating_ranges(
@@ -187,25 +90,25 @@ pub fn operating_ranges(
 ) -> Vec<(String, (f64, f64))> {
     let mut out = Vec::new();
     if let Some(r) = rotor {
-        for s in programme_segments(r) {
-            if s.kind != SegmentKind::Hold || s.from_hz <= 0.0 {
+        for s in r.segments() {
+            if s.kind != SegmentKind::Hold || s.f0 <= 0.0 {
                 continue;
             }
             let name = if matches!(r, Rotor::Constant { .. }) {
                 "the constant speed".to_string()
-            } else if s.to_s.is_infinite() {
+            } else if s.t1.is_infinite() {
                 format!(
                     "the hold from t = {} s",
-                    crate::output::number::sig(s.from_s, 6)
+                    crate::output::number::sig(s.t0, 6)
                 )
             } else {
                 format!(
                     "the hold at t = {}–{} s",
-                    crate::output::number::sig(s.from_s, 6),
-                    crate::output::number::sig(s.to_s, 6)
+                    crate::output::number::sig(s.t0, 6),
+                    crate::output::number::sig(s.t1, 6)
                 )
             };
-            out.push((name, (s.from_hz, s.from_hz)));
+            out.push((name, (s.f0, s.f0)));
         }
     }
     if let Some(b) = band_hz {
@@ -282,7 +185,7 @@ pub fn campbell(
     rotor: Option<&Rotor>,
     band_hz: Option<(f64, f64)>,
 ) -> Campbell {
-    let segments = rotor.map(programme_segments).unwrap_or_default();
+    let segments = rotor.map(Rotor::segments).unwrap_or_default();
     Campbell {
         passages: passages(modes, orders, &segments),
         interferences: interferences(modes, orders, &operating_ranges(rotor, band_hz)),
@@ -298,12 +201,12 @@ mod tests {
     fn a_profile_splits_into_ramps_and_holds() {
         let p = SpeedProfile::new(&[(0.0, 0.0), (20.0, 50.0), (40.0, 50.0), (50.0, 0.0)])
             .expect("profile");
-        let s = programme_segments(&Rotor::Profile(p));
+        let s = Rotor::Profile(p).segments();
         let kinds: Vec<SegmentKind> = s.iter().map(|s| s.kind).collect();
         use SegmentKind::*;
         assert_eq!(kinds, [RunUp, Hold, CoastDown, Hold]);
-        assert_eq!((s[1].from_s, s[1].to_s, s[1].from_hz), (20.0, 40.0, 50.0));
-        assert!(s[3].to_s.is_infinite() && s[3].from_hz == 0.0);
+        assert_eq!((s[1].t0, s[1].t1, s[1].f0), (20.0, 40.0, 50.0));
+        assert!(s[3].t1.is_infinite() && s[3].f0 == 0.0);
         // 10 Hz on the way up at 20·10/50 = 4 s, on the way down at 40 + 10·40/50 = 48 s
         assert_eq!(s[0].time_at(10.0), Some(4.0));
         assert_eq!(s[2].time_at(10.0), Some(48.0));
@@ -321,10 +224,10 @@ mod tests {
 
     #[test]
     fn a_constant_speed_is_one_hold() {
-        let s = programme_segments(&Rotor::Constant { speed_hz: 30.0 });
+        let s = Rotor::Constant { speed_hz: 30.0 }.segments();
         assert_eq!(s.len(), 1);
         assert_eq!(s[0].kind, SegmentKind::Hold);
-        assert_eq!((s[0].from_s, s[0].from_hz), (0.0, 30.0));
-        assert!(s[0].to_s.is_infinite());
+        assert_eq!((s[0].t0, s[0].f0), (0.0, 30.0));
+        assert!(s[0].t1.is_infinite());
     }
 }

@@ -36,7 +36,7 @@ pub use assembly::{
 };
 pub use diagnostics::{nearest, one_of};
 pub use error::{CaseError, Diagnostic, Location};
-pub use programme::{ProfileError, Rotor, SpeedProfile};
+pub use programme::{ProfileError, Rotor, Segment, SegmentKind, SpeedProfile};
 pub use types::{
     default_reference, Absorber, AbsorberStage, Axis, Body, Case, Evaluation, Force, ForceKind,
     GridError, LevelReference, Material, ObservePoint, ResponseGrid, StageTuning, StiffnessForm,

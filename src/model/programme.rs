@@ -45,6 +45,84 @@ pub enum Rotor {
     Profile(SpeedProfile),
 }
 
+/// What a segment of the speed programme does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum SegmentKind {
+    /// Speed rising.
+    RunUp,
+    /// Speed constant.
+    Hold,
+    /// Speed falling (a coast-down or run-down).
+    CoastDown,
+}
+
+impl SegmentKind {
+    /// `run-up`, `hold`, `coast-down`.
+    pub fn name(self) -> &'static str {
+        match self {
+            SegmentKind::RunUp => "run-up",
+            SegmentKind::Hold => "hold",
+            SegmentKind::CoastDown => "coast-down",
+        }
+    }
+
+    /// The kind of a straight piece from `f0` to `f1` (Hz).
+    pub fn between(f0: f64, f1: f64) -> SegmentKind {
+        if f1 > f0 {
+            SegmentKind::RunUp
+        } else if f1 < f0 {
+            SegmentKind::CoastDown
+        } else {
+            SegmentKind::Hold
+        }
+    }
+}
+
+/// A segment of the speed programme, from `(t0, f0)` to `(t1, f1)`.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Segment {
+    /// Ramp up, hold or ramp down.
+    pub kind: SegmentKind,
+    /// Start time (s).
+    pub t0: f64,
+    /// End time (s); `f64::INFINITY` for the final hold of [`Rotor::segments`].
+    pub t1: f64,
+    /// Speed at the start (Hz).
+    pub f0: f64,
+    /// Speed at the end (Hz); equal to `f0` for a hold.
+    pub f1: f64,
+}
+
+impl Segment {
+    /// The straight piece from `(t0, f0)` to `(t1, f1)`.
+    pub fn between(t0: f64, f0: f64, t1: f64, f1: f64) -> Segment {
+        Segment {
+            kind: SegmentKind::between(f0, f1),
+            t0,
+            t1,
+            f0,
+            f1,
+        }
+    }
+
+    /// The lowest and highest speed of the segment (Hz).
+    pub fn speed_span(&self) -> (f64, f64) {
+        (self.f0.min(self.f1), self.f0.max(self.f1))
+    }
+
+    /// When the segment's speed is `speed_hz` (s), if it is ever: a ramp on its straight line
+    /// (ends included; exact for a segment of [`Rotor::segments`], one straight piece); a hold
+    /// never (it does not pass).
+    pub fn time_at(&self, speed_hz: f64) -> Option<f64> {
+        let (lo, hi) = self.speed_span();
+        if self.kind == SegmentKind::Hold || speed_hz < lo || speed_hz > hi {
+            return None;
+        }
+        let t = self.t0 + (speed_hz - self.f0) * (self.t1 - self.t0) / (self.f1 - self.f0);
+        Some(t.clamp(self.t0, self.t1))
+    }
+}
+
 /// A valid piecewise-linear speed profile (module docs): at least two points, first time 0,
 /// strictly increasing times, finite speeds ≥ 0, not all zero.
 #[derive(Debug, Clone, PartialEq)]
@@ -222,6 +300,55 @@ impl Rotor {
             }
             Rotor::Profile(p) => p.at(t),
         }
+    }
+
+    /// The programme's points `(t, f)`, in time order: a constant speed is `(0, f)`; a
+    /// `run_up` its two ends; a profile its points. The speed is linear between two points
+    /// and held after the last.
+    pub fn points(&self) -> Vec<(f64, f64)> {
+        match self {
+            Rotor::Constant { speed_hz } => vec![(0.0, *speed_hz)],
+            &Rotor::RunUp {
+                from_hz,
+                to_hz,
+                duration_s,
+            } => vec![(0.0, from_hz), (duration_s, to_hz)],
+            Rotor::Profile(p) => p.points().collect(),
+        }
+    }
+
+    /// The programme as straight segments, in time order: a ramp between each two points of
+    /// different speeds, a hold between two of the same speed (consecutive holds are one), and
+    /// a final hold at the last speed to `t1 = ∞` (held to the end of any run).
+    ///
+    /// ```
+    /// use rheodyn::model::{Rotor, SegmentKind, SpeedProfile};
+    /// let p = SpeedProfile::new(&[(0.0, 0.0), (5.0, 30.0), (8.0, 30.0), (12.0, 0.0)]).unwrap();
+    /// let s = Rotor::Profile(p).segments();
+    /// let kinds: Vec<_> = s.iter().map(|s| s.kind).collect();
+    /// use SegmentKind::*;
+    /// assert_eq!(kinds, [RunUp, Hold, CoastDown, Hold]);
+    /// assert_eq!(s[0].time_at(12.0), Some(2.0));
+    /// assert!(s[3].t1.is_infinite());
+    /// ```
+    pub fn segments(&self) -> Vec<Segment> {
+        let points = self.points();
+        let mut out: Vec<Segment> = Vec::new();
+        for w in points.windows(2) {
+            let s = Segment::between(w[0].0, w[0].1, w[1].0, w[1].1);
+            match out.last_mut() {
+                Some(last) if last.kind == SegmentKind::Hold && s.kind == SegmentKind::Hold => {
+                    last.t1 = s.t1;
+                }
+                _ => out.push(s),
+            }
+        }
+        let &(t_end, f_end) = points.last().expect("a programme has a point");
+        match out.last_mut() {
+            Some(last) if last.kind == SegmentKind::Hold => last.t1 = f64::INFINITY,
+            _ => out.push(Segment::between(t_end, f_end, f64::INFINITY, f_end)),
+        }
+        out
     }
 
     /// Speed (Hz) at `t`.
