@@ -360,12 +360,22 @@ pub(super) fn load_for_modes(
     path: &std::path::Path,
     set: &SetArgs,
 ) -> Result<(Case, Model), Failure> {
-    if set.set.is_empty() {
-        if let Ok(case) = Case::load(path) {
+    // without overrides the case is parsed once: counted, refused or built from that parse
+    // (a case that does not parse goes through `load` for its message)
+    let parsed = if set.set.is_empty() {
+        Case::load(path).ok()
+    } else {
+        None
+    };
+    let (case, model) = match parsed {
+        Some(case) => {
             refuse_long(path, case_coordinates(&case))?;
+            let model = Model::build(&case)
+                .map_err(|e| Failure::from(rheodyn::study::LoadError::from(e)))?;
+            (case, model)
         }
-    }
-    let (case, model) = load(path, set)?;
+        None => load(path, set)?,
+    };
     let work = refuse_long(path, model.dim())?;
     if work.is_long() {
         errln!("warning: {work}");

@@ -180,8 +180,69 @@ impl Channels {
         (rows, drows)
     }
 
-    /// Frequency-domain channel amplitudes at ω for coordinate amplitudes `q`.
+    /// Frequency-domain channel amplitudes at ω for coordinate amplitudes `q`: the rows of
+    /// [`Channels::complex_rows`] applied to `q`, over the non-zero entries of each row only
+    /// (O(n) for a model with many absorbers, where the dense `m × n` rows are O(n²)).
     pub fn complex(&self, model: &Model, omega: f64, q: &DVector<Complex64>) -> DVector<Complex64> {
-        self.complex_rows(model, omega).0 * q
+        let n = model.dim();
+        let zero = Complex64::new(0.0, 0.0);
+        let dot = |b: &DVector<f64>| {
+            b.iter()
+                .zip(q.iter())
+                .filter(|(x, _)| **x != 0.0)
+                .fold(zero, |acc, (x, z)| acc + z * *x)
+        };
+        let lin = self.linear.nrows();
+        let mut out = DVector::<Complex64>::zeros(self.len());
+        // the identity rows of the coordinates, then the observed points (`Channels::new`)
+        for r in 0..lin {
+            out[r] = if r < n {
+                q[r]
+            } else {
+                (0..n)
+                    .filter(|&c| self.linear[(r, c)] != 0.0)
+                    .fold(zero, |acc, c| acc + q[c] * self.linear[(r, c)])
+            };
+        }
+        let w = Complex64::new(omega, 0.0);
+        let fm: Vec<Complex64> = model
+            .hereditary
+            .iter()
+            .map(|h| h.kernel.fourier(w))
+            .collect();
+        for (k, f) in self.forces.iter().enumerate() {
+            for (b, c0, d, mat) in &f.terms {
+                let fe = mat.map_or(zero, |i| fm[i]);
+                let coef = *c0 * (1.0 - fe) - Complex64::i() * omega * d;
+                out[lin + k] += coef * dot(b);
+            }
+        }
+        let off = lin + self.forces.len();
+        for (k, b) in self.strokes.iter().enumerate() {
+            out[off + k] = dot(b);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sparse_channel_values_are_the_dense_rows_applied() {
+        let model = crate::frequency::arrow::tests::many_absorbers(25, false);
+        let ch = Channels::new(&model);
+        let n = model.dim();
+        let q = DVector::from_fn(n, |i, _| {
+            Complex64::new((i as f64 * 0.7).sin(), (i as f64 * 1.3).cos())
+        });
+        for w in [30.0, 314.0] {
+            let dense = ch.complex_rows(&model, w).0 * &q;
+            let sparse = ch.complex(&model, w, &q);
+            for (a, b) in sparse.iter().zip(dense.iter()) {
+                assert!((a - b).norm() <= 1e-13 * b.norm().max(1e-300), "{a} vs {b}");
+            }
+        }
     }
 }

@@ -5,6 +5,7 @@
 //! excitation ω = k·2π·f_rot solves `D(ω) Q = F̂`, with `F sin(Φ+ν) → F·i·e^{−iν}` and
 //! `cos(Φ+ν) → e^{−iν}`; `q(t) = Re(Q e^{−iωt})`.
 
+pub(crate) mod arrow;
 pub(crate) mod channels;
 pub(crate) mod dynamic;
 pub mod interference;
@@ -23,7 +24,8 @@ pub use dynamic::{
     dynamic_stiffness_derivative_at, dynamic_stiffness_into, memory_stiffness,
 };
 pub use modes::{
-    complex_modes, complex_modes_observed, mac, residual, ComplexMode, ModeSettings, ModesError,
+    complex_modes, complex_modes_observed, mac, residual, root_residual, ComplexMode, ModeSettings,
+    ModesError,
 };
 pub use response::{load_amplitudes, solve_response, Column, FrequencyWorkspace, ResponseTable};
 pub use tuning::{band_maximum, max_level_at, tune, BandMaximum, TuneSettings, TuningResult};

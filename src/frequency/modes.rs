@@ -12,11 +12,26 @@
 //! machines) that system is singular; such a mode is followed again with its shape held
 //! M-orthogonal to the other elastic shapes of its frequency (slack unknowns keep it square). Two modes are the same root when their
 //! frequencies agree and their shapes are parallel; that is reported as an error, never twice.
-//! Each root is checked: `σ_min(D(ω)) / σ_max(D(ω)) < 1e−10`.
+//! Each root is checked: `σ_min(D(ω)) / σ_max(D(ω)) < 1e−10` (SPEC §2), certified without a
+//! singular value decomposition by the bound ([`root_residual`])
+//!
+//! `ρ(ω, v) = ‖D(ω) v‖₂ / (‖v‖₂ · max_j ‖D(ω) e_j‖₂) ≥ σ_min(D) / σ_max(D)`
+//!
+//! (`σ_min ≤ ‖D v‖/‖v‖` for every v, and the largest column norm is at most `σ_max`), with v
+//! the converged shape: `ρ < 1e−10` implies the SPEC condition, and a frequency that is not a
+//! root, where every `‖D v‖/‖v‖ ≥ σ_min` is not small, is rejected. The bound costs one
+//! product with `D`; the exact ratio is [`residual`] (dense SVD, O(n³)).
+//!
+//! Cost: for a model of arrow shape (absorbers couple only to the body, [`super::arrow`]) each
+//! Newton step eliminates the absorber chains from the bordered system (its border row and
+//! column join the body block in the hub of the elimination) and costs O(n); `D_t` and
+//! `∂D_t/∂ω` are built in blocks, O(n). The elastic start (`K v = ω² M v`, dense symmetric
+//! eigenproblem, O(n³)) is done once. Other models use the dense bordered LU (O(n³) a step).
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
+use super::arrow::{self, ArrowModel, Blocks};
 use super::dynamic::{dynamic_stiffness_at, dynamic_stiffness_derivative_at};
 use crate::model::Model;
 
@@ -31,7 +46,9 @@ pub struct ComplexMode {
     pub shape: DVector<Complex64>,
     /// Coordinate holding the largest share of the modal kinetic energy.
     pub dominant: usize,
-    /// `σ_min / σ_max` of `D(ω)`.
+    /// The root check `ρ = ‖D(ω) v‖ / (‖v‖ max_j ‖D(ω) e_j‖)` at the shape v, an upper bound
+    /// of `σ_min / σ_max` of `D(ω)` (module docs); for a single coordinate `|D(ω)|` relative
+    /// to the magnitudes of its terms ([`residual`]).
     pub residual: f64,
 }
 
@@ -79,14 +96,14 @@ pub enum ModesError {
         /// The common root (rad/s).
         omega: Complex64,
     },
-    #[error("root of mode {mode} at {omega} rad/s has residual σmin/σmax = {residual:e} ≥ 1e-10")]
+    #[error("root of mode {mode} at {omega} rad/s has residual ‖D v‖/(‖v‖ max_j ‖D e_j‖) = {residual:e} ≥ 1e-10 (a bound of σmin/σmax)")]
     /// A converged root fails the residual check.
     Residual {
         /// Index of the mode.
         mode: usize,
         /// The root (rad/s).
         omega: Complex64,
-        /// `σ_min/σ_max` of `D(ω)` there.
+        /// The root check `ρ` there ([`ComplexMode::residual`]).
         residual: f64,
     },
 }
@@ -138,104 +155,239 @@ pub fn mac(a: &DVector<Complex64>, b: &DVector<Complex64>) -> f64 {
     }
 }
 
-/// Newton on the bordered system at homotopy parameter `t`. `fixed` holds vectors `e_k` the
-/// shape must stay orthogonal to (`e_kᴴ v = 0`, with slack unknowns `s_k` in `D v + E s = 0`):
-/// this keeps the system regular at a semisimple repeated root, where the plain bordered
-/// matrix is singular because the shape may slide within the eigenspace.
-fn newton(
-    model: &Model,
-    t: f64,
-    w0: Complex64,
-    v0: &DVector<Complex64>,
-    fixed: &[DVector<Complex64>],
-    max_iter: usize,
-) -> Option<(Complex64, DVector<Complex64>)> {
-    let n = model.dim();
-    let m = fixed.len();
-    let c = v0.clone() / v0.dotc(v0);
-    let mut w = w0;
-    let mut v = v0.clone();
-    let mut slack = DVector::<Complex64>::zeros(m);
-    let scale = w0.norm().max(1.0);
-    for _ in 0..max_iter {
-        let d = d_t(model, t, w);
-        let dp = d_t_prime(model, t, w);
-        let dpv = &dp * &v;
-        let mut j = DMatrix::<Complex64>::zeros(n + 1 + m, n + 1 + m);
-        j.view_mut((0, 0), (n, n)).copy_from(&d);
-        for r in 0..n {
-            j[(r, n)] = dpv[r];
-            j[(n, r)] = c[r].conj();
-            for (k, e) in fixed.iter().enumerate() {
-                j[(r, n + 1 + k)] = e[r];
-                j[(n + 1 + k, r)] = e[r].conj();
-            }
-        }
-        let mut rhs = DVector::<Complex64>::zeros(n + 1 + m);
-        let mut dv = &d * &v;
-        for (k, e) in fixed.iter().enumerate() {
-            dv += e * slack[k];
-        }
-        for r in 0..n {
-            rhs[r] = -dv[r];
-        }
-        rhs[n] = -(c.dotc(&v) - 1.0);
-        for (k, e) in fixed.iter().enumerate() {
-            rhs[n + 1 + k] = -e.dotc(&v);
-        }
-        let step = j.lu().solve(&rhs)?;
-        for r in 0..n {
-            v[r] += step[r];
-        }
-        w += step[n];
-        for k in 0..m {
-            slack[k] += step[n + 1 + k];
-        }
-        if !w.re.is_finite() || !w.im.is_finite() {
-            return None;
-        }
-        if step[n].norm() <= 4.0 * f64::EPSILON * scale
-            && step.rows(0, n).norm() <= 1e-13 * v.norm()
-        {
-            return Some((w, v));
-        }
-    }
-    // accept a converged-enough iterate only if the residual is tiny
-    let r = (d_t(model, t, w) * &v).norm() / (v.norm() * model.stiffness.norm().max(1.0));
-    (r < 1e-13).then_some((w, v))
+/// What the tracking solves with: the arrow blocks of the model ([`super::arrow`]) when it has
+/// that shape, else its dense matrices.
+struct Solver<'a> {
+    model: &'a Model,
+    arrow: Option<ArrowModel>,
+    /// `D_t` and `∂D_t/∂ω` in blocks, allocated once.
+    buffers: std::cell::RefCell<Option<(Blocks<Complex64>, Blocks<Complex64>)>>,
+    /// `max(‖K‖_F, 1)`, the scale of Newton's last-resort residual test.
+    k_norm: f64,
 }
 
-/// Follow one mode from `t = 0` to `t = 1`; `Err(t)` where the step became too small.
-fn follow(
-    model: &Model,
-    settings: &ModeSettings,
-    w0: Complex64,
-    v0: DVector<Complex64>,
-    fixed: &[DVector<Complex64>],
-) -> Result<(Complex64, DVector<Complex64>), f64> {
-    let (mut t, mut h) = (0.0f64, settings.initial_step);
-    let (mut w, mut v) = (w0, v0);
-    while t < 1.0 {
-        let tn = (t + h).min(1.0);
-        match newton(model, tn, w, &v, fixed, settings.max_newton) {
-            Some((wn, vn)) if mac(&vn, &v) >= settings.min_mac && wn.re > 0.0 => {
-                t = tn;
-                w = wn;
-                v = vn;
-                h = (h * 1.5).min(0.25);
+impl<'a> Solver<'a> {
+    fn new(model: &'a Model, use_arrow: bool) -> Solver<'a> {
+        let arrow = if use_arrow {
+            ArrowModel::new(model)
+        } else {
+            None
+        };
+        let buffers = arrow
+            .as_ref()
+            .map(|a| (Blocks::zeros(&a.pattern), Blocks::zeros(&a.pattern)));
+        Solver {
+            model,
+            arrow,
+            buffers: std::cell::RefCell::new(buffers),
+            k_norm: model.stiffness.norm().max(1.0),
+        }
+    }
+
+    /// `D_t(ω) v`.
+    fn apply(&self, t: f64, w: Complex64, v: &DVector<Complex64>) -> DVector<Complex64> {
+        match &self.arrow {
+            Some(a) => {
+                let mut b = self.buffers.borrow_mut();
+                let (d, _) = b.as_mut().expect("buffers of the arrow blocks");
+                a.dynamic_at(self.model, t, w, d);
+                d.mul(&a.pattern, v)
+            }
+            None => d_t(self.model, t, w) * v,
+        }
+    }
+
+    /// `M v`.
+    fn mass_mul(&self, v: &DVector<Complex64>) -> DVector<Complex64> {
+        match &self.arrow {
+            Some(a) => a.mass_mul(v),
+            None => self.model.mass.map(|x| Complex64::new(x, 0.0)) * v,
+        }
+    }
+
+    /// The root check `ρ(ω, v)` of the module docs (for one coordinate, [`residual`]).
+    fn root_residual(&self, w: Complex64, v: &DVector<Complex64>) -> f64 {
+        if self.model.dim() == 1 {
+            return residual(self.model, w);
+        }
+        let (dv, col) = match &self.arrow {
+            Some(a) => {
+                let mut b = self.buffers.borrow_mut();
+                let (d, _) = b.as_mut().expect("buffers of the arrow blocks");
+                a.dynamic_at(self.model, 1.0, w, d);
+                (d.mul(&a.pattern, v), d.max_column_norm(&a.pattern))
+            }
+            None => {
+                let d = d_t(self.model, 1.0, w);
+                let col = d
+                    .column_iter()
+                    .map(|c| c.norm())
+                    .fold(0.0, f64::max);
+                (d * v, col)
+            }
+        };
+        let den = v.norm() * col;
+        if den == 0.0 {
+            0.0
+        } else {
+            dv.norm() / den
+        }
+    }
+
+    /// One Newton step's correction: the bordered system `[[D, U], [W, 0]] x = rhs`.
+    fn bordered_step(
+        &self,
+        t: f64,
+        w: Complex64,
+        v: &DVector<Complex64>,
+        slack: &DVector<Complex64>,
+        c: &DVector<Complex64>,
+        fixed: &[DVector<Complex64>],
+    ) -> Option<DVector<Complex64>> {
+        let model = self.model;
+        let n = model.dim();
+        let m = fixed.len();
+        let mut buffers = self.buffers.borrow_mut();
+        let (dv, dpv, dense) = match (&self.arrow, buffers.as_mut()) {
+            (Some(a), Some((d, dp))) => {
+                a.dynamic_at(model, t, w, d);
+                a.derivative_at(model, t, w, dp);
+                (d.mul(&a.pattern, v), dp.mul(&a.pattern, v), Err(&*d))
             }
             _ => {
-                h *= 0.5;
-                if h < settings.min_step {
-                    return Err(t);
+                let d = d_t(model, t, w);
+                let dp = d_t_prime(model, t, w);
+                (&d * v, &dp * v, Ok(d))
+            }
+        };
+        let mut r = dv;
+        for (k, e) in fixed.iter().enumerate() {
+            r += e * slack[k];
+        }
+        let mut rhs = DVector::<Complex64>::zeros(n + 1 + m);
+        for i in 0..n {
+            rhs[i] = -r[i];
+        }
+        rhs[n] = -(c.dotc(v) - 1.0);
+        for (k, e) in fixed.iter().enumerate() {
+            rhs[n + 1 + k] = -e.dotc(v);
+        }
+        match dense {
+            Err(d) => {
+                let a = self.arrow.as_ref().expect("the arrow blocks");
+                let cols: Vec<DVector<Complex64>> =
+                    std::iter::once(dpv).chain(fixed.iter().cloned()).collect();
+                let rows: Vec<DVector<Complex64>> = std::iter::once(c.conjugate())
+                    .chain(fixed.iter().map(|e| e.conjugate()))
+                    .collect();
+                arrow::solve_bordered(
+                    &a.pattern,
+                    d,
+                    &cols,
+                    &rows,
+                    &DMatrix::zeros(1 + m, 1 + m),
+                    &rhs,
+                )
+            }
+            Ok(d) => {
+                let mut j = DMatrix::<Complex64>::zeros(n + 1 + m, n + 1 + m);
+                j.view_mut((0, 0), (n, n)).copy_from(&d);
+                for r in 0..n {
+                    j[(r, n)] = dpv[r];
+                    j[(n, r)] = c[r].conj();
+                    for (k, e) in fixed.iter().enumerate() {
+                        j[(r, n + 1 + k)] = e[r];
+                        j[(n + 1 + k, r)] = e[r].conj();
+                    }
+                }
+                j.lu().solve(&rhs)
+            }
+        }
+    }
+
+    /// Newton on the bordered system at homotopy parameter `t`. `fixed` holds vectors `e_k`
+    /// the shape must stay orthogonal to (`e_kᴴ v = 0`, with slack unknowns `s_k` in
+    /// `D v + E s = 0`): this keeps the system regular at a semisimple repeated root, where
+    /// the plain bordered matrix is singular because the shape may slide within the
+    /// eigenspace.
+    fn newton(
+        &self,
+        t: f64,
+        w0: Complex64,
+        v0: &DVector<Complex64>,
+        fixed: &[DVector<Complex64>],
+        max_iter: usize,
+    ) -> Option<(Complex64, DVector<Complex64>)> {
+        let n = self.model.dim();
+        let m = fixed.len();
+        let c = v0.clone() / v0.dotc(v0);
+        let mut w = w0;
+        let mut v = v0.clone();
+        let mut slack = DVector::<Complex64>::zeros(m);
+        let scale = w0.norm().max(1.0);
+        for _ in 0..max_iter {
+            let step = self.bordered_step(t, w, &v, &slack, &c, fixed)?;
+            for r in 0..n {
+                v[r] += step[r];
+            }
+            w += step[n];
+            for k in 0..m {
+                slack[k] += step[n + 1 + k];
+            }
+            if !w.re.is_finite() || !w.im.is_finite() {
+                return None;
+            }
+            if step[n].norm() <= 4.0 * f64::EPSILON * scale
+                && step.rows(0, n).norm() <= 1e-13 * v.norm()
+            {
+                return Some((w, v));
+            }
+        }
+        // accept a converged-enough iterate only if the residual is tiny
+        let r = self.apply(t, w, &v).norm() / (v.norm() * self.k_norm);
+        (r < 1e-13).then_some((w, v))
+    }
+
+    /// Follow one mode from `t = 0` to `t = 1`; `Err(t)` where the step became too small.
+    fn follow(
+        &self,
+        settings: &ModeSettings,
+        w0: Complex64,
+        v0: DVector<Complex64>,
+        fixed: &[DVector<Complex64>],
+    ) -> Result<(Complex64, DVector<Complex64>), f64> {
+        let (mut t, mut h) = (0.0f64, settings.initial_step);
+        let (mut w, mut v) = (w0, v0);
+        while t < 1.0 {
+            let tn = (t + h).min(1.0);
+            match self.newton(tn, w, &v, fixed, settings.max_newton) {
+                Some((wn, vn)) if mac(&vn, &v) >= settings.min_mac && wn.re > 0.0 => {
+                    t = tn;
+                    w = wn;
+                    v = vn;
+                    h = (h * 1.5).min(0.25);
+                }
+                _ => {
+                    h *= 0.5;
+                    if h < settings.min_step {
+                        return Err(t);
+                    }
                 }
             }
         }
+        Ok((w, v))
     }
-    Ok((w, v))
 }
 
-/// `σ_min / σ_max` of `D(ω)` of the full hereditary model. For a single coordinate that ratio
+/// The root check `ρ(ω, v) = ‖D(ω) v‖ / (‖v‖ max_j ‖D(ω) e_j‖)` of the module docs, an upper
+/// bound of `σ_min / σ_max` of `D(ω)` for any `v ≠ 0` (for a single coordinate, [`residual`]).
+/// O(n) for a model of arrow shape.
+pub fn root_residual(model: &Model, w: Complex64, v: &DVector<Complex64>) -> f64 {
+    Solver::new(model, true).root_residual(w, v)
+}
+
+/// `σ_min / σ_max` of `D(ω)` of the full hereditary model, by a dense singular value
+/// decomposition (O(n³): the reference of [`root_residual`], which the tracking uses). For a single coordinate that ratio
 /// is always 1, so there it is `|D(ω)|` relative to the sum of the magnitudes of its terms,
 /// `|K| + |ω||C| + |ω|²|M| + Σ|F_m||K_m|`.
 pub fn residual(model: &Model, w: Complex64) -> f64 {
@@ -293,6 +445,25 @@ pub fn complex_modes_observed(
     settings: &ModeSettings,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Vec<ComplexMode>, ModesError> {
+    track(&Solver::new(model, true), settings, progress)
+}
+
+/// [`complex_modes`] by the dense bordered LU whatever the model's shape (the reference of
+/// the arrow solve).
+#[cfg(test)]
+pub(crate) fn complex_modes_dense(
+    model: &Model,
+    settings: &ModeSettings,
+) -> Result<Vec<ComplexMode>, ModesError> {
+    track(&Solver::new(model, false), settings, &mut |_, _| {})
+}
+
+fn track(
+    solver: &Solver,
+    settings: &ModeSettings,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Vec<ComplexMode>, ModesError> {
+    let model = solver.model;
     let (elastic_hz, shapes) = model.elastic_modes();
     let n = model.dim();
     let fmax = elastic_hz.iter().copied().fold(0.0, f64::max);
@@ -307,7 +478,7 @@ pub fn complex_modes_observed(
             <= (n as f64) * f64::EPSILON * (2.0 * std::f64::consts::PI * fmax).powi(2) * 16.0
         {
             // D(0) = K is singular, the root stays at ω = 0 (checked like every other root)
-            let res = residual(model, Complex64::new(0.0, 0.0));
+            let res = solver.root_residual(Complex64::new(0.0, 0.0), &v0);
             if res >= 1e-10 {
                 return Err(ModesError::Residual {
                     mode: j + 1,
@@ -326,7 +497,7 @@ pub fn complex_modes_observed(
         }
         // follow the mode alone; should that fail (a repeated root), follow it again kept
         // M-orthogonal to the elastic shapes of the modes that share its frequency
-        let (w, v) = match follow(model, settings, w0, v0.clone(), &[]) {
+        let (w, v) = match solver.follow(settings, w0, v0.clone(), &[]) {
             Ok(r) => r,
             Err(t) => {
                 let mass = model.mass.map(|x| Complex64::new(x, 0.0));
@@ -348,7 +519,7 @@ pub fn complex_modes_observed(
                         min_step: settings.min_step,
                     });
                 }
-                follow(model, settings, w0, v0, &fixed).map_err(|t| ModesError::Lost {
+                solver.follow(settings, w0, v0, &fixed).map_err(|t| ModesError::Lost {
                     mode: j + 1,
                     elastic_hz: f0,
                     t,
@@ -358,13 +529,13 @@ pub fn complex_modes_observed(
         };
         let shape = normalise(&v);
         let energy: Vec<f64> = {
-            let mv = model.mass.map(|x| Complex64::new(x, 0.0)) * &shape;
+            let mv = solver.mass_mul(&shape);
             (0..n).map(|i| (shape[i].conj() * mv[i]).norm()).collect()
         };
         let dominant = (0..n)
             .max_by(|&a, &b| energy[a].total_cmp(&energy[b]))
             .unwrap_or(0);
-        let res = residual(model, w);
+        let res = solver.root_residual(w, &shape);
         if res >= 1e-10 {
             return Err(ModesError::Residual {
                 mode: j + 1,
@@ -397,4 +568,50 @@ pub fn complex_modes_observed(
         }
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::frequency::arrow::tests::many_absorbers;
+
+    #[test]
+    fn the_arrow_tracking_finds_the_modes_of_the_dense_tracking() {
+        // 50 more absorbers (one- and two-stage, oblique, some viscous): 77 coordinates
+        let model = many_absorbers(50, false);
+        let s = ModeSettings::default();
+        let arrow = complex_modes(&model, &s).expect("arrow modes");
+        let dense = complex_modes_dense(&model, &s).expect("dense modes");
+        assert_eq!(arrow.len(), model.dim());
+        assert_eq!(arrow.len(), dense.len());
+        for (i, (a, d)) in arrow.iter().zip(&dense).enumerate() {
+            let scale = d.omega.norm().max(1.0);
+            assert!(
+                (a.omega - d.omega).norm() <= 1e-10 * scale,
+                "mode {i}: {} vs {}",
+                a.omega,
+                d.omega
+            );
+            assert!((&a.shape - &d.shape).norm() <= 1e-8, "mode {i} shape");
+            assert_eq!(a.dominant, d.dominant, "mode {i}");
+        }
+    }
+
+    #[test]
+    fn the_root_check_bounds_the_singular_value_ratio_and_rejects_a_wrong_root() {
+        let model = many_absorbers(10, false);
+        let modes = complex_modes(&model, &ModeSettings::default()).expect("modes");
+        for m in modes.iter().filter(|m| m.omega.norm() > 0.0) {
+            let exact = residual(&model, m.omega);
+            let bound = root_residual(&model, m.omega, &m.shape);
+            assert!(bound >= exact && bound < 1e-10, "{}: {bound:e} vs {exact:e}", m.omega);
+            // 1e-4 off the root (far more than Newton's error), with the root's own shape:
+            // σ_min/σ_max is no longer small, and neither is the bound
+            let off = m.omega * (1.0 + 1e-4);
+            let exact = residual(&model, off);
+            let bound = root_residual(&model, off, &m.shape);
+            assert!(exact > 1e-10, "{}: {exact:e}", m.omega);
+            assert!(bound >= exact, "{}: {bound:e} vs {exact:e}", m.omega);
+        }
+    }
 }

@@ -20,6 +20,7 @@ use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 use rayon::prelude::*;
 
+use super::arrow::{self, ArrowModel, Blocks};
 use super::channels::Channels;
 use super::dynamic::dynamic_stiffness_into;
 use crate::channel::{Channel, ChannelId, ChannelKind, Dof, Quantity};
@@ -59,27 +60,52 @@ pub fn load_amplitudes(model: &Model, omega: f64, order: u32) -> DVector<Complex
     f
 }
 
-/// Buffers for one frequency solve, sized once.
+/// Buffers for one frequency solve, sized once. For a model whose matrices are arrow-shaped
+/// (every model [`crate::model::Model::build`] makes: absorbers couple only to the body) the
+/// solve eliminates the absorber chains ([`super::arrow`]): O(n) per frequency; otherwise
+/// (and should the arrow solve meet a singular hub) it is the dense LU of `D(ω)`.
 #[derive(Debug)]
 pub struct FrequencyWorkspace {
     d: DMatrix<Complex64>,
     f: DVector<Complex64>,
+    arrow: Option<(ArrowModel, Blocks<Complex64>)>,
 }
 
 impl FrequencyWorkspace {
     /// Buffers for solves of `model`.
     pub fn new(model: &Model) -> Self {
+        let arrow = ArrowModel::new(model).map(|a| {
+            let b = Blocks::zeros(&a.pattern);
+            (a, b)
+        });
         FrequencyWorkspace {
-            d: DMatrix::zeros(model.dim(), model.dim()),
+            d: DMatrix::zeros(0, 0),
             f: DVector::zeros(model.dim()),
+            arrow,
         }
     }
 
     /// Solve `D(ω) Q = F̂` for excitation frequency `f_hz`; `None` if `D` is singular.
     pub fn solve(&mut self, model: &Model, f_hz: f64, order: u32) -> Option<DVector<Complex64>> {
         let w = 2.0 * std::f64::consts::PI * f_hz;
-        dynamic_stiffness_into(model, Complex64::new(w, 0.0), &mut self.d);
         load_amplitudes_into(model, w, order, &mut self.f);
+        if let Some((a, d)) = &mut self.arrow {
+            a.dynamic_at(model, 1.0, Complex64::new(w, 0.0), d);
+            if let Some(q) = arrow::solve(&a.pattern, d, &self.f) {
+                return Some(q);
+            }
+        }
+        self.solve_dense(model, f_hz)
+    }
+
+    /// The dense solve: the LU (partial pivoting) of the full `D(ω)`, O(n³). The reference of
+    /// the arrow solve, and its fallback; `F̂` must already be in `self.f`.
+    fn solve_dense(&mut self, model: &Model, f_hz: f64) -> Option<DVector<Complex64>> {
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        if self.d.nrows() != model.dim() {
+            self.d = DMatrix::zeros(model.dim(), model.dim());
+        }
+        dynamic_stiffness_into(model, Complex64::new(w, 0.0), &mut self.d);
         let lu = self.d.clone().lu();
         lu.solve(&self.f)
     }
