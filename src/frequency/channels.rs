@@ -43,6 +43,21 @@ pub struct Channels {
     forces: Vec<ForceRow>,
     /// `−b_e` of each stroke.
     strokes: Vec<DVector<f64>>,
+    /// The non-zeros `(coordinate, value)` of every row of `linear`, of every term's `b` of
+    /// every force row, and of every stroke (for [`Channels::complex`]).
+    sparse: SparseRows,
+}
+
+/// The non-zeros of the channel rows (the fields of [`Channels`]).
+#[derive(Debug, Clone, Default)]
+struct SparseRows {
+    linear: Vec<Vec<(usize, f64)>>,
+    forces: Vec<Vec<Vec<(usize, f64)>>>,
+    strokes: Vec<Vec<(usize, f64)>>,
+}
+
+fn nonzeros<'a>(v: impl Iterator<Item = &'a f64>) -> Vec<(usize, f64)> {
+    v.copied().enumerate().filter(|(_, x)| *x != 0.0).collect()
 }
 
 impl Channels {
@@ -95,7 +110,16 @@ impl Channels {
                 .map(|terms| ForceRow { terms }),
         );
         let linear = DMatrix::from_fn(rows.len(), n, |r, c| rows[r][c]);
+        let sparse = SparseRows {
+            linear: rows.iter().map(|r| nonzeros(r.iter())).collect(),
+            forces: forces
+                .iter()
+                .map(|f| f.terms.iter().map(|t| nonzeros(t.0.iter())).collect())
+                .collect(),
+            strokes: strokes.iter().map(|b| nonzeros(b.iter())).collect(),
+        };
         Channels {
+            sparse,
             ids,
             channels,
             kinds,
@@ -184,25 +208,12 @@ impl Channels {
     /// [`Channels::complex_rows`] applied to `q`, over the non-zero entries of each row only
     /// (O(n) for a model with many absorbers, where the dense `m × n` rows are O(n²)).
     pub fn complex(&self, model: &Model, omega: f64, q: &DVector<Complex64>) -> DVector<Complex64> {
-        let n = model.dim();
         let zero = Complex64::new(0.0, 0.0);
-        let dot = |b: &DVector<f64>| {
-            b.iter()
-                .zip(q.iter())
-                .filter(|(x, _)| **x != 0.0)
-                .fold(zero, |acc, (x, z)| acc + z * *x)
-        };
+        let dot = |nz: &[(usize, f64)]| nz.iter().fold(zero, |acc, &(c, x)| acc + q[c] * x);
         let lin = self.linear.nrows();
         let mut out = DVector::<Complex64>::zeros(self.len());
-        // the identity rows of the coordinates, then the observed points (`Channels::new`)
-        for r in 0..lin {
-            out[r] = if r < n {
-                q[r]
-            } else {
-                (0..n)
-                    .filter(|&c| self.linear[(r, c)] != 0.0)
-                    .fold(zero, |acc, c| acc + q[c] * self.linear[(r, c)])
-            };
+        for (r, nz) in self.sparse.linear.iter().enumerate() {
+            out[r] = dot(nz);
         }
         let w = Complex64::new(omega, 0.0);
         let fm: Vec<Complex64> = model
@@ -211,15 +222,15 @@ impl Channels {
             .map(|h| h.kernel.fourier(w))
             .collect();
         for (k, f) in self.forces.iter().enumerate() {
-            for (b, c0, d, mat) in &f.terms {
+            for ((_, c0, d, mat), nz) in f.terms.iter().zip(&self.sparse.forces[k]) {
                 let fe = mat.map_or(zero, |i| fm[i]);
                 let coef = *c0 * (1.0 - fe) - Complex64::i() * omega * d;
-                out[lin + k] += coef * dot(b);
+                out[lin + k] += coef * dot(nz);
             }
         }
         let off = lin + self.forces.len();
-        for (k, b) in self.strokes.iter().enumerate() {
-            out[off + k] = dot(b);
+        for (k, nz) in self.sparse.strokes.iter().enumerate() {
+            out[off + k] = dot(nz);
         }
         out
     }

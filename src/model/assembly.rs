@@ -384,10 +384,25 @@ impl Model {
         let mut stiffness = DMatrix::zeros(n, n);
         let mut damping = DMatrix::zeros(n, n);
         let mut hereditary: Vec<HereditaryStiffness> = Vec::new();
+        // `+= b bᵀ · x` over the non-zeros of b only (an element touches a few coordinates:
+        // O(1) per element, where the dense outer product is O(n²) and the assembly O(n³))
+        fn add_outer(a: &mut DMatrix<f64>, nz: &[(usize, f64)], x: f64) {
+            for &(c, bc) in nz {
+                for &(r, br) in nz {
+                    a[(r, c)] += br * bc * x;
+                }
+            }
+        }
         for e in &mut elements {
-            let bbt = &e.b * e.b.transpose();
-            stiffness += &bbt * e.stiffness;
-            damping += &bbt * e.damping;
+            let nz: Vec<(usize, f64)> = e
+                .b
+                .iter()
+                .copied()
+                .enumerate()
+                .filter(|(_, x)| *x != 0.0)
+                .collect();
+            add_outer(&mut stiffness, &nz, e.stiffness);
+            add_outer(&mut damping, &nz, e.damping);
             if let Some(mi) = e.material {
                 let mat = &case.materials[mi];
                 if !mat.kernel.is_hereditary() || e.stiffness == 0.0 {
@@ -395,15 +410,17 @@ impl Model {
                 }
                 match hereditary.iter().position(|h| h.material == mat.name) {
                     Some(hi) => {
-                        hereditary[hi].stiffness += &bbt * e.stiffness;
+                        add_outer(&mut hereditary[hi].stiffness, &nz, e.stiffness);
                         e.hereditary = Some(hi);
                     }
                     None => {
                         e.hereditary = Some(hereditary.len());
+                        let mut k = DMatrix::zeros(n, n);
+                        add_outer(&mut k, &nz, e.stiffness);
                         hereditary.push(HereditaryStiffness {
                             material: mat.name.clone(),
                             kernel: mat.kernel,
-                            stiffness: bbt * e.stiffness,
+                            stiffness: k,
                         });
                     }
                 }

@@ -6,9 +6,12 @@
 //! either way on other machines). The command line warns on stderr above [`WARN_SECONDS`] and
 //! refuses (exit 2, with the estimate and how to reduce it) above [`REFUSE_SECONDS`].
 //!
-//! * hereditary modes ([`modes_work`]): one continuation per mode, each a few dozen complex
-//!   `n × n` factorisations: `≈ 3.4e-8 s × n⁴` for `n` coordinates (measured: 206
-//!   coordinates 61 s, 106 coordinates 4.2 s);
+//! * hereditary modes ([`modes_work`]): one continuation per mode, each a few dozen Newton
+//!   steps of O(n) through the arrow elimination of the absorber chains
+//!   ([`crate::frequency`]), and once the dense elastic eigenproblem, O(n³):
+//!   `≈ 8.7e-6 s × n² + 1.6e-8 s × n³` for `n` coordinates (measured on the paper machine
+//!   with 200 and 1000 more absorbers, a third of them two-stage: 276 coordinates 1.0 s,
+//!   1343 coordinates 54.5 s; before the arrow elimination it was `3.4e-8 s × n⁴`);
 //! * a validation ([`super::ValidatePlan::work`]): per speed the hereditary modes of its
 //!   settle time and the time steps of its first two runs (at `2·dt` and `dt`, over two fit
 //!   windows at least), each step `≈ 2.5e-7 s × (n + 10)` (measured: the paper machine, 10
@@ -21,8 +24,10 @@ pub const WARN_SECONDS: f64 = 60.0;
 /// Above this estimate (s, 12 h) a command is refused before any work.
 pub const REFUSE_SECONDS: f64 = 12.0 * 3600.0;
 
-/// Seconds per `n⁴` of the hereditary modes.
-const MODES_S_PER_N4: f64 = 3.4e-8;
+/// Seconds per `n²` of the hereditary modes (the continuations).
+const MODES_S_PER_N2: f64 = 8.7e-6;
+/// Seconds per `n³` of the hereditary modes (the elastic start).
+const MODES_S_PER_N3: f64 = 1.6e-8;
 /// Seconds per time step and coordinate (plus a fixed 10) of the time domain.
 const STEP_S_PER_COORDINATE: f64 = 2.5e-7;
 
@@ -90,11 +95,15 @@ pub fn duration(s: f64) -> String {
 
 /// The hereditary modes of a model of `n` coordinates (`check`, `modes`).
 pub fn modes_work(n: usize) -> WorkEstimate {
-    let n4 = (n as f64).powi(4);
+    let x = n as f64;
     WorkEstimate {
         what: format!("the hereditary modes of {n} coordinates"),
-        count: format!("{n}⁴ = {n4:.2e}: the work grows as coordinates⁴"),
-        seconds: MODES_S_PER_N4 * n4,
+        count: format!(
+            "{n}² = {:.2e} continuation work and {n}³ = {:.2e} of the elastic start: the work grows as coordinates³",
+            x * x,
+            x * x * x
+        ),
+        seconds: MODES_S_PER_N2 * x * x + MODES_S_PER_N3 * x * x * x,
         reduce: "fewer absorbers or absorber stages (every stage is a coordinate), or fewer body coordinates (`[body] dofs`)".into(),
     }
 }
@@ -110,14 +119,15 @@ mod tests {
 
     #[test]
     fn the_modes_model_reproduces_its_measurements() {
-        // the two measurements the rate was taken from, within a factor of 1.5
-        for (n, measured) in [(206usize, 61.0), (106, 4.2)] {
+        // the two measurements the rates were taken from, within a factor of 1.5
+        for (n, measured) in [(276usize, 1.0), (1343, 54.5)] {
             let s = modes_work(n).seconds;
             assert!((s / measured - 1.0).abs() < 0.5, "{n}: {s} vs {measured}");
         }
-        assert!(!modes_work(206).is_refused() && modes_work(206).is_long());
-        // 3000 absorbers: a month
-        assert!(modes_work(3006).is_refused());
+        assert!(!modes_work(210).is_long());
+        // 3000 absorbers: minutes, said before it starts; 30 000: days, refused
+        assert!(modes_work(3010).is_long() && !modes_work(3010).is_refused());
+        assert!(modes_work(30_010).is_refused());
         assert!(!modes_work(10).is_long());
     }
 

@@ -1,6 +1,7 @@
 //! Issue 22, item 11: no work is silent for long. The long commands estimate their work
-//! before they start (`rheodyn::plan::cost`): `check` at 200 absorbers (61 s) says so on
-//! stderr before it starts, at 3000 absorbers (a month of hereditary modes) it is refused with
+//! before they start (`rheodyn::plan::cost`): `check` at 3000 absorbers (minutes of hereditary
+//! modes since the arrow elimination of issue 23; 200 absorbers took 61 s before it, now about a
+//! second) says so on stderr before it starts, at 30 000 absorbers (days) it is refused with
 //! exit 2, the estimate and how to reduce it; `validate --tolerance 1e-12` (days of time
 //! steps) is refused, or warned about at one speed; the hereditary modes report their progress
 //! to an observer (the progress bar of `check`). Cases with many absorbers are generated here.
@@ -15,9 +16,9 @@ use rheodyn::model::Model;
 use rheodyn::plan::{PlanError, ValidateOptions, ValidatePlan};
 
 #[test]
-fn check_refuses_three_thousand_absorbers_at_once() {
+fn check_refuses_thirty_thousand_absorbers_at_once() {
     let w = Work::new();
-    w.write("huge.toml", &heavy_case(3000));
+    w.write("huge.toml", &heavy_case(30_000));
     let t0 = Instant::now();
     let (stdout, stderr) = w.expect(&["check", "huge.toml"], EXIT_BAD_INPUT);
     assert!(t0.elapsed() < Duration::from_secs(30), "{:?}", t0.elapsed());
@@ -27,9 +28,9 @@ fn check_refuses_three_thousand_absorbers_at_once() {
     );
     for s in [
         "huge.toml",
-        "the hereditary modes of 3010 coordinates: about",
+        "the hereditary modes of 30010 coordinates: about",
         "days",
-        "coordinates⁴",
+        "coordinates³",
         "refused before any work",
         "fewer absorbers",
     ] {
@@ -38,10 +39,10 @@ fn check_refuses_three_thousand_absorbers_at_once() {
 }
 
 #[test]
-fn check_at_two_hundred_absorbers_says_how_long_before_it_starts() {
-    // before: 61 s with no output at all; now the first line on stderr is the estimate
+fn check_at_three_thousand_absorbers_says_how_long_before_it_starts() {
+    // minutes of modes: the first line on stderr is the estimate
     let w = Work::new();
-    w.write("many.toml", &heavy_case(200));
+    w.write("many.toml", &heavy_case(3000));
     let mut child = w.spawn(&["check", "many.toml"]);
     let mut first = String::new();
     BufReader::new(child.stderr.take().expect("stderr"))
@@ -50,10 +51,10 @@ fn check_at_two_hundred_absorbers_says_how_long_before_it_starts() {
     let _ = child.kill();
     let _ = child.wait();
     assert!(
-        first.starts_with("warning: the hereditary modes of 210 coordinates: about "),
+        first.starts_with("warning: the hereditary modes of 3010 coordinates: about "),
         "{first}"
     );
-    assert!(first.contains("coordinates⁴"), "{first}");
+    assert!(first.contains("coordinates³"), "{first}");
     // a small case says nothing of the kind
     let (_, stderr) = w.expect(&["check", "cases/paper_machine.toml"], 0);
     assert!(!stderr.contains("about"), "{stderr}");
@@ -221,13 +222,13 @@ fn a_sweep_of_a_hundred_million_points_says_how_long_its_checks_take_before_them
 }
 
 #[test]
-fn modes_refuses_three_thousand_absorbers_like_check() {
+fn modes_refuses_thirty_thousand_absorbers_like_check() {
     let w = Work::new();
-    w.write("huge.toml", &heavy_case(3000));
+    w.write("huge.toml", &heavy_case(30_000));
     let (stdout, stderr) = w.expect(&["modes", "huge.toml", "-o", "m.csv"], EXIT_BAD_INPUT);
     assert!(stdout.is_empty(), "{stdout}");
     assert!(
-        stderr.contains("the hereditary modes of 3010 coordinates: about")
+        stderr.contains("the hereditary modes of 30010 coordinates: about")
             && stderr.contains("refused before any work"),
         "{stderr}"
     );
