@@ -353,9 +353,9 @@ fn case_coordinates(case: &Case) -> usize {
 }
 
 /// [`load`] for a command that follows the hereditary modes (`check`, `modes`): their work
-/// grows as coordinates³ (`rheodyn::plan::modes_work`), so it is refused when hours before the model of tens of thousands of
-/// coordinates is even assembled (the count is the validated case's), and warned about on
-/// stderr when above a minute.
+/// grows as coordinates³ (`rheodyn::plan::modes_work`), so it is refused when hours before
+/// the model of tens of thousands of coordinates is even assembled (the count is the
+/// validated case's), and warned about on stderr when above a minute.
 pub(super) fn load_for_modes(
     path: &std::path::Path,
     set: &SetArgs,

@@ -150,9 +150,21 @@ impl Blocks<C64> {
         let nb = p.nb;
         Blocks {
             bb: DMatrix::zeros(nb, nb),
-            cc: p.chains.iter().map(|&(_, l)| DMatrix::zeros(l, l)).collect(),
-            cb: p.chains.iter().map(|&(_, l)| DMatrix::zeros(l, nb)).collect(),
-            bc: p.chains.iter().map(|&(_, l)| DMatrix::zeros(nb, l)).collect(),
+            cc: p
+                .chains
+                .iter()
+                .map(|&(_, l)| DMatrix::zeros(l, l))
+                .collect(),
+            cb: p
+                .chains
+                .iter()
+                .map(|&(_, l)| DMatrix::zeros(l, nb))
+                .collect(),
+            bc: p
+                .chains
+                .iter()
+                .map(|&(_, l)| DMatrix::zeros(nb, l))
+                .collect(),
         }
     }
 
@@ -238,7 +250,8 @@ impl Blocks<C64> {
                 body[j] += self.cb[c].column(j).norm_squared();
             }
             for j in 0..self.cc[c].ncols() {
-                best = best.max(self.cc[c].column(j).norm_squared() + self.bc[c].column(j).norm_squared());
+                best = best
+                    .max(self.cc[c].column(j).norm_squared() + self.bc[c].column(j).norm_squared());
             }
         }
         body.into_iter().fold(best, f64::max).sqrt()
@@ -306,7 +319,11 @@ impl ArrowModel {
             .collect();
         let sparse: Vec<(C64, &Blocks<f64>)> = f.iter().copied().zip(&self.km).collect();
         out.combine(
-            &[(C64::new(1.0, 0.0), &self.k), (-iwt, &self.c), (-w2, &self.m)],
+            &[
+                (C64::new(1.0, 0.0), &self.k),
+                (-iwt, &self.c),
+                (-w2, &self.m),
+            ],
             &sparse,
         );
     }
@@ -589,7 +606,9 @@ pub(crate) mod tests {
 
     /// Deterministic pseudo-random complex numbers in the unit square.
     fn noise(seed: u64, n: usize) -> DVector<C64> {
-        let mut s = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let mut s = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         let mut next = || {
             s = s
                 .wrapping_mul(6364136223846793005)
@@ -608,7 +627,10 @@ pub(crate) mod tests {
         let model = many_absorbers(30, false);
         let a = ArrowModel::new(&model).expect("arrow shaped");
         assert_eq!(a.pattern.nb, 6);
-        assert_eq!(a.pattern.chains.iter().map(|c| c.1).sum::<usize>() + 6, model.dim());
+        assert_eq!(
+            a.pattern.chains.iter().map(|c| c.1).sum::<usize>() + 6,
+            model.dim()
+        );
         let mut b = Blocks::zeros(&a.pattern);
         let n = model.dim();
         for (t, w) in [(1.0, C64::new(300.0, -2.0)), (0.37, C64::new(120.0, 0.5))] {
@@ -664,7 +686,9 @@ pub(crate) mod tests {
         a.dynamic_at(&model, 1.0, w, &mut b);
         let d = b.to_dense(&a.pattern);
         for p in [1usize, 3] {
-            let cols: Vec<DVector<C64>> = (0..p).map(|k| noise(10 + k as u64, n) * C64::new(1e5, 0.0)).collect();
+            let cols: Vec<DVector<C64>> = (0..p)
+                .map(|k| noise(10 + k as u64, n) * C64::new(1e5, 0.0))
+                .collect();
             let rows: Vec<DVector<C64>> = (0..p).map(|k| noise(20 + k as u64, n)).collect();
             let corner = DMatrix::from_fn(p, p, |r, c| C64::new((r + 2 * c) as f64, 0.0));
             let mut j = DMatrix::<C64>::zeros(n + p, n + p);
@@ -693,7 +717,10 @@ pub(crate) mod tests {
         let n = model.dim();
         let (first, len) = a.pattern.chains[5];
         assert_eq!(len, 1);
-        let w = C64::new((model.stiffness[(first, first)] / model.mass[(first, first)]).sqrt(), 0.0);
+        let w = C64::new(
+            (model.stiffness[(first, first)] / model.mass[(first, first)]).sqrt(),
+            0.0,
+        );
         let mut b = Blocks::zeros(&a.pattern);
         a.dynamic_at(&model, 1.0, w, &mut b);
         assert!(b.cc[5][(0, 0)].norm() <= 1e-9 * model.stiffness[(first, first)]);

@@ -219,10 +219,7 @@ impl<'a> Solver<'a> {
             }
             None => {
                 let d = d_t(self.model, 1.0, w);
-                let col = d
-                    .column_iter()
-                    .map(|c| c.norm())
-                    .fold(0.0, f64::max);
+                let col = d.column_iter().map(|c| c.norm()).fold(0.0, f64::max);
                 (d * v, col)
             }
         };
@@ -519,12 +516,14 @@ fn track(
                         min_step: settings.min_step,
                     });
                 }
-                solver.follow(settings, w0, v0, &fixed).map_err(|t| ModesError::Lost {
-                    mode: j + 1,
-                    elastic_hz: f0,
-                    t,
-                    min_step: settings.min_step,
-                })?
+                solver
+                    .follow(settings, w0, v0, &fixed)
+                    .map_err(|t| ModesError::Lost {
+                        mode: j + 1,
+                        elastic_hz: f0,
+                        t,
+                        min_step: settings.min_step,
+                    })?
             }
         };
         let shape = normalise(&v);
@@ -604,7 +603,11 @@ mod tests {
         for m in modes.iter().filter(|m| m.omega.norm() > 0.0) {
             let exact = residual(&model, m.omega);
             let bound = root_residual(&model, m.omega, &m.shape);
-            assert!(bound >= exact && bound < 1e-10, "{}: {bound:e} vs {exact:e}", m.omega);
+            assert!(
+                bound >= exact && bound < 1e-10,
+                "{}: {bound:e} vs {exact:e}",
+                m.omega
+            );
             // 1e-4 off the root (far more than Newton's error), with the root's own shape:
             // σ_min/σ_max is no longer small, and neither is the bound
             let off = m.omega * (1.0 + 1e-4);

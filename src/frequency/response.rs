@@ -62,7 +62,7 @@ pub fn load_amplitudes(model: &Model, omega: f64, order: u32) -> DVector<Complex
 
 /// Buffers for one frequency solve, sized once. For a model whose matrices are arrow-shaped
 /// (every model [`crate::model::Model::build`] makes: absorbers couple only to the body) the
-/// solve eliminates the absorber chains ([`super::arrow`]): O(n) per frequency; otherwise
+/// solve eliminates the absorber chains (`src/frequency/arrow.rs`): O(n) per frequency; otherwise
 /// (and should the arrow solve meet a singular hub) it is the dense LU of `D(ω)`.
 #[derive(Debug)]
 pub struct FrequencyWorkspace {

@@ -394,13 +394,12 @@ impl Model {
             }
         }
         for e in &mut elements {
-            let nz: Vec<(usize, f64)> = e
-                .b
-                .iter()
-                .copied()
-                .enumerate()
-                .filter(|(_, x)| *x != 0.0)
-                .collect();
+            let nz: Vec<(usize, f64)> =
+                e.b.iter()
+                    .copied()
+                    .enumerate()
+                    .filter(|(_, x)| *x != 0.0)
+                    .collect();
             add_outer(&mut stiffness, &nz, e.stiffness);
             add_outer(&mut damping, &nz, e.damping);
             if let Some(mi) = e.material {

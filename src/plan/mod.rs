@@ -44,7 +44,7 @@
 //! * `modes` ([`ModesPlan`]): no option; the case assembles.
 //!
 //! The work of the long commands is estimated before they start ([`cost`]: the hereditary
-//! modes' `n⁴`, a validation's planned time steps): a validation estimated above
+//! modes' `n² + n³`, a validation's planned time steps): a validation estimated above
 //! [`REFUSE_SECONDS`] is refused ([`PlanError::TooMuchWork`]), one above [`WARN_SECONDS`]
 //! is warned about.
 //!

@@ -14,7 +14,7 @@ use rheodyn::time::{Integrator, StepSolve};
 
 /// The paper machine with `extra` more absorbers: two-stage chains on oblique axes, spread
 /// over the body, some viscous, all on the absorber material.
-fn many_absorbers(extra: usize) -> String {
+pub(crate) fn many_absorbers(extra: usize) -> String {
     let mut t = PAPER_MACHINE.to_string();
     for i in 0..extra {
         let a = i as f64;

@@ -228,12 +228,31 @@ fn level_maxima_find_every_point_by_id() {
         let col = table
             .column(&format!("{}.level_db", m.channel))
             .unwrap_or_else(|| panic!("{}", m.channel));
-        let (i, top) = col
+        let top = col
             .iter()
             .enumerate()
             .filter(|(_, l)| l.is_finite())
-            .max_by(|a, b| a.1.total_cmp(b.1))
-            .expect("a finite level");
-        assert_eq!((m.level_db, m.f_hz), (*top, f[i]), "{}", m.channel);
+            .max_by(|a, b| a.1.total_cmp(b.1));
+        match top {
+            Some((i, top)) => {
+                assert_eq!((m.level_db, m.f_hz), (*top, f[i]), "{}", m.channel)
+            }
+            // no motion at all along this axis: the machine is symmetric about y and loaded
+            // along x, so its y response is exactly zero (the arrow solve keeps the zero;
+            // the dense LU left round-off of 1e−22 m, a level of −300 dB)
+            None => {
+                assert!(m.channel.ends_with(".y"), "{}", m.channel);
+                assert!(col.iter().all(|l| *l == f64::NEG_INFINITY), "{}", m.channel);
+                assert!(
+                    m.level_db == f64::NEG_INFINITY && m.f_hz.is_nan(),
+                    "{}",
+                    m.channel
+                );
+            }
+        }
     }
+    // the loaded axes have their maxima
+    assert!(
+        maxima.iter().filter(|m| m.level_db.is_finite()).count() >= 2 * model.observers().len()
+    );
 }

@@ -33,6 +33,7 @@ mod datasheet_fit;
 mod derived_quantities;
 mod disk_full;
 mod disk_full_sweep;
+mod frequency_arrow;
 mod frequency_closed_form;
 mod frequency_modes;
 mod frequency_reference;
