@@ -43,6 +43,21 @@ pub struct Channels {
     forces: Vec<ForceRow>,
     /// `−b_e` of each stroke.
     strokes: Vec<DVector<f64>>,
+    /// The non-zeros `(coordinate, value)` of every row of `linear`, of every term's `b` of
+    /// every force row, and of every stroke (for [`Channels::complex`]).
+    sparse: SparseRows,
+}
+
+/// The non-zeros of the channel rows (the fields of [`Channels`]).
+#[derive(Debug, Clone, Default)]
+struct SparseRows {
+    linear: Vec<Vec<(usize, f64)>>,
+    forces: Vec<Vec<Vec<(usize, f64)>>>,
+    strokes: Vec<Vec<(usize, f64)>>,
+}
+
+fn nonzeros<'a>(v: impl Iterator<Item = &'a f64>) -> Vec<(usize, f64)> {
+    v.copied().enumerate().filter(|(_, x)| *x != 0.0).collect()
 }
 
 impl Channels {
@@ -95,7 +110,16 @@ impl Channels {
                 .map(|terms| ForceRow { terms }),
         );
         let linear = DMatrix::from_fn(rows.len(), n, |r, c| rows[r][c]);
+        let sparse = SparseRows {
+            linear: rows.iter().map(|r| nonzeros(r.iter())).collect(),
+            forces: forces
+                .iter()
+                .map(|f| f.terms.iter().map(|t| nonzeros(t.0.iter())).collect())
+                .collect(),
+            strokes: strokes.iter().map(|b| nonzeros(b.iter())).collect(),
+        };
         Channels {
+            sparse,
             ids,
             channels,
             kinds,
@@ -180,8 +204,56 @@ impl Channels {
         (rows, drows)
     }
 
-    /// Frequency-domain channel amplitudes at ω for coordinate amplitudes `q`.
+    /// Frequency-domain channel amplitudes at ω for coordinate amplitudes `q`: the rows of
+    /// [`Channels::complex_rows`] applied to `q`, over the non-zero entries of each row only
+    /// (O(n) for a model with many absorbers, where the dense `m × n` rows are O(n²)).
     pub fn complex(&self, model: &Model, omega: f64, q: &DVector<Complex64>) -> DVector<Complex64> {
-        self.complex_rows(model, omega).0 * q
+        let zero = Complex64::new(0.0, 0.0);
+        let dot = |nz: &[(usize, f64)]| nz.iter().fold(zero, |acc, &(c, x)| acc + q[c] * x);
+        let lin = self.linear.nrows();
+        let mut out = DVector::<Complex64>::zeros(self.len());
+        for (r, nz) in self.sparse.linear.iter().enumerate() {
+            out[r] = dot(nz);
+        }
+        let w = Complex64::new(omega, 0.0);
+        let fm: Vec<Complex64> = model
+            .hereditary
+            .iter()
+            .map(|h| h.kernel.fourier(w))
+            .collect();
+        for (k, f) in self.forces.iter().enumerate() {
+            for ((_, c0, d, mat), nz) in f.terms.iter().zip(&self.sparse.forces[k]) {
+                let fe = mat.map_or(zero, |i| fm[i]);
+                let coef = *c0 * (1.0 - fe) - Complex64::i() * omega * d;
+                out[lin + k] += coef * dot(nz);
+            }
+        }
+        let off = lin + self.forces.len();
+        for (k, nz) in self.sparse.strokes.iter().enumerate() {
+            out[off + k] = dot(nz);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_sparse_channel_values_are_the_dense_rows_applied() {
+        let model = crate::frequency::arrow::tests::many_absorbers(25, false);
+        let ch = Channels::new(&model);
+        let n = model.dim();
+        let q = DVector::from_fn(n, |i, _| {
+            Complex64::new((i as f64 * 0.7).sin(), (i as f64 * 1.3).cos())
+        });
+        for w in [30.0, 314.0] {
+            let dense = ch.complex_rows(&model, w).0 * &q;
+            let sparse = ch.complex(&model, w, &q);
+            for (a, b) in sparse.iter().zip(dense.iter()) {
+                assert!((a - b).norm() <= 1e-13 * b.norm().max(1e-300), "{a} vs {b}");
+            }
+        }
     }
 }
