@@ -16,7 +16,9 @@ use cli_common::*;
 const LONG: Duration = Duration::from_secs(300);
 
 /// A run long enough that the first checkpoint comes well before the end (300 000 steps,
-/// one checkpoint every 20 000).
+/// one checkpoint every 25 000: never a step where the run asks for a stop, every 128 steps,
+/// before 400 000 — so a stopped run always holds rows past its last checkpoint, however late
+/// the signal lands on a loaded machine; at 20 000, step 80 000 was both).
 fn args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
     let mut v = vec![
         "simulate",
@@ -36,7 +38,7 @@ fn args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
 /// Start the checkpointed run, wait for its first checkpoint, stop it with `how` and wait
 /// for its end; the exit status.
 fn interrupted(w: &Work, out: &str, checkpoint: &str, how: &str) -> Option<i32> {
-    let mut child = w.spawn(&args(out, &["--checkpoint-every", "2"]));
+    let mut child = w.spawn(&args(out, &["--checkpoint-every", "2.5"]));
     wait_for(&mut child, checkpoint, LONG, || w.path(checkpoint).exists());
     if how == "KILL" {
         child.kill().expect("SIGKILL");
@@ -102,7 +104,7 @@ fn killed_hdf5_run_continued_equals_the_uninterrupted_run() {
         "a killed run has no complete file"
     );
     assert!(w.path("k.incomplete.h5").exists());
-    let out = w.ok(&args("k.h5", &["--checkpoint-every", "2", "--continue"]));
+    let out = w.ok(&args("k.h5", &["--checkpoint-every", "2.5", "--continue"]));
     assert!(
         out.contains("continued from the checkpoint at step"),
         "{out}"
@@ -125,9 +127,9 @@ fn interrupted_csv_run_continued_equals_the_uninterrupted_run() {
     assert!(w.path("c.incomplete.csv").exists());
     assert!(w.path("c.tracking.incomplete.csv").exists());
     // the stopped run's rows go past its last checkpoint (it stops at a progress check, every
-    // 1024 steps, never at a checkpoint, every 20 000): the continuation cuts them back
+    // 128 steps, never at a checkpoint, every 25 000): the continuation cuts them back
     let rows = w.read("c.incomplete.csv").lines().count() - 1;
-    assert!(!((rows - 1) * 100).is_multiple_of(20_000), "{rows} rows");
+    assert!(!((rows - 1) * 100).is_multiple_of(25_000), "{rows} rows");
     w.ok(&args("c.csv", &["--continue"]));
     assert!(!w.path("c.checkpoint").exists());
     assert!(!w.path("c.incomplete.csv").exists());
@@ -163,7 +165,7 @@ fn foreign_missing_and_damaged_checkpoints_are_refused_changing_nothing() {
     );
     let rows = u64_attr(&open_h5(&w.path("r.incomplete.h5")), "steps_written");
     assert!(
-        !((rows - 1) * 100).is_multiple_of(20_000),
+        !((rows - 1) * 100).is_multiple_of(25_000),
         "{rows} rows: past the last checkpoint"
     );
     let trace = std::fs::read(w.path("r.incomplete.h5")).expect("trace");
