@@ -32,7 +32,7 @@
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
-use crate::model::{Coordinate, Model};
+use crate::model::Model;
 
 type C64 = Complex64;
 
@@ -55,26 +55,7 @@ impl Pattern {
     /// The pattern of the model's coordinates, if the body coordinates come first and every
     /// absorber's masses are contiguous.
     fn of(model: &Model) -> Option<Pattern> {
-        let nb = model
-            .coordinates
-            .iter()
-            .take_while(|c| matches!(c, Coordinate::Body(_)))
-            .count();
-        let mut chains: Vec<(usize, usize)> = Vec::new();
-        let mut current = None;
-        for (i, c) in model.coordinates.iter().enumerate().skip(nb) {
-            match c {
-                Coordinate::AbsorberMass { absorber, .. } => {
-                    if current == Some(*absorber) {
-                        chains.last_mut().expect("a chain is open").1 += 1;
-                    } else {
-                        chains.push((i, 1));
-                        current = Some(*absorber);
-                    }
-                }
-                Coordinate::Body(_) => return None,
-            }
-        }
+        let (nb, chains) = model.absorber_chains()?;
         Some(Pattern {
             nb,
             chains,

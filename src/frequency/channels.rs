@@ -178,12 +178,7 @@ impl Channels {
                 rows[(r, c)] = Complex64::new(self.linear[(r, c)], 0.0);
             }
         }
-        let w = Complex64::new(omega, 0.0);
-        let fm: Vec<Complex64> = model
-            .hereditary
-            .iter()
-            .map(|h| h.kernel.fourier(w))
-            .collect();
+        let fm = material_fouriers(model, omega);
         for (k, f) in self.forces.iter().enumerate() {
             for (b, c0, d, mat) in &f.terms {
                 let fe = mat.map_or(Complex64::new(0.0, 0.0), |i| fm[i]);
@@ -215,12 +210,7 @@ impl Channels {
         for (r, nz) in self.sparse.linear.iter().enumerate() {
             out[r] = dot(nz);
         }
-        let w = Complex64::new(omega, 0.0);
-        let fm: Vec<Complex64> = model
-            .hereditary
-            .iter()
-            .map(|h| h.kernel.fourier(w))
-            .collect();
+        let fm = material_fouriers(model, omega);
         for (k, f) in self.forces.iter().enumerate() {
             for ((_, c0, d, mat), nz) in f.terms.iter().zip(&self.sparse.forces[k]) {
                 let fe = mat.map_or(zero, |i| fm[i]);
@@ -234,6 +224,16 @@ impl Channels {
         }
         out
     }
+}
+
+/// `F_m(ω)` of every hereditary material of the model.
+fn material_fouriers(model: &Model, omega: f64) -> Vec<Complex64> {
+    let w = Complex64::new(omega, 0.0);
+    model
+        .hereditary
+        .iter()
+        .map(|h| h.kernel.fourier(w))
+        .collect()
 }
 
 #[cfg(test)]

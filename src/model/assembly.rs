@@ -159,6 +159,33 @@ impl Model {
     pub fn coordinates(&self) -> &[Coordinate] {
         &self.coordinates
     }
+    /// The arrow structure of the coordinates: the number `nb` of body coordinates, when they
+    /// come first, and each absorber's masses as a chain `(first, len)` of consecutive
+    /// coordinates after them (an absorber couples only to the body and its own masses);
+    /// `None` when a body coordinate follows an absorber's.
+    pub fn absorber_chains(&self) -> Option<(usize, Vec<(usize, usize)>)> {
+        let nb = self
+            .coordinates
+            .iter()
+            .take_while(|c| matches!(c, Coordinate::Body(_)))
+            .count();
+        let mut chains: Vec<(usize, usize)> = Vec::new();
+        let mut current = None;
+        for (i, c) in self.coordinates.iter().enumerate().skip(nb) {
+            match c {
+                Coordinate::AbsorberMass { absorber, .. } => {
+                    if current == Some(*absorber) {
+                        chains.last_mut().expect("a chain is open").1 += 1;
+                    } else {
+                        chains.push((i, 1));
+                        current = Some(*absorber);
+                    }
+                }
+                Coordinate::Body(_) => return None,
+            }
+        }
+        Some((nb, chains))
+    }
     /// Names of the coordinates: `x … rz`, `<absorber>.<k>`.
     pub fn names(&self) -> &[String] {
         &self.names

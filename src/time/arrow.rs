@@ -22,7 +22,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::model::{Coordinate, Model};
+use crate::model::Model;
 
 /// Non-zeros of a column or row: `(index, value)`.
 pub(crate) type Sparse = Vec<(usize, f64)>;
@@ -79,29 +79,10 @@ pub(crate) struct ArrowUpdate {
     t: Vec<f64>,
 }
 
-/// The chains of absorber coordinates `(first, len)`, if the body coordinates come first.
+/// The chains of absorber coordinates `(first, len)`, if the body coordinates come first
+/// (and there are some).
 fn chains_of(model: &Model) -> Option<(usize, Vec<(usize, usize)>)> {
-    let nb = model
-        .coordinates
-        .iter()
-        .take_while(|c| matches!(c, Coordinate::Body(_)))
-        .count();
-    let mut chains: Vec<(usize, usize)> = Vec::new();
-    let mut current = None;
-    for (i, c) in model.coordinates.iter().enumerate().skip(nb) {
-        match c {
-            Coordinate::AbsorberMass { absorber, .. } => {
-                if current == Some(*absorber) {
-                    chains.last_mut().expect("a chain is open").1 += 1;
-                } else {
-                    chains.push((i, 1));
-                    current = Some(*absorber);
-                }
-            }
-            Coordinate::Body(_) => return None,
-        }
-    }
-    (nb > 0).then_some((nb, chains))
+    model.absorber_chains().filter(|(nb, _)| *nb > 0)
 }
 
 /// Whether `K_eff` has no coupling between different chains.
