@@ -114,9 +114,8 @@ pub fn band_rms(x: &[f64], h: f64, lo: f64, hi: f64) -> f64 {
         }
         let df = 1.0 / (m as f64 * h);
         let hi = hi.min(0.5 / h);
-        // the bins k and M − k (both signs of frequency) have |f| = k df: the half spectrum
-        // counts twice, except k = 0 and k = M/2, which are their own mirror
-        // the bins with lo ≤ k df ≤ hi
+        // the bins with lo ≤ k df ≤ hi; k and M − k (both signs of frequency) have |f| = k df,
+        // so the half spectrum counts twice, except k = 0 and k = M/2 (their own mirrors)
         let first = (lo / df).ceil().max(0.0) as usize;
         let end = if hi >= 0.0 {
             ((hi / df).floor() as usize + 1).min(m / 2 + 1)

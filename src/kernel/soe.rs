@@ -395,10 +395,10 @@ const REDUCE_SAMPLES: usize = 1024;
 /// are then refitted to them by least squares on the relative error ([`refit_weights`]: the
 /// projected weights `(Uᵀ V_rᵀ b)_j²` alone miss by 1e−3, the refitted ones reach 1e−11). The
 /// smallest `r` (bisection on `[min_rank, n − 1]`) whose sum meets `tol` on the points every
-/// sum is measured on and between them (the least squares sees only the former) is kept; `None` when none does (the fit then keeps the sum it
-/// had). The least squares floor is near 1e−12 over four decades of `[δ, T]`
-/// and near 1e−9 over six (a one-hour horizon at a 1 ms window): there a tolerance of 1e−10
-/// keeps the union.
+/// sum is measured on and between them (the least squares sees only the former) is kept;
+/// `None` when none does (the fit then keeps the sum it had). The least squares floor is near
+/// 1e−12 over four decades of `[δ, T]` and near 1e−9 over six (a one-hour horizon at a 1 ms
+/// window): there a tolerance of 1e−10 keeps the union.
 fn reduce(
     weights: &[f64],
     rates: &[f64],

@@ -46,7 +46,7 @@ pub enum Rotor {
 }
 
 /// What a segment of the speed programme does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SegmentKind {
     /// Speed rising.
     RunUp,
@@ -79,7 +79,7 @@ impl SegmentKind {
 }
 
 /// A segment of the speed programme, from `(t0, f0)` to `(t1, f1)`.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
     /// Ramp up, hold or ramp down.
     pub kind: SegmentKind,
