@@ -211,6 +211,46 @@ impl Default for HistoryMethod {
     }
 }
 
+/// The step scheme of a run (the case's `[time] scheme`, `simulate --scheme`).
+///
+/// * `newmark`: Newmark's average-acceleration rule with the product-trapezoidal memory
+///   integral, order 2 — the reference ([`crate::time::Integrator`]).
+/// * `extrapolated`: the same rule run in lockstep at `h`, `h/2`, `h/4` (more levels for
+///   kernels with several fractional exponents) and combined by Richardson extrapolation over
+///   the exponents of its error expansion, `h²`, `h^{2+α}` of every fractional term, so the
+///   next term, `h⁴`, leads: order 4 on smooth solutions ([`crate::time::extrapolation`]
+///   derives it and says where it stops holding).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Scheme {
+    /// Order 2, one level (the reference).
+    #[default]
+    Newmark,
+    /// Richardson extrapolation of Newmark over `h, h/2, h/4, …`.
+    Extrapolated,
+}
+
+impl Scheme {
+    /// The case-file name, `"newmark"` or `"extrapolated"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scheme::Newmark => "newmark",
+            Scheme::Extrapolated => "extrapolated",
+        }
+    }
+
+    /// The scheme of a case-file name.
+    pub fn from_name(name: &str) -> Option<Scheme> {
+        match name {
+            "newmark" => Some(Scheme::Newmark),
+            "extrapolated" => Some(Scheme::Extrapolated),
+            _ => None,
+        }
+    }
+
+    /// Every valid name, for messages.
+    pub const NAMES: [&'static str; 2] = ["newmark", "extrapolated"];
+}
+
 /// The settings of one time-domain run (the case's `[time]` table, SPEC §5), valid by
 /// construction.
 ///
@@ -228,6 +268,7 @@ pub struct TimeSettings {
     duration: f64,
     history: HistoryMethod,
     every: usize,
+    scheme: Scheme,
 }
 
 impl TimeSettings {
@@ -247,6 +288,7 @@ impl TimeSettings {
             duration,
             history,
             every,
+            scheme: Scheme::Newmark,
         })
     }
 
@@ -266,6 +308,10 @@ impl TimeSettings {
     pub fn every(&self) -> usize {
         self.every
     }
+    /// The step scheme (default [`Scheme::Newmark`]).
+    pub fn scheme(&self) -> Scheme {
+        self.scheme
+    }
 
     /// Number of steps to reach the duration (rounded to the nearest whole step).
     pub fn steps(&self) -> usize {
@@ -279,6 +325,7 @@ impl TimeSettings {
     /// The same settings with another duration (finite, > 0 s).
     pub fn with_duration(self, duration: f64) -> Result<TimeSettings, SettingsError> {
         TimeSettings::new(self.dt, duration, self.history, self.every)
+            .map(|s| s.with_scheme(self.scheme))
     }
     /// The same settings with another history method.
     pub fn with_history(self, history: HistoryMethod) -> TimeSettings {
@@ -287,6 +334,11 @@ impl TimeSettings {
     /// The same settings with another output decimation (1 to 1e9).
     pub fn with_every(self, every: usize) -> Result<TimeSettings, SettingsError> {
         TimeSettings::new(self.dt, self.duration, self.history, every)
+            .map(|s| s.with_scheme(self.scheme))
+    }
+    /// The same settings with another step scheme.
+    pub fn with_scheme(self, scheme: Scheme) -> TimeSettings {
+        TimeSettings { scheme, ..self }
     }
 }
 
@@ -298,6 +350,7 @@ impl Default for TimeSettings {
             duration: 1.0,
             history: HistoryMethod::default(),
             every: 10,
+            scheme: Scheme::Newmark,
         }
     }
 }

@@ -467,7 +467,7 @@ impl PyCase {
     /// `complete`, `steps`, `dt_s`, `every`, `history`, `warnings`. `progress(t, duration)`
     /// is called about every 0.1 s of wall time and once at the end; Ctrl-C stops the run
     /// with `KeyboardInterrupt`, an exception of `progress` stops it with that exception.
-    #[pyo3(signature = (dt = None, duration = None, every = None, speed_hz = None, history = None, tolerance = None, progress = None))]
+    #[pyo3(signature = (dt = None, duration = None, every = None, speed_hz = None, history = None, tolerance = None, progress = None, scheme = None))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -479,6 +479,7 @@ impl PyCase {
         history: Option<String>,
         tolerance: Option<f64>,
         progress: Option<Bound<'py, PyAny>>,
+        scheme: Option<String>,
     ) -> PyResult<Bound<'py, PyAny>> {
         let o = SimulateOptions {
             dt,
@@ -488,6 +489,7 @@ impl PyCase {
             every,
             speed_hz,
             checkpoint_every_s: None,
+            scheme: scheme.as_deref().map(scheme_of).transpose()?,
         };
         if let Some(p) = &progress {
             if !p.is_callable() {
@@ -559,7 +561,7 @@ impl PyCase {
     /// dict with `max_error`, `settled`, `agrees` (every error within `tolerance` and every
     /// transient settled) and `reports`, one dict per speed. The library's validation has no
     /// stop hook: Ctrl-C (seen at a progress report) raises `KeyboardInterrupt` when it returns.
-    #[pyo3(signature = (at = None, tolerance = 1e-3, dt = None, max_duration = 300.0, progress = None))]
+    #[pyo3(signature = (at = None, tolerance = 1e-3, dt = None, max_duration = 300.0, progress = None, scheme = "extrapolated"))]
     fn validate<'py>(
         &self,
         py: Python<'py>,
@@ -568,12 +570,14 @@ impl PyCase {
         dt: Option<f64>,
         max_duration: f64,
         progress: Option<Bound<'py, PyAny>>,
+        scheme: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
         let o = ValidateOptions {
             at_hz: at,
             tolerance,
             dt,
             max_duration_s: max_duration,
+            scheme: scheme_of(scheme)?,
         };
         let callback: Option<Py<PyAny>> = progress.map(Bound::unbind);
         let mut stopped: Option<PyErr> = None;
@@ -645,4 +649,14 @@ fn _rheodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("CaseError", m.py().get_type::<PyCaseErrorType>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
+}
+
+/// A step scheme by name (`newmark` or `extrapolated`), else `ValueError`.
+fn scheme_of(name: &str) -> PyResult<rheodyn::settings::Scheme> {
+    rheodyn::settings::Scheme::from_name(name).ok_or_else(|| {
+        pyo3::exceptions::PyValueError::new_err(format!(
+            "unknown scheme {name:?}: expected one of {}",
+            rheodyn::settings::Scheme::NAMES.join(", ")
+        ))
+    })
 }

@@ -28,6 +28,7 @@ use rheodyn::model::Model;
 use rheodyn::output::runup_plot::render_run_up_svg;
 use rheodyn::output::{self, AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
 use rheodyn::plan::{HistoryChoice, SimulateOptions, SimulatePlan};
+use rheodyn::settings::Scheme;
 use rheodyn::time::{Progress, StepObserver, StepSignals, StopReason};
 
 #[derive(clap::Args, Debug)]
@@ -50,6 +51,10 @@ pub struct Args {
     /// Write every N-th step.
     #[arg(long, allow_hyphen_values = true)]
     pub every: Option<usize>,
+    /// Step scheme: newmark (order 2, the reference) or extrapolated (Newmark at h, h/2, h/4
+    /// combined by Richardson extrapolation: order 4, about 7x the steps).
+    #[arg(long, value_parser = ["newmark", "extrapolated"])]
+    pub scheme: Option<String>,
     /// Run at this constant rotor speed (Hz) instead of the case's programme.
     #[arg(long, allow_hyphen_values = true)]
     pub speed: Option<f64>,
@@ -209,6 +214,7 @@ pub fn options(a: &Args) -> SimulateOptions {
         every: a.every.map(|e| e as u64),
         speed_hz: a.speed,
         checkpoint_every_s: a.checkpoint_every,
+        scheme: a.scheme.as_deref().and_then(Scheme::from_name),
     }
 }
 
@@ -240,6 +246,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         .map_err(|e| Failure::bad_input(format!("{}: {e}", a.case.display())))?;
     let channels: Vec<Channel> = integ.channels();
     let terms = integ.history_terms();
+    let extrapolation = integ.extrapolation().map(|e| (e.levels(), e.cost()));
 
     let mut run_up = RunUp::new(&model, &case.evaluation(), &integ);
     // a CSV trace gets its tracking table beside it
@@ -302,6 +309,17 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         attrs.push(("dt_s".into(), AttrValue::F64(dt.get())));
         attrs.push(("every".into(), AttrValue::U64(every as u64)));
         attrs.push(("history".into(), AttrValue::Str(history.name().into())));
+        attrs.push((
+            "scheme".into(),
+            AttrValue::Str(settings.scheme().name().into()),
+        ));
+        if let Some(e) = integ.extrapolation() {
+            attrs.push((
+                "extrapolation_exponents".into(),
+                AttrValue::Str(format!("{:?}", e.exponents())),
+            ));
+            attrs.push(("extrapolation_gain".into(), AttrValue::F64(e.gain())));
+        }
         attrs.push(("tolerance".into(), AttrValue::F64(tolerance.get())));
         attrs.push(("steps_written".into(), AttrValue::U64(0)));
         attrs.extend(plan.step_attrs());
@@ -476,9 +494,16 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         );
     }
     outln!(
-        "simulate: {} steps (dt {} s, {} history{}), {} rows -> {} in {:.2} s ({:.0} steps/s): {}",
+        "simulate: {} steps (dt {} s{}, {} history{}), {} rows -> {} in {:.2} s ({:.0} steps/s): {}",
         sol.steps_taken,
         dt,
+        match &extrapolation {
+            Some((levels, cost)) => format!(
+                ", extrapolated over {levels} levels h/1..h/{}: {cost} Newmark steps each",
+                1usize << (levels - 1)
+            ),
+            None => String::new(),
+        },
         history.name(),
         if terms.iter().any(|&t| t > 0) {
             format!(

@@ -21,6 +21,7 @@ use std::path::PathBuf;
 
 use super::{load, Failure, EXIT_DISAGREE, EXIT_OK, EXIT_RUN_FAILED};
 use rheodyn::plan::{ValidateOptions, ValidatePlan};
+use rheodyn::settings::Scheme;
 use rheodyn::steady::{SpeedReport, ValidateError};
 
 #[derive(clap::Args, Debug)]
@@ -43,6 +44,10 @@ pub struct Args {
     /// Longest simulated time per speed (s).
     #[arg(long, default_value_t = 300.0, allow_hyphen_values = true)]
     pub max_duration: f64,
+    /// Step scheme of the time domain: extrapolated (order 4: Newmark at h, h/2, h/4 combined
+    /// by Richardson extrapolation) or newmark (order 2, the reference).
+    #[arg(long, default_value = "extrapolated", value_parser = ["extrapolated", "newmark"])]
+    pub scheme: String,
     /// No progress bar.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -69,6 +74,7 @@ pub fn options(a: &Args) -> Result<ValidateOptions, Failure> {
         tolerance: a.tolerance,
         dt: a.dt,
         max_duration_s: a.max_duration,
+        scheme: Scheme::from_name(&a.scheme).unwrap_or_default(),
     })
 }
 
@@ -88,8 +94,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         b
     });
     outln!(
-        "validate {}: time domain (Newmark + product integration, fast history) against the frequency domain",
-        a.case.display()
+        "validate {}: time domain ({}, product integration, fast history) against the frequency domain",
+        a.case.display(),
+        match plan.settings().scheme {
+            Scheme::Newmark => "Newmark, order 2",
+            Scheme::Extrapolated => "Newmark extrapolated over h, h/2, h/4, order 4",
+        }
     );
     outln!(
         "error = |Q_time - Q_freq| / max(|Q_freq|, 1e-3 x largest channel of the same kind); tolerance {}",
@@ -152,11 +162,16 @@ fn print_report(r: &rheodyn::steady::SpeedReport) {
     let st = &r.step;
     outln!();
     outln!(
-        "speed {} Hz: dt {:.4e} s ({}, {:.0} steps/period; rule predicted {} steps/period, S = {:.3e} at {}; halved {} times), estimated step error {:.3e} at {} (budget {:.1e}), {} steps in all",
+        "speed {} Hz: dt {:.4e} s ({}, {:.0} steps/period{}; rule predicted {} steps/period, S = {:.3e} at {}; halved {} times), estimated step error {:.3e} at {} (budget {:.1e}), {} Newmark steps in all",
         r.speed_hz,
         r.dt,
         if r.dt_chosen { "chosen" } else { "given" },
         1.0 / (r.dt * r.speed_hz),
+        if st.newmark_steps_per_step > 1 {
+            format!(", {} Newmark steps each", st.newmark_steps_per_step)
+        } else {
+            String::new()
+        },
         st.predicted_steps_per_period,
         st.sensitivity,
         st.sensitivity_channel,

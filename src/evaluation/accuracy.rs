@@ -17,7 +17,8 @@
 //! first-order prediction itself is not to be trusted and the error bar, 20 dB, says so). It is
 //! evaluated at the figure's speed and order. The remedy `--dt X` brings `x` under the
 //! margin's tenth: `X = √(12 x_t / S) / ω`, `x_t = 1 − 10^(−m/200)`, rounded down to 1, 2 or 5
-//! times a power of ten.
+//! times a power of ten. A run of the extrapolated scheme uses its own `x(h)`, order 4
+//! ([`StepErrorModel`], `crate::steady::step`), for both the error and the remedy.
 //!
 //! # Tracking resolution
 //!
@@ -73,6 +74,7 @@ use crate::frequency::{Channels, ComplexMode, FrequencyWorkspace};
 use crate::model::Model;
 use crate::output::AttrValue;
 use crate::steady::step::sensitivities;
+pub use crate::steady::step::StepErrorModel;
 
 /// The largest predicted smear of an adapted window (dB; `r ≈ 0.19` at a resonance).
 pub const MAX_SMEAR_DB: f64 = 0.1;
@@ -181,17 +183,28 @@ pub fn passage_error_db(
 /// How many decay times (`1/decay`) a passage's tracked maximum may lag the resonance.
 pub const LAG_DECAYS: f64 = 3.0;
 
-/// The step error (dB) of a level with step sensitivity `s` at `omega` (rad/s), step `h` (s).
+/// The step error (dB) of a level with step sensitivity `s` at `omega` (rad/s), step `h` (s),
+/// of Newmark's rule.
 pub fn step_error_db(s: f64, omega: f64, h: f64) -> f64 {
-    let x = (s * (omega * h).powi(2) / 12.0).min(MAX_X);
+    scheme_step_error_db(StepErrorModel::Newmark, s, omega, h)
+}
+
+/// [`step_error_db`] of a scheme (`model`, [`StepErrorModel`]).
+pub fn scheme_step_error_db(model: StepErrorModel, s: f64, omega: f64, h: f64) -> f64 {
+    let x = model.relative(s, omega, h).min(MAX_X);
     -20.0 * (1.0 - x).log10()
 }
 
 /// The step (s) that brings [`step_error_db`] to `target_db`, rounded down to 1, 2 or 5 times
-/// a power of ten.
+/// a power of ten (Newmark's rule).
 pub fn step_for(s: f64, omega: f64, target_db: f64) -> f64 {
+    scheme_step_for(StepErrorModel::Newmark, s, omega, target_db)
+}
+
+/// [`step_for`] of a scheme.
+pub fn scheme_step_for(model: StepErrorModel, s: f64, omega: f64, target_db: f64) -> f64 {
     let x = 1.0 - 10f64.powf(-target_db / 20.0);
-    let h = (12.0 * x / s).sqrt() / omega;
+    let h = model.step_for(s, omega, x);
     let p = 10f64.powf(h.log10().floor());
     let m = h / p;
     let lead = if m >= 5.0 {
@@ -314,6 +327,8 @@ pub struct AccuracyContext {
     dt_s: f64,
     poles: Vec<ModePole>,
     spans: Vec<WindowSpan>,
+    /// How the step error scales with the step (the run's scheme).
+    scheme: StepErrorModel,
 }
 
 impl AccuracyContext {
@@ -327,14 +342,21 @@ impl AccuracyContext {
         self.spans = spans;
     }
 
-    /// The context of a run of `model` at step `dt_s`, the modes' poles `poles`.
+    /// The context of a run of `model` at step `dt_s`, the modes' poles `poles` (Newmark's
+    /// step error: [`Self::with_scheme`] for another).
     pub fn new(model: &Model, dt_s: f64, poles: Vec<ModePole>) -> AccuracyContext {
         AccuracyContext {
             model: model.clone(),
             dt_s,
             poles,
             spans: Vec::new(),
+            scheme: StepErrorModel::Newmark,
         }
+    }
+
+    /// The same context with the step error of another scheme.
+    pub fn with_scheme(self, scheme: StepErrorModel) -> AccuracyContext {
+        AccuracyContext { scheme, ..self }
     }
 
     /// The modes' poles.
@@ -379,7 +401,7 @@ impl AccuracyContext {
             order,
             speed_hz: p.speed_hz,
             sensitivity,
-            step_db: step_error_db(sensitivity, omega, self.dt_s),
+            step_db: scheme_step_error_db(self.scheme, sensitivity, omega, self.dt_s),
             tracking_db,
             span_hz,
             revolutions,
@@ -431,7 +453,8 @@ impl AccuracyContext {
                     let target = (m.abs() / 10.0).max(0.005);
                     if fe.step_db > target {
                         let omega = 2.0 * PI * f64::from(fe.order) * fe.speed_hz;
-                        remedy_dt_s = Some(step_for(fe.sensitivity, omega, target));
+                        remedy_dt_s =
+                            Some(scheme_step_for(self.scheme, fe.sensitivity, omega, target));
                     }
                     if fe.tracking_db > target && fe.revolutions > 0 {
                         let k = f64::from(fe.order);

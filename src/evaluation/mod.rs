@@ -110,7 +110,8 @@ impl RunUp {
         let poles = crate::frequency::complex_modes(model, &Default::default())
             .map(|m| accuracy::ModePole::from_modes(&m))
             .unwrap_or_default();
-        let accuracy = accuracy::AccuracyContext::new(model, integ.dt(), poles.clone());
+        let accuracy = accuracy::AccuracyContext::new(model, integ.dt(), poles.clone())
+            .with_scheme(accuracy::StepErrorModel::of(integ));
         let tracker = OrderTracker::new(
             columns.iter().map(|&c| trace[c].clone()).collect(),
             columns.iter().map(|&c| map[c].clone()).collect(),

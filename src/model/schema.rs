@@ -219,6 +219,7 @@ pub(crate) struct RawTime {
     pub(crate) history: Option<Spanned<String>>,
     pub(crate) tolerance: Option<Spanned<f64>>,
     pub(crate) every: Option<Spanned<i64>>,
+    pub(crate) scheme: Option<Spanned<String>>,
 }
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]

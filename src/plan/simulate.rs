@@ -8,7 +8,7 @@ use crate::evaluation::{RunUp, RunUpSummary};
 use crate::model::{Case, Model, Rotor};
 use crate::output::AttrValue;
 use crate::settings::{
-    check_duration, check_every, HistoryMethod, TimeSettings, TimeStep, Tolerance,
+    check_duration, check_every, HistoryMethod, Scheme, TimeSettings, TimeStep, Tolerance,
 };
 use crate::time::step_check::{check_step, StepCheck};
 use crate::time::{Integrator, IntegratorError, Progress, StepObserver, StepSignals, StopReason};
@@ -45,6 +45,8 @@ pub struct SimulateOptions {
     /// Write a checkpoint every this much simulated time (s): finite and at least one step;
     /// rounded to whole steps.
     pub checkpoint_every_s: Option<f64>,
+    /// Step scheme (`None`: the case's `[time] scheme`, default Newmark).
+    pub scheme: Option<Scheme>,
 }
 
 /// A checked run: settings, tolerance, programme and step check (warnings included).
@@ -138,11 +140,12 @@ fn settings_of(
         return Err(PlanError::DirectTooLong { steps });
     }
     let rotor = programme(case, o.speed_hz)?;
-    let settings =
-        TimeSettings::new(dt, duration, history, every).map_err(|e| PlanError::Settings {
+    let settings = TimeSettings::new(dt, duration, history, every)
+        .map_err(|e| PlanError::Settings {
             path: case.path.clone(),
             message: e.to_string(),
-        })?;
+        })?
+        .with_scheme(o.scheme.unwrap_or(ts.scheme()));
     Ok((settings, tolerance, rotor))
 }
 

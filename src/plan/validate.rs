@@ -4,7 +4,7 @@ use std::borrow::Cow;
 
 use super::{build, check_speed, PlanError, PlanModel, PlanOption, WorkEstimate};
 use crate::model::{Case, Model, Rotor};
-use crate::settings::{check_duration, AgreementTolerance, TimeStep};
+use crate::settings::{check_duration, AgreementTolerance, Scheme, TimeStep};
 use crate::steady::{validate_models, SpeedReport, ValidateError, ValidateSettings};
 use crate::study::headline::{validate_speeds, ValidateSummary};
 use crate::time::step_check::check_step;
@@ -20,6 +20,9 @@ pub struct ValidateOptions {
     pub dt: Option<f64>,
     /// Longest simulated time per speed (s, default 300).
     pub max_duration_s: f64,
+    /// Step scheme of the time domain (default [`Scheme::Extrapolated`]: order 4, the step
+    /// rule's own; [`Scheme::Newmark`] is the order-2 reference).
+    pub scheme: Scheme,
 }
 
 impl Default for ValidateOptions {
@@ -29,6 +32,7 @@ impl Default for ValidateOptions {
             tolerance: 1e-3,
             dt: None,
             max_duration_s: 300.0,
+            scheme: Scheme::Extrapolated,
         }
     }
 }
@@ -107,6 +111,7 @@ fn plan_of(case: &Case, o: &ValidateOptions) -> Result<(Vec<f64>, ValidateSettin
             tolerance: tolerance.get(),
             dt,
             max_duration,
+            scheme: o.scheme,
             ..ValidateSettings::default()
         },
     ))

@@ -63,8 +63,12 @@
 //!
 //! # Step
 //!
-//! Predicted per channel from Newmark's period error and verified from the runs at `h` and
-//! `2h` (`step`); the compared time-domain amplitudes are those of the run at `h`.
+//! Predicted per channel from the scheme's error model (Newmark's period error, order 2; the
+//! extrapolated scheme's `h⁴` residual, order 4: `step::StepErrorModel`) and verified from
+//! the runs at `h` and `2h` (`step`); the compared time-domain amplitudes are those of the run
+//! at `h`. With the extrapolated scheme every level (`h/2^i`) is fitted over the same windows
+//! and the fits are combined with the extrapolation's weights — the fit is linear in the
+//! samples, so that is the fit of the extrapolated signal (`run`).
 
 pub(crate) mod channels;
 mod fit;
@@ -83,7 +87,7 @@ pub use step::{predict_step, sensitivities, step_error_estimate, StepPrediction,
 pub use validate::{settle_time_at, validate_at, validate_models};
 
 use crate::channel::Channel;
-use crate::settings::{HistoryMethod, TimeStep};
+use crate::settings::{HistoryMethod, Scheme, TimeStep};
 use crate::time::IntegratorError;
 
 /// Parameters of a validation run.
@@ -98,6 +102,9 @@ pub struct ValidateSettings {
     pub dt: Option<TimeStep>,
     /// History evaluation of the time domain (default fast, 1e−10).
     pub history: HistoryMethod,
+    /// Step scheme of the time domain (default Newmark; the extrapolated scheme is order 4,
+    /// its step predicted and verified at that order: `step`).
+    pub scheme: Scheme,
     /// Least length of a fit window (s); the window is whole rotor periods, at least 20.
     pub window_s: f64,
     /// Longest simulated time (s) before giving up on the confirmation (default 300 s).
@@ -118,6 +125,7 @@ impl Default for ValidateSettings {
             tolerance: 1e-3,
             dt: None,
             history: HistoryMethod::default(),
+            scheme: Scheme::Newmark,
             window_s: 1.0,
             max_duration: 300.0,
             settle_s: None,
@@ -279,8 +287,12 @@ pub struct StepReport {
     pub estimated_channel: String,
     /// Its budget (`tol/2`).
     pub budget: f64,
-    /// Steps of every run (the 2h runs included).
+    /// Newmark steps of every run (the 2h runs and every extrapolation level included).
     pub total_steps: usize,
+    /// The step scheme.
+    pub scheme: Scheme,
+    /// Newmark steps per step of the scheme (1; `Σ 2^i` over the extrapolation's levels).
+    pub newmark_steps_per_step: usize,
 }
 
 /// The result at one speed.

@@ -38,6 +38,81 @@ use crate::frequency::dynamic::{dynamic_stiffness, memory_stiffness};
 use crate::frequency::FrequencyWorkspace;
 use crate::model::Model;
 
+/// How a channel's relative step error `x` scales with the step `h` at `ω`, for a channel of
+/// sensitivity `S` (module docs, "Prediction"), per scheme ([`crate::settings::Scheme`]).
+///
+/// * Newmark: `x = S u/12`, `u = (ωh)²`.
+/// * Extrapolated: the discrete steady state is an even function of `h` (the warp
+///   `ω̂/ω − 1 = tan θ/θ − 1 = u/12 + u²/120 + …`, `θ = ωh/2`, and the memory's
+///   `sinc² θ = 1 − u/12 + u²/360 − …`), so the combination's `h²` cancels and its `h⁴`
+///   term is left, times the weights' residual factor `γ = Σ w_i 16^{−i}`
+///   ([`crate::time::extrapolation::Extrapolation::residual_factor`]). That term has a part
+///   linear in the perturbation — at most `S u²/80` (the inertia's `(1+δ)² − 1` has
+///   `2/120 + 1/144` per `2δ`; the memory's `1/360` is smaller) — and the second-order part
+///   of the first perturbation, at most `(S u/12)²` (a one-pole response `1/(a + bδ)` has
+///   `½ y''/y = (b/a)² = S²`): `x = γ u² (S/80 + S²/144)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepErrorModel {
+    /// Order 2.
+    Newmark,
+    /// Order 4 with the residual factor `γ` of the combination.
+    Extrapolated {
+        /// `|Σ w_i 16^{−i}|`.
+        residual: f64,
+    },
+}
+
+impl StepErrorModel {
+    /// The model of an integrator's scheme.
+    pub fn of(integ: &crate::time::Integrator) -> StepErrorModel {
+        match integ.extrapolation() {
+            None => StepErrorModel::Newmark,
+            Some(e) => StepErrorModel::Extrapolated {
+                residual: e.residual_factor(4.0).abs(),
+            },
+        }
+    }
+
+    /// The model of the extrapolation of `model` (for a validation's prediction).
+    pub fn extrapolated(model: &Model) -> StepErrorModel {
+        let e = crate::time::extrapolation::Extrapolation::for_model(model);
+        StepErrorModel::Extrapolated {
+            residual: e.residual_factor(4.0).abs(),
+        }
+    }
+
+    /// The predicted relative error `x` of a channel of sensitivity `s` at `omega`, step `h`.
+    pub fn relative(self, s: f64, omega: f64, h: f64) -> f64 {
+        let u = (omega * h).powi(2);
+        match self {
+            StepErrorModel::Newmark => s * u / 12.0,
+            StepErrorModel::Extrapolated { residual } => {
+                residual * u * u * (s / 80.0 + s * s / 144.0)
+            }
+        }
+    }
+
+    /// The step `h` whose predicted relative error is `x` (the inverse of [`Self::relative`]).
+    pub fn step_for(self, s: f64, omega: f64, x: f64) -> f64 {
+        let u = match self {
+            StepErrorModel::Newmark => 12.0 * x / s,
+            StepErrorModel::Extrapolated { residual } => {
+                (x / (residual * (s / 80.0 + s * s / 144.0))).sqrt()
+            }
+        };
+        u.sqrt() / omega
+    }
+
+    /// The order of the error in `h` (2 or 4): the step-doubling estimate of the error at
+    /// `h` is `|Y_h − Y_2h| / (2^order − 1)`.
+    pub fn order(self) -> i32 {
+        match self {
+            StepErrorModel::Newmark => 2,
+            StepErrorModel::Extrapolated { .. } => 4,
+        }
+    }
+}
+
 /// How many times the step may be halved after the first verification.
 pub const MAX_REFINEMENTS: usize = 3;
 
@@ -107,12 +182,14 @@ pub fn sensitivities(
         .collect()
 }
 
-/// The predicted step (module docs) for the step-error budget `budget`.
+/// The predicted step (module docs) for the step-error budget `budget`, by the scheme's
+/// error model.
 pub fn predict_step(
     speed_hz: f64,
     orders: &[u32],
     sens: &[Vec<f64>],
     budget: f64,
+    model: StepErrorModel,
 ) -> StepPrediction {
     let kmax = orders.iter().copied().max().unwrap_or(1) as f64;
     let mut h = 1.0 / (16.0 * kmax * speed_hz);
@@ -131,7 +208,7 @@ pub fn predict_step(
                 best.order = ki;
             }
             if s > 0.0 {
-                h = h.min((12.0 * budget / s).sqrt() / omega);
+                h = h.min(model.step_for(s, omega, budget));
             }
         }
     }
@@ -141,16 +218,18 @@ pub fn predict_step(
 }
 
 /// Estimated step error of the fine run from the fine (`h`) and coarse (`2h`) amplitudes
-/// (`[channel][order]`): the largest `|Y_h − Y_2h| / (3 den)`, its channel and order index.
+/// (`[channel][order]`): the largest `|Y_h − Y_2h| / (divisor · den)` (`divisor = 2^p − 1`
+/// for a scheme of order p: 3 for Newmark, 15 extrapolated), its channel and order index.
 pub fn step_error_estimate(
     fine: &[Vec<Complex64>],
     coarse: &[Vec<Complex64>],
     den: &[Vec<f64>],
+    divisor: f64,
 ) -> (f64, usize, usize) {
     let mut worst = (0.0f64, 0, 0);
     for (j, (f, c)) in fine.iter().zip(coarse).enumerate() {
         for (k, (a, b)) in f.iter().zip(c).enumerate() {
-            let e = (a - b).norm() / (3.0 * den[k][j]);
+            let e = (a - b).norm() / (divisor * den[k][j]);
             if e > worst.0 || e.is_nan() {
                 worst = (e, j, k);
             }

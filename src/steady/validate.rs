@@ -9,13 +9,15 @@ use num_complex::Complex64;
 use super::run::{steady_run, RunPlan};
 use super::settle::{check_fits, settle_time};
 use super::step::{
-    frequency_response, predict_step, sensitivities, step_error_estimate, MAX_REFINEMENTS,
+    frequency_response, predict_step, sensitivities, step_error_estimate, StepErrorModel,
+    MAX_REFINEMENTS,
 };
 use super::{
     ChannelComparison, Channels, SpeedReport, StepReport, ValidateError, ValidateSettings,
 };
 use crate::model::Model;
-use crate::settings::TimeStep;
+use crate::settings::{Scheme, TimeStep};
+use crate::time::extrapolation::Extrapolation;
 
 /// Validate a model at one constant speed: the same model in both engines.
 ///
@@ -87,7 +89,16 @@ pub fn validate_models(
     let yt = channel_response(tmodel, &tch, speed_hz, &orders, &qt);
     let den_t = tch.denominators(&yt);
     let sens = sensitivities(tmodel, &tch, speed_hz, &orders, &qt, &den_t);
-    let predicted = predict_step(speed_hz, &orders, &sens, step_budget);
+    let error_model = match settings.scheme {
+        Scheme::Newmark => StepErrorModel::Newmark,
+        Scheme::Extrapolated => StepErrorModel::extrapolated(tmodel),
+    };
+    // Newmark steps per step of the scheme (1, or Σ 2^i over the extrapolation's levels)
+    let per_step = match settings.scheme {
+        Scheme::Newmark => 1,
+        Scheme::Extrapolated => Extrapolation::for_model(tmodel).cost(),
+    };
+    let predicted = predict_step(speed_hz, &orders, &sens, step_budget, error_model);
     let period = 1.0 / speed_hz;
     let mut h = settings
         .dt
@@ -96,7 +107,7 @@ pub fn validate_models(
     // time comes on top), before the settle time's modes and any step (issue 22, item 11)
     if let Some(limit) = settings.max_steps {
         let duration_s = 2.0 * ((settings.window_s / period).ceil().max(20.0)) * period;
-        let steps = 1.5 * duration_s / h;
+        let steps = 1.5 * duration_s / h * per_step as f64;
         if steps.is_nan() || steps > limit {
             return Err(ValidateError::TooMuchWork {
                 speed_hz,
@@ -168,6 +179,7 @@ pub fn validate_models(
             den: &den_confirm,
             budget: settle_budget,
             history: settings.history,
+            scheme: settings.scheme,
         };
         steady_run(tmodel, &tch, &plan, progress)
     };
@@ -175,18 +187,27 @@ pub fn validate_models(
     // the step: the run at h and the run at 2h, halving h while the estimate is too large
     let mut coarse = run_at(2.0 * h, progress)?;
     let mut fine = run_at(h, progress)?;
-    let mut total_steps = coarse.steps + fine.steps;
+    let mut total_steps = (coarse.steps + fine.steps) * per_step;
     let mut refinements = 0;
-    let (mut estimate, mut est_j, _) =
-        step_error_estimate(&fine.fit.amplitudes, &coarse.fit.amplitudes, &den_t);
+    let divisor = f64::from((1 << error_model.order()) - 1);
+    let (mut estimate, mut est_j, _) = step_error_estimate(
+        &fine.fit.amplitudes,
+        &coarse.fit.amplitudes,
+        &den_t,
+        divisor,
+    );
     while settings.dt.is_none() && estimate > step_budget && refinements < MAX_REFINEMENTS {
         h *= 0.5;
         refinements += 1;
         coarse = fine;
         fine = run_at(h, progress)?;
-        total_steps += fine.steps;
-        (estimate, est_j, _) =
-            step_error_estimate(&fine.fit.amplitudes, &coarse.fit.amplitudes, &den_t);
+        total_steps += fine.steps * per_step;
+        (estimate, est_j, _) = step_error_estimate(
+            &fine.fit.amplitudes,
+            &coarse.fit.amplitudes,
+            &den_t,
+            divisor,
+        );
     }
 
     let mut channels = Vec::with_capacity(ch.len() * orders.len());
@@ -226,6 +247,8 @@ pub fn validate_models(
             estimated_channel: tch.name(est_j).to_owned(),
             budget: step_budget,
             total_steps,
+            scheme: settings.scheme,
+            newmark_steps_per_step: per_step,
         },
         settle,
         window_periods,

@@ -79,11 +79,16 @@ impl Fingerprint {
         };
         part(
             format!(
-                "dt {:016x} duration {:016x} steps {} every {} history {history}",
+                "dt {:016x} duration {:016x} steps {} every {} history {history}{}",
                 settings.dt().get().to_bits(),
                 settings.duration().to_bits(),
                 settings.steps(),
                 settings.every(),
+                // a Newmark run's fingerprint is the one of the runs before the scheme existed
+                match settings.scheme() {
+                    crate::settings::Scheme::Newmark => "",
+                    crate::settings::Scheme::Extrapolated => " scheme extrapolated",
+                },
             )
             .as_bytes(),
         );
@@ -116,7 +121,7 @@ pub enum CheckpointError {
         expected: u32,
     },
     /// Written by a run of another case, settings or speed programme.
-    #[error("the checkpoint belongs to another run (another case, --set, --dt, --duration, --history, --tolerance, --every, --speed, output format or --plot): fingerprint {found}, this run {expected}")]
+    #[error("the checkpoint belongs to another run (another case, --set, --dt, --duration, --history, --tolerance, --every, --scheme, --speed, output format or --plot): fingerprint {found}, this run {expected}")]
     Foreign {
         /// Fingerprint in the bytes (hex).
         found: String,

@@ -48,11 +48,12 @@ pub const PROGRESS_EVERY: usize = 128;
 
 use super::arrow::{sparse, sparse_memory_factor, ArrowUpdate, Sparse};
 use super::derived::DerivedQuantities;
+use super::extrapolation::Extrapolation;
 use super::history::{HistoryError, HistoryState, MaterialHistory};
 use super::rotor;
 use crate::channel::Channel;
 use crate::model::{Coordinate, Model, Rotor};
-use crate::settings::TimeSettings;
+use crate::settings::{Scheme, TimeSettings, TimeStep};
 use crate::simd::{Kernels, PAD};
 
 /// How the step solves for `q_{n+1}`.
@@ -93,6 +94,11 @@ pub struct State {
     pub a: DVector<f64>,
     /// The history of every hereditary material (the order of [`Model::hereditary`]).
     histories: Vec<HistoryState>,
+    /// The extrapolated scheme's finer levels (`h/2`, `h/4`, …), in lockstep with this one
+    /// (empty for Newmark). With them, `q`, `v`, `a` above are the coarse level's own; the
+    /// combined values are those of the rows and the step signals.
+    #[serde(default)]
+    finer: Vec<State>,
 }
 
 impl State {
@@ -148,6 +154,15 @@ pub enum StateError {
         /// Histories found.
         found: usize,
         /// The model's hereditary materials.
+        expected: usize,
+    },
+    /// Another number of extrapolation levels than the run's scheme, or a level not at the
+    /// coarse step's time.
+    #[error("the state has {found} extrapolation levels, the run {expected}")]
+    Levels {
+        /// Finer levels found.
+        found: usize,
+        /// The run's finer levels.
         expected: usize,
     },
     /// A history of another method, window, number of exponentials or dimension, or holding
@@ -334,6 +349,10 @@ pub struct Integrator<'m> {
     derived: Option<DerivedQuantities>,
     /// `[q; v; a; ∫R_1 y_1; …]` of the last step ([`StepSignals`]).
     basis: Vec<f64>,
+    /// The extrapolated scheme's finer levels `h/2^i` (empty for Newmark) and the weights of
+    /// all levels, this one first ([`super::extrapolation`]).
+    finer: Vec<Integrator<'m>>,
+    extrapolation: Option<Extrapolation>,
 }
 
 /// Error building an integrator.
@@ -488,6 +507,22 @@ impl<'m> Integrator<'m> {
             .map(|o| std::array::from_fn(|ax| sparse(o.map.row(ax).iter().copied())))
             .collect();
         let width = super::trace::channel_list(model, Some(&derived)).len();
+        let (finer, extrapolation) = match settings.scheme() {
+            Scheme::Newmark => (Vec::new(), None),
+            Scheme::Extrapolated => {
+                let e = Extrapolation::for_model(model);
+                let finer = (1..e.levels())
+                    .map(|i| {
+                        // h/2^i is exact, and so is every level's time 2^i n · h/2^i = n h
+                        let dt = TimeStep::new(h / (1u64 << i) as f64)
+                            .expect("a positive step halved is positive");
+                        let fine = settings.with_dt(dt).with_scheme(Scheme::Newmark);
+                        Integrator::new_with(model, rotor.clone(), fine, solve)
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                (finer, Some(e))
+            }
+        };
         Ok(Integrator {
             model,
             rotor,
@@ -506,7 +541,14 @@ impl<'m> Integrator<'m> {
             observed,
             derived: Some(derived),
             basis: vec![0.0; 3 * n + memories_width],
+            finer,
+            extrapolation,
         })
+    }
+
+    /// The extrapolation of the run's scheme (`None` for Newmark).
+    pub fn extrapolation(&self) -> Option<&Extrapolation> {
+        self.extrapolation.as_ref()
     }
 
     /// The trace without the support forces, foundation forces and strokes: the state and the
@@ -514,6 +556,10 @@ impl<'m> Integrator<'m> {
     pub fn without_derived(mut self) -> Self {
         self.derived = None;
         self.row = vec![0.0; super::trace::channel_list(self.model, None).len()];
+        self.finer = std::mem::take(&mut self.finer)
+            .into_iter()
+            .map(Integrator::without_derived)
+            .collect();
         self
     }
 
@@ -534,10 +580,32 @@ impl<'m> Integrator<'m> {
         )
     }
 
-    /// The step's signals into the internal buffer.
+    /// The step's signals into the internal buffer (combined over the levels of the
+    /// extrapolated scheme).
     fn fill_basis(&mut self, s: &State) -> StepSignals<'_> {
-        let n = s.q.len();
+        self.own_basis(s);
+        if let Some(e) = &self.extrapolation {
+            let w = e.weights();
+            self.basis.iter_mut().for_each(|b| *b *= w[0]);
+            for ((fi, fs), wi) in self.finer.iter_mut().zip(&s.finer).zip(&w[1..]) {
+                fi.own_basis(fs);
+                for (b, x) in self.basis.iter_mut().zip(&fi.basis) {
+                    *b += wi * x;
+                }
+            }
+        }
         let (speed_hz, phase_rad) = self.rotor.at(s.t);
+        StepSignals {
+            t: s.t,
+            speed_hz,
+            phase_rad,
+            basis: &self.basis,
+        }
+    }
+
+    /// This level's own step signals into its buffer.
+    fn own_basis(&mut self, s: &State) {
+        let n = s.q.len();
         self.basis[..n].copy_from_slice(s.q.as_slice());
         self.basis[n..2 * n].copy_from_slice(s.v.as_slice());
         self.basis[2 * n..3 * n].copy_from_slice(s.a.as_slice());
@@ -546,12 +614,6 @@ impl<'m> Integrator<'m> {
             let r = m.y.len();
             memory_integral(m, &self.input, &mut self.basis[at..at + r]);
             at += r;
-        }
-        StepSignals {
-            t: s.t,
-            speed_hz,
-            phase_rad,
-            basis: &self.basis,
         }
     }
 
@@ -598,6 +660,7 @@ impl<'m> Integrator<'m> {
             m.history.push(&mut h, &m.y);
             histories.push(h);
         }
+        let finer = self.finer.iter_mut().map(|f| f.initial_state()).collect();
         State {
             step: 0,
             t: 0.0,
@@ -605,6 +668,7 @@ impl<'m> Integrator<'m> {
             v: DVector::zeros(n),
             a,
             histories,
+            finer,
         }
     }
 
@@ -650,11 +714,38 @@ impl<'m> Integrator<'m> {
                 });
             }
         }
+        if s.finer.len() != self.finer.len() {
+            return Err(StateError::Levels {
+                found: s.finer.len(),
+                expected: self.finer.len(),
+            });
+        }
+        for (i, (fi, fs)) in self.finer.iter().zip(&s.finer).enumerate() {
+            if fs.step != s.step << (i + 1) || fs.t.to_bits() != s.t.to_bits() {
+                return Err(StateError::Levels {
+                    found: s.finer.len(),
+                    expected: self.finer.len(),
+                });
+            }
+            fi.check_state(fs)?;
+        }
         Ok(())
     }
 
-    /// Advance one step in place. Returns false if the new state is not finite.
+    /// Advance one step in place (the extrapolated scheme: every finer level `2^i` steps to
+    /// the same time). Returns false if the new state is not finite.
     pub fn step(&mut self, s: &mut State) -> bool {
+        let mut finite = self.own_step(s);
+        for (i, (fi, fs)) in self.finer.iter_mut().zip(&mut s.finer).enumerate() {
+            for _ in 0..(1usize << (i + 1)) {
+                finite &= fi.own_step(fs);
+            }
+        }
+        finite
+    }
+
+    /// This level's own step.
+    fn own_step(&mut self, s: &mut State) -> bool {
         let h = self.settings.dt().get();
         let n = s.q.len();
         let t1 = (s.step + 1) as f64 * h;
@@ -735,8 +826,25 @@ impl<'m> Integrator<'m> {
         finite
     }
 
-    /// The output row of a state, into the internal buffer.
+    /// The output row of a state, into the internal buffer (combined over the levels of the
+    /// extrapolated scheme; time, speed and phase are the coarse step's own).
     fn fill_row(&mut self, s: &State) -> &[f64] {
+        self.own_row(s);
+        if let Some(e) = &self.extrapolation {
+            let w = e.weights();
+            self.row[3..].iter_mut().for_each(|x| *x *= w[0]);
+            for ((fi, fs), wi) in self.finer.iter_mut().zip(&s.finer).zip(&w[1..]) {
+                fi.own_row(fs);
+                for (x, y) in self.row[3..].iter_mut().zip(&fi.row[3..]) {
+                    *x += wi * y;
+                }
+            }
+        }
+        &self.row
+    }
+
+    /// This level's own output row, into its buffer.
+    fn own_row(&mut self, s: &State) {
         let model = self.model;
         let mut k = 0;
         let mut put = |x: f64, row: &mut Vec<f64>| {
@@ -773,7 +881,6 @@ impl<'m> Integrator<'m> {
                 &mut row[k..],
             );
         }
-        &self.row
     }
 
     /// The requested duration (s).

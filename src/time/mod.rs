@@ -1,5 +1,6 @@
 //! Time domain (SPEC §3): Newmark average acceleration with product-integration of every
-//! memory term, the rotor programme and loads, and the memory histories.
+//! memory term, the rotor programme and loads, and the memory histories; and the extrapolated
+//! scheme over it ([`extrapolation`], order 4).
 //!
 //! The solver ([`Integrator`], fixed for a run) is separate from the run's state ([`State`],
 //! serialisable): [`Integrator::run_to`] continues a state, [`checkpoint`] turns states into
@@ -9,6 +10,7 @@
 mod arrow;
 pub mod checkpoint;
 pub(crate) mod derived;
+pub mod extrapolation;
 pub mod history;
 pub(crate) mod integrator;
 pub mod rotor;

@@ -13,7 +13,7 @@ use std::path::Path;
 use rheodyn::evaluation::accuracy::{step_error_db, step_sensitivity, VerdictState};
 use rheodyn::evaluation::{RunUp, RunUpSummary};
 use rheodyn::model::{Case, Evaluation, Model, Rotor};
-use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
+use rheodyn::settings::{HistoryMethod, Scheme, TimeSettings, TimeStep};
 use rheodyn::time::{Integrator, StepObserver, StepSignals};
 
 struct Keep {
@@ -51,13 +51,27 @@ fn run(
     duration: f64,
     fixed: bool,
 ) -> (RunUpSummary, Vec<f64>) {
+    run_with(model, ev, rotor, dt, duration, fixed, Scheme::Newmark)
+}
+
+/// [`run`] with a step scheme.
+fn run_with(
+    model: &Model,
+    ev: &Evaluation,
+    rotor: Rotor,
+    dt: f64,
+    duration: f64,
+    fixed: bool,
+    scheme: Scheme,
+) -> (RunUpSummary, Vec<f64>) {
     let settings = TimeSettings::new(
         TimeStep::new(dt).unwrap(),
         duration,
         HistoryMethod::fast(1e-10).unwrap(),
         1_000_000,
     )
-    .unwrap();
+    .unwrap()
+    .with_scheme(scheme);
     let integ = Integrator::new(model, rotor, settings).unwrap();
     let mut run_up = RunUp::new(model, ev, &integ);
     if fixed {
@@ -133,6 +147,63 @@ fn step_error_bar_brackets_the_observed_step_error() {
             assert!((e.speed_hz - speed).abs() < 1e-9);
             assert!((e.step_db - predicted).abs() < 1e-12);
             assert_eq!(e.tracking_db, 0.0, "a constant speed does not smear");
+        }
+    }
+}
+
+/// The extrapolated scheme's step part of the error bar (`StepErrorModel::Extrapolated`,
+/// order 4) brackets its step error too: the tracked acceleration at `h` against the same
+/// scheme at `h/4` (1/256 of the error), at the same three speeds and steps per period;
+/// 45 s, so that what is left of the transient (e^{−17}) is below the order-4 error. The
+/// bar bounds the two parts of the `h⁴` term (linear and quadratic in the perturbation)
+/// separately, by moduli, and they can partly cancel: within a factor 20 of the observed
+/// (measured 1.7–12×), where Newmark's one-part bar is within 10.
+#[test]
+fn extrapolated_step_error_bar_brackets_the_observed_step_error() {
+    let (case, model) = sdof();
+    let ev = case.evaluation();
+    for speed in [3.0, 4.8, 7.0] {
+        for per_period in [16.0, 32.0] {
+            let h = 1.0 / (speed * per_period);
+            let rotor = Rotor::Constant { speed_hz: speed };
+            let go = |dt| {
+                run_with(
+                    &model,
+                    &ev,
+                    rotor.clone(),
+                    dt,
+                    45.0,
+                    false,
+                    Scheme::Extrapolated,
+                )
+            };
+            let ((coarse, row_c), (_, row_f)) = (go(h), go(h / 4.0));
+            let axis = coarse.orders[0]
+                .axes
+                .iter()
+                .find(|a| a.name() == "mass.x")
+                .unwrap();
+            let run_up = {
+                let settings =
+                    TimeSettings::new(TimeStep::new(h).unwrap(), 1.0, HistoryMethod::Direct, 1)
+                        .unwrap();
+                let integ = Integrator::new(&model, rotor.clone(), settings).unwrap();
+                RunUp::new(&model, &case.evaluation(), &integ)
+            };
+            let i = run_up.tracker().amplitude_index_of(1, axis.id).unwrap();
+            let observed = (db(row_c[i]) - db(row_f[i])).abs();
+            let e = coarse.accuracy.as_ref().unwrap().verdict.unwrap();
+            let newmark = step_error_db(e.sensitivity, 2.0 * std::f64::consts::PI * speed, h);
+            eprintln!("{speed} Hz, {per_period}: predicted {} dB, observed {observed} dB, Newmark's bar {newmark} dB", e.step_db);
+            assert!(
+                e.step_db >= observed && e.step_db <= 20.0 * observed,
+                "{speed} Hz, {per_period} steps/period: predicted {} dB, observed {observed} dB",
+                e.step_db
+            );
+            assert!(
+                e.step_db < newmark / 10.0,
+                "order 4 is far below order 2's bar"
+            );
         }
     }
 }

@@ -219,6 +219,18 @@ fn unknown_history_and_time_ranges() {
         ],
     );
     rejects(
+        &[(
+            "history = \"fast\"",
+            "history = \"fast\"\nscheme = ‸\"extrapolate\"",
+        )],
+        "time.scheme",
+        &[
+            "unknown scheme \"extrapolate\"",
+            "did you mean \"extrapolated\"?",
+            "\"newmark\"",
+        ],
+    );
+    rejects(
         &[("dt = 1e-4", "dt = ‸0.0")],
         "time.dt",
         &["the time step must be finite and > 0 s, got 0"],

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use rheodyn::evaluation::{RunUp, RunUpState};
 use rheodyn::model::{Case, Model, Rotor};
-use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
+use rheodyn::settings::{HistoryMethod, Scheme, TimeSettings, TimeStep};
 use rheodyn::time::checkpoint::{decode, encode, Fingerprint};
 use rheodyn::time::{Integrator, State, StateError, StepObserver, StepSignals, StopReason};
 
@@ -192,6 +192,39 @@ fn sdof_continues_bit_for_bit() {
         HistoryMethod::fast(1e-10).unwrap(),
     );
     straight_equals_continued(&s, &[3, 999, 1001]);
+}
+
+/// The extrapolated scheme's state holds its finer levels: a run continued from checkpoint
+/// bytes is the uninterrupted one bit for bit, and a Newmark state is refused by it.
+#[test]
+fn extrapolated_scheme_continues_bit_for_bit() {
+    for history in [HistoryMethod::Direct, HistoryMethod::fast(1e-8).unwrap()] {
+        let mut s = setup(
+            "cases/two_mass_absorber.toml",
+            Rotor::Constant { speed_hz: 50.0 },
+            2e-4,
+            0.3,
+            history,
+        );
+        s.settings = s.settings.with_scheme(Scheme::Extrapolated);
+        straight_equals_continued(&s, &[1, 733, 1001]);
+        let mut newmark = Integrator::new(
+            &s.model,
+            s.rotor.clone(),
+            s.settings.with_scheme(Scheme::Newmark),
+        )
+        .unwrap();
+        let plain = newmark.initial_state();
+        let ext = Integrator::new(&s.model, s.rotor.clone(), s.settings).unwrap();
+        assert!(
+            matches!(
+                ext.check_state(&plain),
+                Err(StateError::Levels { found: 0, .. })
+            ),
+            "{:?}",
+            ext.check_state(&plain)
+        );
+    }
 }
 
 /// A state that this run cannot reach is refused with the reason, never stepped: another

@@ -455,8 +455,16 @@ fn cli_agreement_exits_0() {
 #[test]
 fn cli_disagreement_exits_1() {
     // 26 steps per period at 18.79 Hz: Newmark's error is ~1e-1, far above 1e-4
-    let (status, out, err) =
-        rheodyn_validate(&["--at", "18.79", "--dt", "2e-3", "--tolerance", "1e-4"]);
+    let (status, out, err) = rheodyn_validate(&[
+        "--at",
+        "18.79",
+        "--dt",
+        "2e-3",
+        "--tolerance",
+        "1e-4",
+        "--scheme",
+        "newmark",
+    ]);
     assert_eq!(status, 1, "stdout:\n{out}\nstderr:\n{err}");
     assert!(last_max_error(&out) > 1e-4);
     assert!(out.contains("DISAGREEMENT"), "{out}");

@@ -722,3 +722,55 @@ fn a_sweep_point_is_planned_as_its_command() {
         "sweep {swept} against the plan {top}"
     );
 }
+
+/// The step scheme: the case's `[time] scheme`, replaced by the option; the CLI runs it and
+/// says so in its summary line and its attributes (`scheme`, `extrapolation_exponents`).
+#[test]
+fn the_scheme_comes_from_the_case_or_the_option() {
+    use rheodyn::settings::Scheme;
+    let text = std::fs::read_to_string("cases/sdof.toml").unwrap().replace(
+        "history = \"fast\"",
+        "history = \"fast\"\nscheme = \"extrapolated\"",
+    );
+    let case = Case::parse(Path::new("sdof_extrapolated.toml"), &text).expect("a valid case");
+    assert_eq!(case.time().scheme(), Scheme::Extrapolated);
+    let plan = SimulatePlan::new(&case, SimulateOptions::default()).unwrap();
+    assert_eq!(plan.settings().scheme(), Scheme::Extrapolated);
+    let integ = plan.integrator().unwrap();
+    let e = integ.extrapolation().expect("three levels");
+    assert_eq!(e.levels(), 3);
+    assert!(
+        (e.exponents()[1] - 2.3).abs() < 1e-12,
+        "{:?}",
+        e.exponents()
+    );
+    let plan = SimulatePlan::new(
+        &case,
+        SimulateOptions {
+            scheme: Some(Scheme::Newmark),
+            ..SimulateOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(plan.settings().scheme(), Scheme::Newmark);
+    assert!(plan.integrator().unwrap().extrapolation().is_none());
+    // the binary: the summary line names the levels
+    let w = Work::new();
+    let out = w.run(&[
+        "simulate",
+        "cases/sdof.toml",
+        "--scheme",
+        "extrapolated",
+        "--duration",
+        "0.5",
+        "-o",
+        "x.csv",
+        "-q",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{stdout}");
+    assert!(
+        stdout.contains("extrapolated over 3 levels h/1..h/4: 7 Newmark steps each"),
+        "{stdout}"
+    );
+}

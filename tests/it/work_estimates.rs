@@ -14,6 +14,7 @@ use crate::common::catalogue::paper_machine;
 use rheodyn::frequency::{complex_modes, complex_modes_observed, ModeSettings};
 use rheodyn::model::Model;
 use rheodyn::plan::{PlanError, ValidateOptions, ValidatePlan};
+use rheodyn::settings::Scheme;
 
 #[test]
 fn check_refuses_thirty_thousand_absorbers_at_once() {
@@ -81,6 +82,8 @@ fn the_modes_report_their_progress_to_an_observer() {
     }
 }
 
+/// With Newmark, the order-2 reference, whose work at 1e−12 is hours (the default extrapolated
+/// scheme's, order 4, is far less: `extrapolated_validation_at_1e_12_is_estimated_from_its_own_order`).
 #[test]
 fn validate_at_a_tolerance_of_1e_12_says_how_long_or_is_refused_before_any_step() {
     // before: > 100 s of silence; now the estimate (hours) is the first line on stderr
@@ -90,6 +93,8 @@ fn validate_at_a_tolerance_of_1e_12_says_how_long_or_is_refused_before_any_step(
         "cases/paper_machine.toml",
         "--tolerance",
         "1e-12",
+        "--scheme",
+        "newmark",
     ]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     let first = stderr.lines().next().unwrap_or_default();
@@ -115,6 +120,8 @@ fn validate_at_a_tolerance_of_1e_12_says_how_long_or_is_refused_before_any_step(
             "1e-12",
             "--at",
             "46,47,48,49,50,51,52,53",
+            "--scheme",
+            "newmark",
         ],
         EXIT_BAD_INPUT,
     );
@@ -132,6 +139,38 @@ fn validate_at_a_tolerance_of_1e_12_says_how_long_or_is_refused_before_any_step(
     }
 }
 
+/// The extrapolated scheme's work estimate follows its own step rule (order 4) and counts every
+/// level's Newmark steps: at 1e−12 its step at 50 Hz is far larger than Newmark's 1e−9 s cap.
+#[test]
+fn extrapolated_validation_at_1e_12_is_estimated_from_its_own_order() {
+    let case = paper_machine();
+    let plan = |scheme| {
+        ValidatePlan::new(
+            &case,
+            ValidateOptions {
+                at_hz: Some(vec![50.0]),
+                tolerance: 1e-12,
+                scheme,
+                ..ValidateOptions::default()
+            },
+        )
+        .expect("one speed is planned")
+    };
+    let (ext, newmark) = (plan(Scheme::Extrapolated), plan(Scheme::Newmark));
+    assert!(
+        ext.work().seconds < newmark.work().seconds / 10.0,
+        "{} against {}",
+        ext.work(),
+        newmark.work()
+    );
+    assert!(
+        !ext.work().count.contains("dt down to 1.000e-9 s"),
+        "{}",
+        ext.work()
+    );
+}
+
+/// With Newmark (see above).
 #[test]
 fn a_long_validation_is_warned_about_and_a_short_one_is_not() {
     let case = paper_machine();
@@ -141,6 +180,7 @@ fn a_long_validation_is_warned_about_and_a_short_one_is_not() {
         ValidateOptions {
             at_hz: Some(vec![50.0]),
             tolerance: 1e-12,
+            scheme: Scheme::Newmark,
             ..ValidateOptions::default()
         },
     )
@@ -177,6 +217,7 @@ fn a_long_validation_is_warned_about_and_a_short_one_is_not() {
         ValidateOptions {
             at_hz: Some((46..=53).map(f64::from).collect()),
             tolerance: 1e-12,
+            scheme: Scheme::Newmark,
             ..ValidateOptions::default()
         },
     )

@@ -75,13 +75,15 @@ Steady-state check (sine loads): the load-pole residue part is
 
 Outputs (in the directory of this script):
     sdof_rk_sine.csv, sdof_rk_step.csv, sdof_paper_sine.csv,
-    sdof_damped_sine.csv, sdof_exp_sine.csv  (header "t,x", 17 significant
+    sdof_damped_sine.csv, sdof_exp_sine.csv, sdof_a005_sine.csv  (header "t,x", 17 significant
     digits, x from method A), sdof_summary.txt.
 
 How to run:
     nice /work/venv/bin/python tests/reference/sdof_laplace.py [--jobs 2]
-        [--case NAME ...]
-    (--case restricts the run; the summary then only contains those cases.)
+        [--case NAME ...] [--summary FILE]
+    (--case restricts the run; the summary then only contains those cases, and --summary
+    names its file: sdof_a005_sine was added later, by
+    `--case sdof_a005_sine --summary sdof_a005_summary.txt`.)
 Runtime: about 7 min wall with --jobs 2 on a shared 2-core machine
     (method B dominates; ~12 min CPU in total).  Working precision 30 digits (method A).
 """
@@ -109,6 +111,8 @@ CASES = [
     dict(name='sdof_damped_sine', m=100, d=200, c0='1e5', A='0.1',
          alpha='0.7', beta='2.0', load='sine', F0=100, fhz=4, t_end=4,
          dt='0.01'),
+    dict(name='sdof_a005_sine', m=100, d=0, c0='1e5', A='0.02', alpha='0.05',
+         beta='0.5', load='sine', F0=100, fhz=3, t_end=4, dt='0.01'),
     dict(name='sdof_exp_sine', m=100, d=0, c0='1e5', A='2.0', alpha='1',
          beta='4.0', load='sine', F0=100, fhz=3, t_end=4, dt='0.01'),
 ]
@@ -486,7 +490,7 @@ def run_case(c):
     return txt
 
 
-COST = dict(sdof_paper_sine=5, sdof_damped_sine=4, sdof_exp_sine=3, sdof_rk_sine=2,
+COST = dict(sdof_a005_sine=2, sdof_paper_sine=5, sdof_damped_sine=4, sdof_exp_sine=3, sdof_rk_sine=2,
             sdof_rk_step=1)
 
 
@@ -494,6 +498,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument('--jobs', type=int, default=1)
     ap.add_argument('--case', action='append')
+    ap.add_argument('--summary', default='sdof_summary.txt')
     a = ap.parse_args()
     cases = [c for c in CASES if not a.case or c['name'] in a.case]
     t0 = time.time()
@@ -511,7 +516,7 @@ def main():
             % (mp.__version__, DPS, time.time() - t0),
             'x in the CSVs is from method A (residues + branch-cut integral); differences are absolute',
             'unless marked rel (relative to max|x| of the case).']
-    with open(os.path.join(HERE, 'sdof_summary.txt'), 'w') as fh:
+    with open(os.path.join(HERE, a.summary), 'w') as fh:
         fh.write('\n'.join(head + res) + '\n')
 
 

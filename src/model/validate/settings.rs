@@ -7,7 +7,7 @@ use crate::model::diagnostics::one_of;
 use crate::model::schema::{RawEvaluation, RawResponse, RawTime};
 use crate::model::{Evaluation, GridError, ResponseGrid, Rotor};
 use crate::settings::{
-    check_duration, check_every, HistoryMethod, TimeSettings, TimeStep, Tolerance,
+    check_duration, check_every, HistoryMethod, Scheme, TimeSettings, TimeStep, Tolerance,
 };
 
 impl Validator<'_> {
@@ -60,6 +60,7 @@ impl Validator<'_> {
         let mut fast = true;
         let mut tolerance = Tolerance::DEFAULT;
         let mut every = 10;
+        let mut scheme = Scheme::Newmark;
         if let Some(t) = t {
             let raw = t.get_ref();
             if let Some(v) = &raw.dt {
@@ -111,21 +112,39 @@ impl Validator<'_> {
                     Err(e) => return self.err(Some(v.span()), "time.every", e.to_string()),
                 };
             }
+            if let Some(v) = &raw.scheme {
+                let name = v.get_ref().as_str();
+                scheme = match Scheme::from_name(name) {
+                    Some(s) => s,
+                    None => {
+                        return self.err(
+                            Some(v.span()),
+                            "time.scheme",
+                            format!(
+                                "unknown scheme \"{name}\": {}",
+                                one_of(name, &Scheme::NAMES)
+                            ),
+                        )
+                    }
+                };
+            }
         }
         let history = if fast {
             HistoryMethod::Fast(tolerance)
         } else {
             HistoryMethod::Direct
         };
-        TimeSettings::new(dt, duration, history, every).map_err(|e| {
-            crate::model::CaseError::invalid(
-                self.path,
-                self.text,
-                t.map(Spanned::span),
-                "time",
-                e.to_string(),
-            )
-        })
+        TimeSettings::new(dt, duration, history, every)
+            .map(|s| s.with_scheme(scheme))
+            .map_err(|e| {
+                crate::model::CaseError::invalid(
+                    self.path,
+                    self.text,
+                    t.map(Spanned::span),
+                    "time",
+                    e.to_string(),
+                )
+            })
     }
 
     pub(super) fn evaluation(&self, e: Option<&Spanned<RawEvaluation>>) -> Res<Evaluation> {
