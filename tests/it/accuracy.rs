@@ -117,23 +117,7 @@ fn step_error_bar_brackets_the_observed_step_error() {
                 20.0,
                 false,
             );
-            // row: time, speed, then (amplitude, phase) per tracked channel: find the mass's
-            // x acceleration by the summary's id
-            let axis = coarse.orders[0]
-                .axes
-                .iter()
-                .find(|a| a.name() == "mass.x")
-                .unwrap();
-            let id = axis.id;
-            let run_up = {
-                let settings =
-                    TimeSettings::new(TimeStep::new(h).unwrap(), 1.0, HistoryMethod::Direct, 1)
-                        .unwrap();
-                let integ =
-                    Integrator::new(&model, Rotor::Constant { speed_hz: speed }, settings).unwrap();
-                RunUp::new(&model, &case.evaluation(), &integ)
-            };
-            let i = run_up.tracker().amplitude_index_of(1, id).unwrap();
+            let (id, i) = mass_x_amplitude(&case, &model, &coarse, speed);
             let observed = (db(row_c[i]) - db(row_f[i])).abs();
             let s = step_sensitivity(&model, id, 1, speed).unwrap();
             let predicted = step_error_db(s, 2.0 * std::f64::consts::PI * speed, h);
@@ -178,19 +162,7 @@ fn extrapolated_step_error_bar_brackets_the_observed_step_error() {
                 )
             };
             let ((coarse, row_c), (_, row_f)) = (go(h), go(h / 4.0));
-            let axis = coarse.orders[0]
-                .axes
-                .iter()
-                .find(|a| a.name() == "mass.x")
-                .unwrap();
-            let run_up = {
-                let settings =
-                    TimeSettings::new(TimeStep::new(h).unwrap(), 1.0, HistoryMethod::Direct, 1)
-                        .unwrap();
-                let integ = Integrator::new(&model, rotor.clone(), settings).unwrap();
-                RunUp::new(&model, &case.evaluation(), &integ)
-            };
-            let i = run_up.tracker().amplitude_index_of(1, axis.id).unwrap();
+            let (_, i) = mass_x_amplitude(&case, &model, &coarse, speed);
             let observed = (db(row_c[i]) - db(row_f[i])).abs();
             let e = coarse.accuracy.as_ref().unwrap().verdict.unwrap();
             let newmark = step_error_db(e.sensitivity, 2.0 * std::f64::consts::PI * speed, h);
@@ -206,6 +178,27 @@ fn extrapolated_step_error_bar_brackets_the_observed_step_error() {
             );
         }
     }
+}
+
+/// The mass's x acceleration in a tracking row (time, speed, then amplitude and phase per
+/// tracked channel): its summary id and the index of its order-1 amplitude.
+fn mass_x_amplitude(
+    case: &Case,
+    model: &Model,
+    summary: &RunUpSummary,
+    speed: f64,
+) -> (rheodyn::channel::ChannelId, usize) {
+    let axis = summary.orders[0]
+        .axes
+        .iter()
+        .find(|a| a.name() == "mass.x")
+        .unwrap();
+    let settings =
+        TimeSettings::new(TimeStep::new(1e-3).unwrap(), 1.0, HistoryMethod::Direct, 1).unwrap();
+    let integ = Integrator::new(model, Rotor::Constant { speed_hz: speed }, settings).unwrap();
+    let run_up = RunUp::new(model, &case.evaluation(), &integ);
+    let i = run_up.tracker().amplitude_index_of(1, axis.id).unwrap();
+    (axis.id, i)
 }
 
 /// The SDOF's mode: (frequency, half-power bandwidth) in Hz, from the complex modes.

@@ -130,13 +130,7 @@ fn weakly_singular_sdof_matches_the_inverse_laplace_transform() {
 fn weakly_singular_sdof_step_response_matches_the_inverse_laplace_transform() {
     // a step load: f = F for t > 0 is a harmonic load with phase 90° at zero speed... use a
     // constant speed so low that sin(Φ + 90°) stays 1 within 1e-12 over 4 s
-    let s = Sdof {
-        speed_hz: 1e-9,
-        ..Sdof::reference()
-    };
-    let mut text = s.toml();
-    text = text.replace("amplitude = 1e2", "amplitude = 1e2\nphase_deg = 90.0");
-    let case = common::catalogue::case_from("step.toml", &text);
+    let case = step_case();
     let model = Model::build(&case).expect("the model assembles");
     let reference = read_reference("sdof_rk_step");
     let mut errs = Vec::new();
@@ -165,46 +159,19 @@ fn weakly_singular_sdof_step_response_matches_the_inverse_laplace_transform() {
 
 #[test]
 fn damped_sdof_with_alpha_07_matches_the_inverse_laplace_transform() {
-    let s = Sdof {
-        damping: 200.0,
-        kernel: Some(RkParams {
-            a: 0.1,
-            alpha: 0.7,
-            beta: 2.0,
-        }),
-        speed_hz: 4.0,
-        ..Sdof::reference()
-    };
+    let s = damped_sdof();
     check_against_laplace("sdof_damped_sine", s, [1e-3, 5e-4, 2.5e-4], 4.0, 2e-4);
 }
 
 #[test]
 fn exponential_kernel_sdof_matches_the_equivalent_ode() {
-    let s = Sdof {
-        kernel: Some(RkParams {
-            a: 2.0,
-            alpha: 1.0,
-            beta: 4.0,
-        }),
-        ..Sdof::reference()
-    };
+    let s = exponential_sdof();
     check_against_laplace("sdof_exp_sine", s, [1e-3, 5e-4, 2.5e-4], 4.0, 2e-4);
 }
 
 #[test]
 fn paper_mount_sdof_at_50_hz_matches_the_inverse_laplace_transform() {
-    let s = Sdof {
-        mass: 350.0,
-        stiffness: 5.1804e6,
-        damping: 0.0,
-        kernel: Some(RkParams {
-            a: 0.01,
-            alpha: 0.1,
-            beta: 0.05,
-        }),
-        force: 15.0,
-        speed_hz: 50.0,
-    };
+    let s = paper_mount_sdof();
     check_against_laplace("sdof_paper_sine", s, [1e-4, 5e-5, 2.5e-5], 0.5, 2e-4);
 }
 
@@ -517,18 +484,7 @@ fn extrapolated_scheme_is_fourth_order_at_alpha_005() {
 
 #[test]
 fn extrapolated_scheme_is_fourth_order_at_alpha_01_on_the_paper_mount() {
-    let s = Sdof {
-        mass: 350.0,
-        stiffness: 5.1804e6,
-        damping: 0.0,
-        kernel: Some(RkParams {
-            a: 0.01,
-            alpha: 0.1,
-            beta: 0.05,
-        }),
-        force: 15.0,
-        speed_hz: 50.0,
-    };
+    let s = paper_mount_sdof();
     check_extrapolated("sdof_paper_sine", s, [5e-4, 2.5e-4, 1.25e-4], 0.5);
 }
 
@@ -544,29 +500,13 @@ fn extrapolated_scheme_is_fourth_order_at_alpha_03() {
 
 #[test]
 fn extrapolated_scheme_is_fourth_order_at_alpha_07_with_damping() {
-    let s = Sdof {
-        damping: 200.0,
-        kernel: Some(RkParams {
-            a: 0.1,
-            alpha: 0.7,
-            beta: 2.0,
-        }),
-        speed_hz: 4.0,
-        ..Sdof::reference()
-    };
+    let s = damped_sdof();
     check_extrapolated("sdof_damped_sine", s, [2.5e-3, 1.25e-3, 6.25e-4], 4.0);
 }
 
 #[test]
 fn extrapolated_scheme_is_fourth_order_at_alpha_1() {
-    let s = Sdof {
-        kernel: Some(RkParams {
-            a: 2.0,
-            alpha: 1.0,
-            beta: 4.0,
-        }),
-        ..Sdof::reference()
-    };
+    let s = exponential_sdof();
     check_extrapolated("sdof_exp_sine", s, [2.5e-3, 1.25e-3, 6.25e-4], 4.0);
 }
 
@@ -576,14 +516,7 @@ fn extrapolated_scheme_is_fourth_order_at_alpha_1() {
 /// response, 20 000 times more accurate than Newmark at the same step.
 #[test]
 fn extrapolated_step_response_order() {
-    let s = Sdof {
-        speed_hz: 1e-9,
-        ..Sdof::reference()
-    };
-    let text = s
-        .toml()
-        .replace("amplitude = 1e2", "amplitude = 1e2\nphase_deg = 90.0");
-    let case = common::catalogue::case_from("step.toml", &text);
+    let case = step_case();
     let model = Model::build(&case).expect("the model assembles");
     let reference = read_reference("sdof_rk_step");
     let peak = reference.iter().fold(0.0f64, |m, r| m.max(r.1.abs()));
@@ -614,4 +547,59 @@ fn extrapolated_step_response_order() {
         "{errs:?} against Newmark {newmark:e}"
     );
     assert!(orders.iter().all(|&o| o >= 3.0), "orders {orders:?}");
+}
+
+/// The damped α = 0.7 body of `sdof_damped_sine`.
+fn damped_sdof() -> Sdof {
+    Sdof {
+        damping: 200.0,
+        kernel: Some(RkParams {
+            a: 0.1,
+            alpha: 0.7,
+            beta: 2.0,
+        }),
+        speed_hz: 4.0,
+        ..Sdof::reference()
+    }
+}
+
+/// The exponential-kernel (α = 1) body of `sdof_exp_sine`.
+fn exponential_sdof() -> Sdof {
+    Sdof {
+        kernel: Some(RkParams {
+            a: 2.0,
+            alpha: 1.0,
+            beta: 4.0,
+        }),
+        ..Sdof::reference()
+    }
+}
+
+/// The paper's mount under 350 kg at 50 Hz, `sdof_paper_sine`.
+fn paper_mount_sdof() -> Sdof {
+    Sdof {
+        mass: 350.0,
+        stiffness: 5.1804e6,
+        damping: 0.0,
+        kernel: Some(RkParams {
+            a: 0.01,
+            alpha: 0.1,
+            beta: 0.05,
+        }),
+        force: 15.0,
+        speed_hz: 50.0,
+    }
+}
+
+/// The reference body under a step load (`sdof_rk_step`): a harmonic load at 90° phase and a
+/// speed so low that sin(Φ + 90°) stays 1 within 1e−12 over 4 s.
+fn step_case() -> rheodyn::model::Case {
+    let s = Sdof {
+        speed_hz: 1e-9,
+        ..Sdof::reference()
+    };
+    let text = s
+        .toml()
+        .replace("amplitude = 1e2", "amplitude = 1e2\nphase_deg = 90.0");
+    common::catalogue::case_from("step.toml", &text)
 }
