@@ -347,7 +347,24 @@ pub(crate) fn solve_bordered(
     corner: &DMatrix<C64>,
     rhs: &DVector<C64>,
 ) -> Option<DVector<C64>> {
+    solve_bordered_det(p, d, cols, rows, corner, rhs, None)
+}
+
+/// [`solve_bordered`], and `ln|det|` of the whole bordered matrix into `log_det` when given:
+/// the determinant is that of the hub times those of the eliminated chains' blocks
+/// (`det [[A, B], [C, E]] = det A · det(E − C A⁻¹ B)`, one chain at a time), each taken in
+/// logarithms so that a product over many chains cannot overflow.
+fn solve_bordered_det(
+    p: &Pattern,
+    d: &Blocks<C64>,
+    cols: &[DVector<C64>],
+    rows: &[DVector<C64>],
+    corner: &DMatrix<C64>,
+    rhs: &DVector<C64>,
+    log_det: Option<&mut f64>,
+) -> Option<DVector<C64>> {
     let (nb, n, pb) = (p.nb, p.n, cols.len());
+    let mut log_det_chains = 0.0;
     let r = nb + pb;
     let zero = C64::new(0.0, 0.0);
     let scale_sq = max_abs_sq(&d.bb);
@@ -421,6 +438,13 @@ pub(crate) fn solve_bordered(
             continue;
         }
         at.push(Some(t_all.len()));
+        if log_det.is_some() {
+            log_det_chains += if len == 1 {
+                d.cc[ci][(0, 0)].norm().ln()
+            } else {
+                d.cc[ci].determinant().norm().ln()
+            };
+        }
         for i in 0..len {
             let mut z = zero;
             for k in 0..len {
@@ -503,7 +527,12 @@ pub(crate) fn solve_bordered(
             }
         }
     }
-    let z = s.lu().solve(&sr)?;
+    let lu = s.lu();
+    if let Some(ld) = log_det {
+        let u = lu.u();
+        *ld = log_det_chains + (0..h).map(|i| u[(i, i)].norm().ln()).sum::<f64>();
+    }
+    let z = lu.solve(&sr)?;
     let mut out = DVector::<C64>::zeros(n + pb);
     let zr: Vec<C64> = (0..r).map(|j| z[red(j)]).collect();
     out.rows_mut(0, nb).copy_from(&z.rows(0, nb));
@@ -539,6 +568,18 @@ pub(crate) fn solve_bordered(
 /// Solve `D x = f` ([`solve_bordered`] without border).
 pub(crate) fn solve(p: &Pattern, d: &Blocks<C64>, f: &DVector<C64>) -> Option<DVector<C64>> {
     solve_bordered(p, d, &[], &[], &DMatrix::zeros(0, 0), f)
+}
+
+/// Solve `D x = f` and `ln|det D|` ([`solve`] with the determinant of
+/// [`solve_bordered_det`]); the determinant is finite wherever the solve succeeds.
+pub(crate) fn solve_log_det(
+    p: &Pattern,
+    d: &Blocks<C64>,
+    f: &DVector<C64>,
+) -> Option<(DVector<C64>, f64)> {
+    let mut ld = f64::NAN;
+    let x = solve_bordered_det(p, d, &[], &[], &DMatrix::zeros(0, 0), f, Some(&mut ld))?;
+    Some((x, ld))
 }
 
 #[cfg(test)]

@@ -6,6 +6,7 @@
 //! `cos(Φ+ν) → e^{−iν}`; `q(t) = Re(Q e^{−iωt})`.
 
 pub(crate) mod arrow;
+pub(crate) mod attached;
 pub(crate) mod channels;
 pub(crate) mod dynamic;
 pub mod interference;

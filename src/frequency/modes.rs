@@ -197,6 +197,19 @@ impl<'a> Solver<'a> {
         }
     }
 
+    /// `D_t(ω)⁻¹ r` (`None` if `D_t(ω)` is singular).
+    fn solve(&self, t: f64, w: Complex64, r: &DVector<Complex64>) -> Option<DVector<Complex64>> {
+        match &self.arrow {
+            Some(a) => {
+                let mut b = self.buffers.borrow_mut();
+                let (d, _) = b.as_mut().expect("buffers of the arrow blocks");
+                a.dynamic_at(self.model, t, w, d);
+                arrow::solve(&a.pattern, d, r)
+            }
+            None => d_t(self.model, t, w).lu().solve(r),
+        }
+    }
+
     /// `M v`.
     fn mass_mul(&self, v: &DVector<Complex64>) -> DVector<Complex64> {
         match &self.arrow {
@@ -381,6 +394,56 @@ impl<'a> Solver<'a> {
 /// O(n) for a model of arrow shape.
 pub fn root_residual(model: &Model, w: Complex64, v: &DVector<Complex64>) -> f64 {
     Solver::new(model, true).root_residual(w, v)
+}
+
+/// Complex natural frequencies near given ones, each found alone, without following every
+/// mode from the elastic start ([`complex_modes`]): the in-band candidates of the tuning's
+/// band maximum ([`super::tuning`]). From a start ω₀, the shape of one inverse iteration
+/// `v₀ = D(ω₀)⁻¹ r` (r a fixed pseudo-random vector: near a root, `D⁻¹` amplifies its shape
+/// above every other) and Newton's method on the bordered system of the module docs at
+/// `t = 1`; a converged root must pass the root check of [`complex_modes`] (`ρ < 1e−10`).
+/// O(n) a Newton step for a model of arrow shape.
+pub(crate) struct RootSearch<'a> {
+    solver: Solver<'a>,
+    settings: ModeSettings,
+    probe: DVector<Complex64>,
+}
+
+impl<'a> RootSearch<'a> {
+    /// The search on `model` (its arrow blocks built once).
+    pub fn new(model: &'a Model) -> RootSearch<'a> {
+        let mut s: u64 = 0x9e37_79b9_7f4a_7c15;
+        let probe = DVector::from_fn(model.dim(), |_, _| {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            Complex64::new(0.5 + (s >> 11) as f64 / (1u64 << 53) as f64, 0.0)
+        });
+        RootSearch {
+            solver: Solver::new(model, true),
+            settings: ModeSettings::default(),
+            probe,
+        }
+    }
+
+    /// The root Newton's method converges to from `omega0` (rad/s, `D(omega0)` regular), if
+    /// it converges to one with `Re ω > 0` that passes the root check.
+    pub fn root_near(&self, omega0: f64) -> Option<Complex64> {
+        let w0 = Complex64::new(omega0, 0.0);
+        let v = self.solver.solve(1.0, w0, &self.probe)?;
+        let norm = v.norm();
+        if !(norm > 0.0 && norm.is_finite()) {
+            return None;
+        }
+        let (w, v) = self.solver.newton(
+            1.0,
+            w0,
+            &(v / Complex64::new(norm, 0.0)),
+            &[],
+            self.settings.max_newton,
+        )?;
+        (w.re > 0.0 && self.solver.root_residual(w, &v) < 1e-10).then_some(w)
+    }
 }
 
 /// `σ_min / σ_max` of `D(ω)` of the full hereditary model, by a dense singular value

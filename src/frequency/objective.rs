@@ -7,6 +7,7 @@
 //! references: acceleration the case's `[levels] reference_accel` (default 1e−6 m/s²),
 //! velocity 1e−9 m/s, displacement 1e−12 m.
 
+use nalgebra::DVector;
 use num_complex::Complex64;
 
 use super::response::FrequencyWorkspace;
@@ -112,22 +113,53 @@ impl Objective {
         f_hz: f64,
         order: u32,
     ) -> Option<Vec<f64>> {
-        let q = ws.solve(model, f_hz, order)?;
+        let (q, _) = ws.observed_log_det(model, f_hz, order)?;
+        Some(self.levels_of(model, f_hz, &q))
+    }
+
+    /// Level of every judged channel of the response `q` at excitation frequency `f_hz`
+    /// (`q` over all coordinates, or over the body coordinates alone, which hold every
+    /// observed point: [`FrequencyWorkspace::observed_log_det`]).
+    fn levels_of(&self, model: &Model, f_hz: f64, q: &DVector<Complex64>) -> Vec<f64> {
         let w = 2.0 * std::f64::consts::PI * f_hz;
         let reference = self.quantity.reference(&model.levels);
-        Some(
-            self.channels_of(model)
-                .into_iter()
-                .map(|(p, ax)| {
-                    let map = &model.observers[p].map;
-                    let mut d = Complex64::new(0.0, 0.0);
-                    for (c, qc) in q.iter().enumerate() {
-                        d += qc * map[(ax, c)];
-                    }
-                    reference.level_db(d.norm() * self.quantity.factor(w))
-                })
-                .collect(),
-        )
+        self.channels_of(model)
+            .into_iter()
+            .map(|(p, ax)| {
+                let map = &model.observers[p].map;
+                let mut d = Complex64::new(0.0, 0.0);
+                for (c, qc) in q.iter().enumerate() {
+                    d += qc * map[(ax, c)];
+                }
+                reference.level_db(d.norm() * self.quantity.factor(w))
+            })
+            .collect()
+    }
+
+    /// The largest of `levels` and its `(point, axis)`.
+    fn max_of(&self, model: &Model, levels: Vec<f64>) -> (f64, usize, usize) {
+        let mut best = (f64::NEG_INFINITY, 0, 0);
+        for ((p, a), l) in self.channels_of(model).into_iter().zip(levels) {
+            if l > best.0 {
+                best = (l, p, a);
+            }
+        }
+        best
+    }
+
+    /// [`Objective::max_level_at`], and `ln|det D(ω)|` there from the same factorisation
+    /// (`−∞` where `D` is singular: the level is then `+∞`).
+    pub(crate) fn max_level_and_log_det_at(
+        &self,
+        model: &Model,
+        ws: &mut FrequencyWorkspace,
+        f_hz: f64,
+        order: u32,
+    ) -> ((f64, usize, usize), f64) {
+        match ws.observed_log_det(model, f_hz, order) {
+            Some((q, log_det)) => (self.max_of(model, self.levels_of(model, f_hz, &q)), log_det),
+            None => ((f64::INFINITY, 0, 0), f64::NEG_INFINITY),
+        }
     }
 
     /// The largest judged level at one excitation frequency and its `(point, axis)`.
@@ -138,16 +170,6 @@ impl Objective {
         f_hz: f64,
         order: u32,
     ) -> (f64, usize, usize) {
-        let chans = self.channels_of(model);
-        let Some(levels) = self.levels_at(model, ws, f_hz, order) else {
-            return (f64::INFINITY, 0, 0);
-        };
-        let mut best = (f64::NEG_INFINITY, 0, 0);
-        for ((p, a), l) in chans.into_iter().zip(levels) {
-            if l > best.0 {
-                best = (l, p, a);
-            }
-        }
-        best
+        self.max_level_and_log_det_at(model, ws, f_hz, order).0
     }
 }

@@ -21,6 +21,7 @@ use num_complex::Complex64;
 use rayon::prelude::*;
 
 use super::arrow::{self, ArrowModel, Blocks};
+use super::attached::AttachedModel;
 use super::channels::Channels;
 use super::dynamic::dynamic_stiffness_into;
 use crate::channel::{Channel, ChannelId, ChannelKind, Dof, Quantity};
@@ -69,6 +70,9 @@ pub struct FrequencyWorkspace {
     d: DMatrix<Complex64>,
     f: DVector<Complex64>,
     arrow: Option<(ArrowModel, Blocks<Complex64>)>,
+    /// The one-attachment blocks ([`super::attached`]), made at the first
+    /// [`FrequencyWorkspace::observed_log_det`] (`Some(None)`: the model has no such form).
+    attached: Option<Option<AttachedModel>>,
 }
 
 impl FrequencyWorkspace {
@@ -82,7 +86,43 @@ impl FrequencyWorkspace {
             d: DMatrix::zeros(0, 0),
             f: DVector::zeros(model.dim()),
             arrow,
+            attached: None,
         }
+    }
+
+    /// The one-attachment blocks of `model` ([`super::attached`]), if it has that form.
+    pub(crate) fn attached(&mut self, model: &Model) -> Option<&AttachedModel> {
+        let arrow = &self.arrow;
+        self.attached
+            .get_or_insert_with(|| {
+                arrow
+                    .as_ref()
+                    .and_then(|(a, _)| AttachedModel::new(model, a))
+            })
+            .as_ref()
+    }
+
+    /// The response at the observed coordinates and `ln|det D(ω)|` for excitation frequency
+    /// `f_hz`: with one-attachment blocks ([`super::attached`]) the body coordinates alone
+    /// (every observed point is on the body; the vector has `nb` entries, the first of the
+    /// model's coordinates), O(chains) with the body block factorised; otherwise (or where a
+    /// chain is driven at its own resonance) [`FrequencyWorkspace::solve_log_det`]'s whole
+    /// response. `None` if `D` is singular.
+    pub(crate) fn observed_log_det(
+        &mut self,
+        model: &Model,
+        f_hz: f64,
+        order: u32,
+    ) -> Option<(DVector<Complex64>, f64)> {
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        if self.attached(model).is_some() {
+            load_amplitudes_into(model, w, order, &mut self.f);
+            let att = self.attached.as_ref().and_then(|a| a.as_ref());
+            if let Some(r) = att.and_then(|a| a.solve_log_det(model, w, &self.f)) {
+                return Some(r);
+            }
+        }
+        self.solve_log_det(model, f_hz, order)
     }
 
     /// Solve `D(ω) Q = F̂` for excitation frequency `f_hz`; `None` if `D` is singular.
@@ -96,6 +136,32 @@ impl FrequencyWorkspace {
             }
         }
         self.solve_dense(model, f_hz)
+    }
+
+    /// [`FrequencyWorkspace::solve`], and `ln|det D(ω)|` at the same frequency (from the
+    /// same factorisation: O(n) for an arrow-shaped model). `None` if `D` is singular.
+    pub(crate) fn solve_log_det(
+        &mut self,
+        model: &Model,
+        f_hz: f64,
+        order: u32,
+    ) -> Option<(DVector<Complex64>, f64)> {
+        let w = 2.0 * std::f64::consts::PI * f_hz;
+        load_amplitudes_into(model, w, order, &mut self.f);
+        if let Some((a, d)) = &mut self.arrow {
+            a.dynamic_at(model, 1.0, Complex64::new(w, 0.0), d);
+            if let Some(r) = arrow::solve_log_det(&a.pattern, d, &self.f) {
+                return Some(r);
+            }
+        }
+        if self.d.nrows() != model.dim() {
+            self.d = DMatrix::zeros(model.dim(), model.dim());
+        }
+        dynamic_stiffness_into(model, Complex64::new(w, 0.0), &mut self.d);
+        let lu = self.d.clone().lu();
+        let u = lu.u();
+        let log_det = (0..model.dim()).map(|i| u[(i, i)].norm().ln()).sum();
+        lu.solve(&self.f).map(|q| (q, log_det))
     }
 
     /// The dense solve: the LU (partial pivoting) of the full `D(ω)`, O(n³). The reference of

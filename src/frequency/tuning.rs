@@ -4,11 +4,33 @@
 //!
 //! The band maximum `L_max(f_t) = max_{f ∈ band} max_{points, axes} L(f)` is found reliably:
 //! levels on a grid fine enough to resolve the narrowest resonance (step ≤ band/400), plus the
-//! band edges and the real parts of every complex natural frequency inside the band as
+//! band edges and the real parts of the complex natural frequencies inside the band as
 //! candidates; every local maximum is then refined by golden-section search between its grid
 //! neighbours. The outer minimisation samples the search range (the reported curve) and refines
 //! the best sample by golden-section search on its bracket.
+//!
+//! **The in-band roots alone.** A resonance the grid can miss is one narrower than its step,
+//! i.e. a root `ω_r = a − ib` of `det D` with `b` below the step, near the real axis. Along the
+//! real axis `ln|det D(ω)| = ln|ω − ω_r| + (smooth)` has a dip of depth `ln b` at `a` whatever
+//! the load and the observed points (the determinant does not see them), so the grid point
+//! nearest such a root is a local minimum of the grid's `ln|det D|`, which the grid's solves
+//! give at no extra cost (the determinant of the factorisation). Newton's method on
+//! `det D = 0` from each of those minima finds the roots; only those with real part inside the
+//! band become candidates. This replaces following every one of the n modes from the elastic
+//! start (`complex_modes`, O(n²) a tuning, ≈ 1 s at 276 coordinates) with a few Newton steps a
+//! dip: a broad root (b of several grid steps) that leaves no dip is resolved by the grid
+//! itself. The dip argument is for an isolated root: two narrow roots within about a grid step
+//! of each other can share one dip, and Newton then finds one of them (the tests compare the
+//! roots found with the full tracking, `tuning/tests.rs`). Where the model's absorber chains hang by one attachment each (every model of
+//! [`Model::build`] with one- and two-mass absorbers), levels and determinant come from the
+//! body's Schur complement alone ([`super::attached`]), O(chains) a frequency.
 
+use std::f64::consts::PI;
+
+use num_complex::Complex64;
+
+use super::modes::RootSearch;
+#[cfg(test)]
 use super::modes::{complex_modes, ModeSettings};
 pub(crate) use super::objective::{Objective, Quantity};
 use super::response::FrequencyWorkspace;
@@ -104,7 +126,7 @@ pub(crate) fn golden_max(
     }
 }
 
-/// The largest level over `[lo, hi]` (Hz of excitation) of a model.
+/// The largest level over `[lo, hi]` (Hz of excitation) of a model (module docs).
 pub fn band_maximum(
     model: &Model,
     lo: f64,
@@ -113,23 +135,83 @@ pub fn band_maximum(
     settings: &TuneSettings,
 ) -> BandMaximum {
     let mut ws = FrequencyWorkspace::new(model);
-    let n = settings.band_points.max(3);
-    let mut grid = linspace(lo, hi, n);
-    if let Ok(modes) = complex_modes(model, &ModeSettings::default()) {
-        for m in modes {
-            // resonance peaks lie near the real parts of the roots (excitation frequency axis)
-            let f = m.f_hz();
-            if f > lo && f < hi {
-                grid.push(f);
-            }
+    let grid = linspace(lo, hi, settings.band_points.max(3));
+    let (vals, log_det): (Vec<(f64, usize, usize)>, Vec<f64>) = grid
+        .iter()
+        .map(|&f| {
+            settings
+                .objective
+                .max_level_and_log_det_at(model, &mut ws, f, order)
+        })
+        .unzip();
+    let roots = in_band_roots(model, &mut ws, &grid, &log_det, lo, hi);
+    let candidates: Vec<f64> = roots.iter().map(|w| w.re / (2.0 * PI)).collect();
+    maximum_over(model, &mut ws, grid, vals, &candidates, order, settings)
+}
+
+/// The complex natural frequencies with real part inside `(lo, hi)` (Hz) that the grid's
+/// `ln|det D|` points to (module docs): Newton's method from every local minimum of
+/// `ln|det D|` over the grid, on `det D` itself where the model's chains hang by one
+/// attachment each ([`super::attached`]), else (or should that not converge) on the bordered
+/// system of the mode tracking ([`RootSearch`]); each root once.
+fn in_band_roots(
+    model: &Model,
+    ws: &mut FrequencyWorkspace,
+    grid: &[f64],
+    log_det: &[f64],
+    lo: f64,
+    hi: f64,
+) -> Vec<Complex64> {
+    let mut search: Option<RootSearch> = None;
+    let n = grid.len();
+    let mut roots: Vec<Complex64> = Vec::new();
+    for i in 0..n {
+        let d = log_det[i];
+        let dip =
+            d.is_finite() && (i == 0 || d <= log_det[i - 1]) && (i + 1 == n || d <= log_det[i + 1]);
+        if !dip {
+            continue;
+        }
+        let w0 = 2.0 * PI * grid[i];
+        let root = ws
+            .attached(model)
+            .and_then(|a| a.root_near(model, w0))
+            .or_else(|| {
+                search
+                    .get_or_insert_with(|| RootSearch::new(model))
+                    .root_near(w0)
+            });
+        let Some(w) = root else {
+            continue;
+        };
+        let f = w.re / (2.0 * PI);
+        if f > lo && f < hi && !roots.iter().any(|r| (r - w).norm() <= 1e-8 * w.norm()) {
+            roots.push(w);
         }
     }
-    grid.sort_by(f64::total_cmp);
-    grid.dedup();
-    let vals: Vec<(f64, usize, usize)> = grid
-        .iter()
-        .map(|&f| settings.objective.max_level_at(model, &mut ws, f, order))
-        .collect();
+    roots
+}
+
+/// The band maximum from the levels `vals` on `grid` (ascending) and the candidate
+/// frequencies `candidates` (evaluated here): every local maximum of the merged points is
+/// refined by golden-section search between its neighbours.
+fn maximum_over(
+    model: &Model,
+    ws: &mut FrequencyWorkspace,
+    grid: Vec<f64>,
+    vals: Vec<(f64, usize, usize)>,
+    candidates: &[f64],
+    order: u32,
+    settings: &TuneSettings,
+) -> BandMaximum {
+    let lo = grid[0];
+    let mut points: Vec<(f64, (f64, usize, usize))> = grid.into_iter().zip(vals).collect();
+    for &f in candidates {
+        points.push((f, settings.objective.max_level_at(model, ws, f, order)));
+    }
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    points.dedup_by(|a, b| a.0 == b.0);
+    let (grid, vals): (Vec<f64>, Vec<(f64, usize, usize)>) = points.into_iter().unzip();
     let mut best = BandMaximum {
         level_db: f64::NEG_INFINITY,
         f_hz: lo,
@@ -150,14 +232,14 @@ pub fn band_maximum(
         };
         let (f, l) = if v >= left && v >= right && i > 0 && i + 1 < grid.len() {
             golden_max(grid[i - 1], grid[i + 1], settings.rel_tol, |f| {
-                settings.objective.max_level_at(model, &mut ws, f, order).0
+                settings.objective.max_level_at(model, ws, f, order).0
             })
         } else {
             (grid[i], v)
         };
         let (l, f) = if l >= v { (l, f) } else { (v, grid[i]) };
         if l > best.level_db {
-            let (_, p, a) = settings.objective.max_level_at(model, &mut ws, f, order);
+            let (_, p, a) = settings.objective.max_level_at(model, ws, f, order);
             best = BandMaximum {
                 level_db: l,
                 f_hz: f,
@@ -167,6 +249,35 @@ pub fn band_maximum(
         }
     }
     best
+}
+
+/// The band maximum with the real parts of every complex natural frequency inside the band
+/// as candidates, all n modes followed from the elastic start ([`complex_modes`]): what
+/// [`band_maximum`] did before it found the in-band roots alone (the reference of its tests).
+#[cfg(test)]
+pub(crate) fn band_maximum_all_modes(
+    model: &Model,
+    lo: f64,
+    hi: f64,
+    order: u32,
+    settings: &TuneSettings,
+) -> BandMaximum {
+    let mut ws = FrequencyWorkspace::new(model);
+    let grid = linspace(lo, hi, settings.band_points.max(3));
+    let vals: Vec<(f64, usize, usize)> = grid
+        .iter()
+        .map(|&f| settings.objective.max_level_at(model, &mut ws, f, order))
+        .collect();
+    let candidates: Vec<f64> = complex_modes(model, &ModeSettings::default())
+        .map(|modes| {
+            modes
+                .iter()
+                .map(|m| m.f_hz())
+                .filter(|&f| f > lo && f < hi)
+                .collect()
+        })
+        .unwrap_or_default();
+    maximum_over(model, &mut ws, grid, vals, &candidates, order, settings)
 }
 
 /// Result of a tuning search.
@@ -238,3 +349,6 @@ pub fn tune(
         spread_db: hi - lo,
     })
 }
+
+#[cfg(test)]
+mod tests;
