@@ -310,9 +310,52 @@ fn terms_bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// The step of both schemes (issue 23, items 1 and 6): the paper machine at a constant
+/// 50 Hz, 20 000 steps of 1e−4 s, fast history, the state and observed points traced every
+/// 10th step; Newmark against the extrapolated scheme (the case's two fractional exponents
+/// make four levels: 15 Newmark steps a step), with the fast history and every material
+/// elastic. Run: `cargo bench --bench time_domain -- schemes`.
+fn schemes_bench(c: &mut Criterion) {
+    use rheodyn::settings::Scheme;
+    let steps = 20_000usize;
+    let mut g = c.benchmark_group("step_schemes");
+    g.sample_size(10);
+    g.throughput(criterion::Throughput::Elements(steps as u64));
+    for (label, memoryless) in [("fast history", false), ("memoryless", true)] {
+        let case = case_with_alpha(None, memoryless);
+        let model = Model::build(&case).expect("the model assembles");
+        for scheme in [Scheme::Newmark, Scheme::Extrapolated] {
+            let settings = TimeSettings::new(
+                TimeStep::new(1e-4).unwrap(),
+                steps as f64 * 1e-4,
+                HistoryMethod::fast(1e-10).unwrap(),
+                10,
+            )
+            .unwrap()
+            .with_scheme(scheme);
+            let rotor = rheodyn::model::Rotor::Constant { speed_hz: 50.0 };
+            g.bench_function(format!("{} {label}", scheme.name()), |b| {
+                b.iter(|| {
+                    Integrator::new(&model, rotor.clone(), settings)
+                        .expect("integrator")
+                        .without_derived()
+                        .run(&mut Peak(Vec::new()))
+                })
+            });
+        }
+    }
+    g.finish();
+}
+
 fn main() {
     if let Ok(spec) = std::env::var("RHEODYN_BENCH_CHILD") {
         child(&spec);
+        return;
+    }
+    if std::env::args().skip(1).any(|a| a == "schemes") {
+        let mut c = Criterion::default().configure_from_args();
+        schemes_bench(&mut c);
+        c.final_summary();
         return;
     }
     if std::env::args().skip(1).any(|a| a == "terms") {

@@ -38,7 +38,7 @@ type C64 = Complex64;
 
 /// The largest pivot growth `max|D_bc| · max|D_cc⁻¹ D_cb| / max|D_bb|` of an eliminated chain
 /// (module docs).
-const MAX_GROWTH: f64 = 1e3;
+pub(crate) const MAX_GROWTH: f64 = 1e3;
 
 /// The arrow pattern: `nb` body coordinates first, then the chains `(first, len)`.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -26,13 +26,10 @@
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64;
 
-use super::arrow::ArrowModel;
+use super::arrow::{ArrowModel, MAX_GROWTH};
 use crate::model::{LoadShape, Model};
 
 type C64 = Complex64;
-
-/// The arrow solve's largest pivot growth (`super::arrow::MAX_GROWTH`).
-const MAX_GROWTH: f64 = 1e3;
 
 /// One matrix's part in a chain: `X_cc` (row-major, len ≤ 2) and `α_X`.
 #[derive(Debug, Clone, Copy)]
