@@ -100,3 +100,18 @@ def test_validate_the_paper_machine_at_50_hz_equals_the_cli(cli):
     worst = re.search(r"speed 50 Hz: max error \S+ \((\S+) order 1", p.stdout).group(1)
     assert got["reports"][0]["worst"] == worst
     assert calls and all(i == 0 for i, _, _ in calls)
+
+
+def test_the_scheme_option_equals_the_cli(cli, tmp_path):
+    out = tmp_path / "e.csv"
+    cli("simulate", STARTUP, "--speed", 50, "--duration", 0.2, "--dt", 4e-4, "--every", 5,
+        "--scheme", "extrapolated", "-o", out, "--quiet")
+    want = read_csv(out)
+    case = rheodyn.Case.load(STARTUP)
+    sim = case.simulate(speed_hz=50, duration=0.2, dt=4e-4, every=5, scheme="extrapolated")
+    for name, cells in want.items():
+        assert same(sim[name], floats(cells)), name
+    newmark = case.simulate(speed_hz=50, duration=0.2, dt=4e-4, every=5)
+    assert not same(sim["observe.paw1.acceleration.x"], newmark["observe.paw1.acceleration.x"])
+    with pytest.raises(ValueError, match="unknown scheme"):
+        case.simulate(duration=0.2, scheme="rk4")

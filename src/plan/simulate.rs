@@ -10,6 +10,7 @@ use crate::output::AttrValue;
 use crate::settings::{
     check_duration, check_every, HistoryMethod, Scheme, TimeSettings, TimeStep, Tolerance,
 };
+use crate::time::extrapolation::Extrapolation;
 use crate::time::step_check::{check_step, StepCheck};
 use crate::time::{Integrator, IntegratorError, Progress, StepObserver, StepSignals, StopReason};
 
@@ -201,6 +202,21 @@ impl<'a> SimulatePlan<'a> {
         rotor: Rotor,
         checkpoint_every: Option<usize>,
     ) -> Result<SimulatePlan<'a>, PlanError> {
+        // the extrapolated scheme's finest level takes 2^(levels − 1) steps a step: its direct
+        // history is that level's O(N²), and every level counts towards the most steps
+        if settings.scheme() == Scheme::Extrapolated {
+            let e = Extrapolation::for_model(&model);
+            let steps = settings.steps() as f64;
+            let finest = steps * (1u64 << (e.levels() - 1)) as f64;
+            if steps * e.cost() as f64 > MAX_STEPS {
+                return Err(PlanError::TooManySteps {
+                    steps: steps * e.cost() as f64,
+                });
+            }
+            if settings.history() == HistoryMethod::Direct && finest > MAX_DIRECT_STEPS {
+                return Err(PlanError::DirectTooLong { steps: finest });
+            }
+        }
         let step =
             check_step(&model, &rotor, settings.dt()).map_err(|error| PlanError::Aliased {
                 path: case.path.clone(),

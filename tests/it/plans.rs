@@ -774,3 +774,29 @@ fn the_scheme_comes_from_the_case_or_the_option() {
         "{stdout}"
     );
 }
+
+/// The extrapolated scheme's finest level counts for the direct history's limit: 5e5 coarse
+/// steps of the sdof case (three levels, the finest at h/4: 2e6 steps) pass, 6e5 (2.4e6 at the
+/// finest) are refused like a direct Newmark run of 2.4e6 steps.
+#[test]
+fn the_direct_limit_counts_the_finest_level_of_the_extrapolated_scheme() {
+    use rheodyn::settings::Scheme;
+    let case = load("cases/sdof.toml");
+    let plan = |duration_s: f64| {
+        SimulatePlan::new(
+            &case,
+            SimulateOptions {
+                dt: Some(1e-4),
+                duration_s: Some(duration_s),
+                history: Some(HistoryChoice::Direct),
+                scheme: Some(Scheme::Extrapolated),
+                ..SimulateOptions::default()
+            },
+        )
+    };
+    assert!(plan(50.0).is_ok());
+    match plan(60.0) {
+        Err(PlanError::DirectTooLong { steps }) => assert_eq!(steps, 2.4e6),
+        other => panic!("{other:?}"),
+    }
+}
