@@ -562,6 +562,7 @@ impl PyCase {
     /// transient settled) and `reports`, one dict per speed. The library's validation has no
     /// stop hook: Ctrl-C (seen at a progress report) raises `KeyboardInterrupt` when it returns.
     #[pyo3(signature = (at = None, tolerance = 1e-3, dt = None, max_duration = 300.0, progress = None, scheme = "extrapolated"))]
+    #[allow(clippy::too_many_arguments)]
     fn validate<'py>(
         &self,
         py: Python<'py>,
