@@ -13,7 +13,9 @@ pub(crate) mod derived;
 pub mod extrapolation;
 pub mod history;
 pub(crate) mod integrator;
+mod observer;
 pub mod rotor;
+mod state;
 pub mod step_check;
 mod trace;
 
