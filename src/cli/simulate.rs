@@ -25,6 +25,7 @@ use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_F
 use rheodyn::channel::Channel;
 use rheodyn::evaluation::RunUp;
 use rheodyn::model::Model;
+use rheodyn::output::html::{Figure, RunReport};
 use rheodyn::output::runup_plot::render_run_up_svg;
 use rheodyn::output::{self, AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
 use rheodyn::plan::{HistoryChoice, SimulateOptions, SimulatePlan};
@@ -65,6 +66,11 @@ pub struct Args {
     /// with the steady state, band, limit and peak; absorber strokes below (SPEC §7).
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// HTML report: one self-contained file (no network) with the verdict, the summary
+    /// tables, the figures, the case and the provenance; `<stem>.incomplete.html` for a run
+    /// that did not finish.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
     /// No progress output.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -231,6 +237,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
+    if let Some(p) = &a.report {
+        check_extension(p, &["html"], "--report")?;
+    }
     // checkpoints (--checkpoint-every, --continue): checked before any work
     let checkpoints = checkpoint::Checkpoints::new(
         &case,
@@ -259,14 +268,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         std::iter::once(out.as_path())
             .chain(tracking_csv.as_deref())
             .chain(a.plot.as_deref())
+            .chain(a.report.as_deref())
             .chain(std::iter::once(checkpoints.path.as_path())),
     )?;
     let writing = output::incomplete_path(&out);
     let tracking_writing = tracking_csv.as_deref().map(output::incomplete_path);
-    let mut plot = a
-        .plot
-        .as_ref()
-        .and_then(|_| PlotCollector::new(&model, run_up.tracker()));
+    // the run-up plot is drawn for --plot and for the report
+    let mut plot = (a.plot.is_some() || a.report.is_some())
+        .then(|| PlotCollector::new(&model, run_up.tracker()))
+        .flatten();
     // --continue: the checkpoint read and checked (exit 2) before anything is written
     let resumed = if a.resume {
         Some(checkpoint::prepare(
@@ -280,6 +290,48 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     } else {
         None
     };
+    // the trace's root attributes (also the report's provenance)
+    let mut attrs = output::standard_attrs();
+    attrs.push(("dt_s".into(), AttrValue::F64(dt.get())));
+    attrs.push(("every".into(), AttrValue::U64(every as u64)));
+    attrs.push(("history".into(), AttrValue::Str(history.name().into())));
+    attrs.push((
+        "scheme".into(),
+        AttrValue::Str(settings.scheme().name().into()),
+    ));
+    if let Some(e) = integ.extrapolation() {
+        attrs.push((
+            "extrapolation_exponents".into(),
+            AttrValue::Str(format!("{:?}", e.exponents())),
+        ));
+        attrs.push(("extrapolation_gain".into(), AttrValue::F64(e.gain())));
+    }
+    attrs.push(("tolerance".into(), AttrValue::F64(tolerance.get())));
+    attrs.push(("steps_written".into(), AttrValue::U64(0)));
+    attrs.extend(plan.step_attrs());
+    attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
+    attrs.push((
+        "kernel_error".into(),
+        AttrValue::Str(format!(
+            "{:?}",
+            integ
+                .kernel_errors()
+                .iter()
+                .map(|e| format!("{e:.3e}"))
+                .collect::<Vec<_>>()
+        )),
+    ));
+    attrs.push((
+        "materials".into(),
+        AttrValue::Str(
+            model
+                .hereditary()
+                .iter()
+                .map(|h| h.material.clone())
+                .collect::<Vec<_>>()
+                .join(","),
+        ),
+    ));
     // stop cleanly on Ctrl-C / SIGTERM from here on (before the output exists)
     let _cooperation = super::signals::cooperate();
     let (mut sink, tracking, start) = if let Some(resumed) = resumed {
@@ -305,47 +357,6 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         } else {
             Box::new(CsvSink::create_streaming(&writing).map_err(|e| Failure::run(e.to_string()))?)
         };
-        let mut attrs = output::standard_attrs();
-        attrs.push(("dt_s".into(), AttrValue::F64(dt.get())));
-        attrs.push(("every".into(), AttrValue::U64(every as u64)));
-        attrs.push(("history".into(), AttrValue::Str(history.name().into())));
-        attrs.push((
-            "scheme".into(),
-            AttrValue::Str(settings.scheme().name().into()),
-        ));
-        if let Some(e) = integ.extrapolation() {
-            attrs.push((
-                "extrapolation_exponents".into(),
-                AttrValue::Str(format!("{:?}", e.exponents())),
-            ));
-            attrs.push(("extrapolation_gain".into(), AttrValue::F64(e.gain())));
-        }
-        attrs.push(("tolerance".into(), AttrValue::F64(tolerance.get())));
-        attrs.push(("steps_written".into(), AttrValue::U64(0)));
-        attrs.extend(plan.step_attrs());
-        attrs.push(("history_terms".into(), AttrValue::Str(format!("{terms:?}"))));
-        attrs.push((
-            "kernel_error".into(),
-            AttrValue::Str(format!(
-                "{:?}",
-                integ
-                    .kernel_errors()
-                    .iter()
-                    .map(|e| format!("{e:.3e}"))
-                    .collect::<Vec<_>>()
-            )),
-        ));
-        attrs.push((
-            "materials".into(),
-            AttrValue::Str(
-                model
-                    .hereditary()
-                    .iter()
-                    .map(|h| h.material.clone())
-                    .collect::<Vec<_>>()
-                    .join(","),
-            ),
-        ));
         sink.start(&channels, &attrs)
             .map_err(|e| Failure::run(e.to_string()))?;
         let tracking_channels = run_up.tracker().channels();
@@ -427,28 +438,66 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     // the plot, drawn before anything is renamed: a complete run's goes into place with the
     // trace; any other run's is the partial picture, marked so in its title, and goes to
     // <plot-stem>.incomplete.svg (an earlier plot at the path is kept)
-    let svg = match (&a.plot, plot) {
-        (Some(_), Some(collected)) => {
+    let banner = (!complete).then(|| {
+        format!(
+            "INCOMPLETE (run stopped at t = {:.3} s: {})",
+            sol.final_state.t,
+            match &finish {
+                Ok(()) => sol.stop.describe(),
+                Err(_) => "its trace could not be written to the end".into(),
+            }
+        )
+    });
+    let svg = match plot {
+        Some(collected) => {
             let ev = &case.evaluation();
             let loudest = summary
                 .loudest()
                 .and_then(|(_, a, _)| Some((a.name(), a.id.axis?)));
             let mut figure = collected.plot(&model, case.title(), ev.band_hz, ev.limit_db, loudest);
-            if !complete {
-                figure.banner = Some(format!(
-                    "INCOMPLETE (run stopped at t = {:.3} s: {})",
-                    sol.final_state.t,
-                    match &finish {
-                        Ok(()) => sol.stop.describe(),
-                        Err(_) => "its trace could not be written to the end".into(),
-                    }
-                ));
-            }
+            figure.banner.clone_from(&banner);
             Some(render_run_up_svg(&figure))
         }
-        _ => None,
+        None => None,
     };
+    let report = a.report.as_ref().map(|_| {
+        let mut provenance: Vec<_> = attrs
+            .iter()
+            .filter(|(k, _)| k != "steps_written")
+            .cloned()
+            .collect();
+        provenance.push(("steps_written".into(), AttrValue::U64(rows)));
+        provenance.push(("complete".into(), AttrValue::Bool(complete)));
+        let figures = svg
+            .iter()
+            .map(|s| Figure {
+                id: "runup".into(),
+                caption: "Run-up: tracked levels against rotor speed with the steady state, the band, the limit and the peaks; absorber strokes.".into(),
+                svg: s.clone(),
+            })
+            .collect();
+        RunReport {
+            title: case.title().to_string(),
+            banner: banner.clone(),
+            summary: &summary,
+            printed_summary: summary.to_string(),
+            figures,
+            case_name: a.case.display().to_string(),
+            case_text: case.text().to_string(),
+            provenance,
+        }
+        .render()
+    });
+    // the figures written beside the trace: (path, bytes)
+    let extras: Vec<(&PathBuf, &str)> = [
+        (a.plot.as_ref(), svg.as_deref()),
+        (a.report.as_ref(), report.as_deref()),
+    ]
+    .into_iter()
+    .filter_map(|(p, b)| Some((p?, b?)))
+    .collect();
     let mut plot_file = None;
+    let mut report_file = None;
     if complete {
         // the tracking CSV, the trace and the plot renamed into place together
         let mut staged = Staged::new();
@@ -456,10 +505,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             staged.adopt(w, t);
         }
         staged.adopt(&writing, &out);
-        if let (Some(p), Some(svg)) = (&a.plot, &svg) {
-            finish = staged.stage_bytes(p, svg.as_bytes()).map_err(|f| f.message);
-            plot_file = Some(p.clone());
+        for (p, bytes) in &extras {
+            if finish.is_ok() {
+                finish = staged
+                    .stage_bytes(p, bytes.as_bytes())
+                    .map_err(|f| f.message);
+            }
         }
+        plot_file = a.plot.clone().filter(|_| svg.is_some());
+        report_file = a.report.clone();
         if finish.is_ok() {
             finish = staged.commit().map_err(|f| f.message);
         }
@@ -467,18 +521,27 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if complete && finish.is_ok() {
         // the run is complete: nothing to continue any more, no partial plot to keep
         let _ = std::fs::remove_file(&checkpoints.path);
-        if let Some(p) = &a.plot {
+        for p in a.plot.iter().chain(&a.report) {
             let _ = std::fs::remove_file(output::incomplete_path(p));
         }
-    } else if let (Some(p), Some(svg)) = (&a.plot, &svg) {
-        let partial = output::incomplete_path(p);
-        let mut staged = Staged::new();
-        match staged
-            .stage_bytes(&partial, svg.as_bytes())
-            .and_then(|()| staged.commit_partial())
-        {
-            Ok(()) => plot_file = Some(partial),
-            Err(f) => errln!("warning: the partial plot was not written: {}", f.message),
+    } else {
+        plot_file = None;
+        report_file = None;
+        for (p, bytes) in &extras {
+            let partial = output::incomplete_path(p);
+            let mut staged = Staged::new();
+            match staged
+                .stage_bytes(&partial, bytes.as_bytes())
+                .and_then(|()| staged.commit_partial())
+            {
+                Ok(()) if Some(*p) == a.plot.as_ref() => plot_file = Some(partial),
+                Ok(()) => report_file = Some(partial),
+                Err(f) => errln!(
+                    "warning: the partial {} was not written: {}",
+                    p.display(),
+                    f.message
+                ),
+            }
         }
     }
     let (out, tracking_file) = if complete && finish.is_ok() {
@@ -535,6 +598,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 p.display()
             );
         }
+        if let Some(p) = &report_file {
+            outln!(
+                "report (incomplete, as far as the run went) -> {}",
+                p.display()
+            );
+        }
         return Err(Failure::run(e));
     }
     if sol.stop != StopReason::Completed {
@@ -554,6 +623,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             ),
             None => {}
         }
+    }
+    match &report_file {
+        Some(f) if complete => outln!("report -> {}", f.display()),
+        Some(f) => outln!(
+            "report (incomplete, as far as the run went) -> {}",
+            f.display()
+        ),
+        None => {}
     }
     Ok(exit_code(&sol.stop))
 }

@@ -27,6 +27,7 @@
 pub(crate) mod csv;
 #[cfg(feature = "hdf5")]
 pub(crate) mod hdf5;
+pub mod html;
 pub(crate) mod lock;
 pub mod number;
 #[cfg(feature = "hdf5")]

@@ -39,6 +39,7 @@ mod frequency_modes;
 mod frequency_reference;
 mod guards;
 mod history;
+mod html_report;
 mod kernel_weights;
 mod multi_term;
 mod output_roundtrip;

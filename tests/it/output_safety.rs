@@ -661,6 +661,7 @@ fn an_interrupted_simulate_keeps_the_earlier_plot_and_marks_its_partial_plot() {
     let w = Work::new();
     w.write("s.svg", SENTINEL);
     w.write("s.h5", SENTINEL);
+    w.write("s.html", SENTINEL);
     let mut child = w.spawn_guarded(&[
         "simulate",
         "cases/paper_machine.toml",
@@ -672,6 +673,8 @@ fn an_interrupted_simulate_keeps_the_earlier_plot_and_marks_its_partial_plot() {
         "s.h5",
         "--plot",
         "s.svg",
+        "--report",
+        "s.html",
         "--quiet",
     ]);
     let trace = w.path("s.incomplete.h5");
@@ -707,12 +710,29 @@ fn an_interrupted_simulate_keeps_the_earlier_plot_and_marks_its_partial_plot() {
         "{stdout}"
     );
     assert!(!stdout.contains("plot -> s.svg"), "{stdout}");
+    // the report likewise: the earlier one kept, the partial one marked
+    assert_eq!(
+        w.read("s.html"),
+        SENTINEL,
+        "the earlier report is untouched"
+    );
+    let report = w.read("s.incomplete.html");
+    assert!(
+        report.contains(r#"<p class="banner" id="banner">INCOMPLETE (run stopped at t = "#),
+        "marked in the report"
+    );
+    assert!(
+        stdout.contains("report (incomplete, as far as the run went) -> s.incomplete.html"),
+        "{stdout}"
+    );
     assert_eq!(
         w.listing(""),
         [
             "cases",
             "s.h5",
+            "s.html",
             "s.incomplete.h5",
+            "s.incomplete.html",
             "s.incomplete.svg",
             "s.svg"
         ],
@@ -728,16 +748,21 @@ fn an_interrupted_simulate_keeps_the_earlier_plot_and_marks_its_partial_plot() {
         "s.h5",
         "--plot",
         "s.svg",
+        "--report",
+        "s.html",
         "--quiet",
     ]);
     assert!(done.contains("plot -> s.svg"), "{done}");
+    assert!(done.contains("report -> s.html"), "{done}");
+    let report = w.read("s.html");
+    assert!(report.contains("<!DOCTYPE html>") && !report.contains("INCOMPLETE"));
     let plot = w.read("s.svg");
     assert!(
         plot.contains("<svg") && !plot.contains("INCOMPLETE"),
         "a complete plot"
     );
     assert!(bool_attr(&open_h5(&w.path("s.h5")), "complete"));
-    assert_eq!(w.listing(""), ["cases", "s.h5", "s.svg"]);
+    assert_eq!(w.listing(""), ["cases", "s.h5", "s.html", "s.svg"]);
 }
 
 /// Item 3 (`tune`). Before: `tune … --mistune 0.02 --vary damping -o t.csv` interrupted while
