@@ -240,6 +240,10 @@ pub enum Measure {
     Level,
     /// The RMS of its harmonic, mm/s (response table: velocity).
     Rms,
+    /// Its magnitude per newton of a unit input force (FRF table, [`crate::frequency::frf`]).
+    Frf,
+    /// Its phase per unit input force, degrees (FRF table).
+    FrfPhase,
 }
 
 /// A channel's identity (module docs): element, quantity, axis, measure, tracked order.
@@ -562,6 +566,33 @@ fn describe(id: ChannelId, model: &Model) -> Option<(String, String, String, boo
                     ),
                     false,
                 ),
+                (M::Frf | M::FrfPhase, Q::Displacement | Q::Velocity | Q::Acceleration) => {
+                    let (kind, units) = match q {
+                        Q::Displacement => ("receptance", "m/N"),
+                        Q::Velocity => ("mobility", "m s-1/N"),
+                        _ => ("accelerance", "m s-2/N"),
+                    };
+                    let csv_units = match q {
+                        Q::Displacement => "m_n",
+                        Q::Velocity => "m_s_n",
+                        _ => "m_s2_n",
+                    };
+                    if m == M::Frf {
+                        (
+                            format!("{o}.{ax}.{kind}_{csv_units}"),
+                            s(units),
+                            format!("{kind} of point {o} along {ax} per newton of the input force, magnitude"),
+                            false,
+                        )
+                    } else {
+                        (
+                            format!("{o}.{ax}.{kind}_phase_deg"),
+                            s("deg"),
+                            format!("{kind} of point {o} along {ax} per newton of the input force, phase"),
+                            false,
+                        )
+                    }
+                }
                 _ => return None,
             }
         }
@@ -608,6 +639,18 @@ fn describe(id: ChannelId, model: &Model) -> Option<(String, String, String, boo
                     format!("foundation.{ax}.force_n"),
                     s("N"),
                     format!("total force on the foundation along {ax}, amplitude"),
+                    false,
+                ),
+                M::Frf => (
+                    format!("foundation.{ax}.transmissibility"),
+                    s("1"),
+                    format!("force transmissibility along {ax}: total foundation force per newton of the input force, magnitude"),
+                    false,
+                ),
+                M::FrfPhase => (
+                    format!("foundation.{ax}.transmissibility_phase_deg"),
+                    s("deg"),
+                    format!("force transmissibility along {ax}, phase"),
                     false,
                 ),
                 _ => return None,

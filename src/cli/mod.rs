@@ -134,6 +134,7 @@ pub(crate) fn flag(o: PlanOption) -> String {
         PlanOption::Channel => "--channel",
         PlanOption::Mistune => "--mistune",
         PlanOption::CheckpointEvery => "--checkpoint-every",
+        PlanOption::Input => "--input",
     }
     .to_string()
 }

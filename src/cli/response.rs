@@ -9,9 +9,10 @@ use rheodyn::channel::{ChannelId, Dof, Quantity};
 use rheodyn::frequency::negligible::structurally_zero;
 use rheodyn::frequency::ResponseTable;
 use rheodyn::model::Model;
+use rheodyn::output::frf_plot::frf_plot;
 use rheodyn::output::number::sig;
 use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
-use rheodyn::plan::{ResponseOptions, ResponsePlan};
+use rheodyn::plan::{FrfPlan, ResponseOptions, ResponsePlan};
 use rheodyn::study::headline::level_maxima;
 
 #[derive(clap::Args, Debug)]
@@ -41,6 +42,12 @@ pub struct Args {
     /// With --plot: overlay the same body without absorbers.
     #[arg(long, requires = "plot")]
     pub bare: bool,
+    /// FRFs per unit force instead of the response to the case's loads: 1 N at the observed
+    /// point POINT along AXIS (x, y, z); the table holds the receptance, mobility and
+    /// accelerance of every observed point and axis (magnitude and phase) and the force
+    /// transmissibility (default output out/<case-stem>.frf.csv).
+    #[arg(long, value_name = "POINT:AXIS")]
+    pub input: Option<String>,
 }
 
 /// The options of a response, from the flags.
@@ -55,6 +62,9 @@ pub fn options(a: &Args) -> ResponseOptions {
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = load(&a.case, &a.set)?;
+    if let Some(input) = &a.input {
+        return run_frf(a, &case, &model, input);
+    }
     let plan = ResponsePlan::with_model(&case, &model, options(a))?;
     let freqs = plan.frequencies().to_vec();
     let out = default_output(&case, a.output.as_ref(), "csv");
@@ -120,6 +130,86 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 m.channel,
                 m.level_db,
                 m.f_hz
+            );
+        }
+    }
+    if let Some(p) = &a.plot {
+        outln!("plot -> {}", p.display());
+    }
+    Ok(EXIT_OK)
+}
+
+/// `response --input POINT:AXIS`: the FRF table (and its plot), staged and renamed into place
+/// together.
+fn run_frf(
+    a: &Args,
+    case: &rheodyn::model::Case,
+    model: &Model,
+    input: &str,
+) -> Result<i32, Failure> {
+    let plan = FrfPlan::with_model(case, model, &options(a), input)?;
+    let out = default_output(case, a.output.as_ref(), "frf.csv");
+    check_extension(&out, &["csv", "h5"], "-o")?;
+    if let Some(p) = &a.plot {
+        check_extension(p, &["svg"], "--plot")?;
+    }
+    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
+    let table = plan.solve();
+    let columns = table.columns(model);
+    let channels: Vec<_> = columns.iter().map(|c| c.channel.clone()).collect();
+    let values: Vec<Vec<f64>> = columns.iter().map(|c| c.values.clone()).collect();
+    let mut attrs = output::standard_attrs();
+    attrs.push(("input".into(), AttrValue::Str(plan.input().name(model))));
+    attrs.push((
+        "frf".into(),
+        AttrValue::Str(
+            "per newton of a unit harmonic force at the input (time factor e^(-iwt)): receptance m/N, mobility (m/s)/N, accelerance (m/s2)/N, force transmissibility 1".into(),
+        ),
+    ));
+    let mut staged = Staged::new();
+    stage_table(&mut staged, &out, &channels, &values, &attrs, case.text())?;
+    if let Some(p) = &a.plot {
+        let bare = if a.bare {
+            let m = Model::build(&case.without_absorbers()).map_err(Failure::from)?;
+            Some(FrfPlan::with_model(case, &m, &options(a), input)?.solve())
+        } else {
+            None
+        };
+        let plot = frf_plot(model, case.title(), &table, bare.as_ref());
+        staged.stage_bytes(p, output::render_svg(&plot).as_bytes())?;
+    }
+    staged.commit()?;
+    let freqs = plan.frequencies();
+    outln!(
+        "response: FRFs of a unit force at {} over {} frequencies {}..{} Hz -> {}",
+        plan.input().name(model),
+        freqs.len(),
+        sig(freqs[0], 8),
+        sig(freqs[freqs.len() - 1], 8),
+        out.display()
+    );
+    // the largest receptance of every point and axis, and where
+    let loudest = table
+        .receptance
+        .iter()
+        .flat_map(|(_, _, v)| v.iter().map(|z| z.norm()))
+        .filter(|m| m.is_finite())
+        .fold(0.0, f64::max);
+    for (p, axis, v) in &table.receptance {
+        let name = format!("{}.{}", model.observers()[*p].name, axis.name());
+        let (k, top) = v
+            .iter()
+            .map(|z| z.norm())
+            .enumerate()
+            .filter(|(_, m)| m.is_finite())
+            .fold((0, 0.0), |acc, (k, m)| if m > acc.1 { (k, m) } else { acc });
+        if structurally_zero(top, loudest) {
+            outln!("  {name}: zero (not excited by this input)");
+        } else {
+            outln!(
+                "  {name}: max receptance {} m/N at {:.4} Hz",
+                sig(top, 5),
+                freqs[k]
             );
         }
     }

@@ -9,6 +9,7 @@ pub(crate) mod arrow;
 pub(crate) mod attached;
 pub(crate) mod channels;
 pub(crate) mod dynamic;
+pub mod frf;
 pub mod interference;
 pub(crate) mod modes;
 pub mod negligible;

@@ -129,6 +129,24 @@ impl FrequencyWorkspace {
     pub fn solve(&mut self, model: &Model, f_hz: f64, order: u32) -> Option<DVector<Complex64>> {
         let w = 2.0 * std::f64::consts::PI * f_hz;
         load_amplitudes_into(model, w, order, &mut self.f);
+        self.solve_loaded(model, f_hz)
+    }
+
+    /// Solve `D(ω) Q = rhs` for excitation frequency `f_hz` (a given right-hand side: the unit
+    /// force of an FRF, [`super::frf`]); `None` if `D` is singular.
+    pub fn solve_rhs(
+        &mut self,
+        model: &Model,
+        f_hz: f64,
+        rhs: &DVector<Complex64>,
+    ) -> Option<DVector<Complex64>> {
+        self.f.copy_from(rhs);
+        self.solve_loaded(model, f_hz)
+    }
+
+    /// The solve of the right-hand side already in `self.f`.
+    fn solve_loaded(&mut self, model: &Model, f_hz: f64) -> Option<DVector<Complex64>> {
+        let w = 2.0 * std::f64::consts::PI * f_hz;
         if let Some((a, d)) = &mut self.arrow {
             a.dynamic_at(model, 1.0, Complex64::new(w, 0.0), d);
             if let Some(q) = arrow::solve(&a.pattern, d, &self.f) {
@@ -230,7 +248,7 @@ pub struct Column {
 
 impl Column {
     /// The column of channel `id` of `model` with `values`.
-    fn of(model: &Model, id: ChannelId, values: Vec<f64>) -> Column {
+    pub(crate) fn of(model: &Model, id: ChannelId, values: Vec<f64>) -> Column {
         Column {
             channel: id
                 .channel(model)

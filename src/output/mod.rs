@@ -25,6 +25,7 @@
 //! before each block of HDF5 rows, so that a full disk stops a trace cleanly).
 
 pub(crate) mod csv;
+pub mod frf_plot;
 #[cfg(feature = "hdf5")]
 pub(crate) mod hdf5;
 pub(crate) mod lock;

@@ -60,7 +60,7 @@ pub(crate) mod validate;
 
 pub use cost::{duration, modes_work, WorkEstimate, REFUSE_SECONDS, WARN_SECONDS};
 pub use modes::{ModesOptions, ModesPlan};
-pub use response::{ResponseOptions, ResponsePlan};
+pub use response::{FrfPlan, ResponseOptions, ResponsePlan};
 pub use simulate::{
     programme, whole_steps, HistoryChoice, SimulateOptions, SimulatePlan, SimulateRunError,
     MAX_DIRECT_STEPS, MAX_STEPS,
@@ -115,6 +115,8 @@ pub enum PlanOption {
     Mistune,
     /// The simulated time between two checkpoints of a run (s).
     CheckpointEvery,
+    /// The input point and direction of a unit force (an FRF: `POINT:AXIS`).
+    Input,
 }
 
 impl PlanOption {
@@ -139,6 +141,7 @@ impl PlanOption {
             PlanOption::Channel => "channels",
             PlanOption::Mistune => "mistune",
             PlanOption::CheckpointEvery => "checkpoint_every_s",
+            PlanOption::Input => "input",
         }
     }
 }

@@ -3,6 +3,7 @@
 use std::borrow::Cow;
 
 use super::{build, check_order, PlanError, PlanModel};
+use crate::frequency::frf::{solve_frf, ForceInput, FrfTable};
 use crate::frequency::{solve_response, ResponseTable};
 use crate::model::{Case, Model, ResponseGrid};
 
@@ -40,6 +41,13 @@ pub struct ResponsePlan<'a> {
 }
 
 fn grid_of(case: &Case, o: &ResponseOptions) -> Result<ResponseGrid, PlanError> {
+    let grid = grid_alone(case, o)?;
+    check_order(case, o.order)?;
+    Ok(grid)
+}
+
+/// The grid of the options (the case's `[response]` where an option is `None`).
+fn grid_alone(case: &Case, o: &ResponseOptions) -> Result<ResponseGrid, PlanError> {
     let g = case.response;
     let from_hz = o.from_hz.unwrap_or(g.from_hz);
     let to_hz = o.to_hz.unwrap_or(g.to_hz);
@@ -50,7 +58,6 @@ fn grid_of(case: &Case, o: &ResponseOptions) -> Result<ResponseGrid, PlanError> 
         points,
         error,
     })?;
-    check_order(case, o.order)?;
     Ok(grid)
 }
 
@@ -109,5 +116,52 @@ impl<'a> ResponsePlan<'a> {
     pub fn solve_for(&self, model: &Model) -> ResponseTable {
         let q = solve_response(model, &self.frequencies, self.order);
         ResponseTable::new(model, &self.frequencies, &q, self.order)
+    }
+}
+
+/// A checked FRF (per unit force, [`crate::frequency::frf`]): its grid and input. An FRF
+/// needs no load of the case (`order` of the options is not used).
+#[derive(Debug, Clone)]
+pub struct FrfPlan<'a> {
+    model: &'a Model,
+    frequencies: Vec<f64>,
+    input: ForceInput,
+}
+
+impl<'a> FrfPlan<'a> {
+    /// The plan of the FRFs of a unit force at `input` (`POINT:AXIS`, an observed point and
+    /// x, y or z) over the grid of `options`.
+    pub fn with_model(
+        case: &Case,
+        model: &'a Model,
+        options: &ResponseOptions,
+        input: &str,
+    ) -> Result<FrfPlan<'a>, PlanError> {
+        let grid = grid_alone(case, options)?;
+        let input = ForceInput::parse(model, input).map_err(|e| PlanError::Invalid {
+            option: super::PlanOption::Input,
+            value: input.to_string(),
+            rule: e.to_string(),
+        })?;
+        Ok(FrfPlan {
+            model,
+            frequencies: grid.frequencies(),
+            input,
+        })
+    }
+
+    /// The excitation frequencies (Hz).
+    pub fn frequencies(&self) -> &[f64] {
+        &self.frequencies
+    }
+
+    /// The input.
+    pub fn input(&self) -> ForceInput {
+        self.input
+    }
+
+    /// The FRF table over the grid.
+    pub fn solve(&self) -> FrfTable {
+        solve_frf(self.model, &self.frequencies, self.input)
     }
 }

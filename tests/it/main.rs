@@ -37,6 +37,7 @@ mod frequency_arrow;
 mod frequency_closed_form;
 mod frequency_modes;
 mod frequency_reference;
+mod frf;
 mod guards;
 mod history;
 mod kernel_weights;

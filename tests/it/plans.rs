@@ -41,6 +41,7 @@ fn flag(o: PlanOption) -> String {
         O::Channel => "--channel",
         O::Mistune => "--mistune",
         O::CheckpointEvery => "--checkpoint-every",
+        O::Input => "--input",
     }
     .into()
 }
@@ -446,6 +447,28 @@ fn response_refusals_are_the_plans_and_accepted_grids_run() {
         let mut args = vec!["response", PAPER, "-o", "never.csv"];
         args.extend(&flags);
         let e = ResponsePlan::new(&case, options).expect_err("refused");
+        same_refusal(&w, &args, e, Some(option));
+    }
+    // an FRF: the input and the grid (no load needed)
+    let model = rheodyn::model::Model::build(&case).expect("model");
+    for (input, options, option) in [
+        ("paw7:x", o(), PlanOption::Input),
+        ("paw1:w", o(), PlanOption::Input),
+        (
+            "paw1:x",
+            ResponseOptions {
+                points: Some(0),
+                ..o()
+            },
+            PlanOption::Points,
+        ),
+    ] {
+        let mut args = vec!["response", PAPER, "-o", "never.csv", "--input", input];
+        if options.points == Some(0) {
+            args.extend(["--points", "0"]);
+        }
+        let e = rheodyn::plan::FrfPlan::with_model(&case, &model, &options, input)
+            .expect_err("refused");
         same_refusal(&w, &args, e, Some(option));
     }
     assert!(!w.path("never.csv").exists());

@@ -14,6 +14,14 @@ a vector (tuned_hz or stiffness), harmonic forces of order 1.
 
     python tests/reference/frequency_channels.py cases/paper_machine.toml \
         17.77 18.79 48 49.5 50 51.25 > tests/reference/paper_machine_channels.csv
+
+With `--input POINT:AXIS` (first argument after the case) the load is instead a unit force,
+1 N along AXIS at the observed point POINT, F_hat = [B(r_in)^T n; 0] (SPEC section 1, FRF per
+unit force): the observed-point rows are then the receptances (m/N) and the foundation rows
+the force transmissibilities (issue 21 item 3):
+
+    python tests/reference/frequency_channels.py tests/reference/frf_general.toml \
+        --input p1:y 3 11.5 19.25 33 47.5 > tests/reference/frf_general_p1y.csv
 """
 import math
 import sys
@@ -52,7 +60,12 @@ def fourier(mat, w):
 
 def main():
     case = tomllib.load(open(sys.argv[1], "rb"))
-    freqs = [float(f) for f in sys.argv[2:]]
+    args = sys.argv[2:]
+    unit_input = None
+    if args and args[0] == "--input":
+        unit_input = args[1].split(":")
+        args = args[2:]
+    freqs = [float(f) for f in args]
     mats = case.get("materials", {})
     body = case["body"]
     absorbers = case.get("absorber", [])
@@ -105,7 +118,13 @@ def main():
             coord_names.append(f"{ab['name']}.{k + 1}")
             idx += 1
     load = np.zeros(n, complex)
-    for f in case.get("force", []):
+    forces = case.get("force", [])
+    if unit_input is not None:
+        name, ax = unit_input
+        point = next(o for o in case["observe"] if o["name"] == name)
+        load[:6] = bmap(point["at"]).T @ axis(ax)
+        forces = []
+    for f in forces:
         assert f.get("kind", "harmonic") == "harmonic" and f.get("order", 1) == 1
         g = np.zeros(n)
         g[:6] = bmap(f["at"]).T @ (f["amplitude"] * axis(f["direction"]))
