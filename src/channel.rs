@@ -244,6 +244,11 @@ pub enum Measure {
     Frf,
     /// Its phase per unit input force, degrees (FRF table).
     FrfPhase,
+    /// Its magnitude per unit harmonic foundation motion (1 m, or 1 rad for a rotation;
+    /// [`crate::frequency::base_motion`]).
+    PerBase,
+    /// Its phase per unit foundation motion, degrees.
+    PerBasePhase,
 }
 
 /// A channel's identity (module docs): element, quantity, axis, measure, tracked order.
@@ -318,6 +323,12 @@ impl ChannelId {
     /// The total force on the foundation along `axis`.
     pub fn foundation_force(axis: Dof) -> ChannelId {
         ChannelId::value(Element::Foundation, Quantity::Force, Some(axis))
+    }
+
+    /// The same element, axis and measure, of another quantity (e.g. a support's deflection,
+    /// `Quantity::Displacement`, beside its force).
+    pub fn with_quantity(self, quantity: Quantity) -> ChannelId {
+        ChannelId { quantity, ..self }
     }
 
     /// The same quantity, measured as `measure`.
@@ -566,6 +577,18 @@ fn describe(id: ChannelId, model: &Model) -> Option<(String, String, String, boo
                     ),
                     false,
                 ),
+                (M::PerBase, Q::Displacement) => (
+                    format!("{o}.{ax}.transmissibility"),
+                    s("m/m"),
+                    format!("motion transmissibility: absolute displacement of point {o} along {ax} per unit foundation motion, magnitude"),
+                    false,
+                ),
+                (M::PerBasePhase, Q::Displacement) => (
+                    format!("{o}.{ax}.transmissibility_phase_deg"),
+                    s("deg"),
+                    format!("motion transmissibility of point {o} along {ax}, phase"),
+                    false,
+                ),
                 (M::Frf | M::FrfPhase, Q::Displacement | Q::Velocity | Q::Acceleration) => {
                     let (kind, units) = match q {
                         Q::Displacement => ("receptance", "m/N"),
@@ -596,9 +619,39 @@ fn describe(id: ChannelId, model: &Model) -> Option<(String, String, String, boo
                 _ => return None,
             }
         }
+        (E::Support(i), m, Some(d)) if q == Q::Displacement && !d.is_rotation() => {
+            let (sup, ax) = (support_name(model, i)?, d.name());
+            match m {
+                M::PerBase => (
+                    format!("{sup}.{ax}.deflection_per_base"),
+                    s("m/m"),
+                    format!("deflection of support element {sup}.{ax} (body end minus foundation end) per unit foundation motion, magnitude"),
+                    false,
+                ),
+                M::PerBasePhase => (
+                    format!("{sup}.{ax}.deflection_phase_deg"),
+                    s("deg"),
+                    format!("deflection of support element {sup}.{ax} per unit foundation motion, phase"),
+                    false,
+                ),
+                _ => return None,
+            }
+        }
         (E::Support(i), m, Some(d)) if q == Q::Force && !d.is_rotation() => {
             let (sup, ax) = (support_name(model, i)?, d.name());
             match m {
+                M::PerBase => (
+                    format!("{sup}.{ax}.force_n_per_base"),
+                    s("N/m"),
+                    format!("force of support element {sup}.{ax} on the foundation per unit foundation motion, magnitude"),
+                    false,
+                ),
+                M::PerBasePhase => (
+                    format!("{sup}.{ax}.force_phase_deg"),
+                    s("deg"),
+                    format!("force of support element {sup}.{ax} per unit foundation motion, phase"),
+                    false,
+                ),
                 M::Value => (
                     format!("supports/{sup}/force/{ax}"),
                     s("N"),
@@ -645,6 +698,18 @@ fn describe(id: ChannelId, model: &Model) -> Option<(String, String, String, boo
                     format!("foundation.{ax}.transmissibility"),
                     s("1"),
                     format!("force transmissibility along {ax}: total foundation force per newton of the input force, magnitude"),
+                    false,
+                ),
+                M::PerBase => (
+                    format!("foundation.{ax}.force_n_per_base"),
+                    s("N/m"),
+                    format!("total force on the foundation along {ax} per unit foundation motion, magnitude"),
+                    false,
+                ),
+                M::PerBasePhase => (
+                    format!("foundation.{ax}.force_phase_deg"),
+                    s("deg"),
+                    format!("total force on the foundation along {ax} per unit foundation motion, phase"),
                     false,
                 ),
                 M::FrfPhase => (

@@ -135,6 +135,7 @@ pub(crate) fn flag(o: PlanOption) -> String {
         PlanOption::Mistune => "--mistune",
         PlanOption::CheckpointEvery => "--checkpoint-every",
         PlanOption::Input => "--input",
+        PlanOption::Base => "--base",
     }
     .to_string()
 }

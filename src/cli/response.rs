@@ -9,10 +9,10 @@ use rheodyn::channel::{ChannelId, Dof, Quantity};
 use rheodyn::frequency::negligible::structurally_zero;
 use rheodyn::frequency::ResponseTable;
 use rheodyn::model::Model;
-use rheodyn::output::frf_plot::frf_plot;
+use rheodyn::output::frf_plot::{frf_plot, transmissibility_plot};
 use rheodyn::output::number::sig;
 use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
-use rheodyn::plan::{FrfPlan, ResponseOptions, ResponsePlan};
+use rheodyn::plan::{BaseMotionPlan, FrfPlan, ResponseOptions, ResponsePlan};
 use rheodyn::study::headline::level_maxima;
 
 #[derive(clap::Args, Debug)]
@@ -46,8 +46,14 @@ pub struct Args {
     /// point POINT along AXIS (x, y, z); the table holds the receptance, mobility and
     /// accelerance of every observed point and axis (magnitude and phase) and the force
     /// transmissibility (default output out/<case-stem>.frf.csv).
-    #[arg(long, value_name = "POINT:AXIS")]
+    #[arg(long, value_name = "POINT:AXIS", conflicts_with = "base")]
     pub input: Option<String>,
+    /// The response to a unit harmonic foundation motion instead (1 m along x, y, z or 1 rad
+    /// about rx, ry, rz through G): motion transmissibility of every observed point and axis,
+    /// deflection and force of every support element, foundation force (magnitude and phase;
+    /// default output out/<case-stem>.base.csv).
+    #[arg(long, value_name = "AXIS")]
+    pub base: Option<String>,
 }
 
 /// The options of a response, from the flags.
@@ -64,6 +70,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = load(&a.case, &a.set)?;
     if let Some(input) = &a.input {
         return run_frf(a, &case, &model, input);
+    }
+    if let Some(dof) = &a.base {
+        return run_base(a, &case, &model, dof);
     }
     let plan = ResponsePlan::with_model(&case, &model, options(a))?;
     let freqs = plan.frequencies().to_vec();
@@ -210,6 +219,92 @@ fn run_frf(
                 "  {name}: max receptance {} m/N at {:.4} Hz",
                 sig(top, 5),
                 freqs[k]
+            );
+        }
+    }
+    if let Some(p) = &a.plot {
+        outln!("plot -> {}", p.display());
+    }
+    Ok(EXIT_OK)
+}
+
+/// `response --base AXIS`: the unit-foundation-motion table (and its plot), staged and renamed
+/// into place together.
+fn run_base(
+    a: &Args,
+    case: &rheodyn::model::Case,
+    model: &Model,
+    dof: &str,
+) -> Result<i32, Failure> {
+    let plan = BaseMotionPlan::with_model(case, model, &options(a), dof)?;
+    let out = default_output(case, a.output.as_ref(), "base.csv");
+    check_extension(&out, &["csv", "h5"], "-o")?;
+    if let Some(p) = &a.plot {
+        check_extension(p, &["svg"], "--plot")?;
+    }
+    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
+    let table = plan.solve();
+    let columns = table.columns(model);
+    let channels: Vec<_> = columns.iter().map(|c| c.channel.clone()).collect();
+    let values: Vec<Vec<f64>> = columns.iter().map(|c| c.values.clone()).collect();
+    let mut attrs = output::standard_attrs();
+    attrs.push(("base".into(), AttrValue::Str(dof.to_string())));
+    attrs.push((
+        "per".into(),
+        AttrValue::Str(
+            "per unit harmonic foundation motion (1 m, or 1 rad about G at rest; time factor e^(-iwt)): absolute point displacement, support deflection (body end minus foundation end), support force".into(),
+        ),
+    ));
+    let mut staged = Staged::new();
+    stage_table(&mut staged, &out, &channels, &values, &attrs, case.text())?;
+    if let Some(p) = &a.plot {
+        let bare = if a.bare {
+            let m = Model::build(&case.without_absorbers()).map_err(Failure::from)?;
+            Some(rheodyn::frequency::base_motion::solve_base_motion(
+                case,
+                &m,
+                plan.frequencies(),
+                plan.input(),
+            ))
+        } else {
+            None
+        };
+        let plot = transmissibility_plot(model, case.title(), &table, bare.as_ref());
+        staged.stage_bytes(p, output::render_svg(&plot).as_bytes())?;
+    }
+    staged.commit()?;
+    let freqs = plan.frequencies();
+    outln!(
+        "response: unit foundation motion along {dof} over {} frequencies {}..{} Hz -> {}",
+        freqs.len(),
+        sig(freqs[0], 8),
+        sig(freqs[freqs.len() - 1], 8),
+        out.display()
+    );
+    let loudest = table
+        .transmissibility
+        .iter()
+        .flat_map(|(_, _, v)| v.iter().map(|z| z.norm()))
+        .filter(|m| m.is_finite())
+        .fold(0.0, f64::max);
+    for (p, axis, v) in &table.transmissibility {
+        let name = format!("{}.{}", model.observers()[*p].name, axis.name());
+        let (k, top) = v
+            .iter()
+            .map(|z| z.norm())
+            .enumerate()
+            .filter(|(_, m)| m.is_finite())
+            .fold((0, 0.0), |acc, (k, m)| if m > acc.1 { (k, m) } else { acc });
+        if structurally_zero(top, loudest) {
+            outln!("  {name}: zero (not moved by this foundation motion)");
+        } else {
+            outln!(
+                "  {name}: max transmissibility {} ({:+.2} dB) at {:.4} Hz; {} at {} Hz",
+                sig(top, 5),
+                20.0 * top.log10(),
+                freqs[k],
+                sig(v[v.len() - 1].norm(), 5),
+                sig(freqs[freqs.len() - 1], 8)
             );
         }
     }

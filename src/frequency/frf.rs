@@ -54,6 +54,9 @@ pub enum FrfError {
     /// Not a translation axis.
     #[error("axis \"{0}\" is not a direction of force; valid: x, y, z")]
     Axis(String),
+    /// Not a foundation coordinate.
+    #[error("\"{0}\" is not a coordinate of foundation motion; valid: x, y, z, rx, ry, rz")]
+    BaseAxis(String),
     /// Not `POINT:AXIS`.
     #[error("\"{0}\" is not POINT:AXIS (an observed point and x, y or z, e.g. paw1:x)")]
     Syntax(String),

@@ -7,6 +7,7 @@
 
 pub(crate) mod arrow;
 pub(crate) mod attached;
+pub mod base_motion;
 pub(crate) mod channels;
 pub(crate) mod dynamic;
 pub mod frf;

@@ -1,71 +1,84 @@
-//! The `--plot` of `response --input` (FRFs per unit force, [`crate::frequency::frf`]): one
-//! panel per force-free translation axis that responds, the accelerance magnitude of every
-//! observed point along that axis in dB re 1 (m/s²)/N, `20 log10 |−ω² H|`, against
-//! excitation frequency; with the bare body (no absorbers) overlaid, `… (bare)`, when given.
-//! An axis whose accelerance is zero at every frequency (not a degree of freedom, or not
+//! The `--plot` of `response --input` (FRFs per unit force, [`crate::frequency::frf`]) and of
+//! `response --base` (unit foundation motion, [`crate::frequency::base_motion`]): one panel per
+//! translation axis that responds, against excitation frequency, of every observed point
+//! along that axis:
+//! * `--input`: the accelerance magnitude in dB re 1 (m/s²)/N, `20 log10 |−ω² H|`;
+//! * `--base`: the motion transmissibility in dB, `20 log10 |T|` (0 dB: the point moves as
+//!   much as the foundation; below 0 dB: isolation).
+//!
+//! With the bare body (no absorbers) overlaid, `… (bare)`, when given. An axis whose values
+//! are zero or round-off of the loudest at every frequency (not a degree of freedom, or not
 //! coupled to the input) is left out.
 
+use num_complex::Complex64;
+
 use super::svg::{Panel, Plot, Series};
-use crate::channel::Quantity;
+use crate::channel::{Dof, Quantity};
+use crate::frequency::base_motion::BaseMotionTable;
 use crate::frequency::frf::FrfTable;
 use crate::frequency::negligible::structurally_zero;
 use crate::model::Model;
 
-/// The FRF figure (module docs).
-pub fn frf_plot(model: &Model, title: &str, table: &FrfTable, bare: Option<&FrfTable>) -> Plot {
-    let db = |v: Vec<num_complex::Complex64>| -> Vec<f64> {
+/// One drawn curve: its axis, legend text and complex values.
+type Curve = (Dof, String, Vec<Complex64>);
+
+/// The panels of `curves` (module docs), `y_label` per axis.
+fn panels(freqs: &[f64], curves: Vec<Curve>, y_label: impl Fn(Dof) -> String) -> Vec<Panel> {
+    let top = |v: &[Complex64]| {
         v.iter()
-            .map(|z| {
-                let m = z.norm();
-                if m > 0.0 {
-                    20.0 * m.log10()
-                } else {
-                    f64::NEG_INFINITY
-                }
-            })
-            .collect()
+            .map(|z| z.norm())
+            .filter(|m| m.is_finite())
+            .fold(0.0, f64::max)
     };
-    // the loudest accelerance anywhere: an axis at round-off of it is not excited
-    let loudest = table
-        .receptance
-        .iter()
-        .filter_map(|(p, a, _)| table.point(*p, *a, Quantity::Acceleration))
-        .flat_map(|v| v.into_iter().map(|z| z.norm()))
-        .filter(|m| m.is_finite())
-        .fold(0.0, f64::max);
-    let mut panels = Vec::new();
-    for axis in crate::channel::Dof::TRANSLATIONS {
-        let mut series = Vec::new();
-        for (p, a, _) in table.receptance.iter().filter(|(_, a, _)| *a == axis) {
-            let name = &model.observers()[*p].name;
-            let with = if model.absorbers().is_empty() {
-                ""
-            } else {
-                " (with absorbers)"
-            };
-            for (t, suffix) in [(Some(table), with), (bare, " (bare)")] {
-                if let Some(v) = t.and_then(|t| t.point(*p, *a, Quantity::Acceleration)) {
-                    let top = v
-                        .iter()
-                        .map(|z| z.norm())
-                        .filter(|m| m.is_finite())
-                        .fold(0.0, f64::max);
-                    let y = db(v);
-                    if !structurally_zero(top, loudest) {
-                        series.push(Series {
-                            label: format!("{name}{suffix}"),
-                            x: table.frequencies.clone(),
-                            y,
-                        });
-                    }
-                }
-            }
-        }
+    let loudest = curves.iter().map(|(_, _, v)| top(v)).fold(0.0, f64::max);
+    let mut out = Vec::new();
+    for axis in Dof::TRANSLATIONS {
+        let series: Vec<Series> = curves
+            .iter()
+            .filter(|(a, _, v)| *a == axis && !structurally_zero(top(v), loudest))
+            .map(|(_, label, v)| Series {
+                label: label.clone(),
+                x: freqs.to_vec(),
+                y: v.iter()
+                    .map(|z| {
+                        let m = z.norm();
+                        if m > 0.0 {
+                            20.0 * m.log10()
+                        } else {
+                            f64::NEG_INFINITY
+                        }
+                    })
+                    .collect(),
+            })
+            .collect();
         if !series.is_empty() {
-            panels.push(Panel {
-                y_label: format!("accelerance along {}, dB re 1 (m/s²)/N", axis.name()),
+            out.push(Panel {
+                y_label: y_label(axis),
                 series,
             });
+        }
+    }
+    out
+}
+
+/// "(with absorbers)" for a model with absorbers.
+fn with(model: &Model) -> &'static str {
+    if model.absorbers().is_empty() {
+        ""
+    } else {
+        " (with absorbers)"
+    }
+}
+
+/// The FRF figure (module docs).
+pub fn frf_plot(model: &Model, title: &str, table: &FrfTable, bare: Option<&FrfTable>) -> Plot {
+    let mut curves = Vec::new();
+    for (p, a, _) in &table.receptance {
+        let name = &model.observers()[*p].name;
+        for (t, suffix) in [(Some(table), with(model)), (bare, " (bare)")] {
+            if let Some(v) = t.and_then(|t| t.point(*p, *a, Quantity::Acceleration)) {
+                curves.push((*a, format!("{name}{suffix}"), v));
+            }
         }
     }
     Plot {
@@ -74,6 +87,36 @@ pub fn frf_plot(model: &Model, title: &str, table: &FrfTable, bare: Option<&FrfT
             table.input.name(model).replace(':', " along ")
         ),
         x_label: "excitation frequency, Hz".into(),
-        panels,
+        panels: panels(&table.frequencies, curves, |axis| {
+            format!("accelerance along {}, dB re 1 (m/s²)/N", axis.name())
+        }),
+    }
+}
+
+/// The motion-transmissibility figure (module docs).
+pub fn transmissibility_plot(
+    model: &Model,
+    title: &str,
+    table: &BaseMotionTable,
+    bare: Option<&BaseMotionTable>,
+) -> Plot {
+    let mut curves = Vec::new();
+    for (t, suffix) in [(Some(table), with(model)), (bare, " (bare)")] {
+        for (p, a, v) in t.map_or(&[][..], |t| &t.transmissibility[..]) {
+            let name = &model.observers()[*p].name;
+            curves.push((*a, format!("{name}{suffix}"), v.clone()));
+        }
+    }
+    let input = table.input.dof;
+    let unit = if input.is_rotation() { "m/rad" } else { "m/m" };
+    Plot {
+        title: format!(
+            "{title} — motion transmissibility, foundation moving along {}",
+            input.name()
+        ),
+        x_label: "excitation frequency, Hz".into(),
+        panels: panels(&table.frequencies, curves, |axis| {
+            format!("transmissibility along {}, dB re 1 {unit}", axis.name())
+        }),
     }
 }

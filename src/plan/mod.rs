@@ -60,7 +60,7 @@ pub(crate) mod validate;
 
 pub use cost::{duration, modes_work, WorkEstimate, REFUSE_SECONDS, WARN_SECONDS};
 pub use modes::{ModesOptions, ModesPlan};
-pub use response::{FrfPlan, ResponseOptions, ResponsePlan};
+pub use response::{BaseMotionPlan, FrfPlan, ResponseOptions, ResponsePlan};
 pub use simulate::{
     programme, whole_steps, HistoryChoice, SimulateOptions, SimulatePlan, SimulateRunError,
     MAX_DIRECT_STEPS, MAX_STEPS,
@@ -117,6 +117,8 @@ pub enum PlanOption {
     CheckpointEvery,
     /// The input point and direction of a unit force (an FRF: `POINT:AXIS`).
     Input,
+    /// The foundation coordinate of a unit harmonic foundation motion.
+    Base,
 }
 
 impl PlanOption {
@@ -142,6 +144,7 @@ impl PlanOption {
             PlanOption::Mistune => "mistune",
             PlanOption::CheckpointEvery => "checkpoint_every_s",
             PlanOption::Input => "input",
+            PlanOption::Base => "base",
         }
     }
 }

@@ -3,6 +3,7 @@
 use std::borrow::Cow;
 
 use super::{build, check_order, PlanError, PlanModel};
+use crate::frequency::base_motion::{solve_base_motion, BaseInput, BaseMotionTable};
 use crate::frequency::frf::{solve_frf, ForceInput, FrfTable};
 use crate::frequency::{solve_response, ResponseTable};
 use crate::model::{Case, Model, ResponseGrid};
@@ -163,5 +164,54 @@ impl<'a> FrfPlan<'a> {
     /// The FRF table over the grid.
     pub fn solve(&self) -> FrfTable {
         solve_frf(self.model, &self.frequencies, self.input)
+    }
+}
+
+/// A checked response to a unit harmonic foundation motion ([`crate::frequency::base_motion`]):
+/// its grid and foundation coordinate. It needs no load of the case.
+#[derive(Debug, Clone)]
+pub struct BaseMotionPlan<'a> {
+    case: &'a Case,
+    model: &'a Model,
+    frequencies: Vec<f64>,
+    input: BaseInput,
+}
+
+impl<'a> BaseMotionPlan<'a> {
+    /// The plan of the responses to 1 m (or 1 rad) of foundation motion along `dof`
+    /// (`x`, `y`, `z`, `rx`, `ry`, `rz`) over the grid of `options`.
+    pub fn with_model(
+        case: &'a Case,
+        model: &'a Model,
+        options: &ResponseOptions,
+        dof: &str,
+    ) -> Result<BaseMotionPlan<'a>, PlanError> {
+        let grid = grid_alone(case, options)?;
+        let input = BaseInput::parse(dof).map_err(|e| PlanError::Invalid {
+            option: super::PlanOption::Base,
+            value: dof.to_string(),
+            rule: e.to_string(),
+        })?;
+        Ok(BaseMotionPlan {
+            case,
+            model,
+            frequencies: grid.frequencies(),
+            input,
+        })
+    }
+
+    /// The excitation frequencies (Hz).
+    pub fn frequencies(&self) -> &[f64] {
+        &self.frequencies
+    }
+
+    /// The input.
+    pub fn input(&self) -> BaseInput {
+        self.input
+    }
+
+    /// The table over the grid.
+    pub fn solve(&self) -> BaseMotionTable {
+        solve_base_motion(self.case, self.model, &self.frequencies, self.input)
     }
 }

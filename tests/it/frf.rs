@@ -247,3 +247,181 @@ fn response_input_writes_the_frf_table() {
     }
     assert!(!w.path("bad.csv").exists());
 }
+
+/// The frequencies of the committed unit-foundation-motion references.
+const BASE_FREQS: [f64; 5] = [3.0, 11.5, 19.25, 33.0, 47.5];
+
+#[test]
+fn foundation_motion_of_the_general_machine_equals_the_independent_model() {
+    use rheodyn::frequency::base_motion::{solve_base_motion, BaseInput};
+    let path = format!(
+        "{}/tests/reference/frf_general.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let case = Case::load(std::path::Path::new(&path)).expect("case");
+    let model = Model::build(&case).expect("model");
+    for (file, dof) in [("base_general_ry.csv", "ry"), ("base_general_z.csv", "z")] {
+        let rows = reference(file);
+        let freqs: Vec<f64> = rows.iter().map(|(f, _)| *f).collect();
+        assert_eq!(freqs, BASE_FREQS);
+        let t = solve_base_motion(&case, &model, &freqs, BaseInput::parse(dof).expect("dof"));
+        let mut worst: f64 = 0.0;
+        for (k, (f, want)) in rows.iter().enumerate() {
+            let mut check = |name: String, v: Complex64, kind_max: f64| {
+                let r = want[&name];
+                let err = (v - r).norm() / r.norm().max(1e-6 * kind_max);
+                worst = worst.max(err);
+                assert!(
+                    err <= 1e-6,
+                    "{dof} {name} at {f} Hz: {v} vs {r} ({err:.1e})"
+                );
+            };
+            let max_of = |list: &[(usize, Dof, Vec<Complex64>)]| {
+                list.iter().map(|(_, _, v)| v[k].norm()).fold(0.0, f64::max)
+            };
+            let (mt, md, mf) = (
+                max_of(&t.transmissibility),
+                max_of(&t.deflection),
+                max_of(&t.force),
+            );
+            for (p, a, v) in &t.transmissibility {
+                check(
+                    format!("{}.{}", model.observers()[*p].name, a.name()),
+                    v[k],
+                    mt,
+                );
+            }
+            for (s, a, v) in &t.deflection {
+                check(
+                    format!("{}.{}.deflection", case.supports()[*s].name, a.name()),
+                    v[k],
+                    md,
+                );
+            }
+            for (s, a, v) in &t.force {
+                check(
+                    format!("{}.{}.force", case.supports()[*s].name, a.name()),
+                    v[k],
+                    mf,
+                );
+            }
+            let mff = t
+                .foundation
+                .iter()
+                .map(|(_, v)| v[k].norm())
+                .fold(0.0, f64::max);
+            for (a, v) in &t.foundation {
+                check(format!("foundation.{}.force", a.name()), v[k], mff);
+            }
+        }
+        assert!(worst < 1e-10, "{file}: worst {worst:.1e}");
+    }
+}
+
+/// One mass on a hereditary spring whose foundation moves: `T = k̃ / (k̃ − ω² m)`,
+/// `k̃ = c0 [1 − A Γ(α) (β − iω)^{−α}]` (cases/sdof.toml: m = 100 kg, c0 = 1e5 N/m, A = 0.05,
+/// α = 0.3, β = 0.5; Γ(0.3) = 2.991568987687591), and the deflection `T − 1`.
+#[test]
+fn a_mass_on_a_hereditary_spring_transmits_the_closed_form() {
+    use rheodyn::frequency::base_motion::{solve_base_motion, BaseInput};
+    let case = Case::load(std::path::Path::new("cases/sdof.toml")).expect("case");
+    let model = Model::build(&case).expect("model");
+    let freqs = [0.01, 1.0, 5.0, 5.03, 7.2, 30.0];
+    let t = solve_base_motion(&case, &model, &freqs, BaseInput::parse("x").expect("x"));
+    let gamma_03 = 2.991_568_987_687_591;
+    for (k, f) in freqs.iter().enumerate() {
+        let w = 2.0 * PI * f;
+        let fk = 0.05 * gamma_03 * Complex64::new(0.5, -w).powf(-0.3);
+        let kt = 1e5 * (Complex64::new(1.0, 0.0) - fk);
+        let want = kt / (kt - w * w * 100.0);
+        let got = t.transmissibility[0].2[k];
+        assert!(
+            (got - want).norm() <= 1e-12 * want.norm(),
+            "{f} Hz: {got} vs {want}"
+        );
+        let defl = t.deflection[0].2[k];
+        assert!(
+            (defl - (want - 1.0)).norm() <= 1e-12 * want.norm().max(1.0),
+            "{f} Hz"
+        );
+        let force = t.force[0].2[k];
+        assert!(
+            (force - kt * (want - 1.0)).norm() <= 1e-12 * (kt * want).norm(),
+            "{f} Hz"
+        );
+    }
+    // below resonance the mass follows its foundation
+    assert!((t.transmissibility[0].2[0] - 1.0).norm() < 1e-5);
+}
+
+#[test]
+fn response_base_writes_its_table_and_refuses_a_bad_axis() {
+    let w = Work::new();
+    let out = w.ok(&[
+        "response",
+        "cases/paper_machine.toml",
+        "--base",
+        "x",
+        "--from",
+        "1",
+        "--to",
+        "60",
+        "--points",
+        "60",
+        "-o",
+        "b.csv",
+    ]);
+    assert!(
+        out.contains("unit foundation motion along x over 60 frequencies"),
+        "{out}"
+    );
+    let (header, rows) = csv_table(&w.read("b.csv"));
+    assert_eq!(rows.len(), 60);
+    for name in [
+        "paw1.x.transmissibility",
+        "paw1.x.transmissibility_phase_deg",
+        "paw2.x.deflection_per_base",
+        "paw4.z.force_n_per_base",
+        "foundation.x.force_n_per_base",
+    ] {
+        assert!(header.iter().any(|h| h == name), "{name} in {header:?}");
+    }
+    // at 1 Hz, far below the mounts' 18.8 Hz, the paws follow the foundation
+    let c = header
+        .iter()
+        .position(|h| h == "paw1.x.transmissibility")
+        .expect("col");
+    assert!((num(&rows[0][c]) - 1.0).abs() < 0.01, "{}", rows[0][c]);
+    let e = w.fails(
+        &[
+            "response",
+            "cases/paper_machine.toml",
+            "--base",
+            "q",
+            "-o",
+            "bad.csv",
+        ],
+        EXIT_BAD_INPUT,
+    );
+    assert!(
+        e.contains(
+            "--base q: \"q\" is not a coordinate of foundation motion; valid: x, y, z, rx, ry, rz"
+        ),
+        "{e}"
+    );
+    let e = w.fails(
+        &[
+            "response",
+            "cases/paper_machine.toml",
+            "--base",
+            "x",
+            "--input",
+            "paw1:x",
+            "-o",
+            "bad.csv",
+        ],
+        EXIT_BAD_INPUT,
+    );
+    assert!(e.contains("cannot be used with"), "{e}");
+    assert!(!w.path("bad.csv").exists());
+}

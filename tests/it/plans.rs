@@ -42,6 +42,7 @@ fn flag(o: PlanOption) -> String {
         O::Mistune => "--mistune",
         O::CheckpointEvery => "--checkpoint-every",
         O::Input => "--input",
+        O::Base => "--base",
     }
     .into()
 }

@@ -22,6 +22,16 @@ the force transmissibilities (issue 21 item 3):
 
     python tests/reference/frequency_channels.py tests/reference/frf_general.toml \
         --input p1:y 3 11.5 19.25 33 47.5 > tests/reference/frf_general_p1y.csv
+
+With `--base DOF` (x, y, z, rx, ry, rz) the load is instead a unit harmonic foundation motion
+u_f = e_DOF (1 m, or 1 rad about G at rest; SPEC section 1, foundation motion): every support
+element's elongation is b^T Q - g^T u_f with g = B(a)^T n (the support's point a and axis n),
+so F_hat = sum_e k_e b_e (g_e^T u_f), k_e = c0 [1 - F] - i w d; the observed-point rows are then
+absolute displacements (the motion transmissibility), the support rows `<s>.<ax>.force` the
+forces k_e (b^T Q - g^T u_f) and `<s>.<ax>.deflection` the relative elongations:
+
+    python tests/reference/frequency_channels.py tests/reference/frf_general.toml \
+        --base ry 3 11.5 19.25 33 47.5 > tests/reference/base_general_ry.csv
 """
 import math
 import sys
@@ -62,8 +72,13 @@ def main():
     case = tomllib.load(open(sys.argv[1], "rb"))
     args = sys.argv[2:]
     unit_input = None
+    base = None
     if args and args[0] == "--input":
         unit_input = args[1].split(":")
+        args = args[2:]
+    if args and args[0] == "--base":
+        base = np.zeros(6)
+        base[DOFS.index(args[1])] = 1.0
         args = args[2:]
     freqs = [float(f) for f in args]
     mats = case.get("materials", {})
@@ -91,7 +106,9 @@ def main():
             if k > 0 or d > 0:
                 b = np.zeros(n)
                 b[:6] = B[a]
-                elems.append(("support", f"{name}.{DOFS[a]}", a, b, k, d, mats.get(s.get("material"))))
+                # the foundation end's motion along the element: g^T u_f, g = B(a)^T n
+                g = float(B[a] @ base) if base is not None else 0.0
+                elems.append(("support", f"{name}.{DOFS[a]}", a, b, k, d, mats.get(s.get("material")), g))
     idx = 6
     coord_names = [f"body.{d}" for d in DOFS]
     for ab in absorbers:
@@ -114,7 +131,7 @@ def main():
             else:
                 b[idx - 1] = 1.0
             b[idx] = -1.0
-            elems.append(("stage", f"{ab['name']}.{k + 1}", None, b, c0, d, mat))
+            elems.append(("stage", f"{ab['name']}.{k + 1}", None, b, c0, d, mat, 0.0))
             coord_names.append(f"{ab['name']}.{k + 1}")
             idx += 1
     load = np.zeros(n, complex)
@@ -123,6 +140,8 @@ def main():
         name, ax = unit_input
         point = next(o for o in case["observe"] if o["name"] == name)
         load[:6] = bmap(point["at"]).T @ axis(ax)
+        forces = []
+    if base is not None:
         forces = []
     for f in forces:
         assert f.get("kind", "harmonic") == "harmonic" and f.get("order", 1) == 1
@@ -134,9 +153,11 @@ def main():
     for fhz in freqs:
         w = 2 * math.pi * fhz
         D = -w * w * M.astype(complex)
-        for _, _, _, b, c0, d, mat in elems:
+        rhs = load.copy()
+        for _, _, _, b, c0, d, mat, g in elems:
             D += (c0 * (1 - fourier(mat, w)) - 1j * w * d) * np.outer(b, b)
-        Q = np.linalg.solve(D, load)
+            rhs += (c0 * (1 - fourier(mat, w)) - 1j * w * d) * b * g
+        Q = np.linalg.solve(D, rhs)
         rows = [(nm, Q[i]) for i, nm in enumerate(coord_names)]
         for o in case.get("observe", []):
             d3 = bmap(o["at"]) @ Q[:6]
@@ -145,14 +166,16 @@ def main():
             rows += [(f"{o['name']}.{DOFS[a]}.velocity", -1j * w * d3[a]) for a in range(3)]
         found = [0j, 0j, 0j]
         has = [False, False, False]
-        for kind, nm, a, b, c0, d, mat in elems:
+        for kind, nm, a, b, c0, d, mat, g in elems:
             if kind == "support":
-                fe = (c0 * (1 - fourier(mat, w)) - 1j * w * d) * (b @ Q)
+                fe = (c0 * (1 - fourier(mat, w)) - 1j * w * d) * (b @ Q - g)
                 rows.append((f"{nm}.force", fe))
+                if base is not None:
+                    rows.append((f"{nm}.deflection", b @ Q - g))
                 found[a] += fe
                 has[a] = True
         rows += [(f"foundation.{DOFS[a]}.force", found[a]) for a in range(3) if has[a]]
-        for kind, nm, a, b, c0, d, mat in elems:
+        for kind, nm, a, b, c0, d, mat, g in elems:
             if kind == "stage":
                 rows.append((f"{nm}.stroke", -(b @ Q)))
         for nm, z in rows:
