@@ -134,6 +134,8 @@ pub(crate) fn flag(o: PlanOption) -> String {
         PlanOption::Channel => "--channel",
         PlanOption::Mistune => "--mistune",
         PlanOption::CheckpointEvery => "--checkpoint-every",
+        PlanOption::Input => "--input",
+        PlanOption::Base => "--base",
     }
     .to_string()
 }

@@ -7,8 +7,10 @@
 
 pub(crate) mod arrow;
 pub(crate) mod attached;
+pub mod base_motion;
 pub(crate) mod channels;
 pub(crate) mod dynamic;
+pub mod frf;
 pub mod interference;
 pub(crate) mod modes;
 pub mod negligible;
