@@ -1,4 +1,6 @@
-//! `rheodyn modes CASE [-o FILE.csv]`: complex natural frequencies.
+//! `rheodyn modes CASE [-o FILE.csv|FILE.uff]`: complex natural frequencies; `.uff` writes
+//! the complex mode shapes at the observed points and G as universal-file dataset 55
+//! ([`rheodyn::output::uff::mode_shapes`]) instead of the two tables.
 
 use std::path::PathBuf;
 
@@ -15,7 +17,7 @@ pub struct Args {
     #[command(flatten)]
     pub set: super::SetArgs,
     /// Output CSV (default out/<case-stem>.modes.csv); the normalised complex shapes go to
-    /// `<stem>.shapes.csv` beside it.
+    /// `<stem>.shapes.csv` beside it. `.uff`: the complex mode shapes as UFF55 (one file).
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
 }
@@ -23,8 +25,12 @@ pub struct Args {
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = super::check::load_for_modes(&a.case, &a.set)?;
     let out = default_output(&case, a.output.as_ref(), "modes.csv");
-    check_extension(&out, &["csv"], "-o")?;
-    let _claims = super::claim::claim_all([out.as_path(), shapes_path(&out).as_path()])?;
+    let kind = check_extension(&out, &["csv", "uff"], "-o")?;
+    let uff = kind == "uff";
+    let shapes_out = shapes_path(&out);
+    let _claims = super::claim::claim_all(
+        std::iter::once(out.as_path()).chain((!uff).then_some(shapes_out.as_path())),
+    )?;
     let modes = ModesPlan::with_model(&model, ModesOptions::default())
         .solve()
         .map_err(|e| Failure::run(e.to_string()))?;
@@ -58,6 +64,25 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             mode_label(&model, m)
         );
     }
+    if uff {
+        let mut text = String::new();
+        let shapes = rheodyn::output::uff::mode_shapes(&model, case.title(), &modes)
+            .map_err(|e| Failure::run(e.to_string()))?;
+        for m in &shapes {
+            rheodyn::output::uff::write_55(&mut text, m)
+                .map_err(|e| Failure::run(format!("{}: {e}", out.display())))?;
+        }
+        let mut staged = super::claim::Staged::new();
+        staged.stage_bytes(&out, text.as_bytes())?;
+        staged.commit()?;
+        outln!(
+            "mode shapes (UFF55: observed points nodes 1..{}, G node {}; largest coordinate 1) -> {}",
+            model.observers().len(),
+            rheodyn::output::uff::BODY_NODE,
+            out.display()
+        );
+        return Ok(EXIT_OK);
+    }
     // numbers in Rust's shortest round-trip form; `dominant` quoted by the csv crate if needed
     let mut w = csv::Writer::from_writer(Vec::new());
     let row_failed = |e: csv::Error| Failure::run(format!("{}: {e}", out.display()));
@@ -76,7 +101,6 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let text = w
         .into_inner()
         .map_err(|e| Failure::run(format!("{}: {e}", out.display())))?;
-    let shapes_out = shapes_path(&out);
     let shapes = shapes_csv(&model, &modes)
         .map_err(|e| Failure::run(format!("{}: {e}", shapes_out.display())))?;
     // both tables beside their paths first, then renamed into place together: an

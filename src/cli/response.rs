@@ -1,4 +1,7 @@
-//! `rheodyn response CASE [--from --to --points --order K] [-o FILE.csv|.h5] [--plot FILE.svg [--bare]]`
+//! `rheodyn response CASE [--from --to --points --order K] [-o FILE.csv|.h5|.uff] [--plot FILE.svg [--bare]]`
+//!
+//! `.uff`: the complex acceleration spectra of every observed point and axis and of G's
+//! body coordinates as universal-file dataset 58 ([`rheodyn::output::uff::response_spectra`]).
 
 use std::path::PathBuf;
 
@@ -10,7 +13,7 @@ use rheodyn::frequency::negligible::structurally_zero;
 use rheodyn::frequency::ResponseTable;
 use rheodyn::model::Model;
 use rheodyn::output::number::sig;
-use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
+use rheodyn::output::{self, uff, AttrValue, Panel, Plot, Series};
 use rheodyn::plan::{ResponseOptions, ResponsePlan};
 use rheodyn::study::headline::level_maxima;
 
@@ -32,7 +35,8 @@ pub struct Args {
     /// Load order to respond to (loads of other orders are left out).
     #[arg(long, default_value_t = 1, allow_hyphen_values = true)]
     pub order: u32,
-    /// Output file: .csv or .h5 (default out/<case-stem>.csv).
+    /// Output file: .csv, .h5 or .uff (UFF58 complex acceleration spectra; default
+    /// out/<case-stem>.csv).
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
     /// Also plot the levels as SVG.
@@ -58,12 +62,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let plan = ResponsePlan::with_model(&case, &model, options(a))?;
     let freqs = plan.frequencies().to_vec();
     let out = default_output(&case, a.output.as_ref(), "csv");
-    check_extension(&out, &["csv", "h5"], "-o")?;
+    let kind = check_extension(&out, &["csv", "h5", "uff"], "-o")?;
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
     let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
-    let table = plan.solve();
+    let (table, q) = plan.solve_with_amplitudes();
     let channels = table.channels();
     let columns: Vec<Vec<f64>> = table.columns.iter().map(|c| c.values.clone()).collect();
     let mut attrs = output::standard_attrs();
@@ -79,7 +83,12 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     // the table and the plot are staged beside their paths and renamed into place together
     // (an interruption leaves both as they were)
     let mut staged = Staged::new();
-    stage_table(&mut staged, &out, &channels, &columns, &attrs, case.text())?;
+    if kind == "uff" {
+        let text = uff_text(&case, &plan, &q)?;
+        staged.stage_bytes(&out, text.as_bytes())?;
+    } else {
+        stage_table(&mut staged, &out, &channels, &columns, &attrs, case.text())?;
+    }
     // levels are 20 log10 of amplitudes: compare amplitudes through the levels
     let maxima = level_maxima(&model, &table);
     let loudest = maxima
@@ -127,6 +136,28 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         outln!("plot -> {}", p.display());
     }
     Ok(EXIT_OK)
+}
+
+/// The UFF58 text of a response: one complex acceleration spectrum per observed point and
+/// axis, then per body coordinate of G.
+fn uff_text(
+    case: &rheodyn::model::Case,
+    plan: &ResponsePlan,
+    q: &[nalgebra::DVector<num_complex::Complex64>],
+) -> Result<String, Failure> {
+    let functions = uff::response_spectra(
+        plan.model(),
+        case.title(),
+        plan.frequencies(),
+        q,
+        plan.order(),
+    )
+    .map_err(|e| Failure::run(e.to_string()))?;
+    let mut text = String::new();
+    for f in &functions {
+        uff::write_58(&mut text, f).map_err(|e| Failure::run(e.to_string()))?;
+    }
+    Ok(text)
 }
 
 /// The `--plot` of a response: the levels of every observed point along each translation

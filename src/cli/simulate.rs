@@ -25,7 +25,9 @@ use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_F
 use rheodyn::channel::Channel;
 use rheodyn::evaluation::RunUp;
 use rheodyn::model::Model;
+use rheodyn::output::orders::OrderTracks;
 use rheodyn::output::runup_plot::render_run_up_svg;
+use rheodyn::output::uff;
 use rheodyn::output::{self, AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
 use rheodyn::plan::{HistoryChoice, SimulateOptions, SimulatePlan};
 use rheodyn::settings::Scheme;
@@ -76,6 +78,11 @@ pub struct Args {
     /// (`<output-stem>.checkpoint`, written by `--checkpoint-every`).
     #[arg(long = "continue")]
     pub resume: bool,
+    /// Tracked orders against rotor speed: .csv (one row per order and window) or .uff
+    /// (UFF58 order tracks, abscissa rpm); written when the run completes (not with
+    /// --continue: the tracks are collected over the whole run).
+    #[arg(long, value_name = "FILE")]
+    pub orders: Option<PathBuf>,
 }
 
 /// Where the tracking rows go (SPEC §6, §7): a table of the HDF5 trace, or a CSV file beside
@@ -122,6 +129,8 @@ struct CliObserver<'a> {
     quiet: bool,
     model: &'a Model,
     plot: Option<PlotCollector>,
+    /// Every tracking row, for `--orders`.
+    orders: Option<Vec<Vec<f64>>>,
 }
 
 impl StepObserver for CliObserver<'_> {
@@ -141,6 +150,9 @@ impl StepObserver for CliObserver<'_> {
         };
         if let Some(p) = &mut self.plot {
             p.add(self.model, tracked);
+        }
+        if let Some(o) = &mut self.orders {
+            o.push(tracked.to_vec());
         }
         self.tracking_rows += 1;
         match &mut self.tracking {
@@ -231,6 +243,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
+    if let Some(p) = &a.orders {
+        check_extension(p, &["csv", "uff"], "--orders")?;
+        if a.resume {
+            return Err(Failure::bad_input(format!(
+                "--orders {}: the order tracks are collected over the whole run; run again without --continue",
+                p.display()
+            )));
+        }
+    }
     // checkpoints (--checkpoint-every, --continue): checked before any work
     let checkpoints = checkpoint::Checkpoints::new(
         &case,
@@ -259,6 +280,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         std::iter::once(out.as_path())
             .chain(tracking_csv.as_deref())
             .chain(a.plot.as_deref())
+            .chain(a.orders.as_deref())
             .chain(std::iter::once(checkpoints.path.as_path())),
     )?;
     let writing = output::incomplete_path(&out);
@@ -391,6 +413,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         quiet: a.quiet,
         model: &model,
         plot,
+        orders: a.orders.as_ref().map(|_| Vec::new()),
     };
     let first_step = start.as_ref().map_or(0, |s| s.state.step);
     if let Some(b) = &obs.bar {
@@ -402,6 +425,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let rows = obs.rows;
     let plot = obs.plot.take();
+    let order_tracks = obs
+        .orders
+        .take()
+        .map(|rows| OrderTracks::new(obs.run_up.tracker(), &rows));
     let summary = obs.run_up.summary();
     let tracking = obs.tracking.take();
     let status = match &sol.stop {
@@ -459,6 +486,24 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         if let (Some(p), Some(svg)) = (&a.plot, &svg) {
             finish = staged.stage_bytes(p, svg.as_bytes()).map_err(|f| f.message);
             plot_file = Some(p.clone());
+        }
+        if let (Some(p), Some(tracks), true) = (&a.orders, &order_tracks, finish.is_ok()) {
+            let text = if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("uff")) {
+                let mut text = String::new();
+                for f in tracks.uff(case.title()) {
+                    if let Err(e) = uff::write_58(&mut text, &f) {
+                        finish = Err(format!("{}: {e}", p.display()));
+                    }
+                }
+                text
+            } else {
+                tracks.csv()
+            };
+            if finish.is_ok() {
+                finish = staged
+                    .stage_bytes(p, text.as_bytes())
+                    .map_err(|f| f.message);
+            }
         }
         if finish.is_ok() {
             finish = staged.commit().map_err(|f| f.message);
@@ -527,6 +572,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     );
     if let Some(t) = &tracking_file {
         outln!("tracking -> {}", t.display());
+    }
+    if let (Some(p), true) = (&a.orders, complete && finish.is_ok()) {
+        outln!("orders -> {}", p.display());
     }
     if let Err(e) = finish {
         if let Some(p) = &plot_file {

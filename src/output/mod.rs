@@ -20,7 +20,9 @@
 //! Submodules: `csv` ([`CsvSink`]), `hdf5` (`Hdf5Sink`, the SPEC §6 `simulate` layout;
 //! feature `hdf5`, default), `svg` (line plots with stacked panels), [`runup_plot`] (the
 //! run-up plot of `simulate --plot`: tracked and steady-state levels, band, limit, peaks,
-//! strokes), `lock` (claiming an output path before any work: usable, and written by one
+//! strokes), [`uff`] (universal file format datasets 58 and 55 for measurement and modal
+//! software), [`orders`] (the tracked orders of a run against rotor speed, CSV and UFF58),
+//! `lock` (claiming an output path before any work: usable, and written by one
 //! run at a time; `<stem>.incomplete.<ext>`), `reserve` (feature `hdf5`: disk space reserved
 //! before each block of HDF5 rows, so that a full disk stops a trace cleanly).
 
@@ -29,10 +31,12 @@ pub(crate) mod csv;
 pub(crate) mod hdf5;
 pub(crate) mod lock;
 pub mod number;
+pub mod orders;
 #[cfg(feature = "hdf5")]
 pub mod reserve;
 pub mod runup_plot;
 pub(crate) mod svg;
+pub mod uff;
 
 use std::path::{Path, PathBuf};
 

@@ -5,6 +5,8 @@ use std::borrow::Cow;
 use super::{build, check_order, PlanError, PlanModel};
 use crate::frequency::{solve_response, ResponseTable};
 use crate::model::{Case, Model, ResponseGrid};
+use nalgebra::DVector;
+use num_complex::Complex64;
 
 /// The options of a response; `None` is the case's `[response]` value.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,6 +105,14 @@ impl<'a> ResponsePlan<'a> {
     /// The response table over the grid.
     pub fn solve(&self) -> ResponseTable {
         self.solve_for(&self.model)
+    }
+    /// The response table over the grid and the complex coordinate amplitudes it is made of
+    /// (`q[i]` at frequency `i`, time factor `e^{−iωt}`, SPEC §2): what the UFF export
+    /// ([`crate::output::uff::response_spectra`]) writes.
+    pub fn solve_with_amplitudes(&self) -> (ResponseTable, Vec<DVector<Complex64>>) {
+        let q = solve_response(&self.model, &self.frequencies, self.order);
+        let table = ResponseTable::new(&self.model, &self.frequencies, &q, self.order);
+        (table, q)
     }
     /// The response table of another model of the same coordinates (e.g. the bare body of
     /// [`Case::without_absorbers`]) over the same grid and order.
