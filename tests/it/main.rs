@@ -28,6 +28,7 @@ mod cli_engineering;
 mod cli_no_rotor;
 mod cli_run_up;
 mod cli_tables;
+mod cli_uff;
 mod cross_validation;
 mod datasheet_fit;
 mod derived_quantities;
