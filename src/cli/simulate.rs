@@ -26,7 +26,9 @@ use rheodyn::channel::Channel;
 use rheodyn::evaluation::RunUp;
 use rheodyn::model::Model;
 use rheodyn::output::html::{Figure, RunReport};
+use rheodyn::output::orders::OrderTracks;
 use rheodyn::output::runup_plot::render_run_up_svg;
+use rheodyn::output::uff;
 use rheodyn::output::{self, AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
 use rheodyn::plan::{HistoryChoice, SimulateOptions, SimulatePlan};
 use rheodyn::settings::Scheme;
@@ -82,6 +84,11 @@ pub struct Args {
     /// (`<output-stem>.checkpoint`, written by `--checkpoint-every`).
     #[arg(long = "continue")]
     pub resume: bool,
+    /// Tracked orders against rotor speed: .csv (one row per order and window) or .uff
+    /// (UFF58 order tracks, abscissa rpm); written when the run completes (not with
+    /// --continue: the tracks are collected over the whole run).
+    #[arg(long, value_name = "FILE")]
+    pub orders: Option<PathBuf>,
 }
 
 /// Where the tracking rows go (SPEC §6, §7): a table of the HDF5 trace, or a CSV file beside
@@ -128,6 +135,8 @@ struct CliObserver<'a> {
     quiet: bool,
     model: &'a Model,
     plot: Option<PlotCollector>,
+    /// Every tracking row, for `--orders`.
+    orders: Option<Vec<Vec<f64>>>,
 }
 
 impl StepObserver for CliObserver<'_> {
@@ -147,6 +156,9 @@ impl StepObserver for CliObserver<'_> {
         };
         if let Some(p) = &mut self.plot {
             p.add(self.model, tracked);
+        }
+        if let Some(o) = &mut self.orders {
+            o.push(tracked.to_vec());
         }
         self.tracking_rows += 1;
         match &mut self.tracking {
@@ -240,6 +252,15 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.report {
         check_extension(p, &["html"], "--report")?;
     }
+    if let Some(p) = &a.orders {
+        check_extension(p, &["csv", "uff"], "--orders")?;
+        if a.resume {
+            return Err(Failure::bad_input(format!(
+                "--orders {}: the order tracks are collected over the whole run; run again without --continue",
+                p.display()
+            )));
+        }
+    }
     // checkpoints (--checkpoint-every, --continue): checked before any work
     let checkpoints = checkpoint::Checkpoints::new(
         &case,
@@ -269,6 +290,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             .chain(tracking_csv.as_deref())
             .chain(a.plot.as_deref())
             .chain(a.report.as_deref())
+            .chain(a.orders.as_deref())
             .chain(std::iter::once(checkpoints.path.as_path())),
     )?;
     let writing = output::incomplete_path(&out);
@@ -402,6 +424,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         quiet: a.quiet,
         model: &model,
         plot,
+        orders: a.orders.as_ref().map(|_| Vec::new()),
     };
     let first_step = start.as_ref().map_or(0, |s| s.state.step);
     if let Some(b) = &obs.bar {
@@ -413,6 +436,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let rows = obs.rows;
     let plot = obs.plot.take();
+    let order_tracks = obs
+        .orders
+        .take()
+        .map(|rows| OrderTracks::new(obs.run_up.tracker(), &rows));
     let summary = obs.run_up.summary();
     let tracking = obs.tracking.take();
     let status = match &sol.stop {
@@ -514,6 +541,24 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         }
         plot_file = a.plot.clone().filter(|_| svg.is_some());
         report_file = a.report.clone();
+        if let (Some(p), Some(tracks), true) = (&a.orders, &order_tracks, finish.is_ok()) {
+            let text = if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("uff")) {
+                let mut text = String::new();
+                for f in tracks.uff(case.title()) {
+                    if let Err(e) = uff::write_58(&mut text, &f) {
+                        finish = Err(format!("{}: {e}", p.display()));
+                    }
+                }
+                text
+            } else {
+                tracks.csv()
+            };
+            if finish.is_ok() {
+                finish = staged
+                    .stage_bytes(p, text.as_bytes())
+                    .map_err(|f| f.message);
+            }
+        }
         if finish.is_ok() {
             finish = staged.commit().map_err(|f| f.message);
         }
@@ -590,6 +635,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     );
     if let Some(t) = &tracking_file {
         outln!("tracking -> {}", t.display());
+    }
+    if let (Some(p), true) = (&a.orders, complete && finish.is_ok()) {
+        outln!("orders -> {}", p.display());
     }
     if let Err(e) = finish {
         if let Some(p) = &plot_file {
