@@ -5,12 +5,10 @@ use std::path::PathBuf;
 use super::claim::Staged;
 use super::export::{check_extension, stage_table};
 use super::{default_output, load, Failure, EXIT_OK};
-use rheodyn::channel::{ChannelId, Dof, Quantity};
 use rheodyn::frequency::negligible::structurally_zero;
-use rheodyn::frequency::ResponseTable;
-use rheodyn::model::Model;
 use rheodyn::output::number::sig;
-use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
+use rheodyn::output::response_plot::ResponsePlot;
+use rheodyn::output::{self, AttrValue};
 use rheodyn::plan::{ResponseOptions, ResponsePlan};
 use rheodyn::study::headline::level_maxima;
 
@@ -95,8 +93,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         }
     };
     if let Some(p) = &a.plot {
-        let plot = response_plot(&case, &plan, &table, a.bare, loudest)?;
-        staged.stage_bytes(p, output::render_svg(&plot).as_bytes())?;
+        let plot = ResponsePlot::new(&case, &plan, &table, a.bare)?;
+        staged.stage_bytes(p, plot.render().as_bytes())?;
     }
     staged.commit()?;
     outln!(
@@ -127,81 +125,4 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         outln!("plot -> {}", p.display());
     }
     Ok(EXIT_OK)
-}
-
-/// The `--plot` of a response: the levels of every observed point along each translation
-/// that moves, with the bare body (no absorbers) overlaid when `bare`.
-fn response_plot(
-    case: &rheodyn::model::Case,
-    plan: &ResponsePlan,
-    table: &ResponseTable,
-    bare: bool,
-    loudest: f64,
-) -> Result<Plot, Failure> {
-    let freqs = plan.frequencies().to_vec();
-    let amplitude = |db: f64| {
-        if db.is_finite() {
-            10f64.powf(db / 20.0)
-        } else {
-            0.0
-        }
-    };
-    let bare = bare
-        .then(|| {
-            // the bare body of a valid case assembles (its matrices are part of the case's)
-            let m = Model::build(&case.without_absorbers()).map_err(Failure::from)?;
-            Ok::<_, Failure>(plan.solve_for(&m))
-        })
-        .transpose()?;
-    let bare_columns = bare.as_ref().map(ResponseTable::columns_by_id);
-    let columns_of_table = table.columns_by_id();
-    let mut panels = Vec::new();
-    for axis in Dof::TRANSLATIONS {
-        let ax = axis.name();
-        let mut series = Vec::new();
-        for (p, o) in case.observers().iter().enumerate() {
-            let level = ChannelId::point(p, Quantity::Acceleration, axis).level();
-            if let Some(y) = columns_of_table.get(&level) {
-                series.push(Series {
-                    label: format!(
-                        "{} ({})",
-                        o.name,
-                        if case.absorbers().is_empty() {
-                            "no absorbers"
-                        } else {
-                            "with absorbers"
-                        }
-                    ),
-                    x: freqs.clone(),
-                    y: y.to_vec(),
-                });
-            }
-            if let Some(y) = bare_columns.as_ref().and_then(|b| b.get(&level)) {
-                series.push(Series {
-                    label: format!("{} (bare, no absorbers)", o.name),
-                    x: freqs.clone(),
-                    y: y.to_vec(),
-                });
-            }
-        }
-        // skip an axis that never moves: all levels −∞, or only round-off
-        let top = series
-            .iter()
-            .flat_map(|s| s.y.iter())
-            .copied()
-            .filter(|v| v.is_finite())
-            .fold(f64::NEG_INFINITY, f64::max);
-        if !structurally_zero(amplitude(top), amplitude(loudest)) {
-            panels.push(Panel {
-                y_label: format!("level along {ax}, dB"),
-                series,
-            });
-        }
-    }
-    let plot = Plot {
-        title: format!("{} — {}", case.title(), case.levels().describe()),
-        x_label: "excitation frequency, Hz".into(),
-        panels,
-    };
-    Ok(plot)
 }

@@ -14,7 +14,8 @@ use rheodyn::channel::Channel;
 use rheodyn::frequency::robust::FLAT_DB;
 use rheodyn::frequency::vary::{ZETA_MAX, ZETA_MIN};
 use rheodyn::output::number::sig;
-use rheodyn::output::{self, AttrValue, Panel, Plot, Series};
+use rheodyn::output::tune_plot::TunePlot;
+use rheodyn::output::{self, AttrValue};
 use rheodyn::plan::RANGE_RULE;
 use rheodyn::plan::{TuneFindings, TuneOptions, TunePlan};
 
@@ -152,24 +153,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     // (no plot when there is no optimum, as before: the plot marks the optimum's curve)
     let plot_path = a.plot.as_ref().filter(|_| has_optimum);
     if let Some(pl) = plot_path {
-        let plot = Plot {
-            title: format!(
-                "{}: largest level over {}–{} Hz",
-                case.title(),
-                band.0,
-                band.1
-            ),
-            x_label: "absorber tuning, Hz".into(),
-            panels: vec![Panel {
-                y_label: format!("max level, {}", case.levels().describe()),
-                series: vec![Series {
-                    label: "max level over the band".into(),
-                    x: cols[0].clone(),
-                    y: cols[1].clone(),
-                }],
-            }],
-        };
-        staged.stage_bytes(pl, output::render_svg(&plot).as_bytes())?;
+        let plot = TunePlot::new(&case, &p, &outcome, &found, robust.as_ref());
+        staged.stage_bytes(pl, plot.render().as_bytes())?;
     }
     staged.commit()?;
     outln!(

@@ -18,9 +18,12 @@
 //! [`ensure_parent_dir`] creates the output directory (`out/` by default) when missing.
 //!
 //! Submodules: `csv` ([`CsvSink`]), `hdf5` (`Hdf5Sink`, the SPEC §6 `simulate` layout;
-//! feature `hdf5`, default), `svg` (line plots with stacked panels), [`runup_plot`] (the
-//! run-up plot of `simulate --plot`: tracked and steady-state levels, band, limit, peaks,
-//! strokes), `lock` (claiming an output path before any work: usable, and written by one
+//! feature `hdf5`, default), [`svg`] (the house style shared by every plot, and line plots
+//! with stacked panels), [`runup_plot`] (the run-up plot of `simulate --plot`: tracked and
+//! steady-state levels, band, limit, peaks, strokes), [`response_plot`] (`response --plot`:
+//! levels against excitation frequency, bare and with absorbers paired, band, limit),
+//! [`tune_plot`] (`tune --plot`: the band's largest level against the tuning, optimum
+//! marked), `lock` (claiming an output path before any work: usable, and written by one
 //! run at a time; `<stem>.incomplete.<ext>`), `reserve` (feature `hdf5`: disk space reserved
 //! before each block of HDF5 rows, so that a full disk stops a trace cleanly).
 
@@ -31,8 +34,10 @@ pub(crate) mod lock;
 pub mod number;
 #[cfg(feature = "hdf5")]
 pub mod reserve;
+pub mod response_plot;
 pub mod runup_plot;
-pub(crate) mod svg;
+pub mod svg;
+pub mod tune_plot;
 
 use std::path::{Path, PathBuf};
 
@@ -40,7 +45,9 @@ pub use self::csv::CsvSink;
 #[cfg(feature = "hdf5")]
 pub use self::hdf5::{chunk_rows_for, Hdf5Sink, DEFAULT_CHUNK_ROWS};
 pub use self::lock::{check_usable, incomplete_path, lock_path, OutputLock, OutputLockError};
-pub use self::svg::{render_svg, write_svg, Panel, Plot, Series};
+pub use self::svg::{
+    render_svg, write_svg, Band, LegendEntry, Level, LineStyle, Marker, Panel, Plot, Series, Swatch,
+};
 pub(crate) use crate::channel::Channel;
 
 /// Version of the on-disk layout written by the exporters (root attribute `format_version`).

@@ -41,15 +41,15 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use super::svg::{
-    grid, nice_step, nice_ticks, path_data, polylines, x_tick_labels, xml_escape, y_tick_labels,
-    Scale, Series, PALETTE,
+    axis_title, band, document, fit_text, fmt_num, frame_end, frame_start, heading, legend,
+    legend_width, level_line, line_width, markers, nice_step, nice_ticks, path_data, polylines,
+    text_box, title_block, xml_escape, Anchor, LegendEntry, MarkerSpec, Rect, Scale, Series,
+    Swatch, DASH, DOTS, HALO, LEFT, LEGEND_GAP, LIMIT_COLOUR, PALETTE, PLOT_WIDTH, TITLE_BASELINE,
 };
 use super::{write_atomic, OutputError};
 
 mod axes;
-mod layout;
 use axes::{level_axis, speed_axis, stroke_axis};
-use layout::{place_label, text_box, text_width, Anchor, Rect};
 
 /// Everything `simulate --plot` draws (SPEC §7, module docs).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -180,9 +180,6 @@ pub const LEVEL_SPAN_DB: f64 = 60.0;
 /// A clearance larger than this multiple of the largest stroke is stated, not drawn.
 pub const CLEARANCE_ON_SCALE: f64 = 5.0;
 
-const LEFT: f64 = 80.0;
-const PLOT_WIDTH: f64 = 700.0;
-const TOP: f64 = 72.0;
 /// The line a banner takes above the title ([`RunUpPlot::banner`]).
 const BANNER_LINE: f64 = 24.0;
 /// The smallest font size of a banner (px).
@@ -193,15 +190,7 @@ const STROKE_HEIGHT: f64 = 210.0;
 const HOLD_HEIGHT: f64 = 200.0;
 /// Below a panel with an axis title.
 const TITLED_GAP: f64 = 72.0;
-const BOTTOM: f64 = 58.0;
-const LEGEND_GAP: f64 = 16.0;
-const LEGEND_ROW: f64 = 18.0;
-const BAND_FILL: &str = "#f2c14e";
-const LIMIT_COLOUR: &str = "#222222";
-const DASH: &str = "7 4";
-/// The coast-down's dots.
-const DOTS: &str = "0.1 4.5";
-const PEAK_FONT: f64 = 12.0;
+const BOTTOM: f64 = super::svg::BOTTOM;
 
 /// Write atomically (parent directory created).
 pub fn write_run_up_svg(plot: &RunUpPlot, path: &Path) -> Result<(), OutputError> {
@@ -212,12 +201,7 @@ pub fn write_run_up_svg(plot: &RunUpPlot, path: &Path) -> Result<(), OutputError
 pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
     let legend_level = level_legend(plot);
     let legend_stroke = stroke_legend(&plot.strokes);
-    let longest = legend_level
-        .iter()
-        .chain(&legend_stroke)
-        .map(|e| text_width(&e.label, 12.0, false))
-        .fold(0.0, f64::max);
-    let legend_w = 48.0 + longest;
+    let legend_w = legend_width(legend_level.iter().chain(&legend_stroke));
     let x0 = LEFT;
     let x1 = LEFT + PLOT_WIDTH;
     let width = (x1 + LEGEND_GAP + legend_w + 12.0).ceil();
@@ -245,49 +229,34 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
     } else {
         0.0
     };
-    let fitted = |text: &str| 16f64.min(PLOT_WIDTH / (0.65 * text.chars().count().max(1) as f64));
+    let cx = (x0 + x1) / 2.0;
     if let Some(banner) = &plot.banner {
         // never below 11 px: a longer line is cut (with "…") to what fits the canvas
-        let fits = ((width - 24.0) / (0.65 * BANNER_MIN_SIZE)) as usize;
-        let shown: String = if banner.chars().count() > fits {
-            banner
-                .chars()
-                .take(fits.saturating_sub(1))
-                .chain(['…'])
-                .collect()
-        } else {
-            banner.clone()
-        };
+        let f = fit_text(banner, width - 24.0, (BANNER_MIN_SIZE, 16.0), true, 1);
         let _ = writeln!(
             o,
             r##"<text class="banner" x="{:.1}" y="26" text-anchor="middle" font-size="{:.1}" font-weight="bold" fill="#c00000">{}</text>"##,
             width / 2.0,
-            fitted(&shown).max(BANNER_MIN_SIZE),
-            xml_escape(&shown)
+            f.size,
+            xml_escape(&f.lines[0])
         );
     }
-    let _ = writeln!(
-        o,
-        r#"<text x="{}" y="{}" text-anchor="middle" font-size="{:.1}" font-weight="bold">{}</text>"#,
-        (x0 + x1) / 2.0,
-        26.0 + shift,
-        fitted(&plot.title),
-        xml_escape(&plot.title)
+    let avail = 2.0 * (cx - 12.0).min(width - 12.0 - cx);
+    let note = format!(
+        "order {}: tracked level (solid{}) and frequency-domain steady state (dashed)",
+        plot.order,
+        if coast { "; coast-down dotted" } else { "" }
     );
-    let _ = writeln!(
-        o,
-        r##"<text x="{}" y="{}" text-anchor="middle" font-size="12" fill="#444">{}</text>"##,
-        (x0 + x1) / 2.0,
-        48.0 + shift,
-        xml_escape(&format!(
-            "order {}: tracked level (solid{}) and frequency-domain steady state (dashed)",
-            plot.order,
-            if coast { "; coast-down dotted" } else { "" }
-        ))
+    let top = title_block(
+        &mut o,
+        &plot.title,
+        &note,
+        cx,
+        avail,
+        TITLE_BASELINE + shift,
     );
 
     // Levels of the vertical axis.
-    let top = TOP + shift;
     let vertical = if plot.vertical_axis.is_empty() {
         "vertical axis".to_owned()
     } else {
@@ -348,25 +317,7 @@ pub fn render_run_up_svg(plot: &RunUpPlot) -> String {
         last = b;
     }
     let height = (last + BOTTOM).ceil();
-    let mut doc = String::new();
-    let _ = writeln!(
-        doc,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="Helvetica, Arial, sans-serif" font-size="12">"#
-    );
-    let _ = writeln!(doc, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    doc.push_str(&o);
-    doc.push_str("</svg>\n");
-    doc
-}
-
-/// The heading of the panel whose frame starts at `top`.
-fn heading(o: &mut String, x0: f64, top: f64, text: &str) {
-    let _ = writeln!(
-        o,
-        r##"<text class="heading" x="{x0}" y="{:.1}" font-weight="bold" fill="#333">{}</text>"##,
-        top - 8.0,
-        xml_escape(text)
-    );
+    document(width, height, &o)
 }
 
 /// One panel of levels against speed; returns its bottom.
@@ -381,7 +332,6 @@ fn level_panel(
     sx: Scale,
     (xticks, xstep, top_hz): (&[f64], f64, f64),
 ) -> f64 {
-    let (x0, x1) = (sx.p0, sx.p1);
     let bottom = top + LEVEL_HEIGHT;
     let (ylo, yhi, yticks) = level_axis(points, plot.limit_db, sx.d0, top_hz);
     let sy = Scale {
@@ -392,16 +342,8 @@ fn level_panel(
     };
     let _ = writeln!(o, r#"<g class="panel" id="{id}">"#);
     frame_start(o, id, sx, sy, xticks, &yticks, xstep);
-    if let Some((b0, b1)) = plot.band_hz.filter(|b| b.0.is_finite() && b.1.is_finite()) {
-        let (b0, b1) = (b0.min(b1).max(sx.d0), b0.max(b1).min(sx.d1));
-        if b1 > b0 {
-            let (p0, p1) = (sx.map(b0), sx.map(b1));
-            let _ = writeln!(
-                o,
-                r#"<rect class="band" x="{p0:.1}" y="{top}" width="{:.1}" height="{LEVEL_HEIGHT}" fill="{BAND_FILL}" fill-opacity="0.28"/>"#,
-                p1 - p0
-            );
-        }
+    if let Some(b) = plot.band_hz {
+        band(o, b, sx, sy);
     }
     let _ = writeln!(
         o,
@@ -451,15 +393,9 @@ fn level_panel(
         }
     }
     let _ = writeln!(o, "</g>");
-    let frame = Rect {
-        x0,
-        y0: top,
-        x1,
-        y1: bottom,
-    };
     let mut obstacles = Vec::new();
     limit_line(o, plot.limit_db, sx, sy, &mut obstacles);
-    peak_markers(o, points, sx, sy, frame, &drawn, &mut obstacles);
+    peak_markers(o, points, (sx, sy), &drawn, &mut obstacles);
     frame_end(o, sx, sy, y_label);
     let _ = writeln!(o, "</g>");
     bottom
@@ -495,29 +431,21 @@ fn pairs_where(
     out
 }
 
-/// The limit line and its label (clear of the frame's top), the label's box added to
-/// `obstacles`.
+/// The limit line and its label ([`level_line`]), the label's box added to `obstacles`.
 fn limit_line(o: &mut String, limit: Option<f64>, sx: Scale, sy: Scale, obstacles: &mut Vec<Rect>) {
-    let Some(limit) = limit.filter(|l| l.is_finite() && (sy.d0..=sy.d1).contains(l)) else {
-        return;
-    };
-    let (x0, x1) = (sx.p0, sx.p1);
-    let py = sy.map(limit);
-    let _ = writeln!(
-        o,
-        r#"<line class="limit" x1="{x0}" y1="{py:.1}" x2="{x1}" y2="{py:.1}" stroke="{LIMIT_COLOUR}" stroke-width="1.4"/>"#
-    );
-    let text = format!("limit {} dB", fmt_num(limit));
-    let mut y = py - 5.0;
-    if y - 0.8 * 12.0 < sy.p1 + 2.0 {
-        y = py + 14.0;
+    if let Some(l) = limit {
+        let text = format!("limit {} dB", fmt_num(l));
+        level_line(
+            o,
+            "limit",
+            l,
+            &text,
+            LIMIT_COLOUR,
+            false,
+            (sx, sy),
+            obstacles,
+        );
     }
-    obstacles.push(text_box(&text, x0 + 6.0, y, 12.0, Anchor::Start, false));
-    let _ = writeln!(
-        o,
-        r#"<text x="{:.1}" y="{y:.1}" fill="{LIMIT_COLOUR}" {HALO}>{text}</text>"#,
-        x0 + 6.0,
-    );
 }
 
 /// The strokes panel; returns its bottom.
@@ -528,7 +456,7 @@ fn stroke_panel(
     sx: Scale,
     (xticks, xstep): (&[f64], f64),
 ) -> f64 {
-    let (x0, x1) = (sx.p0, sx.p1);
+    let x1 = sx.p1;
     let bottom = top + STROKE_HEIGHT;
     let axis = stroke_axis(&plot.strokes);
     let sy = Scale {
@@ -571,29 +499,15 @@ fn stroke_panel(
     let _ = writeln!(o, "</g>");
     let mut placed: Vec<Rect> = Vec::new();
     for c in &axis.clearances {
-        let py = sy.map(c.mm);
-        let _ = writeln!(
+        level_line(
             o,
-            r#"<line class="clearance" x1="{x0}" y1="{py:.1}" x2="{x1}" y2="{py:.1}" stroke="{}" stroke-width="1.4" stroke-dasharray="{DASH}"/>"#,
-            c.colour
-        );
-        let mut y = py - 5.0;
-        if y - 0.8 * 12.0 < top + 2.0 {
-            y = py + 14.0;
-        }
-        let mut x = x0 + 6.0;
-        while let Some(r) = placed.iter().find(|r| {
-            r.grown(2.0)
-                .hits(&text_box(&c.label, x, y, 12.0, Anchor::Start, false))
-        }) {
-            x = r.x1 + 12.0;
-        }
-        placed.push(text_box(&c.label, x, y, 12.0, Anchor::Start, false));
-        let _ = writeln!(
-            o,
-            r#"<text x="{x:.1}" y="{y:.1}" fill="{}" {HALO}>{}</text>"#,
+            "clearance",
+            c.mm,
+            &c.label,
             c.colour,
-            xml_escape(&c.label)
+            true,
+            (sx, sy),
+            &mut placed,
         );
     }
     if let Some(note) = &axis.note {
@@ -763,190 +677,54 @@ fn hold_panel(
     let _ = writeln!(o, "</g>");
     let mut obstacles = Vec::new();
     limit_line(o, plot.limit_db, sx, sy, &mut obstacles);
-    let label = plot
-        .level_label
-        .split(" re ")
-        .next()
-        .unwrap_or("level, dB")
-        .replacen(
-            &plot.vertical_axis,
-            axis,
-            usize::from(!plot.vertical_axis.is_empty()),
-        );
+    // the level's full label (with its reference), on the held axis
+    let label = plot.level_label.replacen(
+        &plot.vertical_axis,
+        axis,
+        usize::from(!plot.vertical_axis.is_empty()),
+    );
     frame_end(o, sx, sy, &label);
     axis_title(o, sx, bottom, "time, s");
     let _ = writeln!(o, "</g>");
     Some(bottom)
 }
 
-/// Peak dots and their labels ([`place_label`]): a label placed away from its dot gets a
-/// thin leader line. Every dot and label box joins `obstacles`.
+/// Peak dots and their labels (`super::svg::markers`: beside the dot, clear of the other
+/// labels and, where possible, of the curves; a leader line when placed away from it).
+/// Every dot and label box joins `obstacles`.
 fn peak_markers(
     o: &mut String,
     points: &[TrackedCurve],
-    sx: Scale,
-    sy: Scale,
-    frame: Rect,
+    (sx, sy): (Scale, Scale),
     drawn: &[(f64, f64)],
     obstacles: &mut Vec<Rect>,
 ) {
-    let peaks: Vec<(usize, f64, f64)> = points
+    let texts: Vec<(usize, f64, f64, String)> = points
         .iter()
         .enumerate()
         .filter_map(|(j, p)| {
-            let (f, db) = p.peak.filter(|q| q.0.is_finite() && q.1.is_finite())?;
-            ((sx.d0..=sx.d1).contains(&f) && (sy.d0..=sy.d1).contains(&db)).then_some((j, f, db))
+            let (f, db) = p.peak?;
+            Some((j, f, db, format!("{db:.1} dB at {f:.2} Hz")))
         })
         .collect();
-    for &(j, f, db) in &peaks {
-        let (px, py) = (sx.map(f), sy.map(db));
-        obstacles.push(Rect {
-            x0: px - 5.0,
-            y0: py - 5.0,
-            x1: px + 5.0,
-            y1: py + 5.0,
-        });
-        let _ = writeln!(
-            o,
-            r#"<circle class="peak" cx="{px:.1}" cy="{py:.1}" r="4.5" fill="{}" stroke="white" stroke-width="1.2"/>"#,
-            PALETTE[j % PALETTE.len()]
-        );
-    }
-    let mut labels = String::new();
-    for &(j, f, db) in &peaks {
-        let colour = PALETTE[j % PALETTE.len()];
-        let (px, py) = (sx.map(f), sy.map(db));
-        let text = format!("{db:.1} dB at {f:.2} Hz");
-        let Some(p) = place_label(&text, PEAK_FONT, (px, py), frame, obstacles, drawn) else {
-            continue;
-        };
-        obstacles.push(p.rect);
-        let mid = (p.rect.y0 + p.rect.y1) / 2.0;
-        if (mid - py).abs() > 16.0 {
-            let lx = match p.anchor {
-                Anchor::Start => p.rect.x0 + 4.0,
-                _ => p.rect.x1 - 4.0,
-            };
-            let ly = if mid < py { p.rect.y1 } else { p.rect.y0 };
-            let _ = writeln!(
-                o,
-                r#"<line class="leader" x1="{px:.1}" y1="{:.1}" x2="{lx:.1}" y2="{ly:.1}" stroke="{colour}" stroke-width="0.8"/>"#,
-                if mid < py { py - 5.0 } else { py + 5.0 },
-            );
-        }
-        let _ = writeln!(
-            labels,
-            r#"<text class="peak-label" x="{:.1}" y="{:.1}" text-anchor="{}" fill="{colour}" font-weight="bold" {HALO}>{}</text>"#,
-            p.x,
-            p.y,
-            p.anchor.svg(),
-            xml_escape(&text)
-        );
-    }
-    o.push_str(&labels);
-}
-
-/// White outline behind text drawn over curves.
-const HALO: &str = r#"stroke="white" stroke-width="3" paint-order="stroke""#;
-
-/// Line width of curve `j` of `n`: earlier curves wider (2.4 px down to 1.4 px), so that
-/// coinciding curves (symmetric paws or absorbers) all stay visible.
-fn line_width(j: usize, n: usize) -> f64 {
-    if n > 1 {
-        1.4 + (n - 1 - j.min(n - 1)) as f64 / (n - 1) as f64
-    } else {
-        1.6
-    }
+    let marks: Vec<MarkerSpec<'_>> = texts
+        .iter()
+        .map(|(j, f, db, text)| MarkerSpec {
+            x: *f,
+            y: *db,
+            label: text,
+            colour: PALETTE[j % PALETTE.len()],
+        })
+        .collect();
+    markers(o, "peak", &marks, (sx, sy), drawn, obstacles);
 }
 
 fn series(points: &[(f64, f64)]) -> Series {
     Series {
-        label: String::new(),
         x: points.iter().map(|p| p.0).collect(),
         y: points.iter().map(|p| p.1).collect(),
+        ..Series::default()
     }
-}
-
-/// A number as an engineer writes it: at most two decimals, no trailing zeros.
-fn fmt_num(v: f64) -> String {
-    let s = format!("{v:.2}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_owned()
-    } else {
-        s.to_owned()
-    }
-}
-
-/// Clip path, grid, tick labels of one panel.
-fn frame_start(
-    o: &mut String,
-    id: &str,
-    sx: Scale,
-    sy: Scale,
-    xticks: &[f64],
-    yticks: &[f64],
-    xstep: f64,
-) {
-    let (x0, x1, bottom, top) = (sx.p0, sx.p1, sy.p0, sy.p1);
-    let _ = writeln!(
-        o,
-        r#"<clipPath id="clip-{id}"><rect x="{x0}" y="{top}" width="{}" height="{}"/></clipPath>"#,
-        x1 - x0,
-        bottom - top
-    );
-    grid(o, sx, sy, xticks, yticks);
-    let ystep = if yticks.len() > 1 {
-        yticks[1] - yticks[0]
-    } else {
-        1.0
-    };
-    let _ = writeln!(o, r#"<g class="yticks">"#);
-    y_tick_labels(o, x0, sy, yticks, ystep);
-    let _ = writeln!(o, r#"</g><g class="xticks">"#);
-    x_tick_labels(o, bottom, sx, xticks, xstep);
-    let _ = writeln!(o, "</g>");
-}
-
-/// Frame rectangle and the rotated y label.
-fn frame_end(o: &mut String, sx: Scale, sy: Scale, y_label: &str) {
-    let (x0, x1, bottom, top) = (sx.p0, sx.p1, sy.p0, sy.p1);
-    let _ = writeln!(
-        o,
-        r##"<rect x="{x0}" y="{top}" width="{}" height="{}" fill="none" stroke="#333" stroke-width="1"/>"##,
-        x1 - x0,
-        bottom - top
-    );
-    let ymid = (top + bottom) / 2.0;
-    let _ = writeln!(
-        o,
-        r#"<text x="22" y="{ymid}" text-anchor="middle" font-size="13" transform="rotate(-90 22 {ymid})">{}</text>"#,
-        xml_escape(y_label)
-    );
-}
-
-fn axis_title(o: &mut String, sx: Scale, bottom: f64, text: &str) {
-    let _ = writeln!(
-        o,
-        r#"<text x="{}" y="{}" text-anchor="middle" font-size="13">{text}</text>"#,
-        (sx.p0 + sx.p1) / 2.0,
-        bottom + 40.0
-    );
-}
-
-/// How a legend entry is drawn.
-#[derive(Clone, Copy)]
-enum Swatch {
-    Line(&'static str),
-    Dashed(&'static str),
-    Dotted(&'static str),
-    Band,
-    Dot,
-}
-
-struct LegendEntry {
-    swatch: Swatch,
-    label: String,
 }
 
 fn level_legend(plot: &RunUpPlot) -> Vec<LegendEntry> {
@@ -989,7 +767,7 @@ fn level_legend(plot: &RunUpPlot) -> Vec<LegendEntry> {
     }
     if plot.points.iter().any(|p| p.peak.is_some()) {
         v.push(LegendEntry {
-            swatch: Swatch::Dot,
+            swatch: Swatch::Dot("#666"),
             label: "peak of the tracked level".to_owned(),
         });
     }
@@ -1006,55 +784,6 @@ fn stroke_legend(strokes: &[StrokeCurve]) -> Vec<LegendEntry> {
             label: s.name.clone(),
         })
         .collect()
-}
-
-/// The legend box at `(lx, ly)`; returns its bottom (`ly` when empty).
-fn legend(o: &mut String, entries: &[LegendEntry], lx: f64, ly: f64, w: f64) -> f64 {
-    if entries.is_empty() {
-        return ly;
-    }
-    let h = 8.0 + LEGEND_ROW * entries.len() as f64;
-    let _ = writeln!(
-        o,
-        r##"<g class="legend"><rect x="{lx:.1}" y="{ly:.1}" width="{w:.1}" height="{h:.1}" fill="white" stroke="#999"/>"##
-    );
-    for (row, e) in entries.iter().enumerate() {
-        let yy = ly + 17.0 + LEGEND_ROW * row as f64;
-        let (a, b, mid) = (lx + 8.0, lx + 34.0, yy - 4.0);
-        let _ = match e.swatch {
-            Swatch::Line(c) => writeln!(
-                o,
-                r#"<line x1="{a:.1}" y1="{mid:.1}" x2="{b:.1}" y2="{mid:.1}" stroke="{c}" stroke-width="2"/>"#
-            ),
-            Swatch::Dashed(c) => writeln!(
-                o,
-                r#"<line x1="{a:.1}" y1="{mid:.1}" x2="{b:.1}" y2="{mid:.1}" stroke="{c}" stroke-width="2" stroke-dasharray="{DASH}"/>"#
-            ),
-            Swatch::Dotted(c) => writeln!(
-                o,
-                r#"<line x1="{a:.1}" y1="{mid:.1}" x2="{b:.1}" y2="{mid:.1}" stroke="{c}" stroke-width="2.4" stroke-dasharray="{DOTS}" stroke-linecap="round"/>"#
-            ),
-            Swatch::Band => writeln!(
-                o,
-                r#"<rect x="{a:.1}" y="{:.1}" width="{:.1}" height="12" fill="{BAND_FILL}" fill-opacity="0.45"/>"#,
-                mid - 6.0,
-                b - a
-            ),
-            Swatch::Dot => writeln!(
-                o,
-                r##"<circle cx="{:.1}" cy="{mid:.1}" r="4.5" fill="#666"/>"##,
-                (a + b) / 2.0
-            ),
-        };
-        let _ = writeln!(
-            o,
-            r#"<text x="{:.1}" y="{yy:.1}">{}</text>"#,
-            lx + 40.0,
-            xml_escape(&e.label)
-        );
-    }
-    let _ = writeln!(o, "</g>");
-    ly + h
 }
 
 #[cfg(test)]

@@ -45,6 +45,7 @@ mod output_roundtrip;
 mod output_safety;
 mod paper_reproduction;
 mod plans;
+mod plot_layout;
 mod run_up;
 mod run_up_plot;
 mod stdout_full;

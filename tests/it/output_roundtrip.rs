@@ -145,6 +145,7 @@ fn io_errors_are_errors_not_panics() {
         title: "t".into(),
         x_label: "x".into(),
         panels: vec![],
+        ..Plot::default()
     };
     assert!(write_svg(&plot, &blocker.join("p.svg")).is_err());
 }
@@ -547,13 +548,16 @@ fn svg_plot_labels_balance_and_decimation() {
                         label: "body.x".into(),
                         x: t.clone(),
                         y: y1,
+                        ..Series::default()
                     },
                     Series {
                         label: "paw \"A\".z".into(),
                         x: t.clone(),
                         y: y2,
+                        ..Series::default()
                     },
                 ],
+                ..Panel::default()
             },
             Panel {
                 y_label: "speed, Hz".into(),
@@ -561,9 +565,12 @@ fn svg_plot_labels_balance_and_decimation() {
                     label: "rotor".into(),
                     x: t,
                     y: speed,
+                    ..Series::default()
                 }],
+                ..Panel::default()
             },
         ],
+        ..Plot::default()
     };
     write_svg(&plot, &path).expect("write svg");
     let svg = std::fs::read_to_string(&path).expect("read");
@@ -587,8 +594,9 @@ fn svg_plot_labels_balance_and_decimation() {
     let first_path = svg.split("<path ").nth(1).expect("a path");
     assert_eq!(
         first_path
-            .split('"')
-            .nth(3)
+            .split(" d=\"")
+            .nth(1)
+            .and_then(|d| d.split('"').next())
             .expect("d")
             .matches('M')
             .count(),
@@ -608,6 +616,7 @@ fn svg_degenerate_inputs() {
             Panel {
                 y_label: "none".into(),
                 series: vec![],
+                ..Panel::default()
             },
             Panel {
                 y_label: "flat".into(),
@@ -615,7 +624,9 @@ fn svg_degenerate_inputs() {
                     label: "c".into(),
                     x: vec![1.0],
                     y: vec![5.0],
+                    ..Series::default()
                 }],
+                ..Panel::default()
             },
             Panel {
                 y_label: "all nan".into(),
@@ -623,9 +634,12 @@ fn svg_degenerate_inputs() {
                     label: String::new(),
                     x: vec![0.0, 1.0],
                     y: vec![f64::NAN; 2],
+                    ..Series::default()
                 }],
+                ..Panel::default()
             },
         ],
+        ..Plot::default()
     };
     write_svg(&plot, &path).expect("write");
     let svg = std::fs::read_to_string(&path).expect("read");

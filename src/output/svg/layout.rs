@@ -7,21 +7,21 @@
 
 /// An axis-aligned box in pixels.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) struct Rect {
-    pub(super) x0: f64,
-    pub(super) y0: f64,
-    pub(super) x1: f64,
-    pub(super) y1: f64,
+pub(crate) struct Rect {
+    pub(crate) x0: f64,
+    pub(crate) y0: f64,
+    pub(crate) x1: f64,
+    pub(crate) y1: f64,
 }
 
 impl Rect {
     /// Whether the two boxes share interior (touching edges do not count).
-    pub(super) fn hits(&self, o: &Rect) -> bool {
+    pub(crate) fn hits(&self, o: &Rect) -> bool {
         self.x0 < o.x1 && o.x0 < self.x1 && self.y0 < o.y1 && o.y0 < self.y1
     }
 
     /// Grown by `d` on every side.
-    pub(super) fn grown(&self, d: f64) -> Rect {
+    pub(crate) fn grown(&self, d: f64) -> Rect {
         Rect {
             x0: self.x0 - d,
             y0: self.y0 - d,
@@ -32,23 +32,23 @@ impl Rect {
 }
 
 /// Advance of one character, em.
-pub(super) const EM_PER_CHAR: f64 = 0.6;
+pub(crate) const EM_PER_CHAR: f64 = 0.6;
 /// Advance of one bold character, em.
-pub(super) const EM_PER_BOLD_CHAR: f64 = 0.65;
+pub(crate) const EM_PER_BOLD_CHAR: f64 = 0.65;
 /// Height above the baseline, em.
-pub(super) const ASCENT: f64 = 0.8;
+pub(crate) const ASCENT: f64 = 0.8;
 /// Depth below the baseline, em.
-pub(super) const DESCENT: f64 = 0.25;
+pub(crate) const DESCENT: f64 = 0.25;
 
 /// Where text is anchored (SVG `text-anchor`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum Anchor {
+pub(crate) enum Anchor {
     Start,
     End,
 }
 
 impl Anchor {
-    pub(super) fn svg(self) -> &'static str {
+    pub(crate) fn svg(self) -> &'static str {
         match self {
             Anchor::Start => "start",
             Anchor::End => "end",
@@ -57,13 +57,13 @@ impl Anchor {
 }
 
 /// Width (px) of `text` at `size` px.
-pub(super) fn text_width(text: &str, size: f64, bold: bool) -> f64 {
+pub(crate) fn text_width(text: &str, size: f64, bold: bool) -> f64 {
     let em = if bold { EM_PER_BOLD_CHAR } else { EM_PER_CHAR };
     em * size * text.chars().count() as f64
 }
 
 /// The box of `text` at baseline `(x, y)`.
-pub(super) fn text_box(text: &str, x: f64, y: f64, size: f64, anchor: Anchor, bold: bool) -> Rect {
+pub(crate) fn text_box(text: &str, x: f64, y: f64, size: f64, anchor: Anchor, bold: bool) -> Rect {
     let w = text_width(text, size, bold);
     let x0 = match anchor {
         Anchor::Start => x,
@@ -78,11 +78,11 @@ pub(super) fn text_box(text: &str, x: f64, y: f64, size: f64, anchor: Anchor, bo
 }
 
 /// A label to place near the marker at `(px, py)`: the baseline and anchor chosen.
-pub(super) struct Placed {
-    pub(super) x: f64,
-    pub(super) y: f64,
-    pub(super) anchor: Anchor,
-    pub(super) rect: Rect,
+pub(crate) struct Placed {
+    pub(crate) x: f64,
+    pub(crate) y: f64,
+    pub(crate) anchor: Anchor,
+    pub(crate) rect: Rect,
 }
 
 /// Place a `size`-px bold label for the marker at `(px, py)` inside `frame`, clear of
@@ -91,7 +91,7 @@ pub(super) struct Placed {
 /// cover a drawn curve vertex costs as much as 400 px of distance, so labels go to clear
 /// space when there is any. `None` when no position inside the frame is clear of the
 /// obstacles.
-pub(super) fn place_label(
+pub(crate) fn place_label(
     text: &str,
     size: f64,
     (px, py): (f64, f64),
