@@ -9,7 +9,7 @@
 //! horizontal lines, panels [`PLOT_WIDTH`] px wide from x = [`LEFT`], and the legend right
 //! of the panels, never over the data. Shared here: the text width model (`layout`: 0.6 em
 //! per character, 0.65 em bold, 0.8 em above and 0.25 em below the baseline) and text
-//! fitting ([`fit_text`]), the title block, panel frames with their rotated y label (wrapped
+//! fitting (`fit_text`), the title block, panel frames with their rotated y label (wrapped
 //! onto two lines when longer than the panel), legends, labelled horizontal lines and
 //! labelled markers (placed clear of other text and of the curves).
 //!
@@ -901,6 +901,33 @@ mod tests {
         assert_eq!(tick_label(0.0, 1e-6), "0");
         assert_eq!(tick_label(2e-6, 1e-6), "2e\u{2212}6");
         assert_eq!(tick_label(1.5e-6, 5e-7), "1.5e\u{2212}6");
+    }
+
+    #[test]
+    fn text_is_fitted_by_the_width_model() {
+        // fits at 16 px bold: 20 chars x 0.65 x 16 = 208 px
+        let f = fit_text("a title of 20 chars.", 300.0, (13.0, 16.0), true, 2);
+        assert_eq!((f.size, f.lines.len()), (16.0, 1));
+        // too long for one line even at 14 px: split after the colon, not mid-phrase
+        let t =
+            "rotor-converter on four paws, absorbers tuned to 50 Hz: largest level over the band";
+        let f = fit_text(t, 500.0, (13.0, 16.0), true, 2);
+        assert_eq!(
+            f.lines[0],
+            "rotor-converter on four paws, absorbers tuned to 50 Hz:"
+        );
+        for l in &f.lines {
+            assert!(text_width(l, f.size, true) <= 500.0 + 1e-9, "{l}");
+        }
+        assert!(f.size >= 13.0);
+        // far too long: two lines at the smallest size, the second cut with an ellipsis
+        let long = "word ".repeat(100);
+        let f = fit_text(&long, 300.0, (13.0, 16.0), true, 2);
+        assert_eq!((f.size, f.lines.len()), (13.0, 2));
+        assert!(f.lines[1].ends_with('…'));
+        for l in &f.lines {
+            assert!(text_width(l, 13.0, true) <= 300.0 + 1e-9, "{l}");
+        }
     }
 
     #[test]
