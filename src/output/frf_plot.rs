@@ -12,15 +12,16 @@
 
 use num_complex::Complex64;
 
-use super::svg::{Panel, Plot, Series};
+use super::svg::{LineStyle, Panel, Plot, Series};
 use crate::channel::{Dof, Quantity};
 use crate::frequency::base_motion::BaseMotionTable;
 use crate::frequency::frf::FrfTable;
 use crate::frequency::negligible::structurally_zero;
 use crate::model::Model;
 
-/// One drawn curve: its axis, legend text and complex values.
-type Curve = (Dof, String, Vec<Complex64>);
+/// One drawn curve: its axis, legend text, colour (the observed point's), whether it is the
+/// bare body's (dashed), and its complex values.
+type Curve = (Dof, String, usize, bool, Vec<Complex64>);
 
 /// The panels of `curves` (module docs), `y_label` per axis.
 fn panels(freqs: &[f64], curves: Vec<Curve>, y_label: impl Fn(Dof) -> String) -> Vec<Panel> {
@@ -30,14 +31,23 @@ fn panels(freqs: &[f64], curves: Vec<Curve>, y_label: impl Fn(Dof) -> String) ->
             .filter(|m| m.is_finite())
             .fold(0.0, f64::max)
     };
-    let loudest = curves.iter().map(|(_, _, v)| top(v)).fold(0.0, f64::max);
+    let loudest = curves
+        .iter()
+        .map(|(_, _, _, _, v)| top(v))
+        .fold(0.0, f64::max);
     let mut out = Vec::new();
     for axis in Dof::TRANSLATIONS {
         let series: Vec<Series> = curves
             .iter()
-            .filter(|(a, _, v)| *a == axis && !structurally_zero(top(v), loudest))
-            .map(|(_, label, v)| Series {
+            .filter(|(a, _, _, _, v)| *a == axis && !structurally_zero(top(v), loudest))
+            .map(|(_, label, colour, bare, v)| Series {
                 label: label.clone(),
+                colour: Some(*colour),
+                style: if *bare {
+                    LineStyle::Dashed
+                } else {
+                    LineStyle::Solid
+                },
                 x: freqs.to_vec(),
                 y: v.iter()
                     .map(|z| {
@@ -55,6 +65,7 @@ fn panels(freqs: &[f64], curves: Vec<Curve>, y_label: impl Fn(Dof) -> String) ->
             out.push(Panel {
                 y_label: y_label(axis),
                 series,
+                ..Panel::default()
             });
         }
     }
@@ -77,7 +88,7 @@ pub fn frf_plot(model: &Model, title: &str, table: &FrfTable, bare: Option<&FrfT
         let name = &model.observers()[*p].name;
         for (t, suffix) in [(Some(table), with(model)), (bare, " (bare)")] {
             if let Some(v) = t.and_then(|t| t.point(*p, *a, Quantity::Acceleration)) {
-                curves.push((*a, format!("{name}{suffix}"), v));
+                curves.push((*a, format!("{name}{suffix}"), *p, suffix == " (bare)", v));
             }
         }
     }
@@ -90,6 +101,7 @@ pub fn frf_plot(model: &Model, title: &str, table: &FrfTable, bare: Option<&FrfT
         panels: panels(&table.frequencies, curves, |axis| {
             format!("accelerance along {}, dB re 1 (m/s²)/N", axis.name())
         }),
+        ..Plot::default()
     }
 }
 
@@ -104,7 +116,13 @@ pub fn transmissibility_plot(
     for (t, suffix) in [(Some(table), with(model)), (bare, " (bare)")] {
         for (p, a, v) in t.map_or(&[][..], |t| &t.transmissibility[..]) {
             let name = &model.observers()[*p].name;
-            curves.push((*a, format!("{name}{suffix}"), v.clone()));
+            curves.push((
+                *a,
+                format!("{name}{suffix}"),
+                *p,
+                suffix == " (bare)",
+                v.clone(),
+            ));
         }
     }
     let input = table.input.dof;
@@ -118,5 +136,6 @@ pub fn transmissibility_plot(
         panels: panels(&table.frequencies, curves, |axis| {
             format!("transmissibility along {}, dB re 1 {unit}", axis.name())
         }),
+        ..Plot::default()
     }
 }
