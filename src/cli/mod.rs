@@ -14,6 +14,7 @@ mod response;
 mod signals;
 mod simulate;
 mod simulate_plot;
+mod simulate_waterfall;
 mod sweep;
 mod tune;
 mod validate;

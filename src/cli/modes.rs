@@ -1,4 +1,6 @@
-//! `rheodyn modes CASE [-o FILE.csv]`: complex natural frequencies.
+//! `rheodyn modes CASE [-o FILE.csv] [--campbell FILE.svg]`: complex natural frequencies;
+//! with `--campbell`, the Campbell diagram ([`rheodyn::output::campbell`]) and its
+//! interference points and passages listed.
 
 use std::path::PathBuf;
 
@@ -7,6 +9,8 @@ use super::{default_output, Failure, EXIT_OK};
 use rheodyn::frequency::participation::{mode_label, normalised_shape};
 use rheodyn::frequency::ComplexMode;
 use rheodyn::model::Model;
+use rheodyn::output::campbell::CampbellPlot;
+use rheodyn::output::number::sig;
 use rheodyn::plan::{ModesOptions, ModesPlan};
 
 #[derive(clap::Args, Debug)]
@@ -18,13 +22,24 @@ pub struct Args {
     /// `<stem>.shapes.csv` beside it.
     #[arg(short = 'o', long = "output")]
     pub output: Option<PathBuf>,
+    /// Campbell diagram (SVG): natural frequencies with their damping against rotor speed,
+    /// the order lines of the loads, interference points and passages, the band.
+    #[arg(long, value_name = "FILE.svg")]
+    pub campbell: Option<PathBuf>,
 }
 
 pub fn run(a: &Args) -> Result<i32, Failure> {
     let (case, model) = super::check::load_for_modes(&a.case, &a.set)?;
     let out = default_output(&case, a.output.as_ref(), "modes.csv");
     check_extension(&out, &["csv"], "-o")?;
-    let _claims = super::claim::claim_all([out.as_path(), shapes_path(&out).as_path()])?;
+    if let Some(c) = &a.campbell {
+        check_extension(c, &["svg"], "--campbell")?;
+    }
+    let _claims = super::claim::claim_all(
+        [out.as_path(), shapes_path(&out).as_path()]
+            .into_iter()
+            .chain(a.campbell.as_deref()),
+    )?;
     let modes = ModesPlan::with_model(&model, ModesOptions::default())
         .solve()
         .map_err(|e| Failure::run(e.to_string()))?;
@@ -84,13 +99,86 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let mut staged = super::claim::Staged::new();
     staged.stage_bytes(&out, &text)?;
     staged.stage_bytes(&shapes_out, &shapes)?;
+    let figure = a.campbell.as_ref().map(|_| {
+        CampbellPlot::new(
+            case.title(),
+            &modes,
+            &case.orders(),
+            case.rotor(),
+            case.evaluation().band_hz,
+        )
+    });
+    if let (Some(path), Some(f)) = (&a.campbell, &figure) {
+        staged.stage_bytes(path, f.render().as_bytes())?;
+    }
     staged.commit()?;
     outln!("-> {}", out.display());
     outln!(
         "shapes (normalised: largest coordinate = 1, real; body m and rad, absorber masses and observed points m) -> {}",
         shapes_out.display()
     );
+    if let (Some(path), Some(f)) = (&a.campbell, &figure) {
+        print_campbell(f);
+        outln!("Campbell diagram -> {}", path.display());
+    }
     Ok(EXIT_OK)
+}
+
+/// The interference points and passages of the diagram, one table each.
+fn print_campbell(f: &CampbellPlot) {
+    let pct = sig(100.0 * rheodyn::frequency::interference::MARGIN, 2);
+    if f.interferences.is_empty() {
+        outln!("interference points (order × speed within ±{pct} % of a natural frequency at a hold or in the band): none");
+    } else {
+        outln!("interference points (order × speed within ±{pct} % of a natural frequency at a hold or in the band):");
+        outln!(
+            "{:>4} {:>12} {:>6} {:>12} {:>10} {:>11}  range",
+            "mode",
+            "f_hz",
+            "order",
+            "speed_hz",
+            "speed_rpm",
+            "detuning_%"
+        );
+        for x in &f.interferences {
+            outln!(
+                "{:>4} {:>12} {:>6} {:>12} {:>10} {:>11}  {}",
+                x.mode + 1,
+                sig(x.f_hz, 7),
+                x.order,
+                sig(x.speed_hz, 7),
+                sig(60.0 * x.speed_hz, 6),
+                sig(100.0 * x.detuning, 3),
+                x.range
+            );
+        }
+    }
+    if f.passages.is_empty() {
+        outln!("passages (a ramp's order × speed crossing a natural frequency): none");
+    } else {
+        outln!("passages (a ramp's order × speed crossing a natural frequency; expected):");
+        outln!(
+            "{:>4} {:>12} {:>6} {:>12} {:>10} {:>10}  ramp",
+            "mode",
+            "f_hz",
+            "order",
+            "speed_hz",
+            "speed_rpm",
+            "t_s"
+        );
+        for p in &f.passages {
+            outln!(
+                "{:>4} {:>12} {:>6} {:>12} {:>10} {:>10}  {}",
+                p.mode + 1,
+                sig(p.f_hz, 7),
+                p.order,
+                sig(p.speed_hz, 7),
+                sig(60.0 * p.speed_hz, 6),
+                sig(p.t_s, 6),
+                p.kind.name()
+            );
+        }
+    }
 }
 
 /// `<dir>/<stem>.shapes.csv` for `<dir>/<stem>.modes.csv` (or `<stem>.csv`).

@@ -1,4 +1,5 @@
 //! `rheodyn simulate CASE [--dt --duration --history --every --speed HZ] [-o FILE.h5|.csv] [--plot FILE.svg]
+//! [--waterfall FILE.svg [--waterfall-channel PATH]] (`super::simulate_waterfall`)
 //! [--checkpoint-every SECONDS] [--continue]`
 //!
 //! The trace is streamed to the sink as the run goes (flushed at least every 2 s of wall time);
@@ -21,6 +22,7 @@ use std::time::{Duration, Instant};
 use super::claim::Staged;
 use super::export::check_extension;
 use super::simulate_plot::PlotCollector;
+use super::simulate_waterfall::{choose_channel, WaterfallCollector};
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
 use rheodyn::channel::Channel;
 use rheodyn::evaluation::RunUp;
@@ -65,6 +67,14 @@ pub struct Args {
     /// with the steady state, band, limit and peak; absorber strokes below (SPEC §7).
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Waterfall (SVG): the spectrum of one channel per 1 s Hann window (50 % overlap)
+    /// against rotor speed, order lines overlaid; order cuts and the overall level below.
+    #[arg(long, value_name = "FILE.svg")]
+    pub waterfall: Option<PathBuf>,
+    /// The waterfall's channel: a trace channel's HDF5 path (SPEC §6), default the first
+    /// observed point's acceleration along the vertical axis.
+    #[arg(long, value_name = "PATH", requires = "waterfall")]
+    pub waterfall_channel: Option<String>,
     /// No progress output.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -122,11 +132,15 @@ struct CliObserver<'a> {
     quiet: bool,
     model: &'a Model,
     plot: Option<PlotCollector>,
+    waterfall: Option<WaterfallCollector>,
 }
 
 impl StepObserver for CliObserver<'_> {
     fn record(&mut self, row: &[f64]) -> Result<(), String> {
         self.sink.append(row).map_err(|e| e.to_string())?;
+        if let Some(w) = &mut self.waterfall {
+            w.record(row);
+        }
         self.rows += 1;
         Ok(())
     }
@@ -141,6 +155,9 @@ impl StepObserver for CliObserver<'_> {
         };
         if let Some(p) = &mut self.plot {
             p.add(self.model, tracked);
+        }
+        if let Some(w) = &mut self.waterfall {
+            w.tracked(tracked);
         }
         self.tracking_rows += 1;
         match &mut self.tracking {
@@ -231,6 +248,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
+    if let Some(p) = &a.waterfall {
+        check_extension(p, &["svg"], "--waterfall")?;
+        if a.resume {
+            return Err(Failure::bad_input(
+                "--waterfall cannot be combined with --continue: the spectra of the run before the checkpoint are not kept in it (run again without --continue)",
+            ));
+        }
+    }
     // checkpoints (--checkpoint-every, --continue): checked before any work
     let checkpoints = checkpoint::Checkpoints::new(
         &case,
@@ -249,6 +274,21 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let extrapolation = integ.extrapolation().map(|e| (e.levels(), e.cost()));
 
     let mut run_up = RunUp::new(&model, &case.evaluation(), &integ);
+    let waterfall = match &a.waterfall {
+        Some(_) => {
+            let column = choose_channel(&model, &channels, a.waterfall_channel.as_deref())?;
+            Some(WaterfallCollector::new(
+                &channels,
+                column,
+                dt.get() * every as f64,
+                settings.duration(),
+                plan.rotor(),
+                run_up.tracker(),
+                &case.evaluation(),
+            )?)
+        }
+        None => None,
+    };
     // a CSV trace gets its tracking table beside it
     let tracking_csv = (ext == "csv").then(|| tracking_csv_path(&out));
 
@@ -259,6 +299,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         std::iter::once(out.as_path())
             .chain(tracking_csv.as_deref())
             .chain(a.plot.as_deref())
+            .chain(a.waterfall.as_deref())
             .chain(std::iter::once(checkpoints.path.as_path())),
     )?;
     let writing = output::incomplete_path(&out);
@@ -391,6 +432,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         quiet: a.quiet,
         model: &model,
         plot,
+        waterfall,
     };
     let first_step = start.as_ref().map_or(0, |s| s.state.step);
     if let Some(b) = &obs.bar {
@@ -402,7 +444,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let rows = obs.rows;
     let plot = obs.plot.take();
+    let waterfall = obs.waterfall.take();
     let summary = obs.run_up.summary();
+    let run_up_orders = obs.run_up.tracker().orders().to_vec();
     let tracking = obs.tracking.take();
     let status = match &sol.stop {
         StopReason::Completed => RunStatus::complete(rows),
@@ -448,6 +492,20 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         }
         _ => None,
     };
+    let waterfall_svg = waterfall.map(|w| {
+        let title = if complete {
+            case.title().to_string()
+        } else {
+            format!(
+                "INCOMPLETE (run stopped at t = {:.3} s) {}",
+                sol.final_state.t,
+                case.title()
+            )
+        };
+        let ev = &case.evaluation();
+        w.plot(&model, &title, &run_up_orders, ev.band_hz).render()
+    });
+    let mut waterfall_file = None;
     let mut plot_file = None;
     if complete {
         // the tracking CSV, the trace and the plot renamed into place together
@@ -460,6 +518,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             finish = staged.stage_bytes(p, svg.as_bytes()).map_err(|f| f.message);
             plot_file = Some(p.clone());
         }
+        if let (Some(p), Some(svg), true) = (&a.waterfall, &waterfall_svg, finish.is_ok()) {
+            finish = staged.stage_bytes(p, svg.as_bytes()).map_err(|f| f.message);
+            waterfall_file = Some(p.clone());
+        }
         if finish.is_ok() {
             finish = staged.commit().map_err(|f| f.message);
         }
@@ -468,6 +530,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         // the run is complete: nothing to continue any more, no partial plot to keep
         let _ = std::fs::remove_file(&checkpoints.path);
         if let Some(p) = &a.plot {
+            let _ = std::fs::remove_file(output::incomplete_path(p));
+        }
+        if let Some(p) = &a.waterfall {
             let _ = std::fs::remove_file(output::incomplete_path(p));
         }
     } else if let (Some(p), Some(svg)) = (&a.plot, &svg) {
@@ -479,6 +544,22 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         {
             Ok(()) => plot_file = Some(partial),
             Err(f) => errln!("warning: the partial plot was not written: {}", f.message),
+        }
+    }
+    if !(complete && finish.is_ok()) {
+        if let (Some(p), Some(svg)) = (&a.waterfall, &waterfall_svg) {
+            let partial = output::incomplete_path(p);
+            let mut staged = Staged::new();
+            match staged
+                .stage_bytes(&partial, svg.as_bytes())
+                .and_then(|()| staged.commit_partial())
+            {
+                Ok(()) => waterfall_file = Some(partial),
+                Err(f) => errln!(
+                    "warning: the partial waterfall was not written: {}",
+                    f.message
+                ),
+            }
         }
     }
     let (out, tracking_file) = if complete && finish.is_ok() {
@@ -527,6 +608,17 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     );
     if let Some(t) = &tracking_file {
         outln!("tracking -> {}", t.display());
+    }
+    if let Some(p) = &waterfall_file {
+        outln!(
+            "waterfall{} -> {}",
+            if complete {
+                ""
+            } else {
+                " (incomplete, as far as the run went)"
+            },
+            p.display()
+        );
     }
     if let Err(e) = finish {
         if let Some(p) = &plot_file {

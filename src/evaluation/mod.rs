@@ -16,6 +16,7 @@
 //!   the rest;
 //! * [`overall`]: overall RMS velocity and acceleration level per point and axis from the
 //!   signal itself, in the ISO 20816 range;
+//! * [`waterfall`]: the amplitude spectrum of one channel per window against rotor speed;
 //! * [`report`]: the verdict, the printed table and the `/summary` attributes.
 //!
 //! [`RunUp`] ties them to a trace: feed it the row of every step.
@@ -50,6 +51,7 @@ pub mod report;
 pub mod segments;
 pub(crate) mod summary;
 pub(crate) mod tracking;
+pub mod waterfall;
 
 pub use summary::{
     zone, AxisSummary, Extreme, OrderSummary, OverallSummary, Peak, RunUpSummary, SegmentSummary,

@@ -24,7 +24,9 @@
 //! run at a time; `<stem>.incomplete.<ext>`), `reserve` (feature `hdf5`: disk space reserved
 //! before each block of HDF5 rows, so that a full disk stops a trace cleanly).
 
+pub mod campbell;
 pub(crate) mod csv;
+pub(crate) mod figure;
 #[cfg(feature = "hdf5")]
 pub(crate) mod hdf5;
 pub(crate) mod lock;
@@ -33,6 +35,7 @@ pub mod number;
 pub mod reserve;
 pub mod runup_plot;
 pub(crate) mod svg;
+pub mod waterfall_plot;
 
 use std::path::{Path, PathBuf};
 

@@ -1060,4 +1060,4 @@ fn legend(o: &mut String, entries: &[LegendEntry], lx: f64, ly: f64, w: f64) -> 
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
-mod text_boxes;
+pub(crate) mod text_boxes;

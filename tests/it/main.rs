@@ -13,6 +13,7 @@ mod common;
 
 mod accuracy;
 mod arrow_solve;
+mod campbell_waterfall;
 mod case_errors;
 mod case_errors_datasheet;
 mod case_errors_lengths;

@@ -5,7 +5,7 @@
 //! neither meet another nor leave the canvas.
 
 #[path = "../../src/output/runup_plot/text_boxes.rs"]
-mod text_boxes;
+pub(crate) mod text_boxes;
 
 use crate::cli_common::Work;
 use text_boxes::assert_text_apart;
