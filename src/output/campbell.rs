@@ -263,7 +263,9 @@ impl CampbellPlot {
         let label_x = x1 + 28.0;
         let entries = self.legend_entries();
         let legend_x = label_x + label_w + 24.0;
-        let width = legend_x + figure::legend_width(&entries) + 12.0;
+        let subtitle = "natural frequencies (no gyroscopic terms: level lines) against rotor speed, order lines of the loads";
+        let width = (legend_x + figure::legend_width(&entries) + 12.0)
+            .max(figure::text_width(subtitle, 12.0, false) + 24.0);
 
         let mut o = String::new();
         figure::title(
@@ -273,12 +275,7 @@ impl CampbellPlot {
             width - 24.0,
             &format!("Campbell diagram: {}", self.title),
         );
-        figure::subtitle(
-            &mut o,
-            width / 2.0,
-            46.0,
-            "natural frequencies (no gyroscopic terms: level lines) against rotor speed, order lines of the loads",
-        );
+        figure::subtitle(&mut o, width / 2.0, 46.0, subtitle);
         figure::axes(
             &mut o,
             "campbell",

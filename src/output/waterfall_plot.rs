@@ -261,7 +261,10 @@ impl WaterfallPlot {
         let entries = self.legend_entries();
         // the legend right of the lower panel, the colour bar (about 100 px) right of the map
         let legend_x = x1 + 16.0;
-        let width = (legend_x + figure::legend_width(&entries)).max(x1 + 100.0) + 12.0;
+        let subtitle = format!("{}: {}", self.channel, self.method);
+        // wide enough for the legend, the colour bar and the subtitle
+        let width = ((legend_x + figure::legend_width(&entries)).max(x1 + 100.0) + 12.0)
+            .max(figure::text_width(&subtitle, 12.0, false) + 24.0);
         let mut o = String::new();
         figure::title(
             &mut o,
@@ -270,12 +273,7 @@ impl WaterfallPlot {
             width - 24.0,
             &format!("Waterfall: {}", self.title),
         );
-        figure::subtitle(
-            &mut o,
-            width / 2.0,
-            46.0,
-            &format!("{}: {}", self.channel, self.method),
-        );
+        figure::subtitle(&mut o, width / 2.0, 46.0, &subtitle);
 
         // the map
         let (top, bottom) = (MAP_TOP, MAP_TOP + MAP_HEIGHT);
