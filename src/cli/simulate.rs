@@ -1,4 +1,5 @@
 //! `rheodyn simulate CASE [--dt --duration --history --every --speed HZ] [-o FILE.h5|.csv] [--plot FILE.svg]
+//! [--waterfall FILE.svg [--waterfall-channel PATH]] (`super::simulate_waterfall`)
 //! [--checkpoint-every SECONDS] [--continue]`
 //!
 //! The trace is streamed to the sink as the run goes (flushed at least every 2 s of wall time);
@@ -21,16 +22,18 @@ use std::time::{Duration, Instant};
 use super::claim::Staged;
 use super::export::check_extension;
 use super::simulate_plot::PlotCollector;
+use super::simulate_waterfall::{choose_channel, WaterfallCollector};
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
 use rheodyn::channel::Channel;
 use rheodyn::evaluation::RunUp;
 use rheodyn::model::Model;
+use rheodyn::output::campbell::CampbellPlot;
 use rheodyn::output::html::{Figure, RunReport};
 use rheodyn::output::orders::OrderTracks;
 use rheodyn::output::runup_plot::render_run_up_svg;
 use rheodyn::output::uff;
 use rheodyn::output::{self, AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
-use rheodyn::plan::{HistoryChoice, SimulateOptions, SimulatePlan};
+use rheodyn::plan::{HistoryChoice, ModesOptions, ModesPlan, SimulateOptions, SimulatePlan};
 use rheodyn::settings::Scheme;
 use rheodyn::time::{Progress, StepObserver, StepSignals, StopReason};
 
@@ -73,6 +76,14 @@ pub struct Args {
     /// that did not finish.
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Waterfall (SVG): the spectrum of one channel per 1 s Hann window (50 % overlap)
+    /// against rotor speed, order lines overlaid; order cuts and the overall level below.
+    #[arg(long, value_name = "FILE.svg")]
+    pub waterfall: Option<PathBuf>,
+    /// The waterfall's channel: a trace channel's HDF5 path (SPEC §6), default the first
+    /// observed point's acceleration along the vertical axis.
+    #[arg(long, value_name = "PATH", requires = "waterfall")]
+    pub waterfall_channel: Option<String>,
     /// No progress output.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -137,11 +148,15 @@ struct CliObserver<'a> {
     plot: Option<PlotCollector>,
     /// Every tracking row, for `--orders`.
     orders: Option<Vec<Vec<f64>>>,
+    waterfall: Option<WaterfallCollector>,
 }
 
 impl StepObserver for CliObserver<'_> {
     fn record(&mut self, row: &[f64]) -> Result<(), String> {
         self.sink.append(row).map_err(|e| e.to_string())?;
+        if let Some(w) = &mut self.waterfall {
+            w.record(row);
+        }
         self.rows += 1;
         Ok(())
     }
@@ -159,6 +174,9 @@ impl StepObserver for CliObserver<'_> {
         }
         if let Some(o) = &mut self.orders {
             o.push(tracked.to_vec());
+        }
+        if let Some(w) = &mut self.waterfall {
+            w.tracked(tracked);
         }
         self.tracking_rows += 1;
         match &mut self.tracking {
@@ -261,6 +279,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             )));
         }
     }
+    if let Some(p) = &a.waterfall {
+        check_extension(p, &["svg"], "--waterfall")?;
+        if a.resume {
+            return Err(Failure::bad_input(
+                "--waterfall cannot be combined with --continue: the spectra of the run before the checkpoint are not kept in it (run again without --continue)",
+            ));
+        }
+    }
     // checkpoints (--checkpoint-every, --continue): checked before any work
     let checkpoints = checkpoint::Checkpoints::new(
         &case,
@@ -279,6 +305,27 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let extrapolation = integ.extrapolation().map(|e| (e.levels(), e.cost()));
 
     let mut run_up = RunUp::new(&model, &case.evaluation(), &integ);
+    // the waterfall is collected for --waterfall and for the report (not on a continued run:
+    // the spectra before the checkpoint are not kept)
+    let waterfall = match a
+        .waterfall
+        .as_ref()
+        .or(a.report.as_ref().filter(|_| !a.resume))
+    {
+        Some(_) => {
+            let column = choose_channel(&model, &channels, a.waterfall_channel.as_deref())?;
+            Some(WaterfallCollector::new(
+                &channels,
+                column,
+                dt.get() * every as f64,
+                settings.duration(),
+                plan.rotor(),
+                run_up.tracker(),
+                &case.evaluation(),
+            )?)
+        }
+        None => None,
+    };
     // a CSV trace gets its tracking table beside it
     let tracking_csv = (ext == "csv").then(|| tracking_csv_path(&out));
 
@@ -291,6 +338,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             .chain(a.plot.as_deref())
             .chain(a.report.as_deref())
             .chain(a.orders.as_deref())
+            .chain(a.waterfall.as_deref())
             .chain(std::iter::once(checkpoints.path.as_path())),
     )?;
     let writing = output::incomplete_path(&out);
@@ -425,6 +473,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         model: &model,
         plot,
         orders: a.orders.as_ref().map(|_| Vec::new()),
+        waterfall,
     };
     let first_step = start.as_ref().map_or(0, |s| s.state.step);
     if let Some(b) = &obs.bar {
@@ -440,7 +489,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         .orders
         .take()
         .map(|rows| OrderTracks::new(obs.run_up.tracker(), &rows));
+    let waterfall = obs.waterfall.take();
     let summary = obs.run_up.summary();
+    let run_up_orders = obs.run_up.tracker().orders().to_vec();
     let tracking = obs.tracking.take();
     let status = match &sol.stop {
         StopReason::Completed => RunStatus::complete(rows),
@@ -487,6 +538,20 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         }
         None => None,
     };
+    let waterfall_svg = waterfall.map(|w| {
+        let title = if complete {
+            case.title().to_string()
+        } else {
+            format!(
+                "INCOMPLETE (run stopped at t = {:.3} s) {}",
+                sol.final_state.t,
+                case.title()
+            )
+        };
+        let ev = &case.evaluation();
+        w.plot(&model, &title, &run_up_orders, ev.band_hz).render()
+    });
+    let mut waterfall_file = None;
     let report = a.report.as_ref().map(|_| {
         let mut provenance: Vec<_> = attrs
             .iter()
@@ -495,7 +560,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             .collect();
         provenance.push(("steps_written".into(), AttrValue::U64(rows)));
         provenance.push(("complete".into(), AttrValue::Bool(complete)));
-        let figures = svg
+        let mut figures: Vec<Figure> = svg
             .iter()
             .map(|s| Figure {
                 id: "runup".into(),
@@ -503,6 +568,29 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 svg: s.clone(),
             })
             .collect();
+        // the Campbell diagram of the programme that ran (the modes do not depend on it)
+        match ModesPlan::with_model(&model, ModesOptions::default()).solve() {
+            Ok(modes) => figures.push(Figure {
+                id: "campbell".into(),
+                caption: "Campbell diagram: hereditary natural frequencies (line width by damping) against rotor speed, the order lines of the loads with their ±10 % margin, interference points (circles) and passages (diamonds), the band.".into(),
+                svg: CampbellPlot::new(
+                    case.title(),
+                    &modes,
+                    &case.orders(),
+                    Some(plan.rotor()),
+                    case.evaluation().band_hz,
+                )
+                .render(),
+            }),
+            Err(e) => errln!("warning: no Campbell diagram in the report: {e}"),
+        }
+        if let Some(w) = &waterfall_svg {
+            figures.push(Figure {
+                id: "waterfall".into(),
+                caption: "Waterfall: the spectrum of the channel per window against rotor speed, order lines overlaid; the tracked order cuts and the overall level below.".into(),
+                svg: w.clone(),
+            });
+        }
         RunReport {
             title: case.title().to_string(),
             banner: banner.clone(),
@@ -559,6 +647,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                     .map_err(|f| f.message);
             }
         }
+        if let (Some(p), Some(svg), true) = (&a.waterfall, &waterfall_svg, finish.is_ok()) {
+            finish = staged.stage_bytes(p, svg.as_bytes()).map_err(|f| f.message);
+            waterfall_file = Some(p.clone());
+        }
         if finish.is_ok() {
             finish = staged.commit().map_err(|f| f.message);
         }
@@ -567,6 +659,9 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         // the run is complete: nothing to continue any more, no partial plot to keep
         let _ = std::fs::remove_file(&checkpoints.path);
         for p in a.plot.iter().chain(&a.report) {
+            let _ = std::fs::remove_file(output::incomplete_path(p));
+        }
+        if let Some(p) = &a.waterfall {
             let _ = std::fs::remove_file(output::incomplete_path(p));
         }
     } else {
@@ -584,6 +679,22 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
                 Err(f) => errln!(
                     "warning: the partial {} was not written: {}",
                     p.display(),
+                    f.message
+                ),
+            }
+        }
+    }
+    if !(complete && finish.is_ok()) {
+        if let (Some(p), Some(svg)) = (&a.waterfall, &waterfall_svg) {
+            let partial = output::incomplete_path(p);
+            let mut staged = Staged::new();
+            match staged
+                .stage_bytes(&partial, svg.as_bytes())
+                .and_then(|()| staged.commit_partial())
+            {
+                Ok(()) => waterfall_file = Some(partial),
+                Err(f) => errln!(
+                    "warning: the partial waterfall was not written: {}",
                     f.message
                 ),
             }
@@ -638,6 +749,17 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     if let (Some(p), true) = (&a.orders, complete && finish.is_ok()) {
         outln!("orders -> {}", p.display());
+    }
+    if let Some(p) = &waterfall_file {
+        outln!(
+            "waterfall{} -> {}",
+            if complete {
+                ""
+            } else {
+                " (incomplete, as far as the run went)"
+            },
+            p.display()
+        );
     }
     if let Err(e) = finish {
         if let Some(p) = &plot_file {

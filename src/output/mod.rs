@@ -30,7 +30,9 @@
 //! run at a time; `<stem>.incomplete.<ext>`), `reserve` (feature `hdf5`: disk space reserved
 //! before each block of HDF5 rows, so that a full disk stops a trace cleanly).
 
+pub mod campbell;
 pub(crate) mod csv;
+pub(crate) mod figure;
 pub mod frf_plot;
 #[cfg(feature = "hdf5")]
 pub(crate) mod hdf5;
@@ -45,6 +47,7 @@ pub mod runup_plot;
 pub mod svg;
 pub mod tune_plot;
 pub mod uff;
+pub mod waterfall_plot;
 
 use std::path::{Path, PathBuf};
 

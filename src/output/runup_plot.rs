@@ -789,4 +789,4 @@ fn stroke_legend(strokes: &[StrokeCurve]) -> Vec<LegendEntry> {
 #[cfg(test)]
 mod tests;
 #[cfg(test)]
-mod text_boxes;
+pub(crate) mod text_boxes;

@@ -1,6 +1,6 @@
 //! `simulate --report FILE.html` (issue 25 item 5): the report's numbers equal the trace's
 //! `/summary` (read back from the HDF5 file, not from the code that wrote them), its run-up
-//! figure is the `--plot` SVG itself, it is self-contained (no link out of the file, no script),
+//! figure is the `--plot` SVG itself, the Campbell diagram and the waterfall are embedded, it is self-contained (no link out of the file, no script),
 //! and a bad `--report` path is refused before any work. The same checks in a real headless
 //! browser: `tests/report_check.py` (run by `.ci/run`); the interrupted run's marked partial
 //! report: `output_safety::an_interrupted_simulate_keeps_the_earlier_plot_and_marks_its_partial_plot`.
@@ -140,6 +140,20 @@ fn the_report_carries_the_summary_of_its_trace_and_the_run_up_plot() {
         .expect("base64");
     assert_eq!(String::from_utf8(svg).expect("utf-8"), w.read("s.svg"));
     assert!(html.contains(r#"<figure id="fig-runup">"#));
+    // the Campbell diagram and the waterfall (issue 25 item 5), each a decodable SVG
+    for id in ["campbell", "waterfall"] {
+        let at = html
+            .find(&format!(r#"<figure id="fig-{id}">"#))
+            .unwrap_or_else(|| panic!("figure {id}"));
+        let i = at + html[at..].find(marker).expect("its image") + marker.len();
+        let j = i + html[i..].find('"').expect("end");
+        let svg = base64::engine::general_purpose::STANDARD
+            .decode(&html[i..j])
+            .expect("base64");
+        let svg = String::from_utf8(svg).expect("utf-8");
+        roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{id}: {e}"));
+        assert!(svg.contains("<svg"), "{id}");
+    }
     // self-contained: no script, no link out of the file
     assert!(!html.contains("<script"), "no script");
     for attr in [" src=\"", " href=\""] {

@@ -191,12 +191,18 @@ pub fn check_layout(svg: &str) -> Layout {
             .map(rect_of),
     );
     assert!(!data.is_empty(), "no plot area found");
-    // every curve through a clip path
+    // every curve through a clip path (a label's leader line, in a group of class
+    // `…labels`, joins the frame to its text outside it: not data)
     for p in doc.descendants().filter(|n| n.has_tag_name("path")) {
+        let leader = p.ancestors().any(|a| {
+            a.attribute("class")
+                .is_some_and(|c| c.ends_with("labels") || c == "leaders")
+        });
         assert!(
-            in_legend(p) || p.ancestors().any(|a| a.attribute("clip-path").is_some()),
-            "a path drawn outside the clip paths: {:?}",
-            p.attribute("class")
+            in_legend(p) || leader || p.ancestors().any(|a| a.attribute("clip-path").is_some()),
+            "a path drawn outside the clip paths: {:?} in {:?}",
+            p.attribute("class"),
+            p.parent_element().and_then(|e| e.attribute("class"))
         );
     }
     let mut texts = Vec::new();
@@ -798,4 +804,85 @@ fn files() {
         }
     }
     assert!(failed.is_empty(), "layout refused: {failed:?}");
+}
+
+/// `response --input` and `--base` (issue 21): the FRF and transmissibility plots keep the
+/// house layout, and bare vs with absorbers are paired by colour, the bare dashed.
+#[test]
+fn frf_and_transmissibility_plots_keep_the_layout() {
+    let w = Work::new();
+    for (flag, value) in [("--input", "paw1:x"), ("--base", "x")] {
+        let (_, svg, _) = plot_of(
+            &w,
+            &[
+                "response",
+                "cases/paper_machine.toml",
+                flag,
+                value,
+                "--from",
+                "5",
+                "--to",
+                "60",
+                "--points",
+                "400",
+                "-o",
+                "t.csv",
+                "--plot",
+                "t.svg",
+                "--bare",
+            ],
+            "t.svg",
+        );
+        let doc = roxmltree::Document::parse(&svg).expect("xml");
+        let paths = panel_paths(&doc, "panel0");
+        assert!(!paths.is_empty(), "{flag}: curves drawn");
+        // every bare (dashed) curve has a solid one of the same colour
+        for (colour, dashed) in &paths {
+            if *dashed {
+                assert!(
+                    paths.iter().any(|(c, d)| c == colour && !d),
+                    "{flag}: dashed {colour} has no solid partner"
+                );
+            }
+        }
+        assert!(
+            paths.iter().any(|(_, d)| *d),
+            "{flag}: the bare body is drawn"
+        );
+    }
+}
+
+/// The Campbell diagram and the waterfall (issue 25 items 1–2) in the same check.
+#[test]
+fn campbell_and_waterfall_keep_the_layout() {
+    let w = Work::new();
+    let (out, _, _) = plot_of(
+        &w,
+        &[
+            "modes",
+            "cases/paper_machine_startup.toml",
+            "-o",
+            "m.csv",
+            "--campbell",
+            "c.svg",
+        ],
+        "c.svg",
+    );
+    assert!(out.contains("Campbell diagram -> c.svg"), "{out}");
+    let (out, _, _) = plot_of(
+        &w,
+        &[
+            "simulate",
+            "cases/paper_machine_startup.toml",
+            "--duration",
+            "6",
+            "-o",
+            "s.h5",
+            "--waterfall",
+            "wf.svg",
+            "--quiet",
+        ],
+        "wf.svg",
+    );
+    assert!(out.contains("waterfall -> wf.svg"), "{out}");
 }
