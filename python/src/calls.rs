@@ -42,6 +42,8 @@ pub fn keyword(o: PlanOption) -> &'static str {
         PlanOption::Channel => "channels",
         PlanOption::Mistune => "mistune",
         PlanOption::CheckpointEvery => "checkpoint_every",
+        PlanOption::Input => "input",
+        PlanOption::Base => "base",
     }
 }
 

@@ -8,7 +8,11 @@ use std::path::PathBuf;
 use super::claim::Staged;
 use super::export::{check_extension, stage_table};
 use super::{default_output, load, Failure, EXIT_OK};
+use num_complex::Complex64;
+use rheodyn::channel::{Channel, Dof};
+use rheodyn::frequency::frf::peak;
 use rheodyn::frequency::negligible::structurally_zero;
+use rheodyn::frequency::Column;
 use rheodyn::model::Model;
 use rheodyn::output::frf_plot::{frf_plot, transmissibility_plot};
 use rheodyn::output::number::sig;
@@ -172,9 +176,7 @@ fn run_frf(
     }
     let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
     let table = plan.solve();
-    let columns = table.columns(model);
-    let channels: Vec<_> = columns.iter().map(|c| c.channel.clone()).collect();
-    let values: Vec<Vec<f64>> = columns.iter().map(|c| c.values.clone()).collect();
+    let (channels, values) = split_columns(table.columns(model));
     let mut attrs = output::standard_attrs();
     attrs.push(("input".into(), AttrValue::Str(plan.input().name(model))));
     attrs.push((
@@ -217,34 +219,41 @@ fn run_frf(
         out.display()
     );
     // the largest receptance of every point and axis, and where
-    let loudest = table
-        .receptance
-        .iter()
-        .flat_map(|(_, _, v)| v.iter().map(|z| z.norm()))
-        .filter(|m| m.is_finite())
-        .fold(0.0, f64::max);
-    for (p, axis, v) in &table.receptance {
-        let name = format!("{}.{}", model.observers()[*p].name, axis.name());
-        let (k, top) = v
-            .iter()
-            .map(|z| z.norm())
-            .enumerate()
-            .filter(|(_, m)| m.is_finite())
-            .fold((0, 0.0), |acc, (k, m)| if m > acc.1 { (k, m) } else { acc });
-        if structurally_zero(top, loudest) {
-            outln!("  {name}: zero (not excited by this input)");
-        } else {
-            outln!(
-                "  {name}: max receptance {} m/N at {:.4} Hz",
-                sig(top, 5),
-                freqs[k]
-            );
-        }
-    }
+    print_peaks(
+        model,
+        &table.receptance,
+        "not excited by this input",
+        |_, k, top| format!("max receptance {} m/N at {:.4} Hz", sig(top, 5), freqs[k]),
+    );
     if let Some(p) = &a.plot {
         outln!("plot -> {}", p.display());
     }
     Ok(EXIT_OK)
+}
+
+/// The channels and the value columns of a table's columns.
+fn split_columns(columns: Vec<Column>) -> (Vec<Channel>, Vec<Vec<f64>>) {
+    columns.into_iter().map(|c| (c.channel, c.values)).unzip()
+}
+
+/// One line per observed point and axis: its peak by `line(values, index, peak)`, or `zero
+/// (<zero>)` where the peak is round-off of the loudest.
+fn print_peaks(
+    model: &Model,
+    rows: &[(usize, Dof, Vec<Complex64>)],
+    zero: &str,
+    line: impl Fn(&[Complex64], usize, f64) -> String,
+) {
+    let loudest = rows.iter().map(|(_, _, v)| peak(v).1).fold(0.0, f64::max);
+    for (p, axis, v) in rows {
+        let name = format!("{}.{}", model.observers()[*p].name, axis.name());
+        let (k, top) = peak(v);
+        if structurally_zero(top, loudest) {
+            outln!("  {name}: zero ({zero})");
+        } else {
+            outln!("  {name}: {}", line(v, k, top));
+        }
+    }
 }
 
 /// `response --base AXIS`: the unit-foundation-motion table (and its plot), staged and renamed
@@ -263,9 +272,7 @@ fn run_base(
     }
     let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
     let table = plan.solve();
-    let columns = table.columns(model);
-    let channels: Vec<_> = columns.iter().map(|c| c.channel.clone()).collect();
-    let values: Vec<Vec<f64>> = columns.iter().map(|c| c.values.clone()).collect();
+    let (channels, values) = split_columns(table.columns(model));
     let mut attrs = output::standard_attrs();
     attrs.push(("base".into(), AttrValue::Str(dof.to_string())));
     attrs.push((
@@ -300,33 +307,21 @@ fn run_base(
         sig(freqs[freqs.len() - 1], 8),
         out.display()
     );
-    let loudest = table
-        .transmissibility
-        .iter()
-        .flat_map(|(_, _, v)| v.iter().map(|z| z.norm()))
-        .filter(|m| m.is_finite())
-        .fold(0.0, f64::max);
-    for (p, axis, v) in &table.transmissibility {
-        let name = format!("{}.{}", model.observers()[*p].name, axis.name());
-        let (k, top) = v
-            .iter()
-            .map(|z| z.norm())
-            .enumerate()
-            .filter(|(_, m)| m.is_finite())
-            .fold((0, 0.0), |acc, (k, m)| if m > acc.1 { (k, m) } else { acc });
-        if structurally_zero(top, loudest) {
-            outln!("  {name}: zero (not moved by this foundation motion)");
-        } else {
-            outln!(
-                "  {name}: max transmissibility {} ({:+.2} dB) at {:.4} Hz; {} at {} Hz",
+    print_peaks(
+        model,
+        &table.transmissibility,
+        "not moved by this foundation motion",
+        |v, k, top| {
+            format!(
+                "max transmissibility {} ({:+.2} dB) at {:.4} Hz; {} at {} Hz",
                 sig(top, 5),
                 20.0 * top.log10(),
                 freqs[k],
                 sig(v[v.len() - 1].norm(), 5),
                 sig(freqs[freqs.len() - 1], 8)
-            );
-        }
-    }
+            )
+        },
+    );
     if let Some(p) = &a.plot {
         outln!("plot -> {}", p.display());
     }

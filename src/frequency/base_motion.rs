@@ -28,7 +28,7 @@ use nalgebra::DVector;
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use super::frf::FrfError;
+use super::frf::{magnitude_and_phase, FrfError};
 use super::response::{Column, FrequencyWorkspace};
 use crate::channel::{ChannelId, Dof, Measure, Quantity};
 use crate::model::{point_map, Case, ElementKind, Model};
@@ -209,15 +209,11 @@ impl BaseMotionTable {
             self.frequencies.clone(),
         )];
         let mut push = |id: ChannelId, v: &[Complex64]| {
-            out.push(Column::of(
+            out.extend(magnitude_and_phase(
                 model,
-                id.measured(Measure::PerBase),
-                v.iter().map(|z| z.norm()).collect(),
-            ));
-            out.push(Column::of(
-                model,
-                id.measured(Measure::PerBasePhase),
-                v.iter().map(|z| z.arg().to_degrees()).collect(),
+                id,
+                (Measure::PerBase, Measure::PerBasePhase),
+                v,
             ));
         };
         for (p, axis, v) in &self.transmissibility {

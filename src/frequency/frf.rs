@@ -172,6 +172,37 @@ pub fn solve_frf(model: &Model, freqs: &[f64], input: ForceInput) -> FrfTable {
     }
 }
 
+/// The two columns of complex values `v` of channel `id`: the magnitude (measure `m.0`) and
+/// the phase in degrees (`m.1`).
+pub(crate) fn magnitude_and_phase(
+    model: &Model,
+    id: ChannelId,
+    m: (Measure, Measure),
+    v: &[Complex64],
+) -> [Column; 2] {
+    [
+        Column::of(
+            model,
+            id.measured(m.0),
+            v.iter().map(|z| z.norm()).collect(),
+        ),
+        Column::of(
+            model,
+            id.measured(m.1),
+            v.iter().map(|z| z.arg().to_degrees()).collect(),
+        ),
+    ]
+}
+
+/// The largest finite magnitude of `v` and its index (`(0, 0.0)` when there is none).
+pub fn peak(v: &[Complex64]) -> (usize, f64) {
+    v.iter()
+        .map(|z| z.norm())
+        .enumerate()
+        .filter(|(_, m)| m.is_finite())
+        .fold((0, 0.0), |acc, (k, m)| if m > acc.1 { (k, m) } else { acc })
+}
+
 /// The factor that turns a receptance into `quantity` per newton at circular frequency ω:
 /// 1 (displacement), `−iω` (velocity: mobility), `−ω²` (acceleration: accelerance).
 pub fn derivative_factor(quantity: Quantity, omega: f64) -> Complex64 {
@@ -209,15 +240,11 @@ impl FrfTable {
             self.frequencies.clone(),
         )];
         let mut push = |id: ChannelId, v: &[Complex64]| {
-            out.push(Column::of(
+            out.extend(magnitude_and_phase(
                 model,
-                id.measured(Measure::Frf),
-                v.iter().map(|z| z.norm()).collect(),
-            ));
-            out.push(Column::of(
-                model,
-                id.measured(Measure::FrfPhase),
-                v.iter().map(|z| z.arg().to_degrees()).collect(),
+                id,
+                (Measure::Frf, Measure::FrfPhase),
+                v,
             ));
         };
         for (p, axis, _) in &self.receptance {

@@ -13,32 +13,16 @@
 //! checked against the same tables: the moduli of the numpy forces and strokes, and
 //! `1000 |v| / √2` of the numpy velocity amplitude `v = −iω B(r) Q`.
 
-use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use crate::common;
 use num_complex::Complex64;
 
 use common::catalogue::{paper_machine, two_mass_absorber};
+use common::channel_table as reference;
 use rheodyn::frequency::Channels;
 use rheodyn::frequency::{solve_response, FrequencyWorkspace, ResponseTable};
 use rheodyn::model::{Case, Model};
-
-fn reference(file: &str) -> Vec<(f64, HashMap<String, Complex64>)> {
-    let path = format!("{}/tests/reference/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).expect("reference table");
-    let mut out: Vec<(f64, HashMap<String, Complex64>)> = Vec::new();
-    for line in text.lines().skip(1) {
-        let v: Vec<&str> = line.split(',').collect();
-        let f: f64 = v[0].parse().expect("f_hz");
-        let z = Complex64::new(v[2].parse().expect("re"), v[3].parse().expect("im"));
-        if out.last().is_none_or(|(g, _)| *g != f) {
-            out.push((f, HashMap::new()));
-        }
-        out.last_mut().expect("row").1.insert(v[1].to_string(), z);
-    }
-    out
-}
 
 fn compare(case: &Case, file: &str) {
     let model = Model::build(case).expect("the model assembles");

@@ -14,7 +14,6 @@
 //! * the command: its CSV columns are the library's table, and a bad `--input` is refused
 //!   (exit 2) before anything is written.
 
-use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use num_complex::Complex64;
@@ -23,6 +22,7 @@ use rheodyn::frequency::frf::{solve_frf, ForceInput};
 use rheodyn::model::{Case, Model};
 
 use crate::cli_common::{csv_table, num, Work, EXIT_BAD_INPUT};
+use crate::common::channel_table as reference;
 
 fn general() -> Model {
     let path = format!(
@@ -30,23 +30,6 @@ fn general() -> Model {
         env!("CARGO_MANIFEST_DIR")
     );
     Model::build(&Case::load(std::path::Path::new(&path)).expect("case")).expect("model")
-}
-
-/// `f_hz → channel → complex value` of a committed reference table.
-fn reference(file: &str) -> Vec<(f64, HashMap<String, Complex64>)> {
-    let path = format!("{}/tests/reference/{file}", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&path).expect("reference table");
-    let mut out: Vec<(f64, HashMap<String, Complex64>)> = Vec::new();
-    for line in text.lines().skip(1) {
-        let v: Vec<&str> = line.split(',').collect();
-        let f: f64 = v[0].parse().expect("f_hz");
-        let z = Complex64::new(v[2].parse().expect("re"), v[3].parse().expect("im"));
-        if out.last().is_none_or(|(g, _)| *g != f) {
-            out.push((f, HashMap::new()));
-        }
-        out.last_mut().expect("row").1.insert(v[1].to_string(), z);
-    }
-    out
 }
 
 #[test]

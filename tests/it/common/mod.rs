@@ -20,3 +20,30 @@ pub fn lower_gamma(c: f64, x: f64) -> f64 {
     }
     x.powf(c) * (-x).exp() * sum
 }
+
+/// `f_hz → channel → complex value` of a committed reference table
+/// `tests/reference/<file>` (`f_hz,channel,re,im`, written by
+/// `tests/reference/frequency_channels.py`), in its row order.
+pub fn channel_table(
+    file: &str,
+) -> Vec<(
+    f64,
+    std::collections::HashMap<String, num_complex::Complex64>,
+)> {
+    let path = format!("{}/tests/reference/{file}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("reference table");
+    let mut out: Vec<(
+        f64,
+        std::collections::HashMap<String, num_complex::Complex64>,
+    )> = Vec::new();
+    for line in text.lines().skip(1) {
+        let v: Vec<&str> = line.split(',').collect();
+        let f: f64 = v[0].parse().expect("f_hz");
+        let z = num_complex::Complex64::new(v[2].parse().expect("re"), v[3].parse().expect("im"));
+        if out.last().is_none_or(|(g, _)| *g != f) {
+            out.push((f, std::collections::HashMap::new()));
+        }
+        out.last_mut().expect("row").1.insert(v[1].to_string(), z);
+    }
+    out
+}
