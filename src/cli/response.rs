@@ -10,6 +10,7 @@ use super::export::{check_extension, stage_table};
 use super::{default_output, load, Failure, EXIT_OK};
 use num_complex::Complex64;
 use rheodyn::channel::{Channel, Dof};
+use rheodyn::frequency::base_motion::solve_base_motion;
 use rheodyn::frequency::frf::peak;
 use rheodyn::frequency::negligible::structurally_zero;
 use rheodyn::frequency::Column;
@@ -83,12 +84,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     }
     let plan = ResponsePlan::with_model(&case, &model, options(a))?;
     let freqs = plan.frequencies().to_vec();
-    let out = default_output(&case, a.output.as_ref(), "csv");
-    let kind = check_extension(&out, &["csv", "h5", "uff"], "-o")?;
-    if let Some(p) = &a.plot {
-        check_extension(p, &["svg"], "--plot")?;
-    }
-    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
+    let (out, kind, _claims) = claim_outputs(a, &case, "csv", &["csv", "h5", "uff"])?;
     let (table, q) = plan.solve_with_amplitudes();
     let channels = table.channels();
     let columns: Vec<Vec<f64>> = table.columns.iter().map(|c| c.values.clone()).collect();
@@ -169,55 +165,46 @@ fn run_frf(
     input: &str,
 ) -> Result<i32, Failure> {
     let plan = FrfPlan::with_model(case, model, &options(a), input)?;
-    let out = default_output(case, a.output.as_ref(), "frf.csv");
-    let ext = check_extension(&out, &["csv", "h5", "uff"], "-o")?;
-    if let Some(p) = &a.plot {
-        check_extension(p, &["svg"], "--plot")?;
-    }
-    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
+    let (out, ext, _claims) = claim_outputs(a, case, "frf.csv", &["csv", "h5", "uff"])?;
     let table = plan.solve();
-    let (channels, values) = split_columns(table.columns(model));
-    let mut attrs = output::standard_attrs();
-    attrs.push(("input".into(), AttrValue::Str(plan.input().name(model))));
-    attrs.push((
-        "frf".into(),
-        AttrValue::Str(
-            "per newton of a unit harmonic force at the input (time factor e^(-iwt)): receptance m/N, mobility (m/s)/N, accelerance (m/s2)/N, force transmissibility 1".into(),
-        ),
-    ));
-    let mut staged = Staged::new();
-    if ext == "uff" {
-        // UFF58 FRFs (function type 4): the accelerance of every observed point and axis
-        let mut text = String::new();
-        for f in uff::frf_functions(model, case.title(), &table)
-            .map_err(|e| Failure::run(e.to_string()))?
-        {
-            uff::write_58(&mut text, &f).map_err(|e| Failure::run(e.to_string()))?;
-        }
-        staged.stage_bytes(&out, text.as_bytes())?;
-    } else {
-        stage_table(&mut staged, &out, &channels, &values, &attrs, case.text())?;
-    }
-    if let Some(p) = &a.plot {
-        let bare = if a.bare {
-            let m = Model::build(&case.without_absorbers()).map_err(Failure::from)?;
-            Some(FrfPlan::with_model(case, &m, &options(a), input)?.solve())
-        } else {
-            None
-        };
-        let plot = frf_plot(model, case.title(), &table, bare.as_ref());
-        staged.stage_bytes(p, output::render_svg(&plot).as_bytes())?;
-    }
-    staged.commit()?;
-    let freqs = plan.frequencies();
-    outln!(
-        "response: FRFs of a unit force at {} over {} frequencies {}..{} Hz -> {}",
-        plan.input().name(model),
-        freqs.len(),
-        sig(freqs[0], 8),
-        sig(freqs[freqs.len() - 1], 8),
-        out.display()
+    // UFF58 FRFs (function type 4): the accelerance of every observed point and axis
+    let uff_text = (ext == "uff")
+        .then(|| {
+            let mut text = String::new();
+            for f in uff::frf_functions(model, case.title(), &table)
+                .map_err(|e| Failure::run(e.to_string()))?
+            {
+                uff::write_58(&mut text, &f).map_err(|e| Failure::run(e.to_string()))?;
+            }
+            Ok::<_, Failure>(text)
+        })
+        .transpose()?;
+    let bare = bare_model(a, case)?
+        .map(|m| Ok::<_, Failure>(FrfPlan::with_model(case, &m, &options(a), input)?.solve()))
+        .transpose()?;
+    write_transfer(
+        a,
+        case,
+        &out,
+        table.columns(model),
+        [
+            ("input".into(), AttrValue::Str(plan.input().name(model))),
+            (
+                "frf".into(),
+                AttrValue::Str(
+                    "per newton of a unit harmonic force at the input (time factor e^(-iwt)): receptance m/N, mobility (m/s)/N, accelerance (m/s2)/N, force transmissibility 1".into(),
+                ),
+            ),
+        ],
+        uff_text,
+        || frf_plot(model, case.title(), &table, bare.as_ref()),
+    )?;
+    print_header(
+        &format!("FRFs of a unit force at {}", plan.input().name(model)),
+        plan.frequencies(),
+        &out,
     );
+    let freqs = plan.frequencies();
     // the largest receptance of every point and axis, and where
     print_peaks(
         model,
@@ -231,9 +218,125 @@ fn run_frf(
     Ok(EXIT_OK)
 }
 
-/// The channels and the value columns of a table's columns.
-fn split_columns(columns: Vec<Column>) -> (Vec<Channel>, Vec<Vec<f64>>) {
-    columns.into_iter().map(|c| (c.channel, c.values)).unzip()
+/// `response --base AXIS`: the unit-foundation-motion table (and its plot), staged and renamed
+/// into place together.
+fn run_base(
+    a: &Args,
+    case: &rheodyn::model::Case,
+    model: &Model,
+    dof: &str,
+) -> Result<i32, Failure> {
+    let plan = BaseMotionPlan::with_model(case, model, &options(a), dof)?;
+    let (out, _, _claims) = claim_outputs(a, case, "base.csv", &["csv", "h5"])?;
+    let table = plan.solve();
+    let bare =
+        bare_model(a, case)?.map(|m| solve_base_motion(case, &m, plan.frequencies(), plan.input()));
+    write_transfer(
+        a,
+        case,
+        &out,
+        table.columns(model),
+        [
+            ("base".into(), AttrValue::Str(dof.to_string())),
+            (
+                "per".into(),
+                AttrValue::Str(
+                    "per unit harmonic foundation motion (1 m, or 1 rad about G at rest; time factor e^(-iwt)): absolute point displacement, support deflection (body end minus foundation end), support force".into(),
+                ),
+            ),
+        ],
+        None,
+        || transmissibility_plot(model, case.title(), &table, bare.as_ref()),
+    )?;
+    print_header(
+        &format!("unit foundation motion along {dof}"),
+        plan.frequencies(),
+        &out,
+    );
+    let freqs = plan.frequencies();
+    print_peaks(
+        model,
+        &table.transmissibility,
+        "not moved by this foundation motion",
+        |v, k, top| {
+            format!(
+                "max transmissibility {} ({:+.2} dB) at {:.4} Hz; {} at {} Hz",
+                sig(top, 5),
+                20.0 * top.log10(),
+                freqs[k],
+                sig(v[v.len() - 1].norm(), 5),
+                sig(freqs[freqs.len() - 1], 8)
+            )
+        },
+    );
+    if let Some(p) = &a.plot {
+        outln!("plot -> {}", p.display());
+    }
+    Ok(EXIT_OK)
+}
+
+/// The table's path (`-o`, default `out/<case-stem>.<default>`) and kind among `allowed`, and
+/// `--plot`'s, checked and claimed before any work.
+fn claim_outputs(
+    a: &Args,
+    case: &rheodyn::model::Case,
+    default: &str,
+    allowed: &[&str],
+) -> Result<(PathBuf, String, Vec<super::claim::Claim>), Failure> {
+    let out = default_output(case, a.output.as_ref(), default);
+    let ext = check_extension(&out, allowed, "-o")?;
+    if let Some(p) = &a.plot {
+        check_extension(p, &["svg"], "--plot")?;
+    }
+    let claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
+    Ok((out, ext, claims))
+}
+
+/// With `--plot --bare`: the case's body without absorbers.
+fn bare_model(a: &Args, case: &rheodyn::model::Case) -> Result<Option<Model>, Failure> {
+    (a.plot.is_some() && a.bare)
+        .then(|| Model::build(&case.without_absorbers()).map_err(Failure::from))
+        .transpose()
+}
+
+/// Stage a per-unit-input table at `out` (its UFF text when given, else CSV or HDF5 with the
+/// standard attributes and `attrs`) and, with `--plot`, the figure `plot` draws; rename both
+/// into place together.
+fn write_transfer(
+    a: &Args,
+    case: &rheodyn::model::Case,
+    out: &std::path::Path,
+    columns: Vec<Column>,
+    attrs: [(String, AttrValue); 2],
+    uff_text: Option<String>,
+    plot: impl FnOnce() -> output::Plot,
+) -> Result<(), Failure> {
+    let mut staged = Staged::new();
+    match uff_text {
+        Some(text) => staged.stage_bytes(out, text.as_bytes())?,
+        None => {
+            let (channels, values): (Vec<Channel>, Vec<Vec<f64>>) =
+                columns.into_iter().map(|c| (c.channel, c.values)).unzip();
+            let mut all = output::standard_attrs();
+            all.extend(attrs);
+            stage_table(&mut staged, out, &channels, &values, &all, case.text())?;
+        }
+    }
+    if let Some(p) = &a.plot {
+        staged.stage_bytes(p, output::render_svg(&plot()).as_bytes())?;
+    }
+    staged.commit()
+}
+
+/// `response: <what> over <n> frequencies <from>..<to> Hz -> <out>`.
+fn print_header(what: &str, freqs: &[f64], out: &std::path::Path) {
+    outln!(
+        "response: {what} over {} frequencies {}..{} Hz -> {}",
+        freqs.len(),
+        sig(freqs[0], 8),
+        sig(freqs[freqs.len() - 1], 8),
+        out.display()
+    );
 }
 
 /// One line per observed point and axis: its peak by `line(values, index, peak)`, or `zero
@@ -254,78 +357,6 @@ fn print_peaks(
             outln!("  {name}: {}", line(v, k, top));
         }
     }
-}
-
-/// `response --base AXIS`: the unit-foundation-motion table (and its plot), staged and renamed
-/// into place together.
-fn run_base(
-    a: &Args,
-    case: &rheodyn::model::Case,
-    model: &Model,
-    dof: &str,
-) -> Result<i32, Failure> {
-    let plan = BaseMotionPlan::with_model(case, model, &options(a), dof)?;
-    let out = default_output(case, a.output.as_ref(), "base.csv");
-    check_extension(&out, &["csv", "h5"], "-o")?;
-    if let Some(p) = &a.plot {
-        check_extension(p, &["svg"], "--plot")?;
-    }
-    let _claims = super::claim::claim_all(std::iter::once(out.as_path()).chain(a.plot.as_deref()))?;
-    let table = plan.solve();
-    let (channels, values) = split_columns(table.columns(model));
-    let mut attrs = output::standard_attrs();
-    attrs.push(("base".into(), AttrValue::Str(dof.to_string())));
-    attrs.push((
-        "per".into(),
-        AttrValue::Str(
-            "per unit harmonic foundation motion (1 m, or 1 rad about G at rest; time factor e^(-iwt)): absolute point displacement, support deflection (body end minus foundation end), support force".into(),
-        ),
-    ));
-    let mut staged = Staged::new();
-    stage_table(&mut staged, &out, &channels, &values, &attrs, case.text())?;
-    if let Some(p) = &a.plot {
-        let bare = if a.bare {
-            let m = Model::build(&case.without_absorbers()).map_err(Failure::from)?;
-            Some(rheodyn::frequency::base_motion::solve_base_motion(
-                case,
-                &m,
-                plan.frequencies(),
-                plan.input(),
-            ))
-        } else {
-            None
-        };
-        let plot = transmissibility_plot(model, case.title(), &table, bare.as_ref());
-        staged.stage_bytes(p, output::render_svg(&plot).as_bytes())?;
-    }
-    staged.commit()?;
-    let freqs = plan.frequencies();
-    outln!(
-        "response: unit foundation motion along {dof} over {} frequencies {}..{} Hz -> {}",
-        freqs.len(),
-        sig(freqs[0], 8),
-        sig(freqs[freqs.len() - 1], 8),
-        out.display()
-    );
-    print_peaks(
-        model,
-        &table.transmissibility,
-        "not moved by this foundation motion",
-        |v, k, top| {
-            format!(
-                "max transmissibility {} ({:+.2} dB) at {:.4} Hz; {} at {} Hz",
-                sig(top, 5),
-                20.0 * top.log10(),
-                freqs[k],
-                sig(v[v.len() - 1].norm(), 5),
-                sig(freqs[freqs.len() - 1], 8)
-            )
-        },
-    );
-    if let Some(p) = &a.plot {
-        outln!("plot -> {}", p.display());
-    }
-    Ok(EXIT_OK)
 }
 
 /// The UFF58 text of a response: one complex acceleration spectrum per observed point and

@@ -28,7 +28,7 @@ use nalgebra::DVector;
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use super::frf::{magnitude_and_phase, FrfError};
+use super::frf::{transfer_columns, FrfError};
 use super::response::{Column, FrequencyWorkspace};
 use crate::channel::{ChannelId, Dof, Measure, Quantity};
 use crate::model::{point_map, Case, ElementKind, Model};
@@ -203,34 +203,31 @@ impl BaseMotionTable {
     /// foundation axis the total force (names: [`crate::channel`], `Measure::PerBase` /
     /// `Measure::PerBasePhase`).
     pub fn columns(&self, model: &Model) -> Vec<Column> {
-        let mut out = vec![Column::of(
-            model,
-            ChannelId::FREQUENCY,
-            self.frequencies.clone(),
-        )];
-        let mut push = |id: ChannelId, v: &[Complex64]| {
-            out.extend(magnitude_and_phase(
-                model,
-                id,
-                (Measure::PerBase, Measure::PerBasePhase),
-                v,
-            ));
-        };
-        for (p, axis, v) in &self.transmissibility {
-            push(ChannelId::point(*p, Quantity::Displacement, *axis), v);
-        }
-        for (s, axis, v) in &self.deflection {
-            push(
+        let points = self.transmissibility.iter().map(|(p, axis, v)| {
+            (
+                ChannelId::point(*p, Quantity::Displacement, *axis),
+                v.clone(),
+            )
+        });
+        let deflections = self.deflection.iter().map(|(s, axis, v)| {
+            (
                 ChannelId::support_force(*s, *axis).with_quantity(Quantity::Displacement),
-                v,
-            );
-        }
-        for (s, axis, v) in &self.force {
-            push(ChannelId::support_force(*s, *axis), v);
-        }
-        for (axis, v) in &self.foundation {
-            push(ChannelId::foundation_force(*axis), v);
-        }
-        out
+                v.clone(),
+            )
+        });
+        let forces = self
+            .force
+            .iter()
+            .map(|(s, axis, v)| (ChannelId::support_force(*s, *axis), v.clone()));
+        let foundation = self
+            .foundation
+            .iter()
+            .map(|(axis, v)| (ChannelId::foundation_force(*axis), v.clone()));
+        transfer_columns(
+            model,
+            &self.frequencies,
+            (Measure::PerBase, Measure::PerBasePhase),
+            points.chain(deflections).chain(forces).chain(foundation),
+        )
     }
 }

@@ -172,26 +172,32 @@ pub fn solve_frf(model: &Model, freqs: &[f64], input: ForceInput) -> FrfTable {
     }
 }
 
-/// The two columns of complex values `v` of channel `id`: the magnitude (measure `m.0`) and
-/// the phase in degrees (`m.1`).
-pub(crate) fn magnitude_and_phase(
+/// The columns of a table of complex values per unit input: `f_hz`, then for every
+/// `(id, values)` the magnitude (measure `m.0`) and the phase in degrees (`m.1`).
+pub(crate) fn transfer_columns(
     model: &Model,
-    id: ChannelId,
+    frequencies: &[f64],
     m: (Measure, Measure),
-    v: &[Complex64],
-) -> [Column; 2] {
-    [
-        Column::of(
+    rows: impl IntoIterator<Item = (ChannelId, Vec<Complex64>)>,
+) -> Vec<Column> {
+    let mut out = vec![Column::of(
+        model,
+        ChannelId::FREQUENCY,
+        frequencies.to_vec(),
+    )];
+    for (id, v) in rows {
+        out.push(Column::of(
             model,
             id.measured(m.0),
             v.iter().map(|z| z.norm()).collect(),
-        ),
-        Column::of(
+        ));
+        out.push(Column::of(
             model,
             id.measured(m.1),
             v.iter().map(|z| z.arg().to_degrees()).collect(),
-        ),
-    ]
+        ));
+    }
+    out
 }
 
 /// The largest finite magnitude of `v` and its index (`(0, 0.0)` when there is none).
@@ -234,32 +240,26 @@ impl FrfTable {
     /// axis receptance, mobility and accelerance; per foundation axis the force
     /// transmissibility (names: [`crate::channel`], `Measure::Frf` / `Measure::FrfPhase`).
     pub fn columns(&self, model: &Model) -> Vec<Column> {
-        let mut out = vec![Column::of(
-            model,
-            ChannelId::FREQUENCY,
-            self.frequencies.clone(),
-        )];
-        let mut push = |id: ChannelId, v: &[Complex64]| {
-            out.extend(magnitude_and_phase(
-                model,
-                id,
-                (Measure::Frf, Measure::FrfPhase),
-                v,
-            ));
-        };
-        for (p, axis, _) in &self.receptance {
-            for q in [
+        let points = self.receptance.iter().flat_map(|(p, axis, _)| {
+            [
                 Quantity::Displacement,
                 Quantity::Velocity,
                 Quantity::Acceleration,
-            ] {
+            ]
+            .map(|q| {
                 let v = self.point(*p, *axis, q).expect("a receptance of the table");
-                push(ChannelId::point(*p, q, *axis), &v);
-            }
-        }
-        for (axis, v) in &self.transmissibility {
-            push(ChannelId::foundation_force(*axis), v);
-        }
-        out
+                (ChannelId::point(*p, q, *axis), v)
+            })
+        });
+        let foundation = self
+            .transmissibility
+            .iter()
+            .map(|(axis, v)| (ChannelId::foundation_force(*axis), v.clone()));
+        transfer_columns(
+            model,
+            &self.frequencies,
+            (Measure::Frf, Measure::FrfPhase),
+            points.chain(foundation),
+        )
     }
 }
