@@ -14,19 +14,20 @@
 //! ([`checkpoint`]).
 
 mod checkpoint;
+mod observer;
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use super::claim::Staged;
 use super::export::check_extension;
 use super::simulate_plot::PlotCollector;
 use super::simulate_waterfall::{choose_channel, WaterfallCollector};
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
+use observer::{CliObserver, TrackingCsv, TrackingOut, FLUSH_EVERY};
 use rheodyn::channel::Channel;
 use rheodyn::evaluation::RunUp;
-use rheodyn::model::Model;
 use rheodyn::output::campbell::CampbellPlot;
 use rheodyn::output::html::{Figure, RunReport};
 use rheodyn::output::orders::OrderTracks;
@@ -35,7 +36,7 @@ use rheodyn::output::uff;
 use rheodyn::output::{self, AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
 use rheodyn::plan::{HistoryChoice, ModesOptions, ModesPlan, SimulateOptions, SimulatePlan};
 use rheodyn::settings::Scheme;
-use rheodyn::time::{Progress, StepObserver, StepSignals, StopReason};
+use rheodyn::time::StopReason;
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -102,139 +103,12 @@ pub struct Args {
     pub orders: Option<PathBuf>,
 }
 
-/// Where the tracking rows go (SPEC §6, §7): a table of the HDF5 trace, or a CSV file beside
-/// a CSV trace (`<stem>.tracking.csv`, written as `<stem>.tracking.incomplete.csv` until
-/// complete, claimed like the trace).
-enum TrackingOut {
-    Table(usize),
-    Csv(Box<TrackingCsv>),
-}
-
-/// The tracking CSV and the columns of the tracking row it holds (time and speed once).
-struct TrackingCsv {
-    sink: CsvSink,
-    columns: Vec<usize>,
-    row: Vec<f64>,
-}
-
 /// The tracking CSV beside a CSV trace `out`: `<stem>.tracking.csv`.
 pub fn tracking_csv_path(out: &std::path::Path) -> PathBuf {
     let stem = out
         .file_stem()
         .map_or_else(|| "simulate".into(), |s| s.to_string_lossy().into_owned());
     out.with_file_name(format!("{stem}.tracking.csv"))
-}
-
-/// Shortest time between two flushes of the outputs during a run.
-const FLUSH_EVERY: Duration = Duration::from_secs(2);
-
-struct CliObserver<'a> {
-    sink: &'a mut dyn ChannelSink,
-    tracking: Option<TrackingOut>,
-    run_up: RunUp,
-    rows: u64,
-    /// Tracking rows written.
-    tracking_rows: u64,
-    last_flush: Instant,
-    /// Time between flushes: 2 s, or ten times the last flush when that took longer (a trace
-    /// of thousands of channels), so that flushing stays a tenth of the run and a signal
-    /// rarely waits for one in progress.
-    flush_every: Duration,
-    last_line: Instant,
-    start: Instant,
-    bar: Option<indicatif::ProgressBar>,
-    quiet: bool,
-    model: &'a Model,
-    plot: Option<PlotCollector>,
-    /// Every tracking row, for `--orders`.
-    orders: Option<Vec<Vec<f64>>>,
-    waterfall: Option<WaterfallCollector>,
-}
-
-impl StepObserver for CliObserver<'_> {
-    fn record(&mut self, row: &[f64]) -> Result<(), String> {
-        self.sink.append(row).map_err(|e| e.to_string())?;
-        if let Some(w) = &mut self.waterfall {
-            w.record(row);
-        }
-        self.rows += 1;
-        Ok(())
-    }
-
-    fn every_step(&self) -> bool {
-        true
-    }
-
-    fn step(&mut self, s: &StepSignals<'_>) -> Result<(), String> {
-        let Some(tracked) = self.run_up.step(s) else {
-            return Ok(());
-        };
-        if let Some(p) = &mut self.plot {
-            p.add(self.model, tracked);
-        }
-        if let Some(o) = &mut self.orders {
-            o.push(tracked.to_vec());
-        }
-        if let Some(w) = &mut self.waterfall {
-            w.tracked(tracked);
-        }
-        self.tracking_rows += 1;
-        match &mut self.tracking {
-            Some(TrackingOut::Table(id)) => self.sink.append_table(*id, tracked),
-            Some(TrackingOut::Csv(csv)) => {
-                let TrackingCsv { sink, columns, row } = csv.as_mut();
-                for (o, &c) in row.iter_mut().zip(columns.iter()) {
-                    *o = tracked[c];
-                }
-                sink.append(row)
-            }
-            None => Ok(()),
-        }
-        .map_err(|e| e.to_string())
-    }
-
-    fn progress(&mut self, p: &Progress) -> Option<StopReason> {
-        if super::signals::stop_requested() {
-            // no periodic flush now: the close that follows writes the same rows
-            return Some(StopReason::Interrupted("signal (Ctrl-C or SIGTERM)".into()));
-        }
-        if self.last_flush.elapsed() >= self.flush_every {
-            let began = Instant::now();
-            if let Err(e) = self
-                .sink
-                .set_attr("steps_written", AttrValue::U64(self.rows))
-                .and_then(|_| self.sink.flush())
-                .and_then(|_| match &mut self.tracking {
-                    Some(TrackingOut::Csv(csv)) => csv.sink.flush(),
-                    _ => Ok(()),
-                })
-            {
-                return Some(StopReason::RecordFailed(e.to_string()));
-            }
-            self.last_flush = Instant::now();
-            self.flush_every = FLUSH_EVERY.max(10 * began.elapsed());
-        }
-        let rate = p.step as f64 / self.start.elapsed().as_secs_f64().max(1e-9);
-        if let Some(bar) = &self.bar {
-            bar.set_position(p.step as u64);
-            bar.set_message(format!(
-                "t = {:.3} s, rotor {:.3} Hz, {:.0} steps/s",
-                p.t, p.speed_hz, rate
-            ));
-        } else if !self.quiet && self.last_line.elapsed() >= Duration::from_secs(5) {
-            let eta = (p.steps - p.step) as f64 / rate.max(1e-9);
-            errln!(
-                "simulate: t = {:.3} / {} s, rotor {:.3} Hz, {:.0} steps/s, ETA {:.0} s",
-                p.t,
-                p.duration,
-                p.speed_hz,
-                rate,
-                eta
-            );
-            self.last_line = Instant::now();
-        }
-        None
-    }
 }
 
 /// The options of a run, from the flags.
