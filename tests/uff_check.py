@@ -10,6 +10,9 @@ accelerance of every observed point and axis, reference = the input) and as its 
 Tolerances are the digits the UFF fields hold (src/output/uff.rs): values in 20-column
 fields (the ordinates of 58) to 1e-12 relative; values in 13-column fields (the abscissa
 of 58; the shapes and eigenvalues of 55) to 1e-9 of the largest magnitude of their set.
+A binary dataset 58b (`--uff-binary`) holds every value as an IEEE double: its abscissa
+must equal the CSV's (full-precision) values to 1e-15 relative, each value, and its
+ordinates to 1e-12 relative (the CSV holds them as magnitude and phase).
 Exit 1 on the first mismatch, with what and where.
 """
 
@@ -22,6 +25,15 @@ import pyuff
 
 WIDE = 1e-12
 NARROW = 1e-9
+EXACT = 1e-15
+
+
+def abscissa(what, s, want):
+    """The abscissa of dataset 58 `s` against `want`: exact in 58b, else 13-column digits."""
+    if s.get("binary"):
+        close(what, s["x"], want, EXACT)
+    else:
+        close(what, s["x"], want, NARROW, scale=np.max(np.abs(want)))
 
 
 def fail(msg):
@@ -103,7 +115,7 @@ def check_response(uff_path, csv_path):
             fail(f"{what}: dataset is node {s['rsp_node']} dir {s['rsp_dir']} ({s['id1']!r})")
         if (s["func_type"], s["ord_data_type"], s["abscissa_spec_data_type"], s["ordinate_spec_data_type"]) != (12, 6, 18, 12):
             fail(f"{what}: function type / data type / axes {s['func_type']} {s['ord_data_type']} {s['abscissa_spec_data_type']} {s['ordinate_spec_data_type']}")
-        close(f"{what} frequency", s["x"], f, NARROW, scale=np.max(np.abs(f)))
+        abscissa(f"{what} frequency", s, f)
         close(f"{what} acceleration", s["data"], a, WIDE)
     return len(sets)
 
@@ -162,7 +174,7 @@ def check_orders(uff_path, csv_path):
             if (s["func_type"], s["ord_data_type"], s["abscissa_spec_data_type"], s["z_axis_spec_data_type"], s["z_axis_value"]) != (0, 6, 19, 20, k):
                 fail(f"{what}: function / data type / axes / order {s['func_type']} {s['ord_data_type']} {s['abscissa_spec_data_type']} {s['z_axis_spec_data_type']} {s['z_axis_value']}")
             want = cols[f"{c}.amplitude"][rows] * np.exp(1j * np.radians(cols[f"{c}.phase_deg"][rows]))
-            close(f"{what} rpm", s["x"], rpm, NARROW, scale=np.max(np.abs(rpm)))
+            abscissa(f"{what} rpm", s, rpm)
             close(f"{what} amplitude", s["data"], want, WIDE)
             checked += 1
     if checked != len(sets):
@@ -193,7 +205,7 @@ def check_frf(uff_path, csv_path):
             fail(f"{what}: dataset is node {s['rsp_node']} dir {s['rsp_dir']}")
         if (s["func_type"], s["ord_data_type"], s["ordinate_spec_data_type"], s["orddenom_spec_data_type"]) != (4, 6, 12, 13):
             fail(f"{what}: function type / data type / axes {s['func_type']} {s['ord_data_type']} {s['ordinate_spec_data_type']} {s['orddenom_spec_data_type']}")
-        close(f"{what} frequency", s["x"], f, NARROW, scale=np.max(np.abs(f)))
+        abscissa(f"{what} frequency", s, f)
         close(f"{what} accelerance", s["data"], a, WIDE)
     return len(sets)
 
@@ -205,7 +217,9 @@ def main():
     m = check_modes(sys.argv[3], sys.argv[4])
     o = check_orders(sys.argv[5], sys.argv[6])
     r = check_frf(sys.argv[7], sys.argv[8]) if len(sys.argv) == 9 else 0
-    print(f"uff_check: {n} response spectra, {m} mode shapes, {o} order tracks, {r} FRFs read by pyuff "
+    forms = sorted({"58b (binary)" if s.get("binary") else "58 (ASCII)"
+                    for p in sys.argv[1:2] + sys.argv[5:6] + sys.argv[7:8] for s in datasets(p, 58)})
+    print(f"uff_check: function data as {', '.join(forms)}: {n} response spectra, {m} mode shapes, {o} order tracks, {r} FRFs read by pyuff "
           f"{pyuff.__version__ if hasattr(pyuff, '__version__') else ''} equal to the CSV values")
 
 

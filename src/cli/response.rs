@@ -62,6 +62,19 @@ pub struct Args {
     /// default output out/<case-stem>.base.csv).
     #[arg(long, value_name = "AXIS")]
     pub base: Option<String>,
+    /// With -o FILE.uff: write binary UFF 58b (every value an IEEE double, read back exactly)
+    /// instead of ASCII 58 (13-column abscissa fields).
+    #[arg(long)]
+    pub uff_binary: bool,
+}
+
+/// The UFF encoding of the flags.
+fn encoding(a: &Args) -> uff::Encoding {
+    if a.uff_binary {
+        uff::Encoding::Binary
+    } else {
+        uff::Encoding::Ascii
+    }
 }
 
 /// The options of a response, from the flags.
@@ -102,8 +115,8 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     // (an interruption leaves both as they were)
     let mut staged = Staged::new();
     if kind == "uff" {
-        let text = uff_text(&case, &plan, &q)?;
-        staged.stage_bytes(&out, text.as_bytes())?;
+        let bytes = uff_bytes(a, &case, &plan, &q)?;
+        staged.stage_bytes(&out, &bytes)?;
     } else {
         stage_table(&mut staged, &out, &channels, &columns, &attrs, case.text())?;
     }
@@ -168,15 +181,11 @@ fn run_frf(
     let (out, ext, _claims) = claim_outputs(a, case, "frf.csv", &["csv", "h5", "uff"])?;
     let table = plan.solve();
     // UFF58 FRFs (function type 4): the accelerance of every observed point and axis
-    let uff_text = (ext == "uff")
+    let uff_bytes = (ext == "uff")
         .then(|| {
-            let mut text = String::new();
-            for f in uff::frf_functions(model, case.title(), &table)
-                .map_err(|e| Failure::run(e.to_string()))?
-            {
-                uff::write_58(&mut text, &f).map_err(|e| Failure::run(e.to_string()))?;
-            }
-            Ok::<_, Failure>(text)
+            uff::frf_functions(model, case.title(), &table)
+                .and_then(|f| uff::functions_58(&f, encoding(a)))
+                .map_err(|e| Failure::run(e.to_string()))
         })
         .transpose()?;
     let bare = bare_model(a, case)?
@@ -196,7 +205,7 @@ fn run_frf(
                 ),
             ),
         ],
-        uff_text,
+        uff_bytes,
         || frf_plot(model, case.title(), &table, bare.as_ref()),
     )?;
     print_header(
@@ -285,6 +294,17 @@ fn claim_outputs(
 ) -> Result<(PathBuf, String, Vec<super::claim::Claim>), Failure> {
     let out = default_output(case, a.output.as_ref(), default);
     let ext = check_extension(&out, allowed, "-o")?;
+    if a.uff_binary && ext != "uff" {
+        return Err(Failure::bad_input(format!(
+            "--uff-binary: -o {} is no UFF file; give -o FILE.uff{}",
+            out.display(),
+            if allowed.contains(&"uff") {
+                ""
+            } else {
+                " (this response has no UFF form: CSV or HDF5 only)"
+            }
+        )));
+    }
     if let Some(p) = &a.plot {
         check_extension(p, &["svg"], "--plot")?;
     }
@@ -308,12 +328,12 @@ fn write_transfer(
     out: &std::path::Path,
     columns: Vec<Column>,
     attrs: [(String, AttrValue); 2],
-    uff_text: Option<String>,
+    uff_bytes: Option<Vec<u8>>,
     plot: impl FnOnce() -> output::Plot,
 ) -> Result<(), Failure> {
     let mut staged = Staged::new();
-    match uff_text {
-        Some(text) => staged.stage_bytes(out, text.as_bytes())?,
+    match uff_bytes {
+        Some(bytes) => staged.stage_bytes(out, &bytes)?,
         None => {
             let (channels, values): (Vec<Channel>, Vec<Vec<f64>>) =
                 columns.into_iter().map(|c| (c.channel, c.values)).unzip();
@@ -359,24 +379,21 @@ fn print_peaks(
     }
 }
 
-/// The UFF58 text of a response: one complex acceleration spectrum per observed point and
-/// axis, then per body coordinate of G.
-fn uff_text(
+/// The UFF58 bytes of a response (ASCII or 58b by `--uff-binary`): one complex acceleration
+/// spectrum per observed point and axis, then per body coordinate of G.
+fn uff_bytes(
+    a: &Args,
     case: &rheodyn::model::Case,
     plan: &ResponsePlan,
     q: &[nalgebra::DVector<num_complex::Complex64>],
-) -> Result<String, Failure> {
-    let functions = uff::response_spectra(
+) -> Result<Vec<u8>, Failure> {
+    uff::response_spectra(
         plan.model(),
         case.title(),
         plan.frequencies(),
         q,
         plan.order(),
     )
-    .map_err(|e| Failure::run(e.to_string()))?;
-    let mut text = String::new();
-    for f in &functions {
-        uff::write_58(&mut text, f).map_err(|e| Failure::run(e.to_string()))?;
-    }
-    Ok(text)
+    .and_then(|f| uff::functions_58(&f, encoding(a)))
+    .map_err(|e| Failure::run(e.to_string()))
 }

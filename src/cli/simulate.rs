@@ -101,6 +101,10 @@ pub struct Args {
     /// --continue: the tracks are collected over the whole run).
     #[arg(long, value_name = "FILE")]
     pub orders: Option<PathBuf>,
+    /// With --orders FILE.uff: write binary UFF 58b (every value an IEEE double, read back
+    /// exactly) instead of ASCII 58 (13-column rpm fields).
+    #[arg(long)]
+    pub uff_binary: bool,
     /// Shock response spectra of the observed points (maximax absolute acceleration, damping
     /// `[evaluation] srs_damping`, default 5 %; a case with a `[[base]]` pulse or record): .csv (`frequency_hz`, then
     /// `<point>.<axis>.srs_m_s2`) or .svg (the plot); written when the run completes (not with
@@ -150,8 +154,17 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     if let Some(p) = &a.report {
         check_extension(p, &["html"], "--report")?;
     }
+    let orders_ext = a
+        .orders
+        .as_ref()
+        .map(|p| check_extension(p, &["csv", "uff"], "--orders"))
+        .transpose()?;
+    if a.uff_binary && orders_ext.as_deref() != Some("uff") {
+        return Err(Failure::bad_input(
+            "--uff-binary: it encodes the order tracks of --orders FILE.uff; give --orders FILE.uff",
+        ));
+    }
     if let Some(p) = &a.orders {
-        check_extension(p, &["csv", "uff"], "--orders")?;
         if a.resume {
             return Err(Failure::bad_input(format!(
                 "--orders {}: the order tracks are collected over the whole run; run again without --continue",
@@ -567,22 +580,18 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             }
         }
         if let (Some(p), Some(tracks), true) = (&a.orders, &order_tracks, finish.is_ok()) {
-            let text = if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("uff")) {
-                let mut text = String::new();
-                for f in tracks.uff(case.title()) {
-                    if let Err(e) = uff::write_58(&mut text, &f) {
-                        finish = Err(format!("{}: {e}", p.display()));
-                    }
-                }
-                text
+            let bytes = if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("uff")) {
+                let encoding = if a.uff_binary {
+                    uff::Encoding::Binary
+                } else {
+                    uff::Encoding::Ascii
+                };
+                uff::functions_58(&tracks.uff(case.title()), encoding)
+                    .map_err(|e| format!("{}: {e}", p.display()))
             } else {
-                tracks.csv()
+                Ok(tracks.csv().into_bytes())
             };
-            if finish.is_ok() {
-                finish = staged
-                    .stage_bytes(p, text.as_bytes())
-                    .map_err(|f| f.message);
-            }
+            finish = bytes.and_then(|b| staged.stage_bytes(p, &b).map_err(|f| f.message));
         }
         if let (Some(p), Some(svg), true) = (&a.waterfall, &waterfall_svg, finish.is_ok()) {
             finish = staged.stage_bytes(p, svg.as_bytes()).map_err(|f| f.message);

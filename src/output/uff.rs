@@ -1,6 +1,7 @@
-//! Universal file format (UFF, ASCII) exports that measurement and modal software reads:
-//! dataset 58 (function at nodal DOF: response spectra, FRFs, order tracks) and dataset 55
-//! (data at nodes: complex mode shapes).
+//! Universal file format (UFF) exports that measurement and modal software reads: dataset 58
+//! (function at nodal DOF: response spectra, FRFs, order tracks; ASCII, or binary 58b with
+//! every value an IEEE double: [`write_58b`], [`Encoding`]) and dataset 55 (data at nodes:
+//! complex mode shapes; ASCII only, the dataset has no binary form).
 //!
 //! # Files
 //!
@@ -39,6 +40,12 @@
 //! reproduce every abscissa value to 10⁻¹³ relative; otherwise every value is written
 //! (uneven spacing). Non-finite values cannot be written (an error).
 //!
+//! So ASCII 58 reads back to 5·10⁻¹³ in its ordinates and to 5·10⁻¹⁰ in an abscissa that is
+//! no short decimal (the rpm of a run-up's order tracks), and 55 to 5·10⁻¹⁰ in everything:
+//! 13 columns hold no more digits, and dataset 55 has no wider or binary form. Dataset 58b
+//! ([`write_58b`], `--uff-binary`) carries every value as an IEEE double and reads back
+//! exactly.
+//!
 //! # Conventions
 //!
 //! Complex amplitudes are written in the time factor of measurement software, `e^{+iωt}`
@@ -60,6 +67,9 @@ use crate::channel::Dof;
 use crate::frequency::participation::normalised_shape;
 use crate::frequency::ComplexMode;
 use crate::model::Model;
+
+mod binary;
+pub use binary::write_58b;
 
 /// Node number of the body's reference point G (observed points are `1..P`).
 pub const BODY_NODE: u32 = 1000;
@@ -93,6 +103,38 @@ pub enum UffError {
         /// Observed points of the model.
         points: usize,
     },
+    /// The binary values of a dataset 58b contain the bytes of the delimiter `    -1`.
+    #[error("{what}: its binary values contain the bytes of the dataset delimiter `    -1`, where a reader would cut the dataset; write it as ASCII UFF (without --uff-binary)")]
+    DelimiterInBinary {
+        /// The function.
+        what: String,
+    },
+}
+
+/// How datasets 58 carry their values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Encoding {
+    /// The ASCII records (module docs, "Digits": the abscissa in 13-column fields).
+    #[default]
+    Ascii,
+    /// The binary form 58b ([`write_58b`]): every value an IEEE double, read back exactly.
+    Binary,
+}
+
+/// The bytes of the datasets 58 `functions`, one after another, in `encoding`.
+pub fn functions_58(functions: &[Function58], encoding: Encoding) -> Result<Vec<u8>, UffError> {
+    let mut out = Vec::new();
+    for f in functions {
+        match encoding {
+            Encoding::Ascii => {
+                let mut text = String::new();
+                write_58(&mut text, f)?;
+                out.extend_from_slice(text.as_bytes());
+            }
+            Encoding::Binary => write_58b(&mut out, f)?,
+        }
+    }
+    Ok(out)
 }
 
 /// Record 6, field 1 of dataset 58: the kind of function.
@@ -342,8 +384,9 @@ fn even_spacing(x: &[f64]) -> Option<(f64, f64)> {
     ok.then_some((min, inc))
 }
 
-/// Append dataset 58 `f` to `out` (module docs: the records).
-pub fn write_58(out: &mut String, f: &Function58) -> Result<(), UffError> {
+/// The values of `f` are writable: as many abscissa as ordinate values (at least one), all
+/// finite.
+fn check_58(f: &Function58) -> Result<(), UffError> {
     let what = f.id[0].trim().to_string();
     let n = f.ordinate.len();
     if f.abscissa.len() != n || n == 0 {
@@ -358,9 +401,15 @@ pub fn write_58(out: &mut String, f: &Function58) -> Result<(), UffError> {
         Ordinate::Real(v) => finite(&what, v.iter().copied())?,
         Ordinate::Complex(v) => finite(&what, v.iter().flat_map(|z| [z.re, z.im]))?,
     }
-    finite(&what, std::iter::once(f.z_value))?;
-    let spacing = even_spacing(&f.abscissa);
-    out.push_str("    -1\n    58\n");
+    finite(&what, std::iter::once(f.z_value))
+}
+
+/// The opening tag, the identifier line `id` and records 1–11 of dataset 58 `f`, with the
+/// abscissa evenly spaced (`Some((minimum, increment))`) or not.
+fn header_58(out: &mut String, f: &Function58, id: &str, spacing: Option<(f64, f64)>) {
+    out.push_str("    -1\n");
+    out.push_str(id);
+    out.push('\n');
     for line in &f.id {
         id_line(out, line);
     }
@@ -387,7 +436,7 @@ pub fn write_58(out: &mut String, f: &Function58) -> Result<(), UffError> {
         out,
         "{:>10}{:>10}{:>10}{}{}{}",
         if complex { 6 } else { 4 },
-        n,
+        f.ordinate.len(),
         even,
         narrow(min),
         narrow(inc),
@@ -397,6 +446,13 @@ pub fn write_58(out: &mut String, f: &Function58) -> Result<(), UffError> {
     axis_record(out, &f.ordinate_axis);
     axis_record(out, &f.denominator_axis);
     axis_record(out, &f.z_axis);
+}
+
+/// Append dataset 58 `f` to `out` as ASCII (module docs: the records).
+pub fn write_58(out: &mut String, f: &Function58) -> Result<(), UffError> {
+    check_58(f)?;
+    let spacing = even_spacing(&f.abscissa);
+    header_58(out, f, "    58", spacing);
     match (&f.ordinate, spacing.is_some()) {
         (Ordinate::Complex(v), true) => {
             let flat: Vec<f64> = v.iter().flat_map(|z| [z.re, z.im]).collect();

@@ -264,3 +264,206 @@ fn bad_uff_paths_are_refused_before_any_work() {
         "the valid extensions are named: {err}"
     );
 }
+
+/// The datasets 58b of a binary UFF file, decoded by hand from the dataset description (not
+/// by the writer's code): per dataset its identifier line, the 11 ASCII records and the
+/// payload as little-endian doubles, checking the frame (byte count, closing tag right after).
+fn binary_datasets(bytes: &[u8]) -> Vec<(String, Vec<String>, Vec<f64>)> {
+    let mut out = Vec::new();
+    let mut at = 0;
+    let mut line = |at: &mut usize| {
+        let end = *at
+            + bytes[*at..]
+                .iter()
+                .position(|b| *b == b'\n')
+                .expect("a line");
+        let l = String::from_utf8(bytes[*at..end].to_vec()).expect("ASCII records");
+        *at = end + 1;
+        l
+    };
+    while at < bytes.len() {
+        assert_eq!(line(&mut at), "    -1");
+        let id = line(&mut at);
+        // I6,A1,I6,I6,I12,I12,I6,I6,I12,I12
+        assert_eq!(id.len(), 79, "{id:?}");
+        assert_eq!(&id[..7], "    58b");
+        assert_eq!(field(&id, 7, 6), "1", "little endian");
+        assert_eq!(field(&id, 13, 6), "2", "IEEE 754");
+        assert_eq!(field(&id, 19, 12), "11", "11 ASCII lines");
+        let n: usize = field(&id, 31, 12).parse().unwrap();
+        let records: Vec<String> = (0..11).map(|_| line(&mut at)).collect();
+        let payload = &bytes[at..at + n];
+        at += n;
+        assert_eq!(
+            &bytes[at..at + 7],
+            b"    -1\n",
+            "the closing tag follows the values"
+        );
+        at += 7;
+        let values = payload
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().unwrap()))
+            .collect();
+        out.push((id, records, values));
+    }
+    out
+}
+
+#[test]
+fn binary_58b_holds_every_value_as_the_csv_double_and_the_ascii_records() {
+    let w = Work::new();
+    let case = "cases/paper_machine.toml";
+    // a grid of thirds: no abscissa value is a short decimal
+    let grid = ["--from", "45", "--to", "55", "--points", "31"];
+    w.ok(&[&["response", case, "-o", "r.csv"][..], &grid].concat());
+    w.ok(&[&["response", case, "-o", "a.uff"][..], &grid].concat());
+    w.ok(&[
+        &["response", case, "-o", "b.uff", "--uff-binary"][..],
+        &grid,
+    ]
+    .concat());
+    let (header, rows) = csv_table(&w.read("r.csv"));
+    let col = |name: &str| {
+        let i = header.iter().position(|h| h == name).unwrap();
+        rows.iter().map(|r| num(&r[i])).collect::<Vec<f64>>()
+    };
+    let f = col("f_hz");
+    let ascii = w.read("a.uff");
+    let ascii = datasets(&ascii);
+    let binary = binary_datasets(&std::fs::read(w.path("b.uff")).unwrap());
+    assert_eq!(binary.len(), ascii.len());
+    let names = ["paw1", "paw3"];
+    for (k, ((_, records, values), a)) in binary.iter().zip(&ascii).enumerate() {
+        // records 1-6 and 8-11 as in the ASCII dataset; record 7 uneven, no min/increment
+        for r in (0..11).filter(|r| *r != 6) {
+            assert_eq!(records[r], a[r + 1], "dataset {k} record {}", r + 1);
+        }
+        let r7 = &records[6];
+        assert_eq!(
+            [field(r7, 0, 10), field(r7, 10, 10), field(r7, 20, 10)],
+            ["6", "31", "0"]
+        );
+        // (x, re, im) per frequency: x the CSV's double exactly
+        assert_eq!(values.len(), 3 * f.len());
+        for (i, fi) in f.iter().enumerate() {
+            assert_eq!(values[3 * i], *fi, "dataset {k} abscissa {i}");
+        }
+        if k < 6 {
+            let (p, ax) = (names[k / 3], ["x", "y", "z"][k % 3]);
+            let (amp, ph) = (
+                col(&format!("{p}.{ax}.amp_m")),
+                col(&format!("{p}.{ax}.phase_deg")),
+            );
+            for i in 0..f.len() {
+                let w2 = (2.0 * std::f64::consts::PI * f[i]).powi(2);
+                let (re, im) = (
+                    -w2 * amp[i] * ph[i].to_radians().cos(),
+                    -w2 * amp[i] * ph[i].to_radians().sin(),
+                );
+                let err = (values[3 * i + 1] - re).hypot(values[3 * i + 2] - im);
+                assert!(
+                    err <= 1e-12 * re.hypot(im),
+                    "{p}.{ax} at {} Hz: {err:e}",
+                    f[i]
+                );
+            }
+        }
+    }
+    // the ASCII abscissa of the same grid is rounded to its 13 columns (uneven, per value)
+    let x_ascii = num(field(ascii[0][12], 0, 13));
+    assert_eq!(field(ascii[0][7], 20, 10), "0");
+    assert!((x_ascii - f[0]).abs() <= 5e-10 * f[0]);
+
+    // the order tracks: rpm of the run's windows
+    let run = [
+        "simulate",
+        case,
+        "--duration",
+        "0.3",
+        "-o",
+        "t.csv",
+        "--quiet",
+    ];
+    w.ok(&[&run[..], &["--orders", "o.csv"]].concat());
+    w.ok(&[&run[..], &["--orders", "o.uff", "--uff-binary"]].concat());
+    let (oh, orows) = csv_table(&w.read("o.csv"));
+    let rpm: Vec<f64> = orows.iter().map(|r| num(&r[3])).collect();
+    let tracks = binary_datasets(&std::fs::read(w.path("o.uff")).unwrap());
+    assert!(!tracks.is_empty());
+    for (_, records, values) in &tracks {
+        let name = records[0].trim().trim_end_matches(" order 1");
+        let j = oh
+            .iter()
+            .position(|h| *h == format!("{name}.amplitude"))
+            .unwrap_or_else(|| panic!("{name}"));
+        assert_eq!(values.len(), 3 * rpm.len());
+        for (i, r) in orows.iter().enumerate() {
+            assert_eq!(values[3 * i], rpm[i], "{name} rpm {i}");
+            let (amp, ph) = (num(&r[j]), num(&r[j + 1]).to_radians());
+            let err =
+                (values[3 * i + 1] - amp * ph.cos()).hypot(values[3 * i + 2] - amp * ph.sin());
+            assert!(
+                err <= 1e-12 * amp.max(1e-300),
+                "{name} window {i}: {err:e} of {amp:e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn uff_binary_without_a_uff_output_is_refused_before_any_work() {
+    let w = Work::new();
+    let case = "cases/paper_machine.toml";
+    for (args, named) in [
+        (
+            vec!["response", case, "-o", "r.csv", "--uff-binary"],
+            "-o FILE.uff",
+        ),
+        (
+            vec![
+                "response",
+                case,
+                "--base",
+                "z",
+                "-o",
+                "b.csv",
+                "--uff-binary",
+            ],
+            "no UFF form",
+        ),
+        (
+            vec![
+                "simulate",
+                case,
+                "--duration",
+                "0.1",
+                "-o",
+                "t.h5",
+                "--uff-binary",
+            ],
+            "--orders FILE.uff",
+        ),
+        (
+            vec![
+                "simulate",
+                case,
+                "--duration",
+                "0.1",
+                "-o",
+                "t.h5",
+                "--orders",
+                "o.csv",
+                "--uff-binary",
+            ],
+            "--orders FILE.uff",
+        ),
+    ] {
+        let before = w.listing(".");
+        let err = w.fails(&args, 2);
+        assert!(
+            err.contains("--uff-binary") && err.contains(named),
+            "{args:?}: {err}"
+        );
+        assert_eq!(w.listing("."), before, "{args:?} wrote something");
+    }
+}

@@ -207,6 +207,60 @@ fn non_finite_values_and_unequal_lengths_are_refused() {
 }
 
 #[test]
+fn dataset_58b_is_the_ascii_header_then_the_values_as_doubles() {
+    // a real ordinate on an abscissa of thirds: pairs (x, y) of little-endian doubles
+    let x: Vec<f64> = (0..5).map(|i| 10.0 + i as f64 / 3.0).collect();
+    let y: Vec<f64> = x.iter().map(|v| (v * 0.7).sin() * 1e-3).collect();
+    let f = function(x.clone(), Ordinate::Real(y.clone()));
+    let mut b = Vec::new();
+    write_58b(&mut b, &f).unwrap();
+    let head = 7 + 80 + 11;
+    let lines: Vec<&[u8]> = b.splitn(head, |c| *c == b'\n').collect();
+    assert_eq!(lines[0], b"    -1");
+    assert_eq!(
+        std::str::from_utf8(lines[1]).unwrap(),
+        "    58b     1     2          11          80     0     0           0           0"
+    );
+    // record 7: real double (4), 5 values, uneven, no minimum or increment
+    let r7 = std::str::from_utf8(lines[8]).unwrap();
+    assert_eq!(fields(r7, &[10, 10, 10]), ["4", "5", "0"]);
+    let start = lines[..13].iter().map(|l| l.len() + 1).sum::<usize>();
+    let payload = &b[start..start + 80];
+    for i in 0..5 {
+        let at = |k: usize| f64::from_le_bytes(payload[8 * k..8 * k + 8].try_into().unwrap());
+        assert_eq!((at(2 * i), at(2 * i + 1)), (x[i], y[i]));
+    }
+    assert_eq!(&b[start + 80..], b"    -1\n");
+    // records 1-6 and 8-11 are the ASCII dataset's
+    let mut a = String::new();
+    write_58(&mut a, &f).unwrap();
+    let ascii: Vec<&str> = a.lines().collect();
+    for r in (2..13).filter(|r| *r != 8) {
+        assert_eq!(std::str::from_utf8(lines[r]).unwrap(), ascii[r], "line {r}");
+    }
+    assert_eq!(functions_58(&[f.clone()], Encoding::Binary).unwrap(), b);
+    assert_eq!(functions_58(&[f], Encoding::Ascii).unwrap(), a.into_bytes());
+}
+
+#[test]
+fn a_binary_payload_holding_the_delimiter_is_refused() {
+    // a finite double whose bytes contain "    -1": a reader scanning for it would cut there
+    let tag = f64::from_le_bytes(*b"    -1  ");
+    assert!(tag.is_finite());
+    let f = function(vec![1.0, 2.0], Ordinate::Real(vec![0.5, tag]));
+    let mut b = Vec::new();
+    assert!(matches!(
+        write_58b(&mut b, &f),
+        Err(UffError::DelimiterInBinary { .. })
+    ));
+    assert!(b.is_empty(), "nothing written on an error");
+    // one unit in the last place more: its lowest byte is no blank any more
+    let next = f64::from_bits(tag.to_bits() + 1);
+    let f = function(vec![1.0, 2.0], Ordinate::Real(vec![0.5, next]));
+    write_58b(&mut b, &f).expect("the neighbouring double has other bytes");
+}
+
+#[test]
 fn dataset_55_has_a_node_line_and_six_13_column_values_per_node() {
     let m = ModeShape55 {
         id: ["mode 1".into(), "t".into(), "".into(), "".into(), "".into()],
