@@ -271,7 +271,7 @@ fn bad_uff_paths_are_refused_before_any_work() {
 fn binary_datasets(bytes: &[u8]) -> Vec<(String, Vec<String>, Vec<f64>)> {
     let mut out = Vec::new();
     let mut at = 0;
-    let mut line = |at: &mut usize| {
+    let line = |at: &mut usize| {
         let end = *at
             + bytes[*at..]
                 .iter()
