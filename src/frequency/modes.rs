@@ -109,7 +109,7 @@ pub enum ModesError {
 }
 
 /// Parameters of the mode tracking (documented defaults in [`ModeSettings::default`]).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ModeSettings {
     /// First continuation step in `t` (default 1/16).
     pub initial_step: f64,
@@ -490,6 +490,8 @@ fn normalise(v: &DVector<Complex64>) -> DVector<Complex64> {
 }
 
 /// Every complex natural frequency, one per elastic mode, ascending by elastic frequency.
+/// With the default settings they are computed once per model and kept (the model's cache:
+/// `validate` asks them at every speed).
 pub fn complex_modes(
     model: &Model,
     settings: &ModeSettings,
@@ -505,7 +507,17 @@ pub fn complex_modes_observed(
     settings: &ModeSettings,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Vec<ComplexMode>, ModesError> {
-    track(&Solver::new(model, true), settings, progress)
+    let cache = &model.cache.hereditary_modes;
+    let default = *settings == ModeSettings::default();
+    if let (true, Some(modes)) = (default, cache.get()) {
+        progress(modes.len(), modes.len());
+        return Ok(modes.clone());
+    }
+    let modes = track(&Solver::new(model, true), settings, progress)?;
+    if default {
+        let _ = cache.set(modes.clone());
+    }
+    Ok(modes)
 }
 
 /// [`complex_modes`] by the dense bordered LU whatever the model's shape (the reference of
@@ -657,6 +669,42 @@ mod tests {
             assert!((&a.shape - &d.shape).norm() <= 1e-8, "mode {i} shape");
             assert_eq!(a.dominant, d.dominant, "mode {i}");
         }
+    }
+
+    #[test]
+    fn the_default_modes_are_searched_once_per_model_and_kept() {
+        let model = many_absorbers(10, false);
+        let n = model.dim();
+        let s = ModeSettings::default();
+        let mut calls = 0;
+        let first = complex_modes_observed(&model, &s, &mut |_, _| calls += 1).expect("modes");
+        assert_eq!(
+            calls,
+            n + 1,
+            "a search: a call before each mode and one at the end"
+        );
+        let mut again = Vec::new();
+        let kept =
+            complex_modes_observed(&model, &s, &mut |d, t| again.push((d, t))).expect("modes");
+        assert_eq!(again, vec![(n, n)], "no search the second time");
+        for (a, b) in first.iter().zip(&kept) {
+            assert_eq!(
+                (a.omega, &a.shape, a.dominant),
+                (b.omega, &b.shape, b.dominant)
+            );
+        }
+        // a clone keeps them; other settings search again
+        let mut cloned = 0;
+        complex_modes_observed(&model.clone(), &s, &mut |_, _| cloned += 1).expect("modes");
+        assert_eq!(cloned, 1);
+        let other = ModeSettings { min_mac: 0.8, ..s };
+        let mut searched = 0;
+        complex_modes_observed(&model, &other, &mut |_, _| searched += 1).expect("modes");
+        assert_eq!(searched, n + 1);
+        // the kept elastic modes are the eigenproblem's
+        let (f, v) = model.elastic_modes();
+        let (f0, v0) = model.elastic_modes_with(&model.stiffness);
+        assert_eq!((f, v), (f0, v0));
     }
 
     #[test]

@@ -154,6 +154,20 @@ pub struct Model {
     pub(crate) bases: Vec<super::BaseLoad>,
     /// Each support's allowed deflection (`max_deflection_m`), case order.
     pub(crate) deflection_limits: Vec<Option<f64>>,
+    /// Results of the model alone, computed on first use ([`ModelCache`]).
+    pub(crate) cache: ModelCache,
+}
+
+/// What depends on the model alone and costs O(n³) or a mode search, computed once on first
+/// use and kept (a model is never changed after assembly): the elastic modes of
+/// [`Model::elastic_modes`] and the hereditary modes of
+/// [`crate::frequency::complex_modes`] with the default [`crate::frequency::ModeSettings`].
+/// `validate`'s settle rule asks both at every speed, `check` and the step rule ask the
+/// elastic modes again; at 200 absorbers a mode search is about a second, at 1000 a minute.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ModelCache {
+    elastic: std::sync::OnceLock<(Vec<f64>, DMatrix<f64>)>,
+    pub(crate) hereditary_modes: std::sync::OnceLock<Vec<crate::frequency::ComplexMode>>,
 }
 
 /// Read access: the fields are the validated model's, so they cannot be changed from
@@ -564,6 +578,7 @@ impl Model {
             orders: case.orders(),
             vertical: case.body.vertical,
             bases,
+            cache: ModelCache::default(),
             deflection_limits: case.supports.iter().map(|s| s.max_deflection_m).collect(),
         }
     }
@@ -675,9 +690,13 @@ impl Model {
         (freqs, shapes)
     }
 
-    /// Elastic modes with the instantaneous stiffness `K` (kernels switched off, `F_m = 0`).
+    /// Elastic modes with the instantaneous stiffness `K` (kernels switched off, `F_m = 0`);
+    /// computed once per model ([`ModelCache`]).
     pub fn elastic_modes(&self) -> (Vec<f64>, DMatrix<f64>) {
-        self.elastic_modes_with(&self.stiffness)
+        self.cache
+            .elastic
+            .get_or_init(|| self.elastic_modes_with(&self.stiffness))
+            .clone()
     }
 
     /// The coordinate holding the largest share of a mode's kinetic energy `v_i (M v)_i`.

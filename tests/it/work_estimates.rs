@@ -75,8 +75,9 @@ fn the_modes_report_their_progress_to_an_observer() {
     // one call before each mode and one at the end, in order, each of the same total
     let expected: Vec<(usize, usize)> = (0..=n).map(|d| (d, n)).collect();
     assert_eq!(calls, expected);
-    // the observed search is the search
-    let plain = complex_modes(&model, &ModeSettings::default()).expect("modes");
+    // the observed search is the search (on a model of its own: a model keeps its modes)
+    let fresh = Model::build(&case).expect("model");
+    let plain = complex_modes(&fresh, &ModeSettings::default()).expect("modes");
     for (a, b) in modes.iter().zip(&plain) {
         assert_eq!(a.omega, b.omega);
     }

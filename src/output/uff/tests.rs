@@ -238,7 +238,10 @@ fn dataset_58b_is_the_ascii_header_then_the_values_as_doubles() {
     for r in (2..13).filter(|r| *r != 8) {
         assert_eq!(std::str::from_utf8(lines[r]).unwrap(), ascii[r], "line {r}");
     }
-    assert_eq!(functions_58(std::slice::from_ref(&f), Encoding::Binary).unwrap(), b);
+    assert_eq!(
+        functions_58(std::slice::from_ref(&f), Encoding::Binary).unwrap(),
+        b
+    );
     assert_eq!(functions_58(&[f], Encoding::Ascii).unwrap(), a.into_bytes());
 }
 
