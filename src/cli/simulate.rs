@@ -15,6 +15,7 @@
 
 mod checkpoint;
 mod observer;
+mod outputs;
 
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -28,13 +29,11 @@ use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_F
 use observer::{CliObserver, TrackingCsv, TrackingOut, FLUSH_EVERY};
 use rheodyn::channel::Channel;
 use rheodyn::evaluation::RunUp;
-use rheodyn::output::campbell::CampbellPlot;
-use rheodyn::output::html::{Figure, RunReport};
+use rheodyn::output::html::RunReport;
 use rheodyn::output::orders::OrderTracks;
 use rheodyn::output::runup_plot::render_run_up_svg;
-use rheodyn::output::uff;
 use rheodyn::output::{self, AttrValue, ChannelSink, CsvSink, Hdf5Sink, RunStatus};
-use rheodyn::plan::{HistoryChoice, ModesOptions, ModesPlan, SimulateOptions, SimulatePlan};
+use rheodyn::plan::{HistoryChoice, SimulateOptions, SimulatePlan};
 use rheodyn::settings::Scheme;
 use rheodyn::time::StopReason;
 
@@ -478,51 +477,14 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
             .collect();
         provenance.push(("steps_written".into(), AttrValue::U64(rows)));
         provenance.push(("complete".into(), AttrValue::Bool(complete)));
-        let mut figures: Vec<Figure> = svg
-            .iter()
-            .map(|s| Figure {
-                id: "runup".into(),
-                caption: "Run-up: tracked levels against rotor speed with the steady state, the band, the limit and the peaks; absorber strokes.".into(),
-                svg: s.clone(),
-            })
-            .collect();
-        // the Campbell diagram of the programme that ran (the modes do not depend on it)
-        match ModesPlan::with_model(&model, ModesOptions::default())
-            .solve()
-            .map(|m| (m, !case.orders().is_empty()))
-        {
-            // no rotor loads: no order line to cross the modes, no Campbell diagram
-            Ok((_, false)) => {}
-            Ok((modes, true)) => figures.push(Figure {
-                id: "campbell".into(),
-                caption: "Campbell diagram: hereditary natural frequencies (line width by damping) against rotor speed, the order lines of the loads with their ±10 % margin, interference points (circles) and passages (diamonds), the band.".into(),
-                svg: CampbellPlot::new(
-                    case.title(),
-                    &modes,
-                    &case.orders(),
-                    Some(plan.rotor()),
-                    case.evaluation().band_hz,
-                )
-                .render(),
-            }),
-            Err(e) => errln!("warning: no Campbell diagram in the report: {e}"),
-        }
-        if let Some(sh) = summary.shock.as_ref().filter(|s| !s.spectra.is_empty()) {
-            let spectra: Vec<(String, &rheodyn::evaluation::shock::ShockSpectrum)> =
-                sh.spectra.iter().map(|(n, s)| (n.clone(), s)).collect();
-            figures.push(Figure {
-                id: "srs".into(),
-                caption: format!("Shock response spectra of the observed points: the maximax absolute acceleration of single-degree-of-freedom oscillators ({} % damping) on each point's absolute acceleration.", 100.0 * case.evaluation().srs_damping),
-                svg: rheodyn::output::srs_plot::ShockSpectrumPlot::new(case.title(), &spectra).render(),
-            });
-        }
-        if let Some(w) = &waterfall_svg {
-            figures.push(Figure {
-                id: "waterfall".into(),
-                caption: "Waterfall: the spectrum of the channel per window against rotor speed, order lines overlaid; the tracked order cuts and the overall level below.".into(),
-                svg: w.clone(),
-            });
-        }
+        let figures = outputs::report_figures(
+            &case,
+            &model,
+            &plan,
+            &summary,
+            svg.as_deref(),
+            waterfall_svg.as_deref(),
+        );
         RunReport {
             title: case.title().to_string(),
             banner: banner.clone(),
@@ -562,36 +524,10 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         plot_file = a.plot.clone().filter(|_| svg.is_some());
         report_file = a.report.clone();
         if let (Some(p), Some(shock), true) = (&a.srs, &summary.shock, finish.is_ok()) {
-            let spectra: Vec<(String, &rheodyn::evaluation::shock::ShockSpectrum)> = shock
-                .spectra
-                .iter()
-                .filter(|(_, s)| s.maximax_m_s2.iter().any(|x| *x != 0.0))
-                .map(|(n, s)| (n.clone(), s))
-                .collect();
-            if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")) {
-                let svg = rheodyn::output::srs_plot::ShockSpectrumPlot::new(case.title(), &spectra)
-                    .render();
-                finish = staged.stage_bytes(p, svg.as_bytes()).map_err(|f| f.message);
-            } else {
-                let tmp = output::incomplete_path(p);
-                finish = rheodyn::evaluation::shock::write_csv(&tmp, &spectra)
-                    .map(|()| staged.adopt(&tmp, p))
-                    .map_err(|e| e.to_string());
-            }
+            finish = outputs::stage_srs(&mut staged, p, case.title(), shock);
         }
         if let (Some(p), Some(tracks), true) = (&a.orders, &order_tracks, finish.is_ok()) {
-            let bytes = if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("uff")) {
-                let encoding = if a.uff_binary {
-                    uff::Encoding::Binary
-                } else {
-                    uff::Encoding::Ascii
-                };
-                uff::functions_58(&tracks.uff(case.title()), encoding)
-                    .map_err(|e| format!("{}: {e}", p.display()))
-            } else {
-                Ok(tracks.csv().into_bytes())
-            };
-            finish = bytes.and_then(|b| staged.stage_bytes(p, &b).map_err(|f| f.message));
+            finish = outputs::stage_orders(&mut staged, p, case.title(), tracks, a.uff_binary);
         }
         if let (Some(p), Some(svg), true) = (&a.waterfall, &waterfall_svg, finish.is_ok()) {
             finish = staged.stage_bytes(p, svg.as_bytes()).map_err(|f| f.message);
