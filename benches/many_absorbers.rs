@@ -1,19 +1,24 @@
-//! The frequency domain at 200 absorbers (issue 23, item 4): a response sweep and the
-//! hereditary modes of `benches/cases/abs200.toml` (the paper machine with 200 small
-//! absorbers, 206 coordinates), both through the arrow elimination of the absorber chains
+//! The frequency domain at 200 absorbers (issue 23, item 4): a response sweep, the hereditary
+//! modes and a tuning of `benches/cases/abs200.toml` (the paper machine with 200 small
+//! absorbers, 206 coordinates), all through the arrow elimination of the absorber chains
 //! (`src/frequency/arrow.rs`). One thread. Run: `cargo bench --bench many_absorbers`.
+//!
+//! A model keeps its hereditary and elastic modes once computed (`Model`'s cache), so the
+//! modes are timed on a freshly assembled model each time (the assembly is not timed).
 
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use rheodyn::frequency::{complex_modes, solve_response, ModeSettings};
 use rheodyn::model::{Case, Model};
+use rheodyn::plan::{TuneOptions, TunePlan};
 
-fn abs200() -> Model {
+fn abs200() -> Case {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/cases/abs200.toml");
-    Model::build(&Case::load(&path).expect("the bench case loads")).expect("the model assembles")
+    Case::load(&path).expect("the bench case loads")
 }
 
 fn bench(c: &mut Criterion) {
-    let model = abs200();
+    let case = abs200();
+    let model = Model::build(&case).expect("the model assembles");
     let one = rayon::ThreadPoolBuilder::new()
         .num_threads(1)
         .build()
@@ -27,7 +32,26 @@ fn bench(c: &mut Criterion) {
     });
     g.throughput(Throughput::Elements(model.dim() as u64));
     g.bench_function("modes", |b| {
-        b.iter(|| complex_modes(&model, &ModeSettings::default()).expect("modes"))
+        b.iter_batched(
+            || Model::build(&case).expect("the model assembles"),
+            |fresh| complex_modes(&fresh, &ModeSettings::default()).expect("modes"),
+            BatchSize::PerIteration,
+        )
+    });
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("tune band 48-51.25 Hz", |b| {
+        let options = TuneOptions {
+            band_hz: (48.0, 51.25),
+            ..TuneOptions::default()
+        };
+        b.iter(|| {
+            one.install(|| {
+                TunePlan::with_model(&case, &model, options.clone())
+                    .expect("the tuning plan")
+                    .solve()
+                    .expect("a tuning")
+            })
+        })
     });
     g.finish();
 }

@@ -371,6 +371,10 @@ impl PlanError {
             PlanError::NoAbsorber { path } => {
                 format!("{}: the case has no [[absorber]] to tune", path.display())
             }
+            PlanError::OrderAbsent { order, present } if present.is_empty() => format!(
+                "{} {order}: the case has no loads at a rotor order (no [[force]] and no harmonic [[base]] with `order`); its pulses, records and fixed-`hz` motions are time-domain loads: simulate them, or ask the frequency domain per unit input (the FRFs of a unit force at an observed point, or the transmissibility of a unit foundation motion)",
+                name(O::Order)
+            ),
             PlanError::OrderAbsent { order, present } => format!(
                 "{} {order}: the case has no loads of that order; orders present: {present:?}",
                 name(O::Order)

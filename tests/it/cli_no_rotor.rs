@@ -211,3 +211,29 @@ fn check_prints_every_kind_of_programme() {
         "{out}"
     );
 }
+
+#[test]
+fn response_of_a_case_with_only_time_domain_loads_says_what_it_can_answer() {
+    // the shipped shock case: a half-sine pulse and a fixed-hz floor vibration, no [[force]]
+    let w = Work::new();
+    let before = w.listing(".");
+    let err = w.fails(
+        &["response", "cases/instrument_shock.toml", "-o", "r.csv"],
+        2,
+    );
+    assert!(err.contains("no loads at a rotor order"), "{err}");
+    assert!(
+        err.contains("simulate") && err.contains("FRFs") && err.contains("transmissibility"),
+        "what would answer instead: {err}"
+    );
+    assert_eq!(w.listing("."), before, "nothing written");
+    // and what it points to works on the same case
+    w.ok(&[
+        "response",
+        "cases/instrument_shock.toml",
+        "--base",
+        "z",
+        "-o",
+        "b.csv",
+    ]);
+}
