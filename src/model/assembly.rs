@@ -691,7 +691,7 @@ impl Model {
     }
 
     /// Elastic modes with the instantaneous stiffness `K` (kernels switched off, `F_m = 0`);
-    /// computed once per model ([`ModelCache`]).
+    /// computed once per model and kept (the model never changes).
     pub fn elastic_modes(&self) -> (Vec<f64>, DMatrix<f64>) {
         self.cache
             .elastic
