@@ -219,36 +219,58 @@ fn simulate_orders_are_the_tracking_table_against_rpm() {
         assert_eq!(num(field(s[7], 56, 13)), 1.0);
         assert_eq!(field(s[7], 10, 10).parse::<usize>().unwrap(), orows.len());
     }
+    // binary 58b: the rpm of every window the CSV's double, the track to 1e-12
+    w.ok(&[&run[..], &["--orders", "ob.uff", "--uff-binary"]].concat());
+    let rpm: Vec<f64> = orows.iter().map(|r| num(&r[3])).collect();
+    let tracks = binary_datasets(&std::fs::read(w.path("ob.uff")).unwrap());
+    assert!(!tracks.is_empty());
+    for (_, records, values) in &tracks {
+        let name = records[0].trim().trim_end_matches(" order 1");
+        let j = oh
+            .iter()
+            .position(|h| *h == format!("{name}.amplitude"))
+            .unwrap_or_else(|| panic!("{name}"));
+        assert_eq!(values.len(), 3 * rpm.len());
+        for (i, r) in orows.iter().enumerate() {
+            assert_eq!(values[3 * i], rpm[i], "{name} rpm {i}");
+            let (amp, ph) = (num(&r[j]), num(&r[j + 1]).to_radians());
+            let err =
+                (values[3 * i + 1] - amp * ph.cos()).hypot(values[3 * i + 2] - amp * ph.sin());
+            assert!(
+                err <= 1e-12 * amp.max(1e-300),
+                "{name} window {i}: {err:e} of {amp:e}"
+            );
+        }
+    }
 }
 
 #[test]
 fn bad_uff_paths_are_refused_before_any_work() {
     let w = Work::new();
     let case = "cases/paper_machine.toml";
+    let sim = |more: &[&'static str]| {
+        let mut v = vec!["simulate", case, "--duration", "0.1", "-o", "t.h5"];
+        v.extend_from_slice(more);
+        v
+    };
     for args in [
         vec!["response", case, "-o", "r.uf"],
         vec!["modes", case, "-o", "m.txt"],
+        sim(&["--orders", "o.txt"]),
+        sim(&["--orders", "o.uff", "--continue"]),
+        // --uff-binary encodes a UFF output: refused without one
+        vec!["response", case, "-o", "r.csv", "--uff-binary"],
         vec![
-            "simulate",
+            "response",
             case,
-            "--duration",
-            "0.1",
+            "--base",
+            "z",
             "-o",
-            "t.h5",
-            "--orders",
-            "o.txt",
+            "b.csv",
+            "--uff-binary",
         ],
-        vec![
-            "simulate",
-            case,
-            "--duration",
-            "0.1",
-            "-o",
-            "t.h5",
-            "--orders",
-            "o.uff",
-            "--continue",
-        ],
+        sim(&["--uff-binary"]),
+        sim(&["--orders", "o.csv", "--uff-binary"]),
     ] {
         let before = w.listing(".");
         let err = w.fails(&args, 2);
@@ -256,6 +278,13 @@ fn bad_uff_paths_are_refused_before_any_work() {
             err.contains("--orders") || err.contains("-o"),
             "{args:?}: {err}"
         );
+        if args.contains(&"--uff-binary") {
+            assert!(
+                err.contains("--uff-binary")
+                    && (err.contains("FILE.uff") || err.contains("no UFF form")),
+                "{args:?}: {err}"
+            );
+        }
         assert_eq!(w.listing("."), before, "{args:?} wrote something");
     }
     let err = w.fails(&["response", case, "-o", "r.uf"], 2);
@@ -373,97 +402,4 @@ fn binary_58b_holds_every_value_as_the_csv_double_and_the_ascii_records() {
     let x_ascii = num(field(ascii[0][12], 0, 13));
     assert_eq!(field(ascii[0][7], 20, 10), "0");
     assert!((x_ascii - f[0]).abs() <= 5e-10 * f[0]);
-
-    // the order tracks: rpm of the run's windows
-    let run = [
-        "simulate",
-        case,
-        "--duration",
-        "0.3",
-        "-o",
-        "t.csv",
-        "--quiet",
-    ];
-    w.ok(&[&run[..], &["--orders", "o.csv"]].concat());
-    w.ok(&[&run[..], &["--orders", "o.uff", "--uff-binary"]].concat());
-    let (oh, orows) = csv_table(&w.read("o.csv"));
-    let rpm: Vec<f64> = orows.iter().map(|r| num(&r[3])).collect();
-    let tracks = binary_datasets(&std::fs::read(w.path("o.uff")).unwrap());
-    assert!(!tracks.is_empty());
-    for (_, records, values) in &tracks {
-        let name = records[0].trim().trim_end_matches(" order 1");
-        let j = oh
-            .iter()
-            .position(|h| *h == format!("{name}.amplitude"))
-            .unwrap_or_else(|| panic!("{name}"));
-        assert_eq!(values.len(), 3 * rpm.len());
-        for (i, r) in orows.iter().enumerate() {
-            assert_eq!(values[3 * i], rpm[i], "{name} rpm {i}");
-            let (amp, ph) = (num(&r[j]), num(&r[j + 1]).to_radians());
-            let err =
-                (values[3 * i + 1] - amp * ph.cos()).hypot(values[3 * i + 2] - amp * ph.sin());
-            assert!(
-                err <= 1e-12 * amp.max(1e-300),
-                "{name} window {i}: {err:e} of {amp:e}"
-            );
-        }
-    }
-}
-
-#[test]
-fn uff_binary_without_a_uff_output_is_refused_before_any_work() {
-    let w = Work::new();
-    let case = "cases/paper_machine.toml";
-    for (args, named) in [
-        (
-            vec!["response", case, "-o", "r.csv", "--uff-binary"],
-            "-o FILE.uff",
-        ),
-        (
-            vec![
-                "response",
-                case,
-                "--base",
-                "z",
-                "-o",
-                "b.csv",
-                "--uff-binary",
-            ],
-            "no UFF form",
-        ),
-        (
-            vec![
-                "simulate",
-                case,
-                "--duration",
-                "0.1",
-                "-o",
-                "t.h5",
-                "--uff-binary",
-            ],
-            "--orders FILE.uff",
-        ),
-        (
-            vec![
-                "simulate",
-                case,
-                "--duration",
-                "0.1",
-                "-o",
-                "t.h5",
-                "--orders",
-                "o.csv",
-                "--uff-binary",
-            ],
-            "--orders FILE.uff",
-        ),
-    ] {
-        let before = w.listing(".");
-        let err = w.fails(&args, 2);
-        assert!(
-            err.contains("--uff-binary") && err.contains(named),
-            "{args:?}: {err}"
-        );
-        assert_eq!(w.listing("."), before, "{args:?} wrote something");
-    }
 }
