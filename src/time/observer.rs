@@ -138,3 +138,55 @@ pub struct Solution {
     /// Achieved relative kernel error per material (0 for direct).
     pub kernel_error: Vec<f64>,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each reason is stated with its detail — the signal, the time of the blow-up, the
+    /// failed write — and the four statements differ (the CLI prints them as the run's status).
+    #[test]
+    fn stop_reasons_are_stated_with_their_detail() {
+        let said = [
+            StopReason::Completed.describe(),
+            StopReason::Interrupted("SIGTERM".into()).describe(),
+            StopReason::BlowUp { t: 0.125 }.describe(),
+            StopReason::RecordFailed("No space left on device".into()).describe(),
+        ];
+        assert_eq!(said[0], "completed");
+        assert!(
+            said[1].contains("interrupted") && said[1].contains("SIGTERM"),
+            "{}",
+            said[1]
+        );
+        assert!(
+            said[2].contains("blow-up") && said[2].contains("t = 0.125 s"),
+            "{}",
+            said[2]
+        );
+        assert!(
+            said[3].contains("failed") && said[3].contains("No space left on device"),
+            "{}",
+            said[3]
+        );
+        for (i, a) in said.iter().enumerate() {
+            assert!(said[i + 1..].iter().all(|b| b != a), "{said:?}");
+        }
+    }
+
+    /// A trace of three known rows of three values: three rows, and each column the values
+    /// recorded in it; a trace nothing was recorded to has no rows.
+    #[test]
+    fn a_memory_trace_gives_back_the_rows_and_columns_recorded() {
+        let mut trace = MemoryTrace::default();
+        assert_eq!(trace.rows(), 0);
+        for i in 0..3 {
+            let x = i as f64;
+            trace.record(&[0.5 * x, 10.0 + x, -x]).expect("in memory");
+        }
+        assert_eq!(trace.rows(), 3);
+        assert_eq!(trace.column(0), vec![0.0, 0.5, 1.0]);
+        assert_eq!(trace.column(1), vec![10.0, 11.0, 12.0]);
+        assert_eq!(trace.column(2), vec![0.0, -1.0, -2.0]);
+    }
+}

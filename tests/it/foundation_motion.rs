@@ -76,6 +76,15 @@ fn a_half_sine_base_pulse_on_a_standard_linear_solid_matches_the_ode_at_order_tw
 /// harmonic foundation motions added: a rigid rocking `ry` at order 1 and a motion of two
 /// supports only along x at order 2.
 fn general_with_base() -> Case {
+    Case::parse(
+        std::path::Path::new("frf_general_base.toml"),
+        &general_with_base_text(),
+    )
+    .unwrap()
+}
+
+/// The text of [`general_with_base`].
+fn general_with_base_text() -> String {
     let mut text = std::fs::read_to_string("tests/reference/frf_general.toml").unwrap();
     text.push_str(
         r#"
@@ -96,7 +105,7 @@ order = 2
 supports = ["s2", "s4"]
 "#,
     );
-    Case::parse(std::path::Path::new("frf_general_base.toml"), &text).unwrap()
+    text
 }
 
 #[test]
@@ -287,4 +296,74 @@ fn a_continued_run_keeps_the_shock_peaks_and_reports_no_partial_spectra() {
     assert_eq!(continued.deflections, whole.deflections);
     assert!(continued.spectra.is_empty());
     assert!(!continued.attrs().iter().any(|(k, _)| k.starts_with("srs")));
+}
+
+/// Superposition with the rotor's loads: the general machine under a harmonic force and its
+/// two harmonic foundation motions at once is, channel by channel and step by step, the sum of
+/// the runs under each alone (the equations are linear and every run starts at rest). The two
+/// kinds of load coefficient share the step's input, the foundation's after the rotor's; no
+/// other case has both.
+#[test]
+fn a_force_and_the_foundation_motions_superpose() {
+    let force = "\n[[force]]\nname = \"drive\"\nkind = \"harmonic\"\nat = [0.1, 0.05, 0.2]\ndirection = \"y\"\namplitude = 400.0\n";
+    let general = std::fs::read_to_string("tests/reference/frf_general.toml").unwrap();
+    let run = |text: String| {
+        let case = Case::parse(std::path::Path::new("frf_general_loads.toml"), &text).unwrap();
+        let model = Model::build(&case).unwrap();
+        let settings =
+            TimeSettings::new(TimeStep::new(1e-4).unwrap(), 0.05, HistoryMethod::Direct, 1)
+                .unwrap();
+        let (channels, trace, sol) =
+            simulate_in_memory(&model, Rotor::Constant { speed_hz: 23.0 }, settings).unwrap();
+        assert_eq!(sol.stop, rheodyn::time::StopReason::Completed);
+        (channels, trace)
+    };
+    let only_force = run(general + force);
+    let only_base = run(general_with_base_text());
+    let both = run(general_with_base_text() + force);
+    assert_eq!(both.1.rows(), 501);
+    // every channel after time, speed and phase that all three runs write (the deflections
+    // and the foundation's own are written only with a foundation motion)
+    type Run = (Vec<rheodyn::channel::Channel>, rheodyn::time::MemoryTrace);
+    let column = |(channels, trace): &Run, path: &str| {
+        channels
+            .iter()
+            .position(|ch| ch.path == path)
+            .map(|c| trace.column(c))
+    };
+    let mut compared = 0;
+    for ch in &both.0[3..] {
+        let (Some(f), Some(b), Some(s)) = (
+            column(&only_force, &ch.path),
+            column(&only_base, &ch.path),
+            column(&both, &ch.path),
+        ) else {
+            continue;
+        };
+        compared += 1;
+        let peak = s.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = f
+            .iter()
+            .zip(&b)
+            .zip(&s)
+            .fold(0.0f64, |m, ((f, b), s)| m.max((s - f - b).abs()));
+        assert!(
+            worst <= 1e-10 * peak,
+            "{}: {worst:e} of a peak {peak:e}",
+            ch.path
+        );
+    }
+    assert_eq!(
+        compared,
+        only_force.0.len() - 3,
+        "every channel of the force's run"
+    );
+    // both loads move the machine
+    let peaks = |t: &rheodyn::time::MemoryTrace| {
+        t.data
+            .chunks_exact(t.width)
+            .flat_map(|r| &r[3..])
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+    };
+    assert!(peaks(&only_force.1) > 0.0 && peaks(&only_base.1) > 0.0);
 }
