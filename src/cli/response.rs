@@ -68,15 +68,6 @@ pub struct Args {
     pub uff_binary: bool,
 }
 
-/// The UFF encoding of the flags.
-fn encoding(a: &Args) -> uff::Encoding {
-    if a.uff_binary {
-        uff::Encoding::Binary
-    } else {
-        uff::Encoding::Ascii
-    }
-}
-
 /// The options of a response, from the flags.
 pub fn options(a: &Args) -> ResponseOptions {
     ResponseOptions {
@@ -184,7 +175,7 @@ fn run_frf(
     let uff_bytes = (ext == "uff")
         .then(|| {
             uff::frf_functions(model, case.title(), &table)
-                .and_then(|f| uff::functions_58(&f, encoding(a)))
+                .and_then(|f| uff::functions_58(&f, uff::Encoding::binary_if(a.uff_binary)))
                 .map_err(|e| Failure::run(e.to_string()))
         })
         .transpose()?;
@@ -394,6 +385,6 @@ fn uff_bytes(
         q,
         plan.order(),
     )
-    .and_then(|f| uff::functions_58(&f, encoding(a)))
+    .and_then(|f| uff::functions_58(&f, uff::Encoding::binary_if(a.uff_binary)))
     .map_err(|e| Failure::run(e.to_string()))
 }

@@ -2,6 +2,7 @@
 //! [`super`] state them): mass, stiffness, damping and hereditary stiffness matrices over the
 //! kept coordinates, load shapes, observer maps, and the labels the results are named by.
 
+use super::cache::ModelCache;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::{point_map, skew, Axis, Case, CaseError, ForceKind, LevelReference, BODY_DOFS};
@@ -156,18 +157,6 @@ pub struct Model {
     pub(crate) deflection_limits: Vec<Option<f64>>,
     /// Results of the model alone, computed on first use ([`ModelCache`]).
     pub(crate) cache: ModelCache,
-}
-
-/// What depends on the model alone and costs O(n³) or a mode search, computed once on first
-/// use and kept (a model is never changed after assembly): the elastic modes of
-/// [`Model::elastic_modes`] and the hereditary modes of
-/// [`crate::frequency::complex_modes`] with the default [`crate::frequency::ModeSettings`].
-/// `validate`'s settle rule asks both at every speed, `check` and the step rule ask the
-/// elastic modes again; at 200 absorbers a mode search is about a second, at 1000 a minute.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct ModelCache {
-    elastic: std::sync::OnceLock<(Vec<f64>, DMatrix<f64>)>,
-    pub(crate) hereditary_modes: std::sync::OnceLock<Vec<crate::frequency::ComplexMode>>,
 }
 
 /// Read access: the fields are the validated model's, so they cannot be changed from

@@ -20,6 +20,7 @@ mod absorber;
 mod assembly;
 mod base;
 pub mod base_signal;
+mod cache;
 mod conditioning;
 mod diagnostics;
 pub(crate) mod error;

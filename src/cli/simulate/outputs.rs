@@ -109,12 +109,7 @@ pub(super) fn stage_orders(
     binary: bool,
 ) -> Result<(), String> {
     let bytes = if p.extension().is_some_and(|e| e.eq_ignore_ascii_case("uff")) {
-        let encoding = if binary {
-            uff::Encoding::Binary
-        } else {
-            uff::Encoding::Ascii
-        };
-        uff::functions_58(&tracks.uff(title), encoding)
+        uff::functions_58(&tracks.uff(title), uff::Encoding::binary_if(binary))
             .map_err(|e| format!("{}: {e}", p.display()))?
     } else {
         tracks.csv().into_bytes()
