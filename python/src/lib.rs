@@ -561,7 +561,7 @@ impl PyCase {
     /// dict with `max_error`, `settled`, `agrees` (every error within `tolerance` and every
     /// transient settled) and `reports`, one dict per speed. The library's validation has no
     /// stop hook: Ctrl-C (seen at a progress report) raises `KeyboardInterrupt` when it returns.
-    #[pyo3(signature = (at = None, tolerance = 1e-3, dt = None, max_duration = 300.0, progress = None, scheme = "extrapolated"))]
+    #[pyo3(signature = (at = None, tolerance = 1e-3, dt = None, max_duration = 300.0, progress = None, scheme = "extrapolated", start = "steady"))]
     #[allow(clippy::too_many_arguments)]
     fn validate<'py>(
         &self,
@@ -572,13 +572,20 @@ impl PyCase {
         max_duration: f64,
         progress: Option<Bound<'py, PyAny>>,
         scheme: &str,
+        start: &str,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let start = rheodyn::steady::ValidateStart::from_name(start).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "unknown start {start:?}: expected one of steady, rest"
+            ))
+        })?;
         let o = ValidateOptions {
             at_hz: at,
             tolerance,
             dt,
             max_duration_s: max_duration,
             scheme: scheme_of(scheme)?,
+            start,
         };
         let callback: Option<Py<PyAny>> = progress.map(Bound::unbind);
         let mut stopped: Option<PyErr> = None;
@@ -617,6 +624,7 @@ impl PyCase {
             d.set_item("fit_residual", r.fit_residual)?;
             d.set_item("steps", r.steps)?;
             d.set_item("duration_s", r.duration_s)?;
+            d.set_item("start", r.start.name())?;
             d.set_item("worst", r.worst().map(|w| w.name().to_string()))?;
             let channels = PyList::empty(py);
             for c in &r.channels {

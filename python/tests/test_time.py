@@ -102,6 +102,24 @@ def test_validate_the_paper_machine_at_50_hz_equals_the_cli(cli):
     assert calls and all(i == 0 for i, _, _ in calls)
 
 
+def test_the_start_option_equals_the_cli(cli):
+    sdof = CASES / "sdof.toml"
+    case = rheodyn.Case.load(sdof)
+    for start in ["steady", "rest"]:
+        p = cli("validate", sdof, "--start", start, "--quiet")
+        got = case.validate(start=start)
+        want = re.search(r"^max error (\S+)$", p.stdout, re.M).group(1)
+        assert rust_e(got["max_error"], 3) == want
+        r = got["reports"][0]
+        assert r["start"] == start
+        simulated = re.search(r"simulated (\S+) s", p.stdout).group(1)
+        assert f"{r['duration_s']:.2f}" == simulated
+    steady, rest = case.validate()["reports"][0], case.validate(start="rest")["reports"][0]
+    assert steady["duration_s"] < rest["duration_s"]
+    with pytest.raises(ValueError, match="unknown start"):
+        case.validate(start="now")
+
+
 def test_the_scheme_option_equals_the_cli(cli, tmp_path):
     out = tmp_path / "e.csv"
     cli("simulate", STARTUP, "--speed", 50, "--duration", 0.2, "--dt", 4e-4, "--every", 5,

@@ -22,7 +22,7 @@ use std::path::PathBuf;
 use super::{load, Failure, EXIT_DISAGREE, EXIT_OK, EXIT_RUN_FAILED};
 use rheodyn::plan::{ValidateOptions, ValidatePlan};
 use rheodyn::settings::Scheme;
-use rheodyn::steady::{SpeedReport, ValidateError};
+use rheodyn::steady::{SpeedReport, ValidateError, ValidateStart};
 
 #[derive(clap::Args, Debug)]
 pub struct Args {
@@ -48,6 +48,12 @@ pub struct Args {
     /// by Richardson extrapolation) or newmark (order 2, the reference).
     #[arg(long, default_value = "extrapolated", value_parser = ["extrapolated", "newmark"])]
     pub scheme: String,
+    /// Where the time-domain runs start: steady (each level on its own harmonic steady state,
+    /// with every material's past in its history, fitted from t = 0 until the transient the
+    /// start left is confirmed gone) or rest (from rest, fitted after the settle rule's time).
+    /// A case with [[base]] motions or the direct history starts from rest.
+    #[arg(long, default_value = "steady", value_parser = ["steady", "rest"])]
+    pub start: String,
     /// No progress bar.
     #[arg(long, short = 'q')]
     pub quiet: bool,
@@ -75,6 +81,7 @@ pub fn options(a: &Args) -> Result<ValidateOptions, Failure> {
         dt: a.dt,
         max_duration_s: a.max_duration,
         scheme: Scheme::from_name(&a.scheme).unwrap_or_default(),
+        start: ValidateStart::from_name(&a.start).unwrap_or_default(),
     })
 }
 
@@ -98,7 +105,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
         a.case.display(),
         match plan.settings().scheme {
             Scheme::Newmark => "Newmark, order 2",
-            Scheme::Extrapolated => "Newmark extrapolated over h, h/2, h/4, order 4",
+            Scheme::Extrapolated => "Newmark at h, h/2, ... extrapolated, order 4",
         }
     );
     outln!(
@@ -182,7 +189,11 @@ fn print_report(r: &rheodyn::steady::SpeedReport) {
         st.total_steps
     );
     outln!(
-        "  fit from {:.2} s over {} periods ({:.3} s), simulated {:.2} s ({} steps)",
+        "  {}fit from {:.2} s over {} periods ({:.3} s), simulated {:.2} s ({} steps)",
+        match r.start {
+            ValidateStart::Steady => "started on the scheme's own steady state; ",
+            ValidateStart::Rest => "started from rest; ",
+        },
         r.settle.t_settle,
         r.window_periods,
         r.window_s,
@@ -191,7 +202,8 @@ fn print_report(r: &rheodyn::steady::SpeedReport) {
     );
     if let (Some(d), Some(fm)) = (r.settle.slowest_decay, r.settle.slowest_hz) {
         outln!(
-            "  slowest excited mode: {fm:.4} Hz, decay {d:.4} 1/s; settle rule: modes {:.2} s, kernel memory {:.2} s",
+            "  slowest excited mode: {fm:.4} Hz, decay {d:.4} 1/s; settle rule{}: modes {:.2} s, kernel memory {:.2} s",
+            if r.start == ValidateStart::Steady { " (of a start from rest, not needed)" } else { "" },
             r.settle.modal_s, r.settle.memory_s
         );
     }

@@ -5,7 +5,7 @@ use std::borrow::Cow;
 use super::{build, check_speed, PlanError, PlanModel, PlanOption, WorkEstimate};
 use crate::model::{Case, Model, Rotor};
 use crate::settings::{check_duration, AgreementTolerance, Scheme, TimeStep};
-use crate::steady::{validate_models, SpeedReport, ValidateError, ValidateSettings};
+use crate::steady::{validate_models, SpeedReport, ValidateError, ValidateSettings, ValidateStart};
 use crate::study::headline::{validate_speeds, ValidateSummary};
 use crate::time::step_check::check_step;
 
@@ -23,6 +23,9 @@ pub struct ValidateOptions {
     /// Step scheme of the time domain (default [`Scheme::Extrapolated`]: order 4, the step
     /// rule's own; [`Scheme::Newmark`] is the order-2 reference).
     pub scheme: Scheme,
+    /// Where the time-domain runs start (default [`ValidateStart::Steady`]: each on its own
+    /// harmonic steady state, fitted from `t = 0`; [`crate::steady`] "Start").
+    pub start: ValidateStart,
 }
 
 impl Default for ValidateOptions {
@@ -33,6 +36,7 @@ impl Default for ValidateOptions {
             dt: None,
             max_duration_s: 300.0,
             scheme: Scheme::Extrapolated,
+            start: ValidateStart::Steady,
         }
     }
 }
@@ -121,6 +125,7 @@ fn plan_of(case: &Case, o: &ValidateOptions) -> Result<(Vec<f64>, ValidateSettin
             dt,
             max_duration,
             scheme: o.scheme,
+            start: o.start,
             ..ValidateSettings::default()
         },
     ))

@@ -61,6 +61,22 @@
 //! carries only round-off, which wanders from window to window without decaying; it is still
 //! compared, against the floor.
 //!
+//! # Start
+//!
+//! By default ([`ValidateStart::Steady`]) every level of every run starts on its own harmonic
+//! steady state — the discrete scheme's, with each material's whole past in its fast history
+//! ([`crate::time::Integrator::steady_state`]: `D̂(ω) Q̂ = F` with Newmark's `ω̂` and the
+//! histories' memory symbols) — and the fit starts at `t = 0`. This is an initial condition
+//! only: a linear scheme's steady state does not depend on where it starts, and whatever
+//! transient the start leaves (none, to round-off, when the integrator does what `D̂`
+//! says) is measured by the confirmation above, which runs on until it is within `ε_t`, as
+//! after a start from rest. So the comparison with the frequency domain is as independent as
+//! before; what goes is the settle time a start from rest needs — the lightly damped modes
+//! near the speed (59 s at 200 absorbers, of 63 s simulated). A start from rest
+//! ([`ValidateStart::Rest`], `validate --start rest`) fits from the settle rule's time; it is
+//! also what a run with the direct history or with foundation motions gets (the direct sum
+//! starts at `t = 0`; the foundation's histories have no steady start built).
+//!
 //! # Step
 //!
 //! Predicted per channel from the scheme's error model (Newmark's period error, order 2; the
@@ -117,6 +133,38 @@ pub struct ValidateSettings {
     /// [`ValidateError::TooMuchWork`], said before the settle time's modes and any step. `None` (default): no limit. `Some(0.0)` only plans: it returns the
     /// work of the speed in that error (the cost model of [`crate::plan::ValidatePlan`]).
     pub max_steps: Option<f64>,
+    /// Where the time-domain runs start (default [`ValidateStart::Steady`]).
+    pub start: ValidateStart,
+}
+
+/// Where the time-domain runs of a validation start (module docs, "Start").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ValidateStart {
+    /// On each run's own harmonic steady state ([`crate::time::Integrator::steady_state`]),
+    /// fitted from `t = 0`, when the run can (the fast history, no foundation motion); from
+    /// rest otherwise.
+    #[default]
+    Steady,
+    /// From rest, fitted from the settle rule's time.
+    Rest,
+}
+
+impl ValidateStart {
+    /// Every start, by name.
+    pub const ALL: [ValidateStart; 2] = [ValidateStart::Steady, ValidateStart::Rest];
+
+    /// The start's name (`steady`, `rest`).
+    pub fn name(self) -> &'static str {
+        match self {
+            ValidateStart::Steady => "steady",
+            ValidateStart::Rest => "rest",
+        }
+    }
+
+    /// The start of a name.
+    pub fn from_name(name: &str) -> Option<ValidateStart> {
+        ValidateStart::ALL.into_iter().find(|s| s.name() == name)
+    }
 }
 
 impl Default for ValidateSettings {
@@ -130,6 +178,7 @@ impl Default for ValidateSettings {
             max_duration: 300.0,
             settle_s: None,
             max_steps: None,
+            start: ValidateStart::Steady,
         }
     }
 }
@@ -166,6 +215,9 @@ pub enum ValidateError {
     #[error("time domain: {0}")]
     /// The integrator could not be built.
     Integrator(#[from] IntegratorError),
+    #[error("time domain: {0}")]
+    /// A run could not start on its steady state.
+    SteadyStart(#[from] crate::time::SteadyStartError),
     #[error("time domain: the state became non-finite at t = {t} s")]
     /// The time-domain state became non-finite.
     BlowUp {
@@ -308,8 +360,11 @@ pub struct SpeedReport {
     pub dt_chosen: bool,
     /// How the step was predicted, verified and refined.
     pub step: StepReport,
-    /// The settle-time estimate and the fit start.
+    /// The settle-time estimate and the fit start (`t_settle = 0` for a steady start).
     pub settle: SettleEstimate,
+    /// Where the runs started (a [`ValidateStart::Steady`] asked of a run that cannot start
+    /// so is [`ValidateStart::Rest`] here).
+    pub start: ValidateStart,
     /// Fit window: whole rotor periods.
     pub window_periods: usize,
     /// Length of the fit window (s).

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use nalgebra::DVector;
 use num_complex::Complex64;
 
-use super::run::{steady_run, RunPlan};
+use super::run::{steady_run, steady_runs, RunPlan};
 use super::settle::{check_fits, settle_time};
 use super::step::{
     frequency_response, predict_step, sensitivities, step_error_estimate, StepErrorModel,
@@ -14,9 +14,10 @@ use super::step::{
 };
 use super::{
     ChannelComparison, Channels, SpeedReport, StepReport, ValidateError, ValidateSettings,
+    ValidateStart,
 };
 use crate::model::Model;
-use crate::settings::{Scheme, TimeStep};
+use crate::settings::{HistoryMethod, Scheme, TimeStep};
 use crate::time::extrapolation::Extrapolation;
 
 /// Validate a model at one constant speed: the same model in both engines.
@@ -103,11 +104,12 @@ pub fn validate_models(
     let mut h = settings
         .dt
         .map_or(period / predicted.steps_per_period as f64, TimeStep::get);
-    // the least work of the first two runs (at 2h and at h over two fit windows; the settle
-    // time comes on top), before the settle time's modes and any step (issue 22, item 11)
+    // the least work of the first two runs (at 2h and at h over two fit windows; a start from
+    // rest's settle time comes on top), before the settle time's modes and any step (issue
+    // 22, item 11): sharing their levels, the two take `per_step + 1/2` Newmark steps a step h
     if let Some(limit) = settings.max_steps {
         let duration_s = 2.0 * ((settings.window_s / period).ceil().max(20.0)) * period;
-        let steps = 1.5 * duration_s / h * per_step as f64;
+        let steps = (per_step as f64 + 0.5) * duration_s / h;
         if steps.is_nan() || steps > limit {
             return Err(ValidateError::TooMuchWork {
                 speed_hz,
@@ -130,6 +132,15 @@ pub fn validate_models(
         &den_min,
         settle_budget,
     )?;
+    // the steady start where the runs can have one (module docs, "Start")
+    let start = match settings.start {
+        ValidateStart::Steady
+            if tmodel.bases().is_empty() && matches!(settings.history, HistoryMethod::Fast(_)) =>
+        {
+            ValidateStart::Steady
+        }
+        _ => ValidateStart::Rest,
+    };
     let window_periods = ((settings.window_s / period).ceil() as usize).max(20);
     let window_s = window_periods as f64 * period;
     if let Some(t) = settings.settle_s {
@@ -139,6 +150,8 @@ pub fn validate_models(
             )));
         }
         settle.t_settle = t;
+    } else if start == ValidateStart::Steady {
+        settle.t_settle = 0.0;
     } else {
         check_fits(&settle, speed_hz, window_s, settings.max_duration)?;
     }
@@ -167,27 +180,24 @@ pub fn validate_models(
                 .collect()
         })
         .collect();
-    let run_at = |dt: f64, progress: &mut dyn FnMut(f64, f64)| {
-        let plan = RunPlan {
-            speed_hz,
-            orders: &orders,
-            dt,
-            t_start,
-            window_s,
-            max_t,
-            decay_window,
-            den: &den_confirm,
-            budget: settle_budget,
-            history: settings.history,
-            scheme: settings.scheme,
-        };
-        steady_run(tmodel, &tch, &plan, progress)
+    let plan_at = |dt: f64| RunPlan {
+        speed_hz,
+        orders: &orders,
+        dt,
+        t_start,
+        window_s,
+        max_t,
+        decay_window,
+        den: &den_confirm,
+        budget: settle_budget,
+        history: settings.history,
+        steady_start: start == ValidateStart::Steady,
+        scheme: settings.scheme,
     };
 
-    // the step: the run at h and the run at 2h, halving h while the estimate is too large
-    let mut coarse = run_at(2.0 * h, progress)?;
-    let mut fine = run_at(h, progress)?;
-    let mut total_steps = (coarse.steps + fine.steps) * per_step;
+    // the step: the run at h and the run at 2h (sharing levels), halving h while the estimate
+    // is too large
+    let (mut coarse, mut fine, mut total_steps) = steady_runs(tmodel, &tch, &plan_at(h), progress)?;
     let mut refinements = 0;
     let divisor = f64::from((1 << error_model.order()) - 1);
     let (mut estimate, mut est_j, _) = step_error_estimate(
@@ -200,7 +210,7 @@ pub fn validate_models(
         h *= 0.5;
         refinements += 1;
         coarse = fine;
-        fine = run_at(h, progress)?;
+        fine = steady_run(tmodel, &tch, &plan_at(h), progress)?;
         total_steps += fine.steps * per_step;
         (estimate, est_j, _) = step_error_estimate(
             &fine.fit.amplitudes,
@@ -251,6 +261,7 @@ pub fn validate_models(
             newmark_steps_per_step: per_step,
         },
         settle,
+        start,
         window_periods,
         window_s,
         duration_s: fine.t_end,

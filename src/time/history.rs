@@ -39,7 +39,19 @@
 //!   allocated by `new` and `start`; `push` and `integral_without_newest` never allocate.
 //!   The fit horizon is `T = (horizon_steps + 1) h`; beyond it the tail accuracy is not
 //!   guaranteed (the merged slowest exponential drifts as `(λ_c s)²`).
+//!
+//! # Harmonic steady state
+//!
+//! Both parts are linear and shift-invariant, so a sampled harmonic `y_m = Y e^{−iθm}`
+//! (`θ = ωh`) pushed for ever gives the memory integral `S(θ) Y e^{−iθ(n+1)}` at step `n+1`,
+//! and each tail recursion the steady state `T_k(n) = τ_k e^{−iθn}`,
+//! `τ_k (1 − e^{−z_k} e^{iθ}) = Y e^{iθ n0} (c^a_k e^{−iθ} + c^b_k)`
+//! ([`FastHistory::harmonic_symbol`], [`FastHistory::harmonic_state`]). As `h → 0`, `S(ωh)`
+//! tends to the kernel's transform `∫₀^∞ R(s) e^{iωs} ds` (the frequency domain's) with the
+//! quadrature's `O(h²)`; for a finite step it is the memory of the discrete scheme, exactly —
+//! what a run started on it keeps (`validate`'s steady start, [`crate::steady`]).
 
+use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 
 use crate::kernel::soe::{ExponentialSum, FitError};
@@ -355,6 +367,63 @@ impl FastHistory {
         self.a[0]
     }
 
+    /// The memory symbol of a sampled harmonic (module docs, "Harmonic steady state"): with
+    /// `y_m = Y e^{−iθm}` pushed for ever (`θ = ωh`), the memory integral of step `n+1` is
+    /// `S(θ) Y e^{−iθ(n+1)}`,
+    ///
+    /// `S(θ) = a_0 + Σ_{j=1}^{n0} L_j e^{iθj} + Σ_k e^{iθ(n0+1)} (c^a_k e^{−iθ} + c^b_k) / (1 − e^{−z_k} e^{iθ})`,
+    ///
+    /// the window's weights `L_j` and the steady states of the tail recursions.
+    pub fn harmonic_symbol(&self, theta: f64) -> Complex64 {
+        let mut s = Complex64::new(self.a[0], 0.0);
+        for j in 1..=self.n0 {
+            s += self.local_rev[self.n0 - j] * Complex64::from_polar(1.0, theta * j as f64);
+        }
+        let shift = Complex64::from_polar(1.0, theta * (self.n0 + 1) as f64);
+        let back = Complex64::from_polar(1.0, -theta);
+        let fwd = Complex64::from_polar(1.0, theta);
+        for k in 0..self.terms {
+            s += shift * (self.ca[k] * back + self.cb[k]) / (1.0 - self.decay[k] * fwd);
+        }
+        s
+    }
+
+    /// The state of a history that has held the harmonics `y_m = Σ Re(Y e^{−iθm})` for ever
+    /// (`(θ, Y)` per harmonic, `Y` per coordinate), the last value pushed being `y_0`: the
+    /// window holds `y_{−n0} … y_0`, each tail its recursion's steady state
+    /// `T_k = Re(Y e^{iθ n0} (c^a_k e^{−iθ} + c^b_k) / (1 − e^{−z_k} e^{iθ}))`. It counts
+    /// `n0 + 1` values pushed (so that the window path runs), whatever the step of the run.
+    pub fn harmonic_state(&self, harmonics: &[(f64, Vec<Complex64>)]) -> FastState {
+        let mut st = self.start();
+        let c = self.n0 + 1;
+        let kt = self.terms;
+        for (theta, y) in harmonics {
+            assert_eq!(y.len(), self.dim);
+            let back = Complex64::from_polar(1.0, -theta);
+            let fwd = Complex64::from_polar(1.0, *theta);
+            let shift = Complex64::from_polar(1.0, theta * self.n0 as f64);
+            for (d, &yd) in y.iter().enumerate() {
+                for p in 0..c {
+                    // position p holds y_{p − n0}
+                    let v =
+                        (yd * Complex64::from_polar(1.0, -theta * (p as f64 - self.n0 as f64))).re;
+                    st.ring[d * 2 * c + p] += v;
+                    st.ring[d * 2 * c + p + c] += v;
+                }
+                for k in 0..kt {
+                    let tk =
+                        yd * shift * (self.ca[k] * back + self.cb[k]) / (1.0 - self.decay[k] * fwd);
+                    st.tail[d * kt + k] += tk.re;
+                }
+            }
+        }
+        for d in 0..self.dim {
+            st.tail_sum[d] = st.tail[d * kt..(d + 1) * kt].iter().sum();
+        }
+        st.count = c;
+        st
+    }
+
     /// The same history running the given inner-loop kernels (tests compare the paths).
     #[cfg(test)]
     pub(crate) fn with_kernels(mut self, kernels: Kernels) -> Self {
@@ -477,6 +546,24 @@ impl MaterialHistory {
             }
             (MaterialHistory::Fast(f), HistoryState::Fast(s)) => f.integral_without_newest(s, out),
             _ => panic!("{MISMATCH}"),
+        }
+    }
+
+    /// The memory symbol of a sampled harmonic ([`FastHistory::harmonic_symbol`]); `None` for
+    /// the direct history (its sum ends at `t = 0`: a start from rest only).
+    pub fn harmonic_symbol(&self, theta: f64) -> Option<Complex64> {
+        match self {
+            MaterialHistory::Direct(_) => None,
+            MaterialHistory::Fast(f) => Some(f.harmonic_symbol(theta)),
+        }
+    }
+
+    /// The state of a history that has held the harmonics for ever
+    /// ([`FastHistory::harmonic_state`]); `None` for the direct history.
+    pub fn harmonic_state(&self, harmonics: &[(f64, Vec<Complex64>)]) -> Option<HistoryState> {
+        match self {
+            MaterialHistory::Direct(_) => None,
+            MaterialHistory::Fast(f) => Some(HistoryState::Fast(f.harmonic_state(harmonics))),
         }
     }
 

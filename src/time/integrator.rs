@@ -58,6 +58,9 @@ use crate::settings::{Scheme, TimeSettings, TimeStep};
 use crate::simd::{Kernels, PAD};
 
 mod drive;
+mod steady_start;
+
+pub use steady_start::SteadyStartError;
 
 /// How the step solves for `q_{n+1}`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -23,8 +23,8 @@ mod trace;
 pub(crate) use crate::settings::TimeSettings;
 pub use derived::DerivedQuantities;
 pub use integrator::{
-    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StateError, StepObserver,
-    StepSignals, StepSolve, StopReason,
+    Integrator, IntegratorError, MemoryTrace, Progress, Solution, State, StateError,
+    SteadyStartError, StepObserver, StepSignals, StepSolve, StopReason,
 };
 
 use crate::channel::Channel;

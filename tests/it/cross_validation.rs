@@ -24,7 +24,9 @@ use common::catalogue::{
 use proptest::prelude::*;
 use rheodyn::frequency::{complex_modes, ModeSettings};
 use rheodyn::model::{Case, Model, BODY_DOFS};
-use rheodyn::steady::{validate_at, validate_models, SpeedReport, ValidateError, ValidateSettings};
+use rheodyn::steady::{
+    validate_at, validate_models, SpeedReport, ValidateError, ValidateSettings, ValidateStart,
+};
 
 /// The agreement the suite requires of every channel (SPEC §4 per-channel error).
 const TOL: f64 = 1e-3;
@@ -201,14 +203,15 @@ fn convergence_under_step_refinement() {
     assert!(ratio > 5.0, "error ratio {ratio}");
 }
 
-/// A fit started too early (at t = 0, in the middle of the transient) is caught by the
-/// consecutive-window confirmation: the run goes on, window after window, until the fits stop
-/// changing, and then agrees.
+/// A fit of a start from rest started too early (at t = 0, in the middle of the transient) is
+/// caught by the consecutive-window confirmation: the run goes on, window after window, until
+/// the fits stop changing, and then agrees.
 #[test]
 fn premature_start_is_extended_by_the_window_check() {
     let case = paper_machine();
     let s = ValidateSettings {
         settle_s: Some(0.0),
+        start: ValidateStart::Rest,
         ..settings(TOL)
     };
     let t0 = Instant::now();
@@ -218,6 +221,48 @@ fn premature_start_is_extended_by_the_window_check() {
     assert!(r.max_error <= TOL, "{:e}", r.max_error);
     // the windows carried the run well past the two windows it would have needed
     assert!(r.duration_s > 5.0, "stopped at {} s", r.duration_s);
+}
+
+/// The steady start changes where the runs start, not where they end: at the paper case's
+/// vertical mode and at the absorbers' antiresonance the time-domain amplitudes of the
+/// default start (every level on its own steady state, fitted from t = 0) and of a start
+/// from rest (fitted after the settle rule's tens of seconds) agree per channel within the
+/// residual-transient budget of both (`tol/4` each; measured 8e−8), the steady start
+/// simulating a tenth of the time or less (2.3 s against 33 s at 17.77 Hz).
+#[test]
+fn the_steady_start_and_the_start_from_rest_reach_the_same_steady_state() {
+    let case = paper_machine();
+    let m = model(&case);
+    for speed in [17.77, 50.0] {
+        let steady = validate_at(&m, speed, &settings(TOL)).expect("steady start");
+        let rest = validate_at(
+            &m,
+            speed,
+            &ValidateSettings {
+                start: ValidateStart::Rest,
+                ..settings(TOL)
+            },
+        )
+        .expect("start from rest");
+        assert_eq!(
+            (steady.start, rest.start),
+            (ValidateStart::Steady, ValidateStart::Rest)
+        );
+        assert!(steady.settled && rest.settled);
+        assert_eq!(steady.dt, rest.dt, "the same step at {speed} Hz");
+        let mut worst = 0.0f64;
+        for (a, b) in steady.channels.iter().zip(&rest.channels) {
+            assert_eq!(a.channel, b.channel);
+            worst = worst.max((a.time - b.time).norm() / a.denominator);
+        }
+        eprintln!(
+            "{speed} Hz: steady start {} s simulated, from rest {} s; time amplitudes differ by {worst:.2e}",
+            steady.duration_s, rest.duration_s
+        );
+        assert!(worst <= TOL / 2.0, "{speed} Hz: {worst:e}");
+        assert!(steady.settle.t_settle == 0.0 && rest.settle.t_settle > 10.0);
+        assert!(10.0 * steady.duration_s <= rest.duration_s);
+    }
 }
 
 // ---------------------------------------------------------------------------------------------

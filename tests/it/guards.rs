@@ -221,7 +221,8 @@ fn extreme_magnitudes_are_refused_by_every_command() {
 /// error of 1.8e−3, because the settle time it wanted (985 s) was above its 300 s cap. Now it
 /// says plainly that the case cannot be validated at that speed within the limit, why (the
 /// slowest excited mode and its decay) and what would do (exit 4); given that time it settles
-/// and agrees.
+/// and agrees. (A start from rest, `--start rest`; the default steady start needs no settle
+/// time: next test.)
 #[test]
 fn validate_says_plainly_when_the_transient_outlives_the_limit() {
     let w = Work::new();
@@ -229,15 +230,44 @@ fn validate_says_plainly_when_the_transient_outlives_the_limit() {
     assert!(needed > 300.0, "{needed}");
 }
 
+/// The same case from its steady state (the default start): every level starts on the
+/// scheme's own harmonic steady state, the first two windows are confirmed settled, and the
+/// case agrees — where a start from rest needed 3184 s of simulated time (the ignored test
+/// below: about 10 minutes) it simulates 2 s.
+#[test]
+fn the_same_case_from_its_steady_state_agrees_in_two_windows() {
+    let w = Work::new();
+    let text = std::fs::read_to_string(w.path("cases/paper_machine.toml"))
+        .expect("case")
+        .replacen("alpha = 0.1", "alpha = 1.0", 1);
+    w.write("exp_mount.toml", &text);
+    let (stdout, _) = w.expect(&["validate", "exp_mount.toml", "--at", "50", "--quiet"], 0);
+    assert!(
+        stdout.contains("started on the scheme's own steady state; fit from 0.00 s over 50 periods (1.000 s), simulated 2.00 s"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("(settled)"), "{stdout}");
+    assert!(stdout.contains("agreement: largest error"), "{stdout}");
+}
+
 /// The paper machine with an exponential mount kernel (α = 1, a mode decaying at 0.005 1/s)
-/// at 50 Hz: refused with exit 4 and the reason; returns the `--max-duration` it says would do.
+/// at 50 Hz from rest: refused with exit 4 and the reason; returns the `--max-duration` it
+/// says would do.
 fn needed_duration_of_the_exponential_mount(w: &Work) -> f64 {
     let text = std::fs::read_to_string(w.path("cases/paper_machine.toml"))
         .expect("case")
         .replacen("alpha = 0.1", "alpha = 1.0", 1);
     w.write("exp_mount.toml", &text);
     let (stdout, e) = w.expect(
-        &["validate", "exp_mount.toml", "--at", "50", "--quiet"],
+        &[
+            "validate",
+            "exp_mount.toml",
+            "--at",
+            "50",
+            "--start",
+            "rest",
+            "--quiet",
+        ],
         EXIT_CANNOT_VALIDATE,
     );
     assert!(!stdout.contains("DISAGREEMENT"), "{stdout}");
@@ -270,6 +300,8 @@ fn the_duration_the_refusal_names_settles_and_agrees() {
             "exp_mount.toml",
             "--at",
             "50",
+            "--start",
+            "rest",
             "--quiet",
             "--max-duration",
             &needed.to_string(),
