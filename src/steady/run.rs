@@ -160,6 +160,17 @@ fn combined(fits: &[&FitResult], weights: &[f64]) -> FitResult {
     out
 }
 
+/// A window ended at step `step` (time `t`): every level's fit solved, every track told.
+fn window_ended(levels: &mut [Level], tracks: &mut [Track], t: f64, step: usize, plan: &RunPlan) {
+    let fits: Vec<Option<FitResult>> = levels
+        .iter_mut()
+        .map(|l| l.fit.take().and_then(|f| f.solve()))
+        .collect();
+    for tr in tracks {
+        tr.window_ended(&fits, t, step, plan);
+    }
+}
+
 /// A fit's amplitudes, constants and drifts times `w`.
 fn scale(r: &mut FitResult, w: f64) {
     r.amplitudes.iter_mut().flatten().for_each(|z| *z *= w);
@@ -312,13 +323,7 @@ fn run_tracks(
         {
             if fitting {
                 fitting = false;
-                let fits: Vec<Option<FitResult>> = levels
-                    .iter_mut()
-                    .map(|l| l.fit.take().and_then(|f| f.solve()))
-                    .collect();
-                for tr in &mut tracks {
-                    tr.window_ended(&fits, t, step, plan);
-                }
+                window_ended(&mut levels, &mut tracks, t, step, plan);
                 if tracks.iter().all(|tr| tr.settled) {
                     break;
                 }
@@ -355,13 +360,7 @@ fn run_tracks(
     }
     if fitting {
         // the last window may have ended exactly at the limit
-        let fits: Vec<Option<FitResult>> = levels
-            .iter_mut()
-            .map(|l| l.fit.take().and_then(|f| f.solve()))
-            .collect();
-        for tr in &mut tracks {
-            tr.window_ended(&fits, t, step, plan);
-        }
+        window_ended(&mut levels, &mut tracks, t, step, plan);
     }
     for tr in tracks.iter_mut().filter(|tr| !tr.settled) {
         tr.steps_h = step;

@@ -250,6 +250,21 @@ fn the_same_case_from_its_steady_state_agrees_in_two_windows() {
     assert!(stdout.contains("agreement: largest error"), "{stdout}");
 }
 
+/// `validate exp_mount.toml --at 50 --start rest --quiet` and `extra`.
+fn exp_mount_from_rest<'a>(extra: &[&'a str]) -> Vec<&'a str> {
+    let mut args = vec![
+        "validate",
+        "exp_mount.toml",
+        "--at",
+        "50",
+        "--start",
+        "rest",
+        "--quiet",
+    ];
+    args.extend_from_slice(extra);
+    args
+}
+
 /// The paper machine with an exponential mount kernel (α = 1, a mode decaying at 0.005 1/s)
 /// at 50 Hz from rest: refused with exit 4 and the reason; returns the `--max-duration` it
 /// says would do.
@@ -258,18 +273,7 @@ fn needed_duration_of_the_exponential_mount(w: &Work) -> f64 {
         .expect("case")
         .replacen("alpha = 0.1", "alpha = 1.0", 1);
     w.write("exp_mount.toml", &text);
-    let (stdout, e) = w.expect(
-        &[
-            "validate",
-            "exp_mount.toml",
-            "--at",
-            "50",
-            "--start",
-            "rest",
-            "--quiet",
-        ],
-        EXIT_CANNOT_VALIDATE,
-    );
+    let (stdout, e) = w.expect(&exp_mount_from_rest(&[]), EXIT_CANNOT_VALIDATE);
     assert!(!stdout.contains("DISAGREEMENT"), "{stdout}");
     assert!(
         e.contains("cannot be validated at 50 Hz within 300 s of simulated time"),
@@ -294,20 +298,8 @@ fn needed_duration_of_the_exponential_mount(w: &Work) -> f64 {
 fn the_duration_the_refusal_names_settles_and_agrees() {
     let w = Work::new();
     let needed = needed_duration_of_the_exponential_mount(&w);
-    let (stdout, _) = w.expect(
-        &[
-            "validate",
-            "exp_mount.toml",
-            "--at",
-            "50",
-            "--start",
-            "rest",
-            "--quiet",
-            "--max-duration",
-            &needed.to_string(),
-        ],
-        0,
-    );
+    let limit = needed.to_string();
+    let (stdout, _) = w.expect(&exp_mount_from_rest(&["--max-duration", &limit]), 0);
     assert!(
         stdout.contains("(settled)") && stdout.contains("agreement"),
         "{stdout}"

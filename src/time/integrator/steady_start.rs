@@ -20,7 +20,7 @@
 //! on the harmonic to round-off (`tests`: the SDOF on the three-term spring and the paper
 //! machine). It is an initial condition only: the steady state a run tends to does not depend
 //! on where it starts, so any error here is a transient that decays at the modes' rates.
-//! `D̂` is solved densely (`O(n³)` once per order and level).
+//! `D̂` is solved densely (`O(n³)` once per order and level: seconds at 1000 absorbers).
 
 use std::f64::consts::PI;
 
@@ -82,12 +82,20 @@ impl Integrator<'_> {
                 Complex64::new(model.stiffness[(r, c)] - w * w * model.mass[(r, c)], 0.0)
                     - iw * model.damping[(r, c)]
             });
-            for (m, l) in self.memories.iter().zip(&factors) {
+            // K_m = L_m L_mᵀ (to round-off: the factor is of K_m's rank), added as K_m: O(n²)
+            for (m, hs) in self.memories.iter().zip(&model.hereditary) {
                 let s = m
                     .history
                     .harmonic_symbol(theta)
                     .ok_or(SteadyStartError::DirectHistory)?;
-                d -= l * l.transpose() * s;
+                for c in 0..n {
+                    for r in 0..n {
+                        let k = hs.stiffness[(r, c)];
+                        if k != 0.0 {
+                            d[(r, c)] -= s * k;
+                        }
+                    }
+                }
             }
             let f = load_amplitudes(model, omega, k);
             let singular = SteadyStartError::Singular {
