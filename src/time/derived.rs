@@ -62,12 +62,16 @@ pub struct DerivedQuantities {
     materials: usize,
     memory: Vec<Vec<f64>>,
     /// The whole map as one product `out = P x`, `x = [q; v; ∫R_1 y_1; …]`: the indices of
-    /// the non-zero columns of `P` in `x`, and `P` over them in blocks of [`PAD`] rows, each
-    /// column-major with columns padded to `PAD` (the integrator's fused product kernel).
+    /// the non-zero columns of `P` in `x`, and `P` in blocks of [`PAD`] rows, each over its
+    /// own non-zero columns (positions in `columns`), column-major with columns padded to
+    /// `PAD` (the integrator's fused product kernel). A block of absorber strokes has the
+    /// columns of its absorbers and the body only, so the map is `O(n)`, not `O(n²)`.
     columns: Vec<usize>,
-    blocks: Vec<Vec<f64>>,
+    blocks: Vec<(Vec<usize>, Vec<f64>)>,
     /// `x` over the non-zero columns; the memory integrals of every material, concatenated.
     gathered: Vec<f64>,
+    /// `x` over one block's columns.
+    block_x: Vec<f64>,
     integrals: Vec<f64>,
     kernels: Kernels,
 }
@@ -120,6 +124,7 @@ impl DerivedQuantities {
             columns: Vec::new(),
             blocks: Vec::new(),
             gathered: Vec::new(),
+            block_x: Vec::new(),
             integrals: Vec::new(),
             kernels: Kernels::detect(),
         };
@@ -162,13 +167,18 @@ impl DerivedQuantities {
     pub fn linear_rows(&self) -> Vec<Vec<(usize, f64)>> {
         let rows = self.len();
         let mut out = vec![Vec::new(); rows];
-        for (c, &j) in self.columns.iter().enumerate() {
-            for (r, o) in out.iter_mut().enumerate() {
-                let x = self.blocks[r / PAD][c * PAD + r % PAD];
-                if x != 0.0 {
-                    o.push((j, x));
+        for (b, (cols, block)) in self.blocks.iter().enumerate() {
+            for (c, &g) in cols.iter().enumerate() {
+                for r in b * PAD..((b + 1) * PAD).min(rows) {
+                    let x = block[c * PAD + r % PAD];
+                    if x != 0.0 {
+                        out[r].push((self.columns[g], x));
+                    }
                 }
             }
+        }
+        for o in &mut out {
+            o.sort_by_key(|&(j, _)| j);
         }
         out
     }
@@ -244,14 +254,21 @@ impl DerivedQuantities {
             .collect();
         self.blocks = (0..rows.div_ceil(PAD))
             .map(|b| {
-                self.columns
+                let in_block =
+                    |j: usize| (b * PAD..((b + 1) * PAD).min(rows)).any(|r| p[j][r] != 0.0);
+                let cols: Vec<usize> = (0..self.columns.len())
+                    .filter(|&g| in_block(self.columns[g]))
+                    .collect();
+                let block = cols
                     .iter()
-                    .flat_map(|&j| (b * PAD..(b + 1) * PAD).map(move |r| (j, r)))
-                    .map(|(j, r)| p[j].get(r).copied().unwrap_or(0.0))
-                    .collect()
+                    .flat_map(|&g| (b * PAD..(b + 1) * PAD).map(move |r| (g, r)))
+                    .map(|(g, r)| p[self.columns[g]].get(r).copied().unwrap_or(0.0))
+                    .collect();
+                (cols, block)
             })
             .collect();
         self.gathered = vec![0.0; self.columns.len()];
+        self.block_x = vec![0.0; self.blocks.iter().map(|(c, _)| c.len()).max().unwrap_or(0)];
         self.integrals = vec![0.0; width - 2 * n];
     }
 
@@ -318,8 +335,12 @@ impl DerivedQuantities {
                 self.integrals[j - 2 * n]
             };
         }
-        for (chunk, block) in out.chunks_mut(PAD).zip(&self.blocks) {
-            let y = self.kernels.padded_product(block, &self.gathered);
+        for (chunk, (cols, block)) in out.chunks_mut(PAD).zip(&self.blocks) {
+            let x = &mut self.block_x[..cols.len()];
+            for (x, &g) in x.iter_mut().zip(cols) {
+                *x = self.gathered[g];
+            }
+            let y = self.kernels.padded_product(block, x);
             chunk.copy_from_slice(&y[..chunk.len()]);
         }
     }
