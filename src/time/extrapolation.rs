@@ -214,4 +214,60 @@ mod tests {
         let (p, _) = exponents_of([1.0].into_iter());
         assert_eq!(p, vec![2.0]);
     }
+
+    /// The combination's figures against the polynomial they are the coefficients of:
+    /// `Σ_i w_i z^i = Π_k (z − z_k)/(1 − z_k)` with `z_k = 2^{−p_k}` (it is 1 at z = 1 and
+    /// vanishes at every eliminated exponent), so for `p = (2, 2.3)`, with
+    /// `D = (1 − z_1)(1 − z_2)`: `w = (z_1 z_2, −(z_1 + z_2), 1)/D`, the residual of `h⁴`
+    /// is `(2^{−4} − z_1)(2^{−4} − z_2)/D` and the gain `Σ|w_i|`; three levels cost
+    /// `1 + 2 + 4 = 7` coarse steps; the exponents come back sorted.
+    #[test]
+    fn the_weights_are_the_coefficients_of_the_polynomial_vanishing_at_the_exponents() {
+        let e = Extrapolation::with_exponents(&[2.3, 2.0]);
+        assert_eq!(e.exponents(), &[2.0, 2.3]);
+        assert_eq!((e.levels(), e.cost()), (3, 7));
+        assert_eq!(Extrapolation::with_exponents(&[2.0]).cost(), 3);
+        let (z1, z2) = ((2f64).powf(-2.0), (2f64).powf(-2.3));
+        let d = (1.0 - z1) * (1.0 - z2);
+        let w = [z1 * z2 / d, -(z1 + z2) / d, 1.0 / d];
+        for (got, want) in e.weights().iter().zip(&w) {
+            assert!((got - want).abs() < 1e-14, "weight {got} against {want}");
+        }
+        assert_eq!(e.weights().len(), 3);
+        let gain: f64 = w.iter().map(|x| x.abs()).sum();
+        assert!(
+            (e.gain() - gain).abs() < 1e-14,
+            "gain {} against {gain}",
+            e.gain()
+        );
+        let z = 1.0 / 16.0;
+        let residual = (z - z1) * (z - z2) / d;
+        assert!((e.residual_factor(4.0) - residual).abs() < 1e-15);
+        assert_eq!(e.order(), 4.0);
+    }
+
+    /// [`Extrapolation::for_model`] on the three-term spring of `cases/sdof_multi_term.toml`
+    /// (α = 0.1, 0.5 and 1): eliminates `h²`, `h^{2.1}`, `h^{2.5}` in four levels and leaves
+    /// order 4; with the exponential term made fractional (α = 0.8, a third fractional
+    /// exponent past [`MAX_FRACTIONAL`]) the same exponents and levels, and order 2.8.
+    #[test]
+    fn a_models_kernels_give_the_exponents_and_the_order_left() {
+        use crate::model::{Case, Model};
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/sdof_multi_term.toml");
+        let text = std::fs::read_to_string(&path).expect("case");
+        for (text, order) in [
+            (text.clone(), 4.0),
+            (text.replace("alpha = 1.0", "alpha = 0.8"), 2.8),
+        ] {
+            let case = Case::parse(&path, &text).expect("case");
+            let e = Extrapolation::for_model(&Model::build(&case).expect("model"));
+            assert_eq!(e.exponents().len(), 3);
+            for (got, want) in e.exponents().iter().zip([2.0, 2.1, 2.5]) {
+                assert!((got - want).abs() < 1e-12, "exponent {got} against {want}");
+            }
+            assert_eq!(e.levels(), 4);
+            assert!((e.order() - order).abs() < 1e-12, "order {}", e.order());
+        }
+    }
 }

@@ -182,3 +182,275 @@ fn the_arrow_solve_steps_machines_above_the_padding_and_never_the_dense_referenc
         }
     }
 }
+
+/// What the integrator reports of itself against what it was built from, on the SDOF (one
+/// hereditary spring, one coordinate): the settings and duration given; `L_m` with
+/// `L Lᵀ = K_m`; under the fast history the number of exponentials and the achieved kernel
+/// error of a history built alone from the same kernel, step and tolerance (several terms,
+/// `0 < error ≤ 1e−10`) and the same as the run's [`crate::time::Solution`] reports; under the
+/// direct history no exponential and no error; no foundation signals without `[[base]]`.
+#[test]
+fn the_integrator_reports_the_settings_factor_and_histories_it_was_built_from() {
+    use crate::time::history::MaterialHistory;
+    use crate::time::{Integrator, MemoryTrace};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/sdof.toml");
+    let case = Case::load(&path).expect("sdof case");
+    let model = Model::build(&case).expect("sdof model");
+    let rotor = case.rotor().cloned().expect("[rotor]");
+    let spring = &model.hereditary()[0];
+    let fast = HistoryMethod::fast(1e-10).expect("tolerance");
+    for method in [fast, HistoryMethod::Direct] {
+        let settings = TimeSettings::new(TimeStep::new(1e-3).expect("step"), 0.02, method, 5)
+            .expect("settings");
+        let integ = Integrator::new(&model, rotor.clone(), settings).expect("integrator");
+        assert_eq!(integ.settings(), settings);
+        assert_eq!(integ.duration(), 0.02);
+        let l = integ.memory_factor(0);
+        assert_eq!(l.shape(), (1, 1), "rank of a one-coordinate spring");
+        let k = spring.stiffness[(0, 0)];
+        assert!(
+            ((l * l.transpose())[(0, 0)] - k).abs() < 1e-12 * k,
+            "L Lᵀ = K"
+        );
+        let alone = MaterialHistory::new(
+            &spring.kernel,
+            settings.dt(),
+            1,
+            method,
+            settings.steps() + 1,
+        )
+        .expect("history");
+        let (terms, error) = (alone.terms(), alone.kernel_error());
+        if method == fast {
+            assert!(terms >= 2, "{terms} exponentials");
+            assert!(error > 0.0 && error <= 1e-10, "kernel error {error:e}");
+        } else {
+            assert_eq!((terms, error), (0, 0.0));
+        }
+        assert_eq!(integ.history_terms(), vec![terms], "{method:?}");
+        assert_eq!(integ.kernel_errors(), vec![error], "{method:?}");
+        assert!(integ.foundation_signals().is_empty());
+        let sol = integ.run(&mut MemoryTrace::default());
+        assert_eq!(
+            (sol.history_terms, sol.kernel_error),
+            (vec![terms], vec![error])
+        );
+    }
+}
+
+/// The foundation signals `[u; u̇; ü; R ∗ u]` the last step used, on the one-mass mount under
+/// a half-sine base pulse (`tests/reference/sls_half_sine.toml`: A = 150 m/s², D = 11 ms from
+/// t₀ = 10 ms; `R(s) = 40 e^{−100 s}` 1/s): after 150 steps of 1e−4 s, at t = 15 ms inside the
+/// pulse, the motion's closed forms `ü = A sin ωτ`, `u̇ = A/ω (1 − cos ωτ)`,
+/// `u = A/ω (τ − sin(ωτ)/ω)` (`ω = π/D`, `τ = t − t₀`) and the memory integral of the
+/// piecewise-linear interpolant of the sampled `u`, by hand: on each step
+/// `∫ A_R e^{−β(t−τ)} (u_i + (u_{i+1} − u_i)(τ − τ_i)/h) dτ` in closed form.
+#[test]
+fn the_foundation_signals_are_the_base_motion_and_its_memory_integral_at_the_last_step() {
+    use crate::time::Integrator;
+    use std::f64::consts::PI;
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/sls_half_sine.toml");
+    let case = Case::load(&path).expect("half-sine case");
+    let model = Model::build(&case).expect("model");
+    let h = 1e-4;
+    let settings = TimeSettings::new(
+        TimeStep::new(h).expect("step"),
+        0.02,
+        HistoryMethod::Direct,
+        1,
+    )
+    .expect("settings");
+    let mut integ = Integrator::new(
+        &model,
+        crate::model::Rotor::Constant { speed_hz: 0.0 },
+        settings,
+    )
+    .expect("integrator");
+    let (a, d, t0) = (150.0, 0.011, 0.01);
+    let w = PI / d;
+    let u = |t: f64| {
+        let tau = t - t0;
+        if tau <= 0.0 {
+            0.0
+        } else {
+            a / w * (tau - (w * tau).sin() / w)
+        }
+    };
+    let mut s = integ.initial_state();
+    for _ in 0..150 {
+        assert!(integ.step(&mut s));
+    }
+    let t = s.t;
+    assert_eq!(t.to_bits(), (150.0 * h).to_bits());
+    let tau = t - t0;
+    let (ar, beta) = (40.0, 100.0);
+    // ∫_{τ_i}^{τ_i+h} e^{−β(t−τ)} dτ and ∫ e^{−β(t−τ)} (τ − τ_i)/h dτ
+    let conv: f64 = (0..150)
+        .map(|i| {
+            let (ti, tj) = (i as f64 * h, (i + 1) as f64 * h);
+            let (ei, ej) = ((-beta * (t - ti)).exp(), (-beta * (t - tj)).exp());
+            let e0 = (ej - ei) / beta;
+            let e1 = (ej * (h / beta - 1.0 / (beta * beta)) + ei / (beta * beta)) / h;
+            ar * (u(ti) * (e0 - e1) + u(tj) * e1)
+        })
+        .sum();
+    let expected = [
+        u(t),
+        a / w * (1.0 - (w * tau).cos()),
+        a * (w * tau).sin(),
+        conv,
+    ];
+    let got = integ.foundation_signals();
+    assert_eq!(
+        got.len(),
+        4,
+        "[u, u̇, ü, R ∗ u] of one base and one material: {got:?}"
+    );
+    for (k, (g, e)) in got.iter().zip(&expected).enumerate() {
+        assert!(
+            (g - e).abs() <= 1e-10 * e.abs(),
+            "signal {k}: {g:e} against {e:e}"
+        );
+    }
+}
+
+/// Which states [`crate::time::Integrator::check_state`] takes, on the one-mass mount under a
+/// half-sine base pulse (`tests/reference/sls_half_sine.toml`: the mount's history and the
+/// foundation motion's, two histories): every state of a run of 20 steps, the initial and
+/// the last (step = steps) included; not the state one step past the end at that step's own
+/// time (a `Step` error), nor a state without the foundation motion's history (`Materials`,
+/// found 1, expected 2).
+#[test]
+fn check_state_takes_every_state_of_a_run_with_a_foundation_motion_and_no_other() {
+    use crate::time::{Integrator, StateError};
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/sls_half_sine.toml");
+    let case = Case::load(&path).expect("half-sine case");
+    let model = Model::build(&case).expect("model");
+    let h = 1e-4;
+    let settings = TimeSettings::new(
+        TimeStep::new(h).expect("step"),
+        20.0 * h,
+        HistoryMethod::Direct,
+        1,
+    )
+    .expect("settings");
+    let steps = settings.steps();
+    assert_eq!(steps, 20);
+    let rotor = crate::model::Rotor::Constant { speed_hz: 0.0 };
+    let mut integ = Integrator::new(&model, rotor, settings).expect("integrator");
+    let mut s = integ.initial_state();
+    assert_eq!(
+        s.histories.len(),
+        2,
+        "the mount's and the foundation motion's"
+    );
+    assert_eq!(integ.check_state(&s), Ok(()), "the initial state");
+    for _ in 0..steps {
+        assert!(integ.step(&mut s));
+        assert_eq!(
+            integ.check_state(&s),
+            Ok(()),
+            "the state of step {}",
+            s.step
+        );
+    }
+    let mut past = s.clone();
+    assert!(integ.step(&mut past));
+    assert_eq!(past.t.to_bits(), ((steps + 1) as f64 * h).to_bits());
+    assert!(
+        matches!(integ.check_state(&past), Err(StateError::Step { step, .. }) if step == steps + 1),
+        "{:?}",
+        integ.check_state(&past)
+    );
+    let mut lost = s.clone();
+    lost.histories.pop();
+    assert_eq!(
+        integ.check_state(&lost),
+        Err(StateError::Materials {
+            found: 1,
+            expected: 2
+        })
+    );
+}
+
+/// The extrapolated scheme's state in [`crate::time::Integrator::check_state`], on the SDOF
+/// (α = 0.3: levels h, h/2, h/4): every state of 10 coarse steps is taken — the finer level
+/// `i` at step `2^i n`, at the coarse time —, a state whose finest level lags one of its
+/// steps (at the coarse time still) is refused as a `Levels` error, and so is one whose
+/// first finer level is at another time.
+#[test]
+fn check_state_takes_the_extrapolated_levels_in_lockstep_only() {
+    use crate::settings::Scheme;
+    use crate::time::{Integrator, StateError};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/sdof.toml");
+    let case = Case::load(&path).expect("sdof case");
+    let model = Model::build(&case).expect("sdof model");
+    let rotor = case.rotor().cloned().expect("[rotor]");
+    let h = 1e-3;
+    let settings = TimeSettings::new(
+        TimeStep::new(h).expect("step"),
+        10.0 * h,
+        HistoryMethod::Direct,
+        1,
+    )
+    .expect("settings")
+    .with_scheme(Scheme::Extrapolated);
+    let mut integ = Integrator::new(&model, rotor, settings).expect("integrator");
+    let mut s = integ.initial_state();
+    assert_eq!(s.finer.len(), 2, "levels h/2 and h/4");
+    for n in 0..=10 {
+        assert_eq!(integ.check_state(&s), Ok(()), "the state of step {n}");
+        assert_eq!((s.finer[0].step, s.finer[1].step), (2 * n, 4 * n));
+        if n < 10 {
+            assert!(integ.step(&mut s));
+        }
+    }
+    let levels = Err(StateError::Levels {
+        found: 2,
+        expected: 2,
+    });
+    let mut lagging = s.clone();
+    lagging.finer[1].step -= 1;
+    assert_eq!(
+        integ.check_state(&lagging),
+        levels,
+        "a level one step behind"
+    );
+    let mut late = s.clone();
+    late.finer[0].t = 11.0 * h;
+    assert_eq!(integ.check_state(&late), levels, "a level at another time");
+}
+
+/// [`crate::time::Integrator::step`] returns false when the new state is not finite in any
+/// level of the extrapolated scheme: on the SDOF (levels h, h/2, h/4) a finer level's
+/// displacement made infinite makes the step return false while the coarse level's own state
+/// stays finite; the untouched state steps finite.
+#[test]
+fn a_step_of_the_extrapolated_scheme_is_not_finite_when_a_finer_level_is_not() {
+    use crate::settings::Scheme;
+    use crate::time::Integrator;
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/sdof.toml");
+    let case = Case::load(&path).expect("sdof case");
+    let model = Model::build(&case).expect("sdof model");
+    let rotor = case.rotor().cloned().expect("[rotor]");
+    let settings = TimeSettings::new(
+        TimeStep::new(1e-3).expect("step"),
+        0.01,
+        HistoryMethod::Direct,
+        1,
+    )
+    .expect("settings")
+    .with_scheme(Scheme::Extrapolated);
+    let mut integ = Integrator::new(&model, rotor, settings).expect("integrator");
+    let mut s = integ.initial_state();
+    assert!(integ.step(&mut s), "a step from rest is finite");
+    for level in 0..s.finer.len() {
+        let mut bad = s.clone();
+        bad.finer[level].q[0] = f64::INFINITY;
+        assert!(!integ.step(&mut bad), "level {} not finite", level + 1);
+        assert!(bad.q.iter().chain(bad.a.iter()).all(|x| x.is_finite()));
+    }
+    assert!(integ.step(&mut s));
+}
