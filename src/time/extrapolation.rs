@@ -213,6 +213,11 @@ mod tests {
         assert!((order - 2.8).abs() < 1e-12);
         let (p, _) = exponents_of([1.0].into_iter());
         assert_eq!(p, vec![2.0]);
+        // exponents exactly MERGE_BELOW apart (0.08 − 0.04 is 0.04 to the bit) are not
+        // "closer than" it: two exponents, not their mean
+        assert_eq!(0.08 - 0.04, MERGE_BELOW);
+        let (p, _) = exponents_of([0.04, 0.08].into_iter());
+        assert_eq!(p, vec![2.0, 2.04, 2.08]);
     }
 
     /// The combination's figures against the polynomial they are the coefficients of:
