@@ -2,6 +2,25 @@ use crate::model::{Case, LoadShape, Model};
 use crate::settings::{HistoryMethod, TimeSettings, TimeStep};
 use crate::time::{simulate_in_memory, StopReason};
 
+/// A case of the crate (path relative to its root) and its model.
+fn case_and_model(rel: &str) -> (Case, Model) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel);
+    let case = Case::load(&path).expect("case");
+    let model = Model::build(&case).expect("model");
+    (case, model)
+}
+
+/// Direct-history settings: step `h` (s), `duration` (s), every `every`-th row written.
+fn direct(h: f64, duration: f64, every: usize) -> TimeSettings {
+    TimeSettings::new(
+        TimeStep::new(h).expect("step"),
+        duration,
+        HistoryMethod::Direct,
+        every,
+    )
+    .expect("settings")
+}
+
 /// The integrator still detects a blow-up when a model bypasses `Model::build`'s guards (an
 /// unbalance of 1e305 kg·m set in the built model): it stops at the first step, with the
 /// time. A unit test: only the crate itself can build a model past its guards.
@@ -96,18 +115,10 @@ fn an_observer_gets_every_kth_row_and_the_last_and_every_step_only_when_it_asks(
             self.0.step(s)
         }
     }
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/sdof.toml");
-    let case = Case::load(&path).expect("sdof case");
-    let model = Model::build(&case).expect("sdof model");
+    let (case, model) = case_and_model("cases/sdof.toml");
     let rotor = case.rotor().cloned().expect("[rotor]");
     let h = 1e-3;
-    let settings = TimeSettings::new(
-        TimeStep::new(h).expect("step"),
-        10.0 * h,
-        HistoryMethod::Direct,
-        4,
-    )
-    .expect("settings");
+    let settings = direct(h, 10.0 * h, 4);
     let at = |steps: &[usize]| steps.iter().map(|&n| n as f64 * h).collect::<Vec<_>>();
     let run = |o: &mut dyn StepObserver| {
         let sol = Integrator::new(&model, rotor.clone(), settings)
@@ -163,13 +174,7 @@ fn the_arrow_solve_steps_machines_above_the_padding_and_never_the_dense_referenc
         let case = Case::parse(&dir.join("paper_machine_more.toml"), &text).expect("case");
         Model::build(&case).expect("model")
     };
-    let settings = TimeSettings::new(
-        TimeStep::new(1e-4).expect("step"),
-        1e-3,
-        HistoryMethod::Direct,
-        1,
-    )
-    .expect("settings");
+    let settings = direct(1e-4, 1e-3, 1);
     // (absorbers more, coordinates, arrow solve under Auto)
     for (extra, dim, auto_arrow) in [(0, 10, false), (3, PAD, false), (4, 18, true)] {
         let model = with_absorbers(extra);
@@ -193,9 +198,7 @@ fn the_arrow_solve_steps_machines_above_the_padding_and_never_the_dense_referenc
 fn the_integrator_reports_the_settings_factor_and_histories_it_was_built_from() {
     use crate::time::history::MaterialHistory;
     use crate::time::{Integrator, MemoryTrace};
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/sdof.toml");
-    let case = Case::load(&path).expect("sdof case");
-    let model = Model::build(&case).expect("sdof model");
+    let (case, model) = case_and_model("cases/sdof.toml");
     let rotor = case.rotor().cloned().expect("[rotor]");
     let spring = &model.hereditary()[0];
     let fast = HistoryMethod::fast(1e-10).expect("tolerance");
@@ -249,18 +252,9 @@ fn the_integrator_reports_the_settings_factor_and_histories_it_was_built_from() 
 fn the_foundation_signals_are_the_base_motion_and_its_memory_integral_at_the_last_step() {
     use crate::time::Integrator;
     use std::f64::consts::PI;
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/sls_half_sine.toml");
-    let case = Case::load(&path).expect("half-sine case");
-    let model = Model::build(&case).expect("model");
+    let (_, model) = case_and_model("tests/reference/sls_half_sine.toml");
     let h = 1e-4;
-    let settings = TimeSettings::new(
-        TimeStep::new(h).expect("step"),
-        0.02,
-        HistoryMethod::Direct,
-        1,
-    )
-    .expect("settings");
+    let settings = direct(h, 0.02, 1);
     let mut integ = Integrator::new(
         &model,
         crate::model::Rotor::Constant { speed_hz: 0.0 },
@@ -324,18 +318,9 @@ fn the_foundation_signals_are_the_base_motion_and_its_memory_integral_at_the_las
 #[test]
 fn check_state_takes_every_state_of_a_run_with_a_foundation_motion_and_no_other() {
     use crate::time::{Integrator, StateError};
-    let path =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/sls_half_sine.toml");
-    let case = Case::load(&path).expect("half-sine case");
-    let model = Model::build(&case).expect("model");
+    let (_, model) = case_and_model("tests/reference/sls_half_sine.toml");
     let h = 1e-4;
-    let settings = TimeSettings::new(
-        TimeStep::new(h).expect("step"),
-        20.0 * h,
-        HistoryMethod::Direct,
-        1,
-    )
-    .expect("settings");
+    let settings = direct(h, 20.0 * h, 1);
     let steps = settings.steps();
     assert_eq!(steps, 20);
     let rotor = crate::model::Rotor::Constant { speed_hz: 0.0 };
@@ -384,19 +369,10 @@ fn check_state_takes_every_state_of_a_run_with_a_foundation_motion_and_no_other(
 fn check_state_takes_the_extrapolated_levels_in_lockstep_only() {
     use crate::settings::Scheme;
     use crate::time::{Integrator, StateError};
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/sdof.toml");
-    let case = Case::load(&path).expect("sdof case");
-    let model = Model::build(&case).expect("sdof model");
+    let (case, model) = case_and_model("cases/sdof.toml");
     let rotor = case.rotor().cloned().expect("[rotor]");
     let h = 1e-3;
-    let settings = TimeSettings::new(
-        TimeStep::new(h).expect("step"),
-        10.0 * h,
-        HistoryMethod::Direct,
-        1,
-    )
-    .expect("settings")
-    .with_scheme(Scheme::Extrapolated);
+    let settings = direct(h, 10.0 * h, 1).with_scheme(Scheme::Extrapolated);
     let mut integ = Integrator::new(&model, rotor, settings).expect("integrator");
     let mut s = integ.initial_state();
     assert_eq!(s.finer.len(), 2, "levels h/2 and h/4");
@@ -431,18 +407,9 @@ fn check_state_takes_the_extrapolated_levels_in_lockstep_only() {
 fn a_step_of_the_extrapolated_scheme_is_not_finite_when_a_finer_level_is_not() {
     use crate::settings::Scheme;
     use crate::time::Integrator;
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/sdof.toml");
-    let case = Case::load(&path).expect("sdof case");
-    let model = Model::build(&case).expect("sdof model");
+    let (case, model) = case_and_model("cases/sdof.toml");
     let rotor = case.rotor().cloned().expect("[rotor]");
-    let settings = TimeSettings::new(
-        TimeStep::new(1e-3).expect("step"),
-        0.01,
-        HistoryMethod::Direct,
-        1,
-    )
-    .expect("settings")
-    .with_scheme(Scheme::Extrapolated);
+    let settings = direct(1e-3, 0.01, 1).with_scheme(Scheme::Extrapolated);
     let mut integ = Integrator::new(&model, rotor, settings).expect("integrator");
     let mut s = integ.initial_state();
     assert!(integ.step(&mut s), "a step from rest is finite");
