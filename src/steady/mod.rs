@@ -72,7 +72,7 @@
 //! says) is measured by the confirmation above, which runs on until it is within `ε_t`, as
 //! after a start from rest. So the comparison with the frequency domain is as independent as
 //! before; what goes is the settle time a start from rest needs — the lightly damped modes
-//! near the speed (59 s at 200 absorbers, of 63 s simulated). A start from rest
+//! near the speed (57 s at 200 absorbers, of 63 s simulated). A start from rest
 //! ([`ValidateStart::Rest`], `validate --start rest`) fits from the settle rule's time; it is
 //! also what a run with the direct history or with foundation motions gets (the direct sum
 //! starts at `t = 0`; the foundation's histories have no steady start built).
