@@ -216,10 +216,7 @@ pub(crate) fn steady_runs(
         let coarse = runs.pop().expect("two tracks");
         return Ok((coarse, fine, newmark_steps));
     }
-    let per_step = match plan.scheme {
-        Scheme::Newmark => 1,
-        Scheme::Extrapolated => Extrapolation::for_model(model).cost(),
-    };
+    let per_step = newmark_steps_per_step(model, plan.scheme);
     let coarse = steady_run(
         model,
         ch,
@@ -232,6 +229,15 @@ pub(crate) fn steady_runs(
     let fine = steady_run(model, ch, plan, progress)?;
     let newmark_steps = (coarse.steps + fine.steps) * per_step;
     Ok((coarse, fine, newmark_steps))
+}
+
+/// Newmark steps per step of `scheme` on `model`: 1, or `Σ 2^i` over the extrapolation's
+/// levels.
+pub(crate) fn newmark_steps_per_step(model: &Model, scheme: Scheme) -> usize {
+    match scheme {
+        Scheme::Newmark => 1,
+        Scheme::Extrapolated => Extrapolation::for_model(model).cost(),
+    }
 }
 
 /// The engine of [`steady_run`] and [`steady_runs`]: the levels at `h/2^i` (and, `shared`, the

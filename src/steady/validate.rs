@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use nalgebra::DVector;
 use num_complex::Complex64;
 
-use super::run::{steady_run, steady_runs, RunPlan};
+use super::run::{newmark_steps_per_step, steady_run, steady_runs, RunPlan};
 use super::settle::{check_fits, settle_time};
 use super::step::{
     frequency_response, predict_step, sensitivities, step_error_estimate, StepErrorModel,
@@ -18,7 +18,6 @@ use super::{
 };
 use crate::model::Model;
 use crate::settings::{HistoryMethod, Scheme, TimeStep};
-use crate::time::extrapolation::Extrapolation;
 
 /// Validate a model at one constant speed: the same model in both engines.
 ///
@@ -95,10 +94,7 @@ pub fn validate_models(
         Scheme::Extrapolated => StepErrorModel::extrapolated(tmodel),
     };
     // Newmark steps per step of the scheme (1, or Σ 2^i over the extrapolation's levels)
-    let per_step = match settings.scheme {
-        Scheme::Newmark => 1,
-        Scheme::Extrapolated => Extrapolation::for_model(tmodel).cost(),
-    };
+    let per_step = newmark_steps_per_step(tmodel, settings.scheme);
     let predicted = predict_step(speed_hz, &orders, &sens, step_budget, error_model);
     let period = 1.0 / speed_hz;
     let mut h = settings

@@ -380,12 +380,17 @@ impl FastHistory {
             s += self.local_rev[self.n0 - j] * Complex64::from_polar(1.0, theta * j as f64);
         }
         let shift = Complex64::from_polar(1.0, theta * (self.n0 + 1) as f64);
-        let back = Complex64::from_polar(1.0, -theta);
-        let fwd = Complex64::from_polar(1.0, theta);
         for k in 0..self.terms {
-            s += shift * (self.ca[k] * back + self.cb[k]) / (1.0 - self.decay[k] * fwd);
+            s += shift * self.tail_factor(k, theta);
         }
         s
+    }
+
+    /// `(c^a_k e^{−iθ} + c^b_k) / (1 − e^{−z_k} e^{iθ})`: tail k's steady state per unit
+    /// harmonic, but for the shift `e^{iθ n0}` (module docs, "Harmonic steady state").
+    fn tail_factor(&self, k: usize, theta: f64) -> Complex64 {
+        (self.ca[k] * Complex64::from_polar(1.0, -theta) + self.cb[k])
+            / (1.0 - self.decay[k] * Complex64::from_polar(1.0, theta))
     }
 
     /// The state of a history that has held the harmonics `y_m = Σ Re(Y e^{−iθm})` for ever
@@ -399,8 +404,6 @@ impl FastHistory {
         let kt = self.terms;
         for (theta, y) in harmonics {
             assert_eq!(y.len(), self.dim);
-            let back = Complex64::from_polar(1.0, -theta);
-            let fwd = Complex64::from_polar(1.0, *theta);
             let shift = Complex64::from_polar(1.0, theta * self.n0 as f64);
             for (d, &yd) in y.iter().enumerate() {
                 for p in 0..c {
@@ -411,8 +414,7 @@ impl FastHistory {
                     st.ring[d * 2 * c + p + c] += v;
                 }
                 for k in 0..kt {
-                    let tk =
-                        yd * shift * (self.ca[k] * back + self.cb[k]) / (1.0 - self.decay[k] * fwd);
+                    let tk = yd * shift * self.tail_factor(k, *theta);
                     st.tail[d * kt + k] += tk.re;
                 }
             }

@@ -58,8 +58,11 @@ use crate::settings::{Scheme, TimeSettings, TimeStep};
 use crate::simd::{Kernels, PAD};
 
 mod drive;
+mod memory;
 mod steady_start;
 
+pub(crate) use memory::low_rank_factor;
+use memory::{memory_integral, MaterialMemory};
 pub use steady_start::SteadyStartError;
 
 /// How the step solves for `q_{n+1}`.
@@ -70,20 +73,6 @@ pub enum StepSolve {
     Auto,
     /// Always the dense fused product (the reference for the arrow solve).
     Dense,
-}
-
-#[derive(Debug)]
-struct MaterialMemory {
-    /// n × r with `K_m = L Lᵀ`.
-    l: DMatrix<f64>,
-    /// `Lᵀ`, r × n column-major.
-    lt: Vec<f64>,
-    history: MaterialHistory,
-    /// Non-zeros of each column of `L` (the arrow solve).
-    cols: Vec<Sparse>,
-    y: Vec<f64>,
-    /// Offset of this material's `H` in the update input.
-    offset: usize,
 }
 
 /// Problem-derived constants and scratch buffers for stepping.
@@ -140,28 +129,6 @@ pub enum IntegratorError {
     #[error("the effective stiffness is singular")]
     /// `K_eff` is singular or its inverse is not finite.
     Singular,
-}
-
-/// `K = L Lᵀ` with L of the rank of K (eigenvalues below `n ε λ_max` dropped).
-pub(crate) fn low_rank_factor(k: &DMatrix<f64>) -> DMatrix<f64> {
-    let n = k.nrows();
-    let eig = ((k + k.transpose()) * 0.5).symmetric_eigen();
-    let max = eig.eigenvalues.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let keep: Vec<usize> = (0..n)
-        .filter(|&i| eig.eigenvalues[i] > (n as f64) * f64::EPSILON * max)
-        .collect();
-    DMatrix::from_fn(n, keep.len(), |r, c| {
-        eig.eigenvectors[(r, keep[c])] * eig.eigenvalues[keep[c]].sqrt()
-    })
-}
-
-/// `W_0 y_{n+1} + H_{n+1}` of one material, `H` as it stands in the step's input.
-fn memory_integral(mem: &MaterialMemory, input: &[f64], out: &mut [f64]) {
-    let w0 = mem.history.newest_weight();
-    let h = &input[mem.offset..mem.offset + mem.y.len()];
-    for ((o, y), hj) in out.iter_mut().zip(&mem.y).zip(h) {
-        *o = w0 * y + hj;
-    }
 }
 
 impl<'m> Integrator<'m> {
