@@ -7,6 +7,14 @@
 //! is the choice between them, made once ([`Kernels::detect`]) and carried by the fast history
 //! and the integrator; every call goes through its methods, the only `unsafe` in the crate.
 //!
+//! Three kernels, the ones a step spends most in, have their vector instance written with
+//! the AVX2 intrinsics instead ([`Kernels::tail_push`], [`Kernels::window_sums`],
+//! [`Kernels::padded_product`]): compiled from the generic bodies, the autovectoriser
+//! interleaved a tail push's coordinates with shuffles and kept the product's partial sums on
+//! the stack (`perf annotate`), and each ran at about half the speed. The intrinsics read and
+//! write only exact chunks of slices (each `unsafe` block says which), and keep the generic
+//! body's order of summation.
+//!
 //! The two instances compute the same sums in the same order; they differ only in the
 //! rounding of the fused multiply-adds (one rounding instead of two per term), so they agree
 //! to round-off (the tests below run both, whatever processor detection would pick).
@@ -71,7 +79,7 @@ impl Kernels {
 
 /// Defines, for each kernel body `fn body<const FMA: bool>(…)`, its AVX2 + FMA instance (in
 /// `mod avx2`, compiled with those target features) and the [`Kernels`] method that runs one
-/// or the other: the only dispatch and the only `unsafe` of the crate.
+/// or the other (the hand-written instances dispatch the same way, below).
 macro_rules! kernels {
     ($($(#[$doc:meta])* fn $name:ident = $body:ident($($arg:ident: $ty:ty),*) -> $ret:ty;)*) => {
         impl Kernels {
@@ -105,18 +113,196 @@ macro_rules! kernels {
 }
 
 kernels! {
-    /// `t_k ← g_k t_k + ca_k yn + cb_k yo` for every term, returning `Σ_k t_k` (the fast
-    /// history's exponential tail update, [`crate::time::history`]).
-    fn tail_update = tail_update_body(
-        st: &mut [f64], g: &[f64], ca: &[f64], cb: &[f64], yn: f64, yo: f64
-    ) -> f64;
-    /// `Σ w_i x_i` (the fast history's local window).
-    fn dot = dot_body(w: &[f64], x: &[f64]) -> f64;
-    /// `U x` for `U` stored as columns of [`PAD`] rows (the integrator's fused step).
-    fn padded_product = padded_product_body(update: &[f64], x: &[f64]) -> [f64; PAD];
     /// `acc[i·m + j] += φ_i y_j` for every basis value `φ_i` and channel `j` (`m = y.len()`;
     /// the order tracker's per-step sums, [`crate::evaluation::tracking`]).
     fn outer_accumulate = outer_accumulate_body(acc: &mut [f64], y: &[f64], phi: &[f64]) -> ();
+}
+
+impl Kernels {
+    /// The fast history's tail push ([`crate::time::history`]): for every coordinate `d` and
+    /// term `k`, `u_{d,k} ← g_k u_{d,k} + v_d` with `v_d = ring[d·stride + at]`, and
+    /// `out[d] = Σ_k e_k u_{d,k}` (`u` in the layout of [`tail_index`], `g.len() = e.len()`
+    /// a multiple of [`TAIL_BLOCK`], `out.len()` the number of coordinates).
+    ///
+    /// The vector instance is written with the AVX2 intrinsics (`tail_push_avx2`): compiled
+    /// from the generic body, the autovectoriser interleaves the coordinates of a group with
+    /// shuffles and runs at about half the speed.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn tail_push(
+        self,
+        u: &mut [f64],
+        g: &[f64],
+        e: &[f64],
+        ring: &[f64],
+        stride: usize,
+        at: usize,
+        out: &mut [f64],
+    ) {
+        tail_push_check(u, g, e, ring, stride, at, out);
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2_fma {
+            // SAFETY: a `Kernels` with `avx2_fma` set is only made by `Kernels::vector`, after
+            // AVX2 and FMA were detected on this processor.
+            return unsafe { tail_push_avx2(u, g, e, ring, stride, at, out) };
+        }
+        tail_push_body::<false>(u, g, e, ring, stride, at, out)
+    }
+}
+
+impl Kernels {
+    /// The fast history's memory integrals ([`crate::time::history`]): for every coordinate
+    /// `d`, `out[d] = Σ_i w_i ring[d·stride + start + i] + tail[d]` (the window's dot and the
+    /// tail's sum). The vector instance is written with the intrinsics, for the reason of
+    /// [`Kernels::tail_push`].
+    #[inline]
+    pub(crate) fn window_sums(
+        self,
+        w: &[f64],
+        ring: &[f64],
+        stride: usize,
+        start: usize,
+        tail: &[f64],
+        out: &mut [f64],
+    ) {
+        let dim = out.len();
+        assert!(
+            tail.len() == dim && (dim == 0 || (dim - 1) * stride + start + w.len() <= ring.len())
+        );
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2_fma {
+            // SAFETY: as for `tail_push`.
+            return unsafe { window_sums_avx2(w, ring, stride, start, tail, out) };
+        }
+        window_sums_body::<false>(w, ring, stride, start, tail, out)
+    }
+}
+
+/// The window sums with AVX2 + FMA: per coordinate, blocks of eight taps into two 4-wide
+/// sums, in the order of [`dot_body`] (the remainder last, one by one).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn window_sums_avx2(
+    w: &[f64],
+    ring: &[f64],
+    stride: usize,
+    start: usize,
+    tail: &[f64],
+    out: &mut [f64],
+) {
+    use std::arch::x86_64::*;
+    let n = w.len();
+    for (d, (o, t)) in out.iter_mut().zip(tail).enumerate() {
+        let x = &ring[d * stride + start..d * stride + start + n];
+        let (mut lo, mut hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+        let (w8, x8) = (w.chunks_exact(8), x.chunks_exact(8));
+        let (wr, xr) = (w8.remainder(), x8.remainder());
+        for (wb, xb) in w8.zip(x8) {
+            // SAFETY: `wb` and `xb` hold eight values each (exact chunks), read as two runs
+            // of four from their starts.
+            unsafe {
+                lo = _mm256_fmadd_pd(
+                    _mm256_loadu_pd(wb.as_ptr()),
+                    _mm256_loadu_pd(xb.as_ptr()),
+                    lo,
+                );
+                hi = _mm256_fmadd_pd(
+                    _mm256_loadu_pd(wb.as_ptr().add(4)),
+                    _mm256_loadu_pd(xb.as_ptr().add(4)),
+                    hi,
+                );
+            }
+        }
+        let mut sum = pair_sum(lo, hi);
+        for (a, b) in wr.iter().zip(xr) {
+            sum += a * b;
+        }
+        *o = sum + t;
+    }
+}
+
+/// `((a0+a4)+(a1+a5)) + ((a2+a6)+(a3+a7))` of the lanes `a0..a3` of `lo` and `a4..a7` of
+/// `hi`: the portable bodies' order of an eight-accumulator sum.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn pair_sum(lo: std::arch::x86_64::__m256d, hi: std::arch::x86_64::__m256d) -> f64 {
+    use std::arch::x86_64::*;
+    let s = _mm256_add_pd(lo, hi);
+    let mut lanes = [0.0f64; 4];
+    // SAFETY: `lanes` holds four values.
+    unsafe { _mm256_storeu_pd(lanes.as_mut_ptr(), s) };
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
+}
+
+/// The sizes every instance of the tail push relies on.
+fn tail_push_check(
+    u: &[f64],
+    g: &[f64],
+    e: &[f64],
+    ring: &[f64],
+    stride: usize,
+    at: usize,
+    out: &[f64],
+) {
+    let (kp, dim) = (g.len(), out.len());
+    assert!(kp % TAIL_BLOCK == 0 && e.len() == kp && u.len() == dim * kp);
+    assert!(dim == 0 || (dim - 1) * stride + at < ring.len());
+}
+
+/// The tail push with AVX2 + FMA: per coordinate and block of eight terms, two 4-wide
+/// multiply-adds for the states and two for the sums, in the order of [`tail_push_body`]
+/// (lane `i` of the two sums is term `i` of every block), so that both instances differ only
+/// in the fused rounding.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn tail_push_avx2(
+    u: &mut [f64],
+    g: &[f64],
+    e: &[f64],
+    ring: &[f64],
+    stride: usize,
+    at: usize,
+    out: &mut [f64],
+) {
+    use std::arch::x86_64::*;
+    let kp = g.len();
+    for (group, (ug, og)) in u
+        .chunks_mut(GROUP * kp)
+        .zip(out.chunks_mut(GROUP))
+        .enumerate()
+    {
+        let size = og.len();
+        for (d, o) in og.iter_mut().enumerate() {
+            let v = _mm256_set1_pd(ring[(group * GROUP + d) * stride + at]);
+            let (mut lo, mut hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
+            for ((ub, gb), eb) in ug
+                .chunks_exact_mut(TAIL_BLOCK * size)
+                .zip(g.chunks_exact(TAIL_BLOCK))
+                .zip(e.chunks_exact(TAIL_BLOCK))
+            {
+                let ud = &mut ub[d * TAIL_BLOCK..(d + 1) * TAIL_BLOCK];
+                // SAFETY: `ud`, `gb` and `eb` hold TAIL_BLOCK = 8 values each (exact chunks
+                // and the range above), read and written as two runs of four from their starts.
+                unsafe {
+                    let x0 = _mm256_fmadd_pd(
+                        _mm256_loadu_pd(gb.as_ptr()),
+                        _mm256_loadu_pd(ud.as_ptr()),
+                        v,
+                    );
+                    let x1 = _mm256_fmadd_pd(
+                        _mm256_loadu_pd(gb.as_ptr().add(4)),
+                        _mm256_loadu_pd(ud.as_ptr().add(4)),
+                        v,
+                    );
+                    _mm256_storeu_pd(ud.as_mut_ptr(), x0);
+                    _mm256_storeu_pd(ud.as_mut_ptr().add(4), x1);
+                    lo = _mm256_fmadd_pd(_mm256_loadu_pd(eb.as_ptr()), x0, lo);
+                    hi = _mm256_fmadd_pd(_mm256_loadu_pd(eb.as_ptr().add(4)), x1, hi);
+                }
+            }
+            *o = pair_sum(lo, hi);
+        }
+    }
 }
 
 /// The outer-product accumulation: one elementwise multiply-add pass per basis value.
@@ -130,45 +316,113 @@ fn outer_accumulate_body<const FMA: bool>(acc: &mut [f64], y: &[f64], phi: &[f64
     }
 }
 
-/// The tail update: an elementwise pass (vectorises fully) and a sum with eight independent
-/// accumulators.
-#[inline(always)]
-fn tail_update_body<const FMA: bool>(
-    st: &mut [f64],
-    g: &[f64],
-    ca: &[f64],
-    cb: &[f64],
-    yn: f64,
-    yo: f64,
-) -> f64 {
-    let n = st.len();
-    let (g, ca, cb) = (&g[..n], &ca[..n], &cb[..n]);
-    for k in 0..n {
-        st[k] = if FMA {
-            g[k].mul_add(st[k], ca[k].mul_add(yn, cb[k] * yo))
-        } else {
-            g[k] * st[k] + ca[k] * yn + cb[k] * yo
-        };
-    }
-    sum8(st)
+/// Terms per vector of the tail push (four `f64` in a 256-bit register).
+const LANES: usize = 4;
+
+/// The tail's number of terms is padded to a multiple of this (two vectors a pass, so that
+/// each coordinate has two independent sums).
+pub(crate) const TAIL_BLOCK: usize = 2 * LANES;
+
+/// Coordinates pushed together: one load of `g` and `e` serves all of them.
+const GROUP: usize = 4;
+
+/// Where term `k` of coordinate `d` is stored in a tail state of `dim` coordinates and `kp`
+/// terms (a multiple of [`TAIL_BLOCK`]): the coordinates in groups of [`GROUP`] (the last one
+/// smaller), each group block-major, `[block of TAIL_BLOCK terms][coordinate][term]`, so that
+/// a pass of the push reads one contiguous run.
+pub(crate) fn tail_index(d: usize, k: usize, dim: usize, kp: usize) -> usize {
+    let first = d / GROUP * GROUP;
+    let size = GROUP.min(dim - first);
+    first * kp + (k / TAIL_BLOCK) * TAIL_BLOCK * size + (d - first) * TAIL_BLOCK + k % TAIL_BLOCK
 }
 
-/// Sum with eight independent accumulators (two AVX registers, vertical adds only).
+/// `a·b + c`, fused or not.
 #[inline(always)]
-fn sum8(x: &[f64]) -> f64 {
-    let mut acc = [0.0f64; 8];
-    let c8 = x.chunks_exact(8);
-    let rest = c8.remainder();
-    for c in c8 {
-        for i in 0..8 {
-            acc[i] += c[i];
+fn mul_add<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA {
+        a.mul_add(b, c)
+    } else {
+        a * b + c
+    }
+}
+
+/// The tail push, a group of coordinates at a time.
+#[inline(always)]
+fn tail_push_body<const FMA: bool>(
+    u: &mut [f64],
+    g: &[f64],
+    e: &[f64],
+    ring: &[f64],
+    stride: usize,
+    at: usize,
+    out: &mut [f64],
+) {
+    let kp = g.len();
+    for (group, (ug, og)) in u
+        .chunks_mut(GROUP * kp)
+        .zip(out.chunks_mut(GROUP))
+        .enumerate()
+    {
+        let ring = &ring[group * GROUP * stride + at..];
+        match og.len() {
+            4 => tail_push_group::<FMA, 4>(ug, g, e, ring, stride, og),
+            3 => tail_push_group::<FMA, 3>(ug, g, e, ring, stride, og),
+            2 => tail_push_group::<FMA, 2>(ug, g, e, ring, stride, og),
+            _ => tail_push_group::<FMA, 1>(ug, g, e, ring, stride, og),
         }
     }
-    let mut s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
-    for v in rest {
-        s += v;
+}
+
+/// The tail push of `D` coordinates: per block of [`TAIL_BLOCK`] terms, `g` and `e` are read
+/// once for all of them; each coordinate keeps two vector sums (the block's two halves).
+#[inline(always)]
+fn tail_push_group<const FMA: bool, const D: usize>(
+    u: &mut [f64],
+    g: &[f64],
+    e: &[f64],
+    ring: &[f64],
+    stride: usize,
+    out: &mut [f64],
+) {
+    let v: [f64; D] = std::array::from_fn(|d| ring[d * stride]);
+    let mut acc = [[0.0f64; TAIL_BLOCK]; D];
+    let (g, e) = (g.chunks_exact(TAIL_BLOCK), e.chunks_exact(TAIL_BLOCK));
+    for d in 0..D {
+        let ad = &mut acc[d];
+        let vd = v[d];
+        for ((ub, gb), eb) in u
+            .chunks_exact_mut(TAIL_BLOCK * D)
+            .zip(g.clone())
+            .zip(e.clone())
+        {
+            let ud = &mut ub[d * TAIL_BLOCK..(d + 1) * TAIL_BLOCK];
+            for i in 0..TAIL_BLOCK {
+                let x = mul_add::<FMA>(gb[i], ud[i], vd);
+                ud[i] = x;
+                ad[i] = mul_add::<FMA>(eb[i], x, ad[i]);
+            }
+        }
     }
-    s
+    for (o, a) in out.iter_mut().zip(&acc) {
+        *o = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
+    }
+}
+
+/// The window's dots of every coordinate, and their tails.
+#[inline(always)]
+fn window_sums_body<const FMA: bool>(
+    w: &[f64],
+    ring: &[f64],
+    stride: usize,
+    start: usize,
+    tail: &[f64],
+    out: &mut [f64],
+) {
+    let n = w.len();
+    for (d, (o, t)) in out.iter_mut().zip(tail).enumerate() {
+        let at = d * stride + start;
+        *o = dot_body::<FMA>(w, &ring[at..at + n]) + t;
+    }
 }
 
 /// `Σ w_i x_i` with eight accumulators.
@@ -193,23 +447,89 @@ fn dot_body<const FMA: bool>(w: &[f64], x: &[f64]) -> f64 {
     sum
 }
 
-/// `U x` for columns of `PAD` rows, with four interleaved partial sums.
+/// `U x` for columns of `PAD` rows, with two interleaved partial sums (even and odd
+/// columns), added at the end. Columns `j < min(U.len()/PAD, x.len())` take part.
 #[inline(always)]
 fn padded_product_body<const FMA: bool>(update: &[f64], x: &[f64]) -> [f64; PAD] {
-    let mut acc = [[0.0f64; PAD]; 4];
-    for (j, (col, xj)) in update.chunks_exact(PAD).zip(x.iter()).enumerate() {
-        let a = &mut acc[j & 3];
+    let cols = (update.len() / PAD).min(x.len());
+    let (update, x) = (&update[..cols * PAD], &x[..cols]);
+    let mut acc = [[0.0f64; PAD]; 2];
+    for (j, (col, xj)) in update.chunks_exact(PAD).zip(x).enumerate() {
+        let a = &mut acc[j & 1];
         for i in 0..PAD {
-            a[i] = if FMA {
-                col[i].mul_add(*xj, a[i])
-            } else {
-                a[i] + col[i] * xj
-            };
+            a[i] = mul_add::<FMA>(col[i], *xj, a[i]);
         }
     }
     let mut out = [0.0; PAD];
     for i in 0..PAD {
-        out[i] = (acc[0][i] + acc[1][i]) + (acc[2][i] + acc[3][i]);
+        out[i] = acc[0][i] + acc[1][i];
+    }
+    out
+}
+
+impl Kernels {
+    /// `U x` for `U` stored as columns of [`PAD`] rows (the integrator's fused step). The
+    /// vector instance is written with the intrinsics: compiled from the generic body, the
+    /// partial sums are kept on the stack.
+    #[inline]
+    pub(crate) fn padded_product(self, update: &[f64], x: &[f64]) -> [f64; PAD] {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2_fma {
+            // SAFETY: as for `tail_push`.
+            return unsafe { padded_product_avx2(update, x) };
+        }
+        padded_product_body::<false>(update, x)
+    }
+}
+
+/// `U x` with AVX2 + FMA, in the order of [`padded_product_body`]: the even columns into
+/// four 4-wide sums, the odd ones into four others (eight independent chains).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn padded_product_avx2(update: &[f64], x: &[f64]) -> [f64; PAD] {
+    use std::arch::x86_64::*;
+    const _: () = assert!(PAD == 16);
+    let cols = (update.len() / PAD).min(x.len());
+    let (update, x) = (&update[..cols * PAD], &x[..cols]);
+    let z = _mm256_setzero_pd();
+    let (mut e0, mut e1, mut e2, mut e3) = (z, z, z, z);
+    let (mut o0, mut o1, mut o2, mut o3) = (z, z, z, z);
+    let pairs = update.chunks_exact(2 * PAD);
+    let last = pairs.remainder();
+    for (c, xs) in pairs.zip(x.chunks_exact(2)) {
+        let (xe, xo) = (_mm256_set1_pd(xs[0]), _mm256_set1_pd(xs[1]));
+        // SAFETY: `c` holds 2·PAD = 32 values (exact chunks), read as eight runs of four.
+        unsafe {
+            let p = c.as_ptr();
+            e0 = _mm256_fmadd_pd(_mm256_loadu_pd(p), xe, e0);
+            e1 = _mm256_fmadd_pd(_mm256_loadu_pd(p.add(4)), xe, e1);
+            e2 = _mm256_fmadd_pd(_mm256_loadu_pd(p.add(8)), xe, e2);
+            e3 = _mm256_fmadd_pd(_mm256_loadu_pd(p.add(12)), xe, e3);
+            o0 = _mm256_fmadd_pd(_mm256_loadu_pd(p.add(16)), xo, o0);
+            o1 = _mm256_fmadd_pd(_mm256_loadu_pd(p.add(20)), xo, o1);
+            o2 = _mm256_fmadd_pd(_mm256_loadu_pd(p.add(24)), xo, o2);
+            o3 = _mm256_fmadd_pd(_mm256_loadu_pd(p.add(28)), xo, o3);
+        }
+    }
+    if last.len() == PAD {
+        let xe = _mm256_set1_pd(x[cols - 1]);
+        // SAFETY: `last` holds PAD = 16 values, read as four runs of four.
+        unsafe {
+            let p = last.as_ptr();
+            e0 = _mm256_fmadd_pd(_mm256_loadu_pd(p), xe, e0);
+            e1 = _mm256_fmadd_pd(_mm256_loadu_pd(p.add(4)), xe, e1);
+            e2 = _mm256_fmadd_pd(_mm256_loadu_pd(p.add(8)), xe, e2);
+            e3 = _mm256_fmadd_pd(_mm256_loadu_pd(p.add(12)), xe, e3);
+        }
+    }
+    let mut out = [0.0; PAD];
+    // SAFETY: `out` holds PAD = 16 values, written as four runs of four.
+    unsafe {
+        let p = out.as_mut_ptr();
+        _mm256_storeu_pd(p, _mm256_add_pd(e0, o0));
+        _mm256_storeu_pd(p.add(4), _mm256_add_pd(e1, o1));
+        _mm256_storeu_pd(p.add(8), _mm256_add_pd(e2, o2));
+        _mm256_storeu_pd(p.add(12), _mm256_add_pd(e3, o3));
     }
     out
 }
@@ -254,72 +574,95 @@ mod tests {
     }
 
     #[test]
-    fn dot_paths_agree_to_round_off() {
+    fn window_sums_paths_agree_to_round_off() {
         for n in [0, 1, 7, 8, 9, 31, 32, 33, 75] {
             let w = numbers(1 + n as u64, n);
-            let x = numbers(100 + n as u64, n);
-            let magnitude: f64 = w.iter().zip(&x).map(|(a, b)| (a * b).abs()).sum::<f64>();
-            let exact: f64 = w.iter().zip(&x).map(|(a, b)| a * b).sum();
-            let fma_body = dot_body::<true>(&w, &x);
-            agree(fma_body, exact, n, magnitude, "FMA body vs naive sum");
+            // three coordinates' windows at a stride, other values around them
+            let (dims, stride, start) = (3, n + 5, 2);
+            let ring = numbers(100 + n as u64, dims * stride);
+            let tail = numbers(200 + n as u64, dims);
+            let mut outs = Vec::new();
             for (name, k) in pairs() {
-                agree(k.dot(&w, &x), exact, n, magnitude, name);
-                agree(k.dot(&w, &x), fma_body, n, magnitude, name);
+                let mut out = vec![f64::NAN; dims];
+                k.window_sums(&w, &ring, stride, start, &tail, &mut out);
+                outs.push(out);
+                for d in 0..dims {
+                    let x = &ring[d * stride + start..d * stride + start + n];
+                    let magnitude: f64 =
+                        w.iter().zip(x).map(|(a, b)| (a * b).abs()).sum::<f64>() + tail[d].abs();
+                    let exact: f64 = w.iter().zip(x).map(|(a, b)| a * b).sum::<f64>() + tail[d];
+                    let fma_body = dot_body::<true>(&w, x) + tail[d];
+                    agree(fma_body, exact, n + 1, magnitude, "FMA body vs naive sum");
+                    agree(outs.last().unwrap()[d], exact, n + 1, magnitude, name);
+                    agree(outs.last().unwrap()[d], fma_body, n + 1, magnitude, name);
+                }
             }
         }
     }
 
     #[test]
-    fn tail_update_paths_agree_to_round_off() {
-        for n in [1, 8, 13, 56, 68] {
-            let g: Vec<f64> = numbers(3, n).iter().map(|v| 0.5 + 0.5 * v.abs()).collect();
-            let ca = numbers(4, n);
-            let cb = numbers(5, n);
-            let st0 = numbers(6, n);
-            let (yn, yo) = (0.37, -1.25);
-            let expect: Vec<f64> = (0..n)
-                .map(|k| g[k] * st0[k] + ca[k] * yn + cb[k] * yo)
-                .collect();
-            let magnitude: f64 = (0..n)
-                .map(|k| (g[k] * st0[k]).abs() + (ca[k] * yn).abs() + (cb[k] * yo).abs())
-                .sum();
-            let mut results = Vec::new();
-            for (name, k) in pairs() {
-                let mut st = st0.clone();
-                let sum = k.tail_update(&mut st, &g, &ca, &cb, yn, yo);
-                for (s, e) in st.iter().zip(&expect) {
-                    agree(*s, *e, 3, magnitude, name);
+    fn tail_push_paths_agree_to_round_off_in_every_group_size() {
+        for (dim, kp) in [(1, 8), (2, 16), (3, 8), (4, 64), (5, 24), (6, 64), (9, 8)] {
+            let g: Vec<f64> = numbers(3, kp).iter().map(|v| 0.5 + 0.5 * v.abs()).collect();
+            let e = numbers(4, kp);
+            // v_d = ring[d·stride + at] of a ring with other values around
+            let (stride, at) = (5, 2);
+            let ring = numbers(5, dim * stride);
+            let v: Vec<f64> = (0..dim).map(|d| ring[d * stride + at]).collect();
+            let u0 = numbers(6, dim * kp);
+            // the layout is a permutation of 0 .. dim·kp
+            let mut seen = vec![false; dim * kp];
+            for d in 0..dim {
+                for k in 0..kp {
+                    let i = tail_index(d, k, dim, kp);
+                    assert!(!seen[i], "({d}, {k}) shares position {i}");
+                    seen[i] = true;
                 }
-                agree(sum, expect.iter().sum(), 3 * n, magnitude, name);
-                results.push(sum);
             }
-            let mut st = st0.clone();
-            let fma = tail_update_body::<true>(&mut st, &g, &ca, &cb, yn, yo);
-            for r in results {
-                agree(r, fma, 3 * n, magnitude, "vector vs portable");
+            let new = |d: usize, k: usize| g[k] * u0[tail_index(d, k, dim, kp)] + v[d];
+            let mut fma_out = vec![0.0; dim];
+            tail_push_body::<true>(&mut u0.clone(), &g, &e, &ring, stride, at, &mut fma_out);
+            for (name, kern) in pairs() {
+                let mut u = u0.clone();
+                let mut out = vec![f64::NAN; dim];
+                kern.tail_push(&mut u, &g, &e, &ring, stride, at, &mut out);
+                for d in 0..dim {
+                    let mut magnitude = 0.0;
+                    for k in 0..kp {
+                        let x = new(d, k);
+                        let scale = (g[k] * u0[tail_index(d, k, dim, kp)]).abs() + v[d].abs();
+                        agree(u[tail_index(d, k, dim, kp)], x, 1, scale, name);
+                        magnitude += (e[k] * x).abs() + e[k].abs() * scale;
+                    }
+                    let want: f64 = (0..kp).map(|k| e[k] * new(d, k)).sum();
+                    agree(out[d], want, 2 * kp, magnitude, name);
+                    agree(out[d], fma_out[d], 2 * kp, magnitude, name);
+                }
             }
         }
     }
 
     #[test]
     fn padded_product_paths_agree_to_round_off() {
-        let cols = 41;
-        let u = numbers(7, cols * PAD);
-        let x = numbers(8, cols);
-        let mut expect = [0.0; PAD];
-        let mut magnitude = [0.0; PAD];
-        for (j, col) in u.chunks_exact(PAD).enumerate() {
-            for i in 0..PAD {
-                expect[i] += col[i] * x[j];
-                magnitude[i] += (col[i] * x[j]).abs();
+        // odd and even numbers of columns; values of x past the columns take no part
+        for cols in [1, 2, 40, 41] {
+            let u = numbers(7, cols * PAD);
+            let x = numbers(8, cols + 3);
+            let mut expect = [0.0; PAD];
+            let mut magnitude = [0.0; PAD];
+            for (j, col) in u.chunks_exact(PAD).enumerate() {
+                for i in 0..PAD {
+                    expect[i] += col[i] * x[j];
+                    magnitude[i] += (col[i] * x[j]).abs();
+                }
             }
-        }
-        let fma = padded_product_body::<true>(&u, &x);
-        for (name, k) in pairs() {
-            let got = k.padded_product(&u, &x);
-            for i in 0..PAD {
-                agree(got[i], expect[i], cols, magnitude[i], name);
-                agree(got[i], fma[i], cols, magnitude[i], name);
+            let fma = padded_product_body::<true>(&u, &x);
+            for (name, k) in pairs() {
+                let got = k.padded_product(&u, &x);
+                for i in 0..PAD {
+                    agree(got[i], expect[i], cols, magnitude[i], name);
+                    agree(got[i], fma[i], cols, magnitude[i], name);
+                }
             }
         }
     }

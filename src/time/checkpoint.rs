@@ -42,8 +42,10 @@ use sha2::{Digest, Sha256};
 use crate::model::Rotor;
 use crate::settings::{HistoryMethod, TimeSettings};
 
-/// Format version of the checkpoint bytes.
-pub const VERSION: u32 = 1;
+/// Format version of the checkpoint bytes. 2: a fast history's tail holds the scaled states
+/// `u_k` of [`crate::time::history`] ("The tail's push"), padded and grouped, where version 1
+/// held the tail integrals `T_k`; a version-1 checkpoint is refused, not misread.
+pub const VERSION: u32 = 2;
 
 /// The first bytes of every checkpoint.
 pub const MAGIC: &[u8; 8] = b"RHEOCKPT";

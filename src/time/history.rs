@@ -35,8 +35,24 @@
 //!   is at most `tol ∫_δ^t R |y|`.
 //!   The window is [`DEFAULT_WINDOW`] = 32 steps: the local sum then costs about as much as the
 //!   ≈ 60–75 exponentials, and a longer window saves only ~2 terms per doubling. Memory is
-//!   `2 (n0 + 1) r` values for the (mirrored) ring buffer plus `3K + K r` for the K exponentials, all
+//!   `2 (n0 + 1) r` values for the (mirrored) ring buffer plus `5K + K r` for the K exponentials, all
 //!   allocated by `new` and `start`; `push` and `integral_without_newest` never allocate.
+//!
+//! # The tail's push
+//!
+//! The recursion above costs three multiply-adds and a sum per term and coordinate. It is run
+//! in an equivalent form of two: with `v_m = y_{m−n0}` (the value an interval leaving the
+//! window ends on), `S_k(n) = T_k(n) − c^a_k v_{n+1}` obeys
+//! `S_k(n) = g_k S_k(n−1) + e_k v_n`, `g_k = e^{−z_k}`, `e_k = g_k c^a_k + c^b_k`, and the state
+//! kept is `u_k = S_k / e_k`:
+//!
+//! `u_k(n) = g_k u_k(n−1) + v_n`, `Σ_k T_k(n) = Σ_k e_k u_k(n) + (Σ_k c^a_k) v_{n+1}`,
+//!
+//! one multiply-add for the state and one for the sum; `v_{n+1}` is the window's oldest value,
+//! so `Σ_k c^a_k` is added to its weight. The first interval to leave (`n = n0`) starts the
+//! states at `u_k = (c^b_k / e_k) y_0` (`T_k = c^a_k y_1 + c^b_k y_0`). A term with `e_k = 0`
+//! (underflowed) adds nothing and is left at zero. The push runs four coordinates at a time
+//! on blocks of eight terms ([`crate::simd`]), the number of terms padded with `g = e = 0`.
 //!   The fit horizon is `T = (horizon_steps + 1) h`; beyond it the tail accuracy is not
 //!   guaranteed (the merged slowest exponential drifts as `(λ_c s)²`).
 //!
@@ -59,7 +75,7 @@ use crate::kernel::weights::ProductWeights;
 use crate::kernel::RelaxationKernel;
 pub(crate) use crate::settings::HistoryMethod;
 use crate::settings::{TimeStep, Tolerance};
-use crate::simd::Kernels;
+use crate::simd::{tail_index, Kernels, TAIL_BLOCK};
 
 /// Default local window of [`FastHistory`], in steps.
 pub const DEFAULT_WINDOW: usize = 32;
@@ -191,9 +207,10 @@ pub struct FastState {
     /// `d·2c + (m mod c)` and again at `d·2c + (m mod c) + c` (c = n0 + 1), so the window is
     /// always one contiguous slice per coordinate.
     ring: Vec<f64>,
-    /// Tail state, terms-contiguous per coordinate: `tail[d·K + k]`.
+    /// The tail's scaled states `u_{d,k}` (module docs, "The tail's push"), in the grouped
+    /// layout of the vector push (`crate::simd::tail_index`, `K` padded to a multiple of 8).
     tail: Vec<f64>,
-    /// `Σ_k tail[d·K + k]`, kept up to date by `push`.
+    /// `Σ_k e_k u_{d,k}`, kept up to date by `push`.
     tail_sum: Vec<f64>,
     count: usize,
 }
@@ -219,12 +236,23 @@ pub struct FastHistory {
     /// `a_j`, `b_j`, `j < n0`.
     a: Vec<f64>,
     b: Vec<f64>,
-    /// Window weights in slice order: `local_rev[i] = local[n0 − i]`.
+    /// Window weights in slice order: `local_rev[i] = L_{n0 − i}`.
     local_rev: Vec<f64>,
+    /// The weights the window's dot uses: `local_rev` with `Σ_k c^a_k` added to the oldest
+    /// value's (module docs, "The tail's push").
+    window: Vec<f64>,
     /// The inner-loop kernels (vector or portable, [`crate::simd`]).
     kernels: Kernels,
     terms: usize,
+    /// `terms` rounded up to a multiple of [`TAIL_BLOCK`]; the extra terms have
+    /// `g = e = 0` and add nothing.
+    padded: usize,
+    /// `g_k = e^{−z_k}` (padded).
     decay: Vec<f64>,
+    /// `e_k = g_k c^a_k + c^b_k` (padded).
+    inflow: Vec<f64>,
+    /// `c^b_k / e_k`: the first push's `u_{d,k} = (c^b_k / e_k) y_0` (padded; 0 where `e_k = 0`).
+    first: Vec<f64>,
     ca: Vec<f64>,
     cb: Vec<f64>,
     kernel_error: f64,
@@ -267,15 +295,39 @@ impl FastHistory {
         let soe = ExponentialSum::fit(kernel, delta, t_max, tolerance)?;
         let terms = soe.len();
         let tail = soe.tail_coefficients(h, n0);
+        let padded = terms.div_ceil(TAIL_BLOCK) * TAIL_BLOCK;
+        let pad = |v: Vec<f64>| {
+            let mut v = v;
+            v.resize(padded, 0.0);
+            v
+        };
+        let inflow: Vec<f64> = (0..terms)
+            .map(|k| tail.decay[k] * tail.ca[k] + tail.cb[k])
+            .collect();
+        let first: Vec<f64> = (0..terms)
+            .map(|k| {
+                if inflow[k] != 0.0 {
+                    tail.cb[k] / inflow[k]
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let mut window = local_rev.clone();
+        window[0] += tail.ca.iter().sum::<f64>();
         Ok(FastHistory {
             dim,
             n0,
             a: w.a,
             b: w.b,
             local_rev,
+            window,
             kernels: Kernels::detect(),
             terms,
-            decay: tail.decay,
+            padded,
+            decay: pad(tail.decay),
+            inflow: pad(inflow),
+            first: pad(first),
             ca: tail.ca,
             cb: tail.cb,
             kernel_error: soe.achieved_error,
@@ -286,7 +338,7 @@ impl FastHistory {
     pub fn start(&self) -> FastState {
         FastState {
             ring: vec![0.0; 2 * (self.n0 + 1) * self.dim],
-            tail: vec![0.0; self.terms * self.dim],
+            tail: vec![0.0; self.padded * self.dim],
             tail_sum: vec![0.0; self.dim],
             count: 0,
         }
@@ -295,7 +347,7 @@ impl FastHistory {
     /// Whether `st` can be a state of this history (window, terms and dimension).
     pub fn fits(&self, st: &FastState) -> bool {
         st.ring.len() == 2 * (self.n0 + 1) * self.dim
-            && st.tail.len() == self.terms * self.dim
+            && st.tail.len() == self.padded * self.dim
             && st.tail_sum.len() == self.dim
     }
 
@@ -316,18 +368,29 @@ impl FastHistory {
             st.ring[d * 2 * c + s + c] = *v;
         }
         st.count += 1;
-        if n >= self.n0 {
-            let kt = self.terms;
+        if n == self.n0 {
+            // the first interval leaves the window: u_{d,k} = (c^b_k / e_k) y_0
             for d in 0..self.dim {
-                let (yn, yo) = (
-                    self.value(st, n + 1 - self.n0, d),
-                    self.value(st, n - self.n0, d),
-                );
-                let tail = &mut st.tail[d * kt..(d + 1) * kt];
-                st.tail_sum[d] =
-                    self.kernels
-                        .tail_update(tail, &self.decay, &self.ca, &self.cb, yn, yo);
+                let y0 = self.value(st, 0, d);
+                let mut sum = 0.0;
+                for k in 0..self.padded {
+                    let u = self.first[k] * y0;
+                    st.tail[tail_index(d, k, self.dim, self.padded)] = u;
+                    sum += self.inflow[k] * u;
+                }
+                st.tail_sum[d] = sum;
             }
+        } else if n > self.n0 {
+            // u_{d,k} ← g_k u_{d,k} + y_{n−n0}[d]
+            self.kernels.tail_push(
+                &mut st.tail,
+                &self.decay,
+                &self.inflow,
+                &st.ring,
+                2 * c,
+                (n - self.n0) % c,
+                &mut st.tail_sum,
+            );
         }
     }
 
@@ -353,13 +416,8 @@ impl FastHistory {
         // y_{n+1−n0} … y_n are contiguous in the upper copy, ending at (n mod c) + c
         let c = self.n0 + 1;
         let start = n % c + c + 1 - self.n0;
-        for (d, o) in out.iter_mut().enumerate() {
-            let base = d * 2 * c + start;
-            *o = self
-                .kernels
-                .dot(&self.local_rev, &st.ring[base..base + self.n0])
-                + st.tail_sum[d];
-        }
+        self.kernels
+            .window_sums(&self.window, &st.ring, 2 * c, start, &st.tail_sum, out);
     }
 
     /// `W_0 = a_0`.
@@ -401,7 +459,7 @@ impl FastHistory {
     pub fn harmonic_state(&self, harmonics: &[(f64, Vec<Complex64>)]) -> FastState {
         let mut st = self.start();
         let c = self.n0 + 1;
-        let kt = self.terms;
+        let (dim, kp) = (self.dim, self.padded);
         for (theta, y) in harmonics {
             assert_eq!(y.len(), self.dim);
             let shift = Complex64::from_polar(1.0, theta * self.n0 as f64);
@@ -413,14 +471,22 @@ impl FastHistory {
                     st.ring[d * 2 * c + p] += v;
                     st.ring[d * 2 * c + p + c] += v;
                 }
-                for k in 0..kt {
-                    let tk = yd * shift * self.tail_factor(k, *theta);
-                    st.tail[d * kt + k] += tk.re;
+                // u_k = (T_k − c^a_k y_{1−n0}) / e_k: the tail's newest end is the window's
+                // oldest value, y_{1−n0} = Re(Y e^{iθ(n0−1)})
+                let oldest = (yd * Complex64::from_polar(1.0, theta * (self.n0 as f64 - 1.0))).re;
+                for k in 0..self.terms {
+                    if self.inflow[k] != 0.0 {
+                        let tk = (yd * shift * self.tail_factor(k, *theta)).re;
+                        st.tail[tail_index(d, k, dim, kp)] +=
+                            (tk - self.ca[k] * oldest) / self.inflow[k];
+                    }
                 }
             }
         }
-        for d in 0..self.dim {
-            st.tail_sum[d] = st.tail[d * kt..(d + 1) * kt].iter().sum();
+        for d in 0..dim {
+            st.tail_sum[d] = (0..kp)
+                .map(|k| self.inflow[k] * st.tail[tail_index(d, k, dim, kp)])
+                .sum();
         }
         st.count = c;
         st
