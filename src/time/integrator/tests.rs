@@ -421,3 +421,28 @@ fn a_step_of_the_extrapolated_scheme_is_not_finite_when_a_finer_level_is_not() {
     }
     assert!(integ.step(&mut s));
 }
+
+/// A step is not finite when the new acceleration is not, though the new displacement is: on
+/// the SDOF (h = 1 ms) a state moving at `v_n = 1e305` m/s steps to `q_{n+1} ≈ q_n + h v_n`
+/// (≈ 1e302, finite) while `a_{n+1} = 4Δ/h² − 4 v_n/h − a_n` overflows (`4 v_n/h = 4e308`
+/// is past the largest double); the step returns false, and the state from rest steps finite.
+#[test]
+fn a_step_whose_acceleration_overflows_is_not_finite() {
+    use crate::time::Integrator;
+    let (case, model) = case_and_model("cases/sdof.toml");
+    let rotor = case.rotor().cloned().expect("[rotor]");
+    let h = 1e-3;
+    let mut integ = Integrator::new(&model, rotor, direct(h, 0.01, 1)).expect("integrator");
+    let rest = integ.initial_state();
+    let mut fast = rest.clone();
+    fast.v[0] = 1e305;
+    assert!(!integ.step(&mut fast), "the acceleration overflowed");
+    let q = fast.q[0];
+    assert!(
+        q.is_finite() && (q / (h * 1e305) - 1.0).abs() < 1e-3,
+        "q = {q:e}"
+    );
+    assert!(!fast.a[0].is_finite(), "a = {}", fast.a[0]);
+    let mut s = rest;
+    assert!(integ.step(&mut s));
+}
