@@ -192,32 +192,64 @@ fn window_sums_avx2(
 ) {
     use std::arch::x86_64::*;
     let n = w.len();
-    for (d, (o, t)) in out.iter_mut().zip(tail).enumerate() {
-        let x = &ring[d * stride + start..d * stride + start + n];
-        let (mut lo, mut hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-        let (w8, x8) = (w.chunks_exact(8), x.chunks_exact(8));
-        let (wr, xr) = (w8.remainder(), x8.remainder());
-        for (wb, xb) in w8.zip(x8) {
-            // SAFETY: `wb` and `xb` hold eight values each (exact chunks), read as two runs
-            // of four from their starts.
+    let window = |d: usize| &ring[d * stride + start..d * stride + start + n];
+    // one block of eight taps into the two sums
+    macro_rules! taps {
+        ($wb:expr, $xb:expr, $lo:ident, $hi:ident) => {{
+            let (wb, xb): (&[f64], &[f64]) = ($wb, $xb);
+            assert!(wb.len() == 8 && xb.len() == 8);
+            // SAFETY: `wb` and `xb` hold eight values each (asserted), read as two runs of
+            // four from their starts.
             unsafe {
-                lo = _mm256_fmadd_pd(
+                $lo = _mm256_fmadd_pd(
                     _mm256_loadu_pd(wb.as_ptr()),
                     _mm256_loadu_pd(xb.as_ptr()),
-                    lo,
+                    $lo,
                 );
-                hi = _mm256_fmadd_pd(
+                $hi = _mm256_fmadd_pd(
                     _mm256_loadu_pd(wb.as_ptr().add(4)),
                     _mm256_loadu_pd(xb.as_ptr().add(4)),
-                    hi,
+                    $hi,
                 );
             }
-        }
+        }};
+    }
+    let finish = |lo, hi, x: &[f64], t: f64| {
         let mut sum = pair_sum(lo, hi);
-        for (a, b) in wr.iter().zip(xr) {
+        let rest = n - n % 8;
+        for (a, b) in w[rest..].iter().zip(&x[rest..]) {
             sum += a * b;
         }
-        *o = sum + t;
+        sum + t
+    };
+    // coordinates two at a time (four independent sums), each summed as alone
+    let dim = out.len();
+    let z = _mm256_setzero_pd();
+    let mut d = 0;
+    while d < dim {
+        let x0 = window(d);
+        let (mut lo0, mut hi0) = (z, z);
+        if d + 1 < dim {
+            let x1 = window(d + 1);
+            let (mut lo1, mut hi1) = (z, z);
+            for ((wb, xb0), xb1) in w
+                .chunks_exact(8)
+                .zip(x0.chunks_exact(8))
+                .zip(x1.chunks_exact(8))
+            {
+                taps!(wb, xb0, lo0, hi0);
+                taps!(wb, xb1, lo1, hi1);
+            }
+            out[d] = finish(lo0, hi0, x0, tail[d]);
+            out[d + 1] = finish(lo1, hi1, x1, tail[d + 1]);
+            d += 2;
+        } else {
+            for (wb, xb0) in w.chunks_exact(8).zip(x0.chunks_exact(8)) {
+                taps!(wb, xb0, lo0, hi0);
+            }
+            out[d] = finish(lo0, hi0, x0, tail[d]);
+            d += 1;
+        }
     }
 }
 
@@ -265,42 +297,67 @@ fn tail_push_avx2(
     out: &mut [f64],
 ) {
     use std::arch::x86_64::*;
-    let kp = g.len();
-    for (group, (ug, og)) in u
-        .chunks_mut(GROUP * kp)
-        .zip(out.chunks_mut(GROUP))
-        .enumerate()
-    {
+    for (group, ug, og) in tail_groups(u, out, g.len()) {
         let size = og.len();
-        for (d, o) in og.iter_mut().enumerate() {
-            let v = _mm256_set1_pd(ring[(group * GROUP + d) * stride + at]);
-            let (mut lo, mut hi) = (_mm256_setzero_pd(), _mm256_setzero_pd());
-            for ((ub, gb), eb) in ug
-                .chunks_exact_mut(TAIL_BLOCK * size)
-                .zip(g.chunks_exact(TAIL_BLOCK))
-                .zip(e.chunks_exact(TAIL_BLOCK))
-            {
-                let ud = &mut ub[d * TAIL_BLOCK..(d + 1) * TAIL_BLOCK];
-                // SAFETY: `ud`, `gb` and `eb` hold TAIL_BLOCK = 8 values each (exact chunks
-                // and the range above), read and written as two runs of four from their starts.
+        // one block of eight terms of one coordinate: the states and the two sums
+        macro_rules! push {
+            ($ud:expr, $gb:expr, $eb:expr, $v:expr, $lo:ident, $hi:ident) => {{
+                let (ud, gb, eb): (&mut [f64], &[f64], &[f64]) = ($ud, $gb, $eb);
+                assert!(ud.len() == TAIL_BLOCK && gb.len() == TAIL_BLOCK && eb.len() == TAIL_BLOCK);
+                // SAFETY: `ud`, `gb` and `eb` hold TAIL_BLOCK = 8 values each (asserted),
+                // read and written as two runs of four from their starts.
                 unsafe {
                     let x0 = _mm256_fmadd_pd(
                         _mm256_loadu_pd(gb.as_ptr()),
                         _mm256_loadu_pd(ud.as_ptr()),
-                        v,
+                        $v,
                     );
                     let x1 = _mm256_fmadd_pd(
                         _mm256_loadu_pd(gb.as_ptr().add(4)),
                         _mm256_loadu_pd(ud.as_ptr().add(4)),
-                        v,
+                        $v,
                     );
                     _mm256_storeu_pd(ud.as_mut_ptr(), x0);
                     _mm256_storeu_pd(ud.as_mut_ptr().add(4), x1);
-                    lo = _mm256_fmadd_pd(_mm256_loadu_pd(eb.as_ptr()), x0, lo);
-                    hi = _mm256_fmadd_pd(_mm256_loadu_pd(eb.as_ptr().add(4)), x1, hi);
+                    $lo = _mm256_fmadd_pd(_mm256_loadu_pd(eb.as_ptr()), x0, $lo);
+                    $hi = _mm256_fmadd_pd(_mm256_loadu_pd(eb.as_ptr().add(4)), x1, $hi);
                 }
+            }};
+        }
+        let blocks = || g.chunks_exact(TAIL_BLOCK).zip(e.chunks_exact(TAIL_BLOCK));
+        // coordinates two at a time (four independent sums hide the multiply-add latency),
+        // each with the same two sums as alone
+        let mut d = 0;
+        while d < size {
+            let v0 = _mm256_set1_pd(ring[(group * GROUP + d) * stride + at]);
+            let z = _mm256_setzero_pd();
+            let (mut lo0, mut hi0) = (z, z);
+            if d + 1 < size {
+                let v1 = _mm256_set1_pd(ring[(group * GROUP + d + 1) * stride + at]);
+                let (mut lo1, mut hi1) = (z, z);
+                for (ub, (gb, eb)) in ug.chunks_exact_mut(TAIL_BLOCK * size).zip(blocks()) {
+                    let (u0, u1) =
+                        ub[d * TAIL_BLOCK..(d + 2) * TAIL_BLOCK].split_at_mut(TAIL_BLOCK);
+                    push!(u0, gb, eb, v0, lo0, hi0);
+                    push!(u1, gb, eb, v1, lo1, hi1);
+                }
+                og[d] = pair_sum(lo0, hi0);
+                og[d + 1] = pair_sum(lo1, hi1);
+                d += 2;
+            } else {
+                for (ub, (gb, eb)) in ug.chunks_exact_mut(TAIL_BLOCK * size).zip(blocks()) {
+                    push!(
+                        &mut ub[d * TAIL_BLOCK..(d + 1) * TAIL_BLOCK],
+                        gb,
+                        eb,
+                        v0,
+                        lo0,
+                        hi0
+                    );
+                }
+                og[d] = pair_sum(lo0, hi0);
+                d += 1;
             }
-            *o = pair_sum(lo, hi);
         }
     }
 }
@@ -346,6 +403,19 @@ fn mul_add<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
     }
 }
 
+/// The groups of a tail state of `kp` terms a coordinate: `(index, states, sums)`, in the
+/// layout of [`tail_index`].
+fn tail_groups<'a>(
+    u: &'a mut [f64],
+    out: &'a mut [f64],
+    kp: usize,
+) -> impl Iterator<Item = (usize, &'a mut [f64], &'a mut [f64])> {
+    u.chunks_mut(GROUP * kp)
+        .zip(out.chunks_mut(GROUP))
+        .enumerate()
+        .map(|(group, (ug, og))| (group, ug, og))
+}
+
 /// The tail push, a group of coordinates at a time.
 #[inline(always)]
 fn tail_push_body<const FMA: bool>(
@@ -357,12 +427,7 @@ fn tail_push_body<const FMA: bool>(
     at: usize,
     out: &mut [f64],
 ) {
-    let kp = g.len();
-    for (group, (ug, og)) in u
-        .chunks_mut(GROUP * kp)
-        .zip(out.chunks_mut(GROUP))
-        .enumerate()
-    {
+    for (group, ug, og) in tail_groups(u, out, g.len()) {
         let ring = &ring[group * GROUP * stride + at..];
         match og.len() {
             4 => tail_push_group::<FMA, 4>(ug, g, e, ring, stride, og),

@@ -20,8 +20,12 @@
 //!   `∫₀¹ e^{−xu} u^{c−1} du = e^{−x} Σ_{n≥0} xⁿ / (c)_{n+1}` (`(c)_k` the rising factorial):
 //!   `a_0 = A h^α e^{−x} Σ_n (n+1) xⁿ / (α)_{n+2}` and `b_0 = A h^α e^{−x} Σ_n xⁿ / (α+1)_{n+1}`.
 //!   Every term is positive, so there is no cancellation at any `x` (the difference
-//!   `1/(α)_{n+1} − 1/(α+1)_{n+1} = (n+1)/(α)_{n+2}` is taken analytically). For `x > 600` the
-//!   terms are accumulated in logarithms to avoid overflow of the partial products.
+//!   `1/(α)_{n+1} − 1/(α+1)_{n+1} = (n+1)/(α)_{n+2}` is taken analytically). For `x > 600`
+//!   (where the partial products would overflow, and the ≈ x terms that matter cost O(x)) the
+//!   incomplete gamma functions are complete to the double, `Γ(c, x) < x^{c−1} e^{−x}`:
+//!   `a_0 = A h^α Γ(α) x^{−α} (1 − α/x)`, `b_0 = A h^α α Γ(α) x^{−α−1}`. (Summed in logarithms,
+//!   as before, the series lost `≈ x ε` and, cut at 100 000 terms, half its value past
+//!   `x ≈ 1e5`.)
 //! * `j ≥ 1`: the integrand is analytic on `[0, 1]` (branch point at `u = −j`), so Gauss–Legendre
 //!   with the linear factor inside converges geometrically; with 20 points the error at `j = 1`
 //!   is below `(3+√8)^{−40} ≈ 1e−31` times the integrand scale. For `x > 4` the unit interval is
@@ -32,7 +36,7 @@
 //! of its terms' weights, each computed as above (exact against that term's own weak
 //! singularity `s^{αᵢ−1}`). The elastic kernel has all weights zero.
 
-use super::special::gauss_legendre;
+use super::special::{gamma, gauss_legendre};
 use super::{KernelTerm, RelaxationKernel};
 
 /// Number of Gauss–Legendre points per panel for `j ≥ 1`.
@@ -78,25 +82,11 @@ fn first_interval_integrals(alpha: f64, x: f64) -> (f64, f64) {
         let e = (-x).exp();
         (e * sa, e * sb)
     } else {
-        // same sums in logarithms: ln(pa) starts at −ln(α(α+1)) − x
-        let mut la = -(alpha * (alpha + 1.0)).ln() - x;
-        let mut lb = -(alpha + 1.0).ln() - x;
-        let (mut sa, mut sb) = (la.exp(), lb.exp());
-        let lx = x.ln();
-        for n in 1..max_terms {
-            let nf = n as f64;
-            let step = lx - (alpha + nf + 1.0).ln();
-            la += step;
-            lb += step;
-            let ta = (nf + 1.0) * la.exp();
-            let tb = lb.exp();
-            sa += ta;
-            sb += tb;
-            if ta <= 1e-17 * sa && tb <= 1e-17 * sb && nf > x {
-                break;
-            }
-        }
-        (sa, sb)
+        // ∫₀¹ e^{−xu} u^{c−1} du = x^{−c} (Γ(c) − Γ(c, x)) with 0 < Γ(c, x) < x^{c−1} e^{−x},
+        // below e^{−590} of Γ(c) here (c ≤ 2): the complete gamma function, to the double
+        let g = gamma(alpha);
+        let xa = x.powf(-alpha);
+        (g * xa * (1.0 - alpha / x), alpha * g * xa / x)
     }
 }
 

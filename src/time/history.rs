@@ -52,7 +52,7 @@
 //! so `Σ_k c^a_k` is added to its weight. The first interval to leave (`n = n0`) starts the
 //! states at `u_k = (c^b_k / e_k) y_0` (`T_k = c^a_k y_1 + c^b_k y_0`). A term with `e_k = 0`
 //! (underflowed) adds nothing and is left at zero. The push runs four coordinates at a time
-//! on blocks of eight terms ([`crate::simd`]), the number of terms padded with `g = e = 0`.
+//! on blocks of eight terms (`crate::simd`), the number of terms padded with `g = e = 0`.
 //!   The fit horizon is `T = (horizon_steps + 1) h`; beyond it the tail accuracy is not
 //!   guaranteed (the merged slowest exponential drifts as `(λ_c s)²`).
 //!

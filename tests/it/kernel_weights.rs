@@ -227,16 +227,15 @@ fn three_term_kernel_matches_mpmath_reference() {
     println!("three terms: F worst {worst_f:e} ({nf} rows), weights worst {worst_w:e} ({nw} rows)");
 }
 
-/// The first interval's weights where the series is summed in logarithms (`x = βh > 600`,
-/// where its partial products would overflow), and just below, where it is summed directly:
+/// The first interval's weights past `x = βh = 600` (where the series' partial products
+/// would overflow: the closed form), and just below, where the series is summed directly:
 /// `∫₀¹ e^{−xu} u^{c−1} du = x^{−c} γ(c, x)` and `γ(c, x) = Γ(c) − Γ(c, x)` with
 /// `0 < Γ(c, x) < x^{c−1} e^{−x} < e^{−590}` (c ≤ 2, x ≥ 599), so to double precision
 /// `a_0 = A h^α Γ(α) x^{−α} (1 − α/x)` and `b_0 = A h^α α Γ(α) x^{−α−1}`; Γ at α = 0.05
-/// (mpmath) and 1/4 (tables), both rounded to the double, 1/2 (√π) and 1. Direct sums to
-/// 1e−14 (as against mpmath); the logarithmic one to `4e−15 x`: the running logarithm of the
-/// term adds a rounding error at each of the ≈ x terms that matter (observed 4e−13 at
-/// x ≈ 600, 1.6e−11 at 5000). Not past x ≈ 1e5, where the sum is cut at its 100 000 terms
-/// before it converges (BENCHMARKS.md, mutation testing, session 5).
+/// (mpmath) and 1/4 (tables), both rounded to the double, 1/2 (√π) and 1. Both to 1e−14, up
+/// to `x = 1e9` (β = 1e12 /s at h = 1 ms): the series summed in logarithms had lost
+/// `≈ 4e−15 x` there, and half its value past `x ≈ 1e5`, where its 100 000 terms ended before
+/// it converged (BENCHMARKS.md, mutation testing, session 5).
 #[test]
 fn first_interval_weights_at_large_step_rates_are_the_complete_gamma_limit() {
     let gammas = [
@@ -247,7 +246,9 @@ fn first_interval_weights_at_large_step_rates_are_the_complete_gamma_limit() {
     ];
     let (a, h) = (0.01, 1e-3);
     for (alpha, g) in gammas {
-        for x0 in [599.0, 600.0, 600.5, 601.0, 700.0, 5000.0] {
+        for x0 in [
+            599.0, 600.0, 600.5, 601.0, 700.0, 5000.0, 1e5, 3e5, 1e7, 1e9,
+        ] {
             let beta: f64 = x0 / h;
             let x = beta * h;
             let k = rk(a, alpha, beta);
@@ -255,9 +256,8 @@ fn first_interval_weights_at_large_step_rates_are_the_complete_gamma_limit() {
             let s = a * h.powf(alpha) * g * x.powf(-alpha);
             let (ea, eb) = (s * (1.0 - alpha / x), s * alpha / x);
             let (ra, rb) = ((wa - ea).abs() / ea, (wb - eb).abs() / eb);
-            let tol = if x <= 600.0 { 1e-14 } else { 4e-15 * x };
             assert!(
-                ra < tol && rb < tol,
+                ra < 1e-14 && rb < 1e-14,
                 "α={alpha} βh={x}: a={wa:e} (limit {ea:e}, rel {ra:e}), b={wb:e} (limit {eb:e}, rel {rb:e})"
             );
         }
