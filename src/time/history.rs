@@ -37,6 +37,8 @@
 //!   ≈ 60–75 exponentials, and a longer window saves only ~2 terms per doubling. Memory is
 //!   `2 (n0 + 1) r` values for the (mirrored) ring buffer plus `5K + K r` for the K exponentials, all
 //!   allocated by `new` and `start`; `push` and `integral_without_newest` never allocate.
+//!   The fit horizon is `T = (horizon_steps + 1) h`; beyond it the tail accuracy is not
+//!   guaranteed (the merged slowest exponential drifts as `(λ_c s)²`).
 //!
 //! # The tail's push
 //!
@@ -51,10 +53,9 @@
 //! one multiply-add for the state and one for the sum; `v_{n+1}` is the window's oldest value,
 //! so `Σ_k c^a_k` is added to its weight. The first interval to leave (`n = n0`) starts the
 //! states at `u_k = (c^b_k / e_k) y_0` (`T_k = c^a_k y_1 + c^b_k y_0`). A term with `e_k = 0`
-//! (underflowed) adds nothing and is left at zero. The push runs four coordinates at a time
-//! on blocks of eight terms (`crate::simd`), the number of terms padded with `g = e = 0`.
-//!   The fit horizon is `T = (horizon_steps + 1) h`; beyond it the tail accuracy is not
-//!   guaranteed (the merged slowest exponential drifts as `(λ_c s)²`).
+//! (underflowed) adds nothing and is left at zero. The states are stored in groups of four
+//! coordinates, block by block of eight terms (`crate::simd`), the number of terms padded
+//! with `g = e = 0`; the vector instance pushes two coordinates at a time.
 //!
 //! # Harmonic steady state
 //!
