@@ -16,6 +16,8 @@ use rheodyn::model::{Case, Model};
 use rheodyn::settings::{HistoryMethod, TimeSettings, TimeStep};
 use rheodyn::time::{Integrator, StepObserver, StepSignals};
 
+mod common;
+
 /// The shipped paper machine (`cases/paper_machine.toml`).
 fn paper_machine() -> rheodyn::model::Case {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml");
@@ -48,34 +50,10 @@ impl StepObserver for Sampled {
 }
 
 /// The paper machine at a constant 50 Hz, its kernels' α set to `alpha`, or every material
-/// elastic (`memoryless`): the case text edited and validated again (a validated case is not
-/// edited in place).
+/// elastic (`memoryless`).
 fn case_with_alpha(alpha: Option<f64>, memoryless: bool) -> Case {
     let c = paper_machine();
-    let mut text = String::new();
-    let mut in_material = false;
-    for line in c.text().lines() {
-        if line.starts_with('[') {
-            in_material = line.starts_with("[materials.");
-        }
-        let t = line.trim_start();
-        let kernel_key = ["A =", "alpha =", "beta ="]
-            .iter()
-            .any(|k| t.starts_with(k));
-        let out = if line.starts_with("run_up =") || line.starts_with("profile =") {
-            "speed_hz = 50.0".to_string()
-        } else if in_material && memoryless && t.starts_with("kernel =") {
-            "kernel = \"elastic\"".to_string()
-        } else if in_material && memoryless && kernel_key {
-            continue;
-        } else if let (true, Some(al), true) = (in_material, alpha, t.starts_with("alpha =")) {
-            format!("alpha = {al:?}")
-        } else {
-            line.to_string()
-        };
-        text.push_str(&out);
-        text.push('\n');
-    }
+    let text = common::edit_paper_case(c.text(), alpha, memoryless, Some(50.0));
     Case::parse(c.path(), &text).expect("the edited paper machine validates")
 }
 
@@ -231,25 +209,6 @@ fn tracking_bench(c: &mut Criterion) {
     g.finish();
 }
 
-/// The median criterion measured for `name` in the group (seconds per iteration).
-fn criterion_median(name: &str) -> Option<f64> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("target/criterion")
-        .join(TRACKING_GROUP)
-        .join(name)
-        .join("new/estimates.json");
-    let text = std::fs::read_to_string(dir).ok()?;
-    let at = text.find("\"median\"")?;
-    let rest = &text[at..];
-    let p = rest.find("\"point_estimate\":")? + "\"point_estimate\":".len();
-    let end = rest[p..].find([',', '}'])?;
-    rest[p..p + end]
-        .trim()
-        .parse::<f64>()
-        .ok()
-        .map(|ns| ns * 1e-9)
-}
-
 /// The fast history's cost per step (push + memory integral of a 6-vector, dt = 1e-4 s,
 /// 1e5-step horizon, tolerance 1e-10) of a one-term material against four-term ones (issue 20:
 /// a four-term material ≤ 1.3× a one-term one): the paper mount's kernel; four terms of one
@@ -369,8 +328,8 @@ fn main() {
         tracking_bench(&mut c);
         c.final_summary();
         let (p, t) = (
-            criterion_median("plain trace"),
-            criterion_median("derived + tracking"),
+            common::criterion_median(TRACKING_GROUP, "plain trace"),
+            common::criterion_median(TRACKING_GROUP, "derived + tracking"),
         );
         if let (Some(p), Some(t)) = (p, t) {
             println!(

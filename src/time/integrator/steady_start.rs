@@ -58,7 +58,7 @@ impl Integrator<'_> {
         let Rotor::Constant { speed_hz } = self.rotor else {
             return Err(SteadyStartError::NotConstantSpeed);
         };
-        if self.foundation.is_some() || !self.model.bases().is_empty() {
+        if !self.model.bases().is_empty() {
             return Err(SteadyStartError::Foundation);
         }
         let model = self.model;
@@ -102,7 +102,7 @@ impl Integrator<'_> {
                 f_hz: k as f64 * speed_hz,
             };
             let qk = d.lu().solve(&f).ok_or(singular)?;
-            if qk.iter().any(|z| !(z.re.is_finite() && z.im.is_finite())) {
+            if !qk.iter().all(|z| z.is_finite()) {
                 return Err(singular);
             }
             for i in 0..n {
@@ -198,12 +198,25 @@ mod tests {
         assert!(rest_worst > 1e-2, "from rest: {rest_worst:e}");
     }
 
-    /// The paper machine (two orders, four mounts, four absorbers) and the extrapolated
-    /// scheme's four levels: after whole rotor periods every level's coordinates,
-    /// velocities and accelerations are back where they started, to round-off.
+    /// The paper machine (four mounts, four absorbers, its two bearing forces of order 1 and
+    /// a third force of order 2) and the extrapolated scheme's four levels: after whole rotor
+    /// periods every level's coordinates, velocities and accelerations are back where they
+    /// started, to round-off.
     #[test]
     fn every_level_of_the_paper_machine_comes_back_after_whole_periods() {
-        let m = model("cases/paper_machine.toml");
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/paper_machine.toml");
+        let text = std::fs::read_to_string(&path).expect("the paper case");
+        let second = "[[force]]\nname = \"second\"\nkind = \"harmonic\"\nat = [0.0, 0.1, 0.0]\n\
+                      direction = \"y\"\namplitude = 5.0\norder = 2\n\n[rotor]";
+        // viscous damping in the mounts too (D̂ has its −iω̂C)
+        let text = text.replacen("[rotor]", second, 1).replace(
+            "material = \"mount\"",
+            "material = \"mount\"\ndamping = [400.0, 400.0, 400.0]",
+        );
+        let case = Case::parse(&path, &text).expect("case");
+        let m = Model::build(&case).expect("model");
+        assert_eq!(m.orders(), &[1, 2]);
         let f = 49.5;
         let h = 1.0 / (f * 40.0);
         let mut integ = integrator(&m, f, h, Scheme::Extrapolated);
@@ -247,6 +260,42 @@ mod tests {
             let ratio = w[0] / w[1];
             assert!((3.6..4.4).contains(&ratio), "{errors:?}: ratio {ratio}");
         }
+    }
+
+    /// An undamped elastic SDOF driven exactly at the scheme's own resonance
+    /// (`K = ω̂² M` to the bit) has no steady state: refused as singular at the order's
+    /// frequency.
+    #[test]
+    fn a_drive_at_the_discrete_resonance_is_refused_as_singular() {
+        let (f, h) = (3.0, 1e-3);
+        let w = 2.0 / h * (0.5 * (2.0 * PI * f * h)).tan();
+        let k = w * w * 100.0;
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/sdof.toml");
+        let text: String = std::fs::read_to_string(&path)
+            .expect("the SDOF case")
+            .lines()
+            .filter(|l| {
+                !["A =", "alpha =", "beta ="]
+                    .iter()
+                    .any(|p| l.starts_with(p))
+            })
+            .map(|l| match l {
+                l if l.starts_with("kernel =") => "kernel = \"elastic\"".to_string(),
+                l if l.starts_with("stiffness =") => format!("stiffness = [{k:?}, 0.0, 0.0]"),
+                l => l.to_string(),
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        let m = Model::build(&Case::parse(&path, &text).expect("case")).expect("model");
+        assert_eq!(m.stiffness[(0, 0)] - w * w * m.mass[(0, 0)], 0.0);
+        let integ = integrator(&m, f, h, Scheme::Newmark);
+        assert_eq!(
+            integ.steady_state().unwrap_err(),
+            SteadyStartError::Singular { f_hz: 3.0 }
+        );
+        // a hair off the resonance it has one
+        let integ = integrator(&m, f * (1.0 + 1e-9), h, Scheme::Newmark);
+        assert!(integ.steady_state().is_ok());
     }
 
     /// What has no steady state, or no steady start, is refused with the reason.
