@@ -16,7 +16,6 @@
 //! group).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
 use std::time::Duration;
 
 use criterion::Criterion;
@@ -27,30 +26,9 @@ fn manifest(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
 }
 
-/// Run the binary to the end and return its CPU time (user + system). The child is reaped by
-/// `wait4`, which gives its own rusage, not by `Child::wait`.
-#[allow(clippy::zombie_processes)]
+/// The CPU time of the binary run with `args` in `dir`.
 fn cpu_time(args: &[&str], dir: &Path) -> Duration {
-    let child = Command::new(env!("CARGO_BIN_EXE_rheodyn"))
-        .current_dir(dir)
-        .env("RAYON_NUM_THREADS", "1")
-        .args(args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("spawn");
-    let mut status = 0;
-    // SAFETY: an all-zero rusage is valid; wait4 fills it for our own child.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let pid = child.id() as libc::pid_t;
-    let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
-    assert_eq!(r, pid, "wait4");
-    assert!(
-        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
-        "{args:?} failed"
-    );
-    let tv = |t: libc::timeval| Duration::new(t.tv_sec as u64, 1000 * t.tv_usec as u32);
-    tv(usage.ru_utime) + tv(usage.ru_stime)
+    common::run_child(env!("CARGO_BIN_EXE_rheodyn"), args, dir, true).cpu
 }
 
 /// Time `args` as the benchmark `name` of the group.

@@ -14,10 +14,11 @@
 //! Run: `cargo bench --bench outputs` (one group: `cargo bench --bench outputs -- simulate_format`).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
+
+mod common;
 
 fn case_with_points(dir: &Path, n: usize) -> PathBuf {
     let mut text = std::fs::read_to_string(
@@ -37,29 +38,10 @@ fn case_with_points(dir: &Path, n: usize) -> PathBuf {
     p
 }
 
-/// Run the binary to the end; (wall time, peak resident memory in kB). The child is reaped
-/// by `wait4` (which gives its own rusage), not by `Child::wait`.
-#[allow(clippy::zombie_processes)]
+/// Run the binary to the end; (wall time, peak resident memory in kB).
 fn run(args: &[&str], dir: &Path) -> (Duration, i64) {
-    let t0 = Instant::now();
-    let child = Command::new(env!("CARGO_BIN_EXE_rheodyn"))
-        .current_dir(dir)
-        .args(args)
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("spawn");
-    let mut status = 0;
-    // SAFETY: an all-zero rusage is valid; wait4 fills it for our own child.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    let pid = child.id() as libc::pid_t;
-    let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
-    assert_eq!(r, pid, "wait4");
-    assert!(
-        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
-        "{args:?} failed"
-    );
-    (t0.elapsed(), usage.ru_maxrss)
+    let r = common::run_child(env!("CARGO_BIN_EXE_rheodyn"), args, dir, false);
+    (r.wall, r.max_rss_kb)
 }
 
 fn bench(c: &mut Criterion) {

@@ -2,7 +2,8 @@
 //!
 //! * one 1-D `float64` dataset per [`Channel`] at [`Channel::path`] (intermediate groups are
 //!   created), chunked ([`DEFAULT_CHUNK_ROWS`] rows), shuffle + deflate (level 1: on the paper
-//!   machine's trace 16 % faster to write than level 4, for a file 0.7 % larger),
+//!   machine's trace 16 % faster to write than level 4, for a file 0.7 % larger; the trace's
+//!   chunks shuffled and deflated by the sink and written whole, `chunks`),
 //!   unlimited maximum size and extended as rows arrive; unwritten space reads as NaN;
 //! * every dataset carries ASCII `units` and `long_name` attributes (non-ASCII text is
 //!   transliterated by [`to_ascii`](super::to_ascii));
@@ -61,7 +62,9 @@ use ::hdf5::types::VarLenUnicode;
 use ::hdf5::{Dataset, File, SimpleExtents};
 
 mod attrs;
+mod chunks;
 use attrs::{ascii, attrs_bytes, put_attr, put_attrs, put_scalar_attr};
+use chunks::ChunkWriter;
 
 use super::reserve::CLOSING_MARGIN;
 use super::{ensure_parent_dir, validate_channels};
@@ -117,6 +120,8 @@ struct Inner {
     names: Vec<String>,
     /// Per channel, rows not yet written to the file.
     buffers: Vec<Vec<f64>>,
+    /// Writes the main table's chunks whole (submodule `chunks`).
+    chunks: ChunkWriter,
     rows_written: u64,
     /// The last value of channel `time` written (when the first channel is `time`).
     last_time: Option<f64>,
@@ -148,7 +153,40 @@ struct ExtraTable {
     datasets: Vec<Dataset>,
     names: Vec<String>,
     buffers: Vec<Vec<f64>>,
+    chunks: ChunkWriter,
     rows_written: u64,
+}
+
+/// Per dataset, its rows from the start of the chunk (of `chunk` rows) holding row `rows` up
+/// to `rows`: what a [`ChunkWriter`] continuing the datasets keeps. Refused when a dataset is
+/// chunked otherwise (the writer writes whole chunks of that size).
+fn read_tails(
+    path: &Path,
+    datasets: &[Dataset],
+    names: &[String],
+    rows: u64,
+    chunk: usize,
+) -> Result<Vec<Vec<f64>>, OutputError> {
+    let len = |r: u64| {
+        usize::try_from(r).map_err(|_| OutputError::invalid(path, "dataset length overflows usize"))
+    };
+    let first = len(rows / chunk as u64 * chunk as u64)?;
+    let end = len(rows)?;
+    datasets
+        .iter()
+        .zip(names)
+        .map(|(ds, name)| {
+            if ds.chunk() != Some(vec![chunk]) {
+                return Err(OutputError::invalid(
+                    path,
+                    format!("dataset /{name} is not chunked in {chunk} rows"),
+                ));
+            }
+            ds.read_slice_1d::<f64, _>(first..end)
+                .map(|a| a.to_vec())
+                .map_err(|e| OutputError::hdf5(path, format!("read dataset /{name}"), e))
+        })
+        .collect()
 }
 
 /// Create the chunked, compressed, extendable 1-D dataset of `ch` with its attributes.
@@ -289,10 +327,12 @@ impl Inner {
         let start = usize::try_from(self.rows_written)
             .map_err(|_| OutputError::invalid(path, "dataset length overflows usize"))?;
         let end = start + k;
-        for ((ds, buf), name) in self.datasets.iter().zip(&self.buffers).zip(&self.names) {
+        let each = self.datasets.iter().zip(&self.buffers).zip(&self.names);
+        for (i, ((ds, buf), name)) in each.enumerate() {
             ds.resize(end)
                 .map_err(|e| OutputError::hdf5(path, format!("extend dataset /{name}"), e))?;
-            ds.write_slice(&buf[..k], start..end)
+            self.chunks
+                .write(i, ds, start as u64, &buf[..k])
                 .map_err(|e| OutputError::hdf5(path, format!("write dataset /{name}"), e))?;
         }
         if self.names.first().is_some_and(|n| n == "time") {
@@ -315,10 +355,13 @@ impl Inner {
             let start = usize::try_from(table.rows_written)
                 .map_err(|_| OutputError::invalid(path, "dataset length overflows usize"))?;
             let end = start + n;
-            for ((ds, buf), name) in table.datasets.iter().zip(&table.buffers).zip(&table.names) {
+            let each = table.datasets.iter().zip(&table.buffers).zip(&table.names);
+            for (i, ((ds, buf), name)) in each.enumerate() {
                 ds.resize(end)
                     .map_err(|e| OutputError::hdf5(path, format!("extend dataset /{name}"), e))?;
-                ds.write_slice(buf.as_slice(), start..end)
+                table
+                    .chunks
+                    .write(i, ds, start as u64, buf)
                     .map_err(|e| OutputError::hdf5(path, format!("write dataset /{name}"), e))?;
             }
             table.buffers.iter_mut().for_each(Vec::clear);
@@ -506,6 +549,7 @@ impl Hdf5Sink {
             chunk: DEFAULT_CHUNK_ROWS,
             names: Vec::new(),
             buffers: Vec::new(),
+            chunks: ChunkWriter::new(DEFAULT_CHUNK_ROWS, DEFLATE_LEVEL, Vec::new()),
             rows_written: 0,
             last_time: None,
             extra: Vec::new(),
@@ -608,6 +652,7 @@ impl Hdf5Sink {
                 datasets: Vec::new(),
                 names: Vec::new(),
                 buffers: Vec::new(),
+                chunks: ChunkWriter::new(EXTRA_CHUNK_ROWS, DEFLATE_LEVEL, Vec::new()),
                 rows_written: *n,
             };
             for ch in *chs {
@@ -616,6 +661,8 @@ impl Hdf5Sink {
                 t.names.push(name);
                 t.buffers.push(Vec::with_capacity(EXTRA_CHUNK_ROWS));
             }
+            let tails = read_tails(path, &t.datasets, &t.names, *n, EXTRA_CHUNK_ROWS)?;
+            t.chunks = ChunkWriter::new(EXTRA_CHUNK_ROWS, DEFLATE_LEVEL, tails);
             extra.push(t);
         }
         // every check passed: only now is the file changed
@@ -629,6 +676,8 @@ impl Hdf5Sink {
                     .map_err(|e| OutputError::hdf5(path, format!("cut dataset /{name}"), e))?;
             }
         }
+        // the rows of every dataset's last, partial chunk, for the chunk writer
+        let tails = read_tails(path, &datasets, &names, rows, chunk)?;
         let sync = std::fs::OpenOptions::new().write(true).open(path).ok();
         let inner = Inner {
             file,
@@ -638,6 +687,7 @@ impl Hdf5Sink {
             chunk,
             names,
             buffers,
+            chunks: ChunkWriter::new(chunk, DEFLATE_LEVEL, tails),
             rows_written: rows,
             last_time: None,
             closing: closing_margin(
@@ -731,6 +781,7 @@ impl ChannelSink for Hdf5Sink {
         }
         validate_channels(&path, channels)?;
         inner.chunk = chunk;
+        inner.chunks = ChunkWriter::new(chunk, DEFLATE_LEVEL, Vec::new());
         inner.closing = closing_margin(channels.len());
         inner.reserve_with(
             &path,
@@ -742,6 +793,7 @@ impl ChannelSink for Hdf5Sink {
             inner.datasets.push(ds);
             inner.names.push(name);
             inner.buffers.push(Vec::with_capacity(chunk));
+            inner.chunks.push_dataset();
         }
         for (name, value) in attrs {
             inner.root_attr(&path, name, value)?;
@@ -821,6 +873,7 @@ impl ChannelSink for Hdf5Sink {
             datasets: Vec::new(),
             names: Vec::new(),
             buffers: Vec::new(),
+            chunks: ChunkWriter::new(EXTRA_CHUNK_ROWS, DEFLATE_LEVEL, Vec::new()),
             rows_written: 0,
         };
         for ch in channels {
@@ -828,6 +881,7 @@ impl ChannelSink for Hdf5Sink {
             table.datasets.push(ds);
             table.names.push(name);
             table.buffers.push(Vec::with_capacity(EXTRA_CHUNK_ROWS));
+            table.chunks.push_dataset();
         }
         inner.extra.push(table);
         Ok(Some(inner.extra.len() - 1))
