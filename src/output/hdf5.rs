@@ -75,7 +75,8 @@ pub const DEFAULT_CHUNK_ROWS: usize = 4096;
 /// Fewest rows per chunk [`chunk_rows_for`] chooses (2 KiB of `f64`: compression and the chunk
 /// index stay efficient).
 pub const MIN_CHUNK_ROWS: usize = 256;
-/// Row-buffer memory [`chunk_rows_for`] aims at over all channels of a trace.
+/// Row-buffer memory [`chunk_rows_for`] aims at over all channels of a trace (the rows not yet
+/// written; the chunk writer keeps as much again, each channel's chunk still filling).
 pub const BUFFER_BUDGET_BYTES: usize = 8 << 20;
 
 /// Rows per chunk for a trace of `channels` channels: [`DEFAULT_CHUNK_ROWS`], or fewer (not

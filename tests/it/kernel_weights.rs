@@ -98,6 +98,53 @@ fn exponential_kernel_has_closed_form_weights() {
     }
 }
 
+/// Past `βh = 4` the later intervals' integrand `e^{−xu}` is resolved by `⌈x/4⌉` panels of
+/// Gauss–Legendre: at `βh` = 4.5 … 5000 the α = 1 weights of intervals 1, 2 and 7 (where
+/// `e^{−xj}` is still a normal double) keep the closed form of
+/// `exponential_kernel_has_closed_form_weights` to 1e−13 (one panel alone is 5e−12 off at
+/// `βh = 50`; `⌈(x mod 4)⌉` panels give none at `βh = 500`).
+#[test]
+fn later_interval_weights_at_large_step_rates_match_the_exponential_closed_form() {
+    let (a, h) = (0.3, 0.01);
+    for &x in &[4.5f64, 9.0, 50.0, 500.0, 5000.0] {
+        let beta = x / h;
+        let k = rk(a, 1.0, beta);
+        for &j in &[1usize, 2, 7] {
+            let e = (-x * j as f64).exp();
+            if e < 1e-300 {
+                continue;
+            }
+            let (wa, wb) = interval_weights(&k, h, j);
+            let ea = a * h * e * (x - 1.0 + (-x).exp()) / (x * x);
+            let eb = a * h * e * (1.0 - (1.0 + x) * (-x).exp()) / (x * x);
+            assert!(
+                (wa - ea).abs() < 1e-13 * ea,
+                "βh={x} j={j}: a {wa:e} vs {ea:e}"
+            );
+            assert!(
+                (wb - eb).abs() < 1e-13 * eb,
+                "βh={x} j={j}: b {wb:e} vs {eb:e}"
+            );
+        }
+    }
+}
+
+/// The weights hold the intervals asked for, and extending them appends the same weights a
+/// table built at once has.
+#[test]
+fn product_weights_hold_the_intervals_asked_for() {
+    let (k, h) = (rk(0.05, 0.3, 0.5), 1e-3);
+    let none = ProductWeights::new(&k, h, 0);
+    assert_eq!((none.len(), none.is_empty()), (0, true));
+    let mut w = ProductWeights::new(&k, h, 3);
+    assert_eq!((w.len(), w.is_empty()), (3, false));
+    w.extend_to(&k, h, 7);
+    w.extend_to(&k, h, 5); // already there: no change
+    assert_eq!(w.len(), 7);
+    assert_eq!(w, ProductWeights::new(&k, h, 7));
+    assert_eq!((w.a[6], w.b[6]), interval_weights(&k, h, 6));
+}
+
 #[test]
 fn node_weights_and_elastic_kernel() {
     let k = rk(0.01, 0.1, 0.05);
