@@ -74,18 +74,25 @@ fn weights_sum_to_the_kernel_integral() {
     }
 }
 
+/// The α = 1 weights in closed form: `a_j = A h e^{−xj} (x − 1 + e^{−x})/x²`,
+/// `b_j = A h e^{−xj} (1 − (1+x)e^{−x})/x²`, `x = βh`.
+fn exponential_weights(a: f64, h: f64, x: f64, j: usize) -> (f64, f64) {
+    let e = (-x * j as f64).exp();
+    (
+        a * h * e * (x - 1.0 + (-x).exp()) / (x * x),
+        a * h * e * (1.0 - (1.0 + x) * (-x).exp()) / (x * x),
+    )
+}
+
 #[test]
 fn exponential_kernel_has_closed_form_weights() {
-    // α = 1: a_j = A h e^{−xj} (x − 1 + e^{−x})/x², b_j = A h e^{−xj} (1 − (1+x)e^{−x})/x², x = βh
     let (a, h) = (0.3, 0.01);
     for &beta in &[100.0, 250.0, 500.0] {
         let x: f64 = beta * h;
         let k = rk(a, 1.0, beta);
         for &j in &[0usize, 1, 2, 7, 30] {
             let (wa, wb) = interval_weights(&k, h, j);
-            let e = (-x * j as f64).exp();
-            let ea = a * h * e * (x - 1.0 + (-x).exp()) / (x * x);
-            let eb = a * h * e * (1.0 - (1.0 + x) * (-x).exp()) / (x * x);
+            let (ea, eb) = exponential_weights(a, h, x, j);
             assert!(
                 (wa - ea).abs() < 2e-15 * ea,
                 "βh={x} j={j}: a {wa:e} vs {ea:e}"
@@ -100,8 +107,7 @@ fn exponential_kernel_has_closed_form_weights() {
 
 /// Past `βh = 4` the later intervals' integrand `e^{−xu}` is resolved by `⌈x/4⌉` panels of
 /// Gauss–Legendre: at `βh` = 4.5 … 5000 the α = 1 weights of intervals 1, 2 and 7 (where
-/// `e^{−xj}` is still a normal double) keep the closed form of
-/// `exponential_kernel_has_closed_form_weights` to 1e−13 (one panel alone is 5e−12 off at
+/// `e^{−xj}` is still a normal double) keep the closed form ([`exponential_weights`]) to 1e−13 (one panel alone is 5e−12 off at
 /// `βh = 50`; `⌈(x mod 4)⌉` panels give none at `βh = 500`).
 #[test]
 fn later_interval_weights_at_large_step_rates_match_the_exponential_closed_form() {
@@ -110,13 +116,11 @@ fn later_interval_weights_at_large_step_rates_match_the_exponential_closed_form(
         let beta = x / h;
         let k = rk(a, 1.0, beta);
         for &j in &[1usize, 2, 7] {
-            let e = (-x * j as f64).exp();
-            if e < 1e-300 {
+            if (-x * j as f64).exp() < 1e-300 {
                 continue;
             }
             let (wa, wb) = interval_weights(&k, h, j);
-            let ea = a * h * e * (x - 1.0 + (-x).exp()) / (x * x);
-            let eb = a * h * e * (1.0 - (1.0 + x) * (-x).exp()) / (x * x);
+            let (ea, eb) = exponential_weights(a, h, x, j);
             assert!(
                 (wa - ea).abs() < 1e-13 * ea,
                 "βh={x} j={j}: a {wa:e} vs {ea:e}"
