@@ -666,6 +666,9 @@ impl Hdf5Sink {
             t.chunks = ChunkWriter::new(EXTRA_CHUNK_ROWS, DEFLATE_LEVEL, tails);
             extra.push(t);
         }
+        // the rows of every dataset's last, partial chunk, for the chunk writer (refused when
+        // a dataset is chunked otherwise: a check, so before the file is changed)
+        let tails = read_tails(path, &datasets, &names, rows, chunk)?;
         // every check passed: only now is the file changed
         for (ds, name) in datasets.iter().zip(&names) {
             ds.resize(to_len(rows)?)
@@ -677,8 +680,6 @@ impl Hdf5Sink {
                     .map_err(|e| OutputError::hdf5(path, format!("cut dataset /{name}"), e))?;
             }
         }
-        // the rows of every dataset's last, partial chunk, for the chunk writer
-        let tails = read_tails(path, &datasets, &names, rows, chunk)?;
         let sync = std::fs::OpenOptions::new().write(true).open(path).ok();
         let inner = Inner {
             file,
