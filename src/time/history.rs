@@ -33,8 +33,11 @@
 //!   `φ_a(z) = ∫₀¹ e^{−zu}(1−u) du`, `φ_b(z) = ∫₀¹ e^{−zu} u du` (the quadrature lives with
 //!   the kernel: [`crate::kernel::soe::ExponentialSum::tail_coefficients`]). Since `R > 0` and the sum has relative error ≤ tol on `[δ, T]`, the tail error
 //!   is at most `tol ∫_δ^t R |y|`.
-//!   The window is [`DEFAULT_WINDOW`] = 32 steps: the local sum then costs about as much as the
-//!   ≈ 60–75 exponentials, and a longer window saves only ~2 terms per doubling. Memory is
+//!   The window is [`DEFAULT_WINDOW`] = 16 steps: halving it adds only ~2 exponentials (the
+//!   sum covers one more octave of `[δ, T]`), which the padding to eight terms often absorbs
+//!   (paper case, 1e6 steps at 1e−10: 62 → 64 terms, both 64 padded), while the window's dot
+//!   per coordinate halves; the bare step against a memoryless one went from 2.83× at 32 steps
+//!   to 2.57× at 16 (BENCHMARKS.md, "The bare step, session 7"). Memory is
 //!   `2 (n0 + 1) r` values for the (mirrored) ring buffer plus `5K + K r` for the K exponentials, all
 //!   allocated by `new` and `start`; `push` and `integral_without_newest` never allocate.
 //!   The fit horizon is `T = (horizon_steps + 1) h`; beyond it the tail accuracy is not
@@ -79,7 +82,7 @@ use crate::settings::{TimeStep, Tolerance};
 use crate::simd::{tail_index, Kernels, TAIL_BLOCK};
 
 /// Default local window of [`FastHistory`], in steps.
-pub const DEFAULT_WINDOW: usize = 32;
+pub const DEFAULT_WINDOW: usize = 16;
 
 /// Why a history could not be built.
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]

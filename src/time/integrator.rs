@@ -181,13 +181,14 @@ impl<'m> Integrator<'m> {
                 })?;
             keff -= &hs.stiffness * history.newest_weight();
             kprime -= &hs.stiffness * history.newest_weight();
-            let lt: Vec<f64> = l.transpose().iter().copied().collect();
+            let (lt, lt_stride) = MaterialMemory::transposed_factor(&l);
             let cols = (0..r)
                 .map(|c| sparse(l.column(c).iter().copied()))
                 .collect();
             memories.push(MaterialMemory {
                 l,
                 lt,
+                lt_stride,
                 history,
                 cols,
                 y: vec![0.0; r],
@@ -588,19 +589,12 @@ impl<'m> Integrator<'m> {
         }
         let sparse_factors = self.arrow.is_some();
         for (m, hs) in self.memories.iter_mut().zip(&mut s.histories) {
-            let r = m.y.len();
             if sparse_factors {
                 for (y, col) in m.y.iter_mut().zip(&m.cols) {
                     *y = col.iter().map(|&(i, l)| l * s.q[i]).sum();
                 }
             } else {
-                // y = Lᵀ q as an axpy sweep over the columns of Lᵀ (r × n, column-major)
-                m.y.fill(0.0);
-                for (col, qi) in m.lt.chunks_exact(r).zip(s.q.iter()) {
-                    for (y, c) in m.y.iter_mut().zip(col) {
-                        *y += c * qi;
-                    }
-                }
+                m.reduce_coordinates(self.kernels, s.q.as_slice());
             }
             m.history.push(hs, &m.y);
         }
