@@ -24,7 +24,9 @@ pub(super) struct ChunkWriter {
     tails: Vec<Vec<f64>>,
     shuffled: Vec<u8>,
     packed: Vec<u8>,
-    compressor: Compressor,
+    level: CompressionLvl,
+    /// Made at the first chunk written (a writer replaced before it costs no compressor).
+    compressor: Option<Compressor>,
 }
 
 impl std::fmt::Debug for ChunkWriter {
@@ -47,7 +49,8 @@ impl ChunkWriter {
             tails,
             shuffled: Vec::new(),
             packed: Vec::new(),
-            compressor: Compressor::new(level),
+            level,
+            compressor: None,
         }
     }
 
@@ -113,10 +116,13 @@ impl ChunkWriter {
                 self.shuffled[b * n + i] = byte;
             }
         }
-        let bound = self.compressor.zlib_compress_bound(self.shuffled.len());
-        self.packed.resize(bound, 0);
-        let len = self
+        let level = self.level;
+        let compressor = self
             .compressor
+            .get_or_insert_with(|| Compressor::new(level));
+        let bound = compressor.zlib_compress_bound(self.shuffled.len());
+        self.packed.resize(bound, 0);
+        let len = compressor
             .zlib_compress(&self.shuffled, &mut self.packed)
             .map_err(|e| ::hdf5::Error::from(format!("deflate a chunk: {e}")))?;
         let offset = [row0];
