@@ -14,6 +14,7 @@
 //! ([`checkpoint`]).
 
 mod checkpoint;
+mod flags;
 mod observer;
 mod outputs;
 
@@ -22,7 +23,6 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use super::claim::Staged;
-use super::export::check_extension;
 use super::simulate_plot::PlotCollector;
 use super::simulate_waterfall::{choose_channel, WaterfallCollector};
 use super::{default_output, load, Failure, EXIT_INTERRUPTED, EXIT_OK, EXIT_RUN_FAILED};
@@ -146,62 +146,7 @@ pub fn run(a: &Args) -> Result<i32, Failure> {
     let (settings, tolerance) = (plan.settings(), plan.tolerance());
     let (dt, every, history) = (settings.dt(), settings.every(), settings.history());
     let out = default_output(&case, a.output.as_ref(), "h5");
-    let ext = check_extension(&out, &["h5", "csv"], "-o")?;
-    if let Some(p) = &a.plot {
-        check_extension(p, &["svg"], "--plot")?;
-    }
-    if let Some(p) = &a.report {
-        check_extension(p, &["html"], "--report")?;
-    }
-    let orders_ext = a
-        .orders
-        .as_ref()
-        .map(|p| check_extension(p, &["csv", "uff"], "--orders"))
-        .transpose()?;
-    if a.uff_binary && orders_ext.as_deref() != Some("uff") {
-        return Err(Failure::bad_input(
-            "--uff-binary: it encodes the order tracks of --orders FILE.uff; give --orders FILE.uff",
-        ));
-    }
-    if let Some(p) = &a.orders {
-        if a.resume {
-            return Err(Failure::bad_input(format!(
-                "--orders {}: the order tracks are collected over the whole run; run again without --continue",
-                p.display()
-            )));
-        }
-    }
-    if let Some(p) = &a.srs {
-        check_extension(p, &["csv", "svg"], "--srs")?;
-        if a.resume {
-            return Err(Failure::bad_input(format!(
-                "--srs {}: the shock response spectra are collected over the whole run; run again without --continue",
-                p.display()
-            )));
-        }
-        let shock = case.bases().iter().any(|b| {
-            matches!(
-                b.signal,
-                rheodyn::model::BaseSignal::Pulse(_) | rheodyn::model::BaseSignal::Record(_)
-            )
-        });
-        if !shock || case.observers().is_empty() {
-            return Err(Failure::bad_input(format!(
-                "--srs {}: {}: the shock response spectra are those of the observed points under a [[base]] pulse or record; the case has {}",
-                p.display(),
-                a.case.display(),
-                if shock { "no [[observe]] point" } else { "no [[base]] pulse or record" }
-            )));
-        }
-    }
-    if let Some(p) = &a.waterfall {
-        check_extension(p, &["svg"], "--waterfall")?;
-        if a.resume {
-            return Err(Failure::bad_input(
-                "--waterfall cannot be combined with --continue: the spectra of the run before the checkpoint are not kept in it (run again without --continue)",
-            ));
-        }
-    }
+    let ext = flags::check(a, &case, &out)?;
     // checkpoints (--checkpoint-every, --continue): checked before any work
     let checkpoints = checkpoint::Checkpoints::new(
         &case,
