@@ -41,17 +41,23 @@ impl MaterialMemory {
 
     /// `y = Lᵀ q` (the reduced coordinates of this material).
     pub(super) fn reduce_coordinates(&mut self, kernels: Kernels, q: &[f64]) {
-        let r = self.y.len();
-        if self.lt_stride == PAD {
-            let out = kernels.padded_product(&self.lt, q);
-            self.y.copy_from_slice(&out[..r]);
-        } else {
-            // an axpy sweep over the columns of Lᵀ
-            self.y.fill(0.0);
-            for (col, qi) in self.lt.chunks_exact(r).zip(q) {
-                for (y, c) in self.y.iter_mut().zip(col) {
-                    *y += c * qi;
-                }
+        transposed_product(kernels, &self.lt, self.lt_stride, q, &mut self.y);
+    }
+}
+
+/// `y = Lᵀ q` for `Lᵀ` stored as by [`MaterialMemory::transposed_factor`] (`stride` rows per
+/// column, `y.len()` of them used): one padded product when `stride = PAD`, an axpy sweep over
+/// the columns otherwise.
+fn transposed_product(kernels: Kernels, lt: &[f64], stride: usize, q: &[f64], y: &mut [f64]) {
+    let r = y.len();
+    if stride == PAD {
+        let out = kernels.padded_product(lt, q);
+        y.copy_from_slice(&out[..r]);
+    } else {
+        y.fill(0.0);
+        for (col, qi) in lt.chunks_exact(stride).zip(q) {
+            for (yi, c) in y.iter_mut().zip(col) {
+                *yi += c * qi;
             }
         }
     }
@@ -76,5 +82,33 @@ pub(super) fn memory_integral(mem: &MaterialMemory, input: &[f64], out: &mut [f6
     let h = &input[mem.offset..mem.offset + mem.y.len()];
     for ((o, y), hj) in out.iter_mut().zip(&mem.y).zip(h) {
         *o = w0 * y + hj;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `y = Lᵀ q` through the stored factor equals nalgebra's product, for a factor of at most
+    /// `PAD` columns (the padded product, both kernel instances) and of more (the sweep).
+    #[test]
+    fn reduced_coordinates_are_the_transposed_factor_times_q() {
+        for (n, r) in [(10, 6), (10, 1), (16, 16), (40, 17), (30, 25)] {
+            let l = DMatrix::from_fn(n, r, |i, j| ((i * 7 + j * 13) % 11) as f64 / 3.0 - 1.5);
+            let q: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+            let exact = l.transpose() * nalgebra::DVector::from_column_slice(&q);
+            let (lt, stride) = MaterialMemory::transposed_factor(&l);
+            assert_eq!(stride, if r <= PAD { PAD } else { r });
+            for kernels in [Kernels::detect(), Kernels::PORTABLE] {
+                let mut y = vec![f64::NAN; r];
+                transposed_product(kernels, &lt, stride, &q, &mut y);
+                for (a, b) in y.iter().zip(exact.iter()) {
+                    assert!(
+                        (a - b).abs() <= 1e-14 * (1.0 + b.abs()),
+                        "n {n} r {r}: {a} vs {b}"
+                    );
+                }
+            }
+        }
     }
 }
