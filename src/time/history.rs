@@ -37,7 +37,7 @@
 //!   sum covers one more octave of `[δ, T]`), which the padding to eight terms often absorbs
 //!   (paper case, 1e6 steps at 1e−10: 62 → 64 terms, both 64 padded), while the window's dot
 //!   per coordinate halves; the bare step against a memoryless one went from 2.83× at 32 steps
-//!   to 2.57× at 16 (BENCHMARKS.md, "The bare step, session 7"). Memory is
+//!   to 2.57× at 16 (BENCHMARKS.md, "Current figures"). Memory is
 //!   `2 (n0 + 1) r` values for the (mirrored) ring buffer plus `5K + K r` for the K exponentials, all
 //!   allocated by `new` and `start`; `push` and `integral_without_newest` never allocate.
 //!   The fit horizon is `T = (horizon_steps + 1) h`; beyond it the tail accuracy is not
