@@ -8,7 +8,8 @@
 //!
 //! An observed axis whose largest tracked acceleration is round-off
 //! ([`crate::frequency::negligible::structurally_zero`] against the order's loudest axis) is
-//! printed `zero (not excited)`, not as a level.
+//! printed `zero (not excited)`, not as a level; so is one in the overall table whose largest
+//! overall velocity is round-off against the loudest axis's.
 
 use std::fmt;
 
@@ -391,6 +392,13 @@ fn overall_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary) -> fmt::Result {
         "  {:<w$} {:>21} {:>9} {:>19} {:>4} {:>21}",
         "point", "velocity mm/s RMS", "t s", "level dB", "zone", "run max mm/s"
     )?;
+    // an axis whose largest overall velocity is round-off against the loudest axis's is
+    // not excited (the lateral axis of a symmetric machine), as in the order tables
+    let loudest = s
+        .overall
+        .iter()
+        .filter_map(|a| a.run_velocity_mm_s.map(|p| p.value))
+        .fold(0.0, f64::max);
     for a in &s.overall {
         let name = if a.vertical {
             format!("{} (v)", a.name())
@@ -399,6 +407,12 @@ fn overall_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary) -> fmt::Result {
         };
         if s.windows == 0 {
             writeln!(f, "  {name:<w$} {}", s.not_tracked())?;
+            continue;
+        }
+        if a.run_velocity_mm_s
+            .is_none_or(|p| structurally_zero(p.value, loudest))
+        {
+            writeln!(f, "  {name:<w$} zero (not excited)")?;
             continue;
         }
         writeln!(

@@ -9,7 +9,10 @@
 //!    coverage) and **summary tables**: per load order the peak level, the band peak, the
 //!    judged operating level with its speed and margin and the peak velocity, per observed
 //!    point and axis; the overall levels with the judged zone; absorber strokes against their
-//!    clearance (mm); foundation forces (N); the programme's segments;
+//!    clearance (mm); foundation forces (N); the programme's segments. An axis whose level is
+//!    round-off against the loudest axis of its table
+//!    ([`crate::frequency::negligible::structurally_zero`]) reads `zero (not excited)`, as in
+//!    the printed summary; its cells keep their values as data (`data-key`, `data-value`);
 //! 4. **the figures** ([`Figure`]: the run-up plot, the Campbell diagram, the waterfall; each an
 //!    SVG embedded as a `data:image/svg+xml;base64` image, so that the element ids of one
 //!    figure can never clash with another's);
@@ -33,6 +36,7 @@ use base64::Engine as _;
 use super::svg::xml_escape;
 use super::AttrValue;
 use crate::evaluation::RunUpSummary;
+use crate::frequency::negligible::structurally_zero;
 
 /// One figure of the report: an SVG document and its caption.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -129,6 +133,19 @@ impl RunReport<'_> {
                 }
             }
         };
+        // a cell of an axis that does not move (structurally zero): its value kept as data, the
+        // text `text` instead of a round-off number
+        let quiet = |key: &str, text: &str| -> String {
+            match lookup(key) {
+                None => "<td>–</td>".into(),
+                Some(v) => format!(
+                    r#"<td class="zero" data-key="{}" data-value="{}">{}</td>"#,
+                    xml_escape(key),
+                    xml_escape(&exact(v)),
+                    xml_escape(text)
+                ),
+            }
+        };
         let mut o = String::new();
         let _ = writeln!(o, "<!DOCTYPE html>");
         let _ = writeln!(o, r#"<html lang="en"><head><meta charset="utf-8">"#);
@@ -215,9 +232,37 @@ impl RunReport<'_> {
                     if banded { "<th>band peak, dB</th>" } else { "" },
                     if limited { "<th>margin, dB</th>" } else { "" },
                 );
+                let loudest = ord
+                    .axes
+                    .iter()
+                    .filter_map(|a| a.acceleration.map(|p| p.value))
+                    .fold(0.0, f64::max);
                 for a in &ord.axes {
                     let k = format!("order{}.{}", ord.order, a.name());
                     let mut row = format!("<tr><th>{}</th>", xml_escape(&a.name()));
+                    if a.acceleration
+                        .is_none_or(|p| structurally_zero(p.value, loudest))
+                    {
+                        // as the printed summary: zero (not excited), not a round-off level
+                        let mut keys = vec![
+                            format!("{k}.peak_level_db"),
+                            format!("{k}.peak_level_db_speed_hz"),
+                        ];
+                        if banded {
+                            keys.push(format!("{k}.band_peak_level_db"));
+                        }
+                        keys.push(format!("{k}.operating_level_db"));
+                        keys.push(format!("{k}.operating_level_db_speed_hz"));
+                        if limited {
+                            keys.push(format!("{k}.margin_db"));
+                        }
+                        keys.push(format!("{k}.peak_velocity_mm_s"));
+                        for (i, key) in keys.iter().enumerate() {
+                            row += &quiet(key, if i == 0 { "zero (not excited)" } else { "" });
+                        }
+                        let _ = writeln!(o, "{row}</tr>");
+                        continue;
+                    }
                     row += &cell(&format!("{k}.peak_level_db"), PLAIN);
                     row += &cell(&format!("{k}.peak_level_db_speed_hz"), PLAIN);
                     if banded {
@@ -248,8 +293,37 @@ impl RunReport<'_> {
                 o,
                 r#"<section id="overall"><h2>Overall levels (every order) and zones</h2><table><tr><th>point.axis</th><th>operation velocity, mm/s RMS</th><th>at, Hz</th><th>operation level, dB</th><th>run's largest velocity, mm/s RMS</th><th>zone</th></tr>"#
             );
+            let loudest = self
+                .summary
+                .overall
+                .iter()
+                .filter_map(|a| a.run_velocity_mm_s.map(|p| p.value))
+                .fold(0.0, f64::max);
             for a in &self.summary.overall {
                 let k = a.name();
+                if a.run_velocity_mm_s
+                    .is_none_or(|p| structurally_zero(p.value, loudest))
+                {
+                    let keys = [
+                        "overall_velocity_mm_s",
+                        "overall_velocity_mm_s_speed_hz",
+                        "overall_level_db",
+                        "run_overall_velocity_mm_s",
+                        "zone",
+                    ];
+                    let cells: String = keys
+                        .iter()
+                        .enumerate()
+                        .map(|(i, f)| {
+                            quiet(
+                                &format!("{k}.{f}"),
+                                if i == 0 { "zero (not excited)" } else { "" },
+                            )
+                        })
+                        .collect();
+                    let _ = writeln!(o, "<tr><th>{}</th>{cells}</tr>", xml_escape(&k));
+                    continue;
+                }
                 let v3 = Show {
                     digits: 3,
                     scale: 1.0,

@@ -331,6 +331,59 @@ fn response_says_zero_for_channels_zero_by_symmetry() {
     assert!(out.contains("  paw1.x: max 82."), "{out}");
 }
 
+/// The run-up summary's overall table says `zero (not excited)` for the lateral axis the
+/// symmetric paper machine does not move (its level is round-off, about −218 dB), as the order
+/// table does, and prints the levels of the axes that move; so do both tables of the HTML
+/// report (which showed −195 dB and a margin of 265 dB there).
+#[test]
+fn simulate_overall_table_says_zero_for_an_axis_not_excited() {
+    let w = Work::new();
+    let out = w.ok(&[
+        "simulate",
+        "cases/paper_machine.toml",
+        "--duration",
+        "0.5",
+        "-o",
+        "s.csv",
+        "--report",
+        "s.html",
+    ]);
+    let table: Vec<&str> = out
+        .lines()
+        .skip_while(|l| !l.starts_with("overall ("))
+        .skip(2)
+        .take_while(|l| l.starts_with("  "))
+        .collect();
+    assert_eq!(table.len(), 6, "{out}");
+    for l in &table {
+        let name = l.split_whitespace().next().unwrap_or("");
+        if name.ends_with(".y") {
+            assert!(l.trim_end().ends_with("zero (not excited)"), "{l}");
+        } else {
+            assert!(l.contains(" @ ") && !l.contains("zero"), "{l}");
+        }
+    }
+    // and the HTML report's tables: the row says so, its values stay in the cells' data
+    let html = w.read("s.html");
+    for table in ["order1", "overall"] {
+        let at = html.find(&format!("id=\"{table}\"")).expect(table);
+        for (axis, zero) in [("paw1.x", false), ("paw1.y", true), ("paw3.y", true)] {
+            let from = html[at..]
+                .find(&format!("<tr><th>{axis}</th>"))
+                .unwrap_or_else(|| panic!("{table}: {axis}"));
+            let row = &html[at + from..];
+            let row = &row[..row.find("</tr>").expect("row end")];
+            assert_eq!(
+                row.contains(">zero (not excited)</td>"),
+                zero,
+                "{table}: {row}"
+            );
+            assert_eq!(row.contains("data-digits"), !zero, "{table}: {row}");
+            assert!(row.contains("data-key=\""), "{table}: {row}");
+        }
+    }
+}
+
 #[test]
 fn tune_vary_damping_is_no_worse_than_tuning_alone() {
     let w = Work::new();
