@@ -14,7 +14,7 @@
 use std::fmt;
 
 use super::segments::OperatingSource;
-use super::summary::{AxisSummary, Extreme, OrderSummary, Peak, RunUpSummary};
+use super::summary::{AxisSummary, Extreme, OrderSummary, OverallSummary, Peak, RunUpSummary};
 use crate::frequency::negligible::structurally_zero;
 use crate::output::AttrValue;
 
@@ -223,11 +223,7 @@ fn at(p: Option<Peak>, digits: usize) -> String {
 }
 
 fn order_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary, o: &OrderSummary) -> fmt::Result {
-    let loudest = o
-        .axes
-        .iter()
-        .filter_map(|a| a.acceleration.map(|p| p.value))
-        .fold(0.0, f64::max);
+    let not_excited = o.not_excited();
     writeln!(
         f,
         "order {}: level = {} ; velocity = mm/s RMS ; value @ rotor Hz",
@@ -250,15 +246,13 @@ fn order_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary, o: &OrderSummary) -
         write!(f, " {:>9}", "margin")?;
     }
     writeln!(f, " {:>19} {:>19}", "peak vel", "operation vel")?;
-    for a in &o.axes {
+    for (i, a) in o.axes.iter().enumerate() {
         let name = if a.vertical {
             format!("{} (v)", a.name())
         } else {
             a.name()
         };
-        let zero = a
-            .acceleration
-            .is_none_or(|p| structurally_zero(p.value, loudest));
+        let zero = not_excited[i];
         if s.windows == 0 {
             writeln!(f, "  {name:<w$} {}", s.not_tracked())?;
             continue;
@@ -392,14 +386,9 @@ fn overall_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary) -> fmt::Result {
         "  {:<w$} {:>21} {:>9} {:>19} {:>4} {:>21}",
         "point", "velocity mm/s RMS", "t s", "level dB", "zone", "run max mm/s"
     )?;
-    // an axis whose largest overall velocity is round-off against the loudest axis's is
-    // not excited (the lateral axis of a symmetric machine), as in the order tables
-    let loudest = s
-        .overall
-        .iter()
-        .filter_map(|a| a.run_velocity_mm_s.map(|p| p.value))
-        .fold(0.0, f64::max);
-    for a in &s.overall {
+    // an axis the machine does not move (the lateral axis of a symmetric machine)
+    let not_excited = OverallSummary::not_excited(&s.overall);
+    for (i, a) in s.overall.iter().enumerate() {
         let name = if a.vertical {
             format!("{} (v)", a.name())
         } else {
@@ -409,9 +398,7 @@ fn overall_table(f: &mut fmt::Formatter<'_>, s: &RunUpSummary) -> fmt::Result {
             writeln!(f, "  {name:<w$} {}", s.not_tracked())?;
             continue;
         }
-        if a.run_velocity_mm_s
-            .is_none_or(|p| structurally_zero(p.value, loudest))
-        {
+        if not_excited[i] {
             writeln!(f, "  {name:<w$} zero (not excited)")?;
             continue;
         }

@@ -35,8 +35,8 @@ use base64::Engine as _;
 
 use super::svg::xml_escape;
 use super::AttrValue;
+use crate::evaluation::summary::OverallSummary;
 use crate::evaluation::RunUpSummary;
-use crate::frequency::negligible::structurally_zero;
 
 /// One figure of the report: an SVG document and its caption.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -232,17 +232,11 @@ impl RunReport<'_> {
                     if banded { "<th>band peak, dB</th>" } else { "" },
                     if limited { "<th>margin, dB</th>" } else { "" },
                 );
-                let loudest = ord
-                    .axes
-                    .iter()
-                    .filter_map(|a| a.acceleration.map(|p| p.value))
-                    .fold(0.0, f64::max);
-                for a in &ord.axes {
+                let not_excited = ord.not_excited();
+                for (a, &zero) in ord.axes.iter().zip(&not_excited) {
                     let k = format!("order{}.{}", ord.order, a.name());
                     let mut row = format!("<tr><th>{}</th>", xml_escape(&a.name()));
-                    if a.acceleration
-                        .is_none_or(|p| structurally_zero(p.value, loudest))
-                    {
+                    if zero {
                         // as the printed summary: zero (not excited), not a round-off level
                         let mut keys = vec![
                             format!("{k}.peak_level_db"),
@@ -293,17 +287,10 @@ impl RunReport<'_> {
                 o,
                 r#"<section id="overall"><h2>Overall levels (every order) and zones</h2><table><tr><th>point.axis</th><th>operation velocity, mm/s RMS</th><th>at, Hz</th><th>operation level, dB</th><th>run's largest velocity, mm/s RMS</th><th>zone</th></tr>"#
             );
-            let loudest = self
-                .summary
-                .overall
-                .iter()
-                .filter_map(|a| a.run_velocity_mm_s.map(|p| p.value))
-                .fold(0.0, f64::max);
-            for a in &self.summary.overall {
+            let not_excited = OverallSummary::not_excited(&self.summary.overall);
+            for (a, &zero) in self.summary.overall.iter().zip(&not_excited) {
                 let k = a.name();
-                if a.run_velocity_mm_s
-                    .is_none_or(|p| structurally_zero(p.value, loudest))
-                {
+                if zero {
                     let keys = [
                         "overall_velocity_mm_s",
                         "overall_velocity_mm_s_speed_hz",

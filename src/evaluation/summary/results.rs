@@ -133,7 +133,30 @@ pub struct OverallSummary {
     pub zone: Option<char>,
 }
 
+/// Per value (`None`: no window), whether it is round-off against the largest of them
+/// ([`crate::frequency::negligible::structurally_zero`]): an axis the machine does not move.
+fn not_excited(values: impl Iterator<Item = Option<f64>> + Clone) -> Vec<bool> {
+    let loudest = values.clone().flatten().fold(0.0, f64::max);
+    values
+        .map(|v| v.is_none_or(|v| crate::frequency::negligible::structurally_zero(v, loudest)))
+        .collect()
+}
+
+impl OrderSummary {
+    /// Per axis (in `axes` order), whether its largest tracked acceleration is round-off
+    /// against the order's loudest axis: printed `zero (not excited)`, not as a level.
+    pub fn not_excited(&self) -> Vec<bool> {
+        not_excited(self.axes.iter().map(|a| a.acceleration.map(|p| p.value)))
+    }
+}
+
 impl OverallSummary {
+    /// Per overall axis of `overall` (in its order), whether its largest overall velocity is
+    /// round-off against the loudest axis's: printed `zero (not excited)`.
+    pub fn not_excited(overall: &[OverallSummary]) -> Vec<bool> {
+        not_excited(overall.iter().map(|a| a.run_velocity_mm_s.map(|p| p.value)))
+    }
+
     /// `<point>.<axis>`.
     pub fn name(&self) -> String {
         format!("{}.{}", self.point, self.axis)
