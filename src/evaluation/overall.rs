@@ -72,37 +72,44 @@ pub fn band_rms(x: &[f64], h: f64, lo: f64, hi: f64) -> f64 {
     }
     let nf = n as f64;
     let tm = 0.5 * (nf - 1.0);
-    let xm = x.iter().sum::<f64>() / nf;
-    let (mut sxt, mut stt) = (0.0, 0.0);
-    for (i, &v) in x.iter().enumerate() {
-        let d = i as f64 - tm;
-        sxt += d * (v - xm);
-        stt += d * d;
-    }
-    let slope = sxt / stt;
     let m = n.next_power_of_two();
     SPECTRA.with(|cell| {
         let sp = &mut *cell.borrow_mut();
-        if sp.hann.len() > HANN_KEPT {
-            sp.hann.clear();
+        if sp.windows.len() > HANN_KEPT {
+            sp.windows.clear();
         }
-        let (hann, hann_power) = sp.hann.entry(n).or_insert_with(|| {
-            let w: Vec<f64> = (0..n)
+        let window = sp.windows.entry(n).or_insert_with(|| {
+            let hann: Vec<f64> = (0..n)
                 .map(|i| 0.5 * (1.0 - (2.0 * PI * i as f64 / nf).cos()))
                 .collect();
-            let p = w.iter().map(|w| w * w).sum();
-            (w, p)
+            let power = hann.iter().map(|w| w * w).sum();
+            let centred: Vec<f64> = (0..n).map(|i| i as f64 - tm).collect();
+            // Σ (i − t_m)² = n (n² − 1) / 12, summed as the direct sum does
+            let spread = centred.iter().map(|d| d * d).sum();
+            Window {
+                hann,
+                centred,
+                power,
+                spread,
+            }
         });
-        let hann_power = *hann_power;
+        // least-squares mean and slope against the centred index (Σ d_i = 0, so
+        // Σ d_i (x_i − x̄) = Σ d_i x_i)
+        let (sx, sxt) = sum_and_moment(x, &window.centred);
+        let xm = sx / nf;
+        let slope = sxt / window.spread;
         let plan = sp.planner.plan_fft_forward(m);
         sp.input.clear();
-        sp.input.extend(
-            x.iter()
-                .zip(hann.iter())
-                .enumerate()
-                .map(|(i, (&v, &w))| w * (v - xm - slope * (i as f64 - tm))),
-        );
         sp.input.resize(m, 0.0);
+        for (((y, &v), &w), &d) in sp
+            .input
+            .iter_mut()
+            .zip(x)
+            .zip(&window.hann)
+            .zip(&window.centred)
+        {
+            *y = w * (v - xm - slope * d);
+        }
         sp.output.resize(m / 2 + 1, Complex64::new(0.0, 0.0));
         sp.scratch
             .resize(plan.get_scratch_len(), Complex64::new(0.0, 0.0));
@@ -122,34 +129,75 @@ pub fn band_rms(x: &[f64], h: f64, lo: f64, hi: f64) -> f64 {
         } else {
             0
         };
-        let sum: f64 = (first..end.max(first))
-            .map(|k| {
-                let twice = if k == 0 || 2 * k == m { 1.0 } else { 2.0 };
-                twice * sp.output[k].norm_sqr()
-            })
-            .sum();
-        (sum / (m as f64 * hann_power)).sqrt()
+        // the bins strictly between 0 and M/2 twice (four partial sums), those two once
+        let a = first.clamp(1, m / 2);
+        let inner = &sp.output[a..end.clamp(a, m / 2)];
+        let mut part = [0.0f64; 4];
+        let chunks = inner.chunks_exact(4);
+        let rest: f64 = chunks.remainder().iter().map(|z| z.norm_sqr()).sum();
+        for c in chunks {
+            for (p, z) in part.iter_mut().zip(c) {
+                *p += z.norm_sqr();
+            }
+        }
+        let mut sum = 2.0 * ((part[0] + part[1]) + (part[2] + part[3]) + rest);
+        if first == 0 && end > 0 {
+            sum += sp.output[0].norm_sqr();
+        }
+        if first <= m / 2 && end > m / 2 {
+            sum += sp.output[m / 2].norm_sqr();
+        }
+        (sum / (m as f64 * window.power)).sqrt()
     })
 }
 
-/// The per-thread FFT plans (by length), the Hann windows (and their power `Σ w²`) by window
-/// length and the buffers of [`band_rms`]: sized once, reused by every window (a run-up's
-/// windows differ in length by a step or a few as the speed changes).
+/// `(Σ x_i, Σ d_i x_i)` with eight partial sums each (independent lanes, so that the loop
+/// vectorises instead of waiting on one addition after another).
+fn sum_and_moment(x: &[f64], d: &[f64]) -> (f64, f64) {
+    let (mut s, mut t) = ([0.0f64; 8], [0.0f64; 8]);
+    let (xc, dc) = (x.chunks_exact(8), d.chunks_exact(8));
+    let (xr, dr) = (xc.remainder(), dc.remainder());
+    for (xb, db) in xc.zip(dc) {
+        for i in 0..8 {
+            s[i] += xb[i];
+            t[i] += db[i] * xb[i];
+        }
+    }
+    let (mut sx, mut sxt) = (s.iter().sum::<f64>(), t.iter().sum::<f64>());
+    for (v, e) in xr.iter().zip(dr) {
+        sx += v;
+        sxt += e * v;
+    }
+    (sx, sxt)
+}
+
+/// What [`band_rms`] keeps of a window length `n`: the periodic Hann window, the centred
+/// index `i − (n−1)/2` the trend is fitted against, `Σ w²` and `Σ (i − (n−1)/2)²`.
+struct Window {
+    hann: Vec<f64>,
+    centred: Vec<f64>,
+    power: f64,
+    spread: f64,
+}
+
+/// The per-thread FFT plans (by length), the [`Window`]s by length and the buffers of
+/// [`band_rms`]: sized once, reused by every window (a run-up's windows differ in length by a
+/// step or a few as the speed changes).
 struct Spectra {
     planner: realfft::RealFftPlanner<f64>,
-    hann: std::collections::HashMap<usize, (Vec<f64>, f64)>,
+    windows: std::collections::HashMap<usize, Window>,
     input: Vec<f64>,
     output: Vec<Complex64>,
     scratch: Vec<Complex64>,
 }
 
-/// Window lengths whose Hann window [`band_rms`] keeps (~13 kB each at 1600 samples).
+/// Window lengths whose [`Window`] [`band_rms`] keeps (~26 kB each at 1600 samples).
 const HANN_KEPT: usize = 512;
 
 thread_local! {
     static SPECTRA: std::cell::RefCell<Spectra> = std::cell::RefCell::new(Spectra {
         planner: realfft::RealFftPlanner::new(),
-        hann: std::collections::HashMap::new(),
+        windows: std::collections::HashMap::new(),
         input: Vec::new(),
         output: Vec::new(),
         scratch: Vec::new(),
@@ -292,24 +340,24 @@ impl OverallBuilder {
         let t = revs.iter().flat_map(|r| r.t.iter()).sum::<f64>() / n as f64;
         let speed = revs.iter().flat_map(|r| r.speed.iter()).sum::<f64>() / n as f64;
         let range = self.range_hz.unwrap_or_else(|| iso_range_hz(speed));
-        let gather = |i: usize, acc: bool| -> Vec<f64> {
-            let mut x = Vec::with_capacity(n);
+        // one buffer for every axis' samples in turn
+        let mut x = Vec::with_capacity(n);
+        let (lo, hi) = range;
+        let mut rms = |i: usize, acc: bool| -> f64 {
+            x.clear();
             for r in &revs {
                 x.extend_from_slice(if acc { &r.acc[i] } else { &r.vel[i] });
             }
-            x
+            band_rms(&x, self.h, lo, hi)
         };
-        let (lo, hi) = range;
+        let velocity_mm_s = (0..self.axes.len()).map(|i| 1e3 * rms(i, false)).collect();
+        let accel_rms = (0..self.axes.len()).map(|i| rms(i, true)).collect();
         OverallWindow {
             t,
             speed_hz: speed,
             range_hz: range,
-            velocity_mm_s: (0..self.axes.len())
-                .map(|i| 1e3 * band_rms(&gather(i, false), self.h, lo, hi))
-                .collect(),
-            accel_rms: (0..self.axes.len())
-                .map(|i| band_rms(&gather(i, true), self.h, lo, hi))
-                .collect(),
+            velocity_mm_s,
+            accel_rms,
         }
     }
 }

@@ -401,8 +401,8 @@ impl FastHistory {
     /// `Σ_{j=1}^{n+1} W_j y_{n+1−j}` after `y_0 … y_n` were pushed to `st` (zero if none).
     pub fn integral_without_newest(&self, st: &FastState, out: &mut [f64]) {
         assert_eq!(out.len(), self.dim);
-        out.fill(0.0);
         if st.count == 0 {
+            out.fill(0.0);
             return;
         }
         let n = st.count - 1;
