@@ -168,11 +168,7 @@ impl PlotCollector {
                     let steady = columns.get(&id.level()).map_or_else(Vec::new, |l| {
                         grid.iter().copied().zip(l.iter().copied()).collect()
                     });
-                    let peak = tracked
-                        .iter()
-                        .copied()
-                        .filter(|p| p.1.is_finite())
-                        .max_by(|a, b| a.1.total_cmp(&b.1));
+                    let peak = TrackedCurve::peak_of(tracked);
                     Some(TrackedCurve {
                         name: name.clone(),
                         tracked: tracked.clone(),

@@ -75,7 +75,7 @@ pub fn band_rms(x: &[f64], h: f64, lo: f64, hi: f64) -> f64 {
     let m = n.next_power_of_two();
     SPECTRA.with(|cell| {
         let sp = &mut *cell.borrow_mut();
-        if sp.windows.len() > HANN_KEPT {
+        if sp.windows.len() > WINDOWS_KEPT {
             sp.windows.clear();
         }
         let window = sp.windows.entry(n).or_insert_with(|| {
@@ -192,7 +192,7 @@ struct Spectra {
 }
 
 /// Window lengths whose [`Window`] [`band_rms`] keeps (~26 kB each at 1600 samples).
-const HANN_KEPT: usize = 512;
+const WINDOWS_KEPT: usize = 512;
 
 thread_local! {
     static SPECTRA: std::cell::RefCell<Spectra> = std::cell::RefCell::new(Spectra {

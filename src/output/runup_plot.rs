@@ -105,8 +105,20 @@ pub struct TrackedCurve {
     pub time_s: Vec<f64>,
     /// (rotor speed Hz, steady-state level dB), ascending speed.
     pub steady: Vec<(f64, f64)>,
-    /// (speed Hz, dB) of the largest tracked level.
+    /// (speed Hz, dB) of the largest tracked level ([`TrackedCurve::peak_of`]).
     pub peak: Option<(f64, f64)>,
+}
+
+impl TrackedCurve {
+    /// The (speed Hz, dB) of the largest finite level of `tracked` (`None` if there is none):
+    /// what [`TrackedCurve::peak`] marks.
+    pub fn peak_of(tracked: &[(f64, f64)]) -> Option<(f64, f64)> {
+        tracked
+            .iter()
+            .copied()
+            .filter(|p| p.1.is_finite())
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    }
 }
 
 /// The tracked stroke of one absorber stage.

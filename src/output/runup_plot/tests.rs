@@ -44,11 +44,7 @@ fn resonance_plot(strokes: Vec<StrokeCurve>) -> RunUpPlot {
                     (f, sdof_level(f, fn_hz, 0.05, gain))
                 })
                 .collect();
-            let peak = tracked
-                .iter()
-                .copied()
-                .filter(|p| p.1.is_finite())
-                .max_by(|a, b| a.1.total_cmp(&b.1));
+            let peak = TrackedCurve::peak_of(&tracked);
             TrackedCurve {
                 name: name.to_owned(),
                 tracked,

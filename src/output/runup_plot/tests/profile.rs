@@ -204,11 +204,7 @@ fn four_peaks_at_one_speed_keep_their_labels_apart() {
                     )
                 })
                 .collect();
-            let peak = tracked
-                .iter()
-                .copied()
-                .filter(|p| p.1.is_finite())
-                .max_by(|a, b| a.1.total_cmp(&b.1));
+            let peak = TrackedCurve::peak_of(&tracked);
             TrackedCurve {
                 name: format!("paw{}", j + 1),
                 tracked,
