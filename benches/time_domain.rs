@@ -71,7 +71,10 @@ fn vmhwm_kb() -> u64 {
 fn child(spec: &str) {
     let parts: Vec<&str> = spec.split(',').collect();
     let (method, steps): (&str, usize) = (parts[0], parts[1].parse().expect("steps"));
-    let case = case_with_alpha(None, method == "memoryless");
+    // "one-exponential": both kernels at α = 1 (R = A e^{−βs}, one exponential each), so the
+    // fast history is its window, one tail term (padded to a block) and the memory's products
+    let one = (method == "one-exponential").then_some(1.0);
+    let case = case_with_alpha(one, method == "memoryless");
     let model = Model::build(&case).expect("the model assembles");
     let history = if method == "direct" {
         HistoryMethod::Direct

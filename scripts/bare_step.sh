@@ -7,16 +7,20 @@
 # Printed per build: the medians of the rates, and the median and quartiles of the rounds'
 # fast/memoryless ratios.
 #
-# usage: scripts/bare_step.sh ROUNDS BENCH_A BENCH_B [STEPS]
+# FAST=one-exponential runs, in place of the fast history of the paper's kernels, the same case
+# with both kernels at alpha = 1 (one exponential each): the memory's fixed cost per step (its
+# products, window and ring), whatever the number of exponentials.
+#
+# usage: [FAST=one-exponential] scripts/bare_step.sh ROUNDS BENCH_A BENCH_B [STEPS]
 #   BENCH_x: a time_domain bench executable (cargo bench --bench time_domain --no-run prints it;
 #   build the other commit in its own worktree and target directory)
 set -eu
-R=$1; A=$2; B=$3; S=${4:-1000000}
+R=$1; A=$2; B=$3; S=${4:-1000000}; F=${FAST:-fast}
 rate() { RHEODYN_BENCH_CHILD="$1,$S" "$2" | cut -d' ' -f1; }
 for _ in $(seq "$R"); do
   for x in A B; do
     exe=${!x}
-    f1=$(rate fast "$exe"); m=$(rate memoryless "$exe"); f2=$(rate fast "$exe")
+    f1=$(rate "$F" "$exe"); m=$(rate memoryless "$exe"); f2=$(rate "$F" "$exe")
     echo "$x $f1 $m $f2"
   done
 done | python3 -c '
@@ -28,8 +32,8 @@ for line in sys.stdin:
 for x, v in sorted(d.items()):
     r = [2 * m / (a + b) for a, m, b in v]
     q = st.quantiles(r, n=4) if len(r) > 1 else [r[0]] * 3
-    print(x, "fast %.2f M steps/s" % (st.median(y for a, m, b in v for y in (a, b)) / 1e6),
+    print(x, sys.argv[1], "%.2f M steps/s" % (st.median(y for a, m, b in v for y in (a, b)) / 1e6),
           "memoryless %.2f M steps/s" % (st.median(m for a, m, b in v) / 1e6),
-          "fast/memoryless per step: median %.2f, quartiles %.2f-%.2f" % (st.median(r), q[0], q[2]),
+          sys.argv[1] + "/memoryless per step: median %.2f, quartiles %.2f-%.2f" % (st.median(r), q[0], q[2]),
           "rounds", len(v))
-'
+' "$F"

@@ -20,6 +20,10 @@
 //!   and differencing would leave round-off couplings of relative size ε between coordinates
 //!   in the near-identity block, amplified by `4/h²` into spurious forces — visible at small
 //!   steps in coordinates that symmetry keeps at rest.
+//! * After the step, `y_m = L_mᵀ q_{n+1}` of every material is pushed to its history: one
+//!   product per material, or, when the materials' ranks add up to at most 16 (the column
+//!   padding), one product of the stacked factors `[L_1ᵀ; L_2ᵀ; …]` for all of them (the same
+//!   sums row by row, so the same numbers bit for bit; the paper case: ranks 6 + 4).
 //! * Models with more than 16 coordinates (the column padding) and the arrow structure of
 //!   absorber chains on a body are stepped by the arrow-structured solve (the crate-private
 //!   `time::arrow`: Schur complement of the chains) instead of the dense product.
@@ -62,7 +66,7 @@ mod memory;
 mod steady_start;
 
 pub(crate) use memory::low_rank_factor;
-use memory::{memory_integral, MaterialMemory};
+use memory::{memory_integral, stacked_columns, MaterialMemory};
 pub use steady_start::SteadyStartError;
 
 /// How the step solves for `q_{n+1}`.
@@ -94,6 +98,11 @@ pub struct Integrator<'m> {
     load_offset: usize,
     q_new: Vec<f64>,
     memories: Vec<MaterialMemory>,
+    /// `[L_1ᵀ; L_2ᵀ; …]` (all materials' factors stacked, `Σ r_m ≤ PAD` rows, each of the n
+    /// columns padded to `PAD` rows) when the step is the dense fused product: every
+    /// material's `y_m = L_mᵀ q` is then one [`Kernels::padded_product`], row for row the
+    /// same sums as one product per material.
+    stacked_factor: Option<Vec<f64>>,
     /// The arrow-structured solve, used instead of `update` when present.
     arrow: Option<ArrowUpdate>,
     f: DVector<f64>,
@@ -244,6 +253,8 @@ impl<'m> Integrator<'m> {
         }
         let factors: Vec<&DMatrix<f64>> = memories.iter().map(|m| &m.l).collect();
         let memories_width: usize = memories.iter().map(|m| m.y.len()).sum();
+        let stacked_factor = (arrow.is_none() && memories.len() > 1 && memories_width <= PAD)
+            .then(|| MaterialMemory::transposed_factor(&stacked_columns(&factors)).0);
         let derived = DerivedQuantities::from_factors(model, &factors);
         let foundation_width = FoundationDrive::signal_count(model);
         let observed = model
@@ -279,6 +290,7 @@ impl<'m> Integrator<'m> {
             load_offset,
             q_new: vec![0.0; n],
             memories,
+            stacked_factor,
             arrow,
             f: DVector::zeros(n),
             row: vec![0.0; width],
@@ -588,15 +600,26 @@ impl<'m> Integrator<'m> {
             finite &= q.is_finite() && an.is_finite();
         }
         let sparse_factors = self.arrow.is_some();
-        for (m, hs) in self.memories.iter_mut().zip(&mut s.histories) {
-            if sparse_factors {
-                for (y, col) in m.y.iter_mut().zip(&m.cols) {
-                    *y = col.iter().map(|&(i, l)| l * s.q[i]).sum();
-                }
-            } else {
-                m.reduce_coordinates(self.kernels, s.q.as_slice());
+        if let Some(lt) = &self.stacked_factor {
+            let y = self.kernels.padded_product(lt, s.q.as_slice());
+            let mut at = 0;
+            for (m, hs) in self.memories.iter_mut().zip(&mut s.histories) {
+                let r = m.y.len();
+                m.y.copy_from_slice(&y[at..at + r]);
+                at += r;
+                m.history.push(hs, &m.y);
             }
-            m.history.push(hs, &m.y);
+        } else {
+            for (m, hs) in self.memories.iter_mut().zip(&mut s.histories) {
+                if sparse_factors {
+                    for (y, col) in m.y.iter_mut().zip(&m.cols) {
+                        *y = col.iter().map(|&(i, l)| l * s.q[i]).sum();
+                    }
+                } else {
+                    m.reduce_coordinates(self.kernels, s.q.as_slice());
+                }
+                m.history.push(hs, &m.y);
+            }
         }
         if let Some(d) = &self.foundation {
             d.push(self.model, &mut s.histories[nm..]);

@@ -63,6 +63,13 @@ fn transposed_product(kernels: Kernels, lt: &[f64], stride: usize, q: &[f64], y:
     }
 }
 
+/// `[L_1, L_2, …]`: the factors side by side (n × Σ r_m), so that `Lᵀ q` of the result is
+/// every material's `y_m = L_mᵀ q` one after the other.
+pub(super) fn stacked_columns(factors: &[&DMatrix<f64>]) -> DMatrix<f64> {
+    let columns: Vec<_> = factors.iter().flat_map(|l| l.column_iter()).collect();
+    DMatrix::from_columns(&columns)
+}
+
 /// `K = L Lᵀ` with L of the rank of K (eigenvalues below `n ε λ_max` dropped).
 pub(crate) fn low_rank_factor(k: &DMatrix<f64>) -> DMatrix<f64> {
     let n = k.nrows();
@@ -108,6 +115,39 @@ mod tests {
                         "n {n} r {r}: {a} vs {b}"
                     );
                 }
+            }
+        }
+    }
+
+    /// All materials' `y_m` from the stacked factor are, bit for bit, the products of each
+    /// material's own factor (each row's sum runs over the same columns in the same order).
+    #[test]
+    fn stacked_factor_gives_every_material_its_own_product() {
+        let n = 10;
+        let factors: Vec<DMatrix<f64>> = [6, 1, 4]
+            .iter()
+            .enumerate()
+            .map(|(m, &r)| {
+                DMatrix::from_fn(n, r, |i, j| {
+                    ((i * 7 + j * 13 + m * 5) % 11) as f64 / 3.0 - 1.5
+                })
+            })
+            .collect();
+        let refs: Vec<&DMatrix<f64>> = factors.iter().collect();
+        let stacked = stacked_columns(&refs);
+        assert_eq!((stacked.nrows(), stacked.ncols()), (n, 11));
+        let (lt, stride) = MaterialMemory::transposed_factor(&stacked);
+        assert_eq!(stride, PAD);
+        let q: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        for kernels in [Kernels::detect(), Kernels::PORTABLE] {
+            let all = kernels.padded_product(&lt, &q);
+            let mut at = 0;
+            for l in &factors {
+                let (own, own_stride) = MaterialMemory::transposed_factor(l);
+                let mut y = vec![f64::NAN; l.ncols()];
+                transposed_product(kernels, &own, own_stride, &q, &mut y);
+                assert_eq!(&all[at..at + l.ncols()], &y[..]);
+                at += l.ncols();
             }
         }
     }
