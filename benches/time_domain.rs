@@ -71,6 +71,11 @@ fn vmhwm_kb() -> u64 {
 fn child(spec: &str) {
     let parts: Vec<&str> = spec.split(',').collect();
     let (method, steps): (&str, usize) = (parts[0], parts[1].parse().expect("steps"));
+    let methods = ["direct", "fast", "memoryless", "one-exponential"];
+    assert!(
+        methods.contains(&method),
+        "RHEODYN_BENCH_CHILD: unknown method {method:?}, expected one of {methods:?}"
+    );
     // "one-exponential": both kernels at α = 1 (R = A e^{−βs}, one exponential each), so the
     // fast history is its window, one tail term (padded to a block) and the memory's products
     let one = (method == "one-exponential").then_some(1.0);
