@@ -4,12 +4,14 @@
 //! of once per file (BENCHMARKS.md, "Test suite build").
 //!
 //! The shared helpers: `common` (independent references, the catalogue of reference problems,
-//! the proptest configuration) and `cli_common` (the working directory, runner and readers of
-//! the tests that run `rheodyn` as a child process). The binary needs the `cli` feature
-//! (Cargo.toml), which implies `hdf5`.
+//! the proptest configuration), `cli_common` (the working directory, runner and readers of
+//! the tests that run `rheodyn` as a child process) and `svg_layout` (the layout checker of
+//! every plot kind, which `plot_layout` runs). The binary needs the `cli` feature (Cargo.toml),
+//! which implies `hdf5`.
 
 mod cli_common;
 mod common;
+mod svg_layout;
 
 mod accuracy;
 mod arrow_solve;
@@ -21,12 +23,14 @@ mod case_errors_values;
 mod case_fuzz;
 mod case_guards;
 mod case_rotor;
+mod case_valid_variants;
 mod channels;
 mod checkpoint;
 mod cli;
 mod cli_checkpoint;
 mod cli_engineering;
 mod cli_no_rotor;
+mod cli_run_end;
 mod cli_run_up;
 mod cli_tables;
 mod cli_uff;
@@ -47,14 +51,18 @@ mod history;
 mod html_report;
 mod kernel_weights;
 mod multi_term;
+mod output_lifecycle;
+mod output_live_run;
 mod output_roundtrip;
 mod output_safety;
 mod paper_reproduction;
 mod plans;
+mod plans_rules;
 mod plot_layout;
 mod run_up;
 mod run_up_plot;
 mod shock;
+mod spec_layout;
 mod stdout_full;
 mod study;
 mod study_resume;

@@ -25,6 +25,27 @@ pub const CASES: [&str; 9] = [
     "two_mass_absorber",
 ];
 
+/// A `simulate` no machine finishes before a test signals or inspects it: the paper machine
+/// for 20000 s (2e8 steps, ~8e5 steps/s here), every 100th step written; then `rest`.
+pub fn long_simulate<'a>(rest: &[&'a str]) -> Vec<&'a str> {
+    let run = [
+        "simulate",
+        "cases/paper_machine.toml",
+        "--duration",
+        "20000",
+        "--every",
+        "100",
+    ];
+    run.iter().chain(rest).copied().collect()
+}
+
+/// A `response` whose table takes a second or more to write (the sdof case at 1e6
+/// frequencies); then `rest`.
+pub fn long_response<'a>(rest: &[&'a str]) -> Vec<&'a str> {
+    let run = ["response", "cases/sdof.toml", "--points", "1000000"];
+    run.iter().chain(rest).copied().collect()
+}
+
 pub const EXIT_BAD_INPUT: i32 = 2;
 pub const EXIT_RUN_FAILED: i32 = 3;
 pub const EXIT_CANNOT_VALIDATE: i32 = 4;
