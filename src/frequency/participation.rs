@@ -22,7 +22,17 @@ pub const NAMED_SHARE: f64 = 0.05;
 
 /// Kinetic-energy fraction of every coordinate of a shape.
 pub fn energy_fractions(model: &Model, shape: &DVector<Complex64>) -> Vec<f64> {
-    let mv = model.mass.map(|x| Complex64::new(x, 0.0)) * shape;
+    // `M v` in one pass over the real mass matrix, column by column (no complex copy of `M`:
+    // at 1000 absorbers that copy and its product were a third of `check`)
+    let mut mv = vec![Complex64::new(0.0, 0.0); model.dim()];
+    for (column, &vj) in model.mass.column_iter().zip(shape.iter()) {
+        if vj == Complex64::new(0.0, 0.0) {
+            continue;
+        }
+        for (o, &mij) in mv.iter_mut().zip(column.iter()) {
+            *o += vj * mij;
+        }
+    }
     let parts: Vec<f64> = (0..model.dim())
         .map(|i| (shape[i].conj() * mv[i]).re)
         .collect();
@@ -37,7 +47,11 @@ pub fn energy_fractions(model: &Model, shape: &DVector<Complex64>) -> Vec<f64> {
 /// `(coordinate, share)` of a shape's largest kinetic-energy shares, largest first: the
 /// largest, then those ≥ [`NAMED_SHARE`], four at most.
 pub fn largest_shares(model: &Model, shape: &DVector<Complex64>) -> Vec<(usize, f64)> {
-    let p = energy_fractions(model, shape);
+    largest_of(&energy_fractions(model, shape))
+}
+
+/// [`largest_shares`] of the fractions `p`.
+fn largest_of(p: &[f64]) -> Vec<(usize, f64)> {
     // largest first; shares equal to 1e−9 (identical absorbers) in coordinate order, so that
     // the name of a mode does not depend on round-off
     let mut order: Vec<usize> = (0..p.len()).collect();
@@ -58,7 +72,8 @@ pub fn mode_label(model: &Model, mode: &ComplexMode) -> String {
 
 /// The name of a shape by its largest shares (see the module documentation).
 pub fn shape_label(model: &Model, shape: &DVector<Complex64>) -> String {
-    let shares = largest_shares(model, shape);
+    let p = energy_fractions(model, shape);
+    let shares = largest_of(&p);
     let Some(&(lead, _)) = shares.first() else {
         return String::new();
     };
@@ -73,7 +88,6 @@ pub fn shape_label(model: &Model, shape: &DVector<Complex64>) -> String {
     }
     let body = |i: usize| matches!(model.coordinates[i], Coordinate::Body(_));
     if !shares.iter().any(|&(i, _)| body(i)) {
-        let p = energy_fractions(model, shape);
         if let Some(b) = (0..p.len())
             .filter(|&i| body(i))
             .max_by(|&a, &b| p[a].total_cmp(&p[b]))
@@ -151,4 +165,79 @@ pub fn normalised_shape(model: &Model, mode: &ComplexMode) -> Vec<ShapeComponent
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Case;
+
+    /// The paper machine with a full inertia matrix and an offset centre of mass, so that the
+    /// mass matrix couples translations and rotations (off-diagonal terms).
+    fn coupled_model() -> Model {
+        let path = std::path::Path::new("cases/paper_machine.toml");
+        let text = std::fs::read_to_string(path).expect("the shipped case");
+        let plain = "inertia = [26.0, 26.0, 14.6]";
+        assert!(text.contains(plain));
+        let text = text.replace(
+            plain,
+            "inertia = [[26.0, 0.5, -0.2], [0.5, 26.0, 0.1], [-0.2, 0.1, 14.6]]\n\
+             centre_of_mass = [0.1, 0.0, -0.02]",
+        );
+        Model::build(&Case::parse(path, &text).expect("case")).expect("model")
+    }
+
+    /// `p_i = Re(v̄_i Σ_j M_ij v_j) / Σ_k Re(v̄_k Σ_j M_kj v_j)`, entry by entry.
+    fn fractions_by_entries(model: &Model, v: &DVector<Complex64>) -> Vec<f64> {
+        let n = model.dim();
+        let part = |i: usize| {
+            let mut s = Complex64::new(0.0, 0.0);
+            for j in 0..n {
+                s += Complex64::new(model.mass[(i, j)], 0.0) * v[j];
+            }
+            (v[i].conj() * s).re
+        };
+        let parts: Vec<f64> = (0..n).map(part).collect();
+        let total: f64 = parts.iter().sum();
+        parts.iter().map(|p| p / total).collect()
+    }
+
+    #[test]
+    fn energy_fractions_are_the_entrywise_shares_and_sum_to_one() {
+        let model = coupled_model();
+        let n = model.dim();
+        assert!(
+            (0..n).any(|i| (0..n).any(|j| i != j && model.mass[(i, j)] != 0.0)),
+            "the test needs a coupled mass matrix"
+        );
+        // complex shapes with some coordinates at rest (the columns the product skips)
+        for seed in 0..4u32 {
+            let v = DVector::from_fn(n, |i, _| {
+                let k = (i as u32 * 7 + seed * 13) % 11;
+                if k.is_multiple_of(4) {
+                    Complex64::new(0.0, 0.0)
+                } else {
+                    Complex64::new(k as f64 - 5.0, (k * k) as f64 / 7.0 - 3.0)
+                }
+            });
+            let p = energy_fractions(&model, &v);
+            let r = fractions_by_entries(&model, &v);
+            for (a, b) in p.iter().zip(&r) {
+                assert!((a - b).abs() <= 1e-14, "{a} against {b}");
+            }
+            assert!((p.iter().sum::<f64>() - 1.0).abs() <= 1e-14);
+        }
+        // a shape moving one absorber mass only (its mass is diagonal): all its energy there
+        let a = n - 1;
+        let v = DVector::from_fn(n, |i, _| {
+            if i == a {
+                Complex64::new(0.3, -0.4)
+            } else {
+                Complex64::new(0.0, 0.0)
+            }
+        });
+        let p = energy_fractions(&model, &v);
+        assert_eq!(p[a], 1.0);
+        assert!(p.iter().enumerate().all(|(i, &x)| i == a || x == 0.0));
+    }
 }
