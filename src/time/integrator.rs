@@ -517,26 +517,24 @@ impl<'m> Integrator<'m> {
             finite &= q.is_finite() && an.is_finite();
         }
         let sparse_factors = self.arrow.is_some();
-        if let Some(lt) = &self.stacked_factor {
-            let y = self.kernels.padded_product(lt, s.q.as_slice());
-            let mut at = 0;
-            for (m, hs) in self.memories.iter_mut().zip(&mut s.histories) {
-                let r = m.y.len();
+        let stacked = self
+            .stacked_factor
+            .as_ref()
+            .map(|lt| self.kernels.padded_product(lt, s.q.as_slice()));
+        let mut at = 0;
+        for (m, hs) in self.memories.iter_mut().zip(&mut s.histories) {
+            let r = m.y.len();
+            if let Some(y) = &stacked {
                 m.y.copy_from_slice(&y[at..at + r]);
-                at += r;
-                m.history.push(hs, &m.y);
-            }
-        } else {
-            for (m, hs) in self.memories.iter_mut().zip(&mut s.histories) {
-                if sparse_factors {
-                    for (y, col) in m.y.iter_mut().zip(&m.cols) {
-                        *y = col.iter().map(|&(i, l)| l * s.q[i]).sum();
-                    }
-                } else {
-                    m.reduce_coordinates(self.kernels, s.q.as_slice());
+            } else if sparse_factors {
+                for (y, col) in m.y.iter_mut().zip(&m.cols) {
+                    *y = col.iter().map(|&(i, l)| l * s.q[i]).sum();
                 }
-                m.history.push(hs, &m.y);
+            } else {
+                m.reduce_coordinates(self.kernels, s.q.as_slice());
             }
+            at += r;
+            m.history.push(hs, &m.y);
         }
         if let Some(d) = &self.foundation {
             d.push(self.model, &mut s.histories[nm..]);
