@@ -4,7 +4,7 @@
 //! errors (exit 2, nothing written).
 
 use crate::cli_common::{csv_table, num, Work};
-use crate::run_up_plot::text_boxes::assert_text_apart;
+use crate::text_boxes::assert_text_apart;
 
 fn class_count(svg: &str, class: &str) -> usize {
     let doc = roxmltree::Document::parse(svg).expect("XML");

@@ -5,13 +5,16 @@
 //!
 //! The shared helpers: `common` (independent references, the catalogue of reference problems,
 //! the proptest configuration), `cli_common` (the working directory, runner and readers of
-//! the tests that run `rheodyn` as a child process) and `svg_layout` (the layout checker of
-//! every plot kind, which `plot_layout` runs). The binary needs the `cli` feature (Cargo.toml),
+//! the tests that run `rheodyn` as a child process), `text_boxes` (the text-box width model,
+//! the library's test support file itself) and `svg_layout` (the layout checker of every plot
+//! kind built on it, which `plot_layout` runs). The binary needs the `cli` feature (Cargo.toml),
 //! which implies `hdf5`.
 
 mod cli_common;
 mod common;
 mod svg_layout;
+#[path = "../../src/output/runup_plot/text_boxes.rs"]
+mod text_boxes;
 
 mod accuracy;
 mod arrow_solve;

@@ -4,6 +4,7 @@
 
 use crate::cli_common::Work;
 use crate::svg_layout::*;
+use crate::text_boxes::num;
 /// Paths of panel `id`: (stroke colour, dashed).
 fn panel_paths(doc: &roxmltree::Document<'_>, id: &str) -> Vec<(String, bool)> {
     doc.descendants()

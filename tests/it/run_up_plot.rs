@@ -4,11 +4,8 @@
 //! `src/output/runup_plot/text_boxes.rs`, 0.6 em per character, 0.65 em bold) and must
 //! neither meet another nor leave the canvas.
 
-#[path = "../../src/output/runup_plot/text_boxes.rs"]
-pub(crate) mod text_boxes;
-
 use crate::cli_common::Work;
-use text_boxes::assert_text_apart;
+use crate::text_boxes::assert_text_apart;
 
 fn plot(w: &Work, extra: &[&str], name: &str) -> (String, String) {
     let svg = format!("{name}.svg");

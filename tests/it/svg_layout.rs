@@ -2,11 +2,11 @@
 //! are in `plot_layout`.
 //!
 //! [`check_layout`] reads a rendered document and estimates the box of every `<text>` from
-//! its attributes (a width model independent of the renderers' code, the one of the run-up
-//! layout: a character advances 0.6 em, 0.65 em bold; the box reaches 0.8 em above the
-//! baseline and 0.25 em below it; `font-size`, `font-weight` and `text-anchor` inherited
-//! from the nearest element that sets them; `transform="rotate(-90 cx cy)"` turns the box
-//! about `(cx, cy)`). It asserts:
+//! its attributes by the width model of `crate::text_boxes` (`src/output/runup_plot/
+//! text_boxes.rs`, the run-up plot's, independent of the renderers' code: a character
+//! advances 0.6 em, 0.65 em bold; the box reaches 0.8 em above the baseline and 0.25 em below
+//! it; `font-size`, `font-weight` and `text-anchor` inherited from the nearest element that
+//! sets them; `transform="rotate(-90 cx cy)"` turns the box about `(cx, cy)`). It asserts:
 //! 1. every text box lies on the canvas (the root's `width` × `height`);
 //! 2. no two text boxes share interior;
 //! 3. off the data: the data regions are the panels' plot areas (the `<rect>`s of the
@@ -24,6 +24,7 @@
 //! (Campbell, waterfall) is one more test calling it.
 
 use crate::cli_common::Work;
+use crate::text_boxes::{num, text_box, text_of};
 
 /// An axis-aligned box (pixels).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,21 +86,6 @@ impl Layout {
     }
 }
 
-fn inherited<'a>(n: roxmltree::Node<'a, '_>, name: &str) -> Option<&'a str> {
-    n.ancestors()
-        .filter(|a| a.is_element())
-        .find_map(|a| a.attribute(name))
-}
-
-pub(crate) fn num(n: roxmltree::Node<'_, '_>, name: &str) -> f64 {
-    let v = n
-        .attribute(name)
-        .unwrap_or_else(|| panic!("no {name} on {n:?}"));
-    v.trim_end_matches("px")
-        .parse()
-        .unwrap_or_else(|e| panic!("{name}={v:?} of {n:?}: {e}"))
-}
-
 fn rect_of(n: roxmltree::Node<'_, '_>) -> Rect {
     let (x, y) = (num(n, "x"), num(n, "y"));
     Rect {
@@ -115,58 +101,10 @@ fn in_legend(n: roxmltree::Node<'_, '_>) -> bool {
         .any(|a| a.attribute("class") == Some("legend"))
 }
 
-/// The box of a `<text>` by the width model (module docs).
+/// The box of a `<text>` by the width model (module docs, `crate::text_boxes`).
 fn text_rect(t: roxmltree::Node<'_, '_>, text: &str) -> Rect {
-    let size: f64 = inherited(t, "font-size")
-        .unwrap_or("16")
-        .trim_end_matches("px")
-        .parse()
-        .expect("font-size");
-    let bold = matches!(inherited(t, "font-weight"), Some("bold" | "700"));
-    let w = text.chars().count() as f64 * size * if bold { 0.65 } else { 0.6 };
-    let (x, y) = (num(t, "x"), num(t, "y"));
-    let x0 = match inherited(t, "text-anchor").unwrap_or("start") {
-        "middle" => x - w / 2.0,
-        "end" => x - w,
-        _ => x,
-    };
-    let r = Rect {
-        x0,
-        y0: y - 0.8 * size,
-        x1: x0 + w,
-        y1: y + 0.25 * size,
-    };
-    assert!(
-        t.ancestors()
-            .skip(1)
-            .all(|a| a.attribute("transform").is_none()),
-        "a transformed group around {text:?}: not modelled"
-    );
-    let Some(tr) = t.attribute("transform") else {
-        return r;
-    };
-    let args: Vec<f64> = tr
-        .trim()
-        .trim_start_matches("rotate(")
-        .trim_end_matches(')')
-        .split([' ', ','])
-        .filter(|s| !s.is_empty())
-        .map(|s| s.parse().unwrap_or_else(|e| panic!("{tr}: {e}")))
-        .collect();
-    assert!(
-        tr.trim().starts_with("rotate(") && args.len() == 3 && args[0] == -90.0,
-        "unexpected transform {tr} on {text:?}"
-    );
-    let (cx, cy) = (args[1], args[2]);
-    // rotation by −90° (y down): (x, y) → (cx + (y − cy), cy − (x − cx))
-    let rot = |px: f64, py: f64| (cx + (py - cy), cy - (px - cx));
-    let (a, b) = (rot(r.x0, r.y0), rot(r.x1, r.y1));
-    Rect {
-        x0: a.0.min(b.0),
-        y0: a.1.min(b.1),
-        x1: a.0.max(b.0),
-        y1: a.1.max(b.1),
-    }
+    let [x0, y0, x1, y1] = text_box(t, text);
+    Rect { x0, y0, x1, y1 }
 }
 
 /// Check the layout of a rendered plot (module docs); panics naming what is wrong.
@@ -208,11 +146,7 @@ pub fn check_layout(svg: &str) -> Layout {
     }
     let mut texts = Vec::new();
     for t in doc.descendants().filter(|n| n.has_tag_name("text")) {
-        let text: String = t
-            .descendants()
-            .filter(|n| n.is_text())
-            .filter_map(|n| n.text())
-            .collect();
+        let text = text_of(t);
         if text.trim().is_empty() {
             continue;
         }
@@ -284,12 +218,7 @@ pub fn check_layout(svg: &str) -> Layout {
             y1: f64::NEG_INFINITY,
         });
         for t in g.descendants().filter(|n| n.has_tag_name("text")) {
-            let text: String = t
-                .descendants()
-                .filter(|n| n.is_text())
-                .filter_map(|n| n.text())
-                .collect();
-            let r = text_rect(t, &text);
+            let r = text_rect(t, &text_of(t));
             lr = Rect {
                 x0: lr.x0.min(r.x0),
                 y0: lr.y0.min(r.y0),

@@ -1,14 +1,16 @@
-//! Test support (also included by `tests/it/run_up_plot.rs`): the box of every `<text>` of a
-//! rendered SVG document, estimated from its attributes alone, and the check that no two
-//! boxes intersect and every box lies on the canvas.
+//! Test support (also included by the integration tests, `tests/it/main.rs`, for
+//! `run_up_plot` and the layout checker `svg_layout`): the box of every `<text>` of a rendered
+//! SVG document, estimated from its attributes alone, and the check that no two boxes
+//! intersect and every box lies on the canvas.
 //!
 //! Width model, independent of the renderer's layout code and deliberately conservative:
-//! a character advances 0.6 em (0.65 em in bold), at or above Helvetica's and Arial's
-//! advance for digits, lower-case letters, spaces and the usual symbols; the box reaches
-//! 0.8 em above the baseline and 0.25 em below it. `font-size`, `font-weight` and
+//! a character advances 0.6 em (0.65 em in bold, `bold` or `700`), at or above Helvetica's
+//! and Arial's advance for digits, lower-case letters, spaces and the usual symbols; the box
+//! reaches 0.8 em above the baseline and 0.25 em below it. `font-size`, `font-weight` and
 //! `text-anchor` are inherited from the nearest element that sets them (the root's
-//! `font-size` is the default); a `transform="rotate(-90 cx cy)"` turns the box about
-//! `(cx, cy)`.
+//! `font-size` is the default; a `px` suffix is allowed); a `transform="rotate(-90 cx cy)"`
+//! on the element turns the box about `(cx, cy)`, and any other transform, or one on an
+//! enclosing group, is refused (not modelled).
 
 /// A `<text>` element's text and estimated box `[x0, x1] × [y0, y1]` (pixels).
 #[derive(Debug, Clone, PartialEq)]
@@ -20,72 +22,96 @@ pub struct TextBox {
     pub y1: f64,
 }
 
+/// The value of attribute `name` on `n` or its nearest ancestor that sets it.
 fn inherited<'a>(n: roxmltree::Node<'a, '_>, name: &str) -> Option<&'a str> {
     n.ancestors()
         .filter(|a| a.is_element())
         .find_map(|a| a.attribute(name))
 }
 
-fn num(n: roxmltree::Node<'_, '_>, name: &str) -> f64 {
-    n.attribute(name)
-        .unwrap_or_else(|| panic!("no {name} on {n:?}"))
+/// The number in attribute `name` of `n` (a trailing `px` allowed); panics naming it.
+pub fn num(n: roxmltree::Node<'_, '_>, name: &str) -> f64 {
+    let v = n
+        .attribute(name)
+        .unwrap_or_else(|| panic!("no {name} on {n:?}"));
+    v.trim_end_matches("px")
         .parse()
-        .unwrap_or_else(|e| panic!("{name} of {n:?}: {e}"))
+        .unwrap_or_else(|e| panic!("{name}={v:?} of {n:?}: {e}"))
+}
+
+/// The text of a `<text>` element (its text nodes joined).
+pub fn text_of(t: roxmltree::Node<'_, '_>) -> String {
+    t.descendants()
+        .filter(|n| n.is_text())
+        .filter_map(|n| n.text())
+        .collect()
+}
+
+/// The estimated box `[x0, y0, x1, y1]` of the `<text>` element `t` holding `text`, by the
+/// width model of the module docs; panics on a transform it does not model (anything but
+/// `rotate(-90 cx cy)` on the element itself).
+pub fn text_box(t: roxmltree::Node<'_, '_>, text: &str) -> [f64; 4] {
+    let size: f64 = inherited(t, "font-size")
+        .unwrap_or("16")
+        .trim_end_matches("px")
+        .parse()
+        .expect("font-size");
+    let bold = matches!(inherited(t, "font-weight"), Some("bold" | "700"));
+    let w = text.chars().count() as f64 * size * if bold { 0.65 } else { 0.6 };
+    let (x, y) = (num(t, "x"), num(t, "y"));
+    let x0 = match inherited(t, "text-anchor").unwrap_or("start") {
+        "middle" => x - w / 2.0,
+        "end" => x - w,
+        _ => x,
+    };
+    let b = [x0, y - 0.8 * size, x0 + w, y + 0.25 * size];
+    assert!(
+        t.ancestors()
+            .skip(1)
+            .all(|a| a.attribute("transform").is_none()),
+        "a transformed group around {text:?}: not modelled"
+    );
+    let Some(tr) = t.attribute("transform") else {
+        return b;
+    };
+    let args: Vec<f64> = tr
+        .trim()
+        .trim_start_matches("rotate(")
+        .trim_end_matches(')')
+        .split([' ', ','])
+        .filter(|s| !s.is_empty())
+        .map(|s| s.parse().unwrap_or_else(|e| panic!("{tr}: {e}")))
+        .collect();
+    assert!(
+        tr.trim().starts_with("rotate(") && args.len() == 3 && args[0] == -90.0,
+        "unexpected transform {tr} on {text:?}"
+    );
+    let (cx, cy) = (args[1], args[2]);
+    // rotation by −90° (SVG's y points down): (x, y) → (cx + (y − cy), cy − (x − cx))
+    let rot = |px: f64, py: f64| (cx + (py - cy), cy - (px - cx));
+    let (p, q) = (rot(b[0], b[1]), rot(b[2], b[3]));
+    [p.0.min(q.0), p.1.min(q.1), p.0.max(q.0), p.1.max(q.1)]
 }
 
 /// The box of every `<text>` element with text.
 pub fn text_boxes(doc: &roxmltree::Document<'_>) -> Vec<TextBox> {
-    let mut out = Vec::new();
-    for t in doc.descendants().filter(|n| n.has_tag_name("text")) {
-        let text: String = t
-            .descendants()
-            .filter(|n| n.is_text())
-            .filter_map(|n| n.text())
-            .collect();
-        if text.trim().is_empty() {
-            continue;
-        }
-        let size: f64 = inherited(t, "font-size")
-            .unwrap_or("16")
-            .parse()
-            .expect("font-size");
-        let bold = inherited(t, "font-weight") == Some("bold");
-        let w = text.chars().count() as f64 * size * if bold { 0.65 } else { 0.6 };
-        let (x, y) = (num(t, "x"), num(t, "y"));
-        let x0 = match inherited(t, "text-anchor").unwrap_or("start") {
-            "middle" => x - w / 2.0,
-            "end" => x - w,
-            _ => x,
-        };
-        let (mut bx0, mut by0, mut bx1, mut by1) = (x0, y - 0.8 * size, x0 + w, y + 0.25 * size);
-        if let Some(tr) = t.attribute("transform") {
-            let args: Vec<f64> = tr
-                .trim_start_matches("rotate(")
-                .trim_end_matches(')')
-                .split([' ', ','])
-                .filter(|s| !s.is_empty())
-                .map(|s| s.parse().expect("rotate argument"))
-                .collect();
-            assert!(
-                tr.starts_with("rotate(") && args.len() == 3 && args[0] == -90.0,
-                "unexpected transform {tr}"
-            );
-            let (cx, cy) = (args[1], args[2]);
-            // rotation by −90° (SVG's y points down): (x, y) → (cx + (y − cy), cy − (x − cx))
-            let r = |px: f64, py: f64| (cx + (py - cy), cy - (px - cx));
-            let (a, b) = (r(bx0, by0), r(bx1, by1));
-            (bx0, bx1) = (a.0.min(b.0), a.0.max(b.0));
-            (by0, by1) = (a.1.min(b.1), a.1.max(b.1));
-        }
-        out.push(TextBox {
-            text,
-            x0: bx0,
-            y0: by0,
-            x1: bx1,
-            y1: by1,
-        });
-    }
-    out
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .filter_map(|t| {
+            let text = text_of(t);
+            if text.trim().is_empty() {
+                return None;
+            }
+            let [x0, y0, x1, y1] = text_box(t, &text);
+            Some(TextBox {
+                text,
+                x0,
+                y0,
+                x1,
+                y1,
+            })
+        })
+        .collect()
 }
 
 /// Panics naming the pair when two text boxes intersect or a box leaves the canvas
